@@ -1,0 +1,7 @@
+# Scene files to sim::Model (TOML); kept out of sim/ so the physics links Eigen only.
+add_library(flurry_scene STATIC scene_loader.cpp)
+target_include_directories(flurry_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flurry_scene PUBLIC flurry_sim PRIVATE PkgConfig::TOMLPP flurry_warnings)
+
+add_executable(flurry main.cpp sim_command.cpp output_file.cpp)
+target_link_libraries(flurry PRIVATE flurry_scene flurry_sim CLI11::CLI11 flurry_warnings)

@@ -1,0 +1,10 @@
+# The physics library: links Eigen and nothing else (no GL, no FFmpeg, no file formats).
+add_library(flurry_sim STATIC
+  method.cpp
+  forces.cpp
+  springs.cpp
+  system.cpp
+  integrators.cpp
+  simulation.cpp)
+target_include_directories(flurry_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flurry_sim PUBLIC Eigen3::Eigen PRIVATE flurry_warnings)

@@ -1,0 +1,209 @@
+#include "sim/forces.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "sim/planar.h"
+#include "sim/random.h"
+
+namespace flurry::sim {
+namespace {
+
+template <typename Real>
+class QuadraticDragForce final : public Force<Real> {
+ public:
+  explicit QuadraticDragForce(const QuadraticDrag& spec) : c_(Real(spec.coefficient)) {}
+
+  void accumulate(double, const PhaseView<Real>& s, Real* f) const override {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      Vec3T<Real> v = loadVec(s.v, s.n, s.dim, i);
+      addVec(f, s.n, s.dim, i, Vec3T<Real>(-c_ * v.norm() * v));
+    }
+  }
+
+  // d(-c |v| v)/dv = -c (|v| I + v v^T / |v|): symmetric, negative semi-definite.
+  void addJacobians(double, const PhaseView<Real>& s, JacobianTriplets<Real>& out) const override {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      Vec3T<Real> v = loadVec(s.v, s.n, s.dim, i);
+      Real speed = v.norm();
+      if (speed == Real(0)) continue;
+      for (int r = 0; r < s.dim; ++r)
+        for (int c = 0; c < s.dim; ++c) {
+          Real value = -c_ * ((r == c ? speed : Real(0)) + v[r] * v[c] / speed);
+          out.dfdv.emplace_back(int(r * s.n + i), int(c * s.n + i), value);
+        }
+    }
+  }
+
+ private:
+  Real c_;
+};
+
+// Air moving with velocity u(x, t), felt through linear drag: f = c (u - v). The Jacobian
+// c du/dx is not symmetric, so the implicit solver treats this force explicitly.
+template <typename Real>
+class FlowForce : public Force<Real> {
+ public:
+  explicit FlowForce(double coupling) : c_(coupling) {}
+  virtual Vec3 velocityAt(const Vec3& x, double t, int dim) const = 0;
+
+  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      Vec3 x = loadVec(s.x, s.n, s.dim, i).template cast<double>();
+      Vec3 v = loadVec(s.v, s.n, s.dim, i).template cast<double>();
+      addVec(f, s.n, s.dim, i, Vec3T<Real>((c_ * (velocityAt(x, t, s.dim) - v)).template cast<Real>()));
+    }
+  }
+
+  // The drag part, -c I, is symmetric and stiff for light particles: give it to the solver.
+  void addJacobians(double, const PhaseView<Real>& s, JacobianTriplets<Real>& out) const override {
+    for (std::size_t d = 0; d < s.dim * s.n; ++d) out.dfdv.emplace_back(int(d), int(d), Real(-c_));
+  }
+
+ private:
+  double c_;
+};
+
+// |u| = strength r / (r^2 + core^2) around the axis: azimuthal with a magnitude depending only
+// on r, hence divergence-free; the core keeps it finite on the axis.
+template <typename Real>
+class VortexForce final : public FlowForce<Real> {
+ public:
+  explicit VortexForce(const Vortex& spec)
+      : FlowForce<Real>(spec.coupling), spec_(spec), axis_(spec.axis.normalized()) {}
+
+  Vec3 velocityAt(const Vec3& x, double, int dim) const override {
+    Vec3 r = x - spec_.center;
+    Vec3 axis = dim == 2 ? Vec3(0, 0, 1) : axis_;
+    if (dim == 2) r.z() = 0;
+    Vec3 perp = r - r.dot(axis) * axis;
+    return spec_.strength * axis.cross(perp) / (perp.squaredNorm() + spec_.core * spec_.core);
+  }
+
+ private:
+  Vortex spec_;
+  Vec3 axis_;
+};
+
+// Curl noise from random Fourier modes. 3D: vector potential psi = sum_j b_j sin(theta_j) with
+// theta_j = k_j.x - w_j t + phi_j, so u = curl psi = sum_j cos(theta_j) (k_j x b_j). 2D: stream
+// function psi = sum_j sin(theta_j), u = (dpsi/dy, -dpsi/dx) = sum_j cos(theta_j) (k_jy, -k_jx).
+// Either way div u = 0 exactly (a curl has no divergence), and u is smooth and analytic, which
+// Perlin-noise curl noise (Bridson et al. 2007) only approximates with finite differences.
+template <typename Real>
+class TurbulenceForce final : public FlowForce<Real> {
+ public:
+  TurbulenceForce(const Turbulence& spec, const Model& model) : FlowForce<Real>(spec.coupling) {
+    const std::uint64_t seed = model.seed ^ mix64(spec.seed + 0x7475726255ULL);
+    double meanSquare = 0;
+    for (int j = 0; j < spec.modes; ++j) {
+      auto u = [&](int c) { return uniform01(hashCounter(seed, 1, std::uint64_t(j), c)); };
+      Mode m;
+      double wavenumber = 2 * std::numbers::pi / spec.scale * (0.5 + u(0));
+      m.k = randomDirection(u(1), u(2), model.dimension) * wavenumber;
+      m.phase = 2 * std::numbers::pi * u(3);
+      m.omega = 2 * std::numbers::pi * spec.frequency * (0.5 + u(4));
+      if (model.dimension == 3)
+        m.dir = m.k.cross(randomDirection(u(5), u(6), 3));
+      else
+        m.dir = Vec3(m.k.y(), -m.k.x(), 0);
+      meanSquare += 0.5 * m.dir.squaredNorm();  // <cos^2> = 1/2 over space
+      modes_.push_back(m);
+    }
+    // Scale so the RMS air speed is the requested amplitude.
+    double scale = meanSquare > 0 ? spec.amplitude / std::sqrt(meanSquare) : 0;
+    for (Mode& m : modes_) m.dir *= scale;
+  }
+
+  Vec3 velocityAt(const Vec3& x, double t, int) const override {
+    Vec3 u = Vec3::Zero();
+    for (const Mode& m : modes_) u += std::cos(m.k.dot(x) - m.omega * t + m.phase) * m.dir;
+    return u;
+  }
+
+ private:
+  struct Mode {
+    Vec3 k, dir;
+    double phase = 0, omega = 0;
+  };
+  static Vec3 randomDirection(double u0, double u1, int dim) {
+    double phi = 2 * std::numbers::pi * u0;
+    if (dim == 2) return Vec3(std::cos(phi), std::sin(phi), 0);
+    double z = 2 * u1 - 1, r = std::sqrt(std::max(0.0, 1 - z * z));
+    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+  }
+  std::vector<Mode> modes_;
+};
+
+template <typename Real>
+class PenaltyWallForce final : public Force<Real> {
+ public:
+  explicit PenaltyWallForce(const PenaltyWall& spec)
+      : p_(spec.point.cast<Real>()),
+        n_(spec.normal.normalized().cast<Real>()),
+        k_(Real(spec.stiffness)),
+        c_(Real(spec.damping)) {}
+
+  void accumulate(double, const PhaseView<Real>& s, Real* f) const override {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      Real d = depth(s, i);
+      if (d >= 0) continue;
+      Real vn = loadVec(s.v, s.n, s.dim, i).dot(n_);
+      addVec(f, s.n, s.dim, i, Vec3T<Real>(-(k_ * d + c_ * vn) * n_));
+    }
+  }
+
+  // df/dx = -k n n^T, df/dv = -c n n^T while penetrating.
+  void addJacobians(double, const PhaseView<Real>& s, JacobianTriplets<Real>& out) const override {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      if (depth(s, i) >= 0) continue;
+      for (int r = 0; r < s.dim; ++r)
+        for (int c = 0; c < s.dim; ++c) {
+          int row = int(r * s.n + i), col = int(c * s.n + i);
+          out.dfdx.emplace_back(row, col, -k_ * n_[r] * n_[c]);
+          out.dfdv.emplace_back(row, col, -c_ * n_[r] * n_[c]);
+        }
+    }
+  }
+
+  double potential(const PhaseView<Real>& s) const override {
+    double e = 0;
+    for (std::size_t i = 0; i < s.n; ++i) {
+      double d = depth(s, i);
+      if (d < 0) e += 0.5 * double(k_) * d * d;
+    }
+    return e;
+  }
+
+ private:
+  Real depth(const PhaseView<Real>& s, std::size_t i) const {
+    return (loadVec(s.x, s.n, s.dim, i) - p_).dot(n_);
+  }
+  Vec3T<Real> p_, n_;
+  Real k_, c_;
+};
+
+}  // namespace
+
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const ForceSpec& spec, const Model& model) {
+  if (auto* s = std::get_if<QuadraticDrag>(&spec)) return std::make_unique<QuadraticDragForce<Real>>(*s);
+  if (auto* s = std::get_if<Vortex>(&spec)) return std::make_unique<VortexForce<Real>>(*s);
+  if (auto* s = std::get_if<Turbulence>(&spec))
+    return std::make_unique<TurbulenceForce<Real>>(*s, model);
+  if (auto* s = std::get_if<PenaltyWall>(&spec)) return std::make_unique<PenaltyWallForce<Real>>(*s);
+  return nullptr;  // affine kinds: folded by System
+}
+
+Vec3 flowVelocity(const ForceSpec& spec, const Model& model, const Vec3& x, double t) {
+  std::unique_ptr<Force<double>> force = makeForce<double>(spec, model);
+  auto* flow = dynamic_cast<const FlowForce<double>*>(force.get());
+  if (!flow) throw std::invalid_argument("flowVelocity: not a flow-field force");
+  return flow->velocityAt(x, t, model.dimension);
+}
+
+template std::unique_ptr<Force<float>> makeForce<float>(const ForceSpec&, const Model&);
+template std::unique_ptr<Force<double>> makeForce<double>(const ForceSpec&, const Model&);
+
+}  // namespace flurry::sim

@@ -1,0 +1,59 @@
+// Forces that act per particle or per particle pair. Each adds its contribution to a planar force
+// array f (component k of particle i at f[k * n + i]) and, for the implicit solver, the
+// symmetric parts of its Jacobians df/dx and df/dv.
+//
+// Uniform forces that are affine in v (gravity, constant wind, wind drag, linear drag) are not
+// here: System folds them into one term, a = g + (F - c v) / m, evaluated in the same pass that
+// divides by mass. Most scenes have only those, and the fold makes their step a single stream
+// over memory.
+#pragma once
+
+#include <Eigen/Sparse>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "sim/model.h"
+
+namespace flurry::sim {
+
+template <typename Real>
+struct PhaseView {
+  const Real* x;  // planar positions
+  const Real* v;  // planar velocities
+  std::size_t n;  // particles
+  int dim;
+};
+
+// Jacobian entries by degree of freedom (k * n + i); duplicates are summed on assembly.
+template <typename Real>
+struct JacobianTriplets {
+  std::vector<Eigen::Triplet<Real>> dfdx, dfdv;
+};
+
+template <typename Real>
+class Force {
+ public:
+  virtual ~Force() = default;
+  virtual void accumulate(double t, const PhaseView<Real>& s, Real* f) const = 0;
+  // Symmetric parts only, so the implicit system stays symmetric for conjugate gradients.
+  // A force whose Jacobian is not symmetric (flow fields) adds nothing and is treated explicitly.
+  virtual void addJacobians(double /*t*/, const PhaseView<Real>& /*s*/,
+                            JacobianTriplets<Real>& /*out*/) const {}
+  // Potential energy in J, for conservative forces; 0 for the others.
+  virtual double potential(const PhaseView<Real>& /*s*/) const { return 0.0; }
+};
+
+// Builds the Force for a non-affine spec; returns null for the affine kinds System folds.
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const ForceSpec& spec, const Model& model);
+
+// All springs of the scene as one force, so the pass over them is one loop.
+template <typename Real>
+std::unique_ptr<Force<Real>> makeSpringNetwork(const std::vector<Spring>& springs);
+
+// The air velocity u(x, t) of a flow-field force (Vortex, Turbulence); for tests and tools.
+// Throws std::invalid_argument for other kinds.
+Vec3 flowVelocity(const ForceSpec& spec, const Model& model, const Vec3& x, double t);
+
+}  // namespace flurry::sim

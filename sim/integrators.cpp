@@ -1,0 +1,173 @@
+#include "sim/integrators.h"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <type_traits>
+
+namespace flurry::sim {
+
+template <typename Real>
+Integrator<Real>::Integrator(const System<Real>& system, Method method)
+    : sys_(system), method_(method), dofs_(std::size_t(system.dim()) * system.count()) {
+  const Eigen::Index phase = Eigen::Index(2 * dofs_);
+  k1_.resize(phase);
+  tmp_.resize(phase);
+  if (method == Method::Midpoint || method == Method::RK4) k2_.resize(phase);
+  if (method == Method::RK4) {
+    k3_.resize(phase);
+    k4_.resize(phase);
+  }
+}
+
+// F(t, X) = [v; a(t, x, v)]
+template <typename Real>
+void Integrator<Real>::derivative(double t, const Real* X, Real* dX) const {
+  std::copy(X + dofs_, X + 2 * dofs_, dX);
+  sys_.accelerations(t, X, X + dofs_, dX + dofs_);
+}
+
+template <typename Real>
+void Integrator<Real>::advance(State<Real>& s, double t, Real h) {
+  switch (method_) {
+    case Method::Euler: return euler(s, t, h);
+    case Method::SymplecticEuler: return symplecticEuler(s, t, h);
+    case Method::Midpoint: return midpoint(s, t, h);
+    case Method::RK4: return rk4(s, t, h);
+    case Method::Verlet: return verlet(s, t, h);
+    case Method::ImplicitEuler: return implicitEuler(s, t, h);
+  }
+}
+
+// X_{n+1} = X_n + h F(t_n, X_n)
+template <typename Real>
+void Integrator<Real>::euler(State<Real>& s, double t, Real h) {
+  derivative(t, s.phase.data(), k1_.data());
+  Map(s.phase.data(), k1_.size()) += h * k1_;
+}
+
+// v_{n+1} = v_n + h a(x_n, v_n);  x_{n+1} = x_n + h v_{n+1}
+template <typename Real>
+void Integrator<Real>::symplecticEuler(State<Real>& s, double t, Real h) {
+  const std::size_t n = s.count;
+  Real* x = s.x();
+  Real* v = s.v();
+  if (sys_.affineOnly()) {
+    // Fast path: only uniform affine forces, so a = g + (F - c v) / m needs nothing but v and
+    // 1/m; one fused pass reads and writes each array once, like a bare x += v dt kernel.
+    const auto& af = sys_.affine();
+    const Real* invm = sys_.invMass().data();
+    for (int k = 0; k < s.dim; ++k) {
+      Real* xk = x + k * n;
+      Real* vk = v + k * n;
+      const Real g = af.g[k], F = af.F[k], c = af.c;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Real vi = vk[i] + h * (g + invm[i] * (F - c * vk[i]));
+        vk[i] = vi;
+        xk[i] += h * vi;
+      }
+    }
+    sys_.countEvaluation();
+    return;
+  }
+  Real* a = k1_.data();
+  sys_.accelerations(t, x, v, a);
+  for (std::size_t d = 0; d < dofs_; ++d) {
+    v[d] += h * a[d];
+    x[d] += h * v[d];
+  }
+}
+
+// X_{n+1} = X_n + h F(t_n + h/2, X_n + h/2 F(t_n, X_n))
+template <typename Real>
+void Integrator<Real>::midpoint(State<Real>& s, double t, Real h) {
+  Map X(s.phase.data(), k1_.size());
+  derivative(t, X.data(), k1_.data());
+  tmp_ = X + (h / 2) * k1_;
+  derivative(t + double(h) / 2, tmp_.data(), k2_.data());
+  X += h * k2_;
+}
+
+// Classical fourth-order Runge-Kutta.
+template <typename Real>
+void Integrator<Real>::rk4(State<Real>& s, double t, Real h) {
+  Map X(s.phase.data(), k1_.size());
+  const double half = double(h) / 2;
+  derivative(t, X.data(), k1_.data());
+  tmp_ = X + (h / 2) * k1_;
+  derivative(t + half, tmp_.data(), k2_.data());
+  tmp_ = X + (h / 2) * k2_;
+  derivative(t + half, tmp_.data(), k3_.data());
+  tmp_ = X + h * k3_;
+  derivative(t + double(h), tmp_.data(), k4_.data());
+  X += (h / 6) * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
+}
+
+// Velocity Verlet: x_{n+1} = x_n + h v_n + h^2/2 a_n;  v_{n+1} = v_n + h/2 (a_n + a_{n+1}).
+// a_{n+1} needs v_{n+1} when forces depend on velocity; it is evaluated at the Euler predictor
+// v_n + h a_n, whose O(h^2) error keeps the method second order (the half-step velocity, a
+// common shortcut, would make it first order under drag). a_n is recomputed rather than cached
+// from the previous step so the State alone determines the step (replays are bit-exact).
+template <typename Real>
+void Integrator<Real>::verlet(State<Real>& s, double t, Real h) {
+  Real* x = s.x();
+  Real* v = s.v();
+  Real* a0 = k1_.data();
+  Real* a1 = k1_.data() + dofs_;
+  Real* predicted = tmp_.data();
+  sys_.accelerations(t, x, v, a0);
+  for (std::size_t d = 0; d < dofs_; ++d) {
+    x[d] += h * v[d] + (h * h / 2) * a0[d];
+    predicted[d] = v[d] + h * a0[d];
+  }
+  sys_.accelerations(t + double(h), x, predicted, a1);
+  for (std::size_t d = 0; d < dofs_; ++d) v[d] += (h / 2) * (a0[d] + a1[d]);
+}
+
+// Backward Euler linearised once (Baraff & Witkin 1998, eq. 15–17):
+//   (M - h df/dv - h^2 df/dx) dv = h (f_0 + h df/dx v_0),  v_1 = v_0 + dv,  x_1 = x_0 + h v_1.
+// Pinned degrees of freedom are constrained to dv = 0 by replacing their rows and columns with
+// the identity, which is what Baraff & Witkin's filtered CG does for a fully fixed particle.
+// Solved with Jacobi-preconditioned conjugate gradients (the matrix is symmetric positive
+// definite since only symmetric, negative semi-definite Jacobian parts are kept).
+template <typename Real>
+void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
+  using Sparse = Eigen::SparseMatrix<Real>;
+  const std::size_t n = s.count;
+  const int N = int(dofs_);
+  Map x(s.x(), N), v(s.v(), N);
+  Eigen::Map<Vector> f(k1_.data(), N);
+  sys_.forces(t, s.x(), s.v(), f.data());
+  sys_.jacobians(t, s.x(), s.v(), jac_);
+
+  auto fixed = [&](int dof) { return sys_.isPinned(std::size_t(dof) % n); };
+  Sparse dfdx(N, N);
+  dfdx.setFromTriplets(jac_.dfdx.begin(), jac_.dfdx.end());
+  std::vector<Eigen::Triplet<Real>> entries;
+  entries.reserve(jac_.dfdx.size() + jac_.dfdv.size() + N);
+  for (const auto& e : jac_.dfdx)
+    if (!fixed(e.row()) && !fixed(e.col())) entries.emplace_back(e.row(), e.col(), -h * h * e.value());
+  for (const auto& e : jac_.dfdv)
+    if (!fixed(e.row()) && !fixed(e.col())) entries.emplace_back(e.row(), e.col(), -h * e.value());
+  for (int d = 0; d < N; ++d)
+    entries.emplace_back(d, d, fixed(d) ? Real(1) : sys_.mass()[std::size_t(d) % n]);
+  Sparse A(N, N);
+  A.setFromTriplets(entries.begin(), entries.end());
+
+  Vector rhs = h * (f + h * (dfdx * v));
+  for (int p : sys_.pinned())
+    for (int k = 0; k < s.dim; ++k) rhs[k * int(n) + p] = 0;
+
+  Eigen::ConjugateGradient<Sparse, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>>
+      cg;
+  cg.setTolerance(std::is_same_v<Real, float> ? Real(1e-6) : Real(1e-12));
+  cg.setMaxIterations(std::max(100, 4 * N));
+  cg.compute(A);
+  Vector dv = cg.solve(rhs);
+  cgIterations_ = int(cg.iterations());
+  v += dv;
+  x += h * v;
+}
+
+template class Integrator<float>;
+template class Integrator<double>;
+
+}  // namespace flurry::sim

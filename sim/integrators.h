@@ -1,0 +1,47 @@
+// The integration methods. All evaluate the same System; the generic ones (Euler, midpoint,
+// RK4) see only the lecture's state/derivative interface, X' = F(t, X) with X = [x; v] and
+// F = [v; f/m]. Symplectic Euler and velocity Verlet split x and v; implicit Euler linearises the
+// forces once per step (Baraff & Witkin 1998). Orders and stability limits: docs/methods.md.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+#include "sim/method.h"
+#include "sim/system.h"
+
+namespace flurry::sim {
+
+template <typename Real>
+class Integrator {
+ public:
+  Integrator(const System<Real>& system, Method method);
+  Method method() const { return method_; }
+
+  // Advances s.phase from time t by h. Constraints are the caller's next stage.
+  void advance(State<Real>& s, double t, Real h);
+
+  // Conjugate-gradient iterations of the last implicit step (0 for the other methods).
+  int lastSolverIterations() const { return cgIterations_; }
+
+ private:
+  using Vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+  using Map = Eigen::Map<Vector>;
+
+  void derivative(double t, const Real* X, Real* dX) const;
+  void euler(State<Real>& s, double t, Real h);
+  void symplecticEuler(State<Real>& s, double t, Real h);
+  void midpoint(State<Real>& s, double t, Real h);
+  void rk4(State<Real>& s, double t, Real h);
+  void verlet(State<Real>& s, double t, Real h);
+  void implicitEuler(State<Real>& s, double t, Real h);
+
+  const System<Real>& sys_;
+  Method method_;
+  std::size_t dofs_;  // dim * count: one half of the phase vector
+  Vector k1_, k2_, k3_, k4_, tmp_;
+  JacobianTriplets<Real> jac_;
+  int cgIterations_ = 0;
+};
+
+}  // namespace flurry::sim

@@ -1,0 +1,112 @@
+// sim::Model: everything a scene *is* (sizes, constants, topology). Built once by the scene loader,
+// never mutated by a step. Everything that changes lives in sim::State (state.h).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <variant>
+#include <vector>
+
+#include "sim/method.h"
+
+namespace flurry::sim {
+
+// Parameters are kept in double whatever the state's storage precision: the model is small.
+using Vec3 = Eigen::Vector3d;
+
+// --- Forces. Units are SI: m, s, kg, N. In 2D scenes the z components are zero and unused. ---
+
+// Constant acceleration: f = m g.
+struct Gravity {
+  Vec3 acceleration{0, -9.81, 0};
+};
+// The same force on every particle (wind given as a force): f = F.
+struct ConstantForce {
+  Vec3 force{0, 0, 0};
+};
+// Wind given as an air velocity w with a linear drag coupling c: f = c (w - v).
+struct WindDrag {
+  Vec3 velocity{0, 0, 0};
+  double coupling = 1.0;
+};
+// Linear (Stokes) drag: f = -c v.
+struct LinearDrag {
+  double coefficient = 0.1;
+};
+// Quadratic (Newton) drag: f = -c |v| v.
+struct QuadraticDrag {
+  double coefficient = 0.1;
+};
+// A vortex flow field u(x) around an axis through `center`; particles are coupled to the air by
+// linear drag: f = c (u(x) - v). |u| = strength r / (r^2 + core^2) at distance r from the axis.
+struct Vortex {
+  Vec3 center{0, 0, 0};
+  Vec3 axis{0, 0, 1};
+  double strength = 1.0;  // m^2/s
+  double core = 0.1;      // m
+  double coupling = 1.0;  // kg/s
+};
+// Divergence-free turbulence: the curl of a random Fourier-series potential, f = c (u(x,t) - v).
+struct Turbulence {
+  double amplitude = 1.0;   // RMS air speed, m/s
+  double scale = 1.0;       // dominant wavelength, m
+  double frequency = 0.2;   // how fast the field changes, Hz
+  int modes = 16;           // Fourier modes summed
+  double coupling = 1.0;    // kg/s
+  std::uint64_t seed = 0;   // mixed with the scene seed
+};
+// Penalty wall: a half-space boundary pushing back with a spring and damper when penetrated,
+// f = -(k d + c (v.n)) n for signed distance d = (x - p).n < 0.
+struct PenaltyWall {
+  Vec3 point{0, 0, 0};
+  Vec3 normal{0, 1, 0};
+  double stiffness = 1000.0;  // N/m
+  double damping = 1.0;       // N s/m
+};
+
+using ForceSpec = std::variant<Gravity, ConstantForce, WindDrag, LinearDrag, QuadraticDrag, Vortex,
+                               Turbulence, PenaltyWall>;
+
+// Damped spring between particles a and b (the n-ary force of the lecture).
+struct Spring {
+  int a = 0, b = 0;
+  double stiffness = 1.0;  // k_s, N/m
+  double damping = 0.0;    // k_d, N s/m
+  double rest = 0.0;       // r, m
+};
+
+// Ground plane applied as a velocity-level constraint after each step: particles below it are
+// projected onto it, their normal velocity reflected with `restitution`, their tangential
+// velocity reduced by Coulomb `friction` (mu times the normal impulse).
+struct PlaneCollider {
+  Vec3 point{0, 0, 0};
+  Vec3 normal{0, 1, 0};
+  double restitution = 0.5;
+  double friction = 0.0;
+};
+
+enum class Precision { Double, Float };
+
+struct Model {
+  int dimension = 3;
+  double duration = 1.0;  // s
+  double dt = 0.01;       // s
+  Method method = Method::SymplecticEuler;
+  std::uint64_t seed = 0;
+  Precision precision = Precision::Double;
+
+  // Initial particles (positions in m, velocities in m/s, masses in kg).
+  std::vector<Vec3> positions;
+  std::vector<Vec3> velocities;
+  std::vector<double> masses;
+  std::vector<int> pinned;  // indices of particles that never move
+
+  std::vector<ForceSpec> forces;
+  std::vector<Spring> springs;
+  std::vector<PlaneCollider> colliders;
+
+  std::size_t particleCount() const { return positions.size(); }
+};
+
+}  // namespace flurry::sim

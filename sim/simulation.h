@@ -1,0 +1,56 @@
+// sim::Simulation: a model, its state and its integrator behind one precision-independent
+// interface, for the command line, tests and benchmarks. The step reads like its stages.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sim/model.h"
+
+namespace flurry::sim {
+
+// A numerical blow-up: the first particle whose state is not finite.
+struct BlowUp {
+  std::int64_t step = 0;  // the step that produced it
+  double time = 0;
+  std::size_t particle = 0;
+  std::string quantity;  // "position" or "velocity"
+};
+
+class Simulation {
+ public:
+  // The model is copied; it is not changed afterwards.
+  static std::unique_ptr<Simulation> create(const Model& model);
+  virtual ~Simulation() = default;
+
+  const Model& model() const { return model_; }
+  std::int64_t stepCount() const { return steps_; }
+  double time() const { return double(steps_) * model_.dt; }
+
+  // One step of model().dt: integrate, then apply constraints.
+  virtual void step() = 0;
+  virtual std::size_t particleCount() const = 0;
+  virtual Vec3 position(std::size_t i) const = 0;
+  virtual Vec3 velocity(std::size_t i) const = 0;
+  // Scans the state for NaN/inf; cheap when everything is finite (one reduction).
+  virtual std::optional<BlowUp> findBlowUp() const = 0;
+  // FNV-1a over the raw bytes of the state arrays: the determinism fingerprint.
+  virtual std::uint64_t stateHash() const = 0;
+  virtual double energy() const = 0;
+  virtual std::int64_t forceEvaluations() const = 0;
+
+ protected:
+  explicit Simulation(const Model& model) : model_(model) {}
+  Model model_;
+  std::int64_t steps_ = 0;
+};
+
+// Number of steps of size dt that reach time t (t a multiple of dt up to rounding rounds to it).
+std::int64_t stepsToReach(double t, double dt);
+
+// "try a smaller dt than 0.5 s or a more stable method (implicit_euler)".
+std::string blowUpHint(const Model& model);
+
+}  // namespace flurry::sim

@@ -1,0 +1,172 @@
+#include "sim/system.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flurry::sim {
+
+template <typename Real>
+System<Real>::System(const Model& model)
+    : dim_(model.dimension), n_(model.particleCount()), colliders_(model.colliders) {
+  mass_.resize(n_);
+  invMass_.resize(n_);
+  pinnedMask_.assign(n_, 0);
+  for (std::size_t i = 0; i < n_; ++i) {
+    mass_[i] = Real(model.masses[i]);
+    invMass_[i] = Real(1.0 / model.masses[i]);
+  }
+  for (int p : model.pinned) {
+    if (pinnedMask_[p]) continue;
+    pinnedMask_[p] = 1;
+    pinned_.push_back(p);
+    pinPositions_.push_back(model.positions[p].cast<Real>());
+    invMass_[p] = 0;  // infinite mass: no force moves it
+  }
+  // Fold the uniform affine forces; build objects for the rest.
+  Vec3 g = Vec3::Zero(), F = Vec3::Zero();
+  double c = 0;
+  for (const ForceSpec& spec : model.forces) {
+    if (auto* s = std::get_if<Gravity>(&spec)) {
+      g += s->acceleration;
+    } else if (auto* s = std::get_if<ConstantForce>(&spec)) {
+      F += s->force;
+    } else if (auto* s = std::get_if<WindDrag>(&spec)) {
+      F += s->coupling * s->velocity;
+      c += s->coupling;
+    } else if (auto* s = std::get_if<LinearDrag>(&spec)) {
+      c += s->coefficient;
+    } else {
+      forces_.push_back(makeForce<Real>(spec, model));
+    }
+  }
+  if (!model.springs.empty()) forces_.push_back(makeSpringNetwork<Real>(model.springs));
+  for (int k = 0; k < 3; ++k) {
+    affine_.g[k] = Real(k < dim_ ? g[k] : 0);
+    affine_.F[k] = Real(k < dim_ ? F[k] : 0);
+  }
+  affine_.c = Real(c);
+}
+
+template <typename Real>
+State<Real> System<Real>::initialState(const Model& model) const {
+  State<Real> s;
+  s.dim = dim_;
+  s.count = n_;
+  s.phase.assign(2 * s.dofs(), Real(0));
+  for (std::size_t i = 0; i < n_; ++i)
+    for (int k = 0; k < dim_; ++k) {
+      s.x(i, k) = Real(model.positions[i][k]);
+      s.v(i, k) = isPinned(i) ? Real(0) : Real(model.velocities[i][k]);
+    }
+  return s;
+}
+
+template <typename Real>
+void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a) const {
+  ++evaluations_;
+  const std::size_t n = n_;
+  // Non-affine forces accumulate into a, which then holds f_other until the fold below.
+  if (!forces_.empty()) {
+    std::fill(a, a + dim_ * n, Real(0));
+    PhaseView<Real> s = view(x, v);
+    for (const auto& force : forces_) force->accumulate(t, s, a);
+  }
+  const Real* invm = invMass_.data();
+  const Real c = affine_.c;
+  for (int k = 0; k < dim_; ++k) {
+    const Real g = affine_.g[k], F = affine_.F[k];
+    const Real* vk = v + k * n;
+    Real* ak = a + k * n;
+    if (forces_.empty()) {
+      for (std::size_t i = 0; i < n; ++i) ak[i] = g + invm[i] * (F - c * vk[i]);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) ak[i] = g + invm[i] * (F - c * vk[i] + ak[i]);
+    }
+  }
+  // Gravity is an acceleration, so pinned particles (1/m = 0) still need zeroing.
+  for (int p : pinned_)
+    for (int k = 0; k < dim_; ++k) a[k * n + p] = 0;
+}
+
+template <typename Real>
+void System<Real>::forces(double t, const Real* x, const Real* v, Real* f) const {
+  ++evaluations_;
+  const std::size_t n = n_;
+  std::fill(f, f + dim_ * n, Real(0));
+  PhaseView<Real> s = view(x, v);
+  for (const auto& force : forces_) force->accumulate(t, s, f);
+  for (int k = 0; k < dim_; ++k)
+    for (std::size_t i = 0; i < n; ++i)
+      f[k * n + i] += mass_[i] * affine_.g[k] + affine_.F[k] - affine_.c * v[k * n + i];
+}
+
+template <typename Real>
+void System<Real>::jacobians(double t, const Real* x, const Real* v,
+                             JacobianTriplets<Real>& out) const {
+  out.dfdx.clear();
+  out.dfdv.clear();
+  PhaseView<Real> s = view(x, v);
+  for (const auto& force : forces_) force->addJacobians(t, s, out);
+  if (affine_.c != Real(0))
+    for (std::size_t d = 0; d < dim_ * n_; ++d) out.dfdv.emplace_back(int(d), int(d), -affine_.c);
+}
+
+template <typename Real>
+void System<Real>::applyConstraints(State<Real>& s) const {
+  for (std::size_t j = 0; j < pinned_.size(); ++j)
+    for (int k = 0; k < dim_; ++k) {
+      s.x(pinned_[j], k) = pinPositions_[j][k];
+      s.v(pinned_[j], k) = 0;
+    }
+  for (const PlaneCollider& plane : colliders_) collide(s, plane);
+}
+
+// Contact with a plane as an impulse: project the particle onto the plane, reverse its normal
+// velocity scaled by the restitution e, and remove tangential velocity up to mu times the
+// normal impulse (Coulomb), never reversing it.
+template <typename Real>
+void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) const {
+  const Vec3T<Real> p = plane.point.cast<Real>();
+  const Vec3T<Real> nrm = plane.normal.normalized().cast<Real>();
+  const Real e = Real(plane.restitution), mu = Real(plane.friction);
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (isPinned(i)) continue;
+    Vec3T<Real> x = loadVec(s.x(), n_, dim_, i);
+    Real d = (x - p).dot(nrm);
+    if (d >= 0) continue;
+    Vec3T<Real> v = loadVec(s.v(), n_, dim_, i);
+    x -= d * nrm;
+    Real vn = v.dot(nrm);
+    if (vn < 0) {
+      Vec3T<Real> vt = v - vn * nrm;
+      Real vtNorm = vt.norm();
+      Real normalImpulse = (1 + e) * -vn;  // per unit mass
+      Real scale = vtNorm > 0 ? std::max(Real(0), 1 - mu * normalImpulse / vtNorm) : Real(0);
+      v = vt * scale - e * vn * nrm;
+    }
+    for (int k = 0; k < dim_; ++k) {
+      s.x(i, k) = x[k];
+      s.v(i, k) = v[k];
+    }
+  }
+}
+
+template <typename Real>
+double System<Real>::energy(const State<Real>& s) const {
+  double e = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (isPinned(i)) continue;
+    for (int k = 0; k < dim_; ++k) {
+      double v = s.v(i, k), x = s.x(i, k);
+      e += 0.5 * double(mass_[i]) * v * v - double(mass_[i]) * double(affine_.g[k]) * x;
+    }
+  }
+  PhaseView<Real> view_ = view(s.x(), s.v());
+  for (const auto& force : forces_) e += force->potential(view_);
+  return e;
+}
+
+template class System<float>;
+template class System<double>;
+
+}  // namespace flurry::sim

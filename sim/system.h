@@ -1,0 +1,75 @@
+// sim::System: the model compiled for one storage precision. It evaluates forces and
+// accelerations for any (t, x, v), which is all the integrators need, and applies the
+// constraints (pins, ground planes) after a step. Only what the scene names is built: a scene
+// without springs has no spring pass, one with only gravity and drag has no force array at all.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "sim/forces.h"
+#include "sim/model.h"
+#include "sim/planar.h"
+#include "sim/state.h"
+
+namespace flurry::sim {
+
+template <typename Real>
+class System {
+ public:
+  explicit System(const Model& model);
+
+  int dim() const { return dim_; }
+  std::size_t count() const { return n_; }
+  const std::vector<Real>& mass() const { return mass_; }
+  const std::vector<Real>& invMass() const { return invMass_; }  // 0 for pinned particles
+  const std::vector<int>& pinned() const { return pinned_; }
+  bool isPinned(std::size_t i) const { return pinnedMask_[i] != 0; }
+
+  // Uniform forces affine in v, folded: f = m g + F - c v.
+  struct Affine {
+    std::array<Real, 3> g{}, F{};
+    Real c = 0;
+  };
+  const Affine& affine() const { return affine_; }
+  // True when every force is in the affine fold (no per-particle force objects).
+  bool affineOnly() const { return forces_.empty(); }
+
+  State<Real> initialState(const Model& model) const;
+
+  // a = f(t, x, v) / m for free particles and 0 for pinned ones; planar arrays of dim * count.
+  void accelerations(double t, const Real* x, const Real* v, Real* a) const;
+  // f(t, x, v) in N (the implicit solver works with forces).
+  void forces(double t, const Real* x, const Real* v, Real* f) const;
+  // Symmetric Jacobian parts of every force, the affine damping -c I included.
+  void jacobians(double t, const Real* x, const Real* v, JacobianTriplets<Real>& out) const;
+
+  // Constraints after a step: pinned particles back to their pins at rest, then ground planes.
+  void applyConstraints(State<Real>& s) const;
+
+  // Kinetic + gravitational + elastic energy in J (drag and flows are not conservative).
+  double energy(const State<Real>& s) const;
+
+  // Force evaluations since construction (for work-precision accounting).
+  std::int64_t forceEvaluations() const { return evaluations_; }
+  // For fused kernels that evaluate the forces inline.
+  void countEvaluation() const { ++evaluations_; }
+
+ private:
+  PhaseView<Real> view(const Real* x, const Real* v) const { return {x, v, n_, dim_}; }
+  void collide(State<Real>& s, const PlaneCollider& plane) const;
+
+  int dim_;
+  std::size_t n_;
+  std::vector<Real> mass_, invMass_;
+  std::vector<int> pinned_;
+  std::vector<unsigned char> pinnedMask_;
+  std::vector<Vec3T<Real>> pinPositions_;
+  Affine affine_;
+  std::vector<std::unique_ptr<Force<Real>>> forces_;
+  std::vector<PlaneCollider> colliders_;
+  mutable std::int64_t evaluations_ = 0;
+};
+
+}  // namespace flurry::sim
