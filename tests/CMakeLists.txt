@@ -1,1 +1,22 @@
+include(GoogleTest)
 
+# Physics: no GL, no file formats beyond the scene loader for the seed scenes.
+add_executable(flurry_physics_tests
+  sim/seed_test.cpp
+  sim/closed_form_test.cpp
+  sim/convergence_test.cpp
+  sim/stability_test.cpp
+  sim/forces_test.cpp
+  sim/determinism_test.cpp)
+target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene GTest::gtest_main
+                                                   flurry_warnings)
+target_compile_definitions(flurry_physics_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics)
+
+# Scene files and the command line: bad input, exit codes, outputs never half-written.
+add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.cpp)
+target_link_libraries(flurry_cli_tests PRIVATE flurry_scene GTest::gtest_main flurry_warnings)
+target_compile_definitions(flurry_cli_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    FLURRY_BINARY="$<TARGET_FILE:flurry>")
+add_dependencies(flurry_cli_tests flurry)
+gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli)

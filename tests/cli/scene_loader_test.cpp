@@ -1,0 +1,151 @@
+// Scene files: every key is read or rejected, and every error names file:line:col.
+#include <gtest/gtest.h>
+
+#include "cli/scene_loader.h"
+
+namespace flurry::scene {
+namespace {
+
+const char* kMinimal = R"(dimension = 2
+[[particle]]
+position = [0, 0]
+)";
+
+// Loads text that must fail and returns the message.
+std::string errorOf(const std::string& text) {
+  LoadResult r = loadSceneString(text, "t.toml");
+  EXPECT_FALSE(r) << "loaded although it should not";
+  return r.error;
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
+
+TEST(SceneLoader, MinimalSceneGetsTheDocumentedDefaults) {
+  LoadResult r = loadSceneString(kMinimal, "t.toml");
+  ASSERT_TRUE(r) << r.error;
+  const sim::Model& m = *r.model;
+  EXPECT_EQ(m.dimension, 2);
+  EXPECT_EQ(m.duration, 10.0);
+  EXPECT_EQ(m.dt, 0.01);
+  EXPECT_EQ(m.method, sim::Method::SymplecticEuler);
+  EXPECT_EQ(m.seed, 0u);
+  EXPECT_EQ(m.masses.at(0), 1.0);
+  EXPECT_TRUE(m.forces.empty());
+}
+
+TEST(SceneLoader, SeedScenesLoad) {
+  for (const char* name : {"seed_projectile.toml", "seed_spring_pair.toml"}) {
+    LoadResult r = loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + name);
+    EXPECT_TRUE(r) << r.error;
+  }
+}
+
+TEST(SceneLoader, GridAndEveryForceKindLoad) {
+  LoadResult r = loadSceneString(R"(dimension = 3
+seed = 5
+pinned = [0]
+[[grid]]
+origin = [0, 1, 0]
+spacing = [0.1, 0.1, 0.1]
+counts = [4, 3, 2]
+jitter = 0.01
+[[force]]
+type = "gravity"
+[[force]]
+type = "constant"
+force = [1, 0, 0]
+[[force]]
+type = "wind"
+velocity = [2, 0, 0]
+[[force]]
+type = "drag"
+coefficient = 0.1
+[[force]]
+type = "quadratic_drag"
+coefficient = 0.1
+[[force]]
+type = "vortex"
+axis = [0, 1, 0]
+[[force]]
+type = "turbulence"
+amplitude = 0.5
+[[force]]
+type = "wall"
+normal = [1, 0, 0]
+[[spring]]
+a = 0
+b = 1
+stiffness = 10
+[[collider]]
+type = "plane"
+restitution = 0.2
+)",
+                                 "t.toml");
+  ASSERT_TRUE(r) << r.error;
+  EXPECT_EQ(r.model->particleCount(), 24u);
+  EXPECT_EQ(r.model->forces.size(), 8u);
+  EXPECT_NEAR(r.model->springs.at(0).rest, (r.model->positions[0] - r.model->positions[1]).norm(),
+              1e-15);  // rest defaults to the initial distance
+}
+
+TEST(SceneLoader, MalformedTomlNamesTheLine) {
+  std::string e = errorOf("dimension = 2\nduration = = 3\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:2:")) << e;
+}
+
+TEST(SceneLoader, UnknownTopLevelKeyIsRejectedWithTheValidOnes) {
+  std::string e = errorOf("dimnsion = 2\n[[particle]]\nposition = [0, 0, 0]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:1:1: unknown key 'dimnsion'")) << e;
+  EXPECT_NE(e.find("dimension"), std::string::npos) << e;
+}
+
+TEST(SceneLoader, UnknownKeyInsideATableIsRejected) {
+  std::string e = errorOf(std::string(kMinimal) + "[[force]]\ntype = \"gravity\"\nacceleraton = [0, -1]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:6:1: unknown key 'acceleraton'")) << e;
+  EXPECT_NE(e.find("[[force]] #1"), std::string::npos) << e;
+}
+
+TEST(SceneLoader, WrongTypeIsRejected) {
+  std::string e = errorOf("dt = \"fast\"\n[[particle]]\nposition = [0, 0, 0]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:1:6: 'dt' must be a number")) << e;
+}
+
+TEST(SceneLoader, OutOfRangeValuesAreRejected) {
+  EXPECT_TRUE(startsWith(errorOf("dt = 0\n[[particle]]\nposition = [0, 0, 0]\n"), "t.toml:1:6: 'dt' must be > 0"));
+  std::string e = errorOf("dimension = 2\n[[particle]]\nposition = [0, 0]\nmass = -1\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:4:8: 'mass' must be > 0 (kg), got -1")) << e;
+  e = errorOf("dimension = 4\n[[particle]]\nposition = [0, 0]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:1:13: 'dimension' must be in [2, 3]")) << e;
+  e = errorOf(std::string(kMinimal) + "[[particle]]\nposition = [1, 0]\n[[spring]]\na = 0\nb = 1\nstiffness = 1\nrest = -0.5\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:10:8: 'rest' must be >= 0")) << e;
+}
+
+TEST(SceneLoader, SpringNamingAMissingParticleIsRejected) {
+  std::string e = errorOf(std::string(kMinimal) + "[[spring]]\na = 0\nb = 5\nstiffness = 1\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:6:5: 'b' = 5 names no particle; the scene has 1")) << e;
+}
+
+TEST(SceneLoader, WrongVectorLengthIsRejected) {
+  std::string e = errorOf("dimension = 2\n[[particle]]\nposition = [0, 0, 0]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:3:12: 'position' must be an array of 2 numbers")) << e;
+}
+
+TEST(SceneLoader, UnknownMethodListsTheValidOnes) {
+  std::string e = errorOf("method = \"rk5\"\n[[particle]]\nposition = [0, 0, 0]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:1:10: unknown method 'rk5'; valid: euler, symplectic_euler")) << e;
+}
+
+TEST(SceneLoader, MissingFileSaysSo) {
+  LoadResult r = loadSceneFile("/nonexistent/scene.toml");
+  EXPECT_FALSE(r);
+  EXPECT_TRUE(startsWith(r.error, "/nonexistent/scene.toml: cannot open")) << r.error;
+}
+
+TEST(SceneLoader, SceneWithoutParticlesIsRejected) {
+  EXPECT_NE(errorOf("dimension = 2\n").find("no particles"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flurry::scene

@@ -1,0 +1,88 @@
+// Determinism is a contract: the same model gives bit-identical state, run after run. The hashes
+// below are committed constants; a change that alters them changes results and must say so.
+#include <gtest/gtest.h>
+
+#include <cinttypes>
+#include <cstdio>
+
+#include "sim/random.h"
+#include "support.h"
+
+namespace flurry::sim {
+namespace {
+
+// 1,000 particles (a jittered 10x10x10 block) with every force kind, springs along x, ten
+// pinned particles and a ground plane.
+Model everyForceScene(Method method, Precision precision) {
+  Model m;
+  m.dimension = 3;
+  m.dt = 0.002;
+  m.method = method;
+  m.precision = precision;
+  m.seed = 1234;
+  for (int c = 0; c < 10; ++c)
+    for (int b = 0; b < 10; ++b)
+      for (int a = 0; a < 10; ++a) {
+        std::uint64_t i = m.positions.size();
+        auto u = [&](int k) { return uniform01(hashCounter(m.seed, 1, i, k)) - 0.5; };
+        m.positions.emplace_back(0.1 * a + 0.01 * u(0), 0.5 + 0.1 * b + 0.01 * u(1), 0.1 * c);
+        m.velocities.emplace_back(u(2), u(3), u(4));
+        m.masses.push_back(0.01 * (1 + u(5)));
+      }
+  for (int i = 0; i < 1000; ++i)
+    if (i % 10 != 9) m.springs.push_back(Spring{i, i + 1, 50.0, 0.05, 0.1});
+  for (int p = 990; p < 1000; ++p) m.pinned.push_back(p);
+  Turbulence turbulence;
+  turbulence.coupling = 0.01;
+  Vortex vortex;
+  vortex.center = Vec3(0.5, 1, 0.5);
+  vortex.axis = Vec3(0, 1, 0);
+  vortex.coupling = 0.01;
+  m.forces = {Gravity{Vec3(0, -9.81, 0)},
+              ConstantForce{Vec3(0.001, 0, 0)},
+              WindDrag{Vec3(1, 0, 0.5), 0.002},
+              LinearDrag{0.001},
+              QuadraticDrag{0.002},
+              vortex,
+              turbulence,
+              PenaltyWall{Vec3(1.2, 0, 0), Vec3(-1, 0, 0), 100.0, 0.1}};
+  m.colliders = {PlaneCollider{Vec3(0, 0.3, 0), Vec3(0, 1, 0), 0.4, 0.3}};
+  return m;
+}
+
+struct Case {
+  Method method;
+  Precision precision;
+  std::uint64_t hash;
+};
+
+class Determinism : public testing::TestWithParam<Case> {};
+
+TEST_P(Determinism, FiveHundredStepsHashToTheCommittedConstant) {
+  const Case c = GetParam();
+  const Model m = everyForceScene(c.method, c.precision);
+  auto first = test::runSteps(m, 500);
+  auto second = test::runSteps(m, 500);  // reset, step, compare
+  EXPECT_EQ(first->stateHash(), second->stateHash());
+  EXPECT_FALSE(first->findBlowUp().has_value());
+  for (std::size_t i = 0; i < first->particleCount(); ++i)  // the ground plane holds (y >= 0.3)
+    ASSERT_GE(first->position(i).y(), 0.3 - 1e-6) << "particle " << i;
+  EXPECT_EQ(first->stateHash(), c.hash) << std::hex << "got 0x" << first->stateHash();
+}
+
+// Single-threaded today: the 1- and 2-thread comparison the contract asks for lands with the
+// first threaded kernel, against these same constants.
+INSTANTIATE_TEST_SUITE_P(
+    EveryForce, Determinism,
+    testing::Values(Case{Method::SymplecticEuler, Precision::Double, 0x62da16ee24397ac8ULL},
+                    Case{Method::RK4, Precision::Double, 0x9166d0958932c6bcULL},
+                    Case{Method::Verlet, Precision::Double, 0xb37c3ccb462d38d8ULL},
+                    Case{Method::ImplicitEuler, Precision::Double, 0x2d448530a0cad385ULL},
+                    Case{Method::SymplecticEuler, Precision::Float, 0x0d8a36fc3a1961eeULL}),
+    [](const auto& info) {
+      return std::string(methodName(info.param.method)) +
+             (info.param.precision == Precision::Float ? "_float" : "_double");
+    });
+
+}  // namespace
+}  // namespace flurry::sim

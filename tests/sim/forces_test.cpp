@@ -1,0 +1,243 @@
+// Force laws, Jacobians, constraints and flow fields.
+#include <gtest/gtest.h>
+
+#include <Eigen/Sparse>
+#include <cmath>
+
+#include "sim/random.h"
+#include "sim/system.h"
+#include "support.h"
+
+namespace flurry::sim {
+namespace {
+
+// A random 3D spring network: 40 particles, 120 springs with damping, random velocities.
+Model randomNetwork(std::uint64_t seed) {
+  Model m;
+  m.dimension = 3;
+  auto u = [&](std::uint64_t i, std::uint64_t c) { return uniform01(hashCounter(seed, 7, i, c)); };
+  for (int i = 0; i < 40; ++i) {
+    m.positions.emplace_back(u(i, 0) * 4 - 2, u(i, 1) * 4 - 2, u(i, 2) * 4 - 2);
+    m.velocities.emplace_back(u(i, 3) - 0.5, u(i, 4) - 0.5, u(i, 5) - 0.5);
+    m.masses.push_back(0.5 + u(i, 6));
+  }
+  for (int j = 0; j < 120; ++j) {
+    int a = int(u(100 + j, 0) * 40), b = (a + 1 + int(u(100 + j, 1) * 39)) % 40;
+    m.springs.push_back(Spring{a, b, 10 + 50 * u(100 + j, 2), u(100 + j, 3), 2 * u(100 + j, 4)});
+  }
+  return m;
+}
+
+TEST(Springs, ConserveLinearMomentum) {
+  Model m = randomNetwork(3);
+  System<double> sys(m);
+  State<double> s = sys.initialState(m);
+  std::vector<double> f(s.dofs());
+  sys.forces(0, s.x(), s.v(), f.data());
+  double largest = 0;
+  for (double fi : f) largest = std::max(largest, std::abs(fi));
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0;
+    for (std::size_t i = 0; i < s.count; ++i) sum += f[k * s.count + i];
+    // Each spring adds +f and -f exactly; only the order of the additions rounds.
+    EXPECT_LT(std::abs(sum), 1e-12 * largest * s.count) << "component " << k;
+  }
+}
+
+// The velocity Jacobians the implicit solver uses (spring damping, quadratic drag), against
+// central differences of the forces: both are exact and symmetric. h = 1e-6: truncation
+// ~h^2 |f'''| ~ 1e-11, rounding ~1e-16 |f| / h ~ 1e-9.
+TEST(Springs, VelocityJacobiansMatchFiniteDifferences) {
+  Model m = randomNetwork(5);
+  m.forces = {QuadraticDrag{0.3}};
+  System<double> sys(m);
+  State<double> s = sys.initialState(m);
+  const int N = int(s.dofs());
+  JacobianTriplets<double> jac;
+  sys.jacobians(0, s.x(), s.v(), jac);
+  Eigen::SparseMatrix<double> dfdv(N, N);
+  dfdv.setFromTriplets(jac.dfdv.begin(), jac.dfdv.end());
+  Eigen::MatrixXd Dv(dfdv);
+  const double h = 1e-6;
+  double worst = 0;
+  for (int d = 0; d < N; ++d) {
+    State<double> plus = s, minus = s;
+    plus.v()[d] += h;
+    minus.v()[d] -= h;
+    Eigen::VectorXd fp(N), fm(N);
+    sys.forces(0, plus.x(), plus.v(), fp.data());
+    sys.forces(0, minus.x(), minus.v(), fm.data());
+    worst = std::max(worst, ((fp - fm) / (2 * h) - Dv.col(d)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT((Dv - Dv.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+// Springs under tension: the position Jacobian is exact (the clamp acts on compressed springs
+// only) and symmetric. Damping is off, because its dx part is deliberately left out.
+TEST(Springs, UndampedJacobianInXIsExact) {
+  Model m = randomNetwork(9);
+  for (Spring& s : m.springs) {
+    s.damping = 0;
+    s.rest = 0.5 * (m.positions[s.a] - m.positions[s.b]).norm();
+  }
+  System<double> sys(m);
+  State<double> s = sys.initialState(m);
+  const int N = int(s.dofs());
+  JacobianTriplets<double> jac;
+  sys.jacobians(0, s.x(), s.v(), jac);
+  Eigen::SparseMatrix<double> dfdx(N, N);
+  dfdx.setFromTriplets(jac.dfdx.begin(), jac.dfdx.end());
+  Eigen::MatrixXd Dx(dfdx);
+  const double h = 1e-6;
+  double worst = 0;
+  for (int d = 0; d < N; ++d) {
+    State<double> plus = s, minus = s;
+    plus.x()[d] += h;
+    minus.x()[d] -= h;
+    Eigen::VectorXd fp(N), fm(N);
+    sys.forces(0, plus.x(), plus.v(), fp.data());
+    sys.forces(0, minus.x(), minus.v(), fm.data());
+    worst = std::max(worst, ((fp - fm) / (2 * h) - Dx.col(d)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-5);  // k up to 60 N/m: truncation ~ k h^2 / L^2, rounding ~ 1e-16 f / h
+  EXPECT_LT((Dx - Dx.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+TEST(Constraints, PinnedParticlesNeverMove) {
+  for (Method method : kAllMethods) {
+    Model m = randomNetwork(11);
+    m.forces = {Gravity{Vec3(0, -9.81, 0)}, LinearDrag{0.1}};
+    m.pinned = {0, 7};
+    m.dt = 0.002;
+    m.method = method;
+    auto s = test::runSteps(m, 200);
+    for (int p : m.pinned) {
+      EXPECT_EQ(s->position(p), m.positions[p]) << methodName(method);  // bit for bit
+      EXPECT_EQ(s->velocity(p), Vec3::Zero()) << methodName(method);
+    }
+    EXPECT_NE(s->position(1), m.positions[1]);  // the others do move
+  }
+}
+
+TEST(Constraints, GroundPlaneBouncesWithRestitutionAndNothingGoesBelow) {
+  Model m;
+  m.dimension = 2;
+  m.dt = 1e-3;
+  m.method = Method::SymplecticEuler;
+  m.positions = {Vec3(0, 1, 0)};
+  m.velocities = {Vec3(0, 0, 0)};
+  m.masses = {1};
+  m.forces = {Gravity{Vec3(0, -10, 0)}};
+  m.colliders = {PlaneCollider{Vec3::Zero(), Vec3(0, 1, 0), 0.5, 0.0}};
+  auto s = Simulation::create(m);
+  double before = 0, after = 0;
+  for (int i = 0; i < 3000; ++i) {
+    double vy = s->velocity(0).y();
+    s->step();
+    ASSERT_GE(s->position(0).y(), 0.0) << "step " << i;
+    if (vy < -1 && s->velocity(0).y() > 0 && before == 0) {
+      before = vy + m.dt * -10;  // the velocity that hit the ground this step
+      after = s->velocity(0).y();
+    }
+  }
+  ASSERT_LT(before, 0);
+  EXPECT_NEAR(after, -0.5 * before, 1e-9);  // v_n' = -e v_n, e = 0.5
+}
+
+TEST(Constraints, GroundFrictionRemovesTangentialVelocityAsCoulomb) {
+  Model m;
+  m.dimension = 2;
+  m.dt = 0.01;
+  m.method = Method::SymplecticEuler;
+  m.positions = {Vec3(0, 0.001, 0)};
+  m.velocities = {Vec3(2, -1, 0)};
+  m.masses = {1};
+  m.colliders = {PlaneCollider{Vec3::Zero(), Vec3(0, 1, 0), 0.0, 0.5}};
+  auto s = test::runSteps(m, 1);
+  // Normal impulse (1 + e) |v_n| = 1 m/s; friction removes mu * 1 = 0.5 m/s of the 2 m/s.
+  EXPECT_NEAR(s->velocity(0).x(), 1.5, 1e-12);
+  EXPECT_NEAR(s->velocity(0).y(), 0.0, 1e-12);
+  EXPECT_NEAR(s->position(0).y(), 0.0, 1e-12);
+}
+
+TEST(Forces, PenaltyWallPushesOutAlongItsNormal) {
+  Model m;
+  m.dimension = 3;
+  m.positions = {Vec3(0, -0.01, 0), Vec3(0, 0.5, 0)};
+  m.velocities = {Vec3(0, -1, 0), Vec3::Zero()};
+  m.masses = {1, 1};
+  m.forces = {PenaltyWall{Vec3::Zero(), Vec3(0, 2, 0), 1000, 3}};  // normal need not be unit
+  System<double> sys(m);
+  State<double> s = sys.initialState(m);
+  std::vector<double> f(s.dofs());
+  sys.forces(0, s.x(), s.v(), f.data());
+  EXPECT_NEAR(f[1 * 2 + 0], 1000 * 0.01 + 3 * 1, 1e-12);  // -(k d + c v.n) n
+  EXPECT_EQ(f[1 * 2 + 1], 0.0);                            // outside: no force
+}
+
+// m v' = m g - c |v| v has terminal speed sqrt(m g / c).
+TEST(Forces, QuadraticDragReachesTerminalSpeed) {
+  Model m;
+  m.dimension = 3;
+  m.dt = 1e-3;
+  m.method = Method::RK4;
+  m.positions = {Vec3::Zero()};
+  m.velocities = {Vec3::Zero()};
+  m.masses = {0.002};
+  m.forces = {Gravity{Vec3(0, -9.81, 0)}, QuadraticDrag{0.02}};
+  auto s = test::runSteps(m, 5000);
+  EXPECT_NEAR(-s->velocity(0).y(), std::sqrt(0.002 * 9.81 / 0.02), 1e-9);
+}
+
+// Divergence by central differences: truncation ~h^2 times the third derivative, rounding
+// ~1e-16 |u| / h. With h = 1e-5 and fields of ~1 m/s varying over >= 0.1 m (the vortex core)
+// both stay below 1e-8, while the velocity gradients are ~1 to 100 /s: 1e-6 is zero.
+double divergence(const ForceSpec& spec, const Model& m, const Vec3& x, double t) {
+  const double h = 1e-5;
+  double div = 0;
+  for (int k = 0; k < m.dimension; ++k) {
+    Vec3 e = Vec3::Zero();
+    e[k] = h;
+    div += (flowVelocity(spec, m, x + e, t)[k] - flowVelocity(spec, m, x - e, t)[k]) / (2 * h);
+  }
+  return div;
+}
+
+TEST(Flow, VortexAndTurbulenceAreDivergenceFree) {
+  for (int dim : {2, 3}) {
+    Model m;
+    m.dimension = dim;
+    m.seed = 42;
+    Turbulence turb;
+    turb.amplitude = 1.0;
+    Vortex vortex;
+    vortex.axis = Vec3(1, 1, 1);
+    for (const ForceSpec& spec : {ForceSpec(turb), ForceSpec(vortex)}) {
+      double speed = 0;
+      for (int j = 0; j < 50; ++j) {
+        auto u = [&](int c) { return uniform01(hashCounter(1, dim, j, c)) * 4 - 2; };
+        Vec3 x(u(0), u(1), dim == 3 ? u(2) : 0);
+        EXPECT_LT(std::abs(divergence(spec, m, x, 0.7 * j)), 1e-6);
+        speed += flowVelocity(spec, m, x, 0.7 * j).norm();
+      }
+      EXPECT_GT(speed / 50, 0.1);  // the field is not trivially zero
+    }
+  }
+}
+
+TEST(Model, OnlyWhatTheSceneNamesIsBuilt) {
+  Model m;
+  m.dimension = 2;
+  m.positions = {Vec3::Zero()};
+  m.velocities = {Vec3::Zero()};
+  m.masses = {1};
+  m.forces = {Gravity{}, LinearDrag{0.1}, WindDrag{Vec3(1, 0, 0), 0.2}};
+  EXPECT_TRUE(System<double>(m).affineOnly());  // no force array, no spring pass
+  m.springs = {};
+  m.forces.push_back(QuadraticDrag{0.1});
+  EXPECT_FALSE(System<double>(m).affineOnly());
+}
+
+}  // namespace
+}  // namespace flurry::sim
