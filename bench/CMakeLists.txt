@@ -1,1 +1,2 @@
-
+add_executable(sim_throughput sim_throughput.cpp)
+target_link_libraries(sim_throughput PRIVATE flurry_sim benchmark::benchmark flurry_warnings)

@@ -1,0 +1,102 @@
+// Particle-steps per second of the real step (gravity + linear drag + wind drag, symplectic
+// Euler, 3D) next to a minimal structure-of-arrays kernel measured in the same run: the
+// roofline, x += v dt; v += a dt over float arrays. Goal: the real step reaches at least half
+// the roofline's rate at 1e4 and 1e6 particles. The ratios are printed after the table.
+//
+//   ./build/bench/sim_throughput                 (add --benchmark_repetitions=5 on noisy hosts)
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sim/simulation.h"
+
+namespace {
+
+using flurry::sim::Vec3;
+
+void Roofline(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0)) * 3;  // 3 components per particle
+  std::vector<float> x(n, 0.0f), v(n, 1.0f), a(n, -9.81f);
+  const float dt = 1e-3f;
+  for (auto _ : state) {
+    float* __restrict px = x.data();
+    float* __restrict pv = v.data();
+    const float* __restrict pa = a.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      px[i] += pv[i] * dt;
+      pv[i] += pa[i] * dt;
+    }
+    benchmark::DoNotOptimize(x.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+flurry::sim::Model snowLike(std::size_t n, flurry::sim::Precision precision) {
+  flurry::sim::Model m;
+  m.dimension = 3;
+  m.dt = 1e-3;
+  m.method = flurry::sim::Method::SymplecticEuler;
+  m.precision = precision;
+  m.positions.resize(n);
+  m.velocities.assign(n, Vec3::Zero());
+  m.masses.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.positions[i] = Vec3(double(i % 1000), double(i / 1000), 0.0);
+    m.masses[i] = 1e-4 * (1 + double(i % 7));
+  }
+  m.forces = {flurry::sim::Gravity{Vec3(0, -9.81, 0)}, flurry::sim::LinearDrag{1e-4},
+              flurry::sim::WindDrag{Vec3(1.5, 0, 0.3), 2e-4}};
+  return m;
+}
+
+void RealStep(benchmark::State& state, flurry::sim::Precision precision) {
+  auto sim = flurry::sim::Simulation::create(snowLike(std::size_t(state.range(0)), precision));
+  for (auto _ : state) sim->step();
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void RealStepFloat(benchmark::State& s) { RealStep(s, flurry::sim::Precision::Float); }
+void RealStepDouble(benchmark::State& s) { RealStep(s, flurry::sim::Precision::Double); }
+
+BENCHMARK(Roofline)->Arg(10000)->Arg(1000000);
+BENCHMARK(RealStepFloat)->Arg(10000)->Arg(1000000);
+BENCHMARK(RealStepDouble)->Arg(10000)->Arg(1000000);
+
+// Keeps items/s of each run so main() can print ratios against the roofline of the same run.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
+      auto it = r.counters.find("items_per_second");
+      if (it != r.counters.end()) rates[r.run_name.str()] = it->second;
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  std::map<std::string, double> rates;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  std::printf("\nratio to the roofline (goal >= 0.5):\n");
+  for (const char* size : {"10000", "1000000"}) {
+    auto roof = reporter.rates.find(std::string("Roofline/") + size);
+    if (roof == reporter.rates.end()) continue;
+    for (const char* name : {"RealStepFloat", "RealStepDouble"}) {
+      auto real = reporter.rates.find(std::string(name) + "/" + size);
+      if (real == reporter.rates.end()) continue;
+      std::printf("  %-15s n=%-8s %.3g vs %.3g particle-steps/s: %.2f\n", name, size, real->second,
+                  roof->second, real->second / roof->second);
+    }
+  }
+  benchmark::Shutdown();
+  return 0;
+}
