@@ -13,6 +13,8 @@ struct Expected {
   double order;
 };
 
+void PrintTo(const Expected& e, std::ostream* os) { *os << methodName(e.method) << " order " << e.order; }
+
 class Convergence : public testing::TestWithParam<Expected> {};
 
 // Position error at T = 2 (w = 1) for h = T/20 ... T/320: small enough to be asymptotic, large

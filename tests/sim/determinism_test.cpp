@@ -56,6 +56,8 @@ struct Case {
   std::uint64_t hash;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << methodName(c.method); }
+
 class Determinism : public testing::TestWithParam<Case> {};
 
 TEST_P(Determinism, FiveHundredStepsHashToTheCommittedConstant) {
