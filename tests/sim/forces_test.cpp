@@ -44,64 +44,58 @@ TEST(Springs, ConserveLinearMomentum) {
   }
 }
 
-// The velocity Jacobians the implicit solver uses (spring damping, quadratic drag), against
-// central differences of the forces: both are exact and symmetric. h = 1e-6: truncation
-// ~h^2 |f'''| ~ 1e-11, rounding ~1e-16 |f| / h ~ 1e-9.
-TEST(Springs, VelocityJacobiansMatchFiniteDifferences) {
-  Model m = randomNetwork(5);
-  m.forces = {QuadraticDrag{0.3}};
+// Largest difference between an analytic Jacobian (of x or of v) and central differences of the
+// forces, and the analytic matrix's asymmetry.
+struct JacobianCheck {
+  double worst, asymmetry;
+};
+JacobianCheck checkJacobian(const Model& m, bool wrtVelocity) {
   System<double> sys(m);
   State<double> s = sys.initialState(m);
   const int N = int(s.dofs());
   JacobianTriplets<double> jac;
   sys.jacobians(0, s.x(), s.v(), jac);
-  Eigen::SparseMatrix<double> dfdv(N, N);
-  dfdv.setFromTriplets(jac.dfdv.begin(), jac.dfdv.end());
-  Eigen::MatrixXd Dv(dfdv);
+  const auto& triplets = wrtVelocity ? jac.dfdv : jac.dfdx;
+  Eigen::SparseMatrix<double> sparse(N, N);
+  sparse.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::MatrixXd J(sparse);
   const double h = 1e-6;
   double worst = 0;
   for (int d = 0; d < N; ++d) {
     State<double> plus = s, minus = s;
-    plus.v()[d] += h;
-    minus.v()[d] -= h;
+    (wrtVelocity ? plus.v() : plus.x())[d] += h;
+    (wrtVelocity ? minus.v() : minus.x())[d] -= h;
     Eigen::VectorXd fp(N), fm(N);
     sys.forces(0, plus.x(), plus.v(), fp.data());
     sys.forces(0, minus.x(), minus.v(), fm.data());
-    worst = std::max(worst, ((fp - fm) / (2 * h) - Dv.col(d)).cwiseAbs().maxCoeff());
+    worst = std::max(worst, ((fp - fm) / (2 * h) - J.col(d)).cwiseAbs().maxCoeff());
   }
-  EXPECT_LT(worst, 1e-6);
-  EXPECT_LT((Dv - Dv.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+  return {worst, (J - J.transpose()).cwiseAbs().maxCoeff()};
+}
+
+// The velocity Jacobians the implicit solver uses (spring damping, quadratic drag), against
+// central differences (h = 1e-6) of the forces: both are exact and symmetric. Truncation
+// ~h^2 times the third derivative ~ 1e-11, rounding ~1e-16 |f| / h ~ 1e-9.
+TEST(Springs, VelocityJacobiansMatchFiniteDifferences) {
+  Model m = randomNetwork(5);
+  m.forces = {QuadraticDrag{0.3}};
+  JacobianCheck c = checkJacobian(m, true);
+  EXPECT_LT(c.worst, 1e-6);
+  EXPECT_LT(c.asymmetry, 1e-15);
 }
 
 // Springs under tension: the position Jacobian is exact (the clamp acts on compressed springs
 // only) and symmetric. Damping is off, because its dx part is deliberately left out.
+// k up to 60 N/m: truncation ~ k h^2 / L^2, rounding ~ 1e-16 |f| / h, both far below 1e-5.
 TEST(Springs, UndampedJacobianInXIsExact) {
   Model m = randomNetwork(9);
   for (Spring& s : m.springs) {
     s.damping = 0;
     s.rest = 0.5 * (m.positions[s.a] - m.positions[s.b]).norm();
   }
-  System<double> sys(m);
-  State<double> s = sys.initialState(m);
-  const int N = int(s.dofs());
-  JacobianTriplets<double> jac;
-  sys.jacobians(0, s.x(), s.v(), jac);
-  Eigen::SparseMatrix<double> dfdx(N, N);
-  dfdx.setFromTriplets(jac.dfdx.begin(), jac.dfdx.end());
-  Eigen::MatrixXd Dx(dfdx);
-  const double h = 1e-6;
-  double worst = 0;
-  for (int d = 0; d < N; ++d) {
-    State<double> plus = s, minus = s;
-    plus.x()[d] += h;
-    minus.x()[d] -= h;
-    Eigen::VectorXd fp(N), fm(N);
-    sys.forces(0, plus.x(), plus.v(), fp.data());
-    sys.forces(0, minus.x(), minus.v(), fm.data());
-    worst = std::max(worst, ((fp - fm) / (2 * h) - Dx.col(d)).cwiseAbs().maxCoeff());
-  }
-  EXPECT_LT(worst, 1e-5);  // k up to 60 N/m: truncation ~ k h^2 / L^2, rounding ~ 1e-16 f / h
-  EXPECT_LT((Dx - Dx.transpose()).cwiseAbs().maxCoeff(), 1e-15);
+  JacobianCheck c = checkJacobian(m, false);
+  EXPECT_LT(c.worst, 1e-5);
+  EXPECT_LT(c.asymmetry, 1e-15);
 }
 
 TEST(Constraints, PinnedParticlesNeverMove) {
