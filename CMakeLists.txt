@@ -31,6 +31,7 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(sim)
+add_subdirectory(render)
 add_subdirectory(cli)
 
 if(PROJECT_IS_TOP_LEVEL)

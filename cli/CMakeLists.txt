@@ -1,5 +1,5 @@
 # Scene files to sim::Model (TOML); kept out of sim/ so the physics links Eigen only.
-add_library(flurry_scene STATIC scene_loader.cpp)
+add_library(flurry_scene STATIC scene_loader.cpp scene_view.cpp)
 target_include_directories(flurry_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_scene PUBLIC flurry_sim PRIVATE PkgConfig::TOMLPP flurry_warnings)
 

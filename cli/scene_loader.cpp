@@ -9,164 +9,14 @@
 #include <toml++/toml.h>
 #include <vector>
 
+#include "cli/scene_reader.h"
+#include "cli/scene_view.h"
 #include "sim/random.h"
 
 namespace flurry::scene {
 namespace {
 
-using sim::Vec3;
-
-struct SceneError {
-  int line, column;
-  std::string message;
-};
-
-[[noreturn]] void fail(const toml::node& at, std::string message) {
-  throw SceneError{int(at.source().begin.line), int(at.source().begin.column), std::move(message)};
-}
-[[noreturn]] void fail(const toml::source_region& at, std::string message) {
-  throw SceneError{int(at.begin.line), int(at.begin.column), std::move(message)};
-}
-
-std::string format(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
-// Reads one table, remembering which keys were asked for; finish() rejects all others.
-class Reader {
- public:
-  Reader(const toml::table& table, std::string where) : t_(table), where_(std::move(where)) {}
-
-  const toml::node* node(std::string_view key) {
-    asked_.emplace_back(key);
-    return t_.get(key);
-  }
-  bool has(std::string_view key) const { return t_.contains(key); }
-
-  double number(std::string_view key, std::optional<double> fallback, double lo, double hi,
-                bool openLo, const char* unit) {
-    const toml::node* n = node(key);
-    if (!n) return required(key, fallback, "a number");
-    std::optional<double> v = n->value<double>();
-    if (!n->is_number() || !v) fail(*n, where("'" + std::string(key) + "' must be a number"));
-    checkRange(*n, key, *v, lo, hi, openLo, unit);
-    return *v;
-  }
-
-  std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback, std::int64_t lo,
-                       std::int64_t hi) {
-    const toml::node* n = node(key);
-    if (!n) return std::int64_t(required(key, fallback ? std::optional<double>(double(*fallback))
-                                                       : std::nullopt, "an integer"));
-    if (!n->is_integer()) fail(*n, where("'" + std::string(key) + "' must be an integer"));
-    std::int64_t v = *n->value<std::int64_t>();
-    if (v < lo || v > hi)
-      fail(*n, where("'" + std::string(key) + "' must be in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got " + std::to_string(v)));
-    return v;
-  }
-
-  bool boolean(std::string_view key, bool fallback) {
-    const toml::node* n = node(key);
-    if (!n) return fallback;
-    if (!n->is_boolean()) fail(*n, where("'" + std::string(key) + "' must be true or false"));
-    return *n->value<bool>();
-  }
-
-  std::string choice(std::string_view key, std::optional<std::string> fallback,
-                     const std::vector<std::string>& allowed) {
-    const toml::node* n = node(key);
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    if (!n) {
-      if (fallback) return *fallback;
-      fail(t_.source(), where("missing key '" + std::string(key) + "' (one of: " + list + ")"));
-    }
-    if (!n->is_string()) fail(*n, where("'" + std::string(key) + "' must be a string: " + list));
-    std::string v = *n->value<std::string>();
-    for (const auto& a : allowed)
-      if (a == v) return v;
-    fail(*n, where("unknown " + std::string(key) + " '" + v + "'; valid: " + list));
-  }
-
-  Vec3 vector(std::string_view key, std::optional<Vec3> fallback, int dim, const char* unit) {
-    const toml::node* n = node(key);
-    std::string expect = "an array of " + std::to_string(dim) + " numbers (" + unit + ")";
-    if (!n) {
-      if (fallback) return *fallback;
-      fail(t_.source(), where("missing key '" + std::string(key) + "', " + expect));
-    }
-    const toml::array* a = n->as_array();
-    if (!a || int(a->size()) != dim)
-      fail(*n, where("'" + std::string(key) + "' must be " + expect + " for a " +
-                     std::to_string(dim) + "D scene"));
-    Vec3 out = Vec3::Zero();
-    for (int k = 0; k < dim; ++k) {
-      const toml::node& e = *a->get(std::size_t(k));
-      if (!e.is_number()) fail(e, where("'" + std::string(key) + "' must be " + expect));
-      out[k] = *e.value<double>();
-      if (!std::isfinite(out[k])) fail(e, where("'" + std::string(key) + "' must be finite"));
-    }
-    return out;
-  }
-
-  // Rejects every key that was never asked for: a typo is never silently ignored.
-  void finish() const {
-    for (auto&& [key, value] : t_) {
-      bool known = false;
-      for (const auto& a : asked_) known = known || a == key.str();
-      if (known) continue;
-      std::string list;
-      for (const auto& a : asked_) list += (list.empty() ? "" : ", ") + a;
-      fail(key.source(), where("unknown key '" + std::string(key.str()) + "'; valid keys: " + list));
-    }
-  }
-
-  std::string where(const std::string& message) const {
-    return where_.empty() ? message : message + " (in " + where_ + ")";
-  }
-  const toml::table& table() const { return t_; }
-
- private:
-  double required(std::string_view key, std::optional<double> fallback, const char* what) {
-    if (fallback) return *fallback;
-    fail(t_.source(), where("missing key '" + std::string(key) + "', " + what));
-  }
-  void checkRange(const toml::node& n, std::string_view key, double v, double lo, double hi,
-                  bool openLo, const char* unit) {
-    bool ok = std::isfinite(v) && (openLo ? v > lo : v >= lo) && v <= hi;
-    if (ok) return;
-    std::string range = std::string(openLo ? "> " : ">= ") + format(lo);
-    if (std::isfinite(hi)) range += " and <= " + format(hi);
-    fail(n, where("'" + std::string(key) + "' must be " + range + " (" + unit + "), got " +
-                  format(v)));
-  }
-
-  const toml::table& t_;
-  std::string where_;
-  std::vector<std::string> asked_;
-};
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Visits an array of tables ([[name]]), giving each a Reader.
-template <typename F>
-void eachTable(Reader& top, std::string_view name, F&& visit) {
-  const toml::node* n = top.node(name);
-  if (!n) return;
-  const toml::array* a = n->as_array();
-  if (!a || !a->is_array_of_tables())
-    fail(*n, "'" + std::string(name) + "' must be an array of tables, written [[" +
-                 std::string(name) + "]]");
-  int index = 0;
-  for (const toml::node& e : *a) {
-    Reader r(*e.as_table(), "[[" + std::string(name) + "]] #" + std::to_string(++index));
-    visit(r);
-    r.finish();
-  }
-}
+using namespace detail;
 
 sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
   const int d = m.dimension;
@@ -256,7 +106,7 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
       }
 }
 
-sim::Model readScene(const toml::table& root) {
+sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view) {
   Reader top(root, "");
   sim::Model m;
   m.dimension = int(top.integer("dimension", 3, 2, 3));
@@ -266,6 +116,7 @@ sim::Model readScene(const toml::table& root) {
   for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
   m.method = *sim::parseMethod(top.choice("method", "symplectic_euler", methods));
   m.seed = std::uint64_t(top.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
+  if (options.seed) m.seed = *options.seed;
   m.precision = top.choice("precision", "double", {"double", "float"}) == "float"
                     ? sim::Precision::Float
                     : sim::Precision::Double;
@@ -288,7 +139,7 @@ sim::Model readScene(const toml::table& root) {
     const toml::node* node = r.node(key);
     int i = int(r.integer(key, std::nullopt, 0, std::numeric_limits<int>::max()));
     if (i >= n)
-      fail(*node, r.where("'" + std::string(key) + "' = " + std::to_string(i) +
+      fail(*node, r.where(quoted(key) + " = " + std::to_string(i) +
                           " names no particle; the scene has " + std::to_string(n) +
                           " (indices 0 to " + std::to_string(n - 1) + ")"));
     return i;
@@ -328,15 +179,16 @@ sim::Model readScene(const toml::table& root) {
     m.colliders.push_back(c);
   });
 
+  view = readView(top, m);
   top.finish();
   return m;
 }
 
-LoadResult parse(const std::string& text, const std::string& name) {
+LoadResult parse(const std::string& text, const std::string& name, const LoadOptions& options) {
   LoadResult result;
   try {
     toml::table root = toml::parse(text, std::string_view(name));
-    result.model = readScene(root);
+    result.model = readScene(root, options, result.view);
   } catch (const toml::parse_error& e) {
     result.error = name + ":" + std::to_string(e.source().begin.line) + ":" +
                    std::to_string(e.source().begin.column) + ": " + std::string(e.description());
@@ -349,7 +201,7 @@ LoadResult parse(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-LoadResult loadSceneFile(const std::string& path) {
+LoadResult loadSceneFile(const std::string& path, const LoadOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     LoadResult r;
@@ -359,11 +211,12 @@ LoadResult loadSceneFile(const std::string& path) {
   }
   std::ostringstream text;
   text << in.rdbuf();
-  return parse(text.str(), path);
+  return parse(text.str(), path, options);
 }
 
-LoadResult loadSceneString(const std::string& text, const std::string& name) {
-  return parse(text, name);
+LoadResult loadSceneString(const std::string& text, const std::string& name,
+                           const LoadOptions& options) {
+  return parse(text, name, options);
 }
 
 }  // namespace flurry::scene

@@ -5,6 +5,7 @@ add_library(flurry_sim STATIC
   springs.cpp
   system.cpp
   integrators.cpp
-  simulation.cpp)
+  simulation.cpp
+  draw_list.cpp)
 target_include_directories(flurry_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_sim PUBLIC Eigen3::Eigen PRIVATE flurry_warnings)

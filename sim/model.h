@@ -88,6 +88,16 @@ struct PlaneCollider {
 
 enum class Precision { Double, Float };
 
+// How the particles look in the draw list (sim/draw_list.h): sizes in world units, colours as
+// linear 0..1 RGBA. Nothing here knows about pixels.
+struct Look {
+  double pointSize = 0.05;  // m, diameter
+  Eigen::Vector4d pointColor{1, 1, 1, 1};
+  bool showParticles = true;
+  bool showSprings = true;
+  Eigen::Vector4d springColor{0.6, 0.7, 0.9, 1};
+};
+
 struct Model {
   int dimension = 3;
   double duration = 1.0;  // s
@@ -105,6 +115,7 @@ struct Model {
   std::vector<ForceSpec> forces;
   std::vector<Spring> springs;
   std::vector<PlaneCollider> colliders;
+  Look look;
 
   std::size_t particleCount() const { return positions.size(); }
 };

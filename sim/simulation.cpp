@@ -29,6 +29,16 @@ class SimulationImpl final : public Simulation {
   Vec3 position(std::size_t i) const override { return component(state_.x(), i); }
   Vec3 velocity(std::size_t i) const override { return component(state_.v(), i); }
 
+  void positionsXyz(float* out) const override {
+    const std::size_t n = state_.count;
+    const Real* x = state_.x();
+    for (std::size_t i = 0; i < n; ++i) {
+      out[3 * i + 0] = float(x[i]);
+      out[3 * i + 1] = float(x[n + i]);
+      out[3 * i + 2] = state_.dim == 3 ? float(x[2 * n + i]) : 0.0f;
+    }
+  }
+
   std::optional<BlowUp> findBlowUp() const override {
     // Any NaN or inf makes the sum non-finite; so does overflow of huge finite values, which is
     // a blow-up too. Only then look for the culprit.

@@ -34,6 +34,8 @@ class Simulation {
   virtual std::size_t particleCount() const = 0;
   virtual Vec3 position(std::size_t i) const = 0;
   virtual Vec3 velocity(std::size_t i) const = 0;
+  // All positions as interleaved float xyz (z = 0 in 2D), 3 * particleCount() values.
+  virtual void positionsXyz(float* out) const = 0;
   // Scans the state for NaN/inf; cheap when everything is finite (one reduction).
   virtual std::optional<BlowUp> findBlowUp() const = 0;
   // FNV-1a over the raw bytes of the state arrays: the determinism fingerprint.

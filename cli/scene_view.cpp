@@ -1,0 +1,129 @@
+// The [render] table: image size, frame rate, camera, background, and the look of particles and
+// springs. Keys and defaults: docs/scene-format.md.
+#include "cli/scene_view.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flurry::scene::detail {
+namespace {
+
+Eigen::Vector4d color(Reader& r, std::string_view key, const Eigen::Vector4d& fallback) {
+  const toml::node* n = r.node(key);
+  if (!n) return fallback;
+  const toml::array* a = n->as_array();
+  const std::string expect = quoted(key) + " must be [r, g, b] or [r, g, b, a], each 0 to 1";
+  if (!a || (a->size() != 3 && a->size() != 4)) fail(*n, r.where(expect));
+  Eigen::Vector4d c(0, 0, 0, 1);
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    std::optional<double> v = e.value<double>();
+    if (!e.is_number() || !v || *v < 0 || *v > 1) fail(e, r.where(expect));
+    c[int(k)] = *v;
+  }
+  return c;
+}
+
+Eigen::Vector3f rgb(const Eigen::Vector4d& c) { return c.head<3>().cast<float>(); }
+
+template <typename F>
+void subTable(Reader& parent, std::string_view name, F&& visit) {
+  const toml::node* n = parent.node(name);
+  if (!n) return;
+  if (!n->is_table()) fail(*n, parent.where(quoted(name) + " must be a table"));
+  Reader r(*n->as_table(), std::string("[render.").append(name).append("]"));
+  visit(r);
+  r.finish();
+}
+
+// Fits the initial particles: orthographic in 2D, a perspective view from +z in 3D.
+render::Camera defaultCamera(const sim::Model& m, float aspect) {
+  Vec3 lo = m.positions[0], hi = m.positions[0];
+  for (const Vec3& p : m.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec3 centre = 0.5 * (lo + hi);
+  const double extent = std::max(1.0, (hi - lo).maxCoeff());
+  render::Camera c;
+  if (m.dimension == 2) {
+    c.kind = render::Camera::Kind::Orthographic;
+    const double half = 0.6 * extent;
+    c.rect = Eigen::Vector4f(float(centre.x() - half), float(centre.x() + half),
+                             float(centre.y() - half), float(centre.y() + half));
+    c.position = Eigen::Vector3f(float(centre.x()), float(centre.y()), 10);
+    c.lookAt = Eigen::Vector3f(float(centre.x()), float(centre.y()), 0);
+  } else {
+    const double radius = 0.5 * (hi - lo).norm() + 0.5;
+    const double distance = 1.2 * radius / std::tan(0.5 * 45 * M_PI / 180) / std::min(1.0f, aspect);
+    c.lookAt = centre.cast<float>();
+    c.position = (centre + Vec3(0, 0, distance + radius)).cast<float>();
+    c.farPlane = float(10 * (distance + 2 * radius));
+  }
+  return c;
+}
+
+}  // namespace
+
+render::View readView(Reader& top, sim::Model& m) {
+  render::View v;
+  const toml::node* node = top.node("render");
+  if (node && !node->is_table()) fail(*node, "'render' must be a table, written [render]");
+  const toml::table empty;
+  Reader r(node ? *node->as_table() : empty, "[render]");
+  v.width = int(r.integer("width", 1280, 1, 16384));
+  v.height = int(r.integer("height", 720, 1, 16384));
+  v.fps = r.number("fps", 30.0, 0, 1000, true, "frames/s");
+  v.msaa = r.boolean("msaa", true);
+  v.blend = r.choice("blend", "alpha", {"alpha", "additive"}) == "additive" ? render::Blend::Additive
+                                                                             : render::Blend::Alpha;
+  const Eigen::Vector4d black(0, 0, 0, 1);
+  const Eigen::Vector4d flat = color(r, "background", black);
+  v.backgroundTop = rgb(color(r, "background_top", flat));
+  v.backgroundBottom = rgb(color(r, "background_bottom", flat));
+
+  v.camera = defaultCamera(m, float(v.width) / float(v.height));
+  subTable(r, "camera", [&](Reader& c) {
+    v.cameraGiven = true;
+    render::Camera& cam = v.camera;
+    const std::string kind = c.choice("type", m.dimension == 2 ? "orthographic" : "perspective",
+                                      {"perspective", "orthographic"});
+    cam.kind = kind == "orthographic" ? render::Camera::Kind::Orthographic
+                                      : render::Camera::Kind::Perspective;
+    cam.position = c.vector("position", cam.position.cast<double>(), 3, "m").cast<float>();
+    cam.lookAt = c.vector("look_at", cam.lookAt.cast<double>(), 3, "m").cast<float>();
+    cam.up = c.vector("up", Vec3(0, 1, 0), 3, "direction").cast<float>();
+    cam.fovDegrees = float(c.number("fov", 45, 0, 180, true, "degrees"));
+    cam.nearPlane = float(c.number("near", cam.nearPlane, 0, kInf, true, "m"));
+    cam.farPlane = float(c.number("far", std::max(double(cam.farPlane), 2.0 * cam.nearPlane),
+                                  cam.nearPlane, kInf, true, "m"));
+    cam.orbitDegreesPerSecond = float(c.number("orbit", 0, -kInf, kInf, false, "degrees/s"));
+    if (const toml::node* rect = c.node("rect")) {
+      const toml::array* a = rect->as_array();
+      const std::string expect = "'rect' must be [left, right, bottom, top] in m, left < right, bottom < top";
+      if (!a || a->size() != 4) fail(*rect, c.where(expect));
+      for (int k = 0; k < 4; ++k) {
+        std::optional<double> value = a->get(std::size_t(k))->value<double>();
+        if (!value) fail(*rect, c.where(expect));
+        cam.rect[k] = float(*value);
+      }
+      if (!(cam.rect[0] < cam.rect[1] && cam.rect[2] < cam.rect[3])) fail(*rect, c.where(expect));
+    }
+    if ((cam.lookAt - cam.position).norm() == 0)
+      fail(c.table().source(), c.where("the camera's position and look_at must differ"));
+  });
+  subTable(r, "points", [&](Reader& p) {
+    m.look.showParticles = p.boolean("show", true);
+    m.look.pointSize = p.number("size", m.look.pointSize, 0, kInf, true, "m");
+    m.look.pointColor = color(p, "color", m.look.pointColor);
+  });
+  subTable(r, "springs", [&](Reader& s) {
+    m.look.showSprings = s.boolean("show", true);
+    m.look.springColor = color(s, "color", m.look.springColor);
+    v.lineWidth = float(s.number("width", v.lineWidth, 0, 64, true, "px"));
+  });
+  r.finish();
+  return v;
+}
+
+}  // namespace flurry::scene::detail

@@ -1,0 +1,35 @@
+# GL context, drawing, image I/O. Knows the draw list (sim/draw_list.h, plain data), never forces.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+
+# Embed shaders/*.{vert,geom,frag} as string constants so the binary runs from any folder.
+set(shader_names points.vert points.frag lines.vert lines.geom lines.frag background.vert
+                 background.frag)
+set(shader_cpp "// Generated from shaders/ by render/CMakeLists.txt. Do not edit.\n")
+string(APPEND shader_cpp "namespace flurry::render::shaders {\n")
+foreach(name IN LISTS shader_names)
+  set(path ${PROJECT_SOURCE_DIR}/shaders/${name})
+  file(READ ${path} source)
+  string(MAKE_C_IDENTIFIER ${name} id)
+  string(APPEND shader_cpp "extern const char* const ${id};\n")
+  string(APPEND shader_cpp "const char* const ${id} = R\"glsl(${source})glsl\";\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
+endforeach()
+string(APPEND shader_cpp "}  // namespace flurry::render::shaders\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp.new "${shader_cpp}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp.new ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp
+               COPYONLY)
+
+add_library(flurry_render STATIC
+  gl_functions.cpp
+  context.cpp
+  context_osmesa.cpp
+  context_egl.cpp
+  renderer.cpp
+  image.cpp
+  compare.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
+target_include_directories(flurry_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flurry_render PUBLIC Eigen3::Eigen
+                      PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::PNG flurry_warnings)

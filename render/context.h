@@ -1,0 +1,39 @@
+// A headless GL 3.3+ core context, from one of two backends behind one interface:
+//  - OSMesa (Mesa's off-screen library; llvmpipe on the CPU). Removed in Mesa 25.1.
+//  - EGL surfaceless (EGL_PLATFORM_SURFACELESS_MESA): works where OSMesa is gone and on
+//    machines with a GPU driver.
+// Either way flurry draws into its own framebuffer objects, never a window.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "render/gl_functions.h"
+#include "render/native_context.h"
+
+namespace flurry::render {
+
+enum class Backend { Auto, OSMesa, Egl };
+
+class GlContext {
+ public:
+  explicit GlContext(std::unique_ptr<NativeContext> native) : native_(std::move(native)) {}
+  std::string backendName() const { return native_->name(); }
+  const GlFunctions& gl() const { return gl_; }
+  GlFunctions& functions() { return gl_; }
+  const NativeContext& native() const { return *native_; }
+
+ private:
+  std::unique_ptr<NativeContext> native_;
+  GlFunctions gl_;
+};
+
+struct ContextResult {
+  std::unique_ptr<GlContext> context;
+  std::string error;  // which backend failed, why, and what to install
+};
+
+// Auto tries OSMesa, then EGL. One context per process at a time.
+ContextResult createContext(Backend backend);
+
+}  // namespace flurry::render

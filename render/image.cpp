@@ -1,0 +1,94 @@
+#include "render/image.h"
+
+#include <png.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STBI_ONLY_BMP
+#define STBI_ONLY_TGA
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_FAILURE_USERMSG
+#include <stb/stb_image.h>
+
+namespace flurry::render {
+namespace {
+
+// libpng reports errors by longjmp; this function holds no C++ objects with destructors
+// between setjmp and the calls that may jump.
+bool encodePng(const Image& image, std::FILE* file, const char** message) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info || setjmp(png_jmpbuf(png))) {
+    *message = "libpng failed";
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_init_io(png, file);
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
+               PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE,
+               PNG_FILTER_TYPE_BASE);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(image.pixel(0, y)));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+bool writePng(const Image& image, const std::string& path, std::string& error) {
+  const std::string temp = path + ".tmp-" + std::to_string(getpid());
+  std::FILE* file = std::fopen(temp.c_str(), "wb");
+  if (!file) {
+    error = path + ": cannot write (" + std::strerror(errno) + ")";
+    return false;
+  }
+  const char* message = "";
+  bool ok = encodePng(image, file, &message);
+  ok = (std::fflush(file) == 0) && ok && !std::ferror(file);
+  const int savedErrno = errno;
+  ok = (std::fclose(file) == 0) && ok;
+  if (!ok) {
+    error = path + ": writing the PNG failed (" +
+            (*message ? std::string(message) : std::string(std::strerror(savedErrno))) +
+            "; disk full?)";
+    std::remove(temp.c_str());
+    return false;
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    error = path + ": cannot rename the finished PNG into place (" + std::strerror(errno) + ")";
+    std::remove(temp.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool readImage(const std::string& path, Image& image, std::string& error) {
+  int w = 0, h = 0, channels = 0;
+  stbi_uc* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
+  if (!data) {
+    std::FILE* probe = std::fopen(path.c_str(), "rb");
+    if (!probe) {
+      error = path + ": cannot open (" + std::strerror(errno) + ")";
+    } else {
+      std::fclose(probe);
+      error = path + ": not a readable image (" + stbi_failure_reason() + ")";
+    }
+    return false;
+  }
+  image = Image(w, h);
+  std::memcpy(image.rgba.data(), data, image.rgba.size());
+  stbi_image_free(data);
+  return true;
+}
+
+}  // namespace flurry::render

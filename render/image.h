@@ -1,0 +1,27 @@
+// RGBA8 images, PNG output (libpng at fast settings) and image input (stb_image).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace flurry::render {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // row-major from the top-left, 4 bytes a pixel
+  Image() = default;
+  Image(int w, int h) : width(w), height(h), rgba(std::size_t(w) * h * 4, 0) {}
+  std::uint8_t* pixel(int x, int y) { return &rgba[(std::size_t(y) * width + x) * 4]; }
+  const std::uint8_t* pixel(int x, int y) const { return &rgba[(std::size_t(y) * width + x) * 4]; }
+};
+
+// Writes PNG (compression level 1, SUB filter: ~4x faster than stb_image_write's defaults on
+// busy frames) to "<path>.tmp-<pid>" and renames it onto path when complete. On failure returns
+// false with a message and leaves nothing under path.
+bool writePng(const Image& image, const std::string& path, std::string& error);
+
+// Reads any format stb_image knows (PNG, JPEG, ...) as RGBA8.
+bool readImage(const std::string& path, Image& image, std::string& error);
+
+}  // namespace flurry::render

@@ -1,0 +1,291 @@
+#include "render/renderer.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+namespace flurry::render {
+
+namespace shaders {
+extern const char* const points_vert;
+extern const char* const points_frag;
+extern const char* const lines_vert;
+extern const char* const lines_geom;
+extern const char* const lines_frag;
+extern const char* const background_vert;
+extern const char* const background_frag;
+}  // namespace shaders
+
+namespace {
+
+Eigen::Matrix4f lookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
+                       const Eigen::Vector3f& up) {
+  const Eigen::Vector3f f = (target - eye).normalized();
+  const Eigen::Vector3f s = f.cross(up).normalized();
+  const Eigen::Vector3f u = s.cross(f);
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m.row(0) << s.transpose(), -s.dot(eye);
+  m.row(1) << u.transpose(), -u.dot(eye);
+  m.row(2) << -f.transpose(), f.dot(eye);
+  return m;
+}
+
+GLuint compile(const GlFunctions& gl, GLenum type, const char* source, std::string& error) {
+  GLuint shader = gl.CreateShader(type);
+  gl.ShaderSource(shader, 1, &source, nullptr);
+  gl.CompileShader(shader);
+  GLint ok = 0;
+  gl.GetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
+    error = std::string("shader compilation failed: ") + log;
+    gl.DeleteShader(shader);
+    return 0;
+  }
+  return shader;
+}
+
+GLuint link(const GlFunctions& gl, const char* vert, const char* geom, const char* frag,
+            std::string& error) {
+  GLuint program = gl.CreateProgram();
+  GLuint stages[3] = {compile(gl, GL_VERTEX_SHADER, vert, error),
+                      geom ? compile(gl, GL_GEOMETRY_SHADER, geom, error) : 0,
+                      compile(gl, GL_FRAGMENT_SHADER, frag, error)};
+  if (!stages[0] || (geom && !stages[1]) || !stages[2]) return 0;
+  for (GLuint s : stages)
+    if (s) gl.AttachShader(program, s);
+  gl.LinkProgram(program);
+  for (GLuint s : stages)
+    if (s) gl.DeleteShader(s);
+  GLint ok = 0;
+  gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {};
+    gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+    error = std::string("shader link failed: ") + log;
+    return 0;
+  }
+  return program;
+}
+
+GLuint colorTarget(const GlFunctions& gl, GLuint& fbo, int w, int h, int samples) {
+  GLuint rb = 0;
+  gl.GenFramebuffers(1, &fbo);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+  gl.GenRenderbuffers(1, &rb);
+  gl.BindRenderbuffer(GL_RENDERBUFFER, rb);
+  if (samples > 1)
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+  else
+    gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
+  return rb;
+}
+
+}  // namespace
+
+CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t) {
+  const float aspect = float(width) / float(height);
+  Eigen::Vector3f eye = camera.position;
+  if (camera.orbitDegreesPerSecond != 0) {
+    const float angle = float(camera.orbitDegreesPerSecond * t * std::numbers::pi / 180.0);
+    eye = camera.lookAt +
+          Eigen::AngleAxisf(angle, camera.up.normalized()) * (camera.position - camera.lookAt);
+  }
+  const Eigen::Matrix4f view = lookAt(eye, camera.lookAt, camera.up);
+  Eigen::Matrix4f projection = Eigen::Matrix4f::Zero();
+  const float n = camera.nearPlane, f = camera.farPlane;
+  CameraMatrices out;
+  if (camera.kind == Camera::Kind::Perspective) {
+    const float focal = 1.0f / std::tan(camera.fovDegrees * float(std::numbers::pi) / 360.0f);
+    projection(0, 0) = focal / aspect;
+    projection(1, 1) = focal;
+    projection(2, 2) = (f + n) / (n - f);
+    projection(2, 3) = 2 * f * n / (n - f);
+    projection(3, 2) = -1;
+    out.pixelsPerUnit = 0.5f * float(height) * focal;
+  } else {
+    // The rectangle in the camera's own plane, grown to the image's aspect ratio about its centre.
+    float l = camera.rect[0], r = camera.rect[1], b = camera.rect[2], tp = camera.rect[3];
+    const float cx = 0.5f * (l + r), cy = 0.5f * (b + tp);
+    float hw = 0.5f * (r - l), hh = 0.5f * (tp - b);
+    if (hw / hh < aspect) hw = hh * aspect;
+    else hh = hw / aspect;
+    projection(0, 0) = 1 / hw;
+    projection(1, 1) = 1 / hh;
+    projection(0, 3) = -cx / hw;
+    projection(1, 3) = -cy / hh;
+    projection(2, 2) = -2 / (f - n);
+    projection(2, 3) = -(f + n) / (f - n);
+    projection(3, 3) = 1;
+    out.pixelsPerUnit = float(height) / (2 * hh);
+  }
+  out.viewProjection = projection * view;
+  return out;
+}
+
+Limits queryLimits(const GlFunctions& gl) {
+  Limits l;
+  GLint renderbuffer = 0, viewport[2] = {0, 0};
+  gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
+  gl.GetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
+  l.maxImageSize = std::min({renderbuffer, viewport[0], viewport[1]});
+  GLfloat range[2] = {1, 1};
+  gl.GetFloatv(GL_POINT_SIZE_RANGE, range);
+  l.maxPointSize = range[1];
+  return l;
+}
+
+std::unique_ptr<Renderer> Renderer::create(GlContext& context, int width, int height, bool msaa,
+                                           std::string& error) {
+  std::unique_ptr<Renderer> r(new Renderer(context));
+  if (!r->init(width, height, msaa, error)) return nullptr;
+  return r;
+}
+
+bool Renderer::init(int width, int height, bool msaa, std::string& error) {
+  limits_ = queryLimits(gl_);
+  if (width < 1 || height < 1 || width > limits_.maxImageSize || height > limits_.maxImageSize) {
+    error = "image size " + std::to_string(width) + "x" + std::to_string(height) +
+            " is outside what this GL can render (1 to " + std::to_string(limits_.maxImageSize) +
+            " per side)";
+    return false;
+  }
+  width_ = width;
+  height_ = height;
+  msaa_ = msaa;
+  color_ = colorTarget(gl_, fbo_, width, height, 1);
+  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    error = "framebuffer incomplete";
+    return false;
+  }
+  if (msaa) {
+    msColor_ = colorTarget(gl_, msFbo_, width, height, 4);
+    if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      error = "4x multisampled framebuffer incomplete (try --no-msaa)";
+      return false;
+    }
+  }
+  pointProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::points_frag, error);
+  lineProgram_ = link(gl_, shaders::lines_vert, shaders::lines_geom, shaders::lines_frag, error);
+  backgroundProgram_ =
+      link(gl_, shaders::background_vert, nullptr, shaders::background_frag, error);
+  if (!pointProgram_ || !lineProgram_ || !backgroundProgram_) return false;
+
+  gl_.GenVertexArrays(1, &pointVao_);
+  gl_.GenBuffers(1, &pointVbo_);
+  gl_.BindVertexArray(pointVao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
+  const GLsizei ps = sizeof(sim::PointVertex);
+  gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, ps, reinterpret_cast<void*>(0));
+  gl_.VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, ps, reinterpret_cast<void*>(12));
+  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, ps, reinterpret_cast<void*>(16));
+  for (GLuint a = 0; a < 3; ++a) gl_.EnableVertexAttribArray(a);
+
+  gl_.GenVertexArrays(1, &lineVao_);
+  gl_.GenBuffers(1, &lineVbo_);
+  gl_.BindVertexArray(lineVao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
+  const GLsizei ls = sizeof(sim::LineVertex);
+  gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, ls, reinterpret_cast<void*>(0));
+  gl_.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, ls, reinterpret_cast<void*>(12));
+  gl_.EnableVertexAttribArray(0);
+  gl_.EnableVertexAttribArray(1);
+
+  gl_.GenVertexArrays(1, &emptyVao_);
+  gl_.BindVertexArray(0);
+  if (GLenum e = gl_.GetError(); e != GL_NO_ERROR) {
+    error = "GL error " + std::to_string(e) + " while setting up the renderer";
+    return false;
+  }
+  return true;
+}
+
+Renderer::~Renderer() {
+  GLuint buffers[] = {pointVbo_, lineVbo_};
+  gl_.DeleteBuffers(2, buffers);
+  GLuint vaos[] = {pointVao_, lineVao_, emptyVao_};
+  gl_.DeleteVertexArrays(3, vaos);
+  for (GLuint p : {pointProgram_, lineProgram_, backgroundProgram_})
+    if (p) gl_.DeleteProgram(p);
+  GLuint rbs[] = {color_, msColor_};
+  gl_.DeleteRenderbuffers(2, rbs);
+  GLuint fbos[] = {fbo_, msFbo_};
+  gl_.DeleteFramebuffers(2, fbos);
+}
+
+void Renderer::render(const sim::DrawList& list, const View& view, double time, Image& out) {
+  const CameraMatrices cam = cameraMatrices(view.camera, width_, height_, time);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_ ? msFbo_ : fbo_);
+  gl_.Viewport(0, 0, width_, height_);
+  gl_.Disable(GL_DEPTH_TEST);
+
+  // Background: a flat clear, or a vertical gradient drawn as one screen-covering triangle.
+  gl_.Disable(GL_BLEND);
+  if (view.backgroundTop == view.backgroundBottom) {
+    gl_.ClearColor(view.backgroundTop.x(), view.backgroundTop.y(), view.backgroundTop.z(), 1);
+    gl_.Clear(GL_COLOR_BUFFER_BIT);
+  } else {
+    gl_.UseProgram(backgroundProgram_);
+    const auto& t = view.backgroundTop;
+    const auto& b = view.backgroundBottom;
+    gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uTop"), t.x(), t.y(), t.z());
+    gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uBottom"), b.x(), b.y(), b.z());
+    gl_.BindVertexArray(emptyVao_);
+    gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+  }
+
+  // Alpha: c = a src + (1 - a) dst. Additive (sparks): c = a src + dst. Alpha stays opaque.
+  gl_.Enable(GL_BLEND);
+  if (view.blend == Blend::Additive)
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, GL_ZERO, GL_ONE);
+  else
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+
+  if (!list.lines.empty()) {
+    gl_.UseProgram(lineProgram_);
+    gl_.UniformMatrix4fv(gl_.GetUniformLocation(lineProgram_, "uViewProjection"), 1, GL_FALSE,
+                         cam.viewProjection.data());
+    gl_.Uniform2f(gl_.GetUniformLocation(lineProgram_, "uViewport"), float(width_), float(height_));
+    gl_.Uniform1f(gl_.GetUniformLocation(lineProgram_, "uLineWidth"), view.lineWidth);
+    gl_.BindVertexArray(lineVao_);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(list.lines.size() * sizeof(sim::LineVertex)),
+                   list.lines.data(), GL_STREAM_DRAW);
+    gl_.DrawArrays(GL_LINES, 0, GLsizei(list.lines.size()));
+  }
+  if (!list.points.empty()) {
+    gl_.Enable(GL_PROGRAM_POINT_SIZE);
+    gl_.UseProgram(pointProgram_);
+    gl_.UniformMatrix4fv(gl_.GetUniformLocation(pointProgram_, "uViewProjection"), 1, GL_FALSE,
+                         cam.viewProjection.data());
+    gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uPixelsPerUnit"), cam.pixelsPerUnit);
+    gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uMaxPointSize"), limits_.maxPointSize);
+    gl_.BindVertexArray(pointVao_);
+    gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
+    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(list.points.size() * sizeof(sim::PointVertex)),
+                   list.points.data(), GL_STREAM_DRAW);
+    gl_.DrawArrays(GL_POINTS, 0, GLsizei(list.points.size()));
+  }
+  gl_.BindVertexArray(0);
+
+  if (msaa_) {
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, msFbo_);
+    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_);
+    gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                        GL_NEAREST);
+  }
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  readback_.resize(std::size_t(width_) * height_ * 4);
+  gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
+  // GL's rows run bottom-up; images top-down.
+  if (out.width != width_ || out.height != height_) out = Image(width_, height_);
+  const std::size_t row = std::size_t(width_) * 4;
+  for (int y = 0; y < height_; ++y)
+    std::memcpy(out.pixel(0, y), &readback_[std::size_t(height_ - 1 - y) * row], row);
+}
+
+}  // namespace flurry::render

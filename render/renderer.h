@@ -1,0 +1,58 @@
+// Draws a sim::DrawList into an RGBA8 image with a headless GL context.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "render/context.h"
+#include "render/image.h"
+#include "render/view.h"
+#include "sim/draw_list.h"
+
+namespace flurry::render {
+
+struct Limits {
+  int maxImageSize = 0;   // the smaller of GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS
+  float maxPointSize = 0;  // px
+};
+
+// View and projection for `camera` at time t on a width x height image, and the pixels a unit
+// of world length spans at clip w = 1 (for point sizes).
+struct CameraMatrices {
+  Eigen::Matrix4f viewProjection;
+  float pixelsPerUnit;
+};
+CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t);
+
+class Renderer {
+ public:
+  // Creates framebuffers and programs for width x height. Null with a message on failure
+  // (size above the GL limit, shader errors, incomplete framebuffer).
+  static std::unique_ptr<Renderer> create(GlContext& context, int width, int height, bool msaa,
+                                          std::string& error);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Background, then lines, then points, blended as the view says; read back into `out`.
+  void render(const sim::DrawList& list, const View& view, double time, Image& out);
+  const Limits& limits() const { return limits_; }
+
+ private:
+  explicit Renderer(GlContext& context) : gl_(context.gl()) {}
+  bool init(int width, int height, bool msaa, std::string& error);
+
+  const GlFunctions& gl_;
+  Limits limits_;
+  int width_ = 0, height_ = 0;
+  bool msaa_ = true;
+  GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
+  GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0;
+  GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
+  std::vector<std::uint8_t> readback_;
+};
+
+// The largest image the GL of this machine can render, probed once with a context.
+Limits queryLimits(const GlFunctions& gl);
+
+}  // namespace flurry::render

@@ -1,0 +1,40 @@
+#include "sim/draw_list.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/simulation.h"
+
+namespace flurry::sim {
+namespace {
+
+std::uint8_t toByte(double c) { return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255)); }
+
+}  // namespace
+
+void appendToDrawList(const Simulation& sim, DrawList& out) {
+  const Look& look = sim.model().look;
+  const std::size_t n = sim.particleCount();
+  thread_local std::vector<float> xyz;
+  xyz.resize(3 * n);
+  sim.positionsXyz(xyz.data());
+  if (look.showParticles) {
+    const float size = float(look.pointSize);
+    const std::uint8_t r = toByte(look.pointColor[0]), g = toByte(look.pointColor[1]),
+                       b = toByte(look.pointColor[2]), a = toByte(look.pointColor[3]);
+    const std::size_t first = out.points.size();
+    out.points.resize(first + n);
+    for (std::size_t i = 0; i < n; ++i)
+      out.points[first + i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], size, r, g, b, a};
+  }
+  if (look.showSprings) {
+    const std::uint8_t r = toByte(look.springColor[0]), g = toByte(look.springColor[1]),
+                       b = toByte(look.springColor[2]), a = toByte(look.springColor[3]);
+    for (const Spring& s : sim.model().springs) {
+      out.lines.push_back({xyz[3 * s.a], xyz[3 * s.a + 1], xyz[3 * s.a + 2], r, g, b, a});
+      out.lines.push_back({xyz[3 * s.b], xyz[3 * s.b + 1], xyz[3 * s.b + 2], r, g, b, a});
+    }
+  }
+}
+
+}  // namespace flurry::sim
