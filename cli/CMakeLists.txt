@@ -3,5 +3,5 @@ add_library(flurry_scene STATIC scene_loader.cpp scene_view.cpp)
 target_include_directories(flurry_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_scene PUBLIC flurry_sim PRIVATE PkgConfig::TOMLPP flurry_warnings)
 
-add_executable(flurry main.cpp sim_command.cpp output_file.cpp)
-target_link_libraries(flurry PRIVATE flurry_scene flurry_sim CLI11::CLI11 flurry_warnings)
+add_executable(flurry main.cpp sim_command.cpp render_command.cpp compare_command.cpp output_file.cpp)
+target_link_libraries(flurry PRIVATE flurry_scene flurry_render flurry_sim CLI11::CLI11 flurry_warnings)

@@ -5,9 +5,12 @@
 
 namespace flurry::cli {
 
-enum ExitCode { kOk = 0, kBadInput = 2, kBlowUp = 3 };
+// 1: the machine cannot do it (no GL context); 2: bad input; 3: numerical blow-up.
+enum ExitCode { kOk = 0, kNoGl = 1, kBadInput = 2, kBlowUp = 3 };
 
 // Registers `flurry sim` on app; the callback stores its exit code in *exitCode.
 void addSimCommand(CLI::App& app, int* exitCode);
+void addRenderCommand(CLI::App& app, int* exitCode);
+void addCompareCommand(CLI::App& app, int* exitCode);
 
 }  // namespace flurry::cli

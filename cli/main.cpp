@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Help for every subcommand");
   int exitCode = flurry::cli::kOk;
   flurry::cli::addSimCommand(app, &exitCode);
+  flurry::cli::addRenderCommand(app, &exitCode);
+  flurry::cli::addCompareCommand(app, &exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -46,12 +46,19 @@ class EglContextImpl final : public NativeContext {
       error = "eglBindAPI(EGL_OPENGL_API) failed: this EGL has no desktop GL";
       return false;
     }
-    const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    // The default EGL_SURFACE_TYPE is EGL_WINDOW_BIT, which a surfaceless display never has;
+    // ask for pbuffer configs, or take none at all where EGL_KHR_no_config_context allows it.
+    const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
+                                    EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
     if (!eglChooseConfig(display_, configAttribs, &config, 1, &count) || count < 1) {
-      error = "no EGL config with desktop OpenGL";
-      return false;
+      const char* extensions = eglQueryString(display_, EGL_EXTENSIONS);
+      if (!extensions || !std::strstr(extensions, "EGL_KHR_no_config_context")) {
+        error = "no EGL config with desktop OpenGL on the surfaceless platform";
+        return false;
+      }
+      config = EGL_NO_CONFIG_KHR;
     }
     const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,

@@ -107,8 +107,12 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height, doubl
     projection(3, 2) = -1;
     out.pixelsPerUnit = 0.5f * float(height) * focal;
   } else {
-    // The rectangle in the camera's own plane, grown to the image's aspect ratio about its centre.
-    float l = camera.rect[0], r = camera.rect[1], b = camera.rect[2], tp = camera.rect[3];
+    // The rectangle is in world units along the camera's right and up axes, measured from the
+    // world origin (for a camera looking down -z with y up: world x and y), so shift it by the
+    // origin's view-space position; then grow it to the image's aspect ratio about its centre.
+    const Eigen::Vector4f origin = view * Eigen::Vector4f(0, 0, 0, 1);
+    float l = camera.rect[0] + origin.x(), r = camera.rect[1] + origin.x();
+    float b = camera.rect[2] + origin.y(), tp = camera.rect[3] + origin.y();
     const float cx = 0.5f * (l + r), cy = 0.5f * (b + tp);
     float hw = 0.5f * (r - l), hh = 0.5f * (tp - b);
     if (hw / hh < aspect) hw = hh * aspect;

@@ -13,8 +13,10 @@ struct Camera {
   Eigen::Vector3f lookAt{0, 0, 0};
   Eigen::Vector3f up{0, 1, 0};
   float fovDegrees = 45;  // vertical field of view (perspective)
-  // World rectangle shown (orthographic): left, right, bottom, top. The horizontal extent is
-  // widened or the vertical one heightened to keep the image's aspect ratio, centred.
+  // World rectangle shown (orthographic): left, right, bottom, top, in world units along the
+  // camera's right and up axes from the world origin (world x and y for a camera looking down
+  // -z). The horizontal extent is widened or the vertical one heightened to keep the image's
+  // aspect ratio, centred.
   Eigen::Vector4f rect{-1, 1, -1, 1};
   float nearPlane = 0.01f, farPlane = 1000.0f;
   float orbitDegreesPerSecond = 0;  // animated orbit of position about lookAt, around up

@@ -101,6 +101,11 @@ std::int64_t stepsToReach(double t, double dt) {
   return std::int64_t(std::ceil(steps));
 }
 
+std::int64_t stepAtOrBefore(double t, double dt) {
+  // The small allowance keeps t = k dt on step k when t / dt rounds just below k.
+  return std::int64_t(std::floor(t / dt + 1e-9));
+}
+
 std::string blowUpHint(const Model& model) {
   std::ostringstream out;
   out << "try a smaller dt than " << model.dt << " s";

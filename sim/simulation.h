@@ -52,6 +52,9 @@ class Simulation {
 // Number of steps of size dt that reach time t (t a multiple of dt up to rounding rounds to it).
 std::int64_t stepsToReach(double t, double dt);
 
+// The last step at or before time t (frame times against the simulation step).
+std::int64_t stepAtOrBefore(double t, double dt);
+
 // "try a smaller dt than 0.5 s or a more stable method (implicit_euler)".
 std::string blowUpHint(const Model& model);
 

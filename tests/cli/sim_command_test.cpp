@@ -5,28 +5,16 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
+
+#include "support/run_flurry.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
+using flurry::test::Result;
 
-Result flurry(const std::string& args) {
-  std::string command = std::string(FLURRY_BINARY) + " " + args + " 2>&1";
-  Result r{-1, ""};
-  std::FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+Result flurry(const std::string& args) { return flurry::test::runFlurry(args); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);

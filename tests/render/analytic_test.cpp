@@ -1,0 +1,166 @@
+// Analytic pixel checks: where a point or line must land, and what blending must give.
+#include <cmath>
+
+#include "gl_fixture.h"
+
+namespace flurry::render {
+namespace {
+
+using test::renderList;
+
+View smallView(Camera::Kind kind) {
+  View v;
+  v.width = 64;
+  v.height = 48;
+  v.msaa = false;  // exact coverage: a pixel is in or out
+  v.camera.kind = kind;
+  v.camera.position = {0, 0, 5};
+  v.camera.lookAt = {0, 0, 0};
+  v.camera.fovDegrees = 60;
+  v.camera.rect = {-2, 2, -1.5, 1.5};
+  return v;
+}
+
+sim::PointVertex point(float x, float y, float z, float size, std::uint8_t r = 255,
+                       std::uint8_t g = 255, std::uint8_t b = 255, std::uint8_t a = 255) {
+  return {x, y, z, size, r, g, b, a};
+}
+
+// Where the camera maps a world point, in image pixels from the top-left (pixel centres at .5).
+Eigen::Vector2d project(const View& v, const Eigen::Vector3f& p) {
+  CameraMatrices m = cameraMatrices(v.camera, v.width, v.height, 0);
+  Eigen::Vector4f clip = m.viewProjection * Eigen::Vector4f(p.x(), p.y(), p.z(), 1);
+  return {(clip.x() / clip.w() + 1) * 0.5 * v.width, (1 - clip.y() / clip.w()) * 0.5 * v.height};
+}
+
+// Intensity-weighted centroid of the red channel, in pixel coordinates (centres at .5).
+Eigen::Vector2d centroid(const Image& img) {
+  double sx = 0, sy = 0, s = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      double w = img.pixel(x, y)[0];
+      sx += w * (x + 0.5);
+      sy += w * (y + 0.5);
+      s += w;
+    }
+  return s > 0 ? Eigen::Vector2d(sx / s, sy / s) : Eigen::Vector2d(-1, -1);
+}
+
+// A 5-pixel sprite is symmetric about its centre, so its centroid is the projected point; a
+// quarter pixel allows for the sprite's pixel-grid snapping.
+constexpr double kCentroidTolerancePx = 0.25;
+
+TEST(Pixels, PointLandsOnItsProjectionPerspective) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Perspective);
+  const Eigen::Vector3f p(0.8f, -0.4f, 1.0f);
+  // 5 px wide at this depth: size = 5 px * depth / pixelsPerUnit.
+  const float depth = 5 - p.z();
+  const float size = 5 * depth / cameraMatrices(v.camera, v.width, v.height, 0).pixelsPerUnit;
+  sim::DrawList list;
+  list.points.push_back(point(p.x(), p.y(), p.z(), size));
+  Image img = renderList(list, v);
+  Eigen::Vector2d expected = project(v, p);
+  EXPECT_GT(img.pixel(int(expected.x()), int(expected.y()))[0], 250);  // the centre is lit
+  EXPECT_LT((centroid(img) - expected).norm(), kCentroidTolerancePx)
+      << "centroid " << centroid(img).transpose() << " expected " << expected.transpose();
+}
+
+TEST(Pixels, PointLandsOnItsProjectionOrthographic) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  // rect 4 x 3 m on 64 x 48 px: 16 px/m. Pixel centre (40.5, 12.5) is world (0.53125, 0.71875).
+  const Eigen::Vector3f p(0.53125f, 0.71875f, 0);
+  sim::DrawList list;
+  list.points.push_back(point(p.x(), p.y(), p.z(), 5.0f / 16));
+  Image img = renderList(list, v);
+  EXPECT_NEAR(project(v, p).x(), 40.5, 1e-4);
+  EXPECT_NEAR(project(v, p).y(), 12.5, 1e-4);
+  EXPECT_GT(img.pixel(40, 12)[0], 250);
+  EXPECT_EQ(img.pixel(36, 12)[0], 0);  // 4 px away: outside a 5 px sprite
+  EXPECT_LT((centroid(img) - Eigen::Vector2d(40.5, 12.5)).norm(), kCentroidTolerancePx);
+}
+
+// The orthographic rectangle is in world coordinates wherever the camera stands.
+TEST(Pixels, OrthographicRectIsInWorldCoordinates) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  v.camera.position = {5, 3, 10};
+  v.camera.lookAt = {5, 3, 0};
+  v.camera.rect = {1, 5, 1.5, 4.5};  // 4 x 3 m, 16 px/m: world (3, 3) is pixel (32, 24)
+  sim::DrawList list;
+  list.points.push_back(point(3.03125f, 2.96875f, 0, 5.0f / 16));  // centre of pixel (32, 24)
+  Image img = renderList(list, v);
+  EXPECT_GT(img.pixel(32, 24)[0], 250);
+  EXPECT_LT((centroid(img) - Eigen::Vector2d(32.5, 24.5)).norm(), kCentroidTolerancePx);
+}
+
+TEST(Pixels, HorizontalLineCoversItsRow) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  v.lineWidth = 1.5f;  // covers pixel centres within 0.75 px: exactly one row
+  // Row 20's centre (y = 20.5 px from the top) is world y = 1.5 - 20.5 / 16.
+  const float y = 1.5f - 20.5f / 16;
+  sim::DrawList list;
+  list.lines.push_back({-3, y, 0, 255, 255, 255, 255});
+  list.lines.push_back({3, y, 0, 255, 255, 255, 255});
+  Image img = renderList(list, v);
+  for (int x = 0; x < v.width; ++x) {
+    EXPECT_EQ(img.pixel(x, 20)[0], 255) << "x " << x;
+    EXPECT_EQ(img.pixel(x, 18)[0], 0) << "x " << x;
+    EXPECT_EQ(img.pixel(x, 22)[0], 0) << "x " << x;
+  }
+}
+
+TEST(Pixels, HalfAlphaWhitePointOverBlackIsHalfGrey) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  sim::DrawList list;
+  list.points.push_back(point(0, 0, 0, 1.0f, 255, 255, 255, 128));  // 16 px; alpha 128/255
+  Image img = renderList(list, v);
+  const double expected = 255.0 * 128 / 255;  // a * 1 + (1 - a) * 0
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.pixel(32, 24)[c], expected, 1.0) << "channel " << c;
+  EXPECT_EQ(img.pixel(32, 24)[3], 255);  // frames stay opaque
+}
+
+TEST(Pixels, AdditiveSparksAdd) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  v.backgroundTop = v.backgroundBottom = {0.1f, 0.1f, 0.1f};
+  sim::DrawList list;
+  list.points.push_back(point(0, 0, 0, 1.0f, 100, 60, 20, 255));
+  list.points.push_back(point(0, 0, 0, 1.0f, 100, 60, 20, 255));
+  v.blend = Blend::Additive;
+  Image added = renderList(list, v);
+  v.blend = Blend::Alpha;
+  Image blended = renderList(list, v);
+  const double bg = std::round(0.1 * 255);
+  const int rgb[3] = {100, 60, 20};
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(added.pixel(32, 24)[c], bg + 2 * rgb[c], 1.0) << "channel " << c;
+    EXPECT_NEAR(blended.pixel(32, 24)[c], rgb[c], 1.0) << "channel " << c;  // opaque: on top
+  }
+}
+
+TEST(Pixels, SameFrameTwiceIsByteIdentical) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Perspective);
+  v.msaa = true;
+  sim::DrawList list;
+  for (int i = 0; i < 200; ++i)
+    list.points.push_back(point(std::sin(i * 0.7f) * 2, std::cos(i * 1.3f), std::sin(i * 0.1f),
+                                0.1f, 200, 180, 255, 160));
+  EXPECT_EQ(renderList(list, v).rgba, renderList(list, v).rgba);
+}
+
+TEST(Pixels, SizesBeyondTheGlLimitAreRefused) {
+  FLURRY_REQUIRE_GL();
+  std::string error;
+  const int max = queryLimits(test::sharedContext()->gl()).maxImageSize;
+  EXPECT_FALSE(Renderer::create(*test::sharedContext(), max + 1, 16, false, error));
+  EXPECT_NE(error.find("outside what this GL can render"), std::string::npos) << error;
+  EXPECT_FALSE(Renderer::create(*test::sharedContext(), 0, 16, false, error));
+}
+
+}  // namespace
+}  // namespace flurry::render

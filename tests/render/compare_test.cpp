@@ -1,0 +1,146 @@
+// Image comparison (`flurry compare` and its library), idiff conventions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "render/compare.h"
+#include "render/image.h"
+#include "support/run_flurry.h"
+
+namespace flurry::render {
+namespace {
+
+namespace fs = std::filesystem;
+using flurry::test::runFlurry;
+
+// A busy test card: gradients in every channel.
+Image testCard(int w, int h) {
+  Image img(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* p = img.pixel(x, y);
+      p[0] = std::uint8_t(x * 255 / w);
+      p[1] = std::uint8_t(y * 255 / h);
+      p[2] = std::uint8_t((x + y) % 200 + 20);
+      p[3] = 255;
+    }
+  return img;
+}
+
+class Compare : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("flurry-compare-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string save(const Image& img, const std::string& name) {
+    std::string error;
+    EXPECT_TRUE(writePng(img, (dir_ / name).string(), error)) << error;
+    return (dir_ / name).string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Compare, IdenticalImagesPass) {
+  Image a = testCard(160, 120);
+  CompareResult r = compareImages(a, a, {});
+  EXPECT_EQ(r.verdict, Verdict::Pass);
+  EXPECT_EQ(r.maxError, 0);
+  EXPECT_TRUE(std::isinf(r.psnr));
+  EXPECT_EQ(runFlurry("compare " + save(a, "a.png") + " " + save(a, "a2.png")).status, 0);
+}
+
+TEST_F(Compare, OneStepChangePassesWithTheDefaults) {
+  Image a = testCard(160, 120), b = a;
+  for (std::size_t i = 0; i < b.rgba.size(); i += 4) b.rgba[i] = std::uint8_t(b.rgba[i] ^ 1);  // +-1
+  CompareResult r = compareImages(a, b, {});
+  EXPECT_EQ(r.verdict, Verdict::Pass);
+  EXPECT_NEAR(r.maxError, 1.0 / 255, 1e-12);
+  // 1/255 in one of four channels everywhere: RMS = (1/255)/2, PSNR = 20 log10(510) = 54.15 dB.
+  EXPECT_NEAR(r.psnr, 20 * std::log10(510.0), 1e-6);
+  EXPECT_EQ(runFlurry("compare " + save(a, "a.png") + " " + save(b, "b.png")).status, 0);
+}
+
+TEST_F(Compare, FiveByFiveRedSquareFailsAtAnySize) {
+  for (auto [w, h] : {std::pair{160, 120}, std::pair{1280, 720}}) {
+    Image a = testCard(w, h), b = a;
+    for (int y = 40; y < 45; ++y)
+      for (int x = 70; x < 75; ++x) {
+        std::uint8_t* p = b.pixel(x, y);
+        p[0] = 255, p[1] = 0, p[2] = 0;
+      }
+    CompareResult r = compareImages(a, b, {});
+    EXPECT_EQ(r.verdict, Verdict::Fail) << w << "x" << h;
+    EXPECT_EQ(r.failPixels, 25);
+    const std::string pa = save(a, "a.png"), pb = save(b, "b.png");
+    auto run = runFlurry("compare " + pa + " " + pb + " --diff " + (dir_ / "d.png").string());
+    EXPECT_EQ(run.status, 2) << run.output;
+    Image diff;
+    std::string error;
+    ASSERT_TRUE(readImage((dir_ / "d.png").string(), diff, error)) << error;
+    EXPECT_GT(diff.pixel(72, 42)[0], 200);  // the heat map shows the square
+    EXPECT_EQ(diff.pixel(10, 10)[0], 0);    // and nothing elsewhere
+  }
+}
+
+TEST_F(Compare, ThresholdsAndPercentagesDecideTheVerdict) {
+  Image a = testCard(100, 100), b = a;
+  for (int x = 0; x < 100; ++x) b.pixel(x, 0)[1] = std::uint8_t(b.pixel(x, 0)[1] + 5);  // 1% of pixels, 5 steps
+  CompareThresholds t;
+  t.warn = 0.01;  // 5/255 = 0.0196 > warn
+  t.fail = 0.05;
+  EXPECT_EQ(compareImages(a, b, t).verdict, Verdict::Warning);
+  t.warnPercent = 2;  // 1% above warn is allowed now
+  EXPECT_EQ(compareImages(a, b, t).verdict, Verdict::Pass);
+  t.fail = 0.01;
+  EXPECT_EQ(compareImages(a, b, t).verdict, Verdict::Fail);
+  t.failPercent = 1.5;
+  EXPECT_EQ(compareImages(a, b, t).verdict, Verdict::Pass);
+  t.hardFail = 0.015;
+  EXPECT_EQ(compareImages(a, b, t).verdict, Verdict::Fail);
+  const std::string pa = save(a, "a.png"), pb = save(b, "b.png");
+  EXPECT_EQ(runFlurry("compare " + pa + " " + pb).status, 1);  // warning with the defaults
+  EXPECT_EQ(runFlurry("compare " + pa + " " + pb + " --warnpercent 5").status, 0);
+  EXPECT_EQ(runFlurry("compare " + pa + " " + pb + " --fail 0.01").status, 2);
+}
+
+TEST_F(Compare, SizesDifferExitsThreeAndUnreadableFour) {
+  const std::string a = save(testCard(16, 16), "a.png"), b = save(testCard(16, 17), "b.png");
+  EXPECT_EQ(runFlurry("compare " + a + " " + b).status, 3);
+  EXPECT_EQ(runFlurry("compare " + a + " " + (dir_ / "missing.png").string()).status, 4);
+  std::ofstream(dir_ / "fake.png") << "this is not a PNG";
+  auto r = runFlurry("compare " + a + " " + (dir_ / "fake.png").string());
+  EXPECT_EQ(r.status, 4);
+  EXPECT_NE(r.output.find("not a readable image"), std::string::npos) << r.output;
+}
+
+TEST_F(Compare, JsonIsOneParseableObject) {
+  Image a = testCard(32, 32), b = a;
+  b.pixel(3, 4)[2] = 0;
+  auto r = runFlurry("compare --json " + save(a, "a.png") + " " + save(b, "b.png"));
+  EXPECT_EQ(r.status, 2);
+  // Flat object of "key": value pairs: numbers, strings, null or a two-number array.
+  std::string s = r.output;
+  while (!s.empty() && std::isspace((unsigned char)s.back())) s.pop_back();
+  ASSERT_EQ(s.front(), '{');
+  ASSERT_EQ(s.back(), '}');
+  EXPECT_NE(s.find("\"verdict\": \"FAIL\""), std::string::npos) << s;
+  EXPECT_NE(s.find("\"max_pixel\": [3, 4]"), std::string::npos) << s;
+  EXPECT_NE(s.find("\"fail_pixels\": 1"), std::string::npos) << s;
+  int depth = 0, quotes = 0;
+  for (char c : s) {
+    if (c == '"') ++quotes;
+    if (quotes % 2) continue;
+    depth += (c == '{' || c == '[') - (c == '}' || c == ']');
+    ASSERT_GE(depth, 0);
+  }
+  EXPECT_EQ(depth, 0);
+  EXPECT_EQ(quotes % 2, 0);
+}
+
+}  // namespace
+}  // namespace flurry::render

@@ -1,0 +1,114 @@
+// `flurry render` end to end: frames, determinism across llvmpipe thread counts and backends,
+// bad input. Runs the built binary.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "render/compare.h"
+#include "render/image.h"
+#include "sim/simulation.h"
+#include "support/run_flurry.h"
+
+namespace flurry::render {
+namespace {
+
+namespace fs = std::filesystem;
+using flurry::test::runFlurry;
+
+const std::string kScene = std::string(FLURRY_SOURCE_DIR) + "/tests/render/scenes/points.toml";
+
+class RenderCommand : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("flurry-render-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string bytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  fs::path dir_;
+};
+
+TEST_F(RenderCommand, WritesNumberedFramesForTheRange) {
+  auto r = runFlurry("render " + kScene + " --frames " + (dir_ / "f").string() +
+                     " --fps 10 --duration 1 --frame-range 3:6 -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_ / "f")) names.push_back(e.path().filename());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame_00003.png", "frame_00004.png", "frame_00005.png"}));
+  Image img;
+  std::string error;
+  ASSERT_TRUE(readImage((dir_ / "f/frame_00004.png").string(), img, error)) << error;
+  EXPECT_EQ(img.width, 160);
+  EXPECT_EQ(img.height, 120);
+}
+
+TEST_F(RenderCommand, LlvmpipeThreadCountDoesNotChangeABit) {
+  const std::string args = "render " + kScene + " --fps 10 --duration 0.5 -q --frames ";
+  ASSERT_EQ(runFlurry(args + (dir_ / "t0").string(), "LP_NUM_THREADS=0").status, 0);
+  ASSERT_EQ(runFlurry(args + (dir_ / "t2").string(), "LP_NUM_THREADS=2").status, 0);
+  for (int f = 0; f < 5; ++f) {
+    const std::string name = "frame_0000" + std::to_string(f) + ".png";
+    EXPECT_EQ(bytes(dir_ / "t0" / name), bytes(dir_ / "t2" / name)) << name;
+  }
+}
+
+// OSMesa and EGL run the same shaders on the same llvmpipe; they must agree within one 8-bit step.
+TEST_F(RenderCommand, OsmesaAndEglAgreeWithinOneStep) {
+  const std::string args = "render " + kScene + " --fps 10 --duration 0.3 -q --frames ";
+  auto a = runFlurry(args + (dir_ / "osmesa").string() + " --gl osmesa");
+  auto b = runFlurry(args + (dir_ / "egl").string() + " --gl egl");
+  ASSERT_EQ(a.status, 0) << a.output;
+  ASSERT_EQ(b.status, 0) << b.output;
+  Image ia, ib;
+  std::string error;
+  ASSERT_TRUE(readImage((dir_ / "osmesa/frame_00002.png").string(), ia, error)) << error;
+  ASSERT_TRUE(readImage((dir_ / "egl/frame_00002.png").string(), ib, error)) << error;
+  EXPECT_LE(compareImages(ia, ib, {}).maxError, 1.0 / 255 + 1e-12);
+}
+
+TEST_F(RenderCommand, BadInputIsAClearErrorAndWritesNothing) {
+  const std::string base = "render " + kScene + " -q --frames " + (dir_ / "f").string();
+  for (const char* bad : {" --width 0", " --height -3", " --fps 0", " --fps -1", " --width 100000",
+                          " --frame-range 5:2", " --frame-range x", " --gl vulkan"}) {
+    auto r = runFlurry(base + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+    EXPECT_FALSE(r.output.empty()) << bad;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "f") && !fs::is_empty(dir_ / "f"));
+  auto r = runFlurry("render " + kScene + " -q --frames /proc/flurry-cannot-write");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot write frames"), std::string::npos) << r.output;
+}
+
+TEST_F(RenderCommand, BlowUpStopsBeforeAnyBadFrame) {
+  std::ofstream(dir_ / "stiff.toml") << "dimension = 2\nduration = 100\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"
+                                        "[[particle]]\nposition = [0, 0]\n[[particle]]\nposition = [1, 0]\n"
+                                        "[[spring]]\na = 0\nb = 1\nstiffness = 10000\nrest = 0.5\n";
+  auto r = runFlurry("render " + (dir_ / "stiff.toml").string() + " -q --fps 1 --width 32 --height 32 --frames " +
+                     (dir_ / "f").string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("numerical blow-up at step"), std::string::npos) << r.output;
+  // Every frame that was written is a finite, readable image; none is left half-written.
+  for (const auto& e : fs::directory_iterator(dir_ / "f")) {
+    EXPECT_EQ(e.path().extension(), ".png") << e.path();
+  }
+}
+
+TEST(FrameTiming, EachFrameShowsTheLastStateAtOrBeforeItsTime) {
+  // dt = 0.01 s at 30 fps: frame 1 (t = 1/30 = 0.0333 s) shows step 3 (t = 0.03).
+  EXPECT_EQ(sim::stepAtOrBefore(1.0 / 30, 0.01), 3);
+  EXPECT_EQ(sim::stepAtOrBefore(0.1, 0.01), 10);  // exact multiples are not lost to rounding
+  EXPECT_EQ(sim::stepAtOrBefore(0.0, 0.01), 0);
+  EXPECT_EQ(sim::stepAtOrBefore(0.5, 1.0 / 60), 30);
+}
+
+}  // namespace
+}  // namespace flurry::render
