@@ -7,10 +7,10 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
-#include <map>
 #include <string>
 #include <vector>
 
+#include "ratio_reporter.h"
 #include "sim/simulation.h"
 
 namespace {
@@ -66,35 +66,22 @@ BENCHMARK(Roofline)->Arg(10000)->Arg(1000000);
 BENCHMARK(RealStepFloat)->Arg(10000)->Arg(1000000);
 BENCHMARK(RealStepDouble)->Arg(10000)->Arg(1000000);
 
-// Keeps items/s of each run so main() can print ratios against the roofline of the same run.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      auto it = r.counters.find("items_per_second");
-      if (it != r.counters.end()) rates[r.run_name.str()] = it->second;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> rates;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  RatioReporter reporter;
+  flurry::bench::RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   std::printf("\nratio to the roofline (goal >= 0.5):\n");
   for (const char* size : {"10000", "1000000"}) {
-    auto roof = reporter.rates.find(std::string("Roofline/") + size);
-    if (roof == reporter.rates.end()) continue;
+    auto* roof = reporter.find(std::string("Roofline/") + size);
+    if (!roof) continue;
     for (const char* name : {"RealStepFloat", "RealStepDouble"}) {
-      auto real = reporter.rates.find(std::string(name) + "/" + size);
-      if (real == reporter.rates.end()) continue;
-      std::printf("  %-15s n=%-8s %.3g vs %.3g particle-steps/s: %.2f\n", name, size, real->second,
-                  roof->second, real->second / roof->second);
+      auto* real = reporter.find(std::string(name) + "/" + size);
+      if (!real) continue;
+      std::printf("  %-15s n=%-8s %.3g vs %.3g particle-steps/s: %.2f\n", name, size,
+                  real->itemsPerSecond, roof->itemsPerSecond,
+                  real->itemsPerSecond / roof->itemsPerSecond);
     }
   }
   benchmark::Shutdown();

@@ -1,0 +1,214 @@
+// ms per 1280x720 frame, readback included, for 1e4, 1e5 and 1e6 points and 2e4 line segments:
+// flurry's path (simulation state -> draw list -> renderer -> RGBA image) next to a minimal GL
+// program in the same run (one VBO upload, one glDrawArrays of the same vertices with the same
+// shaders, blending and 4x MSAA, resolve, glReadPixels). Goal: flurry within 1.25x of it.
+// Also ms per PNG written (libpng, level 1, SUB filter).
+//
+//   ./build/bench/render_frame        (LP_NUM_THREADS sets llvmpipe's threads)
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "ratio_reporter.h"
+#include "render/context.h"
+#include "render/renderer.h"
+#include "sim/draw_list.h"
+#include "sim/simulation.h"
+
+namespace flurry::render::shaders {
+extern const char* const points_vert;
+extern const char* const points_frag;
+extern const char* const lines_vert;
+extern const char* const lines_geom;
+extern const char* const lines_frag;
+}  // namespace flurry::render::shaders
+
+namespace {
+
+using namespace flurry;
+constexpr int kWidth = 1280, kHeight = 720;
+
+render::GlContext& context() {
+  static render::ContextResult c = render::createContext(render::Backend::Auto);
+  if (!c.context) {
+    std::fprintf(stderr, "no GL context: %s\n", c.error.c_str());
+    std::exit(1);
+  }
+  return *c.context;
+}
+
+// A snow-like cloud of n points in front of the camera, or a chain of n springs.
+sim::Model benchModel(std::size_t n, bool springs) {
+  sim::Model m;
+  m.dimension = 3;
+  m.dt = 0.01;
+  for (std::size_t i = 0; i < n + (springs ? 1 : 0); ++i) {
+    const double u = double(i) / double(n);
+    m.positions.emplace_back(std::sin(i * 12.9898) * 4, std::sin(i * 78.233) * 2.2, std::sin(i * 3.7) * 2);
+    m.velocities.emplace_back(0, 0, 0);
+    m.masses.push_back(1 + u);
+  }
+  if (springs) {
+    for (std::size_t i = 0; i < n; ++i) m.springs.push_back({int(i), int(i + 1), 1, 0, 0.1});
+    m.look.showParticles = false;
+  }
+  m.look.pointSize = 0.03;
+  m.look.pointColor = {1, 1, 1, 0.7};
+  return m;
+}
+
+render::View benchView() {
+  render::View v;
+  v.width = kWidth;
+  v.height = kHeight;
+  v.camera.position = {0, 0, 8};
+  v.camera.lookAt = {0, 0, 0};
+  v.backgroundTop = {0.1f, 0.1f, 0.2f};
+  v.backgroundBottom = {0.3f, 0.3f, 0.4f};
+  return v;
+}
+
+void Flurry(benchmark::State& state, bool springs) {
+  auto sim = sim::Simulation::create(benchModel(std::size_t(state.range(0)), springs));
+  std::string error;
+  auto renderer = render::Renderer::create(context(), kWidth, kHeight, true, error);
+  const render::View view = benchView();
+  sim::DrawList list;
+  render::Image image;
+  for (auto _ : state) {
+    list.clear();
+    sim::appendToDrawList(*sim, list);
+    renderer->render(list, view, 0, image);
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+}
+
+GLuint program(const render::GlFunctions& gl, const char* v, const char* g, const char* f) {
+  GLuint p = gl.CreateProgram();
+  for (auto [type, src] : {std::pair{GL_VERTEX_SHADER, v}, std::pair{GL_GEOMETRY_SHADER, g},
+                           std::pair{GL_FRAGMENT_SHADER, f}}) {
+    if (!src) continue;
+    GLuint s = gl.CreateShader(type);
+    gl.ShaderSource(s, 1, &src, nullptr);
+    gl.CompileShader(s);
+    gl.AttachShader(p, s);
+  }
+  gl.LinkProgram(p);
+  return p;
+}
+
+// The minimal program: fixed vertices uploaded and drawn once per frame into a 4x MSAA target,
+// resolved and read back. No scene, no draw-list building, no row flip.
+void Baseline(benchmark::State& state, bool springs) {
+  auto sim = sim::Simulation::create(benchModel(std::size_t(state.range(0)), springs));
+  sim::DrawList list;
+  sim::appendToDrawList(*sim, list);
+  const render::GlFunctions& gl = context().gl();
+  GLuint fbo[2], rb[2];
+  gl.GenFramebuffers(2, fbo);
+  gl.GenRenderbuffers(2, rb);
+  for (int i = 0; i < 2; ++i) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo[i]);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, rb[i]);
+    gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, i == 0 ? 4 : 0, GL_RGBA8, kWidth, kHeight);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[i]);
+  }
+  GLuint prog = springs ? program(gl, render::shaders::lines_vert, render::shaders::lines_geom,
+                                  render::shaders::lines_frag)
+                        : program(gl, render::shaders::points_vert, nullptr, render::shaders::points_frag);
+  const auto cam = render::cameraMatrices(benchView().camera, kWidth, kHeight, 0);
+  GLuint vao, vbo;
+  gl.GenVertexArrays(1, &vao);
+  gl.GenBuffers(1, &vbo);
+  gl.BindVertexArray(vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+  if (springs) {
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 16, reinterpret_cast<void*>(0));
+    gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, 16, reinterpret_cast<void*>(12));
+  } else {
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(0));
+    gl.VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(12));
+    gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, 20, reinterpret_cast<void*>(16));
+    gl.EnableVertexAttribArray(2);
+  }
+  gl.EnableVertexAttribArray(0);
+  gl.EnableVertexAttribArray(1);
+  gl.UseProgram(prog);
+  gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "uViewProjection"), 1, GL_FALSE, cam.viewProjection.data());
+  gl.Uniform1f(gl.GetUniformLocation(prog, "uPixelsPerUnit"), cam.pixelsPerUnit);
+  gl.Uniform1f(gl.GetUniformLocation(prog, "uMaxPointSize"), 64);
+  gl.Uniform2f(gl.GetUniformLocation(prog, "uViewport"), kWidth, kHeight);
+  gl.Uniform1f(gl.GetUniformLocation(prog, "uLineWidth"), 1.5f);
+  gl.Enable(GL_PROGRAM_POINT_SIZE);
+  gl.Enable(GL_BLEND);
+  gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  gl.Viewport(0, 0, kWidth, kHeight);
+  std::vector<std::uint8_t> pixels(std::size_t(kWidth) * kHeight * 4);
+  const void* data = springs ? static_cast<const void*>(list.lines.data()) : list.points.data();
+  const GLsizeiptr bytes = springs ? GLsizeiptr(list.lines.size() * 16) : GLsizeiptr(list.points.size() * 20);
+  const GLsizei count = GLsizei(springs ? list.lines.size() : list.points.size());
+  for (auto _ : state) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
+    gl.ClearColor(0.1f, 0.1f, 0.2f, 1);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+    gl.BufferData(GL_ARRAY_BUFFER, bytes, data, GL_STREAM_DRAW);
+    gl.DrawArrays(springs ? GL_LINES : GL_POINTS, 0, count);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
+    gl.BlitFramebuffer(0, 0, kWidth, kHeight, 0, 0, kWidth, kHeight, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
+    gl.ReadPixels(0, 0, kWidth, kHeight, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+    benchmark::DoNotOptimize(pixels.data());
+  }
+  gl.BindVertexArray(0);
+  gl.DeleteVertexArrays(1, &vao);
+  gl.DeleteBuffers(1, &vbo);
+  gl.DeleteProgram(prog);
+  gl.DeleteFramebuffers(2, fbo);
+  gl.DeleteRenderbuffers(2, rb);
+}
+
+void FlurryPoints(benchmark::State& s) { Flurry(s, false); }
+void BaselinePoints(benchmark::State& s) { Baseline(s, false); }
+void FlurryLines(benchmark::State& s) { Flurry(s, true); }
+void BaselineLines(benchmark::State& s) { Baseline(s, true); }
+
+void WritePng(benchmark::State& state) {
+  auto sim = sim::Simulation::create(benchModel(100000, false));
+  std::string error;
+  auto renderer = render::Renderer::create(context(), kWidth, kHeight, true, error);
+  sim::DrawList list;
+  sim::appendToDrawList(*sim, list);
+  render::Image image;
+  renderer->render(list, benchView(), 0, image);  // a busy frame: gradient and 1e5 sprites
+  const std::string path = (std::filesystem::temp_directory_path() / "flurry-bench.png").string();
+  for (auto _ : state) render::writePng(image, path, error);
+  std::filesystem::remove(path);
+}
+
+BENCHMARK(BaselinePoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(FlurryPoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BaselineLines)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK(WritePng)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  flurry::bench::RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  std::printf("\nflurry / minimal GL baseline, ms per 1280x720 frame (goal <= 1.25):\n");
+  for (const char* arg : {"Points/10000", "Points/100000", "Points/1000000", "Lines/20000"}) {
+    auto* ours = reporter.find(std::string("Flurry") + arg);
+    auto* base = reporter.find(std::string("Baseline") + arg);
+    if (ours && base)
+      std::printf("  %-16s %8.2f ms vs %8.2f ms: %.2f\n", arg, ours->realTimeNs / 1e6,
+                  base->realTimeNs / 1e6, ours->realTimeNs / base->realTimeNs);
+  }
+  if (auto* png = reporter.find("WritePng"))
+    std::printf("  PNG write (busy 1280x720 RGBA): %.1f ms\n", png->realTimeNs / 1e6);
+  benchmark::Shutdown();
+  return 0;
+}
