@@ -15,7 +15,9 @@ class EglContextImpl final : public NativeContext {
     if (display_ != EGL_NO_DISPLAY) {
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
       if (ctx_ != EGL_NO_CONTEXT) eglDestroyContext(display_, ctx_);
-      eglTerminate(display_);
+      // No eglTerminate: the surfaceless display is one per process (eglGetPlatformDisplay
+      // returns it again, eglInitialize on it is a no-op), and terminating dlclose()s the driver,
+      // after which LeakSanitizer can no longer attribute Mesa's own process-lifetime allocations.
     }
   }
   const char* name() const override { return "egl"; }

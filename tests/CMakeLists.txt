@@ -1,5 +1,11 @@
 include(GoogleTest)
 
+# Sanitizer builds: ignore the GL drivers' own process-lifetime allocations (tests/lsan.supp).
+set(test_environment "")
+if(FLURRY_SANITIZE)
+  set(test_environment "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()
+
 # Physics: no GL, no file formats beyond the scene loader for the seed scenes.
 add_executable(flurry_physics_tests
   sim/seed_test.cpp
@@ -11,7 +17,7 @@ add_executable(flurry_physics_tests
 target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene GTest::gtest_main
                                                    flurry_warnings)
 target_compile_definitions(flurry_physics_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics)
+gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT "${test_environment}")
 
 # Scene files and the command line: bad input, exit codes, outputs never half-written.
 add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.cpp)
@@ -20,7 +26,7 @@ target_link_libraries(flurry_cli_tests PRIVATE flurry_scene GTest::gtest_main fl
 target_compile_definitions(flurry_cli_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     FLURRY_BINARY="$<TARGET_FILE:flurry>")
 add_dependencies(flurry_cli_tests flurry)
-gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli)
+gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_environment}")
 
 # Pixels: own executable and label, as Magnum's *GLTest. Needs a GL context (OSMesa or EGL);
 # without one every test fails and says why.
@@ -32,4 +38,4 @@ target_link_libraries(flurry_pixel_tests PRIVATE flurry_render flurry_scene flur
 target_compile_definitions(flurry_pixel_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       FLURRY_BINARY="$<TARGET_FILE:flurry>")
 add_dependencies(flurry_pixel_tests flurry)
-gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels)
+gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
