@@ -19,7 +19,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
       if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      Figures& f = figures[r.run_name.str()];
+      // "Function/arg", without decorations such as min_warmup_time or repeats.
+      std::string key = r.run_name.function_name;
+      if (!r.run_name.args.empty()) key += "/" + r.run_name.args;
+      Figures& f = figures[key];
       f.realTimeNs = r.GetAdjustedRealTime() * multiplierToNs(r.time_unit);
       auto it = r.counters.find("items_per_second");
       if (it != r.counters.end()) f.itemsPerSecond = it->second;

@@ -20,7 +20,6 @@ namespace flurry::render::shaders {
 extern const char* const points_vert;
 extern const char* const points_frag;
 extern const char* const lines_vert;
-extern const char* const lines_geom;
 extern const char* const lines_frag;
 }  // namespace flurry::render::shaders
 
@@ -38,19 +37,32 @@ render::GlContext& context() {
   return *c.context;
 }
 
-// A snow-like cloud of n points in front of the camera, or a chain of n springs.
+// A snow-like cloud of n points in front of the camera, or a cloth-like sheet of n springs
+// (structural springs of a square grid, 8 m wide: short segments, as springs are).
 sim::Model benchModel(std::size_t n, bool springs) {
   sim::Model m;
   m.dimension = 3;
   m.dt = 0.01;
-  for (std::size_t i = 0; i < n + (springs ? 1 : 0); ++i) {
-    const double u = double(i) / double(n);
-    m.positions.emplace_back(std::sin(i * 12.9898) * 4, std::sin(i * 78.233) * 2.2, std::sin(i * 3.7) * 2);
-    m.velocities.emplace_back(0, 0, 0);
-    m.masses.push_back(1 + u);
-  }
-  if (springs) {
-    for (std::size_t i = 0; i < n; ++i) m.springs.push_back({int(i), int(i + 1), 1, 0, 0.1});
+  if (!springs) {
+    for (std::size_t i = 0; i < n; ++i) {
+      m.positions.emplace_back(std::sin(i * 12.9898) * 4, std::sin(i * 78.233) * 2.2, std::sin(i * 3.7) * 2);
+      m.velocities.emplace_back(0, 0, 0);
+      m.masses.push_back(1);
+    }
+  } else {
+    const int side = int(std::ceil(std::sqrt(n / 2.0))) + 1;
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
+        m.positions.emplace_back(8.0 * x / side - 4, 4.0 * y / side - 2, std::sin(0.3 * x) * 0.5);
+        m.velocities.emplace_back(0, 0, 0);
+        m.masses.push_back(1);
+      }
+    for (int y = 0; y < side && m.springs.size() < n; ++y)
+      for (int x = 0; x < side && m.springs.size() < n; ++x) {
+        const int i = y * side + x;
+        if (x + 1 < side) m.springs.push_back({i, i + 1, 1, 0, 0.1});
+        if (y + 1 < side && m.springs.size() < n) m.springs.push_back({i, i + side, 1, 0, 0.1});
+      }
     m.look.showParticles = false;
   }
   m.look.pointSize = 0.03;
@@ -64,8 +76,8 @@ render::View benchView() {
   v.height = kHeight;
   v.camera.position = {0, 0, 8};
   v.camera.lookAt = {0, 0, 0};
-  v.backgroundTop = {0.1f, 0.1f, 0.2f};
-  v.backgroundBottom = {0.3f, 0.3f, 0.4f};
+  // A flat background, as the baseline's clear; a gradient costs one more full-screen pass.
+  v.backgroundTop = v.backgroundBottom = {0.1f, 0.1f, 0.2f};
   return v;
 }
 
@@ -114,8 +126,7 @@ void Baseline(benchmark::State& state, bool springs) {
     gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, i == 0 ? 4 : 0, GL_RGBA8, kWidth, kHeight);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[i]);
   }
-  GLuint prog = springs ? program(gl, render::shaders::lines_vert, render::shaders::lines_geom,
-                                  render::shaders::lines_frag)
+  GLuint prog = springs ? program(gl, render::shaders::lines_vert, nullptr, render::shaders::lines_frag)
                         : program(gl, render::shaders::points_vert, nullptr, render::shaders::points_frag);
   const auto cam = render::cameraMatrices(benchView().camera, kWidth, kHeight, 0);
   GLuint vao, vbo;
@@ -124,16 +135,13 @@ void Baseline(benchmark::State& state, bool springs) {
   gl.BindVertexArray(vao);
   gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
   if (springs) {
-    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 16, reinterpret_cast<void*>(0));
-    gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, 16, reinterpret_cast<void*>(12));
+    render::setLineAttributes(gl);
   } else {
     gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(0));
     gl.VertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 20, reinterpret_cast<void*>(12));
     gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, 20, reinterpret_cast<void*>(16));
-    gl.EnableVertexAttribArray(2);
+    for (GLuint a = 0; a < 3; ++a) gl.EnableVertexAttribArray(a);
   }
-  gl.EnableVertexAttribArray(0);
-  gl.EnableVertexAttribArray(1);
   gl.UseProgram(prog);
   gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "uViewProjection"), 1, GL_FALSE, cam.viewProjection.data());
   gl.Uniform1f(gl.GetUniformLocation(prog, "uPixelsPerUnit"), cam.pixelsPerUnit);
@@ -153,7 +161,10 @@ void Baseline(benchmark::State& state, bool springs) {
     gl.ClearColor(0.1f, 0.1f, 0.2f, 1);
     gl.Clear(GL_COLOR_BUFFER_BIT);
     gl.BufferData(GL_ARRAY_BUFFER, bytes, data, GL_STREAM_DRAW);
-    gl.DrawArrays(springs ? GL_LINES : GL_POINTS, 0, count);
+    if (springs)
+      gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, count / 2);
+    else
+      gl.DrawArrays(GL_POINTS, 0, count);
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
     gl.BlitFramebuffer(0, 0, kWidth, kHeight, 0, 0, kWidth, kHeight, GL_COLOR_BUFFER_BIT, GL_NEAREST);
@@ -187,11 +198,11 @@ void WritePng(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 
-BENCHMARK(BaselinePoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(FlurryPoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BaselineLines)->Arg(20000)->Unit(benchmark::kMillisecond);
-BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond);
-BENCHMARK(WritePng)->Unit(benchmark::kMillisecond);
+BENCHMARK(BaselinePoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(FlurryPoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(BaselineLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 
 }  // namespace
 

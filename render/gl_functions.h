@@ -61,7 +61,9 @@ namespace flurry::render {
   X(PFNGLBUFFERDATAPROC, BufferData)                                                            \
   X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                                          \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)                                  \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                                            \
+  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)                                          \
+  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)
 
 struct GlFunctions {
 #define FLURRY_GL_MEMBER(type, name) type name = nullptr;

@@ -11,7 +11,6 @@ namespace shaders {
 extern const char* const points_vert;
 extern const char* const points_frag;
 extern const char* const lines_vert;
-extern const char* const lines_geom;
 extern const char* const lines_frag;
 extern const char* const background_vert;
 extern const char* const background_frag;
@@ -85,6 +84,20 @@ GLuint colorTarget(const GlFunctions& gl, GLuint& fbo, int w, int h, int samples
 }
 
 }  // namespace
+
+void setLineAttributes(const GlFunctions& gl) {
+  // One instance per segment: attributes 0-1 read its first vertex, 2-3 its second.
+  const GLsizei stride = 2 * sizeof(sim::LineVertex);
+  const std::size_t b = sizeof(sim::LineVertex);
+  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
+  gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<void*>(12));
+  gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(b));
+  gl.VertexAttribPointer(3, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<void*>(b + 12));
+  for (GLuint a = 0; a < 4; ++a) {
+    gl.EnableVertexAttribArray(a);
+    gl.VertexAttribDivisor(a, 1);
+  }
+}
 
 CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t) {
   const float aspect = float(width) / float(height);
@@ -173,7 +186,7 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
     }
   }
   pointProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::points_frag, error);
-  lineProgram_ = link(gl_, shaders::lines_vert, shaders::lines_geom, shaders::lines_frag, error);
+  lineProgram_ = link(gl_, shaders::lines_vert, nullptr, shaders::lines_frag, error);
   backgroundProgram_ =
       link(gl_, shaders::background_vert, nullptr, shaders::background_frag, error);
   if (!pointProgram_ || !lineProgram_ || !backgroundProgram_) return false;
@@ -192,11 +205,7 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
   gl_.GenBuffers(1, &lineVbo_);
   gl_.BindVertexArray(lineVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
-  const GLsizei ls = sizeof(sim::LineVertex);
-  gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, ls, reinterpret_cast<void*>(0));
-  gl_.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, ls, reinterpret_cast<void*>(12));
-  gl_.EnableVertexAttribArray(0);
-  gl_.EnableVertexAttribArray(1);
+  setLineAttributes(gl_);
 
   gl_.GenVertexArrays(1, &emptyVao_);
   gl_.BindVertexArray(0);
@@ -221,7 +230,10 @@ Renderer::~Renderer() {
 }
 
 void Renderer::render(const sim::DrawList& list, const View& view, double time, Image& out) {
-  const CameraMatrices cam = cameraMatrices(view.camera, width_, height_, time);
+  CameraMatrices cam = cameraMatrices(view.camera, width_, height_, time);
+  // GL's framebuffer rows run bottom-up and images top-down: flipping clip-space y makes
+  // glReadPixels deliver the image in its final order, with no copy to flip it afterwards.
+  cam.viewProjection.row(1) *= -1;
   gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_ ? msFbo_ : fbo_);
   gl_.Viewport(0, 0, width_, height_);
   gl_.Disable(GL_DEPTH_TEST);
@@ -233,8 +245,8 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
     gl_.Clear(GL_COLOR_BUFFER_BIT);
   } else {
     gl_.UseProgram(backgroundProgram_);
-    const auto& t = view.backgroundTop;
-    const auto& b = view.backgroundBottom;
+    const auto& t = view.backgroundBottom;  // swapped: clip-space y is flipped (see above)
+    const auto& b = view.backgroundTop;
     gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uTop"), t.x(), t.y(), t.z());
     gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uBottom"), b.x(), b.y(), b.z());
     gl_.BindVertexArray(emptyVao_);
@@ -258,7 +270,7 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
     gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
     gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(list.lines.size() * sizeof(sim::LineVertex)),
                    list.lines.data(), GL_STREAM_DRAW);
-    gl_.DrawArrays(GL_LINES, 0, GLsizei(list.lines.size()));
+    gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(list.lines.size() / 2));
   }
   if (!list.points.empty()) {
     gl_.Enable(GL_PROGRAM_POINT_SIZE);
@@ -283,13 +295,8 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
   }
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  readback_.resize(std::size_t(width_) * height_ * 4);
-  gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, readback_.data());
-  // GL's rows run bottom-up; images top-down.
   if (out.width != width_ || out.height != height_) out = Image(width_, height_);
-  const std::size_t row = std::size_t(width_) * 4;
-  for (int y = 0; y < height_; ++y)
-    std::memcpy(out.pixel(0, y), &readback_[std::size_t(height_ - 1 - y) * row], row);
+  gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
 }
 
 }  // namespace flurry::render

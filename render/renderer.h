@@ -49,8 +49,11 @@ class Renderer {
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
   GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
-  std::vector<std::uint8_t> readback_;
 };
+
+// Vertex layout of the line program for the bound VAO and the bound buffer of sim::LineVertex
+// pairs (also used by bench/render_frame's baseline).
+void setLineAttributes(const GlFunctions& gl);
 
 // The largest image the GL of this machine can render, probed once with a context.
 Limits queryLimits(const GlFunctions& gl);

@@ -1,4 +1,4 @@
 #version 330 core
-in vec4 gColor;
+in vec4 vColor;
 out vec4 fragColor;
-void main() { fragColor = gColor; }
+void main() { fragColor = vColor; }
