@@ -164,3 +164,29 @@ TEST(Pixels, SizesBeyondTheGlLimitAreRefused) {
 
 }  // namespace
 }  // namespace flurry::render
+
+namespace flurry::render {
+namespace {
+
+// An orbit of 90 degrees/s about +y takes the eye from (0, 0, 5) to (5, 0, 0) in one second;
+// the camera's right axis is then -z, so the world point (0, 0, 1) lies 1 m left of centre at
+// depth 5: NDC x = -focal / (aspect * 5).
+TEST(Camera, OrbitTurnsTheEyeAboutLookAt) {
+  Camera c;
+  c.position = {0, 0, 5};
+  c.lookAt = {0, 0, 0};
+  c.fovDegrees = 60;
+  c.orbitDegreesPerSecond = 90;
+  const float aspect = 64.0f / 48.0f, focal = 1 / std::tan(30 * float(M_PI) / 180);
+  auto ndc = [&](double t) {
+    Eigen::Vector4f clip = cameraMatrices(c, 64, 48, t).viewProjection * Eigen::Vector4f(0, 0, 1, 1);
+    return Eigen::Vector2f(clip.x() / clip.w(), clip.y() / clip.w());
+  };
+  EXPECT_NEAR(ndc(0).x(), 0, 1e-6);
+  EXPECT_NEAR(ndc(1).x(), -focal / (aspect * 5), 1e-5);
+  EXPECT_NEAR(ndc(1).y(), 0, 1e-6);
+  EXPECT_NEAR(ndc(4).x(), ndc(0).x(), 1e-5);  // a full turn later the view is the same
+}
+
+}  // namespace
+}  // namespace flurry::render
