@@ -119,11 +119,8 @@ int runRender(const RenderOptions& o) {
     while (simulation->stepCount() < target) {
       simulation->step();
       if (auto blowUp = simulation->findBlowUp()) {
-        std::cerr << o.scene << ": numerical blow-up at step " << blowUp->step << " (t = "
-                  << blowUp->time << " s, before frame " << frame << "): particle "
-                  << blowUp->particle << " has a non-finite " << blowUp->quantity << " with "
-                  << sim::methodName(model.method) << " at dt = " << model.dt << " s; "
-                  << sim::blowUpHint(model) << "\n";
+        std::cerr << o.scene << ": " << sim::describeBlowUp(*blowUp, model) << " (before frame "
+                  << frame << ", which is not written)\n";
         return kBlowUp;
       }
     }

@@ -71,10 +71,7 @@ int runSim(const SimOptions& o) {
   for (std::int64_t i = 0; i < steps; ++i) {
     simulation->step();
     if (auto blowUp = simulation->findBlowUp()) {
-      std::cerr << o.scene << ": numerical blow-up at step " << blowUp->step << " (t = "
-                << blowUp->time << " s): particle " << blowUp->particle << " has a non-finite "
-                << blowUp->quantity << " with " << sim::methodName(model.method) << " at dt = "
-                << model.dt << " s; " << sim::blowUpHint(model) << "\n";
+      std::cerr << o.scene << ": " << sim::describeBlowUp(*blowUp, model) << "\n";
       return kBlowUp;  // the dump's temporary is removed, nothing lands under the target name
     }
     const bool last = i + 1 == steps;

@@ -106,9 +106,11 @@ std::int64_t stepAtOrBefore(double t, double dt) {
   return std::int64_t(std::floor(t / dt + 1e-9));
 }
 
-std::string blowUpHint(const Model& model) {
+std::string describeBlowUp(const BlowUp& b, const Model& model) {
   std::ostringstream out;
-  out << "try a smaller dt than " << model.dt << " s";
+  out << "numerical blow-up at step " << b.step << " (t = " << b.time << " s): particle "
+      << b.particle << " has a non-finite " << b.quantity << " with " << methodName(model.method)
+      << " at dt = " << model.dt << " s; try a smaller dt than " << model.dt << " s";
   if (model.method != Method::ImplicitEuler) out << " or a more stable method (implicit_euler)";
   return out.str();
 }

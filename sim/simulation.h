@@ -55,7 +55,8 @@ std::int64_t stepsToReach(double t, double dt);
 // The last step at or before time t (frame times against the simulation step).
 std::int64_t stepAtOrBefore(double t, double dt);
 
-// "try a smaller dt than 0.5 s or a more stable method (implicit_euler)".
-std::string blowUpHint(const Model& model);
+// "numerical blow-up at step 6 (t = 0.6 s): particle 1 has a non-finite position with euler at
+// dt = 0.1 s; try a smaller dt than 0.1 s or a more stable method (implicit_euler)".
+std::string describeBlowUp(const BlowUp& blowUp, const Model& model);
 
 }  // namespace flurry::sim

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "support/run_flurry.h"
+#include "support/temp_dir.h"
 
 namespace {
 
@@ -23,15 +24,8 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-class SimCommand : public testing::Test {
+class SimCommand : public flurry::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flurry-cli-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
@@ -43,7 +37,6 @@ class SimCommand : public testing::Test {
     std::sort(out.begin(), out.end());
     return out;
   }
-  fs::path dir_;
 };
 
 const std::string kScenes = std::string(FLURRY_SOURCE_DIR) + "/scenes/";

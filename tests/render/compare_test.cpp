@@ -8,6 +8,7 @@
 #include "render/compare.h"
 #include "render/image.h"
 #include "support/run_flurry.h"
+#include "support/temp_dir.h"
 
 namespace flurry::render {
 namespace {
@@ -29,20 +30,13 @@ Image testCard(int w, int h) {
   return img;
 }
 
-class Compare : public testing::Test {
+class Compare : public flurry::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flurry-compare-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string save(const Image& img, const std::string& name) {
     std::string error;
     EXPECT_TRUE(writePng(img, (dir_ / name).string(), error)) << error;
     return (dir_ / name).string();
   }
-  fs::path dir_;
 };
 
 TEST_F(Compare, IdenticalImagesPass) {

@@ -10,6 +10,7 @@
 #include "render/image.h"
 #include "sim/simulation.h"
 #include "support/run_flurry.h"
+#include "support/temp_dir.h"
 
 namespace flurry::render {
 namespace {
@@ -19,20 +20,12 @@ using flurry::test::runFlurry;
 
 const std::string kScene = std::string(FLURRY_SOURCE_DIR) + "/tests/render/scenes/points.toml";
 
-class RenderCommand : public testing::Test {
+class RenderCommand : public flurry::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flurry-render-" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string bytes(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), {}};
   }
-  fs::path dir_;
 };
 
 TEST_F(RenderCommand, WritesNumberedFramesForTheRange) {
