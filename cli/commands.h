@@ -12,5 +12,6 @@ enum ExitCode { kOk = 0, kNoGl = 1, kBadInput = 2, kBlowUp = 3 };
 void addSimCommand(CLI::App& app, int* exitCode);
 void addRenderCommand(CLI::App& app, int* exitCode);
 void addCompareCommand(CLI::App& app, int* exitCode);
+void addBenchCommand(CLI::App& app, int* exitCode);
 
 }  // namespace flurry::cli

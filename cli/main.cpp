@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   flurry::cli::addSimCommand(app, &exitCode);
   flurry::cli::addRenderCommand(app, &exitCode);
   flurry::cli::addCompareCommand(app, &exitCode);
+  flurry::cli::addBenchCommand(app, &exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -23,6 +23,7 @@ class SimulationImpl final : public Simulation {
     integrator_.advance(state_, t, Real(model_.dt));  // accumulate forces, derivatives, integrate
     system_.applyConstraints(state_);                 // pins, then ground contact
     state_.step = ++steps_;
+    solverIterations_ += integrator_.lastSolverIterations();
   }
 
   std::size_t particleCount() const override { return state_.count; }
@@ -74,6 +75,7 @@ class SimulationImpl final : public Simulation {
 
   double energy() const override { return system_.energy(state_); }
   std::int64_t forceEvaluations() const override { return system_.forceEvaluations(); }
+  std::int64_t solverIterations() const override { return solverIterations_; }
 
  private:
   Vec3 component(const Real* a, std::size_t i) const {
@@ -85,6 +87,7 @@ class SimulationImpl final : public Simulation {
   System<Real> system_;
   State<Real> state_;
   Integrator<Real> integrator_;
+  std::int64_t solverIterations_ = 0;
 };
 
 }  // namespace

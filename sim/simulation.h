@@ -42,6 +42,8 @@ class Simulation {
   virtual std::uint64_t stateHash() const = 0;
   virtual double energy() const = 0;
   virtual std::int64_t forceEvaluations() const = 0;
+  // Conjugate-gradient iterations summed over all implicit steps (0 for explicit methods).
+  virtual std::int64_t solverIterations() const = 0;
 
  protected:
   explicit Simulation(const Model& model) : model_(model) {}

@@ -1,0 +1,231 @@
+#include "cli/accuracy.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Sparse>
+#include <boost/numeric/odeint.hpp>
+#include <chrono>
+#include <cmath>
+
+#include "sim/simulation.h"
+#include "sim/system.h"
+
+namespace flurry::study {
+namespace odeint = boost::numeric::odeint;
+using Phase = std::vector<double>;
+
+namespace {
+
+std::vector<sim::Vec3> positionsOf(const Phase& X, std::size_t n, int dim) {
+  std::vector<sim::Vec3> out(n, sim::Vec3::Zero());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < dim; ++k) out[i][k] = X[k * n + i];
+  return out;
+}
+
+// Samples of a run: the step nearest below each reference time.
+double maxError(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+  return worst;
+}
+
+}  // namespace
+
+std::optional<std::string> referenceTrajectory(const sim::Model& model,
+                                               const std::vector<double>& times,
+                                               ReferenceStepper stepper, double tolerance,
+                                               Trajectory& out) {
+  if (!model.colliders.empty())
+    return std::string("the reference solver cannot follow contact constraints: remove the "
+                       "[[collider]] tables for an accuracy study");
+  sim::Model m = model;
+  m.precision = sim::Precision::Double;
+  sim::System<double> system(m);
+  sim::State<double> s = system.initialState(m);
+  const std::size_t dofs = s.dofs();
+  // The adapter: odeint sees X' = [v; a(t, x, v)] over flurry's own force code.
+  auto rhs = [&](const Phase& X, Phase& dX, double t) {
+    std::copy(X.begin() + dofs, X.end(), dX.begin());
+    system.accelerations(t, X.data(), X.data() + dofs, dX.data() + dofs);
+  };
+  Phase X = s.phase;
+  out.times.clear();
+  out.positions.clear();
+  auto observe = [&](const Phase& state, double t) {
+    out.times.push_back(t);
+    out.positions.push_back(positionsOf(state, s.count, s.dim));
+  };
+  // integrate_times starts at its first time, which must be the initial state's: t = 0.
+  std::vector<double> grid{0.0};
+  grid.insert(grid.end(), times.begin(), times.end());
+  const double dt0 = std::max(1e-6, times.back() * 1e-4);
+  if (stepper == ReferenceStepper::DormandPrince5) {
+    auto controlled = odeint::make_controlled(tolerance, tolerance, odeint::runge_kutta_dopri5<Phase>());
+    odeint::integrate_times(controlled, rhs, X, grid.begin(), grid.end(), dt0, observe);
+  } else {
+    auto controlled =
+        odeint::make_controlled(tolerance, tolerance, odeint::runge_kutta_fehlberg78<Phase>());
+    odeint::integrate_times(controlled, rhs, X, grid.begin(), grid.end(), dt0, observe);
+  }
+  if (!out.times.empty() && times.front() > 0) {  // drop the t = 0 observation
+    out.times.erase(out.times.begin());
+    out.positions.erase(out.positions.begin());
+  }
+  return std::nullopt;
+}
+
+double maxDifference(const Trajectory& a, const Trajectory& b) {
+  double worst = 0;
+  for (std::size_t k = 0; k < std::min(a.times.size(), b.times.size()); ++k)
+    worst = std::max(worst, maxError(a.positions[k], b.positions[k]));
+  return worst;
+}
+
+Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref) {
+  sim::Model m = model;
+  m.method = method;
+  m.dt = dt;
+  Run r{method, dt};
+  auto s = sim::Simulation::create(m);
+  std::vector<sim::Vec3> x(s->particleCount());
+  double sumSquares = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < ref.times.size() && !r.blewUp; ++k) {
+    const std::int64_t target = sim::stepAtOrBefore(ref.times[k], dt);
+    while (s->stepCount() < target) {
+      s->step();
+      if (s->findBlowUp()) {
+        r.blewUp = true;
+        break;
+      }
+    }
+    if (r.blewUp) break;
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = s->position(i);
+    const double e = maxError(x, ref.positions[k]);
+    if (!std::isfinite(e)) r.blewUp = true;
+    sumSquares += e * e;
+    r.errorFinal = e;
+  }
+  r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.steps = s->stepCount();
+  r.forceEvals = s->forceEvaluations();
+  r.work = r.forceEvals + s->solverIterations();
+  r.errorL2 = std::sqrt(sumSquares / double(std::max<std::size_t>(1, ref.times.size())));
+  if (r.blewUp) r.errorFinal = r.errorL2 = std::numeric_limits<double>::infinity();
+  return r;
+}
+
+std::optional<double> fittedOrder(const std::vector<Run>& runs, double size) {
+  std::vector<double> lx, ly;
+  for (const Run& r : runs)
+    if (!r.blewUp && r.errorFinal > 1e-11 && r.errorFinal < 0.1 * size) {
+      lx.push_back(std::log(r.dt));
+      ly.push_back(std::log(r.errorFinal));
+    }
+  if (lx.size() < 2) return std::nullopt;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < lx.size(); ++i) mx += lx[i] / lx.size(), my += ly[i] / ly.size();
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < lx.size(); ++i)
+    sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
+  if (sxx == 0) return std::nullopt;
+  return sxy / sxx;
+}
+
+double maxAngularFrequency(const sim::Model& model) {
+  sim::Model m = model;
+  m.precision = sim::Precision::Double;
+  sim::System<double> system(m);
+  sim::State<double> s = system.initialState(m);
+  sim::JacobianTriplets<double> jac;
+  system.jacobians(0, s.x(), s.v(), jac);
+  const int N = int(s.dofs());
+  if (jac.dfdx.empty() || N == 0) return 0;
+  Eigen::SparseMatrix<double> K(N, N);
+  K.setFromTriplets(jac.dfdx.begin(), jac.dfdx.end());
+  // Symmetric scaling M^-1/2 (-K) M^-1/2 over the free degrees of freedom; power iteration.
+  Eigen::VectorXd scale(N);
+  for (int d = 0; d < N; ++d) {
+    const std::size_t i = std::size_t(d) % s.count;
+    scale[d] = system.isPinned(i) ? 0.0 : 1.0 / std::sqrt(system.mass()[i]);
+  }
+  Eigen::VectorXd v = Eigen::VectorXd::Ones(N).cwiseProduct(scale);
+  double lambda = 0;
+  for (int it = 0; it < 500 && v.norm() > 0; ++it) {
+    v.normalize();
+    Eigen::VectorXd w = -(scale.asDiagonal() * (K * (scale.asDiagonal() * v)));
+    lambda = v.dot(w);
+    v = w;
+  }
+  return lambda > 0 ? std::sqrt(lambda) : 0;
+}
+
+bool blowsUp(const sim::Model& model, sim::Method method, double dt, std::int64_t steps) {
+  sim::Model m = model;
+  m.method = method;
+  m.dt = dt;
+  auto s = sim::Simulation::create(m);
+  const std::int64_t window = std::max<std::int64_t>(1, steps / 10);
+  double first = 0, last = 0;
+  for (std::int64_t i = 1; i <= steps; ++i) {
+    s->step();
+    const double e = s->energy();
+    if (!std::isfinite(e) || s->findBlowUp()) return true;
+    if (i <= window) first += std::abs(e) / double(window);
+    if (i > steps - window) last += std::abs(e) / double(window);
+  }
+  const double e0 = std::abs(sim::Simulation::create(m)->energy());
+  return last > 10 * std::max(first, e0);
+}
+
+std::optional<double> maxStableDt(const sim::Model& model, sim::Method method, double start,
+                                  double ceiling, double relative, std::int64_t minSteps) {
+  auto unstable = [&](double dt) {
+    const std::int64_t steps =
+        std::max<std::int64_t>(minSteps, sim::stepsToReach(model.duration, dt));
+    return blowsUp(model, method, dt, steps);
+  };
+  double lo = start, hi = start;
+  if (unstable(lo)) {
+    while (unstable(lo) && lo > start * 1e-9) lo /= 2;
+    hi = 2 * lo;
+  } else {
+    while (!unstable(hi)) {
+      lo = hi;
+      hi *= 2;
+      if (hi > ceiling) return std::nullopt;
+    }
+  }
+  while (hi - lo > relative * lo) {
+    const double mid = 0.5 * (lo + hi);
+    (unstable(mid) ? hi : lo) = mid;
+  }
+  return lo;
+}
+
+std::optional<double> theoreticalLimit(sim::Method method) {
+  switch (method) {
+    case sim::Method::SymplecticEuler:
+    case sim::Method::Verlet: return 2.0;
+    case sim::Method::RK4: return 2.0 * std::sqrt(2.0);
+    default: return std::nullopt;
+  }
+}
+
+std::string theoryText(sim::Method method) {
+  switch (method) {
+    case sim::Method::Euler: return "none: energy x(1+(wh)^2) every step";
+    case sim::Method::Midpoint: return "none: energy x(1+(wh)^4/4) every step";
+    case sim::Method::ImplicitEuler: return "unbounded";
+    case sim::Method::RK4: return "wh = 2 sqrt 2 = 2.828";
+    default: return "wh = 2";
+  }
+}
+
+double sceneSize(const sim::Model& model) {
+  sim::Vec3 lo = model.positions[0], hi = model.positions[0];
+  for (const auto& p : model.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return std::max(1.0, (hi - lo).norm());
+}
+
+}  // namespace flurry::study

@@ -1,0 +1,75 @@
+// Speed against accuracy: runs of the scene with each method and dt against an independent
+// reference (Boost.Odeint's Dormand–Prince 5(4), controlled, on flurry's own force code), and
+// stability limits by bisection. Used by `flurry bench accuracy|stability` and method = "auto".
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/model.h"
+
+namespace flurry::study {
+
+// Positions of every particle at given times: positions[k][i] at times[k].
+struct Trajectory {
+  std::vector<double> times;
+  std::vector<std::vector<sim::Vec3>> positions;
+};
+
+enum class ReferenceStepper { DormandPrince5, Fehlberg78 };
+
+// Integrates the model's forces (double precision, pins held) from its initial state with an
+// error-controlled odeint stepper at abs = rel = tolerance, reporting at `times` (ascending).
+// Contact constraints (colliders) are not smooth and are refused: returns an error message.
+std::optional<std::string> referenceTrajectory(const sim::Model& model,
+                                               const std::vector<double>& times,
+                                               ReferenceStepper stepper, double tolerance,
+                                               Trajectory& out);
+
+// Largest position difference between two trajectories at their common times.
+double maxDifference(const Trajectory& a, const Trajectory& b);
+
+struct Run {
+  sim::Method method;
+  double dt = 0;
+  std::int64_t steps = 0;
+  std::int64_t forceEvals = 0;
+  std::int64_t work = 0;      // force evaluations, plus CG iterations for implicit Euler
+  double wallSeconds = 0;
+  double errorFinal = 0;      // max over particles of |x - x_ref| at the last sample time
+  double errorL2 = 0;         // sqrt(mean over sample times of that max error squared)
+  bool blewUp = false;
+};
+
+// Runs model with method at dt to the reference's last time, comparing at its times (each must
+// be a multiple of dt up to rounding; others compare the last step before them).
+Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref);
+
+// Fitted convergence order: slope of log(error_final) against log(dt) over the runs that did
+// not blow up and whose error is above rounding (1e-11) and below 0.1 of the scene's size.
+std::optional<double> fittedOrder(const std::vector<Run>& runs, double sceneSize);
+
+// The largest natural frequency of the linearised springs (and walls) at the initial state,
+// sqrt(lambda_max(M^-1/2 K M^-1/2)) in rad/s; 0 when the scene has no stiffness.
+double maxAngularFrequency(const sim::Model& model);
+
+// Blown up: NaN/inf, or the mean energy over the last tenth of the run above 10x the mean over
+// its first tenth (window means, so that the bounded energy oscillation of a symplectic method
+// near its limit, which peaks at 1/(1 - wh/2) times the start, is not mistaken for growth).
+bool blowsUp(const sim::Model& model, sim::Method method, double dt, std::int64_t steps);
+
+// Largest dt that stays stable for max(duration / dt, minSteps) steps, bisected to `relative`;
+// nullopt when no limit is found below `ceiling` (unconditionally stable).
+std::optional<double> maxStableDt(const sim::Model& model, sim::Method method, double start,
+                                  double ceiling, double relative, std::int64_t minSteps);
+
+// Theoretical critical wh on x'' = -w^2 x, or nullopt (none, or unbounded).
+std::optional<double> theoreticalLimit(sim::Method method);
+std::string theoryText(sim::Method method);
+
+// The scene's extent (bounding-box diagonal of the initial positions, at least 1 m).
+double sceneSize(const sim::Model& model);
+
+}  // namespace flurry::study

@@ -1,0 +1,248 @@
+// `flurry bench accuracy SCENE [--methods LIST] [--dts LIST] [--until T] [-o DIR] [--no-plot]`
+// `flurry bench stability SCENE [--methods LIST] [-o DIR] [--no-plot]`
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/accuracy.h"
+#include "cli/commands.h"
+#include "cli/output_file.h"
+#include "cli/scene_loader.h"
+#include "sim/simulation.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchOptions {
+  std::string scene, out = "out/bench", methods;
+  std::vector<double> dts;
+  double until = 0, energyDt = 0;
+  bool noPlot = false;
+};
+
+bool parseMethods(const std::string& text, std::vector<sim::Method>& out) {
+  out.clear();
+  if (text.empty()) {
+    out.assign(sim::kAllMethods.begin(), sim::kAllMethods.end());
+    return true;
+  }
+  std::stringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    auto m = sim::parseMethod(name);
+    if (!m) {
+      std::cerr << "flurry bench: unknown method '" << name << "' in --methods; valid: "
+                << sim::methodList() << "\n";
+      return false;
+    }
+    out.push_back(*m);
+  }
+  return !out.empty();
+}
+
+std::string num(double v) {
+  if (std::isinf(v) || std::isnan(v)) return "null";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Method>& methods) {
+  auto loaded = scene::loadSceneFile(o.scene);
+  if (!loaded) {
+    std::cerr << loaded.error << "\n";
+    return false;
+  }
+  model = *loaded.model;
+  model.precision = sim::Precision::Double;  // accuracy studies: double storage
+  if (o.until > 0) model.duration = o.until;
+  if (!parseMethods(o.methods, methods)) return false;
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) {
+    std::cerr << "flurry bench: cannot create the output folder " << o.out << "\n";
+    return false;
+  }
+  return true;
+}
+
+// Writes text to DIR/name through a temporary; false with a message on failure.
+bool writeText(const std::string& dir, const std::string& name, const std::string& text) {
+  OutputFile f((fs::path(dir) / name).string());
+  if (f.ok()) std::fputs(text.c_str(), f.file());
+  if (!f.ok() || !f.commit()) {
+    std::cerr << "flurry bench: " << f.error() << "\n";
+    return false;
+  }
+  return true;
+}
+
+void plot(const BenchOptions& o, const char* kind) {
+  if (o.noPlot) return;
+  // Debian's matplotlib lives with /usr/bin/python3; a python3 first in PATH may lack it.
+  const char* python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = std::string(python) + " '" + FLURRY_TOOLS_DIR + "/plot_bench.py' " +
+                              kind + " '" + o.out + "'";
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "flurry bench: the charts were not drawn (" << command
+              << " failed; is python3-matplotlib installed?); the CSV and JSON are complete\n";
+}
+
+int runAccuracy(const BenchOptions& o) {
+  sim::Model model;
+  std::vector<sim::Method> methods;
+  if (!loadForBench(o, model, methods)) return kBadInput;
+  const double T = model.duration;
+  // Samples at T/8 multiples; default dts T/8 ... T/2048, each a divisor of the sample spacing.
+  std::vector<double> dts = o.dts;
+  if (dts.empty())
+    for (int j = 0; j < 9; ++j) dts.push_back(T / 8 / std::pow(2.0, j));
+  std::vector<double> times;
+  for (int k = 1; k <= 8; ++k) times.push_back(T * k / 8);
+  study::Trajectory reference, check;
+  if (auto err = study::referenceTrajectory(model, times, study::ReferenceStepper::DormandPrince5,
+                                            1e-12, reference)) {
+    std::cerr << o.scene << ": " << *err << "\n";
+    return kBadInput;
+  }
+  study::referenceTrajectory(model, times, study::ReferenceStepper::Fehlberg78, 1e-13, check);
+  const double crossCheck = study::maxDifference(reference, check);
+  std::fprintf(stderr, "reference: dopri5 at 1e-12; fehlberg78 at 1e-13 differs by %.3g m\n",
+               crossCheck);
+
+  std::string csv = "method,dt,steps,force_evals,work,wall_s,error_final,error_l2,blew_up\n";
+  std::string runsJson;
+  std::map<sim::Method, std::vector<study::Run>> byMethod;
+  for (sim::Method method : methods)
+    for (double dt : dts) {
+      study::Run r = study::runAgainst(model, method, dt, reference);
+      byMethod[method].push_back(r);
+      char line[512];
+      std::snprintf(line, sizeof line, "%s,%.17g,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6g,%.9g,%.9g,%d\n",
+                    std::string(sim::methodName(method)).c_str(), dt, r.steps, r.forceEvals, r.work,
+                    r.wallSeconds, r.errorFinal, r.errorL2, r.blewUp ? 1 : 0);
+      csv += line;
+      runsJson += std::string(runsJson.empty() ? "" : ",\n") + "    {\"method\": \"" +
+                  std::string(sim::methodName(method)) + "\", \"dt\": " + num(dt) +
+                  ", \"steps\": " + std::to_string(r.steps) + ", \"force_evals\": " +
+                  std::to_string(r.forceEvals) + ", \"work\": " + std::to_string(r.work) +
+                  ", \"wall_s\": " + num(r.wallSeconds) + ", \"error_final\": " + num(r.errorFinal) +
+                  ", \"error_l2\": " + num(r.errorL2) + ", \"blew_up\": " +
+                  (r.blewUp ? "true" : "false") + "}";
+    }
+  std::string orders;
+  const double size = study::sceneSize(model);
+  for (auto& [method, runs] : byMethod) {
+    auto order = study::fittedOrder(runs, size);
+    orders += std::string(orders.empty() ? "" : ", ") + "\"" + std::string(sim::methodName(method)) +
+              "\": " + (order ? num(*order) : "null");
+    std::fprintf(stderr, "  %-17s fitted order %s\n", std::string(sim::methodName(method)).c_str(),
+                 order ? num(*order).c_str() : "n/a");
+  }
+  std::string json = "{\n  \"scene\": \"" + o.scene + "\",\n  \"until\": " + num(T) +
+                     ",\n  \"reference\": {\"stepper\": \"runge_kutta_dopri5\", \"tolerance\": 1e-12, "
+                     "\"cross_check\": {\"stepper\": \"runge_kutta_fehlberg78\", \"tolerance\": 1e-13, "
+                     "\"max_difference\": " + num(crossCheck) + "}},\n  \"orders\": {" + orders +
+                     "},\n  \"runs\": [\n" + runsJson + "\n  ]\n}\n";
+  if (!writeText(o.out, "accuracy.csv", csv) || !writeText(o.out, "accuracy.json", json))
+    return kBadInput;
+  plot(o, "accuracy");
+  std::fprintf(stderr, "flurry bench accuracy: %zu runs; wrote %s/accuracy.csv, accuracy.json\n",
+               methods.size() * dts.size(), o.out.c_str());
+  return kOk;
+}
+
+int runStability(const BenchOptions& o) {
+  sim::Model model;
+  std::vector<sim::Method> methods;
+  if (!loadForBench(o, model, methods)) return kBadInput;
+  const double omega = study::maxAngularFrequency(model);
+  const double start = omega > 0 ? 0.5 / omega : model.dt;
+  const double ceiling = omega > 0 ? 1e4 / omega : model.dt * 1e6;
+  std::string csv = "method,max_stable_dt,omega,omega_h,theory_omega_h,theory\n";
+  std::fprintf(stderr, "largest angular frequency of the linearised springs: %.6g rad/s\n", omega);
+  for (sim::Method method : methods) {
+    auto dt = study::maxStableDt(model, method, start, ceiling, 0.001, 1000);
+    auto theory = study::theoreticalLimit(method);
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%s,%.9g,%s,%s,%s\n",
+                  std::string(sim::methodName(method)).c_str(), dt ? num(*dt).c_str() : "inf", omega,
+                  dt && omega > 0 ? num(*dt * omega).c_str() : "", theory ? num(*theory).c_str() : "",
+                  study::theoryText(method).c_str());
+    csv += line;
+    std::fprintf(stderr, "  %-17s max stable dt %-12s wh %-10s theory %s\n",
+                 std::string(sim::methodName(method)).c_str(), dt ? num(*dt).c_str() : "unbounded",
+                 dt && omega > 0 ? num(*dt * omega).c_str() : "-", study::theoryText(method).c_str());
+  }
+  // Energy over time for every method at one common dt: wh = 0.3 where w is known.
+  const double common = o.energyDt > 0 ? o.energyDt : omega > 0 ? 0.3 / omega : model.dt;
+  std::string energy = "method,dt,time,energy\n";
+  const std::int64_t steps = std::max<std::int64_t>(200, sim::stepsToReach(model.duration, common));
+  for (sim::Method method : methods) {
+    sim::Model m = model;
+    m.method = method;
+    m.dt = common;
+    auto s = sim::Simulation::create(m);
+    const std::int64_t every = std::max<std::int64_t>(1, steps / 400);
+    for (std::int64_t i = 0; i <= steps; ++i) {
+      if (i % every == 0) {
+        char line[256];
+        std::snprintf(line, sizeof line, "%s,%.9g,%.9g,%.9g\n", std::string(sim::methodName(method)).c_str(),
+                      common, s->time(), s->energy());
+        energy += line;
+      }
+      if (i < steps) s->step();
+      if (!std::isfinite(s->energy())) break;
+    }
+  }
+  if (!writeText(o.out, "stability.csv", csv) || !writeText(o.out, "energy.csv", energy))
+    return kBadInput;
+  plot(o, "stability");
+  std::fprintf(stderr, "flurry bench stability: wrote %s/stability.csv, energy.csv\n", o.out.c_str());
+  return kOk;
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app, int* exitCode) {
+  CLI::App* bench = app.add_subcommand("bench", "Speed against accuracy: charts of the methods");
+  bench->require_subcommand(1);
+  auto o = std::make_shared<BenchOptions>();
+  auto common = [&](CLI::App* cmd) {
+    cmd->add_option("scene", o->scene, "Scene file (.toml); must have no colliders")->required();
+    cmd->add_option("--methods", o->methods, "Comma-separated methods: " + sim::methodList())
+        ->default_str("all");
+    cmd->add_option("-o,--out", o->out, "Output folder")->capture_default_str();
+    cmd->add_flag("--no-plot", o->noPlot, "Write CSV and JSON only, no charts");
+  };
+  CLI::App* accuracy = bench->add_subcommand(
+      "accuracy", "Error against a reference (odeint dopri5 at 1e-12) for each method and dt");
+  common(accuracy);
+  accuracy->add_option("--dts", o->dts, "Time steps in s")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->default_str("T/8 halving 8 times");
+  accuracy->add_option("--until", o->until, "End time T in s")
+      ->check(CLI::PositiveNumber)
+      ->default_str("the scene's duration");
+  accuracy->callback([o, exitCode] { *exitCode = runAccuracy(*o); });
+  CLI::App* stability = bench->add_subcommand(
+      "stability", "Largest stable dt of each method (bisection to 1%) and energy over time");
+  common(stability);
+  stability->add_option("--until", o->until, "Duration in s (at least 1000 steps are taken)")
+      ->check(CLI::PositiveNumber)
+      ->default_str("the scene's duration");
+  stability->add_option("--energy-dt", o->energyDt, "dt of the energy chart")
+      ->check(CLI::PositiveNumber)
+      ->default_str("wh = 0.3");
+  stability->callback([o, exitCode] { *exitCode = runStability(*o); });
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,144 @@
+#!/usr/bin/env python3
+"""Charts for `flurry bench`, drawn from its CSV and JSON only, so they can be restyled freely.
+
+    plot_bench.py accuracy DIR    # DIR/accuracy.csv, accuracy.json -> work_precision.png/.svg,
+                                  #   convergence.png
+    plot_bench.py stability DIR   # DIR/stability.csv, energy.csv -> stability.png, energy.png
+
+Every PNG is 1200 x 750 px (8 x 5 in at 150 dpi), sized for a slide.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+SIZE_IN, DPI = (8, 5), 150
+METHODS = ["euler", "symplectic_euler", "midpoint", "rk4", "verlet", "implicit_euler"]
+MARKERS = dict(zip(METHODS, "osD^vP"))
+COLOURS = dict(zip(METHODS, plt.get_cmap("tab10").colors))
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def finite(text):
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def save(fig, out_dir, name, svg=False):
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, name + ".png"), dpi=DPI)
+    if svg:
+        fig.savefig(os.path.join(out_dir, name + ".svg"))
+    plt.close(fig)
+
+
+def accuracy(out_dir):
+    data = rows(os.path.join(out_dir, "accuracy.csv"))
+    with open(os.path.join(out_dir, "accuracy.json")) as f:
+        meta = json.load(f)
+    until = float(meta["until"])
+    scene = os.path.basename(meta["scene"])
+    methods = [m for m in METHODS if any(r["method"] == m for r in data)]
+    errors = [finite(r["error_final"]) for r in data]
+    worst = max([e for e in errors if e] or [1.0])
+
+    fig, ax = plt.subplots(figsize=SIZE_IN)
+    for m in methods:
+        runs = [r for r in data if r["method"] == m]
+        ok = [r for r in runs if r["blew_up"] == "0" and finite(r["error_final"])]
+        xs = [max(float(r["error_final"]), 1e-16) for r in ok]
+        ys = [max(float(r["wall_s"]) / until, 1e-9) for r in ok]
+        ax.plot(xs, ys, marker=MARKERS[m], color=COLOURS[m], label=m)
+        bad = [r for r in runs if r not in ok]
+        if bad:  # blown-up runs: crosses at the right edge, at their cost
+            ax.scatter([worst * 5] * len(bad), [max(float(r["wall_s"]) / until, 1e-9) for r in bad],
+                       marker="x", s=60, color=COLOURS[m])
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("error at the final time, max over particles (m)")
+    ax.set_ylabel("wall time per simulated second (s/s)")
+    ax.set_title(f"Work against precision: {scene} (x: blew up)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    save(fig, out_dir, "work_precision", svg=True)
+
+    fig, ax = plt.subplots(figsize=SIZE_IN)
+    orders = meta.get("orders", {})
+    for m in methods:
+        ok = [r for r in data if r["method"] == m and r["blew_up"] == "0" and finite(r["error_final"])]
+        order = orders.get(m)
+        label = f"{m} (order {order:.2f})" if order is not None else f"{m} (order n/a)"
+        ax.plot([float(r["dt"]) for r in ok], [max(float(r["error_final"]), 1e-16) for r in ok],
+                marker=MARKERS[m], color=COLOURS[m], label=label)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("time step dt (s)")
+    ax.set_ylabel("error at the final time (m)")
+    ax.set_title(f"Convergence: {scene}")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    save(fig, out_dir, "convergence")
+
+
+def stability(out_dir):
+    data = rows(os.path.join(out_dir, "stability.csv"))
+    fig, ax = plt.subplots(figsize=SIZE_IN)
+    names = [r["method"] for r in data]
+    measured = [finite(r["max_stable_dt"]) for r in data]
+    top = max([v for v in measured if v] or [1.0]) * 10
+    heights = [v if v else top for v in measured]
+    bars = ax.bar(names, heights, color=[COLOURS.get(n, "grey") for n in names])
+    for bar, v in zip(bars, measured):
+        if not v:
+            bar.set_hatch("//")
+            ax.text(bar.get_x() + bar.get_width() / 2, top, "unbounded", ha="center", va="bottom")
+    for i, r in enumerate(data):
+        omega, theory = finite(r["omega"]), finite(r["theory_omega_h"])
+        if omega and theory:
+            ax.plot([i - 0.4, i + 0.4], [theory / omega] * 2, color="black", linewidth=2,
+                    label="theory (w h limit)" if i == names.index(r["method"]) and i == 0 else None)
+            ax.plot([i - 0.4, i + 0.4], [theory / omega] * 2, color="black", linewidth=2)
+    ax.set_yscale("log")
+    ax.set_ylabel("largest stable dt (s)")
+    ax.set_title("Stability: largest stable time step (black bars: theory)")
+    ax.tick_params(axis="x", rotation=20)
+    ax.grid(True, axis="y", which="both", alpha=0.3)
+    save(fig, out_dir, "stability")
+
+    energy = rows(os.path.join(out_dir, "energy.csv"))
+    fig, ax = plt.subplots(figsize=SIZE_IN)
+    values = [finite(r["energy"]) for r in energy]
+    positive = all(v is None or v > 0 for v in values)
+    dt = energy[0]["dt"] if energy else "?"
+    for m in METHODS:
+        pts = [(float(r["time"]), finite(r["energy"])) for r in energy if r["method"] == m]
+        pts = [(t, e) for t, e in pts if e is not None]
+        if pts:
+            ax.plot([t for t, _ in pts], [e for _, e in pts], color=COLOURS[m], label=m)
+    if positive:
+        ax.set_yscale("log")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("energy: kinetic + elastic + gravitational (J)")
+    ax.set_title(f"Energy over time, every method at dt = {float(dt):.3g} s")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    save(fig, out_dir, "energy")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] not in ("accuracy", "stability"):
+        sys.exit(__doc__)
+    {"accuracy": accuracy, "stability": stability}[sys.argv[1]](sys.argv[2])
