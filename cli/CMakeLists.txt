@@ -10,7 +10,7 @@ target_include_directories(flurry_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_scene PUBLIC flurry_sim PRIVATE PkgConfig::TOMLPP flurry_warnings)
 
 add_executable(flurry main.cpp sim_command.cpp render_command.cpp compare_command.cpp
-                      bench_command.cpp output_file.cpp)
+                      bench_command.cpp auto_method.cpp output_file.cpp)
 target_link_libraries(flurry PRIVATE flurry_scene flurry_render flurry_study flurry_sim CLI11::CLI11
                                      flurry_warnings)
 target_compile_definitions(flurry PRIVATE FLURRY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")

@@ -149,7 +149,10 @@ double maxAngularFrequency(const sim::Model& model) {
     const std::size_t i = std::size_t(d) % s.count;
     scale[d] = system.isPinned(i) ? 0.0 : 1.0 / std::sqrt(system.mass()[i]);
   }
-  Eigen::VectorXd v = Eigen::VectorXd::Ones(N).cwiseProduct(scale);
+  // Start from a fixed pseudo-random vector: a uniform one is orthogonal to every mode in which
+  // particles move against each other (it is the rigid translation).
+  Eigen::VectorXd v(N);
+  for (int d = 0; d < N; ++d) v[d] = (0.5 + std::sin(12.9898 * (d + 1))) * scale[d];
   double lambda = 0;
   for (int it = 0; it < 500 && v.norm() > 0; ++it) {
     v.normalize();
@@ -226,6 +229,55 @@ double sceneSize(const sim::Model& model) {
   sim::Vec3 lo = model.positions[0], hi = model.positions[0];
   for (const auto& p : model.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   return std::max(1.0, (hi - lo).norm());
+}
+
+}  // namespace flurry::study
+
+namespace flurry::study {
+
+std::optional<std::string> chooseMethod(const sim::Model& model, Choice& out) {
+  const double pilot = std::min(model.duration, 2.0);
+  const double scale = model.duration / pilot;
+  std::vector<double> times;
+  for (int k = 1; k <= 4; ++k) times.push_back(pilot * k / 4);
+  Trajectory reference;
+  if (auto err = referenceTrajectory(model, times, ReferenceStepper::DormandPrince5, 1e-12, reference))
+    return err;
+  const double omega = maxAngularFrequency(model);
+  bool found = false;
+  int candidates = 0;
+  for (sim::Method method : sim::kAllMethods) {
+    auto limit = theoreticalLimit(method);
+    // dt halving from a quarter of the pilot: the first that meets the tolerance is this method's
+    // cheapest; stop at 2^14 steps per sample.
+    for (int j = 0; j <= 14; ++j) {
+      const double dt = pilot / 4 / std::pow(2.0, j);
+      if (limit && omega > 0 && omega * dt > 0.9 * *limit) continue;
+      Run r = runAgainst(model, method, dt, reference);
+      ++candidates;
+      if (r.blewUp) continue;
+      const double estimate = std::max(r.errorFinal, r.errorL2) * scale;
+      if (estimate > model.tolerance) continue;
+      const auto work = std::int64_t(double(r.work) * scale);
+      if (!found || work < out.work) {
+        out = Choice{method, dt, estimate, work, ""};
+        found = true;
+      }
+      break;
+    }
+  }
+  if (!found)
+    return "method = \"auto\": no method reaches tolerance " + std::to_string(model.tolerance) +
+           " m within 2^14 steps per pilot sample; loosen the tolerance or choose a method";
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "method auto: %s at dt = %.6g s, the least work (%lld force evaluations) of %d "
+                "candidates whose error, %.3g m over %.3g s (pilot %.3g s against odeint dopri5, "
+                "extrapolated), is within the tolerance %.3g m",
+                std::string(sim::methodName(out.method)).c_str(), out.dt, (long long)out.work,
+                candidates, out.estimatedError, model.duration, pilot, model.tolerance);
+  out.reason = line;
+  return std::nullopt;
 }
 
 }  // namespace flurry::study

@@ -73,3 +73,22 @@ std::string theoryText(sim::Method method);
 double sceneSize(const sim::Model& model);
 
 }  // namespace flurry::study
+
+namespace flurry::study {
+
+struct Choice {
+  sim::Method method = sim::Method::SymplecticEuler;
+  double dt = 0;
+  double estimatedError = 0;  // m, over the whole duration
+  std::int64_t work = 0;      // force evaluations (+ CG iterations) over the whole duration
+  std::string reason;         // one line for the user
+};
+
+// method = "auto": picks the method and dt with the least work whose error against the odeint
+// reference stays within model.tolerance and that is stable. A pilot over the first
+// min(duration, 2 s) measures each candidate's error, extrapolated linearly to the duration
+// (global error of a stable method grows about linearly in time, as phase error does); a method
+// with a known stability limit must also keep w dt below 0.9 of it. Errors: scenes with colliders.
+std::optional<std::string> chooseMethod(const sim::Model& model, Choice& out);
+
+}  // namespace flurry::study

@@ -9,6 +9,7 @@
 #include <memory>
 #include <unistd.h>
 
+#include "cli/auto_method.h"
 #include "cli/commands.h"
 #include "cli/scene_loader.h"
 #include "render/context.h"
@@ -94,6 +95,8 @@ int runRender(const RenderOptions& o) {
     std::cerr << "flurry render: " << error << "\n";
     return kBadInput;
   }
+  if (!resolveAutoMethod(model, o.scene, (fs::path(o.frames) / "method.json").string(), o.quiet))
+    return kBadInput;
   const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
                                   : o.gl == "egl"  ? render::Backend::Egl
                                                    : render::Backend::Auto;

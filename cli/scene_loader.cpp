@@ -114,7 +114,15 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   m.dt = top.number("dt", 0.01, 0, kInf, true, "s");
   std::vector<std::string> methods;
   for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
-  m.method = *sim::parseMethod(top.choice("method", "symplectic_euler", methods));
+  methods.emplace_back("auto");
+  const std::string method = top.choice("method", "symplectic_euler", methods);
+  m.autoMethod = method == "auto";
+  if (!m.autoMethod) m.method = *sim::parseMethod(method);
+  if (m.autoMethod || top.has("tolerance")) {
+    m.tolerance = top.number("tolerance", std::nullopt, 0, kInf, true, "m");
+    if (!m.autoMethod)
+      fail(*top.node("tolerance"), "'tolerance' only applies with method = \"auto\"");
+  }
   m.seed = std::uint64_t(top.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
   if (options.seed) m.seed = *options.seed;
   m.precision = top.choice("precision", "double", {"double", "float"}) == "float"

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/auto_method.h"
 #include "cli/commands.h"
 #include "cli/output_file.h"
 #include "cli/scene_loader.h"
@@ -49,7 +50,10 @@ int runSim(const SimOptions& o) {
       return kBadInput;
     }
     model.method = *m;
+    model.autoMethod = false;
   }
+  if (!resolveAutoMethod(model, o.scene, o.dump.empty() ? "" : o.dump + ".method.json", o.quiet))
+    return kBadInput;
   if (o.dt > 0) model.dt = o.dt;
   const std::int64_t steps = o.steps >= 0   ? o.steps
                              : o.until >= 0 ? sim::stepsToReach(o.until, model.dt)

@@ -103,6 +103,10 @@ struct Model {
   double duration = 1.0;  // s
   double dt = 0.01;       // s
   Method method = Method::SymplecticEuler;
+  // method = "auto" in the scene: the tool picks method and dt for this position tolerance (m)
+  // before simulating (cli/accuracy.h, chooseMethod); until then `method` and `dt` are defaults.
+  bool autoMethod = false;
+  double tolerance = 0;
   std::uint64_t seed = 0;
   Precision precision = Precision::Double;
 

@@ -13,14 +13,16 @@ add_executable(flurry_physics_tests
   sim/convergence_test.cpp
   sim/stability_test.cpp
   sim/forces_test.cpp
-  sim/determinism_test.cpp)
-target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene GTest::gtest_main
+  sim/determinism_test.cpp
+  sim/accuracy_test.cpp)
+target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene flurry_study GTest::gtest_main
                                                    flurry_warnings)
 target_compile_definitions(flurry_physics_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT "${test_environment}")
 
 # Scene files and the command line: bad input, exit codes, outputs never half-written.
-add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.cpp)
+add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.cpp
+                                cli/bench_command_test.cpp)
 target_include_directories(flurry_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_cli_tests PRIVATE flurry_scene GTest::gtest_main flurry_warnings)
 target_compile_definitions(flurry_cli_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

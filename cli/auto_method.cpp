@@ -1,0 +1,85 @@
+#include "cli/auto_method.h"
+
+#include <cinttypes>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli/accuracy.h"
+#include "cli/output_file.h"
+
+namespace flurry::cli {
+namespace {
+
+std::string cacheKey(const sim::Model& model, const std::string& scenePath) {
+  std::ifstream in(scenePath, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  char params[64];
+  std::snprintf(params, sizeof params, "|%.17g|%.17g", model.tolerance, model.duration);
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a
+  for (char c : text.str() + params) h = (h ^ std::uint8_t(c)) * 0x100000001b3ULL;
+  char key[24];
+  std::snprintf(key, sizeof key, "%016" PRIx64, h);
+  return key;
+}
+
+// Reads {"key": "...", "method": "...", "dt": ...} as written below; false if absent or stale.
+bool readCache(const std::string& path, const std::string& key, sim::Method& method, double& dt) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  auto field = [&](const std::string& name) {
+    const auto at = s.find("\"" + name + "\": ");
+    if (at == std::string::npos) return std::string();
+    auto begin = at + name.size() + 4;
+    if (s[begin] == '"') ++begin;
+    const auto end = s.find_first_of("\",}", begin);
+    return s.substr(begin, end - begin);
+  };
+  auto m = sim::parseMethod(field("method"));
+  if (field("key") != key || !m) return false;
+  try {
+    dt = std::stod(field("dt"));
+  } catch (const std::exception&) {
+    return false;
+  }
+  method = *m;
+  return dt > 0;
+}
+
+}  // namespace
+
+bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
+                       const std::string& cachePath, bool quiet) {
+  if (!model.autoMethod) return true;
+  const std::string key = cacheKey(model, scenePath);
+  if (!cachePath.empty() && readCache(cachePath, key, model.method, model.dt)) {
+    if (!quiet)
+      std::fprintf(stderr, "method auto: %s at dt = %.6g s (cached in %s)\n",
+                   std::string(sim::methodName(model.method)).c_str(), model.dt, cachePath.c_str());
+    return true;
+  }
+  study::Choice choice;
+  if (auto err = study::chooseMethod(model, choice)) {
+    std::cerr << scenePath << ": " << *err << "\n";
+    return false;
+  }
+  model.method = choice.method;
+  model.dt = choice.dt;
+  if (!quiet) std::fprintf(stderr, "%s\n", choice.reason.c_str());
+  if (!cachePath.empty()) {
+    OutputFile f(cachePath);
+    if (f.ok())
+      std::fprintf(f.file(), "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": \"%s\"}\n",
+                   key.c_str(), std::string(sim::methodName(choice.method)).c_str(), choice.dt,
+                   choice.reason.c_str());
+    if (!f.ok() || !f.commit()) std::cerr << "flurry: could not cache the choice: " << f.error() << "\n";
+  }
+  return true;
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,17 @@
+// method = "auto" for the commands: pick (study::chooseMethod) or reuse a cached choice.
+#pragma once
+
+#include <string>
+
+#include "sim/model.h"
+
+namespace flurry::cli {
+
+// When model.autoMethod, sets model.method and model.dt. The choice is cached in `cachePath`
+// (JSON, beside the command's output; empty: no cache), keyed by the scene file's bytes, the
+// tolerance and the duration, so the next run with the same scene skips the pilot. Prints the
+// one-line reason to stderr unless quiet. False with a message on stderr when nothing fits.
+bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
+                       const std::string& cachePath, bool quiet);
+
+}  // namespace flurry::cli
