@@ -29,6 +29,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Odeint for the accuracy reference
 
 add_subdirectory(sim)
 add_subdirectory(render)

@@ -4,3 +4,7 @@ target_link_libraries(sim_throughput PRIVATE flurry_sim benchmark::benchmark flu
 add_executable(render_frame render_frame.cpp)
 target_link_libraries(render_frame PRIVATE flurry_render flurry_sim benchmark::benchmark
                                            flurry_warnings)
+
+add_executable(integrators integrators.cpp)
+target_link_libraries(integrators PRIVATE flurry_sim flurry_scene Boost::headers benchmark::benchmark
+                                          flurry_warnings)

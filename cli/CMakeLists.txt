@@ -2,7 +2,6 @@
 add_library(flurry_scene STATIC scene_loader.cpp scene_view.cpp)
 
 # Accuracy and stability studies (Boost.Odeint, header-only, for the reference solutions).
-find_package(Boost 1.74 REQUIRED)
 add_library(flurry_study STATIC accuracy.cpp)
 target_include_directories(flurry_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_study PUBLIC flurry_sim PRIVATE Boost::headers flurry_warnings)

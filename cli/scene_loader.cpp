@@ -71,6 +71,44 @@ void addParticle(sim::Model& m, const Vec3& x, const Vec3& v, double mass) {
   m.masses.push_back(mass);
 }
 
+struct GridSprings {
+  double structural = 0, shear = 0, bend = 0, damping = 0;  // stiffness 0: none of that kind
+};
+
+// Cloth-like springs between grid neighbours, rest length the initial distance: structural to
+// the next particle along each axis, shear across each face diagonal, bend to the one after next.
+void addGridSprings(sim::Model& m, int first, const std::int64_t counts[3], const GridSprings& g) {
+  auto id = [&](std::int64_t a, std::int64_t b, std::int64_t c) {
+    return first + int((c * counts[1] + b) * counts[0] + a);
+  };
+  auto add = [&](int i, int j, double k) {
+    if (k > 0) m.springs.push_back({i, j, k, g.damping, (m.positions[i] - m.positions[j]).norm()});
+  };
+  for (std::int64_t c = 0; c < counts[2]; ++c)
+    for (std::int64_t b = 0; b < counts[1]; ++b)
+      for (std::int64_t a = 0; a < counts[0]; ++a) {
+        const int i = id(a, b, c);
+        const std::int64_t n[3] = {a, b, c};
+        for (int axis = 0; axis < 3; ++axis) {
+          std::int64_t step1[3] = {a, b, c}, step2[3] = {a, b, c};
+          step1[axis] += 1;
+          step2[axis] += 2;
+          if (step1[axis] < counts[axis]) add(i, id(step1[0], step1[1], step1[2]), g.structural);
+          if (step2[axis] < counts[axis]) add(i, id(step2[0], step2[1], step2[2]), g.bend);
+          for (int other = axis + 1; other < 3; ++other) {  // both diagonals of the face
+            if (n[axis] + 1 >= counts[axis] || n[other] + 1 >= counts[other]) continue;
+            std::int64_t p[3] = {a, b, c}, q[3] = {a, b, c};
+            p[axis] += 1, p[other] += 1;
+            q[axis] += 1;
+            std::int64_t r[3] = {a, b, c};
+            r[other] += 1;
+            add(i, id(p[0], p[1], p[2]), g.shear);
+            add(id(q[0], q[1], q[2]), id(r[0], r[1], r[2]), g.shear);
+          }
+        }
+      }
+}
+
 void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   const int d = m.dimension;
   Vec3 origin = r.vector("origin", Vec3::Zero(), d, "m");
@@ -89,11 +127,20 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
     counts[k] = *e.value<std::int64_t>();
     total *= counts[k];
   }
-  if (total > 100000000) fail(*countsNode, r.where("a grid may hold at most 1e8 particles"));
+  if (total > 10000000)  // checked before anything is allocated
+    fail(*countsNode, r.where("a grid may hold at most 1e7 particles, this one has " +
+                              std::to_string(total)));
   double mass = r.number("mass", 1.0, 0, kInf, true, "kg");
   Vec3 velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
   double jitter = r.number("jitter", 0.0, 0, kInf, false, "m");
   bool pinned = r.boolean("pinned", false);
+  GridSprings springs;
+  springs.structural = r.number("structural", 0.0, 0, kInf, false, "N/m");
+  springs.shear = r.number("shear", 0.0, 0, kInf, false, "N/m");
+  springs.bend = r.number("bend", 0.0, 0, kInf, false, "N/m");
+  springs.damping = r.number("spring_damping", 0.0, 0, kInf, false, "N s/m");
+  const std::string pin = r.choice("pin", "none", {"none", "top", "top_corners"});
+  const int first = int(m.positions.size());
   std::uint64_t index = 0;
   for (std::int64_t c = 0; c < counts[2]; ++c)
     for (std::int64_t b = 0; b < counts[1]; ++b)
@@ -101,9 +148,13 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
         Vec3 x = origin + Vec3(a * spacing[0], b * spacing[1], d == 3 ? c * spacing[2] : 0);
         for (int k = 0; k < d && jitter > 0; ++k)  // seeded: (seed, grid, particle, axis)
           x[k] += jitter * (2 * sim::uniform01(sim::hashCounter(m.seed, 100 + gridIndex, index, k)) - 1);
-        if (pinned) m.pinned.push_back(int(m.positions.size()));
+        const bool topRow = b == counts[1] - 1;  // the highest row (largest y)
+        const bool corner = topRow && (a == 0 || a == counts[0] - 1);
+        if (pinned || (pin == "top" && topRow) || (pin == "top_corners" && corner))
+          m.pinned.push_back(int(m.positions.size()));
         addParticle(m, x, velocity, mass);
       }
+  addGridSprings(m, first, counts, springs);
 }
 
 sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view) {

@@ -89,6 +89,7 @@ void Integrator<Real>::midpoint(State<Real>& s, double t, Real h) {
 // Classical fourth-order Runge-Kutta.
 template <typename Real>
 void Integrator<Real>::rk4(State<Real>& s, double t, Real h) {
+  if (sys_.affineOnly()) return rk4Affine(s, h);
   Map X(s.phase.data(), k1_.size());
   const double half = double(h) / 2;
   derivative(t, X.data(), k1_.data());
@@ -99,6 +100,37 @@ void Integrator<Real>::rk4(State<Real>& s, double t, Real h) {
   tmp_ = X + h * k3_;
   derivative(t + double(h), tmp_.data(), k4_.data());
   X += (h / 6) * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
+}
+
+// RK4 when every force is uniform and affine in v: a(v) = g + (F - c v) / m depends on the
+// particle's own velocity only, so all four stages of a particle fit in registers and the step is
+// one pass over memory instead of the ~12 of the generic stage-by-stage form. The arithmetic is
+// the generic form's, term by term (stage states X + h/2 k, then X + h/6 ((k1 + 2 k2) + 2 k3 + k4)).
+template <typename Real>
+void Integrator<Real>::rk4Affine(State<Real>& s, Real h) {
+  const auto& af = sys_.affine();
+  const Real* invm = sys_.invMass().data();
+  const std::size_t n = s.count;
+  const Real half = h / 2, sixth = h / 6, c = af.c;
+  for (int k = 0; k < s.dim; ++k) {
+    Real* xk = s.x() + k * n;
+    Real* vk = s.v() + k * n;
+    const Real g = af.g[k], F = af.F[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      const Real m = invm[i], v1 = vk[i];
+      const Real a1 = g + m * (F - c * v1);
+      const Real v2 = v1 + half * a1;
+      const Real a2 = g + m * (F - c * v2);
+      const Real v3 = v1 + half * a2;
+      const Real a3 = g + m * (F - c * v3);
+      const Real v4 = v1 + h * a3;
+      const Real a4 = g + m * (F - c * v4);
+      xk[i] += sixth * (((v1 + Real(2) * v2) + Real(2) * v3) + v4);
+      vk[i] += sixth * (((a1 + Real(2) * a2) + Real(2) * a3) + a4);
+    }
+  }
+  for (int e = 0; e < 4; ++e) sys_.countEvaluation();
+  // Gravity moved pinned particles too; the constraint stage that follows puts them back.
 }
 
 // Velocity Verlet: x_{n+1} = x_n + h v_n + h^2/2 a_n;  v_{n+1} = v_n + h/2 (a_n + a_{n+1}).

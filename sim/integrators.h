@@ -33,6 +33,7 @@ class Integrator {
   void symplecticEuler(State<Real>& s, double t, Real h);
   void midpoint(State<Real>& s, double t, Real h);
   void rk4(State<Real>& s, double t, Real h);
+  void rk4Affine(State<Real>& s, Real h);
   void verlet(State<Real>& s, double t, Real h);
   void implicitEuler(State<Real>& s, double t, Real h);
 

@@ -100,3 +100,30 @@ TEST(ClosedForm, DampedOscillatorDecaysAsTheory) {
 
 }  // namespace
 }  // namespace flurry::sim
+
+namespace flurry::sim {
+namespace {
+
+// The fused RK4 of uniform affine forces does the generic stage-by-stage arithmetic term by term:
+// a zero quadratic drag forces the generic path, and the states agree bit for bit.
+TEST(FusedKernels, Rk4OfAffineForcesMatchesTheGenericFormBitForBit) {
+  Model m;
+  m.dimension = 3;
+  m.dt = 0.013;
+  m.method = Method::RK4;
+  for (int i = 0; i < 100; ++i) {
+    m.positions.emplace_back(i * 0.1, std::sin(i), 0.5);
+    m.velocities.emplace_back(std::cos(i), 0.3 * i, -1);
+    m.masses.push_back(0.5 + 0.01 * i);
+  }
+  m.forces = {Gravity{Vec3(0, -9.81, 0.5)}, LinearDrag{0.2}, WindDrag{Vec3(2, 0, 1), 0.1}};
+  Model generic = m;
+  generic.forces.push_back(QuadraticDrag{0.0});
+  auto fused = test::runSteps(m, 300);
+  auto reference = test::runSteps(generic, 300);
+  EXPECT_EQ(fused->stateHash(), reference->stateHash());
+  EXPECT_EQ(fused->position(57), reference->position(57));
+}
+
+}  // namespace
+}  // namespace flurry::sim
