@@ -88,6 +88,7 @@ Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Tra
   Run r{method, dt};
   auto s = sim::Simulation::create(m);
   std::vector<sim::Vec3> x(s->particleCount());
+  const double divergence = 1e3 * sceneSize(model);  // an error this large is a blow-up
   double sumSquares = 0;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < ref.times.size() && !r.blewUp; ++k) {
@@ -102,7 +103,7 @@ Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Tra
     if (r.blewUp) break;
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = s->position(i);
     const double e = maxError(x, ref.positions[k]);
-    if (!std::isfinite(e)) r.blewUp = true;
+    if (!std::isfinite(e) || e > divergence) r.blewUp = true;  // diverged, if still finite
     sumSquares += e * e;
     r.errorFinal = e;
   }
@@ -168,6 +169,10 @@ bool blowsUp(const sim::Model& model, sim::Method method, double dt, std::int64_
   m.method = method;
   m.dt = dt;
   auto s = sim::Simulation::create(m);
+  const double e0 = s->energy();
+  sim::Vec3 centre = sim::Vec3::Zero();
+  for (const auto& p : model.positions) centre += p / double(model.positions.size());
+  const double escape = 100 * sceneSize(model);
   const std::int64_t window = std::max<std::int64_t>(1, steps / 10);
   double first = 0, last = 0;
   for (std::int64_t i = 1; i <= steps; ++i) {
@@ -176,9 +181,14 @@ bool blowsUp(const sim::Model& model, sim::Method method, double dt, std::int64_
     if (!std::isfinite(e) || s->findBlowUp()) return true;
     if (i <= window) first += std::abs(e) / double(window);
     if (i > steps - window) last += std::abs(e) / double(window);
+    if (i % 64 == 0 || i == steps)
+      for (std::size_t p = 0; p < s->particleCount(); ++p)
+        if ((s->position(p) - centre).norm() > escape) return true;
   }
-  const double e0 = std::abs(sim::Simulation::create(m)->energy());
-  return last > 10 * std::max(first, e0);
+  // A total energy near zero (a chain released from rest at the height where potential energy
+  // is zero) makes "10x the initial value" meaningless; such scenes rely on the escape test.
+  if (std::abs(e0) < 1e-9 * std::max(1.0, first)) return false;
+  return last > 10 * std::max(first, std::abs(e0));
 }
 
 std::optional<double> maxStableDt(const sim::Model& model, sim::Method method, double start,
@@ -190,7 +200,9 @@ std::optional<double> maxStableDt(const sim::Model& model, sim::Method method, d
   };
   double lo = start, hi = start;
   if (unstable(lo)) {
-    while (unstable(lo) && lo > start * 1e-9) lo /= 2;
+    // At most 10 halvings: below that the run would take > 1000x the steps (Euler and midpoint
+    // grow at every dt; over a long duration their "limit" is tiny and not worth the time).
+    while (unstable(lo) && lo > start / 1024) lo /= 2;
     hi = 2 * lo;
   } else {
     while (!unstable(hi)) {

@@ -40,7 +40,7 @@ struct Run {
   double wallSeconds = 0;
   double errorFinal = 0;      // max over particles of |x - x_ref| at the last sample time
   double errorL2 = 0;         // sqrt(mean over sample times of that max error squared)
-  bool blewUp = false;
+  bool blewUp = false;        // NaN/inf, or a position error above 1000 x the scene's size
 };
 
 // Runs model with method at dt to the reference's last time, comparing at its times (each must
@@ -55,9 +55,11 @@ std::optional<double> fittedOrder(const std::vector<Run>& runs, double sceneSize
 // sqrt(lambda_max(M^-1/2 K M^-1/2)) in rad/s; 0 when the scene has no stiffness.
 double maxAngularFrequency(const sim::Model& model);
 
-// Blown up: NaN/inf, or the mean energy over the last tenth of the run above 10x the mean over
-// its first tenth (window means, so that the bounded energy oscillation of a symplectic method
+// Blown up: NaN/inf; a particle more than 100x the scene's size from its initial centre; or the
+// mean |energy| over the last tenth of the run above 10x its initial value and the mean over
+// the first tenth (window means, so that the bounded energy oscillation of a symplectic method
 // near its limit, which peaks at 1/(1 - wh/2) times the start, is not mistaken for growth).
+// The energy test is skipped when the initial energy is ~0, where "10x" means nothing.
 bool blowsUp(const sim::Model& model, sim::Method method, double dt, std::int64_t steps);
 
 // Largest dt that stays stable for max(duration / dt, minSteps) steps, bisected to `relative`;
