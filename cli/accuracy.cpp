@@ -35,6 +35,9 @@ std::optional<std::string> referenceTrajectory(const sim::Model& model,
                                                const std::vector<double>& times,
                                                ReferenceStepper stepper, double tolerance,
                                                Trajectory& out) {
+  if (!model.emitters.empty())
+    return std::string("the reference solver follows a fixed set of particles: remove the "
+                       "[[emitter]] tables for an accuracy study");
   if (!model.colliders.empty())
     return std::string("the reference solver cannot follow contact constraints: remove the "
                        "[[collider]] tables for an accuracy study");

@@ -117,7 +117,7 @@ int runRender(const RenderOptions& o) {
   render::Image image;
   for (std::int64_t frame = 0; frame < last; ++frame) {
     // Simulate at dt; draw the last state at or before the frame's time.
-    const double t = double(frame) / view.fps;
+    const double t = model.prewarm + double(frame) / view.fps;  // the clip starts at prewarm
     const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
     while (simulation->stepCount() < target) {
       simulation->step();

@@ -163,6 +163,7 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   m.dimension = int(top.integer("dimension", 3, 2, 3));
   m.duration = top.number("duration", 10.0, 0, kInf, true, "s");
   m.dt = top.number("dt", 0.01, 0, kInf, true, "s");
+  m.prewarm = top.number("prewarm", 0.0, 0, kInf, false, "s");
   std::vector<std::string> methods;
   for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
   methods.emplace_back("auto");
@@ -190,8 +191,37 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   });
   std::uint64_t grids = 0;
   eachTable(top, "grid", [&](Reader& r) { readGrid(r, m, grids++); });
-  if (m.positions.empty())
-    fail(root.source(), "the scene has no particles; add [[particle]] or [[grid]] tables");
+  std::size_t slots = 0;
+  eachTable(top, "emitter", [&](Reader& r) {
+    sim::Emitter e;
+    const toml::node* rateNode = r.node("rate");
+    e.rate = r.number("rate", std::nullopt, 0, 1e9, true, "particles/s");
+    e.lifetime = r.number("lifetime", std::nullopt, 0, kInf, true, "s");
+    // Capacity is rate x lifetime slots: refuse what would not fit before allocating anything.
+    const double capacity = std::ceil(e.rate * e.lifetime) + 1;
+    if (capacity + double(slots) > 2e7)
+      fail(*rateNode, r.where("rate x lifetime = " + format(capacity) +
+                              " particles alive at once; at most 2e7 in all (about 2 GB); "
+                              "lower the rate or the lifetime"));
+    e.fade = r.number("fade", std::min(1.0, e.lifetime), 0, e.lifetime, false, "s");
+    e.start = r.number("start", 0.0, 0, kInf, false, "s");
+    e.boxMin = r.vector("box_min", std::nullopt, d, "m");
+    e.boxMax = r.vector("box_max", e.boxMin, d, "m");
+    for (int k = 0; k < d; ++k)
+      if (e.boxMax[k] < e.boxMin[k]) fail(*r.node("box_max"), r.where("'box_max' must be >= 'box_min'"));
+    e.velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
+    e.velocityJitter = r.number("velocity_jitter", 0.0, 0, kInf, false, "m/s");
+    e.massMin = r.number("mass_min", 1e-3, 0, kInf, true, "kg");
+    e.massMax = r.number("mass_max", e.massMin, e.massMin, kInf, false, "kg");
+    e.sizeMin = r.number("size_min", m.look.pointSize, 0, kInf, true, "m");
+    e.sizeMax = r.number("size_max", e.sizeMin, e.sizeMin, kInf, false, "m");
+    e.brightnessMin = r.number("brightness_min", 1.0, 0, 1, false, "1");
+    e.brightnessMax = r.number("brightness_max", e.brightnessMin, e.brightnessMin, 1, false, "1");
+    slots += e.capacity();
+    m.emitters.push_back(e);
+  });
+  if (m.positions.empty() && m.emitters.empty())
+    fail(root.source(), "the scene has no particles; add [[particle]], [[grid]] or [[emitter]] tables");
 
   const long long n = (long long)m.positions.size();
   auto particleIndex = [&](Reader& r, std::string_view key) {
@@ -235,6 +265,7 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     if (c.normal.norm() == 0) fail(*r.node("normal"), r.where("'normal' must not be zero"));
     c.restitution = r.number("restitution", 0.5, 0, 1, false, "1");
     c.friction = r.number("friction", 0.0, 0, kInf, false, "1");
+    c.sticky = r.boolean("sticky", false);
     m.colliders.push_back(c);
   });
 

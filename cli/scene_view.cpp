@@ -38,8 +38,13 @@ void subTable(Reader& parent, std::string_view name, F&& visit) {
 
 // Fits the initial particles: orthographic in 2D, a perspective view from +z in 3D.
 render::Camera defaultCamera(const sim::Model& m, float aspect) {
-  Vec3 lo = m.positions[0], hi = m.positions[0];
-  for (const Vec3& p : m.positions) {
+  std::vector<Vec3> points = m.positions;  // and the emitters' boxes
+  for (const sim::Emitter& e : m.emitters) {
+    points.push_back(e.boxMin);
+    points.push_back(e.boxMax);
+  }
+  Vec3 lo = points[0], hi = points[0];
+  for (const Vec3& p : points) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }

@@ -29,6 +29,7 @@ void writeRows(std::FILE* out, const sim::Simulation& s) {
   const std::int64_t step = s.stepCount();
   const double t = s.time();
   for (std::size_t i = 0; i < s.particleCount(); ++i) {
+    if (!s.isAlive(i)) continue;  // empty emitter slots
     sim::Vec3 x = s.position(i), v = s.velocity(i);
     std::fprintf(out, "%" PRId64 ",%.17g,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", step, t, i,
                  x.x(), x.y(), x.z(), v.x(), v.y(), v.z());

@@ -14,20 +14,12 @@ std::uint8_t toByte(double c) { return std::uint8_t(std::lround(std::clamp(c, 0.
 
 void appendToDrawList(const Simulation& sim, DrawList& out) {
   const Look& look = sim.model().look;
-  const std::size_t n = sim.particleCount();
-  thread_local std::vector<float> xyz;
-  xyz.resize(3 * n);
-  sim.positionsXyz(xyz.data());
-  if (look.showParticles) {
-    const float size = float(look.pointSize);
-    const std::uint8_t r = toByte(look.pointColor[0]), g = toByte(look.pointColor[1]),
-                       b = toByte(look.pointColor[2]), a = toByte(look.pointColor[3]);
-    const std::size_t first = out.points.size();
-    out.points.resize(first + n);
-    for (std::size_t i = 0; i < n; ++i)
-      out.points[first + i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], size, r, g, b, a};
-  }
-  if (look.showSprings) {
+  if (look.showParticles) sim.appendPoints(out);
+  if (look.showSprings && !sim.model().springs.empty()) {
+    const std::size_t n = sim.particleCount();
+    thread_local std::vector<float> xyz;
+    xyz.resize(3 * n);
+    sim.positionsXyz(xyz.data());
     const std::uint8_t r = toByte(look.springColor[0]), g = toByte(look.springColor[1]),
                        b = toByte(look.springColor[2]), a = toByte(look.springColor[3]);
     for (const Spring& s : sim.model().springs) {

@@ -60,7 +60,7 @@ void Integrator<Real>::symplecticEuler(State<Real>& s, double t, Real h) {
       Real* vk = v + k * n;
       const Real g = af.g[k], F = af.F[k], c = af.c;
       for (std::size_t i = 0; i < n; ++i) {
-        const Real vi = vk[i] + h * (g + invm[i] * (F - c * vk[i]));
+        const Real vi = vk[i] + h * (g * Real(invm[i] > 0) + invm[i] * (F - c * vk[i]));
         vk[i] = vi;
         xk[i] += h * vi;
       }
@@ -117,20 +117,19 @@ void Integrator<Real>::rk4Affine(State<Real>& s, Real h) {
     Real* vk = s.v() + k * n;
     const Real g = af.g[k], F = af.F[k];
     for (std::size_t i = 0; i < n; ++i) {
-      const Real m = invm[i], v1 = vk[i];
-      const Real a1 = g + m * (F - c * v1);
+      const Real m = invm[i], v1 = vk[i], gi = g * Real(m > 0);
+      const Real a1 = gi + m * (F - c * v1);
       const Real v2 = v1 + half * a1;
-      const Real a2 = g + m * (F - c * v2);
+      const Real a2 = gi + m * (F - c * v2);
       const Real v3 = v1 + half * a2;
-      const Real a3 = g + m * (F - c * v3);
+      const Real a3 = gi + m * (F - c * v3);
       const Real v4 = v1 + h * a3;
-      const Real a4 = g + m * (F - c * v4);
+      const Real a4 = gi + m * (F - c * v4);
       xk[i] += sixth * (((v1 + Real(2) * v2) + Real(2) * v3) + v4);
       vk[i] += sixth * (((a1 + Real(2) * a2) + Real(2) * a3) + a4);
     }
   }
   for (int e = 0; e < 4; ++e) sys_.countEvaluation();
-  // Gravity moved pinned particles too; the constraint stage that follows puts them back.
 }
 
 // Velocity Verlet: x_{n+1} = x_n + h v_n + h^2/2 a_n;  v_{n+1} = v_n + h/2 (a_n + a_{n+1}).
@@ -170,7 +169,8 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
   sys_.forces(t, s.x(), s.v(), f.data());
   sys_.jacobians(t, s.x(), s.v(), jac_);
 
-  auto fixed = [&](int dof) { return sys_.isPinned(std::size_t(dof) % n); };
+  // Fixed: pinned, and emitter slots that are empty or settled (1/m = 0).
+  auto fixed = [&](int dof) { return sys_.invMass()[std::size_t(dof) % n] == 0; };
   Sparse dfdx(N, N);
   dfdx.setFromTriplets(jac_.dfdx.begin(), jac_.dfdx.end());
   std::vector<Eigen::Triplet<Real>> entries;
@@ -185,8 +185,8 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
   A.setFromTriplets(entries.begin(), entries.end());
 
   Vector rhs = h * (f + h * (dfdx * v));
-  for (int p : sys_.pinned())
-    for (int k = 0; k < s.dim; ++k) rhs[k * int(n) + p] = 0;
+  for (int d = 0; d < N; ++d)
+    if (fixed(d)) rhs[d] = 0;
 
   Eigen::ConjugateGradient<Sparse, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>>
       cg;

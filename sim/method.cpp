@@ -1,5 +1,9 @@
 #include "sim/method.h"
 
+#include <cmath>
+
+#include "sim/model.h"
+
 namespace flurry::sim {
 
 std::string_view methodName(Method m) {
@@ -27,6 +31,16 @@ std::string methodList() {
     out += methodName(m);
   }
   return out;
+}
+
+std::size_t Emitter::capacity() const {
+  return std::size_t(std::ceil(rate * lifetime)) + 1;
+}
+
+std::size_t Model::emittedCapacity() const {
+  std::size_t total = 0;
+  for (const Emitter& e : emitters) total += e.capacity();
+  return total;
 }
 
 }  // namespace flurry::sim

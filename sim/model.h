@@ -78,12 +78,33 @@ struct Spring {
 
 // Ground plane applied as a velocity-level constraint after each step: particles below it are
 // projected onto it, their normal velocity reflected with `restitution`, their tangential
-// velocity reduced by Coulomb `friction` (mu times the normal impulse).
+// velocity reduced by Coulomb `friction` (mu times the normal impulse). A sticky plane stops
+// what touches it for good (snow settles): the particle is frozen where it lands.
 struct PlaneCollider {
   Vec3 point{0, 0, 0};
   Vec3 normal{0, 1, 0};
   double restitution = 0.5;
   double friction = 0.0;
+  bool sticky = false;
+};
+
+// Emits particles at a steady rate over a box: the k-th particle is born at start + k / rate,
+// with position, velocity, mass, size and brightness drawn from hashCounter(seed, emitter, k),
+// and dies at `lifetime` after its birth, its alpha fading over the last `fade` seconds. Each
+// emitter owns ceil(rate * lifetime) + 1 slots used as a ring: the slot of particle k is free
+// again by the time k + capacity is born, so memory stays flat however long the clip.
+struct Emitter {
+  double rate = 100;  // particles/s
+  Vec3 boxMin{-1, 1, -1}, boxMax{1, 1, 1};
+  Vec3 velocity{0, 0, 0};
+  double velocityJitter = 0;  // m/s, uniform in [-j, j] per component
+  double massMin = 1e-3, massMax = 1e-3;
+  double sizeMin = 0.05, sizeMax = 0.05;  // m (the look)
+  double brightnessMin = 1, brightnessMax = 1;
+  double lifetime = 5;  // s
+  double fade = 1;      // s
+  double start = 0;     // s
+  std::size_t capacity() const;
 };
 
 enum class Precision { Double, Float };
@@ -101,6 +122,7 @@ struct Look {
 struct Model {
   int dimension = 3;
   double duration = 1.0;  // s
+  double prewarm = 0;     // s simulated before a rendered clip's first frame
   double dt = 0.01;       // s
   Method method = Method::SymplecticEuler;
   // method = "auto" in the scene: the tool picks method and dt for this position tolerance (m)
@@ -119,9 +141,11 @@ struct Model {
   std::vector<ForceSpec> forces;
   std::vector<Spring> springs;
   std::vector<PlaneCollider> colliders;
+  std::vector<Emitter> emitters;  // their slots follow the initial particles
   Look look;
 
-  std::size_t particleCount() const { return positions.size(); }
+  std::size_t particleCount() const { return positions.size(); }  // initial particles
+  std::size_t emittedCapacity() const;                            // slots of all emitters
 };
 
 }  // namespace flurry::sim

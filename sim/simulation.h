@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "sim/draw_list.h"
 #include "sim/model.h"
 
 namespace flurry::sim {
@@ -31,7 +32,14 @@ class Simulation {
 
   // One step of model().dt: integrate, then apply constraints.
   virtual void step() = 0;
+  // Slots: the initial particles, then every emitter's ring of slots (alive or not).
   virtual std::size_t particleCount() const = 0;
+  virtual bool isAlive(std::size_t i) const = 0;
+  virtual std::size_t aliveCount() const = 0;
+  virtual std::int64_t emittedCount() const = 0;  // births so far, all emitters
+  // The living particles as points: per-particle size and brightness where an emitter drew
+  // them, the look's otherwise; alpha fading over an emitted particle's last `fade` seconds.
+  virtual void appendPoints(DrawList& out) const = 0;
   virtual Vec3 position(std::size_t i) const = 0;
   virtual Vec3 velocity(std::size_t i) const = 0;
   // All positions as interleaved float xyz (z = 0 in 2D), 3 * particleCount() values.

@@ -7,11 +7,14 @@ namespace flurry::sim {
 
 template <typename Real>
 System<Real>::System(const Model& model)
-    : dim_(model.dimension), n_(model.particleCount()), colliders_(model.colliders) {
-  mass_.resize(n_);
-  invMass_.resize(n_);
+    : dim_(model.dimension),
+      n_(model.particleCount() + model.emittedCapacity()),
+      colliders_(model.colliders) {
+  // Emitter slots start empty: unit mass, 1/m = 0 (no force moves them) until a birth.
+  mass_.assign(n_, Real(1));
+  invMass_.assign(n_, Real(0));
   pinnedMask_.assign(n_, 0);
-  for (std::size_t i = 0; i < n_; ++i) {
+  for (std::size_t i = 0; i < model.particleCount(); ++i) {
     mass_[i] = Real(model.masses[i]);
     invMass_[i] = Real(1.0 / model.masses[i]);
   }
@@ -53,11 +56,16 @@ State<Real> System<Real>::initialState(const Model& model) const {
   s.dim = dim_;
   s.count = n_;
   s.phase.assign(2 * s.dofs(), Real(0));
-  for (std::size_t i = 0; i < n_; ++i)
+  for (std::size_t i = 0; i < model.particleCount(); ++i)
     for (int k = 0; k < dim_; ++k) {
       s.x(i, k) = Real(model.positions[i][k]);
       s.v(i, k) = isPinned(i) ? Real(0) : Real(model.velocities[i][k]);
     }
+  // Empty emitter slots wait at rest at their emitter's box corner, not drawn.
+  std::size_t slot = model.particleCount();
+  for (const Emitter& e : model.emitters)
+    for (std::size_t j = 0; j < e.capacity(); ++j, ++slot)
+      for (int k = 0; k < dim_; ++k) s.x(slot, k) = Real(e.boxMin[k]);
   return s;
 }
 
@@ -77,15 +85,16 @@ void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a
     const Real g = affine_.g[k], F = affine_.F[k];
     const Real* vk = v + k * n;
     Real* ak = a + k * n;
+    // Gravity is an acceleration: it acts only where 1/m > 0, so pinned particles and empty or
+    // settled slots (1/m = 0) get a = 0 with no mask array to stream.
     if (forces_.empty()) {
-      for (std::size_t i = 0; i < n; ++i) ak[i] = g + invm[i] * (F - c * vk[i]);
+      for (std::size_t i = 0; i < n; ++i)
+        ak[i] = g * Real(invm[i] > 0) + invm[i] * (F - c * vk[i]);
     } else {
-      for (std::size_t i = 0; i < n; ++i) ak[i] = g + invm[i] * (F - c * vk[i] + ak[i]);
+      for (std::size_t i = 0; i < n; ++i)
+        ak[i] = g * Real(invm[i] > 0) + invm[i] * (F - c * vk[i] + ak[i]);
     }
   }
-  // Gravity is an acceleration, so pinned particles (1/m = 0) still need zeroing.
-  for (int p : pinned_)
-    for (int k = 0; k < dim_; ++k) a[k * n + p] = 0;
 }
 
 template <typename Real>
@@ -112,7 +121,19 @@ void System<Real>::jacobians(double t, const Real* x, const Real* v,
 }
 
 template <typename Real>
-void System<Real>::applyConstraints(State<Real>& s) const {
+void System<Real>::setSlot(std::size_t i, Real mass) {
+  mass_[i] = mass;
+  invMass_[i] = mass > 0 ? Real(1) / mass : Real(0);
+}
+
+template <typename Real>
+void System<Real>::freeze(State<Real>& s, std::size_t i) {
+  invMass_[i] = 0;
+  for (int k = 0; k < dim_; ++k) s.v(i, k) = 0;
+}
+
+template <typename Real>
+void System<Real>::applyConstraints(State<Real>& s) {
   for (std::size_t j = 0; j < pinned_.size(); ++j)
     for (int k = 0; k < dim_; ++k) {
       s.x(pinned_[j], k) = pinPositions_[j][k];
@@ -125,15 +146,20 @@ void System<Real>::applyConstraints(State<Real>& s) const {
 // velocity scaled by the restitution e, and remove tangential velocity up to mu times the
 // normal impulse (Coulomb), never reversing it.
 template <typename Real>
-void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) const {
+void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) {
   const Vec3T<Real> p = plane.point.cast<Real>();
   const Vec3T<Real> nrm = plane.normal.normalized().cast<Real>();
   const Real e = Real(plane.restitution), mu = Real(plane.friction);
   for (std::size_t i = 0; i < n_; ++i) {
-    if (isPinned(i)) continue;
+    if (invMass_[i] == 0) continue;  // pinned, empty or settled
     Vec3T<Real> x = loadVec(s.x(), n_, dim_, i);
     Real d = (x - p).dot(nrm);
     if (d >= 0) continue;
+    if (plane.sticky) {  // lands and stays
+      for (int k = 0; k < dim_; ++k) s.x(i, k) = x[k] - d * nrm[k];
+      freeze(s, i);
+      continue;
+    }
     Vec3T<Real> v = loadVec(s.v(), n_, dim_, i);
     x -= d * nrm;
     Real vn = v.dot(nrm);
@@ -155,7 +181,7 @@ template <typename Real>
 double System<Real>::energy(const State<Real>& s) const {
   double e = 0;
   for (std::size_t i = 0; i < n_; ++i) {
-    if (isPinned(i)) continue;
+    if (invMass_[i] == 0) continue;  // pinned, empty or settled: no kinetic or potential part
     for (int k = 0; k < dim_; ++k) {
       double v = s.v(i, k), x = s.x(i, k);
       e += 0.5 * double(mass_[i]) * v * v - double(mass_[i]) * double(affine_.g[k]) * x;

@@ -45,8 +45,14 @@ class System {
   // Symmetric Jacobian parts of every force, the affine damping -c I included.
   void jacobians(double t, const Real* x, const Real* v, JacobianTriplets<Real>& out) const;
 
-  // Constraints after a step: pinned particles back to their pins at rest, then ground planes.
-  void applyConstraints(State<Real>& s) const;
+  // Constraints after a step: pinned particles back to their pins at rest, then ground planes
+  // (a sticky one freezes what it catches, hence non-const).
+  void applyConstraints(State<Real>& s);
+
+  // Emission stage: a slot gets a particle of this mass (1/m > 0: forces act on it again), or is
+  // frozen (1/m = 0, at rest: empty, dead or settled).
+  void setSlot(std::size_t i, Real mass);
+  void freeze(State<Real>& s, std::size_t i);
 
   // Kinetic + gravitational + elastic energy in J (drag and flows are not conservative).
   double energy(const State<Real>& s) const;
@@ -58,7 +64,7 @@ class System {
 
  private:
   PhaseView<Real> view(const Real* x, const Real* v) const { return {x, v, n_, dim_}; }
-  void collide(State<Real>& s, const PlaneCollider& plane) const;
+  void collide(State<Real>& s, const PlaneCollider& plane);
 
   int dim_;
   std::size_t n_;
