@@ -106,11 +106,19 @@ class SimulationImpl final : public Simulation {
 
   std::uint64_t stateHash() const override {
     std::uint64_t h = 0xcbf29ce484222325ULL;
-    const auto* bytes = reinterpret_cast<const unsigned char*>(state_.phase.data());
-    for (std::size_t i = 0; i < state_.phase.size() * sizeof(Real); ++i) {
-      h ^= bytes[i];
-      h *= 0x100000001b3ULL;
-    }
+    auto mix = [&h](const auto& values) {
+      const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
+      for (std::size_t i = 0; i < values.size() * sizeof(values[0]); ++i) {
+        h ^= bytes[i];
+        h *= 0x100000001b3ULL;
+      }
+    };
+    mix(state_.phase);
+    mix(state_.birth);  // the lifecycle arrays are empty without emitters
+    mix(state_.size);
+    mix(state_.brightness);
+    mix(state_.alive);
+    mix(state_.emitted);
     return h;
   }
 

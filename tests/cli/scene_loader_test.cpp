@@ -143,6 +143,19 @@ TEST(SceneLoader, MissingFileSaysSo) {
   EXPECT_TRUE(startsWith(r.error, "/nonexistent/scene.toml: cannot open")) << r.error;
 }
 
+TEST(SceneLoader, EmitterAndGridSizesAreCheckedBeforeAnyAllocation) {
+  std::string e = errorOf("[[emitter]]\nrate = 1e8\nlifetime = 10\nbox_min = [0, 0, 0]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:2:8: rate x lifetime = 1e+09 particles alive at once")) << e;
+  e = errorOf("[[emitter]]\nrate = 10\nlifetime = -1\nbox_min = [0, 0, 0]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:3:12: 'lifetime' must be > 0 (s)")) << e;
+  e = errorOf("[[grid]]\nspacing = [1, 1, 1]\ncounts = [0, 4, 4]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:3:11: 'counts' entries must be integers >= 1")) << e;
+  e = errorOf("[[grid]]\nspacing = [1, 1, 1]\ncounts = [100000, 100000, 1]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:3:10: a grid may hold at most 1e7 particles")) << e;
+  e = errorOf("[[emitter]]\nrate = 10\nlifetime = 1\nbox_min = [0, 0, 0]\nbox_max = [1, -1, 1]\n");
+  EXPECT_NE(e.find("'box_max' must be >= 'box_min'"), std::string::npos) << e;
+}
+
 TEST(SceneLoader, SceneWithoutParticlesIsRejected) {
   EXPECT_NE(errorOf("dimension = 2\n").find("no particles"), std::string::npos);
 }

@@ -86,5 +86,29 @@ INSTANTIATE_TEST_SUITE_P(
              (info.param.precision == Precision::Float ? "_float" : "_double");
     });
 
+// Emitters too: births drawn from (seed, emitter, particle) hashes, deaths, a sticky ground.
+TEST(Determinism, EmittedSnowHashesToTheCommittedConstant) {
+  Model m;
+  m.dimension = 3;
+  m.dt = 1.0 / 60;
+  m.seed = 77;
+  Emitter e;
+  e.rate = 600;
+  e.lifetime = 2;
+  e.boxMin = Vec3(-2, 1.5, -2);
+  e.boxMax = Vec3(2, 2, 2);
+  e.velocityJitter = 0.3;
+  e.massMin = 2e-6;
+  e.massMax = 5e-6;
+  m.emitters = {e};
+  Turbulence turbulence;
+  turbulence.coupling = 1.5e-5;
+  m.forces = {Gravity{}, QuadraticDrag{3e-5}, turbulence};
+  m.colliders = {PlaneCollider{Vec3::Zero(), Vec3(0, 1, 0), 0, 0, true}};
+  auto a = test::runSteps(m, 300), b = test::runSteps(m, 300);
+  EXPECT_EQ(a->stateHash(), b->stateHash());
+  EXPECT_EQ(a->stateHash(), 0x89b7c97079035140ULL) << std::hex << "got 0x" << a->stateHash();
+}
+
 }  // namespace
 }  // namespace flurry::sim
