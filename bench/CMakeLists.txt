@@ -1,5 +1,6 @@
 add_executable(sim_throughput sim_throughput.cpp)
-target_link_libraries(sim_throughput PRIVATE flurry_sim benchmark::benchmark flurry_warnings)
+target_link_libraries(sim_throughput PRIVATE flurry_sim flurry_scene benchmark::benchmark flurry_warnings)
+target_compile_definitions(sim_throughput PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(render_frame render_frame.cpp)
 target_link_libraries(render_frame PRIVATE flurry_render flurry_sim benchmark::benchmark

@@ -3,14 +3,21 @@
 // roofline, x += v dt; v += a dt over float arrays. Goal: the real step reaches at least half
 // the roofline's rate at 1e4 and 1e6 particles. The ratios are printed after the table.
 //
+// Also the snow scene's full step (turbulence, quadratic drag, wind, sticky ground) at 1e5 and
+// 1e6 flakes against the same roofline: it is far from it, the curl-noise field costs 12
+// cosines per flake per step, and the ratio says how far.
+//
 //   ./build/bench/sim_throughput                 (add --benchmark_repetitions=5 on noisy hosts)
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "ratio_reporter.h"
+#include "cli/scene_loader.h"
 #include "sim/simulation.h"
 
 namespace {
@@ -62,7 +69,33 @@ void RealStep(benchmark::State& state, flurry::sim::Precision precision) {
 void RealStepFloat(benchmark::State& s) { RealStep(s, flurry::sim::Precision::Float); }
 void RealStepDouble(benchmark::State& s) { RealStep(s, flurry::sim::Precision::Double); }
 
-BENCHMARK(Roofline)->Arg(10000)->Arg(1000000);
+// The snow scene's own forces (gravity, quadratic drag, wind, 12-mode turbulence) and sticky
+// ground on N flakes already in the air: the steady state of scenes/snow.toml at N flakes.
+flurry::sim::Model snowScene(std::size_t n) {
+  auto loaded = flurry::scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  if (!loaded) {
+    std::fprintf(stderr, "%s\n", loaded.error.c_str());
+    std::exit(1);
+  }
+  flurry::sim::Model m = *loaded.model;
+  m.emitters.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = double(i) / double(n);
+    m.positions.emplace_back(18 * u - 9, 0.5 + 5 * std::fmod(u * 977, 1.0), 17 * std::fmod(u * 131, 1.0) - 14);
+    m.velocities.emplace_back(0, -1, 0);
+    m.masses.push_back(2e-6 + 3e-6 * std::fmod(u * 37, 1.0));
+  }
+  return m;
+}
+
+void Snow(benchmark::State& state) {
+  auto sim = flurry::sim::Simulation::create(snowScene(std::size_t(state.range(0))));
+  for (auto _ : state) sim->step();
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+BENCHMARK(Roofline)->Arg(10000)->Arg(100000)->Arg(1000000);
+BENCHMARK(Snow)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(RealStepFloat)->Arg(10000)->Arg(1000000);
 BENCHMARK(RealStepDouble)->Arg(10000)->Arg(1000000);
 
@@ -73,10 +106,10 @@ int main(int argc, char** argv) {
   flurry::bench::RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   std::printf("\nratio to the roofline (goal >= 0.5):\n");
-  for (const char* size : {"10000", "1000000"}) {
+  for (const char* size : {"10000", "100000", "1000000"}) {
     auto* roof = reporter.find(std::string("Roofline/") + size);
     if (!roof) continue;
-    for (const char* name : {"RealStepFloat", "RealStepDouble"}) {
+    for (const char* name : {"RealStepFloat", "RealStepDouble", "Snow"}) {
       auto* real = reporter.find(std::string(name) + "/" + size);
       if (!real) continue;
       std::printf("  %-15s n=%-8s %.3g vs %.3g particle-steps/s: %.2f\n", name, size,

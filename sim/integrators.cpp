@@ -60,7 +60,8 @@ void Integrator<Real>::symplecticEuler(State<Real>& s, double t, Real h) {
       Real* vk = v + k * n;
       const Real g = af.g[k], F = af.F[k], c = af.c;
       for (std::size_t i = 0; i < n; ++i) {
-        const Real vi = vk[i] + h * (g * Real(invm[i] > 0) + invm[i] * (F - c * vk[i]));
+        const Real gi = invm[i] > 0 ? g : Real(0);
+        const Real vi = vk[i] + h * (gi + invm[i] * (F - c * vk[i]));
         vk[i] = vi;
         xk[i] += h * vi;
       }
@@ -117,7 +118,7 @@ void Integrator<Real>::rk4Affine(State<Real>& s, Real h) {
     Real* vk = s.v() + k * n;
     const Real g = af.g[k], F = af.F[k];
     for (std::size_t i = 0; i < n; ++i) {
-      const Real m = invm[i], v1 = vk[i], gi = g * Real(m > 0);
+      const Real m = invm[i], v1 = vk[i], gi = m > 0 ? g : Real(0);
       const Real a1 = gi + m * (F - c * v1);
       const Real v2 = v1 + half * a1;
       const Real a2 = gi + m * (F - c * v2);

@@ -89,10 +89,10 @@ void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a
     // settled slots (1/m = 0) get a = 0 with no mask array to stream.
     if (forces_.empty()) {
       for (std::size_t i = 0; i < n; ++i)
-        ak[i] = g * Real(invm[i] > 0) + invm[i] * (F - c * vk[i]);
+        ak[i] = (invm[i] > 0 ? g : Real(0)) + invm[i] * (F - c * vk[i]);
     } else {
       for (std::size_t i = 0; i < n; ++i)
-        ak[i] = g * Real(invm[i] > 0) + invm[i] * (F - c * vk[i] + ak[i]);
+        ak[i] = (invm[i] > 0 ? g : Real(0)) + invm[i] * (F - c * vk[i] + ak[i]);
     }
   }
 }
