@@ -36,6 +36,14 @@ void writeRows(std::FILE* out, const sim::Simulation& s) {
   }
 }
 
+std::string cgText(const sim::Simulation& s, std::int64_t steps) {
+  if (s.solverIterations() == 0 || steps == 0) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, ", %.1f CG iterations per step",
+                double(s.solverIterations()) / double(steps));
+  return text;
+}
+
 int runSim(const SimOptions& o) {
   scene::LoadResult loaded = scene::loadSceneFile(o.scene);
   if (!loaded) {
@@ -91,9 +99,10 @@ int runSim(const SimOptions& o) {
   if (!o.quiet) {
     std::fprintf(stderr,
                  "flurry sim: %" PRId64 " steps of %s at dt = %g s to t = %g s, %zu particles, "
-                 "%.3f s wall; state hash %016" PRIx64 "%s%s\n",
+                 "%.3f s wall%s; state hash %016" PRIx64 "%s%s\n",
                  steps, std::string(sim::methodName(model.method)).c_str(), model.dt,
-                 simulation->time(), simulation->particleCount(), wall, simulation->stateHash(),
+                 simulation->time(), simulation->particleCount(), wall,
+                 cgText(*simulation, steps).c_str(), simulation->stateHash(),
                  dump ? "; wrote " : "", dump ? o.dump.c_str() : "");
   }
   return kOk;

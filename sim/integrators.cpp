@@ -191,7 +191,7 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
 
   Eigen::ConjugateGradient<Sparse, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>>
       cg;
-  cg.setTolerance(std::is_same_v<Real, float> ? Real(1e-6) : Real(1e-12));
+  cg.setTolerance(std::is_same_v<Real, float> ? Real(1e-5) : Real(1e-8));
   cg.setMaxIterations(std::max(100, 4 * N));
   cg.compute(A);
   Vector dv = cg.solve(rhs);
