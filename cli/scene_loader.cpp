@@ -1,5 +1,6 @@
 #include "cli/scene_loader.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -192,20 +193,35 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   std::uint64_t grids = 0;
   eachTable(top, "grid", [&](Reader& r) { readGrid(r, m, grids++); });
   std::size_t slots = 0;
+  std::vector<std::pair<std::string, const toml::node*>> bursts;  // resolved once all are read
   eachTable(top, "emitter", [&](Reader& r) {
     sim::Emitter e;
+    e.name = r.has("name") ? *r.node("name")->value<std::string>() : "emitter " + std::to_string(m.emitters.size() + 1);
     const toml::node* rateNode = r.node("rate");
-    e.rate = r.number("rate", std::nullopt, 0, 1e9, true, "particles/s");
+    e.rate = r.number("rate", 0.0, 0, 1e9, false, "particles/s");
+    if (const toml::node* times = r.node("times")) {
+      const toml::array* a = times->as_array();
+      if (!a || a->empty()) fail(*times, r.where("'times' must be a non-empty array of times in s"));
+      for (const toml::node& t : *a) {
+        std::optional<double> v = t.value<double>();
+        if (!t.is_number() || !v || *v < 0 || (!e.times.empty() && *v < e.times.back()))
+          fail(t, r.where("'times' must be ascending numbers >= 0 (s)"));
+        e.times.push_back(*v);
+      }
+      if (e.rate > 0) fail(*times, r.where("give 'rate' or 'times', not both"));
+    }
     e.lifetime = r.number("lifetime", std::nullopt, 0, kInf, true, "s");
+    e.lifetimeMin = r.number("lifetime_min", e.lifetime, 0, e.lifetime, true, "s");
     // Capacity is rate x lifetime slots: refuse what would not fit before allocating anything.
-    const double capacity = std::ceil(e.rate * e.lifetime) + 1;
+    const double capacity = e.times.empty() ? std::ceil(e.rate * e.lifetime) + 1 : double(e.times.size());
     if (capacity + double(slots) > 2e7)
-      fail(*rateNode, r.where("rate x lifetime = " + format(capacity) +
-                              " particles alive at once; at most 2e7 in all (about 2 GB); "
-                              "lower the rate or the lifetime"));
-    e.fade = r.number("fade", std::min(1.0, e.lifetime), 0, e.lifetime, false, "s");
+      fail(rateNode ? *rateNode : *r.node("lifetime"),
+           r.where("rate x lifetime = " + format(capacity) +
+                   " particles alive at once; at most 2e7 in all (about 2 GB); "
+                   "lower the rate or the lifetime"));
+    e.fade = r.number("fade", std::min(1.0, e.lifetimeMin), 0, e.lifetimeMin, false, "s");
     e.start = r.number("start", 0.0, 0, kInf, false, "s");
-    e.boxMin = r.vector("box_min", std::nullopt, d, "m");
+    e.boxMin = r.vector("box_min", Vec3::Zero(), d, "m");
     e.boxMax = r.vector("box_max", e.boxMin, d, "m");
     for (int k = 0; k < d; ++k)
       if (e.boxMax[k] < e.boxMin[k]) fail(*r.node("box_max"), r.where("'box_max' must be >= 'box_min'"));
@@ -217,9 +233,80 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     e.sizeMax = r.number("size_max", e.sizeMin, e.sizeMin, kInf, false, "m");
     e.brightnessMin = r.number("brightness_min", 1.0, 0, 1, false, "1");
     e.brightnessMax = r.number("brightness_max", e.brightnessMin, e.brightnessMin, 1, false, "1");
-    slots += e.capacity();
+    if (const toml::node* colors = r.node("colors")) {
+      const toml::array* a = colors->as_array();
+      const std::string expect = "'colors' must be an array of [r, g, b] colours, each 0 to 1";
+      if (!a || a->empty()) fail(*colors, r.where(expect));
+      for (const toml::node& c : *a) {
+        const toml::array* rgb = c.as_array();
+        if (!rgb || rgb->size() != 3) fail(c, r.where(expect));
+        Eigen::Vector3d col;
+        for (int k = 0; k < 3; ++k) {
+          std::optional<double> v = rgb->get(std::size_t(k))->value<double>();
+          if (!v || *v < 0 || *v > 1) fail(c, r.where(expect));
+          col[k] = *v;
+        }
+        e.colors.push_back(col);
+      }
+    }
+    e.hot = r.number("hot", 0.0, 0, 1, false, "fraction of life");
+    e.trail = int(r.integer("trail", 0, 0, 64));
+    if (const toml::node* b = r.node("burst")) {
+      if (!b->is_string()) fail(*b, r.where("'burst' must be the name of another [[emitter]] (a pool)"));
+      bursts.emplace_back(*b->value<std::string>(), b);
+      e.burstCount = int(r.integer("burst_count", std::nullopt, 1, 100000));
+      e.burstSpeedMin = r.number("burst_speed_min", 0.0, 0, kInf, false, "m/s");
+      e.burstSpeedMax = r.number("burst_speed_max", e.burstSpeedMin, e.burstSpeedMin, kInf, false, "m/s");
+      e.burstProbability = r.number("burst_probability", 1.0, 0, 1, false, "1");
+    } else {
+      bursts.emplace_back("", nullptr);
+    }
+    if (!e.isPool()) slots += std::size_t(capacity);
     m.emitters.push_back(e);
   });
+  // Resolve bursts by name; size each pool for its sources: bursts per second (or scheduled
+  // bursts overlapping) x particles per burst x the pool's lifetime, plus one burst of margin.
+  for (std::size_t i = 0; i < m.emitters.size(); ++i) {
+    const auto& [name, node] = bursts[i];
+    if (!node) continue;
+    int target = -1;
+    for (std::size_t j = 0; j < m.emitters.size(); ++j)
+      if (m.emitters[j].name == name) target = int(j);
+    if (target < 0 || !m.emitters[std::size_t(target)].isPool() || target == int(i))
+      fail(*node, "'burst' = \"" + name + "\" must name another [[emitter]] with neither rate "
+                  "nor times (a pool only bursts fill)");
+    m.emitters[i].burstInto = target;
+  }
+  for (std::size_t pass = 0; pass < m.emitters.size(); ++pass)  // pools may feed pools (crackle)
+    for (std::size_t j = 0; j < m.emitters.size(); ++j) {
+      sim::Emitter& pool = m.emitters[j];
+      if (!pool.isPool()) continue;
+      double alive = 0;  // most particles of this pool alive at once, from each source
+      for (const sim::Emitter& src : m.emitters) {
+        if (src.burstInto != int(j)) continue;
+        double bursts = 0;  // most bursts within one pool lifetime
+        if (!src.times.empty()) {
+          // Scheduled shells die within [t + lifetime_min, t + lifetime]: count the schedule's
+          // densest window of pool lifetime + fuse spread.
+          const double window = pool.lifetime + (src.lifetime - src.lifetimeMin);
+          for (std::size_t k = 0; k < src.times.size(); ++k)
+            bursts = std::max(bursts, double(std::upper_bound(src.times.begin(), src.times.end(),
+                                                              src.times[k] + window) -
+                                             src.times.begin() - std::ptrdiff_t(k)));
+        } else {
+          const double deathsPerSecond =
+              src.isPool() ? double(src.poolCapacity) / src.lifetimeMin : src.rate;
+          bursts = std::ceil(deathsPerSecond * src.burstProbability * pool.lifetime) + 1;
+        }
+        alive += bursts * src.burstCount;
+      }
+      pool.poolCapacity = std::size_t(alive) + 1;
+    }
+  for (const sim::Emitter& e : m.emitters)
+    if (e.isPool()) slots += e.poolCapacity;
+  if (slots > 20000000)
+    fail(root.source(), "the emitters' pools would hold " + std::to_string(slots) +
+                            " particles; at most 2e7 in all; lower the burst counts or lifetimes");
   if (m.positions.empty() && m.emitters.empty())
     fail(root.source(), "the scene has no particles; add [[particle]], [[grid]] or [[emitter]] tables");
 

@@ -6,6 +6,7 @@ add_library(flurry_sim STATIC
   system.cpp
   integrators.cpp
   simulation.cpp
-  draw_list.cpp)
+  draw_list.cpp
+  lifecycle.cpp)
 target_include_directories(flurry_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_sim PUBLIC Eigen3::Eigen PRIVATE flurry_warnings)

@@ -34,6 +34,8 @@ std::string methodList() {
 }
 
 std::size_t Emitter::capacity() const {
+  if (!times.empty()) return times.size();
+  if (isPool()) return poolCapacity;
   return std::size_t(std::ceil(rate * lifetime)) + 1;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -88,22 +89,41 @@ struct PlaneCollider {
   bool sticky = false;
 };
 
-// Emits particles at a steady rate over a box: the k-th particle is born at start + k / rate,
-// with position, velocity, mass, size and brightness drawn from hashCounter(seed, emitter, k),
-// and dies at `lifetime` after its birth, its alpha fading over the last `fade` seconds. Each
-// emitter owns ceil(rate * lifetime) + 1 slots used as a ring: the slot of particle k is free
-// again by the time k + capacity is born, so memory stays flat however long the clip.
+// Emits particles over a box, at a steady rate or at scheduled times: the k-th particle is born
+// at start + k / rate (or at times[k]), with position, velocity, mass, size, brightness, colour
+// and lifetime drawn from hashCounter(seed, emitter, k), and dies at the end of its lifetime,
+// its alpha fading over its last `fade` seconds. An emitter with neither rate nor times is a
+// pool that only bursts fill: when a particle of an emitter with `burstInto` dies (with
+// probability `burstProbability`), `burstCount` particles of the pool start at its position
+// with its velocity plus a speed in [burstSpeedMin, burstSpeedMax] along directions uniform on
+// the sphere (circle in 2D), taking its colour. Every emitter owns a fixed ring of slots (see
+// capacity()), so memory stays flat however long the clip.
 struct Emitter {
-  double rate = 100;  // particles/s
+  std::string name;
+  double rate = 100;          // particles/s; 0 with no times: a pool
+  std::vector<double> times;  // s, ascending: scheduled births instead of a rate
   Vec3 boxMin{-1, 1, -1}, boxMax{1, 1, 1};
   Vec3 velocity{0, 0, 0};
   double velocityJitter = 0;  // m/s, uniform in [-j, j] per component
   double massMin = 1e-3, massMax = 1e-3;
   double sizeMin = 0.05, sizeMax = 0.05;  // m (the look)
   double brightnessMin = 1, brightnessMax = 1;
-  double lifetime = 5;  // s
-  double fade = 1;      // s
-  double start = 0;     // s
+  double lifetime = 5;     // s: each particle's lifetime is drawn in [lifetimeMin, lifetime]
+  double lifetimeMin = 0;  // s; 0: the same as lifetime
+  double fade = 1;                       // s
+  double start = 0;                      // s
+  std::vector<Eigen::Vector3d> colors;   // palette (one drawn per particle); empty: the look's
+  double hot = 0;                        // fraction of life spent white-hot, then the colour
+  int trail = 0;                         // trail samples (one per step) drawn as segments
+  int burstInto = -1;                    // index of the pool emitter, -1: none
+  int burstCount = 0;
+  double burstSpeedMin = 0, burstSpeedMax = 0;
+  double burstProbability = 1;
+  std::size_t poolCapacity = 0;  // slots of a pool (the loader sizes it from its sources)
+  bool isPool() const { return rate <= 0 && times.empty(); }
+  // Slots: a steady emitter ceil(rate * lifetime) + 1 (particle k's slot, k mod capacity, is
+  // free again by the time particle k + capacity is born); a schedule one per time; a pool its
+  // poolCapacity (when full, a burst reuses the oldest slots).
   std::size_t capacity() const;
 };
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sim/integrators.h"
+#include "sim/lifecycle.h"
 #include "sim/random.h"
 
 namespace flurry::sim {
@@ -19,7 +20,8 @@ class SimulationImpl final : public Simulation {
         system_(model_),
         state_(system_.initialState(model_)),
         integrator_(system_, model_.method) {
-    if (!model_.emitters.empty()) initLifecycle();
+    if (!model_.emitters.empty())
+      lifecycle_ = std::make_unique<Lifecycle<Real>>(model_, state_, system_);
   }
 
   void step() override {
@@ -28,7 +30,7 @@ class SimulationImpl final : public Simulation {
     system_.applyConstraints(state_);                 // pins, then ground contact
     state_.step = ++steps_;
     solverIterations_ += integrator_.lastSolverIterations();
-    if (!model_.emitters.empty()) ageAndEmit();       // deaths free slots, births fill them
+    if (lifecycle_) lifecycle_->ageAndEmit(state_, system_, time());  // age and emit
   }
 
   std::size_t particleCount() const override { return state_.count; }
@@ -46,26 +48,14 @@ class SimulationImpl final : public Simulation {
   }
 
   void appendPoints(DrawList& out) const override {
+    if (lifecycle_) return lifecycle_->appendPoints(state_, time(), out);
     const Look& look = model_.look;
-    const std::size_t n = state_.count;
     auto byte = [](double c) { return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255)); };
-    const double t = time();
-    for (std::size_t i = 0; i < n; ++i) {
-      double size = look.pointSize, gain = 1, alpha = look.pointColor[3];
-      if (!state_.alive.empty()) {
-        if (!state_.alive[i]) continue;
-        if (emitterOf_[i] >= 0) {
-          const Emitter& e = model_.emitters[std::size_t(emitterOf_[i])];
-          size = state_.size[i];
-          gain = state_.brightness[i];
-          const double remaining = e.lifetime - (t - state_.birth[i]);
-          if (e.fade > 0) alpha *= std::clamp(remaining / e.fade, 0.0, 1.0);
-        }
-      }
+    const std::uint8_t r = byte(look.pointColor[0]), g = byte(look.pointColor[1]),
+                       b = byte(look.pointColor[2]), a = byte(look.pointColor[3]);
+    for (std::size_t i = 0; i < state_.count; ++i) {
       const Vec3 x = position(i);
-      out.points.push_back({float(x.x()), float(x.y()), float(x.z()), float(size),
-                            byte(look.pointColor[0] * gain), byte(look.pointColor[1] * gain),
-                            byte(look.pointColor[2] * gain), byte(alpha)});
+      out.points.push_back({float(x.x()), float(x.y()), float(x.z()), float(look.pointSize), r, g, b, a});
     }
   }
   Vec3 position(std::size_t i) const override { return component(state_.x(), i); }
@@ -115,6 +105,9 @@ class SimulationImpl final : public Simulation {
     };
     mix(state_.phase);
     mix(state_.birth);  // the lifecycle arrays are empty without emitters
+    mix(state_.death);
+    mix(state_.colour);
+    mix(state_.trail);
     mix(state_.size);
     mix(state_.brightness);
     mix(state_.alive);
@@ -133,69 +126,11 @@ class SimulationImpl final : public Simulation {
     return out;
   }
 
-  void initLifecycle() {
-    const std::size_t n = state_.count, initial = model_.particleCount();
-    state_.birth.assign(n, 0.0);
-    state_.size.assign(n, float(model_.look.pointSize));
-    state_.brightness.assign(n, 1.0f);
-    state_.alive.assign(n, 0);
-    std::fill(state_.alive.begin(), state_.alive.begin() + std::ptrdiff_t(initial), 1);
-    state_.emitted.assign(model_.emitters.size(), 0);
-    emitterOf_.assign(n, -1);
-    std::size_t base = initial;
-    for (std::size_t e = 0; e < model_.emitters.size(); ++e) {
-      const std::size_t cap = model_.emitters[e].capacity();
-      std::fill(emitterOf_.begin() + std::ptrdiff_t(base), emitterOf_.begin() + std::ptrdiff_t(base + cap), int(e));
-      base += cap;
-    }
-    ageAndEmit();  // the particles due at t = 0
-  }
-
-  // Particle k of emitter e is born at start + k / rate; it dies `lifetime` later. Its slot is
-  // k mod capacity, free again by then (capacity = ceil(rate * lifetime) + 1).
-  void ageAndEmit() {
-    const double t = time();
-    std::size_t base = model_.particleCount();
-    for (std::size_t e = 0; e < model_.emitters.size(); ++e) {
-      const Emitter& em = model_.emitters[e];
-      const std::size_t cap = em.capacity();
-      for (std::size_t slot = base; slot < base + cap; ++slot)
-        if (state_.alive[slot] && t - state_.birth[slot] >= em.lifetime) {
-          state_.alive[slot] = 0;
-          system_.freeze(state_, slot);
-        }
-      if (t >= em.start) {
-        const auto due = std::int64_t(std::floor((t - em.start) * em.rate + 1e-9)) + 1;
-        for (std::int64_t k = state_.emitted[e]; k < due; ++k)
-          spawn(e, k, base + std::size_t(k) % cap);
-        state_.emitted[e] = std::max(state_.emitted[e], due);
-      }
-      base += cap;
-    }
-  }
-
-  void spawn(std::size_t e, std::int64_t k, std::size_t slot) {
-    const Emitter& em = model_.emitters[e];
-    // Counter-based: (seed, emitter, particle, attribute), whatever the order of evaluation.
-    auto u = [&](int attribute) {
-      return uniform01(hashCounter(model_.seed, 1000 + e, std::uint64_t(k), std::uint64_t(attribute)));
-    };
-    for (int c = 0; c < state_.dim; ++c) {
-      state_.x(slot, c) = Real(em.boxMin[c] + u(c) * (em.boxMax[c] - em.boxMin[c]));
-      state_.v(slot, c) = Real(em.velocity[c] + em.velocityJitter * (2 * u(3 + c) - 1));
-    }
-    system_.setSlot(slot, Real(em.massMin + u(6) * (em.massMax - em.massMin)));
-    state_.size[slot] = float(em.sizeMin + u(7) * (em.sizeMax - em.sizeMin));
-    state_.brightness[slot] = float(em.brightnessMin + u(8) * (em.brightnessMax - em.brightnessMin));
-    state_.birth[slot] = em.start + double(k) / em.rate;
-    state_.alive[slot] = 1;
-  }
-
   System<Real> system_;
   State<Real> state_;
   Integrator<Real> integrator_;
   std::int64_t solverIterations_ = 0;
-  std::vector<int> emitterOf_;  // emitter of each slot, -1 for initial particles
+  std::unique_ptr<Lifecycle<Real>> lifecycle_;  // only with emitters
 };
 
 }  // namespace

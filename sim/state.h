@@ -17,12 +17,14 @@ struct State {
   std::int64_t step = 0;  // steps taken; time = step * dt
   std::vector<Real> phase;  // 2 * dim * count
 
-  // Lifecycle, only for scenes with emitters (empty otherwise): per slot the birth time (s), the
-  // look drawn at birth, and whether it lives; per emitter the particles born so far.
-  std::vector<double> birth;
-  std::vector<float> size, brightness;
+  // Lifecycle, only for scenes with emitters (empty otherwise): per slot the birth and death
+  // times (s), the look drawn at birth (size, brightness, rgb colour), whether it lives; per
+  // emitter the particles born so far; trail samples of the emitters that draw trails.
+  std::vector<double> birth, death;
+  std::vector<float> size, brightness, colour;
   std::vector<std::uint8_t> alive;
   std::vector<std::int64_t> emitted;
+  std::vector<float> trail;
 
   std::size_t dofs() const { return static_cast<std::size_t>(dim) * count; }
   Real* x() { return phase.data(); }

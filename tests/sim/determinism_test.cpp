@@ -107,7 +107,7 @@ TEST(Determinism, EmittedSnowHashesToTheCommittedConstant) {
   m.colliders = {PlaneCollider{Vec3::Zero(), Vec3(0, 1, 0), 0, 0, true}};
   auto a = test::runSteps(m, 300), b = test::runSteps(m, 300);
   EXPECT_EQ(a->stateHash(), b->stateHash());
-  EXPECT_EQ(a->stateHash(), 0x89b7c97079035140ULL) << std::hex << "got 0x" << a->stateHash();
+  EXPECT_EQ(a->stateHash(), 0x6e6abdbc2f89a5cfULL) << std::hex << "got 0x" << a->stateHash();
 }
 
 }  // namespace

@@ -1,0 +1,188 @@
+#include "sim/lifecycle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sim/random.h"
+
+namespace flurry::sim {
+namespace {
+
+std::uint8_t toByte(double c) { return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255)); }
+
+}  // namespace
+
+template <typename Real>
+Lifecycle<Real>::Lifecycle(const Model& model, State<Real>& s, System<Real>& system)
+    : model_(model) {
+  const std::size_t n = s.count, initial = model.particleCount();
+  s.birth.assign(n, 0.0);
+  s.death.assign(n, 0.0);
+  s.size.assign(n, float(model.look.pointSize));
+  s.brightness.assign(n, 1.0f);
+  s.colour.assign(3 * n, 1.0f);
+  s.alive.assign(n, 0);
+  std::fill(s.alive.begin(), s.alive.begin() + std::ptrdiff_t(initial), 1);
+  s.emitted.assign(model.emitters.size(), 0);
+  emitterOf_.assign(n, -1);
+  std::size_t base = initial, trail = 0;
+  for (std::size_t e = 0; e < model.emitters.size(); ++e) {
+    const Emitter& em = model.emitters[e];
+    base_.push_back(base);
+    trailOffset_.push_back(trail);
+    std::fill(emitterOf_.begin() + std::ptrdiff_t(base),
+              emitterOf_.begin() + std::ptrdiff_t(base + em.capacity()), int(e));
+    base += em.capacity();
+    trail += 3 * em.capacity() * std::size_t(em.trail);
+  }
+  s.trail.assign(trail, 0.0f);
+  ageAndEmit(s, system, 0.0);
+}
+
+template <typename Real>
+void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t) {
+  for (std::size_t e = 0; e < model_.emitters.size(); ++e) {
+    const Emitter& em = model_.emitters[e];
+    const std::size_t base = base_[e], cap = em.capacity();
+    for (std::size_t slot = base; slot < base + cap; ++slot)
+      if (s.alive[slot] && t >= s.death[slot] - 1e-9) {
+        if (em.burstInto >= 0) burst(s, system, slot, t);
+        s.alive[slot] = 0;
+        system.freeze(s, slot);
+      }
+    // Births due by t: particle k at start + k / rate, or at times[k].
+    std::int64_t due = s.emitted[e];
+    if (!em.times.empty()) {
+      while (due < std::int64_t(em.times.size()) && em.times[std::size_t(due)] <= t + 1e-9) ++due;
+    } else if (!em.isPool() && t >= em.start) {
+      due = std::int64_t(std::floor((t - em.start) * em.rate + 1e-9)) + 1;
+    }
+    for (std::int64_t k = s.emitted[e]; k < due; ++k) spawn(s, system, e, k, t);
+    s.emitted[e] = std::max(s.emitted[e], due);
+    if (em.trail > 0) {  // one sample a step into each living slot's ring
+      const std::size_t head = std::size_t(s.step % em.trail);
+      for (std::size_t j = 0; j < cap; ++j) {
+        if (!s.alive[base + j]) continue;
+        float* sample = &s.trail[trailOffset_[e] + 3 * (j * std::size_t(em.trail) + head)];
+        for (int c = 0; c < 3; ++c) sample[c] = c < s.dim ? float(s.x(base + j, c)) : 0.0f;
+      }
+    }
+  }
+}
+
+template <typename Real>
+void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e, std::int64_t k,
+                            double t, const Vec3* at, const Vec3* atVelocity, const float* colour) {
+  const Emitter& em = model_.emitters[e];
+  const std::size_t slot = slotOf(e, k);
+  // Counter-based: (seed, emitter, particle, attribute), whatever the order of evaluation.
+  auto u = [&](int attribute) {
+    return uniform01(hashCounter(model_.seed, 1000 + e, std::uint64_t(k), std::uint64_t(attribute)));
+  };
+  const double birth = em.isPool() ? t : !em.times.empty() ? em.times[std::size_t(k)]
+                                                          : em.start + double(k) / em.rate;
+  if (at) {  // a burst: from the parent, along a direction uniform on the sphere (circle in 2D)
+    const double phi = 2 * std::numbers::pi * u(0), z = s.dim == 3 ? 2 * u(1) - 1 : 0.0;
+    const double r = std::sqrt(std::max(0.0, 1 - z * z));
+    const Vec3 dir(r * std::cos(phi), r * std::sin(phi), z);
+    const Vec3 v = *atVelocity + (em.burstSpeedMin + u(2) * (em.burstSpeedMax - em.burstSpeedMin)) * dir;
+    for (int c = 0; c < s.dim; ++c) {
+      s.x(slot, c) = Real((*at)[c]);
+      s.v(slot, c) = Real(v[c]);
+    }
+  } else {
+    for (int c = 0; c < s.dim; ++c) {
+      s.x(slot, c) = Real(em.boxMin[c] + u(c) * (em.boxMax[c] - em.boxMin[c]));
+      s.v(slot, c) = Real(em.velocity[c] + em.velocityJitter * (2 * u(3 + c) - 1));
+    }
+  }
+  system.setSlot(slot, Real(em.massMin + u(6) * (em.massMax - em.massMin)));
+  s.size[slot] = float(em.sizeMin + u(7) * (em.sizeMax - em.sizeMin));
+  s.brightness[slot] = float(em.brightnessMin + u(8) * (em.brightnessMax - em.brightnessMin));
+  s.birth[slot] = birth;
+  const double shortest = em.lifetimeMin > 0 ? em.lifetimeMin : em.lifetime;
+  s.death[slot] = birth + shortest + u(9) * (em.lifetime - shortest);
+  for (int c = 0; c < 3; ++c) {
+    float value = float(model_.look.pointColor[c]);
+    if (colour) value = colour[c];
+    else if (!em.colors.empty())
+      value = float(em.colors[std::min(em.colors.size() - 1, std::size_t(u(10) * double(em.colors.size())))][c]);
+    s.colour[3 * slot + std::size_t(c)] = value;
+  }
+  s.alive[slot] = 1;
+  if (em.trail > 0) {  // the trail starts collapsed at the birth position
+    const std::size_t j = slot - base_[e];
+    for (int sample = 0; sample < em.trail; ++sample)
+      for (int c = 0; c < 3; ++c)
+        s.trail[trailOffset_[e] + 3 * (j * std::size_t(em.trail) + std::size_t(sample)) + std::size_t(c)] =
+            c < s.dim ? float(s.x(slot, c)) : 0.0f;
+  }
+}
+
+template <typename Real>
+void Lifecycle<Real>::burst(State<Real>& s, System<Real>& system, std::size_t slot, double t) {
+  const Emitter& em = model_.emitters[std::size_t(emitterOf_[slot])];
+  const std::uint64_t parent = std::uint64_t(slot) ^ (std::uint64_t(s.step) << 32);
+  if (em.burstProbability < 1 &&
+      uniform01(hashCounter(model_.seed, 2000 + std::uint64_t(emitterOf_[slot]), parent)) >= em.burstProbability)
+    return;
+  Vec3 x = Vec3::Zero(), v = Vec3::Zero();
+  for (int c = 0; c < s.dim; ++c) {
+    x[c] = double(s.x(slot, c));
+    v[c] = double(s.v(slot, c));
+  }
+  const std::size_t pool = std::size_t(em.burstInto);
+  for (int i = 0; i < em.burstCount; ++i)
+    spawn(s, system, pool, s.emitted[pool]++, t, &x, &v, &s.colour[3 * slot]);
+}
+
+template <typename Real>
+void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out) const {
+  const Look& look = model_.look;
+  for (std::size_t i = 0; i < s.count; ++i) {
+    if (!s.alive[i]) continue;
+    Vec3 x = Vec3::Zero();
+    for (int c = 0; c < s.dim; ++c) x[c] = double(s.x(i, c));
+    if (emitterOf_[i] < 0) {
+      out.points.push_back({float(x.x()), float(x.y()), float(x.z()), float(look.pointSize),
+                            toByte(look.pointColor[0]), toByte(look.pointColor[1]),
+                            toByte(look.pointColor[2]), toByte(look.pointColor[3])});
+      continue;
+    }
+    const std::size_t e = std::size_t(emitterOf_[i]);
+    const Emitter& em = model_.emitters[e];
+    // Colour over life: white-hot for the first `hot` of it, then the particle's colour; alpha
+    // fades over the last `fade` seconds.
+    const double life = std::max(1e-9, s.death[i] - s.birth[i]);
+    const double f = std::clamp((t - s.birth[i]) / life, 0.0, 1.0);
+    const double heat = em.hot > 0 ? std::clamp(1 - f / em.hot, 0.0, 1.0) : 0.0;
+    const double gain = s.brightness[i];
+    double rgb[3];
+    for (int c = 0; c < 3; ++c) rgb[c] = gain * (heat + (1 - heat) * s.colour[3 * i + std::size_t(c)]);
+    double alpha = look.pointColor[3];
+    if (em.fade > 0) alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
+    const std::uint8_t r = toByte(rgb[0]), g = toByte(rgb[1]), b = toByte(rgb[2]);
+    out.points.push_back({float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, toByte(alpha)});
+    if (em.trail < 2) continue;
+    // Trail: from the particle back through its samples, newest first, alpha falling to 0.
+    const std::size_t j = i - base_[e], K = std::size_t(em.trail);
+    const float* samples = &s.trail[trailOffset_[e] + 3 * j * K];
+    std::size_t index = std::size_t(s.step % em.trail);
+    for (std::size_t seg = 0; seg + 1 < K; ++seg) {
+      const std::size_t older = (index + K - 1) % K;
+      const float* a = &samples[3 * index];
+      const float* b2 = &samples[3 * older];
+      const std::uint8_t a0 = toByte(alpha * (1 - double(seg) / double(K - 1)));
+      const std::uint8_t a1 = toByte(alpha * (1 - double(seg + 1) / double(K - 1)));
+      out.lines.push_back({a[0], a[1], a[2], r, g, b, a0});
+      out.lines.push_back({b2[0], b2[1], b2[2], r, g, b, a1});
+      index = older;
+    }
+  }
+}
+
+template class Lifecycle<float>;
+template class Lifecycle<double>;
+
+}  // namespace flurry::sim
