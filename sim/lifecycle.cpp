@@ -73,7 +73,8 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
 
 template <typename Real>
 void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e, std::int64_t k,
-                            double t, const Vec3* at, const Vec3* atVelocity, const float* colour) {
+                            double t, const Vec3* at, const Vec3* atVelocity, const float* colour,
+                            const std::size_t* parentSlot) {
   const Emitter& em = model_.emitters[e];
   const std::size_t slot = slotOf(e, k);
   // Counter-based: (seed, emitter, particle, attribute), whatever the order of evaluation.
@@ -86,7 +87,9 @@ void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e,
     const double phi = 2 * std::numbers::pi * u(0), z = s.dim == 3 ? 2 * u(1) - 1 : 0.0;
     const double r = std::sqrt(std::max(0.0, 1 - z * z));
     const Vec3 dir(r * std::cos(phi), r * std::sin(phi), z);
-    const Vec3 v = *atVelocity + (em.burstSpeedMin + u(2) * (em.burstSpeedMax - em.burstSpeedMin)) * dir;
+    const Emitter& source = model_.emitters[std::size_t(emitterOf_[*parentSlot])];  // its speeds
+    const Vec3 v = *atVelocity +
+                   (source.burstSpeedMin + u(2) * (source.burstSpeedMax - source.burstSpeedMin)) * dir;
     for (int c = 0; c < s.dim; ++c) {
       s.x(slot, c) = Real((*at)[c]);
       s.v(slot, c) = Real(v[c]);
@@ -134,7 +137,7 @@ void Lifecycle<Real>::burst(State<Real>& s, System<Real>& system, std::size_t sl
   }
   const std::size_t pool = std::size_t(em.burstInto);
   for (int i = 0; i < em.burstCount; ++i)
-    spawn(s, system, pool, s.emitted[pool]++, t, &x, &v, &s.colour[3 * slot]);
+    spawn(s, system, pool, s.emitted[pool]++, t, &x, &v, &s.colour[3 * slot], &slot);
 }
 
 template <typename Real>

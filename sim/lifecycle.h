@@ -29,7 +29,7 @@ class Lifecycle {
  private:
   void spawn(State<Real>& state, System<Real>& system, std::size_t e, std::int64_t k, double t,
              const Vec3* at = nullptr, const Vec3* atVelocity = nullptr,
-             const float* colour = nullptr);
+             const float* colour = nullptr, const std::size_t* parentSlot = nullptr);
   void burst(State<Real>& state, System<Real>& system, std::size_t slot, double t);
   std::size_t slotOf(std::size_t e, std::int64_t k) const {
     return base_[e] + std::size_t(k % std::int64_t(model_.emitters[e].capacity()));
