@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 struct RenderOptions {
   std::string scene, frames, frameRange, gl = "auto";
   int width = 0, height = 0;
-  double fps = 0, duration = 0;
+  double fps = 0, duration = 0, prewarm = -1;
   std::int64_t seed = -1;
   bool noMsaa = false, quiet = false;
 };
@@ -83,6 +83,7 @@ int runRender(const RenderOptions& o) {
   if (o.fps > 0) view.fps = o.fps;
   if (o.noMsaa) view.msaa = false;
   const double duration = o.duration > 0 ? o.duration : model.duration;
+  if (o.prewarm >= 0) model.prewarm = o.prewarm;
   const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(duration * view.fps));
   std::int64_t first = 0, last = frameCount;
   if (!parseRange(o.frameRange, frameCount, first, last)) {
@@ -165,6 +166,9 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--duration", o->duration, "Clip length in s")
       ->check(CLI::PositiveNumber)
       ->default_str("the scene's");
+  cmd->add_option("--prewarm", o->prewarm, "Seconds simulated before the first frame")
+      ->check(CLI::NonNegativeNumber)
+      ->default_str("the scene's, 0");
   cmd->add_option("--frame-range", o->frameRange, "Frames A:B to write, half-open [A, B)")
       ->default_str("all");
   cmd->add_option("--seed", o->seed, "Seed for every random choice, replaces the scene's")

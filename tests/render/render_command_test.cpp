@@ -105,3 +105,33 @@ TEST(FrameTiming, EachFrameShowsTheLastStateAtOrBeforeItsTime) {
 
 }  // namespace
 }  // namespace flurry::render
+
+namespace flurry::render {
+namespace {
+
+// Every demo scene renders its first frame (small, and snow without its prewarm, to keep the
+// test fast), and the frame is not just the background.
+TEST_F(RenderCommand, EveryDemoSceneRendersItsFirstFrame) {
+  for (const char* scene : {"snow", "fireworks", "cloth", "pendulum_chain", "demo_burst",
+                            "seed_spring_pair", "cloth_small"}) {
+    const fs::path out = dir_ / scene;
+    auto r = runFlurry("render " + std::string(FLURRY_SOURCE_DIR) + "/scenes/" + scene +
+                       ".toml -q --width 160 --height 90 --prewarm 0 --frame-range 0:1 --frames " +
+                       out.string());
+    ASSERT_EQ(r.status, 0) << scene << ": " << r.output;
+    Image img;
+    std::string error;
+    ASSERT_TRUE(readImage((out / "frame_00000.png").string(), img, error)) << error;
+    EXPECT_EQ(img.width, 160);
+    // Pixels that differ from their row's first pixel (backgrounds are vertical gradients).
+    int distinct = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) distinct += img.pixel(x, y)[0] != img.pixel(0, y)[0];
+    if (std::string(scene) != "fireworks" && std::string(scene) != "snow") {
+      EXPECT_GT(distinct, 20) << scene << ": the frame shows nothing";  // (no shell, no flake yet)
+    }
+  }
+}
+
+}  // namespace
+}  // namespace flurry::render
