@@ -9,3 +9,6 @@ target_link_libraries(render_frame PRIVATE flurry_render flurry_sim benchmark::b
 add_executable(integrators integrators.cpp)
 target_link_libraries(integrators PRIVATE flurry_sim flurry_scene Boost::headers benchmark::benchmark
                                           flurry_warnings)
+
+add_executable(cloth cloth.cpp)
+target_link_libraries(cloth PRIVATE flurry_sim flurry_scene benchmark::benchmark flurry_warnings)

@@ -23,7 +23,7 @@ sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
   const int d = m.dimension;
   std::string type = r.choice("type", std::nullopt,
                               {"gravity", "constant", "wind", "drag", "quadratic_drag", "vortex",
-                               "turbulence", "wall"});
+                               "turbulence", "wall", "sphere"});
   if (type == "gravity") {
     return sim::Gravity{r.vector("acceleration", Vec3(0, -9.81, 0), d, "m/s^2")};
   }
@@ -56,6 +56,14 @@ sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
     t.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
     t.seed = std::uint64_t(r.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
     return t;
+  }
+  if (type == "sphere") {
+    sim::PenaltySphere sp;
+    sp.center = r.vector("center", Vec3::Zero(), d, "m");
+    sp.radius = r.number("radius", 0.5, 0, kInf, true, "m");
+    sp.stiffness = r.number("stiffness", 1000.0, 0, kInf, false, "N/m");
+    sp.damping = r.number("damping", 1.0, 0, kInf, false, "N s/m");
+    return sp;
   }
   sim::PenaltyWall w;  // "wall"
   w.point = r.vector("point", Vec3::Zero(), d, "m");

@@ -184,6 +184,59 @@ class PenaltyWallForce final : public Force<Real> {
   Real k_, c_;
 };
 
+template <typename Real>
+class PenaltySphereForce final : public Force<Real> {
+ public:
+  explicit PenaltySphereForce(const PenaltySphere& spec)
+      : c_(spec.center.cast<Real>()), r_(Real(spec.radius)), k_(Real(spec.stiffness)),
+        d_(Real(spec.damping)) {}
+
+  void accumulate(double, const PhaseView<Real>& s, Real* f) const override {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      Vec3T<Real> n;
+      const Real depth = penetration(s, i, n);
+      if (depth >= 0) continue;
+      const Real vn = loadVec(s.v, s.n, s.dim, i).dot(n);
+      addVec(f, s.n, s.dim, i, Vec3T<Real>(-(k_ * depth + d_ * vn) * n));
+    }
+  }
+
+  // The normal part only, -k n n^T and -c n n^T: the tangential term of a curved surface is
+  // left out, as the compressed spring's is, to keep the implicit system definite.
+  void addJacobians(double, const PhaseView<Real>& s, JacobianTriplets<Real>& out) const override {
+    for (std::size_t i = 0; i < s.n; ++i) {
+      Vec3T<Real> n;
+      if (penetration(s, i, n) >= 0) continue;
+      for (int r = 0; r < s.dim; ++r)
+        for (int c = 0; c < s.dim; ++c) {
+          const int row = int(r * s.n + i), col = int(c * s.n + i);
+          out.dfdx.emplace_back(row, col, -k_ * n[r] * n[c]);
+          out.dfdv.emplace_back(row, col, -d_ * n[r] * n[c]);
+        }
+    }
+  }
+
+  double potential(const PhaseView<Real>& s) const override {
+    double e = 0;
+    for (std::size_t i = 0; i < s.n; ++i) {
+      Vec3T<Real> n;
+      const double depth = penetration(s, i, n);
+      if (depth < 0) e += 0.5 * double(k_) * depth * depth;
+    }
+    return e;
+  }
+
+ private:
+  Real penetration(const PhaseView<Real>& s, std::size_t i, Vec3T<Real>& n) const {
+    const Vec3T<Real> offset = loadVec(s.x, s.n, s.dim, i) - c_;
+    const Real distance = offset.norm();
+    n = distance > 0 ? Vec3T<Real>(offset / distance) : Vec3T<Real>(0, 1, 0);
+    return distance - r_;
+  }
+  Vec3T<Real> c_;
+  Real r_, k_, d_;
+};
+
 }  // namespace
 
 template <typename Real>
@@ -193,6 +246,8 @@ std::unique_ptr<Force<Real>> makeForce(const ForceSpec& spec, const Model& model
   if (auto* s = std::get_if<Turbulence>(&spec))
     return std::make_unique<TurbulenceForce<Real>>(*s, model);
   if (auto* s = std::get_if<PenaltyWall>(&spec)) return std::make_unique<PenaltyWallForce<Real>>(*s);
+  if (auto* s = std::get_if<PenaltySphere>(&spec))
+    return std::make_unique<PenaltySphereForce<Real>>(*s);
   return nullptr;  // affine kinds: folded by System
 }
 

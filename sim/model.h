@@ -66,8 +66,17 @@ struct PenaltyWall {
   double damping = 1.0;       // N s/m
 };
 
+// Penalty sphere (an obstacle cloth drapes over): f = -(k d + c (v.n)) n while the signed
+// distance d = |x - centre| - radius is negative, n the outward normal.
+struct PenaltySphere {
+  Vec3 center{0, 0, 0};
+  double radius = 0.5;        // m
+  double stiffness = 1000.0;  // N/m
+  double damping = 1.0;       // N s/m
+};
+
 using ForceSpec = std::variant<Gravity, ConstantForce, WindDrag, LinearDrag, QuadraticDrag, Vortex,
-                               Turbulence, PenaltyWall>;
+                               Turbulence, PenaltyWall, PenaltySphere>;
 
 // Damped spring between particles a and b (the n-ary force of the lecture).
 struct Spring {

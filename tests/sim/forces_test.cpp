@@ -235,3 +235,25 @@ TEST(Model, OnlyWhatTheSceneNamesIsBuilt) {
 
 }  // namespace
 }  // namespace flurry::sim
+
+namespace flurry::sim {
+namespace {
+
+TEST(Forces, PenaltySpherePushesOutAlongTheNormal) {
+  Model m;
+  m.dimension = 3;
+  m.positions = {Vec3(0, 0.45, 0), Vec3(0, 2, 0)};
+  m.velocities = {Vec3(0, -1, 0), Vec3::Zero()};
+  m.masses = {1, 1};
+  m.forces = {PenaltySphere{Vec3::Zero(), 0.5, 1000, 3}};
+  System<double> sys(m);
+  State<double> s = sys.initialState(m);
+  std::vector<double> f(s.dofs());
+  sys.forces(0, s.x(), s.v(), f.data());
+  EXPECT_NEAR(f[1 * 2 + 0], 1000 * 0.05 + 3 * 1, 1e-9);  // -(k d + c v.n) n, d = -0.05, v.n = -1
+  EXPECT_EQ(f[0 * 2 + 0], 0.0);
+  EXPECT_EQ(f[1 * 2 + 1], 0.0);  // outside: nothing
+}
+
+}  // namespace
+}  // namespace flurry::sim

@@ -1,0 +1,74 @@
+// Cloth at the frame step: the scenes/cloth.toml sheet (structural, shear and bend springs,
+// pinned along the top, gravity and drag) at N x N, implicit Euler (Baraff-Witkin, Jacobi-
+// preconditioned CG) at dt = 1/60 s, single thread. Reports ms per step, CG iterations per
+// step and the largest spring strain after the first half second. Anchor from the issue: Bullet's
+// btSoftBody takes ~1.8 ms per step at 64 x 64 (10 iterations) with ~95% strain.
+//
+//   ./build/bench/cloth
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "cli/scene_loader.h"
+#include "sim/simulation.h"
+
+namespace {
+
+using namespace flurry;
+
+sim::Model cloth(int n) {
+  char text[1024];
+  std::snprintf(text, sizeof text, R"(dimension = 3
+dt = 0.0166666666666667
+method = "implicit_euler"
+[[grid]]
+origin = [-1.0, 0.5, 0.0]
+spacing = [%.9g, %.9g, 0.0]
+counts = [%d, %d, 1]
+mass = %.9g
+structural = 2000.0
+shear = 500.0
+bend = 50.0
+spring_damping = 0.02
+pin = "top"
+[[force]]
+type = "gravity"
+[[force]]
+type = "drag"
+coefficient = 0.0005
+)",
+                2.0 / (n - 1), 2.0 / (n - 1), n, n, 4.096 / (n * n));  // 4.1 g of cloth in all
+  auto r = scene::loadSceneString(text, "cloth");
+  if (!r) std::fprintf(stderr, "%s\n", r.error.c_str());
+  return *r.model;
+}
+
+double maxStrain(const sim::Simulation& s) {
+  double worst = 0;
+  for (const sim::Spring& sp : s.model().springs)
+    worst = std::max(worst, std::abs((s.position(sp.a) - s.position(sp.b)).norm() - sp.rest) / sp.rest);
+  return worst;
+}
+
+void Cloth(benchmark::State& state) {
+  auto sim = sim::Simulation::create(cloth(int(state.range(0))));
+  for (int i = 0; i < 30; ++i) sim->step();  // half a second: the sheet falls taut
+  const double strain = maxStrain(*sim);
+  const auto iterations0 = sim->solverIterations();
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    sim->step();
+    ++steps;
+  }
+  state.counters["cg_per_step"] = double(sim->solverIterations() - iterations0) / double(steps);
+  state.counters["max_strain_%"] = 100 * strain;
+  state.counters["springs"] = double(sim->model().springs.size());
+}
+
+BENCHMARK(Cloth)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(Cloth)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+BENCHMARK_MAIN();
