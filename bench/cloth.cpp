@@ -1,7 +1,8 @@
 // Cloth at the frame step: the scenes/cloth.toml sheet (structural, shear and bend springs,
-// pinned along the top, gravity and drag) at N x N, implicit Euler (Baraff-Witkin, Jacobi-
-// preconditioned CG) at dt = 1/60 s, single thread. Reports ms per step, CG iterations per
-// step and the largest spring strain after the first half second. Anchor from the issue: Bullet's
+// pinned along the top, gravity and drag) at N x N, implicit Euler at dt = 1/60 s, single
+// thread, solved by Liu et al.'s local/global iterations (10, factored once) and by Baraff-
+// Witkin's Newton step with Jacobi-preconditioned CG. Reports ms per step, solver iterations
+// per step and the largest spring strain after the first half second. Anchor from the issue: Bullet's
 // btSoftBody takes ~1.8 ms per step at 64 x 64 (10 iterations) with ~95% strain.
 //
 //   ./build/bench/cloth
@@ -17,7 +18,7 @@ namespace {
 
 using namespace flurry;
 
-sim::Model cloth(int n) {
+sim::Model cloth(int n, bool localGlobal) {
   char text[1024];
   std::snprintf(text, sizeof text, R"(dimension = 3
 dt = 0.0166666666666667
@@ -41,7 +42,9 @@ coefficient = 0.0005
                 2.0 / (n - 1), 2.0 / (n - 1), n, n, 4.096 / (n * n));  // 4.1 g of cloth in all
   auto r = scene::loadSceneString(text, "cloth");
   if (!r) std::fprintf(stderr, "%s\n", r.error.c_str());
-  return *r.model;
+  sim::Model m = *r.model;
+  if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
+  return m;
 }
 
 double maxStrain(const sim::Simulation& s) {
@@ -51,8 +54,8 @@ double maxStrain(const sim::Simulation& s) {
   return worst;
 }
 
-void Cloth(benchmark::State& state) {
-  auto sim = sim::Simulation::create(cloth(int(state.range(0))));
+void Cloth(benchmark::State& state, bool localGlobal) {
+  auto sim = sim::Simulation::create(cloth(int(state.range(0)), localGlobal));
   for (int i = 0; i < 30; ++i) sim->step();  // half a second: the sheet falls taut
   const double strain = maxStrain(*sim);
   const auto iterations0 = sim->solverIterations();
@@ -61,13 +64,16 @@ void Cloth(benchmark::State& state) {
     sim->step();
     ++steps;
   }
-  state.counters["cg_per_step"] = double(sim->solverIterations() - iterations0) / double(steps);
+  state.counters["iterations_per_step"] = double(sim->solverIterations() - iterations0) / double(steps);
   state.counters["max_strain_%"] = 100 * strain;
   state.counters["springs"] = double(sim->model().springs.size());
 }
 
-BENCHMARK(Cloth)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(10);
-BENCHMARK(Cloth)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(2);
+void ClothCG(benchmark::State& s) { Cloth(s, false); }
+void ClothLocalGlobal(benchmark::State& s) { Cloth(s, true); }
+
+BENCHMARK(ClothLocalGlobal)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(ClothCG)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 

@@ -179,6 +179,9 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   const std::string method = top.choice("method", "symplectic_euler", methods);
   m.autoMethod = method == "auto";
   if (!m.autoMethod) m.method = *sim::parseMethod(method);
+  if (top.choice("implicit_solver", "cg", {"cg", "local_global"}) == "local_global")
+    m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
+  m.localGlobalIterations = int(top.integer("local_global_iterations", 10, 1, 1000));
   if (m.autoMethod || top.has("tolerance")) {
     m.tolerance = top.number("tolerance", std::nullopt, 0, kInf, true, "m");
     if (!m.autoMethod)
@@ -364,6 +367,9 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     m.colliders.push_back(c);
   });
 
+  if (m.implicitSolver == sim::Model::ImplicitSolver::LocalGlobal && !m.emitters.empty())
+    fail(*top.node("implicit_solver"), "implicit_solver = \"local_global\" factors a fixed set "
+                                       "of particles once: it cannot be used with [[emitter]]s");
   view = readView(top, m);
   top.finish();
   return m;

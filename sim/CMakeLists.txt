@@ -7,6 +7,7 @@ add_library(flurry_sim STATIC
   integrators.cpp
   simulation.cpp
   draw_list.cpp
-  lifecycle.cpp)
+  lifecycle.cpp
+  local_global.cpp)
 target_include_directories(flurry_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_sim PUBLIC Eigen3::Eigen PRIVATE flurry_warnings)

@@ -3,11 +3,18 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <type_traits>
 
+#include "sim/planar.h"
+
 namespace flurry::sim {
 
 template <typename Real>
-Integrator<Real>::Integrator(const System<Real>& system, Method method)
-    : sys_(system), method_(method), dofs_(std::size_t(system.dim()) * system.count()) {
+Integrator<Real>::Integrator(const System<Real>& system, Method method,
+                             Model::ImplicitSolver solver, int localGlobalIterations)
+    : sys_(system),
+      method_(method),
+      dofs_(std::size_t(system.dim()) * system.count()),
+      solver_(solver),
+      localGlobalIterations_(localGlobalIterations) {
   const Eigen::Index phase = Eigen::Index(2 * dofs_);
   k1_.resize(phase);
   tmp_.resize(phase);
@@ -162,6 +169,7 @@ void Integrator<Real>::verlet(State<Real>& s, double t, Real h) {
 // definite since only symmetric, negative semi-definite Jacobian parts are kept).
 template <typename Real>
 void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
+  if (solver_ == Model::ImplicitSolver::LocalGlobal) return implicitEulerLocalGlobal(s, t, h);
   using Sparse = Eigen::SparseMatrix<Real>;
   const std::size_t n = s.count;
   const int N = int(dofs_);
@@ -198,6 +206,46 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
   cgIterations_ = int(cg.iterations());
   v += dv;
   x += h * v;
+}
+
+// Liu et al.'s local/global form of the same backward Euler step (sim/local_global.h): every
+// force but the springs' elastic part goes into the inertial target y explicitly.
+template <typename Real>
+void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h) {
+  const std::size_t n = s.count, N = dofs_;
+  if (!localGlobal_ || localGlobalDt_ != double(h)) {
+    std::vector<double> mass(n);
+    std::vector<bool> free(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      mass[i] = double(sys_.mass()[i]);
+      free[i] = sys_.invMass()[i] > 0;
+    }
+    localGlobal_ = std::make_unique<LocalGlobalSolver>(sys_.springs(), mass, free, s.dim, double(h),
+                                                        localGlobalIterations_);
+    localGlobalDt_ = double(h);
+  }
+  Real* f = k1_.data();
+  sys_.forces(t, s.x(), s.v(), f);
+  for (const Spring& sp : sys_.springs()) {  // remove the elastic part: the solve takes it
+    Vec3T<Real> dx = loadVec(s.x(), n, s.dim, std::size_t(sp.a)) - loadVec(s.x(), n, s.dim, std::size_t(sp.b));
+    const Real length = dx.norm();
+    if (length <= Real(0)) continue;
+    const Vec3T<Real> fa = -Real(sp.stiffness) * (length - Real(sp.rest)) / length * dx;
+    addVec(f, n, s.dim, std::size_t(sp.a), Vec3T<Real>(-fa));
+    addVec(f, n, s.dim, std::size_t(sp.b), fa);
+  }
+  std::vector<double> y(N), x(N);
+  const double hd = double(h);
+  for (std::size_t d = 0; d < N; ++d) {
+    const double invm = double(sys_.invMass()[d % n]);
+    y[d] = double(s.x()[d]) + hd * double(s.v()[d]) + hd * hd * invm * double(f[d]);
+  }
+  localGlobal_->solve(y, x);
+  for (std::size_t d = 0; d < N; ++d) {
+    s.v()[d] = Real((x[d] - double(s.x()[d])) / hd);
+    s.x()[d] = Real(x[d]);
+  }
+  cgIterations_ = localGlobal_->iterations();
 }
 
 template class Integrator<float>;

@@ -7,6 +7,9 @@
 #include <Eigen/Core>
 #include <Eigen/Sparse>
 
+#include <memory>
+
+#include "sim/local_global.h"
 #include "sim/method.h"
 #include "sim/system.h"
 
@@ -15,7 +18,9 @@ namespace flurry::sim {
 template <typename Real>
 class Integrator {
  public:
-  Integrator(const System<Real>& system, Method method);
+  Integrator(const System<Real>& system, Method method,
+             Model::ImplicitSolver solver = Model::ImplicitSolver::ConjugateGradient,
+             int localGlobalIterations = 10);
   Method method() const { return method_; }
 
   // Advances s.phase from time t by h. Constraints are the caller's next stage.
@@ -36,12 +41,17 @@ class Integrator {
   void rk4Affine(State<Real>& s, Real h);
   void verlet(State<Real>& s, double t, Real h);
   void implicitEuler(State<Real>& s, double t, Real h);
+  void implicitEulerLocalGlobal(State<Real>& s, double t, Real h);
 
   const System<Real>& sys_;
   Method method_;
   std::size_t dofs_;  // dim * count: one half of the phase vector
   Vector k1_, k2_, k3_, k4_, tmp_;
   JacobianTriplets<Real> jac_;
+  Model::ImplicitSolver solver_;
+  int localGlobalIterations_;
+  std::unique_ptr<LocalGlobalSolver> localGlobal_;  // factored on the first step (needs h)
+  double localGlobalDt_ = 0;
   int cgIterations_ = 0;
 };
 

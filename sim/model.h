@@ -157,6 +157,11 @@ struct Model {
   // method = "auto" in the scene: the tool picks method and dt for this position tolerance (m)
   // before simulating (cli/accuracy.h, chooseMethod); until then `method` and `dt` are defaults.
   bool autoMethod = false;
+  // How implicit Euler solves its step: Baraff-Witkin (one Newton step, CG) or the local/global
+  // iterations of Liu et al. 2013 (a constant matrix factored once; springs only, no emitters).
+  enum class ImplicitSolver { ConjugateGradient, LocalGlobal };
+  ImplicitSolver implicitSolver = ImplicitSolver::ConjugateGradient;
+  int localGlobalIterations = 10;
   double tolerance = 0;
   std::uint64_t seed = 0;
   Precision precision = Precision::Double;

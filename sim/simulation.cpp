@@ -19,7 +19,7 @@ class SimulationImpl final : public Simulation {
       : Simulation(model),
         system_(model_),
         state_(system_.initialState(model_)),
-        integrator_(system_, model_.method) {
+        integrator_(system_, model_.method, model_.implicitSolver, model_.localGlobalIterations) {
     if (!model_.emitters.empty())
       lifecycle_ = std::make_unique<Lifecycle<Real>>(model_, state_, system_);
   }

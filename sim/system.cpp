@@ -9,7 +9,8 @@ template <typename Real>
 System<Real>::System(const Model& model)
     : dim_(model.dimension),
       n_(model.particleCount() + model.emittedCapacity()),
-      colliders_(model.colliders) {
+      colliders_(model.colliders),
+      springs_(model.springs) {
   // Emitter slots start empty: unit mass, 1/m = 0 (no force moves them) until a birth.
   mass_.assign(n_, Real(1));
   invMass_.assign(n_, Real(0));

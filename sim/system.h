@@ -25,6 +25,7 @@ class System {
   const std::vector<Real>& mass() const { return mass_; }
   const std::vector<Real>& invMass() const { return invMass_; }  // 0 for pinned particles
   const std::vector<int>& pinned() const { return pinned_; }
+  const std::vector<Spring>& springs() const { return springs_; }
   bool isPinned(std::size_t i) const { return pinnedMask_[i] != 0; }
 
   // Uniform forces affine in v, folded: f = m g + F - c v.
@@ -75,6 +76,7 @@ class System {
   Affine affine_;
   std::vector<std::unique_ptr<Force<Real>>> forces_;
   std::vector<PlaneCollider> colliders_;
+  std::vector<Spring> springs_;
   mutable std::int64_t evaluations_ = 0;
 };
 

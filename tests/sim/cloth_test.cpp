@@ -11,7 +11,7 @@ namespace {
 
 // The demo cloth's springs and masses (scenes/cloth.toml) on a 12 x 12 sheet, pinned along the
 // top, gravity only: w dt ~ 24 at dt = 1/60 s.
-Model smallCloth(Method method) {
+Model smallCloth(Method method, bool localGlobal = false) {
   auto r = scene::loadSceneString(R"(dimension = 3
 dt = 0.0166666666666667
 method = "implicit_euler"
@@ -32,6 +32,7 @@ type = "gravity"
   EXPECT_TRUE(r) << r.error;
   Model m = *r.model;
   m.method = method;
+  if (localGlobal) m.implicitSolver = Model::ImplicitSolver::LocalGlobal;
   return m;
 }
 
@@ -45,8 +46,10 @@ double maxStrain(const Simulation& s) {
 // Hanging at rest: the weight below the top row (12 particles x 1 g x 9.81) over a 2000 N/m
 // structural spring of 3.2 cm gives ~0.2% strain at the top; 1% bounds it with the shear and
 // bend springs' share. Energy (kinetic + elastic + gravity) only falls after the first seconds.
-TEST(Cloth, ImplicitEulerHangsAtRestAtTheFrameStep) {
-  auto s = Simulation::create(smallCloth(Method::ImplicitEuler));
+class ClothSolvers : public testing::TestWithParam<bool> {};
+
+TEST_P(ClothSolvers, ImplicitEulerHangsAtRestAtTheFrameStep) {
+  auto s = Simulation::create(smallCloth(Method::ImplicitEuler, GetParam()));
   double energyAt10 = 0, peakAfter10 = -1e300;
   for (int step = 1; step <= 60 * 60; ++step) {
     s->step();
@@ -59,7 +62,22 @@ TEST(Cloth, ImplicitEulerHangsAtRestAtTheFrameStep) {
   double speed = 0;
   for (std::size_t i = 0; i < s->particleCount(); ++i) speed = std::max(speed, s->velocity(i).norm());
   EXPECT_LT(speed, 1e-3);  // at rest
-  std::printf("[ cloth 12x12, implicit Euler, dt = 1/60 s, 60 s: max strain %.4f%% ]\n", 100 * maxStrain(*s));
+  std::printf("[ cloth 12x12, implicit Euler (%s), dt = 1/60 s, 60 s: max strain %.4f%% ]\n",
+              GetParam() ? "local/global" : "CG", 100 * maxStrain(*s));
+}
+
+INSTANTIATE_TEST_SUITE_P(BothSolvers, ClothSolvers, testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "LocalGlobal" : "ConjugateGradient"; });
+
+// The two solvers take the same backward Euler step: after 2 s from the same start their
+// sheets agree to a fraction of the sag (local/global stops after 10 iterations, CG at 1e-8).
+TEST(Cloth, LocalGlobalAndNewtonCgAgree) {
+  auto cg = test::runSteps(smallCloth(Method::ImplicitEuler, false), 120);
+  auto lg = test::runSteps(smallCloth(Method::ImplicitEuler, true), 120);
+  double worst = 0;
+  for (std::size_t i = 0; i < cg->particleCount(); ++i)
+    worst = std::max(worst, (cg->position(i) - lg->position(i)).norm());
+  EXPECT_LT(worst, 0.01) << "max position difference " << worst << " m";
 }
 
 TEST(Cloth, SymplecticEulerBlowsUpAtTheFrameStep) {
@@ -74,7 +92,7 @@ TEST(Cloth, SymplecticEulerBlowsUpAtTheFrameStep) {
 }
 
 // A particle hanging from a pinned one on a spring settles where k x = m g: extension m g / k.
-TEST(Cloth, HangingSpringSagsByMgOverK) {
+TEST(Cloth, HangingSpringSagsByMgOverKWithBothSolvers) {
   Model m;
   m.dimension = 2;
   m.dt = 1.0 / 60;
@@ -85,9 +103,13 @@ TEST(Cloth, HangingSpringSagsByMgOverK) {
   m.pinned = {0};
   m.springs = {Spring{0, 1, 80.0, 0.5, 0.5}};
   m.forces = {Gravity{Vec3(0, -9.81, 0)}};
-  auto s = test::runSteps(m, 60 * 30);
-  const double sag = -s->position(1).y() - 0.5;
-  EXPECT_NEAR(sag, 0.2 * 9.81 / 80.0, 1e-9);  // implicit Euler's fixed point is the exact static one
+  for (bool localGlobal : {false, true}) {
+    m.implicitSolver = localGlobal ? Model::ImplicitSolver::LocalGlobal : Model::ImplicitSolver::ConjugateGradient;
+    m.localGlobalIterations = 50;  // a single spring: converged, so the fixed point is exact
+    auto s = test::runSteps(m, 60 * 30);
+    const double sag = -s->position(1).y() - 0.5;
+    EXPECT_NEAR(sag, 0.2 * 9.81 / 80.0, 1e-9) << (localGlobal ? "local/global" : "CG");
+  }
 }
 
 }  // namespace
