@@ -1,4 +1,5 @@
-// Golden images, one per demo style, rendered from tests/render/scenes/*.toml at t = 0.5 s.
+// Golden images, one per drawing style (tests/render/scenes/*.toml at t = 0.5 s) and frames of
+// the demo scenes, all at 160 x 120.
 // Regenerate after an intended change with:
 //   FLURRY_UPDATE_GOLDENS=1 ./flurry test -L pixels
 // On failure the actual image and a heat map of the difference go to out/test-failures/.
@@ -24,25 +25,36 @@ namespace fs = std::filesystem;
 constexpr double kMaxPixelError = 0.1;
 constexpr double kMaxMeanError = 0.002;
 
-Image renderScene(const std::string& name) {
-  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/tests/render/scenes/" + name + ".toml");
+// A golden: a scene file (under the source tree), the time of the frame, and its name.
+struct GoldenCase {
+  const char* name;
+  const char* scene;
+  double time;
+};
+
+void PrintTo(const GoldenCase& g, std::ostream* os) { *os << g.name; }
+
+// Renders the frame at `time` at 160 x 120 (the demo scenes' own size is 1280 x 720).
+Image renderScene(const GoldenCase& g) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/" + g.scene);
   EXPECT_TRUE(loaded) << loaded.error;
   if (!loaded) return {};
+  loaded.view.width = 160;
+  loaded.view.height = 120;
   auto sim = sim::Simulation::create(*loaded.model);
-  const double t = 0.5;
-  while (sim->time() + 1e-9 < t) sim->step();
+  while (sim->time() + 1e-9 < g.time) sim->step();
   sim::DrawList list;
   sim::appendToDrawList(*sim, list);
-  return test::renderList(list, loaded.view, t);
+  return test::renderList(list, loaded.view, g.time);
 }
 
-class Golden : public testing::TestWithParam<const char*> {};
+class Golden : public testing::TestWithParam<GoldenCase> {};
 
 TEST_P(Golden, MatchesTheCommittedImage) {
   FLURRY_REQUIRE_GL();
-  const std::string name = GetParam();
+  const std::string name = GetParam().name;
   const fs::path golden = fs::path(FLURRY_SOURCE_DIR) / "tests/render/golden" / (name + ".png");
-  Image actual = renderScene(name);
+  Image actual = renderScene(GetParam());
   ASSERT_GT(actual.width, 0);
   std::string error;
   if (std::getenv("FLURRY_UPDATE_GOLDENS")) {
@@ -67,8 +79,17 @@ TEST_P(Golden, MatchesTheCommittedImage) {
                   << "), mean " << r.meanError << "; actual and diff written to out/test-failures/";
 }
 
-INSTANTIATE_TEST_SUITE_P(Styles, Golden, testing::Values("points", "lines", "additive"),
-                         [](const auto& info) { return std::string(info.param); });
+// The three drawing styles, then frames of the demo scenes (snow's prewarmed 1.1e5 flakes are
+// too slow for a unit test; its physics has its own tests).
+INSTANTIATE_TEST_SUITE_P(
+    Styles, Golden,
+    testing::Values(GoldenCase{"points", "tests/render/scenes/points.toml", 0.5},
+                    GoldenCase{"lines", "tests/render/scenes/lines.toml", 0.5},
+                    GoldenCase{"additive", "tests/render/scenes/additive.toml", 0.5},
+                    GoldenCase{"fireworks", "scenes/fireworks.toml", 3.5},
+                    GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
+                    GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace flurry::render
