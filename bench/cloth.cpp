@@ -2,8 +2,8 @@
 // pinned along the top, gravity and drag) at N x N, implicit Euler at dt = 1/60 s, single
 // thread, solved by Liu et al.'s local/global iterations (10, factored once) and by Baraff-
 // Witkin's Newton step with Jacobi-preconditioned CG. Reports ms per step, solver iterations
-// per step and the largest spring strain after the first half second. Anchor from the issue: Bullet's
-// btSoftBody takes ~1.8 ms per step at 64 x 64 (10 iterations) with ~95% strain.
+// per step and the largest spring strain after the first half second. Anchor from the issue:
+// Bullet's btSoftBody takes ~1.8 ms per step at 64 x 64 (10 iterations) with ~95% strain.
 //
 //   ./build/bench/cloth
 #include <benchmark/benchmark.h>
@@ -50,7 +50,8 @@ coefficient = 0.0005
 double maxStrain(const sim::Simulation& s) {
   double worst = 0;
   for (const sim::Spring& sp : s.model().springs)
-    worst = std::max(worst, std::abs((s.position(sp.a) - s.position(sp.b)).norm() - sp.rest) / sp.rest);
+    worst =
+        std::max(worst, std::abs((s.position(sp.a) - s.position(sp.b)).norm() - sp.rest) / sp.rest);
   return worst;
 }
 
@@ -64,15 +65,26 @@ void Cloth(benchmark::State& state, bool localGlobal) {
     sim->step();
     ++steps;
   }
-  state.counters["iterations_per_step"] = double(sim->solverIterations() - iterations0) / double(steps);
+  state.counters["iterations_per_step"] =
+      double(sim->solverIterations() - iterations0) / double(steps);
   state.counters["max_strain_%"] = 100 * strain;
   state.counters["springs"] = double(sim->model().springs.size());
 }
 
-void ClothCG(benchmark::State& s) { Cloth(s, false); }
-void ClothLocalGlobal(benchmark::State& s) { Cloth(s, true); }
+void ClothCG(benchmark::State& s) {
+  Cloth(s, false);
+}
+void ClothLocalGlobal(benchmark::State& s) {
+  Cloth(s, true);
+}
 
-BENCHMARK(ClothLocalGlobal)->Arg(32)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->Iterations(10);
+BENCHMARK(ClothLocalGlobal)
+    ->Arg(32)
+    ->Arg(64)
+    ->Arg(128)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10);
 BENCHMARK(ClothCG)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace

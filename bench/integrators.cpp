@@ -59,7 +59,9 @@ type = "gravity"
   return *r.model;
 }
 
-sim::Model modelFor(int which) { return which == 0 ? cloth32() : localForces(std::size_t(which)); }
+sim::Model modelFor(int which) {
+  return which == 0 ? cloth32() : localForces(std::size_t(which));
+}
 
 void Flurry(benchmark::State& state) {
   auto sim = sim::Simulation::create(modelFor(int(state.range(0))));
@@ -115,8 +117,18 @@ double agreement(int which) {
   return worst;
 }
 
-BENCHMARK(Odeint)->Arg(10000)->Arg(1000000)->Arg(0)->Unit(benchmark::kMicrosecond)->MinWarmUpTime(0.5);
-BENCHMARK(Flurry)->Arg(10000)->Arg(1000000)->Arg(0)->Unit(benchmark::kMicrosecond)->MinWarmUpTime(0.5);
+BENCHMARK(Odeint)
+    ->Arg(10000)
+    ->Arg(1000000)
+    ->Arg(0)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinWarmUpTime(0.5);
+BENCHMARK(Flurry)
+    ->Arg(10000)
+    ->Arg(1000000)
+    ->Arg(0)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinWarmUpTime(0.5);
 
 }  // namespace
 
@@ -127,9 +139,11 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   flurry::bench::RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  std::printf("\nodeint runge_kutta4 time / flurry rk4 time per step (goal: >= 5 local, >= 1 cloth):\n");
-  for (auto [arg, name] : {std::pair{"10000", "local forces, 1e4"}, std::pair{"1000000", "local forces, 1e6"},
-                           std::pair{"0", "cloth 32x32"}}) {
+  std::printf(
+      "\nodeint runge_kutta4 time / flurry rk4 time per step (goal: >= 5 local, >= 1 cloth):\n");
+  for (auto [arg, name] :
+       {std::pair{"10000", "local forces, 1e4"}, std::pair{"1000000", "local forces, 1e6"},
+        std::pair{"0", "cloth 32x32"}}) {
     auto* ours = reporter.find(std::string("Flurry/") + arg);
     auto* theirs = reporter.find(std::string("Odeint/") + arg);
     if (ours && theirs)

@@ -45,7 +45,8 @@ sim::Model benchModel(std::size_t n, bool springs) {
   m.dt = 0.01;
   if (!springs) {
     for (std::size_t i = 0; i < n; ++i) {
-      m.positions.emplace_back(std::sin(i * 12.9898) * 4, std::sin(i * 78.233) * 2.2, std::sin(i * 3.7) * 2);
+      m.positions.emplace_back(std::sin(i * 12.9898) * 4, std::sin(i * 78.233) * 2.2,
+                               std::sin(i * 3.7) * 2);
       m.velocities.emplace_back(0, 0, 0);
       m.masses.push_back(1);
     }
@@ -126,8 +127,9 @@ void Baseline(benchmark::State& state, bool springs) {
     gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, i == 0 ? 4 : 0, GL_RGBA8, kWidth, kHeight);
     gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[i]);
   }
-  GLuint prog = springs ? program(gl, render::shaders::lines_vert, nullptr, render::shaders::lines_frag)
-                        : program(gl, render::shaders::points_vert, nullptr, render::shaders::points_frag);
+  GLuint prog =
+      springs ? program(gl, render::shaders::lines_vert, nullptr, render::shaders::lines_frag)
+              : program(gl, render::shaders::points_vert, nullptr, render::shaders::points_frag);
   const auto cam = render::cameraMatrices(benchView().camera, kWidth, kHeight, 0);
   GLuint vao, vbo;
   gl.GenVertexArrays(1, &vao);
@@ -143,7 +145,8 @@ void Baseline(benchmark::State& state, bool springs) {
     for (GLuint a = 0; a < 3; ++a) gl.EnableVertexAttribArray(a);
   }
   gl.UseProgram(prog);
-  gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "uViewProjection"), 1, GL_FALSE, cam.viewProjection.data());
+  gl.UniformMatrix4fv(gl.GetUniformLocation(prog, "uViewProjection"), 1, GL_FALSE,
+                      cam.viewProjection.data());
   gl.Uniform1f(gl.GetUniformLocation(prog, "uPixelsPerUnit"), cam.pixelsPerUnit);
   gl.Uniform1f(gl.GetUniformLocation(prog, "uMaxPointSize"), 64);
   gl.Uniform2f(gl.GetUniformLocation(prog, "uViewport"), kWidth, kHeight);
@@ -154,7 +157,8 @@ void Baseline(benchmark::State& state, bool springs) {
   gl.Viewport(0, 0, kWidth, kHeight);
   std::vector<std::uint8_t> pixels(std::size_t(kWidth) * kHeight * 4);
   const void* data = springs ? static_cast<const void*>(list.lines.data()) : list.points.data();
-  const GLsizeiptr bytes = springs ? GLsizeiptr(list.lines.size() * 16) : GLsizeiptr(list.points.size() * 20);
+  const GLsizeiptr bytes =
+      springs ? GLsizeiptr(list.lines.size() * 16) : GLsizeiptr(list.points.size() * 20);
   const GLsizei count = GLsizei(springs ? list.lines.size() : list.points.size());
   for (auto _ : state) {
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo[0]);
@@ -167,7 +171,8 @@ void Baseline(benchmark::State& state, bool springs) {
       gl.DrawArrays(GL_POINTS, 0, count);
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[0]);
     gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo[1]);
-    gl.BlitFramebuffer(0, 0, kWidth, kHeight, 0, 0, kWidth, kHeight, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.BlitFramebuffer(0, 0, kWidth, kHeight, 0, 0, kWidth, kHeight, GL_COLOR_BUFFER_BIT,
+                       GL_NEAREST);
     gl.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo[1]);
     gl.ReadPixels(0, 0, kWidth, kHeight, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
     benchmark::DoNotOptimize(pixels.data());
@@ -180,10 +185,18 @@ void Baseline(benchmark::State& state, bool springs) {
   gl.DeleteRenderbuffers(2, rb);
 }
 
-void FlurryPoints(benchmark::State& s) { Flurry(s, false); }
-void BaselinePoints(benchmark::State& s) { Baseline(s, false); }
-void FlurryLines(benchmark::State& s) { Flurry(s, true); }
-void BaselineLines(benchmark::State& s) { Baseline(s, true); }
+void FlurryPoints(benchmark::State& s) {
+  Flurry(s, false);
+}
+void BaselinePoints(benchmark::State& s) {
+  Baseline(s, false);
+}
+void FlurryLines(benchmark::State& s) {
+  Flurry(s, true);
+}
+void BaselineLines(benchmark::State& s) {
+  Baseline(s, true);
+}
 
 void WritePng(benchmark::State& state) {
   auto sim = sim::Simulation::create(benchModel(100000, false));
@@ -198,8 +211,18 @@ void WritePng(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 
-BENCHMARK(BaselinePoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
-BENCHMARK(FlurryPoints)->Arg(10000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(BaselinePoints)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(0.3);
+BENCHMARK(FlurryPoints)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->MinWarmUpTime(0.3);
 BENCHMARK(BaselineLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);

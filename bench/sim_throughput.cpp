@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "ratio_reporter.h"
 #include "cli/scene_loader.h"
+#include "ratio_reporter.h"
 #include "sim/simulation.h"
 
 namespace {
@@ -66,8 +66,12 @@ void RealStep(benchmark::State& state, flurry::sim::Precision precision) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
-void RealStepFloat(benchmark::State& s) { RealStep(s, flurry::sim::Precision::Float); }
-void RealStepDouble(benchmark::State& s) { RealStep(s, flurry::sim::Precision::Double); }
+void RealStepFloat(benchmark::State& s) {
+  RealStep(s, flurry::sim::Precision::Float);
+}
+void RealStepDouble(benchmark::State& s) {
+  RealStep(s, flurry::sim::Precision::Double);
+}
 
 // The snow scene's own forces (gravity, quadratic drag, wind, 12-mode turbulence) and sticky
 // ground on N flakes already in the air: the steady state of scenes/snow.toml at N flakes.
@@ -81,7 +85,8 @@ flurry::sim::Model snowScene(std::size_t n) {
   m.emitters.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const double u = double(i) / double(n);
-    m.positions.emplace_back(18 * u - 9, 0.5 + 5 * std::fmod(u * 977, 1.0), 17 * std::fmod(u * 131, 1.0) - 14);
+    m.positions.emplace_back(18 * u - 9, 0.5 + 5 * std::fmod(u * 977, 1.0),
+                             17 * std::fmod(u * 131, 1.0) - 14);
     m.velocities.emplace_back(0, -1, 0);
     m.masses.push_back(2e-6 + 3e-6 * std::fmod(u * 37, 1.0));
   }

@@ -36,11 +36,13 @@ std::optional<std::string> referenceTrajectory(const sim::Model& model,
                                                ReferenceStepper stepper, double tolerance,
                                                Trajectory& out) {
   if (!model.emitters.empty())
-    return std::string("the reference solver follows a fixed set of particles: remove the "
-                       "[[emitter]] tables for an accuracy study");
+    return std::string(
+        "the reference solver follows a fixed set of particles: remove the "
+        "[[emitter]] tables for an accuracy study");
   if (!model.colliders.empty())
-    return std::string("the reference solver cannot follow contact constraints: remove the "
-                       "[[collider]] tables for an accuracy study");
+    return std::string(
+        "the reference solver cannot follow contact constraints: remove the "
+        "[[collider]] tables for an accuracy study");
   sim::Model m = model;
   m.precision = sim::Precision::Double;
   sim::System<double> system(m);
@@ -63,7 +65,8 @@ std::optional<std::string> referenceTrajectory(const sim::Model& model,
   grid.insert(grid.end(), times.begin(), times.end());
   const double dt0 = std::max(1e-6, times.back() * 1e-4);
   if (stepper == ReferenceStepper::DormandPrince5) {
-    auto controlled = odeint::make_controlled(tolerance, tolerance, odeint::runge_kutta_dopri5<Phase>());
+    auto controlled =
+        odeint::make_controlled(tolerance, tolerance, odeint::runge_kutta_dopri5<Phase>());
     odeint::integrate_times(controlled, rhs, X, grid.begin(), grid.end(), dt0, observe);
   } else {
     auto controlled =
@@ -224,19 +227,27 @@ std::optional<double> maxStableDt(const sim::Model& model, sim::Method method, d
 std::optional<double> theoreticalLimit(sim::Method method) {
   switch (method) {
     case sim::Method::SymplecticEuler:
-    case sim::Method::Verlet: return 2.0;
-    case sim::Method::RK4: return 2.0 * std::sqrt(2.0);
-    default: return std::nullopt;
+    case sim::Method::Verlet:
+      return 2.0;
+    case sim::Method::RK4:
+      return 2.0 * std::sqrt(2.0);
+    default:
+      return std::nullopt;
   }
 }
 
 std::string theoryText(sim::Method method) {
   switch (method) {
-    case sim::Method::Euler: return "none: energy x(1+(wh)^2) every step";
-    case sim::Method::Midpoint: return "none: energy x(1+(wh)^4/4) every step";
-    case sim::Method::ImplicitEuler: return "unbounded";
-    case sim::Method::RK4: return "wh = 2 sqrt 2 = 2.828";
-    default: return "wh = 2";
+    case sim::Method::Euler:
+      return "none: energy x(1+(wh)^2) every step";
+    case sim::Method::Midpoint:
+      return "none: energy x(1+(wh)^4/4) every step";
+    case sim::Method::ImplicitEuler:
+      return "unbounded";
+    case sim::Method::RK4:
+      return "wh = 2 sqrt 2 = 2.828";
+    default:
+      return "wh = 2";
   }
 }
 
@@ -256,7 +267,8 @@ std::optional<std::string> chooseMethod(const sim::Model& model, Choice& out) {
   std::vector<double> times;
   for (int k = 1; k <= 4; ++k) times.push_back(pilot * k / 4);
   Trajectory reference;
-  if (auto err = referenceTrajectory(model, times, ReferenceStepper::DormandPrince5, 1e-12, reference))
+  if (auto err =
+          referenceTrajectory(model, times, ReferenceStepper::DormandPrince5, 1e-12, reference))
     return err;
   const double omega = maxAngularFrequency(model);
   bool found = false;

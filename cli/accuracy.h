@@ -36,11 +36,11 @@ struct Run {
   double dt = 0;
   std::int64_t steps = 0;
   std::int64_t forceEvals = 0;
-  std::int64_t work = 0;      // force evaluations, plus CG iterations for implicit Euler
+  std::int64_t work = 0;  // force evaluations, plus CG iterations for implicit Euler
   double wallSeconds = 0;
-  double errorFinal = 0;      // max over particles of |x - x_ref| at the last sample time
-  double errorL2 = 0;         // sqrt(mean over sample times of that max error squared)
-  bool blewUp = false;        // NaN/inf, or a position error above 1000 x the scene's size
+  double errorFinal = 0;  // max over particles of |x - x_ref| at the last sample time
+  double errorL2 = 0;     // sqrt(mean over sample times of that max error squared)
+  bool blewUp = false;    // NaN/inf, or a position error above 1000 x the scene's size
 };
 
 // Runs model with method at dt to the reference's last time, comparing at its times (each must

@@ -74,10 +74,12 @@ bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
   if (!cachePath.empty()) {
     OutputFile f(cachePath);
     if (f.ok())
-      std::fprintf(f.file(), "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": \"%s\"}\n",
+      std::fprintf(f.file(),
+                   "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": \"%s\"}\n",
                    key.c_str(), std::string(sim::methodName(choice.method)).c_str(), choice.dt,
                    choice.reason.c_str());
-    if (!f.ok() || !f.commit()) std::cerr << "flurry: could not cache the choice: " << f.error() << "\n";
+    if (!f.ok() || !f.commit())
+      std::cerr << "flurry: could not cache the choice: " << f.error() << "\n";
   }
   return true;
 }

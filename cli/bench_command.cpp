@@ -38,8 +38,8 @@ bool parseMethods(const std::string& text, std::vector<sim::Method>& out) {
   while (std::getline(in, name, ',')) {
     auto m = sim::parseMethod(name);
     if (!m) {
-      std::cerr << "flurry bench: unknown method '" << name << "' in --methods; valid: "
-                << sim::methodList() << "\n";
+      std::cerr << "flurry bench: unknown method '" << name
+                << "' in --methods; valid: " << sim::methodList() << "\n";
       return false;
     }
     out.push_back(*m);
@@ -125,32 +125,35 @@ int runAccuracy(const BenchOptions& o) {
       study::Run r = study::runAgainst(model, method, dt, reference);
       byMethod[method].push_back(r);
       char line[512];
-      std::snprintf(line, sizeof line, "%s,%.17g,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6g,%.9g,%.9g,%d\n",
+      std::snprintf(line, sizeof line,
+                    "%s,%.17g,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6g,%.9g,%.9g,%d\n",
                     std::string(sim::methodName(method)).c_str(), dt, r.steps, r.forceEvals, r.work,
                     r.wallSeconds, r.errorFinal, r.errorL2, r.blewUp ? 1 : 0);
       csv += line;
       runsJson += std::string(runsJson.empty() ? "" : ",\n") + "    {\"method\": \"" +
                   std::string(sim::methodName(method)) + "\", \"dt\": " + num(dt) +
-                  ", \"steps\": " + std::to_string(r.steps) + ", \"force_evals\": " +
-                  std::to_string(r.forceEvals) + ", \"work\": " + std::to_string(r.work) +
-                  ", \"wall_s\": " + num(r.wallSeconds) + ", \"error_final\": " + num(r.errorFinal) +
-                  ", \"error_l2\": " + num(r.errorL2) + ", \"blew_up\": " +
-                  (r.blewUp ? "true" : "false") + "}";
+                  ", \"steps\": " + std::to_string(r.steps) +
+                  ", \"force_evals\": " + std::to_string(r.forceEvals) +
+                  ", \"work\": " + std::to_string(r.work) + ", \"wall_s\": " + num(r.wallSeconds) +
+                  ", \"error_final\": " + num(r.errorFinal) + ", \"error_l2\": " + num(r.errorL2) +
+                  ", \"blew_up\": " + (r.blewUp ? "true" : "false") + "}";
     }
   std::string orders;
   const double size = study::sceneSize(model);
   for (auto& [method, runs] : byMethod) {
     auto order = study::fittedOrder(runs, size);
-    orders += std::string(orders.empty() ? "" : ", ") + "\"" + std::string(sim::methodName(method)) +
-              "\": " + (order ? num(*order) : "null");
+    orders += std::string(orders.empty() ? "" : ", ") + "\"" +
+              std::string(sim::methodName(method)) + "\": " + (order ? num(*order) : "null");
     std::fprintf(stderr, "  %-17s fitted order %s\n", std::string(sim::methodName(method)).c_str(),
                  order ? num(*order).c_str() : "n/a");
   }
-  std::string json = "{\n  \"scene\": \"" + o.scene + "\",\n  \"until\": " + num(T) +
-                     ",\n  \"reference\": {\"stepper\": \"runge_kutta_dopri5\", \"tolerance\": 1e-12, "
-                     "\"cross_check\": {\"stepper\": \"runge_kutta_fehlberg78\", \"tolerance\": 1e-13, "
-                     "\"max_difference\": " + num(crossCheck) + "}},\n  \"orders\": {" + orders +
-                     "},\n  \"runs\": [\n" + runsJson + "\n  ]\n}\n";
+  std::string json =
+      "{\n  \"scene\": \"" + o.scene + "\",\n  \"until\": " + num(T) +
+      ",\n  \"reference\": {\"stepper\": \"runge_kutta_dopri5\", \"tolerance\": 1e-12, "
+      "\"cross_check\": {\"stepper\": \"runge_kutta_fehlberg78\", \"tolerance\": 1e-13, "
+      "\"max_difference\": " +
+      num(crossCheck) + "}},\n  \"orders\": {" + orders + "},\n  \"runs\": [\n" + runsJson +
+      "\n  ]\n}\n";
   if (!writeText(o.out, "accuracy.csv", csv) || !writeText(o.out, "accuracy.json", json))
     return kBadInput;
   plot(o, "accuracy");
@@ -173,13 +176,14 @@ int runStability(const BenchOptions& o) {
     auto theory = study::theoreticalLimit(method);
     char line[512];
     std::snprintf(line, sizeof line, "%s,%s,%.9g,%s,%s,%s\n",
-                  std::string(sim::methodName(method)).c_str(), dt ? num(*dt).c_str() : "inf", omega,
-                  dt && omega > 0 ? num(*dt * omega).c_str() : "", theory ? num(*theory).c_str() : "",
-                  study::theoryText(method).c_str());
+                  std::string(sim::methodName(method)).c_str(), dt ? num(*dt).c_str() : "inf",
+                  omega, dt && omega > 0 ? num(*dt * omega).c_str() : "",
+                  theory ? num(*theory).c_str() : "", study::theoryText(method).c_str());
     csv += line;
     std::fprintf(stderr, "  %-17s max stable dt %-12s wh %-10s theory %s\n",
                  std::string(sim::methodName(method)).c_str(), dt ? num(*dt).c_str() : "unbounded",
-                 dt && omega > 0 ? num(*dt * omega).c_str() : "-", study::theoryText(method).c_str());
+                 dt && omega > 0 ? num(*dt * omega).c_str() : "-",
+                 study::theoryText(method).c_str());
   }
   // Energy over time for every method at one common dt: wh = 0.3 where w is known.
   const double common = o.energyDt > 0 ? o.energyDt : omega > 0 ? 0.3 / omega : model.dt;
@@ -194,8 +198,8 @@ int runStability(const BenchOptions& o) {
     for (std::int64_t i = 0; i <= steps; ++i) {
       if (i % every == 0) {
         char line[256];
-        std::snprintf(line, sizeof line, "%s,%.9g,%.9g,%.9g\n", std::string(sim::methodName(method)).c_str(),
-                      common, s->time(), s->energy());
+        std::snprintf(line, sizeof line, "%s,%.9g,%.9g,%.9g\n",
+                      std::string(sim::methodName(method)).c_str(), common, s->time(), s->energy());
         energy += line;
       }
       if (i < steps) s->step();
@@ -205,7 +209,8 @@ int runStability(const BenchOptions& o) {
   if (!writeText(o.out, "stability.csv", csv) || !writeText(o.out, "energy.csv", energy))
     return kBadInput;
   plot(o, "stability");
-  std::fprintf(stderr, "flurry bench stability: wrote %s/stability.csv, energy.csv\n", o.out.c_str());
+  std::fprintf(stderr, "flurry bench stability: wrote %s/stability.csv, energy.csv\n",
+               o.out.c_str());
   return kOk;
 }
 

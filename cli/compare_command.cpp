@@ -41,12 +41,13 @@ int runCompare(const CompareOptions& o) {
     std::cout << render::toJson(r) << "\n";
   } else {
     static const char* channels = "RGBA";
-    std::printf("%s: %s vs %s\n  mean error %.6g, RMS %.6g, PSNR %.2f dB\n"
-                "  max error %.6g at (%d, %d) channel %c\n"
-                "  %lld of %lld pixels above warn %.4g, %lld above fail %.4g\n",
-                render::verdictName(r.verdict), o.a.c_str(), o.b.c_str(), r.meanError, r.rmsError,
-                r.psnr, r.maxError, r.maxX, r.maxY, channels[r.maxChannel], r.warnPixels, r.pixels,
-                o.t.warn, r.failPixels, o.t.fail);
+    std::printf(
+        "%s: %s vs %s\n  mean error %.6g, RMS %.6g, PSNR %.2f dB\n"
+        "  max error %.6g at (%d, %d) channel %c\n"
+        "  %lld of %lld pixels above warn %.4g, %lld above fail %.4g\n",
+        render::verdictName(r.verdict), o.a.c_str(), o.b.c_str(), r.meanError, r.rmsError, r.psnr,
+        r.maxError, r.maxX, r.maxY, channels[r.maxChannel], r.warnPixels, r.pixels, o.t.warn,
+        r.failPixels, o.t.fail);
   }
   return int(r.verdict);
 }
@@ -56,7 +57,8 @@ int runCompare(const CompareOptions& o) {
 void addCompareCommand(CLI::App& app, int* exitCode) {
   auto o = std::make_shared<CompareOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "compare", "Compare two images: exit 0 pass, 1 warning, 2 fail, 3 sizes differ, 4 unreadable");
+      "compare",
+      "Compare two images: exit 0 pass, 1 warning, 2 fail, 3 sizes differ, 4 unreadable");
   cmd->add_option("a", o->a, "First image")->required();
   cmd->add_option("b", o->b, "Second image")->required();
   cmd->add_option("--diff", o->diff, "Write a heat map of the error (PNG, errors x20)");

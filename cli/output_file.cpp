@@ -1,8 +1,9 @@
 #include "cli/output_file.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
-#include <unistd.h>
 
 namespace flurry::cli {
 
@@ -30,7 +31,8 @@ bool OutputFile::commit() {
     return false;
   }
   if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
-    error_ = target_ + ": cannot rename the finished file into place (" + std::strerror(errno) + ")";
+    error_ =
+        target_ + ": cannot rename the finished file into place (" + std::strerror(errno) + ")";
     std::remove(temp_.c_str());
     return false;
   }

@@ -1,5 +1,7 @@
 // `flurry render SCENE --frames DIR [--width W --height H --fps F --duration S --frame-range A:B
 //  --seed N --gl osmesa|egl|auto --no-msaa]`
+#include <unistd.h>
+
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <unistd.h>
 
 #include "cli/auto_method.h"
 #include "cli/commands.h"
@@ -87,8 +88,9 @@ int runRender(const RenderOptions& o) {
   const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(duration * view.fps));
   std::int64_t first = 0, last = frameCount;
   if (!parseRange(o.frameRange, frameCount, first, last)) {
-    std::cerr << "flurry render: --frame-range '" << o.frameRange << "' must be A:B with 0 <= A <= B <= "
-              << frameCount << " (the clip's frame count)\n";
+    std::cerr << "flurry render: --frame-range '" << o.frameRange
+              << "' must be A:B with 0 <= A <= B <= " << frameCount
+              << " (the clip's frame count)\n";
     return kBadInput;
   }
   std::string error;
@@ -106,7 +108,8 @@ int runRender(const RenderOptions& o) {
     std::cerr << "flurry render: no GL context (--gl " << o.gl << "): " << context.error << "\n";
     return kNoGl;
   }
-  auto renderer = render::Renderer::create(*context.context, view.width, view.height, view.msaa, error);
+  auto renderer =
+      render::Renderer::create(*context.context, view.width, view.height, view.msaa, error);
   if (!renderer) {
     std::cerr << "flurry render: " << error << "\n";
     return error.find("image size") != std::string::npos ? kBadInput : kNoGl;
@@ -139,7 +142,8 @@ int runRender(const RenderOptions& o) {
     if (!o.quiet && (frame + 1 == last || (frame - first) % 30 == 29))
       std::fprintf(stderr, "flurry render: frame %" PRId64 "/%" PRId64 "\n", frame + 1, last);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet)
     std::fprintf(stderr, "flurry render: wrote %" PRId64 " frames %dx%d to %s (%s) in %.2f s\n",
                  last - first, view.width, view.height, o.frames.c_str(),

@@ -1,13 +1,14 @@
 #include "cli/scene_loader.h"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <sstream>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "cli/scene_reader.h"
@@ -34,7 +35,8 @@ sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
     w.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
     return w;
   }
-  if (type == "drag") return sim::LinearDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/s")};
+  if (type == "drag")
+    return sim::LinearDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/s")};
   if (type == "quadratic_drag")
     return sim::QuadraticDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/m")};
   if (type == "vortex") {
@@ -123,8 +125,9 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   Vec3 origin = r.vector("origin", Vec3::Zero(), d, "m");
   Vec3 spacing = r.vector("spacing", std::nullopt, d, "m");
   const toml::node* countsNode = r.node("counts");
-  if (!countsNode) fail(r.table().source(), r.where("missing key 'counts', an array of " +
-                                                    std::to_string(d) + " positive integers"));
+  if (!countsNode)
+    fail(r.table().source(),
+         r.where("missing key 'counts', an array of " + std::to_string(d) + " positive integers"));
   const toml::array* ca = countsNode->as_array();
   if (!ca || int(ca->size()) != d)
     fail(*countsNode, r.where("'counts' must be an array of " + std::to_string(d) + " integers"));
@@ -137,8 +140,8 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
     total *= counts[k];
   }
   if (total > 10000000)  // checked before anything is allocated
-    fail(*countsNode, r.where("a grid may hold at most 1e7 particles, this one has " +
-                              std::to_string(total)));
+    fail(*countsNode,
+         r.where("a grid may hold at most 1e7 particles, this one has " + std::to_string(total)));
   double mass = r.number("mass", 1.0, 0, kInf, true, "kg");
   Vec3 velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
   double jitter = r.number("jitter", 0.0, 0, kInf, false, "m");
@@ -156,7 +159,8 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
       for (std::int64_t a = 0; a < counts[0]; ++a, ++index) {
         Vec3 x = origin + Vec3(a * spacing[0], b * spacing[1], d == 3 ? c * spacing[2] : 0);
         for (int k = 0; k < d && jitter > 0; ++k)  // seeded: (seed, grid, particle, axis)
-          x[k] += jitter * (2 * sim::uniform01(sim::hashCounter(m.seed, 100 + gridIndex, index, k)) - 1);
+          x[k] += jitter *
+                  (2 * sim::uniform01(sim::hashCounter(m.seed, 100 + gridIndex, index, k)) - 1);
         const bool topRow = b == counts[1] - 1;  // the highest row (largest y)
         const bool corner = topRow && (a == 0 || a == counts[0] - 1);
         if (pinned || (pin == "top" && topRow) || (pin == "top_corners" && corner))
@@ -207,12 +211,14 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   std::vector<std::pair<std::string, const toml::node*>> bursts;  // resolved once all are read
   eachTable(top, "emitter", [&](Reader& r) {
     sim::Emitter e;
-    e.name = r.has("name") ? *r.node("name")->value<std::string>() : "emitter " + std::to_string(m.emitters.size() + 1);
+    e.name = r.has("name") ? *r.node("name")->value<std::string>()
+                           : "emitter " + std::to_string(m.emitters.size() + 1);
     const toml::node* rateNode = r.node("rate");
     e.rate = r.number("rate", 0.0, 0, 1e9, false, "particles/s");
     if (const toml::node* times = r.node("times")) {
       const toml::array* a = times->as_array();
-      if (!a || a->empty()) fail(*times, r.where("'times' must be a non-empty array of times in s"));
+      if (!a || a->empty())
+        fail(*times, r.where("'times' must be a non-empty array of times in s"));
       for (const toml::node& t : *a) {
         std::optional<double> v = t.value<double>();
         if (!t.is_number() || !v || *v < 0 || (!e.times.empty() && *v < e.times.back()))
@@ -224,7 +230,8 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     e.lifetime = r.number("lifetime", std::nullopt, 0, kInf, true, "s");
     e.lifetimeMin = r.number("lifetime_min", e.lifetime, 0, e.lifetime, true, "s");
     // Capacity is rate x lifetime slots: refuse what would not fit before allocating anything.
-    const double capacity = e.times.empty() ? std::ceil(e.rate * e.lifetime) + 1 : double(e.times.size());
+    const double capacity =
+        e.times.empty() ? std::ceil(e.rate * e.lifetime) + 1 : double(e.times.size());
     if (capacity + double(slots) > 2e7)
       fail(rateNode ? *rateNode : *r.node("lifetime"),
            r.where("rate x lifetime = " + format(capacity) +
@@ -235,7 +242,8 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     e.boxMin = r.vector("box_min", Vec3::Zero(), d, "m");
     e.boxMax = r.vector("box_max", e.boxMin, d, "m");
     for (int k = 0; k < d; ++k)
-      if (e.boxMax[k] < e.boxMin[k]) fail(*r.node("box_max"), r.where("'box_max' must be >= 'box_min'"));
+      if (e.boxMax[k] < e.boxMin[k])
+        fail(*r.node("box_max"), r.where("'box_max' must be >= 'box_min'"));
     e.velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
     e.velocityJitter = r.number("velocity_jitter", 0.0, 0, kInf, false, "m/s");
     e.massMin = r.number("mass_min", 1e-3, 0, kInf, true, "kg");
@@ -263,11 +271,13 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     e.hot = r.number("hot", 0.0, 0, 1, false, "fraction of life");
     e.trail = int(r.integer("trail", 0, 0, 64));
     if (const toml::node* b = r.node("burst")) {
-      if (!b->is_string()) fail(*b, r.where("'burst' must be the name of another [[emitter]] (a pool)"));
+      if (!b->is_string())
+        fail(*b, r.where("'burst' must be the name of another [[emitter]] (a pool)"));
       bursts.emplace_back(*b->value<std::string>(), b);
       e.burstCount = int(r.integer("burst_count", std::nullopt, 1, 100000));
       e.burstSpeedMin = r.number("burst_speed_min", 0.0, 0, kInf, false, "m/s");
-      e.burstSpeedMax = r.number("burst_speed_max", e.burstSpeedMin, e.burstSpeedMin, kInf, false, "m/s");
+      e.burstSpeedMax =
+          r.number("burst_speed_max", e.burstSpeedMin, e.burstSpeedMin, kInf, false, "m/s");
       e.burstProbability = r.number("burst_probability", 1.0, 0, 1, false, "1");
     } else {
       bursts.emplace_back("", nullptr);
@@ -284,8 +294,9 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     for (std::size_t j = 0; j < m.emitters.size(); ++j)
       if (m.emitters[j].name == name) target = int(j);
     if (target < 0 || !m.emitters[std::size_t(target)].isPool() || target == int(i))
-      fail(*node, "'burst' = \"" + name + "\" must name another [[emitter]] with neither rate "
-                  "nor times (a pool only bursts fill)");
+      fail(*node, "'burst' = \"" + name +
+                      "\" must name another [[emitter]] with neither rate "
+                      "nor times (a pool only bursts fill)");
     m.emitters[i].burstInto = target;
   }
   for (std::size_t pass = 0; pass < m.emitters.size(); ++pass)  // pools may feed pools (crackle)
@@ -319,16 +330,17 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     fail(root.source(), "the emitters' pools would hold " + std::to_string(slots) +
                             " particles; at most 2e7 in all; lower the burst counts or lifetimes");
   if (m.positions.empty() && m.emitters.empty())
-    fail(root.source(), "the scene has no particles; add [[particle]], [[grid]] or [[emitter]] tables");
+    fail(root.source(),
+         "the scene has no particles; add [[particle]], [[grid]] or [[emitter]] tables");
 
   const long long n = (long long)m.positions.size();
   auto particleIndex = [&](Reader& r, std::string_view key) {
     const toml::node* node = r.node(key);
     int i = int(r.integer(key, std::nullopt, 0, std::numeric_limits<int>::max()));
     if (i >= n)
-      fail(*node, r.where(quoted(key) + " = " + std::to_string(i) +
-                          " names no particle; the scene has " + std::to_string(n) +
-                          " (indices 0 to " + std::to_string(n - 1) + ")"));
+      fail(*node,
+           r.where(quoted(key) + " = " + std::to_string(i) + " names no particle; the scene has " +
+                   std::to_string(n) + " (indices 0 to " + std::to_string(n - 1) + ")"));
     return i;
   };
 
@@ -368,8 +380,9 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   });
 
   if (m.implicitSolver == sim::Model::ImplicitSolver::LocalGlobal && !m.emitters.empty())
-    fail(*top.node("implicit_solver"), "implicit_solver = \"local_global\" factors a fixed set "
-                                       "of particles once: it cannot be used with [[emitter]]s");
+    fail(*top.node("implicit_solver"),
+         "implicit_solver = \"local_global\" factors a fixed set "
+         "of particles once: it cannot be used with [[emitter]]s");
   view = readView(top, m);
   top.finish();
   return m;
@@ -384,8 +397,8 @@ LoadResult parse(const std::string& text, const std::string& name, const LoadOpt
     result.error = name + ":" + std::to_string(e.source().begin.line) + ":" +
                    std::to_string(e.source().begin.column) + ": " + std::string(e.description());
   } catch (const SceneError& e) {
-    result.error = name + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": " +
-                   e.message;
+    result.error =
+        name + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": " + e.message;
   }
   return result;
 }

@@ -3,12 +3,13 @@
 // Internal to the scene loader (cli/scene_*.cpp).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "sim/model.h"
@@ -67,8 +68,9 @@ class Reader {
   std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback, std::int64_t lo,
                        std::int64_t hi) {
     const toml::node* n = node(key);
-    if (!n) return std::int64_t(required(key, fallback ? std::optional<double>(double(*fallback))
-                                                       : std::nullopt, "an integer"));
+    if (!n)
+      return std::int64_t(required(
+          key, fallback ? std::optional<double>(double(*fallback)) : std::nullopt, "an integer"));
     if (!n->is_integer()) fail(*n, where(quoted(key) + " must be an integer"));
     std::int64_t v = *n->value<std::int64_t>();
     if (v < lo || v > hi)
@@ -109,8 +111,8 @@ class Reader {
     }
     const toml::array* a = n->as_array();
     if (!a || int(a->size()) != dim)
-      fail(*n, where(quoted(key) + " must be " + expect + " for a " +
-                     std::to_string(dim) + "D scene"));
+      fail(*n,
+           where(quoted(key) + " must be " + expect + " for a " + std::to_string(dim) + "D scene"));
     Vec3 out = Vec3::Zero();
     for (int k = 0; k < dim; ++k) {
       const toml::node& e = *a->get(std::size_t(k));
@@ -129,7 +131,8 @@ class Reader {
       if (known) continue;
       std::string list;
       for (const auto& a : asked_) list += (list.empty() ? "" : ", ") + a;
-      fail(key.source(), where("unknown key '" + std::string(key.str()) + "'; valid keys: " + list));
+      fail(key.source(),
+           where("unknown key '" + std::string(key.str()) + "'; valid keys: " + list));
     }
   }
 
@@ -149,8 +152,7 @@ class Reader {
     if (ok) return;
     std::string range = std::string(openLo ? "> " : ">= ") + format(lo);
     if (std::isfinite(hi)) range += " and <= " + format(hi);
-    fail(n, where(quoted(key) + " must be " + range + " (" + unit + "), got " +
-                  format(v)));
+    fail(n, where(quoted(key) + " must be " + range + " (" + unit + "), got " + format(v)));
   }
 
   const toml::table& t_;
@@ -167,8 +169,7 @@ void eachTable(Reader& top, std::string_view name, F&& visit) {
   if (!n) return;
   const toml::array* a = n->as_array();
   if (!a || !a->is_array_of_tables())
-    fail(*n, quoted(name) + " must be an array of tables, written [[" +
-                 std::string(name) + "]]");
+    fail(*n, quoted(name) + " must be an array of tables, written [[" + std::string(name) + "]]");
   int index = 0;
   for (const toml::node& e : *a) {
     Reader r(*e.as_table(), "[[" + std::string(name) + "]] #" + std::to_string(++index));

@@ -24,7 +24,9 @@ Eigen::Vector4d color(Reader& r, std::string_view key, const Eigen::Vector4d& fa
   return c;
 }
 
-Eigen::Vector3f rgb(const Eigen::Vector4d& c) { return c.head<3>().cast<float>(); }
+Eigen::Vector3f rgb(const Eigen::Vector4d& c) {
+  return c.head<3>().cast<float>();
+}
 
 template <typename F>
 void subTable(Reader& parent, std::string_view name, F&& visit) {
@@ -80,8 +82,9 @@ render::View readView(Reader& top, sim::Model& m) {
   v.height = int(r.integer("height", 720, 1, 16384));
   v.fps = r.number("fps", 30.0, 0, 1000, true, "frames/s");
   v.msaa = r.boolean("msaa", true);
-  v.blend = r.choice("blend", "alpha", {"alpha", "additive"}) == "additive" ? render::Blend::Additive
-                                                                             : render::Blend::Alpha;
+  v.blend = r.choice("blend", "alpha", {"alpha", "additive"}) == "additive"
+                ? render::Blend::Additive
+                : render::Blend::Alpha;
   const Eigen::Vector4d black(0, 0, 0, 1);
   const Eigen::Vector4d flat = color(r, "background", black);
   v.backgroundTop = rgb(color(r, "background_top", flat));
@@ -105,7 +108,8 @@ render::View readView(Reader& top, sim::Model& m) {
     cam.orbitDegreesPerSecond = float(c.number("orbit", 0, -kInf, kInf, false, "degrees/s"));
     if (const toml::node* rect = c.node("rect")) {
       const toml::array* a = rect->as_array();
-      const std::string expect = "'rect' must be [left, right, bottom, top] in m, left < right, bottom < top";
+      const std::string expect =
+          "'rect' must be [left, right, bottom, top] in m, left < right, bottom < top";
       if (!a || a->size() != 4) fail(*rect, c.where(expect));
       for (int k = 0; k < 4; ++k) {
         std::optional<double> value = a->get(std::size_t(k))->value<double>();

@@ -88,7 +88,8 @@ int runSim(const SimOptions& o) {
       return kBlowUp;  // the dump's temporary is removed, nothing lands under the target name
     }
     const bool last = i + 1 == steps;
-    if (dump && (simulation->stepCount() % o.every == 0 || last)) writeRows(dump->file(), *simulation);
+    if (dump && (simulation->stepCount() % o.every == 0 || last))
+      writeRows(dump->file(), *simulation);
   }
   if (dump && !dump->commit()) {
     std::cerr << "flurry sim: " << dump->error() << "\n";
@@ -98,7 +99,8 @@ int runSim(const SimOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet) {
     std::fprintf(stderr,
-                 "flurry sim: %" PRId64 " steps of %s at dt = %g s to t = %g s, %zu particles, "
+                 "flurry sim: %" PRId64
+                 " steps of %s at dt = %g s to t = %g s, %zu particles, "
                  "%.3f s wall%s; state hash %016" PRIx64 "%s%s\n",
                  steps, std::string(sim::methodName(model.method)).c_str(), model.dt,
                  simulation->time(), simulation->particleCount(), wall,
@@ -114,8 +116,7 @@ void addSimCommand(CLI::App& app, int* exitCode) {
   auto o = std::make_shared<SimOptions>();
   CLI::App* cmd = app.add_subcommand("sim", "Simulate a scene without any graphics; dump CSV");
   cmd->add_option("scene", o->scene, "Scene file (.toml)")->required();
-  cmd->add_option("--method", o->method,
-                  "Integrator, overrides the scene: " + sim::methodList())
+  cmd->add_option("--method", o->method, "Integrator, overrides the scene: " + sim::methodList())
       ->default_str("the scene's");
   cmd->add_option("--dt", o->dt, "Time step in s, overrides the scene")
       ->check(CLI::PositiveNumber)
@@ -130,8 +131,7 @@ void addSimCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--every", o->every, "Dump every K-th step (step 0 and the last always)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--dump", o->dump,
-                  "Write the state as CSV: step,time,id,x,y,z,vx,vy,vz (%.17g)")
+  cmd->add_option("--dump", o->dump, "Write the state as CSV: step,time,id,x,y,z,vx,vy,vz (%.17g)")
       ->default_str("no dump");
   cmd->add_flag("--quiet,-q", o->quiet, "No summary line on stderr");
   cmd->callback([o, exitCode] { *exitCode = runSim(*o); });

@@ -34,8 +34,8 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareThresho
   const double values = double(r.pixels) * 4;
   r.meanError = values > 0 ? sum / values : 0;
   r.rmsError = values > 0 ? std::sqrt(sumSquares / values) : 0;
-  r.psnr = r.rmsError > 0 ? 20 * std::log10(1.0 / r.rmsError)
-                          : std::numeric_limits<double>::infinity();
+  r.psnr =
+      r.rmsError > 0 ? 20 * std::log10(1.0 / r.rmsError) : std::numeric_limits<double>::infinity();
   const double total = double(std::max(1LL, r.pixels));
   if (r.maxError > t.hardFail || 100.0 * r.failPixels / total > t.failPercent)
     r.verdict = Verdict::Fail;
@@ -49,7 +49,8 @@ Image errorHeatMap(const Image& a, const Image& b, double gain) {
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
       int worst = 0;
-      for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(a.pixel(x, y)[c] - b.pixel(x, y)[c]));
+      for (int c = 0; c < 4; ++c)
+        worst = std::max(worst, std::abs(a.pixel(x, y)[c] - b.pixel(x, y)[c]));
       const double v = std::min(1.0, gain * worst / 255.0) * 3;  // 0..3: black-red-yellow-white
       std::uint8_t* p = out.pixel(x, y);
       p[0] = std::uint8_t(std::lround(255 * std::min(1.0, v)));
@@ -62,9 +63,12 @@ Image errorHeatMap(const Image& a, const Image& b, double gain) {
 
 const char* verdictName(Verdict v) {
   switch (v) {
-    case Verdict::Pass: return "PASS";
-    case Verdict::Warning: return "WARNING";
-    case Verdict::Fail: return "FAIL";
+    case Verdict::Pass:
+      return "PASS";
+    case Verdict::Warning:
+      return "WARNING";
+    case Verdict::Fail:
+      return "FAIL";
   }
   return "?";
 }
@@ -77,12 +81,13 @@ std::string toJson(const CompareResult& r) {
     std::snprintf(psnrText, sizeof psnrText, "%.6g", r.psnr);
     psnr = psnrText;
   }
-  std::snprintf(buffer, sizeof buffer,
-                "{\"verdict\": \"%s\", \"pixels\": %lld, \"mean_error\": %.9g, \"rms_error\": %.9g, "
-                "\"psnr_db\": %s, \"max_error\": %.9g, \"max_pixel\": [%d, %d], \"max_channel\": %d, "
-                "\"warn_pixels\": %lld, \"fail_pixels\": %lld}",
-                verdictName(r.verdict), r.pixels, r.meanError, r.rmsError, psnr, r.maxError, r.maxX,
-                r.maxY, r.maxChannel, r.warnPixels, r.failPixels);
+  std::snprintf(
+      buffer, sizeof buffer,
+      "{\"verdict\": \"%s\", \"pixels\": %lld, \"mean_error\": %.9g, \"rms_error\": %.9g, "
+      "\"psnr_db\": %s, \"max_error\": %.9g, \"max_pixel\": [%d, %d], \"max_channel\": %d, "
+      "\"warn_pixels\": %lld, \"fail_pixels\": %lld}",
+      verdictName(r.verdict), r.pixels, r.meanError, r.rmsError, psnr, r.maxError, r.maxX, r.maxY,
+      r.maxChannel, r.warnPixels, r.failPixels);
   return buffer;
 }
 

@@ -62,9 +62,13 @@ class EglContextImpl final : public NativeContext {
       }
       config = EGL_NO_CONFIG_KHR;
     }
-    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
+    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                     3,
+                                     EGL_CONTEXT_MINOR_VERSION,
+                                     3,
                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                     EGL_NONE};
     ctx_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, contextAttribs);
     if (ctx_ == EGL_NO_CONTEXT) {
       error = "eglCreateContext could not make a 3.3 core context";

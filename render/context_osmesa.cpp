@@ -21,13 +21,22 @@ class OSMesaContextImpl final : public NativeContext {
   }
 
   bool init(std::string& error) {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                           OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
+                           0};
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_) {
-      error = "OSMesaCreateContextAttribs could not make a 3.3 core context (Mesa with llvmpipe "
-              "needed: apt-get install libosmesa6)";
+      error =
+          "OSMesaCreateContextAttribs could not make a 3.3 core context (Mesa with llvmpipe "
+          "needed: apt-get install libosmesa6)";
       return false;
     }
     // The default framebuffer is never drawn to (flurry uses its own FBOs); it only has to exist.

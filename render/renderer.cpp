@@ -128,8 +128,10 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height, doubl
     float b = camera.rect[2] + origin.y(), tp = camera.rect[3] + origin.y();
     const float cx = 0.5f * (l + r), cy = 0.5f * (b + tp);
     float hw = 0.5f * (r - l), hh = 0.5f * (tp - b);
-    if (hw / hh < aspect) hw = hh * aspect;
-    else hh = hw / aspect;
+    if (hw / hh < aspect)
+      hw = hh * aspect;
+    else
+      hh = hw / aspect;
     projection(0, 0) = 1 / hw;
     projection(1, 1) = 1 / hh;
     projection(0, 3) = -cx / hw;

@@ -12,7 +12,7 @@
 namespace flurry::render {
 
 struct Limits {
-  int maxImageSize = 0;   // the smaller of GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS
+  int maxImageSize = 0;    // the smaller of GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS
   float maxPointSize = 0;  // px
 };
 

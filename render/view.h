@@ -29,7 +29,7 @@ struct View {
   double fps = 30;
   bool msaa = true;  // 4x multisampling
   Blend blend = Blend::Alpha;
-  float lineWidth = 1.5f;  // px
+  float lineWidth = 1.5f;                                             // px
   Eigen::Vector3f backgroundTop{0, 0, 0}, backgroundBottom{0, 0, 0};  // equal: flat colour
   Camera camera;
   bool cameraGiven = false;  // false: fit the initial particles (loader's default camera)

@@ -8,7 +8,9 @@
 namespace flurry::sim {
 namespace {
 
-std::uint8_t toByte(double c) { return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255)); }
+std::uint8_t toByte(double c) {
+  return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255));
+}
 
 }  // namespace
 

@@ -52,7 +52,8 @@ class FlowForce : public Force<Real> {
     for (std::size_t i = 0; i < s.n; ++i) {
       Vec3 x = loadVec(s.x, s.n, s.dim, i).template cast<double>();
       Vec3 v = loadVec(s.v, s.n, s.dim, i).template cast<double>();
-      addVec(f, s.n, s.dim, i, Vec3T<Real>((c_ * (velocityAt(x, t, s.dim) - v)).template cast<Real>()));
+      addVec(f, s.n, s.dim, i,
+             Vec3T<Real>((c_ * (velocityAt(x, t, s.dim) - v)).template cast<Real>()));
     }
   }
 
@@ -188,7 +189,9 @@ template <typename Real>
 class PenaltySphereForce final : public Force<Real> {
  public:
   explicit PenaltySphereForce(const PenaltySphere& spec)
-      : c_(spec.center.cast<Real>()), r_(Real(spec.radius)), k_(Real(spec.stiffness)),
+      : c_(spec.center.cast<Real>()),
+        r_(Real(spec.radius)),
+        k_(Real(spec.stiffness)),
         d_(Real(spec.damping)) {}
 
   void accumulate(double, const PhaseView<Real>& s, Real* f) const override {
@@ -241,11 +244,13 @@ class PenaltySphereForce final : public Force<Real> {
 
 template <typename Real>
 std::unique_ptr<Force<Real>> makeForce(const ForceSpec& spec, const Model& model) {
-  if (auto* s = std::get_if<QuadraticDrag>(&spec)) return std::make_unique<QuadraticDragForce<Real>>(*s);
+  if (auto* s = std::get_if<QuadraticDrag>(&spec))
+    return std::make_unique<QuadraticDragForce<Real>>(*s);
   if (auto* s = std::get_if<Vortex>(&spec)) return std::make_unique<VortexForce<Real>>(*s);
   if (auto* s = std::get_if<Turbulence>(&spec))
     return std::make_unique<TurbulenceForce<Real>>(*s, model);
-  if (auto* s = std::get_if<PenaltyWall>(&spec)) return std::make_unique<PenaltyWallForce<Real>>(*s);
+  if (auto* s = std::get_if<PenaltyWall>(&spec))
+    return std::make_unique<PenaltyWallForce<Real>>(*s);
   if (auto* s = std::get_if<PenaltySphere>(&spec))
     return std::make_unique<PenaltySphereForce<Real>>(*s);
   return nullptr;  // affine kinds: folded by System

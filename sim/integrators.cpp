@@ -35,12 +35,18 @@ void Integrator<Real>::derivative(double t, const Real* X, Real* dX) const {
 template <typename Real>
 void Integrator<Real>::advance(State<Real>& s, double t, Real h) {
   switch (method_) {
-    case Method::Euler: return euler(s, t, h);
-    case Method::SymplecticEuler: return symplecticEuler(s, t, h);
-    case Method::Midpoint: return midpoint(s, t, h);
-    case Method::RK4: return rk4(s, t, h);
-    case Method::Verlet: return verlet(s, t, h);
-    case Method::ImplicitEuler: return implicitEuler(s, t, h);
+    case Method::Euler:
+      return euler(s, t, h);
+    case Method::SymplecticEuler:
+      return symplecticEuler(s, t, h);
+    case Method::Midpoint:
+      return midpoint(s, t, h);
+    case Method::RK4:
+      return rk4(s, t, h);
+    case Method::Verlet:
+      return verlet(s, t, h);
+    case Method::ImplicitEuler:
+      return implicitEuler(s, t, h);
   }
 }
 
@@ -113,7 +119,8 @@ void Integrator<Real>::rk4(State<Real>& s, double t, Real h) {
 // RK4 when every force is uniform and affine in v: a(v) = g + (F - c v) / m depends on the
 // particle's own velocity only, so all four stages of a particle fit in registers and the step is
 // one pass over memory instead of the ~12 of the generic stage-by-stage form. The arithmetic is
-// the generic form's, term by term (stage states X + h/2 k, then X + h/6 ((k1 + 2 k2) + 2 k3 + k4)).
+// the generic form's, term by term (stage states X + h/2 k, then X + h/6 ((k1 + 2 k2) + 2 k3 +
+// k4)).
 template <typename Real>
 void Integrator<Real>::rk4Affine(State<Real>& s, Real h) {
   const auto& af = sys_.affine();
@@ -185,7 +192,8 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
   std::vector<Eigen::Triplet<Real>> entries;
   entries.reserve(jac_.dfdx.size() + jac_.dfdv.size() + N);
   for (const auto& e : jac_.dfdx)
-    if (!fixed(e.row()) && !fixed(e.col())) entries.emplace_back(e.row(), e.col(), -h * h * e.value());
+    if (!fixed(e.row()) && !fixed(e.col()))
+      entries.emplace_back(e.row(), e.col(), -h * h * e.value());
   for (const auto& e : jac_.dfdv)
     if (!fixed(e.row()) && !fixed(e.col())) entries.emplace_back(e.row(), e.col(), -h * e.value());
   for (int d = 0; d < N; ++d)
@@ -221,13 +229,14 @@ void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h
       free[i] = sys_.invMass()[i] > 0;
     }
     localGlobal_ = std::make_unique<LocalGlobalSolver>(sys_.springs(), mass, free, s.dim, double(h),
-                                                        localGlobalIterations_);
+                                                       localGlobalIterations_);
     localGlobalDt_ = double(h);
   }
   Real* f = k1_.data();
   sys_.forces(t, s.x(), s.v(), f);
   for (const Spring& sp : sys_.springs()) {  // remove the elastic part: the solve takes it
-    Vec3T<Real> dx = loadVec(s.x(), n, s.dim, std::size_t(sp.a)) - loadVec(s.x(), n, s.dim, std::size_t(sp.b));
+    Vec3T<Real> dx =
+        loadVec(s.x(), n, s.dim, std::size_t(sp.a)) - loadVec(s.x(), n, s.dim, std::size_t(sp.b));
     const Real length = dx.norm();
     if (length <= Real(0)) continue;
     const Vec3T<Real> fa = -Real(sp.stiffness) * (length - Real(sp.rest)) / length * dx;

@@ -6,7 +6,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Sparse>
-
 #include <memory>
 
 #include "sim/local_global.h"

@@ -9,7 +9,9 @@
 namespace flurry::sim {
 namespace {
 
-std::uint8_t toByte(double c) { return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255)); }
+std::uint8_t toByte(double c) {
+  return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255));
+}
 
 }  // namespace
 
@@ -79,17 +81,20 @@ void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e,
   const std::size_t slot = slotOf(e, k);
   // Counter-based: (seed, emitter, particle, attribute), whatever the order of evaluation.
   auto u = [&](int attribute) {
-    return uniform01(hashCounter(model_.seed, 1000 + e, std::uint64_t(k), std::uint64_t(attribute)));
+    return uniform01(
+        hashCounter(model_.seed, 1000 + e, std::uint64_t(k), std::uint64_t(attribute)));
   };
-  const double birth = em.isPool() ? t : !em.times.empty() ? em.times[std::size_t(k)]
-                                                          : em.start + double(k) / em.rate;
+  const double birth = em.isPool()         ? t
+                       : !em.times.empty() ? em.times[std::size_t(k)]
+                                           : em.start + double(k) / em.rate;
   if (at) {  // a burst: from the parent, along a direction uniform on the sphere (circle in 2D)
     const double phi = 2 * std::numbers::pi * u(0), z = s.dim == 3 ? 2 * u(1) - 1 : 0.0;
     const double r = std::sqrt(std::max(0.0, 1 - z * z));
     const Vec3 dir(r * std::cos(phi), r * std::sin(phi), z);
     const Emitter& source = model_.emitters[std::size_t(emitterOf_[*parentSlot])];  // its speeds
-    const Vec3 v = *atVelocity +
-                   (source.burstSpeedMin + u(2) * (source.burstSpeedMax - source.burstSpeedMin)) * dir;
+    const Vec3 v =
+        *atVelocity +
+        (source.burstSpeedMin + u(2) * (source.burstSpeedMax - source.burstSpeedMin)) * dir;
     for (int c = 0; c < s.dim; ++c) {
       s.x(slot, c) = Real((*at)[c]);
       s.v(slot, c) = Real(v[c]);
@@ -108,9 +113,11 @@ void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e,
   s.death[slot] = birth + shortest + u(9) * (em.lifetime - shortest);
   for (int c = 0; c < 3; ++c) {
     float value = float(model_.look.pointColor[c]);
-    if (colour) value = colour[c];
+    if (colour)
+      value = colour[c];
     else if (!em.colors.empty())
-      value = float(em.colors[std::min(em.colors.size() - 1, std::size_t(u(10) * double(em.colors.size())))][c]);
+      value = float(em.colors[std::min(em.colors.size() - 1,
+                                       std::size_t(u(10) * double(em.colors.size())))][c]);
     s.colour[3 * slot + std::size_t(c)] = value;
   }
   s.alive[slot] = 1;
@@ -118,8 +125,8 @@ void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e,
     const std::size_t j = slot - base_[e];
     for (int sample = 0; sample < em.trail; ++sample)
       for (int c = 0; c < 3; ++c)
-        s.trail[trailOffset_[e] + 3 * (j * std::size_t(em.trail) + std::size_t(sample)) + std::size_t(c)] =
-            c < s.dim ? float(s.x(slot, c)) : 0.0f;
+        s.trail[trailOffset_[e] + 3 * (j * std::size_t(em.trail) + std::size_t(sample)) +
+                std::size_t(c)] = c < s.dim ? float(s.x(slot, c)) : 0.0f;
   }
 }
 
@@ -128,7 +135,8 @@ void Lifecycle<Real>::burst(State<Real>& s, System<Real>& system, std::size_t sl
   const Emitter& em = model_.emitters[std::size_t(emitterOf_[slot])];
   const std::uint64_t parent = std::uint64_t(slot) ^ (std::uint64_t(s.step) << 32);
   if (em.burstProbability < 1 &&
-      uniform01(hashCounter(model_.seed, 2000 + std::uint64_t(emitterOf_[slot]), parent)) >= em.burstProbability)
+      uniform01(hashCounter(model_.seed, 2000 + std::uint64_t(emitterOf_[slot]), parent)) >=
+          em.burstProbability)
     return;
   Vec3 x = Vec3::Zero(), v = Vec3::Zero();
   for (int c = 0; c < s.dim; ++c) {
@@ -162,11 +170,13 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
     const double heat = em.hot > 0 ? std::clamp(1 - f / em.hot, 0.0, 1.0) : 0.0;
     const double gain = s.brightness[i];
     double rgb[3];
-    for (int c = 0; c < 3; ++c) rgb[c] = gain * (heat + (1 - heat) * s.colour[3 * i + std::size_t(c)]);
+    for (int c = 0; c < 3; ++c)
+      rgb[c] = gain * (heat + (1 - heat) * s.colour[3 * i + std::size_t(c)]);
     double alpha = look.pointColor[3];
     if (em.fade > 0) alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
     const std::uint8_t r = toByte(rgb[0]), g = toByte(rgb[1]), b = toByte(rgb[2]);
-    out.points.push_back({float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, toByte(alpha)});
+    out.points.push_back(
+        {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, toByte(alpha)});
     if (em.trail < 2) continue;
     // Trail: from the particle back through its samples, newest first, alpha falling to 0.
     const std::size_t j = i - base_[e], K = std::size_t(em.trail);

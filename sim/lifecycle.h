@@ -36,8 +36,8 @@ class Lifecycle {
   }
 
   const Model& model_;
-  std::vector<int> emitterOf_;     // per slot, -1 for the initial particles
-  std::vector<std::size_t> base_;  // first slot of each emitter
+  std::vector<int> emitterOf_;            // per slot, -1 for the initial particles
+  std::vector<std::size_t> base_;         // first slot of each emitter
   std::vector<std::size_t> trailOffset_;  // per emitter, into state.trail (dim floats a sample)
 };
 

@@ -7,7 +7,11 @@ namespace flurry::sim {
 LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
                                      const std::vector<double>& mass, const std::vector<bool>& free,
                                      int dim, double h, int iterations)
-    : springs_(springs), mass_(mass), dim_(dim), iterations_(iterations), n_(mass.size()),
+    : springs_(springs),
+      mass_(mass),
+      dim_(dim),
+      iterations_(iterations),
+      n_(mass.size()),
       h2_(h * h) {
   index_.assign(n_, -1);
   unknowns_ = 0;

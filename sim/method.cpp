@@ -8,12 +8,18 @@ namespace flurry::sim {
 
 std::string_view methodName(Method m) {
   switch (m) {
-    case Method::Euler: return "euler";
-    case Method::SymplecticEuler: return "symplectic_euler";
-    case Method::Midpoint: return "midpoint";
-    case Method::RK4: return "rk4";
-    case Method::Verlet: return "verlet";
-    case Method::ImplicitEuler: return "implicit_euler";
+    case Method::Euler:
+      return "euler";
+    case Method::SymplecticEuler:
+      return "symplectic_euler";
+    case Method::Midpoint:
+      return "midpoint";
+    case Method::RK4:
+      return "rk4";
+    case Method::Verlet:
+      return "verlet";
+    case Method::ImplicitEuler:
+      return "implicit_euler";
   }
   return "?";
 }

@@ -10,9 +10,9 @@ namespace flurry::sim {
 
 enum class Method { Euler, SymplecticEuler, Midpoint, RK4, Verlet, ImplicitEuler };
 
-inline constexpr std::array<Method, 6> kAllMethods = {
-    Method::Euler,  Method::SymplecticEuler, Method::Midpoint,
-    Method::RK4,    Method::Verlet,          Method::ImplicitEuler};
+inline constexpr std::array<Method, 6> kAllMethods = {Method::Euler,    Method::SymplecticEuler,
+                                                      Method::Midpoint, Method::RK4,
+                                                      Method::Verlet,   Method::ImplicitEuler};
 
 std::string_view methodName(Method m);
 std::optional<Method> parseMethod(std::string_view name);

@@ -50,12 +50,12 @@ struct Vortex {
 };
 // Divergence-free turbulence: the curl of a random Fourier-series potential, f = c (u(x,t) - v).
 struct Turbulence {
-  double amplitude = 1.0;   // RMS air speed, m/s
-  double scale = 1.0;       // dominant wavelength, m
-  double frequency = 0.2;   // how fast the field changes, Hz
-  int modes = 16;           // Fourier modes summed
-  double coupling = 1.0;    // kg/s
-  std::uint64_t seed = 0;   // mixed with the scene seed
+  double amplitude = 1.0;  // RMS air speed, m/s
+  double scale = 1.0;      // dominant wavelength, m
+  double frequency = 0.2;  // how fast the field changes, Hz
+  int modes = 16;          // Fourier modes summed
+  double coupling = 1.0;   // kg/s
+  std::uint64_t seed = 0;  // mixed with the scene seed
 };
 // Penalty wall: a half-space boundary pushing back with a spring and damper when penetrated,
 // f = -(k d + c (v.n)) n for signed distance d = (x - p).n < 0.
@@ -119,12 +119,12 @@ struct Emitter {
   double brightnessMin = 1, brightnessMax = 1;
   double lifetime = 5;     // s: each particle's lifetime is drawn in [lifetimeMin, lifetime]
   double lifetimeMin = 0;  // s; 0: the same as lifetime
-  double fade = 1;                       // s
-  double start = 0;                      // s
-  std::vector<Eigen::Vector3d> colors;   // palette (one drawn per particle); empty: the look's
-  double hot = 0;                        // fraction of life spent white-hot, then the colour
-  int trail = 0;                         // trail samples (one per step) drawn as segments
-  int burstInto = -1;                    // index of the pool emitter, -1: none
+  double fade = 1;         // s
+  double start = 0;        // s
+  std::vector<Eigen::Vector3d> colors;  // palette (one drawn per particle); empty: the look's
+  double hot = 0;                       // fraction of life spent white-hot, then the colour
+  int trail = 0;                        // trail samples (one per step) drawn as segments
+  int burstInto = -1;                   // index of the pool emitter, -1: none
   int burstCount = 0;
   double burstSpeedMin = 0, burstSpeedMax = 0;
   double burstProbability = 1;

@@ -55,7 +55,8 @@ class SimulationImpl final : public Simulation {
                        b = byte(look.pointColor[2]), a = byte(look.pointColor[3]);
     for (std::size_t i = 0; i < state_.count; ++i) {
       const Vec3 x = position(i);
-      out.points.push_back({float(x.x()), float(x.y()), float(x.z()), float(look.pointSize), r, g, b, a});
+      out.points.push_back(
+          {float(x.x()), float(x.y()), float(x.z()), float(look.pointSize), r, g, b, a});
     }
   }
   Vec3 position(std::size_t i) const override { return component(state_.x(), i); }

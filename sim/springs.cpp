@@ -22,7 +22,8 @@ class SpringNetwork final : public Force<Real> {
       Vec3T<Real> fa;
       if (length > Real(0)) {
         Vec3T<Real> dir = dx / length;
-        fa = -(Real(sp.stiffness) * (length - Real(sp.rest)) + Real(sp.damping) * dv.dot(dir)) * dir;
+        fa =
+            -(Real(sp.stiffness) * (length - Real(sp.rest)) + Real(sp.damping) * dv.dot(dir)) * dir;
       } else {
         // Coincident ends: the direction is undefined. For a zero-rest spring the elastic force
         // -k_s dx is zero here anyway; damping along an undefined axis is dropped.
@@ -62,7 +63,8 @@ class SpringNetwork final : public Force<Real> {
   double potential(const PhaseView<Real>& s) const override {
     double e = 0;
     for (const Spring& sp : springs_) {
-      Vec3 dx = (loadVec(s.x, s.n, s.dim, sp.a) - loadVec(s.x, s.n, s.dim, sp.b)).template cast<double>();
+      Vec3 dx =
+          (loadVec(s.x, s.n, s.dim, sp.a) - loadVec(s.x, s.n, s.dim, sp.b)).template cast<double>();
       double stretch = dx.norm() - sp.rest;
       e += 0.5 * sp.stiffness * stretch * stretch;
     }

@@ -14,7 +14,7 @@ template <typename Real>
 struct State {
   int dim = 3;
   std::size_t count = 0;
-  std::int64_t step = 0;  // steps taken; time = step * dt
+  std::int64_t step = 0;    // steps taken; time = step * dt
   std::vector<Real> phase;  // 2 * dim * count
 
   // Lifecycle, only for scenes with emitters (empty otherwise): per slot the birth and death

@@ -29,23 +29,28 @@ std::pair<int, int> pngSize(const fs::path& p) {
   unsigned char b[24] = {};
   in.read(reinterpret_cast<char*>(b), 24);
   if (in.gcount() < 24 || b[1] != 'P' || b[2] != 'N' || b[3] != 'G') return {0, 0};
-  auto be = [&](int at) { return (b[at] << 24) | (b[at + 1] << 16) | (b[at + 2] << 8) | b[at + 3]; };
+  auto be = [&](int at) {
+    return (b[at] << 24) | (b[at + 1] << 16) | (b[at + 2] << 8) | b[at + 3];
+  };
   return {be(16), be(20)};
 }
 
 class BenchCommand : public flurry::test::TempDirTest {};
 
 TEST_F(BenchCommand, AccuracyWritesARowForEveryMethodAndDtAndTheCharts) {
-  auto r = runFlurry("bench accuracy " + kScenes + "seed_spring_pair.toml --dts 0.5,0.25,0.125 -o " +
-                     dir_.string());
+  auto r = runFlurry("bench accuracy " + kScenes +
+                     "seed_spring_pair.toml --dts 0.5,0.25,0.125 -o " + dir_.string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto csv = lines(dir_ / "accuracy.csv");
   ASSERT_EQ(csv.size(), 1u + 6 * 3) << r.output;
   EXPECT_EQ(csv[0], "method,dt,steps,force_evals,work,wall_s,error_final,error_l2,blew_up");
-  for (const char* method : {"euler,", "symplectic_euler,", "midpoint,", "rk4,", "verlet,", "implicit_euler,"})
+  for (const char* method :
+       {"euler,", "symplectic_euler,", "midpoint,", "rk4,", "verlet,", "implicit_euler,"})
     for (const char* dt : {"0.5,", "0.25,", "0.125,"}) {
       const std::string prefix = std::string(method) + dt;
-      EXPECT_EQ(std::count_if(csv.begin(), csv.end(), [&](const std::string& l) { return l.rfind(prefix, 0) == 0; }), 1)
+      EXPECT_EQ(std::count_if(csv.begin(), csv.end(),
+                              [&](const std::string& l) { return l.rfind(prefix, 0) == 0; }),
+                1)
           << prefix;
     }
   std::ifstream json(dir_ / "accuracy.json");
@@ -61,8 +66,8 @@ TEST_F(BenchCommand, AccuracyWritesARowForEveryMethodAndDtAndTheCharts) {
 }
 
 TEST_F(BenchCommand, StabilityWritesLimitsAndCharts) {
-  auto r = runFlurry("bench stability " + kScenes + "oscillator.toml --methods symplectic_euler,rk4,euler -o " +
-                     dir_.string());
+  auto r = runFlurry("bench stability " + kScenes +
+                     "oscillator.toml --methods symplectic_euler,rk4,euler -o " + dir_.string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto csv = lines(dir_ / "stability.csv");
   ASSERT_EQ(csv.size(), 4u);
@@ -74,8 +79,12 @@ TEST_F(BenchCommand, StabilityWritesLimitsAndCharts) {
 }
 
 TEST_F(BenchCommand, BadInputIsRefused) {
-  EXPECT_EQ(runFlurry("bench accuracy " + kScenes + "oscillator.toml --methods rk5 -o " + dir_.string()).status, 2);
-  std::ofstream(dir_ / "ground.toml") << "dimension = 2\n[[particle]]\nposition = [0, 1]\n[[collider]]\n";
+  EXPECT_EQ(
+      runFlurry("bench accuracy " + kScenes + "oscillator.toml --methods rk5 -o " + dir_.string())
+          .status,
+      2);
+  std::ofstream(dir_ / "ground.toml")
+      << "dimension = 2\n[[particle]]\nposition = [0, 1]\n[[collider]]\n";
   auto r = runFlurry("bench accuracy " + (dir_ / "ground.toml").string() + " -o " + dir_.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("cannot follow contact constraints"), std::string::npos) << r.output;
@@ -88,7 +97,8 @@ TEST_F(BenchCommand, AutoMethodIsChosenOnceThenCached) {
   std::string scene = text.str();
   scene.replace(scene.find("method = \"rk4\""), 14, "method = \"auto\"\ntolerance = 1e-4");
   std::ofstream(dir_ / "auto.toml") << scene;
-  const std::string args = "sim " + (dir_ / "auto.toml").string() + " --dump " + (dir_ / "a.csv").string();
+  const std::string args =
+      "sim " + (dir_ / "auto.toml").string() + " --dump " + (dir_ / "a.csv").string();
   auto first = runFlurry(args);
   ASSERT_EQ(first.status, 0) << first.output;
   EXPECT_NE(first.output.find("method auto: "), std::string::npos) << first.output;

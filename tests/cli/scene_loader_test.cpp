@@ -1,7 +1,7 @@
 // Scene files: every key is read or rejected, and every error names file:line:col.
-#include <gtest/gtest.h>
-
 #include "cli/scene_loader.h"
+
+#include <gtest/gtest.h>
 
 namespace flurry::scene {
 namespace {
@@ -102,7 +102,8 @@ TEST(SceneLoader, UnknownTopLevelKeyIsRejectedWithTheValidOnes) {
 }
 
 TEST(SceneLoader, UnknownKeyInsideATableIsRejected) {
-  std::string e = errorOf(std::string(kMinimal) + "[[force]]\ntype = \"gravity\"\nacceleraton = [0, -1]\n");
+  std::string e =
+      errorOf(std::string(kMinimal) + "[[force]]\ntype = \"gravity\"\nacceleraton = [0, -1]\n");
   EXPECT_TRUE(startsWith(e, "t.toml:6:1: unknown key 'acceleraton'")) << e;
   EXPECT_NE(e.find("[[force]] #1"), std::string::npos) << e;
 }
@@ -113,12 +114,15 @@ TEST(SceneLoader, WrongTypeIsRejected) {
 }
 
 TEST(SceneLoader, OutOfRangeValuesAreRejected) {
-  EXPECT_TRUE(startsWith(errorOf("dt = 0\n[[particle]]\nposition = [0, 0, 0]\n"), "t.toml:1:6: 'dt' must be > 0"));
+  EXPECT_TRUE(startsWith(errorOf("dt = 0\n[[particle]]\nposition = [0, 0, 0]\n"),
+                         "t.toml:1:6: 'dt' must be > 0"));
   std::string e = errorOf("dimension = 2\n[[particle]]\nposition = [0, 0]\nmass = -1\n");
   EXPECT_TRUE(startsWith(e, "t.toml:4:8: 'mass' must be > 0 (kg), got -1")) << e;
   e = errorOf("dimension = 4\n[[particle]]\nposition = [0, 0]\n");
   EXPECT_TRUE(startsWith(e, "t.toml:1:13: 'dimension' must be in [2, 3]")) << e;
-  e = errorOf(std::string(kMinimal) + "[[particle]]\nposition = [1, 0]\n[[spring]]\na = 0\nb = 1\nstiffness = 1\nrest = -0.5\n");
+  e = errorOf(
+      std::string(kMinimal) +
+      "[[particle]]\nposition = [1, 0]\n[[spring]]\na = 0\nb = 1\nstiffness = 1\nrest = -0.5\n");
   EXPECT_TRUE(startsWith(e, "t.toml:10:8: 'rest' must be >= 0")) << e;
 }
 
@@ -134,7 +138,8 @@ TEST(SceneLoader, WrongVectorLengthIsRejected) {
 
 TEST(SceneLoader, UnknownMethodListsTheValidOnes) {
   std::string e = errorOf("method = \"rk5\"\n[[particle]]\nposition = [0, 0, 0]\n");
-  EXPECT_TRUE(startsWith(e, "t.toml:1:10: unknown method 'rk5'; valid: euler, symplectic_euler")) << e;
+  EXPECT_TRUE(startsWith(e, "t.toml:1:10: unknown method 'rk5'; valid: euler, symplectic_euler"))
+      << e;
 }
 
 TEST(SceneLoader, MissingFileSaysSo) {

@@ -15,7 +15,9 @@ namespace fs = std::filesystem;
 
 using flurry::test::Result;
 
-Result flurry(const std::string& args) { return flurry::test::runFlurry(args); }
+Result flurry(const std::string& args) {
+  return flurry::test::runFlurry(args);
+}
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -54,8 +56,9 @@ TEST_F(SimCommand, ProjectileDumpIsTheLectureAnswer) {
 
 TEST_F(SimCommand, OverridesAndEveryPickTheDumpedSteps) {
   fs::path csv = dir_ / "p.csv";
-  Result r = flurry("sim " + kScenes + "seed_projectile.toml --method rk4 --dt 0.1 --until 1 --every 4 --dump " +
-                 csv.string());
+  Result r = flurry("sim " + kScenes +
+                    "seed_projectile.toml --method rk4 --dt 0.1 --until 1 --every 4 --dump " +
+                    csv.string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::string text = read(csv);
   // steps 0, 4, 8 and the last (10); rk4 is exact for constant gravity: y(1) = 3 - 2.5 = 0.5
@@ -70,7 +73,8 @@ TEST_F(SimCommand, BadSceneExitsTwoWithLocationAndWritesNothing) {
   fs::path scene = write("bad.toml", "dimension = 2\n[[particle]]\nposition = [0, 0]\nmas = 2\n");
   Result r = flurry("sim " + scene.string() + " --dump " + (dir_ / "out.csv").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find(scene.string() + ":4:1: unknown key 'mas'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(scene.string() + ":4:1: unknown key 'mas'"), std::string::npos)
+      << r.output;
   EXPECT_EQ(files(), std::vector<std::string>{"bad.toml"});
 }
 
@@ -79,7 +83,8 @@ TEST_F(SimCommand, MissingSceneAndUnknownOptionsExitTwo) {
   Result r = flurry("sim " + kScenes + "seed_projectile.toml --method leapfrog");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("valid: euler, symplectic_euler, midpoint, rk4, verlet, implicit_euler"),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(flurry("sim " + kScenes + "seed_projectile.toml --bogus").status, 2);
   EXPECT_EQ(flurry("sim " + kScenes + "seed_projectile.toml --dt -1").status, 2);
   EXPECT_EQ(flurry("frobnicate").status, 2);
@@ -121,7 +126,8 @@ rest = 0.5
 TEST_F(SimCommand, HelpListsEveryOptionWithItsDefault) {
   Result r = flurry("sim --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* option : {"--method", "--dt", "--steps", "--until", "--every", "--dump", "--quiet"})
+  for (const char* option :
+       {"--method", "--dt", "--steps", "--until", "--every", "--dump", "--quiet"})
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
   EXPECT_NE(r.output.find("--every INT:POSITIVE=1"), std::string::npos) << r.output;
   Result top = flurry("--help");

@@ -179,7 +179,8 @@ TEST(Camera, OrbitTurnsTheEyeAboutLookAt) {
   c.orbitDegreesPerSecond = 90;
   const float aspect = 64.0f / 48.0f, focal = 1 / std::tan(30 * float(M_PI) / 180);
   auto ndc = [&](double t) {
-    Eigen::Vector4f clip = cameraMatrices(c, 64, 48, t).viewProjection * Eigen::Vector4f(0, 0, 1, 1);
+    Eigen::Vector4f clip =
+        cameraMatrices(c, 64, 48, t).viewProjection * Eigen::Vector4f(0, 0, 1, 1);
     return Eigen::Vector2f(clip.x() / clip.w(), clip.y() / clip.w());
   };
   EXPECT_NEAR(ndc(0).x(), 0, 1e-6);

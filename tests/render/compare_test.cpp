@@ -1,11 +1,12 @@
 // Image comparison (`flurry compare` and its library), idiff conventions.
+#include "render/compare.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
-#include "render/compare.h"
 #include "render/image.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
@@ -50,7 +51,8 @@ TEST_F(Compare, IdenticalImagesPass) {
 
 TEST_F(Compare, OneStepChangePassesWithTheDefaults) {
   Image a = testCard(160, 120), b = a;
-  for (std::size_t i = 0; i < b.rgba.size(); i += 4) b.rgba[i] = std::uint8_t(b.rgba[i] ^ 1);  // +-1
+  for (std::size_t i = 0; i < b.rgba.size(); i += 4)
+    b.rgba[i] = std::uint8_t(b.rgba[i] ^ 1);  // +-1
   CompareResult r = compareImages(a, b, {});
   EXPECT_EQ(r.verdict, Verdict::Pass);
   EXPECT_NEAR(r.maxError, 1.0 / 255, 1e-12);
@@ -83,7 +85,8 @@ TEST_F(Compare, FiveByFiveRedSquareFailsAtAnySize) {
 
 TEST_F(Compare, ThresholdsAndPercentagesDecideTheVerdict) {
   Image a = testCard(100, 100), b = a;
-  for (int x = 0; x < 100; ++x) b.pixel(x, 0)[1] = std::uint8_t(b.pixel(x, 0)[1] + 5);  // 1% of pixels, 5 steps
+  for (int x = 0; x < 100; ++x)
+    b.pixel(x, 0)[1] = std::uint8_t(b.pixel(x, 0)[1] + 5);  // 1% of pixels, 5 steps
   CompareThresholds t;
   t.warn = 0.01;  // 5/255 = 0.0196 > warn
   t.fail = 0.05;

@@ -17,12 +17,12 @@ inline GlContext* sharedContext(std::string* why = nullptr) {
   return result.context.get();
 }
 
-#define FLURRY_REQUIRE_GL()                                                                  \
-  do {                                                                                      \
-    std::string why;                                                                        \
-    if (!::flurry::render::test::sharedContext(&why))                                       \
-      FAIL() << "no GL context, so this pixel test cannot run: " << why                     \
-             << " (install libosmesa6 or libegl-mesa0; ./flurry installs both)";            \
+#define FLURRY_REQUIRE_GL()                                                      \
+  do {                                                                           \
+    std::string why;                                                             \
+    if (!::flurry::render::test::sharedContext(&why))                            \
+      FAIL() << "no GL context, so this pixel test cannot run: " << why          \
+             << " (install libosmesa6 or libegl-mesa0; ./flurry installs both)"; \
   } while (0)
 
 inline Image renderList(const sim::DrawList& list, const View& view, double t = 0) {

@@ -32,7 +32,9 @@ struct GoldenCase {
   double time;
 };
 
-void PrintTo(const GoldenCase& g, std::ostream* os) { *os << g.name; }
+void PrintTo(const GoldenCase& g, std::ostream* os) {
+  *os << g.name;
+}
 
 // Renders the frame at `time` at 160 x 120 (the demo scenes' own size is 1280 x 720).
 Image renderScene(const GoldenCase& g) {

@@ -35,7 +35,8 @@ TEST_F(RenderCommand, WritesNumberedFramesForTheRange) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir_ / "f")) names.push_back(e.path().filename());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"frame_00003.png", "frame_00004.png", "frame_00005.png"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"frame_00003.png", "frame_00004.png", "frame_00005.png"}));
   Image img;
   std::string error;
   ASSERT_TRUE(readImage((dir_ / "f/frame_00004.png").string(), img, error)) << error;
@@ -82,11 +83,12 @@ TEST_F(RenderCommand, BadInputIsAClearErrorAndWritesNothing) {
 }
 
 TEST_F(RenderCommand, BlowUpStopsBeforeAnyBadFrame) {
-  std::ofstream(dir_ / "stiff.toml") << "dimension = 2\nduration = 100\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"
-                                        "[[particle]]\nposition = [0, 0]\n[[particle]]\nposition = [1, 0]\n"
-                                        "[[spring]]\na = 0\nb = 1\nstiffness = 10000\nrest = 0.5\n";
-  auto r = runFlurry("render " + (dir_ / "stiff.toml").string() + " -q --fps 1 --width 32 --height 32 --frames " +
-                     (dir_ / "f").string());
+  std::ofstream(dir_ / "stiff.toml")
+      << "dimension = 2\nduration = 100\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"
+         "[[particle]]\nposition = [0, 0]\n[[particle]]\nposition = [1, 0]\n"
+         "[[spring]]\na = 0\nb = 1\nstiffness = 10000\nrest = 0.5\n";
+  auto r = runFlurry("render " + (dir_ / "stiff.toml").string() +
+                     " -q --fps 1 --width 32 --height 32 --frames " + (dir_ / "f").string());
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("numerical blow-up at step"), std::string::npos) << r.output;
   // Every frame that was written is a finite, readable image; none is left half-written.

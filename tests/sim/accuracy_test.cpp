@@ -1,9 +1,10 @@
 // Speed against accuracy: the odeint reference, measured orders, stability limits, method auto.
+#include "cli/accuracy.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "cli/accuracy.h"
 #include "cli/scene_loader.h"
 
 namespace flurry::study {
@@ -26,7 +27,8 @@ std::vector<double> eighths(double T) {
 TEST(Reference, DormandPrinceAgreesWithFehlberg78) {
   const sim::Model m = scene("seed_spring_pair.toml");
   Trajectory a, b;
-  ASSERT_FALSE(referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, a));
+  ASSERT_FALSE(
+      referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, a));
   ASSERT_FALSE(referenceTrajectory(m, eighths(m.duration), ReferenceStepper::Fehlberg78, 1e-13, b));
   ASSERT_EQ(a.times.size(), 8u);
   EXPECT_NEAR(a.times.back(), m.duration, 1e-12);
@@ -45,13 +47,15 @@ TEST(Reference, RefusesContactConstraints) {
 TEST(Accuracy, SpringPairErrorsFallAtEachMethodsOrder) {
   const sim::Model m = scene("seed_spring_pair.toml");
   Trajectory ref;
-  ASSERT_FALSE(referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, ref));
+  ASSERT_FALSE(
+      referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, ref));
   const std::pair<sim::Method, double> expected[] = {
       {sim::Method::Euler, 1}, {sim::Method::SymplecticEuler, 1}, {sim::Method::Midpoint, 2},
       {sim::Method::RK4, 4},   {sim::Method::Verlet, 2},          {sim::Method::ImplicitEuler, 1}};
   for (auto [method, order] : expected) {
     std::vector<study::Run> runs;
-    for (int j = 0; j < 9; ++j) runs.push_back(runAgainst(m, method, m.duration / 8 / std::pow(2.0, j), ref));
+    for (int j = 0; j < 9; ++j)
+      runs.push_back(runAgainst(m, method, m.duration / 8 / std::pow(2.0, j), ref));
     ASSERT_EQ(runs.size(), 9u);
     for (std::size_t j = 1; j < runs.size(); ++j) EXPECT_GT(runs[j].steps, runs[j - 1].steps);
     auto fitted = fittedOrder(runs, sceneSize(m));
@@ -88,7 +92,8 @@ TEST(AutoMethod, LooseToleranceIsCheaperAndBothMeetTheirTolerance) {
   sim::Model m = scene("seed_spring_pair.toml");
   m.autoMethod = true;
   Trajectory ref;
-  ASSERT_FALSE(referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, ref));
+  ASSERT_FALSE(
+      referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, ref));
   Choice loose, tight;
   m.tolerance = 1e-2;
   ASSERT_FALSE(chooseMethod(m, loose));

@@ -39,7 +39,8 @@ type = "gravity"
 double maxStrain(const Simulation& s) {
   double worst = 0;
   for (const Spring& sp : s.model().springs)
-    worst = std::max(worst, std::abs((s.position(sp.a) - s.position(sp.b)).norm() - sp.rest) / sp.rest);
+    worst =
+        std::max(worst, std::abs((s.position(sp.a) - s.position(sp.b)).norm() - sp.rest) / sp.rest);
   return worst;
 }
 
@@ -60,14 +61,17 @@ TEST_P(ClothSolvers, ImplicitEulerHangsAtRestAtTheFrameStep) {
   EXPECT_LT(maxStrain(*s), 0.01) << "max strain " << maxStrain(*s);
   EXPECT_LE(peakAfter10, energyAt10 + 1e-9 * std::abs(energyAt10)) << "energy grew";
   double speed = 0;
-  for (std::size_t i = 0; i < s->particleCount(); ++i) speed = std::max(speed, s->velocity(i).norm());
+  for (std::size_t i = 0; i < s->particleCount(); ++i)
+    speed = std::max(speed, s->velocity(i).norm());
   EXPECT_LT(speed, 1e-3);  // at rest
   std::printf("[ cloth 12x12, implicit Euler (%s), dt = 1/60 s, 60 s: max strain %.4f%% ]\n",
               GetParam() ? "local/global" : "CG", 100 * maxStrain(*s));
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, ClothSolvers, testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "LocalGlobal" : "ConjugateGradient"; });
+                         [](const auto& info) {
+                           return info.param ? "LocalGlobal" : "ConjugateGradient";
+                         });
 
 // The two solvers take the same backward Euler step: after 2 s from the same start their
 // sheets agree to a fraction of the sag (local/global stops after 10 iterations, CG at 1e-8).
@@ -104,7 +108,8 @@ TEST(Cloth, HangingSpringSagsByMgOverKWithBothSolvers) {
   m.springs = {Spring{0, 1, 80.0, 0.5, 0.5}};
   m.forces = {Gravity{Vec3(0, -9.81, 0)}};
   for (bool localGlobal : {false, true}) {
-    m.implicitSolver = localGlobal ? Model::ImplicitSolver::LocalGlobal : Model::ImplicitSolver::ConjugateGradient;
+    m.implicitSolver =
+        localGlobal ? Model::ImplicitSolver::LocalGlobal : Model::ImplicitSolver::ConjugateGradient;
     m.localGlobalIterations = 50;  // a single spring: converged, so the fixed point is exact
     auto s = test::runSteps(m, 60 * 30);
     const double sag = -s->position(1).y() - 0.5;

@@ -13,7 +13,9 @@ struct Expected {
   double order;
 };
 
-void PrintTo(const Expected& e, std::ostream* os) { *os << methodName(e.method) << " order " << e.order; }
+void PrintTo(const Expected& e, std::ostream* os) {
+  *os << methodName(e.method) << " order " << e.order;
+}
 
 class Convergence : public testing::TestWithParam<Expected> {};
 
@@ -31,15 +33,16 @@ TEST_P(Convergence, MeasuredOrderMatchesTheory) {
     errors.push_back(std::abs(s->position(1).x() - std::cos(w * T)));
   }
   const double slope = test::logLogSlope(dts, errors);
-  EXPECT_NEAR(slope, e.order, 0.15) << methodName(e.method) << " errors " << errors.front()
-                                    << " .. " << errors.back();
+  EXPECT_NEAR(slope, e.order, 0.15)
+      << methodName(e.method) << " errors " << errors.front() << " .. " << errors.back();
 }
 
-INSTANTIATE_TEST_SUITE_P(AllMethods, Convergence,
-                         testing::Values(Expected{Method::Euler, 1}, Expected{Method::SymplecticEuler, 1},
-                                         Expected{Method::Midpoint, 2}, Expected{Method::Verlet, 2},
-                                         Expected{Method::RK4, 4}, Expected{Method::ImplicitEuler, 1}),
-                         [](const auto& info) { return std::string(methodName(info.param.method)); });
+INSTANTIATE_TEST_SUITE_P(
+    AllMethods, Convergence,
+    testing::Values(Expected{Method::Euler, 1}, Expected{Method::SymplecticEuler, 1},
+                    Expected{Method::Midpoint, 2}, Expected{Method::Verlet, 2},
+                    Expected{Method::RK4, 4}, Expected{Method::ImplicitEuler, 1}),
+    [](const auto& info) { return std::string(methodName(info.param.method)); });
 
 // With velocity-dependent forces Verlet must stay second order (docs/methods.md): damped
 // oscillator, error against the closed form.

@@ -56,7 +56,9 @@ struct Case {
   std::uint64_t hash;
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << methodName(c.method); }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << methodName(c.method);
+}
 
 class Determinism : public testing::TestWithParam<Case> {};
 

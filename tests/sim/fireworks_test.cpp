@@ -43,7 +43,8 @@ Model show() {
 
 std::int64_t sparks(const Simulation& s) {
   std::int64_t alive = 0;
-  for (std::size_t i = 3; i < s.particleCount(); ++i) alive += s.isAlive(i);  // slots after the shells
+  for (std::size_t i = 3; i < s.particleCount(); ++i)
+    alive += s.isAlive(i);  // slots after the shells
   return alive;
 }
 
@@ -103,8 +104,9 @@ TEST(Fireworks, ColoursFollowTheLifeCurve) {
   s->appendPoints(list);
   bool sawRed = false;
   for (const PointVertex& q : list.points)
-    sawRed = sawRed || (q.size == 0.03f && q.r == 255 && q.g == std::uint8_t(std::lround(0.2 * 255)) &&
-                        q.b == std::uint8_t(std::lround(0.1 * 255)));
+    sawRed =
+        sawRed || (q.size == 0.03f && q.r == 255 && q.g == std::uint8_t(std::lround(0.2 * 255)) &&
+                   q.b == std::uint8_t(std::lround(0.1 * 255)));
   EXPECT_TRUE(sawRed);
   runTo(2.9);  // 1.4 s old, 0.1 s left of a 0.5 s fade: alpha ~ 0.2
   list.clear();

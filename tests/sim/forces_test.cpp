@@ -167,7 +167,7 @@ TEST(Forces, PenaltyWallPushesOutAlongItsNormal) {
   std::vector<double> f(s.dofs());
   sys.forces(0, s.x(), s.v(), f.data());
   EXPECT_NEAR(f[1 * 2 + 0], 1000 * 0.01 + 3 * 1, 1e-12);  // -(k d + c v.n) n
-  EXPECT_EQ(f[1 * 2 + 1], 0.0);                            // outside: no force
+  EXPECT_EQ(f[1 * 2 + 1], 0.0);                           // outside: no force
 }
 
 // m v' = m g - c |v| v has terminal speed sqrt(m g / c).

@@ -47,7 +47,7 @@ TEST(Seed, SpringPairForcesMatchTheLecture) {
   std::vector<double> f(s.dofs());
   sys.forces(0.0, s.x(), s.v(), f.data());
   const std::size_t n = s.count;
-  EXPECT_NEAR(f[0 * n + 0], 1.0, kSeedTolerance);   // f_1 = (1, 0)
+  EXPECT_NEAR(f[0 * n + 0], 1.0, kSeedTolerance);  // f_1 = (1, 0)
   EXPECT_NEAR(f[1 * n + 0], 0.0, kSeedTolerance);
   EXPECT_NEAR(f[0 * n + 1], -1.0, kSeedTolerance);  // f_2 = (-1, 0)
   EXPECT_NEAR(f[1 * n + 1], 0.0, kSeedTolerance);

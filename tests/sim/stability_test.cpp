@@ -80,7 +80,8 @@ TEST(Stability, ImplicitEulerStaysBoundedAtHundred) {
 // make the second grow; bounded oscillation keeps them equal (5% slack for the sampling of the
 // oscillation). The size bound is the method's: O(wh) for symplectic Euler, O(wh^2) for Verlet.
 TEST(Stability, SymplecticMethodsHaveNoEnergyDrift) {
-  for (auto [method, bound] : {std::pair{Method::SymplecticEuler, 0.06}, std::pair{Method::Verlet, 0.003}}) {
+  for (auto [method, bound] :
+       {std::pair{Method::SymplecticEuler, 0.06}, std::pair{Method::Verlet, 0.003}}) {
     auto s = Simulation::create(test::oscillator(1.0, 0.1, method));
     const double e0 = s->energy();
     const int steps = 100000, window = steps / 10;
