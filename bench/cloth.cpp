@@ -47,18 +47,10 @@ coefficient = 0.0005
   return m;
 }
 
-double maxStrain(const sim::Simulation& s) {
-  double worst = 0;
-  for (const sim::Spring& sp : s.model().springs)
-    worst =
-        std::max(worst, std::abs((s.position(sp.a) - s.position(sp.b)).norm() - sp.rest) / sp.rest);
-  return worst;
-}
-
 void Cloth(benchmark::State& state, bool localGlobal) {
   auto sim = sim::Simulation::create(cloth(int(state.range(0)), localGlobal));
   for (int i = 0; i < 30; ++i) sim->step();  // half a second: the sheet falls taut
-  const double strain = maxStrain(*sim);
+  const double strain = sim::maxSpringStrain(*sim);
   const auto iterations0 = sim->solverIterations();
   std::int64_t steps = 0;
   for (auto _ : state) {

@@ -148,6 +148,18 @@ std::int64_t stepsToReach(double t, double dt) {
   return std::int64_t(std::ceil(steps));
 }
 
+double maxSpringStrain(const Simulation& sim) {
+  double worst = 0;
+  for (const Spring& sp : sim.model().springs)
+    if (sp.rest > 0)
+      worst = std::max(
+          worst,
+          std::abs((sim.position(std::size_t(sp.a)) - sim.position(std::size_t(sp.b))).norm() -
+                   sp.rest) /
+              sp.rest);
+  return worst;
+}
+
 std::int64_t stepAtOrBefore(double t, double dt) {
   // The small allowance keeps t = k dt on step k when t / dt rounds just below k.
   return std::int64_t(std::floor(t / dt + 1e-9));

@@ -62,6 +62,10 @@ class Simulation {
 // Number of steps of size dt that reach time t (t a multiple of dt up to rounding rounds to it).
 std::int64_t stepsToReach(double t, double dt);
 
+// The largest relative stretch |(|x_a - x_b| - r) / r| over the springs (0 without springs):
+// how far a cloth is from its rest shape.
+double maxSpringStrain(const Simulation& sim);
+
 // The last step at or before time t (frame times against the simulation step).
 std::int64_t stepAtOrBefore(double t, double dt);
 

@@ -36,14 +36,6 @@ type = "gravity"
   return m;
 }
 
-double maxStrain(const Simulation& s) {
-  double worst = 0;
-  for (const Spring& sp : s.model().springs)
-    worst =
-        std::max(worst, std::abs((s.position(sp.a) - s.position(sp.b)).norm() - sp.rest) / sp.rest);
-  return worst;
-}
-
 // Hanging at rest: the weight below the top row (12 particles x 1 g x 9.81) over a 2000 N/m
 // structural spring of 3.2 cm gives ~0.2% strain at the top; 1% bounds it with the shear and
 // bend springs' share. Energy (kinetic + elastic + gravity) only falls after the first seconds.
@@ -58,14 +50,14 @@ TEST_P(ClothSolvers, ImplicitEulerHangsAtRestAtTheFrameStep) {
     if (step == 600) energyAt10 = s->energy();
     if (step > 600) peakAfter10 = std::max(peakAfter10, s->energy());
   }
-  EXPECT_LT(maxStrain(*s), 0.01) << "max strain " << maxStrain(*s);
+  EXPECT_LT(maxSpringStrain(*s), 0.01) << "max strain " << maxSpringStrain(*s);
   EXPECT_LE(peakAfter10, energyAt10 + 1e-9 * std::abs(energyAt10)) << "energy grew";
   double speed = 0;
   for (std::size_t i = 0; i < s->particleCount(); ++i)
     speed = std::max(speed, s->velocity(i).norm());
   EXPECT_LT(speed, 1e-3);  // at rest
   std::printf("[ cloth 12x12, implicit Euler (%s), dt = 1/60 s, 60 s: max strain %.4f%% ]\n",
-              GetParam() ? "local/global" : "CG", 100 * maxStrain(*s));
+              GetParam() ? "local/global" : "CG", 100 * maxSpringStrain(*s));
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, ClothSolvers, testing::Values(false, true),
