@@ -211,8 +211,11 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   std::vector<std::pair<std::string, const toml::node*>> bursts;  // resolved once all are read
   eachTable(top, "emitter", [&](Reader& r) {
     sim::Emitter e;
-    e.name = r.has("name") ? *r.node("name")->value<std::string>()
-                           : "emitter " + std::to_string(m.emitters.size() + 1);
+    e.name = "emitter " + std::to_string(m.emitters.size() + 1);
+    if (const toml::node* name = r.node("name")) {
+      if (!name->is_string()) fail(*name, r.where("'name' must be a string"));
+      e.name = *name->value<std::string>();
+    }
     const toml::node* rateNode = r.node("rate");
     e.rate = r.number("rate", 0.0, 0, 1e9, false, "particles/s");
     if (const toml::node* times = r.node("times")) {

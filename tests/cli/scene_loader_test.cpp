@@ -161,6 +161,11 @@ TEST(SceneLoader, EmitterAndGridSizesAreCheckedBeforeAnyAllocation) {
   EXPECT_NE(e.find("'box_max' must be >= 'box_min'"), std::string::npos) << e;
 }
 
+TEST(SceneLoader, EmitterNameMustBeAString) {
+  std::string e = errorOf("[[emitter]]\nname = 3\nrate = 1\nlifetime = 1\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:2:8: 'name' must be a string")) << e;
+}
+
 TEST(SceneLoader, SceneWithoutParticlesIsRejected) {
   EXPECT_NE(errorOf("dimension = 2\n").find("no particles"), std::string::npos);
 }
