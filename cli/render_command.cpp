@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 struct RenderOptions {
   std::string scene, frames, frameRange, gl = "auto";
-  int width = 0, height = 0;
+  int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1;
   std::int64_t seed = -1;
   bool noMsaa = false, quiet = false;
@@ -85,6 +85,7 @@ int runRender(const RenderOptions& o) {
   if (o.noMsaa) view.msaa = false;
   const double duration = o.duration > 0 ? o.duration : model.duration;
   if (o.prewarm >= 0) model.prewarm = o.prewarm;
+  if (o.threads > 0) model.threads = o.threads;
   const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(duration * view.fps));
   std::int64_t first = 0, last = frameCount;
   if (!parseRange(o.frameRange, frameCount, first, last)) {
@@ -181,6 +182,9 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--gl", o->gl, "GL backend")
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}))
       ->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same frames)")
+      ->check(CLI::Range(1, 256))
+      ->default_str("the scene's, 1");
   cmd->add_flag("--no-msaa", o->noMsaa, "Turn off 4x multisample anti-aliasing");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress lines");
   cmd->callback([o, exitCode] { *exitCode = runRender(*o); });

@@ -177,6 +177,7 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   m.duration = top.number("duration", 10.0, 0, kInf, true, "s");
   m.dt = top.number("dt", 0.01, 0, kInf, true, "s");
   m.prewarm = top.number("prewarm", 0.0, 0, kInf, false, "s");
+  m.threads = int(top.integer("threads", 1, 1, 256));
   std::vector<std::string> methods;
   for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
   methods.emplace_back("auto");

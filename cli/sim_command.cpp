@@ -22,6 +22,7 @@ struct SimOptions {
   double until = -1;
   std::int64_t every = 1;
   std::string dump;
+  int threads = 0;
   bool quiet = false;
 };
 
@@ -64,6 +65,7 @@ int runSim(const SimOptions& o) {
   if (!resolveAutoMethod(model, o.scene, o.dump.empty() ? "" : o.dump + ".method.json", o.quiet))
     return kBadInput;
   if (o.dt > 0) model.dt = o.dt;
+  if (o.threads > 0) model.threads = o.threads;
   const std::int64_t steps = o.steps >= 0   ? o.steps
                              : o.until >= 0 ? sim::stepsToReach(o.until, model.dt)
                                             : sim::stepsToReach(model.duration, model.dt);
@@ -133,6 +135,9 @@ void addSimCommand(CLI::App& app, int* exitCode) {
       ->capture_default_str();
   cmd->add_option("--dump", o->dump, "Write the state as CSV: step,time,id,x,y,z,vx,vy,vz (%.17g)")
       ->default_str("no dump");
+  cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same results)")
+      ->check(CLI::Range(1, 256))
+      ->default_str("the scene's, 1");
   cmd->add_flag("--quiet,-q", o->quiet, "No summary line on stderr");
   cmd->callback([o, exitCode] { *exitCode = runSim(*o); });
 }

@@ -8,6 +8,8 @@ add_library(flurry_sim STATIC
   simulation.cpp
   draw_list.cpp
   lifecycle.cpp
-  local_global.cpp)
+  local_global.cpp
+  parallel.cpp)
 target_include_directories(flurry_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flurry_sim PUBLIC Eigen3::Eigen PRIVATE flurry_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(flurry_sim PUBLIC Eigen3::Eigen Threads::Threads PRIVATE flurry_warnings)

@@ -15,8 +15,13 @@ class QuadraticDragForce final : public Force<Real> {
  public:
   explicit QuadraticDragForce(const QuadraticDrag& spec) : c_(Real(spec.coefficient)) {}
 
-  void accumulate(double, const PhaseView<Real>& s, Real* f) const override {
-    for (std::size_t i = 0; i < s.n; ++i) {
+  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
+    accumulateRange(t, s, f, 0, s.n);
+  }
+  bool perParticle() const override { return true; }
+  void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
+                       std::size_t end) const override {
+    for (std::size_t i = begin; i < end; ++i) {
       Vec3T<Real> v = loadVec(s.v, s.n, s.dim, i);
       addVec(f, s.n, s.dim, i, Vec3T<Real>(-c_ * v.norm() * v));
     }
@@ -49,7 +54,12 @@ class FlowForce : public Force<Real> {
   virtual Vec3 velocityAt(const Vec3& x, double t, int dim) const = 0;
 
   void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
-    for (std::size_t i = 0; i < s.n; ++i) {
+    accumulateRange(t, s, f, 0, s.n);
+  }
+  bool perParticle() const override { return true; }
+  void accumulateRange(double t, const PhaseView<Real>& s, Real* f, std::size_t begin,
+                       std::size_t end) const override {
+    for (std::size_t i = begin; i < end; ++i) {
       Vec3 x = loadVec(s.x, s.n, s.dim, i).template cast<double>();
       Vec3 v = loadVec(s.v, s.n, s.dim, i).template cast<double>();
       addVec(f, s.n, s.dim, i,
@@ -146,8 +156,13 @@ class PenaltyWallForce final : public Force<Real> {
         k_(Real(spec.stiffness)),
         c_(Real(spec.damping)) {}
 
-  void accumulate(double, const PhaseView<Real>& s, Real* f) const override {
-    for (std::size_t i = 0; i < s.n; ++i) {
+  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
+    accumulateRange(t, s, f, 0, s.n);
+  }
+  bool perParticle() const override { return true; }
+  void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
+                       std::size_t end) const override {
+    for (std::size_t i = begin; i < end; ++i) {
       Real d = depth(s, i);
       if (d >= 0) continue;
       Real vn = loadVec(s.v, s.n, s.dim, i).dot(n_);
@@ -194,8 +209,13 @@ class PenaltySphereForce final : public Force<Real> {
         k_(Real(spec.stiffness)),
         d_(Real(spec.damping)) {}
 
-  void accumulate(double, const PhaseView<Real>& s, Real* f) const override {
-    for (std::size_t i = 0; i < s.n; ++i) {
+  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
+    accumulateRange(t, s, f, 0, s.n);
+  }
+  bool perParticle() const override { return true; }
+  void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
+                       std::size_t end) const override {
+    for (std::size_t i = begin; i < end; ++i) {
       Vec3T<Real> n;
       const Real depth = penetration(s, i, n);
       if (depth >= 0) continue;

@@ -36,6 +36,13 @@ class Force {
  public:
   virtual ~Force() = default;
   virtual void accumulate(double t, const PhaseView<Real>& s, Real* f) const = 0;
+  // Forces where each particle's force depends on that particle alone can be evaluated over
+  // index ranges on several threads (System splits them); the others run whole, on one.
+  virtual bool perParticle() const { return false; }
+  virtual void accumulateRange(double t, const PhaseView<Real>& s, Real* f, std::size_t,
+                               std::size_t) const {
+    accumulate(t, s, f);
+  }
   // Symmetric parts only, so the implicit system stays symmetric for conjugate gradients.
   // A force whose Jacobian is not symmetric (flow fields) adds nothing and is treated explicitly.
   virtual void addJacobians(double /*t*/, const PhaseView<Real>& /*s*/,

@@ -165,6 +165,10 @@ struct Model {
   double tolerance = 0;
   std::uint64_t seed = 0;
   Precision precision = Precision::Double;
+  // Threads for the per-particle forces (flow fields, quadratic drag, walls, spheres). Results
+  // are bit-identical for any count: each particle is computed by one thread, nothing is summed
+  // across threads.
+  int threads = 1;
 
   // Initial particles (positions in m, velocities in m/s, masses in kg).
   std::vector<Vec3> positions;

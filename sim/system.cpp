@@ -49,6 +49,20 @@ System<Real>::System(const Model& model)
     affine_.F[k] = Real(k < dim_ ? F[k] : 0);
   }
   affine_.c = Real(c);
+  if (model.threads > 1) pool_ = std::make_unique<ThreadPool>(model.threads);
+}
+
+// Every non-affine force into f; per-particle ones split over the pool's threads by index.
+template <typename Real>
+void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f) const {
+  for (const auto& force : forces_) {
+    if (pool_ && force->perParticle())
+      pool_->parallelFor(s.n, [&](std::size_t begin, std::size_t end) {
+        force->accumulateRange(t, s, f, begin, end);
+      });
+    else
+      force->accumulate(t, s, f);
+  }
 }
 
 template <typename Real>
@@ -77,8 +91,7 @@ void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a
   // Non-affine forces accumulate into a, which then holds f_other until the fold below.
   if (!forces_.empty()) {
     std::fill(a, a + dim_ * n, Real(0));
-    PhaseView<Real> s = view(x, v);
-    for (const auto& force : forces_) force->accumulate(t, s, a);
+    accumulateAll(t, view(x, v), a);
   }
   const Real* invm = invMass_.data();
   const Real c = affine_.c;
@@ -103,8 +116,7 @@ void System<Real>::forces(double t, const Real* x, const Real* v, Real* f) const
   ++evaluations_;
   const std::size_t n = n_;
   std::fill(f, f + dim_ * n, Real(0));
-  PhaseView<Real> s = view(x, v);
-  for (const auto& force : forces_) force->accumulate(t, s, f);
+  accumulateAll(t, view(x, v), f);
   for (int k = 0; k < dim_; ++k)
     for (std::size_t i = 0; i < n; ++i)
       f[k * n + i] += mass_[i] * affine_.g[k] + affine_.F[k] - affine_.c * v[k * n + i];

@@ -10,6 +10,7 @@
 
 #include "sim/forces.h"
 #include "sim/model.h"
+#include "sim/parallel.h"
 #include "sim/planar.h"
 #include "sim/state.h"
 
@@ -78,6 +79,8 @@ class System {
   std::vector<PlaneCollider> colliders_;
   std::vector<Spring> springs_;
   mutable std::int64_t evaluations_ = 0;
+  std::unique_ptr<ThreadPool> pool_;  // only with model.threads > 1
+  void accumulateAll(double t, const PhaseView<Real>& s, Real* f) const;
 };
 
 }  // namespace flurry::sim

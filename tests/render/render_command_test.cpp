@@ -54,6 +54,17 @@ TEST_F(RenderCommand, LlvmpipeThreadCountDoesNotChangeABit) {
   }
 }
 
+// Determinism with any thread count: the same frames, byte for byte, from 1 and 2 sim threads.
+TEST_F(RenderCommand, SimThreadCountDoesNotChangeABit) {
+  const std::string args = "render " + kScene + " --fps 10 --duration 0.5 -q --frames ";
+  ASSERT_EQ(runFlurry(args + (dir_ / "one").string() + " --threads 1").status, 0);
+  ASSERT_EQ(runFlurry(args + (dir_ / "two").string() + " --threads 2").status, 0);
+  for (int f = 0; f < 5; ++f) {
+    const std::string name = "frame_0000" + std::to_string(f) + ".png";
+    EXPECT_EQ(bytes(dir_ / "one" / name), bytes(dir_ / "two" / name)) << name;
+  }
+}
+
 // OSMesa and EGL run the same shaders on the same llvmpipe; they must agree within one 8-bit step.
 TEST_F(RenderCommand, OsmesaAndEglAgreeWithinOneStep) {
   const std::string args = "render " + kScene + " --fps 10 --duration 0.3 -q --frames ";

@@ -68,14 +68,16 @@ TEST_P(Determinism, FiveHundredStepsHashToTheCommittedConstant) {
   auto first = test::runSteps(m, 500);
   auto second = test::runSteps(m, 500);  // reset, step, compare
   EXPECT_EQ(first->stateHash(), second->stateHash());
+  Model threaded = m;
+  threaded.threads = 2;  // the per-particle forces split over two threads: the same bits
+  EXPECT_EQ(test::runSteps(threaded, 500)->stateHash(), c.hash);
   EXPECT_FALSE(first->findBlowUp().has_value());
   for (std::size_t i = 0; i < first->particleCount(); ++i)  // the ground plane holds (y >= 0.3)
     ASSERT_GE(first->position(i).y(), 0.3 - 1e-6) << "particle " << i;
   EXPECT_EQ(first->stateHash(), c.hash) << std::hex << "got 0x" << first->stateHash();
 }
 
-// Single-threaded today: the 1- and 2-thread comparison the contract asks for lands with the
-// first threaded kernel, against these same constants.
+// With 1 and with 2 threads (the per-particle forces: vortex, turbulence, quadratic drag, wall).
 INSTANTIATE_TEST_SUITE_P(
     EveryForce, Determinism,
     testing::Values(Case{Method::SymplecticEuler, Precision::Double, 0x62da16ee24397ac8ULL},
@@ -109,6 +111,8 @@ TEST(Determinism, EmittedSnowHashesToTheCommittedConstant) {
   m.colliders = {PlaneCollider{Vec3::Zero(), Vec3(0, 1, 0), 0, 0, true}};
   auto a = test::runSteps(m, 300), b = test::runSteps(m, 300);
   EXPECT_EQ(a->stateHash(), b->stateHash());
+  m.threads = 3;
+  EXPECT_EQ(test::runSteps(m, 300)->stateHash(), a->stateHash());
   EXPECT_EQ(a->stateHash(), 0x6e6abdbc2f89a5cfULL) << std::hex << "got 0x" << a->stateHash();
 }
 
