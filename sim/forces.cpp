@@ -147,14 +147,16 @@ class TurbulenceForce final : public FlowForce<Real> {
   std::vector<Mode> modes_;
 };
 
+// A penalty surface pushes a penetrating particle out along the surface normal n with a spring
+// and damper, f = -(k d + c (v.n)) n for signed distance d < 0. The Jacobians keep the normal
+// part only, -k n n^T and -c n n^T: a curved surface's tangential term is left out, as a
+// compressed spring's is, to keep the implicit system definite. Subclasses give d and n.
 template <typename Real>
-class PenaltyWallForce final : public Force<Real> {
+class PenaltySurfaceForce : public Force<Real> {
  public:
-  explicit PenaltyWallForce(const PenaltyWall& spec)
-      : p_(spec.point.cast<Real>()),
-        n_(spec.normal.normalized().cast<Real>()),
-        k_(Real(spec.stiffness)),
-        c_(Real(spec.damping)) {}
+  PenaltySurfaceForce(double stiffness, double damping) : k_(Real(stiffness)), c_(Real(damping)) {}
+  // Signed distance of particle i from the surface (negative inside) and the outward normal.
+  virtual Real distance(const PhaseView<Real>& s, std::size_t i, Vec3T<Real>& n) const = 0;
 
   void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
     accumulateRange(t, s, f, 0, s.n);
@@ -163,22 +165,23 @@ class PenaltyWallForce final : public Force<Real> {
   void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     for (std::size_t i = begin; i < end; ++i) {
-      Real d = depth(s, i);
+      Vec3T<Real> n;
+      const Real d = distance(s, i, n);
       if (d >= 0) continue;
-      Real vn = loadVec(s.v, s.n, s.dim, i).dot(n_);
-      addVec(f, s.n, s.dim, i, Vec3T<Real>(-(k_ * d + c_ * vn) * n_));
+      const Real vn = loadVec(s.v, s.n, s.dim, i).dot(n);
+      addVec(f, s.n, s.dim, i, Vec3T<Real>(-(k_ * d + c_ * vn) * n));
     }
   }
 
-  // df/dx = -k n n^T, df/dv = -c n n^T while penetrating.
   void addJacobians(double, const PhaseView<Real>& s, JacobianTriplets<Real>& out) const override {
     for (std::size_t i = 0; i < s.n; ++i) {
-      if (depth(s, i) >= 0) continue;
+      Vec3T<Real> n;
+      if (distance(s, i, n) >= 0) continue;
       for (int r = 0; r < s.dim; ++r)
         for (int c = 0; c < s.dim; ++c) {
-          int row = int(r * s.n + i), col = int(c * s.n + i);
-          out.dfdx.emplace_back(row, col, -k_ * n_[r] * n_[c]);
-          out.dfdv.emplace_back(row, col, -c_ * n_[r] * n_[c]);
+          const int row = int(r * s.n + i), col = int(c * s.n + i);
+          out.dfdx.emplace_back(row, col, -k_ * n[r] * n[c]);
+          out.dfdv.emplace_back(row, col, -c_ * n[r] * n[c]);
         }
     }
   }
@@ -186,78 +189,52 @@ class PenaltyWallForce final : public Force<Real> {
   double potential(const PhaseView<Real>& s) const override {
     double e = 0;
     for (std::size_t i = 0; i < s.n; ++i) {
-      double d = depth(s, i);
+      Vec3T<Real> n;
+      const double d = distance(s, i, n);
       if (d < 0) e += 0.5 * double(k_) * d * d;
     }
     return e;
   }
 
  private:
-  Real depth(const PhaseView<Real>& s, std::size_t i) const {
-    return (loadVec(s.x, s.n, s.dim, i) - p_).dot(n_);
-  }
-  Vec3T<Real> p_, n_;
   Real k_, c_;
 };
 
+// A half-space through p with normal n: d = (x - p).n.
 template <typename Real>
-class PenaltySphereForce final : public Force<Real> {
+class PenaltyWallForce final : public PenaltySurfaceForce<Real> {
  public:
-  explicit PenaltySphereForce(const PenaltySphere& spec)
-      : c_(spec.center.cast<Real>()),
-        r_(Real(spec.radius)),
-        k_(Real(spec.stiffness)),
-        d_(Real(spec.damping)) {}
-
-  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
-    accumulateRange(t, s, f, 0, s.n);
-  }
-  bool perParticle() const override { return true; }
-  void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
-                       std::size_t end) const override {
-    for (std::size_t i = begin; i < end; ++i) {
-      Vec3T<Real> n;
-      const Real depth = penetration(s, i, n);
-      if (depth >= 0) continue;
-      const Real vn = loadVec(s.v, s.n, s.dim, i).dot(n);
-      addVec(f, s.n, s.dim, i, Vec3T<Real>(-(k_ * depth + d_ * vn) * n));
-    }
-  }
-
-  // The normal part only, -k n n^T and -c n n^T: the tangential term of a curved surface is
-  // left out, as the compressed spring's is, to keep the implicit system definite.
-  void addJacobians(double, const PhaseView<Real>& s, JacobianTriplets<Real>& out) const override {
-    for (std::size_t i = 0; i < s.n; ++i) {
-      Vec3T<Real> n;
-      if (penetration(s, i, n) >= 0) continue;
-      for (int r = 0; r < s.dim; ++r)
-        for (int c = 0; c < s.dim; ++c) {
-          const int row = int(r * s.n + i), col = int(c * s.n + i);
-          out.dfdx.emplace_back(row, col, -k_ * n[r] * n[c]);
-          out.dfdv.emplace_back(row, col, -d_ * n[r] * n[c]);
-        }
-    }
-  }
-
-  double potential(const PhaseView<Real>& s) const override {
-    double e = 0;
-    for (std::size_t i = 0; i < s.n; ++i) {
-      Vec3T<Real> n;
-      const double depth = penetration(s, i, n);
-      if (depth < 0) e += 0.5 * double(k_) * depth * depth;
-    }
-    return e;
+  explicit PenaltyWallForce(const PenaltyWall& spec)
+      : PenaltySurfaceForce<Real>(spec.stiffness, spec.damping),
+        p_(spec.point.cast<Real>()),
+        n_(spec.normal.normalized().cast<Real>()) {}
+  Real distance(const PhaseView<Real>& s, std::size_t i, Vec3T<Real>& n) const override {
+    n = n_;
+    return (loadVec(s.x, s.n, s.dim, i) - p_).dot(n_);
   }
 
  private:
-  Real penetration(const PhaseView<Real>& s, std::size_t i, Vec3T<Real>& n) const {
+  Vec3T<Real> p_, n_;
+};
+
+// A solid sphere: d = |x - centre| - radius, n radial.
+template <typename Real>
+class PenaltySphereForce final : public PenaltySurfaceForce<Real> {
+ public:
+  explicit PenaltySphereForce(const PenaltySphere& spec)
+      : PenaltySurfaceForce<Real>(spec.stiffness, spec.damping),
+        c_(spec.center.cast<Real>()),
+        r_(Real(spec.radius)) {}
+  Real distance(const PhaseView<Real>& s, std::size_t i, Vec3T<Real>& n) const override {
     const Vec3T<Real> offset = loadVec(s.x, s.n, s.dim, i) - c_;
-    const Real distance = offset.norm();
-    n = distance > 0 ? Vec3T<Real>(offset / distance) : Vec3T<Real>(0, 1, 0);
-    return distance - r_;
+    const Real length = offset.norm();
+    n = length > 0 ? Vec3T<Real>(offset / length) : Vec3T<Real>(0, 1, 0);
+    return length - r_;
   }
+
+ private:
   Vec3T<Real> c_;
-  Real r_, k_, d_;
+  Real r_;
 };
 
 }  // namespace
