@@ -11,14 +11,10 @@ namespace flurry::sim {
 namespace {
 
 template <typename Real>
-class QuadraticDragForce final : public Force<Real> {
+class QuadraticDragForce final : public PerParticleForce<Real> {
  public:
   explicit QuadraticDragForce(const QuadraticDrag& spec) : c_(Real(spec.coefficient)) {}
 
-  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
-    accumulateRange(t, s, f, 0, s.n);
-  }
-  bool perParticle() const override { return true; }
   void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     for (std::size_t i = begin; i < end; ++i) {
@@ -48,15 +44,11 @@ class QuadraticDragForce final : public Force<Real> {
 // Air moving with velocity u(x, t), felt through linear drag: f = c (u - v). The Jacobian
 // c du/dx is not symmetric, so the implicit solver treats this force explicitly.
 template <typename Real>
-class FlowForce : public Force<Real> {
+class FlowForce : public PerParticleForce<Real> {
  public:
   explicit FlowForce(double coupling) : c_(coupling) {}
   virtual Vec3 velocityAt(const Vec3& x, double t, int dim) const = 0;
 
-  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
-    accumulateRange(t, s, f, 0, s.n);
-  }
-  bool perParticle() const override { return true; }
   void accumulateRange(double t, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     for (std::size_t i = begin; i < end; ++i) {
@@ -152,16 +144,12 @@ class TurbulenceForce final : public FlowForce<Real> {
 // part only, -k n n^T and -c n n^T: a curved surface's tangential term is left out, as a
 // compressed spring's is, to keep the implicit system definite. Subclasses give d and n.
 template <typename Real>
-class PenaltySurfaceForce : public Force<Real> {
+class PenaltySurfaceForce : public PerParticleForce<Real> {
  public:
   PenaltySurfaceForce(double stiffness, double damping) : k_(Real(stiffness)), c_(Real(damping)) {}
   // Signed distance of particle i from the surface (negative inside) and the outward normal.
   virtual Real distance(const PhaseView<Real>& s, std::size_t i, Vec3T<Real>& n) const = 0;
 
-  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
-    accumulateRange(t, s, f, 0, s.n);
-  }
-  bool perParticle() const override { return true; }
   void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     for (std::size_t i = begin; i < end; ++i) {

@@ -51,6 +51,17 @@ class Force {
   virtual double potential(const PhaseView<Real>& /*s*/) const { return 0.0; }
 };
 
+// A force where each particle's force depends on that particle alone: it only evaluates index
+// ranges, which System may spread over threads.
+template <typename Real>
+class PerParticleForce : public Force<Real> {
+ public:
+  void accumulate(double t, const PhaseView<Real>& s, Real* f) const final {
+    this->accumulateRange(t, s, f, 0, s.n);
+  }
+  bool perParticle() const final { return true; }
+};
+
 // Builds the Force for a non-affine spec; returns null for the affine kinds System folds.
 template <typename Real>
 std::unique_ptr<Force<Real>> makeForce(const ForceSpec& spec, const Model& model);
