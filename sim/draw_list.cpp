@@ -6,13 +6,6 @@
 #include "sim/simulation.h"
 
 namespace flurry::sim {
-namespace {
-
-std::uint8_t toByte(double c) {
-  return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255));
-}
-
-}  // namespace
 
 void appendToDrawList(const Simulation& sim, DrawList& out) {
   const Look& look = sim.model().look;
@@ -22,8 +15,8 @@ void appendToDrawList(const Simulation& sim, DrawList& out) {
     thread_local std::vector<float> xyz;
     xyz.resize(3 * n);
     sim.positionsXyz(xyz.data());
-    const std::uint8_t r = toByte(look.springColor[0]), g = toByte(look.springColor[1]),
-                       b = toByte(look.springColor[2]), a = toByte(look.springColor[3]);
+    const std::uint8_t r = colorByte(look.springColor[0]), g = colorByte(look.springColor[1]),
+                       b = colorByte(look.springColor[2]), a = colorByte(look.springColor[3]);
     for (const Spring& s : sim.model().springs) {
       out.lines.push_back({xyz[3 * s.a], xyz[3 * s.a + 1], xyz[3 * s.a + 2], r, g, b, a});
       out.lines.push_back({xyz[3 * s.b], xyz[3 * s.b + 1], xyz[3 * s.b + 2], r, g, b, a});

@@ -2,6 +2,8 @@
 // no graphics library. sim/ fills it from the state; render/ turns it into pixels.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -9,6 +11,11 @@ namespace flurry::sim {
 
 class Simulation;
 struct Look;
+
+// A 0..1 colour channel as the 8-bit value the draw list stores (clamped, rounded).
+inline std::uint8_t colorByte(double c) {
+  return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255));
+}
 
 struct PointVertex {
   float x, y, z;

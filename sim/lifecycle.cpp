@@ -7,13 +7,6 @@
 #include "sim/random.h"
 
 namespace flurry::sim {
-namespace {
-
-std::uint8_t toByte(double c) {
-  return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255));
-}
-
-}  // namespace
 
 template <typename Real>
 Lifecycle<Real>::Lifecycle(const Model& model, State<Real>& s, System<Real>& system)
@@ -157,8 +150,8 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
     for (int c = 0; c < s.dim; ++c) x[c] = double(s.x(i, c));
     if (emitterOf_[i] < 0) {
       out.points.push_back({float(x.x()), float(x.y()), float(x.z()), float(look.pointSize),
-                            toByte(look.pointColor[0]), toByte(look.pointColor[1]),
-                            toByte(look.pointColor[2]), toByte(look.pointColor[3])});
+                            colorByte(look.pointColor[0]), colorByte(look.pointColor[1]),
+                            colorByte(look.pointColor[2]), colorByte(look.pointColor[3])});
       continue;
     }
     const std::size_t e = std::size_t(emitterOf_[i]);
@@ -174,9 +167,9 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
       rgb[c] = gain * (heat + (1 - heat) * s.colour[3 * i + std::size_t(c)]);
     double alpha = look.pointColor[3];
     if (em.fade > 0) alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
-    const std::uint8_t r = toByte(rgb[0]), g = toByte(rgb[1]), b = toByte(rgb[2]);
+    const std::uint8_t r = colorByte(rgb[0]), g = colorByte(rgb[1]), b = colorByte(rgb[2]);
     out.points.push_back(
-        {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, toByte(alpha)});
+        {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, colorByte(alpha)});
     if (em.trail < 2) continue;
     // Trail: from the particle back through its samples, newest first, alpha falling to 0.
     const std::size_t j = i - base_[e], K = std::size_t(em.trail);
@@ -186,8 +179,8 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
       const std::size_t older = (index + K - 1) % K;
       const float* a = &samples[3 * index];
       const float* b2 = &samples[3 * older];
-      const std::uint8_t a0 = toByte(alpha * (1 - double(seg) / double(K - 1)));
-      const std::uint8_t a1 = toByte(alpha * (1 - double(seg + 1) / double(K - 1)));
+      const std::uint8_t a0 = colorByte(alpha * (1 - double(seg) / double(K - 1)));
+      const std::uint8_t a1 = colorByte(alpha * (1 - double(seg + 1) / double(K - 1)));
       out.lines.push_back({a[0], a[1], a[2], r, g, b, a0});
       out.lines.push_back({b2[0], b2[1], b2[2], r, g, b, a1});
       index = older;

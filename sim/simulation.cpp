@@ -50,9 +50,8 @@ class SimulationImpl final : public Simulation {
   void appendPoints(DrawList& out) const override {
     if (lifecycle_) return lifecycle_->appendPoints(state_, time(), out);
     const Look& look = model_.look;
-    auto byte = [](double c) { return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255)); };
-    const std::uint8_t r = byte(look.pointColor[0]), g = byte(look.pointColor[1]),
-                       b = byte(look.pointColor[2]), a = byte(look.pointColor[3]);
+    const std::uint8_t r = colorByte(look.pointColor[0]), g = colorByte(look.pointColor[1]),
+                       b = colorByte(look.pointColor[2]), a = colorByte(look.pointColor[3]);
     for (std::size_t i = 0; i < state_.count; ++i) {
       const Vec3 x = position(i);
       out.points.push_back(
