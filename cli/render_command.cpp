@@ -1,8 +1,9 @@
-// `flurry render SCENE --frames DIR [--width W --height H --fps F --duration S --frame-range A:B
-//  --seed N --gl osmesa|egl|auto --no-msaa]`
+// `flurry render SCENE [-o clip.mp4|.webm|.gif] [--frames DIR] [--quality draft|final --crf N
+//  --preset P --codec C] [--width W --height H --fps F --duration S --frame-range A:B --seed N
+//  --gl osmesa|egl|auto --no-msaa --threads N --quiet]`. With neither -o nor --frames the clip
+// goes to out/SCENE.mp4.
 #include <unistd.h>
 
-#include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,10 @@
 
 #include "cli/auto_method.h"
 #include "cli/commands.h"
+#include "cli/encode_options.h"
+#include "cli/frame_pipeline.h"
+#include "cli/interrupt.h"
+#include "cli/progress.h"
 #include "cli/scene_loader.h"
 #include "render/context.h"
 #include "render/renderer.h"
@@ -25,6 +30,7 @@ namespace fs = std::filesystem;
 
 struct RenderOptions {
   std::string scene, frames, frameRange, gl = "auto";
+  EncodeOptions video;
   int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1;
   std::int64_t seed = -1;
@@ -48,12 +54,6 @@ bool parseRange(const std::string& text, std::int64_t count, std::int64_t& first
   return first >= 0 && first <= last && last <= count;
 }
 
-std::string framePath(const std::string& dir, std::int64_t frame) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%05" PRId64 ".png", frame);
-  return (fs::path(dir) / name).string();
-}
-
 // The output folder exists (created if need be) and accepts a file.
 bool prepareFolder(const std::string& dir, std::string& error) {
   std::error_code ec;
@@ -69,7 +69,39 @@ bool prepareFolder(const std::string& dir, std::string& error) {
   return true;
 }
 
-int runRender(const RenderOptions& o) {
+// Simulates at dt and draws the last state at or before each frame's time into the pipeline.
+// Returns an exit code; on Ctrl-C it stops after the frame being drawn (kInterruptedExit).
+int renderFrames(const RenderOptions& o, const sim::Model& model, const render::View& view,
+                 render::Renderer& renderer, FramePipeline& pipeline, std::int64_t first,
+                 std::int64_t last, Progress& progress) {
+  auto simulation = sim::Simulation::create(model);
+  sim::DrawList list;
+  for (std::int64_t frame = 0; frame < last; ++frame) {
+    const double t = model.prewarm + double(frame) / view.fps;  // the clip starts at prewarm
+    const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
+    while (simulation->stepCount() < target) {
+      if (interrupted()) return kInterruptedExit;
+      simulation->step();
+      if (auto blowUp = simulation->findBlowUp()) {
+        std::cerr << o.scene << ": " << sim::describeBlowUp(*blowUp, model) << " (before frame "
+                  << frame << ", which is not written)\n";
+        return kBlowUp;
+      }
+    }
+    if (frame < first) continue;
+    if (interrupted()) return kInterruptedExit;
+    render::Image* image = pipeline.acquire();
+    if (!image) return kBadInput;  // the writer failed; finish() reports why
+    list.clear();
+    sim::appendToDrawList(*simulation, list);
+    renderer.render(list, view, t, *image);
+    pipeline.submit(image, frame);
+    progress.update(pipeline.written());
+  }
+  return kOk;
+}
+
+int runRender(RenderOptions o) {
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
   scene::LoadResult loaded = scene::loadSceneFile(o.scene, loadOptions);
@@ -81,6 +113,10 @@ int runRender(const RenderOptions& o) {
   render::View view = loaded.view;
   if (o.width > 0) view.width = o.width;
   if (o.height > 0) view.height = o.height;
+  if (o.video.draft()) {  // draft halves the resolution: drawn small, not scaled down
+    view.width = std::max(2, view.width / 2);
+    view.height = std::max(2, view.height / 2);
+  }
   if (o.fps > 0) view.fps = o.fps;
   if (o.noMsaa) view.msaa = false;
   const double duration = o.duration > 0 ? o.duration : model.duration;
@@ -94,13 +130,24 @@ int runRender(const RenderOptions& o) {
               << " (the clip's frame count)\n";
     return kBadInput;
   }
+  if (o.video.output.empty() && o.frames.empty())
+    o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
   std::string error;
-  if (!prepareFolder(o.frames, error)) {
+  if (!o.frames.empty() && !prepareFolder(o.frames, error)) {
     std::cerr << "flurry render: " << error << "\n";
     return kBadInput;
   }
-  if (!resolveAutoMethod(model, o.scene, (fs::path(o.frames) / "method.json").string(), o.quiet))
-    return kBadInput;
+  std::unique_ptr<render::VideoEncoder> video;
+  if (!o.video.output.empty()) {
+    video = openVideo(o.video, view.width, view.height, view.fps, false, error);
+    if (!video) {
+      std::cerr << "flurry render: " << error << "\n";
+      return kBadInput;
+    }
+  }
+  const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
+                                              : o.video.output + ".method.json";
+  if (!resolveAutoMethod(model, o.scene, cache, o.quiet)) return kBadInput;
   const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
                                   : o.gl == "egl"  ? render::Backend::Egl
                                                    : render::Backend::Auto;
@@ -116,39 +163,35 @@ int runRender(const RenderOptions& o) {
     return error.find("image size") != std::string::npos ? kBadInput : kNoGl;
   }
 
-  const auto start = std::chrono::steady_clock::now();
-  auto simulation = sim::Simulation::create(model);
-  sim::DrawList list;
-  render::Image image;
-  for (std::int64_t frame = 0; frame < last; ++frame) {
-    // Simulate at dt; draw the last state at or before the frame's time.
-    const double t = model.prewarm + double(frame) / view.fps;  // the clip starts at prewarm
-    const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
-    while (simulation->stepCount() < target) {
-      simulation->step();
-      if (auto blowUp = simulation->findBlowUp()) {
-        std::cerr << o.scene << ": " << sim::describeBlowUp(*blowUp, model) << " (before frame "
-                  << frame << ", which is not written)\n";
-        return kBlowUp;
-      }
-    }
-    if (frame < first) continue;
-    list.clear();
-    sim::appendToDrawList(*simulation, list);
-    renderer->render(list, view, t, image);
-    if (!render::writePng(image, framePath(o.frames, frame), error)) {
-      std::cerr << "flurry render: " << error << "\n";
-      return kBadInput;
-    }
-    if (!o.quiet && (frame + 1 == last || (frame - first) % 30 == 29))
-      std::fprintf(stderr, "flurry render: frame %" PRId64 "/%" PRId64 "\n", frame + 1, last);
+  render::VideoEncoder* clip = video.get();
+  FramePipeline pipeline(std::move(video), o.frames, view.width, view.height);
+  catchInterrupts();
+  Progress progress("flurry render", last - first, o.quiet);
+  const int code = renderFrames(o, model, view, *renderer, pipeline, first, last, progress);
+  progress.end();
+  if (code != kOk && code != kInterruptedExit) return code;
+  const std::string target =
+      clip && code == kInterruptedExit ? partialPath(o.video.output) : o.video.output;
+  if (!pipeline.finish(target, error)) {
+    std::cerr << "flurry render: " << error << "\n";
+    return kBadInput;
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!o.quiet)
-    std::fprintf(stderr, "flurry render: wrote %" PRId64 " frames %dx%d to %s (%s) in %.2f s\n",
-                 last - first, view.width, view.height, o.frames.c_str(),
-                 context.context->backendName().c_str(), wall);
+  if (code == kInterruptedExit) {
+    std::fprintf(stderr, "flurry render: interrupted after %" PRId64 " frames%s%s%s\n",
+                 pipeline.written(), clip ? "; they are in " : "", clip ? target.c_str() : "",
+                 clip ? " (playable), the full clip was not written" : "");
+    return kInterruptedExit;
+  }
+  if (!o.quiet) {
+    const double wall = progress.seconds();
+    if (clip)
+      std::fprintf(stderr, "flurry render: %s, in %.1f s (%.1f frames/s)\n",
+                   describeVideo(target, *clip).c_str(), wall, double(last - first) / wall);
+    if (!o.frames.empty())
+      std::fprintf(stderr, "flurry render: %" PRId64 " frames %dx%d in %s (%s), in %.1f s\n",
+                   last - first, view.width, view.height, o.frames.c_str(),
+                   context.context->backendName().c_str(), wall);
+  }
   return kOk;
 }
 
@@ -156,9 +199,13 @@ int runRender(const RenderOptions& o) {
 
 void addRenderCommand(CLI::App& app, int* exitCode) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "Simulate a scene and render its frames to PNG");
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Simulate a scene and render it to a video (.mp4, .webm, .gif) and/or PNG frames");
   cmd->add_option("scene", o->scene, "Scene file (.toml)")->required();
-  cmd->add_option("--frames", o->frames, "Folder for frame_00000.png ...")->required();
+  addEncodeOptions(cmd, o->video, "Video file: .mp4 (H.264), .webm (VP9) or .gif");
+  cmd->get_option("--output")->default_str("out/SCENE.mp4 unless --frames is given");
+  cmd->add_option("--frames", o->frames, "Folder for frame_00000.png ... (with -o: both)")
+      ->default_str("none");
   cmd->add_option("--width", o->width, "Image width in px")
       ->check(CLI::Range(1, 16384))
       ->default_str("the scene's, 1280");
@@ -186,7 +233,7 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
       ->check(CLI::Range(1, 256))
       ->default_str("the scene's, 1");
   cmd->add_flag("--no-msaa", o->noMsaa, "Turn off 4x multisample anti-aliasing");
-  cmd->add_flag("--quiet,-q", o->quiet, "No progress lines");
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary lines");
   cmd->callback([o, exitCode] { *exitCode = runRender(*o); });
 }
 

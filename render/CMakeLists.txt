@@ -1,4 +1,4 @@
-# GL context, drawing, image I/O. Knows the draw list (sim/draw_list.h, plain data), never forces.
+# GL context, drawing, image and video I/O. Knows the draw list (sim/draw_list.h, plain data), never forces.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
@@ -28,7 +28,11 @@ add_library(flurry_render STATIC
   renderer.cpp
   image.cpp
   compare.cpp
+  video.cpp
+  video_muxer.cpp
+  video_gif.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
 target_include_directories(flurry_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_render PUBLIC Eigen3::Eigen
-                      PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::PNG flurry_warnings)
+                      PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::PNG PkgConfig::FFMPEG
+                              flurry_warnings)

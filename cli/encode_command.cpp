@@ -1,0 +1,151 @@
+// `flurry encode 'DIR/frame_%05d.png' -o clip.mp4 [--fps 30 --quality --crf --preset --codec]`:
+// a PNG sequence rendered earlier (or elsewhere) through the same encoder and pipeline as
+// `flurry render`. A gap in the numbering or a frame of another size is an error, not a skip.
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <regex>
+#include <set>
+
+#include "cli/commands.h"
+#include "cli/encode_options.h"
+#include "cli/frame_pipeline.h"
+#include "cli/interrupt.h"
+#include "cli/progress.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EncodeCommandOptions {
+  std::string input;
+  EncodeOptions video;
+  double fps = 30;
+  bool quiet = false;
+};
+
+// The frame files of a printf pattern with one %d or %0Nd, by number. Empty with a message
+// when the pattern is malformed, nothing matches or the numbering has a gap.
+std::vector<std::string> findSequence(const std::string& pattern, std::string& error) {
+  const std::regex conversion(R"(%(0?)(\d*)d)");
+  const fs::path dir = fs::path(pattern).parent_path();
+  const std::string name = fs::path(pattern).filename().string();
+  std::smatch m;
+  if (!std::regex_search(name, m, conversion) ||
+      std::regex_search(m.suffix().first, name.cend(), conversion)) {
+    error = pattern + ": the pattern needs one frame number conversion, e.g. frame_%05d.png";
+    return {};
+  }
+  auto escape = [](const std::string& text) {
+    return std::regex_replace(text, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
+  };
+  const std::regex files(escape(m.prefix().str()) + "(\\d+)" + escape(m.suffix().str()));
+  std::set<std::int64_t> numbers;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir.empty() ? "." : dir, ec)) {
+    std::smatch f;
+    const std::string file = entry.path().filename().string();
+    if (!std::regex_match(file, f, files)) continue;
+    const std::int64_t k = std::stoll(f[1].str());
+    char canonical[512];
+    std::snprintf(canonical, sizeof canonical, name.c_str(), int(k));
+    if (file == canonical) numbers.insert(k);
+  }
+  if (ec || numbers.empty()) {
+    error = pattern + ": no frames match" + (ec ? " (" + ec.message() + ")" : "");
+    return {};
+  }
+  std::vector<std::string> paths;
+  char path[1024];
+  for (std::int64_t k = *numbers.begin(); k <= *numbers.rbegin(); ++k) {
+    std::snprintf(path, sizeof path, pattern.c_str(), int(k));
+    if (!numbers.count(k)) {
+      error = std::string(path) + ": missing, a gap in the sequence of " +
+              std::to_string(numbers.size()) + " frames numbered " +
+              std::to_string(*numbers.begin()) + ".." + std::to_string(*numbers.rbegin()) +
+              "; every frame between the first and the last must be there";
+      return {};
+    }
+    paths.push_back(path);
+  }
+  return paths;
+}
+
+int runEncode(EncodeCommandOptions o) {
+  std::string error;
+  std::string pattern = o.input;
+  if (fs::is_directory(pattern)) pattern = (fs::path(pattern) / "frame_%05d.png").string();
+  const std::vector<std::string> paths = findSequence(pattern, error);
+  render::Image first;
+  if (paths.empty() || !render::readImage(paths.front(), first, error)) {
+    std::cerr << "flurry encode: " << error << "\n";
+    return kBadInput;
+  }
+  if (o.video.output.empty()) {
+    std::cerr << "flurry encode: -o FILE is required: a .mp4, .webm or .gif to write\n";
+    return kBadInput;
+  }
+  auto video = openVideo(o.video, first.width, first.height, o.fps, o.video.draft(), error);
+  if (!video) {
+    std::cerr << "flurry encode: " << error << "\n";
+    return kBadInput;
+  }
+  render::VideoEncoder* clip = video.get();
+  FramePipeline pipeline(std::move(video), "", first.width, first.height);
+  catchInterrupts();
+  Progress progress("flurry encode", std::int64_t(paths.size()), o.quiet);
+  bool stopped = false;
+  for (std::size_t k = 0; k < paths.size() && error.empty(); ++k) {
+    if ((stopped = interrupted())) break;
+    render::Image* image = pipeline.acquire();
+    if (!image) break;
+    if (!render::readImage(paths[k], *image, error)) break;
+    if (image->width != first.width || image->height != first.height)
+      error = paths[k] + ": is " + std::to_string(image->width) + "x" +
+              std::to_string(image->height) + ", the first frame " + paths.front() + " is " +
+              std::to_string(first.width) + "x" + std::to_string(first.height) +
+              "; every frame must have the same size";
+    else
+      pipeline.submit(image, std::int64_t(k));
+    progress.update(pipeline.written());
+  }
+  progress.end();
+  if (!error.empty()) {
+    std::cerr << "flurry encode: " << error << "\n";
+    return kBadInput;  // the pipeline abandons the video: nothing under the final name
+  }
+  const std::string target = stopped ? partialPath(o.video.output) : o.video.output;
+  if (!pipeline.finish(target, error)) {
+    std::cerr << "flurry encode: " << error << "\n";
+    return kBadInput;
+  }
+  if (stopped) {
+    std::fprintf(stderr, "flurry encode: interrupted after %" PRId64 " frames; they are in %s\n",
+                 pipeline.written(), target.c_str());
+    return kInterruptedExit;
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "flurry encode: %s, in %.1f s\n", describeVideo(target, *clip).c_str(),
+                 progress.seconds());
+  return kOk;
+}
+
+}  // namespace
+
+void addEncodeCommand(CLI::App& app, int* exitCode) {
+  auto o = std::make_shared<EncodeCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("encode", "Encode a PNG sequence into a video");
+  cmd->add_option("input", o->input, "Frames: a pattern such as 'DIR/frame_%05d.png', or DIR")
+      ->required();
+  addEncodeOptions(cmd, o->video, "Video file: .mp4 (H.264), .webm (VP9) or .gif (required)");
+  cmd->add_option("--fps", o->fps, "Frames per second of the video")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary lines");
+  cmd->callback([o, exitCode] { *exitCode = runEncode(*o); });
+}
+
+}  // namespace flurry::cli

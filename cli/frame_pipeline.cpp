@@ -1,0 +1,99 @@
+#include "cli/frame_pipeline.h"
+
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+
+namespace flurry::cli {
+
+std::string framePath(const std::string& dir, std::int64_t frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05" PRId64 ".png", frame);
+  return (std::filesystem::path(dir) / name).string();
+}
+
+FramePipeline::FramePipeline(std::unique_ptr<render::VideoEncoder> video, std::string framesDir,
+                             int width, int height, int depth)
+    : video_(std::move(video)), framesDir_(std::move(framesDir)) {
+  // depth waiting + one being written + one being drawn.
+  pool_.reserve(std::size_t(depth) + 2);
+  for (int k = 0; k < depth + 2; ++k) pool_.emplace_back(width, height);
+  for (render::Image& image : pool_) free_.push_back(&image);
+  writer_ = std::thread([this] { writerLoop(); });
+}
+
+FramePipeline::~FramePipeline() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  writer_.join();
+}
+
+render::Image* FramePipeline::acquire() {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return failed_ || !free_.empty(); });
+  if (failed_) return nullptr;
+  render::Image* image = free_.back();
+  free_.pop_back();
+  return image;
+}
+
+void FramePipeline::submit(render::Image* image, std::int64_t index) {
+  {
+    std::lock_guard lock(mutex_);
+    queue_.emplace_back(image, index);
+  }
+  changed_.notify_all();
+}
+
+void FramePipeline::writerLoop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // stopped with nothing left
+    auto [image, index] = queue_.front();
+    queue_.erase(queue_.begin());
+    writing_ = true;
+    const bool skip = failed_;
+    lock.unlock();
+    std::string error;
+    bool ok = skip || !video_ || video_->write(*image, error);
+    ok = ok && (skip || framesDir_.empty() ||
+                render::writePng(*image, framePath(framesDir_, index), error));
+    lock.lock();
+    if (!skip && !ok) {
+      failed_ = true;
+      error_ = error;
+    }
+    if (!skip && ok) ++written_;
+    free_.push_back(image);
+    writing_ = false;
+    changed_.notify_all();
+  }
+}
+
+bool FramePipeline::drain(std::string& error) {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.empty() && !writing_; });
+  if (failed_) error = error_;
+  return !failed_;
+}
+
+bool FramePipeline::finish(const std::string& path, std::string& error) {
+  if (!drain(error)) return false;
+  return !video_ || video_->finish(path, error);
+}
+
+std::int64_t FramePipeline::written() const {
+  std::lock_guard lock(mutex_);
+  return written_;
+}
+
+bool FramePipeline::failed() const {
+  std::lock_guard lock(mutex_);
+  return failed_;
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,65 @@
+#include "cli/progress.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+
+namespace flurry::cli {
+
+Progress::Progress(std::string label, std::int64_t total, bool quiet)
+    : label_(std::move(label)),
+      total_(std::max<std::int64_t>(1, total)),
+      quiet_(quiet),
+      terminal_(isatty(STDERR_FILENO) == 1),
+      start_(std::chrono::steady_clock::now()) {}
+
+double Progress::seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Progress::update(std::int64_t done) {
+  if (quiet_ || done == lastDone_ || (!terminal_ && done == 0)) return;
+  const double elapsed = seconds();
+  if (terminal_) {
+    if (elapsed - lastPrint_ < 0.1 && done < total_) return;
+  } else {
+    // Plain lines at every tenth of the job, or every 10 s when a tenth takes longer.
+    if (done < nextMark_ && elapsed - lastPrint_ < 10 && done < total_) return;
+    nextMark_ = (done / std::max<std::int64_t>(1, total_ / 10) + 1) *
+                std::max<std::int64_t>(1, total_ / 10);
+  }
+  lastDone_ = done;
+  lastPrint_ = elapsed;
+  print(done, elapsed);
+}
+
+void Progress::print(std::int64_t done, double elapsed) {
+  const double rate = elapsed > 0 ? double(done) / elapsed : 0;
+  char eta[32] = "--:--";
+  if (rate > 0) {
+    const long s = std::lround(double(total_ - done) / rate);
+    std::snprintf(eta, sizeof eta, "%ld:%02ld", s / 60, s % 60);
+  }
+  std::fprintf(stderr, "%s%s: frame %" PRId64 "/%" PRId64 "  %.1f frames/s  ETA %s%s",
+               terminal_ ? "\r\033[K" : "", label_.c_str(), done, total_, rate, eta,
+               terminal_ ? "" : "\n");
+  std::fflush(stderr);
+}
+
+void Progress::end() {
+  if (!quiet_ && terminal_ && lastDone_ >= 0) std::fputs("\r\033[K", stderr);
+}
+
+std::string humanBytes(std::uintmax_t bytes) {
+  char text[32];
+  if (bytes >= 1000000)
+    std::snprintf(text, sizeof text, "%.1f MB", double(bytes) / 1e6);
+  else
+    std::snprintf(text, sizeof text, "%.0f kB", double(bytes) / 1e3);
+  return text;
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,205 @@
+// H.264/MP4 and VP9/WebM: RGBA -> sws_scale (BT.709 matrix, limited range) -> yuv420p ->
+// avcodec_send_frame / avcodec_receive_packet -> muxer. GIF lives in video_gif.cpp.
+#include "render/video.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "render/video_muxer.h"
+
+extern "C" {
+#include <libavutil/imgutils.h>
+#include <libavutil/log.h>
+#include <libswscale/swscale.h>
+}
+
+namespace flurry::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kX264Presets[] = {"ultrafast", "superfast", "veryfast", "faster",  "fast",
+                                    "medium",    "slow",      "slower",   "veryslow"};
+const char* const kVpxDeadlines[] = {"realtime", "good", "best"};
+
+bool isVpx(const std::string& codec) {
+  return codec.rfind("libvpx", 0) == 0;
+}
+
+template <std::size_t N>
+std::string join(const char* const (&names)[N]) {
+  std::string out;
+  for (const char* name : names) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
+
+template <std::size_t N>
+bool contains(const char* const (&names)[N], const std::string& name) {
+  return std::find(std::begin(names), std::end(names), name) != std::end(names);
+}
+
+class YuvEncoder final : public VideoEncoder {
+ public:
+  YuvEncoder(const EncodeSettings& settings, std::unique_ptr<Muxer> muxer)
+      : VideoEncoder(settings), muxer_(std::move(muxer)) {}
+  ~YuvEncoder() override {
+    sws_freeContext(sws_);
+    av_frame_free(&yuv_);
+  }
+
+  bool init(std::string& error) {
+    const EncodeSettings& s = settings_;
+    yuv_ = av_frame_alloc();
+    if (!yuv_) return fail("out of memory", error);
+    yuv_->format = AV_PIX_FMT_YUV420P;
+    yuv_->width = s.width;
+    yuv_->height = s.height;
+    if (av_frame_get_buffer(yuv_, 0) < 0) return fail("out of memory", error);
+    // Area averaging when draft halves the size; bilinear otherwise (only the chroma is
+    // resampled then). The source is full-range RGB; the destination gets the BT.709 matrix in
+    // limited (MPEG) range, the tags written by the muxer.
+    const int flags = (s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR) | SWS_ACCURATE_RND;
+    sws_ = sws_getContext(s.inputWidth, s.inputHeight, AV_PIX_FMT_RGBA, s.width, s.height,
+                          AV_PIX_FMT_YUV420P, flags, nullptr, nullptr, nullptr);
+    if (!sws_) return fail("swscale cannot convert RGBA to yuv420p at this size", error);
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+    return true;
+  }
+
+  bool write(const Image& frame, std::string& error) override {
+    if (frame.width != settings_.inputWidth || frame.height != settings_.inputHeight)
+      return fail("frame " + std::to_string(frames_) + " is " + std::to_string(frame.width) + "x" +
+                      std::to_string(frame.height) + ", the video's frames are " +
+                      std::to_string(settings_.inputWidth) + "x" +
+                      std::to_string(settings_.inputHeight),
+                  error);
+    if (av_frame_make_writable(yuv_) < 0) return fail("out of memory", error);
+    const std::uint8_t* src[1] = {frame.rgba.data()};
+    const int srcStride[1] = {4 * frame.width};
+    sws_scale(sws_, src, srcStride, 0, frame.height, yuv_->data, yuv_->linesize);
+    yuv_->pts = frames_;
+    if (!muxer_->send(yuv_, error)) return false;
+    ++frames_;
+    return true;
+  }
+
+  bool finish(const std::string& path, std::string& error) override {
+    return muxer_->finish(path, error);
+  }
+
+ private:
+  static bool fail(const std::string& message, std::string& error) {
+    error = message;
+    return false;
+  }
+  std::unique_ptr<Muxer> muxer_;
+  SwsContext* sws_ = nullptr;
+  AVFrame* yuv_ = nullptr;
+};
+
+// Codec options by quality: x264 veryfast/CRF 23 (draft) and slow/CRF 18 (final, visually
+// lossless for these clips); VP9 realtime/CRF 36 and good/CRF 30 in constant-quality mode.
+MuxerOptions codecOptions(const EncodeSettings& s) {
+  const bool draft = s.quality == Quality::Draft;
+  const std::string crf = std::to_string(s.crf >= 0 ? s.crf : draft ? 23 : 18);
+  if (!isVpx(s.codec))
+    return {{{"preset", s.preset.empty() ? std::string(draft ? "veryfast" : "slow") : s.preset},
+             {"crf", crf}},
+            {}};
+  // Constant quality: CRF with no bit-rate cap (b = 0).
+  return {{{"deadline", s.preset.empty() ? std::string(draft ? "realtime" : "good") : s.preset},
+           {"cpu-used", draft ? "8" : "4"},
+           {"crf", std::to_string(s.crf >= 0 ? s.crf
+                                  : draft    ? 36
+                                             : 30)},
+           {"row-mt", "1"},
+           {"b", "0"}},
+          {}};
+}
+
+// A problem with the settings, with the valid choices; empty if they are fine.
+std::string checkSettings(const std::string& path, const std::string& container,
+                          const EncodeSettings& s) {
+  if (container.empty())
+    return path + ": unknown video extension; use one of " + videoExtensionList() +
+           " (or --frames DIR for PNG frames)";
+  const std::vector<std::string> codecs = codecsFor(container);
+  if (std::find(codecs.begin(), codecs.end(), s.codec) == codecs.end()) {
+    std::string list;
+    for (const std::string& c : codecs) list += (list.empty() ? "" : ", ") + c;
+    return "--codec '" + s.codec + "' cannot go into ." + container + "; use one of " + list;
+  }
+  if (!avcodec_find_encoder_by_name(s.codec.c_str()))
+    return "--codec '" + s.codec + "': this FFmpeg has no such encoder";
+  if (container == "gif") {
+    if (s.crf >= 0 || !s.preset.empty())
+      return "--crf and --preset do not apply to .gif (a palette of 256 colours, lossless)";
+    return "";
+  }
+  if (!s.preset.empty()) {
+    if (isVpx(s.codec) && !contains(kVpxDeadlines, s.preset))
+      return "--preset '" + s.preset + "' is not a VP8/VP9 deadline; use one of " +
+             join(kVpxDeadlines);
+    if (!isVpx(s.codec) && !contains(kX264Presets, s.preset))
+      return "--preset '" + s.preset + "' is not an x264/x265 preset; use one of " +
+             join(kX264Presets);
+  }
+  const int maxCrf = isVpx(s.codec) ? 63 : 51;
+  if (s.crf > maxCrf)
+    return "--crf " + std::to_string(s.crf) + " is out of range for " + s.codec + "; use 0.." +
+           std::to_string(maxCrf) + " (lower is better)";
+  return "";
+}
+
+}  // namespace
+
+std::string containerFor(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".mp4" || ext == ".webm" || ext == ".gif") return ext.substr(1);
+  return "";
+}
+
+std::string videoExtensionList() {
+  return ".mp4 (H.264), .webm (VP9), .gif";
+}
+
+std::vector<std::string> codecsFor(const std::string& container) {
+  if (container == "mp4") return {"libx264", "libx265"};
+  if (container == "webm") return {"libvpx-vp9", "libvpx"};
+  if (container == "gif") return {"gif"};
+  return {};
+}
+
+std::unique_ptr<VideoEncoder> VideoEncoder::open(const std::string& path,
+                                                 const EncodeSettings& requested,
+                                                 std::string& error) {
+  av_log_set_level(AV_LOG_ERROR);  // x264's statistics and the muxer's notes are not for users
+  EncodeSettings s = requested;
+  const std::string container = containerFor(path);
+  if (s.codec.empty() && !container.empty()) s.codec = codecsFor(container).front();
+  error = checkSettings(path, container, s);
+  if (!error.empty()) return nullptr;
+  if (s.width <= 0) s.width = s.inputWidth;
+  if (s.height <= 0) s.height = s.inputHeight;
+  if (container == "gif") return openGif(path, s, error);
+  // 4:2:0 halves the chroma planes: H.264 and VP9 want even sizes.
+  s.width = std::max(2, s.width & ~1);
+  s.height = std::max(2, s.height & ~1);
+
+  MuxerOptions options = codecOptions(s);
+  if (container == "mp4") options.format["movflags"] = "+faststart";  // index first: streams
+  auto muxer = Muxer::open(path, container, s.codec, s.width, s.height, AV_PIX_FMT_YUV420P, s.fps,
+                           options, error);
+  if (!muxer) return nullptr;
+  auto encoder = std::make_unique<YuvEncoder>(s, std::move(muxer));
+  if (!encoder->init(error)) return nullptr;
+  return encoder;
+}
+
+}  // namespace flurry::render

@@ -1,0 +1,60 @@
+// Video files from RGBA frames, encoded in-process with FFmpeg's libraries: H.264 in MP4, VP9 in
+// WebM, and GIF with one palette built from the whole clip. Frames go in one at a time and the
+// clip is never held in memory (the GIF's second pass reads a spool file beside the output).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+
+namespace flurry::render {
+
+enum class Quality { Draft, Final };
+
+struct EncodeSettings {
+  int inputWidth = 0, inputHeight = 0;  // of the frames given to write()
+  int width = 0, height = 0;            // of the video; 0 = the input's (H.264/VP9 round to even)
+  double fps = 30;
+  Quality quality = Quality::Final;
+  std::string codec;   // empty: the container's default (libx264, libvpx-vp9, gif)
+  std::string preset;  // empty: by quality. x264/x265: veryfast..slow; VP9: realtime|good|best
+  int crf = -1;        // -1: by quality (x264 23 draft / 18 final; VP9 36 / 30)
+};
+
+// The container a path's extension names: "mp4", "webm", "gif", or empty if none of those.
+std::string containerFor(const std::string& path);
+// What a user may ask for, for error messages: ".mp4, .webm, .gif" and a container's codecs.
+std::string videoExtensionList();
+std::vector<std::string> codecsFor(const std::string& container);
+
+class VideoEncoder {
+ public:
+  // Checks the settings and opens "<path>.tmp-<pid>" (in path's folder) for writing. Null with a
+  // message that lists the valid choices on a bad extension, codec or preset, or if the folder
+  // cannot be written.
+  static std::unique_ptr<VideoEncoder> open(const std::string& path, const EncodeSettings& settings,
+                                            std::string& error);
+  virtual ~VideoEncoder() = default;  // an unfinished encoder removes its temporary file
+  VideoEncoder(const VideoEncoder&) = delete;
+  VideoEncoder& operator=(const VideoEncoder&) = delete;
+
+  // Encodes one frame of inputWidth x inputHeight. False with a message when writing failed
+  // (a full disk, say); the encoder is then unusable and its temporary file goes with it.
+  virtual bool write(const Image& frame, std::string& error) = 0;
+  // Flushes the encoder, writes the trailer and renames the temporary file onto `path` (the
+  // target given to open, or another name such as "NAME.partial.mp4").
+  virtual bool finish(const std::string& path, std::string& error) = 0;
+
+  std::int64_t frames() const { return frames_; }
+  const EncodeSettings& settings() const { return settings_; }
+
+ protected:
+  explicit VideoEncoder(const EncodeSettings& settings) : settings_(settings) {}
+  EncodeSettings settings_;
+  std::int64_t frames_ = 0;
+};
+
+}  // namespace flurry::render
