@@ -44,3 +44,13 @@ target_compile_definitions(flurry_pixel_tests PRIVATE FLURRY_SOURCE_DIR="${PROJE
                                                       FLURRY_BINARY="$<TARGET_FILE:flurry>")
 add_dependencies(flurry_pixel_tests flurry)
 gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
+
+# Video: encode with render::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.
+add_executable(flurry_video_tests video/encoder_test.cpp video/video_command_test.cpp)
+target_include_directories(flurry_video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flurry_video_tests PRIVATE flurry_render PkgConfig::FFMPEG GTest::gtest_main
+                                                 flurry_warnings)
+target_compile_definitions(flurry_video_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      FLURRY_BINARY="$<TARGET_FILE:flurry>")
+add_dependencies(flurry_video_tests flurry)
+gtest_discover_tests(flurry_video_tests PROPERTIES LABELS video ENVIRONMENT "${test_environment}")

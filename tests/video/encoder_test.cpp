@@ -1,0 +1,181 @@
+// render::VideoEncoder against FFmpeg's own decoders: what goes in comes back out, in the
+// container, codec, size, frame count, rate and colour tags asked for.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "render/video.h"
+#include "support/temp_dir.h"
+#include "video/video_probe.h"
+
+namespace flurry::render {
+namespace {
+
+namespace fs = std::filesystem;
+using flurry::test::probeVideo;
+using flurry::test::psnrRgb;
+
+class Encoder : public flurry::test::TempDirTest {};
+
+// Eight flat vertical colour bands, 40 px wide (even, so 4:2:0 chroma never straddles a band
+// edge), scrolling 2 px a frame so the encoder has motion to predict.
+Image colourBands(int width, int height, int frame) {
+  static const std::uint8_t colours[8][3] = {{235, 235, 235}, {235, 235, 16}, {16, 235, 235},
+                                             {16, 235, 16},   {235, 16, 235}, {235, 16, 16},
+                                             {16, 16, 235},   {40, 40, 40}};
+  Image image(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::uint8_t* c = colours[((x + 2 * frame) / 40) % 8];
+      std::uint8_t* p = image.pixel(x, y);
+      p[0] = c[0], p[1] = c[1], p[2] = c[2], p[3] = 255;
+    }
+  return image;
+}
+
+EncodeSettings settingsFor(int width, int height, double fps) {
+  EncodeSettings s;
+  s.inputWidth = width;
+  s.inputHeight = height;
+  s.fps = fps;
+  return s;
+}
+
+bool encodeBands(const std::string& path, EncodeSettings s, int frames, std::string& error) {
+  auto video = VideoEncoder::open(path, s, error);
+  if (!video) return false;
+  for (int k = 0; k < frames; ++k)
+    if (!video->write(colourBands(s.inputWidth, s.inputHeight, k), error)) return false;
+  return video->finish(path, error);
+}
+
+TEST_F(Encoder, Mp4IsH264Yuv420pWithTheFramesRateAndColourTagsAsked) {
+  const std::string path = (dir_ / "bands.mp4").string();
+  std::string error;
+  ASSERT_TRUE(encodeBands(path, settingsFor(320, 240, 30), 45, error)) << error;
+  const auto info = probeVideo(path);
+  ASSERT_TRUE(info.opened) << info.error;
+  EXPECT_NE(info.container.find("mp4"), std::string::npos) << info.container;
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.pixelFormat, "yuv420p");
+  EXPECT_EQ(info.width, 320);
+  EXPECT_EQ(info.height, 240);
+  EXPECT_EQ(info.frames, 45);  // fps x duration, exactly
+  EXPECT_EQ(info.frameRate.num, 30);
+  EXPECT_EQ(info.frameRate.den, 1);
+  EXPECT_NEAR(info.streamDuration, 1.5, 1e-6);  // 45 frames of 1/30 s: to the time base
+  EXPECT_EQ(info.primaries, AVCOL_PRI_BT709);
+  EXPECT_EQ(info.transfer, AVCOL_TRC_BT709);
+  EXPECT_EQ(info.matrix, AVCOL_SPC_BT709);
+  EXPECT_EQ(info.range, AVCOL_RANGE_MPEG);
+  // +faststart: the index (moov) precedes the media data (mdat), so browsers play it while
+  // it downloads.
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  ASSERT_NE(bytes.find("mdat"), std::string::npos);
+  EXPECT_LT(bytes.find("moov"), bytes.find("mdat"));
+}
+
+// The bar: >= 35 dB at CRF 18 for a known pattern. Flat bands are the easy case for
+// H.264; what the number checks is the colour path (BT.709 matrix both ways, limited range,
+// no channel swap or row flip), where a mistake costs 10-20 dB.
+TEST_F(Encoder, ColourBandsDecodeWithin35dBAtCrf18) {
+  const std::string path = (dir_ / "bands.mp4").string();
+  EncodeSettings s = settingsFor(320, 240, 30);
+  s.crf = 18;
+  std::string error;
+  ASSERT_TRUE(encodeBands(path, s, 30, error)) << error;
+  int k = 0;
+  double worst = INFINITY;
+  const auto info = probeVideo(path, [&](const Image& decoded) {
+    worst = std::min(worst, psnrRgb(colourBands(320, 240, k++), decoded));
+  });
+  ASSERT_EQ(info.frames, 30);
+  EXPECT_GE(worst, 35.0);
+}
+
+TEST_F(Encoder, WebmIsVp9) {
+  const std::string path = (dir_ / "bands.webm").string();
+  EncodeSettings s = settingsFor(160, 120, 24);
+  s.quality = Quality::Draft;
+  std::string error;
+  ASSERT_TRUE(encodeBands(path, s, 24, error)) << error;
+  const auto info = probeVideo(path);
+  ASSERT_TRUE(info.opened) << info.error;
+  EXPECT_NE(info.container.find("webm"), std::string::npos) << info.container;
+  EXPECT_EQ(info.codec, "vp9");
+  EXPECT_EQ(info.frames, 24);
+  EXPECT_NEAR(info.streamDuration, 1.0, 0.002);  // WebM keeps milliseconds
+}
+
+TEST_F(Encoder, GifHasEveryFrameOnePaletteAndLoops) {
+  const std::string path = (dir_ / "bands.gif").string();
+  std::string error;
+  ASSERT_TRUE(encodeBands(path, settingsFor(160, 120, 25), 20, error)) << error;
+  double worst = INFINITY;
+  int k = 0;
+  const auto info = probeVideo(path, [&](const Image& decoded) {
+    worst = std::min(worst, psnrRgb(colourBands(160, 120, k++), decoded));
+  });
+  ASSERT_TRUE(info.opened) << info.error;
+  EXPECT_EQ(info.codec, "gif");
+  EXPECT_EQ(info.frames, 20);
+  // Eight colours fit a 256-colour palette: the bands come back all but exactly.
+  EXPECT_GE(worst, 40.0);
+  // The loop flag: the NETSCAPE2.0 application extension with loop count 0 (forever).
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const auto at = bytes.find("NETSCAPE2.0");
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_GT(bytes.size(), at + 15);
+  EXPECT_EQ(bytes[at + 11], 3);  // sub-block size
+  EXPECT_EQ(bytes[at + 12], 1);  // loop sub-block id
+  EXPECT_EQ(bytes[at + 13], 0);  // loop count, little-endian 16 bits: 0 = forever
+  EXPECT_EQ(bytes[at + 14], 0);
+}
+
+TEST_F(Encoder, DraftHalvesTheSizeAndOddSizesRoundToEven) {
+  const std::string path = (dir_ / "small.mp4").string();
+  EncodeSettings s = settingsFor(322, 242, 30);
+  s.quality = Quality::Draft;
+  s.width = 161;  // the encoder rounds 4:2:0 sizes down to even
+  s.height = 121;
+  std::string error;
+  ASSERT_TRUE(encodeBands(path, s, 3, error)) << error;
+  const auto info = probeVideo(path);
+  EXPECT_EQ(info.width, 160);
+  EXPECT_EQ(info.height, 120);
+}
+
+TEST_F(Encoder, BadExtensionCodecOrPresetListsTheValidOnes) {
+  std::string error;
+  EXPECT_FALSE(VideoEncoder::open((dir_ / "clip.avi").string(), settingsFor(64, 64, 30), error));
+  EXPECT_NE(error.find(".mp4 (H.264), .webm (VP9), .gif"), std::string::npos) << error;
+  EncodeSettings s = settingsFor(64, 64, 30);
+  s.codec = "libx264";
+  EXPECT_FALSE(VideoEncoder::open((dir_ / "clip.webm").string(), s, error));
+  EXPECT_NE(error.find("libvpx-vp9, libvpx"), std::string::npos) << error;
+  s.codec = "";
+  s.preset = "warp";
+  EXPECT_FALSE(VideoEncoder::open((dir_ / "clip.mp4").string(), s, error));
+  EXPECT_NE(error.find("veryfast"), std::string::npos) << error;
+  EXPECT_TRUE(fs::is_empty(dir_));  // nothing opened, nothing left
+}
+
+TEST_F(Encoder, AFrameOfAnotherSizeIsAnErrorAndNothingIsLeft) {
+  const std::string path = (dir_ / "clip.mp4").string();
+  std::string error;
+  {
+    auto video = VideoEncoder::open(path, settingsFor(64, 64, 30), error);
+    ASSERT_TRUE(video) << error;
+    ASSERT_TRUE(video->write(colourBands(64, 64, 0), error)) << error;
+    EXPECT_FALSE(video->write(colourBands(32, 64, 1), error));
+    EXPECT_NE(error.find("32x64"), std::string::npos) << error;
+  }  // abandoned: the temporary goes
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+}  // namespace
+}  // namespace flurry::render

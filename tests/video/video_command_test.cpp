@@ -1,0 +1,220 @@
+// `flurry render -o` and `flurry encode` end to end: default output, both outputs at once, PNG
+// sequences, bad input, a full disk, Ctrl-C, and flat memory as clips get longer.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <thread>
+
+#include "render/image.h"
+#include "support/run_flurry.h"
+#include "support/temp_dir.h"
+#include "video/video_probe.h"
+
+namespace flurry::render {
+namespace {
+
+namespace fs = std::filesystem;
+using flurry::test::probeVideo;
+using flurry::test::runFlurry;
+
+const std::string kScene = std::string(FLURRY_SOURCE_DIR) + "/scenes/demo_burst.toml";
+const std::string kSmall = " --width 320 --height 180 ";
+
+class VideoCommand : public flurry::test::TempDirTest {
+ protected:
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  // Every file under dir_ (recursively), to check that no temporary is left behind.
+  std::vector<std::string> files() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(dir_))
+      if (e.is_regular_file()) names.push_back(fs::relative(e.path(), dir_).string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  std::string read(const std::string& p) const {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+};
+
+// A child flurry with stdout and stderr into `log`; waitFor gives its exit code (128 + signal
+// if killed) and its peak resident memory from wait4.
+pid_t spawnFlurry(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::vector<char*> argv{const_cast<char*>(FLURRY_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(FLURRY_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int waitFor(pid_t pid, long* peakKiB = nullptr) {
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  if (peakKiB) *peakKiB = usage.ru_maxrss;  // KiB on Linux
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST_F(VideoCommand, RenderWithNoOutputWritesOutSceneMp4) {
+  auto r =
+      runFlurry("render " + kScene + kSmall + "--duration 1 -q", "cd " + dir_.string() + " &&");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(files(), std::vector<std::string>{"out/demo_burst.mp4"});
+  const auto info = probeVideo(path("out/demo_burst.mp4"));
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.frames, 30);  // 1 s at the scene's 30 fps
+  EXPECT_EQ(info.width, 320);
+}
+
+// Both outputs from one run: the video's frames are the PNG frames, through H.264 at CRF 18.
+// Sparse bright sparks on a dark gradient are harder than flat bands (chroma of one-pixel
+// points is subsampled away), hence 30 dB, not 35; a wrong frame order or offset costs far more.
+TEST_F(VideoCommand, VideoAndFramesAtOnceAgree) {
+  auto r = runFlurry("render " + kScene + kSmall + "--duration 0.5 --crf 18 -q -o " +
+                     path("clip.mp4") + " --frames " + path("f"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  int k = 0;
+  double worst = INFINITY;
+  const auto info = probeVideo(path("clip.mp4"), [&](const Image& decoded) {
+    Image png;
+    std::string error;
+    char name[32];
+    std::snprintf(name, sizeof name, "f/frame_%05d.png", k++);
+    ASSERT_TRUE(readImage(path(name), png, error)) << error;
+    worst = std::min(worst, flurry::test::psnrRgb(png, decoded));
+  });
+  EXPECT_EQ(info.frames, 15);
+  EXPECT_GE(worst, 30.0);
+}
+
+TEST_F(VideoCommand, SummaryLineNamesPathFramesDurationSize) {
+  auto r = runFlurry("render " + kScene + kSmall + "--duration 0.2 -o " + path("c.mp4"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(std::regex_search(
+      r.output,
+      std::regex(
+          R"(c\.mp4: 6 frames \(0\.20 s at 30 fps\), 320x180 libx264, [0-9.]+ [kM]B, in [0-9.]+ s)")))
+      << r.output;
+}
+
+TEST_F(VideoCommand, EncodeAPngSequence) {
+  ASSERT_EQ(
+      runFlurry("render " + kScene + kSmall + "--duration 0.4 -q --frames " + path("f")).status, 0);
+  auto r = runFlurry("encode '" + path("f") + "/frame_%05d.png' -o " + path("enc.webm") +
+                     " --fps 24 -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto info = probeVideo(path("enc.webm"));
+  EXPECT_EQ(info.codec, "vp9");
+  EXPECT_EQ(info.frames, 12);
+  EXPECT_NEAR(info.streamDuration, 0.5, 0.002);  // 12 frames at 24 fps
+  // A folder means its frame_%05d.png.
+  r = runFlurry("encode " + path("f") + " -o " + path("enc.mp4") + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(probeVideo(path("enc.mp4")).frames, 12);
+}
+
+TEST_F(VideoCommand, EncodeRejectsAGapOrAFrameOfAnotherSize) {
+  ASSERT_EQ(
+      runFlurry("render " + kScene + kSmall + "--duration 0.2 -q --frames " + path("f")).status, 0);
+  fs::remove(path("f/frame_00003.png"));
+  auto r = runFlurry("encode " + path("f") + " -o " + path("gap.mp4") + " -q");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("frame_00003.png: missing, a gap in the sequence"), std::string::npos)
+      << r.output;
+  writePng(Image(16, 16), path("f/frame_00003.png"), r.output);
+  r = runFlurry("encode " + path("f") + " -o " + path("size.mp4") + " -q");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("frame_00003.png: is 16x16, the first frame"), std::string::npos)
+      << r.output;
+  for (const std::string& f : files()) EXPECT_EQ(f.rfind("f/", 0), 0u) << f;  // no video left
+}
+
+TEST_F(VideoCommand, BadOutputsAreClearErrors) {
+  auto r = runFlurry("render " + kScene + kSmall + "-q -o " + path("clip.avi"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("unknown video extension; use one of .mp4 (H.264), .webm (VP9), .gif"),
+            std::string::npos)
+      << r.output;
+  r = runFlurry("render " + kScene + kSmall + "-q -o " + path("clip.mp4") + " --codec libvpx-vp9");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("cannot go into .mp4; use one of libx264, libx265"), std::string::npos)
+      << r.output;
+  std::ofstream(path("file")) << "x";  // a file where a folder would have to be
+  r = runFlurry("render " + kScene + kSmall + "-q -o " + path("file/clip.mp4"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("cannot create the folder"), std::string::npos) << r.output;
+  EXPECT_EQ(files(), std::vector<std::string>{"file"});
+}
+
+// A full disk, simulated with a 64 KiB file size limit: writes fail with EFBIG, flurry says so,
+// exits non-zero and leaves neither the clip nor its temporary.
+TEST_F(VideoCommand, AFullDiskIsAnErrorAndLeavesNothing) {
+  auto r = runFlurry("render " + kScene + kSmall + "--duration 2 -q -o " + path("clip.mp4"),
+                     "ulimit -f 64 &&");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
+  EXPECT_TRUE(files().empty()) << r.output;
+}
+
+TEST_F(VideoCommand, CtrlCLeavesAPlayablePartialClip) {
+  const std::string log = path("log.txt");
+  const pid_t pid = spawnFlurry({"render", kScene, "--width", "320", "--height", "180",
+                                 "--duration", "30", "-o", path("clip.mp4")},
+                                log);
+  // Wait for the first progress line, then interrupt mid-clip.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read(log).find("frame ") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // some frames into the clip
+  kill(pid, SIGINT);
+  EXPECT_EQ(waitFor(pid), 130);
+  const std::string output = read(log);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      output, m, std::regex(R"(interrupted after (\d+) frames; they are in (\S+) \(playable\))")))
+      << output;
+  EXPECT_EQ(m[2].str(), path("clip.partial.mp4"));
+  const auto info = probeVideo(path("clip.partial.mp4"));
+  ASSERT_TRUE(info.opened) << info.error;
+  EXPECT_GE(info.frames, std::stoll(m[1].str()));
+  EXPECT_GE(info.frames, 1);
+  EXPECT_LT(info.frames, 900);
+  EXPECT_EQ(files(), (std::vector<std::string>{"clip.partial.mp4", "log.txt"}));
+}
+
+// The pipeline holds a fixed number of frames: a 40 s clip peaks within 10% of a 10 s one's
+// resident memory (wait4's ru_maxrss of each child). Held frames would add 230 kB each here,
+// 207 MB for the 900 extra frames.
+TEST_F(VideoCommand, PeakMemoryIsFlatAsTheClipGetsLonger) {
+  long peak[2] = {0, 0};
+  const char* durations[2] = {"10", "40"};
+  for (int k = 0; k < 2; ++k) {
+    const pid_t pid = spawnFlurry(
+        {"render", kScene, "--width", "320", "--height", "180", "--preset", "ultrafast",
+         "--duration", durations[k], "-q", "-o", path(std::string("clip") + durations[k] + ".mp4")},
+        path("log.txt"));
+    ASSERT_EQ(waitFor(pid, &peak[k]), 0) << read(path("log.txt"));
+  }
+  EXPECT_LT(std::abs(double(peak[1] - peak[0])), 0.10 * double(peak[0]))
+      << "peak RSS 10 s: " << peak[0] << " KiB, 40 s: " << peak[1] << " KiB";
+}
+
+}  // namespace
+}  // namespace flurry::render
