@@ -12,3 +12,10 @@ target_link_libraries(integrators PRIVATE flurry_sim flurry_scene Boost::headers
 
 add_executable(cloth cloth.cpp)
 target_link_libraries(cloth PRIVATE flurry_sim flurry_scene benchmark::benchmark flurry_warnings)
+
+add_executable(pipeline pipeline.cpp)
+target_link_libraries(pipeline PRIVATE flurry_render flurry_scene flurry_sim benchmark::benchmark
+                                       flurry_warnings)
+target_compile_definitions(pipeline PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                            FLURRY_BINARY="$<TARGET_FILE:flurry>")
+add_dependencies(pipeline flurry)
