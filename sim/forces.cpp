@@ -18,6 +18,7 @@ class QuadraticDragForce final : public PerParticleForce<Real> {
   void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     for (std::size_t i = begin; i < end; ++i) {
+      if (s.skips(i)) continue;
       Vec3T<Real> v = loadVec(s.v, s.n, s.dim, i);
       addVec(f, s.n, s.dim, i, Vec3T<Real>(-c_ * v.norm() * v));
     }
@@ -52,6 +53,7 @@ class FlowForce : public PerParticleForce<Real> {
   void accumulateRange(double t, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     for (std::size_t i = begin; i < end; ++i) {
+      if (s.skips(i)) continue;
       Vec3 x = loadVec(s.x, s.n, s.dim, i).template cast<double>();
       Vec3 v = loadVec(s.v, s.n, s.dim, i).template cast<double>();
       addVec(f, s.n, s.dim, i,
@@ -153,6 +155,7 @@ class PenaltySurfaceForce : public PerParticleForce<Real> {
   void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     for (std::size_t i = begin; i < end; ++i) {
+      if (s.skips(i)) continue;
       Vec3T<Real> n;
       const Real d = distance(s, i, n);
       if (d >= 0) continue;

@@ -23,6 +23,12 @@ struct PhaseView {
   const Real* v;  // planar velocities
   std::size_t n;  // particles
   int dim;
+  // Inverse masses, or null. Where given, per-particle forces skip the particles with 1/m = 0
+  // (pinned, and emitter slots that are empty or settled) and leave their entries of f as they
+  // are: no force moves such a particle (System gives it a = 0 whatever f holds) and the implicit
+  // solvers fix its degrees of freedom. In the snow scene that is about 2/3 of the slots.
+  const Real* invMass = nullptr;
+  bool skips(std::size_t i) const { return invMass && invMass[i] == Real(0); }
 };
 
 // Jacobian entries by degree of freedom (k * n + i); duplicates are summed on assembly.

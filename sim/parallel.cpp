@@ -1,5 +1,7 @@
 #include "sim/parallel.h"
 
+#include <cassert>
+
 namespace flurry::sim {
 
 ThreadPool::ThreadPool(int threads) {
@@ -22,35 +24,48 @@ void ThreadPool::parallelFor(std::size_t n,
     body(0, n);
     return;
   }
+  std::vector<std::size_t> bounds(chunks + 1);
+  for (std::size_t c = 0; c <= chunks; ++c) bounds[c] = n * c / chunks;
+  parallelFor(bounds, body);
+}
+
+void ThreadPool::parallelFor(const std::vector<std::size_t>& bounds,
+                             const std::function<void(std::size_t, std::size_t)>& body) {
+  assert(bounds.size() == std::size_t(threads()) + 1);
+  if (workers_.empty()) {
+    body(bounds[0], bounds[1]);
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     body_ = &body;
-    n_ = n;
+    bounds_ = bounds.data();
     pending_ = int(workers_.size());
     ++generation_;
   }
   start_.notify_all();
-  body(0, n / chunks);  // chunk 0 on the caller
+  body(bounds[0], bounds[1]);  // chunk 0 on the caller
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [this] { return pending_ == 0; });
   body_ = nullptr;
+  bounds_ = nullptr;
 }
 
 void ThreadPool::work(int index) {
   std::size_t seen = 0;
   for (;;) {
     const std::function<void(std::size_t, std::size_t)>* body;
-    std::size_t n;
+    std::size_t begin, end;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       start_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
       body = body_;
-      n = n_;
+      begin = bounds_[index];
+      end = bounds_[index + 1];
     }
-    const std::size_t chunks = std::size_t(threads());
-    (*body)(n * std::size_t(index) / chunks, n * std::size_t(index + 1) / chunks);
+    (*body)(begin, end);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (--pending_ == 0) done_.notify_one();

@@ -55,14 +55,37 @@ System<Real>::System(const Model& model)
 // Every non-affine force into f; per-particle ones split over the pool's threads by index.
 template <typename Real>
 void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f) const {
+  std::vector<std::size_t> bounds;
   for (const auto& force : forces_) {
-    if (pool_ && force->perParticle())
-      pool_->parallelFor(s.n, [&](std::size_t begin, std::size_t end) {
+    if (pool_ && force->perParticle()) {
+      if (bounds.empty()) bounds = balancedBounds();
+      pool_->parallelFor(bounds, [&](std::size_t begin, std::size_t end) {
         force->accumulateRange(t, s, f, begin, end);
       });
-    else
+    } else {
       force->accumulate(t, s, f);
+    }
   }
+}
+
+// Split points holding equal numbers of particles that forces act on (1/m > 0), since the
+// forces skip the others: in an emitter's ring the flakes in the air are one contiguous run of
+// slots and the settled ones another, so equal index ranges would leave one thread idle.
+// Which thread evaluates a particle never changes its result.
+template <typename Real>
+std::vector<std::size_t> System<Real>::balancedBounds() const {
+  const std::size_t chunks = std::size_t(pool_->threads());
+  const Real* invm = invMass_.data();
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n_; ++i) total += invm[i] != Real(0);
+  std::vector<std::size_t> bounds(chunks + 1, n_);
+  bounds[0] = 0;
+  std::size_t c = 1, seen = 0;
+  for (std::size_t i = 0; i < n_ && c < chunks; ++i) {
+    while (c < chunks && seen * chunks >= total * c) bounds[c++] = i;
+    seen += invm[i] != Real(0);
+  }
+  return bounds;
 }
 
 template <typename Real>

@@ -42,7 +42,8 @@ class System {
 
   // a = f(t, x, v) / m for free particles and 0 for pinned ones; planar arrays of dim * count.
   void accelerations(double t, const Real* x, const Real* v, Real* a) const;
-  // f(t, x, v) in N (the implicit solver works with forces).
+  // f(t, x, v) in N (the implicit solver works with forces). Particles with 1/m = 0 get the
+  // uniform terms only: the per-particle forces skip them (see PhaseView::invMass).
   void forces(double t, const Real* x, const Real* v, Real* f) const;
   // Symmetric Jacobian parts of every force, the affine damping -c I included.
   void jacobians(double t, const Real* x, const Real* v, JacobianTriplets<Real>& out) const;
@@ -65,7 +66,10 @@ class System {
   void countEvaluation() const { ++evaluations_; }
 
  private:
-  PhaseView<Real> view(const Real* x, const Real* v) const { return {x, v, n_, dim_}; }
+  PhaseView<Real> view(const Real* x, const Real* v) const {
+    return {x, v, n_, dim_, invMass_.data()};
+  }
+  std::vector<std::size_t> balancedBounds() const;
   void collide(State<Real>& s, const PlaneCollider& plane);
 
   int dim_;
