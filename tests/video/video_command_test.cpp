@@ -212,6 +212,7 @@ TEST_F(VideoCommand, PeakMemoryIsFlatAsTheClipGetsLonger) {
         path("log.txt"));
     ASSERT_EQ(waitFor(pid, &peak[k]), 0) << read(path("log.txt"));
   }
+  std::printf("peak RSS: 10 s clip %ld KiB, 40 s clip %ld KiB\n", peak[0], peak[1]);
   EXPECT_LT(std::abs(double(peak[1] - peak[0])), 0.10 * double(peak[0]))
       << "peak RSS 10 s: " << peak[0] << " KiB, 40 s: " << peak[1] << " KiB";
 }
