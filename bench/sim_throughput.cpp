@@ -5,7 +5,8 @@
 //
 // Also the snow scene's full step (turbulence, quadratic drag, wind, sticky ground) at 1e5 and
 // 1e6 flakes against the same roofline: it is far from it, the curl-noise field costs 12
-// cosines per flake per step, and the ratio says how far.
+// cosines per flake per step (in float, a vectorised polynomial: sim/cosine.h), and the ratio
+// says how far.
 //
 //   ./build/bench/sim_throughput                 (add --benchmark_repetitions=5 on noisy hosts)
 #include <benchmark/benchmark.h>
@@ -74,7 +75,9 @@ void RealStepDouble(benchmark::State& s) {
 }
 
 // The snow scene's own forces (gravity, quadratic drag, wind, 12-mode turbulence) and sticky
-// ground on N flakes already in the air: the steady state of scenes/snow.toml at N flakes.
+// ground on N flakes already in the air: the steady state of scenes/snow.toml at N flakes. The
+// ground is moved 1 km down so that all N stay in the air however many iterations the benchmark
+// runs: settled flakes are skipped by the forces, and landing would make later iterations cheap.
 flurry::sim::Model snowScene(std::size_t n) {
   auto loaded = flurry::scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   if (!loaded) {
@@ -83,6 +86,7 @@ flurry::sim::Model snowScene(std::size_t n) {
   }
   flurry::sim::Model m = *loaded.model;
   m.emitters.clear();
+  for (flurry::sim::PlaneCollider& ground : m.colliders) ground.point.y() = -1000;
   for (std::size_t i = 0; i < n; ++i) {
     const double u = double(i) / double(n);
     m.positions.emplace_back(18 * u - 9, 0.5 + 5 * std::fmod(u * 977, 1.0),

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <type_traits>
 
+#include "sim/cosine.h"
 #include "sim/planar.h"
 #include "sim/random.h"
 
@@ -91,15 +93,43 @@ class VortexForce final : public FlowForce<Real> {
   Vec3 axis_;
 };
 
+// One turbulence mode in float: (ux, uy, uz)[p] += cos(2 pi (k.x[p] + c)) dir for p < count, with
+// k in turns per metre. Its own function with restrict pointers, so that GCC vectorises it (four
+// particles an instruction with SSE2); inlined into the loop over modes it stayed scalar.
+[[gnu::noinline]] void addModeTurns(std::size_t count, const float* __restrict x,
+                                    const float* __restrict y, const float* __restrict z,
+                                    const Vec3T<float>& k, float c, const Vec3T<float>& dir,
+                                    float* __restrict ux, float* __restrict uy,
+                                    float* __restrict uz) {
+  const float kx = k[0], ky = k[1], kz = k[2], dx = dir[0], dy = dir[1], dz = dir[2];
+  for (std::size_t p = 0; p < count; ++p) {
+    const float cs = cosTurns(kx * x[p] + ky * y[p] + kz * z[p] + c);
+    ux[p] += cs * dx;
+    uy[p] += cs * dy;
+    uz[p] += cs * dz;
+  }
+}
+
 // Curl noise from random Fourier modes. 3D: vector potential psi = sum_j b_j sin(theta_j) with
 // theta_j = k_j.x - w_j t + phi_j, so u = curl psi = sum_j cos(theta_j) (k_j x b_j). 2D: stream
 // function psi = sum_j sin(theta_j), u = (dpsi/dy, -dpsi/dx) = sum_j cos(theta_j) (k_jy, -k_jx).
 // Either way div u = 0 exactly (a curl has no divergence), and u is smooth and analytic, which
 // Perlin-noise curl noise (Bridson et al. 2007) only approximates with finite differences.
+//
+// Evaluation, the snow scene's hot loop: blocks of up to kBlock particles that forces act on are
+// gathered into small arrays, the modes run in the outer loop and the particles in the inner
+// one, which vectorises. In double storage theta is formed as in velocityAt and std::cos takes
+// it (full accuracy for the accuracy studies; the results are those of the scalar form, bit for
+// bit). In float storage theta is in turns, theta_j / 2 pi = k_j / 2 pi . x + c_j with the time
+// part c_j = (phi_j - w_j t) / 2 pi reduced to [0, 1) in double once per call, and cosTurns
+// (sim/cosine.h, within 1.5e-7) takes it: the phase then keeps float's absolute resolution
+// (~1e-6 turns at |k.x| ~ 10) at any t. Each particle's arithmetic depends on that particle
+// alone, so neither the blocks nor the thread split change a bit.
 template <typename Real>
 class TurbulenceForce final : public FlowForce<Real> {
  public:
-  TurbulenceForce(const Turbulence& spec, const Model& model) : FlowForce<Real>(spec.coupling) {
+  TurbulenceForce(const Turbulence& spec, const Model& model)
+      : FlowForce<Real>(spec.coupling), coupling_(Real(spec.coupling)) {
     const std::uint64_t seed = model.seed ^ mix64(spec.seed + 0x7475726255ULL);
     double meanSquare = 0;
     for (int j = 0; j < spec.modes; ++j) {
@@ -118,7 +148,11 @@ class TurbulenceForce final : public FlowForce<Real> {
     }
     // Scale so the RMS air speed is the requested amplitude.
     double scale = meanSquare > 0 ? spec.amplitude / std::sqrt(meanSquare) : 0;
-    for (Mode& m : modes_) m.dir *= scale;
+    for (Mode& m : modes_) {
+      m.dir *= scale;
+      m.kTurns = (m.k / (2 * std::numbers::pi)).template cast<float>();
+      m.dirFloat = m.dir.template cast<float>();
+    }
   }
 
   Vec3 velocityAt(const Vec3& x, double t, int) const override {
@@ -127,11 +161,61 @@ class TurbulenceForce final : public FlowForce<Real> {
     return u;
   }
 
+  // f = c (u - v), as FlowForce's, in blocks (see above).
+  void accumulateRange(double t, const PhaseView<Real>& s, Real* f, std::size_t begin,
+                       std::size_t end) const override {
+    std::size_t index[kBlock];
+    Real x[3][kBlock], u[3][kBlock];
+    const std::size_t n = s.n;
+    for (std::size_t i = begin; i < end;) {
+      std::size_t count = 0;
+      for (; i < end && count < kBlock; ++i)
+        if (!s.skips(i)) index[count++] = i;
+      for (int k = 0; k < 3; ++k)
+        for (std::size_t p = 0; p < count; ++p) {
+          x[k][p] = k < s.dim ? s.x[k * n + index[p]] : Real(0);
+          u[k][p] = 0;
+        }
+      addVelocities(t, count, x[0], x[1], x[2], u[0], u[1], u[2]);
+      for (int k = 0; k < s.dim; ++k)
+        for (std::size_t p = 0; p < count; ++p) {
+          const std::size_t d = k * n + index[p];
+          f[d] += coupling_ * (u[k][p] - s.v[d]);
+        }
+    }
+  }
+
  private:
+  static constexpr std::size_t kBlock = 256;  // 6 arrays of 256 floats stay in L1
   struct Mode {
     Vec3 k, dir;
     double phase = 0, omega = 0;
+    // For float storage: k / 2 pi (turns per metre) and dir in float.
+    Vec3T<float> kTurns = Vec3T<float>::Zero(), dirFloat = Vec3T<float>::Zero();
   };
+
+  // (ux, uy, uz)[p] += sum_j cos(theta_j((x, y, z)[p], t)) dir_j for p < count.
+  void addVelocities(double t, std::size_t count, const Real* __restrict x,
+                     const Real* __restrict y, const Real* __restrict z, Real* __restrict ux,
+                     Real* __restrict uy, Real* __restrict uz) const {
+    for (const Mode& m : modes_) {
+      if constexpr (std::is_same_v<Real, float>) {
+        const double turns = (m.phase - m.omega * t) / (2 * std::numbers::pi);
+        const float c = float(turns - std::floor(turns));
+        addModeTurns(count, x, y, z, m.kTurns, c, m.dirFloat, ux, uy, uz);
+      } else {
+        const double wt = m.omega * t, kx = m.k[0], ky = m.k[1], kz = m.k[2];
+        const double dx = m.dir[0], dy = m.dir[1], dz = m.dir[2];
+        for (std::size_t p = 0; p < count; ++p) {
+          const double cs = std::cos(kx * x[p] + ky * y[p] + kz * z[p] - wt + m.phase);
+          ux[p] += cs * dx;
+          uy[p] += cs * dy;
+          uz[p] += cs * dz;
+        }
+      }
+    }
+  }
+
   static Vec3 randomDirection(double u0, double u1, int dim) {
     double phi = 2 * std::numbers::pi * u0;
     if (dim == 2) return Vec3(std::cos(phi), std::sin(phi), 0);
@@ -139,6 +223,7 @@ class TurbulenceForce final : public FlowForce<Real> {
     return Vec3(r * std::cos(phi), r * std::sin(phi), z);
   }
   std::vector<Mode> modes_;
+  Real coupling_;
 };
 
 // A penalty surface pushes a penetrating particle out along the surface normal n with a spring

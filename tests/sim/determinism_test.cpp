@@ -84,7 +84,7 @@ INSTANTIATE_TEST_SUITE_P(
                     Case{Method::RK4, Precision::Double, 0x9166d0958932c6bcULL},
                     Case{Method::Verlet, Precision::Double, 0xb37c3ccb462d38d8ULL},
                     Case{Method::ImplicitEuler, Precision::Double, 0x6595d2b0a0181ba4ULL},
-                    Case{Method::SymplecticEuler, Precision::Float, 0x0d8a36fc3a1961eeULL}),
+                    Case{Method::SymplecticEuler, Precision::Float, 0x91e01758162cdc1bULL}),
     [](const auto& info) {
       return std::string(methodName(info.param.method)) +
              (info.param.precision == Precision::Float ? "_float" : "_double");

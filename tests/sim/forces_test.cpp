@@ -3,7 +3,10 @@
 
 #include <Eigen/Sparse>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
+#include "sim/cosine.h"
 #include "sim/random.h"
 #include "sim/system.h"
 #include "support.h"
@@ -217,6 +220,76 @@ TEST(Flow, VortexAndTurbulenceAreDivergenceFree) {
       }
       EXPECT_GT(speed / 50, 0.1);  // the field is not trivially zero
     }
+  }
+}
+
+// cosTurns(t) = cos(2 pi t) in float. sim/cosine.h states 1.43e-7 as the largest error over every
+// float in [0, 1/2], which covers every reduced argument; here every 613th of them, their
+// negatives and shifts by whole turns (up to 2^20, where a float still has 3 fractional bits).
+// The reference is cos in double of the exactly reduced argument (error ~1e-16). 1.5e-7 is the
+// stated bound rounded up.
+TEST(Cosine, CosTurnsIsWithinItsStatedBound) {
+  const double twoPi = 2 * 3.14159265358979323846;
+  double worst = 0;
+  for (std::uint32_t bits = 0;; bits += 613) {
+    float r;
+    std::memcpy(&r, &bits, sizeof r);
+    if (r > 0.5f) break;
+    for (float turns : {0.0f, 3.0f, -17.0f, 1024.0f, -1048576.0f}) {
+      for (float t : {r + turns, -r + turns}) {
+        const double reduced = double(t) - std::nearbyint(double(t));  // exact
+        worst = std::max(worst, std::abs(double(cosTurns(t)) - std::cos(twoPi * reduced)));
+      }
+    }
+  }
+  EXPECT_LT(worst, 1.5e-7);
+  EXPECT_EQ(cosTurns(0.0f), 1.0f);
+  EXPECT_EQ(cosTurns(0.5f), -1.0f);
+}
+
+// Float storage evaluates the turbulence in float, in turns, with cosTurns; it must agree with
+// the double field of flowVelocity at the same (float) positions. Each mode's phase rounds at
+// about ulp(16) = 2e-6 turns (|k.x| / 2 pi < 16 here: k < 1.5 * 2 pi / m, |x| < 5 * sqrt(3) m),
+// 1.2e-5 rad, and its cosine by 1.5e-7, on |dir| < 1 m/s for 16 modes of unit RMS amplitude:
+// 16 * 1.3e-5 = 2e-4 m/s in the worst case, times coupling 1. Particles with 1/m = 0 are skipped.
+TEST(Flow, FloatTurbulenceMatchesTheDoubleField) {
+  for (int dim : {2, 3}) {
+    Model m;
+    m.dimension = dim;
+    m.seed = 9;
+    m.precision = Precision::Float;
+    for (int i = 0; i < 600; ++i) {
+      auto u = [&](int c) { return uniform01(hashCounter(5, dim, i, c)) * 10 - 5; };
+      m.positions.emplace_back(u(0), u(1), dim == 3 ? u(2) : 0);
+      m.velocities.emplace_back(0.1 * u(3), 0.1 * u(4), dim == 3 ? 0.1 * u(5) : 0);
+      m.masses.push_back(1);
+    }
+    m.pinned = {7};
+    Turbulence turb;
+    turb.coupling = 1;
+    m.forces = {turb};
+    System<float> sys(m);
+    State<float> s = sys.initialState(m);
+    std::vector<float> f(s.dofs());
+    const double t = 123.4;  // far from 0: the time part must not cost phase resolution
+    sys.forces(t, s.x(), s.v(), f.data());
+    double worst = 0;
+    for (std::size_t i = 0; i < s.count; ++i) {
+      Vec3 x = Vec3::Zero(), v = Vec3::Zero();
+      for (int k = 0; k < dim; ++k) {
+        x[k] = s.x(i, k);
+        v[k] = s.v(i, k);
+      }
+      const Vec3 expected = turb.coupling * (flowVelocity(turb, m, x, t) - v);
+      for (int k = 0; k < dim; ++k) {
+        const double got = f[k * s.count + i];
+        if (i == 7)
+          EXPECT_EQ(got, 0.0) << "a pinned particle is skipped";
+        else
+          worst = std::max(worst, std::abs(got - expected[k]));
+      }
+    }
+    EXPECT_LT(worst, 2e-4) << "dimension " << dim;
   }
 }
 
