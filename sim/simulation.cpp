@@ -73,9 +73,18 @@ class SimulationImpl final : public Simulation {
 
   std::optional<BlowUp> findBlowUp() const override {
     // Any NaN or inf makes the sum non-finite; so does overflow of huge finite values, which is
-    // a blow-up too. Only then look for the culprit.
+    // a blow-up too. Only then look for the culprit. Sixteen interleaved partial sums, not one:
+    // a single chain of dependent additions cannot vectorise (without -ffast-math the order is
+    // kept) and cost ~1 ms a step on the snow scene's 10^6 values.
+    constexpr std::size_t kLanes = 16;
+    Real partial[kLanes] = {};
+    const Real* phase = state_.phase.data();
+    const std::size_t size = state_.phase.size(), whole = size - size % kLanes;
+    for (std::size_t d = 0; d < whole; d += kLanes)
+      for (std::size_t j = 0; j < kLanes; ++j) partial[j] += phase[d + j];
+    for (std::size_t d = whole; d < size; ++d) partial[0] += phase[d];
     Real sum = 0;
-    for (Real value : state_.phase) sum += value;
+    for (Real value : partial) sum += value;
     if (std::isfinite(sum)) return std::nullopt;
     BlowUp b{steps_, time(), 0, "position"};
     const std::size_t n = state_.count, dofs = state_.dofs();
