@@ -129,6 +129,8 @@ render::View readView(Reader& top, sim::Model& m) {
   subTable(r, "springs", [&](Reader& s) {
     m.look.showSprings = s.boolean("show", true);
     m.look.springColor = color(s, "color", m.look.springColor);
+    m.look.springStrainColors = s.choice("color_by", "none", {"none", "strain"}) == "strain";
+    m.look.strainScale = s.number("strain_scale", m.look.strainScale, 0, kInf, true, "");
     v.lineWidth = float(s.number("width", v.lineWidth, 0, 64, true, "px"));
   });
   r.finish();

@@ -7,10 +7,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/model.h"
+
 namespace flurry::sim {
 
 class Simulation;
-struct Look;
 
 // A 0..1 colour channel as the 8-bit value the draw list stores (clamped, rounded).
 inline std::uint8_t colorByte(double c) {
@@ -38,6 +39,13 @@ struct DrawList {
     lines.clear();
   }
 };
+
+// Strain colours: warm for stretched springs, cool for compressed ones (alpha from the look).
+inline const Eigen::Vector4d kStretchColor{1.0, 0.35, 0.1, 1};
+inline const Eigen::Vector4d kCompressColor{0.2, 0.5, 1.0, 1};
+// The spring colour for `strain` when look.springStrainColors: look.springColor at 0, blended
+// linearly towards kStretchColor (kCompressColor) as strain reaches +strainScale (-strainScale).
+Eigen::Vector4d strainColor(const Look& look, double strain);
 
 // Appends the particles as points and, when the look asks for it, the springs as segments.
 void appendToDrawList(const Simulation& sim, DrawList& out);

@@ -146,6 +146,10 @@ struct Look {
   bool showParticles = true;
   bool showSprings = true;
   Eigen::Vector4d springColor{0.6, 0.7, 0.9, 1};
+  // Springs coloured by strain e = (|x_a - x_b| - r) / r: springColor at rest, towards
+  // kStretchColor as e reaches +strainScale, towards kCompressColor as it reaches -strainScale.
+  bool springStrainColors = false;
+  double strainScale = 0.05;
 };
 
 struct Model {

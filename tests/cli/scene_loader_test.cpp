@@ -90,6 +90,18 @@ restitution = 0.2
               1e-15);  // rest defaults to the initial distance
 }
 
+TEST(SceneLoader, SpringsColourByStrainOrRejectTheValue) {
+  LoadResult r = loadSceneString(
+      std::string(kMinimal) + "[render.springs]\ncolor_by = \"strain\"\nstrain_scale = 0.1\n",
+      "t.toml");
+  ASSERT_TRUE(r) << r.error;
+  EXPECT_TRUE(r.model->look.springStrainColors);
+  EXPECT_EQ(r.model->look.strainScale, 0.1);
+  const std::string e =
+      errorOf(std::string(kMinimal) + "[render.springs]\ncolor_by = \"stress\"\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:5:12: unknown color_by 'stress'; valid: none, strain")) << e;
+}
+
 TEST(SceneLoader, MalformedTomlNamesTheLine) {
   std::string e = errorOf("dimension = 2\nduration = = 3\n");
   EXPECT_TRUE(startsWith(e, "t.toml:2:")) << e;
