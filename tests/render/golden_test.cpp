@@ -10,6 +10,7 @@
 #include "cli/scene_loader.h"
 #include "gl_fixture.h"
 #include "render/compare.h"
+#include "render/renderer.h"
 #include "sim/simulation.h"
 
 namespace flurry::render {
@@ -81,8 +82,8 @@ TEST_P(Golden, MatchesTheCommittedImage) {
                   << "), mean " << r.meanError << "; actual and diff written to out/test-failures/";
 }
 
-// The three drawing styles, then frames of the demo scenes (snow's prewarmed 1.1e5 flakes are
-// too slow for a unit test; its physics has its own tests).
+// The three drawing styles, then frames of the demo scenes (snow 1 s into its clip, after the
+// 9 s prewarm: ~1.5e5 flakes, 600 steps).
 INSTANTIATE_TEST_SUITE_P(
     Styles, Golden,
     testing::Values(GoldenCase{"points", "tests/render/scenes/points.toml", 0.5},
@@ -90,8 +91,30 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"additive", "tests/render/scenes/additive.toml", 0.5},
                     GoldenCase{"fireworks", "scenes/fireworks.toml", 3.5},
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
-                    GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0}),
+                    GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
+                    GoldenCase{"snow", "scenes/snow.toml", 10.0}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// The snow scene's promise: at least 1e5 flakes on screen in the first frame of the clip, i.e.
+// alive and drawn, with their centre inside the camera's view volume at 1280 x 720.
+TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  ASSERT_TRUE(loaded) << loaded.error;
+  const sim::Model& model = *loaded.model;
+  auto sim = sim::Simulation::create(model);
+  while (sim->stepCount() < sim::stepAtOrBefore(model.prewarm, model.dt)) sim->step();
+  sim::DrawList list;
+  sim::appendToDrawList(*sim, list);
+  const CameraMatrices cam =
+      cameraMatrices(loaded.view.camera, loaded.view.width, loaded.view.height, model.prewarm);
+  std::size_t onScreen = 0;
+  for (const sim::PointVertex& p : list.points) {
+    const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
+    if (c.w() > 0 && std::abs(c.x()) <= c.w() && std::abs(c.y()) <= c.w() && p.a > 0) ++onScreen;
+  }
+  EXPECT_GE(onScreen, 100000u) << "of " << list.points.size() << " drawn";
+  std::printf("snow: %zu of %zu flakes on screen\n", onScreen, list.points.size());
+}
 
 }  // namespace
 }  // namespace flurry::render

@@ -93,7 +93,8 @@ TEST(Snow, NoFlakeGoesBelowTheGroundAndFlakesSettle) {
   EXPECT_GT(settled, 100);
 }
 
-TEST(Snow, DefaultSceneHasAHundredThousandFlakesOnScreen) {
+// (On screen, projected through the camera: tests/render/golden_test.cpp, SnowScene.)
+TEST(Snow, DefaultSceneHasAHundredThousandFlakesAlive) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   ASSERT_TRUE(loaded) << loaded.error;
   const Emitter& e = loaded.model->emitters.at(0);
