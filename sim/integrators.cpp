@@ -116,34 +116,64 @@ void Integrator<Real>::rk4(State<Real>& s, double t, Real h) {
   X += (h / 6) * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
 }
 
-// RK4 when every force is uniform and affine in v: a(v) = g + (F - c v) / m depends on the
-// particle's own velocity only, so all four stages of a particle fit in registers and the step is
-// one pass over memory instead of the ~12 of the generic stage-by-stage form. The arithmetic is
-// the generic form's, term by term (stage states X + h/2 k, then X + h/6 ((k1 + 2 k2) + 2 k3 +
-// k4)).
+// RK4 when every force is uniform and affine in v: per particle v' = alpha - kappa v with
+// alpha = g + F/m and kappa = c/m (the particle's own velocity only, no x). RK4's four stages
+// then collapse to its stability polynomial. With a1 = alpha - kappa v_n and z = -kappa h:
+//   a2 = a1 (1 + z/2),  a3 = a1 (1 + z/2 + z^2/4),  a4 = a1 (1 + z + z^2/2 + z^3/4), so
+//   v_{n+1} = v_n + h/6 (a1 + 2 a2 + 2 a3 + a4)  = v_n + h a1 (1 + z/2 + z^2/6 + z^3/24),
+//   x_{n+1} = x_n + h/6 (v1 + 2 v2 + 2 v3 + v4)  = x_n + h v_n + h^2 a1 (1/2 + z/6 + z^2/24).
+// The same RK4 step (equal to the stage-by-stage form to rounding, tested), in one pass over
+// memory with the two polynomials shared by the particle's components: ~10 flops a component
+// instead of the stages' ~30, and 1/m read once instead of once a component.
+namespace {
+
+// The polynomial RK4 step for a fixed dimension, so the component loop unrolls and, with the
+// streams declared unaliased, the particle loop vectorises (unused components' pointers are
+// never touched).
+template <int Dim, typename Real>
+void rk4AffineKernel(Real* __restrict x0, Real* __restrict x1, Real* __restrict x2,
+                     Real* __restrict v0, Real* __restrict v1, Real* __restrict v2,
+                     const Real* __restrict invm, std::size_t n, Real h, const Real* g,
+                     const Real* F, Real c) {
+  const Real hh = h * h;
+  const Real g0 = g[0], g1 = g[1], g2 = g[2], F0 = F[0], F1 = F[1], F2 = F[2];
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real m = invm[i], z = -h * (c * m);
+    const Real P = Real(1) + z * (Real(0.5) + z * (Real(1) / 6 + z * (Real(1) / 24)));
+    const Real Q = Real(0.5) + z * (Real(1) / 6 + z * (Real(1) / 24));
+    const Real a0 = (m > 0 ? g0 : Real(0)) + m * (F0 - c * v0[i]);
+    x0[i] += h * v0[i] + hh * (a0 * Q);
+    v0[i] += h * (a0 * P);
+    if constexpr (Dim > 1) {
+      const Real a1 = (m > 0 ? g1 : Real(0)) + m * (F1 - c * v1[i]);
+      x1[i] += h * v1[i] + hh * (a1 * Q);
+      v1[i] += h * (a1 * P);
+    }
+    if constexpr (Dim > 2) {
+      const Real a2 = (m > 0 ? g2 : Real(0)) + m * (F2 - c * v2[i]);
+      x2[i] += h * v2[i] + hh * (a2 * Q);
+      v2[i] += h * (a2 * P);
+    }
+  }
+}
+
+}  // namespace
+
 template <typename Real>
 void Integrator<Real>::rk4Affine(State<Real>& s, Real h) {
   const auto& af = sys_.affine();
-  const Real* invm = sys_.invMass().data();
   const std::size_t n = s.count;
-  const Real half = h / 2, sixth = h / 6, c = af.c;
-  for (int k = 0; k < s.dim; ++k) {
-    Real* xk = s.x() + k * n;
-    Real* vk = s.v() + k * n;
-    const Real g = af.g[k], F = af.F[k];
-    for (std::size_t i = 0; i < n; ++i) {
-      const Real m = invm[i], v1 = vk[i], gi = m > 0 ? g : Real(0);
-      const Real a1 = gi + m * (F - c * v1);
-      const Real v2 = v1 + half * a1;
-      const Real a2 = gi + m * (F - c * v2);
-      const Real v3 = v1 + half * a2;
-      const Real a3 = gi + m * (F - c * v3);
-      const Real v4 = v1 + h * a3;
-      const Real a4 = gi + m * (F - c * v4);
-      xk[i] += sixth * (((v1 + Real(2) * v2) + Real(2) * v3) + v4);
-      vk[i] += sixth * (((a1 + Real(2) * a2) + Real(2) * a3) + a4);
-    }
-  }
+  Real *x = s.x(), *v = s.v();
+  const Real* invm = sys_.invMass().data();
+  auto run = [&](auto kernel) {
+    kernel(x, x + n, x + 2 * n, v, v + n, v + 2 * n, invm, n, h, af.g.data(), af.F.data(), af.c);
+  };
+  if (s.dim == 3)
+    run(rk4AffineKernel<3, Real>);
+  else if (s.dim == 2)
+    run(rk4AffineKernel<2, Real>);
+  else
+    run(rk4AffineKernel<1, Real>);
   for (int e = 0; e < 4; ++e) sys_.countEvaluation();
 }
 

@@ -104,9 +104,13 @@ TEST(ClosedForm, DampedOscillatorDecaysAsTheory) {
 namespace flurry::sim {
 namespace {
 
-// The fused RK4 of uniform affine forces does the generic stage-by-stage arithmetic term by term:
-// a zero quadratic drag forces the generic path, and the states agree bit for bit.
-TEST(FusedKernels, Rk4OfAffineForcesMatchesTheGenericFormBitForBit) {
+// The fused RK4 of uniform affine forces evaluates RK4's stability polynomial instead of the
+// four stages (sim/integrators.cpp): the same step to rounding. A zero quadratic drag forces the
+// generic stage-by-stage path; after 300 steps the two agree to 1e-13 relative, a few hundred
+// ulps of accumulated reordering (a wrong polynomial coefficient would be off by ~h^2 a ~ 1e-4).
+constexpr double kReorderedRounding = 1e-13;
+
+TEST(FusedKernels, Rk4OfAffineForcesMatchesTheGenericFormToRounding) {
   Model m;
   m.dimension = 3;
   m.dt = 0.013;
@@ -117,12 +121,18 @@ TEST(FusedKernels, Rk4OfAffineForcesMatchesTheGenericFormBitForBit) {
     m.masses.push_back(0.5 + 0.01 * i);
   }
   m.forces = {Gravity{Vec3(0, -9.81, 0.5)}, LinearDrag{0.2}, WindDrag{Vec3(2, 0, 1), 0.1}};
-  Model generic = m;
-  generic.forces.push_back(QuadraticDrag{0.0});
-  auto fused = test::runSteps(m, 300);
-  auto reference = test::runSteps(generic, 300);
-  EXPECT_EQ(fused->stateHash(), reference->stateHash());
-  EXPECT_EQ(fused->position(57), reference->position(57));
+  for (int dim : {3, 2}) {
+    m.dimension = dim;
+    Model generic = m;
+    generic.forces.push_back(QuadraticDrag{0.0});
+    auto fused = test::runSteps(m, 300);
+    auto reference = test::runSteps(generic, 300);
+    for (std::size_t i = 0; i < 100; ++i) {
+      const Vec3 x = reference->position(i), v = reference->velocity(i);
+      EXPECT_LE((fused->position(i) - x).norm(), kReorderedRounding * x.norm()) << i;
+      EXPECT_LE((fused->velocity(i) - v).norm(), kReorderedRounding * v.norm()) << i;
+    }
+  }
 }
 
 }  // namespace
