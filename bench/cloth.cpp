@@ -1,13 +1,15 @@
 // Cloth at the frame step: the scenes/cloth.toml sheet (structural, shear and bend springs,
 // pinned along the top, gravity and drag) at N x N, implicit Euler at dt = 1/60 s, single
-// thread, solved by Liu et al.'s local/global iterations (10, factored once) and by Baraff-
-// Witkin's Newton step with Jacobi-preconditioned CG. Reports ms per step, solver iterations
-// per step and the largest spring strain after the first half second. Anchor from the issue:
-// Bullet's btSoftBody takes ~1.8 ms per step at 64 x 64 (10 iterations) with ~95% strain.
+// thread, solved by Liu et al.'s local/global iterations (the default count, factored once) and
+// by Baraff-Witkin's Newton step with Jacobi-preconditioned CG. Reports ms per step, solver
+// iterations per step and the largest spring strain over every step run (the first half second,
+// when the sheet falls taut, then the timed ones). Anchor from the issue: Bullet's btSoftBody
+// takes ~1.8 ms per step at 64 x 64 (10 iterations) with ~95% strain.
 //
 //   ./build/bench/cloth
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -39,7 +41,7 @@ type = "gravity"
 type = "drag"
 coefficient = 0.0005
 )",
-                2.0 / (n - 1), 2.0 / (n - 1), n, n, 4.096 / (n * n));  // 4.1 g of cloth in all
+                2.0 / (n - 1), 2.0 / (n - 1), n, n, 4.096 / (n * n));  // 4.1 kg of cloth in all
   auto r = scene::loadSceneString(text, "cloth");
   if (!r) std::fprintf(stderr, "%s\n", r.error.c_str());
   sim::Model m = *r.model;
@@ -49,13 +51,19 @@ coefficient = 0.0005
 
 void Cloth(benchmark::State& state, bool localGlobal) {
   auto sim = sim::Simulation::create(cloth(int(state.range(0)), localGlobal));
-  for (int i = 0; i < 30; ++i) sim->step();  // half a second: the sheet falls taut
-  const double strain = sim::maxSpringStrain(*sim);
+  double strain = 0;
+  for (int i = 0; i < 30; ++i) {  // half a second: the sheet falls taut
+    sim->step();
+    strain = std::max(strain, sim::maxSpringStrain(*sim));
+  }
   const auto iterations0 = sim->solverIterations();
   std::int64_t steps = 0;
   for (auto _ : state) {
     sim->step();
     ++steps;
+    state.PauseTiming();
+    strain = std::max(strain, sim::maxSpringStrain(*sim));
+    state.ResumeTiming();
   }
   state.counters["iterations_per_step"] =
       double(sim->solverIterations() - iterations0) / double(steps);
@@ -76,7 +84,7 @@ BENCHMARK(ClothLocalGlobal)
     ->Arg(128)
     ->Arg(256)
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(10);
+    ->Iterations(30);
 BENCHMARK(ClothCG)->Arg(32)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace

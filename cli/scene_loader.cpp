@@ -186,7 +186,7 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   if (!m.autoMethod) m.method = *sim::parseMethod(method);
   if (top.choice("implicit_solver", "cg", {"cg", "local_global"}) == "local_global")
     m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
-  m.localGlobalIterations = int(top.integer("local_global_iterations", 10, 1, 1000));
+  m.localGlobalIterations = int(top.integer("local_global_iterations", 2, 1, 1000));
   if (m.autoMethod || top.has("tolerance")) {
     m.tolerance = top.number("tolerance", std::nullopt, 0, kInf, true, "m");
     if (!m.autoMethod)

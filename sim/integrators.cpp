@@ -246,8 +246,9 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
   x += h * v;
 }
 
-// Liu et al.'s local/global form of the same backward Euler step (sim/local_global.h): every
-// force but the springs' elastic part goes into the inertial target y explicitly.
+// Liu et al.'s local/global form of the same backward Euler step (sim/local_global.h): the
+// springs (elastic force and damping) are implicit, every other force goes into the inertial
+// target y explicitly.
 template <typename Real>
 void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h) {
   const std::size_t n = s.count, N = dofs_;
@@ -261,27 +262,23 @@ void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h
     localGlobal_ = std::make_unique<LocalGlobalSolver>(sys_.springs(), mass, free, s.dim, double(h),
                                                        localGlobalIterations_);
     localGlobalDt_ = double(h);
+    localGlobalBuffers_.resize(3 * N);
   }
   Real* f = k1_.data();
-  sys_.forces(t, s.x(), s.v(), f);
-  for (const Spring& sp : sys_.springs()) {  // remove the elastic part: the solve takes it
-    Vec3T<Real> dx =
-        loadVec(s.x(), n, s.dim, std::size_t(sp.a)) - loadVec(s.x(), n, s.dim, std::size_t(sp.b));
-    const Real length = dx.norm();
-    if (length <= Real(0)) continue;
-    const Vec3T<Real> fa = -Real(sp.stiffness) * (length - Real(sp.rest)) / length * dx;
-    addVec(f, n, s.dim, std::size_t(sp.a), Vec3T<Real>(-fa));
-    addVec(f, n, s.dim, std::size_t(sp.b), fa);
-  }
-  std::vector<double> y(N), x(N);
+  sys_.forces(t, s.x(), s.v(), f, /*withSprings=*/false);
+  double* xn = localGlobalBuffers_.data();
+  double* y = xn + N;
+  double* x = y + N;
   const double hd = double(h);
   for (std::size_t d = 0; d < N; ++d) {
     const double invm = double(sys_.invMass()[d % n]);
-    y[d] = double(s.x()[d]) + hd * double(s.v()[d]) + hd * hd * invm * double(f[d]);
+    xn[d] = double(s.x()[d]);
+    x[d] = xn[d] + hd * double(s.v()[d]);
+    y[d] = x[d] + hd * hd * invm * double(f[d]);
   }
-  localGlobal_->solve(y, x);
+  localGlobal_->solve(xn, y, x);
   for (std::size_t d = 0; d < N; ++d) {
-    s.v()[d] = Real((x[d] - double(s.x()[d])) / hd);
+    s.v()[d] = Real((x[d] - xn[d]) / hd);
     s.x()[d] = Real(x[d]);
   }
   cgIterations_ = localGlobal_->iterations();

@@ -19,7 +19,7 @@ class Integrator {
  public:
   Integrator(const System<Real>& system, Method method,
              Model::ImplicitSolver solver = Model::ImplicitSolver::ConjugateGradient,
-             int localGlobalIterations = 10);
+             int localGlobalIterations = 2);
   Method method() const { return method_; }
 
   // Advances s.phase from time t by h. Constraints are the caller's next stage.
@@ -51,6 +51,7 @@ class Integrator {
   int localGlobalIterations_;
   std::unique_ptr<LocalGlobalSolver> localGlobal_;  // factored on the first step (needs h)
   double localGlobalDt_ = 0;
+  std::vector<double> localGlobalBuffers_;  // x_n, y, x_{n+1}
   int cgIterations_ = 0;
 };
 

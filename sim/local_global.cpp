@@ -1,28 +1,28 @@
 #include "sim/local_global.h"
 
+#include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace flurry::sim {
 
 LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
                                      const std::vector<double>& mass, const std::vector<bool>& free,
                                      int dim, double h, int iterations)
-    : springs_(springs),
-      mass_(mass),
-      dim_(dim),
-      iterations_(iterations),
-      n_(mass.size()),
-      h2_(h * h) {
-  index_.assign(n_, -1);
-  unknowns_ = 0;
+    : dim_(dim), iterations_(iterations), n_(mass.size()) {
+  std::vector<int> unknown(n_, -1);  // particle -> free unknown in particle order
+  free_ = 0;
   for (std::size_t i = 0; i < n_; ++i)
-    if (free[i]) index_[i] = int(unknowns_++);
+    if (free[i]) unknown[i] = int(free_++);
+
+  // M + sum_s w_s (e_a - e_b)(e_a - e_b)^T over the free unknowns.
   std::vector<Eigen::Triplet<double>> t;
   for (std::size_t i = 0; i < n_; ++i)
-    if (index_[i] >= 0) t.emplace_back(index_[i], index_[i], mass_[i]);
-  for (const Spring& s : springs_) {  // h^2 k (e_a - e_b)(e_a - e_b)^T over the free unknowns
-    const int a = index_[std::size_t(s.a)], b = index_[std::size_t(s.b)];
-    const double w = h2_ * s.stiffness;
+    if (unknown[i] >= 0) t.emplace_back(unknown[i], unknown[i], mass[i]);
+  for (const Spring& s : springs) {
+    const int a = unknown[std::size_t(s.a)], b = unknown[std::size_t(s.b)];
+    const double w = h * h * s.stiffness + h * s.damping;
     if (a >= 0) t.emplace_back(a, a, w);
     if (b >= 0) t.emplace_back(b, b, w);
     if (a >= 0 && b >= 0) {
@@ -30,48 +30,141 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
       t.emplace_back(b, a, -w);
     }
   }
-  const auto size = static_cast<Eigen::Index>(unknowns_);
-  Eigen::SparseMatrix<double> A(size, size);
+  const auto m = Eigen::Index(free_);
+  Eigen::SparseMatrix<double> A(m, m);
   A.setFromTriplets(t.begin(), t.end());
-  factor_.compute(A);
+  // AMD (Eigen's default) keeps the fill of L within ~2x of nested dissection on these grids.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(A);
+
+  // Slots: a free particle sits where the fill-reducing permutation puts it, so that the
+  // iterate and the right-hand side are used by the factor in place; fixed particles follow.
+  slot_.assign(n_, -1);
+  mass_.assign(free_, 0.0);
+  std::size_t fixed = free_;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (unknown[i] < 0) {
+      slot_[i] = int(fixed++);
+      continue;
+    }
+    slot_[i] = factor.permutationP().indices()[unknown[i]];
+    mass_[std::size_t(slot_[i])] = mass[i];
+  }
+  const auto& L = factor.matrixL().nestedExpression();
+  Lp_.assign(1, 0);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    for (Eigen::SparseMatrix<double>::InnerIterator e(L, j); e; ++e)
+      if (e.row() > j) {
+        Li_.push_back(int(e.row()));
+        Lx_.push_back(e.value());
+      }
+    Lp_.push_back(int(Li_.size()));
+  }
+  invD_.resize(free_);
+  for (std::size_t j = 0; j < free_; ++j) invD_[j] = 1 / factor.vectorD()[Eigen::Index(j)];
+
+  for (const Spring& s : springs) {
+    const int a = slot_[std::size_t(s.a)], b = slot_[std::size_t(s.b)];
+    if (a >= int(free_) && b >= int(free_)) continue;  // both fixed: no unknown involved
+    a_.push_back(a);
+    b_.push_back(b);
+    rest_.push_back(s.rest);
+    wk_.push_back(h * h * s.stiffness);
+    wc_.push_back(h * s.damping);
+  }
+  en_.resize(3 * a_.size());
+  X_.assign(3 * n_, 0.0);
+  R_.assign(3 * n_, 0.0);
+  rhs0_.assign(3 * free_, 0.0);
 }
 
-void LocalGlobalSolver::solve(const std::vector<double>& y, std::vector<double>& x) const {
-  x = y;  // the inertial target is the first guess
-  const Eigen::Index m = Eigen::Index(unknowns_);
-  Eigen::MatrixXd rhs(m, dim_), solution(m, dim_);
-  std::vector<double> d(springs_.size() * 3);
-  for (int it = 0; it < iterations_; ++it) {
-    // Local: each spring's best rest-length vector along its current direction.
-    for (std::size_t s = 0; s < springs_.size(); ++s) {
-      const Spring& sp = springs_[s];
-      double len2 = 0, dx[3] = {0, 0, 0};
-      for (int k = 0; k < dim_; ++k) {
-        dx[k] = x[k * n_ + std::size_t(sp.a)] - x[k * n_ + std::size_t(sp.b)];
-        len2 += dx[k] * dx[k];
-      }
-      const double scale = len2 > 0 ? sp.rest / std::sqrt(len2) : 0.0;
-      for (int k = 0; k < 3; ++k) d[3 * s + std::size_t(k)] = dx[k] * scale;
-    }
-    // Global: (M + h^2 L) x = M y + h^2 J d, fixed particles moved to the right-hand side.
-    for (std::size_t i = 0; i < n_; ++i)
-      if (index_[i] >= 0)
-        for (int k = 0; k < dim_; ++k) rhs(index_[i], k) = mass_[i] * y[k * n_ + i];
-    for (std::size_t s = 0; s < springs_.size(); ++s) {
-      const Spring& sp = springs_[s];
-      const int a = index_[std::size_t(sp.a)], b = index_[std::size_t(sp.b)];
-      const double w = h2_ * sp.stiffness;
-      for (int k = 0; k < dim_; ++k) {
-        const double dk = d[3 * s + std::size_t(k)];
-        if (a >= 0) rhs(a, k) += w * (dk + (b < 0 ? x[k * n_ + std::size_t(sp.b)] : 0.0));
-        if (b >= 0) rhs(b, k) += w * (-dk + (a < 0 ? x[k * n_ + std::size_t(sp.a)] : 0.0));
-      }
-    }
-    solution = factor_.solve(rhs);
-    for (std::size_t i = 0; i < n_; ++i)
-      if (index_[i] >= 0)
-        for (int k = 0; k < dim_; ++k) x[k * n_ + i] = solution(index_[i], k);
+// Local step and the right-hand side together: for each spring, with e the current end-to-end
+// vector, u = e/|e| and q = e - e^n, the best d = r u and p = q - (u.q) u give
+//   b_s = h^2 k d + h c (e^n + p) = h c e + (h^2 k r - h c (u.q)) u,
+// added to the rows of its ends (R = rhs0 + sum_s J_s b_s). A coincident pair has no direction:
+// u = 0, which drops its elastic force and its damping, as the force code does.
+void LocalGlobalSolver::localStep() {
+  std::memcpy(R_.data(), rhs0_.data(), sizeof(double) * rhs0_.size());
+  double* X = X_.data();
+  double* R = R_.data();
+  const double* en = en_.data();
+  for (std::size_t s = 0, count = a_.size(); s < count; ++s) {
+    const std::size_t a = 3 * std::size_t(a_[s]), b = 3 * std::size_t(b_[s]);
+    const double e0 = X[a] - X[b], e1 = X[a + 1] - X[b + 1], e2 = X[a + 2] - X[b + 2];
+    const double len2 = e0 * e0 + e1 * e1 + e2 * e2;
+    const double inv = len2 > 0 ? 1 / std::sqrt(len2) : 0.0;
+    const double u0 = e0 * inv, u1 = e1 * inv, u2 = e2 * inv;
+    const double uq = u0 * (e0 - en[3 * s]) + u1 * (e1 - en[3 * s + 1]) + u2 * (e2 - en[3 * s + 2]);
+    const double wc = wc_[s], along = wk_[s] * rest_[s] - wc * uq;
+    const double b0 = wc * e0 + along * u0, b1 = wc * e1 + along * u1, b2 = wc * e2 + along * u2;
+    R[a] += b0;
+    R[a + 1] += b1;
+    R[a + 2] += b2;
+    R[b] -= b0;  // rows of fixed ends are scratch: the solve reads only the free ones
+    R[b + 1] -= b1;
+    R[b + 2] -= b2;
   }
+}
+
+// b := (L D L^T)^-1 b for the three coordinates at once (rows of 3): one pass over L each way
+// instead of three, and no permutation (the slots are already in the factor's order).
+void LocalGlobalSolver::backSubstitute(double* b) const {
+  const int* Lp = Lp_.data();
+  const int* Li = Li_.data();
+  const double* Lx = Lx_.data();
+  for (std::size_t j = 0; j < free_; ++j) {  // L z = b
+    const double z0 = b[3 * j], z1 = b[3 * j + 1], z2 = b[3 * j + 2];
+    for (int p = Lp[j]; p < Lp[j + 1]; ++p) {
+      double* r = b + 3 * std::size_t(Li[p]);
+      r[0] -= Lx[p] * z0;
+      r[1] -= Lx[p] * z1;
+      r[2] -= Lx[p] * z2;
+    }
+  }
+  for (std::size_t j = free_; j-- > 0;) {  // L^T x = D^-1 z
+    double x0 = b[3 * j] * invD_[j], x1 = b[3 * j + 1] * invD_[j], x2 = b[3 * j + 2] * invD_[j];
+    for (int p = Lp[j]; p < Lp[j + 1]; ++p) {
+      const double* r = b + 3 * std::size_t(Li[p]);
+      x0 -= Lx[p] * r[0];
+      x1 -= Lx[p] * r[1];
+      x2 -= Lx[p] * r[2];
+    }
+    b[3 * j] = x0;
+    b[3 * j + 1] = x1;
+    b[3 * j + 2] = x2;
+  }
+}
+
+void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
+  // R holds x_n by slot until the first local step, for the e_s^n.
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t j = 3 * std::size_t(slot_[i]) + k;
+      X_[j] = int(k) < dim_ ? x[k * n_ + i] : 0.0;
+      R_[j] = int(k) < dim_ ? xn[k * n_ + i] : 0.0;
+      if (slot_[i] < int(free_)) rhs0_[j] = int(k) < dim_ ? mass_[j / 3] * y[k * n_ + i] : 0.0;
+    }
+  for (std::size_t s = 0; s < a_.size(); ++s)
+    for (std::size_t k = 0; k < 3; ++k)
+      en_[3 * s + k] = R_[3 * std::size_t(a_[s]) + k] - R_[3 * std::size_t(b_[s]) + k];
+  // The constant part of the right-hand side: M y, and each spring's pull w x_fixed to a pin.
+  for (std::size_t s = 0; s < a_.size(); ++s) {
+    const std::size_t a = std::size_t(a_[s]), b = std::size_t(b_[s]);
+    const double w = wk_[s] + wc_[s];
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (a >= free_) rhs0_[3 * b + k] += w * X_[3 * a + k];
+      if (b >= free_) rhs0_[3 * a + k] += w * X_[3 * b + k];
+    }
+  }
+  for (int it = 0; it < iterations_; ++it) {
+    localStep();
+    backSubstitute(R_.data());
+    std::copy(X_.begin() + std::ptrdiff_t(3 * free_), X_.end(),
+              R_.begin() + std::ptrdiff_t(3 * free_));  // fixed rows back from scratch
+    std::swap(X_, R_);
+  }
+  for (std::size_t i = 0; i < n_; ++i)
+    for (int k = 0; k < dim_; ++k)
+      x[std::size_t(k) * n_ + i] = X_[3 * std::size_t(slot_[i]) + std::size_t(k)];
 }
 
 }  // namespace flurry::sim

@@ -1,18 +1,24 @@
 // Implicit Euler for spring networks by the local/global method of Liu, Bargteil, O'Brien &
 // Kavan, "Fast Simulation of Mass-Spring Systems" (SIGGRAPH Asia 2013). Backward Euler is the
 // minimiser of
-//   g(x) = 1/2 (x - y)^T M (x - y) + h^2 sum_s k_s/2 (|x_a - x_b| - r_s)^2,
-//   y = x_n + h v_n + h^2 M^-1 f_other(x_n, v_n),
-// and each spring's energy equals min over |d_s| = r_s of k_s/2 |x_a - x_b - d_s|^2. Alternating
-// a local step (d_s = r_s (x_a - x_b)/|x_a - x_b|, the best direction) with a global step, the
-// linear solve (M + h^2 L) x = M y + h^2 J d with L the spring Laplacian, never increases g.
-// The matrix does not change, so it is factored once (sparse LDL^T); a step is a few cheap
-// iterations of back-substitution. Forces other than the springs' elastic part (gravity, drag,
-// spring damping, wind) enter y explicitly. Pinned particles are eliminated from the solve.
+//   g(x) = 1/2 (x - y)^T M (x - y) + sum_s [h^2 k_s/2 (|e_s| - r_s)^2 + h c_s/2 (u_s.(e_s -
+//   e_s^n))^2], e_s = x_a - x_b,  u_s = e_s/|e_s|,  y = x_n + h v_n + h^2 M^-1 f_other(x_n, v_n):
+// the first spring term is the elastic energy, the second the dissipation of the spring's damper
+// (its gradient is h^2 c_s u_s u_s^T (v_a - v_b) at v = (x - x_n)/h, so damping is implicit too).
+// Each term is a minimum over an auxiliary vector: (|e| - r)^2 = min over |d| = r of |e - d|^2,
+// and (u.q)^2 = min over p with p.u = 0 of |q - p|^2. Alternating a local step (the best d_s and
+// p_s along the current directions) with a global step, the linear solve
+//   (M + sum_s w_s A_s) x = M y + sum_s J_s b_s,  w_s = h^2 k_s + h c_s,
+// never increases g for fixed directions. The matrix is a weighted graph Laplacian plus M, the
+// same for x, y and z and for every step, so it is factored once (sparse LDL^T) and a step is a
+// few back-substitutions with the three coordinates as one n x 3 right-hand side. Forces other
+// than the springs (gravity, drag, wind) enter y explicitly. Pinned particles are eliminated.
+//
+// Damping was explicit (in y) before: that is unstable once h c / m passes ~0.3 (a 256 x 256
+// sheet of the demo cloth tore itself to 100% strain), which the implicit form is not.
 #pragma once
 
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 #include <vector>
 
 #include "sim/model.h"
@@ -21,22 +27,34 @@ namespace flurry::sim {
 
 class LocalGlobalSolver {
  public:
-  // free[i]: particle i moves (not pinned). Factors M + h^2 L for this dt.
+  // free[i]: particle i moves (not pinned). Factors M + sum w_s A_s for this step h.
   LocalGlobalSolver(const std::vector<Spring>& springs, const std::vector<double>& mass,
                     const std::vector<bool>& free, int dim, double h, int iterations);
 
-  // x (in: x_n, out: x_{n+1}) given y, planar double arrays of dim * n.
-  void solve(const std::vector<double>& y, std::vector<double>& x) const;
+  // x_{n+1} from x_n and y; planar double arrays of dim * n (x[k * n + i]). x holds the first
+  // guess on entry: it only sets the directions of the first local step, and x_n + h v_n (the
+  // motion without the explicit forces) gives better ones than y. Fixed particles stay there.
+  void solve(const double* xn, const double* y, double* x);
   int iterations() const { return iterations_; }
+  std::size_t factorNonZeros() const { return std::size_t(Lp_.back()); }
 
  private:
-  std::vector<Spring> springs_;
-  std::vector<double> mass_;
-  std::vector<int> index_;  // particle -> free unknown, -1 when fixed
+  void localStep();
+  void backSubstitute(double* b) const;
+
+  // Springs as structure of arrays; ends are slots: free unknowns in the factor's (fill-reducing)
+  // order, 0..m-1, then the fixed particles. Springs between two fixed particles are dropped.
+  std::vector<int> a_, b_;
+  std::vector<double> rest_, wk_, wc_;  // r, h^2 k, h c
+  std::vector<double> en_;              // e_s^n = x_a^n - x_b^n, 3 per spring
+  std::vector<int> slot_;               // particle -> slot
+  std::vector<double> mass_;            // by slot (free ones)
+  // L (unit lower, compressed columns) and 1/D of P (M + sum w A) P^T = L D L^T.
+  std::vector<int> Lp_, Li_;
+  std::vector<double> Lx_, invD_;
+  std::vector<double> X_, R_, rhs0_;  // iterate, right-hand side, its constant part: 3 per slot
   int dim_, iterations_;
-  std::size_t n_, unknowns_;
-  double h2_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor_;
+  std::size_t n_, free_;
 };
 
 }  // namespace flurry::sim

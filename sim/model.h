@@ -165,7 +165,7 @@ struct Model {
   // iterations of Liu et al. 2013 (a constant matrix factored once; springs only, no emitters).
   enum class ImplicitSolver { ConjugateGradient, LocalGlobal };
   ImplicitSolver implicitSolver = ImplicitSolver::ConjugateGradient;
-  int localGlobalIterations = 10;
+  int localGlobalIterations = 2;
   double tolerance = 0;
   std::uint64_t seed = 0;
   Precision precision = Precision::Double;

@@ -53,10 +53,14 @@ System<Real>::System(const Model& model)
 }
 
 // Every non-affine force into f; per-particle ones split over the pool's threads by index.
+// The spring network, when there is one, is the last force.
 template <typename Real>
-void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f) const {
+void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f,
+                                 bool withSprings) const {
   std::vector<std::size_t> bounds;
-  for (const auto& force : forces_) {
+  const std::size_t count = forces_.size() - (withSprings || springs_.empty() ? 0 : 1);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& force = forces_[k];
     if (pool_ && force->perParticle()) {
       if (bounds.empty()) bounds = balancedBounds();
       pool_->parallelFor(bounds, [&](std::size_t begin, std::size_t end) {
@@ -135,11 +139,11 @@ void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a
 }
 
 template <typename Real>
-void System<Real>::forces(double t, const Real* x, const Real* v, Real* f) const {
+void System<Real>::forces(double t, const Real* x, const Real* v, Real* f, bool withSprings) const {
   ++evaluations_;
   const std::size_t n = n_;
   std::fill(f, f + dim_ * n, Real(0));
-  accumulateAll(t, view(x, v), f);
+  accumulateAll(t, view(x, v), f, withSprings);
   for (int k = 0; k < dim_; ++k)
     for (std::size_t i = 0; i < n; ++i)
       f[k * n + i] += mass_[i] * affine_.g[k] + affine_.F[k] - affine_.c * v[k * n + i];

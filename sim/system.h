@@ -44,7 +44,8 @@ class System {
   void accelerations(double t, const Real* x, const Real* v, Real* a) const;
   // f(t, x, v) in N (the implicit solver works with forces). Particles with 1/m = 0 get the
   // uniform terms only: the per-particle forces skip them (see PhaseView::invMass).
-  void forces(double t, const Real* x, const Real* v, Real* f) const;
+  // withSprings = false leaves out the spring network (the local/global solver takes it).
+  void forces(double t, const Real* x, const Real* v, Real* f, bool withSprings = true) const;
   // Symmetric Jacobian parts of every force, the affine damping -c I included.
   void jacobians(double t, const Real* x, const Real* v, JacobianTriplets<Real>& out) const;
 
@@ -84,7 +85,7 @@ class System {
   std::vector<Spring> springs_;
   mutable std::int64_t evaluations_ = 0;
   std::unique_ptr<ThreadPool> pool_;  // only with model.threads > 1
-  void accumulateAll(double t, const PhaseView<Real>& s, Real* f) const;
+  void accumulateAll(double t, const PhaseView<Real>& s, Real* f, bool withSprings = true) const;
 };
 
 }  // namespace flurry::sim
