@@ -91,7 +91,12 @@ int renderFrames(const RenderOptions& o, const sim::Model& model, const render::
     if (frame < first) continue;
     if (interrupted()) return kInterruptedExit;
     render::Image* image = pipeline.acquire();
-    if (!image) return kBadInput;  // the writer failed; finish() reports why
+    if (!image) {  // the writer failed: say why, stop drawing
+      std::string error;
+      pipeline.drain(error);
+      std::cerr << "flurry render: " << error << "\n";
+      return kBadInput;
+    }
     list.clear();
     sim::appendToDrawList(*simulation, list);
     renderer.render(list, view, t, *image);

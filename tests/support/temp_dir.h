@@ -1,7 +1,9 @@
-// A fresh temporary folder per test, named after the test (ctest runs tests in parallel).
+// A fresh temporary folder per test, named after the test and the process (ctest runs tests in
+// parallel, and two people may run the suite at once).
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -13,7 +15,8 @@ class TempDirTest : public testing::Test {
   void SetUp() override {
     const testing::TestInfo* info = testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::filesystem::temp_directory_path() /
-           (std::string("flurry-") + info->test_suite_name() + "." + info->name());
+           (std::string("flurry-") + info->test_suite_name() + "." + info->name() + "-" +
+            std::to_string(getpid()));  // two test runs at once must not share a folder
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
