@@ -39,7 +39,7 @@ std::optional<std::string> referenceTrajectory(const sim::Model& model,
     return std::string(
         "the reference solver follows a fixed set of particles: remove the "
         "[[emitter]] tables for an accuracy study");
-  if (!model.colliders.empty())
+  if (!model.colliders.empty() || !model.sphereColliders.empty())
     return std::string(
         "the reference solver cannot follow contact constraints: remove the "
         "[[collider]] tables for an accuracy study");

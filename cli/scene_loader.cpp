@@ -372,7 +372,15 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   });
 
   eachTable(top, "collider", [&](Reader& r) {
-    r.choice("type", "plane", {"plane"});
+    if (r.choice("type", "plane", {"plane", "sphere"}) == "sphere") {
+      sim::SphereCollider c;
+      c.center = r.vector("center", Vec3::Zero(), d, "m");
+      c.radius = r.number("radius", 1.0, 0, kInf, true, "m");
+      c.restitution = r.number("restitution", 0.0, 0, 1, false, "1");
+      c.friction = r.number("friction", 0.0, 0, kInf, false, "1");
+      m.sphereColliders.push_back(c);
+      return;
+    }
     sim::PlaneCollider c;
     c.point = r.vector("point", Vec3::Zero(), d, "m");
     c.normal = r.vector("normal", Vec3(0, 1, 0), d, "unit vector");

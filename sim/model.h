@@ -98,6 +98,15 @@ struct PlaneCollider {
   bool sticky = false;
 };
 
+// A solid ball (a disc in 2D) with the same contact response along its outward normal: a
+// particle inside is projected to the surface, then restitution and friction as for the plane.
+struct SphereCollider {
+  Vec3 center{0, 0, 0};
+  double radius = 1.0;  // m
+  double restitution = 0.0;
+  double friction = 0.0;
+};
+
 // Emits particles over a box, at a steady rate or at scheduled times: the k-th particle is born
 // at start + k / rate (or at times[k]), with position, velocity, mass, size, brightness, colour
 // and lifetime drawn from hashCounter(seed, emitter, k), and dies at the end of its lifetime,
@@ -183,6 +192,7 @@ struct Model {
   std::vector<ForceSpec> forces;
   std::vector<Spring> springs;
   std::vector<PlaneCollider> colliders;
+  std::vector<SphereCollider> sphereColliders;
   std::vector<Emitter> emitters;  // their slots follow the initial particles
   Look look;
 

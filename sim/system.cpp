@@ -10,6 +10,7 @@ System<Real>::System(const Model& model)
     : dim_(model.dimension),
       n_(model.particleCount() + model.emittedCapacity()),
       colliders_(model.colliders),
+      sphereColliders_(model.sphereColliders),
       springs_(model.springs) {
   // Emitter slots start empty: unit mass, 1/m = 0 (no force moves them) until a birth.
   mass_.assign(n_, Real(1));
@@ -180,6 +181,7 @@ void System<Real>::applyConstraints(State<Real>& s) {
       s.v(pinned_[j], k) = 0;
     }
   for (const PlaneCollider& plane : colliders_) collide(s, plane);
+  for (const SphereCollider& sphere : sphereColliders_) collide(s, sphere);
 }
 
 // Contact with a plane as an impulse: project the particle onto the plane, reverse its normal
@@ -200,20 +202,42 @@ void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) {
       freeze(s, i);
       continue;
     }
-    Vec3T<Real> v = loadVec(s.v(), n_, dim_, i);
-    x -= d * nrm;
-    Real vn = v.dot(nrm);
-    if (vn < 0) {
-      Vec3T<Real> vt = v - vn * nrm;
-      Real vtNorm = vt.norm();
-      Real normalImpulse = (1 + e) * -vn;  // per unit mass
-      Real scale = vtNorm > 0 ? std::max(Real(0), 1 - mu * normalImpulse / vtNorm) : Real(0);
-      v = vt * scale - e * vn * nrm;
-    }
-    for (int k = 0; k < dim_; ++k) {
-      s.x(i, k) = x[k];
-      s.v(i, k) = v[k];
-    }
+    respond(s, i, x, d, nrm, e, mu);
+  }
+}
+
+// The same response about the ball's outward normal at the particle (skipped at the exact
+// centre, where it is undefined).
+template <typename Real>
+void System<Real>::collide(State<Real>& s, const SphereCollider& sphere) {
+  const Vec3T<Real> c = sphere.center.cast<Real>();
+  const Real r = Real(sphere.radius), e = Real(sphere.restitution), mu = Real(sphere.friction);
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (invMass_[i] == 0) continue;
+    const Vec3T<Real> x = loadVec(s.x(), n_, dim_, i);
+    const Vec3T<Real> offset = x - c;
+    const Real distance = offset.norm();
+    if (distance >= r || distance == Real(0)) continue;
+    respond(s, i, x, distance - r, Vec3T<Real>(offset / distance), e, mu);
+  }
+}
+
+template <typename Real>
+void System<Real>::respond(State<Real>& s, std::size_t i, Vec3T<Real> x, Real d,
+                           const Vec3T<Real>& nrm, Real e, Real mu) {
+  Vec3T<Real> v = loadVec(s.v(), n_, dim_, i);
+  x -= d * nrm;
+  Real vn = v.dot(nrm);
+  if (vn < 0) {
+    Vec3T<Real> vt = v - vn * nrm;
+    Real vtNorm = vt.norm();
+    Real normalImpulse = (1 + e) * -vn;  // per unit mass
+    Real scale = vtNorm > 0 ? std::max(Real(0), 1 - mu * normalImpulse / vtNorm) : Real(0);
+    v = vt * scale - e * vn * nrm;
+  }
+  for (int k = 0; k < dim_; ++k) {
+    s.x(i, k) = x[k];
+    s.v(i, k) = v[k];
   }
 }
 

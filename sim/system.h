@@ -72,6 +72,11 @@ class System {
   }
   std::vector<std::size_t> balancedBounds() const;
   void collide(State<Real>& s, const PlaneCollider& plane);
+  void collide(State<Real>& s, const SphereCollider& sphere);
+  // Particle i at x, penetrating by -d along the unit normal nrm: projected out, then the
+  // restitution/friction impulse.
+  void respond(State<Real>& s, std::size_t i, Vec3T<Real> x, Real d, const Vec3T<Real>& nrm, Real e,
+               Real mu);
 
   int dim_;
   std::size_t n_;
@@ -82,6 +87,7 @@ class System {
   Affine affine_;
   std::vector<std::unique_ptr<Force<Real>>> forces_;
   std::vector<PlaneCollider> colliders_;
+  std::vector<SphereCollider> sphereColliders_;
   std::vector<Spring> springs_;
   mutable std::int64_t evaluations_ = 0;
   std::unique_ptr<ThreadPool> pool_;  // only with model.threads > 1

@@ -102,6 +102,24 @@ TEST(SceneLoader, SpringsColourByStrainOrRejectTheValue) {
   EXPECT_TRUE(startsWith(e, "t.toml:5:12: unknown color_by 'stress'; valid: none, strain")) << e;
 }
 
+TEST(SceneLoader, SphereColliderLoadsAndKeepsItsOwnKeys) {
+  LoadResult r = loadSceneString(std::string(kMinimal) +
+                                     "[[collider]]\ntype = \"sphere\"\ncenter = [0, 1]\n"
+                                     "radius = 0.5\nfriction = 0.2\n",
+                                 "t.toml");
+  ASSERT_TRUE(r) << r.error;
+  ASSERT_EQ(r.model->sphereColliders.size(), 1u);
+  EXPECT_EQ(r.model->sphereColliders[0].radius, 0.5);
+  EXPECT_EQ(r.model->sphereColliders[0].center, sim::Vec3(0, 1, 0));
+  EXPECT_TRUE(r.model->colliders.empty());
+  const std::string e =
+      errorOf(std::string(kMinimal) + "[[collider]]\ntype = \"sphere\"\nnormal = [0, 1]\n");
+  EXPECT_NE(e.find("unknown key 'normal'"), std::string::npos) << e;
+  EXPECT_NE(errorOf(std::string(kMinimal) + "[[collider]]\ntype = \"sphere\"\nradius = 0\n")
+                .find("radius"),
+            std::string::npos);
+}
+
 TEST(SceneLoader, MalformedTomlNamesTheLine) {
   std::string e = errorOf("dimension = 2\nduration = = 3\n");
   EXPECT_TRUE(startsWith(e, "t.toml:2:")) << e;

@@ -92,7 +92,8 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"fireworks", "scenes/fireworks.toml", 3.5},
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
                     GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
-                    GoldenCase{"snow", "scenes/snow.toml", 10.0}),
+                    GoldenCase{"snow", "scenes/snow.toml", 10.0},
+                    GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 2.0}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // The snow scene's promise: at least 1e5 flakes on screen in the first frame of the clip, i.e.

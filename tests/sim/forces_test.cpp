@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "cli/scene_loader.h"
 #include "sim/cosine.h"
 #include "sim/random.h"
 #include "sim/system.h"
@@ -140,6 +141,64 @@ TEST(Constraints, GroundPlaneBouncesWithRestitutionAndNothingGoesBelow) {
   }
   ASSERT_LT(before, 0);
   EXPECT_NEAR(after, -0.5 * before, 1e-9);  // v_n' = -e v_n, e = 0.5
+}
+
+// A sphere collider: a particle falling onto its top, off-centre, is never found inside after a
+// step (projection is exact up to rounding of |x - c|) and, frictionless, slides off the side.
+TEST(Constraints, NothingStaysInsideASphereAndItSlidesOffFrictionless) {
+  Model m;
+  m.dimension = 3;
+  m.dt = 1.0 / 60;  // the frame step: a projection holds at any dt
+  m.method = Method::SymplecticEuler;
+  m.positions = {Vec3(0.1, 2, 0.05)};
+  m.velocities = {Vec3::Zero()};
+  m.masses = {0.001};
+  m.forces = {Gravity{Vec3(0, -9.81, 0)}};
+  m.sphereColliders = {SphereCollider{Vec3(0, 1, 0), 0.5, 0.0, 0.0}};
+  auto s = Simulation::create(m);
+  double closest = 1e9;
+  for (int i = 0; i < 240; ++i) {
+    s->step();
+    const double r = (s->position(0) - Vec3(0, 1, 0)).norm();
+    ASSERT_GE(r, 0.5 - 1e-12) << "step " << i;
+    closest = std::min(closest, r);
+  }
+  EXPECT_LT(closest, 0.5 + 1e-9);      // it did touch
+  EXPECT_LT(s->position(0).y(), 0.0);  // and fell past the sphere
+  EXPECT_GT(std::hypot(s->position(0).x(), s->position(0).z()), 0.5);
+}
+
+// scenes/cloth_drape.toml: implicit cloth at the frame step over a ball and the ground. After
+// 3 s every particle is outside the ball and above the ground (to rounding), and the sheet
+// rests on the ball: its highest particle is within 5 cm of the ball's top.
+TEST(Constraints, ClothDrapeSceneStaysOutsideTheBallAndAboveTheGround) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
+  ASSERT_TRUE(loaded) << loaded.error;
+  const SphereCollider ball = loaded.model->sphereColliders.at(0);
+  auto s = Simulation::create(*loaded.model);
+  for (int step = 0; step < 180; ++step) s->step();
+  double top = -1e9;
+  for (std::size_t i = 0; i < s->particleCount(); ++i) {
+    const Vec3 x = s->position(i);
+    EXPECT_GE((x - ball.center).norm(), ball.radius - 1e-9) << i;
+    EXPECT_GE(x.y(), -1e-12) << i;
+    top = std::max(top, x.y());
+  }
+  EXPECT_NEAR(top, ball.center.y() + ball.radius, 0.05);
+}
+
+TEST(Constraints, SphereReflectsTheNormalVelocityWithRestitution) {
+  Model m;
+  m.dimension = 2;
+  m.dt = 0.01;
+  m.method = Method::SymplecticEuler;
+  m.positions = {Vec3(1.005, 0, 0)};  // reaches 0.985 from the centre in one step: inside
+  m.velocities = {Vec3(-2, 0, 0)};
+  m.masses = {1};
+  m.sphereColliders = {SphereCollider{Vec3::Zero(), 1.0, 0.5, 0.0}};
+  auto s = test::runSteps(m, 1);
+  EXPECT_NEAR(s->position(0).x(), 1.0, 1e-12);  // projected to the surface
+  EXPECT_NEAR(s->velocity(0).x(), 1.0, 1e-12);  // v_n' = -e v_n
 }
 
 TEST(Constraints, GroundFrictionRemovesTangentialVelocityAsCoulomb) {
