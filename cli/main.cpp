@@ -1,6 +1,4 @@
 // The flurry command: a headless renderer of particle animations.
-#include <malloc.h>
-
 #include <csignal>
 #include <iostream>
 
@@ -10,11 +8,6 @@ int main(int argc, char** argv) {
   // Past a file size limit (ulimit -f) writes fail with EFBIG and are reported, instead of
   // SIGXFSZ killing the process with a half-written temporary left behind.
   std::signal(SIGXFSZ, SIG_IGN);
-  // llvmpipe allocates and frees tens of MB of binned commands every frame; with glibc's
-  // defaults each big block is a fresh mmap whose pages fault in again (measured: 1e5 points
-  // without MSAA spent 1.9 s of 5.7 s CPU in the kernel over 60 frames). Keep freed memory.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"flurry: physically based particle animations, simulated and rendered headless"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Help for every subcommand");

@@ -1,5 +1,7 @@
 #include "render/context.h"
 
+#include <malloc.h>
+
 namespace flurry::render {
 namespace {
 
@@ -20,6 +22,12 @@ std::unique_ptr<GlContext> wrap(std::unique_ptr<NativeContext> native, std::stri
 }  // namespace
 
 ContextResult createContext(Backend backend) {
+  // llvmpipe allocates and frees tens of MB of binned commands every frame; with glibc's
+  // defaults each big block is a fresh mmap whose pages fault in again (measured: 1e5 points
+  // without MSAA spent 1.9 s of 5.7 s CPU in the kernel over 60 frames, twice the wall time).
+  // Keeping freed memory in the process makes the next frame reuse it.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   ContextResult r;
   std::string osmesaError, eglError;
   if (backend == Backend::OSMesa || backend == Backend::Auto) {
