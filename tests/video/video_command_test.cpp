@@ -103,6 +103,19 @@ TEST_F(VideoCommand, VideoAndFramesAtOnceAgree) {
   EXPECT_GE(worst, 30.0);
 }
 
+// `flurry render --help` lists every option with its default (CLI11 prints OPTION=DEFAULT).
+TEST_F(VideoCommand, RenderHelpListsEveryOptionWithItsDefault) {
+  auto r = runFlurry("render --help");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* option :
+       {"-o,--output TEXT=out/SCENE.mp4", "--quality TEXT:{draft,final}=final", "--crf INT",
+        "--preset TEXT=by --quality", "--codec TEXT=by extension", "--frames TEXT=none",
+        "--width INT", "--height INT", "--fps FLOAT", "--duration FLOAT", "--prewarm FLOAT",
+        "--frame-range TEXT=all", "--seed INT", "--gl TEXT:{auto,osmesa,egl}=auto", "--threads INT",
+        "--no-msaa", "-q,--quiet"})
+    EXPECT_NE(r.output.find(option), std::string::npos) << option << "\n" << r.output;
+}
+
 TEST_F(VideoCommand, SummaryLineNamesPathFramesDurationSize) {
   auto r = runFlurry("render " + kScene + kSmall + "--duration 0.2 -o " + path("c.mp4"));
   ASSERT_EQ(r.status, 0) << r.output;
