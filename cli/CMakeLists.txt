@@ -10,7 +10,7 @@ target_link_libraries(flurry_scene PUBLIC flurry_sim PRIVATE PkgConfig::TOMLPP f
 
 add_executable(flurry main.cpp sim_command.cpp render_command.cpp encode_command.cpp compare_command.cpp
                       encode_options.cpp frame_pipeline.cpp progress.cpp interrupt.cpp
-                      bench_command.cpp auto_method.cpp output_file.cpp)
+                      bench_command.cpp auto_method.cpp)
 target_link_libraries(flurry PRIVATE flurry_scene flurry_render flurry_study flurry_sim CLI11::CLI11
                                      flurry_warnings)
 target_compile_definitions(flurry PRIVATE FLURRY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "cli/accuracy.h"
-#include "cli/output_file.h"
+#include "render/output_file.h"
 
 namespace flurry::cli {
 namespace {
@@ -72,7 +72,7 @@ bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
   model.dt = choice.dt;
   if (!quiet) std::fprintf(stderr, "%s\n", choice.reason.c_str());
   if (!cachePath.empty()) {
-    OutputFile f(cachePath);
+    render::OutputFile f(cachePath);
     if (f.ok())
       std::fprintf(f.file(),
                    "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": \"%s\"}\n",

@@ -11,8 +11,8 @@
 
 #include "cli/accuracy.h"
 #include "cli/commands.h"
-#include "cli/output_file.h"
 #include "cli/scene_loader.h"
+#include "render/output_file.h"
 #include "sim/simulation.h"
 
 namespace flurry::cli {
@@ -75,7 +75,7 @@ bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Met
 
 // Writes text to DIR/name through a temporary; false with a message on failure.
 bool writeText(const std::string& dir, const std::string& name, const std::string& text) {
-  OutputFile f((fs::path(dir) / name).string());
+  render::OutputFile f((fs::path(dir) / name).string());
   if (f.ok()) std::fputs(text.c_str(), f.file());
   if (!f.ok() || !f.commit()) {
     std::cerr << "flurry bench: " << f.error() << "\n";

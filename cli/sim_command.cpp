@@ -7,8 +7,8 @@
 
 #include "cli/auto_method.h"
 #include "cli/commands.h"
-#include "cli/output_file.h"
 #include "cli/scene_loader.h"
+#include "render/output_file.h"
 #include "sim/simulation.h"
 
 namespace flurry::cli {
@@ -70,9 +70,9 @@ int runSim(const SimOptions& o) {
                              : o.until >= 0 ? sim::stepsToReach(o.until, model.dt)
                                             : sim::stepsToReach(model.duration, model.dt);
 
-  std::unique_ptr<OutputFile> dump;
+  std::unique_ptr<render::OutputFile> dump;
   if (!o.dump.empty()) {
-    dump = std::make_unique<OutputFile>(o.dump);
+    dump = std::make_unique<render::OutputFile>(o.dump);
     if (!dump->ok()) {
       std::cerr << "flurry sim: " << dump->error() << "; choose a writable path for --dump\n";
       return kBadInput;

@@ -28,6 +28,7 @@ add_library(flurry_render STATIC
   renderer.cpp
   image.cpp
   compare.cpp
+  output_file.cpp
   video.cpp
   video_muxer.cpp
   video_gif.cpp

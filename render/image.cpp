@@ -1,11 +1,12 @@
 #include "render/image.h"
 
 #include <png.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+
+#include "render/output_file.h"
 
 #define STBI_ONLY_PNG
 #define STBI_ONLY_JPEG
@@ -46,27 +47,18 @@ bool encodePng(const Image& image, std::FILE* file, const char** message) {
 }  // namespace
 
 bool writePng(const Image& image, const std::string& path, std::string& error) {
-  const std::string temp = path + ".tmp-" + std::to_string(getpid());
-  std::FILE* file = std::fopen(temp.c_str(), "wb");
-  if (!file) {
-    error = path + ": cannot write (" + std::strerror(errno) + ")";
+  OutputFile file(path);
+  if (!file.ok()) {
+    error = file.error();
     return false;
   }
   const char* message = "";
-  bool ok = encodePng(image, file, &message);
-  ok = (std::fflush(file) == 0) && ok && !std::ferror(file);
-  const int savedErrno = errno;
-  ok = (std::fclose(file) == 0) && ok;
-  if (!ok) {
-    error = path + ": writing the PNG failed (" +
-            (*message ? std::string(message) : std::string(std::strerror(savedErrno))) +
-            "; disk full?)";
-    std::remove(temp.c_str());
-    return false;
+  if (!encodePng(image, file.file(), &message)) {
+    error = path + ": writing the PNG failed (" + message + ")";
+    return false;  // the temporary goes with `file`
   }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    error = path + ": cannot rename the finished PNG into place (" + std::strerror(errno) + ")";
-    std::remove(temp.c_str());
+  if (!file.commit()) {
+    error = file.error();
     return false;
   }
   return true;

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-namespace flurry::cli {
+namespace flurry::render {
 
 class OutputFile {
  public:
@@ -25,4 +25,4 @@ class OutputFile {
   std::FILE* file_ = nullptr;
 };
 
-}  // namespace flurry::cli
+}  // namespace flurry::render

@@ -1,11 +1,11 @@
-#include "cli/output_file.h"
+#include "render/output_file.h"
 
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 
-namespace flurry::cli {
+namespace flurry::render {
 
 OutputFile::OutputFile(std::string target)
     : target_(std::move(target)), temp_(target_ + ".tmp-" + std::to_string(getpid())) {
@@ -39,4 +39,4 @@ bool OutputFile::commit() {
   return true;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::render
