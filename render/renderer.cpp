@@ -225,10 +225,75 @@ Renderer::~Renderer() {
   gl_.DeleteVertexArrays(3, vaos);
   for (GLuint p : {pointProgram_, lineProgram_, backgroundProgram_})
     if (p) gl_.DeleteProgram(p);
-  GLuint rbs[] = {color_, msColor_};
-  gl_.DeleteRenderbuffers(2, rbs);
-  GLuint fbos[] = {fbo_, msFbo_};
-  gl_.DeleteFramebuffers(2, fbos);
+  GLuint rbs[] = {color_, msColor_, cacheColor_};
+  gl_.DeleteRenderbuffers(3, rbs);
+  GLuint fbos[] = {fbo_, msFbo_, cacheFbo_};
+  gl_.DeleteFramebuffers(3, fbos);
+}
+
+void Renderer::drawBackground(const View& view) {
+  // A flat clear, or a vertical gradient drawn as one screen-covering triangle.
+  gl_.Disable(GL_BLEND);
+  if (view.backgroundTop == view.backgroundBottom) {
+    gl_.ClearColor(view.backgroundTop.x(), view.backgroundTop.y(), view.backgroundTop.z(), 1);
+    gl_.Clear(GL_COLOR_BUFFER_BIT);
+  } else {
+    gl_.UseProgram(backgroundProgram_);
+    const auto& t = view.backgroundBottom;  // swapped: clip-space y is flipped (see render)
+    const auto& b = view.backgroundTop;
+    gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uTop"), t.x(), t.y(), t.z());
+    gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uBottom"), b.x(), b.y(), b.z());
+    gl_.BindVertexArray(emptyVao_);
+    gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+  }
+}
+
+void Renderer::setBlend(const View& view) {
+  // Alpha: c = a src + (1 - a) dst. Additive (sparks): c = a src + dst. Alpha stays opaque.
+  gl_.Enable(GL_BLEND);
+  if (view.blend == Blend::Additive)
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, GL_ZERO, GL_ONE);
+  else
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+}
+
+void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam) {
+  if (points.empty()) return;
+  gl_.Enable(GL_PROGRAM_POINT_SIZE);
+  gl_.UseProgram(pointProgram_);
+  gl_.UniformMatrix4fv(gl_.GetUniformLocation(pointProgram_, "uViewProjection"), 1, GL_FALSE,
+                       cam.viewProjection.data());
+  gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uPixelsPerUnit"), cam.pixelsPerUnit);
+  gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uMaxPointSize"), limits_.maxPointSize);
+  gl_.BindVertexArray(pointVao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(sim::PointVertex)),
+                 points.data(), GL_STREAM_DRAW);
+  gl_.DrawArrays(GL_POINTS, 0, GLsizei(points.size()));
+}
+
+// The background with the settled particles on it, kept in its own framebuffer while the draw
+// list's settledKey, the camera and the background stay the same, copied under each frame.
+void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
+                                const CameraMatrices& cam, GLuint target) {
+  if (!cacheFbo_) cacheColor_ = colorTarget(gl_, cacheFbo_, width_, height_, msaa_ ? 4 : 1);
+  const bool valid = cacheKey_ == list.settledKey && cacheCamera_ == cam.viewProjection &&
+                     cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
+  if (!valid) {
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
+    drawBackground(view);
+    setBlend(view);
+    drawPoints(list.settledPoints, cam);
+    cacheKey_ = list.settledKey;
+    cacheCamera_ = cam.viewProjection;
+    cacheTop_ = view.backgroundTop;
+    cacheBottom_ = view.backgroundBottom;
+  }
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, cacheFbo_);
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+  gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, target);
 }
 
 void Renderer::render(const sim::DrawList& list, const View& view, double time, Image& out) {
@@ -236,31 +301,15 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
   // GL's framebuffer rows run bottom-up and images top-down: flipping clip-space y makes
   // glReadPixels deliver the image in its final order, with no copy to flip it afterwards.
   cam.viewProjection.row(1) *= -1;
-  gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_ ? msFbo_ : fbo_);
+  const GLuint target = msaa_ ? msFbo_ : fbo_;
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, target);
   gl_.Viewport(0, 0, width_, height_);
   gl_.Disable(GL_DEPTH_TEST);
-
-  // Background: a flat clear, or a vertical gradient drawn as one screen-covering triangle.
-  gl_.Disable(GL_BLEND);
-  if (view.backgroundTop == view.backgroundBottom) {
-    gl_.ClearColor(view.backgroundTop.x(), view.backgroundTop.y(), view.backgroundTop.z(), 1);
-    gl_.Clear(GL_COLOR_BUFFER_BIT);
-  } else {
-    gl_.UseProgram(backgroundProgram_);
-    const auto& t = view.backgroundBottom;  // swapped: clip-space y is flipped (see above)
-    const auto& b = view.backgroundTop;
-    gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uTop"), t.x(), t.y(), t.z());
-    gl_.Uniform3f(gl_.GetUniformLocation(backgroundProgram_, "uBottom"), b.x(), b.y(), b.z());
-    gl_.BindVertexArray(emptyVao_);
-    gl_.DrawArrays(GL_TRIANGLES, 0, 3);
-  }
-
-  // Alpha: c = a src + (1 - a) dst. Additive (sparks): c = a src + dst. Alpha stays opaque.
-  gl_.Enable(GL_BLEND);
-  if (view.blend == Blend::Additive)
-    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, GL_ZERO, GL_ONE);
+  if (list.settledKey >= 0)
+    drawSettledLayer(list, view, cam, target);
   else
-    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    drawBackground(view);
+  setBlend(view);
 
   if (!list.lines.empty()) {
     gl_.UseProgram(lineProgram_);
@@ -274,19 +323,7 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
                    list.lines.data(), GL_STREAM_DRAW);
     gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(list.lines.size() / 2));
   }
-  if (!list.points.empty()) {
-    gl_.Enable(GL_PROGRAM_POINT_SIZE);
-    gl_.UseProgram(pointProgram_);
-    gl_.UniformMatrix4fv(gl_.GetUniformLocation(pointProgram_, "uViewProjection"), 1, GL_FALSE,
-                         cam.viewProjection.data());
-    gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uPixelsPerUnit"), cam.pixelsPerUnit);
-    gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uMaxPointSize"), limits_.maxPointSize);
-    gl_.BindVertexArray(pointVao_);
-    gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
-    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(list.points.size() * sizeof(sim::PointVertex)),
-                   list.points.data(), GL_STREAM_DRAW);
-    gl_.DrawArrays(GL_POINTS, 0, GLsizei(list.points.size()));
-  }
+  drawPoints(list.points, cam);
   gl_.BindVertexArray(0);
 
   if (msaa_) {

@@ -41,6 +41,11 @@ class Renderer {
  private:
   explicit Renderer(GlContext& context) : gl_(context.gl()) {}
   bool init(int width, int height, bool msaa, std::string& error);
+  void drawBackground(const View& view);
+  void setBlend(const View& view);
+  void drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam);
+  void drawSettledLayer(const sim::DrawList& list, const View& view, const CameraMatrices& cam,
+                        GLuint target);
 
   const GlFunctions& gl_;
   Limits limits_;
@@ -49,6 +54,11 @@ class Renderer {
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
   GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
+  // The settled layer (drawSettledLayer) and what it was drawn for.
+  GLuint cacheFbo_ = 0, cacheColor_ = 0;
+  std::int64_t cacheKey_ = -1;
+  Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
+  Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
 };
 
 // Vertex layout of the line program for the bound VAO and the bound buffer of sim::LineVertex

@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "sim/random.h"
 
 namespace flurry::sim {
+namespace {
+constexpr double kNever = std::numeric_limits<double>::infinity();
+}  // namespace
 
 template <typename Real>
 Lifecycle<Real>::Lifecycle(const Model& model, State<Real>& s, System<Real>& system)
@@ -14,6 +18,7 @@ Lifecycle<Real>::Lifecycle(const Model& model, State<Real>& s, System<Real>& sys
   const std::size_t n = s.count, initial = model.particleCount();
   s.birth.assign(n, 0.0);
   s.death.assign(n, 0.0);
+  s.settled.assign(n, kNever);
   s.size.assign(n, float(model.look.pointSize));
   s.brightness.assign(n, 1.0f);
   s.colour.assign(3 * n, 1.0f);
@@ -53,6 +58,10 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
     } else if (!em.isPool() && t >= em.start) {
       due = std::int64_t(std::floor((t - em.start) * em.rate + 1e-9)) + 1;
     }
+    // Particles a sticky collider froze during this step have settled at t.
+    const Real* invm = system.invMass().data();
+    for (std::size_t slot = base; slot < base + cap; ++slot)
+      if (s.alive[slot] && invm[slot] == 0 && s.settled[slot] == kNever) s.settled[slot] = t;
     for (std::int64_t k = s.emitted[e]; k < due; ++k) spawn(s, system, e, k, t);
     s.emitted[e] = std::max(s.emitted[e], due);
     if (em.trail > 0) {  // one sample a step into each living slot's ring
@@ -102,6 +111,7 @@ void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e,
   s.size[slot] = float(em.sizeMin + u(7) * (em.sizeMax - em.sizeMin));
   s.brightness[slot] = float(em.brightnessMin + u(8) * (em.brightnessMax - em.brightnessMin));
   s.birth[slot] = birth;
+  s.settled[slot] = kNever;
   const double shortest = em.lifetimeMin > 0 ? em.lifetimeMin : em.lifetime;
   s.death[slot] = birth + shortest + u(9) * (em.lifetime - shortest);
   for (int c = 0; c < 3; ++c) {
@@ -144,6 +154,14 @@ void Lifecycle<Real>::burst(State<Real>& s, System<Real>& system, std::size_t sl
 template <typename Real>
 void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out) const {
   const Look& look = model_.look;
+  // The settled layer: every `settledLayer` seconds of simulated time, the particles that had
+  // settled by the epoch's start and keep their look until its end go to out.settledPoints,
+  // which the renderer draws once an epoch into a cached layer. The set is the same from any
+  // frame of the epoch, so a --frame-range render draws what the whole clip draws.
+  const bool layered = look.settledLayer > 0;
+  const double epoch = layered ? std::floor(t / look.settledLayer + 1e-9) : 0;
+  const double begin = epoch * look.settledLayer, end = begin + look.settledLayer;
+  if (layered) out.settledKey = std::int64_t(epoch);
   for (std::size_t i = 0; i < s.count; ++i) {
     if (!s.alive[i]) continue;
     Vec3 x = Vec3::Zero();
@@ -168,8 +186,12 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
     double alpha = look.pointColor[3];
     if (em.fade > 0) alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
     const std::uint8_t r = colorByte(rgb[0]), g = colorByte(rgb[1]), b = colorByte(rgb[2]);
-    out.points.push_back(
-        {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, colorByte(alpha)});
+    const bool unchanging = layered && s.settled[i] <= begin && em.trail < 2 &&
+                            (em.hot <= 0 || (begin - s.birth[i]) / life >= em.hot) &&
+                            (em.fade <= 0 || s.death[i] - em.fade >= end);
+    (unchanging ? out.settledPoints : out.points)
+        .push_back(
+            {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, colorByte(alpha)});
     if (em.trail < 2) continue;
     // Trail: from the particle back through its samples, newest first, alpha falling to 0.
     const std::size_t j = i - base_[e], K = std::size_t(em.trail);

@@ -21,6 +21,9 @@ struct State {
   // times (s), the look drawn at birth (size, brightness, rgb colour), whether it lives; per
   // emitter the particles born so far; trail samples of the emitters that draw trails.
   std::vector<double> birth, death;
+  // When the slot's particle came to rest for good (frozen by a sticky collider), +inf while
+  // it moves. Derived from the rest of the state, so not part of the determinism hash.
+  std::vector<double> settled;
   std::vector<float> size, brightness, colour;
   std::vector<std::uint8_t> alive;
   std::vector<std::int64_t> emitted;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cli/scene_loader.h"
 #include "sim/simulation.h"
 
 namespace flurry::sim {
@@ -56,6 +57,34 @@ TEST(DrawList, StrainBeyondTheScaleSaturatesAndPlainSpringsKeepTheirColour) {
   DrawList list;
   appendToDrawList(*sim, list);
   for (const LineVertex& v : list.lines) EXPECT_EQ(rgba(v), bytes(m.look.springColor));
+}
+
+// The settled layer of the snow scene (at a test's emission rate): settled points lie on the
+// ground, every alive flake is drawn once (live or settled), and the settled set is the same
+// from any frame of an epoch.
+TEST(DrawList, SettledLayerHoldsGroundFlakesThatDoNotChangeThisEpoch) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  ASSERT_TRUE(loaded) << loaded.error;
+  Model m = *loaded.model;
+  ASSERT_GT(m.look.settledLayer, 0.0);
+  m.emitters[0].rate = 400;
+  auto sim = Simulation::create(m);
+  while (sim->time() < 9.0 - 1e-9) sim->step();  // epoch [9, 10) with settled_layer = 1
+  DrawList a;
+  appendToDrawList(*sim, a);
+  for (int k = 0; k < 20; ++k) sim->step();  // a third of a second later, same epoch
+  DrawList b;
+  appendToDrawList(*sim, b);
+  EXPECT_EQ(a.settledKey, 9);
+  EXPECT_EQ(b.settledKey, 9);
+  ASSERT_GT(a.settledPoints.size(), 100u);
+  EXPECT_EQ(a.settledPoints.size(), b.settledPoints.size());
+  for (std::size_t i = 0; i < a.settledPoints.size() && i < b.settledPoints.size(); ++i) {
+    EXPECT_EQ(a.settledPoints[i].x, b.settledPoints[i].x);
+    EXPECT_EQ(a.settledPoints[i].a, b.settledPoints[i].a);
+    EXPECT_EQ(a.settledPoints[i].y, 0.0f);
+  }
+  EXPECT_EQ(b.points.size() + b.settledPoints.size(), sim->aliveCount());
 }
 
 }  // namespace
