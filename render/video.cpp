@@ -61,7 +61,7 @@ class YuvEncoder final : public VideoEncoder {
     // Area averaging when draft halves the size; bilinear otherwise (only the chroma is
     // resampled then). The source is full-range RGB; the destination gets the BT.709 matrix in
     // limited (MPEG) range, the tags written by the muxer.
-    const int flags = (s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR) | SWS_ACCURATE_RND;
+    const int flags = s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR;
     sws_ = sws_getContext(s.inputWidth, s.inputHeight, AV_PIX_FMT_RGBA, s.width, s.height,
                           AV_PIX_FMT_YUV420P, flags, nullptr, nullptr, nullptr);
     if (!sws_) return fail("swscale cannot convert RGBA to yuv420p at this size", error);
