@@ -71,12 +71,7 @@ class YuvEncoder final : public VideoEncoder {
   }
 
   bool write(const Image& frame, std::string& error) override {
-    if (frame.width != settings_.inputWidth || frame.height != settings_.inputHeight)
-      return fail("frame " + std::to_string(frames_) + " is " + std::to_string(frame.width) + "x" +
-                      std::to_string(frame.height) + ", the video's frames are " +
-                      std::to_string(settings_.inputWidth) + "x" +
-                      std::to_string(settings_.inputHeight),
-                  error);
+    if (!checkSize(frame, error)) return false;
     if (av_frame_make_writable(yuv_) < 0) return fail("out of memory", error);
     const std::uint8_t* src[1] = {frame.rgba.data()};
     const int srcStride[1] = {4 * frame.width};
@@ -156,6 +151,14 @@ std::string checkSettings(const std::string& path, const std::string& container,
 }
 
 }  // namespace
+
+bool VideoEncoder::checkSize(const Image& frame, std::string& error) const {
+  if (frame.width == settings_.inputWidth && frame.height == settings_.inputHeight) return true;
+  error = "frame " + std::to_string(frames_) + " is " + std::to_string(frame.width) + "x" +
+          std::to_string(frame.height) + ", the video's frames are " +
+          std::to_string(settings_.inputWidth) + "x" + std::to_string(settings_.inputHeight);
+  return false;
+}
 
 std::string containerFor(const std::string& path) {
   std::string ext = fs::path(path).extension().string();

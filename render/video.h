@@ -53,6 +53,8 @@ class VideoEncoder {
 
  protected:
   explicit VideoEncoder(const EncodeSettings& settings) : settings_(settings) {}
+  // False with a message when `frame` is not inputWidth x inputHeight.
+  bool checkSize(const Image& frame, std::string& error) const;
   EncodeSettings settings_;
   std::int64_t frames_ = 0;
 };

@@ -111,19 +111,16 @@ class GifEncoder final : public VideoEncoder {
       return false;
     }
     frame_ = av_frame_alloc();
-    if (!frame_) return false;
+    if (!frame_) {
+      error = "out of memory";
+      return false;
+    }
     return stats_.build({{"in", inputArgs()}}, "[in]" + scale() + ",palettegen=stats_mode=full",
                         error);
   }
 
   bool write(const Image& image, std::string& error) override {
-    const EncodeSettings& s = settings_;
-    if (image.width != s.inputWidth || image.height != s.inputHeight) {
-      error = "frame " + std::to_string(frames_) + " is " + std::to_string(image.width) + "x" +
-              std::to_string(image.height) + ", the video's frames are " +
-              std::to_string(s.inputWidth) + "x" + std::to_string(s.inputHeight);
-      return false;
-    }
+    if (!checkSize(image, error)) return false;
     if (std::fwrite(image.rgba.data(), 1, image.rgba.size(), spool_) != image.rgba.size()) {
       error = spoolPath_ + ": writing the GIF's spool file failed (disk full?)";
       return false;
