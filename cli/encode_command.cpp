@@ -1,7 +1,6 @@
 // `flurry encode 'DIR/frame_%05d.png' -o clip.mp4 [--fps 30 --quality --crf --preset --codec]`:
 // a PNG sequence rendered earlier (or elsewhere) through the same encoder and pipeline as
 // `flurry render`. A gap in the numbering or a frame of another size is an error, not a skip.
-#include <cinttypes>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -117,16 +116,9 @@ int runEncode(EncodeCommandOptions o) {
     std::cerr << "flurry encode: " << error << "\n";
     return kBadInput;  // the pipeline abandons the video: nothing under the final name
   }
-  const std::string target = stopped ? partialPath(o.video.output) : o.video.output;
-  if (!pipeline.finish(target, error)) {
-    std::cerr << "flurry encode: " << error << "\n";
-    return kBadInput;
-  }
-  if (stopped) {
-    std::fprintf(stderr, "flurry encode: interrupted after %" PRId64 " frames; they are in %s\n",
-                 pipeline.written(), target.c_str());
-    return kInterruptedExit;
-  }
+  std::string target;
+  const int finished = finishClip(pipeline, "flurry encode", o.video.output, stopped, target);
+  if (finished != kOk) return finished;
   if (!o.quiet)
     std::fprintf(stderr, "flurry encode: %s, in %.1f s\n", describeVideo(target, *clip).c_str(),
                  progress.seconds());

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "cli/commands.h"
+#include "cli/interrupt.h"
 #include "cli/progress.h"
 
 namespace flurry::cli {
@@ -56,6 +58,23 @@ std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int widt
 std::string partialPath(const std::string& target) {
   fs::path p(target);
   return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
+}
+
+int finishClip(FramePipeline& pipeline, const char* command, const std::string& output,
+               bool interrupted, std::string& path) {
+  path = interrupted && !output.empty() ? partialPath(output) : output;
+  std::string error;
+  if (!pipeline.finish(path, error)) {
+    std::fprintf(stderr, "%s: %s\n", command, error.c_str());
+    return kBadInput;
+  }
+  if (!interrupted) return kOk;
+  std::fprintf(stderr, "%s: interrupted after %" PRId64 " frames", command, pipeline.written());
+  if (!output.empty())
+    std::fprintf(stderr, "; they are in %s (playable), the full clip was not written",
+                 path.c_str());
+  std::fputc('\n', stderr);
+  return kInterruptedExit;
 }
 
 std::string describeVideo(const std::string& path, const render::VideoEncoder& video) {

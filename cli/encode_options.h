@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/frame_pipeline.h"
 #include "render/video.h"
 
 namespace flurry::cli {
@@ -27,6 +28,13 @@ std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int widt
 
 // out/snow.mp4 -> out/snow.partial.mp4: where an interrupted clip's frames so far go.
 std::string partialPath(const std::string& target);
+
+// After the frame loop of `command` ("flurry render"): drains the pipeline and finishes its
+// video under `output` (empty: the pipeline has none), or under partialPath(output) when
+// `interrupted`. Prints why it failed, or what an interruption kept. Returns kOk,
+// kInterruptedExit or kBadInput; `path` is where the video went.
+int finishClip(FramePipeline& pipeline, const char* command, const std::string& output,
+               bool interrupted, std::string& path);
 
 // "out/snow.mp4: 300 frames (10.00 s at 30 fps), 1280x720 libx264, 8.1 MB"
 std::string describeVideo(const std::string& path, const render::VideoEncoder& video);

@@ -175,18 +175,10 @@ int runRender(RenderOptions o) {
   const int code = renderFrames(o, model, view, *renderer, pipeline, first, last, progress);
   progress.end();
   if (code != kOk && code != kInterruptedExit) return code;
-  const std::string target =
-      clip && code == kInterruptedExit ? partialPath(o.video.output) : o.video.output;
-  if (!pipeline.finish(target, error)) {
-    std::cerr << "flurry render: " << error << "\n";
-    return kBadInput;
-  }
-  if (code == kInterruptedExit) {
-    std::fprintf(stderr, "flurry render: interrupted after %" PRId64 " frames%s%s%s\n",
-                 pipeline.written(), clip ? "; they are in " : "", clip ? target.c_str() : "",
-                 clip ? " (playable), the full clip was not written" : "");
-    return kInterruptedExit;
-  }
+  std::string target;
+  const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
+                                  code == kInterruptedExit, target);
+  if (finished != kOk) return finished;
   if (!o.quiet) {
     const double wall = progress.seconds();
     if (clip)
