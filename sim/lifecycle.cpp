@@ -45,12 +45,17 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
   for (std::size_t e = 0; e < model_.emitters.size(); ++e) {
     const Emitter& em = model_.emitters[e];
     const std::size_t base = base_[e], cap = em.capacity();
-    for (std::size_t slot = base; slot < base + cap; ++slot)
-      if (s.alive[slot] && t >= s.death[slot] - 1e-9) {
+    const Real* invm = system.invMass().data();
+    for (std::size_t slot = base; slot < base + cap; ++slot) {
+      if (!s.alive[slot]) continue;
+      if (t >= s.death[slot] - 1e-9) {
         if (em.burstInto >= 0) burst(s, system, slot, t);
         s.alive[slot] = 0;
         system.freeze(s, slot);
+      } else if (invm[slot] == 0 && s.settled[slot] == kNever) {
+        s.settled[slot] = t;  // a sticky collider froze it during this step
       }
+    }
     // Births due by t: particle k at start + k / rate, or at times[k].
     std::int64_t due = s.emitted[e];
     if (!em.times.empty()) {
@@ -58,10 +63,6 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
     } else if (!em.isPool() && t >= em.start) {
       due = std::int64_t(std::floor((t - em.start) * em.rate + 1e-9)) + 1;
     }
-    // Particles a sticky collider froze during this step have settled at t.
-    const Real* invm = system.invMass().data();
-    for (std::size_t slot = base; slot < base + cap; ++slot)
-      if (s.alive[slot] && invm[slot] == 0 && s.settled[slot] == kNever) s.settled[slot] = t;
     for (std::int64_t k = s.emitted[e]; k < due; ++k) spawn(s, system, e, k, t);
     s.emitted[e] = std::max(s.emitted[e], due);
     if (em.trail > 0) {  // one sample a step into each living slot's ring
