@@ -272,19 +272,26 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   gl_.DrawArrays(GL_POINTS, 0, GLsizei(points.size()));
 }
 
-// The background with the settled particles on it, kept in its own framebuffer while the draw
-// list's settledKey, the camera and the background stay the same, copied under each frame.
+// The background with the settled particles on it, kept in its own framebuffer while those
+// points (compared byte for byte: ~2 MB for snow, a fraction of a millisecond), the camera and
+// the background stay the same, copied under each frame. Comparing the content rather than
+// trusting settledKey keeps the layer right for any caller, e.g. two simulations drawn in turn.
 void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
                                 const CameraMatrices& cam, GLuint target) {
   if (!cacheFbo_) cacheColor_ = colorTarget(gl_, cacheFbo_, width_, height_, msaa_ ? 4 : 1);
-  const bool valid = cacheKey_ == list.settledKey && cacheCamera_ == cam.viewProjection &&
+  const auto& points = list.settledPoints;
+  const bool samePoints = cachePoints_.size() == points.size() &&
+                          std::memcmp(cachePoints_.data(), points.data(),
+                                      points.size() * sizeof(sim::PointVertex)) == 0;
+  const bool valid = cacheDrawn_ && samePoints && cacheCamera_ == cam.viewProjection &&
                      cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
   if (!valid) {
     gl_.BindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
     drawBackground(view);
     setBlend(view);
     drawPoints(list.settledPoints, cam);
-    cacheKey_ = list.settledKey;
+    cachePoints_ = points;
+    cacheDrawn_ = true;
     cacheCamera_ = cam.viewProjection;
     cacheTop_ = view.backgroundTop;
     cacheBottom_ = view.backgroundBottom;

@@ -56,7 +56,8 @@ class Renderer {
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
   // The settled layer (drawSettledLayer) and what it was drawn for.
   GLuint cacheFbo_ = 0, cacheColor_ = 0;
-  std::int64_t cacheKey_ = -1;
+  std::vector<sim::PointVertex> cachePoints_;
+  bool cacheDrawn_ = false;
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
 };

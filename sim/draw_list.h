@@ -35,8 +35,8 @@ struct DrawList {
   std::vector<PointVertex> points;
   std::vector<LineVertex> lines;  // two vertices per segment
   // Particles that do not change during the current epoch (Look::settledLayer): drawn first,
-  // under everything else. The renderer may keep them as a cached layer while settledKey and
-  // the camera stay the same; -1: no layer.
+  // under everything else, into a layer the renderer keeps while they and the camera stay the
+  // same. settledKey: the epoch they belong to; -1: no layer.
   std::vector<PointVertex> settledPoints;
   std::int64_t settledKey = -1;
   void clear() {

@@ -189,5 +189,32 @@ TEST(Camera, OrbitTurnsTheEyeAboutLookAt) {
   EXPECT_NEAR(ndc(4).x(), ndc(0).x(), 1e-5);  // a full turn later the view is the same
 }
 
+// The settled layer is cached by what it holds, not by the caller's key: one renderer drawing
+// two lists with the same settledKey but different settled points draws each one's own, the
+// same as a fresh renderer, and the settled points lie under the live ones.
+TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
+  FLURRY_REQUIRE_GL();
+  const View v = smallView(Camera::Kind::Orthographic);
+  sim::DrawList a, b;
+  a.settledKey = b.settledKey = 7;
+  a.settledPoints = {point(-1, 0, 0, 0.3f, 255, 0, 0)};
+  b.settledPoints = {point(1, 0, 0, 0.3f, 0, 255, 0)};
+  b.points = {point(1, 0, 0, 0.3f, 0, 0, 255)};  // on top of b's settled point
+  std::string error;
+  auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
+  ASSERT_TRUE(renderer) << error;
+  Image first, second;
+  renderer->render(a, v, 0, first);
+  renderer->render(b, v, 0, second);
+  EXPECT_EQ(first.rgba, renderList(a, v).rgba);
+  EXPECT_EQ(second.rgba, renderList(b, v).rgba);
+  const Eigen::Vector2d centre = project(v, {1, 0, 0});
+  const std::uint8_t* p = second.pixel(int(centre.x()), int(centre.y()));
+  EXPECT_EQ(p[2], 255);  // the live point covers the settled one
+  EXPECT_EQ(p[1], 0);
+  const Eigen::Vector2d old = project(v, {-1, 0, 0});
+  EXPECT_EQ(second.pixel(int(old.x()), int(old.y()))[0], 0);  // a's layer is gone
+}
+
 }  // namespace
 }  // namespace flurry::render
