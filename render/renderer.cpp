@@ -280,9 +280,10 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
                                 const CameraMatrices& cam, GLuint target) {
   if (!cacheFbo_) cacheColor_ = colorTarget(gl_, cacheFbo_, width_, height_, msaa_ ? 4 : 1);
   const auto& points = list.settledPoints;
-  const bool samePoints = cachePoints_.size() == points.size() &&
-                          std::memcmp(cachePoints_.data(), points.data(),
-                                      points.size() * sizeof(sim::PointVertex)) == 0;
+  const bool samePoints =  // memcmp wants non-null pointers, which empty vectors need not have
+      cachePoints_.size() == points.size() &&
+      (points.empty() || std::memcmp(cachePoints_.data(), points.data(),
+                                     points.size() * sizeof(sim::PointVertex)) == 0);
   const bool valid = cacheDrawn_ && samePoints && cacheCamera_ == cam.viewProjection &&
                      cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
   if (!valid) {
