@@ -3,8 +3,9 @@ target_link_libraries(sim_throughput PRIVATE flurry_sim flurry_scene benchmark::
 target_compile_definitions(sim_throughput PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(render_frame render_frame.cpp)
-target_link_libraries(render_frame PRIVATE flurry_render flurry_sim benchmark::benchmark
+target_link_libraries(render_frame PRIVATE flurry_render flurry_scene flurry_sim benchmark::benchmark
                                            flurry_warnings)
+target_compile_definitions(render_frame PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(integrators integrators.cpp)
 target_link_libraries(integrators PRIVATE flurry_sim flurry_scene Boost::headers benchmark::benchmark

@@ -2,14 +2,18 @@
 // flurry's path (simulation state -> draw list -> renderer -> RGBA image) next to a minimal GL
 // program in the same run (one VBO upload, one glDrawArrays of the same vertices with the same
 // shaders, blending and 4x MSAA, resolve, glReadPixels). Goal: flurry within 1.25x of it.
-// Also ms per PNG written (libpng, level 1, SUB filter).
+// Also ms per PNG written (libpng, level 1, SUB filter), and wall and CPU ms for a frame of
+// scenes/snow.toml.
 //
 //   ./build/bench/render_frame        (LP_NUM_THREADS sets llvmpipe's threads)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
+#include <string>
 
+#include "cli/scene_loader.h"
 #include "ratio_reporter.h"
 #include "render/context.h"
 #include "render/renderer.h"
@@ -80,6 +84,12 @@ render::View benchView() {
   // A flat background, as the baseline's clear; a gradient costs one more full-screen pass.
   v.backgroundTop = v.backgroundBottom = {0.1f, 0.1f, 0.2f};
   return v;
+}
+
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 void Flurry(benchmark::State& state, bool springs) {
@@ -211,6 +221,36 @@ void WritePng(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 
+// The first frame of scenes/snow.toml at 1280x720, its settled layer drawn once and then reused
+// as within one of its 1 s epochs: wall ms and CPU ms (every thread, llvmpipe's included: what a
+// busy pipeline pays) a frame. Arg 0 turns the renderer's culling off (GL then clips the points
+// outside the view itself). Compare llvmpipe's threads with LP_NUM_THREADS=2.
+void SnowFrame(benchmark::State& state) {
+  scene::LoadResult loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  if (!loaded) {
+    state.SkipWithError(loaded.error.c_str());
+    return;
+  }
+  const sim::Model& model = *loaded.model;
+  auto sim = sim::Simulation::create(model);
+  while (sim->stepCount() < sim::stepAtOrBefore(model.prewarm, model.dt)) sim->step();
+  sim::DrawList list;
+  sim::appendToDrawList(*sim, list);
+  std::string error;
+  auto renderer = render::Renderer::create(context(), kWidth, kHeight, loaded.view.msaa, error);
+  renderer->setPointCulling(state.range(0) != 0);
+  render::Image image;
+  renderer->render(list, loaded.view, model.prewarm, image);
+  const double cpu0 = cpuSeconds();
+  for (auto _ : state) {
+    renderer->render(list, loaded.view, model.prewarm, image);
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+  state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
+  state.counters["points"] = double(list.points.size());
+}
+
 BENCHMARK(BaselinePoints)
     ->Arg(10000)
     ->Arg(100000)
@@ -226,6 +266,7 @@ BENCHMARK(FlurryPoints)
 BENCHMARK(BaselineLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(SnowFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 
 }  // namespace
 

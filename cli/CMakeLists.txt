@@ -9,7 +9,7 @@ target_include_directories(flurry_scene PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(flurry_scene PUBLIC flurry_sim PRIVATE PkgConfig::TOMLPP flurry_warnings)
 
 add_executable(flurry main.cpp sim_command.cpp render_command.cpp encode_command.cpp compare_command.cpp
-                      encode_options.cpp frame_pipeline.cpp progress.cpp interrupt.cpp
+                      encode_options.cpp frame_pipeline.cpp simulation_feed.cpp progress.cpp interrupt.cpp
                       bench_command.cpp auto_method.cpp)
 target_link_libraries(flurry PRIVATE flurry_scene flurry_render flurry_study flurry_sim CLI11::CLI11
                                      flurry_warnings)

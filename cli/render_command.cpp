@@ -18,6 +18,7 @@
 #include "cli/interrupt.h"
 #include "cli/progress.h"
 #include "cli/scene_loader.h"
+#include "cli/simulation_feed.h"
 #include "render/context.h"
 #include "render/renderer.h"
 #include "sim/draw_list.h"
@@ -69,26 +70,15 @@ bool prepareFolder(const std::string& dir, std::string& error) {
   return true;
 }
 
-// Simulates at dt and draws the last state at or before each frame's time into the pipeline.
-// Returns an exit code; on Ctrl-C it stops after the frame being drawn (kInterruptedExit).
+// Simulates at dt (on the feed's thread, a frame ahead) and draws the last state at or before
+// each frame's time into the pipeline. Returns an exit code; on Ctrl-C it stops after the frame
+// being drawn (kInterruptedExit).
 int renderFrames(const RenderOptions& o, const sim::Model& model, const render::View& view,
                  render::Renderer& renderer, FramePipeline& pipeline, std::int64_t first,
                  std::int64_t last, Progress& progress) {
-  auto simulation = sim::Simulation::create(model);
-  sim::DrawList list;
-  for (std::int64_t frame = 0; frame < last; ++frame) {
-    const double t = model.prewarm + double(frame) / view.fps;  // the clip starts at prewarm
-    const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
-    while (simulation->stepCount() < target) {
-      if (interrupted()) return kInterruptedExit;
-      simulation->step();
-      if (auto blowUp = simulation->findBlowUp()) {
-        std::cerr << o.scene << ": " << sim::describeBlowUp(*blowUp, model) << " (before frame "
-                  << frame << ", which is not written)\n";
-        return kBlowUp;
-      }
-    }
-    if (frame < first) continue;
+  SimulationFeed feed(model, view.fps, first, last);
+  SimulationFeed::Frame frame;
+  while (feed.next(frame)) {
     if (interrupted()) return kInterruptedExit;
     render::Image* image = pipeline.acquire();
     if (!image) {  // the writer failed: say why, stop drawing
@@ -97,13 +87,20 @@ int renderFrames(const RenderOptions& o, const sim::Model& model, const render::
       std::cerr << "flurry render: " << error << "\n";
       return kBadInput;
     }
-    list.clear();
-    sim::appendToDrawList(*simulation, list);
-    renderer.render(list, view, t, *image);
-    pipeline.submit(image, frame);
+    renderer.render(*frame.list, view, frame.time, *image);
+    feed.release();
+    pipeline.submit(image, frame.index);
     progress.update(pipeline.written());
   }
-  return kOk;
+  switch (feed.end()) {
+    case SimulationFeed::End::BlowUp:
+      std::cerr << o.scene << ": " << feed.blowUp() << "\n";
+      return kBlowUp;
+    case SimulationFeed::End::Interrupted:
+      return kInterruptedExit;
+    default:
+      return kOk;
+  }
 }
 
 int runRender(RenderOptions o) {

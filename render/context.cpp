@@ -28,6 +28,12 @@ ContextResult createContext(Backend backend) {
   // Keeping freed memory in the process makes the next frame reuse it.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // llvmpipe rasterises on the calling thread when LP_NUM_THREADS is 0. Its own threads read
+  // every binned primitive from another core's cache: bench/render_frame SnowFrame took 41 ms of
+  // CPU (27 ms wall) a frame with 2 rasteriser threads, 20 ms (20 ms wall) on the calling
+  // thread. flurry keeps the other core busy simulating and encoding, so CPU is what counts. A
+  // user's LP_NUM_THREADS wins; drivers other than llvmpipe ignore it.
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   ContextResult r;
   std::string osmesaError, eglError;
   if (backend == Backend::OSMesa || backend == Backend::Auto) {

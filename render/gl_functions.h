@@ -19,6 +19,7 @@ namespace flurry::render {
   X(PFNGLDISABLEPROC, Disable)                                               \
   X(PFNGLBLENDFUNCSEPARATEPROC, BlendFuncSeparate)                           \
   X(PFNGLFINISHPROC, Finish)                                                 \
+  X(PFNGLFLUSHPROC, Flush)                                                   \
   X(PFNGLPIXELSTOREIPROC, PixelStorei)                                       \
   X(PFNGLREADPIXELSPROC, ReadPixels)                                         \
   X(PFNGLREADBUFFERPROC, ReadBuffer)                                         \

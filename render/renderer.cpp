@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -257,6 +258,25 @@ void Renderer::setBlend(const View& view) {
     gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
 }
 
+// GL discards a point whose centre lies outside the clip volume, whatever its size; dropping
+// those here changes no pixel (tested) and keeps llvmpipe on its fast path: a single clipped
+// vertex sends its whole batch through the draw module's clipping stage (bench/render_frame
+// SnowFrame: 17.7 ms a frame culled, 20.8 ms not). The test keeps a relative margin of 1e-6 so
+// that rounding here never drops a point GL would draw; GL clips the few it lets through.
+void cullToClipVolume(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
+                      std::vector<sim::PointVertex>& inside) {
+  inside.clear();
+  inside.reserve(points.size());
+  const float margin = 1 + 1e-6f;
+  for (const sim::PointVertex& p : points) {
+    const float x = m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3);
+    const float y = m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3);
+    const float z = m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3);
+    const float w = (m(3, 0) * p.x + m(3, 1) * p.y + m(3, 2) * p.z + m(3, 3)) * margin;
+    if (std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w) inside.push_back(p);
+  }
+}
+
 void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam) {
   if (points.empty()) return;
   gl_.Enable(GL_PROGRAM_POINT_SIZE);
@@ -267,9 +287,20 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uMaxPointSize"), limits_.maxPointSize);
   gl_.BindVertexArray(pointVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
-  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(points.size() * sizeof(sim::PointVertex)),
-                 points.data(), GL_STREAM_DRAW);
-  gl_.DrawArrays(GL_POINTS, 0, GLsizei(points.size()));
+  if (cullPoints_)
+    cullToClipVolume(points, cam.viewProjection, visible_);
+  else
+    visible_ = points;
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(visible_.size() * sizeof(sim::PointVertex)),
+                 visible_.data(), GL_STREAM_DRAW);
+  // Batches with a flush after each: llvmpipe rasterises a batch while its binned primitives
+  // are still in cache (bench/render_frame SnowFrame: 20 ms a frame in batches of 5,000, 35-39
+  // ms in one draw).
+  constexpr std::size_t kBatch = 5000;
+  for (std::size_t first = 0; first < visible_.size(); first += kBatch) {
+    gl_.DrawArrays(GL_POINTS, GLint(first), GLsizei(std::min(kBatch, visible_.size() - first)));
+    gl_.Flush();
+  }
 }
 
 // The background with the settled particles on it, kept in its own framebuffer while those

@@ -37,6 +37,9 @@ class Renderer {
   // Background, then lines, then points, blended as the view says; read back into `out`.
   void render(const sim::DrawList& list, const View& view, double time, Image& out);
   const Limits& limits() const { return limits_; }
+  // Points outside the clip volume are dropped before drawing (cullToClipVolume). On by default;
+  // off only to show that this changes no pixel.
+  void setPointCulling(bool on) { cullPoints_ = on; }
 
  private:
   explicit Renderer(GlContext& context) : gl_(context.gl()) {}
@@ -51,12 +54,14 @@ class Renderer {
   Limits limits_;
   int width_ = 0, height_ = 0;
   bool msaa_ = true;
+  bool cullPoints_ = true;
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
   GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
   // The settled layer (drawSettledLayer) and what it was drawn for.
   GLuint cacheFbo_ = 0, cacheColor_ = 0;
   std::vector<sim::PointVertex> cachePoints_;
+  std::vector<sim::PointVertex> visible_;  // drawPoints' points inside the clip volume
   bool cacheDrawn_ = false;
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
@@ -65,6 +70,11 @@ class Renderer {
 // Vertex layout of the line program for the bound VAO and the bound buffer of sim::LineVertex
 // pairs (also used by bench/render_frame's baseline).
 void setLineAttributes(const GlFunctions& gl);
+
+// The points of `points` whose centres lie inside the clip volume of m (-w <= x, y, z <= w, with
+// a relative margin of 1e-6), in order, into `inside`. GL discards the others whatever their size.
+void cullToClipVolume(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
+                      std::vector<sim::PointVertex>& inside);
 
 // The largest image the GL of this machine can render, probed once with a context.
 Limits queryLimits(const GlFunctions& gl);

@@ -9,7 +9,6 @@ uniform float uPixelsPerUnit;  // pixels per world unit at clip w = 1
 uniform float uMaxPointSize;
 
 out vec4 vColor;
-out float vPixelSize;
 
 void main() {
   vec4 clip = uViewProjection * vec4(aPosition, 1.0);
@@ -20,6 +19,5 @@ void main() {
   float coverage = px < 1.0 ? px * px : 1.0;
   px = clamp(px, 1.0, uMaxPointSize);
   vColor = vec4(aColor.rgb, aColor.a * coverage);
-  vPixelSize = px;
   gl_PointSize = px;
 }

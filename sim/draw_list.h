@@ -13,9 +13,12 @@ namespace flurry::sim {
 
 class Simulation;
 
-// A 0..1 colour channel as the 8-bit value the draw list stores (clamped, rounded).
+// A 0..1 colour channel as the 8-bit value the draw list stores (clamped, rounded half up).
+// Adding 0.5 and truncating, not std::lround: that is a libm call, four per particle per frame
+// (~1% of a snow render's CPU). NaN maps to 0.
 inline std::uint8_t colorByte(double c) {
-  return std::uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255));
+  const double v = c > 0 ? (c < 1 ? c : 1.0) * 255 : 0.0;
+  return std::uint8_t(int(v + 0.5));
 }
 
 struct PointVertex {

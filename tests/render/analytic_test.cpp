@@ -216,5 +216,52 @@ TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
   EXPECT_EQ(second.pixel(int(old.x()), int(old.y()))[0], 0);  // a's layer is gone
 }
 
+// cullToClipVolume keeps, in order, exactly the points whose centres are inside -w..w on x, y
+// and z: not those past a side, behind the camera, beyond the far plane, or not numbers.
+TEST(Pixels, CullKeepsThePointsInsideTheClipVolumeInOrder) {
+  const View v = smallView(Camera::Kind::Perspective);
+  const CameraMatrices cam = cameraMatrices(v.camera, v.width, v.height, 0);
+  const float nan = std::nanf("");
+  const std::vector<sim::PointVertex> points = {
+      point(0, 0, 0, 0.1f, 1),      point(100, 0, 0, 0.1f, 2),   point(0.5f, 0.3f, 1, 0.1f, 3),
+      point(0, 0, 9, 0.1f, 4),      point(0, 0, -1e7f, 0.1f, 5), point(nan, 0, 0, 0.1f, 6),
+      point(-1, -0.5f, 0, 0.1f, 7), point(0, -50, 0, 0.1f, 8)};
+  std::vector<sim::PointVertex> inside;
+  cullToClipVolume(points, cam.viewProjection, inside);
+  std::vector<int> kept;
+  for (const auto& p : inside) kept.push_back(p.r);
+  EXPECT_EQ(kept, (std::vector<int>{1, 3, 7}));
+}
+
+// GL discards a point whose centre is outside the clip volume even where its sprite would reach
+// into the image, so culling those before drawing changes no pixel: big sprites just past each
+// edge, behind the camera and beyond the far plane, drawn with culling on and off.
+TEST(Pixels, CullingChangesNoPixel) {
+  FLURRY_REQUIRE_GL();
+  for (const auto kind : {Camera::Kind::Perspective, Camera::Kind::Orthographic}) {
+    const View v = smallView(kind);
+    sim::DrawList list;
+    for (float x = -3; x <= 3; x += 0.25f)
+      for (float y = -2.5f; y <= 2.5f; y += 0.25f)
+        list.points.push_back(point(x, y, 0.5f * x, 0.6f, std::uint8_t(40 * x + 128),
+                                    std::uint8_t(40 * y + 128), 200, 160));
+    list.points.push_back(point(0, 0, 9, 2.0f));      // behind a perspective camera
+    list.points.push_back(point(0, 0, -1e6f, 2.0f));  // beyond the far plane
+    std::string error;
+    auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
+    ASSERT_TRUE(renderer) << error;
+    Image culled, all;
+    renderer->render(list, v, 0, culled);
+    renderer->setPointCulling(false);
+    renderer->render(list, v, 0, all);
+    EXPECT_EQ(culled.rgba, all.rgba);
+    std::vector<sim::PointVertex> inside;
+    cullToClipVolume(list.points, cameraMatrices(v.camera, v.width, v.height, 0).viewProjection,
+                     inside);
+    EXPECT_LT(inside.size(), list.points.size());  // some were culled, or the test shows nothing
+    EXPECT_GT(inside.size(), 0u);
+  }
+}
+
 }  // namespace
 }  // namespace flurry::render

@@ -1,0 +1,94 @@
+#include "cli/simulation_feed.h"
+
+#include "cli/interrupt.h"
+#include "sim/simulation.h"
+
+namespace flurry::cli {
+
+SimulationFeed::SimulationFeed(const sim::Model& model, double fps, std::int64_t first,
+                               std::int64_t last)
+    : lists_(2), free_{0, 1} {
+  thread_ = std::thread([this, &model, fps, first, last] { run(model, fps, first, last); });
+}
+
+SimulationFeed::~SimulationFeed() {
+  {
+    std::lock_guard lock(mutex_);  // under the lock, or a waiting thread could miss it
+    stop_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+void SimulationFeed::finish(End end, std::string message) {
+  {
+    std::lock_guard lock(mutex_);
+    end_ = end;
+    blowUp_ = std::move(message);
+  }
+  changed_.notify_all();
+}
+
+void SimulationFeed::run(const sim::Model& model, double fps, std::int64_t first,
+                         std::int64_t last) {
+  auto simulation = sim::Simulation::create(model);
+  for (std::int64_t frame = 0; frame < last; ++frame) {
+    const double t = model.prewarm + double(frame) / fps;  // the clip starts at prewarm
+    const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
+    while (simulation->stepCount() < target) {
+      if (stop_ || interrupted()) return finish(End::Interrupted);
+      simulation->step();
+      if (auto blowUp = simulation->findBlowUp())
+        return finish(End::BlowUp, sim::describeBlowUp(*blowUp, model) + " (before frame " +
+                                       std::to_string(frame) + ", which is not written)");
+    }
+    if (frame < first) continue;
+    int slot = -1;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || !free_.empty(); });
+      if (stop_) return;
+      slot = free_.back();
+      free_.pop_back();
+    }
+    lists_[std::size_t(slot)].clear();
+    sim::appendToDrawList(*simulation, lists_[std::size_t(slot)]);
+    {
+      std::lock_guard lock(mutex_);
+      ready_.push_back({&lists_[std::size_t(slot)], frame, t});
+    }
+    changed_.notify_all();
+  }
+  finish(End::Done);
+}
+
+bool SimulationFeed::next(Frame& frame) {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return !ready_.empty() || end_ != End::Running; });
+  if (ready_.empty()) return false;  // frames simulated before the end are drawn first
+  frame = ready_.front();
+  ready_.pop_front();
+  current_ = int(frame.list - lists_.data());
+  return true;
+}
+
+void SimulationFeed::release() {
+  {
+    std::lock_guard lock(mutex_);
+    if (current_ >= 0) free_.push_back(current_);
+    current_ = -1;
+  }
+  changed_.notify_all();
+}
+
+SimulationFeed::End SimulationFeed::end() const {
+  std::lock_guard lock(mutex_);
+  return end_;
+}
+
+std::string SimulationFeed::blowUp() const {
+  std::lock_guard lock(mutex_);
+  return blowUp_;
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,60 @@
+// The simulation runs on its own thread one frame ahead of the drawing: while the caller (the GL
+// thread) draws frame n, frame n+1 is simulated and its draw list built. Two lists are in
+// flight, so memory stays flat; the frames and their order are those of a loop doing both.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sim/draw_list.h"
+#include "sim/model.h"
+
+namespace flurry::cli {
+
+class SimulationFeed {
+ public:
+  enum class End { Running, Done, Interrupted, BlowUp };
+  struct Frame {
+    const sim::DrawList* list = nullptr;
+    std::int64_t index = 0;  // frame number in the clip
+    double time = 0;         // simulated seconds: prewarm + index / fps
+  };
+
+  // Frames [first, last) of a clip that starts model.prewarm seconds into the simulation.
+  SimulationFeed(const sim::Model& model, double fps, std::int64_t first, std::int64_t last);
+  ~SimulationFeed();  // stops the simulation thread
+  SimulationFeed(const SimulationFeed&) = delete;
+  SimulationFeed& operator=(const SimulationFeed&) = delete;
+
+  // The next frame, in order (blocks while it is simulated); its list stays valid until
+  // release(). False when no frame is left: end() says why.
+  bool next(Frame& frame);
+  void release();  // the frame from next() is drawn: its list may be refilled
+
+  End end() const;
+  // For End::BlowUp: the step, the particle and a hint, and the first frame not written.
+  std::string blowUp() const;
+
+ private:
+  void run(const sim::Model& model, double fps, std::int64_t first, std::int64_t last);
+  void finish(End end, std::string message = {});
+
+  std::vector<sim::DrawList> lists_;
+  std::vector<int> free_;  // indices into lists_
+  std::deque<Frame> ready_;
+  int current_ = -1;  // the list next() handed out
+  End end_ = End::Running;
+  std::string blowUp_;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::thread thread_;
+};
+
+}  // namespace flurry::cli
