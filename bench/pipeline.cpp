@@ -98,7 +98,8 @@ void BM_ConventionalPngThenFfmpeg(benchmark::State& state) {
   for (auto _ : state) {
     const auto start = Clock::now();
     scene::LoadResult loaded = scene::loadSceneFile(kScene, {});
-    render::ContextResult context = render::createContext(render::Backend::Auto);
+    render::ContextResult context =
+        render::createContext(render::Backend::Auto, render::rasterFor(loaded.view.msaa));
     std::string error;
     auto renderer = context.context ? render::Renderer::create(*context.context, 1280, 720,
                                                                loaded.view.msaa, error)

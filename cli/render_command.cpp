@@ -153,7 +153,9 @@ int runRender(RenderOptions o) {
   const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
                                   : o.gl == "egl"  ? render::Backend::Egl
                                                    : render::Backend::Auto;
-  render::ContextResult context = render::createContext(backend);
+  // Multisampled frames are fill-bound: llvmpipe's threads rasterise them faster. Without MSAA
+  // (many small sprites) the drawing thread does it for half the CPU (render/context.h).
+  render::ContextResult context = render::createContext(backend, render::rasterFor(view.msaa));
   if (!context.context) {
     std::cerr << "flurry render: no GL context (--gl " << o.gl << "): " << context.error << "\n";
     return kNoGl;

@@ -21,19 +21,18 @@ std::unique_ptr<GlContext> wrap(std::unique_ptr<NativeContext> native, std::stri
 
 }  // namespace
 
-ContextResult createContext(Backend backend) {
+ContextResult createContext(Backend backend, Raster raster) {
   // llvmpipe allocates and frees tens of MB of binned commands every frame; with glibc's
   // defaults each big block is a fresh mmap whose pages fault in again (measured: 1e5 points
   // without MSAA spent 1.9 s of 5.7 s CPU in the kernel over 60 frames, twice the wall time).
   // Keeping freed memory in the process makes the next frame reuse it.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  // llvmpipe rasterises on the calling thread when LP_NUM_THREADS is 0. Its own threads read
-  // every binned primitive from another core's cache: bench/render_frame SnowFrame took 41 ms of
-  // CPU (27 ms wall) a frame with 2 rasteriser threads, 20 ms (20 ms wall) on the calling
-  // thread. flurry keeps the other core busy simulating and encoding, so CPU is what counts. A
-  // user's LP_NUM_THREADS wins; drivers other than llvmpipe ignore it.
-  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
+  // Raster::Caller, measured: bench/render_frame SnowFrame (1e5 small sprites, no MSAA) took
+  // 20 ms of CPU and 20 ms wall a frame on the calling thread, 41 ms of CPU and 27 ms wall with
+  // llvmpipe's 2 threads; scenes/cloth_drape.toml (4x MSAA) renders in 14.0 s on the calling
+  // thread and 11.0 s with the threads.
+  if (raster == Raster::Caller) setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   ContextResult r;
   std::string osmesaError, eglError;
   if (backend == Backend::OSMesa || backend == Backend::Auto) {

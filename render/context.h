@@ -33,7 +33,18 @@ struct ContextResult {
   std::string error;  // which backend failed, why, and what to install
 };
 
+// Where llvmpipe rasterises. Caller: on the thread that draws, which is cheapest in CPU when a
+// frame is many small primitives (setup-bound): llvmpipe's own threads would read each binned
+// primitive from another core's cache. Threads: llvmpipe's rasteriser threads (one per core),
+// faster when a frame is fill-bound, as with 4x MSAA. Decided by the first context of a process
+// (LP_NUM_THREADS, which a user's own setting overrides); drivers other than llvmpipe ignore it.
+enum class Raster { Caller, Threads };
+// Threads for multisampled frames (fill-bound), Caller otherwise: measured in context.cpp.
+inline Raster rasterFor(bool msaa) {
+  return msaa ? Raster::Threads : Raster::Caller;
+}
+
 // Auto tries OSMesa, then EGL. One context per process at a time.
-ContextResult createContext(Backend backend);
+ContextResult createContext(Backend backend, Raster raster = Raster::Caller);
 
 }  // namespace flurry::render
