@@ -223,8 +223,9 @@ void WritePng(benchmark::State& state) {
 
 // The first frame of scenes/snow.toml at 1280x720, its settled layer drawn once and then reused
 // as within one of its 1 s epochs: wall ms and CPU ms (every thread, llvmpipe's included: what a
-// busy pipeline pays) a frame. Arg 0 turns the renderer's culling off (GL then clips the points
-// outside the view itself). Compare llvmpipe's threads with LP_NUM_THREADS=2.
+// busy pipeline pays) a frame. Arg 0 turns the renderer's culling and tile ordering off (the
+// points go to GL as given; GL clips those outside the view itself). Compare llvmpipe's threads
+// with LP_NUM_THREADS=2.
 void SnowFrame(benchmark::State& state) {
   scene::LoadResult loaded =
       scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
@@ -239,7 +240,7 @@ void SnowFrame(benchmark::State& state) {
   sim::appendToDrawList(*sim, list);
   std::string error;
   auto renderer = render::Renderer::create(context(), kWidth, kHeight, loaded.view.msaa, error);
-  renderer->setPointCulling(state.range(0) != 0);
+  renderer->setPointOrdering(state.range(0) != 0);
   render::Image image;
   renderer->render(list, loaded.view, model.prewarm, image);
   const double cpu0 = cpuSeconds();

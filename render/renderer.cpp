@@ -263,18 +263,41 @@ void Renderer::setBlend(const View& view) {
 // vertex sends its whole batch through the draw module's clipping stage (bench/render_frame
 // SnowFrame: 17.7 ms a frame culled, 20.8 ms not). The test keeps a relative margin of 1e-6 so
 // that rounding here never drops a point GL would draw; GL clips the few it lets through.
-void cullToClipVolume(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
-                      std::vector<sim::PointVertex>& inside) {
-  inside.clear();
-  inside.reserve(points.size());
+// The kept points are then ordered by screen tile (a stable counting sort), so each batch of
+// drawPoints touches a few of llvmpipe's 64x64 tiles instead of all of them: SnowFrame 16.7 ms
+// against 18.3 ms, and a snow render 13.9 s against 15.0-15.8 s (the framebuffer and the bins
+// stay in cache while x264 runs on the other core).
+void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
+                        int width, int height, TileOrder& scratch,
+                        std::vector<sim::PointVertex>& out) {
+  const int tilesX = (width + kPointTile - 1) / kPointTile;
+  const int tilesY = (height + kPointTile - 1) / kPointTile;
+  scratch.inside.clear();
+  scratch.tile.clear();
+  scratch.inside.reserve(points.size());
+  scratch.tile.reserve(points.size());
+  scratch.start.assign(std::size_t(tilesX) * std::size_t(tilesY) + 1, 0);
   const float margin = 1 + 1e-6f;
   for (const sim::PointVertex& p : points) {
     const float x = m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3);
     const float y = m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3);
     const float z = m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3);
-    const float w = (m(3, 0) * p.x + m(3, 1) * p.y + m(3, 2) * p.z + m(3, 3)) * margin;
-    if (std::abs(x) <= w && std::abs(y) <= w && std::abs(z) <= w) inside.push_back(p);
+    const float w = m(3, 0) * p.x + m(3, 1) * p.y + m(3, 2) * p.z + m(3, 3);
+    const float wm = w * margin;
+    if (!(std::abs(x) <= wm && std::abs(y) <= wm && std::abs(z) <= wm)) continue;
+    // Pixel column and row of the centre (clip y is flipped, as render() flips it: the order
+    // only needs to be a fixed function of the position).
+    const int tx = std::clamp(int((x / w + 1) * 0.5f * float(width)) / kPointTile, 0, tilesX - 1);
+    const int ty = std::clamp(int((y / w + 1) * 0.5f * float(height)) / kPointTile, 0, tilesY - 1);
+    const std::uint32_t tile = std::uint32_t(ty * tilesX + tx);
+    scratch.inside.push_back(p);
+    scratch.tile.push_back(tile);
+    ++scratch.start[tile + 1];
   }
+  for (std::size_t k = 1; k < scratch.start.size(); ++k) scratch.start[k] += scratch.start[k - 1];
+  out.resize(scratch.inside.size());
+  for (std::size_t i = 0; i < scratch.inside.size(); ++i)
+    out[scratch.start[scratch.tile[i]]++] = scratch.inside[i];
 }
 
 void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam) {
@@ -287,8 +310,8 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uMaxPointSize"), limits_.maxPointSize);
   gl_.BindVertexArray(pointVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
-  if (cullPoints_)
-    cullToClipVolume(points, cam.viewProjection, visible_);
+  if (orderPoints_)
+    visibleInTileOrder(points, cam.viewProjection, width_, height_, tileOrder_, visible_);
   else
     visible_ = points;
   gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(visible_.size() * sizeof(sim::PointVertex)),

@@ -1,8 +1,10 @@
 // Draws a sim::DrawList into an RGBA8 image with a headless GL context.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "render/context.h"
 #include "render/image.h"
@@ -24,6 +26,22 @@ struct CameraMatrices {
 };
 CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t);
 
+// Side of the screen tiles drawPoints orders points by, in pixels (llvmpipe bins in 64x64).
+inline constexpr int kPointTile = 64;
+struct TileOrder {  // visibleInTileOrder's scratch, kept between frames
+  std::vector<sim::PointVertex> inside;
+  std::vector<std::uint32_t> tile;
+  std::vector<std::size_t> start;
+};
+
+// The points of `points` whose centres lie inside the clip volume of m (-w <= x, y, z <= w, with
+// a relative margin of 1e-6; GL discards the others whatever their size), into `out` ordered by
+// the kPointTile-pixel tile of a width x height image their centre falls in, row by row, and in
+// their given order within a tile.
+void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
+                        int width, int height, TileOrder& scratch,
+                        std::vector<sim::PointVertex>& out);
+
 class Renderer {
  public:
   // Creates framebuffers and programs for width x height. Null with a message on failure
@@ -37,9 +55,9 @@ class Renderer {
   // Background, then lines, then points, blended as the view says; read back into `out`.
   void render(const sim::DrawList& list, const View& view, double time, Image& out);
   const Limits& limits() const { return limits_; }
-  // Points outside the clip volume are dropped before drawing (cullToClipVolume). On by default;
-  // off only to show that this changes no pixel.
-  void setPointCulling(bool on) { cullPoints_ = on; }
+  // Points outside the clip volume are dropped and the rest drawn in screen-tile order
+  // (visibleInTileOrder). On by default; off (drawn as given, GL clips) only for comparisons.
+  void setPointOrdering(bool on) { orderPoints_ = on; }
 
  private:
   explicit Renderer(GlContext& context) : gl_(context.gl()) {}
@@ -54,14 +72,15 @@ class Renderer {
   Limits limits_;
   int width_ = 0, height_ = 0;
   bool msaa_ = true;
-  bool cullPoints_ = true;
+  bool orderPoints_ = true;
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
   GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
   // The settled layer (drawSettledLayer) and what it was drawn for.
   GLuint cacheFbo_ = 0, cacheColor_ = 0;
   std::vector<sim::PointVertex> cachePoints_;
-  std::vector<sim::PointVertex> visible_;  // drawPoints' points inside the clip volume
+  std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
+  TileOrder tileOrder_;
   bool cacheDrawn_ = false;
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
@@ -70,11 +89,6 @@ class Renderer {
 // Vertex layout of the line program for the bound VAO and the bound buffer of sim::LineVertex
 // pairs (also used by bench/render_frame's baseline).
 void setLineAttributes(const GlFunctions& gl);
-
-// The points of `points` whose centres lie inside the clip volume of m (-w <= x, y, z <= w, with
-// a relative margin of 1e-6), in order, into `inside`. GL discards the others whatever their size.
-void cullToClipVolume(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
-                      std::vector<sim::PointVertex>& inside);
 
 // The largest image the GL of this machine can render, probed once with a context.
 Limits queryLimits(const GlFunctions& gl);

@@ -1,4 +1,5 @@
 // Analytic pixel checks: where a point or line must land, and what blending must give.
+#include <algorithm>
 #include <cmath>
 
 #include "gl_fixture.h"
@@ -216,50 +217,76 @@ TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
   EXPECT_EQ(second.pixel(int(old.x()), int(old.y()))[0], 0);  // a's layer is gone
 }
 
-// cullToClipVolume keeps, in order, exactly the points whose centres are inside -w..w on x, y
-// and z: not those past a side, behind the camera, beyond the far plane, or not numbers.
-TEST(Pixels, CullKeepsThePointsInsideTheClipVolumeInOrder) {
-  const View v = smallView(Camera::Kind::Perspective);
+// visibleInTileOrder keeps exactly the points whose centres are inside -w..w on x, y and z (not
+// those past a side, behind the camera, beyond the far plane, or not numbers), ordered by their
+// 64x64 screen tile and in their given order within a tile.
+TEST(Pixels, VisiblePointsComeInTileOrder) {
+  View v = smallView(Camera::Kind::Perspective);
+  v.width = 256;  // 4 x 3 tiles
+  v.height = 192;
   const CameraMatrices cam = cameraMatrices(v.camera, v.width, v.height, 0);
   const float nan = std::nanf("");
   const std::vector<sim::PointVertex> points = {
-      point(0, 0, 0, 0.1f, 1),      point(100, 0, 0, 0.1f, 2),   point(0.5f, 0.3f, 1, 0.1f, 3),
-      point(0, 0, 9, 0.1f, 4),      point(0, 0, -1e7f, 0.1f, 5), point(nan, 0, 0, 0.1f, 6),
-      point(-1, -0.5f, 0, 0.1f, 7), point(0, -50, 0, 0.1f, 8)};
-  std::vector<sim::PointVertex> inside;
-  cullToClipVolume(points, cam.viewProjection, inside);
+      point(0.3f, 0.2f, 0, 0.1f, 1),  point(100, 0, 0, 0.1f, 2),   point(-1.5f, -1, 1, 0.1f, 3),
+      point(0, 0, 9, 0.1f, 4),        point(0, 0, -1e7f, 0.1f, 5), point(nan, 0, 0, 0.1f, 6),
+      point(0.31f, 0.2f, 0, 0.1f, 7), point(0, -50, 0, 0.1f, 8),   point(-1.5f, 1, 0, 0.1f, 9),
+      point(0.3f, 0.21f, 0, 0.1f, 10)};
+  TileOrder scratch;
+  std::vector<sim::PointVertex> out;
+  visibleInTileOrder(points, cam.viewProjection, v.width, v.height, scratch, out);
   std::vector<int> kept;
-  for (const auto& p : inside) kept.push_back(p.r);
-  EXPECT_EQ(kept, (std::vector<int>{1, 3, 7}));
+  int lastTile = -1;
+  for (const auto& p : out) {
+    kept.push_back(p.r);
+    const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
+    const int tile = int((c.y() / c.w() + 1) * 0.5f * v.height) / kPointTile * 4 +
+                     int((c.x() / c.w() + 1) * 0.5f * v.width) / kPointTile;
+    EXPECT_GE(tile, lastTile) << "point " << int(p.r);
+    lastTile = tile;
+  }
+  std::vector<int> sorted = kept;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, (std::vector<int>{1, 3, 7, 9, 10}));  // the inside ones, each once
+  // 1, 7 and 10 share a tile: they keep their order.
+  const auto at = [&](int id) { return std::find(kept.begin(), kept.end(), id) - kept.begin(); };
+  EXPECT_LT(at(1), at(7));
+  EXPECT_LT(at(7), at(10));
 }
 
 // GL discards a point whose centre is outside the clip volume even where its sprite would reach
-// into the image, so culling those before drawing changes no pixel: big sprites just past each
-// edge, behind the camera and beyond the far plane, drawn with culling on and off.
-TEST(Pixels, CullingChangesNoPixel) {
+// into the image, so culling those changes no pixel, and neither does the tile order where
+// sprites do not overlap: big sprites just past each edge, behind the camera and beyond the far
+// plane around a grid of small ones, drawn with the ordering on and off.
+TEST(Pixels, CullingAndTileOrderChangeNoPixel) {
   FLURRY_REQUIRE_GL();
   for (const auto kind : {Camera::Kind::Perspective, Camera::Kind::Orthographic}) {
-    const View v = smallView(kind);
+    View v = smallView(kind);
+    v.width = 200;  // 4 x 3 tiles, the last ones partial
+    v.height = 150;
+    const Eigen::Matrix4f m = cameraMatrices(v.camera, v.width, v.height, 0).viewProjection;
     sim::DrawList list;
-    for (float x = -3; x <= 3; x += 0.25f)
-      for (float y = -2.5f; y <= 2.5f; y += 0.25f)
-        list.points.push_back(point(x, y, 0.5f * x, 0.6f, std::uint8_t(40 * x + 128),
+    for (float x = -4.5f; x <= 4.5f; x += 0.2f)
+      for (float y = -3.5f; y <= 3.5f; y += 0.2f) {
+        const Eigen::Vector4f c = m * Eigen::Vector4f(x, y, 0, 1);
+        const bool outside = std::max(std::abs(c.x()), std::abs(c.y())) > c.w();
+        list.points.push_back(point(x, y, 0, outside ? 0.9f : 0.08f, std::uint8_t(40 * x + 128),
                                     std::uint8_t(40 * y + 128), 200, 160));
+      }
     list.points.push_back(point(0, 0, 9, 2.0f));      // behind a perspective camera
     list.points.push_back(point(0, 0, -1e6f, 2.0f));  // beyond the far plane
     std::string error;
     auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
     ASSERT_TRUE(renderer) << error;
-    Image culled, all;
-    renderer->render(list, v, 0, culled);
-    renderer->setPointCulling(false);
-    renderer->render(list, v, 0, all);
-    EXPECT_EQ(culled.rgba, all.rgba);
+    Image ordered, given;
+    renderer->render(list, v, 0, ordered);
+    renderer->setPointOrdering(false);
+    renderer->render(list, v, 0, given);
+    EXPECT_EQ(ordered.rgba, given.rgba);
+    TileOrder scratch;
     std::vector<sim::PointVertex> inside;
-    cullToClipVolume(list.points, cameraMatrices(v.camera, v.width, v.height, 0).viewProjection,
-                     inside);
+    visibleInTileOrder(list.points, m, v.width, v.height, scratch, inside);
     EXPECT_LT(inside.size(), list.points.size());  // some were culled, or the test shows nothing
-    EXPECT_GT(inside.size(), 0u);
+    EXPECT_GT(inside.size(), 100u);
   }
 }
 

@@ -119,5 +119,33 @@ TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
   std::printf("snow: %zu of %zu flakes on screen\n", onScreen, drawn);
 }
 
+// The tile order of drawPoints (visibleInTileOrder) only changes which of two overlapping flakes
+// from different screen tiles is blended first: the snow's first frame stays within 1e-3 mean
+// error of drawing the flakes as given.
+TEST(SnowScene, TileOrderLooksTheSame) {
+  FLURRY_REQUIRE_GL();
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  ASSERT_TRUE(loaded) << loaded.error;
+  const sim::Model& model = *loaded.model;
+  auto sim = sim::Simulation::create(model);
+  while (sim->stepCount() < sim::stepAtOrBefore(model.prewarm, model.dt)) sim->step();
+  sim::DrawList list;
+  sim::appendToDrawList(*sim, list);
+  View v = loaded.view;
+  v.width = 640;
+  v.height = 360;
+  std::string error;
+  auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
+  ASSERT_TRUE(renderer) << error;
+  Image ordered, given;
+  renderer->render(list, v, model.prewarm, ordered);
+  renderer->setPointOrdering(false);
+  renderer->render(list, v, model.prewarm, given);
+  const CompareResult r = compareImages(ordered, given, CompareThresholds{});
+  std::printf("snow, tile order against as given: mean error %.2e, max %.3f\n", r.meanError,
+              r.maxError);
+  EXPECT_LT(r.meanError, 1e-3);
+}
+
 }  // namespace
 }  // namespace flurry::render
