@@ -96,16 +96,24 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 2.0}),
     [](const auto& info) { return std::string(info.param.name); });
 
-// The snow scene's promise: at least 1e5 flakes on screen in the first frame of the clip, i.e.
-// alive and drawn, with their centre inside the camera's view volume at 1280 x 720.
-TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
-  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
+// scenes/snow.toml and the draw list of its clip's first frame (after the prewarm).
+bool snowFirstFrame(scene::LoadResult& loaded, sim::DrawList& list) {
+  loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  if (!loaded) return false;
   const sim::Model& model = *loaded.model;
   auto sim = sim::Simulation::create(model);
   while (sim->stepCount() < sim::stepAtOrBefore(model.prewarm, model.dt)) sim->step();
-  sim::DrawList list;
   sim::appendToDrawList(*sim, list);
+  return true;
+}
+
+// The snow scene's promise: at least 1e5 flakes on screen in the first frame of the clip, i.e.
+// alive and drawn, with their centre inside the camera's view volume at 1280 x 720.
+TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
+  scene::LoadResult loaded;
+  sim::DrawList list;
+  ASSERT_TRUE(snowFirstFrame(loaded, list)) << loaded.error;
+  const sim::Model& model = *loaded.model;
   const CameraMatrices cam =
       cameraMatrices(loaded.view.camera, loaded.view.width, loaded.view.height, model.prewarm);
   std::size_t onScreen = 0;
@@ -124,13 +132,10 @@ TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
 // error of drawing the flakes as given.
 TEST(SnowScene, TileOrderLooksTheSame) {
   FLURRY_REQUIRE_GL();
-  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
-  const sim::Model& model = *loaded.model;
-  auto sim = sim::Simulation::create(model);
-  while (sim->stepCount() < sim::stepAtOrBefore(model.prewarm, model.dt)) sim->step();
+  scene::LoadResult loaded;
   sim::DrawList list;
-  sim::appendToDrawList(*sim, list);
+  ASSERT_TRUE(snowFirstFrame(loaded, list)) << loaded.error;
+  const sim::Model& model = *loaded.model;
   View v = loaded.view;
   v.width = 640;
   v.height = 360;
