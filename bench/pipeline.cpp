@@ -4,8 +4,8 @@
 //   conventional: the same frames simulated and drawn here, written as PNGs with
 //                 stb_image_write's defaults, then `ffmpeg -framerate 30 -i frame_%05d.png
 //                 -c:v libx264 -preset veryfast` encoding them.
-// Reports wall seconds, output frames per second and peak resident memory of each, and the
-// ratio conventional / flurry from the same run. Goal: >= 3x, and flurry >= 30 frames/s.
+// Reports wall seconds, output frames per second, peak resident memory and CPU seconds of each,
+// and the ratios conventional / flurry from the same run. Goal: >= 3x, and flurry >= 30 frames/s.
 //
 //   ./build/bench/pipeline [--benchmark_filter=...]
 //   FLURRY_PIPELINE_SECONDS=2 ./build/bench/pipeline     (a shorter clip, for a quick look)
@@ -52,8 +52,14 @@ fs::path workDir() {
   return dir;
 }
 
-// Runs argv as a child; returns its exit status and sets its peak RSS in MiB.
-int runChild(const std::vector<std::string>& args, double& peakMiB) {
+double cpuSeconds(const rusage& u) {
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Runs argv as a child; returns its exit status and sets its peak RSS in MiB and its CPU seconds
+// (user + system, all threads).
+int runChild(const std::vector<std::string>& args, double& peakMiB, double& cpu) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
@@ -66,28 +72,31 @@ int runChild(const std::vector<std::string>& args, double& peakMiB) {
   rusage usage{};
   wait4(pid, &status, 0, &usage);
   peakMiB = double(usage.ru_maxrss) / 1024;
+  cpu = cpuSeconds(usage);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-void report(benchmark::State& state, double seconds, double frames, double peakMiB) {
+// cpu: CPU seconds of every thread and child, steadier than wall time on a shared machine.
+void report(benchmark::State& state, double seconds, double frames, double peakMiB, double cpu) {
   state.SetIterationTime(seconds);
   state.counters["frames_per_s"] = frames / seconds;
   state.counters["peak_MiB"] = peakMiB;
+  state.counters["cpu_s"] = cpu;
 }
 
 void BM_FlurryRender(benchmark::State& state) {
   const fs::path dir = workDir();
   const double seconds = clipSeconds();
   for (auto _ : state) {
-    double peak = 0;
+    double peak = 0, cpu = 0;
     const auto start = Clock::now();
     const int rc =
         runChild({FLURRY_BINARY, "render", kScene, "-o", (dir / "clip.mp4").string(), "--preset",
                   "veryfast", "--crf", "23", "--duration", std::to_string(seconds), "-q"},
-                 peak);
+                 peak, cpu);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     if (rc != 0) state.SkipWithError("flurry render failed");
-    report(state, wall, std::round(seconds * 30), peak);
+    report(state, wall, std::round(seconds * 30), peak, cpu);
   }
   fs::remove_all(dir);
 }
@@ -97,6 +106,8 @@ void BM_ConventionalPngThenFfmpeg(benchmark::State& state) {
   const double seconds = clipSeconds();
   for (auto _ : state) {
     const auto start = Clock::now();
+    rusage before{};
+    getrusage(RUSAGE_SELF, &before);
     scene::LoadResult loaded = scene::loadSceneFile(kScene, {});
     render::ContextResult context =
         render::createContext(render::Backend::Auto, render::rasterFor(loaded.view.msaa));
@@ -124,16 +135,17 @@ void BM_ConventionalPngThenFfmpeg(benchmark::State& state) {
       stbi_write_png((dir / name).c_str(), image.width, image.height, 4, image.rgba.data(),
                      4 * image.width);
     }
-    double ffmpegPeak = 0;
+    double ffmpegPeak = 0, ffmpegCpu = 0;
     const int rc = runChild(
         {"ffmpeg", "-v", "error", "-y", "-framerate", "30", "-i", (dir / "frame_%05d.png").string(),
          "-c:v", "libx264", "-preset", "veryfast", (dir / "conventional.mp4").string()},
-        ffmpegPeak);
+        ffmpegPeak, ffmpegCpu);
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     if (rc != 0) state.SkipWithError("ffmpeg failed (is the ffmpeg package installed?)");
     rusage self{};
     getrusage(RUSAGE_SELF, &self);
-    report(state, wall, double(frames), std::max(ffmpegPeak, double(self.ru_maxrss) / 1024));
+    report(state, wall, double(frames), std::max(ffmpegPeak, double(self.ru_maxrss) / 1024),
+           cpuSeconds(self) - cpuSeconds(before) + ffmpegCpu);
   }
   fs::remove_all(dir);
 }
@@ -155,6 +167,10 @@ int main(int argc, char** argv) {
         "(goal >= 30)\n",
         theirs->realTimeNs / ours->realTimeNs,
         1e9 * std::round(clipSeconds() * 30) / ours->realTimeNs);
+  if (ours && theirs && ours->counters.count("cpu_s") && theirs->counters.count("cpu_s"))
+    std::printf("CPU seconds (every thread and child): conventional %.1f, flurry %.1f: %.2fx\n",
+                theirs->counters.at("cpu_s"), ours->counters.at("cpu_s"),
+                theirs->counters.at("cpu_s") / ours->counters.at("cpu_s"));
   benchmark::Shutdown();
   return 0;
 }

@@ -15,6 +15,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   struct Figures {
     double realTimeNs = 0;
     double itemsPerSecond = 0;
+    std::map<std::string, double> counters;  // the run's user counters, by name
   };
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
@@ -26,6 +27,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       f.realTimeNs = r.GetAdjustedRealTime() * multiplierToNs(r.time_unit);
       auto it = r.counters.find("items_per_second");
       if (it != r.counters.end()) f.itemsPerSecond = it->second;
+      for (const auto& [name, counter] : r.counters) f.counters[name] = counter.value;
     }
     ConsoleReporter::ReportRuns(runs);
   }
