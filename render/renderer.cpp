@@ -284,7 +284,8 @@ void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen
     const float z = m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3);
     const float w = m(3, 0) * p.x + m(3, 1) * p.y + m(3, 2) * p.z + m(3, 3);
     const float wm = w * margin;
-    if (!(std::abs(x) <= wm && std::abs(y) <= wm && std::abs(z) <= wm)) continue;
+    // w > 0 also drops the degenerate w = 0 at the eye, where x / w below is not a number.
+    if (!(w > 0 && std::abs(x) <= wm && std::abs(y) <= wm && std::abs(z) <= wm)) continue;
     // Pixel column and row of the centre (clip y is flipped, as render() flips it: the order
     // only needs to be a fixed function of the position).
     const int tx = std::clamp(int((x / w + 1) * 0.5f * float(width)) / kPointTile, 0, tilesX - 1);

@@ -227,10 +227,10 @@ TEST(Pixels, VisiblePointsComeInTileOrder) {
   const CameraMatrices cam = cameraMatrices(v.camera, v.width, v.height, 0);
   const float nan = std::nanf("");
   const std::vector<sim::PointVertex> points = {
-      point(0.3f, 0.2f, 0, 0.1f, 1),  point(100, 0, 0, 0.1f, 2),   point(-1.5f, -1, 1, 0.1f, 3),
-      point(0, 0, 9, 0.1f, 4),        point(0, 0, -1e7f, 0.1f, 5), point(nan, 0, 0, 0.1f, 6),
-      point(0.31f, 0.2f, 0, 0.1f, 7), point(0, -50, 0, 0.1f, 8),   point(-1.5f, 1, 0, 0.1f, 9),
-      point(0.3f, 0.21f, 0, 0.1f, 10)};
+      point(0.3f, 0.2f, 0, 0.1f, 1),   point(100, 0, 0, 0.1f, 2),   point(-1.5f, -1, 1, 0.1f, 3),
+      point(0, 0, 9, 0.1f, 4),         point(0, 0, -1e7f, 0.1f, 5), point(nan, 0, 0, 0.1f, 6),
+      point(0.31f, 0.2f, 0, 0.1f, 7),  point(0, -50, 0, 0.1f, 8),   point(-1.5f, 1, 0, 0.1f, 9),
+      point(0.3f, 0.21f, 0, 0.1f, 10), point(0, 0, 5, 0.1f, 11)};  // 11: at the eye
   TileOrder scratch;
   std::vector<sim::PointVertex> out;
   visibleInTileOrder(points, cam.viewProjection, v.width, v.height, scratch, out);
