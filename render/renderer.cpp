@@ -278,18 +278,21 @@ void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen
   scratch.tile.reserve(points.size());
   scratch.start.assign(std::size_t(tilesX) * std::size_t(tilesY) + 1, 0);
   const float margin = 1 + 1e-6f;
+  // Tile column and row of the centre: (ndc + 1) / 2 * size / kPointTile (clip y is flipped, as
+  // render() flips it: the order only needs to be a fixed function of the position).
+  const float sx = 0.5f * float(width) / float(kPointTile);
+  const float sy = 0.5f * float(height) / float(kPointTile);
   for (const sim::PointVertex& p : points) {
     const float x = m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3);
     const float y = m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3);
     const float z = m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3);
     const float w = m(3, 0) * p.x + m(3, 1) * p.y + m(3, 2) * p.z + m(3, 3);
     const float wm = w * margin;
-    // w > 0 also drops the degenerate w = 0 at the eye, where x / w below is not a number.
+    // w > 0 also drops the degenerate w = 0 at the eye, where 1 / w below is not finite.
     if (!(w > 0 && std::abs(x) <= wm && std::abs(y) <= wm && std::abs(z) <= wm)) continue;
-    // Pixel column and row of the centre (clip y is flipped, as render() flips it: the order
-    // only needs to be a fixed function of the position).
-    const int tx = std::clamp(int((x / w + 1) * 0.5f * float(width)) / kPointTile, 0, tilesX - 1);
-    const int ty = std::clamp(int((y / w + 1) * 0.5f * float(height)) / kPointTile, 0, tilesY - 1);
+    const float invW = 1 / w;
+    const int tx = std::clamp(int((x * invW + 1) * sx), 0, tilesX - 1);
+    const int ty = std::clamp(int((y * invW + 1) * sy), 0, tilesY - 1);
     const std::uint32_t tile = std::uint32_t(ty * tilesX + tx);
     scratch.inside.push_back(p);
     scratch.tile.push_back(tile);
