@@ -272,9 +272,9 @@ void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen
                         std::vector<sim::PointVertex>& out) {
   const int tilesX = (width + kPointTile - 1) / kPointTile;
   const int tilesY = (height + kPointTile - 1) / kPointTile;
-  scratch.inside.clear();
+  scratch.kept.clear();
   scratch.tile.clear();
-  scratch.inside.reserve(points.size());
+  scratch.kept.reserve(points.size());
   scratch.tile.reserve(points.size());
   scratch.start.assign(std::size_t(tilesX) * std::size_t(tilesY) + 1, 0);
   const float margin = 1 + 1e-6f;
@@ -282,7 +282,8 @@ void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen
   // render() flips it: the order only needs to be a fixed function of the position).
   const float sx = 0.5f * float(width) / float(kPointTile);
   const float sy = 0.5f * float(height) / float(kPointTile);
-  for (const sim::PointVertex& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const sim::PointVertex& p = points[i];
     const float x = m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3);
     const float y = m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3);
     const float z = m(2, 0) * p.x + m(2, 1) * p.y + m(2, 2) * p.z + m(2, 3);
@@ -294,14 +295,14 @@ void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen
     const int tx = std::clamp(int((x * invW + 1) * sx), 0, tilesX - 1);
     const int ty = std::clamp(int((y * invW + 1) * sy), 0, tilesY - 1);
     const std::uint32_t tile = std::uint32_t(ty * tilesX + tx);
-    scratch.inside.push_back(p);
+    scratch.kept.push_back(i);
     scratch.tile.push_back(tile);
     ++scratch.start[tile + 1];
   }
   for (std::size_t k = 1; k < scratch.start.size(); ++k) scratch.start[k] += scratch.start[k - 1];
-  out.resize(scratch.inside.size());
-  for (std::size_t i = 0; i < scratch.inside.size(); ++i)
-    out[scratch.start[scratch.tile[i]]++] = scratch.inside[i];
+  out.resize(scratch.kept.size());
+  for (std::size_t k = 0; k < scratch.kept.size(); ++k)
+    out[scratch.start[scratch.tile[k]]++] = points[scratch.kept[k]];
 }
 
 void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam) {
@@ -316,16 +317,15 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
   if (orderPoints_)
     visibleInTileOrder(points, cam.viewProjection, width_, height_, tileOrder_, visible_);
-  else
-    visible_ = points;
-  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(visible_.size() * sizeof(sim::PointVertex)),
-                 visible_.data(), GL_STREAM_DRAW);
+  const std::vector<sim::PointVertex>& drawn = orderPoints_ ? visible_ : points;
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(drawn.size() * sizeof(sim::PointVertex)), drawn.data(),
+                 GL_STREAM_DRAW);
   // Batches with a flush after each: llvmpipe rasterises a batch while its binned primitives
   // are still in cache (bench/render_frame SnowFrame: 20 ms a frame in batches of 5,000, 35-39
   // ms in one draw).
   constexpr std::size_t kBatch = 5000;
-  for (std::size_t first = 0; first < visible_.size(); first += kBatch) {
-    gl_.DrawArrays(GL_POINTS, GLint(first), GLsizei(std::min(kBatch, visible_.size() - first)));
+  for (std::size_t first = 0; first < drawn.size(); first += kBatch) {
+    gl_.DrawArrays(GL_POINTS, GLint(first), GLsizei(std::min(kBatch, drawn.size() - first)));
     gl_.Flush();
   }
 }

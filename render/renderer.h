@@ -28,9 +28,9 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height, doubl
 
 // Side of the screen tiles drawPoints orders points by, in pixels (llvmpipe bins in 64x64).
 inline constexpr int kPointTile = 64;
-struct TileOrder {  // visibleInTileOrder's scratch, kept between frames
-  std::vector<sim::PointVertex> inside;
-  std::vector<std::uint32_t> tile;
+struct TileOrder {                  // visibleInTileOrder's scratch, kept between frames
+  std::vector<std::size_t> kept;    // indices of the points inside the clip volume, in order
+  std::vector<std::uint32_t> tile;  // and the tile of each
   std::vector<std::size_t> start;
 };
 
@@ -76,11 +76,11 @@ class Renderer {
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
   GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
+  std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
+  TileOrder tileOrder_;
   // The settled layer (drawSettledLayer) and what it was drawn for.
   GLuint cacheFbo_ = 0, cacheColor_ = 0;
   std::vector<sim::PointVertex> cachePoints_;
-  std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
-  TileOrder tileOrder_;
   bool cacheDrawn_ = false;
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
