@@ -32,7 +32,8 @@ void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& output
 }
 
 std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int width, int height,
-                                                double fps, bool halve, std::string& error) {
+                                                double fps, bool halve, std::string& error,
+                                                int threadNice) {
   render::EncodeSettings s;
   s.inputWidth = width;
   s.inputHeight = height;
@@ -45,6 +46,7 @@ std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int widt
   s.codec = o.codec;
   s.preset = o.preset;
   s.crf = o.crf;
+  s.threadNice = threadNice;
   const fs::path parent = fs::path(o.output).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent) && !fs::create_directories(parent, ec)) {

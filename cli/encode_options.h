@@ -23,8 +23,10 @@ void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& output
 // Creates the output's folder and opens the encoder for frames of width x height. Null with a
 // message (bad extension, codec or preset with the valid ones listed; folder not writable).
 // draft halves the video's size unless the frames are already drawn at the draft size.
+// threadNice: render::EncodeSettings::threadNice.
 std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int width, int height,
-                                                double fps, bool halve, std::string& error);
+                                                double fps, bool halve, std::string& error,
+                                                int threadNice = 0);
 
 // out/snow.mp4 -> out/snow.partial.mp4: where an interrupted clip's frames so far go.
 std::string partialPath(const std::string& target);

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "render/video.h"
+
 namespace flurry::cli {
 
 std::string framePath(const std::string& dir, std::int64_t frame) {
@@ -13,13 +15,16 @@ std::string framePath(const std::string& dir, std::int64_t frame) {
 }
 
 FramePipeline::FramePipeline(std::unique_ptr<render::VideoEncoder> video, std::string framesDir,
-                             int width, int height, int depth)
+                             int width, int height, int depth, int writerNice)
     : video_(std::move(video)), framesDir_(std::move(framesDir)) {
   // depth waiting + one being written + one being drawn.
   pool_.reserve(std::size_t(depth) + 2);
   for (int k = 0; k < depth + 2; ++k) pool_.emplace_back(width, height);
   for (render::Image& image : pool_) free_.push_back(&image);
-  writer_ = std::thread([this] { writerLoop(); });
+  writer_ = std::thread([this, writerNice] {
+    render::makeThreadNicer(writerNice);
+    writerLoop();
+  });
 }
 
 FramePipeline::~FramePipeline() {

@@ -19,9 +19,10 @@ namespace flurry::cli {
 class FramePipeline {
  public:
   // `video` may be null (PNG frames only); `framesDir` may be empty (video only). `depth` frames
-  // may wait for the writer while the caller draws another.
+  // may wait for the writer while the caller draws another. The writer thread runs `writerNice`
+  // nicer than the caller (render::makeThreadNicer): the drawing is the critical path.
   FramePipeline(std::unique_ptr<render::VideoEncoder> video, std::string framesDir, int width,
-                int height, int depth = 2);
+                int height, int depth = 2, int writerNice = 0);
   ~FramePipeline();  // stops the writer; an unfinished video is abandoned (temporary removed)
   FramePipeline(const FramePipeline&) = delete;
   FramePipeline& operator=(const FramePipeline&) = delete;

@@ -29,6 +29,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The encoder's threads and the frame writer run this much nicer than the drawing thread
+// (render::EncodeSettings::threadNice): with frames queued they can wait, while every
+// millisecond the drawing waits for a core is lost (snow, 2 cores: 13.2 s against 13.9 s).
+constexpr int kEncoderNice = 10;
+
 struct RenderOptions {
   std::string scene, frames, frameRange, gl = "auto";
   EncodeOptions video;
@@ -73,10 +78,8 @@ bool prepareFolder(const std::string& dir, std::string& error) {
 // Simulates at dt (on the feed's thread, a frame ahead) and draws the last state at or before
 // each frame's time into the pipeline. Returns an exit code; on Ctrl-C it stops after the frame
 // being drawn (kInterruptedExit).
-int renderFrames(const RenderOptions& o, const sim::Model& model, const render::View& view,
-                 render::Renderer& renderer, FramePipeline& pipeline, std::int64_t first,
-                 std::int64_t last, Progress& progress) {
-  SimulationFeed feed(model, view.fps, first, last);
+int renderFrames(const RenderOptions& o, const render::View& view, SimulationFeed& feed,
+                 render::Renderer& renderer, FramePipeline& pipeline, Progress& progress) {
   SimulationFeed::Frame frame;
   while (feed.next(frame)) {
     if (interrupted()) return kInterruptedExit;
@@ -141,7 +144,7 @@ int runRender(RenderOptions o) {
   }
   std::unique_ptr<render::VideoEncoder> video;
   if (!o.video.output.empty()) {
-    video = openVideo(o.video, view.width, view.height, view.fps, false, error);
+    video = openVideo(o.video, view.width, view.height, view.fps, false, error, kEncoderNice);
     if (!video) {
       std::cerr << "flurry render: " << error << "\n";
       return kBadInput;
@@ -150,6 +153,10 @@ int runRender(RenderOptions o) {
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
                                               : o.video.output + ".method.json";
   if (!resolveAutoMethod(model, o.scene, cache, o.quiet)) return kBadInput;
+  // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
+  // created and the shaders compiled; the wall time reported counts from here.
+  Progress progress("flurry render", last - first, o.quiet);
+  SimulationFeed feed(model, view.fps, first, last);
   const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
                                   : o.gl == "egl"  ? render::Backend::Egl
                                                    : render::Backend::Auto;
@@ -168,10 +175,9 @@ int runRender(RenderOptions o) {
   }
 
   render::VideoEncoder* clip = video.get();
-  FramePipeline pipeline(std::move(video), o.frames, view.width, view.height);
+  FramePipeline pipeline(std::move(video), o.frames, view.width, view.height, 2, kEncoderNice);
   catchInterrupts();
-  Progress progress("flurry render", last - first, o.quiet);
-  const int code = renderFrames(o, model, view, *renderer, pipeline, first, last, progress);
+  const int code = renderFrames(o, view, feed, *renderer, pipeline, progress);
   progress.end();
   if (code != kOk && code != kInterruptedExit) return code;
   std::string target;

@@ -196,6 +196,7 @@ std::unique_ptr<VideoEncoder> VideoEncoder::open(const std::string& path,
   s.height = std::max(2, s.height & ~1);
 
   MuxerOptions options = codecOptions(s);
+  options.threadNice = s.threadNice;
   if (container == "mp4") options.format["movflags"] = "+faststart";  // index first: streams
   auto muxer = Muxer::open(path, container, s.codec, s.width, s.height, AV_PIX_FMT_YUV420P, s.fps,
                            options, error);

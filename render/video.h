@@ -22,6 +22,10 @@ struct EncodeSettings {
   std::string codec;   // empty: the container's default (libx264, libvpx-vp9, gif)
   std::string preset;  // empty: by quality. x264/x265: veryfast..slow; VP9: realtime|good|best
   int crf = -1;        // -1: by quality (x264 23 draft / 18 final; VP9 36 / 30)
+  // The encoder's own threads (x264's frame threads and lookahead, libvpx's) run this much nicer
+  // than the thread that opens it (0: as nice). `flurry render` draws on its calling thread,
+  // the pipeline's critical path, while the encoder has frames queued and can wait.
+  int threadNice = 0;
 };
 
 // The container a path's extension names: "mp4", "webm", "gif", or empty if none of those.
@@ -29,6 +33,10 @@ std::string containerFor(const std::string& path);
 // What a user may ask for, for error messages: ".mp4, .webm, .gif" and a container's codecs.
 std::string videoExtensionList();
 std::vector<std::string> codecsFor(const std::string& container);
+
+// Raises the calling thread's nice value by `more` (> 0; lowering needs privileges). Threads it
+// creates afterwards inherit the new value. A failure leaves it as it was: only speed is at stake.
+void makeThreadNicer(int more);
 
 class VideoEncoder {
  public:

@@ -1,16 +1,28 @@
 #include "render/video_muxer.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 extern "C" {
 #include <libavutil/opt.h>
 }
 
 namespace flurry::render {
+
+void makeThreadNicer(int more) {
+  if (more <= 0) return;
+  // On Linux the nice value belongs to each thread: PRIO_PROCESS with the thread's id.
+  const id_t self = id_t(gettid());
+  errno = 0;
+  const int now = getpriority(PRIO_PROCESS, self);
+  if (errno == 0) setpriority(PRIO_PROCESS, self, std::min(19, now + more));
+}
 
 std::string avErrorText(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {0};
@@ -58,7 +70,17 @@ std::unique_ptr<Muxer> Muxer::open(const std::string& path, const std::string& c
   AVDictionary* codecOptions = nullptr;
   for (const auto& [key, value] : options.codec)
     av_dict_set(&codecOptions, key.c_str(), value.c_str(), 0);
-  rc = avcodec_open2(e, found, &codecOptions);
+  // The encoder starts its threads when opened: open it on a helper thread made nicer, so that
+  // they inherit its nice value and not the caller's.
+  if (options.threadNice > 0) {
+    std::thread opener([&] {
+      makeThreadNicer(options.threadNice);
+      rc = avcodec_open2(e, found, &codecOptions);
+    });
+    opener.join();
+  } else {
+    rc = avcodec_open2(e, found, &codecOptions);
+  }
   av_dict_free(&codecOptions);
   if (rc < 0) {
     m->failed("cannot open the " + codec + " encoder", rc, error);

@@ -17,6 +17,7 @@ namespace flurry::render {
 
 struct MuxerOptions {
   std::map<std::string, std::string> codec, format;  // AVOptions of the encoder and the muxer
+  int threadNice = 0;                                // EncodeSettings::threadNice
 };
 
 // FFmpeg's message for an AVERROR code.

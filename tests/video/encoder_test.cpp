@@ -1,10 +1,14 @@
 // render::VideoEncoder against FFmpeg's own decoders: what goes in comes back out, in the
 // container, codec, size, frame count, rate and colour tags asked for.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <sstream>
+#include <thread>
 
 #include "render/video.h"
 #include "support/temp_dir.h"
@@ -175,6 +179,56 @@ TEST_F(Encoder, AFrameOfAnotherSizeIsAnErrorAndNothingIsLeft) {
     EXPECT_NE(error.find("32x64"), std::string::npos) << error;
   }  // abandoned: the temporary goes
   EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+// Nice values of this process's threads by thread id, from /proc/self/task/ID/stat (field 19;
+// the fields are counted after the command name's closing parenthesis, which may hold spaces).
+std::map<int, int> threadNiceValues() {
+  std::map<int, int> nice;
+  for (const auto& task : fs::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "stat");
+    const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 1));
+    std::string field;
+    for (int k = 3; k <= 19 && fields >> field; ++k)
+      if (k == 19) nice[std::stoi(task.path().filename().string())] = std::stoi(field);
+  }
+  return nice;
+}
+
+TEST_F(Encoder, ThreadNiceMakesTheEncodersThreadsNicerNotTheCallerAndNotTheBits) {
+  const auto before = threadNiceValues();
+  const int self = before.at(int(gettid()));
+  EncodeSettings s = settingsFor(320, 240, 30);
+  s.threadNice = 3;
+  std::string error;
+  const std::string nicer = (dir_ / "nicer.mp4").string(), plain = (dir_ / "plain.mp4").string();
+  auto video = VideoEncoder::open(nicer, s, error);
+  ASSERT_TRUE(video) << error;
+  const auto during = threadNiceValues();
+  EXPECT_EQ(during.at(int(gettid())), self);  // the caller keeps its own
+  int started = 0;
+  for (const auto& [id, nice] : during) {
+    if (before.count(id)) continue;
+    ++started;
+    EXPECT_EQ(nice, std::min(19, self + 3)) << "thread " << id;
+  }
+  // x264 starts frame and lookahead threads on a machine with more than one core.
+  if (std::thread::hardware_concurrency() > 1) {
+    EXPECT_GT(started, 0);
+  }
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(video->write(colourBands(320, 240, k), error)) << error;
+  ASSERT_TRUE(video->finish(nicer, error)) << error;
+  video.reset();
+  s.threadNice = 0;
+  ASSERT_TRUE(encodeBands(plain, s, 20, error)) << error;
+  std::ifstream a(nicer, std::ios::binary), b(plain, std::ios::binary);
+  const std::string bytesA((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string bytesB((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_FALSE(bytesA.empty());
+  EXPECT_TRUE(bytesA == bytesB) << "the nice value changed the encoded bytes";
 }
 
 }  // namespace
