@@ -2,6 +2,7 @@
 add_library(flurry_sim STATIC
   method.cpp
   forces.cpp
+  kernels.cpp
   springs.cpp
   system.cpp
   integrators.cpp

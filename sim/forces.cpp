@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "sim/cosine.h"
+#include "sim/kernels.h"
 #include "sim/planar.h"
 #include "sim/random.h"
 
@@ -93,23 +93,6 @@ class VortexForce final : public FlowForce<Real> {
   Vec3 axis_;
 };
 
-// One turbulence mode in float: (ux, uy, uz)[p] += cos(2 pi (k.x[p] + c)) dir for p < count, with
-// k in turns per metre. Its own function with restrict pointers, so that GCC vectorises it (four
-// particles an instruction with SSE2); inlined into the loop over modes it stayed scalar.
-[[gnu::noinline]] void addModeTurns(std::size_t count, const float* __restrict x,
-                                    const float* __restrict y, const float* __restrict z,
-                                    const Vec3T<float>& k, float c, const Vec3T<float>& dir,
-                                    float* __restrict ux, float* __restrict uy,
-                                    float* __restrict uz) {
-  const float kx = k[0], ky = k[1], kz = k[2], dx = dir[0], dy = dir[1], dz = dir[2];
-  for (std::size_t p = 0; p < count; ++p) {
-    const float cs = cosTurns(kx * x[p] + ky * y[p] + kz * z[p] + c);
-    ux[p] += cs * dx;
-    uy[p] += cs * dy;
-    uz[p] += cs * dz;
-  }
-}
-
 // Curl noise from random Fourier modes. 3D: vector potential psi = sum_j b_j sin(theta_j) with
 // theta_j = k_j.x - w_j t + phi_j, so u = curl psi = sum_j cos(theta_j) (k_j x b_j). 2D: stream
 // function psi = sum_j sin(theta_j), u = (dpsi/dy, -dpsi/dx) = sum_j cos(theta_j) (k_jy, -k_jx).
@@ -122,9 +105,10 @@ class VortexForce final : public FlowForce<Real> {
 // it (full accuracy for the accuracy studies; the results are those of the scalar form, bit for
 // bit). In float storage theta is in turns, theta_j / 2 pi = k_j / 2 pi . x + c_j with the time
 // part c_j = (phi_j - w_j t) / 2 pi reduced to [0, 1) in double once per call, and cosTurns
-// (sim/cosine.h, within 1.5e-7) takes it: the phase then keeps float's absolute resolution
-// (~1e-6 turns at |k.x| ~ 10) at any t. Each particle's arithmetic depends on that particle
-// alone, so neither the blocks nor the thread split change a bit.
+// (sim/cosine.h, within 1.5e-7; the loop is sim/kernels.h's, in the widest vectors the CPU has)
+// takes it: the phase then keeps float's absolute resolution (~1e-6 turns at |k.x| ~ 10) at any
+// t. Each particle's arithmetic depends on that particle alone, so neither the blocks, nor the
+// thread split, nor the vector width change a bit.
 template <typename Real>
 class TurbulenceForce final : public FlowForce<Real> {
  public:
@@ -202,7 +186,7 @@ class TurbulenceForce final : public FlowForce<Real> {
       if constexpr (std::is_same_v<Real, float>) {
         const double turns = (m.phase - m.omega * t) / (2 * std::numbers::pi);
         const float c = float(turns - std::floor(turns));
-        addModeTurns(count, x, y, z, m.kTurns, c, m.dirFloat, ux, uy, uz);
+        kernels::addModeTurns(count, x, y, z, m.kTurns.data(), c, m.dirFloat.data(), ux, uy, uz);
       } else {
         const double wt = m.omega * t, kx = m.k[0], ky = m.k[1], kz = m.k[2];
         const double dx = m.dir[0], dy = m.dir[1], dz = m.dir[2];

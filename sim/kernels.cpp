@@ -1,0 +1,86 @@
+#include "sim/kernels.h"
+
+#include "sim/cosine.h"
+
+namespace flurry::sim::kernels {
+namespace {
+
+// The loop once, inlined into each variant below, which GCC vectorises for its target. Restrict
+// pointers: the arrays never overlap, so the loop has no aliasing check to fail.
+[[gnu::always_inline]] inline void addModeTurnsBody(std::size_t count, const float* __restrict x,
+                                                    const float* __restrict y,
+                                                    const float* __restrict z, const float* k,
+                                                    float c, const float* dir, float* __restrict ux,
+                                                    float* __restrict uy, float* __restrict uz) {
+  const float kx = k[0], ky = k[1], kz = k[2], dx = dir[0], dy = dir[1], dz = dir[2];
+  for (std::size_t p = 0; p < count; ++p) {
+    const float cs = cosTurns(kx * x[p] + ky * y[p] + kz * z[p] + c);
+    ux[p] += cs * dx;
+    uy[p] += cs * dy;
+    uz[p] += cs * dz;
+  }
+}
+
+#define FLURRY_MODE_VARIANT(name, ...)                                                     \
+  __VA_ARGS__ void name(std::size_t count, const float* x, const float* y, const float* z, \
+                        const float* k, float c, const float* dir, float* ux, float* uy,   \
+                        float* uz) {                                                       \
+    addModeTurnsBody(count, x, y, z, k, c, dir, ux, uy, uz);                               \
+  }
+FLURRY_MODE_VARIANT(addModeBaseline, [[gnu::noinline]])
+#if defined(__x86_64__)
+FLURRY_MODE_VARIANT(addModeAvx2, [[gnu::noinline, gnu::target("avx2")]])
+FLURRY_MODE_VARIANT(addModeAvx512, [[gnu::noinline, gnu::target("avx512f")]])
+#endif
+#undef FLURRY_MODE_VARIANT
+
+bool runs(Isa isa) {
+#if defined(__x86_64__)
+  switch (isa) {
+    case Isa::Avx2:
+      return __builtin_cpu_supports("avx2");
+    case Isa::Avx512:
+      return __builtin_cpu_supports("avx512f");
+    default:
+      return true;
+  }
+#else
+  return isa == Isa::Baseline;
+#endif
+}
+
+}  // namespace
+
+const char* isaName(Isa isa) {
+  switch (isa) {
+    case Isa::Avx2:
+      return "avx2";
+    case Isa::Avx512:
+      return "avx512f";
+    default:
+      return "baseline";
+  }
+}
+
+std::vector<Isa> supportedIsas() {
+  std::vector<Isa> out;
+  for (Isa isa : {Isa::Baseline, Isa::Avx2, Isa::Avx512})
+    if (runs(isa)) out.push_back(isa);
+  return out;
+}
+
+Isa bestIsa() {
+  static const Isa best = supportedIsas().back();
+  return best;
+}
+
+void addModeTurns(Isa isa, std::size_t count, const float* x, const float* y, const float* z,
+                  const float k[3], float c, const float dir[3], float* ux, float* uy, float* uz) {
+#if defined(__x86_64__)
+  if (isa == Isa::Avx512 && runs(isa)) return addModeAvx512(count, x, y, z, k, c, dir, ux, uy, uz);
+  if (isa == Isa::Avx2 && runs(isa)) return addModeAvx2(count, x, y, z, k, c, dir, ux, uy, uz);
+#endif
+  addModeBaseline(count, x, y, z, k, c, dir, ux, uy, uz);
+}
+
+}  // namespace flurry::sim::kernels
