@@ -176,16 +176,24 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
     const std::size_t e = std::size_t(emitterOf_[i]);
     const Emitter& em = model_.emitters[e];
     // Colour over life: white-hot for the first `hot` of it, then the particle's colour; alpha
-    // fades over the last `fade` seconds.
-    const double life = std::max(1e-9, s.death[i] - s.birth[i]);
-    const double f = std::clamp((t - s.birth[i]) / life, 0.0, 1.0);
-    const double heat = em.hot > 0 ? std::clamp(1 - f / em.hot, 0.0, 1.0) : 0.0;
+    // fades over the last `fade` seconds. The divisions only where they can change something
+    // (a snow frame divides for its ~40,000 fading flakes, not for all ~190,000): without heat
+    // the colour is gain * colour, which is what gain * (0 + 1 * colour) rounds to; before its
+    // last `fade` seconds (death - t) / fade >= 1, which the clamp makes 1.
     const double gain = s.brightness[i];
-    double rgb[3];
-    for (int c = 0; c < 3; ++c)
-      rgb[c] = gain * (heat + (1 - heat) * s.colour[3 * i + std::size_t(c)]);
+    double rgb[3], life = 0;
+    if (em.hot > 0) {
+      life = std::max(1e-9, s.death[i] - s.birth[i]);
+      const double f = std::clamp((t - s.birth[i]) / life, 0.0, 1.0);
+      const double heat = std::clamp(1 - f / em.hot, 0.0, 1.0);
+      for (int c = 0; c < 3; ++c)
+        rgb[c] = gain * (heat + (1 - heat) * s.colour[3 * i + std::size_t(c)]);
+    } else {
+      for (int c = 0; c < 3; ++c) rgb[c] = gain * s.colour[3 * i + std::size_t(c)];
+    }
     double alpha = look.pointColor[3];
-    if (em.fade > 0) alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
+    if (em.fade > 0 && s.death[i] - t < em.fade)
+      alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
     const std::uint8_t r = colorByte(rgb[0]), g = colorByte(rgb[1]), b = colorByte(rgb[2]);
     const bool unchanging = layered && s.settled[i] <= begin && em.trail < 2 &&
                             (em.hot <= 0 || (begin - s.birth[i]) / life >= em.hot) &&

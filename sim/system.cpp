@@ -60,16 +60,22 @@ void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f,
                                  bool withSprings) const {
   std::vector<std::size_t> bounds;
   const std::size_t count = forces_.size() - (withSprings || springs_.empty() ? 0 : 1);
-  for (std::size_t k = 0; k < count; ++k) {
-    const auto& force = forces_[k];
-    if (pool_ && force->perParticle()) {
-      if (bounds.empty()) bounds = balancedBounds();
-      pool_->parallelFor(bounds, [&](std::size_t begin, std::size_t end) {
-        force->accumulateRange(t, s, f, begin, end);
-      });
-    } else {
-      force->accumulate(t, s, f);
+  for (std::size_t k = 0; k < count;) {
+    if (!pool_ || !forces_[k]->perParticle()) {
+      forces_[k++]->accumulate(t, s, f);
+      continue;
     }
+    // A run of per-particle forces in one parallel pass: each thread applies them in turn to
+    // its own particles, so a particle still gets them in the scene's order (the same sums, bit
+    // for bit) and the threads meet once per run, not once per force (snow's drag and
+    // turbulence: one hand-over instead of two, each costing tens of microseconds).
+    std::size_t runEnd = k;
+    while (runEnd < count && forces_[runEnd]->perParticle()) ++runEnd;
+    if (bounds.empty()) bounds = balancedBounds();
+    pool_->parallelFor(bounds, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t j = k; j < runEnd; ++j) forces_[j]->accumulateRange(t, s, f, begin, end);
+    });
+    k = runEnd;
   }
 }
 
