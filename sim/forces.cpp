@@ -19,6 +19,13 @@ class QuadraticDragForce final : public PerParticleForce<Real> {
 
   void accumulateRange(double, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
+    if constexpr (std::is_same_v<Real, float>) {
+      if (s.dim == 3) {  // the snow scene's: vectorised, the same bits (sim/kernels.h)
+        const std::size_t n = s.n;
+        return kernels::addQuadraticDrag(begin, end, c_, s.invMass, s.v, s.v + n, s.v + 2 * n, f,
+                                         f + n, f + 2 * n);
+      }
+    }
     for (std::size_t i = begin; i < end; ++i) {
       if (s.skips(i)) continue;
       Vec3T<Real> v = loadVec(s.v, s.n, s.dim, i);

@@ -1,5 +1,7 @@
 #include "sim/kernels.h"
 
+#include <cmath>
+
 #include "sim/cosine.h"
 
 namespace flurry::sim::kernels {
@@ -21,6 +23,25 @@ namespace {
   }
 }
 
+// Branch-free, so that it vectorises: every particle's drag is computed and the sum kept only
+// where 1/m != 0 (a select, not a multiply by a mask: a skipped slot's f stays bit for bit,
+// whatever its v holds).
+[[gnu::always_inline]] inline void addQuadraticDragBody(
+    std::size_t begin, std::size_t end, float c, const float* __restrict invMass,
+    const float* __restrict vx, const float* __restrict vy, const float* __restrict vz,
+    float* __restrict fx, float* __restrict fy, float* __restrict fz) {
+  const float minusC = -c;
+  for (std::size_t i = begin; i < end; ++i) {
+    const float x = vx[i], y = vy[i], z = vz[i];
+    const float coef = minusC * std::sqrt(x * x + (y * y + z * z));
+    const float sx = fx[i] + coef * x, sy = fy[i] + coef * y, sz = fz[i] + coef * z;
+    const bool acts = !invMass || invMass[i] != 0.0f;
+    fx[i] = acts ? sx : fx[i];
+    fy[i] = acts ? sy : fy[i];
+    fz[i] = acts ? sz : fz[i];
+  }
+}
+
 #define FLURRY_MODE_VARIANT(name, ...)                                                     \
   __VA_ARGS__ void name(std::size_t count, const float* x, const float* y, const float* z, \
                         const float* k, float c, const float* dir, float* ux, float* uy,   \
@@ -33,6 +54,19 @@ FLURRY_MODE_VARIANT(addModeAvx2, [[gnu::noinline, gnu::target("avx2")]])
 FLURRY_MODE_VARIANT(addModeAvx512, [[gnu::noinline, gnu::target("avx512f")]])
 #endif
 #undef FLURRY_MODE_VARIANT
+
+#define FLURRY_DRAG_VARIANT(name, ...)                                                           \
+  __VA_ARGS__ void name(std::size_t begin, std::size_t end, float c, const float* invMass,       \
+                        const float* vx, const float* vy, const float* vz, float* fx, float* fy, \
+                        float* fz) {                                                             \
+    addQuadraticDragBody(begin, end, c, invMass, vx, vy, vz, fx, fy, fz);                        \
+  }
+FLURRY_DRAG_VARIANT(dragBaseline, [[gnu::noinline]])
+#if defined(__x86_64__)
+FLURRY_DRAG_VARIANT(dragAvx2, [[gnu::noinline, gnu::target("avx2")]])
+FLURRY_DRAG_VARIANT(dragAvx512, [[gnu::noinline, gnu::target("avx512f")]])
+#endif
+#undef FLURRY_DRAG_VARIANT
 
 bool runs(Isa isa) {
 #if defined(__x86_64__)
@@ -81,6 +115,18 @@ void addModeTurns(Isa isa, std::size_t count, const float* x, const float* y, co
   if (isa == Isa::Avx2 && runs(isa)) return addModeAvx2(count, x, y, z, k, c, dir, ux, uy, uz);
 #endif
   addModeBaseline(count, x, y, z, k, c, dir, ux, uy, uz);
+}
+
+void addQuadraticDrag(Isa isa, std::size_t begin, std::size_t end, float c, const float* invMass,
+                      const float* vx, const float* vy, const float* vz, float* fx, float* fy,
+                      float* fz) {
+#if defined(__x86_64__)
+  if (isa == Isa::Avx512 && runs(isa))
+    return dragAvx512(begin, end, c, invMass, vx, vy, vz, fx, fy, fz);
+  if (isa == Isa::Avx2 && runs(isa))
+    return dragAvx2(begin, end, c, invMass, vx, vy, vz, fx, fy, fz);
+#endif
+  dragBaseline(begin, end, c, invMass, vx, vy, vz, fx, fy, fz);
 }
 
 }  // namespace flurry::sim::kernels

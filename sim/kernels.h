@@ -26,4 +26,17 @@ inline void addModeTurns(std::size_t count, const float* x, const float* y, cons
   addModeTurns(bestIsa(), count, x, y, z, k, c, dir, ux, uy, uz);
 }
 
+// Quadratic drag in 3D float: f += -c |v| v for the particles in [begin, end) with 1/m != 0
+// (all of them if invMass is null), |v| = sqrt(vx^2 + (vy^2 + vz^2))
+// (Eigen's norm() sums a 3-vector as a tree: x + (y + z)), the others' f left as it
+// is; the formula and order of QuadraticDragForce's scalar loop.
+void addQuadraticDrag(Isa isa, std::size_t begin, std::size_t end, float c, const float* invMass,
+                      const float* vx, const float* vy, const float* vz, float* fx, float* fy,
+                      float* fz);
+inline void addQuadraticDrag(std::size_t begin, std::size_t end, float c, const float* invMass,
+                             const float* vx, const float* vy, const float* vz, float* fx,
+                             float* fy, float* fz) {
+  addQuadraticDrag(bestIsa(), begin, end, c, invMass, vx, vy, vz, fx, fy, fz);
+}
+
 }  // namespace flurry::sim::kernels

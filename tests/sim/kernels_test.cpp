@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -65,6 +68,46 @@ TEST(Kernels, EveryVariantAddsTheSameModeBitForBit) {
       Arrays got = input;
       addModeTurns(isa, n, got.x.data(), got.y.data(), got.z.data(), k, 0.73f, dir, got.ux.data(),
                    got.uy.data(), got.uz.data());
+      EXPECT_TRUE(sameBits(got.ux, expected.ux) && sameBits(got.uy, expected.uy) &&
+                  sameBits(got.uz, expected.uz))
+          << isaName(isa) << " differs from the baseline at n = " << n;
+    }
+  }
+}
+
+// Against QuadraticDragForce's scalar formula, written with Eigen as it is there, and every
+// variant against the baseline. Every third slot is skipped (1/m = 0) and holds a NaN velocity
+// and a -0 force: both must come out untouched.
+TEST(Kernels, EveryVariantAddsTheSameDragBitForBit) {
+  const float c = 3e-5f;
+  for (std::size_t n : {0, 1, 5, 8, 17, 33, 70, 1000}) {
+    const Arrays a = randomArrays(n);  // x, y, z as velocities; ux, uy, uz as forces so far
+    std::vector<float> invMass(n, 2e5f);
+    Arrays input = a;
+    for (std::size_t i = 0; i < n; i += 3) {
+      invMass[i] = 0;
+      input.x[i] = std::numeric_limits<float>::quiet_NaN();
+      input.ux[i] = -0.0f;
+    }
+    Arrays expected = input;
+    addQuadraticDrag(Isa::Baseline, 0, n, c, invMass.data(), expected.x.data(), expected.y.data(),
+                     expected.z.data(), expected.ux.data(), expected.uy.data(), expected.uz.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (invMass[i] == 0) {
+        ASSERT_TRUE(std::signbit(expected.ux[i]) && expected.ux[i] == 0) << "i " << i;
+        ASSERT_EQ(expected.uy[i], input.uy[i]);
+        continue;
+      }
+      const Eigen::Vector3f v(input.x[i], input.y[i], input.z[i]);
+      const Eigen::Vector3f drag = -c * v.norm() * v;
+      ASSERT_EQ(expected.ux[i], input.ux[i] + drag.x()) << "i " << i;
+      ASSERT_EQ(expected.uy[i], input.uy[i] + drag.y()) << "i " << i;
+      ASSERT_EQ(expected.uz[i], input.uz[i] + drag.z()) << "i " << i;
+    }
+    for (Isa isa : supportedIsas()) {
+      Arrays got = input;
+      addQuadraticDrag(isa, 0, n, c, invMass.data(), got.x.data(), got.y.data(), got.z.data(),
+                       got.ux.data(), got.uy.data(), got.uz.data());
       EXPECT_TRUE(sameBits(got.ux, expected.ux) && sameBits(got.uy, expected.uy) &&
                   sameBits(got.uz, expected.uz))
           << isaName(isa) << " differs from the baseline at n = " << n;
