@@ -1,5 +1,6 @@
 #include "sim/kernels.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/cosine.h"
@@ -23,22 +24,33 @@ namespace {
   }
 }
 
-// Branch-free, so that it vectorises: every particle's drag is computed and the sum kept only
-// where 1/m != 0 (a select, not a multiply by a mask: a skipped slot's f stays bit for bit,
-// whatever its v holds).
+// Branch-free within a block, so that it vectorises: every particle's drag is computed and the
+// sum kept only where 1/m != 0 (a select, not a multiply by a mask: a skipped slot's f stays bit
+// for bit, whatever its v holds). Blocks with no particle to act on are passed over: an emitter's
+// ring holds long runs of empty and settled slots (snow: ~2/3 of them), whose v and f need not
+// be read or written.
 [[gnu::always_inline]] inline void addQuadraticDragBody(
     std::size_t begin, std::size_t end, float c, const float* __restrict invMass,
     const float* __restrict vx, const float* __restrict vy, const float* __restrict vz,
     float* __restrict fx, float* __restrict fy, float* __restrict fz) {
   const float minusC = -c;
-  for (std::size_t i = begin; i < end; ++i) {
-    const float x = vx[i], y = vy[i], z = vz[i];
-    const float coef = minusC * std::sqrt(x * x + (y * y + z * z));
-    const float sx = fx[i] + coef * x, sy = fy[i] + coef * y, sz = fz[i] + coef * z;
-    const bool acts = !invMass || invMass[i] != 0.0f;
-    fx[i] = acts ? sx : fx[i];
-    fy[i] = acts ? sy : fy[i];
-    fz[i] = acts ? sz : fz[i];
+  constexpr std::size_t kBlock = 64;
+  for (std::size_t b = begin; b < end; b += kBlock) {
+    const std::size_t e = std::min(end, b + kBlock);
+    if (invMass) {
+      int any = 0;
+      for (std::size_t i = b; i < e; ++i) any |= invMass[i] != 0.0f;
+      if (!any) continue;
+    }
+    for (std::size_t i = b; i < e; ++i) {
+      const float x = vx[i], y = vy[i], z = vz[i];
+      const float coef = minusC * std::sqrt(x * x + (y * y + z * z));
+      const float sx = fx[i] + coef * x, sy = fy[i] + coef * y, sz = fz[i] + coef * z;
+      const bool acts = !invMass || invMass[i] != 0.0f;
+      fx[i] = acts ? sx : fx[i];
+      fy[i] = acts ? sy : fy[i];
+      fz[i] = acts ? sz : fz[i];
+    }
   }
 }
 
