@@ -1,5 +1,6 @@
 #include "sim/forces.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -152,21 +153,40 @@ class TurbulenceForce final : public FlowForce<Real> {
     return u;
   }
 
-  // f = c (u - v), as FlowForce's, in blocks (see above).
+  // f = c (u - v), as FlowForce's, in blocks of kBlock slots (see above). An emitter's ring holds
+  // long runs of slots that forces act on (the flakes in the air) and of slots they skip (empty,
+  // settled): a block of the first kind is evaluated in place, one of the second passed over,
+  // and only a mixed block gathers its particles into the small arrays.
   void accumulateRange(double t, const PhaseView<Real>& s, Real* f, std::size_t begin,
                        std::size_t end) const override {
     std::size_t index[kBlock];
     Real x[3][kBlock], u[3][kBlock];
     const std::size_t n = s.n;
-    for (std::size_t i = begin; i < end;) {
+    for (std::size_t first = begin; first < end; first += kBlock) {
+      const std::size_t last = std::min(end, first + kBlock), size = last - first;
       std::size_t count = 0;
-      for (; i < end && count < kBlock; ++i)
+      if (s.invMass) {
+        for (std::size_t i = first; i < last; ++i) count += s.invMass[i] != Real(0);
+      } else {
+        count = size;
+      }
+      if (count == 0) continue;
+      for (int k = 0; k < 3; ++k) std::fill(u[k], u[k] + count, Real(0));
+      if (count == size && s.dim == 3) {  // every slot: in place, no gather
+        addVelocities(t, size, s.x + first, s.x + n + first, s.x + 2 * n + first, u[0], u[1], u[2]);
+        for (int k = 0; k < 3; ++k) {
+          Real* fk = f + k * n + first;
+          const Real* vk = s.v + k * n + first;
+          for (std::size_t p = 0; p < size; ++p) fk[p] += coupling_ * (u[k][p] - vk[p]);
+        }
+        continue;
+      }
+      count = 0;
+      for (std::size_t i = first; i < last; ++i)
         if (!s.skips(i)) index[count++] = i;
       for (int k = 0; k < 3; ++k)
-        for (std::size_t p = 0; p < count; ++p) {
+        for (std::size_t p = 0; p < count; ++p)
           x[k][p] = k < s.dim ? s.x[k * n + index[p]] : Real(0);
-          u[k][p] = 0;
-        }
       addVelocities(t, count, x[0], x[1], x[2], u[0], u[1], u[2]);
       for (int k = 0; k < s.dim; ++k)
         for (std::size_t p = 0; p < count; ++p) {

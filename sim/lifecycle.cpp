@@ -46,14 +46,28 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
     const Emitter& em = model_.emitters[e];
     const std::size_t base = base_[e], cap = em.capacity();
     const Real* invm = system.invMass().data();
-    for (std::size_t slot = base; slot < base + cap; ++slot) {
-      if (!s.alive[slot]) continue;
-      if (t >= s.death[slot] - 1e-9) {
-        if (em.burstInto >= 0) burst(s, system, slot, t);
-        s.alive[slot] = 0;
-        system.freeze(s, slot);
-      } else if (invm[slot] == 0 && s.settled[slot] == kNever) {
-        s.settled[slot] = t;  // a sticky collider froze it during this step
+    const std::uint8_t* alive = s.alive.data();
+    const double* death = s.death.data();
+    const double* settled = s.settled.data();
+    // Blocks of slots first tested without branches (which vectorises) for any that dies or has
+    // just settled; most blocks hold neither and are passed over.
+    constexpr std::size_t kBlock = 64;
+    for (std::size_t first = base; first < base + cap; first += kBlock) {
+      const std::size_t last = std::min(base + cap, first + kBlock);
+      int any = 0;
+      for (std::size_t slot = first; slot < last; ++slot)
+        any |= (alive[slot] != 0) &
+               ((t >= death[slot] - 1e-9) | ((invm[slot] == 0) & (settled[slot] == kNever)));
+      if (!any) continue;
+      for (std::size_t slot = first; slot < last; ++slot) {
+        if (!s.alive[slot]) continue;
+        if (t >= s.death[slot] - 1e-9) {
+          if (em.burstInto >= 0) burst(s, system, slot, t);
+          s.alive[slot] = 0;
+          system.freeze(s, slot);
+        } else if (invm[slot] == 0 && s.settled[slot] == kNever) {
+          s.settled[slot] = t;  // a sticky collider froze it during this step
+        }
       }
     }
     // Births due by t: particle k at start + k / rate, or at times[k].

@@ -198,17 +198,30 @@ void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) {
   const Vec3T<Real> p = plane.point.cast<Real>();
   const Vec3T<Real> nrm = plane.normal.normalized().cast<Real>();
   const Real e = Real(plane.restitution), mu = Real(plane.friction);
-  for (std::size_t i = 0; i < n_; ++i) {
-    if (invMass_[i] == 0) continue;  // pinned, empty or settled
-    Vec3T<Real> x = loadVec(s.x(), n_, dim_, i);
-    Real d = (x - p).dot(nrm);
-    if (d >= 0) continue;
-    if (plane.sticky) {  // lands and stays
-      for (int k = 0; k < dim_; ++k) s.x(i, k) = x[k] - d * nrm[k];
-      freeze(s, i);
-      continue;
+  const Real* x = s.x();
+  const Real* invm = invMass_.data();
+  // Blocks of slots first tested without branches (which vectorises) for any moving particle
+  // below the plane, with the same expression for d as the response below; most blocks have
+  // none (snow: flakes in the air, or already settled) and are passed over.
+  constexpr std::size_t kBlock = 64;
+  for (std::size_t first = 0; first < n_; first += kBlock) {
+    const std::size_t last = std::min(n_, first + kBlock);
+    int any = 0;
+    for (std::size_t i = first; i < last; ++i)
+      any |= (invm[i] != 0) & ((loadVec(x, n_, dim_, i) - p).dot(nrm) < 0);
+    if (!any) continue;
+    for (std::size_t i = first; i < last; ++i) {
+      if (invMass_[i] == 0) continue;  // pinned, empty or settled
+      Vec3T<Real> xi = loadVec(s.x(), n_, dim_, i);
+      Real d = (xi - p).dot(nrm);
+      if (d >= 0) continue;
+      if (plane.sticky) {  // lands and stays
+        for (int k = 0; k < dim_; ++k) s.x(i, k) = xi[k] - d * nrm[k];
+        freeze(s, i);
+        continue;
+      }
+      respond(s, i, xi, d, nrm, e, mu);
     }
-    respond(s, i, x, d, nrm, e, mu);
   }
 }
 
