@@ -8,6 +8,7 @@
 //   ./build/bench/render_frame        (LP_NUM_THREADS sets llvmpipe's threads)
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -221,35 +222,83 @@ void WritePng(benchmark::State& state) {
   std::filesystem::remove(path);
 }
 
-// The first frame of scenes/snow.toml at 1280x720, its settled layer drawn once and then reused
-// as within one of its 1 s epochs: wall ms and CPU ms (every thread, llvmpipe's included: what a
-// busy pipeline pays) a frame. Arg 0 turns the renderer's culling and tile ordering off (the
-// points go to GL as given; GL clips those outside the view itself). Compare llvmpipe's threads
-// with LP_NUM_THREADS=2.
-void SnowFrame(benchmark::State& state) {
-  scene::LoadResult loaded =
-      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+// scenes/snow.toml's draw list `intoClip` seconds into the clip (after the prewarm). False,
+// with the benchmark skipped, if the scene does not load.
+bool snowList(benchmark::State& state, double intoClip, scene::LoadResult& loaded,
+              sim::DrawList& list, double& t) {
+  loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   if (!loaded) {
     state.SkipWithError(loaded.error.c_str());
-    return;
+    return false;
   }
   const sim::Model& model = *loaded.model;
+  t = model.prewarm + intoClip;
   auto sim = sim::Simulation::create(model);
-  while (sim->stepCount() < sim::stepAtOrBefore(model.prewarm, model.dt)) sim->step();
-  sim::DrawList list;
+  while (sim->stepCount() < sim::stepAtOrBefore(t, model.dt)) sim->step();
   sim::appendToDrawList(*sim, list);
+  return true;
+}
+
+// Draws `list` at 1280x720 once (its settled layer included) and then as each further frame of
+// its epoch would: wall ms and CPU ms (every thread, llvmpipe's included: what a busy pipeline
+// pays) a frame, and the live points drawn.
+void timeSnowFrames(benchmark::State& state, const sim::DrawList& list, const render::View& view,
+                    double t, bool ordering) {
   std::string error;
-  auto renderer = render::Renderer::create(context(), kWidth, kHeight, loaded.view.msaa, error);
-  renderer->setPointOrdering(state.range(0) != 0);
+  auto renderer = render::Renderer::create(context(), kWidth, kHeight, view.msaa, error);
+  renderer->setPointOrdering(ordering);
   render::Image image;
-  renderer->render(list, loaded.view, model.prewarm, image);
+  renderer->render(list, view, t, image);
   const double cpu0 = cpuSeconds();
   for (auto _ : state) {
-    renderer->render(list, loaded.view, model.prewarm, image);
+    renderer->render(list, view, t, image);
     benchmark::DoNotOptimize(image.rgba.data());
   }
   state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
   state.counters["points"] = double(list.points.size());
+}
+
+// The first frame of scenes/snow.toml. Arg 0 turns the renderer's culling and tile ordering off
+// (the points go to GL as given; GL clips those outside the view itself). Compare llvmpipe's
+// threads with LP_NUM_THREADS=2.
+void SnowFrame(benchmark::State& state) {
+  scene::LoadResult loaded;
+  sim::DrawList list;
+  double t = 0;
+  if (snowList(state, 0, loaded, list, t))
+    timeSnowFrames(state, list, loaded.view, t, state.range(0) != 0);
+}
+
+// A frame of scenes/snow.toml 5.5 s into the clip, half way through an epoch, when ~27,000
+// flakes on the ground fade through the whole epoch: Arg 1 draws them in the settled layer at
+// both ends of the epoch and mixes the two (DrawList::settledEndAlpha), Arg 0 draws them one by
+// one each frame, as before the mix (at the mixed alpha), with the layer of the others.
+void SnowFadingFrame(benchmark::State& state) {
+  scene::LoadResult loaded;
+  sim::DrawList list;
+  double t = 0;
+  if (!snowList(state, 5.5, loaded, list, t)) return;
+  if (list.settledEndAlpha.empty()) {
+    state.SkipWithError("no settled flake fades at this time");
+    return;
+  }
+  if (state.range(0) == 0) {
+    sim::DrawList oneByOne = list;
+    oneByOne.settledPoints.clear();
+    oneByOne.settledEndAlpha.clear();
+    for (std::size_t k = 0; k < list.settledPoints.size(); ++k) {
+      sim::PointVertex p = list.settledPoints[k];
+      const int end = list.settledEndAlpha[k];
+      if (end == p.a) {
+        oneByOne.settledPoints.push_back(p);
+        continue;
+      }
+      p.a = std::uint8_t(std::lround(p.a + list.settledMix * float(end - p.a)));
+      oneByOne.points.push_back(p);
+    }
+    list = oneByOne;
+  }
+  timeSnowFrames(state, list, loaded.view, t, true);
 }
 
 BENCHMARK(BaselinePoints)
@@ -268,6 +317,7 @@ BENCHMARK(BaselineLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTi
 BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(SnowFadingFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 
 }  // namespace
 

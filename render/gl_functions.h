@@ -64,7 +64,15 @@ namespace flurry::render {
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)               \
   X(PFNGLDRAWARRAYSPROC, DrawArrays)                                         \
   X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)                       \
-  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)
+  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                       \
+  X(PFNGLGENTEXTURESPROC, GenTextures)                                       \
+  X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                 \
+  X(PFNGLBINDTEXTUREPROC, BindTexture)                                       \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                         \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                   \
+  X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                     \
+  X(PFNGLBLENDCOLORPROC, BlendColor)                                         \
+  X(PFNGLSCISSORPROC, Scissor)
 
 struct GlFunctions {
 #define FLURRY_GL_MEMBER(type, name) type name = nullptr;

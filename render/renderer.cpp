@@ -15,6 +15,7 @@ extern const char* const lines_vert;
 extern const char* const lines_frag;
 extern const char* const background_vert;
 extern const char* const background_frag;
+extern const char* const layer_frag;
 }  // namespace shaders
 
 namespace {
@@ -192,7 +193,8 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
   lineProgram_ = link(gl_, shaders::lines_vert, nullptr, shaders::lines_frag, error);
   backgroundProgram_ =
       link(gl_, shaders::background_vert, nullptr, shaders::background_frag, error);
-  if (!pointProgram_ || !lineProgram_ || !backgroundProgram_) return false;
+  layerProgram_ = link(gl_, shaders::background_vert, nullptr, shaders::layer_frag, error);
+  if (!pointProgram_ || !lineProgram_ || !backgroundProgram_ || !layerProgram_) return false;
 
   gl_.GenVertexArrays(1, &pointVao_);
   gl_.GenBuffers(1, &pointVbo_);
@@ -224,12 +226,13 @@ Renderer::~Renderer() {
   gl_.DeleteBuffers(2, buffers);
   GLuint vaos[] = {pointVao_, lineVao_, emptyVao_};
   gl_.DeleteVertexArrays(3, vaos);
-  for (GLuint p : {pointProgram_, lineProgram_, backgroundProgram_})
+  for (GLuint p : {pointProgram_, lineProgram_, backgroundProgram_, layerProgram_})
     if (p) gl_.DeleteProgram(p);
-  GLuint rbs[] = {color_, msColor_, cacheColor_};
-  gl_.DeleteRenderbuffers(3, rbs);
-  GLuint fbos[] = {fbo_, msFbo_, cacheFbo_};
-  gl_.DeleteFramebuffers(3, fbos);
+  GLuint rbs[] = {color_, msColor_, cacheColor_, endColor_};
+  gl_.DeleteRenderbuffers(4, rbs);
+  GLuint fbos[] = {fbo_, msFbo_, cacheFbo_, endFbo_, endTexFbo_};
+  gl_.DeleteFramebuffers(5, fbos);
+  gl_.DeleteTextures(1, &endTexture_);
 }
 
 void Renderer::drawBackground(const View& view) {
@@ -342,14 +345,18 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
       cachePoints_.size() == points.size() &&
       (points.empty() || std::memcmp(cachePoints_.data(), points.data(),
                                      points.size() * sizeof(sim::PointVertex)) == 0);
-  const bool valid = cacheDrawn_ && samePoints && cacheCamera_ == cam.viewProjection &&
-                     cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
+  const bool fades = !list.settledEndAlpha.empty();
+  const bool valid = cacheDrawn_ && samePoints && cacheEndAlpha_ == list.settledEndAlpha &&
+                     cacheCamera_ == cam.viewProjection && cacheTop_ == view.backgroundTop &&
+                     cacheBottom_ == view.backgroundBottom;
   if (!valid) {
     gl_.BindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
     drawBackground(view);
     setBlend(view);
     drawPoints(list.settledPoints, cam);
+    if (fades) drawEndLayer(list, view, cam);
     cachePoints_ = points;
+    cacheEndAlpha_ = list.settledEndAlpha;
     cacheDrawn_ = true;
     cacheCamera_ = cam.viewProjection;
     cacheTop_ = view.backgroundTop;
@@ -360,6 +367,69 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
   gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, target);
+  if (!fades || list.settledMix <= 0 || mixBox_[2] <= 0 || mixBox_[3] <= 0) return;
+  // start (1 - mix) + end mix, where the fading points reach: the layer at the frame's time for
+  // each lone fading point (its colour is linear in its alpha). RGB only; alpha stays opaque.
+  gl_.UseProgram(layerProgram_);
+  gl_.BindTexture(GL_TEXTURE_2D, endTexture_);
+  gl_.Enable(GL_BLEND);
+  gl_.Uniform1f(gl_.GetUniformLocation(layerProgram_, "uMix"), list.settledMix);
+  gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+  gl_.Enable(GL_SCISSOR_TEST);
+  gl_.Scissor(mixBox_[0], mixBox_[1], mixBox_[2], mixBox_[3]);
+  gl_.BindVertexArray(emptyVao_);
+  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl_.Disable(GL_SCISSOR_TEST);
+  gl_.BindTexture(GL_TEXTURE_2D, 0);
+}
+
+// The layer with every settled point at its alpha at the epoch's end, into endTexture_, and the
+// box of pixels that the points whose alpha changes can reach (centre +- half the sprite, which
+// drawPoints clamps to [1, maxPointSize] px, + 2 px).
+void Renderer::drawEndLayer(const sim::DrawList& list, const View& view,
+                            const CameraMatrices& cam) {
+  if (!endTexFbo_) {
+    gl_.GenTextures(1, &endTexture_);
+    gl_.BindTexture(GL_TEXTURE_2D, endTexture_);
+    gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width_, height_, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   nullptr);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    gl_.BindTexture(GL_TEXTURE_2D, 0);
+    gl_.GenFramebuffers(1, &endTexFbo_);
+    gl_.BindFramebuffer(GL_FRAMEBUFFER, endTexFbo_);
+    gl_.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, endTexture_, 0);
+    if (msaa_) endColor_ = colorTarget(gl_, endFbo_, width_, height_, 4);
+  }
+  const std::size_t n = list.settledPoints.size();
+  endPoints_ = list.settledPoints;
+  float x0 = float(width_), y0 = float(height_), x1 = 0, y1 = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    endPoints_[k].a = list.settledEndAlpha[k];
+    if (list.settledEndAlpha[k] == list.settledPoints[k].a) continue;
+    const sim::PointVertex& p = list.settledPoints[k];
+    const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
+    if (!(c.w() > 0)) continue;  // behind the eye: GL draws nothing of it
+    const float px = std::clamp(p.size * cam.pixelsPerUnit / c.w(), 1.0f, limits_.maxPointSize);
+    const float r = 0.5f * px + 2, sx = (c.x() / c.w() + 1) * 0.5f * float(width_),
+                sy = (c.y() / c.w() + 1) * 0.5f * float(height_);
+    x0 = std::min(x0, sx - r), x1 = std::max(x1, sx + r);
+    y0 = std::min(y0, sy - r), y1 = std::max(y1, sy + r);
+  }
+  const int bx0 = std::max(0, int(std::floor(x0))), by0 = std::max(0, int(std::floor(y0)));
+  const int bx1 = std::min(width_, int(std::ceil(x1))), by1 = std::min(height_, int(std::ceil(y1)));
+  mixBox_[0] = bx0, mixBox_[1] = by0, mixBox_[2] = std::max(0, bx1 - bx0);
+  mixBox_[3] = std::max(0, by1 - by0);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_ ? endFbo_ : endTexFbo_);
+  drawBackground(view);
+  setBlend(view);
+  drawPoints(endPoints_, cam);
+  if (msaa_) {
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, endFbo_);
+    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, endTexFbo_);
+    gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                        GL_NEAREST);
+  }
 }
 
 void Renderer::render(const sim::DrawList& list, const View& view, double time, Image& out) {

@@ -67,6 +67,7 @@ class Renderer {
   void drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam);
   void drawSettledLayer(const sim::DrawList& list, const View& view, const CameraMatrices& cam,
                         GLuint target);
+  void drawEndLayer(const sim::DrawList& list, const View& view, const CameraMatrices& cam);
 
   const GlFunctions& gl_;
   Limits limits_;
@@ -74,14 +75,22 @@ class Renderer {
   bool msaa_ = true;
   bool orderPoints_ = true;
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
-  GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0;
+  GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0, layerProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
   std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
   TileOrder tileOrder_;
   // The settled layer (drawSettledLayer) and what it was drawn for.
   GLuint cacheFbo_ = 0, cacheColor_ = 0;
   std::vector<sim::PointVertex> cachePoints_;
+  std::vector<std::uint8_t> cacheEndAlpha_;
   bool cacheDrawn_ = false;
+  // The layer at its epoch's end when settled points fade (DrawList::settledEndAlpha): drawn
+  // into endFbo_ (multisampled, with MSAA) and kept, resolved, in the texture endTexture_, which
+  // each frame blends over the start layer inside mixBox_ (x, y, width, height in pixels: where
+  // the fading points reach).
+  GLuint endFbo_ = 0, endColor_ = 0, endTexFbo_ = 0, endTexture_ = 0;
+  std::vector<sim::PointVertex> endPoints_;
+  int mixBox_[4] = {0, 0, 0, 0};
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
 };

@@ -42,11 +42,21 @@ struct DrawList {
   // same. settledKey: the epoch they belong to; -1: no layer.
   std::vector<PointVertex> settledPoints;
   std::int64_t settledKey = -1;
+  // Settled particles may also fade through the whole epoch, their alpha falling linearly from
+  // the epoch's start to its end: settledPoints then holds their alpha at the start, and
+  // settledEndAlpha (one per settled point; empty when none fades) the alpha at the end. The
+  // renderer draws the layer at both ends and mixes them by settledMix, the frame's place in
+  // the epoch (0 at its start): over a background, a lone particle's colour is linear in its
+  // alpha, so the mix is the particle at that alpha.
+  std::vector<std::uint8_t> settledEndAlpha;
+  float settledMix = 0;
   void clear() {
     points.clear();
     lines.clear();
     settledPoints.clear();
     settledKey = -1;
+    settledEndAlpha.clear();
+    settledMix = 0;
   }
 };
 

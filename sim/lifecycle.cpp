@@ -176,7 +176,13 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
   const bool layered = look.settledLayer > 0;
   const double epoch = layered ? std::floor(t / look.settledLayer + 1e-9) : 0;
   const double begin = epoch * look.settledLayer, end = begin + look.settledLayer;
-  if (layered) out.settledKey = std::int64_t(epoch);
+  if (layered) {
+    out.settledKey = std::int64_t(epoch);
+    out.settledMix = float(std::clamp((t - begin) / look.settledLayer, 0.0, 1.0));
+  }
+  // settledEndAlpha runs beside settledPoints (a list may already hold another's).
+  for (std::size_t k = out.settledEndAlpha.size(); k < out.settledPoints.size(); ++k)
+    out.settledEndAlpha.push_back(out.settledPoints[k].a);
   for (std::size_t i = 0; i < s.count; ++i) {
     if (!s.alive[i]) continue;
     Vec3 x = Vec3::Zero();
@@ -209,12 +215,27 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
     if (em.fade > 0 && s.death[i] - t < em.fade)
       alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
     const std::uint8_t r = colorByte(rgb[0]), g = colorByte(rgb[1]), b = colorByte(rgb[2]);
-    const bool unchanging = layered && s.settled[i] <= begin && em.trail < 2 &&
-                            (em.hot <= 0 || (begin - s.birth[i]) / life >= em.hot) &&
-                            (em.fade <= 0 || s.death[i] - em.fade >= end);
-    (unchanging ? out.settledPoints : out.points)
-        .push_back(
-            {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, colorByte(alpha)});
+    // Into the layer: settled by the epoch's start, no trail, past its heat, and either keeping
+    // its alpha through the epoch or fading through all of it (its fade begun by the start and
+    // its death not before the end: alpha linear in t over the whole epoch, drawn at both ends).
+    const bool layerable = layered && s.settled[i] <= begin && em.trail < 2 &&
+                           (em.hot <= 0 || (begin - s.birth[i]) / life >= em.hot);
+    const bool unchanging = layerable && (em.fade <= 0 || s.death[i] - em.fade >= end);
+    const bool linear =
+        layerable && !unchanging && s.death[i] - em.fade <= begin && s.death[i] >= end;
+    if (unchanging || linear) {
+      std::uint8_t a0 = colorByte(alpha), a1 = a0;
+      if (linear) {
+        a0 = colorByte(look.pointColor[3] * ((s.death[i] - begin) / em.fade));
+        a1 = colorByte(look.pointColor[3] * ((s.death[i] - end) / em.fade));
+      }
+      out.settledPoints.push_back(
+          {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, a0});
+      out.settledEndAlpha.push_back(a1);
+    } else {
+      out.points.push_back(
+          {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, colorByte(alpha)});
+    }
     if (em.trail < 2) continue;
     // Trail: from the particle back through its samples, newest first, alpha falling to 0.
     const std::size_t j = i - base_[e], K = std::size_t(em.trail);
@@ -231,6 +252,11 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
       index = older;
     }
   }
+  // No settled point changes this epoch: one layer, as without fading.
+  bool changes = false;
+  for (std::size_t k = 0; k < out.settledPoints.size(); ++k)
+    changes = changes || out.settledEndAlpha[k] != out.settledPoints[k].a;
+  if (!changes) out.settledEndAlpha.clear();
 }
 
 template class Lifecycle<float>;

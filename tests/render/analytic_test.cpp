@@ -217,6 +217,56 @@ TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
   EXPECT_EQ(second.pixel(int(old.x()), int(old.y()))[0], 0);  // a's layer is gone
 }
 
+// A settled point fading through its epoch (DrawList::settledEndAlpha) is drawn as the mix of
+// the layer at the epoch's two ends: for a lone point over the background that is the point at
+// the mixed alpha, within 8-bit rounding (each layer and the blend round once: 2/255), with or
+// without MSAA; at mix 0 it is the start layer exactly. Points that do not fade, and live points
+// drawn over the layer, are as without the mix.
+TEST(Pixels, FadingSettledPointsMixTheLayerAtBothEnds) {
+  FLURRY_REQUIRE_GL();
+  for (const bool msaa : {false, true}) {
+    View v = smallView(Camera::Kind::Orthographic);
+    v.msaa = msaa;
+    v.backgroundTop = {0.1f, 0.2f, 0.4f};
+    v.backgroundBottom = {0.3f, 0.1f, 0.2f};
+    sim::DrawList mixed;
+    mixed.settledKey = 3;
+    mixed.settledPoints = {point(-1, 0, 0, 0.5f, 255, 240, 200, 230),
+                           point(1, 0.5f, 0, 0.4f, 200, 255, 255, 180)};
+    mixed.settledEndAlpha = {30, 180};  // the first fades, the second keeps its alpha
+    mixed.points = {point(0.2f, -0.6f, 0, 0.3f, 0, 0, 255)};
+    for (const float mix : {0.0f, 0.25f, 0.7f}) {
+      mixed.settledMix = mix;
+      sim::DrawList expected = mixed;  // the first point at the mixed alpha, drawn one by one
+      expected.settledEndAlpha.clear();
+      expected.settledPoints[0].a = std::uint8_t(std::lround(230 + mix * (30 - 230)));
+      std::string error;
+      auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
+      ASSERT_TRUE(renderer) << error;
+      Image got;
+      renderer->render(mixed, v, 0, got);
+      const Image want = renderList(expected, v);
+      int worst = 0;
+      for (std::size_t i = 0; i < got.rgba.size(); ++i)
+        worst = std::max(worst, std::abs(int(got.rgba[i]) - int(want.rgba[i])));
+      if (mix == 0) {
+        EXPECT_EQ(got.rgba, want.rgba) << "msaa " << msaa;
+      } else {
+        EXPECT_LE(worst, 2) << "msaa " << msaa << " mix " << mix;
+      }
+      // The mix shows: the fading point is dimmer than at its start alpha.
+      sim::DrawList start = mixed;
+      start.settledEndAlpha.clear();
+      const Image atStart = renderList(start, v);
+      const Eigen::Vector2d c = project(v, {-1, 0, 0});
+      if (mix > 0.5f) {
+        EXPECT_LT(got.pixel(int(c.x()), int(c.y()))[0] + 20,
+                  atStart.pixel(int(c.x()), int(c.y()))[0]);
+      }
+    }
+  }
+}
+
 // visibleInTileOrder keeps exactly the points whose centres are inside -w..w on x, y and z (not
 // those past a side, behind the camera, beyond the far plane, or not numbers), ordered by their
 // 64x64 screen tile and in their given order within a tile.

@@ -1,5 +1,6 @@
 // `flurry render` end to end: frames, determinism across llvmpipe thread counts and backends,
 // bad input. Runs the built binary.
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -57,33 +58,40 @@ TEST_F(RenderCommand, LlvmpipeThreadCountDoesNotChangeABit) {
 // Snow's settled layer ([render] settled_layer): a --frame-range that starts mid-epoch draws the
 // frames the whole clip draws, byte for byte, and the layered frames stay within 1e-3 mean
 // error of drawing every flake in index order (only the blend order of settled flakes under
-// falling ones differs; measured 2e-5 at 1280x720).
+// falling ones differs, and overlapping fading flakes mix slightly differently; measured 2e-5
+// at 1280x720 at frame 31, 1.7e-4 at frame 159). Frames 148-165 span an epoch's start 5 s in,
+// when flakes on the ground fade through it and the layer is mixed (frame 164: half way).
 TEST_F(RenderCommand, SnowSettledLayerKeepsFrameRangesExactAndLooksTheSame) {
   const std::string snow = std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml";
   const std::string small = " --width 320 --height 180 -q --frames ";
-  ASSERT_EQ(
-      runFlurry("render " + snow + small + (dir_ / "all").string() + " --frame-range 28:32").status,
-      0);
-  ASSERT_EQ(runFlurry("render " + snow + small + (dir_ / "part").string() + " --frame-range 31:32")
+  ASSERT_EQ(runFlurry("render " + snow + small + (dir_ / "all").string() + " --frame-range 148:165")
                 .status,
             0);
-  EXPECT_EQ(bytes(dir_ / "all/frame_00031.png"), bytes(dir_ / "part/frame_00031.png"));
+  ASSERT_EQ(
+      runFlurry("render " + snow + small + (dir_ / "part").string() + " --frame-range 164:165")
+          .status,
+      0);
+  EXPECT_EQ(bytes(dir_ / "all/frame_00164.png"), bytes(dir_ / "part/frame_00164.png"));
   std::string text = bytes(snow);
   const std::string key = "settled_layer = 1.0";
   ASSERT_NE(text.find(key), std::string::npos);
   text.replace(text.find(key), key.size(), "settled_layer = 0");
   std::ofstream(dir_ / "flat.toml") << text;
   ASSERT_EQ(runFlurry("render " + (dir_ / "flat.toml").string() + small + (dir_ / "flat").string() +
-                      " --frame-range 31:32")
+                      " --frame-range 151:165")
                 .status,
             0);
-  Image layered, flat;
-  std::string error;
-  ASSERT_TRUE(readImage((dir_ / "all/frame_00031.png").string(), layered, error)) << error;
-  ASSERT_TRUE(readImage((dir_ / "flat/frame_00031.png").string(), flat, error)) << error;
-  const CompareResult r = compareImages(layered, flat, CompareThresholds{});
-  EXPECT_LT(r.meanError, 1e-3);
-  EXPECT_GT(r.meanError, 0.0);  // the layer was used: the blend order did change somewhere
+  for (const char* frame : {"frame_00151.png", "frame_00164.png"}) {
+    Image layered, flat;
+    std::string error;
+    ASSERT_TRUE(readImage((dir_ / "all" / frame).string(), layered, error)) << error;
+    ASSERT_TRUE(readImage((dir_ / "flat" / frame).string(), flat, error)) << error;
+    const CompareResult r = compareImages(layered, flat, CompareThresholds{});
+    std::printf("%s: layered against every flake one by one: mean error %.2e\n", frame,
+                r.meanError);
+    EXPECT_LT(r.meanError, 1e-3) << frame;
+    EXPECT_GT(r.meanError, 0.0) << frame;  // the layer was used: the blend order changed somewhere
+  }
 }
 
 // Determinism with any thread count: the same frames, byte for byte, from 1 and 2 sim threads.

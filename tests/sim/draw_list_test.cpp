@@ -87,5 +87,43 @@ TEST(DrawList, SettledLayerHoldsGroundFlakesThatDoNotChangeThisEpoch) {
   EXPECT_EQ(b.points.size() + b.settledPoints.size(), sim->aliveCount());
 }
 
+// Later in the snowfall flakes on the ground fade (the last 3 s of their 14): those fading
+// through the whole epoch [14, 15) join the layer with their alpha at both ends, which differ by
+// one epoch of the fade, 0.9 * 255 / 3 = 76.5 (76 or 77 after rounding each); the layer is the
+// same from any frame of the epoch, and settledMix is the frame's place in it.
+TEST(DrawList, FlakesFadingThroughTheEpochJoinTheLayerWithBothAlphas) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  ASSERT_TRUE(loaded) << loaded.error;
+  Model m = *loaded.model;
+  ASSERT_EQ(m.emitters[0].fade, 3.0);
+  ASSERT_EQ(m.look.settledLayer, 1.0);
+  m.emitters[0].rate = 400;
+  auto sim = Simulation::create(m);
+  while (sim->time() < 14.0 - 1e-9) sim->step();
+  DrawList a;
+  appendToDrawList(*sim, a);
+  for (int k = 0; k < 30; ++k) sim->step();  // half way through the epoch
+  DrawList b;
+  appendToDrawList(*sim, b);
+  EXPECT_EQ(a.settledKey, 14);
+  EXPECT_EQ(b.settledKey, 14);
+  EXPECT_NEAR(a.settledMix, 0.0f, 1e-6);
+  EXPECT_NEAR(b.settledMix, 0.5f, 1e-5);
+  ASSERT_EQ(b.settledEndAlpha.size(), b.settledPoints.size());
+  ASSERT_EQ(a.settledEndAlpha, b.settledEndAlpha);
+  ASSERT_EQ(a.settledPoints.size(), b.settledPoints.size());
+  std::size_t fading = 0;
+  for (std::size_t i = 0; i < b.settledPoints.size(); ++i) {
+    EXPECT_EQ(a.settledPoints[i].a, b.settledPoints[i].a);
+    EXPECT_EQ(a.settledPoints[i].x, b.settledPoints[i].x);
+    const int drop = int(b.settledPoints[i].a) - int(b.settledEndAlpha[i]);
+    if (drop == 0) continue;
+    ++fading;
+    EXPECT_TRUE(drop == 76 || drop == 77) << "point " << i << " drops " << drop;
+  }
+  EXPECT_GT(fading, 200u);  // ~400 a second start fading: two seconds' worth fade all epoch
+  EXPECT_EQ(b.points.size() + b.settledPoints.size(), sim->aliveCount());
+}
+
 }  // namespace
 }  // namespace flurry::sim
