@@ -416,8 +416,13 @@ void Renderer::drawEndLayer(const sim::DrawList& list, const View& view,
     x0 = std::min(x0, sx - r), x1 = std::max(x1, sx + r);
     y0 = std::min(y0, sy - r), y1 = std::max(y1, sy + r);
   }
-  const int bx0 = std::max(0, int(std::floor(x0))), by0 = std::max(0, int(std::floor(y0)));
-  const int bx1 = std::min(width_, int(std::ceil(x1))), by1 = std::min(height_, int(std::ceil(y1)));
+  // Clamped to the image in float first: a point near the eye's plane projects far outside it,
+  // beyond what an int holds.
+  const float w = float(width_), h = float(height_);
+  const int bx0 = int(std::floor(std::clamp(x0, 0.0f, w)));
+  const int by0 = int(std::floor(std::clamp(y0, 0.0f, h)));
+  const int bx1 = int(std::ceil(std::clamp(x1, 0.0f, w)));
+  const int by1 = int(std::ceil(std::clamp(y1, 0.0f, h)));
   mixBox_[0] = bx0, mixBox_[1] = by0, mixBox_[2] = std::max(0, bx1 - bx0);
   mixBox_[3] = std::max(0, by1 - by0);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_ ? endFbo_ : endTexFbo_);

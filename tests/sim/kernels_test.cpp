@@ -37,7 +37,9 @@ Arrays randomArrays(std::size_t n) {
 }
 
 bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  // memcmp wants non-null pointers, which empty vectors need not have.
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 TEST(Kernels, BaselineIsAlwaysThereAndBestIsOneThisCpuRuns) {
