@@ -346,15 +346,28 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
       (points.empty() || std::memcmp(cachePoints_.data(), points.data(),
                                      points.size() * sizeof(sim::PointVertex)) == 0);
   const bool fades = !list.settledEndAlpha.empty();
-  const bool valid = cacheDrawn_ && samePoints && cacheEndAlpha_ == list.settledEndAlpha &&
-                     cacheCamera_ == cam.viewProjection && cacheTop_ == view.backgroundTop &&
-                     cacheBottom_ == view.backgroundBottom;
+  const bool valid = cacheDrawn_ && !cacheAtTime_ && samePoints &&
+                     cacheEndAlpha_ == list.settledEndAlpha && cacheCamera_ == cam.viewProjection &&
+                     cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
   if (!valid) {
     gl_.BindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
     drawBackground(view);
     setBlend(view);
-    drawPoints(list.settledPoints, cam);
-    if (fades) drawEndLayer(list, view, cam);
+    // An orbiting camera moves every frame, so the layer is never reused: it is drawn once with
+    // each fading point at this frame's alpha instead of at both ends. Decided by the view, not
+    // by what was drawn before, so that a --frame-range draws what the whole clip draws.
+    cacheAtTime_ = fades && view.camera.orbitDegreesPerSecond != 0;
+    if (cacheAtTime_) {
+      endPoints_ = list.settledPoints;
+      for (std::size_t k = 0; k < endPoints_.size(); ++k) {
+        const float a0 = endPoints_[k].a, a1 = list.settledEndAlpha[k];
+        endPoints_[k].a = std::uint8_t(int(a0 + list.settledMix * (a1 - a0) + 0.5f));
+      }
+      drawPoints(endPoints_, cam);
+    } else {
+      drawPoints(list.settledPoints, cam);
+      if (fades) drawEndLayer(list, view, cam);
+    }
     cachePoints_ = points;
     cacheEndAlpha_ = list.settledEndAlpha;
     cacheDrawn_ = true;
@@ -367,7 +380,7 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
   gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, target);
-  if (!fades || list.settledMix <= 0 || mixBox_[2] <= 0 || mixBox_[3] <= 0) return;
+  if (!fades || cacheAtTime_ || list.settledMix <= 0 || mixBox_[2] <= 0 || mixBox_[3] <= 0) return;
   // start (1 - mix) + end mix, where the fading points reach: the layer at the frame's time for
   // each lone fading point (its colour is linear in its alpha). RGB only; alpha stays opaque.
   gl_.UseProgram(layerProgram_);

@@ -89,8 +89,9 @@ class Renderer {
   // each frame blends over the start layer inside mixBox_ (x, y, width, height in pixels: where
   // the fading points reach).
   GLuint endFbo_ = 0, endColor_ = 0, endTexFbo_ = 0, endTexture_ = 0;
-  std::vector<sim::PointVertex> endPoints_;
+  std::vector<sim::PointVertex> endPoints_;  // also the layer's points at one frame's alphas
   int mixBox_[4] = {0, 0, 0, 0};
+  bool cacheAtTime_ = false;  // the layer holds fading points at one frame's alphas: not reused
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
 };

@@ -267,6 +267,43 @@ TEST(Pixels, FadingSettledPointsMixTheLayerAtBothEnds) {
   }
 }
 
+// With an orbiting camera, which moves every frame, the layer cannot be reused, so it is drawn
+// once a frame with each fading settled point at that frame's alpha: the same bytes as a list
+// holding that alpha, whatever was drawn before. Without the orbit, the two-ended layer and its
+// mix return.
+TEST(Pixels, FadingSettledPointsUnderAMovingCameraAreDrawnAtTheFramesAlpha) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Perspective);
+  v.camera.orbitDegreesPerSecond = 40;
+  sim::DrawList mixed;
+  mixed.settledKey = 3;
+  mixed.settledPoints = {point(-1, 0, 0, 0.5f, 255, 240, 200, 230),
+                         point(1, 0.5f, 0, 0.4f, 200, 255, 255, 180)};
+  mixed.settledEndAlpha = {30, 180};
+  mixed.settledMix = 0.4f;
+  sim::DrawList expected = mixed;
+  expected.settledEndAlpha.clear();
+  expected.settledPoints[0].a = std::uint8_t(int(230 + 0.4f * (30 - 230) + 0.5f));
+  std::string error;
+  auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
+  ASSERT_TRUE(renderer) << error;
+  for (const double t : {0.0, 0.25, 0.5}) {  // the camera turns 10 degrees a frame
+    Image got;
+    renderer->render(mixed, v, t, got);
+    EXPECT_EQ(got.rgba, renderList(expected, v, t).rgba) << "t " << t;
+  }
+  View still = v;  // no orbit: the mixed layer, within rounding, and not the same bytes
+  still.camera.orbitDegreesPerSecond = 0;
+  Image got;
+  renderer->render(mixed, still, 0, got);
+  const Image want = renderList(expected, still, 0);
+  int worst = 0;
+  for (std::size_t i = 0; i < got.rgba.size(); ++i)
+    worst = std::max(worst, std::abs(int(got.rgba[i]) - int(want.rgba[i])));
+  EXPECT_LE(worst, 2);
+  EXPECT_NE(got.rgba, want.rgba);  // the two-ended layer was used
+}
+
 // visibleInTileOrder keeps exactly the points whose centres are inside -w..w on x, y and z (not
 // those past a side, behind the camera, beyond the far plane, or not numbers), ordered by their
 // 64x64 screen tile and in their given order within a tile.
