@@ -183,14 +183,15 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
   // settledEndAlpha runs beside settledPoints (a list may already hold another's).
   for (std::size_t k = out.settledEndAlpha.size(); k < out.settledPoints.size(); ++k)
     out.settledEndAlpha.push_back(out.settledPoints[k].a);
+  const std::uint8_t lookAlpha = colorByte(look.pointColor[3]);
   for (std::size_t i = 0; i < s.count; ++i) {
     if (!s.alive[i]) continue;
-    Vec3 x = Vec3::Zero();
-    for (int c = 0; c < s.dim; ++c) x[c] = double(s.x(i, c));
+    const float x0 = float(s.x(i, 0)), x1 = float(s.x(i, 1)),
+                x2 = s.dim == 3 ? float(s.x(i, 2)) : 0.0f;
     if (emitterOf_[i] < 0) {
-      out.points.push_back({float(x.x()), float(x.y()), float(x.z()), float(look.pointSize),
-                            colorByte(look.pointColor[0]), colorByte(look.pointColor[1]),
-                            colorByte(look.pointColor[2]), colorByte(look.pointColor[3])});
+      out.points.push_back({x0, x1, x2, float(look.pointSize), colorByte(look.pointColor[0]),
+                            colorByte(look.pointColor[1]), colorByte(look.pointColor[2]),
+                            lookAlpha});
       continue;
     }
     const std::size_t e = std::size_t(emitterOf_[i]);
@@ -212,8 +213,11 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
       for (int c = 0; c < 3; ++c) rgb[c] = gain * s.colour[3 * i + std::size_t(c)];
     }
     double alpha = look.pointColor[3];
-    if (em.fade > 0 && s.death[i] - t < em.fade)
+    std::uint8_t alphaByte = lookAlpha;
+    if (em.fade > 0 && s.death[i] - t < em.fade) {
       alpha *= std::clamp((s.death[i] - t) / em.fade, 0.0, 1.0);
+      alphaByte = colorByte(alpha);
+    }
     const std::uint8_t r = colorByte(rgb[0]), g = colorByte(rgb[1]), b = colorByte(rgb[2]);
     // Into the layer: settled by the epoch's start, no trail, past its heat, and either keeping
     // its alpha through the epoch or fading through all of it (its fade begun by the start and
@@ -224,17 +228,15 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
     const bool linear =
         layerable && !unchanging && s.death[i] - em.fade <= begin && s.death[i] >= end;
     if (unchanging || linear) {
-      std::uint8_t a0 = colorByte(alpha), a1 = a0;
+      std::uint8_t a0 = alphaByte, a1 = a0;
       if (linear) {
         a0 = colorByte(look.pointColor[3] * ((s.death[i] - begin) / em.fade));
         a1 = colorByte(look.pointColor[3] * ((s.death[i] - end) / em.fade));
       }
-      out.settledPoints.push_back(
-          {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, a0});
+      out.settledPoints.push_back({x0, x1, x2, s.size[i], r, g, b, a0});
       out.settledEndAlpha.push_back(a1);
     } else {
-      out.points.push_back(
-          {float(x.x()), float(x.y()), float(x.z()), s.size[i], r, g, b, colorByte(alpha)});
+      out.points.push_back({x0, x1, x2, s.size[i], r, g, b, alphaByte});
     }
     if (em.trail < 2) continue;
     // Trail: from the particle back through its samples, newest first, alpha falling to 0.
