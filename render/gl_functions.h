@@ -69,6 +69,7 @@ namespace flurry::render {
   X(PFNGLDELETETEXTURESPROC, DeleteTextures)                                 \
   X(PFNGLBINDTEXTUREPROC, BindTexture)                                       \
   X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                         \
+  X(PFNGLTEXSUBIMAGE2DPROC, TexSubImage2D)                                   \
   X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                   \
   X(PFNGLFRAMEBUFFERTEXTURE2DPROC, FramebufferTexture2D)                     \
   X(PFNGLBLENDCOLORPROC, BlendColor)                                         \
