@@ -398,9 +398,8 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
                       GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, target);
   if (!fades || cacheAtTime_ || list.settledMix <= 0 || mixBox_[2] <= 0 || mixBox_[3] <= 0) return;
-  mix_ = list.settledMix;
   if (!msaa_) {
-    mixOnCpu(target);
+    mixOnCpu(target, list.settledMix);
     return;
   }
   // With MSAA the layers are multisampled: the mix is a GL pass over the box (each sample of the
@@ -410,7 +409,7 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
   gl_.UseProgram(layerProgram_);
   gl_.BindTexture(GL_TEXTURE_2D, endTexture_);
   gl_.Enable(GL_BLEND);
-  gl_.Uniform1f(gl_.GetUniformLocation(layerProgram_, "uMix"), mix_);
+  gl_.Uniform1f(gl_.GetUniformLocation(layerProgram_, "uMix"), list.settledMix);
   gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   gl_.Enable(GL_SCISSOR_TEST);
   gl_.Scissor(mixBox_[0], mixBox_[1], mixBox_[2], mixBox_[3]);
@@ -425,11 +424,11 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
 // target: bench/render_frame SnowFadingFrame/1 0.8-3 ms a frame less than the same mix as a GL
 // pass (llvmpipe spends ~5 ns a pixel on it; this loop vectorises), and within one 8-bit step
 // of it. The weight is mix in 1/256ths; the rounding is the same on every machine.
-void Renderer::mixOnCpu(GLuint target) {
+void Renderer::mixOnCpu(GLuint target, float mix) {
   const int x0 = mixBox_[0], y0 = mixBox_[1], bw = mixBox_[2], bh = mixBox_[3];
   const std::size_t bytes = std::size_t(bw) * std::size_t(bh) * 4;
   mixed_.resize(bytes);
-  const int m = int(mix_ * 256 + 0.5f);
+  const int m = int(mix * 256 + 0.5f);
   const std::uint8_t* a = layerA_.data();
   const std::uint8_t* b = layerB_.data();
   std::uint8_t* o = mixed_.data();

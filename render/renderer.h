@@ -68,7 +68,7 @@ class Renderer {
   void drawSettledLayer(const sim::DrawList& list, const View& view, const CameraMatrices& cam,
                         GLuint target);
   void drawEndLayer(const sim::DrawList& list, const View& view, const CameraMatrices& cam);
-  void mixOnCpu(GLuint target);
+  void mixOnCpu(GLuint target, float mix);
 
   const GlFunctions& gl_;
   Limits limits_;
@@ -92,12 +92,11 @@ class Renderer {
   GLuint endFbo_ = 0, endColor_ = 0, endTexFbo_ = 0, endTexture_ = 0;
   std::vector<sim::PointVertex> endPoints_;  // also the layer's points at one frame's alphas
   int mixBox_[4] = {0, 0, 0, 0};
-  bool cacheAtTime_ = false;
+  bool cacheAtTime_ = false;  // the layer holds fading points at one frame's alphas: not reused
   // Without MSAA the mix is done on the CPU (mixOnCpu): both layers' box read back once an
   // epoch, mixed each frame and uploaded into mixTexture_.
   std::vector<std::uint8_t> layerA_, layerB_, mixed_;
   GLuint mixTexture_ = 0, mixFbo_ = 0;
-  float mix_ = 0;  // the layer holds fading points at one frame's alphas: not reused
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
 };
