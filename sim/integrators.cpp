@@ -72,21 +72,30 @@ void Integrator<Real>::symplecticEuler(State<Real>& s, double t, Real h) {
       Real* xk = x + k * n;
       Real* vk = v + k * n;
       const Real g = af.g[k], F = af.F[k], c = af.c;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Real gi = invm[i] > 0 ? g : Real(0);
-        const Real vi = vk[i] + h * (gi + invm[i] * (F - c * vk[i]));
-        vk[i] = vi;
-        xk[i] += h * vi;
-      }
+      for (const auto& [begin, end] : sys_.movingRuns())
+        for (std::size_t i = begin; i < end; ++i) {
+          const Real gi = invm[i] > 0 ? g : Real(0);
+          const Real vi = vk[i] + h * (gi + invm[i] * (F - c * vk[i]));
+          vk[i] = vi;
+          xk[i] += h * vi;
+        }
     }
     sys_.countEvaluation();
     return;
   }
+  // Only the slots in the system's moving runs: the others are at rest (v = 0) with a = 0, a
+  // step that leaves them as they are (pinned ones are put back on their pins anyway).
   Real* a = k1_.data();
-  sys_.accelerations(t, x, v, a);
-  for (std::size_t d = 0; d < dofs_; ++d) {
-    v[d] += h * a[d];
-    x[d] += h * v[d];
+  sys_.accelerations(t, x, v, a, /*movingOnly=*/true);
+  for (int k = 0; k < s.dim; ++k) {
+    Real* xk = x + k * n;
+    Real* vk = v + k * n;
+    const Real* ak = a + k * n;
+    for (const auto& [begin, end] : sys_.movingRuns())
+      for (std::size_t i = begin; i < end; ++i) {
+        vk[i] += h * ak[i];
+        xk[i] += h * vk[i];
+      }
   }
 }
 

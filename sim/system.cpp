@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace flurry::sim {
 
@@ -50,6 +51,9 @@ System<Real>::System(const Model& model)
     affine_.F[k] = Real(k < dim_ ? F[k] : 0);
   }
   affine_.c = Real(c);
+  for (const auto& force : forces_) allPerParticle_ = allPerParticle_ && force->perParticle();
+  movingInBlock_.assign((n_ + kMovingBlock - 1) / kMovingBlock, 0);
+  for (std::size_t i = 0; i < n_; ++i) countMoving(i, false, invMass_[i] != Real(0));
   if (model.threads > 1) pool_ = std::make_unique<ThreadPool>(model.threads);
 }
 
@@ -79,24 +83,46 @@ void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f,
   }
 }
 
-// Split points holding equal numbers of particles that forces act on (1/m > 0), since the
-// forces skip the others: in an emitter's ring the flakes in the air are one contiguous run of
-// slots and the settled ones another, so equal index ranges would leave one thread idle.
-// Which thread evaluates a particle never changes its result.
+// Split points, on block boundaries, holding about equal numbers of particles that forces act
+// on (1/m > 0), since the forces skip the others: in an emitter's ring the flakes in the air
+// are one contiguous run of slots and the settled ones another, so equal index ranges would
+// leave one thread idle. Which thread evaluates a particle never changes its result.
 template <typename Real>
 std::vector<std::size_t> System<Real>::balancedBounds() const {
   const std::size_t chunks = std::size_t(pool_->threads());
-  const Real* invm = invMass_.data();
   std::size_t total = 0;
-  for (std::size_t i = 0; i < n_; ++i) total += invm[i] != Real(0);
+  for (std::uint32_t m : movingInBlock_) total += m;
   std::vector<std::size_t> bounds(chunks + 1, n_);
   bounds[0] = 0;
   std::size_t c = 1, seen = 0;
-  for (std::size_t i = 0; i < n_ && c < chunks; ++i) {
-    while (c < chunks && seen * chunks >= total * c) bounds[c++] = i;
-    seen += invm[i] != Real(0);
+  for (std::size_t b = 0; b < movingInBlock_.size() && c < chunks; ++b) {
+    while (c < chunks && seen * chunks >= total * c) bounds[c++] = b * kMovingBlock;
+    seen += movingInBlock_[b];
   }
   return bounds;
+}
+
+template <typename Real>
+void System<Real>::countMoving(std::size_t i, bool before, bool after) {
+  if (before == after) return;
+  movingInBlock_[i / kMovingBlock] += after ? 1u : std::uint32_t(-1);
+  runsStale_ = true;
+}
+
+template <typename Real>
+const std::vector<std::array<std::size_t, 2>>& System<Real>::movingRuns() const {
+  if (!runsStale_) return movingRuns_;
+  movingRuns_.clear();
+  for (std::size_t b = 0; b < movingInBlock_.size(); ++b) {
+    if (movingInBlock_[b] == 0) continue;
+    const std::size_t begin = b * kMovingBlock, end = std::min(n_, begin + kMovingBlock);
+    if (!movingRuns_.empty() && movingRuns_.back()[1] == begin)
+      movingRuns_.back()[1] = end;
+    else
+      movingRuns_.push_back({begin, end});
+  }
+  runsStale_ = false;
+  return movingRuns_;
 }
 
 template <typename Real>
@@ -119,12 +145,18 @@ State<Real> System<Real>::initialState(const Model& model) const {
 }
 
 template <typename Real>
-void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a) const {
+void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a,
+                                 bool movingOnly) const {
   ++evaluations_;
   const std::size_t n = n_;
-  // Non-affine forces accumulate into a, which then holds f_other until the fold below.
+  const std::array<std::size_t, 2> all{0, n};
+  const std::span<const std::array<std::size_t, 2>> runs =
+      movingOnly && allPerParticle_ ? std::span(movingRuns()) : std::span(&all, 1);
+  // Non-affine forces accumulate into a, which then holds f_other until the fold below. They
+  // skip particles with 1/m = 0 (allPerParticle_), so with movingOnly only the runs need zeros.
   if (!forces_.empty()) {
-    std::fill(a, a + dim_ * n, Real(0));
+    for (int k = 0; k < dim_; ++k)
+      for (const auto& [begin, end] : runs) std::fill(a + k * n + begin, a + k * n + end, Real(0));
     accumulateAll(t, view(x, v), a);
   }
   const Real* invm = invMass_.data();
@@ -135,12 +167,14 @@ void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a
     Real* ak = a + k * n;
     // Gravity is an acceleration: it acts only where 1/m > 0, so pinned particles and empty or
     // settled slots (1/m = 0) get a = 0 with no mask array to stream.
-    if (forces_.empty()) {
-      for (std::size_t i = 0; i < n; ++i)
-        ak[i] = (invm[i] > 0 ? g : Real(0)) + invm[i] * (F - c * vk[i]);
-    } else {
-      for (std::size_t i = 0; i < n; ++i)
-        ak[i] = (invm[i] > 0 ? g : Real(0)) + invm[i] * (F - c * vk[i] + ak[i]);
+    for (const auto& [begin, end] : runs) {
+      if (forces_.empty()) {
+        for (std::size_t i = begin; i < end; ++i)
+          ak[i] = (invm[i] > 0 ? g : Real(0)) + invm[i] * (F - c * vk[i]);
+      } else {
+        for (std::size_t i = begin; i < end; ++i)
+          ak[i] = (invm[i] > 0 ? g : Real(0)) + invm[i] * (F - c * vk[i] + ak[i]);
+      }
     }
   }
 }
@@ -169,12 +203,15 @@ void System<Real>::jacobians(double t, const Real* x, const Real* v,
 
 template <typename Real>
 void System<Real>::setSlot(std::size_t i, Real mass) {
+  const bool before = invMass_[i] != Real(0);
   mass_[i] = mass;
   invMass_[i] = mass > 0 ? Real(1) / mass : Real(0);
+  countMoving(i, before, invMass_[i] != Real(0));
 }
 
 template <typename Real>
 void System<Real>::freeze(State<Real>& s, std::size_t i) {
+  countMoving(i, invMass_[i] != Real(0), false);
   invMass_[i] = 0;
   for (int k = 0; k < dim_; ++k) s.v(i, k) = 0;
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -41,7 +42,16 @@ class System {
   State<Real> initialState(const Model& model) const;
 
   // a = f(t, x, v) / m for free particles and 0 for pinned ones; planar arrays of dim * count.
-  void accelerations(double t, const Real* x, const Real* v, Real* a) const;
+  // movingOnly: a is computed in movingRuns() only and left as it was elsewhere (when every
+  // force skips particles with 1/m = 0; with any other force, a is computed everywhere).
+  void accelerations(double t, const Real* x, const Real* v, Real* a,
+                     bool movingOnly = false) const;
+  // Slot ranges [begin, end) of whole 64-slot blocks, in order, that hold every particle forces
+  // move (1/m > 0). A slot outside them is at rest (v = 0, a = 0: pinned, empty, dead or
+  // settled), so an explicit step leaves it as it is and may pass it over: snow's emitter ring
+  // is mostly settled and empty slots.
+  static constexpr std::size_t kMovingBlock = 64;
+  const std::vector<std::array<std::size_t, 2>>& movingRuns() const;
   // f(t, x, v) in N (the implicit solver works with forces). Particles with 1/m = 0 get the
   // uniform terms only: the per-particle forces skip them (see PhaseView::invMass).
   // withSprings = false leaves out the spring network (the local/global solver takes it).
@@ -71,6 +81,7 @@ class System {
     return {x, v, n_, dim_, invMass_.data()};
   }
   std::vector<std::size_t> balancedBounds() const;
+  void countMoving(std::size_t i, bool before, bool after);
   void collide(State<Real>& s, const PlaneCollider& plane);
   void collide(State<Real>& s, const SphereCollider& sphere);
   // Particle i at x, penetrating by -d along the unit normal nrm: projected out, then the
@@ -81,6 +92,10 @@ class System {
   int dim_;
   std::size_t n_;
   std::vector<Real> mass_, invMass_;
+  std::vector<std::uint32_t> movingInBlock_;  // particles with 1/m > 0 in each 64-slot block
+  mutable std::vector<std::array<std::size_t, 2>> movingRuns_;
+  mutable bool runsStale_ = true;
+  bool allPerParticle_ = true;  // every force object skips particles with 1/m = 0
   std::vector<int> pinned_;
   std::vector<unsigned char> pinnedMask_;
   std::vector<Vec3T<Real>> pinPositions_;

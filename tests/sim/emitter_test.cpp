@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cli/scene_loader.h"
+#include "sim/system.h"
 #include "support.h"
 
 namespace flurry::sim {
@@ -100,6 +101,29 @@ TEST(Snow, DefaultSceneHasAHundredThousandFlakesAlive) {
   const Emitter& e = loaded.model->emitters.at(0);
   // Alive at the first frame (t = prewarm) and after it: rate x min(t, lifetime).
   EXPECT_GE(e.rate * std::min(loaded.model->prewarm, e.lifetime), 1e5) << "too few flakes";
+}
+
+// The moving runs (the 64-slot blocks an explicit step may not pass over) follow births and
+// freezes: each block holding a particle with 1/m > 0 is in a run, no other block is, and
+// neighbouring blocks merge. (That a step over the runs alone gives the same bits is
+// determinism_test's EmittedSnowHashesToTheCommittedConstant, whose constant predates them.)
+TEST(Emitter, MovingRunsFollowBirthsAndFreezes) {
+  Model m = fallingFlakes(100, 10, 3e-6);  // 1,001 empty slots
+  System<float> system(m);
+  State<float> state = system.initialState(m);
+  using Runs = std::vector<std::array<std::size_t, 2>>;
+  EXPECT_EQ(system.movingRuns(), Runs{});
+  for (std::size_t slot : {5, 63, 64, 200, 1000}) system.setSlot(slot, 3e-6f);
+  EXPECT_EQ(system.movingRuns(), (Runs{{0, 128}, {192, 256}, {960, 1001}}));
+  system.freeze(state, 5);  // 63 keeps block 0 moving
+  EXPECT_EQ(system.movingRuns(), (Runs{{0, 128}, {192, 256}, {960, 1001}}));
+  system.freeze(state, 63);
+  system.freeze(state, 63);    // frozen twice: counted once
+  system.setSlot(200, 4e-6f);  // reborn in place: still one particle
+  system.freeze(state, 200);
+  EXPECT_EQ(system.movingRuns(), (Runs{{64, 128}, {960, 1001}}));
+  system.setSlot(1000, 0);  // no mass: 1/m = 0
+  EXPECT_EQ(system.movingRuns(), (Runs{{64, 128}}));
 }
 
 }  // namespace
