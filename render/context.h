@@ -1,4 +1,6 @@
-// A headless GL 3.3+ core context, from one of two backends behind one interface:
+// A headless GL 3.3+ compatibility-profile context (the core API flurry uses, plus the plain
+// non-sprite points that llvmpipe rasterises as cheap rectangles: see shaders/points.vert),
+// from one of two backends behind one interface:
 //  - OSMesa (Mesa's off-screen library; llvmpipe on the CPU). Removed in Mesa 25.1.
 //  - EGL surfaceless (EGL_PLATFORM_SURFACELESS_MESA): works where OSMesa is gone and on
 //    machines with a GPU driver.

@@ -67,11 +67,11 @@ class EglContextImpl final : public NativeContext {
                                      EGL_CONTEXT_MINOR_VERSION,
                                      3,
                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                     EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
                                      EGL_NONE};
     ctx_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, contextAttribs);
     if (ctx_ == EGL_NO_CONTEXT) {
-      error = "eglCreateContext could not make a 3.3 core context";
+      error = "eglCreateContext could not make a 3.3 compatibility context";
       return false;
     }
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_)) {

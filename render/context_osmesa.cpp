@@ -26,7 +26,7 @@ class OSMesaContextImpl final : public NativeContext {
                            OSMESA_DEPTH_BITS,
                            0,
                            OSMESA_PROFILE,
-                           OSMESA_CORE_PROFILE,
+                           OSMESA_COMPAT_PROFILE,
                            OSMESA_CONTEXT_MAJOR_VERSION,
                            3,
                            OSMESA_CONTEXT_MINOR_VERSION,
@@ -35,7 +35,8 @@ class OSMesaContextImpl final : public NativeContext {
     ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!ctx_) {
       error =
-          "OSMesaCreateContextAttribs could not make a 3.3 core context (Mesa with llvmpipe "
+          "OSMesaCreateContextAttribs could not make a 3.3 compatibility context (Mesa with "
+          "llvmpipe "
           "needed: apt-get install libosmesa6)";
       return false;
     }

@@ -48,6 +48,7 @@ namespace flurry::render {
   X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                   \
   X(PFNGLUSEPROGRAMPROC, UseProgram)                                         \
   X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                         \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                           \
   X(PFNGLUNIFORM1FPROC, Uniform1f)                                           \
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                           \
   X(PFNGLUNIFORM3FPROC, Uniform3f)                                           \

@@ -11,6 +11,7 @@ namespace flurry::render {
 namespace shaders {
 extern const char* const points_vert;
 extern const char* const points_frag;
+extern const char* const sprites_frag;
 extern const char* const lines_vert;
 extern const char* const lines_frag;
 extern const char* const background_vert;
@@ -206,11 +207,13 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
     }
   }
   pointProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::points_frag, error);
+  spriteProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::sprites_frag, error);
   lineProgram_ = link(gl_, shaders::lines_vert, nullptr, shaders::lines_frag, error);
   backgroundProgram_ =
       link(gl_, shaders::background_vert, nullptr, shaders::background_frag, error);
   layerProgram_ = link(gl_, shaders::background_vert, nullptr, shaders::layer_frag, error);
-  if (!pointProgram_ || !lineProgram_ || !backgroundProgram_ || !layerProgram_) return false;
+  if (!pointProgram_ || !spriteProgram_ || !lineProgram_ || !backgroundProgram_ || !layerProgram_)
+    return false;
 
   gl_.GenVertexArrays(1, &pointVao_);
   gl_.GenBuffers(1, &pointVbo_);
@@ -242,7 +245,7 @@ Renderer::~Renderer() {
   gl_.DeleteBuffers(2, buffers);
   GLuint vaos[] = {pointVao_, lineVao_, emptyVao_};
   gl_.DeleteVertexArrays(3, vaos);
-  for (GLuint p : {pointProgram_, lineProgram_, backgroundProgram_, layerProgram_})
+  for (GLuint p : {pointProgram_, spriteProgram_, lineProgram_, backgroundProgram_, layerProgram_})
     if (p) gl_.DeleteProgram(p);
   GLuint rbs[] = {color_, msColor_, cacheColor_, endColor_};
   gl_.DeleteRenderbuffers(4, rbs);
@@ -325,14 +328,29 @@ void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen
     out[scratch.start[scratch.tile[k]]++] = points[scratch.kept[k]];
 }
 
+// GL_POINT_SPRITE: a compatibility context's switch (glext.h), absent from glcorearb.h.
+constexpr GLenum kPointSprite = 0x8861;
+
 void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam) {
   if (points.empty()) return;
+  // Plain points (whole-pixel squares, llvmpipe's cheap rectangles) with the disc cut from
+  // gl_FragCoord; into a multisampled target, point sprites with the disc from gl_PointCoord.
+  GLint samples = 0;  // of the framebuffer drawn to
+  gl_.GetIntegerv(GL_SAMPLES, &samples);
+  const bool sprites = samples > 1;
+  const GLuint program = sprites ? spriteProgram_ : pointProgram_;
+  if (sprites)
+    gl_.Enable(kPointSprite);
+  else
+    gl_.Disable(kPointSprite);
   gl_.Enable(GL_PROGRAM_POINT_SIZE);
-  gl_.UseProgram(pointProgram_);
-  gl_.UniformMatrix4fv(gl_.GetUniformLocation(pointProgram_, "uViewProjection"), 1, GL_FALSE,
+  gl_.UseProgram(program);
+  gl_.UniformMatrix4fv(gl_.GetUniformLocation(program, "uViewProjection"), 1, GL_FALSE,
                        cam.viewProjection.data());
-  gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uPixelsPerUnit"), cam.pixelsPerUnit);
-  gl_.Uniform1f(gl_.GetUniformLocation(pointProgram_, "uMaxPointSize"), limits_.maxPointSize);
+  gl_.Uniform1f(gl_.GetUniformLocation(program, "uPixelsPerUnit"), cam.pixelsPerUnit);
+  gl_.Uniform1f(gl_.GetUniformLocation(program, "uMaxPointSize"), limits_.maxPointSize);
+  gl_.Uniform2f(gl_.GetUniformLocation(program, "uViewportSize"), float(width_), float(height_));
+  gl_.Uniform1i(gl_.GetUniformLocation(program, "uSprite"), sprites);
   gl_.BindVertexArray(pointVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
   if (orderPoints_)

@@ -76,7 +76,8 @@ class Renderer {
   bool msaa_ = true;
   bool orderPoints_ = true;
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
-  GLuint pointProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0, layerProgram_ = 0;
+  GLuint pointProgram_ = 0, spriteProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0,
+         layerProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
   std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
   TileOrder tileOrder_;

@@ -143,6 +143,51 @@ TEST(Pixels, AdditiveSparksAdd) {
   }
 }
 
+// Every sprite is the disc points.frag describes, whatever its size and its place in its pixel:
+// a white point over black is 255 * a(d) at each pixel centre d px from the point's centre,
+// a(d) = 1 - smoothstep(max(0, R - 1.5), R, d) for radius R (px / 2; a point under 1 px keeps
+// R = 0.5 and fades by its area). GL draws a square of whole pixels that points.vert sizes to
+// just hold the disc, so a pixel the square left out would show here as a lit pixel missing.
+// (With MSAA, sprites.frag, llvmpipe's sprites lie about half a pixel up and left of this.)
+TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  v.width = 320;
+  v.height = 240;
+  v.camera.rect = {-10, 10, -7.5, 7.5};  // 16 px/m; cells of 16 x 16 px, one point each
+  const float sizes[] = {0.6f, 1.0f, 1.3f, 1.5f, 2.0f, 2.5f, 3.2f, 4.0f, 5.5f, 7.0f};
+  sim::DrawList list;
+  std::vector<Eigen::Vector3d> expected;  // centre x, y in image pixels, diameter px
+  for (int cy = 0; cy < 15; ++cy)
+    for (int cx = 0; cx < 20; ++cx) {
+      const int k = cy * 20 + cx;
+      // Offsets within the pixel from a low-discrepancy sequence: 300 places, every size at 30.
+      const double fx = std::fmod(0.5 + 0.6180339887 * k, 1.0),
+                   fy = std::fmod(0.7548776662 * k, 1.0);
+      const double px = cx * 16 + 8 + fx, py = cy * 16 + 8 + fy;
+      const float d = sizes[k % 10];
+      list.points.push_back(point(float(-10 + px / 16), float(7.5 - py / 16), 0, d / 16));
+      expected.push_back({px, py, d});
+    }
+  Image img = renderList(list, v);
+  int lit = 0;
+  for (const Eigen::Vector3d& e : expected) {
+    const double radius = std::max(0.5, e.z() / 2), fade = e.z() < 1 ? e.z() * e.z() : 1.0;
+    const double lo = std::max(0.0, radius - 1.5);
+    for (int y = int(e.y()) - 6; y <= int(e.y()) + 6; ++y)
+      for (int x = int(e.x()) - 6; x <= int(e.x()) + 6; ++x) {
+        const double d = std::hypot(x + 0.5 - e.x(), y + 0.5 - e.y());
+        const double t = std::clamp((d - lo) / (radius - lo), 0.0, 1.0);
+        const int want = int(std::lround(255 * fade * (1 - t * t * (3 - 2 * t))));
+        lit += want > 0;
+        ASSERT_NEAR(img.pixel(x, y)[0], want, 1)
+            << "a " << e.z() << " px point at (" << e.x() << ", " << e.y() << "), pixel (" << x
+            << ", " << y << "), " << d << " px away";
+      }
+  }
+  EXPECT_GT(lit, 2000);  // the discs were there to check
+}
+
 TEST(Pixels, SameFrameTwiceIsByteIdentical) {
   FLURRY_REQUIRE_GL();
   View v = smallView(Camera::Kind::Perspective);

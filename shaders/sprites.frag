@@ -1,0 +1,15 @@
+#version 330 core
+// points.frag's disc for multisampled targets, drawn as point sprites: a square px wide about
+// the point's centre, with gl_PointCoord running 0..1 across it (there llvmpipe's gl_FragCoord
+// is not the pixel centre that points.frag needs). The same falloff over the outer ~1.5 px.
+flat in vec4 vColor;
+flat in vec3 vDisc;  // centre and radius in window pixels
+out vec4 fragColor;
+
+void main() {
+  float radius = vDisc.z;
+  float d = radius * length(gl_PointCoord * 2.0 - 1.0);  // px from the centre
+  float a = 1.0 - smoothstep(max(0.0, radius - 1.5), radius, d);
+  if (a <= 0.0) discard;
+  fragColor = vec4(vColor.rgb, vColor.a * a);
+}
