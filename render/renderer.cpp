@@ -170,9 +170,13 @@ Limits queryLimits(const GlFunctions& gl) {
   gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
   gl.GetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
   l.maxImageSize = std::min({renderbuffer, viewport[0], viewport[1]});
-  GLfloat range[2] = {1, 1};
+  // Points are drawn plain (the aliased range) or as sprites (GL_POINT_SIZE_RANGE): the
+  // smaller of the two limits holds for both.
+  constexpr GLenum kAliasedPointSizeRange = 0x846D;  // compatibility profile, not glcorearb.h
+  GLfloat range[2] = {1, 1}, aliased[2] = {1, 1};
   gl.GetFloatv(GL_POINT_SIZE_RANGE, range);
-  l.maxPointSize = range[1];
+  gl.GetFloatv(kAliasedPointSizeRange, aliased);
+  l.maxPointSize = std::min(range[1], aliased[1]);
   return l;
 }
 
