@@ -36,8 +36,7 @@ class OSMesaContextImpl final : public NativeContext {
     if (!ctx_) {
       error =
           "OSMesaCreateContextAttribs could not make a 3.3 compatibility context (Mesa with "
-          "llvmpipe "
-          "needed: apt-get install libosmesa6)";
+          "llvmpipe needed: apt-get install libosmesa6)";
       return false;
     }
     // The default framebuffer is never drawn to (flurry uses its own FBOs); it only has to exist.

@@ -30,14 +30,14 @@ void main() {
   vec2 centre = (clip.xy / w * 0.5 + 0.5) * uViewportSize;
   float radius = 0.5 * px;
   vDisc = vec3(centre, radius);
-  // The smallest whole-pixel square that holds every pixel centre nearer than the radius. GL
-  // centres an odd width w = 2m + 1 on the centre's pixel and an even one w = 2m on the pixel
-  // corner nearest the centre; the first pixel centre left out on each side must be at least
-  // the radius away (1/128 px more, for llvmpipe's 1/256 px snapping of the centre).
   if (uSprite) {
     gl_PointSize = px;
     return;
   }
+  // The smallest whole-pixel square that holds every pixel centre nearer than the radius. GL
+  // centres an odd width w = 2m + 1 on the centre's pixel and an even one w = 2m on the pixel
+  // corner nearest the centre; the first pixel centre left out on each side must be at least
+  // the radius away (1/128 px more, for llvmpipe's 1/256 px snapping of the centre).
   float r = radius + 1.0 / 128.0;
   vec2 f = fract(centre), g = fract(centre + 0.5);
   vec2 odd = max(r - 0.5 - f, r - 1.5 + f), even = max(r - g, r - 1.0 + g);

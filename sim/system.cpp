@@ -237,29 +237,31 @@ void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) {
   const Real e = Real(plane.restitution), mu = Real(plane.friction);
   const Real* x = s.x();
   const Real* invm = invMass_.data();
-  // Blocks of slots first tested without branches (which vectorises) for any moving particle
-  // below the plane, with the same expression for d as the response below; most blocks have
-  // none (snow: flakes in the air, or already settled) and are passed over.
-  constexpr std::size_t kBlock = 64;
-  for (std::size_t first = 0; first < n_; first += kBlock) {
-    const std::size_t last = std::min(n_, first + kBlock);
-    int any = 0;
-    for (std::size_t i = first; i < last; ++i)
-      any |= (invm[i] != 0) & ((loadVec(x, n_, dim_, i) - p).dot(nrm) < 0);
-    if (!any) continue;
-    for (std::size_t i = first; i < last; ++i) {
-      if (invMass_[i] == 0) continue;  // pinned, empty or settled
-      Vec3T<Real> xi = loadVec(s.x(), n_, dim_, i);
-      Real d = (xi - p).dot(nrm);
-      if (d >= 0) continue;
-      if (plane.sticky) {  // lands and stays
-        for (int k = 0; k < dim_; ++k) s.x(i, k) = xi[k] - d * nrm[k];
-        freeze(s, i);
-        continue;
+  // Only the moving runs can hold a moving particle. Their blocks are first tested without
+  // branches (which vectorises) for any moving particle below the plane, with the same
+  // expression for d as the response below; most have none (snow: flakes in the air) and are
+  // passed over. (freeze marks the runs stale; they are rebuilt on the next movingRuns() call,
+  // not under this loop.)
+  for (const auto& [begin, end] : movingRuns())
+    for (std::size_t first = begin; first < end; first += kMovingBlock) {
+      const std::size_t last = std::min(end, first + kMovingBlock);
+      int any = 0;
+      for (std::size_t i = first; i < last; ++i)
+        any |= (invm[i] != 0) & ((loadVec(x, n_, dim_, i) - p).dot(nrm) < 0);
+      if (!any) continue;
+      for (std::size_t i = first; i < last; ++i) {
+        if (invMass_[i] == 0) continue;  // pinned, empty or settled
+        Vec3T<Real> xi = loadVec(s.x(), n_, dim_, i);
+        Real d = (xi - p).dot(nrm);
+        if (d >= 0) continue;
+        if (plane.sticky) {  // lands and stays
+          for (int k = 0; k < dim_; ++k) s.x(i, k) = xi[k] - d * nrm[k];
+          freeze(s, i);
+          continue;
+        }
+        respond(s, i, xi, d, nrm, e, mu);
       }
-      respond(s, i, xi, d, nrm, e, mu);
     }
-  }
 }
 
 // The same response about the ball's outward normal at the particle (skipped at the exact
