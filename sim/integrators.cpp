@@ -1,6 +1,7 @@
 #include "sim/integrators.h"
 
 #include <Eigen/IterativeLinearSolvers>
+#include <span>
 #include <type_traits>
 
 #include "sim/planar.h"
@@ -193,18 +194,34 @@ void Integrator<Real>::rk4Affine(State<Real>& s, Real h) {
 // from the previous step so the State alone determines the step (replays are bit-exact).
 template <typename Real>
 void Integrator<Real>::verlet(State<Real>& s, double t, Real h) {
+  // Over the moving runs only, as symplecticEuler: outside them v = 0 and a = 0, so x, v and
+  // the predictor stay as they are. With springs the forces read every particle's predicted
+  // velocity, so then the whole range is written.
+  const std::array<std::size_t, 2> all{0, s.count};
+  const auto runs = sys_.perParticleOnly() ? std::span(sys_.movingRuns()) : std::span(&all, 1);
+  const std::size_t n = s.count;
   Real* x = s.x();
   Real* v = s.v();
   Real* a0 = k1_.data();
   Real* a1 = k1_.data() + dofs_;
   Real* predicted = tmp_.data();
-  sys_.accelerations(t, x, v, a0);
-  for (std::size_t d = 0; d < dofs_; ++d) {
-    x[d] += h * v[d] + (h * h / 2) * a0[d];
-    predicted[d] = v[d] + h * a0[d];
+  sys_.accelerations(t, x, v, a0, /*movingOnly=*/true);
+  for (int k = 0; k < s.dim; ++k) {
+    Real *xk = x + k * n, *pk = predicted + k * n;
+    const Real *vk = v + k * n, *ak = a0 + k * n;
+    for (const auto& [begin, end] : runs)
+      for (std::size_t i = begin; i < end; ++i) {
+        xk[i] += h * vk[i] + (h * h / 2) * ak[i];
+        pk[i] = vk[i] + h * ak[i];
+      }
   }
-  sys_.accelerations(t + double(h), x, predicted, a1);
-  for (std::size_t d = 0; d < dofs_; ++d) v[d] += (h / 2) * (a0[d] + a1[d]);
+  sys_.accelerations(t + double(h), x, predicted, a1, /*movingOnly=*/true);
+  for (int k = 0; k < s.dim; ++k) {
+    Real* vk = v + k * n;
+    const Real *ak0 = a0 + k * n, *ak1 = a1 + k * n;
+    for (const auto& [begin, end] : runs)
+      for (std::size_t i = begin; i < end; ++i) vk[i] += (h / 2) * (ak0[i] + ak1[i]);
+  }
 }
 
 // Backward Euler linearised once (Baraff & Witkin 1998, eq. 15–17):

@@ -52,6 +52,9 @@ class System {
   // is mostly settled and empty slots.
   static constexpr std::size_t kMovingBlock = 64;
   const std::vector<std::array<std::size_t, 2>>& movingRuns() const;
+  // True when every force object skips particles with 1/m = 0, so that what a step writes
+  // outside movingRuns() (e.g. a predicted velocity) is never read: no springs.
+  bool perParticleOnly() const { return allPerParticle_; }
   // f(t, x, v) in N (the implicit solver works with forces). Particles with 1/m = 0 get the
   // uniform terms only: the per-particle forces skip them (see PhaseView::invMass).
   // withSprings = false leaves out the spring network (the local/global solver takes it).

@@ -102,7 +102,7 @@ TEST(DrawList, FlakesFadingThroughTheEpochJoinTheLayerWithBothAlphas) {
   while (sim->time() < 14.0 - 1e-9) sim->step();
   DrawList a;
   appendToDrawList(*sim, a);
-  for (int k = 0; k < 30; ++k) sim->step();  // half way through the epoch
+  for (std::int64_t k = stepsToReach(0.5, m.dt); k > 0; --k) sim->step();  // half the epoch
   DrawList b;
   appendToDrawList(*sim, b);
   EXPECT_EQ(a.settledKey, 14);

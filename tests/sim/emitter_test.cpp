@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "cli/scene_loader.h"
 #include "sim/system.h"
@@ -76,9 +79,10 @@ TEST(Snow, NoFlakeGoesBelowTheGroundAndFlakesSettle) {
   Model m = *loaded.model;
   m.emitters[0].rate = 400;  // the scene's physics at a test's size
   auto s = Simulation::create(m);
-  for (int step = 0; step < 8 * 60; ++step) {
+  const std::int64_t steps = stepsToReach(8, m.dt), every = std::max<std::int64_t>(1, steps / 16);
+  for (std::int64_t step = 0; step < steps; ++step) {
     s->step();
-    if (step % 30) continue;
+    if (step % every) continue;
     for (std::size_t i = 0; i < s->particleCount(); ++i) {
       if (s->isAlive(i)) {
         ASSERT_GE(s->position(i).y(), 0.0) << "flake " << i << " step " << step;
@@ -92,6 +96,80 @@ TEST(Snow, NoFlakeGoesBelowTheGroundAndFlakesSettle) {
       ++settled;
     }
   EXPECT_GT(settled, 100);
+}
+
+// Snow's flakes at time T under `method` at step dt, from the scene's own physics at a test's size.
+struct Flakes {
+  Model model;
+  double dt = 0;
+  std::vector<Vec3> x;
+  std::vector<char> alive;
+};
+Flakes snowFlakes(const Model& scene, Method method, double dt, double T) {
+  Flakes f{scene, dt, {}, {}};
+  f.model.method = method;
+  f.model.dt = dt;
+  auto s = Simulation::create(f.model);
+  for (std::int64_t n = stepsToReach(T, dt); s->stepCount() < n;) s->step();
+  for (std::size_t i = 0; i < s->particleCount(); ++i) {
+    f.x.push_back(s->position(i));
+    f.alive.push_back(s->isAlive(i));
+  }
+  return f;
+}
+
+// Mean distance in pixels, through the scene's camera at its image height, between the flakes of
+// `a` and of the reference `r` that were spawned at the same instant in both. (Births fall on
+// step boundaries: particle k, due at start + k / rate, enters at the first step time at or
+// after that, so only those whose step times agree have had the same flight to compare.)
+double meanPixelError(const Flakes& a, const Flakes& r, double T, const render::View& view,
+                      std::size_t& compared) {
+  const Emitter& e = r.model.emitters.at(0);
+  const double cap = double(e.capacity());
+  const double f = 0.5 * view.height / std::tan(0.5 * view.camera.fovDegrees * M_PI / 180);
+  const Vec3 eye = view.camera.position.cast<double>();
+  double sum = 0;
+  compared = 0;
+  for (std::size_t i = 0; i < r.x.size(); ++i) {
+    if (!a.alive[i] || !r.alive[i]) continue;
+    // The particle in slot i: k = i mod capacity, born within the last lifetime.
+    const double k0 = std::floor((T - e.start - e.lifetime) * e.rate);
+    const double k = k0 + std::fmod(double(i) - std::fmod(k0, cap) + cap, cap);
+    const double due = e.start + k / e.rate;
+    auto entered = [&](double dt) { return std::ceil(due / dt - 1e-9) * dt; };
+    if (std::abs(entered(a.dt) - entered(r.dt)) > 1e-9) continue;
+    sum += (a.x[i] - r.x[i]).norm() * f / (r.x[i] - eye).norm();
+    ++compared;
+  }
+  return compared ? sum / double(compared) : INFINITY;
+}
+
+// The scene's method and step earn their place: against RK4 at 1/16 of the step, after 6 s (the
+// flakes born in the first second have landed, the later ones are in the air), velocity Verlet
+// at 1/30 s keeps flakes 0.015 px from where they should be on average, 25x closer than
+// symplectic Euler at 1/60 s (0.37 px) for the same number of force evaluations. (With the full
+// scene at 12 s: 0.074 against 0.37 px.) An error far below what the step can give would mean a
+// broken comparison.
+TEST(Snow, ItsStepKeepsFlakesWithinATenthOfAPixel) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  ASSERT_TRUE(loaded) << loaded.error;
+  Model m = *loaded.model;
+  m.emitters[0].rate = 1000;
+  const double T = 6, dt = m.dt;
+  const Flakes ref = snowFlakes(m, Method::RK4, dt / 16, T);
+  const Flakes scene = snowFlakes(m, m.method, dt, T);
+  const Flakes before = snowFlakes(m, Method::SymplecticEuler, 1.0 / 60, T);  // the old choice
+  std::size_t n = 0, nBefore = 0;
+  const double err = meanPixelError(scene, ref, T, loaded.view, n);
+  const double errBefore = meanPixelError(before, ref, T, loaded.view, nBefore);
+  std::printf(
+      "snow, mean flake error at %.0f s: %s at 1/%.0f s %.3f px (%zu flakes), "
+      "symplectic Euler at 1/%.0f s %.3f px (%zu)\n",
+      T, std::string(methodName(m.method)).c_str(), 1 / dt, err, n, 60.0, errBefore, nBefore);
+  EXPECT_GT(n, 300u);
+  EXPECT_LT(err, 0.1);
+  EXPECT_GT(err, 1e-4);
+  EXPECT_LT(err * 3, errBefore);
 }
 
 // (On screen, projected through the camera: tests/render/golden_test.cpp, SnowScene.)
