@@ -1,13 +1,13 @@
 #version 330 core
 // A round sprite whose alpha falls off over its outer ~1.5 pixels (all of it below 3 px).
 flat in vec4 vColor;
-flat in vec3 vDisc;  // centre and radius in window pixels
+flat in vec4 vDisc;  // centre in window pixels, rim start (px), 1 / rim width
 out vec4 fragColor;
 
 void main() {
-  float radius = vDisc.z;
   float d = length(gl_FragCoord.xy - vDisc.xy);  // from this pixel's centre
-  float a = 1.0 - smoothstep(max(0.0, radius - 1.5), radius, d);
+  float t = clamp((d - vDisc.z) * vDisc.w, 0.0, 1.0);
+  float a = 1.0 - t * t * (3.0 - 2.0 * t);  // 1 - smoothstep(rim, radius, d)
   if (a <= 0.0) discard;
   fragColor = vec4(vColor.rgb, vColor.a * a);
 }

@@ -15,7 +15,7 @@ uniform vec2 uViewportSize;    // px
 uniform bool uSprite;          // drawn as point sprites, px wide about the centre (sprites.frag)
 
 flat out vec4 vColor;
-flat out vec3 vDisc;  // centre in window coordinates and radius, px
+flat out vec4 vDisc;  // centre in window coordinates (px), rim start (px), 1 / rim width
 
 void main() {
   vec4 clip = uViewProjection * vec4(aPosition, 1.0);
@@ -29,7 +29,8 @@ void main() {
   vColor = vec4(aColor.rgb, aColor.a * coverage);
   vec2 centre = (clip.xy / w * 0.5 + 0.5) * uViewportSize;
   float radius = 0.5 * px;
-  vDisc = vec3(centre, radius);
+  float rim = max(0.0, radius - 1.5);
+  vDisc = vec4(centre, rim, 1.0 / (radius - rim));
   if (uSprite) {
     gl_PointSize = px;
     return;

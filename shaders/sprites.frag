@@ -3,11 +3,11 @@
 // the point's centre, with gl_PointCoord running 0..1 across it (there llvmpipe's gl_FragCoord
 // is not the pixel centre that points.frag needs). The same falloff over the outer ~1.5 px.
 flat in vec4 vColor;
-flat in vec3 vDisc;  // centre and radius in window pixels
+flat in vec4 vDisc;  // centre in window pixels, rim start (px), 1 / rim width
 out vec4 fragColor;
 
 void main() {
-  float radius = vDisc.z;
+  float radius = vDisc.z + 1.0 / vDisc.w;
   float d = radius * length(gl_PointCoord * 2.0 - 1.0);  // px from the centre
   float a = 1.0 - smoothstep(max(0.0, radius - 1.5), radius, d);
   if (a <= 0.0) discard;
