@@ -12,6 +12,7 @@ namespace shaders {
 extern const char* const points_vert;
 extern const char* const points_frag;
 extern const char* const sprites_frag;
+extern const char* const tent_frag;
 extern const char* const lines_vert;
 extern const char* const lines_frag;
 extern const char* const background_vert;
@@ -211,12 +212,14 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
     }
   }
   pointProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::points_frag, error);
+  tentProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::tent_frag, error);
   spriteProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::sprites_frag, error);
   lineProgram_ = link(gl_, shaders::lines_vert, nullptr, shaders::lines_frag, error);
   backgroundProgram_ =
       link(gl_, shaders::background_vert, nullptr, shaders::background_frag, error);
   layerProgram_ = link(gl_, shaders::background_vert, nullptr, shaders::layer_frag, error);
-  if (!pointProgram_ || !spriteProgram_ || !lineProgram_ || !backgroundProgram_ || !layerProgram_)
+  if (!pointProgram_ || !tentProgram_ || !spriteProgram_ || !lineProgram_ || !backgroundProgram_ ||
+      !layerProgram_)
     return false;
 
   gl_.GenVertexArrays(1, &pointVao_);
@@ -249,7 +252,8 @@ Renderer::~Renderer() {
   gl_.DeleteBuffers(2, buffers);
   GLuint vaos[] = {pointVao_, lineVao_, emptyVao_};
   gl_.DeleteVertexArrays(3, vaos);
-  for (GLuint p : {pointProgram_, spriteProgram_, lineProgram_, backgroundProgram_, layerProgram_})
+  for (GLuint p : {pointProgram_, tentProgram_, spriteProgram_, lineProgram_, backgroundProgram_,
+                   layerProgram_})
     if (p) gl_.DeleteProgram(p);
   GLuint rbs[] = {color_, msColor_, cacheColor_, endColor_};
   gl_.DeleteRenderbuffers(4, rbs);
@@ -294,16 +298,20 @@ void Renderer::setBlend(const View& view) {
 // drawPoints touches a few of llvmpipe's 64x64 tiles instead of all of them: SnowFrame 16.7 ms
 // against 18.3 ms, and a snow render 13.9 s against 15.0-15.8 s (the framebuffer and the bins
 // stay in cache while x264 runs on the other core).
-void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
-                        int width, int height, TileOrder& scratch,
-                        std::vector<sim::PointVertex>& out) {
-  const int tilesX = (width + kPointTile - 1) / kPointTile;
-  const int tilesY = (height + kPointTile - 1) / kPointTile;
+// Small points (tents) and the others are drawn by two programs, so they are sorted into two
+// groups: a counting sort on (group, tile), stable, with the tile 0 when not tiling.
+std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
+                               const Eigen::Matrix4f& m, float pixelsPerUnit, int width, int height,
+                               bool cullAndTile, TileOrder& scratch,
+                               std::vector<sim::PointVertex>& out) {
+  const int tilesX = cullAndTile ? (width + kPointTile - 1) / kPointTile : 1;
+  const int tilesY = cullAndTile ? (height + kPointTile - 1) / kPointTile : 1;
+  const std::uint32_t tiles = std::uint32_t(tilesX * tilesY);
   scratch.kept.clear();
   scratch.tile.clear();
   scratch.kept.reserve(points.size());
   scratch.tile.reserve(points.size());
-  scratch.start.assign(std::size_t(tilesX) * std::size_t(tilesY) + 1, 0);
+  scratch.start.assign(2 * std::size_t(tiles) + 1, 0);
   const float margin = 1 + 1e-6f;
   // Tile column and row of the centre: (ndc + 1) / 2 * size / kPointTile (clip y is flipped, as
   // render() flips it: the order only needs to be a fixed function of the position).
@@ -317,19 +325,27 @@ void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen
     const float w = m(3, 0) * p.x + m(3, 1) * p.y + m(3, 2) * p.z + m(3, 3);
     const float wm = w * margin;
     // w > 0 also drops the degenerate w = 0 at the eye, where 1 / w below is not finite.
-    if (!(w > 0 && std::abs(x) <= wm && std::abs(y) <= wm && std::abs(z) <= wm)) continue;
-    const float invW = 1 / w;
-    const int tx = std::clamp(int((x * invW + 1) * sx), 0, tilesX - 1);
-    const int ty = std::clamp(int((y * invW + 1) * sy), 0, tilesY - 1);
-    const std::uint32_t tile = std::uint32_t(ty * tilesX + tx);
+    const bool inside = w > 0 && std::abs(x) <= wm && std::abs(y) <= wm && std::abs(z) <= wm;
+    if (cullAndTile && !inside) continue;
+    // Small: as points.vert measures it (w clamped there as here), the group decided once, here.
+    const bool small = p.size * pixelsPerUnit <= kTentMaxPixels * std::max(w, 1e-6f);
+    std::uint32_t tile = small ? 0 : tiles;
+    if (cullAndTile) {
+      const float invW = 1 / w;
+      const int tx = std::clamp(int((x * invW + 1) * sx), 0, tilesX - 1);
+      const int ty = std::clamp(int((y * invW + 1) * sy), 0, tilesY - 1);
+      tile += std::uint32_t(ty * tilesX + tx);
+    }
     scratch.kept.push_back(i);
     scratch.tile.push_back(tile);
     ++scratch.start[tile + 1];
   }
   for (std::size_t k = 1; k < scratch.start.size(); ++k) scratch.start[k] += scratch.start[k - 1];
+  const std::size_t small = scratch.start[tiles];
   out.resize(scratch.kept.size());
   for (std::size_t k = 0; k < scratch.kept.size(); ++k)
     out[scratch.start[scratch.tile[k]]++] = points[scratch.kept[k]];
+  return small;
 }
 
 // GL_POINT_SPRITE: a compatibility context's switch (glext.h), absent from glcorearb.h.
@@ -342,33 +358,45 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   GLint samples = 0;  // of the framebuffer drawn to
   gl_.GetIntegerv(GL_SAMPLES, &samples);
   const bool sprites = samples > 1;
-  const GLuint program = sprites ? spriteProgram_ : pointProgram_;
   if (sprites)
     gl_.Enable(kPointSprite);
   else
     gl_.Disable(kPointSprite);
   gl_.Enable(GL_PROGRAM_POINT_SIZE);
-  gl_.UseProgram(program);
-  gl_.UniformMatrix4fv(gl_.GetUniformLocation(program, "uViewProjection"), 1, GL_FALSE,
-                       cam.viewProjection.data());
-  gl_.Uniform1f(gl_.GetUniformLocation(program, "uPixelsPerUnit"), cam.pixelsPerUnit);
-  gl_.Uniform1f(gl_.GetUniformLocation(program, "uMaxPointSize"), limits_.maxPointSize);
-  gl_.Uniform2f(gl_.GetUniformLocation(program, "uViewportSize"), float(width_), float(height_));
-  gl_.Uniform1i(gl_.GetUniformLocation(program, "uSprite"), sprites);
   gl_.BindVertexArray(pointVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
-  if (orderPoints_)
-    visibleInTileOrder(points, cam.viewProjection, width_, height_, tileOrder_, visible_);
-  const std::vector<sim::PointVertex>& drawn = orderPoints_ ? visible_ : points;
+  const std::size_t small = visibleInTileOrder(points, cam.viewProjection, cam.pixelsPerUnit,
+                                               width_, height_, orderPoints_, tileOrder_, visible_);
+  const std::vector<sim::PointVertex>& drawn = visible_;
   gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(drawn.size() * sizeof(sim::PointVertex)), drawn.data(),
                  GL_STREAM_DRAW);
-  // Batches with a flush after each: llvmpipe rasterises a batch while its binned primitives
-  // are still in cache (bench/render_frame SnowFrame: 20 ms a frame in batches of 5,000, 35-39
-  // ms in one draw).
-  constexpr std::size_t kBatch = 5000;
-  for (std::size_t first = 0; first < drawn.size(); first += kBatch) {
-    gl_.DrawArrays(GL_POINTS, GLint(first), GLsizei(std::min(kBatch, drawn.size() - first)));
-    gl_.Flush();
+  // Without multisampling, the small points as tents first, then the others as discs; with it,
+  // every point as a sprite (in the same order).
+  const auto drawRange = [&](GLuint program, std::size_t first, std::size_t last) {
+    if (first == last) return;
+    gl_.UseProgram(program);
+    gl_.UniformMatrix4fv(gl_.GetUniformLocation(program, "uViewProjection"), 1, GL_FALSE,
+                         cam.viewProjection.data());
+    gl_.Uniform1f(gl_.GetUniformLocation(program, "uPixelsPerUnit"), cam.pixelsPerUnit);
+    gl_.Uniform1f(gl_.GetUniformLocation(program, "uMaxPointSize"), limits_.maxPointSize);
+    gl_.Uniform2f(gl_.GetUniformLocation(program, "uViewportSize"), float(width_), float(height_));
+    gl_.Uniform1i(gl_.GetUniformLocation(program, "uKind"), sprites                   ? 2
+                                                            : program == tentProgram_ ? 1
+                                                                                      : 0);
+    // Batches with a flush after each: llvmpipe rasterises a batch while its binned primitives
+    // are still in cache (bench/render_frame SnowFrame: 20 ms a frame in batches of 5,000, 35-39
+    // ms in one draw).
+    constexpr std::size_t kBatch = 5000;
+    for (std::size_t begin = first; begin < last; begin += kBatch) {
+      gl_.DrawArrays(GL_POINTS, GLint(begin), GLsizei(std::min(kBatch, last - begin)));
+      gl_.Flush();
+    }
+  };
+  if (sprites) {
+    drawRange(spriteProgram_, 0, drawn.size());
+  } else {
+    drawRange(tentProgram_, 0, small);
+    drawRange(pointProgram_, small, drawn.size());
   }
 }
 

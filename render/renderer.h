@@ -34,13 +34,21 @@ struct TileOrder {                  // visibleInTileOrder's scratch, kept betwee
   std::vector<std::size_t> start;
 };
 
-// The points of `points` whose centres lie inside the clip volume of m (-w <= x, y, z <= w, with
-// a relative margin of 1e-6; GL discards the others whatever their size), into `out` ordered by
-// the kPointTile-pixel tile of a width x height image their centre falls in, row by row, and in
-// their given order within a tile.
-void visibleInTileOrder(const std::vector<sim::PointVertex>& points, const Eigen::Matrix4f& m,
-                        int width, int height, TileOrder& scratch,
-                        std::vector<sim::PointVertex>& out);
+// Points at most this many pixels across are drawn as tents (shaders/tent.frag): a bilinear
+// splat over the 2x2 pixels nearest their centre, whose pixels sum to the same energy wherever
+// the centre falls, so small particles do not twinkle as they cross pixels.
+inline constexpr float kTentMaxPixels = 2.0f;
+
+// Sorts `points` into `out` for drawing: first the small ones (at most kTentMaxPixels across at
+// pixelsPerUnit / w), then the others, and returns how many are small. With cullAndTile, the
+// points whose centres lie outside the clip volume of m are dropped (-w <= x, y, z <= w, with a
+// relative margin of 1e-6; GL discards them whatever their size) and each group is ordered by
+// the kPointTile-pixel tile of a width x height image its centre falls in, row by row; the
+// given order holds within a tile (without cullAndTile, within each group).
+std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
+                               const Eigen::Matrix4f& m, float pixelsPerUnit, int width, int height,
+                               bool cullAndTile, TileOrder& scratch,
+                               std::vector<sim::PointVertex>& out);
 
 class Renderer {
  public:
@@ -56,7 +64,8 @@ class Renderer {
   void render(const sim::DrawList& list, const View& view, double time, Image& out);
   const Limits& limits() const { return limits_; }
   // Points outside the clip volume are dropped and the rest drawn in screen-tile order
-  // (visibleInTileOrder). On by default; off (drawn as given, GL clips) only for comparisons.
+  // (visibleInTileOrder). On by default; off (drawn as given, GL clips; small points still
+  // before the others) only for comparisons.
   void setPointOrdering(bool on) { orderPoints_ = on; }
 
  private:
@@ -76,8 +85,8 @@ class Renderer {
   bool msaa_ = true;
   bool orderPoints_ = true;
   GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
-  GLuint pointProgram_ = 0, spriteProgram_ = 0, lineProgram_ = 0, backgroundProgram_ = 0,
-         layerProgram_ = 0;
+  GLuint pointProgram_ = 0, tentProgram_ = 0, spriteProgram_ = 0, lineProgram_ = 0,
+         backgroundProgram_ = 0, layerProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
   std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
   TileOrder tileOrder_;

@@ -2,8 +2,8 @@
 // Particles as round sprites; the size is a world-space diameter, attenuated with depth.
 // Drawn as GL's plain (non-sprite) points of a compatibility context: a square of whole pixels
 // around the pixel holding the centre, which llvmpipe rasterises as a rectangle (~25% cheaper a
-// point than the sprite quad of a core context). The disc is cut from it in points.frag, from
-// the window-space centre and radius passed here.
+// point than the sprite quad of a core context). The fragment shader cuts the disc or the tent
+// from it, from the window-space centre passed here.
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in float aSize;
 layout(location = 2) in vec4 aColor;
@@ -12,26 +12,43 @@ uniform mat4 uViewProjection;
 uniform float uPixelsPerUnit;  // pixels per world unit at clip w = 1
 uniform float uMaxPointSize;   // the largest square GL draws, px
 uniform vec2 uViewportSize;    // px
-uniform bool uSprite;          // drawn as point sprites, px wide about the centre (sprites.frag)
+// 0: a disc (points.frag); 1: a tent (tent.frag), for points at most 2 px across, which the
+// renderer draws apart; 2: a point sprite px wide about the centre (sprites.frag, multisampled).
+uniform int uKind;
 
 flat out vec4 vColor;
-flat out vec4 vDisc;  // centre in window coordinates (px), rim start (px), 1 / rim width
+// Disc: centre in window coordinates (px), rim start (px), 1 / rim width.
+// Tent: centre, the energy the tent spreads (its weights sum to 1), unused.
+flat out vec4 vDisc;
 
 void main() {
   vec4 clip = uViewProjection * vec4(aPosition, 1.0);
   gl_Position = clip;
   float w = max(clip.w, 1e-6);
   float px = aSize * uPixelsPerUnit / w;
-  // Below one pixel a sprite keeps a one-pixel footprint and fades by its area, so distant
-  // particles dim smoothly instead of flickering in and out of existence.
+  vec2 centre = (clip.xy / w * 0.5 + 0.5) * uViewportSize;
+  if (uKind == 1) {
+    // A disc px across with points.frag's falloff (1 - smoothstep(0, R, d), R = px / 2, all rim
+    // below 3 px) holds 0.3 pi R^2 = 0.0750 pi px^2 of energy, whatever its size below 3 px. The
+    // tent spreads that over the 2x2 pixels nearest the centre: GL centres an even-width square
+    // on the pixel corner nearest the point, and those four pixel centres are the ones less than
+    // a pixel away on both axes. So a small point keeps its brightness at any subpixel position
+    // and fades with its area, instead of a disc sampled at one or two pixel centres, which
+    // flickers between 0 and 1 as it moves (what the disc did below ~1.5 px).
+    vColor = aColor;
+    vDisc = vec4(centre, 0.0750 * 3.14159265 * px * px, 0.0);
+    gl_PointSize = 2.0;
+    return;
+  }
+  // Below one pixel a sprite keeps a one-pixel footprint and fades by its area (with multisampling,
+  // where every point is a sprite).
   float coverage = px < 1.0 ? px * px : 1.0;
   px = clamp(px, 1.0, uMaxPointSize - 1.0);
   vColor = vec4(aColor.rgb, aColor.a * coverage);
-  vec2 centre = (clip.xy / w * 0.5 + 0.5) * uViewportSize;
   float radius = 0.5 * px;
   float rim = max(0.0, radius - 1.5);
   vDisc = vec4(centre, rim, 1.0 / (radius - rim));
-  if (uSprite) {
+  if (uKind == 2) {
     gl_PointSize = px;
     return;
   }

@@ -1,6 +1,7 @@
 // Analytic pixel checks: where a point or line must land, and what blending must give.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "gl_fixture.h"
 
@@ -172,13 +173,16 @@ TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
   Image img = renderList(list, v);
   int lit = 0;
   for (const Eigen::Vector3d& e : expected) {
-    const double radius = std::max(0.5, e.z() / 2), fade = e.z() < 1 ? e.z() * e.z() : 1.0;
-    const double lo = std::max(0.0, radius - 1.5);
+    const double radius = e.z() / 2, lo = std::max(0.0, radius - 1.5);
+    const double energy = 0.075 * std::numbers::pi * e.z() * e.z();  // the tent's, up to 2 px
     for (int y = int(e.y()) - 6; y <= int(e.y()) + 6; ++y)
       for (int x = int(e.x()) - 6; x <= int(e.x()) + 6; ++x) {
-        const double d = std::hypot(x + 0.5 - e.x(), y + 0.5 - e.y());
+        const double dx = x + 0.5 - e.x(), dy = y + 0.5 - e.y(), d = std::hypot(dx, dy);
         const double t = std::clamp((d - lo) / (radius - lo), 0.0, 1.0);
-        const int want = int(std::lround(255 * fade * (1 - t * t * (3 - 2 * t))));
+        const double a = e.z() <= kTentMaxPixels ? energy * std::max(0.0, 1 - std::abs(dx)) *
+                                                       std::max(0.0, 1 - std::abs(dy))
+                                                 : 1 - t * t * (3 - 2 * t);
+        const int want = int(std::lround(255 * a));
         lit += want > 0;
         ASSERT_NEAR(img.pixel(x, y)[0], want, 1)
             << "a " << e.z() << " px point at (" << e.x() << ", " << e.y() << "), pixel (" << x
@@ -186,6 +190,38 @@ TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
       }
   }
   EXPECT_GT(lit, 2000);  // the discs were there to check
+}
+
+// Small points do not twinkle: a point at most 2 px across puts the same light into the image
+// wherever its centre falls in a pixel (the tent's weights sum to 1), 0.075 pi px^2 of it, the
+// energy of its disc. (The disc itself, sampled at one to four pixel centres, gave a 1 px point
+// anything from 0 at a pixel corner to 1 at a pixel centre.) 64 subpixel offsets a size.
+TEST(Pixels, SmallPointsKeepTheirBrightnessAtAnySubpixelOffset) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  v.width = 256;
+  v.height = 64;
+  v.camera.rect = {-8, 8, -2, 2};  // 16 px/m; cells of 8 x 8 px, one point each
+  const float sizes[] = {0.4f, 0.8f, 1.0f, 1.5f, 2.0f};
+  for (const float size : sizes) {
+    sim::DrawList list;
+    std::vector<Eigen::Vector2d> centres;
+    for (int k = 0; k < 64; ++k) {
+      const double px = (k % 32) * 8 + 4 + (k % 8) / 8.0, py = (k / 32) * 8 + 4 + (k / 8) / 8.0;
+      list.points.push_back(point(float(-8 + px / 16), float(2 - py / 16), 0, size / 16));
+      centres.push_back({px, py});
+    }
+    const Image img = renderList(list, v);
+    const double want = 255 * 0.075 * std::numbers::pi * size * size;
+    for (const Eigen::Vector2d& c : centres) {
+      int sum = 0;
+      for (int y = int(c.y()) - 2; y <= int(c.y()) + 2; ++y)
+        for (int x = int(c.x()) - 2; x <= int(c.x()) + 2; ++x) sum += img.pixel(x, y)[0];
+      // Four pixels, each rounded to 8 bits: within 2 of the energy.
+      EXPECT_NEAR(sum, want, 2.0) << "a " << size << " px point at (" << c.x() << ", " << c.y()
+                                  << ")";
+    }
+  }
 }
 
 TEST(Pixels, SameFrameTwiceIsByteIdentical) {
@@ -350,39 +386,56 @@ TEST(Pixels, FadingSettledPointsUnderAMovingCameraAreDrawnAtTheFramesAlpha) {
 }
 
 // visibleInTileOrder keeps exactly the points whose centres are inside -w..w on x, y and z (not
-// those past a side, behind the camera, beyond the far plane, or not numbers), ordered by their
-// 64x64 screen tile and in their given order within a tile.
+// those past a side, behind the camera, beyond the far plane, or not numbers), the small ones
+// (at most kTentMaxPixels across) first, each group ordered by its 64x64 screen tile and in the
+// given order within a tile; without culling and tiling, every point, small ones first, each
+// group in the given order.
 TEST(Pixels, VisiblePointsComeInTileOrder) {
   View v = smallView(Camera::Kind::Perspective);
   v.width = 256;  // 4 x 3 tiles
   v.height = 192;
   const CameraMatrices cam = cameraMatrices(v.camera, v.width, v.height, 0);
   const float nan = std::nanf("");
+  const float s = 1e-3f, big = 1.0f;  // far under and far over 2 px across
   const std::vector<sim::PointVertex> points = {
-      point(0.3f, 0.2f, 0, 0.1f, 1),   point(100, 0, 0, 0.1f, 2),   point(-1.5f, -1, 1, 0.1f, 3),
-      point(0, 0, 9, 0.1f, 4),         point(0, 0, -1e7f, 0.1f, 5), point(nan, 0, 0, 0.1f, 6),
-      point(0.31f, 0.2f, 0, 0.1f, 7),  point(0, -50, 0, 0.1f, 8),   point(-1.5f, 1, 0, 0.1f, 9),
-      point(0.3f, 0.21f, 0, 0.1f, 10), point(0, 0, 5, 0.1f, 11)};  // 11: at the eye
+      point(0.3f, 0.2f, 0, s, 1),    point(100, 0, 0, s, 2),         point(-1.5f, -1, 1, big, 3),
+      point(0, 0, 9, s, 4),          point(0, 0, -1e7f, s, 5),       point(nan, 0, 0, s, 6),
+      point(0.31f, 0.2f, 0, big, 7), point(0, -50, 0, s, 8),         point(-1.5f, 1, 0, s, 9),
+      point(0.3f, 0.21f, 0, s, 10),  point(0.32f, 0.2f, 0, big, 12), point(0, 0, 5, s, 11)};
+  // 11: at the eye
   TileOrder scratch;
   std::vector<sim::PointVertex> out;
-  visibleInTileOrder(points, cam.viewProjection, v.width, v.height, scratch, out);
+  const std::size_t small = visibleInTileOrder(points, cam.viewProjection, cam.pixelsPerUnit,
+                                               v.width, v.height, true, scratch, out);
   std::vector<int> kept;
   int lastTile = -1;
-  for (const auto& p : out) {
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto& p = out[k];
     kept.push_back(p.r);
+    EXPECT_EQ(k < small, p.size == s) << "point " << int(p.r);
+    if (k == small) lastTile = -1;  // the large ones start over
     const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
     const int tile = int((c.y() / c.w() + 1) * 0.5f * v.height) / kPointTile * 4 +
                      int((c.x() / c.w() + 1) * 0.5f * v.width) / kPointTile;
     EXPECT_GE(tile, lastTile) << "point " << int(p.r);
     lastTile = tile;
   }
+  EXPECT_EQ(small, 3u);  // 1, 9, 10
   std::vector<int> sorted = kept;
   std::sort(sorted.begin(), sorted.end());
-  EXPECT_EQ(sorted, (std::vector<int>{1, 3, 7, 9, 10}));  // the inside ones, each once
-  // 1, 7 and 10 share a tile: they keep their order.
+  EXPECT_EQ(sorted, (std::vector<int>{1, 3, 7, 9, 10, 12}));  // the inside ones, each once
+  // 1 and 10, and 7 and 12, share a tile: they keep their order.
   const auto at = [&](int id) { return std::find(kept.begin(), kept.end(), id) - kept.begin(); };
-  EXPECT_LT(at(1), at(7));
-  EXPECT_LT(at(7), at(10));
+  EXPECT_LT(at(1), at(10));
+  EXPECT_LT(at(7), at(12));
+  // Without culling: all twelve, the small ones first, each group as given. Behind the eye (4),
+  // at it (11) and not a number (6) count as large: GL clips them in either group.
+  EXPECT_EQ(visibleInTileOrder(points, cam.viewProjection, cam.pixelsPerUnit, v.width, v.height,
+                               false, scratch, out),
+            6u);
+  std::vector<int> given;
+  for (const auto& p : out) given.push_back(p.r);
+  EXPECT_EQ(given, (std::vector<int>{1, 2, 5, 8, 9, 10, 3, 4, 6, 7, 12, 11}));
 }
 
 // GL discards a point whose centre is outside the clip volume even where its sprite would reach
@@ -416,7 +469,8 @@ TEST(Pixels, CullingAndTileOrderChangeNoPixel) {
     EXPECT_EQ(ordered.rgba, given.rgba);
     TileOrder scratch;
     std::vector<sim::PointVertex> inside;
-    visibleInTileOrder(list.points, m, v.width, v.height, scratch, inside);
+    visibleInTileOrder(list.points, m, cameraMatrices(v.camera, v.width, v.height, 0).pixelsPerUnit,
+                       v.width, v.height, true, scratch, inside);
     EXPECT_LT(inside.size(), list.points.size());  // some were culled, or the test shows nothing
     EXPECT_GT(inside.size(), 100u);
   }
