@@ -307,17 +307,18 @@ std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
   const int tilesX = cullAndTile ? (width + kPointTile - 1) / kPointTile : 1;
   const int tilesY = cullAndTile ? (height + kPointTile - 1) / kPointTile : 1;
   const std::uint32_t tiles = std::uint32_t(tilesX * tilesY);
-  scratch.kept.clear();
-  scratch.tile.clear();
-  scratch.kept.reserve(points.size());
-  scratch.tile.reserve(points.size());
-  scratch.start.assign(2 * std::size_t(tiles) + 1, 0);
+  const std::uint32_t culled = 2 * tiles;  // the last bucket, cut off at the end
+  const std::size_t n = points.size();
+  scratch.tile.resize(n);
+  scratch.start.assign(std::size_t(culled) + 2, 0);
+  std::uint32_t* key = scratch.tile.data();
+  std::size_t* count = scratch.start.data() + 1;
   const float margin = 1 + 1e-6f;
   // Tile column and row of the centre: (ndc + 1) / 2 * size / kPointTile (clip y is flipped, as
   // render() flips it: the order only needs to be a fixed function of the position).
   const float sx = 0.5f * float(width) / float(kPointTile);
   const float sy = 0.5f * float(height) / float(kPointTile);
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const sim::PointVertex& p = points[i];
     const float x = m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2) * p.z + m(0, 3);
     const float y = m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2) * p.z + m(1, 3);
@@ -326,25 +327,25 @@ std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
     const float wm = w * margin;
     // w > 0 also drops the degenerate w = 0 at the eye, where 1 / w below is not finite.
     const bool inside = w > 0 && std::abs(x) <= wm && std::abs(y) <= wm && std::abs(z) <= wm;
-    if (cullAndTile && !inside) continue;
     // Small: as points.vert measures it (w clamped there as here), the group decided once, here.
     const bool small = p.size * pixelsPerUnit <= kTentMaxPixels * std::max(w, 1e-6f);
-    std::uint32_t tile = small ? 0 : tiles;
+    std::uint32_t k = small ? 0 : tiles;
     if (cullAndTile) {
-      const float invW = 1 / w;
+      const float invW = inside ? 1 / w : 0.0f;
       const int tx = std::clamp(int((x * invW + 1) * sx), 0, tilesX - 1);
       const int ty = std::clamp(int((y * invW + 1) * sy), 0, tilesY - 1);
-      tile += std::uint32_t(ty * tilesX + tx);
+      k = inside ? k + std::uint32_t(ty * tilesX + tx) : culled;
     }
-    scratch.kept.push_back(i);
-    scratch.tile.push_back(tile);
-    ++scratch.start[tile + 1];
+    key[i] = k;
+    ++count[k];
   }
   for (std::size_t k = 1; k < scratch.start.size(); ++k) scratch.start[k] += scratch.start[k - 1];
-  const std::size_t small = scratch.start[tiles];
-  out.resize(scratch.kept.size());
-  for (std::size_t k = 0; k < scratch.kept.size(); ++k)
-    out[scratch.start[scratch.tile[k]]++] = points[scratch.kept[k]];
+  const std::size_t small = scratch.start[tiles], kept = scratch.start[culled];
+  // Every point to its place, the culled ones after the kept, which is where out is cut.
+  out.resize(n);
+  std::size_t* next = scratch.start.data();
+  for (std::size_t i = 0; i < n; ++i) out[next[key[i]]++] = points[i];
+  out.resize(kept);
   return small;
 }
 

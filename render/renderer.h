@@ -29,9 +29,8 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height, doubl
 // Side of the screen tiles drawPoints orders points by, in pixels (llvmpipe bins in 64x64).
 inline constexpr int kPointTile = 64;
 struct TileOrder {                  // visibleInTileOrder's scratch, kept between frames
-  std::vector<std::size_t> kept;    // indices of the points inside the clip volume, in order
-  std::vector<std::uint32_t> tile;  // and the tile of each
-  std::vector<std::size_t> start;
+  std::vector<std::uint32_t> tile;  // each point's bucket: group and tile, or culled
+  std::vector<std::size_t> start;   // where each bucket starts in the output
 };
 
 // Points at most this many pixels across are drawn as tents (shaders/tent.frag): a bilinear
