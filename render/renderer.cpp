@@ -240,11 +240,55 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
 
   gl_.GenVertexArrays(1, &emptyVao_);
   gl_.BindVertexArray(0);
+  if (msaa) spriteShift_ = measureSpriteShift();
   if (GLenum e = gl_.GetError(); e != GL_NO_ERROR) {
     error = "GL error " + std::to_string(e) + " while setting up the renderer";
     return false;
   }
   return true;
+}
+
+// llvmpipe draws multisampled point sprites about half a pixel up and left of their centres
+// (lp_setup_point offsets the square by half a pixel although its samples are already placed
+// from the pixel corner); another driver need not. So the offset is measured once, here: five
+// white 6 px sprites on black at known sub-pixel centres, the mean of their centroids' offsets
+// rounded to 1/8 px, undone in points.vert (uSpriteShift) from then on. Deterministic: the same
+// GL gives the same shift.
+Eigen::Vector2f Renderer::measureSpriteShift() {
+  if (width_ < 64 || height_ < 16) return {0, 0};
+  View v;
+  v.msaa = true;
+  v.camera.kind = Camera::Kind::Orthographic;
+  v.camera.position = {0, 0, 5};
+  v.camera.lookAt = {0, 0, 0};
+  v.camera.rect = {0, float(width_), 0, float(height_)};  // 1 px a unit
+  const Eigen::Matrix4f m = cameraMatrices(v.camera, width_, height_, 0).viewProjection;
+  sim::DrawList list;
+  std::vector<Eigen::Vector2d> centres;  // in image pixels, rows down
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Vector4f world(float(width_) * (k + 1) / 6.0f + 0.3f + 0.1f * float(k),
+                                float(height_) / 2 + 0.2f + 0.13f * float(k), 0, 1);
+    const Eigen::Vector4f c = m * world;
+    centres.push_back({(c.x() / c.w() + 1) * 0.5 * width_, (1 - c.y() / c.w()) * 0.5 * height_});
+    list.points.push_back({world.x(), world.y(), 0, 6, 255, 255, 255, 255});
+  }
+  Image image;
+  render(list, v, 0, image);
+  Eigen::Vector2d offset(0, 0);
+  for (const Eigen::Vector2d& c : centres) {
+    double sx = 0, sy = 0, sum = 0;
+    for (int y = int(c.y()) - 6; y <= int(c.y()) + 6; ++y)
+      for (int x = int(c.x()) - 6; x <= int(c.x()) + 6; ++x) {
+        if (x < 0 || y < 0 || x >= width_ || y >= height_) continue;
+        const double w = image.pixel(x, y)[0];
+        sx += w * (x + 0.5);
+        sy += w * (y + 0.5);
+        sum += w;
+      }
+    if (sum <= 0) return {0, 0};  // nothing drawn: leave the sprites as GL puts them
+    offset += Eigen::Vector2d(c.x() - sx / sum, c.y() - sy / sum) / double(centres.size());
+  }
+  return {float(std::round(offset.x() * 8) / 8), float(std::round(offset.y() * 8) / 8)};
 }
 
 Renderer::~Renderer() {
@@ -381,9 +425,10 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
     gl_.Uniform1f(gl_.GetUniformLocation(program, "uPixelsPerUnit"), cam.pixelsPerUnit);
     gl_.Uniform1f(gl_.GetUniformLocation(program, "uMaxPointSize"), limits_.maxPointSize);
     gl_.Uniform2f(gl_.GetUniformLocation(program, "uViewportSize"), float(width_), float(height_));
-    gl_.Uniform1i(gl_.GetUniformLocation(program, "uKind"), sprites                   ? 2
-                                                            : program == tentProgram_ ? 1
-                                                                                      : 0);
+    const int kind = sprites ? 2 : program == tentProgram_ ? 1 : 0;
+    gl_.Uniform1i(gl_.GetUniformLocation(program, "uKind"), kind);
+    gl_.Uniform2f(gl_.GetUniformLocation(program, "uSpriteShift"), spriteShift_.x(),
+                  spriteShift_.y());
     // Batches with a flush after each: llvmpipe rasterises a batch while its binned primitives
     // are still in cache (bench/render_frame SnowFrame: 20 ms a frame in batches of 5,000, 35-39
     // ms in one draw).

@@ -70,6 +70,7 @@ class Renderer {
  private:
   explicit Renderer(GlContext& context) : gl_(context.gl()) {}
   bool init(int width, int height, bool msaa, std::string& error);
+  Eigen::Vector2f measureSpriteShift();
   void drawBackground(const View& view);
   void setBlend(const View& view);
   void drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam);
@@ -80,6 +81,8 @@ class Renderer {
 
   const GlFunctions& gl_;
   Limits limits_;
+  // Added to multisampled sprites' window positions, px (measureSpriteShift).
+  Eigen::Vector2f spriteShift_{0, 0};
   int width_ = 0, height_ = 0;
   bool msaa_ = true;
   bool orderPoints_ = true;

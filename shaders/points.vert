@@ -15,6 +15,7 @@ uniform vec2 uViewportSize;    // px
 // 0: a disc (points.frag); 1: a tent (tent.frag), for points at most 2 px across, which the
 // renderer draws apart; 2: a point sprite px wide about the centre (sprites.frag, multisampled).
 uniform int uKind;
+uniform vec2 uSpriteShift;  // px, added to a sprite's window position (Renderer::measureSpriteShift)
 
 flat out vec4 vColor;
 // Disc: centre in window coordinates (px), rim start (px), 1 / rim width.
@@ -50,6 +51,7 @@ void main() {
   vDisc = vec4(centre, rim, 1.0 / (radius - rim));
   if (uKind == 2) {
     gl_PointSize = px;
+    gl_Position.xy += uSpriteShift * 2.0 / uViewportSize * clip.w;
     return;
   }
   // The smallest whole-pixel square that holds every pixel centre nearer than the radius. GL

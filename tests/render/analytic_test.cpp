@@ -83,6 +83,30 @@ TEST(Pixels, PointLandsOnItsProjectionOrthographic) {
   EXPECT_LT((centroid(img) - Eigen::Vector2d(40.5, 12.5)).norm(), kCentroidTolerancePx);
 }
 
+// With multisampling every point is a sprite, and the renderer undoes where this GL puts them
+// (llvmpipe: about half a pixel up and left; Renderer::measureSpriteShift): points of 3 to 9 px
+// at sub-pixel centres, perspective and orthographic, land within 0.15 px of their projection,
+// as without multisampling. (Without the measured shift: 0.6-0.7 px off.)
+TEST(Pixels, MultisampledPointsLandOnTheirProjection) {
+  FLURRY_REQUIRE_GL();
+  for (const auto kind : {Camera::Kind::Perspective, Camera::Kind::Orthographic}) {
+    View v = smallView(kind);
+    v.msaa = true;
+    for (const float px : {3.0f, 5.0f, 9.0f}) {
+      const Eigen::Vector3f p(0.37f * px / 9, -0.21f, 0.5f);
+      const float w = kind == Camera::Kind::Perspective ? 5 - p.z() : 1.0f;
+      const float size = px * w / cameraMatrices(v.camera, v.width, v.height, 0).pixelsPerUnit;
+      sim::DrawList list;
+      list.points.push_back(point(p.x(), p.y(), p.z(), size));
+      const Image img = renderList(list, v);
+      const Eigen::Vector2d expected = project(v, p);
+      EXPECT_LT((centroid(img) - expected).norm(), 0.15)
+          << px << " px: centroid " << centroid(img).transpose() << " expected "
+          << expected.transpose();
+    }
+  }
+}
+
 // The orthographic rectangle is in world coordinates wherever the camera stands.
 TEST(Pixels, OrthographicRectIsInWorldCoordinates) {
   FLURRY_REQUIRE_GL();
@@ -149,7 +173,7 @@ TEST(Pixels, AdditiveSparksAdd) {
 // a(d) = 1 - smoothstep(max(0, R - 1.5), R, d) for radius R (px / 2; a point under 1 px keeps
 // R = 0.5 and fades by its area). GL draws a square of whole pixels that points.vert sizes to
 // just hold the disc, so a pixel the square left out would show here as a lit pixel missing.
-// (With MSAA, sprites.frag, llvmpipe's sprites lie about half a pixel up and left of this.)
+// (With MSAA every point is a sprite, sprites.frag: MultisampledPointsLandOnTheirProjection.)
 TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
   FLURRY_REQUIRE_GL();
   View v = smallView(Camera::Kind::Orthographic);
