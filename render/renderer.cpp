@@ -398,8 +398,9 @@ constexpr GLenum kPointSprite = 0x8861;
 
 void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam) {
   if (points.empty()) return;
-  // Plain points (whole-pixel squares, llvmpipe's cheap rectangles) with the disc cut from
-  // gl_FragCoord; into a multisampled target, point sprites with the disc from gl_PointCoord.
+  // Plain points (whole-pixel squares, llvmpipe's cheap rectangles) with the tent or the disc
+  // cut from gl_FragCoord; into a multisampled target, point sprites with the disc from
+  // gl_PointCoord.
   GLint samples = 0;  // of the framebuffer drawn to
   gl_.GetIntegerv(GL_SAMPLES, &samples);
   const bool sprites = samples > 1;
