@@ -416,9 +416,9 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   const std::vector<sim::PointVertex>& drawn = visible_;
   gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(drawn.size() * sizeof(sim::PointVertex)), drawn.data(),
                  GL_STREAM_DRAW);
-  // Without multisampling, the small points as tents first, then the others as discs; with it,
-  // every point as a sprite (in the same order).
-  const auto drawRange = [&](GLuint program, std::size_t first, std::size_t last) {
+  // The small points first, as tents (with multisampling: 2 px sprites whose sample coverage
+  // makes the tent), then the others as discs (sprites).
+  const auto drawRange = [&](GLuint program, int kind, std::size_t first, std::size_t last) {
     if (first == last) return;
     gl_.UseProgram(program);
     gl_.UniformMatrix4fv(gl_.GetUniformLocation(program, "uViewProjection"), 1, GL_FALSE,
@@ -426,7 +426,6 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
     gl_.Uniform1f(gl_.GetUniformLocation(program, "uPixelsPerUnit"), cam.pixelsPerUnit);
     gl_.Uniform1f(gl_.GetUniformLocation(program, "uMaxPointSize"), limits_.maxPointSize);
     gl_.Uniform2f(gl_.GetUniformLocation(program, "uViewportSize"), float(width_), float(height_));
-    const int kind = sprites ? 2 : program == tentProgram_ ? 1 : 0;
     gl_.Uniform1i(gl_.GetUniformLocation(program, "uKind"), kind);
     gl_.Uniform2f(gl_.GetUniformLocation(program, "uSpriteShift"), spriteShift_.x(),
                   spriteShift_.y());
@@ -440,10 +439,11 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
     }
   };
   if (sprites) {
-    drawRange(spriteProgram_, 0, drawn.size());
+    drawRange(spriteProgram_, 3, 0, small);
+    drawRange(spriteProgram_, 2, small, drawn.size());
   } else {
-    drawRange(tentProgram_, 0, small);
-    drawRange(pointProgram_, small, drawn.size());
+    drawRange(tentProgram_, 1, 0, small);
+    drawRange(pointProgram_, 0, small, drawn.size());
   }
 }
 

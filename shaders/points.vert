@@ -13,7 +13,8 @@ uniform float uPixelsPerUnit;  // pixels per world unit at clip w = 1
 uniform float uMaxPointSize;   // the largest square GL draws, px
 uniform vec2 uViewportSize;    // px
 // 0: a disc (points.frag); 1: a tent (tent.frag), for points at most 2 px across, which the
-// renderer draws apart; 2: a point sprite px wide about the centre (sprites.frag, multisampled).
+// renderer draws apart; into a multisampled target (sprites.frag): 2, a point sprite px wide
+// about the centre, and 3, a small point as a 2 px sprite of constant alpha.
 uniform int uKind;
 uniform vec2 uSpriteShift;  // px, added to a sprite's window position (Renderer::measureSpriteShift)
 
@@ -28,6 +29,16 @@ void main() {
   float w = max(clip.w, 1e-6);
   float px = aSize * uPixelsPerUnit / w;
   vec2 centre = (clip.xy / w * 0.5 + 0.5) * uViewportSize;
+  if (uKind == 3) {
+    // Multisampled, the samples a 2 px square covers in each pixel make the tent themselves
+    // (the overlap of two unit boxes is the tent, here counted in 4 samples a pixel), and the
+    // square covers 4 px^2: alpha a quarter of the disc's energy (below) gives that energy.
+    vColor = vec4(aColor.rgb, aColor.a * 0.25 * 0.0750 * 3.14159265 * px * px);
+    vDisc = vec4(centre, 0.0, 0.0);  // no falloff
+    gl_PointSize = 2.0;
+    gl_Position.xy += uSpriteShift * 2.0 / uViewportSize * clip.w;
+    return;
+  }
   if (uKind == 1) {
     // A disc px across with points.frag's falloff (1 - smoothstep(0, R, d), R = px / 2, all rim
     // below 3 px) holds 0.3 pi R^2 = 0.0750 pi px^2 of energy, whatever its size below 3 px. The
@@ -41,8 +52,8 @@ void main() {
     gl_PointSize = 2.0;
     return;
   }
-  // Below one pixel a sprite keeps a one-pixel footprint and fades by its area (with multisampling,
-  // where every point is a sprite).
+  // Below one pixel a sprite keeps a one-pixel footprint and fades by its area (for callers that
+  // draw small points as discs: none in the renderer now).
   float coverage = px < 1.0 ? px * px : 1.0;
   px = clamp(px, 1.0, uMaxPointSize - 1.0);
   vColor = vec4(aColor.rgb, aColor.a * coverage);

@@ -1,12 +1,17 @@
 #version 330 core
 // points.frag's disc for multisampled targets, drawn as point sprites: a square px wide about
 // the point's centre, with gl_PointCoord running 0..1 across it (there llvmpipe's gl_FragCoord
-// is not the pixel centre that points.frag needs). The same falloff over the outer ~1.5 px.
+// is not the pixel centre that points.frag needs). The same falloff over the outer ~1.5 px;
+// small points are 2 px squares of constant alpha (points.vert).
 flat in vec4 vColor;
-flat in vec4 vDisc;  // centre in window pixels, rim start (px), 1 / rim width
+flat in vec4 vDisc;  // centre in window pixels, rim start (px), 1 / rim width (0: no falloff)
 out vec4 fragColor;
 
 void main() {
+  if (vDisc.w == 0.0) {  // a small point's 2 px square (points.vert, uKind 3)
+    fragColor = vColor;
+    return;
+  }
   float radius = vDisc.z + 1.0 / vDisc.w;
   float d = radius * length(gl_PointCoord * 2.0 - 1.0);  // px from the centre
   float a = 1.0 - smoothstep(max(0.0, radius - 1.5), radius, d);

@@ -1,6 +1,7 @@
 // Analytic pixel checks: where a point or line must land, and what blending must give.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "gl_fixture.h"
@@ -219,31 +220,44 @@ TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
 // Small points do not twinkle: a point at most 2 px across puts the same light into the image
 // wherever its centre falls in a pixel (the tent's weights sum to 1), 0.075 pi px^2 of it, the
 // energy of its disc. (The disc itself, sampled at one to four pixel centres, gave a 1 px point
-// anything from 0 at a pixel corner to 1 at a pixel centre.) 64 subpixel offsets a size.
+// anything from 0 at a pixel corner to 1 at a pixel centre.) 64 subpixel offsets a size. With
+// MSAA the tent is the 2 px square's sample coverage, counted in 4 samples a pixel: the light
+// then varies by the samples the square holds and the rounding of more, fainter pixels: within
+// 5% and 4/255 (the 1 px sprite's disc gave 0 to 100% there too).
 TEST(Pixels, SmallPointsKeepTheirBrightnessAtAnySubpixelOffset) {
   FLURRY_REQUIRE_GL();
-  View v = smallView(Camera::Kind::Orthographic);
-  v.width = 256;
-  v.height = 64;
-  v.camera.rect = {-8, 8, -2, 2};  // 16 px/m; cells of 8 x 8 px, one point each
-  const float sizes[] = {0.4f, 0.8f, 1.0f, 1.5f, 2.0f};
-  for (const float size : sizes) {
-    sim::DrawList list;
-    std::vector<Eigen::Vector2d> centres;
-    for (int k = 0; k < 64; ++k) {
-      const double px = (k % 32) * 8 + 4 + (k % 8) / 8.0, py = (k / 32) * 8 + 4 + (k / 8) / 8.0;
-      list.points.push_back(point(float(-8 + px / 16), float(2 - py / 16), 0, size / 16));
-      centres.push_back({px, py});
-    }
-    const Image img = renderList(list, v);
-    const double want = 255 * 0.075 * std::numbers::pi * size * size;
-    for (const Eigen::Vector2d& c : centres) {
-      int sum = 0;
-      for (int y = int(c.y()) - 2; y <= int(c.y()) + 2; ++y)
-        for (int x = int(c.x()) - 2; x <= int(c.x()) + 2; ++x) sum += img.pixel(x, y)[0];
-      // Four pixels, each rounded to 8 bits: within 2 of the energy.
-      EXPECT_NEAR(sum, want, 2.0) << "a " << size << " px point at (" << c.x() << ", " << c.y()
-                                  << ")";
+  for (const bool msaa : {false, true}) {
+    View v = smallView(Camera::Kind::Orthographic);
+    v.msaa = msaa;
+    v.width = 256;
+    v.height = 64;
+    v.camera.rect = {-8, 8, -2, 2};  // 16 px/m; cells of 8 x 8 px, one point each
+    const float sizes[] = {0.4f, 0.8f, 1.0f, 1.5f, 2.0f};
+    for (const float size : sizes) {
+      sim::DrawList list;
+      std::vector<Eigen::Vector2d> centres;
+      for (int k = 0; k < 64; ++k) {
+        const double px = (k % 32) * 8 + 4 + (k % 8) / 8.0, py = (k / 32) * 8 + 4 + (k / 8) / 8.0;
+        list.points.push_back(point(float(-8 + px / 16), float(2 - py / 16), 0, size / 16));
+        centres.push_back({px, py});
+      }
+      const Image img = renderList(list, v);
+      const double want = 255 * 0.075 * std::numbers::pi * size * size;
+      double lo = 1e9, hi = 0;
+      for (const Eigen::Vector2d& c : centres) {
+        int sum = 0;
+        for (int y = int(c.y()) - 3; y <= int(c.y()) + 3; ++y)
+          for (int x = int(c.x()) - 3; x <= int(c.x()) + 3; ++x) sum += img.pixel(x, y)[0];
+        lo = std::min(lo, double(sum));
+        hi = std::max(hi, double(sum));
+        // Four pixels, each rounded to 8 bits: within 2 of the energy. With MSAA up to nine
+        // (the square's edges fall inside pixels), so more rounding.
+        EXPECT_NEAR(sum, want, msaa ? 0.05 * want + 4 : 2.0)
+            << "msaa " << msaa << ": a " << size << " px point at (" << c.x() << ", " << c.y()
+            << ")";
+      }
+      std::printf("msaa %d, %.1f px: light %.0f-%.0f against %.1f\n", int(msaa), size, lo, hi,
+                  want);
     }
   }
 }
