@@ -90,12 +90,15 @@ INSTANTIATE_TEST_SUITE_P(
              (info.param.precision == Precision::Float ? "_float" : "_double");
     });
 
-// Emitters too: births drawn from (seed, emitter, particle) hashes, deaths, a sticky ground.
-TEST(Determinism, EmittedSnowHashesToTheCommittedConstant) {
+// A snowfall in small: births drawn from (seed, emitter, particle) hashes, deaths, turbulence,
+// a sticky ground.
+Model emittedSnow(Method method, Precision precision) {
   Model m;
   m.dimension = 3;
   m.dt = 1.0 / 60;
   m.seed = 77;
+  m.method = method;
+  m.precision = precision;
   Emitter e;
   e.rate = 600;
   e.lifetime = 2;
@@ -109,11 +112,31 @@ TEST(Determinism, EmittedSnowHashesToTheCommittedConstant) {
   turbulence.coupling = 1.5e-5;
   m.forces = {Gravity{}, QuadraticDrag{3e-5}, turbulence};
   m.colliders = {PlaneCollider{Vec3::Zero(), Vec3(0, 1, 0), 0, 0, true}};
+  return m;
+}
+
+// Emitters too.
+TEST(Determinism, EmittedSnowHashesToTheCommittedConstant) {
+  Model m = emittedSnow(Method::SymplecticEuler, Precision::Double);
   auto a = test::runSteps(m, 300), b = test::runSteps(m, 300);
   EXPECT_EQ(a->stateHash(), b->stateHash());
   m.threads = 3;
   EXPECT_EQ(test::runSteps(m, 300)->stateHash(), a->stateHash());
   EXPECT_EQ(a->stateHash(), 0x6e6abdbc2f89a5cfULL) << std::hex << "got 0x" << a->stateHash();
+}
+
+// Velocity Verlet passes over the 64-slot blocks with no moving particle (System::movingRuns);
+// the constants are what it gave when it still updated every slot (f27eed8), in both precisions
+// and on 1 and 3 threads.
+TEST(Determinism, EmittedSnowUnderVerletHashesAsWhenEverySlotWasUpdated) {
+  for (const auto& [precision, hash] : {std::pair{Precision::Double, 0xd5f95cd36028ef31ULL},
+                                        std::pair{Precision::Float, 0x55da673e86e0bf47ULL}})
+    for (const int threads : {1, 3}) {
+      Model m = emittedSnow(Method::Verlet, precision);
+      m.threads = threads;
+      const std::uint64_t got = test::runSteps(m, 300)->stateHash();
+      EXPECT_EQ(got, hash) << std::hex << "got 0x" << got << ", " << threads << " threads";
+    }
 }
 
 }  // namespace
