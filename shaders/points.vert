@@ -52,16 +52,23 @@ void main() {
     gl_PointSize = 2.0;
     return;
   }
-  // Below one pixel a sprite keeps a one-pixel footprint and fades by its area (for callers that
-  // draw small points as discs: none in the renderer now).
-  float coverage = px < 1.0 ? px * px : 1.0;
-  px = clamp(px, 1.0, uMaxPointSize - 1.0);
-  vColor = vec4(aColor.rgb, aColor.a * coverage);
+  // A disc under 3 px keeps the falloff of a 3 px one, 1 - smoothstep(0, 1.5, d), dimmed by its
+  // area, (px / 3)^2: sampled at pixel centres that profile's light varies by under 5% with the
+  // centre's sub-pixel position, where the narrower cone of a 2-2.5 px disc varied by 13-18%.
+  // The light is the same, 0.075 pi px^2, and meets the tent's at 2 px.
+  // (Not sprites, multisampled: their squares' sample coverage would cut into the wider profile
+  // unless given a margin, which costs MSAA frames of 10^5 small points ~20%.)
+  float least = uKind == 2 ? 1.0 : 3.0;
+  float dim = px < least ? px * px / (least * least) : 1.0;
+  px = clamp(px, least, uMaxPointSize - 1.0);
+  vColor = vec4(aColor.rgb, aColor.a * dim);
   float radius = 0.5 * px;
   float rim = max(0.0, radius - 1.5);
   vDisc = vec4(centre, rim, 1.0 / (radius - rim));
   if (uKind == 2) {
-    gl_PointSize = px;
+    float side = px;  // sprites.frag scales gl_PointCoord by the half side (vDisc.x)
+    vDisc.x = 0.5 * side;
+    gl_PointSize = side;
     gl_Position.xy += uSpriteShift * 2.0 / uViewportSize * clip.w;
     return;
   }

@@ -4,7 +4,7 @@
 // is not the pixel centre that points.frag needs). The same falloff over the outer ~1.5 px;
 // small points are 2 px squares of constant alpha (points.vert).
 flat in vec4 vColor;
-flat in vec4 vDisc;  // centre in window pixels, rim start (px), 1 / rim width (0: no falloff)
+flat in vec4 vDisc;  // half the square's side (px), unused, rim start (px), 1 / rim width (0: no falloff)
 out vec4 fragColor;
 
 void main() {
@@ -13,7 +13,7 @@ void main() {
     return;
   }
   float radius = vDisc.z + 1.0 / vDisc.w;
-  float d = radius * length(gl_PointCoord * 2.0 - 1.0);  // px from the centre
+  float d = vDisc.x * length(gl_PointCoord * 2.0 - 1.0);  // px from the centre (x: half side)
   float a = 1.0 - smoothstep(max(0.0, radius - 1.5), radius, d);
   if (a <= 0.0) discard;
   fragColor = vec4(vColor.rgb, vColor.a * a);

@@ -198,7 +198,9 @@ TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
   Image img = renderList(list, v);
   int lit = 0;
   for (const Eigen::Vector3d& e : expected) {
-    const double radius = e.z() / 2, lo = std::max(0.0, radius - 1.5);
+    // Discs under 3 px: the 3 px profile, dimmed by (px / 3)^2.
+    const double radius = std::max(1.5, e.z() / 2), lo = std::max(0.0, radius - 1.5);
+    const double dim = e.z() < 3 ? e.z() * e.z() / 9 : 1.0;
     const double energy = 0.075 * std::numbers::pi * e.z() * e.z();  // the tent's, up to 2 px
     for (int y = int(e.y()) - 6; y <= int(e.y()) + 6; ++y)
       for (int x = int(e.x()) - 6; x <= int(e.x()) + 6; ++x) {
@@ -206,7 +208,7 @@ TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
         const double t = std::clamp((d - lo) / (radius - lo), 0.0, 1.0);
         const double a = e.z() <= kTentMaxPixels ? energy * std::max(0.0, 1 - std::abs(dx)) *
                                                        std::max(0.0, 1 - std::abs(dy))
-                                                 : 1 - t * t * (3 - 2 * t);
+                                                 : dim * (1 - t * t * (3 - 2 * t));
         const int want = int(std::lround(255 * a));
         lit += want > 0;
         ASSERT_NEAR(img.pixel(x, y)[0], want, 1)
@@ -220,10 +222,12 @@ TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
 // Small points do not twinkle: a point at most 2 px across puts the same light into the image
 // wherever its centre falls in a pixel (the tent's weights sum to 1), 0.075 pi px^2 of it, the
 // energy of its disc. (The disc itself, sampled at one to four pixel centres, gave a 1 px point
-// anything from 0 at a pixel corner to 1 at a pixel centre.) 64 subpixel offsets a size. With
-// MSAA the tent is the 2 px square's sample coverage, counted in 4 samples a pixel: the light
-// then varies by the samples the square holds and the rounding of more, fainter pixels: within
-// 5% and 4/255 (the 1 px sprite's disc gave 0 to 100% there too).
+// anything from 0 at a pixel corner to 1 at a pixel centre.) With MSAA the tent is the 2 px
+// square's sample coverage, counted in 4 samples a pixel: more, fainter pixels to round. Discs
+// under 3 px have the 3 px profile dimmed by area (the same light; their own narrower cone
+// varied by 13-18%): from 2 to 5 px the light varies by under 4%. Not so MSAA sprites over 2 px,
+// whose squares' sample coverage cuts into the rim (5-30%; a pixel of margin would fix it and
+// cost MSAA frames of 10^5 such points ~20%). 64 sub-pixel offsets a size.
 TEST(Pixels, SmallPointsKeepTheirBrightnessAtAnySubpixelOffset) {
   FLURRY_REQUIRE_GL();
   for (const bool msaa : {false, true}) {
@@ -232,8 +236,7 @@ TEST(Pixels, SmallPointsKeepTheirBrightnessAtAnySubpixelOffset) {
     v.width = 256;
     v.height = 64;
     v.camera.rect = {-8, 8, -2, 2};  // 16 px/m; cells of 8 x 8 px, one point each
-    const float sizes[] = {0.4f, 0.8f, 1.0f, 1.5f, 2.0f};
-    for (const float size : sizes) {
+    for (const float size : {0.4f, 0.8f, 1.0f, 1.5f, 2.0f, 2.3f, 2.7f, 3.2f, 4.0f, 5.0f}) {
       sim::DrawList list;
       std::vector<Eigen::Vector2d> centres;
       for (int k = 0; k < 64; ++k) {
@@ -242,21 +245,29 @@ TEST(Pixels, SmallPointsKeepTheirBrightnessAtAnySubpixelOffset) {
         centres.push_back({px, py});
       }
       const Image img = renderList(list, v);
-      const double want = 255 * 0.075 * std::numbers::pi * size * size;
-      double lo = 1e9, hi = 0;
+      const double want = 255 * 0.075 * std::numbers::pi * size * size;  // under 3 px
+      double lo = 1e9, hi = 0, mean = 0;
       for (const Eigen::Vector2d& c : centres) {
         int sum = 0;
         for (int y = int(c.y()) - 3; y <= int(c.y()) + 3; ++y)
           for (int x = int(c.x()) - 3; x <= int(c.x()) + 3; ++x) sum += img.pixel(x, y)[0];
         lo = std::min(lo, double(sum));
         hi = std::max(hi, double(sum));
-        // Four pixels, each rounded to 8 bits: within 2 of the energy. With MSAA up to nine
-        // (the square's edges fall inside pixels), so more rounding.
-        EXPECT_NEAR(sum, want, msaa ? 0.05 * want + 4 : 2.0)
-            << "msaa " << msaa << ": a " << size << " px point at (" << c.x() << ", " << c.y()
-            << ")";
+        mean += sum / 64.0;
+        // Tents: four pixels, each rounded to 8 bits: within 2 of the energy (with MSAA up to
+        // nine pixels, the square's edges inside them). Discs: 3% and the rounding of more.
+        const double tolerance =
+            size <= kTentMaxPixels ? (msaa ? 0.05 * want + 4 : 2.0) : 0.03 * want + 4;
+        if (size < 3 && (!msaa || size <= kTentMaxPixels)) {
+          EXPECT_NEAR(sum, want, tolerance) << "msaa " << msaa << ": a " << size << " px point at ("
+                                            << c.x() << ", " << c.y() << ")";
+        }
       }
-      std::printf("msaa %d, %.1f px: light %.0f-%.0f against %.1f\n", int(msaa), size, lo, hi,
+      // (MSAA sprites over 2 px: the square's coverage still cuts into the rim, 5-30%.)
+      if (!msaa || size <= kTentMaxPixels) {
+        EXPECT_LE(hi - lo, 0.04 * mean + 4) << "msaa " << msaa << ", " << size << " px";
+      }
+      std::printf("msaa %d, %.1f px: light %.0f-%.0f (%.1f under 3 px)\n", int(msaa), size, lo, hi,
                   want);
     }
   }
