@@ -19,8 +19,8 @@ uniform int uKind;
 uniform vec2 uSpriteShift;  // px, added to a sprite's window position (Renderer::measureSpriteShift)
 
 flat out vec4 vColor;
-// Disc: centre in window coordinates (px), rim start (px), 1 / rim width.
-// Tent: centre, the energy the tent spreads (its weights sum to 1), unused.
+// Disc: centre in window coordinates (px; a sprite's x is its half side instead), rim start
+// (px), 1 / rim width. Tent: centre, the energy the tent spreads (its weights sum to 1), unused.
 flat out vec4 vDisc;
 
 void main() {
