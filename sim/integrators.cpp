@@ -1,7 +1,6 @@
 #include "sim/integrators.h"
 
 #include <Eigen/IterativeLinearSolvers>
-#include <span>
 #include <type_traits>
 
 #include "sim/planar.h"
@@ -196,9 +195,8 @@ template <typename Real>
 void Integrator<Real>::verlet(State<Real>& s, double t, Real h) {
   // Over the moving runs only, as symplecticEuler: outside them v = 0 and a = 0, so x, v and
   // the predictor stay as they are. With springs the forces read every particle's predicted
-  // velocity, so then the whole range is written.
-  const std::array<std::size_t, 2> all{0, s.count};
-  const auto runs = sys_.perParticleOnly() ? std::span(sys_.movingRuns()) : std::span(&all, 1);
+  // velocity, so then every slot is written (System::stepRuns).
+  const auto runs = sys_.stepRuns();
   const std::size_t n = s.count;
   Real* x = s.x();
   Real* v = s.v();

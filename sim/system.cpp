@@ -52,6 +52,7 @@ System<Real>::System(const Model& model)
   }
   affine_.c = Real(c);
   for (const auto& force : forces_) allPerParticle_ = allPerParticle_ && force->perParticle();
+  everySlot_ = {0, n_};
   movingInBlock_.assign((n_ + kMovingBlock - 1) / kMovingBlock, 0);
   for (std::size_t i = 0; i < n_; ++i) countMoving(i, false, invMass_[i] != Real(0));
   if (model.threads > 1) pool_ = std::make_unique<ThreadPool>(model.threads);
@@ -126,6 +127,12 @@ const std::vector<std::array<std::size_t, 2>>& System<Real>::movingRuns() const 
 }
 
 template <typename Real>
+std::span<const std::array<std::size_t, 2>> System<Real>::stepRuns() const {
+  if (allPerParticle_) return movingRuns();
+  return {&everySlot_, 1};
+}
+
+template <typename Real>
 State<Real> System<Real>::initialState(const Model& model) const {
   State<Real> s;
   s.dim = dim_;
@@ -149,9 +156,8 @@ void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a
                                  bool movingOnly) const {
   ++evaluations_;
   const std::size_t n = n_;
-  const std::array<std::size_t, 2> all{0, n};
   const std::span<const std::array<std::size_t, 2>> runs =
-      movingOnly && allPerParticle_ ? std::span(movingRuns()) : std::span(&all, 1);
+      movingOnly ? stepRuns() : std::span(&everySlot_, 1);
   // Non-affine forces accumulate into a, which then holds f_other until the fold below. They
   // skip particles with 1/m = 0 (allPerParticle_), so with movingOnly only the runs need zeros.
   if (!forces_.empty()) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "sim/forces.h"
@@ -52,9 +53,10 @@ class System {
   // is mostly settled and empty slots.
   static constexpr std::size_t kMovingBlock = 64;
   const std::vector<std::array<std::size_t, 2>>& movingRuns() const;
-  // True when every force object skips particles with 1/m = 0, so that what a step writes
-  // outside movingRuns() (e.g. a predicted velocity) is never read: no springs.
-  bool perParticleOnly() const { return allPerParticle_; }
+  // The slot ranges an explicit step must write: movingRuns() when every force object skips
+  // particles with 1/m = 0 (no springs), so that nothing written outside them (a, a predicted
+  // velocity) is ever read; else every slot.
+  std::span<const std::array<std::size_t, 2>> stepRuns() const;
   // f(t, x, v) in N (the implicit solver works with forces). Particles with 1/m = 0 get the
   // uniform terms only: the per-particle forces skip them (see PhaseView::invMass).
   // withSprings = false leaves out the spring network (the local/global solver takes it).
@@ -98,7 +100,8 @@ class System {
   std::vector<std::uint32_t> movingInBlock_;  // particles with 1/m > 0 in each 64-slot block
   mutable std::vector<std::array<std::size_t, 2>> movingRuns_;
   mutable bool runsStale_ = true;
-  bool allPerParticle_ = true;  // every force object skips particles with 1/m = 0
+  bool allPerParticle_ = true;                  // every force object skips particles with 1/m = 0
+  std::array<std::size_t, 2> everySlot_{0, 0};  // {0, n}: stepRuns() with springs
   std::vector<int> pinned_;
   std::vector<unsigned char> pinnedMask_;
   std::vector<Vec3T<Real>> pinPositions_;
