@@ -544,8 +544,9 @@ void Renderer::mixOnCpu(GLuint target, float mix) {
 }
 
 // The layer with every settled point at its alpha at the epoch's end, into endTexture_, and the
-// box of pixels that the points whose alpha changes can reach (centre +- half the sprite, which
-// drawPoints clamps to [1, maxPointSize] px, + 2 px).
+// box of pixels that the points whose alpha changes can reach (centre +- half the point's size,
+// at least 1 px, + 2 px: enough for tents, which reach 1 px, and for discs under 3 px, drawn
+// 3 px across).
 void Renderer::drawEndLayer(const sim::DrawList& list, const View& view,
                             const CameraMatrices& cam) {
   if (!endTexFbo_) {

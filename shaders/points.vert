@@ -29,26 +29,27 @@ void main() {
   float w = max(clip.w, 1e-6);
   float px = aSize * uPixelsPerUnit / w;
   vec2 centre = (clip.xy / w * 0.5 + 0.5) * uViewportSize;
+  if (uKind >= 2) gl_Position.xy += uSpriteShift * 2.0 / uViewportSize * clip.w;
+  // A disc px across with points.frag's falloff (1 - smoothstep(0, R, d), R = px / 2, all rim
+  // below 3 px) holds 0.3 pi R^2 = 0.0750 pi px^2 of energy, whatever its size below 3 px.
+  float energy = 0.0750 * 3.14159265 * px * px;
   if (uKind == 3) {
     // Multisampled, the samples a 2 px square covers in each pixel make the tent themselves
     // (the overlap of two unit boxes is the tent, here counted in 4 samples a pixel), and the
-    // square covers 4 px^2: alpha a quarter of the disc's energy (below) gives that energy.
-    vColor = vec4(aColor.rgb, aColor.a * 0.25 * 0.0750 * 3.14159265 * px * px);
+    // square covers 4 px^2: alpha a quarter of the energy gives that energy.
+    vColor = vec4(aColor.rgb, aColor.a * 0.25 * energy);
     vDisc = vec4(centre, 0.0, 0.0);  // no falloff
     gl_PointSize = 2.0;
-    gl_Position.xy += uSpriteShift * 2.0 / uViewportSize * clip.w;
     return;
   }
   if (uKind == 1) {
-    // A disc px across with points.frag's falloff (1 - smoothstep(0, R, d), R = px / 2, all rim
-    // below 3 px) holds 0.3 pi R^2 = 0.0750 pi px^2 of energy, whatever its size below 3 px. The
-    // tent spreads that over the 2x2 pixels nearest the centre: GL centres an even-width square
-    // on the pixel corner nearest the point, and those four pixel centres are the ones less than
-    // a pixel away on both axes. So a small point keeps its brightness at any subpixel position
-    // and fades with its area, instead of a disc sampled at one or two pixel centres, which
-    // flickers between 0 and 1 as it moves (what the disc did below ~1.5 px).
+    // The tent spreads the energy over the 2x2 pixels nearest the centre: GL centres an
+    // even-width square on the pixel corner nearest the point, and those four pixel centres are
+    // the ones less than a pixel away on both axes. So a small point keeps its brightness at any
+    // subpixel position and fades with its area, instead of a disc sampled at one or two pixel
+    // centres, which flickers between 0 and 1 as it moves (what the disc did below ~1.5 px).
     vColor = aColor;
-    vDisc = vec4(centre, 0.0750 * 3.14159265 * px * px, 0.0);
+    vDisc = vec4(centre, energy, 0.0);
     gl_PointSize = 2.0;
     return;
   }
@@ -66,10 +67,8 @@ void main() {
   float rim = max(0.0, radius - 1.5);
   vDisc = vec4(centre, rim, 1.0 / (radius - rim));
   if (uKind == 2) {
-    float side = px;  // sprites.frag scales gl_PointCoord by the half side (vDisc.x)
-    vDisc.x = 0.5 * side;
-    gl_PointSize = side;
-    gl_Position.xy += uSpriteShift * 2.0 / uViewportSize * clip.w;
+    vDisc.x = radius;  // sprites.frag scales gl_PointCoord by the half side, the radius here
+    gl_PointSize = px;
     return;
   }
   // The smallest whole-pixel square that holds every pixel centre nearer than the radius. GL

@@ -12,9 +12,9 @@ void main() {
     fragColor = vColor;
     return;
   }
-  float radius = vDisc.z + 1.0 / vDisc.w;
   float d = vDisc.x * length(gl_PointCoord * 2.0 - 1.0);  // px from the centre (x: half side)
-  float a = 1.0 - smoothstep(max(0.0, radius - 1.5), radius, d);
+  float t = clamp((d - vDisc.z) * vDisc.w, 0.0, 1.0);
+  float a = 1.0 - t * t * (3.0 - 2.0 * t);  // 1 - smoothstep(rim, radius, d), as points.frag
   if (a <= 0.0) discard;
   fragColor = vec4(vColor.rgb, vColor.a * a);
 }
