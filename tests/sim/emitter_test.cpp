@@ -128,12 +128,12 @@ double meanPixelError(const Flakes& a, const Flakes& r, double T, const render::
   const double cap = double(e.capacity());
   const double f = 0.5 * view.height / std::tan(0.5 * view.camera.fovDegrees * M_PI / 180);
   const Vec3 eye = view.camera.position.cast<double>();
+  // The particle in slot i: k = i mod capacity, born within the last lifetime, from k0 on.
+  const double k0 = std::floor((T - e.start - e.lifetime) * e.rate);
   double sum = 0;
   compared = 0;
   for (std::size_t i = 0; i < r.x.size(); ++i) {
     if (!a.alive[i] || !r.alive[i]) continue;
-    // The particle in slot i: k = i mod capacity, born within the last lifetime.
-    const double k0 = std::floor((T - e.start - e.lifetime) * e.rate);
     const double k = k0 + std::fmod(double(i) - std::fmod(k0, cap) + cap, cap);
     const double due = e.start + k / e.rate;
     auto entered = [&](double dt) { return std::ceil(due / dt - 1e-9) * dt; };
