@@ -34,8 +34,36 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Odeint for the accuracy refere
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavformat libavcodec libavfilter
                   libswscale libavutil)
 
+# Each library sees only the headers of what it links: its folder is reachable through an include
+# root of its own (a folder in the build tree holding a link to it, or to the few headers it
+# exports), never through the repository root, so an undeclared dependency fails to compile.
+#   flurry_include_root(target folder [HEADERS h...])
+function(flurry_include_root target folder)
+  cmake_parse_arguments(arg "" "" "HEADERS" ${ARGN})
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  if(arg_HEADERS)
+    file(MAKE_DIRECTORY ${root}/${folder})
+    foreach(header IN LISTS arg_HEADERS)
+      file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder}/${header} ${root}/${folder}/${header} SYMBOLIC)
+    endforeach()
+  else()
+    file(MAKE_DIRECTORY ${root})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
+  endif()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
+endfunction()
+
+add_subdirectory(base)
 add_subdirectory(sim)
+add_subdirectory(io)
 add_subdirectory(render)
+add_subdirectory(scene)
+add_subdirectory(study)
 add_subdirectory(cli)
 
 if(PROJECT_IS_TOP_LEVEL)

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "sim/simulation.h"
 
 namespace {

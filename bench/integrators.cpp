@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "ratio_reporter.h"
 #include "sim/simulation.h"
 #include "sim/system.h"
@@ -79,7 +79,7 @@ struct OdeintRun {
     stepper.do_step(
         [&](const Phase& x, Phase& dx, double t) {
           std::copy(x.begin() + dofs, x.end(), dx.begin());
-          system.accelerations(t, x.data(), x.data() + dofs, dx.data() + dofs);
+          system.accelerations(state, t, x.data(), x.data() + dofs, dx.data() + dofs);
         },
         X, t, kDt);
     t += kDt;

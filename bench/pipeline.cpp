@@ -26,11 +26,11 @@
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "ratio_reporter.h"
 #include "render/context.h"
 #include "render/renderer.h"
-#include "sim/draw_list.h"
+#include "sim/draw.h"
 #include "sim/simulation.h"
 
 namespace {

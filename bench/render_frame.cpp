@@ -14,11 +14,11 @@
 #include <filesystem>
 #include <string>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "ratio_reporter.h"
 #include "render/context.h"
 #include "render/renderer.h"
-#include "sim/draw_list.h"
+#include "sim/draw.h"
 #include "sim/simulation.h"
 
 namespace flurry::render::shaders {

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "ratio_reporter.h"
 #include "sim/simulation.h"
 

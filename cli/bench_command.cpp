@@ -9,10 +9,10 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/accuracy.h"
+#include "study/accuracy.h"
 #include "cli/commands.h"
-#include "cli/scene_loader.h"
-#include "render/output_file.h"
+#include "scene/scene_loader.h"
+#include "io/output_file.h"
 #include "sim/simulation.h"
 
 namespace flurry::cli {
@@ -75,7 +75,7 @@ bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Met
 
 // Writes text to DIR/name through a temporary; false with a message on failure.
 bool writeText(const std::string& dir, const std::string& name, const std::string& text) {
-  render::OutputFile f((fs::path(dir) / name).string());
+  io::OutputFile f((fs::path(dir) / name).string());
   if (f.ok()) std::fputs(text.c_str(), f.file());
   if (!f.ok() || !f.commit()) {
     std::cerr << "flurry bench: " << f.error() << "\n";

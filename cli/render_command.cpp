@@ -11,18 +11,20 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/auto_method.h"
 #include "cli/commands.h"
 #include "cli/encode_options.h"
 #include "cli/frame_pipeline.h"
 #include "cli/interrupt.h"
 #include "cli/progress.h"
-#include "cli/scene_loader.h"
 #include "cli/simulation_feed.h"
+#include "io/output_file.h"
 #include "render/context.h"
 #include "render/renderer.h"
+#include "scene/scene_loader.h"
+#include "sim/checkpoint.h"
 #include "sim/draw_list.h"
 #include "sim/simulation.h"
+#include "study/auto_method.h"
 
 namespace flurry::cli {
 namespace {
@@ -35,7 +37,7 @@ namespace fs = std::filesystem;
 constexpr int kEncoderNice = 10;
 
 struct RenderOptions {
-  std::string scene, frames, frameRange, gl = "auto";
+  std::string scene, frames, frameRange, gl = "auto", loadState;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1;
@@ -127,6 +129,32 @@ int runRender(RenderOptions o) {
   const double duration = o.duration > 0 ? o.duration : model.duration;
   if (o.prewarm >= 0) model.prewarm = o.prewarm;
   if (o.threads > 0) model.threads = o.threads;
+  // A checkpoint is loaded (and refused) before any output is opened; the clip starts at its
+  // time instead of the prewarm.
+  std::unique_ptr<sim::Simulation> resumed;
+  double start = model.prewarm;
+  if (!o.loadState.empty()) {
+    if (o.prewarm >= 0) {
+      std::cerr << "flurry render: --prewarm and --load-state both say where the clip starts; "
+                   "give one\n";
+      return kBadInput;
+    }
+    if (model.autoMethod) {
+      std::cerr << o.scene
+                << ": method = \"auto\" cannot resume from a checkpoint; give the "
+                   "method and dt the checkpoint was saved with\n";
+      return kBadInput;
+    }
+    resumed = sim::Simulation::create(model);
+    auto bytes = io::readFile(o.loadState);
+    auto loaded =
+        bytes ? sim::loadCheckpoint(*bytes, *resumed) : Result<sim::CheckpointInfo>(bytes.error());
+    if (!loaded) {
+      std::cerr << o.loadState << ": " << loaded.error().message << "\n";
+      return kBadInput;
+    }
+    start = resumed->time();
+  }
   const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(duration * view.fps));
   std::int64_t first = 0, last = frameCount;
   if (!parseRange(o.frameRange, frameCount, first, last)) {
@@ -152,11 +180,11 @@ int runRender(RenderOptions o) {
   }
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
                                               : o.video.output + ".method.json";
-  if (!resolveAutoMethod(model, o.scene, cache, o.quiet)) return kBadInput;
+  if (!study::resolveAutoMethod(model, o.scene, cache, o.quiet)) return kBadInput;
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   Progress progress("flurry render", last - first, o.quiet);
-  SimulationFeed feed(model, view.fps, first, last);
+  SimulationFeed feed(model, std::move(resumed), start, view.fps, first, last);
   const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
                                   : o.gl == "egl"  ? render::Backend::Egl
                                                    : render::Backend::Auto;
@@ -234,6 +262,9 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same frames)")
       ->check(CLI::Range(1, 256))
       ->default_str("the scene's, 1");
+  cmd->add_option("--load-state", o->loadState,
+                  "Start the clip at a checkpoint's time (`flurry sim --save-state`)")
+      ->default_str("the scene's prewarm");
   cmd->add_flag("--no-msaa", o->noMsaa, "Turn off 4x multisample anti-aliasing");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary lines");
   cmd->callback([o, exitCode] { *exitCode = runRender(*o); });

@@ -1,15 +1,17 @@
-// `flurry sim SCENE [--method M] [--dt H] [--steps N | --until T] [--every K] [--dump FILE.csv]`
+// `flurry sim SCENE [--method M] [--dt H] [--steps N | --until T] [--every K] [--dump FILE.csv]
+//  [--load-state FILE] [--save-state FILE]`
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
-#include "cli/auto_method.h"
 #include "cli/commands.h"
-#include "cli/scene_loader.h"
-#include "render/output_file.h"
+#include "io/output_file.h"
+#include "scene/scene_loader.h"
+#include "sim/checkpoint.h"
 #include "sim/simulation.h"
+#include "study/auto_method.h"
 
 namespace flurry::cli {
 namespace {
@@ -21,7 +23,7 @@ struct SimOptions {
   std::int64_t steps = -1;
   double until = -1;
   std::int64_t every = 1;
-  std::string dump;
+  std::string dump, loadState, saveState;
   int threads = 0;
   bool quiet = false;
 };
@@ -62,17 +64,38 @@ int runSim(const SimOptions& o) {
     model.method = *m;
     model.autoMethod = false;
   }
-  if (!resolveAutoMethod(model, o.scene, o.dump.empty() ? "" : o.dump + ".method.json", o.quiet))
+  if (!study::resolveAutoMethod(model, o.scene, o.dump.empty() ? "" : o.dump + ".method.json",
+                                o.quiet))
     return kBadInput;
   if (o.dt > 0) model.dt = o.dt;
   if (o.threads > 0) model.threads = o.threads;
-  const std::int64_t steps = o.steps >= 0   ? o.steps
-                             : o.until >= 0 ? sim::stepsToReach(o.until, model.dt)
-                                            : sim::stepsToReach(model.duration, model.dt);
+  const auto start = std::chrono::steady_clock::now();
+  auto simulation = sim::Simulation::create(model);
+  if (!o.loadState.empty()) {
+    auto bytes = io::readFile(o.loadState);
+    auto loaded = bytes ? sim::loadCheckpoint(*bytes, *simulation)
+                        : Result<sim::CheckpointInfo>(bytes.error());
+    if (!loaded) {
+      std::cerr << o.loadState << ": " << loaded.error().message << "\n";
+      return kBadInput;
+    }
+  }
+  // --until and the scene's duration are times from the simulation's start; --steps counts on
+  // from the loaded state.
+  const std::int64_t end = o.steps >= 0   ? simulation->stepCount() + o.steps
+                           : o.until >= 0 ? sim::stepsToReach(o.until, model.dt)
+                                          : sim::stepsToReach(model.duration, model.dt);
+  if (end < simulation->stepCount()) {
+    std::cerr << "flurry sim: --until " << (o.until >= 0 ? o.until : model.duration)
+              << " s is before the checkpoint's time, " << simulation->time()
+              << " s; give a later --until\n";
+    return kBadInput;
+  }
+  const std::int64_t steps = end - simulation->stepCount();
 
-  std::unique_ptr<render::OutputFile> dump;
+  std::unique_ptr<io::OutputFile> dump;
   if (!o.dump.empty()) {
-    dump = std::make_unique<render::OutputFile>(o.dump);
+    dump = std::make_unique<io::OutputFile>(o.dump);
     if (!dump->ok()) {
       std::cerr << "flurry sim: " << dump->error() << "; choose a writable path for --dump\n";
       return kBadInput;
@@ -80,8 +103,6 @@ int runSim(const SimOptions& o) {
     std::fputs("step,time,id,x,y,z,vx,vy,vz\n", dump->file());
   }
 
-  const auto start = std::chrono::steady_clock::now();
-  auto simulation = sim::Simulation::create(model);
   if (dump) writeRows(dump->file(), *simulation);
   for (std::int64_t i = 0; i < steps; ++i) {
     simulation->step();
@@ -97,17 +118,25 @@ int runSim(const SimOptions& o) {
     std::cerr << "flurry sim: " << dump->error() << "\n";
     return kBadInput;
   }
+  if (!o.saveState.empty()) {
+    if (Status saved = io::writeFileAtomically(o.saveState, sim::encodeCheckpoint(*simulation));
+        !saved) {
+      std::cerr << "flurry sim: " << saved.error().message << "; choose a writable --save-state\n";
+      return kBadInput;
+    }
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet) {
     std::fprintf(stderr,
                  "flurry sim: %" PRId64
                  " steps of %s at dt = %g s to t = %g s, %zu particles, "
-                 "%.3f s wall%s; state hash %016" PRIx64 "%s%s\n",
+                 "%.3f s wall%s; state hash %016" PRIx64 "%s%s%s%s\n",
                  steps, std::string(sim::methodName(model.method)).c_str(), model.dt,
                  simulation->time(), simulation->particleCount(), wall,
                  cgText(*simulation, steps).c_str(), simulation->stateHash(),
-                 dump ? "; wrote " : "", dump ? o.dump.c_str() : "");
+                 dump ? "; wrote " : "", dump ? o.dump.c_str() : "",
+                 o.saveState.empty() ? "" : "; saved the state to ", o.saveState.c_str());
   }
   return kOk;
 }
@@ -138,6 +167,12 @@ void addSimCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same results)")
       ->check(CLI::Range(1, 256))
       ->default_str("the scene's, 1");
+  cmd->add_option("--load-state", o->loadState,
+                  "Start from a checkpoint that --save-state wrote (same scene, seed and dt)")
+      ->default_str("start at t = 0");
+  cmd->add_option("--save-state", o->saveState,
+                  "Write a checkpoint of the final state (binary; docs/commands.md)")
+      ->default_str("none");
   cmd->add_flag("--quiet,-q", o->quiet, "No summary line on stderr");
   cmd->callback([o, exitCode] { *exitCode = runSim(*o); });
 }

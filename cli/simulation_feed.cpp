@@ -1,14 +1,16 @@
 #include "cli/simulation_feed.h"
 
 #include "cli/interrupt.h"
+#include "sim/draw.h"
 #include "sim/simulation.h"
 
 namespace flurry::cli {
 
-SimulationFeed::SimulationFeed(const sim::Model& model, double fps, std::int64_t first,
-                               std::int64_t last)
-    : lists_(2), free_{0, 1} {
-  thread_ = std::thread([this, &model, fps, first, last] { run(model, fps, first, last); });
+SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
+                               double start, double fps, std::int64_t first, std::int64_t last)
+    : simulation_(std::move(simulation)), lists_(2), free_{0, 1} {
+  thread_ =
+      std::thread([this, &model, start, fps, first, last] { run(model, start, fps, first, last); });
 }
 
 SimulationFeed::~SimulationFeed() {
@@ -29,11 +31,12 @@ void SimulationFeed::finish(End end, std::string message) {
   changed_.notify_all();
 }
 
-void SimulationFeed::run(const sim::Model& model, double fps, std::int64_t first,
+void SimulationFeed::run(const sim::Model& model, double start, double fps, std::int64_t first,
                          std::int64_t last) {
-  auto simulation = sim::Simulation::create(model);
+  if (!simulation_) simulation_ = sim::Simulation::create(model);
+  sim::Simulation* simulation = simulation_.get();
   for (std::int64_t frame = 0; frame < last; ++frame) {
-    const double t = model.prewarm + double(frame) / fps;  // the clip starts at prewarm
+    const double t = start + double(frame) / fps;
     const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
     while (simulation->stepCount() < target) {
       if (stop_ || interrupted()) return finish(End::Interrupted);

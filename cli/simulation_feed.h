@@ -7,13 +7,14 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "sim/draw_list.h"
-#include "sim/model.h"
+#include "sim/simulation.h"
 
 namespace flurry::cli {
 
@@ -26,8 +27,12 @@ class SimulationFeed {
     double time = 0;         // simulated seconds: prewarm + index / fps
   };
 
-  // Frames [first, last) of a clip that starts model.prewarm seconds into the simulation.
-  SimulationFeed(const sim::Model& model, double fps, std::int64_t first, std::int64_t last);
+  // Frames [first, last) of a clip whose frame 0 is the state at `start` seconds (the scene's
+  // prewarm, or a loaded checkpoint's time). `simulation`, when given, is at or before it (a
+  // loaded checkpoint); else a simulation of `model` (which must outlive the feed) is created on
+  // the feed's thread, beside the caller's GL set-up.
+  SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation, double start,
+                 double fps, std::int64_t first, std::int64_t last);
   ~SimulationFeed();  // stops the simulation thread
   SimulationFeed(const SimulationFeed&) = delete;
   SimulationFeed& operator=(const SimulationFeed&) = delete;
@@ -42,9 +47,11 @@ class SimulationFeed {
   std::string blowUp() const;
 
  private:
-  void run(const sim::Model& model, double fps, std::int64_t first, std::int64_t last);
+  void run(const sim::Model& model, double start, double fps, std::int64_t first,
+           std::int64_t last);
   void finish(End end, std::string message = {});
 
+  std::unique_ptr<sim::Simulation> simulation_;
   std::vector<sim::DrawList> lists_;
   std::vector<int> free_;  // indices into lists_
   std::deque<Frame> ready_;

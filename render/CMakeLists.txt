@@ -1,4 +1,5 @@
-# GL context, drawing, image and video I/O. Knows the draw list (sim/draw_list.h, plain data), never forces.
+# GL context, drawing, image and video I/O. Sees the draw list (sim/draw_list.h, plain data) and
+# nothing else of sim/: never forces.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
@@ -29,12 +30,16 @@ add_library(flurry_render STATIC
   renderer.cpp
   image.cpp
   compare.cpp
-  output_file.cpp
   video.cpp
   video_muxer.cpp
   video_gif.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
-target_include_directories(flurry_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flurry_render PUBLIC Eigen3::Eigen
-                      PRIVATE PkgConfig::OSMESA PkgConfig::EGL PkgConfig::PNG PkgConfig::FFMPEG
-                              flurry_warnings)
+flurry_include_root(flurry_render render)
+target_link_libraries(flurry_render PUBLIC flurry_draw_list flurry_view flurry_base Eigen3::Eigen
+                      PRIVATE flurry_io PkgConfig::OSMESA PkgConfig::EGL PkgConfig::PNG
+                              PkgConfig::FFMPEG flurry_warnings)
+
+# The camera and image settings alone (plain data): what the scene loader fills from [render].
+add_library(flurry_view INTERFACE)
+flurry_include_root(flurry_view render HEADERS view.h)
+target_link_libraries(flurry_view INTERFACE Eigen3::Eigen)

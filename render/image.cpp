@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "render/output_file.h"
+#include "io/output_file.h"
 
 #define STBI_ONLY_PNG
 #define STBI_ONLY_JPEG
@@ -47,7 +47,7 @@ bool encodePng(const Image& image, std::FILE* file, const char** message) {
 }  // namespace
 
 bool writePng(const Image& image, const std::string& path, std::string& error) {
-  OutputFile file(path);
+  io::OutputFile file(path);
   if (!file.ok()) {
     error = file.error();
     return false;

@@ -36,10 +36,10 @@ std::unique_ptr<Muxer> Muxer::open(const std::string& path, const std::string& c
                                    const MuxerOptions& options, std::string& error) {
   std::unique_ptr<Muxer> m(new Muxer());
   m->target_ = path;
-  m->temp_ = path + ".tmp-" + std::to_string(getpid());
+  m->temp_ = std::make_unique<io::TempPath>(path);
   // The temporary name is the muxer's URL: MP4's faststart reopens it to move the index.
-  int rc =
-      avformat_alloc_output_context2(&m->format_, nullptr, container.c_str(), m->temp_.c_str());
+  int rc = avformat_alloc_output_context2(&m->format_, nullptr, container.c_str(),
+                                          m->temp_->path().c_str());
   if (rc < 0) {
     m->failed("no muxer for ." + container, rc, error);
     return nullptr;
@@ -95,7 +95,7 @@ std::unique_ptr<Muxer> Muxer::open(const std::string& path, const std::string& c
   m->stream_->avg_frame_rate = rate;
   m->stream_->r_frame_rate = rate;
 
-  rc = avio_open(&m->format_->pb, m->temp_.c_str(), AVIO_FLAG_WRITE);
+  rc = avio_open(&m->format_->pb, m->temp_->path().c_str(), AVIO_FLAG_WRITE);
   if (rc < 0) {
     error = path + ": cannot write (" + avErrorText(rc) + "); choose a writable folder";
     return nullptr;
@@ -118,7 +118,7 @@ Muxer::~Muxer() {
   avformat_free_context(format_);
   avcodec_free_context(&encoder_);
   av_packet_free(&packet_);
-  if (!finished_ && !temp_.empty()) std::remove(temp_.c_str());
+  // temp_ removes the temporary unless finish() renamed it
 }
 
 bool Muxer::failed(const std::string& what, int code, std::string& error) {
@@ -158,8 +158,8 @@ bool Muxer::finish(const std::string& path, std::string& error) {
   if (rc < 0) return failed("writing the trailer", rc, error);
   rc = avio_closep(&format_->pb);
   if (rc < 0) return failed("closing", rc, error);
-  if (std::rename(temp_.c_str(), path.c_str()) != 0) {
-    error = path + ": cannot rename the finished file into place (" + std::strerror(errno) + ")";
+  if (Status renamed = temp_->commitAs(path); !renamed) {
+    error = renamed.error().message;
     return false;
   }
   finished_ = true;

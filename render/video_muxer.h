@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "io/output_file.h"
 #include "render/video.h"
 
 extern "C" {
@@ -46,7 +47,8 @@ class Muxer {
   bool drain(std::string& error);
   bool failed(const std::string& what, int code, std::string& error);
 
-  std::string target_, temp_;
+  std::string target_;
+  std::unique_ptr<io::TempPath> temp_;  // where FFmpeg writes until finish()
   AVFormatContext* format_ = nullptr;
   AVCodecContext* encoder_ = nullptr;
   AVStream* stream_ = nullptr;

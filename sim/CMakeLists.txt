@@ -1,4 +1,5 @@
-# The physics library: links Eigen and nothing else (no GL, no FFmpeg, no file formats).
+# The physics library: links Eigen and nothing else (no GL, no FFmpeg, no file formats; base/ is
+# flurry's header-only error type).
 add_library(flurry_sim STATIC
   method.cpp
   forces.cpp
@@ -7,10 +8,17 @@ add_library(flurry_sim STATIC
   system.cpp
   integrators.cpp
   simulation.cpp
-  draw_list.cpp
+  moving_blocks.cpp
+  state_io.cpp
+  checkpoint.cpp
+  draw.cpp
   lifecycle.cpp
   local_global.cpp
   parallel.cpp)
-target_include_directories(flurry_sim PUBLIC ${PROJECT_SOURCE_DIR})
+flurry_include_root(flurry_sim sim)
 find_package(Threads REQUIRED)
-target_link_libraries(flurry_sim PUBLIC Eigen3::Eigen Threads::Threads PRIVATE flurry_warnings)
+target_link_libraries(flurry_sim PUBLIC flurry_base Eigen3::Eigen Threads::Threads PRIVATE flurry_warnings)
+
+# The draw list alone (plain data, no model, no forces): what render/ may see of sim/.
+add_library(flurry_draw_list INTERFACE)
+flurry_include_root(flurry_draw_list sim HEADERS draw_list.h)

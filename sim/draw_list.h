@@ -7,11 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/model.h"
-
 namespace flurry::sim {
-
-class Simulation;
 
 // A 0..1 colour channel as the 8-bit value the draw list stores (clamped, rounded half up).
 // Adding 0.5 and truncating, not std::lround: that is a libm call, four per particle per frame
@@ -59,15 +55,5 @@ struct DrawList {
     settledMix = 0;
   }
 };
-
-// Strain colours: warm for stretched springs, cool for compressed ones (alpha from the look).
-inline const Eigen::Vector4d kStretchColor{1.0, 0.35, 0.1, 1};
-inline const Eigen::Vector4d kCompressColor{0.2, 0.5, 1.0, 1};
-// The spring colour for `strain` when look.springStrainColors: look.springColor at 0, blended
-// linearly towards kStretchColor (kCompressColor) as strain reaches +strainScale (-strainScale).
-Eigen::Vector4d strainColor(const Look& look, double strain);
-
-// Appends the particles as points and, when the look asks for it, the springs as segments.
-void appendToDrawList(const Simulation& sim, DrawList& out);
 
 }  // namespace flurry::sim

@@ -27,9 +27,9 @@ Integrator<Real>::Integrator(const System<Real>& system, Method method,
 
 // F(t, X) = [v; a(t, x, v)]
 template <typename Real>
-void Integrator<Real>::derivative(double t, const Real* X, Real* dX) const {
+void Integrator<Real>::derivative(const State<Real>& s, double t, const Real* X, Real* dX) const {
   std::copy(X + dofs_, X + 2 * dofs_, dX);
-  sys_.accelerations(t, X, X + dofs_, dX + dofs_);
+  sys_.accelerations(s, t, X, X + dofs_, dX + dofs_);
 }
 
 template <typename Real>
@@ -53,7 +53,7 @@ void Integrator<Real>::advance(State<Real>& s, double t, Real h) {
 // X_{n+1} = X_n + h F(t_n, X_n)
 template <typename Real>
 void Integrator<Real>::euler(State<Real>& s, double t, Real h) {
-  derivative(t, s.phase.data(), k1_.data());
+  derivative(s, t, s.phase.data(), k1_.data());
   Map(s.phase.data(), k1_.size()) += h * k1_;
 }
 
@@ -67,12 +67,12 @@ void Integrator<Real>::symplecticEuler(State<Real>& s, double t, Real h) {
     // Fast path: only uniform affine forces, so a = g + (F - c v) / m needs nothing but v and
     // 1/m; one fused pass reads and writes each array once, like a bare x += v dt kernel.
     const auto& af = sys_.affine();
-    const Real* invm = sys_.invMass().data();
+    const Real* invm = s.invMass.data();
     for (int k = 0; k < s.dim; ++k) {
       Real* xk = x + k * n;
       Real* vk = v + k * n;
       const Real g = af.g[k], F = af.F[k], c = af.c;
-      for (const auto& [begin, end] : sys_.movingRuns())
+      for (const auto& [begin, end] : s.moving.runs())
         for (std::size_t i = begin; i < end; ++i) {
           const Real gi = invm[i] > 0 ? g : Real(0);
           const Real vi = vk[i] + h * (gi + invm[i] * (F - c * vk[i]));
@@ -83,15 +83,15 @@ void Integrator<Real>::symplecticEuler(State<Real>& s, double t, Real h) {
     sys_.countEvaluation();
     return;
   }
-  // Only the slots in the system's moving runs: the others are at rest (v = 0) with a = 0, a
+  // Only the slots in the state's moving runs: the others are at rest (v = 0) with a = 0, a
   // step that leaves them as they are (pinned ones are put back on their pins anyway).
   Real* a = k1_.data();
-  sys_.accelerations(t, x, v, a, /*movingOnly=*/true);
+  sys_.accelerations(s, t, x, v, a, /*movingOnly=*/true);
   for (int k = 0; k < s.dim; ++k) {
     Real* xk = x + k * n;
     Real* vk = v + k * n;
     const Real* ak = a + k * n;
-    for (const auto& [begin, end] : sys_.movingRuns())
+    for (const auto& [begin, end] : s.moving.runs())
       for (std::size_t i = begin; i < end; ++i) {
         vk[i] += h * ak[i];
         xk[i] += h * vk[i];
@@ -103,9 +103,9 @@ void Integrator<Real>::symplecticEuler(State<Real>& s, double t, Real h) {
 template <typename Real>
 void Integrator<Real>::midpoint(State<Real>& s, double t, Real h) {
   Map X(s.phase.data(), k1_.size());
-  derivative(t, X.data(), k1_.data());
+  derivative(s, t, X.data(), k1_.data());
   tmp_ = X + (h / 2) * k1_;
-  derivative(t + double(h) / 2, tmp_.data(), k2_.data());
+  derivative(s, t + double(h) / 2, tmp_.data(), k2_.data());
   X += h * k2_;
 }
 
@@ -115,13 +115,13 @@ void Integrator<Real>::rk4(State<Real>& s, double t, Real h) {
   if (sys_.affineOnly()) return rk4Affine(s, h);
   Map X(s.phase.data(), k1_.size());
   const double half = double(h) / 2;
-  derivative(t, X.data(), k1_.data());
+  derivative(s, t, X.data(), k1_.data());
   tmp_ = X + (h / 2) * k1_;
-  derivative(t + half, tmp_.data(), k2_.data());
+  derivative(s, t + half, tmp_.data(), k2_.data());
   tmp_ = X + (h / 2) * k2_;
-  derivative(t + half, tmp_.data(), k3_.data());
+  derivative(s, t + half, tmp_.data(), k3_.data());
   tmp_ = X + h * k3_;
-  derivative(t + double(h), tmp_.data(), k4_.data());
+  derivative(s, t + double(h), tmp_.data(), k4_.data());
   X += (h / 6) * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
 }
 
@@ -173,7 +173,7 @@ void Integrator<Real>::rk4Affine(State<Real>& s, Real h) {
   const auto& af = sys_.affine();
   const std::size_t n = s.count;
   Real *x = s.x(), *v = s.v();
-  const Real* invm = sys_.invMass().data();
+  const Real* invm = s.invMass.data();
   auto run = [&](auto kernel) {
     kernel(x, x + n, x + 2 * n, v, v + n, v + 2 * n, invm, n, h, af.g.data(), af.F.data(), af.c);
   };
@@ -196,14 +196,14 @@ void Integrator<Real>::verlet(State<Real>& s, double t, Real h) {
   // Over the moving runs only, as symplecticEuler: outside them v = 0 and a = 0, so x, v and
   // the predictor stay as they are. With springs the forces read every particle's predicted
   // velocity, so then every slot is written (System::stepRuns).
-  const auto runs = sys_.stepRuns();
+  const auto runs = sys_.stepRuns(s);
   const std::size_t n = s.count;
   Real* x = s.x();
   Real* v = s.v();
   Real* a0 = k1_.data();
   Real* a1 = k1_.data() + dofs_;
   Real* predicted = tmp_.data();
-  sys_.accelerations(t, x, v, a0, /*movingOnly=*/true);
+  sys_.accelerations(s, t, x, v, a0, /*movingOnly=*/true);
   for (int k = 0; k < s.dim; ++k) {
     Real *xk = x + k * n, *pk = predicted + k * n;
     const Real *vk = v + k * n, *ak = a0 + k * n;
@@ -213,7 +213,7 @@ void Integrator<Real>::verlet(State<Real>& s, double t, Real h) {
         pk[i] = vk[i] + h * ak[i];
       }
   }
-  sys_.accelerations(t + double(h), x, predicted, a1, /*movingOnly=*/true);
+  sys_.accelerations(s, t + double(h), x, predicted, a1, /*movingOnly=*/true);
   for (int k = 0; k < s.dim; ++k) {
     Real* vk = v + k * n;
     const Real *ak0 = a0 + k * n, *ak1 = a1 + k * n;
@@ -236,11 +236,11 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
   const int N = int(dofs_);
   Map x(s.x(), N), v(s.v(), N);
   Eigen::Map<Vector> f(k1_.data(), N);
-  sys_.forces(t, s.x(), s.v(), f.data());
-  sys_.jacobians(t, s.x(), s.v(), jac_);
+  sys_.forces(s, t, s.x(), s.v(), f.data());
+  sys_.jacobians(s, t, s.x(), s.v(), jac_);
 
   // Fixed: pinned, and emitter slots that are empty or settled (1/m = 0).
-  auto fixed = [&](int dof) { return sys_.invMass()[std::size_t(dof) % n] == 0; };
+  auto fixed = [&](int dof) { return s.invMass[std::size_t(dof) % n] == 0; };
   Sparse dfdx(N, N);
   dfdx.setFromTriplets(jac_.dfdx.begin(), jac_.dfdx.end());
   std::vector<Eigen::Triplet<Real>> entries;
@@ -251,7 +251,7 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
   for (const auto& e : jac_.dfdv)
     if (!fixed(e.row()) && !fixed(e.col())) entries.emplace_back(e.row(), e.col(), -h * e.value());
   for (int d = 0; d < N; ++d)
-    entries.emplace_back(d, d, fixed(d) ? Real(1) : sys_.mass()[std::size_t(d) % n]);
+    entries.emplace_back(d, d, fixed(d) ? Real(1) : s.mass[std::size_t(d) % n]);
   Sparse A(N, N);
   A.setFromTriplets(entries.begin(), entries.end());
 
@@ -280,8 +280,8 @@ void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h
     std::vector<double> mass(n);
     std::vector<bool> free(n);
     for (std::size_t i = 0; i < n; ++i) {
-      mass[i] = double(sys_.mass()[i]);
-      free[i] = sys_.invMass()[i] > 0;
+      mass[i] = double(s.mass[i]);
+      free[i] = s.invMass[i] > 0;
     }
     localGlobal_ = std::make_unique<LocalGlobalSolver>(sys_.springs(), mass, free, s.dim, double(h),
                                                        localGlobalIterations_);
@@ -289,13 +289,13 @@ void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h
     localGlobalBuffers_.resize(3 * N);
   }
   Real* f = k1_.data();
-  sys_.forces(t, s.x(), s.v(), f, /*withSprings=*/false);
+  sys_.forces(s, t, s.x(), s.v(), f, /*withSprings=*/false);
   double* xn = localGlobalBuffers_.data();
   double* y = xn + N;
   double* x = y + N;
   const double hd = double(h);
   for (std::size_t d = 0; d < N; ++d) {
-    const double invm = double(sys_.invMass()[d % n]);
+    const double invm = double(s.invMass[d % n]);
     xn[d] = double(s.x()[d]);
     x[d] = xn[d] + hd * double(s.v()[d]);
     y[d] = x[d] + hd * hd * invm * double(f[d]);

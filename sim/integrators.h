@@ -14,6 +14,9 @@
 
 namespace flurry::sim {
 
+// Holds no state: scratch vectors and, for local/global, a factorisation derived from the
+// model's masses on the first step, so a checkpoint restored into a fresh Integrator steps on
+// bit for bit.
 template <typename Real>
 class Integrator {
  public:
@@ -32,7 +35,7 @@ class Integrator {
   using Vector = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
   using Map = Eigen::Map<Vector>;
 
-  void derivative(double t, const Real* X, Real* dX) const;
+  void derivative(const State<Real>& s, double t, const Real* X, Real* dX) const;
   void euler(State<Real>& s, double t, Real h);
   void symplecticEuler(State<Real>& s, double t, Real h);
   void midpoint(State<Real>& s, double t, Real h);

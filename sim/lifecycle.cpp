@@ -13,20 +13,10 @@ constexpr double kNever = std::numeric_limits<double>::infinity();
 }  // namespace
 
 template <typename Real>
-Lifecycle<Real>::Lifecycle(const Model& model, State<Real>& s, System<Real>& system)
-    : model_(model) {
-  const std::size_t n = s.count, initial = model.particleCount();
-  s.birth.assign(n, 0.0);
-  s.death.assign(n, 0.0);
-  s.settled.assign(n, kNever);
-  s.size.assign(n, float(model.look.pointSize));
-  s.brightness.assign(n, 1.0f);
-  s.colour.assign(3 * n, 1.0f);
-  s.alive.assign(n, 0);
-  std::fill(s.alive.begin(), s.alive.begin() + std::ptrdiff_t(initial), 1);
-  s.emitted.assign(model.emitters.size(), 0);
+Lifecycle<Real>::Lifecycle(const Model& model) : model_(model) {
+  const std::size_t n = model.particleCount() + model.emittedCapacity();
   emitterOf_.assign(n, -1);
-  std::size_t base = initial, trail = 0;
+  std::size_t base = model.particleCount(), trail = 0;
   for (std::size_t e = 0; e < model.emitters.size(); ++e) {
     const Emitter& em = model.emitters[e];
     base_.push_back(base);
@@ -36,16 +26,31 @@ Lifecycle<Real>::Lifecycle(const Model& model, State<Real>& s, System<Real>& sys
     base += em.capacity();
     trail += 3 * em.capacity() * std::size_t(em.trail);
   }
-  s.trail.assign(trail, 0.0f);
-  ageAndEmit(s, system, 0.0);
+  trailSize_ = trail;
 }
 
 template <typename Real>
-void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t) {
+void Lifecycle<Real>::start(State<Real>& s) const {
+  const std::size_t n = s.count;
+  s.birth.assign(n, 0.0);
+  s.death.assign(n, 0.0);
+  s.settled.assign(n, kNever);
+  s.size.assign(n, float(model_.look.pointSize));
+  s.brightness.assign(n, 1.0f);
+  s.colour.assign(3 * n, 1.0f);
+  s.alive.assign(n, 0);
+  std::fill(s.alive.begin(), s.alive.begin() + std::ptrdiff_t(model_.particleCount()), 1);
+  s.emitted.assign(model_.emitters.size(), 0);
+  s.trail.assign(trailSize_, 0.0f);
+  ageAndEmit(s, 0.0);
+}
+
+template <typename Real>
+void Lifecycle<Real>::ageAndEmit(State<Real>& s, double t) const {
   for (std::size_t e = 0; e < model_.emitters.size(); ++e) {
     const Emitter& em = model_.emitters[e];
     const std::size_t base = base_[e], cap = em.capacity();
-    const Real* invm = system.invMass().data();
+    const Real* invm = s.invMass.data();
     const std::uint8_t* alive = s.alive.data();
     const double* death = s.death.data();
     const double* settled = s.settled.data();
@@ -62,9 +67,9 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
       for (std::size_t slot = first; slot < last; ++slot) {
         if (!s.alive[slot]) continue;
         if (t >= s.death[slot] - 1e-9) {
-          if (em.burstInto >= 0) burst(s, system, slot, t);
+          if (em.burstInto >= 0) burst(s, slot, t);
           s.alive[slot] = 0;
-          system.freeze(s, slot);
+          s.freeze(slot);
         } else if (invm[slot] == 0 && s.settled[slot] == kNever) {
           s.settled[slot] = t;  // a sticky collider froze it during this step
         }
@@ -77,7 +82,7 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
     } else if (!em.isPool() && t >= em.start) {
       due = std::int64_t(std::floor((t - em.start) * em.rate + 1e-9)) + 1;
     }
-    for (std::int64_t k = s.emitted[e]; k < due; ++k) spawn(s, system, e, k, t);
+    for (std::int64_t k = s.emitted[e]; k < due; ++k) spawn(s, e, k, t);
     s.emitted[e] = std::max(s.emitted[e], due);
     if (em.trail > 0) {  // one sample a step into each living slot's ring
       const std::size_t head = std::size_t(s.step % em.trail);
@@ -91,9 +96,9 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, System<Real>& system, double t)
 }
 
 template <typename Real>
-void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e, std::int64_t k,
-                            double t, const Vec3* at, const Vec3* atVelocity, const float* colour,
-                            const std::size_t* parentSlot) {
+void Lifecycle<Real>::spawn(State<Real>& s, std::size_t e, std::int64_t k, double t, const Vec3* at,
+                            const Vec3* atVelocity, const float* colour,
+                            const std::size_t* parentSlot) const {
   const Emitter& em = model_.emitters[e];
   const std::size_t slot = slotOf(e, k);
   // Counter-based: (seed, emitter, particle, attribute), whatever the order of evaluation.
@@ -122,7 +127,7 @@ void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e,
       s.v(slot, c) = Real(em.velocity[c] + em.velocityJitter * (2 * u(3 + c) - 1));
     }
   }
-  system.setSlot(slot, Real(em.massMin + u(6) * (em.massMax - em.massMin)));
+  s.setMass(slot, Real(em.massMin + u(6) * (em.massMax - em.massMin)));
   s.size[slot] = float(em.sizeMin + u(7) * (em.sizeMax - em.sizeMin));
   s.brightness[slot] = float(em.brightnessMin + u(8) * (em.brightnessMax - em.brightnessMin));
   s.birth[slot] = birth;
@@ -149,7 +154,7 @@ void Lifecycle<Real>::spawn(State<Real>& s, System<Real>& system, std::size_t e,
 }
 
 template <typename Real>
-void Lifecycle<Real>::burst(State<Real>& s, System<Real>& system, std::size_t slot, double t) {
+void Lifecycle<Real>::burst(State<Real>& s, std::size_t slot, double t) const {
   const Emitter& em = model_.emitters[std::size_t(emitterOf_[slot])];
   const std::uint64_t parent = std::uint64_t(slot) ^ (std::uint64_t(s.step) << 32);
   if (em.burstProbability < 1 &&
@@ -163,7 +168,7 @@ void Lifecycle<Real>::burst(State<Real>& s, System<Real>& system, std::size_t sl
   }
   const std::size_t pool = std::size_t(em.burstInto);
   for (int i = 0; i < em.burstCount; ++i)
-    spawn(s, system, pool, s.emitted[pool]++, t, &x, &v, &s.colour[3 * slot], &slot);
+    spawn(s, pool, s.emitted[pool]++, t, &x, &v, &s.colour[3 * slot], &slot);
 }
 
 template <typename Real>

@@ -171,7 +171,7 @@ struct Model {
   double dt = 0.01;       // s
   Method method = Method::SymplecticEuler;
   // method = "auto" in the scene: the tool picks method and dt for this position tolerance (m)
-  // before simulating (cli/accuracy.h, chooseMethod); until then `method` and `dt` are defaults.
+  // before simulating (study/accuracy.h, chooseMethod); until then `method` and `dt` are defaults.
   bool autoMethod = false;
   // How implicit Euler solves its step: Baraff-Witkin (one Newton step, CG) or the local/global
   // iterations of Liu et al. 2013 (a constant matrix factored once; springs only, no emitters).
@@ -180,6 +180,9 @@ struct Model {
   int localGlobalIterations = 2;
   double tolerance = 0;
   std::uint64_t seed = 0;
+  // FNV-1a of the scene file's bytes (set by the scene loader; 0 for a model built in code): a
+  // checkpoint records it and loads only into a simulation of the same scene.
+  std::uint64_t sourceHash = 0;
   Precision precision = Precision::Double;
   // Threads for the per-particle forces (flow fields, quadratic drag, walls, spheres). Results
   // are bit-identical for any count: each particle is computed by one thread, nothing is summed

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
 #include "sim/integrators.h"
 #include "sim/lifecycle.h"
 #include "sim/random.h"
+#include "sim/state_io.h"
 
 namespace flurry::sim {
 namespace {
@@ -20,17 +22,21 @@ class SimulationImpl final : public Simulation {
         system_(model_),
         state_(system_.initialState(model_)),
         integrator_(system_, model_.method, model_.implicitSolver, model_.localGlobalIterations) {
-    if (!model_.emitters.empty())
-      lifecycle_ = std::make_unique<Lifecycle<Real>>(model_, state_, system_);
+    if (!model_.emitters.empty()) {
+      lifecycle_ = std::make_unique<const Lifecycle<Real>>(model_);
+      lifecycle_->start(state_);
+    }
   }
+
+  std::int64_t stepCount() const override { return state_.step; }
 
   void step() override {
     const double t = time();
     integrator_.advance(state_, t, Real(model_.dt));  // accumulate forces, derivatives, integrate
     system_.applyConstraints(state_);                 // pins, then ground contact
-    state_.step = ++steps_;
+    ++state_.step;
     solverIterations_ += integrator_.lastSolverIterations();
-    if (lifecycle_) lifecycle_->ageAndEmit(state_, system_, time());  // age and emit
+    if (lifecycle_) lifecycle_->ageAndEmit(state_, time());  // age and emit
   }
 
   std::size_t particleCount() const override { return state_.count; }
@@ -86,7 +92,7 @@ class SimulationImpl final : public Simulation {
     Real sum = 0;
     for (Real value : partial) sum += value;
     if (std::isfinite(sum)) return std::nullopt;
-    BlowUp b{steps_, time(), 0, "position"};
+    BlowUp b{state_.step, time(), 0, "position"};
     const std::size_t n = state_.count, dofs = state_.dofs();
     for (std::size_t d = 0; d < state_.phase.size(); ++d)
       if (!std::isfinite(state_.phase[d])) {
@@ -103,25 +109,22 @@ class SimulationImpl final : public Simulation {
     return b;
   }
 
-  std::uint64_t stateHash() const override {
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    auto mix = [&h](const auto& values) {
-      const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-      for (std::size_t i = 0; i < values.size() * sizeof(values[0]); ++i) {
-        h ^= bytes[i];
-        h *= 0x100000001b3ULL;
-      }
-    };
-    mix(state_.phase);
-    mix(state_.birth);  // the lifecycle arrays are empty without emitters
-    mix(state_.death);
-    mix(state_.colour);
-    mix(state_.trail);
-    mix(state_.size);
-    mix(state_.brightness);
-    mix(state_.alive);
-    mix(state_.emitted);
-    return h;
+  std::uint64_t stateHash() const override { return sim::stateHash(state_); }
+  void saveState(std::vector<unsigned char>& out) const override { writeState(state_, out); }
+  Status loadState(const unsigned char* data, std::size_t size,
+                   std::uint64_t expectedHash) override {
+    State<Real> loaded = system_.initialState(model_);
+    if (lifecycle_) lifecycle_->start(loaded);  // the arrays' sizes this model expects
+    if (Status read = readState(data, size, loaded); !read) return read;
+    if (const std::uint64_t got = sim::stateHash(loaded); got != expectedHash) {
+      char text[96];
+      std::snprintf(text, sizeof text, "corrupted: its state hashes to %016llx, not %016llx",
+                    static_cast<unsigned long long>(got),
+                    static_cast<unsigned long long>(expectedHash));
+      return badInput(text);
+    }
+    state_ = std::move(loaded);
+    return {};
   }
 
   double energy() const override { return system_.energy(state_); }
@@ -135,11 +138,11 @@ class SimulationImpl final : public Simulation {
     return out;
   }
 
-  System<Real> system_;
+  const System<Real> system_;
   State<Real> state_;
-  Integrator<Real> integrator_;
+  Integrator<Real> integrator_;  // scratch only (sim/integrators.h)
   std::int64_t solverIterations_ = 0;
-  std::unique_ptr<Lifecycle<Real>> lifecycle_;  // only with emitters
+  std::unique_ptr<const Lifecycle<Real>> lifecycle_;  // only with emitters
 };
 
 }  // namespace

@@ -6,7 +6,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "base/error.h"
 #include "sim/draw_list.h"
 #include "sim/model.h"
 
@@ -27,8 +29,8 @@ class Simulation {
   virtual ~Simulation() = default;
 
   const Model& model() const { return model_; }
-  std::int64_t stepCount() const { return steps_; }
-  double time() const { return double(steps_) * model_.dt; }
+  virtual std::int64_t stepCount() const = 0;
+  double time() const { return double(stepCount()) * model_.dt; }
 
   // One step of model().dt: integrate, then apply constraints.
   virtual void step() = 0;
@@ -46,8 +48,16 @@ class Simulation {
   virtual void positionsXyz(float* out) const = 0;
   // Scans the state for NaN/inf; cheap when everything is finite (one reduction).
   virtual std::optional<BlowUp> findBlowUp() const = 0;
-  // FNV-1a over the raw bytes of the state arrays: the determinism fingerprint.
+  // FNV-1a over the raw bytes of every array of the state (sim/state_io.h): the determinism
+  // fingerprint.
   virtual std::uint64_t stateHash() const = 0;
+  // The whole state as bytes (sim/state_io.h), and back: loadState replaces the state with one
+  // saved from a simulation of the same model whose stateHash() was expectedHash, or returns
+  // what is wrong and changes nothing. Stepping on from a loaded state gives the bits an
+  // uninterrupted run gives. Checkpoint files: sim/checkpoint.h.
+  virtual void saveState(std::vector<unsigned char>& out) const = 0;
+  virtual Status loadState(const unsigned char* data, std::size_t size,
+                           std::uint64_t expectedHash) = 0;
   virtual double energy() const = 0;
   virtual std::int64_t forceEvaluations() const = 0;
   // Conjugate-gradient iterations summed over all implicit steps (0 for explicit methods).
@@ -55,8 +65,7 @@ class Simulation {
 
  protected:
   explicit Simulation(const Model& model) : model_(model) {}
-  Model model_;
-  std::int64_t steps_ = 0;
+  const Model model_;
 };
 
 // Number of steps of size dt that reach time t (t a multiple of dt up to rounding rounds to it).

@@ -13,20 +13,12 @@ System<Real>::System(const Model& model)
       colliders_(model.colliders),
       sphereColliders_(model.sphereColliders),
       springs_(model.springs) {
-  // Emitter slots start empty: unit mass, 1/m = 0 (no force moves them) until a birth.
-  mass_.assign(n_, Real(1));
-  invMass_.assign(n_, Real(0));
   pinnedMask_.assign(n_, 0);
-  for (std::size_t i = 0; i < model.particleCount(); ++i) {
-    mass_[i] = Real(model.masses[i]);
-    invMass_[i] = Real(1.0 / model.masses[i]);
-  }
   for (int p : model.pinned) {
     if (pinnedMask_[p]) continue;
     pinnedMask_[p] = 1;
     pinned_.push_back(p);
     pinPositions_.push_back(model.positions[p].cast<Real>());
-    invMass_[p] = 0;  // infinite mass: no force moves it
   }
   // Fold the uniform affine forces; build objects for the rest.
   Vec3 g = Vec3::Zero(), F = Vec3::Zero();
@@ -53,16 +45,14 @@ System<Real>::System(const Model& model)
   affine_.c = Real(c);
   for (const auto& force : forces_) allPerParticle_ = allPerParticle_ && force->perParticle();
   everySlot_ = {0, n_};
-  movingInBlock_.assign((n_ + kMovingBlock - 1) / kMovingBlock, 0);
-  for (std::size_t i = 0; i < n_; ++i) countMoving(i, false, invMass_[i] != Real(0));
   if (model.threads > 1) pool_ = std::make_unique<ThreadPool>(model.threads);
 }
 
 // Every non-affine force into f; per-particle ones split over the pool's threads by index.
 // The spring network, when there is one, is the last force.
 template <typename Real>
-void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f,
-                                 bool withSprings) const {
+void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, const State<Real>& state,
+                                 Real* f, bool withSprings) const {
   std::vector<std::size_t> bounds;
   const std::size_t count = forces_.size() - (withSprings || springs_.empty() ? 0 : 1);
   for (std::size_t k = 0; k < count;) {
@@ -76,7 +66,7 @@ void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f,
     // turbulence: one hand-over instead of two, each costing tens of microseconds).
     std::size_t runEnd = k;
     while (runEnd < count && forces_[runEnd]->perParticle()) ++runEnd;
-    if (bounds.empty()) bounds = balancedBounds();
+    if (bounds.empty()) bounds = balancedBounds(state);
     pool_->parallelFor(bounds, [&](std::size_t begin, std::size_t end) {
       for (std::size_t j = k; j < runEnd; ++j) forces_[j]->accumulateRange(t, s, f, begin, end);
     });
@@ -89,46 +79,24 @@ void System<Real>::accumulateAll(double t, const PhaseView<Real>& s, Real* f,
 // are one contiguous run of slots and the settled ones another, so equal index ranges would
 // leave one thread idle. Which thread evaluates a particle never changes its result.
 template <typename Real>
-std::vector<std::size_t> System<Real>::balancedBounds() const {
+std::vector<std::size_t> System<Real>::balancedBounds(const State<Real>& state) const {
+  const std::vector<std::uint32_t>& movingInBlock = state.moving.perBlock();
   const std::size_t chunks = std::size_t(pool_->threads());
   std::size_t total = 0;
-  for (std::uint32_t m : movingInBlock_) total += m;
+  for (std::uint32_t m : movingInBlock) total += m;
   std::vector<std::size_t> bounds(chunks + 1, n_);
   bounds[0] = 0;
   std::size_t c = 1, seen = 0;
-  for (std::size_t b = 0; b < movingInBlock_.size() && c < chunks; ++b) {
-    while (c < chunks && seen * chunks >= total * c) bounds[c++] = b * kMovingBlock;
-    seen += movingInBlock_[b];
+  for (std::size_t b = 0; b < movingInBlock.size() && c < chunks; ++b) {
+    while (c < chunks && seen * chunks >= total * c) bounds[c++] = b * MovingBlocks::kBlock;
+    seen += movingInBlock[b];
   }
   return bounds;
 }
 
 template <typename Real>
-void System<Real>::countMoving(std::size_t i, bool before, bool after) {
-  if (before == after) return;
-  movingInBlock_[i / kMovingBlock] += after ? 1u : std::uint32_t(-1);
-  runsStale_ = true;
-}
-
-template <typename Real>
-const std::vector<std::array<std::size_t, 2>>& System<Real>::movingRuns() const {
-  if (!runsStale_) return movingRuns_;
-  movingRuns_.clear();
-  for (std::size_t b = 0; b < movingInBlock_.size(); ++b) {
-    if (movingInBlock_[b] == 0) continue;
-    const std::size_t begin = b * kMovingBlock, end = std::min(n_, begin + kMovingBlock);
-    if (!movingRuns_.empty() && movingRuns_.back()[1] == begin)
-      movingRuns_.back()[1] = end;
-    else
-      movingRuns_.push_back({begin, end});
-  }
-  runsStale_ = false;
-  return movingRuns_;
-}
-
-template <typename Real>
-std::span<const std::array<std::size_t, 2>> System<Real>::stepRuns() const {
-  if (allPerParticle_) return movingRuns();
+std::span<const MovingBlocks::Run> System<Real>::stepRuns(const State<Real>& s) const {
+  if (allPerParticle_) return s.moving.runs();
   return {&everySlot_, 1};
 }
 
@@ -138,6 +106,14 @@ State<Real> System<Real>::initialState(const Model& model) const {
   s.dim = dim_;
   s.count = n_;
   s.phase.assign(2 * s.dofs(), Real(0));
+  // Emitter slots start empty: unit mass, 1/m = 0 (no force moves them) until a birth; pinned
+  // particles have infinite mass.
+  s.mass.assign(n_, Real(1));
+  s.invMass.assign(n_, Real(0));
+  for (std::size_t i = 0; i < model.particleCount(); ++i) {
+    s.mass[i] = Real(model.masses[i]);
+    s.invMass[i] = isPinned(i) ? Real(0) : Real(1.0 / model.masses[i]);
+  }
   for (std::size_t i = 0; i < model.particleCount(); ++i)
     for (int k = 0; k < dim_; ++k) {
       s.x(i, k) = Real(model.positions[i][k]);
@@ -148,24 +124,25 @@ State<Real> System<Real>::initialState(const Model& model) const {
   for (const Emitter& e : model.emitters)
     for (std::size_t j = 0; j < e.capacity(); ++j, ++slot)
       for (int k = 0; k < dim_; ++k) s.x(slot, k) = Real(e.boxMin[k]);
+  s.moving.rebuild(s.invMass);
   return s;
 }
 
 template <typename Real>
-void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a,
-                                 bool movingOnly) const {
+void System<Real>::accelerations(const State<Real>& s, double t, const Real* x, const Real* v,
+                                 Real* a, bool movingOnly) const {
   ++evaluations_;
   const std::size_t n = n_;
-  const std::span<const std::array<std::size_t, 2>> runs =
-      movingOnly ? stepRuns() : std::span(&everySlot_, 1);
+  const std::span<const MovingBlocks::Run> runs =
+      movingOnly ? stepRuns(s) : std::span(&everySlot_, 1);
   // Non-affine forces accumulate into a, which then holds f_other until the fold below. They
   // skip particles with 1/m = 0 (allPerParticle_), so with movingOnly only the runs need zeros.
   if (!forces_.empty()) {
     for (int k = 0; k < dim_; ++k)
       for (const auto& [begin, end] : runs) std::fill(a + k * n + begin, a + k * n + end, Real(0));
-    accumulateAll(t, view(x, v), a);
+    accumulateAll(t, view(s, x, v), s, a);
   }
-  const Real* invm = invMass_.data();
+  const Real* invm = s.invMass.data();
   const Real c = affine_.c;
   for (int k = 0; k < dim_; ++k) {
     const Real g = affine_.g[k], F = affine_.F[k];
@@ -186,44 +163,30 @@ void System<Real>::accelerations(double t, const Real* x, const Real* v, Real* a
 }
 
 template <typename Real>
-void System<Real>::forces(double t, const Real* x, const Real* v, Real* f, bool withSprings) const {
+void System<Real>::forces(const State<Real>& s, double t, const Real* x, const Real* v, Real* f,
+                          bool withSprings) const {
   ++evaluations_;
   const std::size_t n = n_;
   std::fill(f, f + dim_ * n, Real(0));
-  accumulateAll(t, view(x, v), f, withSprings);
+  accumulateAll(t, view(s, x, v), s, f, withSprings);
   for (int k = 0; k < dim_; ++k)
     for (std::size_t i = 0; i < n; ++i)
-      f[k * n + i] += mass_[i] * affine_.g[k] + affine_.F[k] - affine_.c * v[k * n + i];
+      f[k * n + i] += s.mass[i] * affine_.g[k] + affine_.F[k] - affine_.c * v[k * n + i];
 }
 
 template <typename Real>
-void System<Real>::jacobians(double t, const Real* x, const Real* v,
+void System<Real>::jacobians(const State<Real>& s, double t, const Real* x, const Real* v,
                              JacobianTriplets<Real>& out) const {
   out.dfdx.clear();
   out.dfdv.clear();
-  PhaseView<Real> s = view(x, v);
-  for (const auto& force : forces_) force->addJacobians(t, s, out);
+  const PhaseView<Real> phase = view(s, x, v);
+  for (const auto& force : forces_) force->addJacobians(t, phase, out);
   if (affine_.c != Real(0))
     for (std::size_t d = 0; d < dim_ * n_; ++d) out.dfdv.emplace_back(int(d), int(d), -affine_.c);
 }
 
 template <typename Real>
-void System<Real>::setSlot(std::size_t i, Real mass) {
-  const bool before = invMass_[i] != Real(0);
-  mass_[i] = mass;
-  invMass_[i] = mass > 0 ? Real(1) / mass : Real(0);
-  countMoving(i, before, invMass_[i] != Real(0));
-}
-
-template <typename Real>
-void System<Real>::freeze(State<Real>& s, std::size_t i) {
-  countMoving(i, invMass_[i] != Real(0), false);
-  invMass_[i] = 0;
-  for (int k = 0; k < dim_; ++k) s.v(i, k) = 0;
-}
-
-template <typename Real>
-void System<Real>::applyConstraints(State<Real>& s) {
+void System<Real>::applyConstraints(State<Real>& s) const {
   for (std::size_t j = 0; j < pinned_.size(); ++j)
     for (int k = 0; k < dim_; ++k) {
       s.x(pinned_[j], k) = pinPositions_[j][k];
@@ -237,32 +200,32 @@ void System<Real>::applyConstraints(State<Real>& s) {
 // velocity scaled by the restitution e, and remove tangential velocity up to mu times the
 // normal impulse (Coulomb), never reversing it.
 template <typename Real>
-void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) {
+void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) const {
   const Vec3T<Real> p = plane.point.cast<Real>();
   const Vec3T<Real> nrm = plane.normal.normalized().cast<Real>();
   const Real e = Real(plane.restitution), mu = Real(plane.friction);
   const Real* x = s.x();
-  const Real* invm = invMass_.data();
+  const Real* invm = s.invMass.data();
   // Only the moving runs can hold a moving particle. Their blocks are first tested without
   // branches (which vectorises) for any moving particle below the plane, with the same
   // expression for d as the response below; most have none (snow: flakes in the air) and are
-  // passed over. (freeze marks the runs stale; they are rebuilt on the next movingRuns() call,
-  // not under this loop.)
-  for (const auto& [begin, end] : movingRuns())
-    for (std::size_t first = begin; first < end; first += kMovingBlock) {
-      const std::size_t last = std::min(end, first + kMovingBlock);
+  // passed over. (freeze marks the runs stale; they are rebuilt on the next runs() call, not
+  // under this loop.)
+  for (const auto& [begin, end] : s.moving.runs())
+    for (std::size_t first = begin; first < end; first += MovingBlocks::kBlock) {
+      const std::size_t last = std::min(end, first + MovingBlocks::kBlock);
       int any = 0;
       for (std::size_t i = first; i < last; ++i)
         any |= (invm[i] != 0) & ((loadVec(x, n_, dim_, i) - p).dot(nrm) < 0);
       if (!any) continue;
       for (std::size_t i = first; i < last; ++i) {
-        if (invMass_[i] == 0) continue;  // pinned, empty or settled
+        if (invm[i] == 0) continue;  // pinned, empty or settled
         Vec3T<Real> xi = loadVec(s.x(), n_, dim_, i);
         Real d = (xi - p).dot(nrm);
         if (d >= 0) continue;
         if (plane.sticky) {  // lands and stays
           for (int k = 0; k < dim_; ++k) s.x(i, k) = xi[k] - d * nrm[k];
-          freeze(s, i);
+          s.freeze(i);
           continue;
         }
         respond(s, i, xi, d, nrm, e, mu);
@@ -273,11 +236,11 @@ void System<Real>::collide(State<Real>& s, const PlaneCollider& plane) {
 // The same response about the ball's outward normal at the particle (skipped at the exact
 // centre, where it is undefined).
 template <typename Real>
-void System<Real>::collide(State<Real>& s, const SphereCollider& sphere) {
+void System<Real>::collide(State<Real>& s, const SphereCollider& sphere) const {
   const Vec3T<Real> c = sphere.center.cast<Real>();
   const Real r = Real(sphere.radius), e = Real(sphere.restitution), mu = Real(sphere.friction);
   for (std::size_t i = 0; i < n_; ++i) {
-    if (invMass_[i] == 0) continue;
+    if (s.invMass[i] == 0) continue;
     const Vec3T<Real> x = loadVec(s.x(), n_, dim_, i);
     const Vec3T<Real> offset = x - c;
     const Real distance = offset.norm();
@@ -288,7 +251,7 @@ void System<Real>::collide(State<Real>& s, const SphereCollider& sphere) {
 
 template <typename Real>
 void System<Real>::respond(State<Real>& s, std::size_t i, Vec3T<Real> x, Real d,
-                           const Vec3T<Real>& nrm, Real e, Real mu) {
+                           const Vec3T<Real>& nrm, Real e, Real mu) const {
   Vec3T<Real> v = loadVec(s.v(), n_, dim_, i);
   x -= d * nrm;
   Real vn = v.dot(nrm);
@@ -309,13 +272,13 @@ template <typename Real>
 double System<Real>::energy(const State<Real>& s) const {
   double e = 0;
   for (std::size_t i = 0; i < n_; ++i) {
-    if (invMass_[i] == 0) continue;  // pinned, empty or settled: no kinetic or potential part
+    if (s.invMass[i] == 0) continue;  // pinned, empty or settled: no kinetic or potential part
     for (int k = 0; k < dim_; ++k) {
       double v = s.v(i, k), x = s.x(i, k);
-      e += 0.5 * double(mass_[i]) * v * v - double(mass_[i]) * double(affine_.g[k]) * x;
+      e += 0.5 * double(s.mass[i]) * v * v - double(s.mass[i]) * double(affine_.g[k]) * x;
     }
   }
-  PhaseView<Real> view_ = view(s.x(), s.v());
+  const PhaseView<Real> view_ = view(s, s.x(), s.v());
   for (const auto& force : forces_) e += force->potential(view_);
   return e;
 }

@@ -1,7 +1,8 @@
-// sim::System: the model compiled for one storage precision. It evaluates forces and
-// accelerations for any (t, x, v), which is all the integrators need, and applies the
-// constraints (pins, ground planes) after a step. Only what the scene names is built: a scene
-// without springs has no spring pass, one with only gravity and drag has no force array at all.
+// sim::System: the model compiled for one storage precision, immutable once built. It evaluates
+// forces and accelerations for any (t, x, v) with a state's masses, which is all the integrators
+// need, and applies the constraints (pins, ground planes) to a state after a step. Only what the
+// scene names is built: a scene without springs has no spring pass, one with only gravity and drag
+// has no force array at all.
 #pragma once
 
 #include <array>
@@ -25,8 +26,6 @@ class System {
 
   int dim() const { return dim_; }
   std::size_t count() const { return n_; }
-  const std::vector<Real>& mass() const { return mass_; }
-  const std::vector<Real>& invMass() const { return invMass_; }  // 0 for pinned particles
   const std::vector<int>& pinned() const { return pinned_; }
   const std::vector<Spring>& springs() const { return springs_; }
   bool isPinned(std::size_t i) const { return pinnedMask_[i] != 0; }
@@ -43,35 +42,27 @@ class System {
   State<Real> initialState(const Model& model) const;
 
   // a = f(t, x, v) / m for free particles and 0 for pinned ones; planar arrays of dim * count.
-  // movingOnly: a is computed in movingRuns() only and left as it was elsewhere (when every
-  // force skips particles with 1/m = 0; with any other force, a is computed everywhere).
-  void accelerations(double t, const Real* x, const Real* v, Real* a,
+  // The state gives the masses (x and v may be an integrator's stage values). movingOnly: a is
+  // computed in stepRuns(s) only and left as it was elsewhere (when every force skips particles
+  // with 1/m = 0; with any other force, a is computed everywhere).
+  void accelerations(const State<Real>& s, double t, const Real* x, const Real* v, Real* a,
                      bool movingOnly = false) const;
-  // Slot ranges [begin, end) of whole 64-slot blocks, in order, that hold every particle forces
-  // move (1/m > 0). A slot outside them is at rest (v = 0, a = 0: pinned, empty, dead or
-  // settled), so an explicit step leaves it as it is and may pass it over: snow's emitter ring
-  // is mostly settled and empty slots.
-  static constexpr std::size_t kMovingBlock = 64;
-  const std::vector<std::array<std::size_t, 2>>& movingRuns() const;
-  // The slot ranges an explicit step must write: movingRuns() when every force object skips
+  // The slot ranges an explicit step must write: s.moving.runs() when every force object skips
   // particles with 1/m = 0 (no springs), so that nothing written outside them (a, a predicted
   // velocity) is ever read; else every slot.
-  std::span<const std::array<std::size_t, 2>> stepRuns() const;
+  std::span<const MovingBlocks::Run> stepRuns(const State<Real>& s) const;
   // f(t, x, v) in N (the implicit solver works with forces). Particles with 1/m = 0 get the
   // uniform terms only: the per-particle forces skip them (see PhaseView::invMass).
   // withSprings = false leaves out the spring network (the local/global solver takes it).
-  void forces(double t, const Real* x, const Real* v, Real* f, bool withSprings = true) const;
+  void forces(const State<Real>& s, double t, const Real* x, const Real* v, Real* f,
+              bool withSprings = true) const;
   // Symmetric Jacobian parts of every force, the affine damping -c I included.
-  void jacobians(double t, const Real* x, const Real* v, JacobianTriplets<Real>& out) const;
+  void jacobians(const State<Real>& s, double t, const Real* x, const Real* v,
+                 JacobianTriplets<Real>& out) const;
 
   // Constraints after a step: pinned particles back to their pins at rest, then ground planes
-  // (a sticky one freezes what it catches, hence non-const).
-  void applyConstraints(State<Real>& s);
-
-  // Emission stage: a slot gets a particle of this mass (1/m > 0: forces act on it again), or is
-  // frozen (1/m = 0, at rest: empty, dead or settled).
-  void setSlot(std::size_t i, Real mass);
-  void freeze(State<Real>& s, std::size_t i);
+  // (a sticky one freezes what it catches).
+  void applyConstraints(State<Real>& s) const;
 
   // Kinetic + gravitational + elastic energy in J (drag and flows are not conservative).
   double energy(const State<Real>& s) const;
@@ -82,26 +73,23 @@ class System {
   void countEvaluation() const { ++evaluations_; }
 
  private:
-  PhaseView<Real> view(const Real* x, const Real* v) const {
-    return {x, v, n_, dim_, invMass_.data()};
+  PhaseView<Real> view(const State<Real>& s, const Real* x, const Real* v) const {
+    return {x, v, n_, dim_, s.invMass.data()};
   }
-  std::vector<std::size_t> balancedBounds() const;
-  void countMoving(std::size_t i, bool before, bool after);
-  void collide(State<Real>& s, const PlaneCollider& plane);
-  void collide(State<Real>& s, const SphereCollider& sphere);
+  std::vector<std::size_t> balancedBounds(const State<Real>& s) const;
+  void collide(State<Real>& s, const PlaneCollider& plane) const;
+  void collide(State<Real>& s, const SphereCollider& sphere) const;
   // Particle i at x, penetrating by -d along the unit normal nrm: projected out, then the
   // restitution/friction impulse.
   void respond(State<Real>& s, std::size_t i, Vec3T<Real> x, Real d, const Vec3T<Real>& nrm, Real e,
-               Real mu);
+               Real mu) const;
+  void accumulateAll(double t, const PhaseView<Real>& s, const State<Real>& state, Real* f,
+                     bool withSprings = true) const;
 
   int dim_;
   std::size_t n_;
-  std::vector<Real> mass_, invMass_;
-  std::vector<std::uint32_t> movingInBlock_;  // particles with 1/m > 0 in each 64-slot block
-  mutable std::vector<std::array<std::size_t, 2>> movingRuns_;
-  mutable bool runsStale_ = true;
-  bool allPerParticle_ = true;                  // every force object skips particles with 1/m = 0
-  std::array<std::size_t, 2> everySlot_{0, 0};  // {0, n}: stepRuns() with springs
+  bool allPerParticle_ = true;         // every force object skips particles with 1/m = 0
+  MovingBlocks::Run everySlot_{0, 0};  // {0, n}: stepRuns() with springs
   std::vector<int> pinned_;
   std::vector<unsigned char> pinnedMask_;
   std::vector<Vec3T<Real>> pinPositions_;
@@ -110,9 +98,9 @@ class System {
   std::vector<PlaneCollider> colliders_;
   std::vector<SphereCollider> sphereColliders_;
   std::vector<Spring> springs_;
+  // Work done, not state: counted for work-precision accounting.
   mutable std::int64_t evaluations_ = 0;
   std::unique_ptr<ThreadPool> pool_;  // only with model.threads > 1
-  void accumulateAll(double t, const PhaseView<Real>& s, Real* f, bool withSprings = true) const;
 };
 
 }  // namespace flurry::sim

@@ -19,7 +19,8 @@ add_executable(flurry_physics_tests
   sim/cloth_test.cpp
   sim/fireworks_test.cpp
   sim/draw_list_test.cpp
-  sim/kernels_test.cpp)
+  sim/kernels_test.cpp
+  sim/checkpoint_test.cpp)
 target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene flurry_study GTest::gtest_main
                                                    flurry_warnings)
 target_compile_definitions(flurry_physics_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -56,3 +57,21 @@ target_compile_definitions(flurry_video_tests PRIVATE FLURRY_SOURCE_DIR="${PROJE
                                                       FLURRY_BINARY="$<TARGET_FILE:flurry>")
 add_dependencies(flurry_video_tests flurry)
 gtest_discover_tests(flurry_video_tests PROPERTIES LABELS video ENVIRONMENT "${test_environment}")
+
+# Layering: a library sees only the headers of what it links (flurry_include_root). Each probe is
+# compiled as a user of one library would be; the forbidden ones must fail, their controls pass.
+# They build the probe through the build tool, one at a time (RESOURCE_LOCK: one build tree).
+function(flurry_layering_probe name links expect_failure)
+  add_library(layering_${name} OBJECT EXCLUDE_FROM_ALL layering/${name}.cpp)
+  target_link_libraries(layering_${name} PRIVATE ${links})
+  add_test(NAME Layering.${name}
+           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target layering_${name})
+  set_tests_properties(Layering.${name} PROPERTIES WILL_FAIL ${expect_failure} LABELS cli
+                                                   RESOURCE_LOCK build_tree)
+endfunction()
+flurry_layering_probe(render_sees_model flurry_render TRUE)
+flurry_layering_probe(render_sees_draw_list flurry_render FALSE)
+flurry_layering_probe(scene_sees_renderer flurry_scene TRUE)
+flurry_layering_probe(scene_sees_view flurry_scene FALSE)
+flurry_layering_probe(sim_sees_io flurry_sim TRUE)
+flurry_layering_probe(sim_sees_scene flurry_sim TRUE)

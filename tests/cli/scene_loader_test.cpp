@@ -1,5 +1,5 @@
 // Scene files: every key is read or rejected, and every error names file:line:col.
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 
 #include <gtest/gtest.h>
 

@@ -136,3 +136,77 @@ TEST_F(SimCommand, HelpListsEveryOptionWithItsDefault) {
 }
 
 }  // namespace
+
+namespace {
+
+// "state hash 0123456789abcdef" from flurry sim's summary line.
+std::string hashIn(const std::string& output) {
+  const auto at = output.find("state hash ");
+  return at == std::string::npos ? "" : output.substr(at + 11, 16);
+}
+
+TEST_F(SimCommand, SaveThenLoadStateContinuesAsOneRun) {
+  const std::string ck = (dir_ / "cloth.ck").string();
+  for (const char* threads : {"1", "2"}) {
+    const std::string scene = kScenes + "cloth.toml --threads " + threads;
+    Result whole = flurry("sim " + scene + " --until 0.5");
+    ASSERT_EQ(whole.status, 0) << whole.output;
+    Result first = flurry("sim " + scene + " --until 0.25 --save-state " + ck);
+    ASSERT_EQ(first.status, 0) << first.output;
+    const fs::path dump = dir_ / "rest.csv";
+    Result rest = flurry("sim " + scene + " --load-state " + ck + " --until 0.5 --dump " +
+                         dump.string() + " --every 1000");
+    ASSERT_EQ(rest.status, 0) << rest.output;
+    EXPECT_EQ(hashIn(rest.output), hashIn(whole.output)) << rest.output;
+    EXPECT_NE(hashIn(whole.output), "");
+    EXPECT_NE(rest.output.find("15 steps"), std::string::npos) << rest.output;  // 0.25 s on
+    // The dump starts at the checkpoint's step (15), not at 0.
+    const std::string csv = read(dump);
+    EXPECT_EQ(csv.substr(0, csv.find('\n') + 4), "step,time,id,x,y,z,vx,vy,vz\n15,")
+        << csv.substr(0, 80);
+    EXPECT_EQ(csv.find("\n0,"), std::string::npos);
+  }
+  // --steps counts on from the checkpoint.
+  Result more = flurry("sim " + kScenes + "cloth.toml --load-state " + ck + " --steps 15");
+  EXPECT_EQ(hashIn(more.output),
+            hashIn(flurry("sim " + kScenes + "cloth.toml --until 0.5").output));
+}
+
+TEST_F(SimCommand, ABadCheckpointExitsTwoSaysWhichAndWritesNothing) {
+  const std::string ck = (dir_ / "a.ck").string();
+  ASSERT_EQ(flurry("sim " + kScenes + "cloth.toml --until 0.1 --save-state " + ck).status, 0);
+  std::string bytes = read(ck);
+  auto writeBytes = [&](const std::string& name, const std::string& b) {
+    std::ofstream(dir_ / name, std::ios::binary) << b;
+    return (dir_ / name).string();
+  };
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] = char(flipped[bytes.size() / 2] ^ 0x40);
+  std::string version = bytes;
+  version[8] = 2;
+  const std::pair<std::string, std::string> cases[] = {
+      {"sim " + kScenes + "pendulum_chain.toml --load-state " + ck, "another scene"},
+      {"sim " + kScenes + "cloth.toml --dt 0.01 --load-state " + ck, "pass --dt"},
+      {"sim " + kScenes + "cloth.toml --load-state " + writeBytes("t.ck", bytes.substr(0, 999)),
+       "truncated"},
+      {"sim " + kScenes + "cloth.toml --load-state " + writeBytes("f.ck", flipped), "corrupted"},
+      {"sim " + kScenes + "cloth.toml --load-state " + writeBytes("v.ck", version),
+       "format version 2"},
+      {"sim " + kScenes + "cloth.toml --load-state " + writeBytes("n.ck", "not one"),
+       "not a flurry checkpoint"},
+      {"sim " + kScenes + "cloth.toml --load-state " + (dir_ / "missing.ck").string(),
+       "cannot read"},
+      {"sim " + kScenes + "cloth.toml --load-state " + ck + " --until 0.05",
+       "before the checkpoint"},
+  };
+  const std::vector<std::string> before = files();
+  for (const auto& [args, says] : cases) {
+    Result r = flurry(args + " --dump " + (dir_ / "out.csv").string() + " --save-state " +
+                      (dir_ / "out.ck").string());
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << args << "\n" << r.output;
+    EXPECT_EQ(files(), before) << args;  // no dump, no checkpoint, no temporary
+  }
+}
+
+}  // namespace

@@ -7,10 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "gl_fixture.h"
 #include "render/compare.h"
 #include "render/renderer.h"
+#include "sim/draw.h"
 #include "sim/simulation.h"
 
 namespace flurry::render {

@@ -1,8 +1,8 @@
 // `flurry render` end to end: frames, determinism across llvmpipe thread counts and backends,
 // bad input. Runs the built binary.
-#include <cstdio>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -92,6 +92,37 @@ TEST_F(RenderCommand, SnowSettledLayerKeepsFrameRangesExactAndLooksTheSame) {
     EXPECT_LT(r.meanError, 1e-3) << frame;
     EXPECT_GT(r.meanError, 0.0) << frame;  // the layer was used: the blend order changed somewhere
   }
+}
+
+// A clip resumed from a checkpoint (`render --load-state`) starts at the checkpoint's time and
+// draws the frames a whole render draws there, byte for byte: snow 9 s of prewarm + 5 s in, with
+// settled flakes, fading ones and the settled layer's epochs.
+TEST_F(RenderCommand, AClipFromACheckpointIsTheWholeClipsFrames) {
+  const std::string snow = std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml";
+  const std::string ck = (dir_ / "snow14.ck").string();
+  ASSERT_EQ(runFlurry("sim " + snow + " --until 14 --save-state " + ck + " -q").status, 0);
+  const std::string small = " --width 320 --height 180 -q --frames ";
+  auto resumed = runFlurry("render " + snow + " --load-state " + ck + " --frame-range 0:3" + small +
+                           (dir_ / "resumed").string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  ASSERT_EQ(
+      runFlurry("render " + snow + " --frame-range 150:153" + small + (dir_ / "whole").string())
+          .status,
+      0);
+  for (int k = 0; k < 3; ++k) {
+    const std::string mine = "frame_0000" + std::to_string(k) + ".png";
+    const std::string theirs = "frame_00" + std::to_string(150 + k) + ".png";
+    ASSERT_TRUE(fs::exists(dir_ / "resumed" / mine)) << mine;
+    EXPECT_EQ(bytes(dir_ / "resumed" / mine), bytes(dir_ / "whole" / theirs)) << mine;
+  }
+  // Another scene's checkpoint: exit 2 before any frame or folder is written.
+  const std::string fireworks = std::string(FLURRY_SOURCE_DIR) + "/scenes/fireworks.toml";
+  auto refused = runFlurry("render " + fireworks + " --load-state " + ck + small +
+                           (dir_ / "never").string() + " -o " + (dir_ / "never.mp4").string());
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_NE(refused.output.find("another scene"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+  EXPECT_FALSE(fs::exists(dir_ / "never.mp4"));
 }
 
 // Determinism with any thread count: the same frames, byte for byte, from 1 and 2 sim threads.

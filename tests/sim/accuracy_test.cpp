@@ -1,11 +1,11 @@
 // Speed against accuracy: the odeint reference, measured orders, stability limits, method auto.
-#include "cli/accuracy.h"
+#include "study/accuracy.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 
 namespace flurry::study {
 namespace {

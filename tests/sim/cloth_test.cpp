@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "support.h"
 
 namespace flurry::sim {

@@ -80,11 +80,11 @@ TEST_P(Determinism, FiveHundredStepsHashToTheCommittedConstant) {
 // With 1 and with 2 threads (the per-particle forces: vortex, turbulence, quadratic drag, wall).
 INSTANTIATE_TEST_SUITE_P(
     EveryForce, Determinism,
-    testing::Values(Case{Method::SymplecticEuler, Precision::Double, 0x62da16ee24397ac8ULL},
-                    Case{Method::RK4, Precision::Double, 0x9166d0958932c6bcULL},
-                    Case{Method::Verlet, Precision::Double, 0xb37c3ccb462d38d8ULL},
-                    Case{Method::ImplicitEuler, Precision::Double, 0x6595d2b0a0181ba4ULL},
-                    Case{Method::SymplecticEuler, Precision::Float, 0x91e01758162cdc1bULL}),
+    testing::Values(Case{Method::SymplecticEuler, Precision::Double, 0x90e52ba09a0a8dbeULL},
+                    Case{Method::RK4, Precision::Double, 0x81864908a26c10d2ULL},
+                    Case{Method::Verlet, Precision::Double, 0xef3e1c67ab841f6eULL},
+                    Case{Method::ImplicitEuler, Precision::Double, 0xad81854c572a855eULL},
+                    Case{Method::SymplecticEuler, Precision::Float, 0x4fb50e0d535d75f9ULL}),
     [](const auto& info) {
       return std::string(methodName(info.param.method)) +
              (info.param.precision == Precision::Float ? "_float" : "_double");
@@ -122,15 +122,16 @@ TEST(Determinism, EmittedSnowHashesToTheCommittedConstant) {
   EXPECT_EQ(a->stateHash(), b->stateHash());
   m.threads = 3;
   EXPECT_EQ(test::runSteps(m, 300)->stateHash(), a->stateHash());
-  EXPECT_EQ(a->stateHash(), 0x6e6abdbc2f89a5cfULL) << std::hex << "got 0x" << a->stateHash();
+  EXPECT_EQ(a->stateHash(), 0x9fa49bfbe6b1ccd2ULL) << std::hex << "got 0x" << a->stateHash();
 }
 
-// Velocity Verlet passes over the 64-slot blocks with no moving particle (System::movingRuns);
-// the constants are what it gave when it still updated every slot (f27eed8), in both precisions
-// and on 1 and 3 threads.
+// Velocity Verlet passes over the 64-slot blocks with no moving particle (State::moving); the
+// constants are what it gave when it still updated every slot (f27eed8), in both precisions and
+// on 1 and 3 threads. (Since the hash covers the masses, the settle times and the step count,
+// the constants are those of the same trajectories with those arrays mixed in.)
 TEST(Determinism, EmittedSnowUnderVerletHashesAsWhenEverySlotWasUpdated) {
-  for (const auto& [precision, hash] : {std::pair{Precision::Double, 0xd5f95cd36028ef31ULL},
-                                        std::pair{Precision::Float, 0x55da673e86e0bf47ULL}})
+  for (const auto& [precision, hash] : {std::pair{Precision::Double, 0x5ef706bac46188caULL},
+                                        std::pair{Precision::Float, 0x7f3c7afbc4b0aa2dULL}})
     for (const int threads : {1, 3}) {
       Model m = emittedSnow(Method::Verlet, precision);
       m.threads = threads;

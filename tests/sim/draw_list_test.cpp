@@ -1,9 +1,9 @@
 // The draw list: springs coloured by strain when the look asks for it.
-#include "sim/draw_list.h"
+#include "sim/draw.h"
 
 #include <gtest/gtest.h>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "sim/simulation.h"
 
 namespace flurry::sim {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "sim/system.h"
 #include "support.h"
 
@@ -190,18 +190,28 @@ TEST(Emitter, MovingRunsFollowBirthsAndFreezes) {
   System<float> system(m);
   State<float> state = system.initialState(m);
   using Runs = std::vector<std::array<std::size_t, 2>>;
-  EXPECT_EQ(system.movingRuns(), Runs{});
-  for (std::size_t slot : {5, 63, 64, 200, 1000}) system.setSlot(slot, 3e-6f);
-  EXPECT_EQ(system.movingRuns(), (Runs{{0, 128}, {192, 256}, {960, 1001}}));
-  system.freeze(state, 5);  // 63 keeps block 0 moving
-  EXPECT_EQ(system.movingRuns(), (Runs{{0, 128}, {192, 256}, {960, 1001}}));
-  system.freeze(state, 63);
-  system.freeze(state, 63);    // frozen twice: counted once
-  system.setSlot(200, 4e-6f);  // reborn in place: still one particle
-  system.freeze(state, 200);
-  EXPECT_EQ(system.movingRuns(), (Runs{{64, 128}, {960, 1001}}));
-  system.setSlot(1000, 0);  // no mass: 1/m = 0
-  EXPECT_EQ(system.movingRuns(), (Runs{{64, 128}}));
+  // The runs kept up to date by setMass and freeze are the runs rebuilt from 1/m alone (what a
+  // checkpoint load does).
+  auto rebuilt = [&] {
+    MovingBlocks fresh;
+    fresh.rebuild(state.invMass);
+    return fresh.runs();
+  };
+  EXPECT_EQ(state.moving.runs(), Runs{});
+  for (std::size_t slot : {5, 63, 64, 200, 1000}) state.setMass(slot, 3e-6f);
+  EXPECT_EQ(state.moving.runs(), (Runs{{0, 128}, {192, 256}, {960, 1001}}));
+  EXPECT_EQ(state.moving.runs(), rebuilt());
+  state.freeze(5);  // 63 keeps block 0 moving
+  EXPECT_EQ(state.moving.runs(), (Runs{{0, 128}, {192, 256}, {960, 1001}}));
+  state.freeze(63);
+  state.freeze(63);           // frozen twice: counted once
+  state.setMass(200, 4e-6f);  // reborn in place: still one particle
+  state.freeze(200);
+  EXPECT_EQ(state.moving.runs(), (Runs{{64, 128}, {960, 1001}}));
+  EXPECT_EQ(state.moving.runs(), rebuilt());
+  state.setMass(1000, 0);  // no mass: 1/m = 0
+  EXPECT_EQ(state.moving.runs(), (Runs{{64, 128}}));
+  EXPECT_EQ(state.moving.runs(), rebuilt());
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "sim/draw_list.h"
 #include "support.h"
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "sim/cosine.h"
 #include "sim/random.h"
 #include "sim/system.h"
@@ -37,7 +37,7 @@ TEST(Springs, ConserveLinearMomentum) {
   System<double> sys(m);
   State<double> s = sys.initialState(m);
   std::vector<double> f(s.dofs());
-  sys.forces(0, s.x(), s.v(), f.data());
+  sys.forces(s, 0, s.x(), s.v(), f.data());
   double largest = 0;
   for (double fi : f) largest = std::max(largest, std::abs(fi));
   for (int k = 0; k < 3; ++k) {
@@ -58,7 +58,7 @@ JacobianCheck checkJacobian(const Model& m, bool wrtVelocity) {
   State<double> s = sys.initialState(m);
   const int N = int(s.dofs());
   JacobianTriplets<double> jac;
-  sys.jacobians(0, s.x(), s.v(), jac);
+  sys.jacobians(s, 0, s.x(), s.v(), jac);
   const auto& triplets = wrtVelocity ? jac.dfdv : jac.dfdx;
   Eigen::SparseMatrix<double> sparse(N, N);
   sparse.setFromTriplets(triplets.begin(), triplets.end());
@@ -70,8 +70,8 @@ JacobianCheck checkJacobian(const Model& m, bool wrtVelocity) {
     (wrtVelocity ? plus.v() : plus.x())[d] += h;
     (wrtVelocity ? minus.v() : minus.x())[d] -= h;
     Eigen::VectorXd fp(N), fm(N);
-    sys.forces(0, plus.x(), plus.v(), fp.data());
-    sys.forces(0, minus.x(), minus.v(), fm.data());
+    sys.forces(plus, 0, plus.x(), plus.v(), fp.data());
+    sys.forces(minus, 0, minus.x(), minus.v(), fm.data());
     worst = std::max(worst, ((fp - fm) / (2 * h) - J.col(d)).cwiseAbs().maxCoeff());
   }
   return {worst, (J - J.transpose()).cwiseAbs().maxCoeff()};
@@ -227,7 +227,7 @@ TEST(Forces, PenaltyWallPushesOutAlongItsNormal) {
   System<double> sys(m);
   State<double> s = sys.initialState(m);
   std::vector<double> f(s.dofs());
-  sys.forces(0, s.x(), s.v(), f.data());
+  sys.forces(s, 0, s.x(), s.v(), f.data());
   EXPECT_NEAR(f[1 * 2 + 0], 1000 * 0.01 + 3 * 1, 1e-12);  // -(k d + c v.n) n
   EXPECT_EQ(f[1 * 2 + 1], 0.0);                           // outside: no force
 }
@@ -331,7 +331,7 @@ TEST(Flow, FloatTurbulenceMatchesTheDoubleField) {
     State<float> s = sys.initialState(m);
     std::vector<float> f(s.dofs());
     const double t = 123.4;  // far from 0: the time part must not cost phase resolution
-    sys.forces(t, s.x(), s.v(), f.data());
+    sys.forces(s, t, s.x(), s.v(), f.data());
     double worst = 0;
     for (std::size_t i = 0; i < s.count; ++i) {
       Vec3 x = Vec3::Zero(), v = Vec3::Zero();
@@ -381,7 +381,7 @@ TEST(Forces, PenaltySpherePushesOutAlongTheNormal) {
   System<double> sys(m);
   State<double> s = sys.initialState(m);
   std::vector<double> f(s.dofs());
-  sys.forces(0, s.x(), s.v(), f.data());
+  sys.forces(s, 0, s.x(), s.v(), f.data());
   EXPECT_NEAR(f[1 * 2 + 0], 1000 * 0.05 + 3 * 1, 1e-9);  // -(k d + c v.n) n, d = -0.05, v.n = -1
   EXPECT_EQ(f[0 * 2 + 0], 0.0);
   EXPECT_EQ(f[1 * 2 + 1], 0.0);  // outside: nothing

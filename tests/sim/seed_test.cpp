@@ -1,7 +1,7 @@
 // The lecture's worked examples, to the digit.
 #include <gtest/gtest.h>
 
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 #include "sim/system.h"
 #include "support.h"
 
@@ -45,7 +45,7 @@ TEST(Seed, SpringPairForcesMatchTheLecture) {
   System<double> sys(m);
   State<double> s = sys.initialState(m);
   std::vector<double> f(s.dofs());
-  sys.forces(0.0, s.x(), s.v(), f.data());
+  sys.forces(s, 0.0, s.x(), s.v(), f.data());
   const std::size_t n = s.count;
   EXPECT_NEAR(f[0 * n + 0], 1.0, kSeedTolerance);  // f_1 = (1, 0)
   EXPECT_NEAR(f[1 * n + 0], 0.0, kSeedTolerance);

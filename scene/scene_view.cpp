@@ -1,6 +1,6 @@
 // The [render] table: image size, frame rate, camera, background, and the look of particles and
 // springs. Keys and defaults: docs/scene-format.md.
-#include "cli/scene_view.h"
+#include "scene/scene_view.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Internal to the scene loader: reads the [render] table into a render::View and the model's look.
 #pragma once
 
-#include "cli/scene_reader.h"
+#include "scene/scene_reader.h"
 #include "render/view.h"
 
 namespace flurry::scene::detail {

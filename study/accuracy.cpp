@@ -1,4 +1,4 @@
-#include "cli/accuracy.h"
+#include "study/accuracy.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Sparse>
@@ -51,7 +51,7 @@ std::optional<std::string> referenceTrajectory(const sim::Model& model,
   // The adapter: odeint sees X' = [v; a(t, x, v)] over flurry's own force code.
   auto rhs = [&](const Phase& X, Phase& dX, double t) {
     std::copy(X.begin() + dofs, X.end(), dX.begin());
-    system.accelerations(t, X.data(), X.data() + dofs, dX.data() + dofs);
+    system.accelerations(s, t, X.data(), X.data() + dofs, dX.data() + dofs);
   };
   Phase X = s.phase;
   out.times.clear();
@@ -145,7 +145,7 @@ double maxAngularFrequency(const sim::Model& model) {
   sim::System<double> system(m);
   sim::State<double> s = system.initialState(m);
   sim::JacobianTriplets<double> jac;
-  system.jacobians(0, s.x(), s.v(), jac);
+  system.jacobians(s, 0, s.x(), s.v(), jac);
   const int N = int(s.dofs());
   if (jac.dfdx.empty() || N == 0) return 0;
   Eigen::SparseMatrix<double> K(N, N);
@@ -154,7 +154,7 @@ double maxAngularFrequency(const sim::Model& model) {
   Eigen::VectorXd scale(N);
   for (int d = 0; d < N; ++d) {
     const std::size_t i = std::size_t(d) % s.count;
-    scale[d] = system.isPinned(i) ? 0.0 : 1.0 / std::sqrt(system.mass()[i]);
+    scale[d] = system.isPinned(i) ? 0.0 : 1.0 / std::sqrt(s.mass[i]);
   }
   // Start from a fixed pseudo-random vector: a uniform one is orthogonal to every mode in which
   // particles move against each other (it is the rigid translation).

@@ -1,4 +1,4 @@
-#include "cli/auto_method.h"
+#include "study/auto_method.h"
 
 #include <cinttypes>
 #include <cstdio>
@@ -6,10 +6,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "cli/accuracy.h"
-#include "render/output_file.h"
+#include "io/output_file.h"
+#include "study/accuracy.h"
 
-namespace flurry::cli {
+namespace flurry::study {
 namespace {
 
 std::string cacheKey(const sim::Model& model, const std::string& scenePath) {
@@ -72,7 +72,7 @@ bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
   model.dt = choice.dt;
   if (!quiet) std::fprintf(stderr, "%s\n", choice.reason.c_str());
   if (!cachePath.empty()) {
-    render::OutputFile f(cachePath);
+    io::OutputFile f(cachePath);
     if (f.ok())
       std::fprintf(f.file(),
                    "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": \"%s\"}\n",
@@ -84,4 +84,4 @@ bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
   return true;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::study

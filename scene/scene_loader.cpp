@@ -1,4 +1,4 @@
-#include "cli/scene_loader.h"
+#include "scene/scene_loader.h"
 
 #include <toml++/toml.h>
 
@@ -11,8 +11,8 @@
 #include <sstream>
 #include <vector>
 
-#include "cli/scene_reader.h"
-#include "cli/scene_view.h"
+#include "scene/scene_reader.h"
+#include "scene/scene_view.h"
 #include "sim/random.h"
 
 namespace flurry::scene {
@@ -405,6 +405,9 @@ LoadResult parse(const std::string& text, const std::string& name, const LoadOpt
   try {
     toml::table root = toml::parse(text, std::string_view(name));
     result.model = readScene(root, options, result.view);
+    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a of the file's bytes
+    for (const char c : text) h = (h ^ std::uint8_t(c)) * 0x100000001b3ULL;
+    result.model->sourceHash = h;
   } catch (const toml::parse_error& e) {
     result.error = name + ":" + std::to_string(e.source().begin.line) + ":" +
                    std::to_string(e.source().begin.column) + ": " + std::string(e.description());

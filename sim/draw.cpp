@@ -1,4 +1,4 @@
-#include "sim/draw_list.h"
+#include "sim/draw.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 
 #include "sim/model.h"
 
-namespace flurry::cli {
+namespace flurry::study {
 
 // When model.autoMethod, sets model.method and model.dt. The choice is cached in `cachePath`
 // (JSON, beside the command's output; empty: no cache), keyed by the scene file's bytes, the
@@ -14,4 +14,4 @@ namespace flurry::cli {
 bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
                        const std::string& cachePath, bool quiet);
 
-}  // namespace flurry::cli
+}  // namespace flurry::study

@@ -1,0 +1,82 @@
+#include "io/output_file.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace flurry::io {
+
+TempPath::TempPath(std::string target)
+    : target_(std::move(target)), temp_(target_ + ".tmp-" + std::to_string(getpid())) {}
+
+TempPath::~TempPath() {
+  discard();
+}
+
+void TempPath::discard() {
+  if (done_) return;
+  std::remove(temp_.c_str());
+  done_ = true;
+}
+
+Status TempPath::commitAs(const std::string& target) {
+  if (done_) return badInput(target + ": nothing to rename into place");
+  if (std::rename(temp_.c_str(), target.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    discard();
+    return badInput(target + ": cannot rename the finished file into place (" + why + ")");
+  }
+  done_ = true;
+  return {};
+}
+
+OutputFile::OutputFile(std::string target) : temp_(std::move(target)) {
+  file_ = std::fopen(temp_.path().c_str(), "wb");
+  if (!file_) error_ = temp_.target() + ": cannot write (" + std::strerror(errno) + ")";
+}
+
+OutputFile::~OutputFile() {
+  if (file_) std::fclose(file_);  // the TempPath then removes the temporary
+}
+
+bool OutputFile::commit() {
+  if (!file_) return false;
+  bool failed = std::ferror(file_) != 0;
+  failed = (std::fclose(file_) != 0) || failed;
+  file_ = nullptr;
+  if (failed) {
+    error_ = temp_.target() + ": writing failed (" + std::strerror(errno) + "; disk full?)";
+    temp_.discard();
+    return false;
+  }
+  if (Status renamed = temp_.commit(); !renamed) {
+    error_ = renamed.error().message;
+    return false;
+  }
+  return true;
+}
+
+Status writeFileAtomically(const std::string& path, const std::vector<unsigned char>& bytes) {
+  OutputFile out(path);
+  if (!out.ok()) return badInput(out.error());
+  if (!bytes.empty()) std::fwrite(bytes.data(), 1, bytes.size(), out.file());
+  if (!out.commit()) return badInput(out.error());
+  return {};
+}
+
+Result<std::vector<unsigned char>> readFile(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return badInput(path + ": cannot read (" + std::strerror(errno) + ")");
+  std::vector<unsigned char> bytes;
+  unsigned char buffer[1 << 16];
+  std::size_t got;
+  while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+    bytes.insert(bytes.end(), buffer, buffer + got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) return badInput(path + ": cannot read (a read error; is it a folder?)");
+  return bytes;
+}
+
+}  // namespace flurry::io

@@ -1,0 +1,138 @@
+#include "sim/state_io.h"
+
+#include <cstring>
+#include <optional>
+#include <string>
+#include <tuple>
+
+namespace flurry::sim {
+namespace {
+
+// Every stored array with its name, in file and hash order. A new State array goes here.
+template <typename S>
+auto storedArrays(S& s) {
+  return std::tie(s.phase, s.mass, s.invMass, s.birth, s.death, s.settled, s.size, s.brightness,
+                  s.colour, s.alive, s.emitted, s.trail);
+}
+constexpr const char* kArrayNames[] = {"phase",  "mass",    "invMass", "birth",
+                                       "death",  "settled", "size",    "brightness",
+                                       "colour", "alive",   "emitted", "trail"};
+
+struct Fnv {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  void mix(const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) {
+      h ^= p[i];
+      h *= 0x100000001b3ULL;
+    }
+  }
+};
+
+template <typename T>
+void append(std::vector<unsigned char>& out, const T& value) {
+  const auto* p = reinterpret_cast<const unsigned char*>(&value);
+  out.insert(out.end(), p, p + sizeof value);
+}
+
+struct Reader {
+  const unsigned char* data;
+  std::size_t size, at = 0;
+  template <typename T>
+  bool read(T& value) {
+    if (size - at < sizeof value) return false;
+    std::memcpy(&value, data + at, sizeof value);
+    at += sizeof value;
+    return true;
+  }
+};
+
+}  // namespace
+
+template <typename Real>
+std::uint64_t stateHash(const State<Real>& s) {
+  Fnv fnv;
+  fnv.mix(&s.step, sizeof s.step);
+  std::apply(
+      [&](const auto&... arrays) {
+        (fnv.mix(arrays.data(), arrays.size() * sizeof arrays[0]), ...);
+      },
+      storedArrays(s));
+  return fnv.h;
+}
+
+template <typename Real>
+void writeState(const State<Real>& s, std::vector<unsigned char>& out) {
+  append(out, std::int32_t(s.dim));
+  append(out, std::uint64_t(s.count));
+  append(out, std::int64_t(s.step));
+  std::apply(
+      [&](const auto&... arrays) {
+        auto one = [&](const auto& a) {
+          const std::uint64_t bytes = a.size() * sizeof a[0];
+          append(out, bytes);
+          const auto* p = reinterpret_cast<const unsigned char*>(a.data());
+          out.insert(out.end(), p, p + bytes);
+        };
+        (one(arrays), ...);
+      },
+      storedArrays(s));
+}
+
+template <typename Real>
+Status readState(const unsigned char* data, std::size_t size, State<Real>& s) {
+  Reader in{data, size};
+  std::int32_t dim = 0;
+  std::uint64_t count = 0;
+  std::int64_t step = 0;
+  if (!in.read(dim) || !in.read(count) || !in.read(step))
+    return badInput("truncated: the state ends early");
+  if (dim != s.dim || count != s.count)
+    return badInput("its state has " + std::to_string(count) + " particles in " +
+                    std::to_string(dim) + "D, this scene " + std::to_string(s.count) + " in " +
+                    std::to_string(s.dim) + "D");
+  if (step < 0) return badInput("corrupted: a negative step count");
+  s.step = step;
+  std::optional<std::string> error;
+  std::size_t index = 0;
+  std::apply(
+      [&](auto&... arrays) {
+        auto one = [&](auto& a) {
+          if (error) return;
+          const char* name = kArrayNames[index++];
+          std::uint64_t bytes = 0;
+          if (!in.read(bytes)) {
+            error = std::string("truncated: the state ends before its ") + name + " array";
+            return;
+          }
+          const std::uint64_t expected = a.size() * sizeof a[0];
+          if (bytes != expected) {
+            error = std::string("its ") + name + " array holds " + std::to_string(bytes) +
+                    " bytes, this scene's " + std::to_string(expected);
+            return;
+          }
+          if (in.size - in.at < bytes) {
+            error = std::string("truncated: the state ends inside its ") + name + " array";
+            return;
+          }
+          if (bytes) std::memcpy(a.data(), in.data + in.at, bytes);
+          in.at += bytes;
+        };
+        (one(arrays), ...);
+      },
+      storedArrays(s));
+  if (error) return badInput(*error);
+  if (in.at != in.size)
+    return badInput("corrupted: " + std::to_string(in.size - in.at) + " bytes after the state");
+  s.moving.rebuild(s.invMass);
+  return {};
+}
+
+template std::uint64_t stateHash(const State<float>&);
+template std::uint64_t stateHash(const State<double>&);
+template void writeState(const State<float>&, std::vector<unsigned char>&);
+template void writeState(const State<double>&, std::vector<unsigned char>&);
+template Status readState(const unsigned char*, std::size_t, State<float>&);
+template Status readState(const unsigned char*, std::size_t, State<double>&);
+
+}  // namespace flurry::sim

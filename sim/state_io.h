@@ -1,0 +1,31 @@
+// The whole State as bytes and back (the body of a checkpoint, sim/checkpoint.h), and its
+// determinism hash. Both walk the same list of arrays, so nothing a step changes can be left out
+// of one and not the other.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "base/error.h"
+#include "sim/state.h"
+
+namespace flurry::sim {
+
+// FNV-1a over the step count and the raw bytes of every stored array, in the order of
+// writeState. MovingBlocks is derived from invMass, so it is not hashed.
+template <typename Real>
+std::uint64_t stateHash(const State<Real>& s);
+
+// Appends dim, count, step and each array (its byte length, then its bytes; native byte order).
+template <typename Real>
+void writeState(const State<Real>& s, std::vector<unsigned char>& out);
+
+// Reads what writeState wrote into s, which must already have this model's shape (the arrays
+// sized as a fresh simulation of the same model sizes them); every length must match. On
+// success the derived bookkeeping is rebuilt; on failure (BadInput, saying which) s may hold
+// part of the data (callers read into a scratch state).
+template <typename Real>
+Status readState(const unsigned char* data, std::size_t size, State<Real>& s);
+
+}  // namespace flurry::sim

@@ -1,0 +1,2 @@
+// Must not compile: render/ sees the draw list of sim/, never the model and its forces.
+#include "sim/model.h"

@@ -1,0 +1,2 @@
+// Must not compile: the physics does not know scene files.
+#include "scene/scene_loader.h"

@@ -1,0 +1,169 @@
+// Checkpoints replay bit for bit: a run saved at T1, loaded into a fresh simulation and continued
+// to T2 has the state hash of one uninterrupted run to T2, for every kind of state the demo
+// scenes carry (emitters and a sticky ground, bursts and trails, implicit cloth with both
+// solvers, a stiff explicit chain), on 1 and 2 threads. Bad checkpoints are refused and leave
+// the simulation as it was.
+#include "sim/checkpoint.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "scene/scene_loader.h"
+#include "support.h"
+
+namespace flurry::sim {
+namespace {
+
+Model demoScene(const std::string& name) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + name);
+  EXPECT_TRUE(loaded) << loaded.error;
+  return *loaded.model;
+}
+
+void stepTo(Simulation& s, double t) {
+  const std::int64_t target = stepsToReach(t, s.model().dt);
+  while (s.stepCount() < target) s.step();
+}
+
+struct Case {
+  const char* scene;
+  double t1, t2;  // s: saved at t1, continued to t2
+  bool conjugateGradient = false;
+};
+
+class Checkpoint : public testing::TestWithParam<Case> {};
+
+TEST_P(Checkpoint, SaveLoadAndContinueIsOneUninterruptedRun) {
+  const Case c = GetParam();
+  Model m = demoScene(c.scene);
+  if (c.conjugateGradient) m.implicitSolver = Model::ImplicitSolver::ConjugateGradient;
+  for (const int threads : {1, 2}) {
+    m.threads = threads;
+    auto whole = Simulation::create(m);
+    stepTo(*whole, c.t2);
+
+    auto first = Simulation::create(m);
+    stepTo(*first, c.t1);
+    const std::vector<unsigned char> bytes = encodeCheckpoint(*first);
+    first.reset();  // nothing of the first run survives but the bytes
+
+    auto resumed = Simulation::create(m);
+    Result<CheckpointInfo> info = loadCheckpoint(bytes, *resumed);
+    ASSERT_TRUE(info) << info.error().text();
+    EXPECT_EQ(resumed->stepCount(), stepsToReach(c.t1, m.dt));
+    EXPECT_DOUBLE_EQ(info->time(), resumed->time());
+    stepTo(*resumed, c.t2);
+    EXPECT_EQ(resumed->stateHash(), whole->stateHash())
+        << c.scene << " with " << threads << " threads";
+    EXPECT_EQ(resumed->aliveCount(), whole->aliveCount());
+  }
+}
+
+// Times where each scene's state is busy: snow has flakes on the ground (settled) and dying by
+// 6 s, the fireworks have burst shells and trails by 2.5 s.
+INSTANTIATE_TEST_SUITE_P(
+    DemoScenes, Checkpoint,
+    testing::Values(Case{"snow.toml", 6.0, 6.5}, Case{"fireworks.toml", 2.5, 3.5},
+                    Case{"cloth.toml", 0.25, 0.5},
+                    Case{"cloth_small.toml", 0.05, 0.1, /*conjugateGradient=*/true},
+                    Case{"pendulum_chain.toml", 0.5, 0.75}),
+    [](const auto& info) {
+      std::string name = info.param.scene;
+      name = name.substr(0, name.find('.'));
+      return name + (info.param.conjugateGradient ? "_cg" : "");
+    });
+
+class BadCheckpoint : public testing::Test {
+ protected:
+  void SetUp() override {
+    model = demoScene("fireworks.toml");
+    auto saved = Simulation::create(model);
+    stepTo(*saved, 2.5);
+    bytes = encodeCheckpoint(*saved);
+    target = Simulation::create(model);
+    stepTo(*target, 0.5);
+    before = target->stateHash();
+  }
+  // Loading fails with a message holding `says`, and the target is as it was.
+  void expectRefused(const std::vector<unsigned char>& b, const std::string& says) {
+    Result<CheckpointInfo> info = loadCheckpoint(b, *target);
+    ASSERT_FALSE(info);
+    EXPECT_EQ(info.error().kind, ErrorKind::BadInput);
+    EXPECT_NE(info.error().message.find(says), std::string::npos) << info.error().message;
+    EXPECT_EQ(target->stateHash(), before);
+    EXPECT_EQ(target->stepCount(), stepsToReach(0.5, model.dt));
+  }
+  Model model;
+  std::vector<unsigned char> bytes;
+  std::unique_ptr<Simulation> target;
+  std::uint64_t before = 0;
+};
+
+TEST_F(BadCheckpoint, TruncatedAnywhereIsRefused) {
+  for (std::size_t keep :
+       {std::size_t(0), std::size_t(5), std::size_t(30), bytes.size() / 2, bytes.size() - 1}) {
+    std::vector<unsigned char> cut(bytes.begin(), bytes.begin() + std::ptrdiff_t(keep));
+    expectRefused(cut, keep < 8 ? "not a flurry checkpoint" : "truncated");
+  }
+}
+
+TEST_F(BadCheckpoint, AFlippedBitIsCorruption) {
+  for (std::size_t at : {std::size_t(60), bytes.size() / 3, bytes.size() - 9}) {
+    std::vector<unsigned char> bad = bytes;
+    bad[at] ^= 0x10;
+    expectRefused(bad, "corrupted");
+  }
+}
+
+TEST_F(BadCheckpoint, AnotherVersionIsNamed) {
+  std::vector<unsigned char> bad = bytes;
+  bad[8] = 7;  // the version field follows the magic
+  expectRefused(bad, "format version 7");
+}
+
+TEST_F(BadCheckpoint, AnotherSceneOrSeedIsRefused) {
+  Model other = model;
+  other.seed += 1;  // the same file with another --seed
+  target = Simulation::create(other);
+  before = target->stateHash();
+  stepTo(*target, 0.5);
+  before = target->stateHash();
+  expectRefused(bytes, "another scene or seed");
+
+  Model snow = demoScene("snow.toml");
+  target = Simulation::create(snow);
+  stepTo(*target, 0.5);
+  before = target->stateHash();
+  model = snow;
+  expectRefused(bytes, "another scene");
+}
+
+TEST_F(BadCheckpoint, AnotherDtIsRefused) {
+  Model other = model;
+  other.dt = model.dt / 2;
+  target = Simulation::create(other);
+  model = other;
+  stepTo(*target, 0.5);
+  before = target->stateHash();
+  expectRefused(bytes, "pass --dt");
+}
+
+// The hash covers every array a step changes: a state that differs only in a settle time or a
+// mass hashes differently (the old hash left both out).
+TEST(StateHash, CoversMassesAndSettleTimes) {
+  Model m = demoScene("snow.toml");
+  auto s = Simulation::create(m);
+  stepTo(*s, 6.0);
+  std::vector<unsigned char> body;
+  s->saveState(body);
+  const std::uint64_t h = s->stateHash();
+  EXPECT_TRUE(s->loadState(body.data(), body.size(), h));
+  EXPECT_EQ(s->stateHash(), h);
+  // A wrong expected hash is refused and changes nothing.
+  EXPECT_FALSE(s->loadState(body.data(), body.size(), h ^ 1));
+  EXPECT_EQ(s->stateHash(), h);
+}
+
+}  // namespace
+}  // namespace flurry::sim
