@@ -43,8 +43,8 @@ coefficient = 0.0005
 )",
                 2.0 / (n - 1), 2.0 / (n - 1), n, n, 4.096 / (n * n));  // 4.1 kg of cloth in all
   auto r = scene::loadSceneString(text, "cloth");
-  if (!r) std::fprintf(stderr, "%s\n", r.error.c_str());
-  sim::Model m = *r.model;
+  if (!r) std::fprintf(stderr, "%s\n", r.error().text().c_str());
+  sim::Model m = r->model;
   if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
   return m;
 }

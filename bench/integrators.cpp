@@ -55,8 +55,8 @@ pin = "top_corners"
 type = "gravity"
 )",
                                   "cloth32");
-  if (!r) std::fprintf(stderr, "%s\n", r.error.c_str());
-  return *r.model;
+  if (!r) std::fprintf(stderr, "%s\n", r.error().text().c_str());
+  return r->model;
 }
 
 sim::Model modelFor(int which) {

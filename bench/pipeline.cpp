@@ -26,10 +26,10 @@
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
 
-#include "scene/scene_loader.h"
 #include "ratio_reporter.h"
 #include "render/context.h"
 #include "render/renderer.h"
+#include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
 
@@ -110,16 +110,16 @@ void BM_ConventionalPngThenFfmpeg(benchmark::State& state) {
     getrusage(RUSAGE_SELF, &before);
     scene::LoadResult loaded = scene::loadSceneFile(kScene, {});
     render::ContextResult context =
-        render::createContext(render::Backend::Auto, render::rasterFor(loaded.view.msaa));
-    std::string error;
-    auto renderer = context.context ? render::Renderer::create(*context.context, 1280, 720,
-                                                               loaded.view.msaa, error)
-                                    : nullptr;
+        render::createContext(render::Backend::Auto, render::rasterFor(loaded->view.msaa));
+    std::unique_ptr<render::Renderer> renderer;
+    if (context)
+      if (auto created = render::Renderer::create(**context, 1280, 720, loaded->view.msaa))
+        renderer = std::move(*created);
     if (!loaded || !renderer) {
       state.SkipWithError("no scene or no GL");
       break;
     }
-    const sim::Model& model = *loaded.model;
+    const sim::Model& model = loaded->model;
     auto simulation = sim::Simulation::create(model);
     sim::DrawList list;
     render::Image image;
@@ -129,7 +129,7 @@ void BM_ConventionalPngThenFfmpeg(benchmark::State& state) {
       while (simulation->stepCount() < sim::stepAtOrBefore(t, model.dt)) simulation->step();
       list.clear();
       sim::appendToDrawList(*simulation, list);
-      renderer->render(list, loaded.view, t, image);
+      renderer->render(list, loaded->view, t, image);
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05" PRId64 ".png", frame);
       stbi_write_png((dir / name).c_str(), image.width, image.height, 4, image.rgba.data(),

@@ -12,12 +12,13 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <optional>
 #include <string>
 
-#include "scene/scene_loader.h"
 #include "ratio_reporter.h"
 #include "render/context.h"
 #include "render/renderer.h"
+#include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
 
@@ -33,13 +34,26 @@ namespace {
 using namespace flurry;
 constexpr int kWidth = 1280, kHeight = 720;
 
-render::GlContext& context() {
-  static render::ContextResult c = render::createContext(render::Backend::Auto);
-  if (!c.context) {
-    std::fprintf(stderr, "no GL context: %s\n", c.error.c_str());
+render::GlContext& context();
+
+// A renderer on the benchmarks' context, or exit 1 saying why.
+std::unique_ptr<render::Renderer> makeRenderer(render::GlContext& gl, int width, int height,
+                                               bool msaa) {
+  auto created = render::Renderer::create(gl, width, height, msaa);
+  if (!created) {
+    std::fprintf(stderr, "no renderer: %s\n", created.error().text().c_str());
     std::exit(1);
   }
-  return *c.context;
+  return std::move(*created);
+}
+
+render::GlContext& context() {
+  static render::ContextResult c = render::createContext(render::Backend::Auto);
+  if (!c) {
+    std::fprintf(stderr, "no GL context: %s\n", c.error().text().c_str());
+    std::exit(1);
+  }
+  return **c;
 }
 
 // A snow-like cloud of n points in front of the camera, or a cloth-like sheet of n springs
@@ -95,8 +109,7 @@ double cpuSeconds() {
 
 void Flurry(benchmark::State& state, bool springs) {
   auto sim = sim::Simulation::create(benchModel(std::size_t(state.range(0)), springs));
-  std::string error;
-  auto renderer = render::Renderer::create(context(), kWidth, kHeight, true, error);
+  std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
   const render::View view = benchView();
   sim::DrawList list;
   render::Image image;
@@ -211,27 +224,29 @@ void BaselineLines(benchmark::State& s) {
 
 void WritePng(benchmark::State& state) {
   auto sim = sim::Simulation::create(benchModel(100000, false));
-  std::string error;
-  auto renderer = render::Renderer::create(context(), kWidth, kHeight, true, error);
+  std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
   sim::DrawList list;
   sim::appendToDrawList(*sim, list);
   render::Image image;
   renderer->render(list, benchView(), 0, image);  // a busy frame: gradient and 1e5 sprites
   const std::string path = (std::filesystem::temp_directory_path() / "flurry-bench.png").string();
+  std::string error;
   for (auto _ : state) render::writePng(image, path, error);
   std::filesystem::remove(path);
 }
 
 // scenes/snow.toml's draw list `intoClip` seconds into the clip (after the prewarm). False,
 // with the benchmark skipped, if the scene does not load.
-bool snowList(benchmark::State& state, double intoClip, scene::LoadResult& loaded,
+bool snowList(benchmark::State& state, double intoClip, std::optional<scene::Scene>& out,
               sim::DrawList& list, double& t) {
-  loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  scene::LoadResult loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   if (!loaded) {
-    state.SkipWithError(loaded.error.c_str());
+    state.SkipWithError(loaded.error().text().c_str());
     return false;
   }
-  const sim::Model& model = *loaded.model;
+  out = std::move(*loaded);
+  const sim::Model& model = out->model;
   t = model.prewarm + intoClip;
   auto sim = sim::Simulation::create(model);
   while (sim->stepCount() < sim::stepAtOrBefore(t, model.dt)) sim->step();
@@ -244,8 +259,7 @@ bool snowList(benchmark::State& state, double intoClip, scene::LoadResult& loade
 // pays) a frame, and the live points drawn.
 void timeSnowFrames(benchmark::State& state, const sim::DrawList& list, const render::View& view,
                     double t, bool ordering) {
-  std::string error;
-  auto renderer = render::Renderer::create(context(), kWidth, kHeight, view.msaa, error);
+  std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, view.msaa);
   renderer->setPointOrdering(ordering);
   render::Image image;
   renderer->render(list, view, t, image);
@@ -262,11 +276,11 @@ void timeSnowFrames(benchmark::State& state, const sim::DrawList& list, const re
 // (the points go to GL as given; GL clips those outside the view itself). Compare llvmpipe's
 // threads with LP_NUM_THREADS=2.
 void SnowFrame(benchmark::State& state) {
-  scene::LoadResult loaded;
+  std::optional<scene::Scene> loaded;
   sim::DrawList list;
   double t = 0;
   if (snowList(state, 0, loaded, list, t))
-    timeSnowFrames(state, list, loaded.view, t, state.range(0) != 0);
+    timeSnowFrames(state, list, loaded->view, t, state.range(0) != 0);
 }
 
 // A frame of scenes/snow.toml 5.5 s into the clip, half way through an epoch, when ~27,000
@@ -274,7 +288,7 @@ void SnowFrame(benchmark::State& state) {
 // both ends of the epoch and mixes the two (DrawList::settledEndAlpha), Arg 0 draws them one by
 // one each frame, as before the mix (at the mixed alpha), with the layer of the others.
 void SnowFadingFrame(benchmark::State& state) {
-  scene::LoadResult loaded;
+  std::optional<scene::Scene> loaded;
   sim::DrawList list;
   double t = 0;
   if (!snowList(state, 5.5, loaded, list, t)) return;
@@ -298,7 +312,7 @@ void SnowFadingFrame(benchmark::State& state) {
     }
     list = oneByOne;
   }
-  timeSnowFrames(state, list, loaded.view, t, true);
+  timeSnowFrames(state, list, loaded->view, t, true);
 }
 
 BENCHMARK(BaselinePoints)

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene_loader.h"
 #include "ratio_reporter.h"
+#include "scene/scene_loader.h"
 #include "sim/simulation.h"
 
 namespace {
@@ -81,10 +81,10 @@ void RealStepDouble(benchmark::State& s) {
 flurry::sim::Model snowScene(std::size_t n) {
   auto loaded = flurry::scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   if (!loaded) {
-    std::fprintf(stderr, "%s\n", loaded.error.c_str());
+    std::fprintf(stderr, "%s\n", loaded.error().text().c_str());
     std::exit(1);
   }
-  flurry::sim::Model m = *loaded.model;
+  flurry::sim::Model m = loaded->model;
   m.emitters.clear();
   for (flurry::sim::PlaneCollider& ground : m.colliders) ground.point.y() = -1000;
   for (std::size_t i = 0; i < n; ++i) {

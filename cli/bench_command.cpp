@@ -9,11 +9,11 @@
 #include <memory>
 #include <sstream>
 
-#include "study/accuracy.h"
 #include "cli/commands.h"
-#include "scene/scene_loader.h"
 #include "io/output_file.h"
+#include "scene/scene_loader.h"
 #include "sim/simulation.h"
+#include "study/accuracy.h"
 
 namespace flurry::cli {
 namespace {
@@ -57,10 +57,10 @@ std::string num(double v) {
 bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Method>& methods) {
   auto loaded = scene::loadSceneFile(o.scene);
   if (!loaded) {
-    std::cerr << loaded.error << "\n";
+    std::cerr << loaded.error().text() << "\n";
     return false;
   }
-  model = *loaded.model;
+  model = loaded->model;
   model.precision = sim::Precision::Double;  // accuracy studies: double storage
   if (o.until > 0) model.duration = o.until;
   if (!parseMethods(o.methods, methods)) return false;
@@ -107,12 +107,12 @@ int runAccuracy(const BenchOptions& o) {
   std::vector<double> times;
   for (int k = 1; k <= 8; ++k) times.push_back(T * k / 8);
   study::Trajectory reference, check;
-  if (auto err = study::referenceTrajectory(model, times, study::ReferenceStepper::DormandPrince5,
-                                            1e-12, reference)) {
-    std::cerr << o.scene << ": " << *err << "\n";
-    return kBadInput;
-  }
-  study::referenceTrajectory(model, times, study::ReferenceStepper::Fehlberg78, 1e-13, check);
+  if (Status ok = study::referenceTrajectory(model, times, study::ReferenceStepper::DormandPrince5,
+                                             1e-12, reference);
+      !ok)
+    return report(badInput(ok.error().message, SourceLocation{o.scene}), "flurry bench");
+  // The same scene passed above: the cross-check cannot be refused.
+  (void)study::referenceTrajectory(model, times, study::ReferenceStepper::Fehlberg78, 1e-13, check);
   const double crossCheck = study::maxDifference(reference, check);
   std::fprintf(stderr, "reference: dopri5 at 1e-12; fehlberg78 at 1e-13 differs by %.3g m\n",
                crossCheck);

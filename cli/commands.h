@@ -1,13 +1,11 @@
-// Subcommands of the flurry binary. Each returns the process exit code.
+// Subcommands of the flurry binary. Each returns the process exit code (cli/exit_code.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
 
-namespace flurry::cli {
+#include "cli/exit_code.h"
 
-// 1: the machine cannot do it (no GL context); 2: bad input; 3: numerical blow-up; 130:
-// interrupted (cli/interrupt.h).
-enum ExitCode { kOk = 0, kNoGl = 1, kBadInput = 2, kBlowUp = 3 };
+namespace flurry::cli {
 
 // Registers `flurry sim` on app; the callback stores its exit code in *exitCode.
 void addSimCommand(CLI::App& app, int* exitCode);

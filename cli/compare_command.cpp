@@ -18,7 +18,8 @@ struct CompareOptions {
   bool json = false;
 };
 
-enum CompareExit { kSizesDiffer = 3, kUnreadable = 4 };
+constexpr int kSizesDiffer = 3;  // a verdict of compare's, not an error
+constexpr int kUnreadable = exitCode(ErrorKind::Unreadable);
 
 int runCompare(const CompareOptions& o) {
   render::Image a, b;

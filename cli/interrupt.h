@@ -2,10 +2,11 @@
 // frame loop polls, so the frames so far can be finalised. A second signal ends the process.
 #pragma once
 
+#include "cli/exit_code.h"  // kInterruptedExit
+
 namespace flurry::cli {
 
 void catchInterrupts();
 bool interrupted();
-inline constexpr int kInterruptedExit = 130;  // 128 + SIGINT, as shells report it
 
 }  // namespace flurry::cli

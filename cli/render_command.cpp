@@ -11,17 +11,16 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/checkpoint_file.h"
 #include "cli/commands.h"
 #include "cli/encode_options.h"
 #include "cli/frame_pipeline.h"
 #include "cli/interrupt.h"
 #include "cli/progress.h"
 #include "cli/simulation_feed.h"
-#include "io/output_file.h"
 #include "render/context.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
-#include "sim/checkpoint.h"
 #include "sim/draw_list.h"
 #include "sim/simulation.h"
 #include "study/auto_method.h"
@@ -108,16 +107,27 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
   }
 }
 
+// A size the GL cannot render names where the size came from: the scene's [render] key, or the
+// option that replaced it.
+Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene) {
+  if (error.kind != ErrorKind::BadInput) return error;
+  if (o.width > 0 || o.height > 0 || o.video.draft()) {
+    error.message += "; choose a smaller --width/--height";
+    return error;
+  }
+  error.message += "; choose a smaller width and height";
+  error.where = scene.at(scene.keys.count("render.width") ? "render.width" : "render.height");
+  return error;
+}
+
 int runRender(RenderOptions o) {
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
   scene::LoadResult loaded = scene::loadSceneFile(o.scene, loadOptions);
-  if (!loaded) {
-    std::cerr << loaded.error << "\n";
-    return kBadInput;
-  }
-  sim::Model& model = *loaded.model;
-  render::View view = loaded.view;
+  if (!loaded) return report(loaded.error(), "flurry render");
+  const scene::Scene& scene = *loaded;
+  sim::Model& model = loaded->model;
+  render::View view = loaded->view;
   if (o.width > 0) view.width = o.width;
   if (o.height > 0) view.height = o.height;
   if (o.video.draft()) {  // draft halves the resolution: drawn small, not scaled down
@@ -134,25 +144,17 @@ int runRender(RenderOptions o) {
   std::unique_ptr<sim::Simulation> resumed;
   double start = model.prewarm;
   if (!o.loadState.empty()) {
-    if (o.prewarm >= 0) {
-      std::cerr << "flurry render: --prewarm and --load-state both say where the clip starts; "
-                   "give one\n";
-      return kBadInput;
-    }
-    if (model.autoMethod) {
-      std::cerr << o.scene
-                << ": method = \"auto\" cannot resume from a checkpoint; give the "
-                   "method and dt the checkpoint was saved with\n";
-      return kBadInput;
-    }
+    if (o.prewarm >= 0)
+      return report(badInput("--prewarm and --load-state both say where the clip starts; give one"),
+                    "flurry render");
+    if (model.autoMethod)
+      return report(badInput("method = \"auto\" cannot resume from a checkpoint; give the method "
+                             "and dt the checkpoint was saved with",
+                             scene.at("method")),
+                    "flurry render");
     resumed = sim::Simulation::create(model);
-    auto bytes = io::readFile(o.loadState);
-    auto loaded =
-        bytes ? sim::loadCheckpoint(*bytes, *resumed) : Result<sim::CheckpointInfo>(bytes.error());
-    if (!loaded) {
-      std::cerr << o.loadState << ": " << loaded.error().message << "\n";
-      return kBadInput;
-    }
+    if (auto info = loadCheckpointFile(o.loadState, *resumed); !info)
+      return report(info.error(), "flurry render");
     start = resumed->time();
   }
   const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(duration * view.fps));
@@ -180,7 +182,8 @@ int runRender(RenderOptions o) {
   }
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
                                               : o.video.output + ".method.json";
-  if (!study::resolveAutoMethod(model, o.scene, cache, o.quiet)) return kBadInput;
+  if (Status chosen = study::resolveAutoMethod(model, scene.at("method"), cache, o.quiet); !chosen)
+    return report(chosen.error(), "flurry render");
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   Progress progress("flurry render", last - first, o.quiet);
@@ -191,21 +194,18 @@ int runRender(RenderOptions o) {
   // Multisampled frames are fill-bound: llvmpipe's threads rasterise them faster. Without MSAA
   // (many small sprites) the drawing thread does it for half the CPU (render/context.h).
   render::ContextResult context = render::createContext(backend, render::rasterFor(view.msaa));
-  if (!context.context) {
-    std::cerr << "flurry render: no GL context (--gl " << o.gl << "): " << context.error << "\n";
-    return kNoGl;
-  }
-  auto renderer =
-      render::Renderer::create(*context.context, view.width, view.height, view.msaa, error);
-  if (!renderer) {
-    std::cerr << "flurry render: " << error << "\n";
-    return error.find("image size") != std::string::npos ? kBadInput : kNoGl;
-  }
+  if (!context)
+    return report(
+        Error{ErrorKind::NoGl, "no GL context (--gl " + o.gl + "): " + context.error().message, {}},
+        "flurry render");
+  auto created = render::Renderer::create(**context, view.width, view.height, view.msaa);
+  if (!created) return report(sizeError(created.error(), o, scene), "flurry render");
+  render::Renderer& renderer = **created;
 
   render::VideoEncoder* clip = video.get();
   FramePipeline pipeline(std::move(video), o.frames, view.width, view.height, 2, kEncoderNice);
   catchInterrupts();
-  const int code = renderFrames(o, view, feed, *renderer, pipeline, progress);
+  const int code = renderFrames(o, view, feed, renderer, pipeline, progress);
   progress.end();
   if (code != kOk && code != kInterruptedExit) return code;
   std::string target;
@@ -220,7 +220,7 @@ int runRender(RenderOptions o) {
     if (!o.frames.empty())
       std::fprintf(stderr, "flurry render: %" PRId64 " frames %dx%d in %s (%s), in %.1f s\n",
                    last - first, view.width, view.height, o.frames.c_str(),
-                   context.context->backendName().c_str(), wall);
+                   (*context)->backendName().c_str(), wall);
   }
   return kOk;
 }

@@ -6,10 +6,10 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/checkpoint_file.h"
 #include "cli/commands.h"
 #include "io/output_file.h"
 #include "scene/scene_loader.h"
-#include "sim/checkpoint.h"
 #include "sim/simulation.h"
 #include "study/auto_method.h"
 
@@ -49,11 +49,8 @@ std::string cgText(const sim::Simulation& s, std::int64_t steps) {
 
 int runSim(const SimOptions& o) {
   scene::LoadResult loaded = scene::loadSceneFile(o.scene);
-  if (!loaded) {
-    std::cerr << loaded.error << "\n";
-    return kBadInput;
-  }
-  sim::Model model = std::move(*loaded.model);
+  if (!loaded) return report(loaded.error(), "flurry sim");
+  sim::Model model = std::move(loaded->model);
   if (!o.method.empty()) {
     auto m = sim::parseMethod(o.method);
     if (!m) {
@@ -64,21 +61,17 @@ int runSim(const SimOptions& o) {
     model.method = *m;
     model.autoMethod = false;
   }
-  if (!study::resolveAutoMethod(model, o.scene, o.dump.empty() ? "" : o.dump + ".method.json",
-                                o.quiet))
-    return kBadInput;
+  if (Status chosen = study::resolveAutoMethod(
+          model, loaded->at("method"), o.dump.empty() ? "" : o.dump + ".method.json", o.quiet);
+      !chosen)
+    return report(chosen.error(), "flurry sim");
   if (o.dt > 0) model.dt = o.dt;
   if (o.threads > 0) model.threads = o.threads;
   const auto start = std::chrono::steady_clock::now();
   auto simulation = sim::Simulation::create(model);
   if (!o.loadState.empty()) {
-    auto bytes = io::readFile(o.loadState);
-    auto loaded = bytes ? sim::loadCheckpoint(*bytes, *simulation)
-                        : Result<sim::CheckpointInfo>(bytes.error());
-    if (!loaded) {
-      std::cerr << o.loadState << ": " << loaded.error().message << "\n";
-      return kBadInput;
-    }
+    if (auto info = loadCheckpointFile(o.loadState, *simulation); !info)
+      return report(info.error(), "flurry sim");
   }
   // --until and the scene's duration are times from the simulation's start; --steps counts on
   // from the loaded state.
@@ -119,11 +112,9 @@ int runSim(const SimOptions& o) {
     return kBadInput;
   }
   if (!o.saveState.empty()) {
-    if (Status saved = io::writeFileAtomically(o.saveState, sim::encodeCheckpoint(*simulation));
-        !saved) {
-      std::cerr << "flurry sim: " << saved.error().message << "; choose a writable --save-state\n";
-      return kBadInput;
-    }
+    if (Status saved = saveCheckpointFile(o.saveState, *simulation); !saved)
+      return report(badInput(saved.error().message + "; choose a writable --save-state"),
+                    "flurry sim");
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

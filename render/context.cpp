@@ -33,20 +33,15 @@ ContextResult createContext(Backend backend, Raster raster) {
   // llvmpipe's 2 threads; scenes/cloth_drape.toml (4x MSAA) renders in 14.0 s on the calling
   // thread and 11.0 s with the threads.
   if (raster == Raster::Caller) setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
-  ContextResult r;
   std::string osmesaError, eglError;
-  if (backend == Backend::OSMesa || backend == Backend::Auto) {
-    r.context = wrap(createOSMesaNative(osmesaError), osmesaError);
-    if (r.context) return r;
-  }
-  if (backend == Backend::Egl || backend == Backend::Auto) {
-    r.context = wrap(createEglNative(eglError), eglError);
-    if (r.context) return r;
-  }
-  if (!osmesaError.empty()) r.error += "OSMesa backend: " + osmesaError;
-  if (!eglError.empty())
-    r.error += (r.error.empty() ? "" : "; ") + std::string("EGL backend: ") + eglError;
-  return r;
+  if (backend == Backend::OSMesa || backend == Backend::Auto)
+    if (auto context = wrap(createOSMesaNative(osmesaError), osmesaError)) return context;
+  if (backend == Backend::Egl || backend == Backend::Auto)
+    if (auto context = wrap(createEglNative(eglError), eglError)) return context;
+  std::string why;
+  if (!osmesaError.empty()) why += "OSMesa backend: " + osmesaError;
+  if (!eglError.empty()) why += (why.empty() ? "" : "; ") + std::string("EGL backend: ") + eglError;
+  return Error{ErrorKind::NoGl, why, {}};
 }
 
 }  // namespace flurry::render

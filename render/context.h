@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "base/error.h"
 #include "render/gl_functions.h"
 #include "render/native_context.h"
 
@@ -30,10 +31,8 @@ class GlContext {
   GlFunctions gl_;
 };
 
-struct ContextResult {
-  std::unique_ptr<GlContext> context;
-  std::string error;  // which backend failed, why, and what to install
-};
+// A context, or NoGl saying which backend failed, why, and what to install.
+using ContextResult = Result<std::unique_ptr<GlContext>>;
 
 // Where llvmpipe rasterises. Caller: on the thread that draws, which is cheapest in CPU when a
 // frame is many small primitives (setup-bound): llvmpipe's own threads would read each binned

@@ -181,35 +181,31 @@ Limits queryLimits(const GlFunctions& gl) {
   return l;
 }
 
-std::unique_ptr<Renderer> Renderer::create(GlContext& context, int width, int height, bool msaa,
-                                           std::string& error) {
+Result<std::unique_ptr<Renderer>> Renderer::create(GlContext& context, int width, int height,
+                                                   bool msaa) {
   std::unique_ptr<Renderer> r(new Renderer(context));
-  if (!r->init(width, height, msaa, error)) return nullptr;
+  if (Status made = r->init(width, height, msaa); !made) return made.error();
   return r;
 }
 
-bool Renderer::init(int width, int height, bool msaa, std::string& error) {
+Status Renderer::init(int width, int height, bool msaa) {
   limits_ = queryLimits(gl_);
-  if (width < 1 || height < 1 || width > limits_.maxImageSize || height > limits_.maxImageSize) {
-    error = "image size " + std::to_string(width) + "x" + std::to_string(height) +
-            " is outside what this GL can render (1 to " + std::to_string(limits_.maxImageSize) +
-            " per side)";
-    return false;
-  }
+  if (width < 1 || height < 1 || width > limits_.maxImageSize || height > limits_.maxImageSize)
+    return badInput("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is outside what this GL can render (1 to " +
+                    std::to_string(limits_.maxImageSize) + " per side)");
+  auto noGl = [](std::string message) { return Error{ErrorKind::NoGl, std::move(message), {}}; };
+  std::string error;
   width_ = width;
   height_ = height;
   msaa_ = msaa;
   color_ = colorTarget(gl_, fbo_, width, height, 1);
-  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    error = "framebuffer incomplete";
-    return false;
-  }
+  if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    return noGl("framebuffer incomplete");
   if (msaa) {
     msColor_ = colorTarget(gl_, msFbo_, width, height, 4);
-    if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      error = "4x multisampled framebuffer incomplete (try --no-msaa)";
-      return false;
-    }
+    if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return noGl("4x multisampled framebuffer incomplete (try --no-msaa)");
   }
   pointProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::points_frag, error);
   tentProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::tent_frag, error);
@@ -220,7 +216,7 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
   layerProgram_ = link(gl_, shaders::background_vert, nullptr, shaders::layer_frag, error);
   if (!pointProgram_ || !tentProgram_ || !spriteProgram_ || !lineProgram_ || !backgroundProgram_ ||
       !layerProgram_)
-    return false;
+    return noGl(error);
 
   gl_.GenVertexArrays(1, &pointVao_);
   gl_.GenBuffers(1, &pointVbo_);
@@ -241,11 +237,9 @@ bool Renderer::init(int width, int height, bool msaa, std::string& error) {
   gl_.GenVertexArrays(1, &emptyVao_);
   gl_.BindVertexArray(0);
   if (msaa) spriteShift_ = measureSpriteShift();
-  if (GLenum e = gl_.GetError(); e != GL_NO_ERROR) {
-    error = "GL error " + std::to_string(e) + " while setting up the renderer";
-    return false;
-  }
-  return true;
+  if (GLenum e = gl_.GetError(); e != GL_NO_ERROR)
+    return noGl("GL error " + std::to_string(e) + " while setting up the renderer");
+  return {};
 }
 
 // llvmpipe draws multisampled point sprites about half a pixel up and left of their centres

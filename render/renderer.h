@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "render/context.h"
 #include "render/image.h"
 #include "render/view.h"
@@ -51,10 +52,11 @@ std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
 
 class Renderer {
  public:
-  // Creates framebuffers and programs for width x height. Null with a message on failure
-  // (size above the GL limit, shader errors, incomplete framebuffer).
-  static std::unique_ptr<Renderer> create(GlContext& context, int width, int height, bool msaa,
-                                          std::string& error);
+  // Creates framebuffers and programs for width x height. On failure: BadInput for a size
+  // outside what this GL can render (the user can choose another), NoGl for the rest (shader
+  // errors, incomplete framebuffer: the machine's GL cannot do it).
+  static Result<std::unique_ptr<Renderer>> create(GlContext& context, int width, int height,
+                                                  bool msaa);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -69,7 +71,7 @@ class Renderer {
 
  private:
   explicit Renderer(GlContext& context) : gl_(context.gl()) {}
-  bool init(int width, int height, bool msaa, std::string& error);
+  Status init(int width, int height, bool msaa);
   Eigen::Vector2f measureSpriteShift();
   void drawBackground(const View& view);
   void setBlend(const View& view);

@@ -170,8 +170,9 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   addGridSprings(m, first, counts, springs);
 }
 
-sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view) {
-  Reader top(root, "");
+sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view,
+                     KeyLog& keys) {
+  Reader top(root, "", &keys);
   sim::Model m;
   m.dimension = int(top.integer("dimension", 3, 2, 3));
   m.duration = top.number("duration", 10.0, 0, kInf, true, "s");
@@ -401,33 +402,32 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
 }
 
 LoadResult parse(const std::string& text, const std::string& name, const LoadOptions& options) {
-  LoadResult result;
+  // toml++ and the checked reader report by throwing; here, once, that becomes the Result.
   try {
     toml::table root = toml::parse(text, std::string_view(name));
-    result.model = readScene(root, options, result.view);
+    Scene scene;
+    scene.file = name;
+    scene.model = readScene(root, options, scene.view, scene.keys);
     std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a of the file's bytes
     for (const char c : text) h = (h ^ std::uint8_t(c)) * 0x100000001b3ULL;
-    result.model->sourceHash = h;
+    scene.model.sourceHash = h;
+    return scene;
   } catch (const toml::parse_error& e) {
-    result.error = name + ":" + std::to_string(e.source().begin.line) + ":" +
-                   std::to_string(e.source().begin.column) + ": " + std::string(e.description());
+    return badInput(std::string(e.description()),
+                    SourceLocation{name, int(e.source().begin.line), int(e.source().begin.column)});
   } catch (const SceneError& e) {
-    result.error =
-        name + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": " + e.message;
+    return badInput(e.message, SourceLocation{name, e.line, e.column});
   }
-  return result;
 }
 
 }  // namespace
 
 LoadResult loadSceneFile(const std::string& path, const LoadOptions& options) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    LoadResult r;
-    r.error = path + ": cannot open the scene file (" + std::strerror(errno) +
-              "); give the path of a .toml scene, e.g. scenes/seed_projectile.toml";
-    return r;
-  }
+  if (!in)
+    return badInput(std::string("cannot open the scene file (") + std::strerror(errno) +
+                        "); give the path of a .toml scene, e.g. scenes/seed_projectile.toml",
+                    SourceLocation{path});
   std::ostringstream text;
   text << in.rdbuf();
   return parse(text.str(), path, options);

@@ -3,20 +3,34 @@
 // Keys and units: docs/scene-format.md.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 
+#include "base/error.h"
 #include "render/view.h"
 #include "sim/model.h"
 
 namespace flurry::scene {
 
-struct LoadResult {
-  std::optional<sim::Model> model;
+// A scene file read: the model, the [render] settings, and where its keys were given, so that an
+// error found after loading (a GL size limit, no method fitting a tolerance) names the line.
+struct Scene {
+  sim::Model model;
   render::View view;  // the [render] table, or defaults fitted to the particles
-  std::string error;  // "file:line:col: what is wrong and what would be right"
-  explicit operator bool() const { return model.has_value(); }
+  std::map<std::string, SourceLocation, std::less<>> keys;  // "dt", "render.width", ...
+  std::string file;
+  // The place of a top-level or [render] key ("method", "render.width"), or the file alone when
+  // the scene left it to its default.
+  SourceLocation at(std::string_view key) const {
+    auto found = keys.find(key);
+    return found != keys.end() ? found->second : SourceLocation{file};
+  }
 };
+
+// The scene, or an error "file:line:col: what is wrong and what would be right" (BadInput).
+using LoadResult = Result<Scene>;
 
 struct LoadOptions {
   std::optional<std::uint64_t> seed;  // replaces the scene's seed before anything random is drawn

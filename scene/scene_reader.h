@@ -1,17 +1,19 @@
 // The checked reader of scene tables: remembers which keys were asked for and rejects all
 // others; every error carries the line and column of the offending key or value.
-// Internal to the scene loader (cli/scene_*.cpp).
+// Internal to the scene loader (scene/scene_*.cpp).
 #pragma once
 
 #include <toml++/toml.h>
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "sim/model.h"
 
 namespace flurry::scene::detail {
@@ -44,15 +46,31 @@ inline std::string format(double v) {
   return out.str();
 }
 
-// Reads one table, remembering which keys were asked for; finish() rejects all others.
+// Where each key of the top level and of [render] was given, by dotted name ("dt",
+// "render.width"): errors found after loading name the key's line.
+using KeyLog = std::map<std::string, SourceLocation, std::less<>>;
+
+// Reads one table, remembering which keys were asked for; finish() rejects all others. With a
+// log, every key found is entered in it under `prefix` + its name.
 class Reader {
  public:
-  Reader(const toml::table& table, std::string where) : t_(table), where_(std::move(where)) {}
+  Reader(const toml::table& table, std::string where, KeyLog* log = nullptr,
+         std::string prefix = "")
+      : t_(table), where_(std::move(where)), log_(log), prefix_(std::move(prefix)) {}
 
   const toml::node* node(std::string_view key) {
     asked_.emplace_back(key);
-    return t_.get(key);
+    const toml::node* n = t_.get(key);
+    if (n && log_) {
+      const toml::source_region& at = n->source();
+      (*log_)[prefix_ + std::string(key)] = {at.path ? *at.path : std::string(), int(at.begin.line),
+                                             int(at.begin.column)};
+    }
+    return n;
   }
+  // For a sub-table's reader: the same log, under this table's prefix.
+  KeyLog* log() const { return log_; }
+  const std::string& prefix() const { return prefix_; }
   bool has(std::string_view key) const { return t_.contains(key); }
 
   double number(std::string_view key, std::optional<double> fallback, double lo, double hi,
@@ -157,6 +175,8 @@ class Reader {
 
   const toml::table& t_;
   std::string where_;
+  KeyLog* log_;
+  std::string prefix_;
   std::vector<std::string> asked_;
 };
 

@@ -33,7 +33,8 @@ void subTable(Reader& parent, std::string_view name, F&& visit) {
   const toml::node* n = parent.node(name);
   if (!n) return;
   if (!n->is_table()) fail(*n, parent.where(quoted(name) + " must be a table"));
-  Reader r(*n->as_table(), std::string("[render.").append(name).append("]"));
+  Reader r(*n->as_table(), std::string("[render.").append(name).append("]"), parent.log(),
+           parent.prefix() + std::string(name) + ".");
   visit(r);
   r.finish();
 }
@@ -77,7 +78,7 @@ render::View readView(Reader& top, sim::Model& m) {
   const toml::node* node = top.node("render");
   if (node && !node->is_table()) fail(*node, "'render' must be a table, written [render]");
   const toml::table empty;
-  Reader r(node ? *node->as_table() : empty, "[render]");
+  Reader r(node ? *node->as_table() : empty, "[render]", top.log(), "render.");
   v.width = int(r.integer("width", 1280, 1, 16384));
   v.height = int(r.integer("height", 720, 1, 16384));
   v.fps = r.number("fps", 30.0, 0, 1000, true, "frames/s");

@@ -1,8 +1,8 @@
 // Internal to the scene loader: reads the [render] table into a render::View and the model's look.
 #pragma once
 
-#include "scene/scene_reader.h"
 #include "render/view.h"
+#include "scene/scene_reader.h"
 
 namespace flurry::scene::detail {
 

@@ -31,16 +31,14 @@ double maxError(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b
 
 }  // namespace
 
-std::optional<std::string> referenceTrajectory(const sim::Model& model,
-                                               const std::vector<double>& times,
-                                               ReferenceStepper stepper, double tolerance,
-                                               Trajectory& out) {
+Status referenceTrajectory(const sim::Model& model, const std::vector<double>& times,
+                           ReferenceStepper stepper, double tolerance, Trajectory& out) {
   if (!model.emitters.empty())
-    return std::string(
+    return badInput(
         "the reference solver follows a fixed set of particles: remove the "
         "[[emitter]] tables for an accuracy study");
   if (!model.colliders.empty() || !model.sphereColliders.empty())
-    return std::string(
+    return badInput(
         "the reference solver cannot follow contact constraints: remove the "
         "[[collider]] tables for an accuracy study");
   sim::Model m = model;
@@ -77,7 +75,7 @@ std::optional<std::string> referenceTrajectory(const sim::Model& model,
     out.times.erase(out.times.begin());
     out.positions.erase(out.positions.begin());
   }
-  return std::nullopt;
+  return {};
 }
 
 double maxDifference(const Trajectory& a, const Trajectory& b) {
@@ -261,15 +259,16 @@ double sceneSize(const sim::Model& model) {
 
 namespace flurry::study {
 
-std::optional<std::string> chooseMethod(const sim::Model& model, Choice& out) {
+Status chooseMethod(const sim::Model& model, Choice& out) {
   const double pilot = std::min(model.duration, 2.0);
   const double scale = model.duration / pilot;
   std::vector<double> times;
   for (int k = 1; k <= 4; ++k) times.push_back(pilot * k / 4);
   Trajectory reference;
-  if (auto err =
-          referenceTrajectory(model, times, ReferenceStepper::DormandPrince5, 1e-12, reference))
-    return err;
+  if (Status ok =
+          referenceTrajectory(model, times, ReferenceStepper::DormandPrince5, 1e-12, reference);
+      !ok)
+    return ok;
   const double omega = maxAngularFrequency(model);
   bool found = false;
   int candidates = 0;
@@ -294,8 +293,9 @@ std::optional<std::string> chooseMethod(const sim::Model& model, Choice& out) {
     }
   }
   if (!found)
-    return "method = \"auto\": no method reaches tolerance " + std::to_string(model.tolerance) +
-           " m within 2^14 steps per pilot sample; loosen the tolerance or choose a method";
+    return badInput(
+        "method = \"auto\": no method reaches tolerance " + std::to_string(model.tolerance) +
+        " m within 2^14 steps per pilot sample; loosen the tolerance or choose a method");
   char line[400];
   std::snprintf(line, sizeof line,
                 "method auto: %s at dt = %.6g s, the least work (%lld force evaluations) of %d "
@@ -304,7 +304,7 @@ std::optional<std::string> chooseMethod(const sim::Model& model, Choice& out) {
                 std::string(sim::methodName(out.method)).c_str(), out.dt, (long long)out.work,
                 candidates, out.estimatedError, model.duration, pilot, model.tolerance);
   out.reason = line;
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace flurry::study

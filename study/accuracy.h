@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "sim/model.h"
 
 namespace flurry::study {
@@ -22,11 +23,9 @@ enum class ReferenceStepper { DormandPrince5, Fehlberg78 };
 
 // Integrates the model's forces (double precision, pins held) from its initial state with an
 // error-controlled odeint stepper at abs = rel = tolerance, reporting at `times` (ascending).
-// Contact constraints (colliders) are not smooth and are refused: returns an error message.
-std::optional<std::string> referenceTrajectory(const sim::Model& model,
-                                               const std::vector<double>& times,
-                                               ReferenceStepper stepper, double tolerance,
-                                               Trajectory& out);
+// Contact constraints (colliders) are not smooth and are refused (BadInput), as are emitters.
+Status referenceTrajectory(const sim::Model& model, const std::vector<double>& times,
+                           ReferenceStepper stepper, double tolerance, Trajectory& out);
 
 // Largest position difference between two trajectories at their common times.
 double maxDifference(const Trajectory& a, const Trajectory& b);
@@ -91,6 +90,6 @@ struct Choice {
 // min(duration, 2 s) measures each candidate's error, extrapolated linearly to the duration
 // (global error of a stable method grows about linearly in time, as phase error does); a method
 // with a known stability limit must also keep w dt below 0.9 of it. Errors: scenes with colliders.
-std::optional<std::string> chooseMethod(const sim::Model& model, Choice& out);
+Status chooseMethod(const sim::Model& model, Choice& out);
 
 }  // namespace flurry::study

@@ -12,14 +12,11 @@
 namespace flurry::study {
 namespace {
 
-std::string cacheKey(const sim::Model& model, const std::string& scenePath) {
-  std::ifstream in(scenePath, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
+std::string cacheKey(const sim::Model& model) {
   char params[64];
   std::snprintf(params, sizeof params, "|%.17g|%.17g", model.tolerance, model.duration);
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a
-  for (char c : text.str() + params) h = (h ^ std::uint8_t(c)) * 0x100000001b3ULL;
+  std::uint64_t h = model.sourceHash;  // FNV-1a of the scene file's bytes, continued
+  for (const char* c = params; *c; ++c) h = (h ^ std::uint8_t(*c)) * 0x100000001b3ULL;
   char key[24];
   std::snprintf(key, sizeof key, "%016" PRIx64, h);
   return key;
@@ -53,21 +50,19 @@ bool readCache(const std::string& path, const std::string& key, sim::Method& met
 
 }  // namespace
 
-bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
-                       const std::string& cachePath, bool quiet) {
-  if (!model.autoMethod) return true;
-  const std::string key = cacheKey(model, scenePath);
+Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
+                         const std::string& cachePath, bool quiet) {
+  if (!model.autoMethod) return {};
+  const std::string key = cacheKey(model);
   if (!cachePath.empty() && readCache(cachePath, key, model.method, model.dt)) {
     if (!quiet)
       std::fprintf(stderr, "method auto: %s at dt = %.6g s (cached in %s)\n",
                    std::string(sim::methodName(model.method)).c_str(), model.dt, cachePath.c_str());
-    return true;
+    return {};
   }
   study::Choice choice;
-  if (auto err = study::chooseMethod(model, choice)) {
-    std::cerr << scenePath << ": " << *err << "\n";
-    return false;
-  }
+  if (Status chosen = study::chooseMethod(model, choice); !chosen)
+    return badInput(chosen.error().message, method);
   model.method = choice.method;
   model.dt = choice.dt;
   if (!quiet) std::fprintf(stderr, "%s\n", choice.reason.c_str());
@@ -81,7 +76,7 @@ bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
     if (!f.ok() || !f.commit())
       std::cerr << "flurry: could not cache the choice: " << f.error() << "\n";
   }
-  return true;
+  return {};
 }
 
 }  // namespace flurry::study

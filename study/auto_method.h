@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "base/error.h"
 #include "sim/model.h"
 
 namespace flurry::study {
@@ -10,8 +11,9 @@ namespace flurry::study {
 // When model.autoMethod, sets model.method and model.dt. The choice is cached in `cachePath`
 // (JSON, beside the command's output; empty: no cache), keyed by the scene file's bytes, the
 // tolerance and the duration, so the next run with the same scene skips the pilot. Prints the
-// one-line reason to stderr unless quiet. False with a message on stderr when nothing fits.
-bool resolveAutoMethod(sim::Model& model, const std::string& scenePath,
-                       const std::string& cachePath, bool quiet);
+// one-line reason to stderr unless quiet. When nothing fits: BadInput at `method`, the place of
+// the scene's method key.
+Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
+                         const std::string& cachePath, bool quiet);
 
 }  // namespace flurry::study

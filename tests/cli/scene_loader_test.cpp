@@ -15,7 +15,7 @@ position = [0, 0]
 std::string errorOf(const std::string& text) {
   LoadResult r = loadSceneString(text, "t.toml");
   EXPECT_FALSE(r) << "loaded although it should not";
-  return r.error;
+  return r.error().text();
 }
 
 bool startsWith(const std::string& s, const std::string& prefix) {
@@ -24,8 +24,8 @@ bool startsWith(const std::string& s, const std::string& prefix) {
 
 TEST(SceneLoader, MinimalSceneGetsTheDocumentedDefaults) {
   LoadResult r = loadSceneString(kMinimal, "t.toml");
-  ASSERT_TRUE(r) << r.error;
-  const sim::Model& m = *r.model;
+  ASSERT_TRUE(r) << r.error().text();
+  const sim::Model& m = r->model;
   EXPECT_EQ(m.dimension, 2);
   EXPECT_EQ(m.duration, 10.0);
   EXPECT_EQ(m.dt, 0.01);
@@ -38,7 +38,7 @@ TEST(SceneLoader, MinimalSceneGetsTheDocumentedDefaults) {
 TEST(SceneLoader, SeedScenesLoad) {
   for (const char* name : {"seed_projectile.toml", "seed_spring_pair.toml"}) {
     LoadResult r = loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + name);
-    EXPECT_TRUE(r) << r.error;
+    EXPECT_TRUE(r) << r.error().text();
   }
 }
 
@@ -83,10 +83,10 @@ type = "plane"
 restitution = 0.2
 )",
                                  "t.toml");
-  ASSERT_TRUE(r) << r.error;
-  EXPECT_EQ(r.model->particleCount(), 24u);
-  EXPECT_EQ(r.model->forces.size(), 8u);
-  EXPECT_NEAR(r.model->springs.at(0).rest, (r.model->positions[0] - r.model->positions[1]).norm(),
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_EQ(r->model.particleCount(), 24u);
+  EXPECT_EQ(r->model.forces.size(), 8u);
+  EXPECT_NEAR(r->model.springs.at(0).rest, (r->model.positions[0] - r->model.positions[1]).norm(),
               1e-15);  // rest defaults to the initial distance
 }
 
@@ -94,9 +94,9 @@ TEST(SceneLoader, SpringsColourByStrainOrRejectTheValue) {
   LoadResult r = loadSceneString(
       std::string(kMinimal) + "[render.springs]\ncolor_by = \"strain\"\nstrain_scale = 0.1\n",
       "t.toml");
-  ASSERT_TRUE(r) << r.error;
-  EXPECT_TRUE(r.model->look.springStrainColors);
-  EXPECT_EQ(r.model->look.strainScale, 0.1);
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_TRUE(r->model.look.springStrainColors);
+  EXPECT_EQ(r->model.look.strainScale, 0.1);
   const std::string e =
       errorOf(std::string(kMinimal) + "[render.springs]\ncolor_by = \"stress\"\n");
   EXPECT_TRUE(startsWith(e, "t.toml:5:12: unknown color_by 'stress'; valid: none, strain")) << e;
@@ -107,11 +107,11 @@ TEST(SceneLoader, SphereColliderLoadsAndKeepsItsOwnKeys) {
                                      "[[collider]]\ntype = \"sphere\"\ncenter = [0, 1]\n"
                                      "radius = 0.5\nfriction = 0.2\n",
                                  "t.toml");
-  ASSERT_TRUE(r) << r.error;
-  ASSERT_EQ(r.model->sphereColliders.size(), 1u);
-  EXPECT_EQ(r.model->sphereColliders[0].radius, 0.5);
-  EXPECT_EQ(r.model->sphereColliders[0].center, sim::Vec3(0, 1, 0));
-  EXPECT_TRUE(r.model->colliders.empty());
+  ASSERT_TRUE(r) << r.error().text();
+  ASSERT_EQ(r->model.sphereColliders.size(), 1u);
+  EXPECT_EQ(r->model.sphereColliders[0].radius, 0.5);
+  EXPECT_EQ(r->model.sphereColliders[0].center, sim::Vec3(0, 1, 0));
+  EXPECT_TRUE(r->model.colliders.empty());
   const std::string e =
       errorOf(std::string(kMinimal) + "[[collider]]\ntype = \"sphere\"\nnormal = [0, 1]\n");
   EXPECT_NE(e.find("unknown key 'normal'"), std::string::npos) << e;
@@ -175,7 +175,7 @@ TEST(SceneLoader, UnknownMethodListsTheValidOnes) {
 TEST(SceneLoader, MissingFileSaysSo) {
   LoadResult r = loadSceneFile("/nonexistent/scene.toml");
   EXPECT_FALSE(r);
-  EXPECT_TRUE(startsWith(r.error, "/nonexistent/scene.toml: cannot open")) << r.error;
+  EXPECT_TRUE(startsWith(r.error().text(), "/nonexistent/scene.toml: cannot open")) << r.error().text();
 }
 
 TEST(SceneLoader, EmitterAndGridSizesAreCheckedBeforeAnyAllocation) {

@@ -210,3 +210,33 @@ TEST_F(SimCommand, ABadCheckpointExitsTwoSaysWhichAndWritesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+// An error found after loading that stems from a scene key names that key's line: here
+// method = "auto" on a scene the accuracy study cannot follow (contact), found by the study.
+TEST_F(SimCommand, AnErrorAfterLoadingNamesTheKeysLine) {
+  const fs::path scene = write("auto.toml", R"(dimension = 2
+duration = 1.0
+dt = 0.5
+method = "auto"
+tolerance = 1e-3
+
+[[particle]]
+position = [-2, 0]
+velocity = [0, 3]
+mass = 1
+
+[[collider]]
+type = "plane"
+point = [0, -1]
+normal = [0, 1]
+)");
+  Result r = flurry("sim " + scene.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(scene.string() + ":4:10: the reference solver cannot follow contact"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace

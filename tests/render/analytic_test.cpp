@@ -286,11 +286,13 @@ TEST(Pixels, SameFrameTwiceIsByteIdentical) {
 
 TEST(Pixels, SizesBeyondTheGlLimitAreRefused) {
   FLURRY_REQUIRE_GL();
-  std::string error;
   const int max = queryLimits(test::sharedContext()->gl()).maxImageSize;
-  EXPECT_FALSE(Renderer::create(*test::sharedContext(), max + 1, 16, false, error));
-  EXPECT_NE(error.find("outside what this GL can render"), std::string::npos) << error;
-  EXPECT_FALSE(Renderer::create(*test::sharedContext(), 0, 16, false, error));
+  auto tooWide = Renderer::create(*test::sharedContext(), max + 1, 16, false);
+  ASSERT_FALSE(tooWide);
+  EXPECT_EQ(tooWide.error().kind, ErrorKind::BadInput);  // the user can choose another size
+  EXPECT_NE(tooWide.error().message.find("outside what this GL can render"), std::string::npos)
+      << tooWide.error().message;
+  EXPECT_FALSE(Renderer::create(*test::sharedContext(), 0, 16, false));
 }
 
 }  // namespace
@@ -331,9 +333,9 @@ TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
   a.settledPoints = {point(-1, 0, 0, 0.3f, 255, 0, 0)};
   b.settledPoints = {point(1, 0, 0, 0.3f, 0, 255, 0)};
   b.points = {point(1, 0, 0, 0.3f, 0, 0, 255)};  // on top of b's settled point
-  std::string error;
-  auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
-  ASSERT_TRUE(renderer) << error;
+  auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
+  ASSERT_TRUE(created) << created.error().text();
+  std::unique_ptr<Renderer> renderer = std::move(*created);
   Image first, second;
   renderer->render(a, v, 0, first);
   renderer->render(b, v, 0, second);
@@ -370,9 +372,9 @@ TEST(Pixels, FadingSettledPointsMixTheLayerAtBothEnds) {
       sim::DrawList expected = mixed;  // the first point at the mixed alpha, drawn one by one
       expected.settledEndAlpha.clear();
       expected.settledPoints[0].a = std::uint8_t(std::lround(230 + mix * (30 - 230)));
-      std::string error;
-      auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
-      ASSERT_TRUE(renderer) << error;
+      auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
+      ASSERT_TRUE(created) << created.error().text();
+      std::unique_ptr<Renderer> renderer = std::move(*created);
       Image got;
       renderer->render(mixed, v, 0, got);
       const Image want = renderList(expected, v);
@@ -414,9 +416,9 @@ TEST(Pixels, FadingSettledPointsUnderAMovingCameraAreDrawnAtTheFramesAlpha) {
   sim::DrawList expected = mixed;
   expected.settledEndAlpha.clear();
   expected.settledPoints[0].a = std::uint8_t(int(230 + 0.4f * (30 - 230) + 0.5f));
-  std::string error;
-  auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
-  ASSERT_TRUE(renderer) << error;
+  auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
+  ASSERT_TRUE(created) << created.error().text();
+  std::unique_ptr<Renderer> renderer = std::move(*created);
   for (const double t : {0.0, 0.25, 0.5}) {  // the camera turns 10 degrees a frame
     Image got;
     renderer->render(mixed, v, t, got);
@@ -508,9 +510,9 @@ TEST(Pixels, CullingAndTileOrderChangeNoPixel) {
       }
     list.points.push_back(point(0, 0, 9, 2.0f));      // behind a perspective camera
     list.points.push_back(point(0, 0, -1e6f, 2.0f));  // beyond the far plane
-    std::string error;
-    auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
-    ASSERT_TRUE(renderer) << error;
+    auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
+    ASSERT_TRUE(created) << created.error().text();
+    std::unique_ptr<Renderer> renderer = std::move(*created);
     Image ordered, given;
     renderer->render(list, v, 0, ordered);
     renderer->setPointOrdering(false);

@@ -13,8 +13,8 @@ namespace flurry::render::test {
 
 inline GlContext* sharedContext(std::string* why = nullptr) {
   static ContextResult result = createContext(Backend::Auto);
-  if (why) *why = result.error;
-  return result.context.get();
+  if (why) *why = result ? std::string() : result.error().message;
+  return result ? result->get() : nullptr;
 }
 
 #define FLURRY_REQUIRE_GL()                                                      \
@@ -26,11 +26,10 @@ inline GlContext* sharedContext(std::string* why = nullptr) {
   } while (0)
 
 inline Image renderList(const sim::DrawList& list, const View& view, double t = 0) {
-  std::string error;
-  auto renderer = Renderer::create(*sharedContext(), view.width, view.height, view.msaa, error);
-  EXPECT_TRUE(renderer) << error;
+  auto renderer = Renderer::create(*sharedContext(), view.width, view.height, view.msaa);
+  EXPECT_TRUE(renderer) << renderer.error().text();
   Image image;
-  if (renderer) renderer->render(list, view, t, image);
+  if (renderer) (*renderer)->render(list, view, t, image);
   return image;
 }
 

@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "scene/scene_loader.h"
 #include "gl_fixture.h"
 #include "render/compare.h"
 #include "render/renderer.h"
+#include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
 
@@ -41,15 +41,15 @@ void PrintTo(const GoldenCase& g, std::ostream* os) {
 // Renders the frame at `time` at 160 x 120 (the demo scenes' own size is 1280 x 720).
 Image renderScene(const GoldenCase& g) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/" + g.scene);
-  EXPECT_TRUE(loaded) << loaded.error;
+  EXPECT_TRUE(loaded) << loaded.error().text();
   if (!loaded) return {};
-  loaded.view.width = 160;
-  loaded.view.height = 120;
-  auto sim = sim::Simulation::create(*loaded.model);
+  loaded->view.width = 160;
+  loaded->view.height = 120;
+  auto sim = sim::Simulation::create(loaded->model);
   while (sim->time() + 1e-9 < g.time) sim->step();
   sim::DrawList list;
   sim::appendToDrawList(*sim, list);
-  return test::renderList(list, loaded.view, g.time);
+  return test::renderList(list, loaded->view, g.time);
 }
 
 class Golden : public testing::TestWithParam<GoldenCase> {};
@@ -98,25 +98,26 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 // scenes/snow.toml and the draw list of its clip's first frame (after the prewarm).
-bool snowFirstFrame(scene::LoadResult& loaded, sim::DrawList& list) {
-  loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  if (!loaded) return false;
-  const sim::Model& model = *loaded.model;
+scene::LoadResult snowFirstFrame(sim::DrawList& list) {
+  scene::LoadResult loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+  if (!loaded) return loaded;
+  const sim::Model& model = loaded->model;
   auto sim = sim::Simulation::create(model);
   while (sim->stepCount() < sim::stepAtOrBefore(model.prewarm, model.dt)) sim->step();
   sim::appendToDrawList(*sim, list);
-  return true;
+  return loaded;
 }
 
 // The snow scene's promise: at least 1e5 flakes on screen in the first frame of the clip, i.e.
 // alive and drawn, with their centre inside the camera's view volume at 1280 x 720.
 TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
-  scene::LoadResult loaded;
   sim::DrawList list;
-  ASSERT_TRUE(snowFirstFrame(loaded, list)) << loaded.error;
-  const sim::Model& model = *loaded.model;
+  scene::LoadResult loaded = snowFirstFrame(list);
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const sim::Model& model = loaded->model;
   const CameraMatrices cam =
-      cameraMatrices(loaded.view.camera, loaded.view.width, loaded.view.height, model.prewarm);
+      cameraMatrices(loaded->view.camera, loaded->view.width, loaded->view.height, model.prewarm);
   std::size_t onScreen = 0;
   for (const auto* points : {&list.points, &list.settledPoints})  // live and settled layer
     for (const sim::PointVertex& p : *points) {
@@ -133,16 +134,16 @@ TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
 // error of drawing the flakes as given.
 TEST(SnowScene, TileOrderLooksTheSame) {
   FLURRY_REQUIRE_GL();
-  scene::LoadResult loaded;
   sim::DrawList list;
-  ASSERT_TRUE(snowFirstFrame(loaded, list)) << loaded.error;
-  const sim::Model& model = *loaded.model;
-  View v = loaded.view;
+  scene::LoadResult loaded = snowFirstFrame(list);
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const sim::Model& model = loaded->model;
+  View v = loaded->view;
   v.width = 640;
   v.height = 360;
-  std::string error;
-  auto renderer = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa, error);
-  ASSERT_TRUE(renderer) << error;
+  auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
+  ASSERT_TRUE(created) << created.error().text();
+  std::unique_ptr<Renderer> renderer = std::move(*created);
   Image ordered, given;
   renderer->render(list, v, model.prewarm, ordered);
   renderer->setPointOrdering(false);

@@ -12,8 +12,8 @@ namespace {
 
 sim::Model scene(const char* name) {
   auto r = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + name);
-  EXPECT_TRUE(r) << r.error;
-  return *r.model;
+  EXPECT_TRUE(r) << r.error().text();
+  return r->model;
 }
 
 std::vector<double> eighths(double T) {
@@ -27,9 +27,9 @@ std::vector<double> eighths(double T) {
 TEST(Reference, DormandPrinceAgreesWithFehlberg78) {
   const sim::Model m = scene("seed_spring_pair.toml");
   Trajectory a, b;
-  ASSERT_FALSE(
+  ASSERT_TRUE(
       referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, a));
-  ASSERT_FALSE(referenceTrajectory(m, eighths(m.duration), ReferenceStepper::Fehlberg78, 1e-13, b));
+  ASSERT_TRUE(referenceTrajectory(m, eighths(m.duration), ReferenceStepper::Fehlberg78, 1e-13, b));
   ASSERT_EQ(a.times.size(), 8u);
   EXPECT_NEAR(a.times.back(), m.duration, 1e-12);
   EXPECT_LT(maxDifference(a, b), 1e-9);
@@ -39,7 +39,7 @@ TEST(Reference, RefusesContactConstraints) {
   sim::Model m = scene("seed_projectile.toml");
   m.colliders.push_back({});
   Trajectory t;
-  EXPECT_TRUE(referenceTrajectory(m, {0.5, 1.0}, ReferenceStepper::DormandPrince5, 1e-12, t));
+  EXPECT_FALSE(referenceTrajectory(m, {0.5, 1.0}, ReferenceStepper::DormandPrince5, 1e-12, t));
 }
 
 // Every (method, dt) is run; the fitted slope of log error against log dt is each method's
@@ -47,7 +47,7 @@ TEST(Reference, RefusesContactConstraints) {
 TEST(Accuracy, SpringPairErrorsFallAtEachMethodsOrder) {
   const sim::Model m = scene("seed_spring_pair.toml");
   Trajectory ref;
-  ASSERT_FALSE(
+  ASSERT_TRUE(
       referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, ref));
   const std::pair<sim::Method, double> expected[] = {
       {sim::Method::Euler, 1}, {sim::Method::SymplecticEuler, 1}, {sim::Method::Midpoint, 2},
@@ -92,13 +92,13 @@ TEST(AutoMethod, LooseToleranceIsCheaperAndBothMeetTheirTolerance) {
   sim::Model m = scene("seed_spring_pair.toml");
   m.autoMethod = true;
   Trajectory ref;
-  ASSERT_FALSE(
+  ASSERT_TRUE(
       referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, ref));
   Choice loose, tight;
   m.tolerance = 1e-2;
-  ASSERT_FALSE(chooseMethod(m, loose));
+  ASSERT_TRUE(chooseMethod(m, loose));
   m.tolerance = 1e-8;
-  ASSERT_FALSE(chooseMethod(m, tight));
+  ASSERT_TRUE(chooseMethod(m, tight));
   EXPECT_LT(loose.work, tight.work) << loose.reason << "\n" << tight.reason;
   for (auto [choice, tolerance] : {std::pair{loose, 1e-2}, std::pair{tight, 1e-8}}) {
     study::Run r = runAgainst(m, choice.method, choice.dt, ref);

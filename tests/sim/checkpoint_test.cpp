@@ -17,8 +17,8 @@ namespace {
 
 Model demoScene(const std::string& name) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + name);
-  EXPECT_TRUE(loaded) << loaded.error;
-  return *loaded.model;
+  EXPECT_TRUE(loaded) << loaded.error().text();
+  return loaded->model;
 }
 
 void stepTo(Simulation& s, double t) {

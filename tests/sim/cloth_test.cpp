@@ -29,8 +29,8 @@ pin = "top"
 type = "gravity"
 )",
                                   "cloth");
-  EXPECT_TRUE(r) << r.error;
-  Model m = *r.model;
+  EXPECT_TRUE(r) << r.error().text();
+  Model m = r->model;
   m.method = method;
   if (localGlobal) m.implicitSolver = Model::ImplicitSolver::LocalGlobal;
   return m;

@@ -64,8 +64,8 @@ TEST(DrawList, StrainBeyondTheScaleSaturatesAndPlainSpringsKeepTheirColour) {
 // from any frame of an epoch.
 TEST(DrawList, SettledLayerHoldsGroundFlakesThatDoNotChangeThisEpoch) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
-  Model m = *loaded.model;
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  Model m = loaded->model;
   ASSERT_GT(m.look.settledLayer, 0.0);
   m.emitters[0].rate = 400;
   auto sim = Simulation::create(m);
@@ -93,8 +93,8 @@ TEST(DrawList, SettledLayerHoldsGroundFlakesThatDoNotChangeThisEpoch) {
 // same from any frame of the epoch, and settledMix is the frame's place in it.
 TEST(DrawList, FlakesFadingThroughTheEpochJoinTheLayerWithBothAlphas) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
-  Model m = *loaded.model;
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  Model m = loaded->model;
   ASSERT_EQ(m.emitters[0].fade, 3.0);
   ASSERT_EQ(m.look.settledLayer, 1.0);
   m.emitters[0].rate = 400;

@@ -75,8 +75,8 @@ TEST(Emitter, MemoryStaysFlatOverALongRun) {
 // The snow scene itself: flakes settle on the sticky ground and none is ever below it.
 TEST(Snow, NoFlakeGoesBelowTheGroundAndFlakesSettle) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
-  Model m = *loaded.model;
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  Model m = loaded->model;
   m.emitters[0].rate = 400;  // the scene's physics at a test's size
   auto s = Simulation::create(m);
   const std::int64_t steps = stepsToReach(8, m.dt), every = std::max<std::int64_t>(1, steps / 16);
@@ -152,16 +152,16 @@ double meanPixelError(const Flakes& a, const Flakes& r, double T, const render::
 // broken comparison.
 TEST(Snow, ItsStepKeepsFlakesWithinATenthOfAPixel) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
-  Model m = *loaded.model;
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  Model m = loaded->model;
   m.emitters[0].rate = 1000;
   const double T = 6, dt = m.dt;
   const Flakes ref = snowFlakes(m, Method::RK4, dt / 16, T);
   const Flakes scene = snowFlakes(m, m.method, dt, T);
   const Flakes before = snowFlakes(m, Method::SymplecticEuler, 1.0 / 60, T);  // the old choice
   std::size_t n = 0, nBefore = 0;
-  const double err = meanPixelError(scene, ref, T, loaded.view, n);
-  const double errBefore = meanPixelError(before, ref, T, loaded.view, nBefore);
+  const double err = meanPixelError(scene, ref, T, loaded->view, n);
+  const double errBefore = meanPixelError(before, ref, T, loaded->view, nBefore);
   std::printf(
       "snow, mean flake error at %.0f s: %s at 1/%.0f s %.3f px (%zu flakes), "
       "symplectic Euler at 1/%.0f s %.3f px (%zu)\n",
@@ -175,10 +175,10 @@ TEST(Snow, ItsStepKeepsFlakesWithinATenthOfAPixel) {
 // (On screen, projected through the camera: tests/render/golden_test.cpp, SnowScene.)
 TEST(Snow, DefaultSceneHasAHundredThousandFlakesAlive) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
-  const Emitter& e = loaded.model->emitters.at(0);
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const Emitter& e = loaded->model.emitters.at(0);
   // Alive at the first frame (t = prewarm) and after it: rate x min(t, lifetime).
-  EXPECT_GE(e.rate * std::min(loaded.model->prewarm, e.lifetime), 1e5) << "too few flakes";
+  EXPECT_GE(e.rate * std::min(loaded->model.prewarm, e.lifetime), 1e5) << "too few flakes";
 }
 
 // The moving runs (the 64-slot blocks an explicit step may not pass over) follow births and

@@ -37,8 +37,8 @@ type = "gravity"
 
 Model show() {
   auto r = scene::loadSceneString(kShow, "show");
-  EXPECT_TRUE(r) << r.error;
-  return *r.model;
+  EXPECT_TRUE(r) << r.error().text();
+  return r->model;
 }
 
 std::int64_t sparks(const Simulation& s) {
@@ -119,8 +119,8 @@ TEST(Fireworks, ColoursFollowTheLifeCurve) {
 
 TEST(Fireworks, TheDemoSceneLoadsAndItsPoolsAreBounded) {
   auto r = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/fireworks.toml");
-  ASSERT_TRUE(r) << r.error;
-  auto s = Simulation::create(*r.model);
+  ASSERT_TRUE(r) << r.error().text();
+  auto s = Simulation::create(r->model);
   const std::size_t slots = s->particleCount();
   for (int step = 0; step < 600; ++step) {
     s->step();
@@ -135,7 +135,7 @@ TEST(Fireworks, BurstMustNameAPool) {
   text.replace(text.find("burst = \"sparks\""), 16, "burst = \"nothing\"");
   auto r = scene::loadSceneString(text, "show");
   EXPECT_FALSE(r);
-  EXPECT_NE(r.error.find("must name another [[emitter]]"), std::string::npos) << r.error;
+  EXPECT_NE(r.error().text().find("must name another [[emitter]]"), std::string::npos) << r.error().text();
 }
 
 }  // namespace

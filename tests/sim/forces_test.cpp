@@ -173,9 +173,9 @@ TEST(Constraints, NothingStaysInsideASphereAndItSlidesOffFrictionless) {
 // rests on the ball: its highest particle is within 5 cm of the ball's top.
 TEST(Constraints, ClothDrapeSceneStaysOutsideTheBallAndAboveTheGround) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
-  ASSERT_TRUE(loaded) << loaded.error;
-  const SphereCollider ball = loaded.model->sphereColliders.at(0);
-  auto s = Simulation::create(*loaded.model);
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const SphereCollider ball = loaded->model.sphereColliders.at(0);
+  auto s = Simulation::create(loaded->model);
   for (int step = 0; step < 180; ++step) s->step();
   double top = -1e9;
   for (std::size_t i = 0; i < s->particleCount(); ++i) {

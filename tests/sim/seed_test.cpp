@@ -13,8 +13,8 @@ constexpr double kSeedTolerance = 1e-12;
 
 Model loadSeed(const char* name) {
   auto r = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + name);
-  EXPECT_TRUE(r) << r.error;
-  return *r.model;
+  EXPECT_TRUE(r) << r.error().text();
+  return r->model;
 }
 
 TEST(Seed, ProjectileExplicitEulerMatchesTheLecture) {
