@@ -15,7 +15,9 @@ option(FLURRY_NATIVE "Optimise for the build machine (-march=native)" OFF)
 # -ffp-contract=off keeps a*b+c from being fused into an FMA on some builds and not others: the
 # determinism hashes must not depend on the compiler's mood. Never -ffast-math.
 add_library(flurry_warnings INTERFACE)
-target_compile_options(flurry_warnings INTERFACE -Wall -Wextra -ffp-contract=off)
+# -Werror=switch: a switch over an enum (methods, error kinds) that misses a case is a compile
+# error, not a silent fallback; flurry's switches have no default for that reason.
+target_compile_options(flurry_warnings INTERFACE -Wall -Wextra -Werror=switch -ffp-contract=off)
 if(FLURRY_NATIVE)
   target_compile_options(flurry_warnings INTERFACE -march=native)
 endif()

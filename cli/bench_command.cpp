@@ -138,9 +138,11 @@ int runAccuracy(const BenchOptions& o) {
                   ", \"error_final\": " + num(r.errorFinal) + ", \"error_l2\": " + num(r.errorL2) +
                   ", \"blew_up\": " + (r.blewUp ? "true" : "false") + "}";
     }
-  std::string orders;
+  std::string orders, methodNames;
   const double size = study::sceneSize(model);
   for (auto& [method, runs] : byMethod) {
+    methodNames += std::string(methodNames.empty() ? "" : ", ") + "\"" +
+                   std::string(sim::methodName(method)) + "\"";
     auto order = study::fittedOrder(runs, size);
     orders += std::string(orders.empty() ? "" : ", ") + "\"" +
               std::string(sim::methodName(method)) + "\": " + (order ? num(*order) : "null");
@@ -152,8 +154,8 @@ int runAccuracy(const BenchOptions& o) {
       ",\n  \"reference\": {\"stepper\": \"runge_kutta_dopri5\", \"tolerance\": 1e-12, "
       "\"cross_check\": {\"stepper\": \"runge_kutta_fehlberg78\", \"tolerance\": 1e-13, "
       "\"max_difference\": " +
-      num(crossCheck) + "}},\n  \"orders\": {" + orders + "},\n  \"runs\": [\n" + runsJson +
-      "\n  ]\n}\n";
+      num(crossCheck) + "}},\n  \"methods\": [" + methodNames + "],\n  \"orders\": {" + orders +
+      "},\n  \"runs\": [\n" + runsJson + "\n  ]\n}\n";
   if (!writeText(o.out, "accuracy.csv", csv) || !writeText(o.out, "accuracy.json", json))
     return kBadInput;
   plot(o, "accuracy");

@@ -102,9 +102,11 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
       return kBlowUp;
     case SimulationFeed::End::Interrupted:
       return kInterruptedExit;
-    default:
+    case SimulationFeed::End::Done:
+    case SimulationFeed::End::Running:  // not after next() returned false
       return kOk;
   }
+  return kOk;
 }
 
 // A size the GL cannot render names where the size came from: the scene's [render] key, or the

@@ -9,6 +9,9 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "scene/scene_reader.h"
@@ -20,60 +23,82 @@ namespace {
 
 using namespace detail;
 
-sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
-  const int d = m.dimension;
-  std::string type = r.choice("type", std::nullopt,
-                              {"gravity", "constant", "wind", "drag", "quadratic_drag", "vortex",
-                               "turbulence", "wall", "sphere"});
-  if (type == "gravity") {
-    return sim::Gravity{r.vector("acceleration", Vec3(0, -9.81, 0), d, "m/s^2")};
-  }
-  if (type == "constant") return sim::ConstantForce{r.vector("force", std::nullopt, d, "N")};
-  if (type == "wind") {
-    sim::WindDrag w;
-    w.velocity = r.vector("velocity", std::nullopt, d, "m/s");
-    w.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
-    return w;
-  }
-  if (type == "drag")
-    return sim::LinearDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/s")};
-  if (type == "quadratic_drag")
-    return sim::QuadraticDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/m")};
-  if (type == "vortex") {
-    sim::Vortex v;
-    v.center = r.vector("center", Vec3::Zero(), d, "m");
-    if (d == 3) v.axis = r.vector("axis", Vec3(0, 0, 1), d, "unit vector");
-    if (v.axis.norm() == 0) fail(*r.node("axis"), r.where("'axis' must not be zero"));
-    v.strength = r.number("strength", 1.0, -kInf, kInf, false, "m^2/s");
-    v.core = r.number("core", 0.1, 0, kInf, true, "m");
-    v.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
-    return v;
-  }
-  if (type == "turbulence") {
-    sim::Turbulence t;
-    t.amplitude = r.number("amplitude", 1.0, 0, kInf, false, "m/s");
-    t.scale = r.number("scale", 1.0, 0, kInf, true, "m");
-    t.frequency = r.number("frequency", 0.2, 0, kInf, false, "Hz");
-    t.modes = int(r.integer("modes", 16, 1, 4096));
-    t.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
-    t.seed = std::uint64_t(r.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
-    return t;
-  }
-  if (type == "sphere") {
-    sim::PenaltySphere sp;
-    sp.center = r.vector("center", Vec3::Zero(), d, "m");
-    sp.radius = r.number("radius", 0.5, 0, kInf, true, "m");
-    sp.stiffness = r.number("stiffness", 1000.0, 0, kInf, false, "N/m");
-    sp.damping = r.number("damping", 1.0, 0, kInf, false, "N s/m");
-    return sp;
-  }
-  sim::PenaltyWall w;  // "wall"
+// One reader per force kind, picked by overload: a ForceSpec alternative without one does not
+// compile, and the valid `type` names are the alternatives' kType.
+sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Gravity>) {
+  return sim::Gravity{r.vector("acceleration", Vec3(0, -9.81, 0), d, "m/s^2")};
+}
+sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::ConstantForce>) {
+  return sim::ConstantForce{r.vector("force", std::nullopt, d, "N")};
+}
+sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::WindDrag>) {
+  sim::WindDrag w;
+  w.velocity = r.vector("velocity", std::nullopt, d, "m/s");
+  w.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
+  return w;
+}
+sim::ForceSpec readKind(Reader& r, int, std::type_identity<sim::LinearDrag>) {
+  return sim::LinearDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/s")};
+}
+sim::ForceSpec readKind(Reader& r, int, std::type_identity<sim::QuadraticDrag>) {
+  return sim::QuadraticDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/m")};
+}
+sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Vortex>) {
+  sim::Vortex v;
+  v.center = r.vector("center", Vec3::Zero(), d, "m");
+  if (d == 3) v.axis = r.vector("axis", Vec3(0, 0, 1), d, "unit vector");
+  if (v.axis.norm() == 0) fail(*r.node("axis"), r.where("'axis' must not be zero"));
+  v.strength = r.number("strength", 1.0, -kInf, kInf, false, "m^2/s");
+  v.core = r.number("core", 0.1, 0, kInf, true, "m");
+  v.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
+  return v;
+}
+sim::ForceSpec readKind(Reader& r, int, std::type_identity<sim::Turbulence>) {
+  sim::Turbulence t;
+  t.amplitude = r.number("amplitude", 1.0, 0, kInf, false, "m/s");
+  t.scale = r.number("scale", 1.0, 0, kInf, true, "m");
+  t.frequency = r.number("frequency", 0.2, 0, kInf, false, "Hz");
+  t.modes = int(r.integer("modes", 16, 1, 4096));
+  t.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
+  t.seed = std::uint64_t(r.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
+  return t;
+}
+sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltyWall>) {
+  sim::PenaltyWall w;
   w.point = r.vector("point", Vec3::Zero(), d, "m");
   w.normal = r.vector("normal", Vec3(0, 1, 0), d, "unit vector");
   if (w.normal.norm() == 0) fail(*r.node("normal"), r.where("'normal' must not be zero"));
   w.stiffness = r.number("stiffness", 1000.0, 0, kInf, false, "N/m");
   w.damping = r.number("damping", 1.0, 0, kInf, false, "N s/m");
   return w;
+}
+sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltySphere>) {
+  sim::PenaltySphere sp;
+  sp.center = r.vector("center", Vec3::Zero(), d, "m");
+  sp.radius = r.number("radius", 0.5, 0, kInf, true, "m");
+  sp.stiffness = r.number("stiffness", 1000.0, 0, kInf, false, "N/m");
+  sp.damping = r.number("damping", 1.0, 0, kInf, false, "N s/m");
+  return sp;
+}
+
+template <std::size_t... I>
+sim::ForceSpec readForce(Reader& r, const sim::Model& m, std::index_sequence<I...>) {
+  using Spec = sim::ForceSpec;
+  const std::string type =
+      r.choice("type", std::nullopt, {std::string(std::variant_alternative_t<I, Spec>::kType)...});
+  Spec out;
+  // choice() accepted only these names, so exactly one matches.
+  ((type == std::variant_alternative_t<I, Spec>::kType
+        ? (out =
+               readKind(r, m.dimension, std::type_identity<std::variant_alternative_t<I, Spec>>{}),
+           true)
+        : false) ||
+   ...);
+  return out;
+}
+
+sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
+  return readForce(r, m, std::make_index_sequence<std::variant_size_v<sim::ForceSpec>>{});
 }
 
 void addParticle(sim::Model& m, const Vec3& x, const Vec3& v, double mass) {

@@ -327,27 +327,41 @@ class PenaltySphereForce final : public PenaltySurfaceForce<Real> {
 }  // namespace
 
 template <typename Real>
-std::unique_ptr<Force<Real>> makeForce(const ForceSpec& spec, const Model& model) {
-  if (auto* s = std::get_if<QuadraticDrag>(&spec))
-    return std::make_unique<QuadraticDragForce<Real>>(*s);
-  if (auto* s = std::get_if<Vortex>(&spec)) return std::make_unique<VortexForce<Real>>(*s);
-  if (auto* s = std::get_if<Turbulence>(&spec))
-    return std::make_unique<TurbulenceForce<Real>>(*s, model);
-  if (auto* s = std::get_if<PenaltyWall>(&spec))
-    return std::make_unique<PenaltyWallForce<Real>>(*s);
-  if (auto* s = std::get_if<PenaltySphere>(&spec))
-    return std::make_unique<PenaltySphereForce<Real>>(*s);
-  return nullptr;  // affine kinds: folded by System
+std::unique_ptr<Force<Real>> makeForce(const QuadraticDrag& spec, const Model&) {
+  return std::make_unique<QuadraticDragForce<Real>>(spec);
+}
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const Vortex& spec, const Model&) {
+  return std::make_unique<VortexForce<Real>>(spec);
+}
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const Turbulence& spec, const Model& model) {
+  return std::make_unique<TurbulenceForce<Real>>(spec, model);
+}
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const PenaltyWall& spec, const Model&) {
+  return std::make_unique<PenaltyWallForce<Real>>(spec);
+}
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const PenaltySphere& spec, const Model&) {
+  return std::make_unique<PenaltySphereForce<Real>>(spec);
 }
 
-Vec3 flowVelocity(const ForceSpec& spec, const Model& model, const Vec3& x, double t) {
-  std::unique_ptr<Force<double>> force = makeForce<double>(spec, model);
-  auto* flow = dynamic_cast<const FlowForce<double>*>(force.get());
-  if (!flow) throw std::invalid_argument("flowVelocity: not a flow-field force");
-  return flow->velocityAt(x, t, model.dimension);
+Vec3 flowVelocity(const Vortex& spec, const Model& model, const Vec3& x, double t) {
+  return VortexForce<double>(spec).velocityAt(x, t, model.dimension);
+}
+Vec3 flowVelocity(const Turbulence& spec, const Model& model, const Vec3& x, double t) {
+  return TurbulenceForce<double>(spec, model).velocityAt(x, t, model.dimension);
 }
 
-template std::unique_ptr<Force<float>> makeForce<float>(const ForceSpec&, const Model&);
-template std::unique_ptr<Force<double>> makeForce<double>(const ForceSpec&, const Model&);
+#define FLURRY_MAKE_FORCE(Kind)                                                       \
+  template std::unique_ptr<Force<float>> makeForce<float>(const Kind&, const Model&); \
+  template std::unique_ptr<Force<double>> makeForce<double>(const Kind&, const Model&);
+FLURRY_MAKE_FORCE(QuadraticDrag)
+FLURRY_MAKE_FORCE(Vortex)
+FLURRY_MAKE_FORCE(Turbulence)
+FLURRY_MAKE_FORCE(PenaltyWall)
+FLURRY_MAKE_FORCE(PenaltySphere)
+#undef FLURRY_MAKE_FORCE
 
 }  // namespace flurry::sim

@@ -68,16 +68,26 @@ class PerParticleForce : public Force<Real> {
   bool perParticle() const final { return true; }
 };
 
-// Builds the Force for a non-affine spec; returns null for the affine kinds System folds.
+// The Force object of each kind that is not folded into System's affine term. One overload per
+// kind: System's visit over ForceSpec names every affine kind and sends the rest here, so a new
+// kind with neither a fold nor an overload does not compile.
 template <typename Real>
-std::unique_ptr<Force<Real>> makeForce(const ForceSpec& spec, const Model& model);
+std::unique_ptr<Force<Real>> makeForce(const QuadraticDrag& spec, const Model& model);
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const Vortex& spec, const Model& model);
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const Turbulence& spec, const Model& model);
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const PenaltyWall& spec, const Model& model);
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const PenaltySphere& spec, const Model& model);
 
 // All springs of the scene as one force, so the pass over them is one loop.
 template <typename Real>
 std::unique_ptr<Force<Real>> makeSpringNetwork(const std::vector<Spring>& springs);
 
-// The air velocity u(x, t) of a flow-field force (Vortex, Turbulence); for tests and tools.
-// Throws std::invalid_argument for other kinds.
-Vec3 flowVelocity(const ForceSpec& spec, const Model& model, const Vec3& x, double t);
+// The air velocity u(x, t) of a flow-field force; for tests and tools.
+Vec3 flowVelocity(const Vortex& spec, const Model& model, const Vec3& x, double t);
+Vec3 flowVelocity(const Turbulence& spec, const Model& model, const Vec3& x, double t);
 
 }  // namespace flurry::sim

@@ -87,9 +87,10 @@ bool runs(Isa isa) {
       return __builtin_cpu_supports("avx2");
     case Isa::Avx512:
       return __builtin_cpu_supports("avx512f");
-    default:
+    case Isa::Baseline:
       return true;
   }
+  return true;
 #else
   return isa == Isa::Baseline;
 #endif
@@ -103,9 +104,10 @@ const char* isaName(Isa isa) {
       return "avx2";
     case Isa::Avx512:
       return "avx512f";
-    default:
+    case Isa::Baseline:
       return "baseline";
   }
+  return "baseline";
 }
 
 std::vector<Isa> supportedIsas() {

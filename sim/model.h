@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -20,28 +21,34 @@ using Vec3 = Eigen::Vector3d;
 
 // Constant acceleration: f = m g.
 struct Gravity {
+  static constexpr std::string_view kType = "gravity";  // the scene file's [[force]] type
   Vec3 acceleration{0, -9.81, 0};
 };
 // The same force on every particle (wind given as a force): f = F.
 struct ConstantForce {
+  static constexpr std::string_view kType = "constant";  // the scene file's [[force]] type
   Vec3 force{0, 0, 0};
 };
 // Wind given as an air velocity w with a linear drag coupling c: f = c (w - v).
 struct WindDrag {
+  static constexpr std::string_view kType = "wind";  // the scene file's [[force]] type
   Vec3 velocity{0, 0, 0};
   double coupling = 1.0;
 };
 // Linear (Stokes) drag: f = -c v.
 struct LinearDrag {
+  static constexpr std::string_view kType = "drag";  // the scene file's [[force]] type
   double coefficient = 0.1;
 };
 // Quadratic (Newton) drag: f = -c |v| v.
 struct QuadraticDrag {
+  static constexpr std::string_view kType = "quadratic_drag";  // the scene file's [[force]] type
   double coefficient = 0.1;
 };
 // A vortex flow field u(x) around an axis through `center`; particles are coupled to the air by
 // linear drag: f = c (u(x) - v). |u| = strength r / (r^2 + core^2) at distance r from the axis.
 struct Vortex {
+  static constexpr std::string_view kType = "vortex";  // the scene file's [[force]] type
   Vec3 center{0, 0, 0};
   Vec3 axis{0, 0, 1};
   double strength = 1.0;  // m^2/s
@@ -50,16 +57,18 @@ struct Vortex {
 };
 // Divergence-free turbulence: the curl of a random Fourier-series potential, f = c (u(x,t) - v).
 struct Turbulence {
-  double amplitude = 1.0;  // RMS air speed, m/s
-  double scale = 1.0;      // dominant wavelength, m
-  double frequency = 0.2;  // how fast the field changes, Hz
-  int modes = 16;          // Fourier modes summed
-  double coupling = 1.0;   // kg/s
-  std::uint64_t seed = 0;  // mixed with the scene seed
+  static constexpr std::string_view kType = "turbulence";  // the scene file's [[force]] type
+  double amplitude = 1.0;                                  // RMS air speed, m/s
+  double scale = 1.0;                                      // dominant wavelength, m
+  double frequency = 0.2;                                  // how fast the field changes, Hz
+  int modes = 16;                                          // Fourier modes summed
+  double coupling = 1.0;                                   // kg/s
+  std::uint64_t seed = 0;                                  // mixed with the scene seed
 };
 // Penalty wall: a half-space boundary pushing back with a spring and damper when penetrated,
 // f = -(k d + c (v.n)) n for signed distance d = (x - p).n < 0.
 struct PenaltyWall {
+  static constexpr std::string_view kType = "wall";  // the scene file's [[force]] type
   Vec3 point{0, 0, 0};
   Vec3 normal{0, 1, 0};
   double stiffness = 1000.0;  // N/m
@@ -69,6 +78,7 @@ struct PenaltyWall {
 // Penalty sphere (an obstacle cloth drapes over): f = -(k d + c (v.n)) n while the signed
 // distance d = |x - centre| - radius is negative, n the outward normal.
 struct PenaltySphere {
+  static constexpr std::string_view kType = "sphere";  // the scene file's [[force]] type
   Vec3 center{0, 0, 0};
   double radius = 0.5;        // m
   double stiffness = 1000.0;  // N/m

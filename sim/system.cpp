@@ -3,8 +3,34 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <variant>
 
 namespace flurry::sim {
+namespace {
+
+// The uniform affine kinds fold into f = m g + F - c v; every one of them is named here, and any
+// other kind needs a makeForce overload: a kind with neither does not compile.
+template <typename Real>
+struct Fold {
+  Vec3& g;
+  Vec3& F;
+  double& c;
+  std::vector<std::unique_ptr<Force<Real>>>& forces;
+  const Model& model;
+  void operator()(const Gravity& s) const { g += s.acceleration; }
+  void operator()(const ConstantForce& s) const { F += s.force; }
+  void operator()(const WindDrag& s) const {
+    F += s.coupling * s.velocity;
+    c += s.coupling;
+  }
+  void operator()(const LinearDrag& s) const { c += s.coefficient; }
+  template <typename Kind>
+  void operator()(const Kind& s) const {
+    forces.push_back(makeForce<Real>(s, model));
+  }
+};
+
+}  // namespace
 
 template <typename Real>
 System<Real>::System(const Model& model)
@@ -23,20 +49,7 @@ System<Real>::System(const Model& model)
   // Fold the uniform affine forces; build objects for the rest.
   Vec3 g = Vec3::Zero(), F = Vec3::Zero();
   double c = 0;
-  for (const ForceSpec& spec : model.forces) {
-    if (auto* s = std::get_if<Gravity>(&spec)) {
-      g += s->acceleration;
-    } else if (auto* s = std::get_if<ConstantForce>(&spec)) {
-      F += s->force;
-    } else if (auto* s = std::get_if<WindDrag>(&spec)) {
-      F += s->coupling * s->velocity;
-      c += s->coupling;
-    } else if (auto* s = std::get_if<LinearDrag>(&spec)) {
-      c += s->coefficient;
-    } else {
-      forces_.push_back(makeForce<Real>(spec, model));
-    }
-  }
+  for (const ForceSpec& spec : model.forces) std::visit(Fold<Real>{g, F, c, forces_, model}, spec);
   if (!model.springs.empty()) forces_.push_back(makeSpringNetwork<Real>(model.springs));
   for (int k = 0; k < 3; ++k) {
     affine_.g[k] = Real(k < dim_ ? g[k] : 0);

@@ -222,6 +222,8 @@ std::optional<double> maxStableDt(const sim::Model& model, sim::Method method, d
   return lo;
 }
 
+// Switches without default: a new method without its theory does not compile (-Wswitch is in
+// -Wall; the return after the switch is not reached).
 std::optional<double> theoreticalLimit(sim::Method method) {
   switch (method) {
     case sim::Method::SymplecticEuler:
@@ -229,9 +231,12 @@ std::optional<double> theoreticalLimit(sim::Method method) {
       return 2.0;
     case sim::Method::RK4:
       return 2.0 * std::sqrt(2.0);
-    default:
-      return std::nullopt;
+    case sim::Method::Euler:
+    case sim::Method::Midpoint:
+    case sim::Method::ImplicitEuler:
+      return std::nullopt;  // Euler and midpoint: unstable at any wh; implicit: stable at any
   }
+  return std::nullopt;
 }
 
 std::string theoryText(sim::Method method) {
@@ -244,9 +249,11 @@ std::string theoryText(sim::Method method) {
       return "unbounded";
     case sim::Method::RK4:
       return "wh = 2 sqrt 2 = 2.828";
-    default:
+    case sim::Method::SymplecticEuler:
+    case sim::Method::Verlet:
       return "wh = 2";
   }
+  return "";
 }
 
 double sceneSize(const sim::Model& model) {

@@ -75,3 +75,10 @@ flurry_layering_probe(scene_sees_renderer flurry_scene TRUE)
 flurry_layering_probe(scene_sees_view flurry_scene FALSE)
 flurry_layering_probe(sim_sees_io flurry_sim TRUE)
 flurry_layering_probe(sim_sees_scene flurry_sim TRUE)
+
+# The chart script takes the method names from the files it reads. Debian's python3, which has
+# python3-matplotlib (./flurry installs both).
+add_test(NAME Tools.PlotBenchDrawsEveryMethodItsFilesName
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_bench_test.py
+                 ${PROJECT_SOURCE_DIR}/tools)
+set_tests_properties(Tools.PlotBenchDrawsEveryMethodItsFilesName PROPERTIES LABELS cli)

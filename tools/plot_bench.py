@@ -19,9 +19,24 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 SIZE_IN, DPI = (8, 5), 150
-METHODS = ["euler", "symplectic_euler", "midpoint", "rk4", "verlet", "implicit_euler"]
-MARKERS = dict(zip(METHODS, "osD^vP"))
-COLOURS = dict(zip(METHODS, plt.get_cmap("tab10").colors))
+
+
+def method_styles(names):
+    """A marker and a colour for each method name, in the order given: the names come from the
+    files (accuracy.json's "methods", else the CSV's method column), so a new method is drawn
+    without touching this script."""
+    markers, colours = "osD^vP*Xh<>p", plt.get_cmap("tab10").colors
+    return ({m: markers[i % len(markers)] for i, m in enumerate(names)},
+            {m: colours[i % len(colours)] for i, m in enumerate(names)})
+
+
+def names_in(data, listed=()):
+    """The listed names, then any other method of the rows, in order of first appearance."""
+    names = list(listed)
+    for r in data:
+        if r["method"] not in names:
+            names.append(r["method"])
+    return names
 
 
 def rows(path):
@@ -51,7 +66,9 @@ def accuracy(out_dir):
         meta = json.load(f)
     until = float(meta["until"])
     scene = os.path.basename(meta["scene"])
-    methods = [m for m in METHODS if any(r["method"] == m for r in data)]
+    methods = [m for m in names_in(data, meta.get("methods", []))
+               if any(r["method"] == m for r in data)]
+    markers, colours = method_styles(methods)
     errors = [finite(r["error_final"]) for r in data]
     worst = max([e for e in errors if e] or [1.0])
 
@@ -61,11 +78,11 @@ def accuracy(out_dir):
         ok = [r for r in runs if r["blew_up"] == "0" and finite(r["error_final"])]
         xs = [max(float(r["error_final"]), 1e-16) for r in ok]
         ys = [max(float(r["wall_s"]) / until, 1e-9) for r in ok]
-        ax.plot(xs, ys, marker=MARKERS[m], color=COLOURS[m], label=m)
+        ax.plot(xs, ys, marker=markers[m], color=colours[m], label=m)
         bad = [r for r in runs if r not in ok]
         if bad:  # blown-up runs: crosses at the right edge, at their cost
             ax.scatter([worst * 5] * len(bad), [max(float(r["wall_s"]) / until, 1e-9) for r in bad],
-                       marker="x", s=60, color=COLOURS[m])
+                       marker="x", s=60, color=colours[m])
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("error at the final time, max over particles (m)")
@@ -82,7 +99,7 @@ def accuracy(out_dir):
         order = orders.get(m)
         label = f"{m} (order {order:.2f})" if order is not None else f"{m} (order n/a)"
         ax.plot([float(r["dt"]) for r in ok], [max(float(r["error_final"]), 1e-16) for r in ok],
-                marker=MARKERS[m], color=COLOURS[m], label=label)
+                marker=markers[m], color=colours[m], label=label)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("time step dt (s)")
@@ -95,12 +112,15 @@ def accuracy(out_dir):
 
 def stability(out_dir):
     data = rows(os.path.join(out_dir, "stability.csv"))
+    energy = rows(os.path.join(out_dir, "energy.csv"))
+    methods = names_in(data + energy)
+    _, colours = method_styles(methods)
     fig, ax = plt.subplots(figsize=SIZE_IN)
     names = [r["method"] for r in data]
     measured = [finite(r["max_stable_dt"]) for r in data]
     top = max([v for v in measured if v] or [1.0]) * 10
     heights = [v if v else top for v in measured]
-    bars = ax.bar(names, heights, color=[COLOURS.get(n, "grey") for n in names])
+    bars = ax.bar(names, heights, color=[colours.get(n, "grey") for n in names])
     for bar, v in zip(bars, measured):
         if not v:
             bar.set_hatch("//")
@@ -118,16 +138,15 @@ def stability(out_dir):
     ax.grid(True, axis="y", which="both", alpha=0.3)
     save(fig, out_dir, "stability")
 
-    energy = rows(os.path.join(out_dir, "energy.csv"))
     fig, ax = plt.subplots(figsize=SIZE_IN)
     values = [finite(r["energy"]) for r in energy]
     positive = all(v is None or v > 0 for v in values)
     dt = energy[0]["dt"] if energy else "?"
-    for m in METHODS:
+    for m in methods:
         pts = [(float(r["time"]), finite(r["energy"])) for r in energy if r["method"] == m]
         pts = [(t, e) for t, e in pts if e is not None]
         if pts:
-            ax.plot([t for t, _ in pts], [e for _, e in pts], color=COLOURS[m], label=m)
+            ax.plot([t for t, _ in pts], [e for _, e in pts], color=colours[m], label=m)
     if positive:
         ax.set_yscale("log")
     ax.set_xlabel("time (s)")

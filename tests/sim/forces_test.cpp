@@ -249,7 +249,8 @@ TEST(Forces, QuadraticDragReachesTerminalSpeed) {
 // Divergence by central differences: truncation ~h^2 times the third derivative, rounding
 // ~1e-16 |u| / h. With h = 1e-5 and fields of ~1 m/s varying over >= 0.1 m (the vortex core)
 // both stay below 1e-8, while the velocity gradients are ~1 to 100 /s: 1e-6 is zero.
-double divergence(const ForceSpec& spec, const Model& m, const Vec3& x, double t) {
+template <typename Flow>
+double divergence(const Flow& spec, const Model& m, const Vec3& x, double t) {
   const double h = 1e-5;
   double div = 0;
   for (int k = 0; k < m.dimension; ++k) {
@@ -269,7 +270,7 @@ TEST(Flow, VortexAndTurbulenceAreDivergenceFree) {
     turb.amplitude = 1.0;
     Vortex vortex;
     vortex.axis = Vec3(1, 1, 1);
-    for (const ForceSpec& spec : {ForceSpec(turb), ForceSpec(vortex)}) {
+    auto check = [&](const auto& spec) {
       double speed = 0;
       for (int j = 0; j < 50; ++j) {
         auto u = [&](int c) { return uniform01(hashCounter(1, dim, j, c)) * 4 - 2; };
@@ -278,7 +279,9 @@ TEST(Flow, VortexAndTurbulenceAreDivergenceFree) {
         speed += flowVelocity(spec, m, x, 0.7 * j).norm();
       }
       EXPECT_GT(speed / 50, 0.1);  // the field is not trivially zero
-    }
+    };
+    check(turb);
+    check(vortex);
   }
 }
 
