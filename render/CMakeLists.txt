@@ -22,6 +22,12 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp.new "${shader_cpp}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp.new ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp
                COPYONLY)
 
+# Camera maths and point ordering: plain CPU code the renderer uses, testable without GL.
+add_library(flurry_camera STATIC camera.cpp point_order.cpp)
+flurry_include_root(flurry_camera render HEADERS camera.h point_order.h)
+target_link_libraries(flurry_camera PUBLIC flurry_view flurry_draw_list Eigen3::Eigen
+                      PRIVATE flurry_warnings)
+
 add_library(flurry_render STATIC
   gl_functions.cpp
   context.cpp
@@ -35,7 +41,8 @@ add_library(flurry_render STATIC
   video_gif.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
 flurry_include_root(flurry_render render)
-target_link_libraries(flurry_render PUBLIC flurry_draw_list flurry_view flurry_base Eigen3::Eigen
+target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry_view flurry_base
+                             Eigen3::Eigen
                       PRIVATE flurry_io PkgConfig::OSMESA PkgConfig::EGL PkgConfig::PNG
                               PkgConfig::FFMPEG flurry_warnings)
 

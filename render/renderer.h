@@ -7,8 +7,10 @@
 #include <vector>
 
 #include "base/error.h"
+#include "render/camera.h"
 #include "render/context.h"
 #include "render/image.h"
+#include "render/point_order.h"
 #include "render/view.h"
 #include "sim/draw_list.h"
 
@@ -18,37 +20,6 @@ struct Limits {
   int maxImageSize = 0;    // the smaller of GL_MAX_RENDERBUFFER_SIZE and GL_MAX_VIEWPORT_DIMS
   float maxPointSize = 0;  // px
 };
-
-// View and projection for `camera` at time t on a width x height image, and the pixels a unit
-// of world length spans at clip w = 1 (for point sizes).
-struct CameraMatrices {
-  Eigen::Matrix4f viewProjection;
-  float pixelsPerUnit;
-};
-CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t);
-
-// Side of the screen tiles drawPoints orders points by, in pixels (llvmpipe bins in 64x64).
-inline constexpr int kPointTile = 64;
-struct TileOrder {                  // visibleInTileOrder's scratch, kept between frames
-  std::vector<std::uint32_t> tile;  // each point's bucket: group and tile, or culled
-  std::vector<std::size_t> start;   // where each bucket starts in the output
-};
-
-// Points at most this many pixels across are drawn as tents (shaders/tent.frag): a bilinear
-// splat over the 2x2 pixels nearest their centre, whose pixels sum to the same energy wherever
-// the centre falls, so small particles do not twinkle as they cross pixels.
-inline constexpr float kTentMaxPixels = 2.0f;
-
-// Sorts `points` into `out` for drawing: first the small ones (at most kTentMaxPixels across at
-// pixelsPerUnit / w), then the others, and returns how many are small. With cullAndTile, the
-// points whose centres lie outside the clip volume of m are dropped (-w <= x, y, z <= w, with a
-// relative margin of 1e-6; GL discards them whatever their size) and each group is ordered by
-// the kPointTile-pixel tile of a width x height image its centre falls in, row by row; the
-// given order holds within a tile (without cullAndTile, within each group).
-std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
-                               const Eigen::Matrix4f& m, float pixelsPerUnit, int width, int height,
-                               bool cullAndTile, TileOrder& scratch,
-                               std::vector<sim::PointVertex>& out);
 
 class Renderer {
  public:

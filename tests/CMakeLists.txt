@@ -48,6 +48,11 @@ target_compile_definitions(flurry_pixel_tests PRIVATE FLURRY_SOURCE_DIR="${PROJE
 add_dependencies(flurry_pixel_tests flurry)
 gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
 
+# Camera maths and point ordering, no GL: links flurry_camera only (CPU code of the pixel path).
+add_executable(flurry_camera_tests render/camera_test.cpp)
+target_link_libraries(flurry_camera_tests PRIVATE flurry_camera GTest::gtest_main flurry_warnings)
+gtest_discover_tests(flurry_camera_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
+
 # Video: encode with render::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.
 add_executable(flurry_video_tests video/encoder_test.cpp video/video_command_test.cpp)
 target_include_directories(flurry_video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

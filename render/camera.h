@@ -1,0 +1,18 @@
+// Camera maths: plain CPU code, no GL (tested without a context).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "render/view.h"
+
+namespace flurry::render {
+
+// View and projection for `camera` at time t on a width x height image, and the pixels a unit
+// of world length spans at clip w = 1 (for point sizes).
+struct CameraMatrices {
+  Eigen::Matrix4f viewProjection;
+  float pixelsPerUnit;
+};
+CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t);
+
+}  // namespace flurry::render
