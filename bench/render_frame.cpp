@@ -257,24 +257,31 @@ bool snowList(benchmark::State& state, double intoClip, std::optional<scene::Sce
 // Draws `list` at 1280x720 once (its settled layer included) and then as each further frame of
 // its epoch would: wall ms and CPU ms (every thread, llvmpipe's included: what a busy pipeline
 // pays) a frame, and the live points drawn.
+// Frames of `list`; with `layer`, that settled layer instead of the one render() splits off.
 void timeSnowFrames(benchmark::State& state, const sim::DrawList& list, const render::View& view,
-                    double t, bool ordering) {
+                    double t, bool ordering, const render::SettledLayer* layer = nullptr) {
   std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, view.msaa);
   renderer->setPointOrdering(ordering);
   render::Image image;
-  renderer->render(list, view, t, image);
+  auto draw = [&] {
+    if (layer)
+      renderer->render(list, *layer, view, t, image);
+    else
+      renderer->render(list, view, t, image);
+  };
+  draw();
   const double cpu0 = cpuSeconds();
   for (auto _ : state) {
-    renderer->render(list, view, t, image);
+    draw();
     benchmark::DoNotOptimize(image.rgba.data());
   }
   state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
   state.counters["points"] = double(list.points.size());
 }
 
-// The first frame of scenes/snow.toml. Arg 0 turns the renderer's culling and tile ordering off
-// (the points go to GL as given; GL clips those outside the view itself). Compare llvmpipe's
-// threads with LP_NUM_THREADS=2.
+// The first frame of scenes/snow.toml (the settled layer split off each frame, as in a render).
+// Arg 0 turns the renderer's culling and tile ordering off (the points go to GL as given; GL
+// clips those outside the view itself). Compare llvmpipe's threads with LP_NUM_THREADS=2.
 void SnowFrame(benchmark::State& state) {
   std::optional<scene::Scene> loaded;
   sim::DrawList list;
@@ -285,34 +292,38 @@ void SnowFrame(benchmark::State& state) {
 
 // A frame of scenes/snow.toml 5.5 s into the clip, half way through an epoch, when ~27,000
 // flakes on the ground fade through the whole epoch: Arg 1 draws them in the settled layer at
-// both ends of the epoch and mixes the two (DrawList::settledEndAlpha), Arg 0 draws them one by
+// both ends of the epoch and mixes the two (SettledLayer::endAlpha), Arg 0 draws them one by
 // one each frame, as before the mix (at the mixed alpha), with the layer of the others.
 void SnowFadingFrame(benchmark::State& state) {
   std::optional<scene::Scene> loaded;
   sim::DrawList list;
   double t = 0;
   if (!snowList(state, 5.5, loaded, list, t)) return;
-  if (list.settledEndAlpha.empty()) {
+  render::SettledLayer layer;
+  render::splitSettled(list, loaded->view.settledLayer, layer);
+  if (layer.endAlpha.empty()) {
     state.SkipWithError("no settled flake fades at this time");
     return;
   }
-  if (state.range(0) == 0) {
-    sim::DrawList oneByOne = list;
-    oneByOne.settledPoints.clear();
-    oneByOne.settledEndAlpha.clear();
-    for (std::size_t k = 0; k < list.settledPoints.size(); ++k) {
-      sim::PointVertex p = list.settledPoints[k];
-      const int end = list.settledEndAlpha[k];
-      if (end == p.a) {
-        oneByOne.settledPoints.push_back(p);
-        continue;
-      }
-      p.a = std::uint8_t(std::lround(p.a + list.settledMix * float(end - p.a)));
-      oneByOne.points.push_back(p);
+  if (state.range(0) != 0) return timeSnowFrames(state, list, loaded->view, t, true, &layer);
+  // The fading ones leave the layer and are drawn live at the frame's alpha.
+  render::SettledLayer kept;
+  kept.key = layer.key;
+  kept.inLayer = layer.inLayer;
+  sim::DrawList oneByOne = list;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < list.points.size(); ++i) {
+    if (!layer.inLayer[i]) continue;
+    const sim::PointVertex& p = layer.points[k];
+    const int end = layer.endAlpha[k++];
+    if (end == p.a) {
+      kept.points.push_back(p);
+      continue;
     }
-    list = oneByOne;
+    kept.inLayer[i] = 0;
+    oneByOne.points[i].a = std::uint8_t(std::lround(p.a + layer.mix * float(end - p.a)));
   }
-  timeSnowFrames(state, list, loaded->view, t, true);
+  timeSnowFrames(state, oneByOne, loaded->view, t, true, &kept);
 }
 
 BENCHMARK(BaselinePoints)

@@ -22,9 +22,10 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp.new "${shader_cpp}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp.new ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp
                COPYONLY)
 
-# Camera maths and point ordering: plain CPU code the renderer uses, testable without GL.
-add_library(flurry_camera STATIC camera.cpp point_order.cpp)
-flurry_include_root(flurry_camera render HEADERS camera.h point_order.h)
+# Camera maths, point ordering and the settled-layer policy: plain CPU code the renderer uses,
+# testable without GL.
+add_library(flurry_camera STATIC camera.cpp point_order.cpp settled_layer.cpp)
+flurry_include_root(flurry_camera render HEADERS camera.h point_order.h settled_layer.h)
 target_link_libraries(flurry_camera PUBLIC flurry_view flurry_draw_list Eigen3::Eigen
                       PRIVATE flurry_warnings)
 

@@ -19,7 +19,7 @@ namespace flurry::render {
 std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
                                const Eigen::Matrix4f& m, float pixelsPerUnit, int width, int height,
                                bool cullAndTile, TileOrder& scratch,
-                               std::vector<sim::PointVertex>& out) {
+                               std::vector<sim::PointVertex>& out, const std::uint8_t* exclude) {
   const int tilesX = cullAndTile ? (width + kPointTile - 1) / kPointTile : 1;
   const int tilesY = cullAndTile ? (height + kPointTile - 1) / kPointTile : 1;
   const std::uint32_t tiles = std::uint32_t(tilesX * tilesY);
@@ -52,6 +52,7 @@ std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
       const int ty = std::clamp(int((y * invW + 1) * sy), 0, tilesY - 1);
       k = inside ? k + std::uint32_t(ty * tilesX + tx) : culled;
     }
+    if (exclude && exclude[i]) k = culled;
     key[i] = k;
     ++count[k];
   }

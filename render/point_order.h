@@ -29,9 +29,12 @@ inline constexpr float kTentMaxPixels = 2.0f;
 // relative margin of 1e-6; GL discards them whatever their size) and each group is ordered by
 // the kPointTile-pixel tile of a width x height image its centre falls in, row by row; the
 // given order holds within a tile (without cullAndTile, within each group).
+// Points i with exclude[i] != 0 (exclude may be null) are dropped too: those drawn elsewhere,
+// as the settled layer's.
 std::size_t visibleInTileOrder(const std::vector<sim::PointVertex>& points,
                                const Eigen::Matrix4f& m, float pixelsPerUnit, int width, int height,
                                bool cullAndTile, TileOrder& scratch,
-                               std::vector<sim::PointVertex>& out);
+                               std::vector<sim::PointVertex>& out,
+                               const std::uint8_t* exclude = nullptr);
 
 }  // namespace flurry::render

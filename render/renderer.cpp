@@ -272,7 +272,8 @@ void Renderer::setBlend(const View& view) {
 // GL_POINT_SPRITE: a compatibility context's switch (glext.h), absent from glcorearb.h.
 constexpr GLenum kPointSprite = 0x8861;
 
-void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam) {
+void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam,
+                          const std::vector<std::uint8_t>* exclude) {
   if (points.empty()) return;
   // Plain points (whole-pixel squares, llvmpipe's cheap rectangles) with the tent or the disc
   // cut from gl_FragCoord; into a multisampled target, point sprites with the disc from
@@ -287,8 +288,9 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   gl_.Enable(GL_PROGRAM_POINT_SIZE);
   gl_.BindVertexArray(pointVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
-  const std::size_t small = visibleInTileOrder(points, cam.viewProjection, cam.pixelsPerUnit,
-                                               width_, height_, orderPoints_, tileOrder_, visible_);
+  const std::size_t small = visibleInTileOrder(
+      points, cam.viewProjection, cam.pixelsPerUnit, width_, height_, orderPoints_, tileOrder_,
+      visible_, exclude && !exclude->empty() ? exclude->data() : nullptr);
   const std::vector<sim::PointVertex>& drawn = visible_;
   gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(drawn.size() * sizeof(sim::PointVertex)), drawn.data(),
                  GL_STREAM_DRAW);
@@ -326,18 +328,18 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
 // The background with the settled particles on it, kept in its own framebuffer while those
 // points (compared byte for byte: ~2 MB for snow, a fraction of a millisecond), the camera and
 // the background stay the same, copied under each frame. Comparing the content rather than
-// trusting settledKey keeps the layer right for any caller, e.g. two simulations drawn in turn.
-void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
+// trusting the key keeps the layer right for any caller, e.g. two simulations drawn in turn.
+void Renderer::drawSettledLayer(const SettledLayer& layer, const View& view,
                                 const CameraMatrices& cam, GLuint target) {
   if (!cacheFbo_) cacheColor_ = colorTarget(gl_, cacheFbo_, width_, height_, msaa_ ? 4 : 1);
-  const auto& points = list.settledPoints;
+  const auto& points = layer.points;
   const bool samePoints =  // memcmp wants non-null pointers, which empty vectors need not have
       cachePoints_.size() == points.size() &&
       (points.empty() || std::memcmp(cachePoints_.data(), points.data(),
                                      points.size() * sizeof(sim::PointVertex)) == 0);
-  const bool fades = !list.settledEndAlpha.empty();
+  const bool fades = !layer.endAlpha.empty();
   const bool valid = cacheDrawn_ && !cacheAtTime_ && samePoints &&
-                     cacheEndAlpha_ == list.settledEndAlpha && cacheCamera_ == cam.viewProjection &&
+                     cacheEndAlpha_ == layer.endAlpha && cacheCamera_ == cam.viewProjection &&
                      cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
   if (!valid) {
     gl_.BindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
@@ -348,18 +350,18 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
     // by what was drawn before, so that a --frame-range draws what the whole clip draws.
     cacheAtTime_ = fades && view.camera.orbitDegreesPerSecond != 0;
     if (cacheAtTime_) {
-      endPoints_ = list.settledPoints;
+      endPoints_ = layer.points;
       for (std::size_t k = 0; k < endPoints_.size(); ++k) {
-        const float a0 = endPoints_[k].a, a1 = list.settledEndAlpha[k];
-        endPoints_[k].a = std::uint8_t(int(a0 + list.settledMix * (a1 - a0) + 0.5f));
+        const float a0 = endPoints_[k].a, a1 = layer.endAlpha[k];
+        endPoints_[k].a = std::uint8_t(int(a0 + layer.mix * (a1 - a0) + 0.5f));
       }
       drawPoints(endPoints_, cam);
     } else {
-      drawPoints(list.settledPoints, cam);
-      if (fades) drawEndLayer(list, view, cam);
+      drawPoints(layer.points, cam);
+      if (fades) drawEndLayer(layer, view, cam);
     }
     cachePoints_ = points;
-    cacheEndAlpha_ = list.settledEndAlpha;
+    cacheEndAlpha_ = layer.endAlpha;
     cacheDrawn_ = true;
     cacheCamera_ = cam.viewProjection;
     cacheTop_ = view.backgroundTop;
@@ -370,9 +372,9 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
   gl_.BlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, target);
-  if (!fades || cacheAtTime_ || list.settledMix <= 0 || mixBox_[2] <= 0 || mixBox_[3] <= 0) return;
+  if (!fades || cacheAtTime_ || layer.mix <= 0 || mixBox_[2] <= 0 || mixBox_[3] <= 0) return;
   if (!msaa_) {
-    mixOnCpu(target, list.settledMix);
+    mixOnCpu(target, layer.mix);
     return;
   }
   // With MSAA the layers are multisampled: the mix is a GL pass over the box (each sample of the
@@ -382,7 +384,7 @@ void Renderer::drawSettledLayer(const sim::DrawList& list, const View& view,
   gl_.UseProgram(layerProgram_);
   gl_.BindTexture(GL_TEXTURE_2D, endTexture_);
   gl_.Enable(GL_BLEND);
-  gl_.Uniform1f(gl_.GetUniformLocation(layerProgram_, "uMix"), list.settledMix);
+  gl_.Uniform1f(gl_.GetUniformLocation(layerProgram_, "uMix"), layer.mix);
   gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
   gl_.Enable(GL_SCISSOR_TEST);
   gl_.Scissor(mixBox_[0], mixBox_[1], mixBox_[2], mixBox_[3]);
@@ -423,19 +425,19 @@ void Renderer::mixOnCpu(GLuint target, float mix) {
 // box of pixels that the points whose alpha changes can reach (centre +- half the point's size,
 // at least 1 px, + 2 px: enough for tents, which reach 1 px, and for discs under 3 px, drawn
 // 3 px across).
-void Renderer::drawEndLayer(const sim::DrawList& list, const View& view,
+void Renderer::drawEndLayer(const SettledLayer& layer, const View& view,
                             const CameraMatrices& cam) {
   if (!endTexFbo_) {
     endTexture_ = colorTexture(gl_, endTexFbo_, width_, height_);
     if (msaa_) endColor_ = colorTarget(gl_, endFbo_, width_, height_, 4);
   }
-  const std::size_t n = list.settledPoints.size();
-  endPoints_ = list.settledPoints;
+  const std::size_t n = layer.points.size();
+  endPoints_ = layer.points;
   float x0 = float(width_), y0 = float(height_), x1 = 0, y1 = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    endPoints_[k].a = list.settledEndAlpha[k];
-    if (list.settledEndAlpha[k] == list.settledPoints[k].a) continue;
-    const sim::PointVertex& p = list.settledPoints[k];
+    endPoints_[k].a = layer.endAlpha[k];
+    if (layer.endAlpha[k] == layer.points[k].a) continue;
+    const sim::PointVertex& p = layer.points[k];
     const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
     if (!(c.w() > 0)) continue;  // behind the eye: GL draws nothing of it
     const float px = std::clamp(p.size * cam.pixelsPerUnit / c.w(), 1.0f, limits_.maxPointSize);
@@ -477,6 +479,15 @@ void Renderer::drawEndLayer(const sim::DrawList& list, const View& view,
 }
 
 void Renderer::render(const sim::DrawList& list, const View& view, double time, Image& out) {
+  if (view.settledLayer > 0)
+    splitSettled(list, view.settledLayer, layer_);
+  else
+    layer_.clear();
+  render(list, layer_, view, time, out);
+}
+
+void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, const View& view,
+                      double time, Image& out) {
   CameraMatrices cam = cameraMatrices(view.camera, width_, height_, time);
   // GL's framebuffer rows run bottom-up and images top-down: flipping clip-space y makes
   // glReadPixels deliver the image in its final order, with no copy to flip it afterwards.
@@ -485,8 +496,8 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
   gl_.BindFramebuffer(GL_FRAMEBUFFER, target);
   gl_.Viewport(0, 0, width_, height_);
   gl_.Disable(GL_DEPTH_TEST);
-  if (list.settledKey >= 0)
-    drawSettledLayer(list, view, cam, target);
+  if (layer.key >= 0)
+    drawSettledLayer(layer, view, cam, target);
   else
     drawBackground(view);
   setBlend(view);
@@ -503,7 +514,7 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
                    list.lines.data(), GL_STREAM_DRAW);
     gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(list.lines.size() / 2));
   }
-  drawPoints(list.points, cam);
+  drawPoints(list.points, cam, layer.key >= 0 ? &layer.inLayer : nullptr);
   gl_.BindVertexArray(0);
 
   if (msaa_) {

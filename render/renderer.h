@@ -11,6 +11,7 @@
 #include "render/context.h"
 #include "render/image.h"
 #include "render/point_order.h"
+#include "render/settled_layer.h"
 #include "render/view.h"
 #include "sim/draw_list.h"
 
@@ -32,8 +33,14 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Background, then lines, then points, blended as the view says; read back into `out`.
+  // Background, then lines, then points, blended as the view says; read back into `out`. With
+  // view.settledLayer > 0 the settled points that allows come from a cached layer
+  // (render/settled_layer.h).
   void render(const sim::DrawList& list, const View& view, double time, Image& out);
+  // The same with the layer given: its points drawn first (cached while they stay the same),
+  // then the list's points but those layer.inLayer marks. layer.key < 0: no layer.
+  void render(const sim::DrawList& list, const SettledLayer& layer, const View& view, double time,
+              Image& out);
   const Limits& limits() const { return limits_; }
   // Points outside the clip volume are dropped and the rest drawn in screen-tile order
   // (visibleInTileOrder). On by default; off (drawn as given, GL clips; small points still
@@ -46,10 +53,11 @@ class Renderer {
   Eigen::Vector2f measureSpriteShift();
   void drawBackground(const View& view);
   void setBlend(const View& view);
-  void drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam);
-  void drawSettledLayer(const sim::DrawList& list, const View& view, const CameraMatrices& cam,
+  void drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam,
+                  const std::vector<std::uint8_t>* exclude = nullptr);
+  void drawSettledLayer(const SettledLayer& layer, const View& view, const CameraMatrices& cam,
                         GLuint target);
-  void drawEndLayer(const sim::DrawList& list, const View& view, const CameraMatrices& cam);
+  void drawEndLayer(const SettledLayer& layer, const View& view, const CameraMatrices& cam);
   void mixOnCpu(GLuint target, float mix);
 
   const GlFunctions& gl_;
@@ -64,13 +72,14 @@ class Renderer {
          backgroundProgram_ = 0, layerProgram_ = 0;
   GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
   std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
+  SettledLayer layer_;                     // render()'s split of the list's settled points
   TileOrder tileOrder_;
   // The settled layer (drawSettledLayer) and what it was drawn for.
   GLuint cacheFbo_ = 0, cacheColor_ = 0;
   std::vector<sim::PointVertex> cachePoints_;
   std::vector<std::uint8_t> cacheEndAlpha_;
   bool cacheDrawn_ = false;
-  // The layer at its epoch's end when settled points fade (DrawList::settledEndAlpha): drawn
+  // The layer at its epoch's end when settled points fade (SettledLayer::endAlpha): drawn
   // into endFbo_ (multisampled, with MSAA) and kept, resolved, in the texture endTexture_, which
   // each frame blends over the start layer inside mixBox_ (x, y, width, height in pixels: where
   // the fading points reach).

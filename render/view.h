@@ -32,6 +32,9 @@ struct View {
   float lineWidth = 1.5f;                                             // px
   Eigen::Vector3f backgroundTop{0, 0, 0}, backgroundBottom{0, 0, 0};  // equal: flat colour
   Camera camera;
+  // > 0: settled particles that keep their look (or fade linearly) through an epoch of this many
+  // seconds of simulated time are drawn once an epoch into a cached layer (render/settled_layer.h).
+  double settledLayer = 0;
   bool cameraGiven = false;  // false: fit the initial particles (loader's default camera)
 };
 

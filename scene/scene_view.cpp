@@ -83,7 +83,7 @@ render::View readView(Reader& top, sim::Model& m) {
   v.height = int(r.integer("height", 720, 1, 16384));
   v.fps = r.number("fps", 30.0, 0, 1000, true, "frames/s");
   v.msaa = r.boolean("msaa", true);
-  m.look.settledLayer = r.number("settled_layer", 0.0, 0, 1e6, false, "s");
+  v.settledLayer = r.number("settled_layer", 0.0, 0, 1e6, false, "s");
   v.blend = r.choice("blend", "alpha", {"alpha", "additive"}) == "additive"
                 ? render::Blend::Additive
                 : render::Blend::Alpha;

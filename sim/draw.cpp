@@ -17,6 +17,7 @@ Eigen::Vector4d strainColor(const Look& look, double strain) {
 
 void appendToDrawList(const Simulation& sim, DrawList& out) {
   const Look& look = sim.model().look;
+  out.time = sim.time();
   if (look.showParticles) sim.appendPoints(out);
   if (look.showSprings && !sim.model().springs.empty()) {
     const std::size_t n = sim.particleCount();

@@ -30,29 +30,34 @@ struct LineVertex {
 };
 static_assert(sizeof(LineVertex) == 16);
 
+// A point whose particle has come to rest for good (settled on a sticky collider), and what its
+// look will do from now on: facts for the renderer, which may cache such points in a layer
+// (render/settled_layer.h). Its colour stays what points[point] holds once it is past its
+// white-hot start (birth + hot * (death - birth)); its alpha is fades[fade].alpha until
+// `fade` seconds before its death, then falls linearly to 0 at its death.
+struct SettledPoint {
+  std::uint32_t point;           // index into DrawList::points
+  std::uint32_t fade;            // index into DrawList::fades
+  double settled, birth, death;  // s
+};
+struct Fade {
+  double hot = 0;    // fraction of the life spent white-hot
+  double fade = 0;   // s of fading before death; 0: none
+  double alpha = 1;  // alpha before fading
+};
+
 struct DrawList {
+  double time = 0;  // s, the simulated time of the state drawn
   std::vector<PointVertex> points;
-  std::vector<LineVertex> lines;  // two vertices per segment
-  // Particles that do not change during the current epoch (Look::settledLayer): drawn first,
-  // under everything else, into a layer the renderer keeps while they and the camera stay the
-  // same. settledKey: the epoch they belong to; -1: no layer.
-  std::vector<PointVertex> settledPoints;
-  std::int64_t settledKey = -1;
-  // Settled particles may also fade through the whole epoch, their alpha falling linearly from
-  // the epoch's start to its end: settledPoints then holds their alpha at the start, and
-  // settledEndAlpha (one per settled point; empty when none fades) the alpha at the end. The
-  // renderer draws the layer at both ends and mixes them by settledMix, the frame's place in
-  // the epoch (0 at its start): over a background, a lone particle's colour is linear in its
-  // alpha, so the mix is the particle at that alpha.
-  std::vector<std::uint8_t> settledEndAlpha;
-  float settledMix = 0;
+  std::vector<LineVertex> lines;      // two vertices per segment
+  std::vector<SettledPoint> settled;  // the points of settled particles without trails
+  std::vector<Fade> fades;            // one per emitter, for `settled`
   void clear() {
+    time = 0;
     points.clear();
     lines.clear();
-    settledPoints.clear();
-    settledKey = -1;
-    settledEndAlpha.clear();
-    settledMix = 0;
+    settled.clear();
+    fades.clear();
   }
 };
 

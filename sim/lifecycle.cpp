@@ -174,20 +174,10 @@ void Lifecycle<Real>::burst(State<Real>& s, std::size_t slot, double t) const {
 template <typename Real>
 void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out) const {
   const Look& look = model_.look;
-  // The settled layer: every `settledLayer` seconds of simulated time, the particles that had
-  // settled by the epoch's start and keep their look until its end go to out.settledPoints,
-  // which the renderer draws once an epoch into a cached layer. The set is the same from any
-  // frame of the epoch, so a --frame-range render draws what the whole clip draws.
-  const bool layered = look.settledLayer > 0;
-  const double epoch = layered ? std::floor(t / look.settledLayer + 1e-9) : 0;
-  const double begin = epoch * look.settledLayer, end = begin + look.settledLayer;
-  if (layered) {
-    out.settledKey = std::int64_t(epoch);
-    out.settledMix = float(std::clamp((t - begin) / look.settledLayer, 0.0, 1.0));
-  }
-  // settledEndAlpha runs beside settledPoints (a list may already hold another's).
-  for (std::size_t k = out.settledEndAlpha.size(); k < out.settledPoints.size(); ++k)
-    out.settledEndAlpha.push_back(out.settledPoints[k].a);
+  // Settled points refer to their emitter's fade by index; a list may already hold another's.
+  const std::uint32_t fadeBase = std::uint32_t(out.fades.size());
+  for (const Emitter& em : model_.emitters)
+    out.fades.push_back({em.hot, em.fade, look.pointColor[3]});
   const std::uint8_t lookAlpha = colorByte(look.pointColor[3]);
   for (std::size_t i = 0; i < s.count; ++i) {
     if (!s.alive[i]) continue;
@@ -207,9 +197,9 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
     // the colour is gain * colour, which is what gain * (0 + 1 * colour) rounds to; before its
     // last `fade` seconds (death - t) / fade >= 1, which the clamp makes 1.
     const double gain = s.brightness[i];
-    double rgb[3], life = 0;
+    double rgb[3];
     if (em.hot > 0) {
-      life = std::max(1e-9, s.death[i] - s.birth[i]);
+      const double life = std::max(1e-9, s.death[i] - s.birth[i]);
       const double f = std::clamp((t - s.birth[i]) / life, 0.0, 1.0);
       const double heat = std::clamp(1 - f / em.hot, 0.0, 1.0);
       for (int c = 0; c < 3; ++c)
@@ -224,25 +214,10 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
       alphaByte = colorByte(alpha);
     }
     const std::uint8_t r = colorByte(rgb[0]), g = colorByte(rgb[1]), b = colorByte(rgb[2]);
-    // Into the layer: settled by the epoch's start, no trail, past its heat, and either keeping
-    // its alpha through the epoch or fading through all of it (its fade begun by the start and
-    // its death not before the end: alpha linear in t over the whole epoch, drawn at both ends).
-    const bool layerable = layered && s.settled[i] <= begin && em.trail < 2 &&
-                           (em.hot <= 0 || (begin - s.birth[i]) / life >= em.hot);
-    const bool unchanging = layerable && (em.fade <= 0 || s.death[i] - em.fade >= end);
-    const bool linear =
-        layerable && !unchanging && s.death[i] - em.fade <= begin && s.death[i] >= end;
-    if (unchanging || linear) {
-      std::uint8_t a0 = alphaByte, a1 = a0;
-      if (linear) {
-        a0 = colorByte(look.pointColor[3] * ((s.death[i] - begin) / em.fade));
-        a1 = colorByte(look.pointColor[3] * ((s.death[i] - end) / em.fade));
-      }
-      out.settledPoints.push_back({x0, x1, x2, s.size[i], r, g, b, a0});
-      out.settledEndAlpha.push_back(a1);
-    } else {
-      out.points.push_back({x0, x1, x2, s.size[i], r, g, b, alphaByte});
-    }
+    if (em.trail < 2 && s.settled[i] <= t)  // at rest for good: facts for a settled layer
+      out.settled.push_back({std::uint32_t(out.points.size()), fadeBase + std::uint32_t(e),
+                             s.settled[i], s.birth[i], s.death[i]});
+    out.points.push_back({x0, x1, x2, s.size[i], r, g, b, alphaByte});
     if (em.trail < 2) continue;
     // Trail: from the particle back through its samples, newest first, alpha falling to 0.
     const std::size_t j = i - base_[e], K = std::size_t(em.trail);
@@ -259,11 +234,6 @@ void Lifecycle<Real>::appendPoints(const State<Real>& s, double t, DrawList& out
       index = older;
     }
   }
-  // No settled point changes this epoch: one layer, as without fading.
-  bool changes = false;
-  for (std::size_t k = 0; k < out.settledPoints.size(); ++k)
-    changes = changes || out.settledEndAlpha[k] != out.settledPoints[k].a;
-  if (!changes) out.settledEndAlpha.clear();
 }
 
 template class Lifecycle<float>;

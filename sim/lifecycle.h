@@ -24,7 +24,8 @@ class Lifecycle {
   void ageAndEmit(State<Real>& state, double t) const;
 
   // Points for the living (emitted ones with their own size, colour, heat and fade) and trail
-  // segments, fading towards their tails.
+  // segments, fading towards their tails; for the settled ones without trails, the facts of
+  // their look over the rest of their life (DrawList::settled), whatever the renderer caches.
   void appendPoints(const State<Real>& state, double t, DrawList& out) const;
 
  private:

@@ -169,9 +169,6 @@ struct Look {
   // kStretchColor as e reaches +strainScale, towards kCompressColor as it reaches -strainScale.
   bool springStrainColors = false;
   double strainScale = 0.05;
-  // > 0: particles settled for good (sticky ground) and not changing colour are drawn as a
-  // layer cached for this many seconds of simulated time (render [render] settled_layer).
-  double settledLayer = 0;
 };
 
 struct Model {

@@ -48,9 +48,12 @@ target_compile_definitions(flurry_pixel_tests PRIVATE FLURRY_SOURCE_DIR="${PROJE
 add_dependencies(flurry_pixel_tests flurry)
 gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
 
-# Camera maths and point ordering, no GL: links flurry_camera only (CPU code of the pixel path).
-add_executable(flurry_camera_tests render/camera_test.cpp)
-target_link_libraries(flurry_camera_tests PRIVATE flurry_camera GTest::gtest_main flurry_warnings)
+# Camera maths, point ordering and the settled-layer policy, no GL: the CPU code of the pixel path
+# (flurry_camera), with the scene loader and the physics for the snow scene's draw lists.
+add_executable(flurry_camera_tests render/camera_test.cpp render/settled_layer_test.cpp)
+target_link_libraries(flurry_camera_tests PRIVATE flurry_camera flurry_scene flurry_sim
+                                                  GTest::gtest_main flurry_warnings)
+target_compile_definitions(flurry_camera_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(flurry_camera_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
 
 # Video: encode with render::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.

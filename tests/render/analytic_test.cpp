@@ -302,24 +302,25 @@ namespace flurry::render {
 namespace {
 
 // The settled layer is cached by what it holds, not by the caller's key: one renderer drawing
-// two lists with the same settledKey but different settled points draws each one's own, the
-// same as a fresh renderer, and the settled points lie under the live ones.
+// two layers with the same key but different points draws each one's own, the same as a fresh
+// renderer, and the layer's points lie under the live ones.
 TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
   FLURRY_REQUIRE_GL();
   const View v = smallView(Camera::Kind::Orthographic);
   sim::DrawList a, b;
-  a.settledKey = b.settledKey = 7;
-  a.settledPoints = {point(-1, 0, 0, 0.3f, 255, 0, 0)};
-  b.settledPoints = {point(1, 0, 0, 0.3f, 0, 255, 0)};
-  b.points = {point(1, 0, 0, 0.3f, 0, 0, 255)};  // on top of b's settled point
+  SettledLayer la, lb;
+  la.key = lb.key = 7;
+  la.points = {point(-1, 0, 0, 0.3f, 255, 0, 0)};
+  lb.points = {point(1, 0, 0, 0.3f, 0, 255, 0)};
+  b.points = {point(1, 0, 0, 0.3f, 0, 0, 255)};  // on top of b's layer point
   auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
   ASSERT_TRUE(created) << created.error().text();
   std::unique_ptr<Renderer> renderer = std::move(*created);
   Image first, second;
-  renderer->render(a, v, 0, first);
-  renderer->render(b, v, 0, second);
-  EXPECT_EQ(first.rgba, renderList(a, v).rgba);
-  EXPECT_EQ(second.rgba, renderList(b, v).rgba);
+  renderer->render(a, la, v, 0, first);
+  renderer->render(b, lb, v, 0, second);
+  EXPECT_EQ(first.rgba, renderList(a, la, v).rgba);
+  EXPECT_EQ(second.rgba, renderList(b, lb, v).rgba);
   const Eigen::Vector2d centre = project(v, {1, 0, 0});
   const std::uint8_t* p = second.pixel(int(centre.x()), int(centre.y()));
   EXPECT_EQ(p[2], 255);  // the live point covers the settled one
@@ -328,7 +329,7 @@ TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
   EXPECT_EQ(second.pixel(int(old.x()), int(old.y()))[0], 0);  // a's layer is gone
 }
 
-// A settled point fading through its epoch (DrawList::settledEndAlpha) is drawn as the mix of
+// A settled point fading through its epoch (SettledLayer::endAlpha) is drawn as the mix of
 // the layer at the epoch's two ends: for a lone point over the background that is the point at
 // the mixed alpha, within 8-bit rounding (each layer and the blend round once: 2/255), with or
 // without MSAA; at mix 0 it is the start layer exactly. Points that do not fade, and live points
@@ -340,23 +341,24 @@ TEST(Pixels, FadingSettledPointsMixTheLayerAtBothEnds) {
     v.msaa = msaa;
     v.backgroundTop = {0.1f, 0.2f, 0.4f};
     v.backgroundBottom = {0.3f, 0.1f, 0.2f};
-    sim::DrawList mixed;
-    mixed.settledKey = 3;
-    mixed.settledPoints = {point(-1, 0, 0, 0.5f, 255, 240, 200, 230),
-                           point(1, 0.5f, 0, 0.4f, 200, 255, 255, 180)};
-    mixed.settledEndAlpha = {30, 180};  // the first fades, the second keeps its alpha
-    mixed.points = {point(0.2f, -0.6f, 0, 0.3f, 0, 0, 255)};
+    sim::DrawList live;
+    live.points = {point(0.2f, -0.6f, 0, 0.3f, 0, 0, 255)};
+    SettledLayer mixed;
+    mixed.key = 3;
+    mixed.points = {point(-1, 0, 0, 0.5f, 255, 240, 200, 230),
+                    point(1, 0.5f, 0, 0.4f, 200, 255, 255, 180)};
+    mixed.endAlpha = {30, 180};  // the first fades, the second keeps its alpha
     for (const float mix : {0.0f, 0.25f, 0.7f}) {
-      mixed.settledMix = mix;
-      sim::DrawList expected = mixed;  // the first point at the mixed alpha, drawn one by one
-      expected.settledEndAlpha.clear();
-      expected.settledPoints[0].a = std::uint8_t(std::lround(230 + mix * (30 - 230)));
+      mixed.mix = mix;
+      SettledLayer expected = mixed;  // the first point at the mixed alpha, drawn one by one
+      expected.endAlpha.clear();
+      expected.points[0].a = std::uint8_t(std::lround(230 + mix * (30 - 230)));
       auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
       ASSERT_TRUE(created) << created.error().text();
       std::unique_ptr<Renderer> renderer = std::move(*created);
       Image got;
-      renderer->render(mixed, v, 0, got);
-      const Image want = renderList(expected, v);
+      renderer->render(live, mixed, v, 0, got);
+      const Image want = renderList(live, expected, v);
       int worst = 0;
       for (std::size_t i = 0; i < got.rgba.size(); ++i)
         worst = std::max(worst, std::abs(int(got.rgba[i]) - int(want.rgba[i])));
@@ -366,9 +368,9 @@ TEST(Pixels, FadingSettledPointsMixTheLayerAtBothEnds) {
         EXPECT_LE(worst, 2) << "msaa " << msaa << " mix " << mix;
       }
       // The mix shows: the fading point is dimmer than at its start alpha.
-      sim::DrawList start = mixed;
-      start.settledEndAlpha.clear();
-      const Image atStart = renderList(start, v);
+      SettledLayer start = mixed;
+      start.endAlpha.clear();
+      const Image atStart = renderList(live, start, v);
       const Eigen::Vector2d c = project(v, {-1, 0, 0});
       if (mix > 0.5f) {
         EXPECT_LT(got.pixel(int(c.x()), int(c.y()))[0] + 20,
@@ -386,28 +388,29 @@ TEST(Pixels, FadingSettledPointsUnderAMovingCameraAreDrawnAtTheFramesAlpha) {
   FLURRY_REQUIRE_GL();
   View v = smallView(Camera::Kind::Perspective);
   v.camera.orbitDegreesPerSecond = 40;
-  sim::DrawList mixed;
-  mixed.settledKey = 3;
-  mixed.settledPoints = {point(-1, 0, 0, 0.5f, 255, 240, 200, 230),
-                         point(1, 0.5f, 0, 0.4f, 200, 255, 255, 180)};
-  mixed.settledEndAlpha = {30, 180};
-  mixed.settledMix = 0.4f;
-  sim::DrawList expected = mixed;
-  expected.settledEndAlpha.clear();
-  expected.settledPoints[0].a = std::uint8_t(int(230 + 0.4f * (30 - 230) + 0.5f));
+  const sim::DrawList none;
+  SettledLayer mixed;
+  mixed.key = 3;
+  mixed.points = {point(-1, 0, 0, 0.5f, 255, 240, 200, 230),
+                  point(1, 0.5f, 0, 0.4f, 200, 255, 255, 180)};
+  mixed.endAlpha = {30, 180};
+  mixed.mix = 0.4f;
+  SettledLayer expected = mixed;
+  expected.endAlpha.clear();
+  expected.points[0].a = std::uint8_t(int(230 + 0.4f * (30 - 230) + 0.5f));
   auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
   ASSERT_TRUE(created) << created.error().text();
   std::unique_ptr<Renderer> renderer = std::move(*created);
   for (const double t : {0.0, 0.25, 0.5}) {  // the camera turns 10 degrees a frame
     Image got;
-    renderer->render(mixed, v, t, got);
-    EXPECT_EQ(got.rgba, renderList(expected, v, t).rgba) << "t " << t;
+    renderer->render(none, mixed, v, t, got);
+    EXPECT_EQ(got.rgba, renderList(none, expected, v, t).rgba) << "t " << t;
   }
   View still = v;  // no orbit: the mixed layer, within rounding, and not the same bytes
   still.camera.orbitDegreesPerSecond = 0;
   Image got;
-  renderer->render(mixed, still, 0, got);
-  const Image want = renderList(expected, still, 0);
+  renderer->render(none, mixed, still, 0, got);
+  const Image want = renderList(none, expected, still, 0);
   int worst = 0;
   for (std::size_t i = 0; i < got.rgba.size(); ++i)
     worst = std::max(worst, std::abs(int(got.rgba[i]) - int(want.rgba[i])));

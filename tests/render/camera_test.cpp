@@ -1,5 +1,5 @@
-// Camera maths and point ordering without GL: this executable links flurry_camera alone, so
-// nothing here can create a context.
+// Camera maths and point ordering without GL: this executable links no GL library, so nothing
+// here can create a context.
 #include "render/camera.h"
 
 #include <gtest/gtest.h>

@@ -119,12 +119,11 @@ TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
   const CameraMatrices cam =
       cameraMatrices(loaded->view.camera, loaded->view.width, loaded->view.height, model.prewarm);
   std::size_t onScreen = 0;
-  for (const auto* points : {&list.points, &list.settledPoints})  // live and settled layer
-    for (const sim::PointVertex& p : *points) {
-      const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
-      if (c.w() > 0 && std::abs(c.x()) <= c.w() && std::abs(c.y()) <= c.w() && p.a > 0) ++onScreen;
-    }
-  const std::size_t drawn = list.points.size() + list.settledPoints.size();
+  for (const sim::PointVertex& p : list.points) {  // live and settled alike
+    const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
+    if (c.w() > 0 && std::abs(c.x()) <= c.w() && std::abs(c.y()) <= c.w() && p.a > 0) ++onScreen;
+  }
+  const std::size_t drawn = list.points.size();
   EXPECT_GE(onScreen, 100000u) << "of " << drawn << " drawn";
   std::printf("snow: %zu of %zu flakes on screen\n", onScreen, drawn);
 }
