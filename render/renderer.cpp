@@ -22,8 +22,8 @@ extern const char* const layer_frag;
 
 namespace {
 
-GLuint compile(const GlFunctions& gl, GLenum type, const char* source, std::string& error) {
-  GLuint shader = gl.CreateShader(type);
+GlShader compile(const GlFunctions& gl, GLenum type, const char* source, std::string& error) {
+  GlShader shader(gl, gl.CreateShader(type));
   gl.ShaderSource(shader, 1, &source, nullptr);
   gl.CompileShader(shader);
   GLint ok = 0;
@@ -32,40 +32,36 @@ GLuint compile(const GlFunctions& gl, GLenum type, const char* source, std::stri
     char log[2048] = {};
     gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
     error = std::string("shader compilation failed: ") + log;
-    gl.DeleteShader(shader);
-    return 0;
+    return {};
   }
   return shader;
 }
 
-GLuint link(const GlFunctions& gl, const char* vert, const char* geom, const char* frag,
-            std::string& error) {
-  GLuint program = gl.CreateProgram();
-  GLuint stages[3] = {compile(gl, GL_VERTEX_SHADER, vert, error),
-                      geom ? compile(gl, GL_GEOMETRY_SHADER, geom, error) : 0,
-                      compile(gl, GL_FRAGMENT_SHADER, frag, error)};
-  if (!stages[0] || (geom && !stages[1]) || !stages[2]) return 0;
-  for (GLuint s : stages)
-    if (s) gl.AttachShader(program, s);
-  gl.LinkProgram(program);
-  for (GLuint s : stages)
-    if (s) gl.DeleteShader(s);
+GlProgram link(const GlFunctions& gl, const char* vert, const char* frag, std::string& error) {
+  GlProgram program(gl, gl.CreateProgram());
+  const GlShader stages[2] = {compile(gl, GL_VERTEX_SHADER, vert, error),
+                              compile(gl, GL_FRAGMENT_SHADER, frag, error)};
+  if (!stages[0] || !stages[1]) return {};
+  for (const GlShader& s : stages) gl.AttachShader(program, s);
+  gl.LinkProgram(program);  // the shaders are deleted with `stages`, once linked
   GLint ok = 0;
   gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
   if (!ok) {
     char log[2048] = {};
     gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
     error = std::string("shader link failed: ") + log;
-    return 0;
+    return {};
   }
   return program;
 }
 
-GLuint colorTarget(const GlFunctions& gl, GLuint& fbo, int w, int h, int samples) {
-  GLuint rb = 0;
-  gl.GenFramebuffers(1, &fbo);
+// A w x h RGBA8 renderbuffer (multisampled for samples > 1) as the colour attachment of a new
+// framebuffer `fbo`, which stays bound.
+GlRenderbuffer colorTarget(const GlFunctions& gl, GlFramebuffer& fbo, int w, int h, int samples) {
+  GlRenderbuffer rb;
+  gl.GenFramebuffers(1, fbo.fresh(gl));
   gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
-  gl.GenRenderbuffers(1, &rb);
+  gl.GenRenderbuffers(1, rb.fresh(gl));
   gl.BindRenderbuffer(GL_RENDERBUFFER, rb);
   if (samples > 1)
     gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
@@ -77,15 +73,15 @@ GLuint colorTarget(const GlFunctions& gl, GLuint& fbo, int w, int h, int samples
 
 // An RGBA8 texture of w x h (nearest filtering) as the colour attachment of a new framebuffer,
 // which stays bound.
-GLuint colorTexture(const GlFunctions& gl, GLuint& fbo, int w, int h) {
-  GLuint texture = 0;
-  gl.GenTextures(1, &texture);
+GlTexture colorTexture(const GlFunctions& gl, GlFramebuffer& fbo, int w, int h) {
+  GlTexture texture;
+  gl.GenTextures(1, texture.fresh(gl));
   gl.BindTexture(GL_TEXTURE_2D, texture);
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   gl.BindTexture(GL_TEXTURE_2D, 0);
-  gl.GenFramebuffers(1, &fbo);
+  gl.GenFramebuffers(1, fbo.fresh(gl));
   gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
   gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
   return texture;
@@ -149,19 +145,18 @@ Status Renderer::init(int width, int height, bool msaa) {
     if (gl_.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       return noGl("4x multisampled framebuffer incomplete (try --no-msaa)");
   }
-  pointProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::points_frag, error);
-  tentProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::tent_frag, error);
-  spriteProgram_ = link(gl_, shaders::points_vert, nullptr, shaders::sprites_frag, error);
-  lineProgram_ = link(gl_, shaders::lines_vert, nullptr, shaders::lines_frag, error);
-  backgroundProgram_ =
-      link(gl_, shaders::background_vert, nullptr, shaders::background_frag, error);
-  layerProgram_ = link(gl_, shaders::background_vert, nullptr, shaders::layer_frag, error);
+  pointProgram_ = link(gl_, shaders::points_vert, shaders::points_frag, error);
+  tentProgram_ = link(gl_, shaders::points_vert, shaders::tent_frag, error);
+  spriteProgram_ = link(gl_, shaders::points_vert, shaders::sprites_frag, error);
+  lineProgram_ = link(gl_, shaders::lines_vert, shaders::lines_frag, error);
+  backgroundProgram_ = link(gl_, shaders::background_vert, shaders::background_frag, error);
+  layerProgram_ = link(gl_, shaders::background_vert, shaders::layer_frag, error);
   if (!pointProgram_ || !tentProgram_ || !spriteProgram_ || !lineProgram_ || !backgroundProgram_ ||
       !layerProgram_)
     return noGl(error);
 
-  gl_.GenVertexArrays(1, &pointVao_);
-  gl_.GenBuffers(1, &pointVbo_);
+  gl_.GenVertexArrays(1, pointVao_.fresh(gl_));
+  gl_.GenBuffers(1, pointVbo_.fresh(gl_));
   gl_.BindVertexArray(pointVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, pointVbo_);
   const GLsizei ps = sizeof(sim::PointVertex);
@@ -170,13 +165,13 @@ Status Renderer::init(int width, int height, bool msaa) {
   gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, ps, reinterpret_cast<void*>(16));
   for (GLuint a = 0; a < 3; ++a) gl_.EnableVertexAttribArray(a);
 
-  gl_.GenVertexArrays(1, &lineVao_);
-  gl_.GenBuffers(1, &lineVbo_);
+  gl_.GenVertexArrays(1, lineVao_.fresh(gl_));
+  gl_.GenBuffers(1, lineVbo_.fresh(gl_));
   gl_.BindVertexArray(lineVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
   setLineAttributes(gl_);
 
-  gl_.GenVertexArrays(1, &emptyVao_);
+  gl_.GenVertexArrays(1, emptyVao_.fresh(gl_));
   gl_.BindVertexArray(0);
   if (msaa) spriteShift_ = measureSpriteShift();
   if (GLenum e = gl_.GetError(); e != GL_NO_ERROR)
@@ -225,22 +220,6 @@ Eigen::Vector2f Renderer::measureSpriteShift() {
     offset += Eigen::Vector2d(c.x() - sx / sum, c.y() - sy / sum) / double(centres.size());
   }
   return {float(std::round(offset.x() * 8) / 8), float(std::round(offset.y() * 8) / 8)};
-}
-
-Renderer::~Renderer() {
-  GLuint buffers[] = {pointVbo_, lineVbo_};
-  gl_.DeleteBuffers(2, buffers);
-  GLuint vaos[] = {pointVao_, lineVao_, emptyVao_};
-  gl_.DeleteVertexArrays(3, vaos);
-  for (GLuint p : {pointProgram_, tentProgram_, spriteProgram_, lineProgram_, backgroundProgram_,
-                   layerProgram_})
-    if (p) gl_.DeleteProgram(p);
-  GLuint rbs[] = {color_, msColor_, cacheColor_, endColor_};
-  gl_.DeleteRenderbuffers(4, rbs);
-  GLuint fbos[] = {fbo_, msFbo_, cacheFbo_, endFbo_, endTexFbo_, mixFbo_};
-  gl_.DeleteFramebuffers(6, fbos);
-  GLuint textures[] = {endTexture_, mixTexture_};
-  gl_.DeleteTextures(2, textures);
 }
 
 void Renderer::drawBackground(const View& view) {

@@ -9,6 +9,7 @@
 #include "base/error.h"
 #include "render/camera.h"
 #include "render/context.h"
+#include "render/gl_object.h"
 #include "render/image.h"
 #include "render/point_order.h"
 #include "render/settled_layer.h"
@@ -29,7 +30,7 @@ class Renderer {
   // errors, incomplete framebuffer: the machine's GL cannot do it).
   static Result<std::unique_ptr<Renderer>> create(GlContext& context, int width, int height,
                                                   bool msaa);
-  ~Renderer();
+  ~Renderer() = default;  // the GL objects delete themselves (render/gl_object.h)
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
@@ -67,15 +68,18 @@ class Renderer {
   int width_ = 0, height_ = 0;
   bool msaa_ = true;
   bool orderPoints_ = true;
-  GLuint msFbo_ = 0, msColor_ = 0, fbo_ = 0, color_ = 0;
-  GLuint pointProgram_ = 0, tentProgram_ = 0, spriteProgram_ = 0, lineProgram_ = 0,
-         backgroundProgram_ = 0, layerProgram_ = 0;
-  GLuint pointVao_ = 0, pointVbo_ = 0, lineVao_ = 0, lineVbo_ = 0, emptyVao_ = 0;
+  GlFramebuffer msFbo_, fbo_;
+  GlRenderbuffer msColor_, color_;
+  GlProgram pointProgram_, tentProgram_, spriteProgram_, lineProgram_, backgroundProgram_,
+      layerProgram_;
+  GlVertexArray pointVao_, lineVao_, emptyVao_;
+  GlBuffer pointVbo_, lineVbo_;
   std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
   SettledLayer layer_;                     // render()'s split of the list's settled points
   TileOrder tileOrder_;
   // The settled layer (drawSettledLayer) and what it was drawn for.
-  GLuint cacheFbo_ = 0, cacheColor_ = 0;
+  GlFramebuffer cacheFbo_;
+  GlRenderbuffer cacheColor_;
   std::vector<sim::PointVertex> cachePoints_;
   std::vector<std::uint8_t> cacheEndAlpha_;
   bool cacheDrawn_ = false;
@@ -83,14 +87,17 @@ class Renderer {
   // into endFbo_ (multisampled, with MSAA) and kept, resolved, in the texture endTexture_, which
   // each frame blends over the start layer inside mixBox_ (x, y, width, height in pixels: where
   // the fading points reach).
-  GLuint endFbo_ = 0, endColor_ = 0, endTexFbo_ = 0, endTexture_ = 0;
+  GlFramebuffer endFbo_, endTexFbo_;
+  GlRenderbuffer endColor_;
+  GlTexture endTexture_;
   std::vector<sim::PointVertex> endPoints_;  // also the layer's points at one frame's alphas
   int mixBox_[4] = {0, 0, 0, 0};
   bool cacheAtTime_ = false;  // the layer holds fading points at one frame's alphas: not reused
   // Without MSAA the mix is done on the CPU (mixOnCpu): both layers' box read back once an
   // epoch, mixed each frame and uploaded into mixTexture_.
   std::vector<std::uint8_t> layerA_, layerB_, mixed_;
-  GLuint mixTexture_ = 0, mixFbo_ = 0;
+  GlTexture mixTexture_;
+  GlFramebuffer mixFbo_;
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
 };
