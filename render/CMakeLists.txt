@@ -34,7 +34,9 @@ add_library(flurry_render STATIC
   context.cpp
   context_osmesa.cpp
   context_egl.cpp
+  gl_object.cpp
   renderer.cpp
+  renderer_layer.cpp
   image.cpp
   compare.cpp
   video.cpp

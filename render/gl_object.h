@@ -78,4 +78,11 @@ using GlTexture = GlObject<GlKind::Texture>;
 using GlProgram = GlObject<GlKind::Program>;
 using GlShader = GlObject<GlKind::Shader>;
 
+// A w x h RGBA8 renderbuffer (multisampled for samples > 1) as the colour attachment of a new
+// framebuffer `fbo`, which stays bound.
+GlRenderbuffer colorTarget(const GlFunctions& gl, GlFramebuffer& fbo, int w, int h, int samples);
+// An RGBA8 texture of w x h (nearest filtering) as the colour attachment of a new framebuffer
+// `fbo`, which stays bound.
+GlTexture colorTexture(const GlFunctions& gl, GlFramebuffer& fbo, int w, int h);
+
 }  // namespace flurry::render
