@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "scene/scene_emitters.h"
 #include "scene/scene_reader.h"
 #include "scene/scene_view.h"
 #include "sim/random.h"
@@ -195,15 +196,8 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   addGridSprings(m, first, counts, springs);
 }
 
-sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view,
-                     KeyLog& keys) {
-  Reader top(root, "", &keys);
-  sim::Model m;
-  m.dimension = int(top.integer("dimension", 3, 2, 3));
-  m.duration = top.number("duration", 10.0, 0, kInf, true, "s");
-  m.dt = top.number("dt", 0.01, 0, kInf, true, "s");
-  m.prewarm = top.number("prewarm", 0.0, 0, kInf, false, "s");
-  m.threads = int(top.integer("threads", 1, 1, 256));
+// The integrator: a method or "auto" (which alone takes a tolerance), and the implicit solver.
+void readIntegrator(Reader& top, sim::Model& m) {
   std::vector<std::string> methods;
   for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
   methods.emplace_back("auto");
@@ -218,209 +212,138 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
     if (!m.autoMethod)
       fail(*top.node("tolerance"), "'tolerance' only applies with method = \"auto\"");
   }
+}
+
+// The top-level settings: time span, step, threads, integrator, seed and precision.
+sim::Model readSettings(Reader& top, const LoadOptions& options) {
+  sim::Model m;
+  m.dimension = int(top.integer("dimension", 3, 2, 3));
+  m.duration = top.number("duration", 10.0, 0, kInf, true, "s");
+  m.dt = top.number("dt", 0.01, 0, kInf, true, "s");
+  m.prewarm = top.number("prewarm", 0.0, 0, kInf, false, "s");
+  m.threads = int(top.integer("threads", 1, 1, 256));
+  readIntegrator(top, m);
   m.seed = std::uint64_t(top.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
   if (options.seed) m.seed = *options.seed;
   m.precision = top.choice("precision", "double", {"double", "float"}) == "float"
                     ? sim::Precision::Float
                     : sim::Precision::Double;
-  const int d = m.dimension;
+  return m;
+}
 
+// [[particle]] one by one, then [[grid]] blocks of them.
+void readParticles(Reader& top, sim::Model& m) {
   eachTable(top, "particle", [&](Reader& r) {
-    Vec3 x = r.vector("position", std::nullopt, d, "m");
-    Vec3 v = r.vector("velocity", Vec3::Zero(), d, "m/s");
+    Vec3 x = r.vector("position", std::nullopt, m.dimension, "m");
+    Vec3 v = r.vector("velocity", Vec3::Zero(), m.dimension, "m/s");
     double mass = r.number("mass", 1.0, 0, kInf, true, "kg");
     if (r.boolean("pinned", false)) m.pinned.push_back(int(m.positions.size()));
     addParticle(m, x, v, mass);
   });
   std::uint64_t grids = 0;
   eachTable(top, "grid", [&](Reader& r) { readGrid(r, m, grids++); });
-  std::size_t slots = 0;
-  std::vector<std::pair<std::string, const toml::node*>> bursts;  // resolved once all are read
-  eachTable(top, "emitter", [&](Reader& r) {
-    sim::Emitter e;
-    e.name = "emitter " + std::to_string(m.emitters.size() + 1);
-    if (const toml::node* name = r.node("name")) {
-      if (!name->is_string()) fail(*name, r.where("'name' must be a string"));
-      e.name = *name->value<std::string>();
-    }
-    const toml::node* rateNode = r.node("rate");
-    e.rate = r.number("rate", 0.0, 0, 1e9, false, "particles/s");
-    if (const toml::node* times = r.node("times")) {
-      const toml::array* a = times->as_array();
-      if (!a || a->empty())
-        fail(*times, r.where("'times' must be a non-empty array of times in s"));
-      for (const toml::node& t : *a) {
-        std::optional<double> v = t.value<double>();
-        if (!t.is_number() || !v || *v < 0 || (!e.times.empty() && *v < e.times.back()))
-          fail(t, r.where("'times' must be ascending numbers >= 0 (s)"));
-        e.times.push_back(*v);
-      }
-      if (e.rate > 0) fail(*times, r.where("give 'rate' or 'times', not both"));
-    }
-    e.lifetime = r.number("lifetime", std::nullopt, 0, kInf, true, "s");
-    e.lifetimeMin = r.number("lifetime_min", e.lifetime, 0, e.lifetime, true, "s");
-    // Capacity is rate x lifetime slots: refuse what would not fit before allocating anything.
-    const double capacity =
-        e.times.empty() ? std::ceil(e.rate * e.lifetime) + 1 : double(e.times.size());
-    if (capacity + double(slots) > 2e7)
-      fail(rateNode ? *rateNode : *r.node("lifetime"),
-           r.where("rate x lifetime = " + format(capacity) +
-                   " particles alive at once; at most 2e7 in all (about 2 GB); "
-                   "lower the rate or the lifetime"));
-    e.fade = r.number("fade", std::min(1.0, e.lifetimeMin), 0, e.lifetimeMin, false, "s");
-    e.start = r.number("start", 0.0, 0, kInf, false, "s");
-    e.boxMin = r.vector("box_min", Vec3::Zero(), d, "m");
-    e.boxMax = r.vector("box_max", e.boxMin, d, "m");
-    for (int k = 0; k < d; ++k)
-      if (e.boxMax[k] < e.boxMin[k])
-        fail(*r.node("box_max"), r.where("'box_max' must be >= 'box_min'"));
-    e.velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
-    e.velocityJitter = r.number("velocity_jitter", 0.0, 0, kInf, false, "m/s");
-    e.massMin = r.number("mass_min", 1e-3, 0, kInf, true, "kg");
-    e.massMax = r.number("mass_max", e.massMin, e.massMin, kInf, false, "kg");
-    e.sizeMin = r.number("size_min", m.look.pointSize, 0, kInf, true, "m");
-    e.sizeMax = r.number("size_max", e.sizeMin, e.sizeMin, kInf, false, "m");
-    e.brightnessMin = r.number("brightness_min", 1.0, 0, 1, false, "1");
-    e.brightnessMax = r.number("brightness_max", e.brightnessMin, e.brightnessMin, 1, false, "1");
-    if (const toml::node* colors = r.node("colors")) {
-      const toml::array* a = colors->as_array();
-      const std::string expect = "'colors' must be an array of [r, g, b] colours, each 0 to 1";
-      if (!a || a->empty()) fail(*colors, r.where(expect));
-      for (const toml::node& c : *a) {
-        const toml::array* rgb = c.as_array();
-        if (!rgb || rgb->size() != 3) fail(c, r.where(expect));
-        Eigen::Vector3d col;
-        for (int k = 0; k < 3; ++k) {
-          std::optional<double> v = rgb->get(std::size_t(k))->value<double>();
-          if (!v || *v < 0 || *v > 1) fail(c, r.where(expect));
-          col[k] = *v;
-        }
-        e.colors.push_back(col);
-      }
-    }
-    e.hot = r.number("hot", 0.0, 0, 1, false, "fraction of life");
-    e.trail = int(r.integer("trail", 0, 0, 64));
-    if (const toml::node* b = r.node("burst")) {
-      if (!b->is_string())
-        fail(*b, r.where("'burst' must be the name of another [[emitter]] (a pool)"));
-      bursts.emplace_back(*b->value<std::string>(), b);
-      e.burstCount = int(r.integer("burst_count", std::nullopt, 1, 100000));
-      e.burstSpeedMin = r.number("burst_speed_min", 0.0, 0, kInf, false, "m/s");
-      e.burstSpeedMax =
-          r.number("burst_speed_max", e.burstSpeedMin, e.burstSpeedMin, kInf, false, "m/s");
-      e.burstProbability = r.number("burst_probability", 1.0, 0, 1, false, "1");
-    } else {
-      bursts.emplace_back("", nullptr);
-    }
-    if (!e.isPool()) slots += std::size_t(capacity);
-    m.emitters.push_back(e);
-  });
-  // Resolve bursts by name; size each pool for its sources: bursts per second (or scheduled
-  // bursts overlapping) x particles per burst x the pool's lifetime, plus one burst of margin.
-  for (std::size_t i = 0; i < m.emitters.size(); ++i) {
-    const auto& [name, node] = bursts[i];
-    if (!node) continue;
-    int target = -1;
-    for (std::size_t j = 0; j < m.emitters.size(); ++j)
-      if (m.emitters[j].name == name) target = int(j);
-    if (target < 0 || !m.emitters[std::size_t(target)].isPool() || target == int(i))
-      fail(*node, "'burst' = \"" + name +
-                      "\" must name another [[emitter]] with neither rate "
-                      "nor times (a pool only bursts fill)");
-    m.emitters[i].burstInto = target;
-  }
-  for (std::size_t pass = 0; pass < m.emitters.size(); ++pass)  // pools may feed pools (crackle)
-    for (std::size_t j = 0; j < m.emitters.size(); ++j) {
-      sim::Emitter& pool = m.emitters[j];
-      if (!pool.isPool()) continue;
-      double alive = 0;  // most particles of this pool alive at once, from each source
-      for (const sim::Emitter& src : m.emitters) {
-        if (src.burstInto != int(j)) continue;
-        double bursts = 0;  // most bursts within one pool lifetime
-        if (!src.times.empty()) {
-          // Scheduled shells die within [t + lifetime_min, t + lifetime]: count the schedule's
-          // densest window of pool lifetime + fuse spread.
-          const double window = pool.lifetime + (src.lifetime - src.lifetimeMin);
-          for (std::size_t k = 0; k < src.times.size(); ++k)
-            bursts = std::max(bursts, double(std::upper_bound(src.times.begin(), src.times.end(),
-                                                              src.times[k] + window) -
-                                             src.times.begin() - std::ptrdiff_t(k)));
-        } else {
-          const double deathsPerSecond =
-              src.isPool() ? double(src.poolCapacity) / src.lifetimeMin : src.rate;
-          bursts = std::ceil(deathsPerSecond * src.burstProbability * pool.lifetime) + 1;
-        }
-        alive += bursts * src.burstCount;
-      }
-      pool.poolCapacity = std::size_t(alive) + 1;
-    }
-  for (const sim::Emitter& e : m.emitters)
-    if (e.isPool()) slots += e.poolCapacity;
-  if (slots > 20000000)
-    fail(root.source(), "the emitters' pools would hold " + std::to_string(slots) +
-                            " particles; at most 2e7 in all; lower the burst counts or lifetimes");
+}
+
+void requireParticles(const Reader& top, const sim::Model& m) {
   if (m.positions.empty() && m.emitters.empty())
-    fail(root.source(),
+    fail(top.table().source(),
          "the scene has no particles; add [[particle]], [[grid]] or [[emitter]] tables");
+}
 
+// The index of an existing particle under `key`; the particles are all in by now.
+int particleIndex(Reader& r, std::string_view key, const sim::Model& m) {
   const long long n = (long long)m.positions.size();
-  auto particleIndex = [&](Reader& r, std::string_view key) {
-    const toml::node* node = r.node(key);
-    int i = int(r.integer(key, std::nullopt, 0, std::numeric_limits<int>::max()));
-    if (i >= n)
-      fail(*node,
-           r.where(quoted(key) + " = " + std::to_string(i) + " names no particle; the scene has " +
-                   std::to_string(n) + " (indices 0 to " + std::to_string(n - 1) + ")"));
-    return i;
-  };
+  const toml::node* node = r.node(key);
+  int i = int(r.integer(key, std::nullopt, 0, std::numeric_limits<int>::max()));
+  if (i >= n)
+    fail(*node,
+         r.where(quoted(key) + " = " + std::to_string(i) + " names no particle; the scene has " +
+                 std::to_string(n) + " (indices 0 to " + std::to_string(n - 1) + ")"));
+  return i;
+}
 
-  if (const toml::node* pins = top.node("pinned")) {
-    const toml::array* a = pins->as_array();
-    if (!a) fail(*pins, "'pinned' must be an array of particle indices");
-    for (const toml::node& e : *a) {
-      if (!e.is_integer() || *e.value<std::int64_t>() < 0 || *e.value<std::int64_t>() >= n)
-        fail(e, "'pinned' entries must be particle indices from 0 to " + std::to_string(n - 1));
-      m.pinned.push_back(int(*e.value<std::int64_t>()));
-    }
+// The top-level `pinned` array: particles held in place, by index.
+void readPinned(Reader& top, sim::Model& m) {
+  const toml::node* pins = top.node("pinned");
+  if (!pins) return;
+  const long long n = (long long)m.positions.size();
+  const toml::array* a = pins->as_array();
+  if (!a) fail(*pins, "'pinned' must be an array of particle indices");
+  for (const toml::node& e : *a) {
+    if (!e.is_integer() || *e.value<std::int64_t>() < 0 || *e.value<std::int64_t>() >= n)
+      fail(e, "'pinned' entries must be particle indices from 0 to " + std::to_string(n - 1));
+    m.pinned.push_back(int(*e.value<std::int64_t>()));
   }
+}
 
+void readForces(Reader& top, sim::Model& m) {
   eachTable(top, "force", [&](Reader& r) { m.forces.push_back(readForce(r, m)); });
+}
 
+void readSprings(Reader& top, sim::Model& m) {
   eachTable(top, "spring", [&](Reader& r) {
     sim::Spring s;
-    s.a = particleIndex(r, "a");
-    s.b = particleIndex(r, "b");
+    s.a = particleIndex(r, "a", m);
+    s.b = particleIndex(r, "b", m);
     if (s.a == s.b) fail(*r.node("b"), r.where("a spring needs two different particles"));
     s.stiffness = r.number("stiffness", std::nullopt, 0, kInf, false, "N/m");
     s.damping = r.number("damping", 0.0, 0, kInf, false, "N s/m");
     s.rest = r.number("rest", (m.positions[s.a] - m.positions[s.b]).norm(), 0, kInf, false, "m");
     m.springs.push_back(s);
   });
+}
 
+sim::SphereCollider readSphereCollider(Reader& r, int d) {
+  sim::SphereCollider c;
+  c.center = r.vector("center", Vec3::Zero(), d, "m");
+  c.radius = r.number("radius", 1.0, 0, kInf, true, "m");
+  c.restitution = r.number("restitution", 0.0, 0, 1, false, "1");
+  c.friction = r.number("friction", 0.0, 0, kInf, false, "1");
+  return c;
+}
+
+sim::PlaneCollider readPlaneCollider(Reader& r, int d) {
+  sim::PlaneCollider c;
+  c.point = r.vector("point", Vec3::Zero(), d, "m");
+  c.normal = r.vector("normal", Vec3(0, 1, 0), d, "unit vector");
+  if (c.normal.norm() == 0) fail(*r.node("normal"), r.where("'normal' must not be zero"));
+  c.restitution = r.number("restitution", 0.5, 0, 1, false, "1");
+  c.friction = r.number("friction", 0.0, 0, kInf, false, "1");
+  c.sticky = r.boolean("sticky", false);
+  return c;
+}
+
+void readColliders(Reader& top, sim::Model& m) {
   eachTable(top, "collider", [&](Reader& r) {
-    if (r.choice("type", "plane", {"plane", "sphere"}) == "sphere") {
-      sim::SphereCollider c;
-      c.center = r.vector("center", Vec3::Zero(), d, "m");
-      c.radius = r.number("radius", 1.0, 0, kInf, true, "m");
-      c.restitution = r.number("restitution", 0.0, 0, 1, false, "1");
-      c.friction = r.number("friction", 0.0, 0, kInf, false, "1");
-      m.sphereColliders.push_back(c);
-      return;
-    }
-    sim::PlaneCollider c;
-    c.point = r.vector("point", Vec3::Zero(), d, "m");
-    c.normal = r.vector("normal", Vec3(0, 1, 0), d, "unit vector");
-    if (c.normal.norm() == 0) fail(*r.node("normal"), r.where("'normal' must not be zero"));
-    c.restitution = r.number("restitution", 0.5, 0, 1, false, "1");
-    c.friction = r.number("friction", 0.0, 0, kInf, false, "1");
-    c.sticky = r.boolean("sticky", false);
-    m.colliders.push_back(c);
+    if (r.choice("type", "plane", {"plane", "sphere"}) == "sphere")
+      m.sphereColliders.push_back(readSphereCollider(r, m.dimension));
+    else
+      m.colliders.push_back(readPlaneCollider(r, m.dimension));
   });
+}
 
+// Local-global factors its matrix once for one set of particles; emitters change the set.
+void checkSolverFits(Reader& top, const sim::Model& m) {
   if (m.implicitSolver == sim::Model::ImplicitSolver::LocalGlobal && !m.emitters.empty())
     fail(*top.node("implicit_solver"),
          "implicit_solver = \"local_global\" factors a fixed set "
          "of particles once: it cannot be used with [[emitter]]s");
+}
+
+// One stage a table, in the order the keys are asked for: that order decides which error a
+// scene with several gets first, and the list of valid keys an unknown one is told.
+sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view,
+                     KeyLog& keys) {
+  Reader top(root, "", &keys);
+  sim::Model m = readSettings(top, options);
+  readParticles(top, m);
+  readEmitters(top, m);
+  requireParticles(top, m);
+  readPinned(top, m);
+  readForces(top, m);
+  readSprings(top, m);
+  readColliders(top, m);
+  checkSolverFits(top, m);
   view = readView(top, m);
   top.finish();
   return m;

@@ -1,0 +1,11 @@
+// Internal to the scene loader: reads the [[emitter]] tables, resolves their bursts and sizes the
+// pools they fill.
+#pragma once
+
+#include "scene/scene_reader.h"
+
+namespace flurry::scene::detail {
+
+void readEmitters(Reader& top, sim::Model& m);
+
+}  // namespace flurry::scene::detail
