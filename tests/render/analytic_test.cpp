@@ -5,29 +5,15 @@
 #include <numbers>
 
 #include "gl_fixture.h"
+#include "small_scene.h"
 
 namespace flurry::render {
 namespace {
 
 using test::renderList;
 
-View smallView(Camera::Kind kind) {
-  View v;
-  v.width = 64;
-  v.height = 48;
-  v.msaa = false;  // exact coverage: a pixel is in or out
-  v.camera.kind = kind;
-  v.camera.position = {0, 0, 5};
-  v.camera.lookAt = {0, 0, 0};
-  v.camera.fovDegrees = 60;
-  v.camera.rect = {-2, 2, -1.5, 1.5};
-  return v;
-}
-
-sim::PointVertex point(float x, float y, float z, float size, std::uint8_t r = 255,
-                       std::uint8_t g = 255, std::uint8_t b = 255, std::uint8_t a = 255) {
-  return {x, y, z, size, r, g, b, a};
-}
+using test::point;
+using test::smallView;
 
 // Where the camera maps a world point, in image pixels from the top-left (pixel centres at .5).
 Eigen::Vector2d project(const View& v, const Eigen::Vector3f& p) {

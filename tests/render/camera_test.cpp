@@ -9,26 +9,13 @@
 #include <numbers>
 
 #include "render/point_order.h"
+#include "small_scene.h"
 
 namespace flurry::render {
 namespace {
 
-View smallView(Camera::Kind kind) {
-  View v;
-  v.width = 64;
-  v.height = 48;
-  v.msaa = false;
-  v.camera.kind = kind;
-  v.camera.position = {0, 0, 5};
-  v.camera.lookAt = {0, 0, 0};
-  v.camera.fovDegrees = 60;
-  v.camera.rect = {-2, 2, -1.5, 1.5};
-  return v;
-}
-
-sim::PointVertex point(float x, float y, float z, float size, std::uint8_t r = 255) {
-  return {x, y, z, size, r, 255, 255, 255};
-}
+using test::point;
+using test::smallView;
 
 // A perspective camera on the axis maps the world origin to the image centre and a point at
 // (0, 1, 0) seen from z = 5 with a 60 degree field of view to NDC y = focal / 5; the orthographic
