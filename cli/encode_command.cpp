@@ -28,13 +28,23 @@ struct EncodeCommandOptions {
 
 // The frame files of a printf pattern with one %d or %0Nd, by number. Empty with a message
 // when the pattern is malformed, nothing matches or the numbering has a gap.
+// The name of frame k under the conversion %d, %Nd or %0Nd, written out here and never through
+// printf: a '%' elsewhere in the user's folder or name is a character like any other.
+std::string frameName(const std::smatch& conversion, std::int64_t k) {
+  std::string digits = std::to_string(k);
+  const std::size_t width = conversion[2].length() ? std::stoul(conversion[2].str()) : 0;
+  if (digits.size() < width)
+    digits.insert(0, width - digits.size(), conversion[1].length() ? '0' : ' ');
+  return conversion.prefix().str() + digits + conversion.suffix().str();
+}
+
 std::vector<std::string> findSequence(const std::string& pattern, std::string& error) {
   const std::regex conversion(R"(%(0?)(\d*)d)");
   const fs::path dir = fs::path(pattern).parent_path();
   const std::string name = fs::path(pattern).filename().string();
   std::smatch m;
   if (!std::regex_search(name, m, conversion) ||
-      std::regex_search(m.suffix().first, name.cend(), conversion)) {
+      std::regex_search(m.suffix().first, name.cend(), conversion) || m[2].length() > 3) {
     error = pattern + ": the pattern needs one frame number conversion, e.g. frame_%05d.png";
     return {};
   }
@@ -48,23 +58,21 @@ std::vector<std::string> findSequence(const std::string& pattern, std::string& e
     std::smatch f;
     const std::string file = entry.path().filename().string();
     if (!std::regex_match(file, f, files)) continue;
+    if (f[1].length() > 15) continue;  // no frame number of this sequence
     const std::int64_t k = std::stoll(f[1].str());
-    char canonical[512];
-    std::snprintf(canonical, sizeof canonical, name.c_str(), int(k));
-    if (file == canonical) numbers.insert(k);
+    if (file == frameName(m, k)) numbers.insert(k);
   }
   if (ec || numbers.empty()) {
     error = pattern + ": no frames match" + (ec ? " (" + ec.message() + ")" : "");
     return {};
   }
   std::vector<std::string> paths;
-  char path[1024];
   for (std::int64_t k = *numbers.begin(); k <= *numbers.rbegin(); ++k) {
-    std::snprintf(path, sizeof path, pattern.c_str(), int(k));
+    const std::string path = (dir / frameName(m, k)).string();
     if (!numbers.count(k)) {
-      error = std::string(path) + ": missing, a gap in the sequence of " +
-              std::to_string(numbers.size()) + " frames numbered " +
-              std::to_string(*numbers.begin()) + ".." + std::to_string(*numbers.rbegin()) +
+      error = path + ": missing, a gap in the sequence of " + std::to_string(numbers.size()) +
+              " frames numbered " + std::to_string(*numbers.begin()) + ".." +
+              std::to_string(*numbers.rbegin()) +
               "; every frame between the first and the last must be there";
       return {};
     }

@@ -142,6 +142,25 @@ TEST_F(VideoCommand, EncodeAPngSequence) {
   EXPECT_EQ(probeVideo(path("enc.mp4")).frames, 12);
 }
 
+// The user's folder and pattern are text, never a printf format: a '%' in the folder's name, or
+// one before the conversion, used to crash `encode` (issue 18, finding 1; exit 139).
+TEST_F(VideoCommand, EncodeTakesAPercentSignInTheFolderOrPatternAsText) {
+  const std::string folder = path("100% sure");
+  ASSERT_EQ(
+      runFlurry("render " + kScene + kSmall + "--duration 0.2 -q --frames '" + folder + "'").status,
+      0);
+  auto r = runFlurry("encode '" + folder + "' -o " + path("pct.mp4") + " -q");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(probeVideo(path("pct.mp4")).frames, 6);
+  r = runFlurry("encode '" + folder + "/frame_%n%05d.png' -o " + path("n.mp4") + " -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no frames match"), std::string::npos) << r.output;
+  r = runFlurry("encode '" + path("%s%s%s/frame_%05d.png") + "' -o " + path("s.mp4") + " -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_FALSE(fs::exists(path("n.mp4")));
+  EXPECT_FALSE(fs::exists(path("s.mp4")));
+}
+
 TEST_F(VideoCommand, EncodeRejectsAGapOrAFrameOfAnotherSize) {
   ASSERT_EQ(
       runFlurry("render " + kScene + kSmall + "--duration 0.2 -q --frames " + path("f")).status, 0);
