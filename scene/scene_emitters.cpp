@@ -22,7 +22,11 @@ struct BurstRequest {
 struct EmitterTally {
   std::size_t slots = 0;
   std::vector<BurstRequest> bursts;
+  std::vector<toml::source_region> tables;  // each emitter's [[emitter]] table, for errors
 };
+
+// The most slots all emitters together may hold (about 2 GB of state).
+constexpr double kMaxSlots = 2e7;
 
 void readTimes(Reader& r, sim::Emitter& e) {
   const toml::node* times = r.node("times");
@@ -43,7 +47,7 @@ double checkedCapacity(Reader& r, const sim::Emitter& e, const toml::node* rateN
                        std::size_t slots) {
   const double capacity =
       e.times.empty() ? std::ceil(e.rate * e.lifetime) + 1 : double(e.times.size());
-  if (capacity + double(slots) > 2e7)
+  if (capacity + double(slots) > kMaxSlots)
     fail(rateNode ? *rateNode : *r.node("lifetime"),
          r.where("rate x lifetime = " + format(capacity) +
                  " particles alive at once; at most 2e7 in all (about 2 GB); "
@@ -110,6 +114,7 @@ BurstRequest readBurst(Reader& r, sim::Emitter& e) {
 }
 
 sim::Emitter readEmitter(Reader& r, const sim::Model& m, EmitterTally& tally) {
+  tally.tables.push_back(r.table().source());
   sim::Emitter e;
   e.name = "emitter " + std::to_string(m.emitters.size() + 1);
   if (const toml::node* name = r.node("name")) {
@@ -175,10 +180,16 @@ double poolAlive(const sim::Model& m, std::size_t j) {
 
 // Pools may feed pools (crackle): each pass carries the capacities one link further down a chain,
 // and no chain has more links than there are emitters.
+// A pool's capacity is computed in double and may be astronomical (lifetime = 1e14): it is
+// capped just past the limit before it becomes an integer (a double past 2^64 has no size_t),
+// so the check below refuses it instead of wrapping to a tiny pool.
 void sizePools(sim::Model& m) {
   for (std::size_t pass = 0; pass < m.emitters.size(); ++pass)
     for (std::size_t j = 0; j < m.emitters.size(); ++j)
-      if (m.emitters[j].isPool()) m.emitters[j].poolCapacity = std::size_t(poolAlive(m, j)) + 1;
+      if (m.emitters[j].isPool()) {
+        const double alive = poolAlive(m, j);  // NaN or beyond the limit: capped
+        m.emitters[j].poolCapacity = std::size_t(alive < kMaxSlots ? alive : kMaxSlots) + 1;
+      }
 }
 
 }  // namespace
@@ -188,12 +199,23 @@ void readEmitters(Reader& top, sim::Model& m) {
   eachTable(top, "emitter", [&](Reader& r) { m.emitters.push_back(readEmitter(r, m, tally)); });
   resolveBursts(m, tally.bursts);
   sizePools(m);
-  for (const sim::Emitter& e : m.emitters)
-    if (e.isPool()) tally.slots += e.poolCapacity;
-  if (tally.slots > 20000000)
-    fail(top.table().source(),
-         "the emitters' pools would hold " + std::to_string(tally.slots) +
-             " particles; at most 2e7 in all; lower the burst counts or lifetimes");
+  std::size_t largest = 0;  // the pool to name in the error
+  for (std::size_t j = 0; j < m.emitters.size(); ++j) {
+    if (!m.emitters[j].isPool()) continue;
+    tally.slots += m.emitters[j].poolCapacity;
+    if (m.emitters[j].poolCapacity > m.emitters[largest].poolCapacity ||
+        !m.emitters[largest].isPool())
+      largest = j;
+  }
+  if (double(tally.slots) > kMaxSlots) {
+    const sim::Emitter& pool = m.emitters[largest];
+    const bool capped = double(pool.poolCapacity) > kMaxSlots;
+    fail(tally.tables[largest],
+         "pool '" + pool.name + "' would hold " + format(double(pool.poolCapacity)) +
+             (capped ? " or more" : "") + " particles at once (all emitters together " +
+             format(double(tally.slots)) + (capped ? " or more" : "") +
+             "); at most 2e7 in all: lower the burst counts or lifetimes that feed it");
+  }
 }
 
 }  // namespace flurry::scene::detail

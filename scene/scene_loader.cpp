@@ -157,17 +157,18 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   const toml::array* ca = countsNode->as_array();
   if (!ca || int(ca->size()) != d)
     fail(*countsNode, r.where("'counts' must be an array of " + std::to_string(d) + " integers"));
-  std::int64_t counts[3] = {1, 1, 1}, total = 1;
+  std::int64_t counts[3] = {1, 1, 1};
+  double total = 1;  // the product in double: three counts of up to 1e8 overflow an int64
   for (int k = 0; k < d; ++k) {
     const toml::node& e = *ca->get(std::size_t(k));
     if (!e.is_integer() || *e.value<std::int64_t>() < 1 || *e.value<std::int64_t>() > 100000000)
       fail(e, r.where("'counts' entries must be integers >= 1"));
     counts[k] = *e.value<std::int64_t>();
-    total *= counts[k];
+    total *= double(counts[k]);
   }
-  if (total > 10000000)  // checked before anything is allocated
+  if (total > 1e7)  // checked before anything is allocated
     fail(*countsNode,
-         r.where("a grid may hold at most 1e7 particles, this one has " + std::to_string(total)));
+         r.where("a grid may hold at most 1e7 particles, this one has " + format(total)));
   double mass = r.number("mass", 1.0, 0, kInf, true, "kg");
   Vec3 velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
   double jitter = r.number("jitter", 0.0, 0, kInf, false, "m");

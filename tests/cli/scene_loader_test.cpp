@@ -175,7 +175,8 @@ TEST(SceneLoader, UnknownMethodListsTheValidOnes) {
 TEST(SceneLoader, MissingFileSaysSo) {
   LoadResult r = loadSceneFile("/nonexistent/scene.toml");
   EXPECT_FALSE(r);
-  EXPECT_TRUE(startsWith(r.error().text(), "/nonexistent/scene.toml: cannot open")) << r.error().text();
+  EXPECT_TRUE(startsWith(r.error().text(), "/nonexistent/scene.toml: cannot open"))
+      << r.error().text();
 }
 
 TEST(SceneLoader, EmitterAndGridSizesAreCheckedBeforeAnyAllocation) {
@@ -189,6 +190,35 @@ TEST(SceneLoader, EmitterAndGridSizesAreCheckedBeforeAnyAllocation) {
   EXPECT_TRUE(startsWith(e, "t.toml:3:10: a grid may hold at most 1e7 particles")) << e;
   e = errorOf("[[emitter]]\nrate = 10\nlifetime = 1\nbox_min = [0, 0, 0]\nbox_max = [1, -1, 1]\n");
   EXPECT_NE(e.find("'box_max' must be >= 'box_min'"), std::string::npos) << e;
+}
+
+// Sizes that used to slip through (issue 18, findings 2 and 4): three grid counts whose product
+// overflows an int64 (it wrapped to 0 and passed), and a pool whose capacity, a double of 1e20,
+// became a 1-slot pool as an integer; a pool too big names its own table, not the file's 1:1.
+TEST(SceneLoader, HugeGridsAndPoolsAreRefusedNotWrapped) {
+  std::string e =
+      errorOf("[[grid]]\nspacing = [1, 1, 1]\ncounts = [67108864, 67108864, 67108864]\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:3:10: a grid may hold at most 1e7 particles, this one has 3"))
+      << e;
+  const std::string pool = R"([[emitter]]
+rate = 10
+lifetime = 1
+box_min = [0, 0, 0]
+burst = "sparks"
+burst_count = 100000
+
+[[emitter]]
+name = "sparks"
+lifetime = LIFETIME
+box_min = [0, 0, 0]
+)";
+  for (const char* lifetime : {"1e14", "1e4"}) {
+    std::string text = pool;
+    text.replace(text.find("LIFETIME"), 8, lifetime);
+    e = errorOf(text);
+    EXPECT_TRUE(startsWith(e, "t.toml:8:1: pool 'sparks' would hold ")) << lifetime << ": " << e;
+    EXPECT_NE(e.find("at most 2e7 in all"), std::string::npos) << e;
+  }
 }
 
 TEST(SceneLoader, EmitterNameMustBeAString) {
