@@ -86,7 +86,8 @@ flurry::sim::Model snowScene(std::size_t n) {
   }
   flurry::sim::Model m = loaded->model;
   m.emitters.clear();
-  for (flurry::sim::PlaneCollider& ground : m.colliders) ground.point.y() = -1000;
+  for (flurry::sim::ColliderSpec& c : m.colliders)
+    if (auto* ground = std::get_if<flurry::sim::PlaneCollider>(&c)) ground->point.y() = -1000;
   for (std::size_t i = 0; i < n; ++i) {
     const double u = double(i) / double(n);
     m.positions.emplace_back(18 * u - 9, 0.5 + 5 * std::fmod(u * 977, 1.0),

@@ -82,24 +82,33 @@ sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltySphere>
   return sp;
 }
 
-template <std::size_t... I>
-sim::ForceSpec readForce(Reader& r, const sim::Model& m, std::index_sequence<I...>) {
-  using Spec = sim::ForceSpec;
-  const std::string type =
-      r.choice("type", std::nullopt, {std::string(std::variant_alternative_t<I, Spec>::kType)...});
+// The collider kinds' readers, defined with the colliders below.
+sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::PlaneCollider>);
+sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::SphereCollider>);
+
+// A table of one of Spec's kinds, chosen by its `type` (the alternatives' kType; `fallback` when
+// absent, none: required), read by that kind's readKind overload.
+template <typename Spec, std::size_t... I>
+Spec readVariant(Reader& r, int d, std::optional<std::string> fallback, std::index_sequence<I...>) {
+  const std::string type = r.choice("type", std::move(fallback),
+                                    {std::string(std::variant_alternative_t<I, Spec>::kType)...});
   Spec out;
   // choice() accepted only these names, so exactly one matches.
   ((type == std::variant_alternative_t<I, Spec>::kType
-        ? (out =
-               readKind(r, m.dimension, std::type_identity<std::variant_alternative_t<I, Spec>>{}),
-           true)
+        ? (out = readKind(r, d, std::type_identity<std::variant_alternative_t<I, Spec>>{}), true)
         : false) ||
    ...);
   return out;
 }
 
+template <typename Spec>
+Spec readVariant(Reader& r, int d, std::optional<std::string> fallback = std::nullopt) {
+  return readVariant<Spec>(r, d, std::move(fallback),
+                           std::make_index_sequence<std::variant_size_v<Spec>>{});
+}
+
 sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
-  return readForce(r, m, std::make_index_sequence<std::variant_size_v<sim::ForceSpec>>{});
+  return readVariant<sim::ForceSpec>(r, m.dimension);
 }
 
 void addParticle(sim::Model& m, const Vec3& x, const Vec3& v, double mass) {
@@ -294,7 +303,7 @@ void readSprings(Reader& top, sim::Model& m) {
   });
 }
 
-sim::SphereCollider readSphereCollider(Reader& r, int d) {
+sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::SphereCollider>) {
   sim::SphereCollider c;
   c.center = r.vector("center", Vec3::Zero(), d, "m");
   c.radius = r.number("radius", 1.0, 0, kInf, true, "m");
@@ -303,7 +312,7 @@ sim::SphereCollider readSphereCollider(Reader& r, int d) {
   return c;
 }
 
-sim::PlaneCollider readPlaneCollider(Reader& r, int d) {
+sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::PlaneCollider>) {
   sim::PlaneCollider c;
   c.point = r.vector("point", Vec3::Zero(), d, "m");
   c.normal = r.vector("normal", Vec3(0, 1, 0), d, "unit vector");
@@ -316,10 +325,7 @@ sim::PlaneCollider readPlaneCollider(Reader& r, int d) {
 
 void readColliders(Reader& top, sim::Model& m) {
   eachTable(top, "collider", [&](Reader& r) {
-    if (r.choice("type", "plane", {"plane", "sphere"}) == "sphere")
-      m.sphereColliders.push_back(readSphereCollider(r, m.dimension));
-    else
-      m.colliders.push_back(readPlaneCollider(r, m.dimension));
+    m.colliders.push_back(readVariant<sim::ColliderSpec>(r, m.dimension, "plane"));
   });
 }
 

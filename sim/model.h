@@ -101,6 +101,7 @@ struct Spring {
 // velocity reduced by Coulomb `friction` (mu times the normal impulse). A sticky plane stops
 // what touches it for good (snow settles): the particle is frozen where it lands.
 struct PlaneCollider {
+  static constexpr std::string_view kType = "plane";  // the scene file's [[collider]] type
   Vec3 point{0, 0, 0};
   Vec3 normal{0, 1, 0};
   double restitution = 0.5;
@@ -111,11 +112,15 @@ struct PlaneCollider {
 // A solid ball (a disc in 2D) with the same contact response along its outward normal: a
 // particle inside is projected to the surface, then restitution and friction as for the plane.
 struct SphereCollider {
+  static constexpr std::string_view kType = "sphere";
   Vec3 center{0, 0, 0};
   double radius = 1.0;  // m
   double restitution = 0.0;
   double friction = 0.0;
 };
+
+// Every collider kind; System sorts them by kind (planes first, then balls).
+using ColliderSpec = std::variant<PlaneCollider, SphereCollider>;
 
 // Emits particles over a box, at a steady rate or at scheduled times: the k-th particle is born
 // at start + k / rate (or at times[k]), with position, velocity, mass, size, brightness, colour
@@ -204,9 +209,8 @@ struct Model {
 
   std::vector<ForceSpec> forces;
   std::vector<Spring> springs;
-  std::vector<PlaneCollider> colliders;
-  std::vector<SphereCollider> sphereColliders;
-  std::vector<Emitter> emitters;  // their slots follow the initial particles
+  std::vector<ColliderSpec> colliders;  // in the scene's order
+  std::vector<Emitter> emitters;        // their slots follow the initial particles
   Look look;
 
   std::size_t particleCount() const { return positions.size(); }  // initial particles

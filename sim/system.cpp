@@ -36,8 +36,6 @@ template <typename Real>
 System<Real>::System(const Model& model)
     : dim_(model.dimension),
       n_(model.particleCount() + model.emittedCapacity()),
-      colliders_(model.colliders),
-      sphereColliders_(model.sphereColliders),
       springs_(model.springs) {
   pinnedMask_.assign(n_, 0);
   for (int p : model.pinned) {
@@ -49,6 +47,14 @@ System<Real>::System(const Model& model)
   // Fold the uniform affine forces; build objects for the rest.
   Vec3 g = Vec3::Zero(), F = Vec3::Zero();
   double c = 0;
+  // Constraints by kind: every plane, then every ball (the order of applyConstraints). A kind
+  // without its overload here does not compile.
+  struct Sort {
+    System& s;
+    void operator()(const PlaneCollider& c) const { s.colliders_.push_back(c); }
+    void operator()(const SphereCollider& c) const { s.sphereColliders_.push_back(c); }
+  };
+  for (const ColliderSpec& c : model.colliders) std::visit(Sort{*this}, c);
   for (const ForceSpec& spec : model.forces) std::visit(Fold<Real>{g, F, c, forces_, model}, spec);
   if (!model.springs.empty()) forces_.push_back(makeSpringNetwork<Real>(model.springs));
   for (int k = 0; k < 3; ++k) {

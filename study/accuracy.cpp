@@ -37,7 +37,7 @@ Status referenceTrajectory(const sim::Model& model, const std::vector<double>& t
     return badInput(
         "the reference solver follows a fixed set of particles: remove the "
         "[[emitter]] tables for an accuracy study");
-  if (!model.colliders.empty() || !model.sphereColliders.empty())
+  if (!model.colliders.empty())
     return badInput(
         "the reference solver cannot follow contact constraints: remove the "
         "[[collider]] tables for an accuracy study");

@@ -108,10 +108,11 @@ TEST(SceneLoader, SphereColliderLoadsAndKeepsItsOwnKeys) {
                                      "radius = 0.5\nfriction = 0.2\n",
                                  "t.toml");
   ASSERT_TRUE(r) << r.error().text();
-  ASSERT_EQ(r->model.sphereColliders.size(), 1u);
-  EXPECT_EQ(r->model.sphereColliders[0].radius, 0.5);
-  EXPECT_EQ(r->model.sphereColliders[0].center, sim::Vec3(0, 1, 0));
-  EXPECT_TRUE(r->model.colliders.empty());
+  ASSERT_EQ(r->model.colliders.size(), 1u);
+  const auto* ball = std::get_if<sim::SphereCollider>(&r->model.colliders[0]);
+  ASSERT_NE(ball, nullptr);
+  EXPECT_EQ(ball->radius, 0.5);
+  EXPECT_EQ(ball->center, sim::Vec3(0, 1, 0));
   const std::string e =
       errorOf(std::string(kMinimal) + "[[collider]]\ntype = \"sphere\"\nnormal = [0, 1]\n");
   EXPECT_NE(e.find("unknown key 'normal'"), std::string::npos) << e;

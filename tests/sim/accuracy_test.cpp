@@ -37,7 +37,7 @@ TEST(Reference, DormandPrinceAgreesWithFehlberg78) {
 
 TEST(Reference, RefusesContactConstraints) {
   sim::Model m = scene("seed_projectile.toml");
-  m.colliders.push_back({});
+  m.colliders.push_back(sim::PlaneCollider{});
   Trajectory t;
   EXPECT_FALSE(referenceTrajectory(m, {0.5, 1.0}, ReferenceStepper::DormandPrince5, 1e-12, t));
 }

@@ -154,7 +154,7 @@ TEST(Constraints, NothingStaysInsideASphereAndItSlidesOffFrictionless) {
   m.velocities = {Vec3::Zero()};
   m.masses = {0.001};
   m.forces = {Gravity{Vec3(0, -9.81, 0)}};
-  m.sphereColliders = {SphereCollider{Vec3(0, 1, 0), 0.5, 0.0, 0.0}};
+  m.colliders = {SphereCollider{Vec3(0, 1, 0), 0.5, 0.0, 0.0}};
   auto s = Simulation::create(m);
   double closest = 1e9;
   for (int i = 0; i < 240; ++i) {
@@ -174,7 +174,7 @@ TEST(Constraints, NothingStaysInsideASphereAndItSlidesOffFrictionless) {
 TEST(Constraints, ClothDrapeSceneStaysOutsideTheBallAndAboveTheGround) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
-  const SphereCollider ball = loaded->model.sphereColliders.at(0);
+  const SphereCollider ball = std::get<SphereCollider>(loaded->model.colliders.at(0));
   auto s = Simulation::create(loaded->model);
   for (int step = 0; step < 180; ++step) s->step();
   double top = -1e9;
@@ -195,7 +195,7 @@ TEST(Constraints, SphereReflectsTheNormalVelocityWithRestitution) {
   m.positions = {Vec3(1.005, 0, 0)};  // reaches 0.985 from the centre in one step: inside
   m.velocities = {Vec3(-2, 0, 0)};
   m.masses = {1};
-  m.sphereColliders = {SphereCollider{Vec3::Zero(), 1.0, 0.5, 0.0}};
+  m.colliders = {SphereCollider{Vec3::Zero(), 1.0, 0.5, 0.0}};
   auto s = test::runSteps(m, 1);
   EXPECT_NEAR(s->position(0).x(), 1.0, 1e-12);  // projected to the surface
   EXPECT_NEAR(s->velocity(0).x(), 1.0, 1e-12);  // v_n' = -e v_n
