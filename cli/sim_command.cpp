@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/checkpoint_file.h"
 #include "cli/commands.h"
@@ -79,10 +80,11 @@ int runSim(const SimOptions& o) {
                            : o.until >= 0 ? sim::stepsToReach(o.until, model.dt)
                                           : sim::stepsToReach(model.duration, model.dt);
   if (end < simulation->stepCount()) {
-    std::cerr << "flurry sim: --until " << (o.until >= 0 ? o.until : model.duration)
-              << " s is before the checkpoint's time, " << simulation->time()
-              << " s; give a later --until\n";
-    return kBadInput;
+    std::ostringstream why;
+    why << "--until " << (o.until >= 0 ? o.until : model.duration)
+        << " s is before the checkpoint's time, " << simulation->time()
+        << " s; give a later --until";
+    return report(badInput(why.str()), "flurry sim");
   }
   const std::int64_t steps = end - simulation->stepCount();
 

@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "base/fnv.h"
 #include "scene/scene_emitters.h"
 #include "scene/scene_reader.h"
 #include "scene/scene_view.h"
@@ -363,9 +364,7 @@ LoadResult parse(const std::string& text, const std::string& name, const LoadOpt
     Scene scene;
     scene.file = name;
     scene.model = readScene(root, options, scene.view, scene.keys);
-    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a of the file's bytes
-    for (const char c : text) h = (h ^ std::uint8_t(c)) * 0x100000001b3ULL;
-    scene.model.sourceHash = h;
+    scene.model.sourceHash = fnv1a(text.data(), text.size());
     return scene;
   } catch (const toml::parse_error& e) {
     return badInput(std::string(e.description()),

@@ -4,6 +4,9 @@
 #include <sstream>
 #include <string>
 
+#include "base/fnv.h"
+#include "sim/state_io.h"
+
 namespace flurry::sim {
 namespace {
 
@@ -11,21 +14,6 @@ constexpr char kMagic[8] = {'F', 'L', 'U', 'R', 'R', 'Y', 'C', 'K'};
 // magic, version, precision, scene hash, method, dt, state hash, body bytes
 constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 8 + 4 + 8 + 8 + 8;
 constexpr std::size_t kChecksumBytes = 8;
-
-std::uint64_t fnv(const unsigned char* data, std::size_t size,
-                  std::uint64_t h = 0xcbf29ce484222325ULL) {
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= data[i];
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-template <typename T>
-void append(std::vector<unsigned char>& out, const T& value) {
-  const auto* p = reinterpret_cast<const unsigned char*>(&value);
-  out.insert(out.end(), p, p + sizeof value);
-}
 
 template <typename T>
 T readAt(const std::vector<unsigned char>& bytes, std::size_t& at) {
@@ -44,10 +32,7 @@ std::string hex(std::uint64_t value) {
 }  // namespace
 
 std::uint64_t checkpointSceneHash(const Model& model) {
-  unsigned char bytes[16];
-  std::memcpy(bytes, &model.sourceHash, 8);
-  std::memcpy(bytes + 8, &model.seed, 8);
-  return fnv(bytes, sizeof bytes);
+  return fnv1a(&model.seed, sizeof model.seed, fnv1a(&model.sourceHash, sizeof model.sourceHash));
 }
 
 std::vector<unsigned char> encodeCheckpoint(const Simulation& simulation) {
@@ -56,15 +41,15 @@ std::vector<unsigned char> encodeCheckpoint(const Simulation& simulation) {
   simulation.saveState(body);
   std::vector<unsigned char> out(kMagic, kMagic + sizeof kMagic);
   out.reserve(kHeaderBytes + body.size() + kChecksumBytes);
-  append(out, kCheckpointVersion);
-  append(out, std::uint32_t(model.precision == Precision::Float ? 1 : 0));
-  append(out, checkpointSceneHash(model));
-  append(out, std::uint32_t(model.method));
-  append(out, model.dt);
-  append(out, simulation.stateHash());
-  append(out, std::uint64_t(body.size()));
+  appendBytes(out, kCheckpointVersion);
+  appendBytes(out, std::uint32_t(model.precision == Precision::Float ? 1 : 0));
+  appendBytes(out, checkpointSceneHash(model));
+  appendBytes(out, std::uint32_t(model.method));
+  appendBytes(out, model.dt);
+  appendBytes(out, simulation.stateHash());
+  appendBytes(out, std::uint64_t(body.size()));
   out.insert(out.end(), body.begin(), body.end());
-  append(out, fnv(out.data(), out.size()));
+  appendBytes(out, fnv1a(out.data(), out.size()));
   return out;
 }
 
@@ -92,14 +77,13 @@ Result<CheckpointInfo> readCheckpointInfo(const std::vector<unsigned char>& byte
                     std::to_string(kHeaderBytes + body + kChecksumBytes));
   std::size_t end = kHeaderBytes + std::size_t(body);
   const auto checksum = readAt<std::uint64_t>(bytes, end);
-  if (checksum != fnv(bytes.data(), kHeaderBytes + std::size_t(body)))
+  if (checksum != fnv1a(bytes.data(), kHeaderBytes + std::size_t(body)))
     return badInput("corrupted: its checksum does not match its bytes");
   if (precision > 1 || method >= kAllMethods.size())
     return badInput("corrupted: an unknown precision or method code");
   info.precision = precision == 1 ? Precision::Float : Precision::Double;
   info.method = kAllMethods[method];
-  std::size_t stepAt = kHeaderBytes + 4 + 8;  // the body starts with dim (i32), count (u64)
-  if (body >= 4 + 8 + 8) info.step = readAt<std::int64_t>(bytes, stepAt);
+  info.step = stateStep(bytes.data() + kHeaderBytes, std::size_t(body));
   return info;
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <tuple>
 
+#include "base/fnv.h"
+
 namespace flurry::sim {
 namespace {
 
@@ -17,23 +19,6 @@ auto storedArrays(S& s) {
 constexpr const char* kArrayNames[] = {"phase",  "mass",    "invMass", "birth",
                                        "death",  "settled", "size",    "brightness",
                                        "colour", "alive",   "emitted", "trail"};
-
-struct Fnv {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  void mix(const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) {
-      h ^= p[i];
-      h *= 0x100000001b3ULL;
-    }
-  }
-};
-
-template <typename T>
-void append(std::vector<unsigned char>& out, const T& value) {
-  const auto* p = reinterpret_cast<const unsigned char*>(&value);
-  out.insert(out.end(), p, p + sizeof value);
-}
 
 struct Reader {
   const unsigned char* data;
@@ -51,32 +36,39 @@ struct Reader {
 
 template <typename Real>
 std::uint64_t stateHash(const State<Real>& s) {
-  Fnv fnv;
-  fnv.mix(&s.step, sizeof s.step);
+  std::uint64_t h = fnv1a(&s.step, sizeof s.step);
   std::apply(
       [&](const auto&... arrays) {
-        (fnv.mix(arrays.data(), arrays.size() * sizeof arrays[0]), ...);
+        ((h = fnv1a(arrays.data(), arrays.size() * sizeof arrays[0], h)), ...);
       },
       storedArrays(s));
-  return fnv.h;
+  return h;
 }
 
 template <typename Real>
 void writeState(const State<Real>& s, std::vector<unsigned char>& out) {
-  append(out, std::int32_t(s.dim));
-  append(out, std::uint64_t(s.count));
-  append(out, std::int64_t(s.step));
+  appendBytes(out, std::int32_t(s.dim));
+  appendBytes(out, std::uint64_t(s.count));
+  appendBytes(out, std::int64_t(s.step));
   std::apply(
       [&](const auto&... arrays) {
         auto one = [&](const auto& a) {
           const std::uint64_t bytes = a.size() * sizeof a[0];
-          append(out, bytes);
+          appendBytes(out, bytes);
           const auto* p = reinterpret_cast<const unsigned char*>(a.data());
           out.insert(out.end(), p, p + bytes);
         };
         (one(arrays), ...);
       },
       storedArrays(s));
+}
+
+std::int64_t stateStep(const unsigned char* data, std::size_t size) {
+  Reader in{data, size};
+  std::int32_t dim = 0;
+  std::uint64_t count = 0;
+  std::int64_t step = 0;
+  return in.read(dim) && in.read(count) && in.read(step) ? step : 0;
 }
 
 template <typename Real>
@@ -86,7 +78,7 @@ Status readState(const unsigned char* data, std::size_t size, State<Real>& s) {
   std::uint64_t count = 0;
   std::int64_t step = 0;
   if (!in.read(dim) || !in.read(count) || !in.read(step))
-    return badInput("truncated: the state ends early");
+    return badInput("truncated: the state ends early");  // stateStep() reads the same three
   if (dim != s.dim || count != s.count)
     return badInput("its state has " + std::to_string(count) + " particles in " +
                     std::to_string(dim) + "D, this scene " + std::to_string(s.count) + " in " +

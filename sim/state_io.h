@@ -17,6 +17,13 @@ namespace flurry::sim {
 template <typename Real>
 std::uint64_t stateHash(const State<Real>& s);
 
+// The raw bytes of a trivially copyable value, appended (native byte order).
+template <typename T>
+void appendBytes(std::vector<unsigned char>& out, const T& value) {
+  const auto* p = reinterpret_cast<const unsigned char*>(&value);
+  out.insert(out.end(), p, p + sizeof value);
+}
+
 // Appends dim, count, step and each array (its byte length, then its bytes; native byte order).
 template <typename Real>
 void writeState(const State<Real>& s, std::vector<unsigned char>& out);
@@ -25,6 +32,9 @@ void writeState(const State<Real>& s, std::vector<unsigned char>& out);
 // sized as a fresh simulation of the same model sizes them); every length must match. On
 // success the derived bookkeeping is rebuilt; on failure (BadInput, saying which) s may hold
 // part of the data (callers read into a scratch state).
+// The step count a writeState body holds (0 if it is too short for one).
+std::int64_t stateStep(const unsigned char* data, std::size_t size);
+
 template <typename Real>
 Status readState(const unsigned char* data, std::size_t size, State<Real>& s);
 

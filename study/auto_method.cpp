@@ -2,10 +2,12 @@
 
 #include <cinttypes>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "base/fnv.h"
 #include "io/output_file.h"
 #include "study/accuracy.h"
 
@@ -15,8 +17,8 @@ namespace {
 std::string cacheKey(const sim::Model& model) {
   char params[64];
   std::snprintf(params, sizeof params, "|%.17g|%.17g", model.tolerance, model.duration);
-  std::uint64_t h = model.sourceHash;  // FNV-1a of the scene file's bytes, continued
-  for (const char* c = params; *c; ++c) h = (h ^ std::uint8_t(*c)) * 0x100000001b3ULL;
+  // The scene file's FNV-1a, continued over the parameters.
+  const std::uint64_t h = fnv1a(params, std::strlen(params), model.sourceHash);
   char key[24];
   std::snprintf(key, sizeof key, "%016" PRIx64, h);
   return key;
