@@ -1,8 +1,13 @@
-# The flurry command: wires the libraries into subcommands, nothing more.
-add_executable(flurry main.cpp sim_command.cpp render_command.cpp encode_command.cpp compare_command.cpp
-                      encode_options.cpp frame_pipeline.cpp simulation_feed.cpp progress.cpp interrupt.cpp
-                      bench_command.cpp)
-flurry_include_root(flurry cli)
-target_link_libraries(flurry PRIVATE flurry_scene flurry_render flurry_study flurry_io flurry_sim
-                                     CLI11::CLI11 flurry_warnings)
-target_compile_definitions(flurry PRIVATE FLURRY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+# The flurry command: wires the libraries into subcommands, nothing more. The commands are a
+# library of their own so that the fuzz targets (fuzz/) parse the same command line.
+add_library(flurry_cli STATIC app.cpp validators.cpp sim_command.cpp render_command.cpp
+                              encode_command.cpp compare_command.cpp encode_options.cpp
+                              frame_pipeline.cpp simulation_feed.cpp progress.cpp interrupt.cpp
+                              bench_command.cpp)
+flurry_include_root(flurry_cli cli)
+target_link_libraries(flurry_cli PUBLIC flurry_scene flurry_render flurry_study flurry_io flurry_sim
+                                        CLI11::CLI11 flurry_warnings)
+target_compile_definitions(flurry_cli PRIVATE FLURRY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+
+add_executable(flurry main.cpp)
+target_link_libraries(flurry PRIVATE flurry_cli flurry_warnings)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "io/output_file.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
@@ -234,20 +235,20 @@ void addBenchCommand(CLI::App& app, int* exitCode) {
   common(accuracy);
   accuracy->add_option("--dts", o->dts, "Time steps in s")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->default_str("T/8 halving 8 times");
   accuracy->add_option("--until", o->until, "End time T in s")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->default_str("the scene's duration");
   accuracy->callback([o, exitCode] { *exitCode = runAccuracy(*o); });
   CLI::App* stability = bench->add_subcommand(
       "stability", "Largest stable dt of each method (bisection to 1%) and energy over time");
   common(stability);
   stability->add_option("--until", o->until, "Duration in s (at least 1000 steps are taken)")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->default_str("the scene's duration");
   stability->add_option("--energy-dt", o->energyDt, "dt of the energy chart")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->default_str("wh = 0.3");
   stability->callback([o, exitCode] { *exitCode = runStability(*o); });
 }

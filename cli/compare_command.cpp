@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "render/compare.h"
 #include "render/image.h"
 
@@ -64,19 +65,19 @@ void addCompareCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("b", o->b, "Second image")->required();
   cmd->add_option("--diff", o->diff, "Write a heat map of the error (PNG, errors x20)");
   cmd->add_option("--warn", o->t.warn, "Per-channel error above which a pixel warns (0..1)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--warnpercent", o->t.warnPercent, "Percent of pixels allowed above --warn")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(numberIn(0.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--fail", o->t.fail, "Per-channel error above which a pixel fails (0..1)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--failpercent", o->t.failPercent, "Percent of pixels allowed above --fail")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(numberIn(0.0, 100.0))
       ->capture_default_str();
   cmd->add_option("--hardfail", o->t.hardFail, "Any pixel above this fails (0..1)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print the figures as one JSON object");
   cmd->callback([o, exitCode] { *exitCode = runCompare(*o); });

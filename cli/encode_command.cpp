@@ -13,6 +13,7 @@
 #include "cli/frame_pipeline.h"
 #include "cli/interrupt.h"
 #include "cli/progress.h"
+#include "cli/validators.h"
 
 namespace flurry::cli {
 namespace {
@@ -142,7 +143,7 @@ void addEncodeCommand(CLI::App& app, int* exitCode) {
       ->required();
   addEncodeOptions(cmd, o->video, "Video file: .mp4 (H.264), .webm (VP9) or .gif (required)");
   cmd->add_option("--fps", o->fps, "Frames per second of the video")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary lines");
   cmd->callback([o, exitCode] { *exitCode = runEncode(*o); });

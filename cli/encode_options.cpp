@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/interrupt.h"
 #include "cli/progress.h"
+#include "cli/validators.h"
 
 namespace flurry::cli {
 
@@ -20,7 +21,7 @@ void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& output
       ->check(CLI::IsMember({"draft", "final"}))
       ->capture_default_str();
   cmd->add_option("--crf", o.crf, "Constant rate factor, replaces the quality's (lower: better)")
-      ->check(CLI::Range(0, 63))
+      ->check(numberIn(0, 63))
       ->default_str("by --quality");
   cmd->add_option("--preset", o.preset,
                   "x264/x265 preset (ultrafast..veryslow) or VP9 deadline (realtime|good|best)")

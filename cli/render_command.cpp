@@ -18,6 +18,7 @@
 #include "cli/interrupt.h"
 #include "cli/progress.h"
 #include "cli/simulation_feed.h"
+#include "cli/validators.h"
 #include "render/context.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
@@ -239,30 +240,30 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--frames", o->frames, "Folder for frame_00000.png ... (with -o: both)")
       ->default_str("none");
   cmd->add_option("--width", o->width, "Image width in px")
-      ->check(CLI::Range(1, 16384))
+      ->check(numberIn(1, 16384))
       ->default_str("the scene's, 1280");
   cmd->add_option("--height", o->height, "Image height in px")
-      ->check(CLI::Range(1, 16384))
+      ->check(numberIn(1, 16384))
       ->default_str("the scene's, 720");
   cmd->add_option("--fps", o->fps, "Frames per second of simulated time")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->default_str("the scene's, 30");
   cmd->add_option("--duration", o->duration, "Clip length in s")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->default_str("the scene's");
   cmd->add_option("--prewarm", o->prewarm, "Seconds simulated before the first frame")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->default_str("the scene's, 0");
   cmd->add_option("--frame-range", o->frameRange, "Frames A:B to write, half-open [A, B)")
       ->default_str("all");
   cmd->add_option("--seed", o->seed, "Seed for every random choice, replaces the scene's")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->default_str("the scene's");
   cmd->add_option("--gl", o->gl, "GL backend")
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}))
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same frames)")
-      ->check(CLI::Range(1, 256))
+      ->check(numberIn(1, 256))
       ->default_str("the scene's, 1");
   cmd->add_option("--load-state", o->loadState,
                   "Start the clip at a checkpoint's time (`flurry sim --save-state`)")

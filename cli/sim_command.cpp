@@ -9,6 +9,7 @@
 
 #include "cli/checkpoint_file.h"
 #include "cli/commands.h"
+#include "cli/validators.h"
 #include "io/output_file.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
@@ -143,22 +144,22 @@ void addSimCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--method", o->method, "Integrator, overrides the scene: " + sim::methodList())
       ->default_str("the scene's");
   cmd->add_option("--dt", o->dt, "Time step in s, overrides the scene")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->default_str("the scene's");
   auto* steps = cmd->add_option("--steps", o->steps, "Number of steps to take")
-                    ->check(CLI::NonNegativeNumber)
+                    ->check(nonNegativeNumber())
                     ->default_str("duration / dt");
   cmd->add_option("--until", o->until, "Simulate until this time in s")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->excludes(steps)
       ->default_str("the scene's duration");
   cmd->add_option("--every", o->every, "Dump every K-th step (step 0 and the last always)")
-      ->check(CLI::PositiveNumber)
+      ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--dump", o->dump, "Write the state as CSV: step,time,id,x,y,z,vx,vy,vz (%.17g)")
       ->default_str("no dump");
   cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same results)")
-      ->check(CLI::Range(1, 256))
+      ->check(numberIn(1, 256))
       ->default_str("the scene's, 1");
   cmd->add_option("--load-state", o->loadState,
                   "Start from a checkpoint that --save-state wrote (same scene, seed and dt)")

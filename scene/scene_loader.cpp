@@ -162,8 +162,7 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   Vec3 spacing = r.vector("spacing", std::nullopt, d, "m");
   const toml::node* countsNode = r.node("counts");
   if (!countsNode)
-    fail(r.table().source(),
-         r.where("missing key 'counts', an array of " + std::to_string(d) + " positive integers"));
+    r.missing("counts", ", an array of " + std::to_string(d) + " positive integers");
   const toml::array* ca = countsNode->as_array();
   if (!ca || int(ca->size()) != d)
     fail(*countsNode, r.where("'counts' must be an array of " + std::to_string(d) + " integers"));

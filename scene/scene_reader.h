@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "base/suggest.h"
 #include "sim/model.h"
 
 namespace flurry::scene::detail {
@@ -111,7 +113,7 @@ class Reader {
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
     if (!n) {
       if (fallback) return *fallback;
-      fail(t_.source(), where("missing key '" + std::string(key) + "' (one of: " + list + ")"));
+      missing(key, "(one of: " + list + ")");
     }
     if (!n->is_string()) fail(*n, where(quoted(key) + " must be a string: " + list));
     std::string v = *n->value<std::string>();
@@ -125,7 +127,7 @@ class Reader {
     std::string expect = "an array of " + std::to_string(dim) + " numbers (" + unit + ")";
     if (!n) {
       if (fallback) return *fallback;
-      fail(t_.source(), where("missing key '" + std::string(key) + "', " + expect));
+      missing(key, ", " + expect);
     }
     const toml::array* a = n->as_array();
     if (!a || int(a->size()) != dim)
@@ -143,15 +145,29 @@ class Reader {
 
   // Rejects every key that was never asked for: a typo is never silently ignored.
   void finish() const {
+    const std::vector<std::string> valid = validKeys();
     for (auto&& [key, value] : t_) {
-      bool known = false;
-      for (const auto& a : asked_) known = known || a == key.str();
-      if (known) continue;
+      if (std::find(valid.begin(), valid.end(), key.str()) != valid.end()) continue;
       std::string list;
-      for (const auto& a : asked_) list += (list.empty() ? "" : ", ") + a;
-      fail(key.source(),
-           where("unknown key '" + std::string(key.str()) + "'; valid keys: " + list));
+      for (const auto& a : valid) list += (list.empty() ? "" : ", ") + a;
+      fail(key.source(), where("unknown key '" + std::string(key.str()) + "'" +
+                               didYouMean(key.str(), valid) + "; valid keys: " + list));
     }
+  }
+
+  // A required key is absent. A key of the table that is near it ("stifness" for "stiffness")
+  // is the likelier mistake, so the error points at that key's line and names it.
+  [[noreturn]] void missing(std::string_view key, const std::string& what) const {
+    const std::vector<std::string> wanted{std::string(key)};
+    const std::string message =
+        "missing key " + quoted(key) + (what.starts_with(",") ? "" : " ") + what;
+    for (auto&& [given, value] : t_) {
+      const bool asked = std::find(asked_.begin(), asked_.end(), given.str()) != asked_.end();
+      if (asked || nearestName(given.str(), wanted).empty()) continue;
+      fail(given.source(),
+           where(message + "; is '" + std::string(given.str()) + "' a typo of it?"));
+    }
+    fail(t_.source(), where(message));
   }
 
   std::string where(const std::string& message) const {
@@ -162,7 +178,7 @@ class Reader {
  private:
   double required(std::string_view key, std::optional<double> fallback, const char* what) {
     if (fallback) return *fallback;
-    fail(t_.source(), where("missing key '" + std::string(key) + "', " + what));
+    missing(key, std::string(", ") + what);
   }
   void checkRange(const toml::node& n, std::string_view key, double v, double lo, double hi,
                   bool openLo, const char* unit) {
@@ -171,6 +187,14 @@ class Reader {
     std::string range = std::string(openLo ? "> " : ">= ") + format(lo);
     if (std::isfinite(hi)) range += " and <= " + format(hi);
     fail(n, where(quoted(key) + " must be " + range + " (" + unit + "), got " + format(v)));
+  }
+
+  // The keys asked for, each once, in the order first asked.
+  std::vector<std::string> validKeys() const {
+    std::vector<std::string> out;
+    for (const auto& a : asked_)
+      if (std::find(out.begin(), out.end(), a) == out.end()) out.push_back(a);
+    return out;
   }
 
   const toml::table& t_;

@@ -1,0 +1,62 @@
+#include "cli/validators.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+namespace flurry::cli {
+namespace {
+
+// The whole text as a finite double, or NaN when it is not one (a NaN given is refused alike).
+double finiteValue(const std::string& text) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  if (end == begin || *end != '\0' || !std::isfinite(v)) return std::nan("");
+  return v;
+}
+
+std::string shortNumber(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+CLI::Validator finiteCheck(std::string description, bool (*ok)(double), std::string wanted) {
+  return CLI::Validator(
+      [ok, wanted](std::string& text) -> std::string {
+        const double v = finiteValue(text);
+        if (std::isnan(v)) return "'" + text + "' is not a finite number; give " + wanted;
+        if (!ok(v)) return text + " is not " + wanted;
+        return {};
+      },
+      std::move(description));
+}
+
+}  // namespace
+
+const CLI::Validator& positiveNumber() {
+  static const CLI::Validator v = finiteCheck(
+      "POSITIVE", [](double x) { return x > 0; }, "a positive number");
+  return v;
+}
+
+const CLI::Validator& nonNegativeNumber() {
+  static const CLI::Validator v = finiteCheck(
+      "NONNEGATIVE", [](double x) { return x >= 0; }, "a number >= 0");
+  return v;
+}
+
+CLI::Validator numberIn(double lo, double hi) {
+  const std::string range = shortNumber(lo) + " to " + shortNumber(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        const double v = finiteValue(text);
+        if (std::isnan(v) || v < lo || v > hi) return "'" + text + "' is not in " + range;
+        return {};
+      },
+      "[" + range + "]");
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,16 @@
+// Option checks that reject NaN and infinity and say what is wanted in words ("--fps: 0 is not
+// a positive number"), where CLI11's own print their bounds to 309 digits and let NaN through.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace flurry::cli {
+
+// A finite number > 0.
+const CLI::Validator& positiveNumber();
+// A finite number >= 0.
+const CLI::Validator& nonNegativeNumber();
+// A finite number in [lo, hi].
+CLI::Validator numberIn(double lo, double hi);
+
+}  // namespace flurry::cli
