@@ -32,8 +32,10 @@ inline std::size_t editDistance(std::string_view a, std::string_view b) {
 
 // The candidate nearest to `typed`, or "" when none is near enough to be a typo of it: within
 // a third of the typed length (at least 1, at most 3 edits). Ties go to the first candidate.
+// Two characters or fewer ("-o") are too short to tell a typo from another name.
 template <typename Names>
 std::string nearestName(std::string_view typed, const Names& candidates) {
+  if (typed.size() <= 2) return {};
   const std::size_t limit = std::clamp<std::size_t>(typed.size() / 3, 1, 3);
   std::string best;
   std::size_t bestDistance = limit + 1;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/checkpoint_file.h"
 #include "cli/commands.h"
@@ -110,6 +111,21 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
   return kOk;
 }
 
+// The most frames one clip has: 10^7 is 93 hours at 30 frames/s.
+constexpr double kMaxFrames = 1e7;
+
+// --duration, --fps and --prewarm may ask for more than one run takes; the scene's own values
+// were checked when it loaded.
+Status checkClipLength(double duration, double fps, const sim::Model& model) {
+  if (Status ok = sim::checkStepCount("duration", duration, model.dt); !ok) return ok;
+  if (Status ok = sim::checkStepCount("prewarm", model.prewarm, model.dt); !ok) return ok;
+  if (duration * fps <= kMaxFrames) return {};
+  std::ostringstream why;
+  why << "duration x fps = " << duration << " s x " << fps << " frames/s = " << duration * fps
+      << " frames, more than one clip has (1e7); give a shorter --duration or a lower --fps";
+  return badInput(why.str());
+}
+
 // A size the GL cannot render names where the size came from: the scene's [render] key, or the
 // option that replaced it.
 Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene) {
@@ -160,6 +176,8 @@ int runRender(RenderOptions o) {
       return report(info.error(), "flurry render");
     start = resumed->time();
   }
+  if (Status ok = checkClipLength(duration, view.fps, model); !ok)
+    return report(ok.error(), "flurry render");
   const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(duration * view.fps));
   std::int64_t first = 0, last = frameCount;
   if (!parseRange(o.frameRange, frameCount, first, last)) {

@@ -49,6 +49,15 @@ std::string cgText(const sim::Simulation& s, std::int64_t steps) {
   return text;
 }
 
+// The options may ask for more steps than one run takes (sim::kMaxSteps); the scene's own span was
+// checked when it loaded.
+Status checkRunLength(const SimOptions& o, const sim::Model& model) {
+  if (double(o.steps) > sim::kMaxSteps)
+    return badInput("--steps " + std::to_string(o.steps) + " is more than one run takes (1e9)");
+  if (o.until >= 0) return sim::checkStepCount("--until", o.until, model.dt);
+  return sim::checkStepCount("duration", model.duration, model.dt);
+}
+
 int runSim(const SimOptions& o) {
   scene::LoadResult loaded = scene::loadSceneFile(o.scene);
   if (!loaded) return report(loaded.error(), "flurry sim");
@@ -69,6 +78,7 @@ int runSim(const SimOptions& o) {
     return report(chosen.error(), "flurry sim");
   if (o.dt > 0) model.dt = o.dt;
   if (o.threads > 0) model.threads = o.threads;
+  if (Status ok = checkRunLength(o, model); !ok) return report(ok.error(), "flurry sim");
   const auto start = std::chrono::steady_clock::now();
   auto simulation = sim::Simulation::create(model);
   if (!o.loadState.empty()) {

@@ -19,6 +19,7 @@
 #include "scene/scene_reader.h"
 #include "scene/scene_view.h"
 #include "sim/random.h"
+#include "sim/simulation.h"
 
 namespace flurry::scene {
 namespace {
@@ -161,8 +162,7 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   Vec3 origin = r.vector("origin", Vec3::Zero(), d, "m");
   Vec3 spacing = r.vector("spacing", std::nullopt, d, "m");
   const toml::node* countsNode = r.node("counts");
-  if (!countsNode)
-    r.missing("counts", ", an array of " + std::to_string(d) + " positive integers");
+  if (!countsNode) r.missing("counts", ", an array of " + std::to_string(d) + " positive integers");
   const toml::array* ca = countsNode->as_array();
   if (!ca || int(ca->size()) != d)
     fail(*countsNode, r.where("'counts' must be an array of " + std::to_string(d) + " integers"));
@@ -224,6 +224,16 @@ void readIntegrator(Reader& top, sim::Model& m) {
   }
 }
 
+// A span the step count cannot reach (sim::kMaxSteps) is reported at dt when the scene gives dt,
+// else at the span: the smaller dt is usually the mistake.
+void requireStepCount(Reader& top, const char* span, double t, double dt) {
+  const Status ok = sim::checkStepCount(span, t, dt);
+  if (ok) return;
+  const toml::node* at = top.has("dt") ? top.node("dt") : top.node(span);
+  if (at) fail(*at, ok.error().message);
+  fail(top.table().source(), ok.error().message);
+}
+
 // The top-level settings: time span, step, threads, integrator, seed and precision.
 sim::Model readSettings(Reader& top, const LoadOptions& options) {
   sim::Model m;
@@ -231,6 +241,8 @@ sim::Model readSettings(Reader& top, const LoadOptions& options) {
   m.duration = top.number("duration", 10.0, 0, kInf, true, "s");
   m.dt = top.number("dt", 0.01, 0, kInf, true, "s");
   m.prewarm = top.number("prewarm", 0.0, 0, kInf, false, "s");
+  requireStepCount(top, "duration", m.duration, m.dt);
+  requireStepCount(top, "prewarm", m.prewarm, m.dt);
   m.threads = int(top.integer("threads", 1, 1, 256));
   readIntegrator(top, m);
   m.seed = std::uint64_t(top.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
@@ -356,7 +368,18 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   return m;
 }
 
+// A NUL byte in the first KB: an image, a video or a checkpoint given where a scene belongs,
+// which toml++ would call an "invalid utf-8 sequence".
+bool looksBinary(const std::string& text) {
+  return text.find('\0') < 1024 || text.rfind("\x89PNG", 0) == 0;
+}
+
 LoadResult parse(const std::string& text, const std::string& name, const LoadOptions& options) {
+  if (looksBinary(text))
+    return badInput(
+        "this is a binary file, not a scene; give a TOML text file (.toml), e.g. "
+        "scenes/snow.toml",
+        SourceLocation{name, 1, 1});
   // toml++ and the checked reader report by throwing; here, once, that becomes the Result.
   try {
     toml::table root = toml::parse(text, std::string_view(name));

@@ -159,6 +159,16 @@ std::int64_t stepsToReach(double t, double dt) {
   return std::int64_t(std::ceil(steps));
 }
 
+Status checkStepCount(const char* what, double t, double dt) {
+  const double steps = t / dt;
+  if (steps <= kMaxSteps) return {};
+  std::ostringstream out;
+  out << what << " / dt = " << t << " s / " << dt << " s = " << steps
+      << " steps, more than one run takes (" << kMaxSteps << "); give a larger dt or a shorter "
+      << what;
+  return badInput(out.str());
+}
+
 double maxSpringStrain(const Simulation& sim) {
   double worst = 0;
   for (const Spring& sp : sim.model().springs)

@@ -69,7 +69,17 @@ class Simulation {
 };
 
 // Number of steps of size dt that reach time t (t a multiple of dt up to rounding rounds to it).
+// Only for a span within kMaxSteps (checkStepCount): beyond, the count would not fit.
 std::int64_t stepsToReach(double t, double dt);
+
+// The most steps one run may take. A step count past it is a mistake in the scene or options
+// (dt = 1e-300 s would overflow a 64-bit count; 1e9 steps is hours for a single particle).
+inline constexpr double kMaxSteps = 1e9;
+
+// Refuses a span `what` (e.g. "duration") of t seconds that takes more than kMaxSteps steps of dt:
+// "duration / dt = 1e+300 steps, more than one run takes (1e+09); give a larger dt or a shorter
+// duration". Computed in double, so any finite t and dt > 0 are safe to ask about.
+Status checkStepCount(const char* what, double t, double dt);
 
 // The largest relative stretch |(|x_a - x_b| - r) / r| over the springs (0 without springs):
 // how far a cloth is from its rest shape.

@@ -139,6 +139,48 @@ TEST(SceneLoader, UnknownKeyInsideATableIsRejected) {
   EXPECT_NE(e.find("[[force]] #1"), std::string::npos) << e;
 }
 
+const char* kSpringPair = R"(dimension = 2
+[[particle]]
+position = [0, 0]
+[[particle]]
+position = [1, 0]
+[[spring]]
+a = 0
+b = 1
+)";
+
+TEST(SceneLoader, AnUnknownKeyGetsTheNearestValidOneAndEachValidKeyOnce) {
+  const std::string e = errorOf(std::string(kSpringPair) + "stiffness = 10\ndampng = 1\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:10:1: unknown key 'dampng' (did you mean 'damping'?)")) << e;
+  EXPECT_NE(e.find("valid keys: a, b, stiffness, damping, rest"), std::string::npos) << e;
+}
+
+TEST(SceneLoader, ATypoOfARequiredKeyIsNamedOnItsLine) {
+  const std::string e = errorOf(std::string(kSpringPair) + "stifness = 10\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:9:1: missing key 'stiffness'")) << e;
+  EXPECT_NE(e.find("is 'stifness' a typo of it?"), std::string::npos) << e;
+  // Nothing near it: the table's own line, as before.
+  const std::string far = errorOf(std::string(kSpringPair) + "colour = 1\n");
+  EXPECT_TRUE(startsWith(far, "t.toml:6:1: missing key 'stiffness'")) << far;
+}
+
+TEST(SceneLoader, AStepCountNoRunCanTakeIsRefusedAtDt) {
+  // 1e301 steps overflowed the 64-bit step count: "-9223372036854775808 steps", exit 0.
+  std::string e = errorOf("dt = 1e-300\n" + std::string(kMinimal));
+  EXPECT_TRUE(startsWith(e, "t.toml:1:6: duration / dt = 10 s / 1e-300 s = 1e+301 steps")) << e;
+  e = errorOf("prewarm = 1e300\n" + std::string(kMinimal));
+  EXPECT_TRUE(startsWith(e, "t.toml:1:11: prewarm / dt")) << e;
+  // The limit itself is allowed: 1e9 steps of 1e-8 s.
+  LoadResult r = loadSceneString("dt = 1e-8\n" + std::string(kMinimal), "t.toml");
+  EXPECT_TRUE(r) << r.error().text();
+}
+
+TEST(SceneLoader, ABinaryFileIsToldItIsNoScene) {
+  const std::string png = std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
+  const std::string e = errorOf(png);
+  EXPECT_TRUE(startsWith(e, "t.toml:1:1: this is a binary file, not a scene")) << e;
+}
+
 TEST(SceneLoader, WrongTypeIsRejected) {
   std::string e = errorOf("dt = \"fast\"\n[[particle]]\nposition = [0, 0, 0]\n");
   EXPECT_TRUE(startsWith(e, "t.toml:1:6: 'dt' must be a number")) << e;
