@@ -85,6 +85,12 @@ std::vector<std::string> findSequence(const std::string& pattern, std::string& e
 int runEncode(EncodeCommandOptions o) {
   std::string error;
   std::string pattern = o.input;
+  if (pattern.find('%') == std::string::npos && !fs::is_directory(pattern)) {
+    std::cerr << "flurry encode: " << pattern
+              << ": no such folder; give the folder `flurry render --frames` wrote, or a "
+                 "pattern such as out/f/frame_%05d.png\n";
+    return kBadInput;
+  }
   if (fs::is_directory(pattern)) pattern = (fs::path(pattern) / "frame_%05d.png").string();
   const std::vector<std::string> paths = findSequence(pattern, error);
   render::Image first;

@@ -20,6 +20,9 @@ double Progress::seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+// Less than this since the first frame printed gives no rate yet: "--:--".
+constexpr double kRateSpan = 0.5;  // s
+
 void Progress::update(std::int64_t done) {
   if (quiet_ || done == lastDone_ || (!terminal_ && done == 0)) return;
   const double elapsed = seconds();
@@ -37,14 +40,21 @@ void Progress::update(std::int64_t done) {
 }
 
 void Progress::print(std::int64_t done, double elapsed) {
-  const double rate = elapsed > 0 ? double(done) / elapsed : 0;
+  if (firstDone_ < 0) {
+    firstDone_ = done;
+    firstAt_ = elapsed;
+  }
+  const double span = elapsed - firstAt_;
+  const double rate = span >= kRateSpan ? double(done - firstDone_) / span : 0;
   char eta[32] = "--:--";
   if (rate > 0) {
     const long s = std::lround(double(total_ - done) / rate);
     std::snprintf(eta, sizeof eta, "%ld:%02ld", s / 60, s % 60);
   }
-  std::fprintf(stderr, "%s%s: frame %" PRId64 "/%" PRId64 "  %.1f frames/s  ETA %s%s",
-               terminal_ ? "\r\033[K" : "", label_.c_str(), done, total_, rate, eta,
+  char speed[32] = "--";
+  if (rate > 0) std::snprintf(speed, sizeof speed, "%.1f", rate);
+  std::fprintf(stderr, "%s%s: frame %" PRId64 "/%" PRId64 "  %s frames/s  ETA %s%s",
+               terminal_ ? "\r\033[K" : "", label_.c_str(), done, total_, speed, eta,
                terminal_ ? "" : "\n");
   std::fflush(stderr);
 }

@@ -23,6 +23,10 @@ class Progress {
   bool quiet_, terminal_;
   std::chrono::steady_clock::time_point start_;
   double lastPrint_ = -1;
+  // The first frame carries the start-up (scene, GL context, prewarm): the rate and the ETA are
+  // measured from it, not from construction, or the first ETA is several times too long.
+  std::int64_t firstDone_ = -1;
+  double firstAt_ = 0;
 };
 
 // "12.3 MB", "840 kB"

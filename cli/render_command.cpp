@@ -60,7 +60,7 @@ bool parseRange(const std::string& text, std::int64_t count, std::int64_t& first
   } catch (const std::exception&) {
     return false;
   }
-  return first >= 0 && first <= last && last <= count;
+  return first >= 0 && first < last && last <= count;
 }
 
 // The output folder exists (created if need be) and accepts a file.
@@ -182,8 +182,7 @@ int runRender(RenderOptions o) {
   std::int64_t first = 0, last = frameCount;
   if (!parseRange(o.frameRange, frameCount, first, last)) {
     std::cerr << "flurry render: --frame-range '" << o.frameRange
-              << "' must be A:B with 0 <= A <= B <= " << frameCount
-              << " (the clip's frame count)\n";
+              << "' must be A:B with 0 <= A < B <= " << frameCount << " (the clip's frame count)\n";
     return kBadInput;
   }
   if (o.video.output.empty() && o.frames.empty())

@@ -167,6 +167,7 @@ void addSimCommand(CLI::App& app, int* exitCode) {
       ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--dump", o->dump, "Write the state as CSV: step,time,id,x,y,z,vx,vy,vz (%.17g)")
+      ->check(fileNameEnding(".csv", "CSV"))
       ->default_str("no dump");
   cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same results)")
       ->check(numberIn(1, 256))

@@ -59,4 +59,13 @@ CLI::Validator numberIn(double lo, double hi) {
       "[" + range + "]");
 }
 
+CLI::Validator fileNameEnding(std::string extension, std::string format) {
+  return CLI::Validator(
+      [extension, format](std::string& text) -> std::string {
+        if (text.ends_with(extension)) return {};
+        return text + ": writes " + format + "; give a name ending in " + extension;
+      },
+      "FILE" + extension);
+}
+
 }  // namespace flurry::cli

@@ -12,5 +12,7 @@ const CLI::Validator& positiveNumber();
 const CLI::Validator& nonNegativeNumber();
 // A finite number in [lo, hi].
 CLI::Validator numberIn(double lo, double hi);
+// A file name ending in `extension` (".csv"): what the option writes is that format.
+CLI::Validator fileNameEnding(std::string extension, std::string format);
 
 }  // namespace flurry::cli

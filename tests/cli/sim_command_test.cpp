@@ -90,6 +90,14 @@ TEST_F(SimCommand, MissingSceneAndUnknownOptionsExitTwo) {
   EXPECT_EQ(flurry("frobnicate").status, 2);
 }
 
+TEST_F(SimCommand, ADumpNamedAsAnotherFormatIsRefused) {
+  Result r = flurry("sim " + kScenes + "seed_projectile.toml --dump " + (dir_ / "p.json").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("p.json: writes CSV; give a name ending in .csv"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(files().empty());
+}
+
 TEST_F(SimCommand, UnwritableDumpExitsTwo) {
   Result r = flurry("sim " + kScenes + "seed_projectile.toml --dump /nonexistent/dir/p.csv");
   EXPECT_EQ(r.status, 2);

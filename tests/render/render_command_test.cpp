@@ -153,7 +153,8 @@ TEST_F(RenderCommand, OsmesaAndEglAgreeWithinOneStep) {
 TEST_F(RenderCommand, BadInputIsAClearErrorAndWritesNothing) {
   const std::string base = "render " + kScene + " -q --frames " + (dir_ / "f").string();
   for (const char* bad : {" --width 0", " --height -3", " --fps 0", " --fps -1", " --width 100000",
-                          " --frame-range 5:2", " --frame-range x", " --gl vulkan"}) {
+                          " --frame-range 5:2", " --frame-range x", " --gl vulkan",
+                          " --frame-range 5:5"}) {  // empty: a 262-byte MP4 without a frame
     auto r = runFlurry(base + bad);
     EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
     EXPECT_FALSE(r.output.empty()) << bad;

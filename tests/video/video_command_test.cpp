@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "render/image.h"
@@ -175,6 +176,30 @@ TEST_F(VideoCommand, EncodeRejectsAGapOrAFrameOfAnotherSize) {
   EXPECT_NE(r.output.find("frame_00003.png: is 16x16, the first frame"), std::string::npos)
       << r.output;
   for (const std::string& f : files()) EXPECT_EQ(f.rfind("f/", 0), 0u) << f;  // no video left
+}
+
+// The first frame carries the start-up (scene, GL context, prewarm): an ETA from it alone was
+// several times too long (1:59 for a 9 s render). No rate until half a second after it.
+TEST_F(VideoCommand, TheFirstProgressLineGivesNoEtaAndTheLastAShortOne) {
+  auto r = runFlurry("render " + kScene + kSmall + "--duration 3 -o " + path("clip.mp4"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::istringstream lines(r.output);
+  std::vector<std::string> progress;
+  for (std::string l; std::getline(lines, l);)
+    if (l.find(": frame ") != std::string::npos) progress.push_back(l);
+  ASSERT_GE(progress.size(), 3u) << r.output;
+  EXPECT_NE(progress.front().find("-- frames/s  ETA --:--"), std::string::npos) << r.output;
+  const std::string last = progress.back();
+  const std::string eta = last.substr(last.find("ETA ") + 4);
+  EXPECT_TRUE(eta == "0:00" || eta == "0:01" || eta == "0:02" || eta == "0:03") << r.output;
+}
+
+TEST_F(VideoCommand, EncodeOfAFolderThatIsNotThereSaysSo) {
+  auto r = runFlurry("encode " + path("no/such/dir") + " -q -o " + path("x.mp4"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no/such/dir: no such folder; give the folder"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(files().empty());
 }
 
 TEST_F(VideoCommand, BadOutputsAreClearErrors) {
