@@ -35,21 +35,22 @@ int runCompare(const CompareOptions& o) {
     return kSizesDiffer;
   }
   const render::CompareResult r = render::compareImages(a, b, o.t);
+  // An output that cannot be written is bad input (2), like a bad option; 4 is for inputs.
   if (!o.diff.empty() && !render::writePng(render::errorHeatMap(a, b), o.diff, error)) {
-    std::cerr << "flurry compare: " << error << "\n";
-    return kUnreadable;
+    std::cerr << "flurry compare: " << error << "; choose a writable path for --diff\n";
+    return kBadInput;
   }
   if (o.json) {
     std::cout << render::toJson(r) << "\n";
   } else {
     static const char* channels = "RGBA";
     std::printf(
-        "%s: %s vs %s\n  mean error %.6g, RMS %.6g, PSNR %.2f dB\n"
+        "%s: %s vs %s\n  mean error %.6g, RMS %.6g, PSNR %.2f dB (over %s)\n"
         "  max error %.6g at (%d, %d) channel %c\n"
         "  %lld of %lld pixels above warn %.4g, %lld above fail %.4g\n",
         render::verdictName(r.verdict), o.a.c_str(), o.b.c_str(), r.meanError, r.rmsError, r.psnr,
-        r.maxError, r.maxX, r.maxY, channels[r.maxChannel], r.warnPixels, r.pixels, o.t.warn,
-        r.failPixels, o.t.fail);
+        r.statChannels == 3 ? "R, G, B: both opaque" : "R, G, B, A", r.maxError, r.maxX, r.maxY,
+        channels[r.maxChannel], r.warnPixels, r.pixels, o.t.warn, r.failPixels, o.t.fail);
   }
   return int(r.verdict);
 }

@@ -7,8 +7,19 @@
 
 namespace flurry::render {
 
+namespace {
+
+bool opaque(const Image& image) {
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4)
+    if (image.rgba[i] != 255) return false;
+  return true;
+}
+
+}  // namespace
+
 CompareResult compareImages(const Image& a, const Image& b, const CompareThresholds& t) {
   CompareResult r;
+  r.statChannels = opaque(a) && opaque(b) ? 3 : 4;
   r.pixels = (long long)a.width * a.height;
   double sum = 0, sumSquares = 0;
   for (int y = 0; y < a.height; ++y)
@@ -18,8 +29,10 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareThresho
       double worst = 0;
       for (int c = 0; c < 4; ++c) {
         const double e = std::abs(int(pa[c]) - int(pb[c])) / 255.0;
-        sum += e;
-        sumSquares += e * e;
+        if (c < r.statChannels) {  // an opaque pair's alpha errors are 0: only the divisor differs
+          sum += e;
+          sumSquares += e * e;
+        }
         if (e > r.maxError) {
           r.maxError = e;
           r.maxX = x;
@@ -31,7 +44,7 @@ CompareResult compareImages(const Image& a, const Image& b, const CompareThresho
       if (worst > t.warn) ++r.warnPixels;
       if (worst > t.fail) ++r.failPixels;
     }
-  const double values = double(r.pixels) * 4;
+  const double values = double(r.pixels) * r.statChannels;
   r.meanError = values > 0 ? sum / values : 0;
   r.rmsError = values > 0 ? std::sqrt(sumSquares / values) : 0;
   r.psnr =
@@ -85,9 +98,9 @@ std::string toJson(const CompareResult& r) {
       buffer, sizeof buffer,
       "{\"verdict\": \"%s\", \"pixels\": %lld, \"mean_error\": %.9g, \"rms_error\": %.9g, "
       "\"psnr_db\": %s, \"max_error\": %.9g, \"max_pixel\": [%d, %d], \"max_channel\": %d, "
-      "\"warn_pixels\": %lld, \"fail_pixels\": %lld}",
+      "\"warn_pixels\": %lld, \"fail_pixels\": %lld, \"stats_over\": \"%s\"}",
       verdictName(r.verdict), r.pixels, r.meanError, r.rmsError, psnr, r.maxError, r.maxX, r.maxY,
-      r.maxChannel, r.warnPixels, r.failPixels);
+      r.maxChannel, r.warnPixels, r.failPixels, r.statChannels == 3 ? "RGB" : "RGBA");
   return buffer;
 }
 

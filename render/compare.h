@@ -22,7 +22,10 @@ struct CompareThresholds {
 enum class Verdict { Pass = 0, Warning = 1, Fail = 2 };
 
 struct CompareResult {
+  // Over R, G and B when both images are opaque (alpha then carries nothing, and PSNR matches
+  // ImageMagick's and FFmpeg's), over R, G, B and A otherwise: `statChannels` says which.
   double meanError = 0, rmsError = 0, psnr = 0;  // psnr in dB, infinite when identical
+  int statChannels = 4;
   double maxError = 0;
   int maxX = 0, maxY = 0, maxChannel = 0;
   long long warnPixels = 0, failPixels = 0, pixels = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "render/image.h"
 #include "support/run_flurry.h"
@@ -56,8 +57,16 @@ TEST_F(Compare, OneStepChangePassesWithTheDefaults) {
   CompareResult r = compareImages(a, b, {});
   EXPECT_EQ(r.verdict, Verdict::Pass);
   EXPECT_NEAR(r.maxError, 1.0 / 255, 1e-12);
-  // 1/255 in one of four channels everywhere: RMS = (1/255)/2, PSNR = 20 log10(510) = 54.15 dB.
-  EXPECT_NEAR(r.psnr, 20 * std::log10(510.0), 1e-6);
+  // Both opaque, so over R, G, B as ImageMagick: 1/255 in one of three channels everywhere,
+  // RMS = (1/255)/sqrt(3), PSNR = 20 log10(255 sqrt(3)) = 52.92 dB (over RGBA it read 54.15).
+  EXPECT_EQ(r.statChannels, 3);
+  EXPECT_NEAR(r.psnr, 20 * std::log10(255 * std::sqrt(3.0)), 1e-6);
+  // A translucent pixel: the alpha channel counts, over four channels.
+  Image c = a, d = b;
+  c.rgba[3] = d.rgba[3] = 128;
+  CompareResult withAlpha = compareImages(c, d, {});
+  EXPECT_EQ(withAlpha.statChannels, 4);
+  EXPECT_NEAR(withAlpha.psnr, 20 * std::log10(510.0), 1e-6);
   EXPECT_EQ(runFlurry("compare " + save(a, "a.png") + " " + save(b, "b.png")).status, 0);
 }
 
@@ -113,6 +122,41 @@ TEST_F(Compare, SizesDifferExitsThreeAndUnreadableFour) {
   auto r = runFlurry("compare " + a + " " + (dir_ / "fake.png").string());
   EXPECT_EQ(r.status, 4);
   EXPECT_NE(r.output.find("not a readable image"), std::string::npos) << r.output;
+}
+
+// A 16x16 PNG whose header is rewritten to declare w x h (stb does not check the CRC): the
+// size is refused from the header, before anything of that size is allocated.
+TEST_F(Compare, ADeclaredSizeTheFileCannotHoldIsRefusedFromTheHeader) {
+  const std::string a = save(testCard(16, 16), "a.png");
+  for (auto [w, h, says] : {std::tuple{16000u, 16000u, "more than its"},
+                            std::tuple{20000u, 20000u, "more than flurry reads"}}) {
+    std::fstream f(a, std::ios::in | std::ios::out | std::ios::binary);
+    const unsigned char size[8] = {
+        std::uint8_t(w >> 24), std::uint8_t(w >> 16), std::uint8_t(w >> 8), std::uint8_t(w),
+        std::uint8_t(h >> 24), std::uint8_t(h >> 16), std::uint8_t(h >> 8), std::uint8_t(h)};
+    f.seekp(16);  // IHDR's width and height, big-endian
+    f.write(reinterpret_cast<const char*>(size), 8);
+    f.close();
+    auto r = runFlurry("compare " + a + " " + a);
+    EXPECT_EQ(r.status, 4) << r.output;
+    EXPECT_NE(r.output.find("declares " + std::to_string(w) + "x"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << r.output;
+  }
+}
+
+TEST_F(Compare, AnUnwritableDiffIsBadInputNotAnUnreadableImage) {
+  const std::string a = save(testCard(16, 16), "a.png");
+  auto r = runFlurry("compare " + a + " " + a + " --diff /proc/flurry-no/diff.png");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("choose a writable path for --diff"), std::string::npos) << r.output;
+}
+
+TEST_F(Compare, TheOutputSaysWhichChannelsTheStatisticsCover) {
+  const std::string a = save(testCard(16, 16), "a.png");
+  EXPECT_NE(runFlurry("compare " + a + " " + a).output.find("(over R, G, B: both opaque)"),
+            std::string::npos);
+  EXPECT_NE(runFlurry("compare --json " + a + " " + a).output.find("\"stats_over\": \"RGB\""),
+            std::string::npos);
 }
 
 TEST_F(Compare, JsonIsOneParseableObject) {
