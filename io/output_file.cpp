@@ -1,14 +1,62 @@
 #include "io/output_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <set>
 
 namespace flurry::io {
 
+namespace {
+
+// The pid in "<name>.tmp-<pid>" or "<name>.spool-<pid>", or 0.
+long temporaryOwner(const std::string& name) {
+  for (const char* mark : {".tmp-", ".spool-"}) {
+    const std::size_t at = name.rfind(mark);
+    if (at == std::string::npos || at == 0) continue;
+    const std::string digits = name.substr(at + std::strlen(mark));
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    return std::stol(digits);
+  }
+  return 0;
+}
+
+// Each folder is swept once a process: a render writes thousands of frames into one.
+void sweepOnce(const std::string& target) {
+  static std::mutex mutex;
+  static std::set<std::string> swept;
+  const std::filesystem::path parent = std::filesystem::path(target).parent_path();
+  const std::string folder = parent.empty() ? std::string(1, '.') : parent.string();
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (swept.insert(folder).second) removeStaleTemporaries(folder);
+}
+
+}  // namespace
+
+int removeStaleTemporaries(const std::string& folder) {
+  std::error_code ec;
+  int removed = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const long pid = temporaryOwner(entry.path().filename().string());
+    // kill(pid, 0) fails with ESRCH only when no such process exists.
+    if (pid <= 0 || pid == long(getpid()) || ::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code removeError;
+    if (entry.is_regular_file(removeError) && std::filesystem::remove(entry.path(), removeError))
+      ++removed;
+  }
+  return removed;
+}
+
 TempPath::TempPath(std::string target)
-    : target_(std::move(target)), temp_(target_ + ".tmp-" + std::to_string(getpid())) {}
+    : target_(std::move(target)), temp_(target_ + ".tmp-" + std::to_string(getpid())) {
+  sweepOnce(target_);
+}
 
 TempPath::~TempPath() {
   discard();

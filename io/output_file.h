@@ -14,7 +14,8 @@ namespace flurry::io {
 
 class TempPath {
  public:
-  // "<target>.tmp-<pid>": beside the target, so the rename stays on one file system.
+  // "<target>.tmp-<pid>": beside the target, so the rename stays on one file system. The first
+  // TempPath in a folder clears that folder's stale temporaries (removeStaleTemporaries).
   explicit TempPath(std::string target);
   ~TempPath();  // removes the temporary unless committed
   TempPath(const TempPath&) = delete;
@@ -53,6 +54,11 @@ class OutputFile {
   std::string error_;
   std::FILE* file_ = nullptr;
 };
+
+// Removes the temporaries that a killed flurry left in `folder`: "<name>.tmp-<pid>" and
+// "<name>.spool-<pid>" (the GIF's frame spool) whose process no longer exists. A process that
+// is alive, or that cannot be asked (another user's), keeps its files. Returns how many went.
+int removeStaleTemporaries(const std::string& folder);
 
 // The bytes to path, atomically. BadInput naming the path on failure.
 Status writeFileAtomically(const std::string& path, const std::vector<unsigned char>& bytes);

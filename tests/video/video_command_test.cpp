@@ -256,6 +256,37 @@ TEST_F(VideoCommand, CtrlCLeavesAPlayablePartialClip) {
   EXPECT_EQ(files(), (std::vector<std::string>{"clip.partial.mp4", "log.txt"}));
 }
 
+// SIGKILL cannot be caught: the killed run's temporaries stay until the next run that writes into
+// the same folder removes those whose process is gone (and only those).
+TEST_F(VideoCommand, TheTemporariesOfAKilledRunAreClearedByTheNext) {
+  const std::string log = path("log.txt");
+  const pid_t pid = spawnFlurry({"render", kScene, "--width", "320", "--height", "180",
+                                 "--duration", "30", "-o", path("clip.gif"), "--frames", path("f")},
+                                log);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read(log).find("frame ") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGKILL);
+  EXPECT_EQ(waitFor(pid), 128 + SIGKILL);
+  const std::string dead = std::to_string(pid), alive = std::to_string(getpid());
+  std::ofstream(path("f/frame_00054.png.tmp-" + dead)) << "half a frame";
+  std::ofstream(path("other.mp4.tmp-" + alive)) << "a live process's";
+  auto stale = [&] {
+    int n = 0;
+    for (const std::string& f : files())
+      n += f.find(".tmp-" + dead) != std::string::npos ||
+           f.find(".spool-" + dead) != std::string::npos;
+    return n;
+  };
+  ASSERT_GE(stale(), 2) << "the killed run left no temporaries to clear";
+  auto r = runFlurry("render " + kScene + kSmall + "--duration 0.2 -q -o " + path("clip.gif") +
+                     " --frames " + path("f"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(stale(), 0);
+  EXPECT_TRUE(fs::exists(path("other.mp4.tmp-" + alive)));
+}
+
 // The pipeline holds a fixed number of frames: a 40 s clip peaks within 10% of a 10 s one's
 // resident memory (wait4's ru_maxrss of each child). Held frames would add 230 kB each here,
 // 207 MB for the 900 extra frames.
