@@ -83,6 +83,7 @@ std::vector<std::string> findSequence(const std::string& pattern, std::string& e
 }
 
 int runEncode(EncodeCommandOptions o) {
+  catchInterrupts();  // before the video's temporary is opened: Ctrl-C never leaves it behind
   std::string error;
   std::string pattern = o.input;
   if (pattern.find('%') == std::string::npos && !fs::is_directory(pattern)) {
@@ -109,7 +110,6 @@ int runEncode(EncodeCommandOptions o) {
   }
   render::VideoEncoder* clip = video.get();
   FramePipeline pipeline(std::move(video), "", first.width, first.height);
-  catchInterrupts();
   Progress progress("flurry encode", std::int64_t(paths.size()), o.quiet);
   bool stopped = false;
   for (std::size_t k = 0; k < paths.size() && error.empty(); ++k) {

@@ -63,10 +63,19 @@ std::string partialPath(const std::string& target) {
   return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
 }
 
+int reportInterruptedBeforeFrames(const char* command) {
+  std::fprintf(stderr, "%s: interrupted before the first frame; nothing was written\n", command);
+  return kInterruptedExit;
+}
+
 int finishClip(FramePipeline& pipeline, const char* command, const std::string& output,
                bool interrupted, std::string& path) {
   path = interrupted && !output.empty() ? partialPath(output) : output;
   std::string error;
+  // No frame at all: a .partial clip would have no video stream (the pipeline's destructor
+  // abandons the temporary).
+  if (interrupted && pipeline.drain(error) && pipeline.written() == 0)
+    return reportInterruptedBeforeFrames(command);
   if (!pipeline.finish(path, error)) {
     std::fprintf(stderr, "%s: %s\n", command, error.c_str());
     return kBadInput;

@@ -31,6 +31,10 @@ std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int widt
 // out/snow.mp4 -> out/snow.partial.mp4: where an interrupted clip's frames so far go.
 std::string partialPath(const std::string& target);
 
+// "flurry render: interrupted before the first frame; nothing was written" on stderr; returns
+// kInterruptedExit.
+int reportInterruptedBeforeFrames(const char* command);
+
 // After the frame loop of `command` ("flurry render"): drains the pipeline and finishes its
 // video under `output` (empty: the pipeline has none), or under partialPath(output) when
 // `interrupted`. Prints why it failed, or what an interruption kept. Returns kOk,

@@ -139,109 +139,140 @@ Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene) 
   return error;
 }
 
-int runRender(RenderOptions o) {
+// What a render will do, settled before any output is opened: the scene with the options
+// applied, the checkpoint it resumes from, and the frames [first, last) it writes.
+struct RenderPlan {
+  scene::Scene scene;
+  render::View view;
+  double duration = 0, start = 0;
+  std::unique_ptr<sim::Simulation> resumed;
+  std::int64_t first = 0, last = 0;
+};
+
+void applyOverrides(const RenderOptions& o, RenderPlan& p) {
+  p.view = p.scene.view;
+  if (o.width > 0) p.view.width = o.width;
+  if (o.height > 0) p.view.height = o.height;
+  if (o.video.draft()) {  // draft halves the resolution: drawn small, not scaled down
+    p.view.width = std::max(2, p.view.width / 2);
+    p.view.height = std::max(2, p.view.height / 2);
+  }
+  if (o.fps > 0) p.view.fps = o.fps;
+  if (o.noMsaa) p.view.msaa = false;
+  p.duration = o.duration > 0 ? o.duration : p.scene.model.duration;
+  if (o.prewarm >= 0) p.scene.model.prewarm = o.prewarm;
+  if (o.threads > 0) p.scene.model.threads = o.threads;
+  p.start = p.scene.model.prewarm;
+}
+
+// A checkpoint is loaded (and refused) before any output is opened; the clip starts at its time
+// instead of the prewarm.
+Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
+  if (o.loadState.empty()) return {};
+  if (o.prewarm >= 0)
+    return badInput("--prewarm and --load-state both say where the clip starts; give one");
+  if (p.scene.model.autoMethod)
+    return badInput(
+        "method = \"auto\" cannot resume from a checkpoint; give the method and dt "
+        "the checkpoint was saved with",
+        p.scene.at("method"));
+  p.resumed = sim::Simulation::create(p.scene.model);
+  if (auto info = loadCheckpointFile(o.loadState, *p.resumed); !info) return info.error();
+  p.start = p.resumed->time();
+  return {};
+}
+
+Result<RenderPlan> planRender(const RenderOptions& o) {
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
   scene::LoadResult loaded = scene::loadSceneFile(o.scene, loadOptions);
-  if (!loaded) return report(loaded.error(), "flurry render");
-  const scene::Scene& scene = *loaded;
-  sim::Model& model = loaded->model;
-  render::View view = loaded->view;
-  if (o.width > 0) view.width = o.width;
-  if (o.height > 0) view.height = o.height;
-  if (o.video.draft()) {  // draft halves the resolution: drawn small, not scaled down
-    view.width = std::max(2, view.width / 2);
-    view.height = std::max(2, view.height / 2);
-  }
-  if (o.fps > 0) view.fps = o.fps;
-  if (o.noMsaa) view.msaa = false;
-  const double duration = o.duration > 0 ? o.duration : model.duration;
-  if (o.prewarm >= 0) model.prewarm = o.prewarm;
-  if (o.threads > 0) model.threads = o.threads;
-  // A checkpoint is loaded (and refused) before any output is opened; the clip starts at its
-  // time instead of the prewarm.
-  std::unique_ptr<sim::Simulation> resumed;
-  double start = model.prewarm;
-  if (!o.loadState.empty()) {
-    if (o.prewarm >= 0)
-      return report(badInput("--prewarm and --load-state both say where the clip starts; give one"),
-                    "flurry render");
-    if (model.autoMethod)
-      return report(badInput("method = \"auto\" cannot resume from a checkpoint; give the method "
-                             "and dt the checkpoint was saved with",
-                             scene.at("method")),
-                    "flurry render");
-    resumed = sim::Simulation::create(model);
-    if (auto info = loadCheckpointFile(o.loadState, *resumed); !info)
-      return report(info.error(), "flurry render");
-    start = resumed->time();
-  }
-  if (Status ok = checkClipLength(duration, view.fps, model); !ok)
-    return report(ok.error(), "flurry render");
-  const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(duration * view.fps));
-  std::int64_t first = 0, last = frameCount;
-  if (!parseRange(o.frameRange, frameCount, first, last)) {
-    std::cerr << "flurry render: --frame-range '" << o.frameRange
-              << "' must be A:B with 0 <= A < B <= " << frameCount << " (the clip's frame count)\n";
-    return kBadInput;
-  }
-  if (o.video.output.empty() && o.frames.empty())
-    o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
-  std::string error;
-  if (!o.frames.empty() && !prepareFolder(o.frames, error)) {
-    std::cerr << "flurry render: " << error << "\n";
-    return kBadInput;
-  }
-  std::unique_ptr<render::VideoEncoder> video;
-  if (!o.video.output.empty()) {
-    video = openVideo(o.video, view.width, view.height, view.fps, false, error, kEncoderNice);
-    if (!video) {
-      std::cerr << "flurry render: " << error << "\n";
-      return kBadInput;
-    }
-  }
-  const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
-                                              : o.video.output + ".method.json";
-  if (Status chosen = study::resolveAutoMethod(model, scene.at("method"), cache, o.quiet); !chosen)
-    return report(chosen.error(), "flurry render");
-  // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
-  // created and the shaders compiled; the wall time reported counts from here.
-  Progress progress("flurry render", last - first, o.quiet);
-  SimulationFeed feed(model, std::move(resumed), start, view.fps, first, last);
+  if (!loaded) return loaded.error();
+  RenderPlan p;
+  p.scene = std::move(*loaded);
+  applyOverrides(o, p);
+  if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
+  if (Status ok = checkClipLength(p.duration, p.view.fps, p.scene.model); !ok) return ok.error();
+  const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(p.duration * p.view.fps));
+  if (!parseRange(o.frameRange, frameCount, p.first, p.last))
+    return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
+                    std::to_string(frameCount) + " (the clip's frame count)");
+  return p;
+}
+
+// The GL context and the renderer, made before any output is opened: a machine without a
+// usable GL leaves nothing behind.
+Result<std::unique_ptr<render::Renderer>> createRenderer(
+    const RenderOptions& o, const RenderPlan& p, std::unique_ptr<render::GlContext>& context) {
   const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
                                   : o.gl == "egl"  ? render::Backend::Egl
                                                    : render::Backend::Auto;
   // Multisampled frames are fill-bound: llvmpipe's threads rasterise them faster. Without MSAA
   // (many small sprites) the drawing thread does it for half the CPU (render/context.h).
-  render::ContextResult context = render::createContext(backend, render::rasterFor(view.msaa));
-  if (!context)
-    return report(
-        Error{ErrorKind::NoGl, "no GL context (--gl " + o.gl + "): " + context.error().message, {}},
-        "flurry render");
-  auto created = render::Renderer::create(**context, view.width, view.height, view.msaa);
-  if (!created) return report(sizeError(created.error(), o, scene), "flurry render");
-  render::Renderer& renderer = **created;
+  render::ContextResult made = render::createContext(backend, render::rasterFor(p.view.msaa));
+  if (!made)
+    return Error{ErrorKind::NoGl, "no GL context (--gl " + o.gl + "): " + made.error().message, {}};
+  context = std::move(*made);
+  auto created = render::Renderer::create(*context, p.view.width, p.view.height, p.view.msaa);
+  if (!created) return sizeError(created.error(), o, p.scene);
+  return std::move(*created);
+}
 
-  render::VideoEncoder* clip = video.get();
-  FramePipeline pipeline(std::move(video), o.frames, view.width, view.height, 2, kEncoderNice);
+// The PNG folder and the video's temporary, opened last of all.
+Result<std::unique_ptr<render::VideoEncoder>> openOutputs(RenderOptions& o, const RenderPlan& p) {
+  std::string error;
+  if (!o.frames.empty() && !prepareFolder(o.frames, error)) return badInput(error);
+  if (o.video.output.empty()) return std::unique_ptr<render::VideoEncoder>();
+  auto video =
+      openVideo(o.video, p.view.width, p.view.height, p.view.fps, false, error, kEncoderNice);
+  if (!video) return badInput(error);
+  return video;
+}
+
+void printSummary(const RenderOptions& o, const RenderPlan& p, const render::VideoEncoder* clip,
+                  const std::string& target, const render::GlContext& context, double wall) {
+  if (o.quiet) return;
+  if (clip)
+    std::fprintf(stderr, "flurry render: %s, in %.1f s (%.1f frames/s)\n",
+                 describeVideo(target, *clip).c_str(), wall, double(p.last - p.first) / wall);
+  if (!o.frames.empty())
+    std::fprintf(stderr, "flurry render: %" PRId64 " frames %dx%d in %s (%s), in %.1f s\n",
+                 p.last - p.first, p.view.width, p.view.height, o.frames.c_str(),
+                 context.backendName().c_str(), wall);
+}
+
+int runRender(RenderOptions o) {
+  // From the first moment: a Ctrl-C at any point ends cleanly, never with a temporary left.
   catchInterrupts();
-  const int code = renderFrames(o, view, feed, renderer, pipeline, progress);
+  Result<RenderPlan> planned = planRender(o);
+  if (!planned) return report(planned.error(), "flurry render");
+  RenderPlan& p = *planned;
+  if (o.video.output.empty() && o.frames.empty())
+    o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
+  const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
+                                              : o.video.output + ".method.json";
+  if (Status chosen = study::resolveAutoMethod(p.scene.model, p.scene.at("method"), cache, o.quiet);
+      !chosen)
+    return report(chosen.error(), "flurry render");
+  // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
+  // created and the shaders compiled; the wall time reported counts from here.
+  Progress progress("flurry render", p.last - p.first, o.quiet);
+  SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.view.fps, p.first, p.last);
+  std::unique_ptr<render::GlContext> context;
+  auto renderer = createRenderer(o, p, context);
+  if (!renderer) return report(renderer.error(), "flurry render");
+  if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
+  auto video = openOutputs(o, p);
+  if (!video) return report(video.error(), "flurry render");
+  render::VideoEncoder* clip = video->get();
+  FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2, kEncoderNice);
+  const int code = renderFrames(o, p.view, feed, **renderer, pipeline, progress);
   progress.end();
   if (code != kOk && code != kInterruptedExit) return code;
   std::string target;
   const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
                                   code == kInterruptedExit, target);
   if (finished != kOk) return finished;
-  if (!o.quiet) {
-    const double wall = progress.seconds();
-    if (clip)
-      std::fprintf(stderr, "flurry render: %s, in %.1f s (%.1f frames/s)\n",
-                   describeVideo(target, *clip).c_str(), wall, double(last - first) / wall);
-    if (!o.frames.empty())
-      std::fprintf(stderr, "flurry render: %" PRId64 " frames %dx%d in %s (%s), in %.1f s\n",
-                   last - first, view.width, view.height, o.frames.c_str(),
-                   (*context)->backendName().c_str(), wall);
-  }
+  printSummary(o, p, clip, target, *context, progress.seconds());
   return kOk;
 }
 

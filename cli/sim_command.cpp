@@ -9,6 +9,7 @@
 
 #include "cli/checkpoint_file.h"
 #include "cli/commands.h"
+#include "cli/interrupt.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
 #include "scene/scene_loader.h"
@@ -59,6 +60,7 @@ Status checkRunLength(const SimOptions& o, const sim::Model& model) {
 }
 
 int runSim(const SimOptions& o) {
+  catchInterrupts();  // Ctrl-C ends the run cleanly: no dump or checkpoint half-written
   scene::LoadResult loaded = scene::loadSceneFile(o.scene);
   if (!loaded) return report(loaded.error(), "flurry sim");
   sim::Model model = std::move(loaded->model);
@@ -111,6 +113,12 @@ int runSim(const SimOptions& o) {
 
   if (dump) writeRows(dump->file(), *simulation);
   for (std::int64_t i = 0; i < steps; ++i) {
+    if (interrupted()) {  // the dump's temporary is removed: a CSV cut short is not a result
+      std::fprintf(stderr,
+                   "flurry sim: interrupted at step %" PRId64 " (t = %g s); nothing written\n",
+                   simulation->stepCount(), simulation->time());
+      return kInterruptedExit;
+    }
     simulation->step();
     if (auto blowUp = simulation->findBlowUp()) {
       std::cerr << o.scene << ": " << sim::describeBlowUp(*blowUp, model) << "\n";

@@ -1,6 +1,12 @@
 #include "render/context.h"
 
 #include <malloc.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 
 namespace flurry::render {
 namespace {
@@ -19,6 +25,32 @@ std::unique_ptr<GlContext> wrap(std::unique_ptr<NativeContext> native, std::stri
   return context;
 }
 
+// Some Mesa drivers crash inside OSMesaCreateContext instead of failing (GALLIUM_DRIVER=zink
+// or a name Mesa does not know: a segfault in libOSMesa). When the user chose a driver, a child
+// process tries first; only when it lives does this process make its own. The child costs one
+// more Mesa start-up (~60 ms here, from strace's fork and exit times), so Mesa's own choice,
+// which works, is not probed. False with why, when the child was killed.
+bool osmesaSurvivesAChild(std::string& error) {
+  if (!std::getenv("GALLIUM_DRIVER") && !std::getenv("MESA_LOADER_DRIVER_OVERRIDE")) return true;
+  std::fflush(nullptr);  // the child must not write the parent's buffered output again
+  const pid_t child = fork();
+  if (child < 0) return true;  // cannot ask: try in-process as before
+  if (child == 0) {
+    std::string ignored;
+    _exit(createOSMesaNative(ignored) ? 0 : 1);
+  }
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFSIGNALED(status)) return true;
+  const char* driver = std::getenv("GALLIUM_DRIVER");
+  error =
+      "libOSMesa crashed (signal " + std::to_string(WTERMSIG(status)) + ") creating a context" +
+      (driver ? std::string(" with GALLIUM_DRIVER=") + driver + "; unset it or set it to llvmpipe"
+              : std::string("; check the Mesa installation"));
+  return false;
+}
+
 }  // namespace
 
 ContextResult createContext(Backend backend, Raster raster) {
@@ -35,7 +67,8 @@ ContextResult createContext(Backend backend, Raster raster) {
   if (raster == Raster::Caller) setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   std::string osmesaError, eglError;
   if (backend == Backend::OSMesa || backend == Backend::Auto)
-    if (auto context = wrap(createOSMesaNative(osmesaError), osmesaError)) return context;
+    if (osmesaSurvivesAChild(osmesaError))
+      if (auto context = wrap(createOSMesaNative(osmesaError), osmesaError)) return context;
   if (backend == Backend::Egl || backend == Backend::Auto)
     if (auto context = wrap(createEglNative(eglError), eglError)) return context;
   std::string why;

@@ -165,6 +165,23 @@ TEST_F(RenderCommand, BadInputIsAClearErrorAndWritesNothing) {
   EXPECT_NE(r.output.find("cannot write frames"), std::string::npos) << r.output;
 }
 
+// Mesa segfaults inside OSMesaCreateContext with a driver it cannot load (GALLIUM_DRIVER=zink,
+// or a made-up name): flurry asks a child first, says so and exits 1 (no GL), and as the
+// context is made before any output is opened, nothing is left behind.
+TEST_F(RenderCommand, AMesaDriverThatCrashesIsReportedAndLeavesNothing) {
+  for (const char* gl : {"osmesa", "auto"}) {
+    auto r = runFlurry("render " + kScene + " -q --gl " + gl + " -o " + (dir_ / "x.mp4").string(),
+                       "GALLIUM_DRIVER=flurry-no-such-driver");
+    if (r.status == 0 && std::string(gl) == "auto") continue;  // EGL found another driver
+    EXPECT_EQ(r.status, 1) << gl << ": " << r.output;
+    EXPECT_NE(r.output.find("libOSMesa crashed (signal 11) creating a context with "
+                            "GALLIUM_DRIVER=flurry-no-such-driver"),
+              std::string::npos)
+        << gl << ": " << r.output;
+    EXPECT_TRUE(fs::is_empty(dir_)) << gl;
+  }
+}
+
 TEST_F(RenderCommand, BlowUpStopsBeforeAnyBadFrame) {
   std::ofstream(dir_ / "stiff.toml")
       << "dimension = 2\nduration = 100\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"

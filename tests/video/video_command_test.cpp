@@ -256,6 +256,30 @@ TEST_F(VideoCommand, CtrlCLeavesAPlayablePartialClip) {
   EXPECT_EQ(files(), (std::vector<std::string>{"clip.partial.mp4", "log.txt"}));
 }
 
+// A Ctrl-C at any moment of the start-up (scene, GL context, encoder) ends with 130 and leaves no
+// temporary; a partial clip is kept only when it has a frame. The handler was installed after
+// the GL context, the video's temporary opened before it: 0.1-1.2 s in, the process died with
+// X.mp4.tmp-PID left, and an interrupt before frame 0 kept a .partial.mp4 without a stream.
+TEST_F(VideoCommand, CtrlCAtAnyMomentOfTheStartLeavesNoTemporary) {
+  for (int delayMs : {0, 40, 120, 250, 500, 900}) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const std::string log = path("log.txt");
+    const pid_t pid = spawnFlurry({"render", kScene, "--width", "320", "--height", "180",
+                                   "--duration", "30", "-o", path("clip.mp4")},
+                                  log);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
+    kill(pid, SIGINT);
+    EXPECT_EQ(waitFor(pid), 130) << delayMs << " ms: " << read(log);
+    for (const std::string& f : files()) {
+      if (f == "log.txt") continue;
+      EXPECT_EQ(f, "clip.partial.mp4") << delayMs << " ms: " << read(log);
+      const auto info = probeVideo(path(f));
+      EXPECT_TRUE(info.opened && info.frames >= 1) << delayMs << " ms: " << info.error;
+    }
+  }
+}
+
 // SIGKILL cannot be caught: the killed run's temporaries stay until the next run that writes into
 // the same folder removes those whose process is gone (and only those).
 TEST_F(VideoCommand, TheTemporariesOfAKilledRunAreClearedByTheNext) {
