@@ -1,6 +1,7 @@
 #include "cli/app.h"
 
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,13 @@ int parseAndRun(CLI::App& app, int argc, const char* const* argv, const int* exi
     return kBadInput;
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // prints the message
+    return kBadInput;
+  } catch (const std::bad_alloc&) {
+    // The estimate (--max-memory) passed, but an allocation failed: say so, never abort. The
+    // temporaries go with the unwinding.
+    std::cerr << "flurry: out of memory (an allocation failed although the scene's estimate "
+                 "fitted); give a smaller scene or size, or a lower --max-memory to be told "
+                 "before a run starts\n";
     return kBadInput;
   }
   return *exitCode;

@@ -3,6 +3,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 
 #include "render/video.h"
 
@@ -64,9 +65,14 @@ void FramePipeline::writerLoop() {
     const bool skip = failed_;
     lock.unlock();
     std::string error;
-    bool ok = skip || !video_ || video_->write(*image, error);
-    ok = ok && (skip || framesDir_.empty() ||
-                render::writePng(*image, framePath(framesDir_, index), error));
+    bool ok = false;
+    try {  // an exception must not leave the thread: it would abort the process
+      ok = skip || !video_ || video_->write(*image, error);
+      ok = ok && (skip || framesDir_.empty() ||
+                  render::writePng(*image, framePath(framesDir_, index), error));
+    } catch (const std::bad_alloc&) {
+      error = "out of memory while writing frame " + std::to_string(index);
+    }
     lock.lock();
     if (!skip && !ok) {
       failed_ = true;

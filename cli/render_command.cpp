@@ -17,6 +17,7 @@
 #include "cli/encode_options.h"
 #include "cli/frame_pipeline.h"
 #include "cli/interrupt.h"
+#include "cli/memory_limit.h"
 #include "cli/progress.h"
 #include "cli/simulation_feed.h"
 #include "cli/validators.h"
@@ -24,6 +25,7 @@
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
 #include "sim/draw_list.h"
+#include "sim/memory.h"
 #include "sim/simulation.h"
 #include "study/auto_method.h"
 
@@ -37,8 +39,13 @@ namespace fs = std::filesystem;
 // millisecond the drawing waits for a core is lost (snow, 2 cores: 13.2 s against 13.9 s).
 constexpr int kEncoderNice = 10;
 
+// The encoder's memory a pixel of the frame (x264's lookahead, references and analysis planes)
+// measured from peak RSS: 64x64 134 MB; 1920x1080 522 MB and 3840x2160 1602 MB, 178 B a pixel in
+// all, of which 120 are neither the renderer's nor the pipeline's.
+constexpr double kEncoderBytesPerPixel = 120;
+
 struct RenderOptions {
-  std::string scene, frames, frameRange, gl = "auto", loadState;
+  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1;
@@ -104,6 +111,9 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
       return kBlowUp;
     case SimulationFeed::End::Interrupted:
       return kInterruptedExit;
+    case SimulationFeed::End::OutOfMemory:
+      std::cerr << "flurry render: " << feed.blowUp() << "\n";
+      return kBadInput;
     case SimulationFeed::End::Done:
     case SimulationFeed::End::Running:  // not after next() returned false
       return kOk;
@@ -182,6 +192,22 @@ Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
   return {};
 }
 
+// The simulation with its 2 draw lists in flight (cli/simulation_feed.h), the renderer, the
+// pipeline's 4 images (cli/frame_pipeline.h) and the
+// encoder's frames (x264's lookahead and references: kEncoderBytesPerPixel).
+Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
+  const sim::MemoryEstimate sim = sim::estimateMemory(p.scene.model, 2);
+  const double pixels = double(p.view.width) * double(p.view.height);
+  const double frames = render::estimateRendererBytes(p.view.width, p.view.height, p.view.msaa) +
+                        pixels * (4 * 4 + kEncoderBytesPerPixel);
+  const double limit = o.maxMemory.empty() ? 0 : parseByteSize(o.maxMemory);
+  const std::string largest =
+      frames > sim.total() ? "most of it the frames, " + bytesText(frames) : sim.largest();
+  Status ok = checkMemory(kRenderProcessBytes + sim.total() + frames, limit, largest);
+  if (!ok) return badInput(o.scene + ": " + ok.error().message);
+  return {};
+}
+
 Result<RenderPlan> planRender(const RenderOptions& o) {
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
@@ -193,6 +219,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
   if (Status ok = checkClipLength(p.duration, p.view.fps, p.scene.model); !ok) return ok.error();
   const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(p.duration * p.view.fps));
+  if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
   if (!parseRange(o.frameRange, frameCount, p.first, p.last))
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
                     std::to_string(frameCount) + " (the clip's frame count)");
@@ -316,6 +343,10 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--load-state", o->loadState,
                   "Start the clip at a checkpoint's time (`flurry sim --save-state`)")
       ->default_str("the scene's prewarm");
+  cmd->add_option("--max-memory", o->maxMemory,
+                  "Refuse a render estimated to need more memory than this (512M, 4G)")
+      ->check(byteSize())
+      ->default_str("the machine's memory");
   cmd->add_flag("--no-msaa", o->noMsaa, "Turn off 4x multisample anti-aliasing");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary lines");
   cmd->callback([o, exitCode] { *exitCode = runRender(*o); });

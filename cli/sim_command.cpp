@@ -10,9 +10,11 @@
 #include "cli/checkpoint_file.h"
 #include "cli/commands.h"
 #include "cli/interrupt.h"
+#include "cli/memory_limit.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
 #include "scene/scene_loader.h"
+#include "sim/memory.h"
 #include "sim/simulation.h"
 #include "study/auto_method.h"
 
@@ -26,7 +28,7 @@ struct SimOptions {
   std::int64_t steps = -1;
   double until = -1;
   std::int64_t every = 1;
-  std::string dump, loadState, saveState;
+  std::string dump, loadState, saveState, maxMemory;
   int threads = 0;
   bool quiet = false;
 };
@@ -81,6 +83,11 @@ int runSim(const SimOptions& o) {
   if (o.dt > 0) model.dt = o.dt;
   if (o.threads > 0) model.threads = o.threads;
   if (Status ok = checkRunLength(o, model); !ok) return report(ok.error(), "flurry sim");
+  const sim::MemoryEstimate need = sim::estimateMemory(model, 0);
+  if (Status ok = checkMemory(kSimProcessBytes + need.total(),
+                              o.maxMemory.empty() ? 0 : parseByteSize(o.maxMemory), need.largest());
+      !ok)
+    return report(badInput(o.scene + ": " + ok.error().message), "flurry sim");
   const auto start = std::chrono::steady_clock::now();
   auto simulation = sim::Simulation::create(model);
   if (!o.loadState.empty()) {
@@ -186,6 +193,10 @@ void addSimCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--save-state", o->saveState,
                   "Write a checkpoint of the final state (binary; docs/commands.md)")
       ->default_str("none");
+  cmd->add_option("--max-memory", o->maxMemory,
+                  "Refuse a scene estimated to need more memory than this (512M, 4G)")
+      ->check(byteSize())
+      ->default_str("the machine's memory");
   cmd->add_flag("--quiet,-q", o->quiet, "No summary line on stderr");
   cmd->callback([o, exitCode] { *exitCode = runSim(*o); });
 }

@@ -1,5 +1,7 @@
 #include "cli/simulation_feed.h"
 
+#include <new>
+
 #include "cli/interrupt.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
@@ -9,8 +11,15 @@ namespace flurry::cli {
 SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
                                double start, double fps, std::int64_t first, std::int64_t last)
     : simulation_(std::move(simulation)), lists_(2), free_{0, 1} {
-  thread_ =
-      std::thread([this, &model, start, fps, first, last] { run(model, start, fps, first, last); });
+  thread_ = std::thread([this, &model, start, fps, first, last] {
+    try {
+      run(model, start, fps, first, last);
+    } catch (const std::bad_alloc&) {  // an exception must not leave a thread: it would abort
+      finish(End::OutOfMemory,
+             "out of memory while simulating (the state or a draw list); give --max-memory to "
+             "be told before a run starts, or make the scene smaller");
+    }
+  });
 }
 
 SimulationFeed::~SimulationFeed() {

@@ -20,7 +20,7 @@ namespace flurry::cli {
 
 class SimulationFeed {
  public:
-  enum class End { Running, Done, Interrupted, BlowUp };
+  enum class End { Running, Done, Interrupted, BlowUp, OutOfMemory };
   struct Frame {
     const sim::DrawList* list = nullptr;
     std::int64_t index = 0;  // frame number in the clip
@@ -43,7 +43,8 @@ class SimulationFeed {
   void release();  // the frame from next() is drawn: its list may be refilled
 
   End end() const;
-  // For End::BlowUp: the step, the particle and a hint, and the first frame not written.
+  // For End::BlowUp: the step, the particle and a hint, and the first frame not written; for
+  // End::OutOfMemory what failed.
   std::string blowUp() const;
 
  private:

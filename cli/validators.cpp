@@ -5,6 +5,8 @@
 #include <sstream>
 #include <string>
 
+#include "cli/memory_limit.h"
+
 namespace flurry::cli {
 namespace {
 
@@ -57,6 +59,16 @@ CLI::Validator numberIn(double lo, double hi) {
         return {};
       },
       "[" + range + "]");
+}
+
+const CLI::Validator& byteSize() {
+  static const CLI::Validator v(
+      [](std::string& text) -> std::string {
+        if (!std::isnan(parseByteSize(text))) return {};
+        return "'" + text + "' is not a size; give bytes, or a number with K, M, G or T (1024s)";
+      },
+      "SIZE");
+  return v;
 }
 
 CLI::Validator fileNameEnding(std::string extension, std::string format) {

@@ -12,6 +12,8 @@ const CLI::Validator& positiveNumber();
 const CLI::Validator& nonNegativeNumber();
 // A finite number in [lo, hi].
 CLI::Validator numberIn(double lo, double hi);
+// A size in bytes: "512M", "4G" (powers of 1024), or a plain number of bytes.
+const CLI::Validator& byteSize();
 // A file name ending in `extension` (".csv"): what the option writes is that format.
 CLI::Validator fileNameEnding(std::string extension, std::string format);
 

@@ -323,4 +323,11 @@ void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, cons
   gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
 }
 
+double estimateRendererBytes(int width, int height, bool msaa) {
+  const double pixels = double(width) * double(height);
+  const double target = 4 + (msaa ? 4 * 4 : 0);  // RGBA8, and its multisampled twin
+  const double layers = 3 * 4 + 3 * 4;           // the layer textures and layerA_, layerB_, mixed_
+  return pixels * (target + layers + 4);         // + the read-back image
+}
+
 }  // namespace flurry::render

@@ -23,6 +23,11 @@ struct Limits {
   float maxPointSize = 0;  // px
 };
 
+// Bytes a Renderer of width x height holds, estimated before it is made: the framebuffer (and
+// its 4 samples a pixel with MSAA), the settled layer's targets and their CPU copies, the
+// read-back image.
+double estimateRendererBytes(int width, int height, bool msaa);
+
 class Renderer {
  public:
   // Creates framebuffers and programs for width x height. On failure: BadInput for a size

@@ -157,6 +157,17 @@ void addGridSprings(sim::Model& m, int first, const std::int64_t counts[3], cons
       }
 }
 
+// The springs a grid makes, bounded above before any is made: per particle one a kind and axis
+// (structural, bend), two a face (shear). 5e7 springs are 3.2 GB in the scene's two copies.
+void requireSpringCount(const toml::node& at, const Reader& r, double particles,
+                        const GridSprings& s, int d) {
+  const double perParticle =
+      (s.structural > 0 ? d : 0) + (s.bend > 0 ? d : 0) + (s.shear > 0 ? (d == 3 ? 6 : 2) : 0);
+  if (particles * perParticle <= 5e7) return;
+  fail(at, r.where("a grid may hold at most 5e7 springs, this one would have about " +
+                   format(particles * perParticle) + "; use fewer particles or spring kinds"));
+}
+
 void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   const int d = m.dimension;
   Vec3 origin = r.vector("origin", Vec3::Zero(), d, "m");
@@ -188,6 +199,7 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   springs.bend = r.number("bend", 0.0, 0, kInf, false, "N/m");
   springs.damping = r.number("spring_damping", 0.0, 0, kInf, false, "N s/m");
   const std::string pin = r.choice("pin", "none", {"none", "top", "top_corners"});
+  requireSpringCount(*countsNode, r, total, springs, d);
   const int first = int(m.positions.size());
   std::uint64_t index = 0;
   for (std::int64_t c = 0; c < counts[2]; ++c)

@@ -12,6 +12,7 @@ add_library(flurry_sim STATIC
   state_io.cpp
   checkpoint.cpp
   draw.cpp
+  memory.cpp
   lifecycle.cpp
   local_global.cpp
   parallel.cpp)

@@ -32,7 +32,8 @@ add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.c
 target_include_directories(flurry_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_cli_tests PRIVATE flurry_scene GTest::gtest_main flurry_warnings)
 target_compile_definitions(flurry_cli_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                    FLURRY_BINARY="$<TARGET_FILE:flurry>")
+                                                    FLURRY_BINARY="$<TARGET_FILE:flurry>"
+                                                    FLURRY_SANITIZED=$<BOOL:${FLURRY_SANITIZE}>)
 add_dependencies(flurry_cli_tests flurry)
 gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_environment}")
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
@@ -76,5 +77,48 @@ TEST_F(CommandLine, SpansNoRunCanTakeAreRefusedWithTheirFigures) {
   }
   EXPECT_TRUE(fs::is_empty(dir_));
 }
+
+// Memory is estimated from the scene before anything of its size is allocated: a scene past
+// --max-memory (or the machine's memory) is refused with the figure, exit 2, nothing written.
+TEST_F(CommandLine, AScenePastTheMemoryLimitIsRefusedWithTheFigure) {
+  std::ofstream(dir_ / "trail.toml") << "dimension = 3\nduration = 1\n[[emitter]]\n"
+                                        "rate = 9950000\nlifetime = 2\ntrail = 64\n";
+  // 1.99e7 slots with 64 trail samples each: the trail alone is 15 GB (it aborted with
+  // std::bad_alloc, exit 134), and each of the render's two draw lists 41 GB more.
+  auto r = runFlurry("render " + (dir_ / "trail.toml").string() + " -q --max-memory 16G -o " +
+                     (dir_ / "x.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "needs about 103")) << r.output;
+  EXPECT_TRUE(has(r.output, "most of it the draw lists")) << r.output;
+  EXPECT_TRUE(has(r.output, "more than --max-memory, 17.2 GB")) << r.output;
+  r = runFlurry("sim " + (dir_ / "trail.toml").string() + " -q --max-memory 8G");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "most of it the trails, 15 GB")) << r.output;
+  r = runFlurry("render " + kScenes +
+                "snow.toml -q --width 16384 --height 16384 --no-msaa "
+                "--max-memory 4G -o " +
+                (dir_ / "x.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "most of it the frames")) << r.output;
+  EXPECT_EQ(runFlurry("render " + kScenes + "snow.toml -q --max-memory 12Q").status, 2);
+  fs::remove(dir_ / "trail.toml");
+  EXPECT_TRUE(fs::is_empty(dir_));
+  // The estimate lets a scene that fits through.
+  EXPECT_EQ(runFlurry("sim " + kScenes + "seed_projectile.toml -q --max-memory 1G").status, 0);
+}
+
+#if !FLURRY_SANITIZED
+// A failed allocation the estimate did not foresee (here: address space capped by ulimit -v,
+// the estimate skipped by a huge --max-memory) is exit 2 with a message, never an abort (134).
+// Not in sanitizer builds: ASan reserves terabytes of address space at start.
+TEST_F(CommandLine, AFailedAllocationIsExitTwoWithAMessage) {
+  std::ofstream(dir_ / "grid.toml") << "dimension = 3\n[[grid]]\ncounts = [200, 200, 200]\n"
+                                       "spacing = [0.1, 0.1, 0.1]\nstructural = 1\n";
+  auto r = runFlurry("sim " + (dir_ / "grid.toml").string() + " -q --max-memory 1T",
+                     "ulimit -v 400000 &&");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "out of memory")) << r.output;
+}
+#endif
 
 }  // namespace

@@ -175,6 +175,17 @@ TEST(SceneLoader, AStepCountNoRunCanTakeIsRefusedAtDt) {
   EXPECT_TRUE(r) << r.error().text();
 }
 
+TEST(SceneLoader, AGridsSpringsAreCountedBeforeTheyAreMade) {
+  // 1e7 particles pass the particle limit, but structural, shear and bend springs make ~12 each.
+  const std::string e = errorOf(
+      "[[grid]]\ncounts = [1000, 100, 100]\nspacing = [1, 1, 1]\nstructural = 1\nshear = 1\n"
+      "bend = 1\n");
+  EXPECT_TRUE(startsWith(e,
+                         "t.toml:2:10: a grid may hold at most 5e7 springs, this one would "
+                         "have about 1.2e+08"))
+      << e;
+}
+
 TEST(SceneLoader, ABinaryFileIsToldItIsNoScene) {
   const std::string png = std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
   const std::string e = errorOf(png);
