@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "io/output_file.h"
 
@@ -44,6 +45,13 @@ bool encodePng(const Image& image, std::FILE* file, const char** message) {
   return true;
 }
 
+// Moves stb_image's RGBA8 pixels into an Image and frees them.
+void adoptPixels(stbi_uc* data, int w, int h, Image& image) {
+  image = Image(w, h);
+  std::memcpy(image.rgba.data(), data, image.rgba.size());
+  stbi_image_free(data);
+}
+
 }  // namespace
 
 bool writePng(const Image& image, const std::string& path, std::string& error) {
@@ -77,9 +85,24 @@ bool readImage(const std::string& path, Image& image, std::string& error) {
     }
     return false;
   }
-  image = Image(w, h);
-  std::memcpy(image.rgba.data(), data, image.rgba.size());
-  stbi_image_free(data);
+  adoptPixels(data, w, h, image);
+  return true;
+}
+
+bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name,
+                 Image& image, std::string& error) {
+  // stb_image takes an int length; a larger buffer is no image it could read anyway.
+  if (size > std::size_t(std::numeric_limits<int>::max())) {
+    error = name + ": not a readable image (larger than 2 GB)";
+    return false;
+  }
+  int w = 0, h = 0, channels = 0;
+  stbi_uc* data = stbi_load_from_memory(bytes, int(size), &w, &h, &channels, 4);
+  if (!data) {
+    error = name + ": not a readable image (" + stbi_failure_reason() + ")";
+    return false;
+  }
+  adoptPixels(data, w, h, image);
   return true;
 }
 

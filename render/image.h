@@ -1,6 +1,7 @@
 // RGBA8 images, PNG output (libpng at fast settings) and image input (stb_image).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,5 +24,9 @@ bool writePng(const Image& image, const std::string& path, std::string& error);
 
 // Reads any format stb_image knows (PNG, JPEG, ...) as RGBA8.
 bool readImage(const std::string& path, Image& image, std::string& error);
+// The same from a file's bytes in memory (the fuzz target's entry); `name` stands for the file
+// in messages.
+bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name,
+                 Image& image, std::string& error);
 
 }  // namespace flurry::render
