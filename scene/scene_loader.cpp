@@ -94,11 +94,13 @@ Spec readVariant(Reader& r, int d, std::optional<std::string> fallback, std::ind
   const std::string type = r.choice("type", std::move(fallback),
                                     {std::string(std::variant_alternative_t<I, Spec>::kType)...});
   Spec out;
-  // choice() accepted only these names, so exactly one matches.
-  ((type == std::variant_alternative_t<I, Spec>::kType
-        ? (out = readKind(r, d, std::type_identity<std::variant_alternative_t<I, Spec>>{}), true)
-        : false) ||
-   ...);
+  // choice() accepted only these names, so exactly one matches. (void): clang warns that the
+  // fold's value is unused.
+  (void)((type == std::variant_alternative_t<I, Spec>::kType
+              ? (out = readKind(r, d, std::type_identity<std::variant_alternative_t<I, Spec>>{}),
+                 true)
+              : false) ||
+         ...);
   return out;
 }
 
