@@ -10,6 +10,7 @@ endif()
 
 option(FLURRY_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FLURRY_NATIVE "Optimise for the build machine (-march=native)" OFF)
+option(FLURRY_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; sanitizes every target)" OFF)
 
 # Warnings and floating-point rules live in one INTERFACE target that every flurry target links.
 # -ffp-contract=off keeps a*b+c from being fused into an FMA on some builds and not others: the
@@ -25,6 +26,21 @@ if(FLURRY_SANITIZE)
   target_compile_options(flurry_warnings INTERFACE -fsanitize=address,undefined
                                                    -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(flurry_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+# The fuzz build instruments every flurry library for coverage (fuzzer-no-link) and sanitizes it;
+# float-cast-overflow is named because GCC's UBSan lacks it and a float-to-size_t cast is how a
+# size limit in the scene loader was bypassed (issue 18).
+if(FLURRY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FLURRY_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  if(FLURRY_SANITIZE)
+    message(FATAL_ERROR "FLURRY_FUZZ already sanitizes; leave FLURRY_SANITIZE off")
+  endif()
+  set(fuzz_sanitizers address,undefined,float-cast-overflow)
+  target_compile_options(flurry_warnings INTERFACE -fsanitize=fuzzer-no-link,${fuzz_sanitizers}
+                                                   -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(flurry_warnings INTERFACE -fsanitize=${fuzz_sanitizers})
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -67,6 +83,9 @@ add_subdirectory(render)
 add_subdirectory(scene)
 add_subdirectory(study)
 add_subdirectory(cli)
+if(FLURRY_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(PROJECT_IS_TOP_LEVEL)
   enable_testing()
