@@ -9,10 +9,10 @@
 
 #include "io/output_file.h"
 
+// PNG only: flurry writes PNG and compares PNG. stb_image's JPEG decoder writes past a Huffman
+// table on a crafted DHT segment (fuzz/corpus/png/crash-jpeg-huffman-overflow, UBSan), and
+// every decoder compiled in is one more that a file given to `flurry compare` can reach.
 #define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
-#define STBI_ONLY_BMP
-#define STBI_ONLY_TGA
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_FAILURE_USERMSG
 #include <stb/stb_image.h>

@@ -1,4 +1,4 @@
-// RGBA8 images, PNG output (libpng at fast settings) and image input (stb_image).
+// RGBA8 images, PNG output (libpng at fast settings) and PNG input (stb_image).
 #pragma once
 
 #include <cstddef>
@@ -22,7 +22,7 @@ struct Image {
 // false with a message and leaves nothing under path.
 bool writePng(const Image& image, const std::string& path, std::string& error);
 
-// Reads any format stb_image knows (PNG, JPEG, ...) as RGBA8.
+// Reads a PNG (any bit depth and colour type, through stb_image) as RGBA8.
 bool readImage(const std::string& path, Image& image, std::string& error);
 // The same from a file's bytes in memory (the fuzz target's entry); `name` stands for the file
 // in messages.

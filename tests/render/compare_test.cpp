@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "render/image.h"
 #include "support/run_flurry.h"
@@ -113,6 +115,32 @@ TEST_F(Compare, SizesDifferExitsThreeAndUnreadableFour) {
   auto r = runFlurry("compare " + a + " " + (dir_ / "fake.png").string());
   EXPECT_EQ(r.status, 4);
   EXPECT_NE(r.output.find("not a readable image"), std::string::npos) << r.output;
+}
+
+// The bytes of a file of the fuzz corpus (fuzz/corpus/).
+std::vector<std::uint8_t> corpusFile(const std::string& name) {
+  std::ifstream in(std::string(FLURRY_SOURCE_DIR) + "/fuzz/corpus/" + name, std::ios::binary);
+  EXPECT_TRUE(in) << name;
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// compare reads PNG only. stb_image's JPEG decoder wrote past a Huffman table on the fuzz
+// finding crash-jpeg-huffman-overflow (UBSan, index 257 of 257), so no JPEG is decoded at all,
+// a valid one neither; both are refused as unreadable with the input's name.
+TEST(ImageReader, DecodesPngAndRefusesJpeg) {
+  Image image;
+  std::string error;
+  const std::vector<std::uint8_t> png = corpusFile("png/rgba_4x4.png");
+  ASSERT_TRUE(decodeImage(png.data(), png.size(), "rgba_4x4.png", image, error)) << error;
+  ASSERT_EQ(image.width, 4);
+  ASSERT_EQ(image.height, 4);
+  const std::uint8_t* p = image.pixel(1, 2);  // written as (60 x, 60 y, 128, 255 - 10 x y)
+  EXPECT_EQ(std::vector<int>(p, p + 4), (std::vector<int>{60, 120, 128, 235}));
+  for (const std::string name : {"png/tiny.jpg", "png/crash-jpeg-huffman-overflow"}) {
+    const std::vector<std::uint8_t> bytes = corpusFile(name);
+    EXPECT_FALSE(decodeImage(bytes.data(), bytes.size(), name, image, error)) << name;
+    EXPECT_EQ(error.rfind(name + ": not a readable image", 0), 0u) << error;
+  }
 }
 
 TEST_F(Compare, JsonIsOneParseableObject) {
