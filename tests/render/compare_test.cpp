@@ -143,6 +143,30 @@ TEST(ImageReader, DecodesPngAndRefusesJpeg) {
   }
 }
 
+// An empty IDAT chunk is legal PNG. stb_image copied one that came before any image data into
+// its unallocated buffer, memcpy(NULL, p, 0) (UBSan, fuzz finding crash-png-empty-idat, which
+// the fuzz lane replays), so the reader drops empty IDATs: the image must come out the same,
+// and the reproducer, which is no image, refused with its name.
+TEST(ImageReader, EmptyIdatChunksChangeNothing) {
+  const std::vector<std::uint8_t> png = corpusFile("png/rgba_4x4.png");
+  const std::uint8_t emptyIdat[12] = {0, 0, 0, 0, 'I', 'D', 'A', 'T', 0x35, 0xaf, 0x06, 0x1e};
+  const auto idat = png.begin() + 33, iend = png.end() - 12;  // after the signature and IHDR
+  std::vector<std::uint8_t> padded(png.begin(), idat);
+  padded.insert(padded.end(), emptyIdat, emptyIdat + 12);
+  padded.insert(padded.end(), idat, iend);
+  padded.insert(padded.end(), emptyIdat, emptyIdat + 12);
+  padded.insert(padded.end(), iend, png.end());
+  Image plain, withEmpty;
+  std::string error;
+  ASSERT_TRUE(decodeImage(png.data(), png.size(), "plain", plain, error)) << error;
+  ASSERT_TRUE(decodeImage(padded.data(), padded.size(), "padded", withEmpty, error)) << error;
+  EXPECT_EQ(withEmpty.width, 4);
+  EXPECT_EQ(withEmpty.rgba, plain.rgba);
+  const std::vector<std::uint8_t> crash = corpusFile("png/crash-png-empty-idat");
+  EXPECT_FALSE(decodeImage(crash.data(), crash.size(), "crash", withEmpty, error));
+  EXPECT_EQ(error.rfind("crash: not a readable image", 0), 0u) << error;
+}
+
 TEST_F(Compare, JsonIsOneParseableObject) {
   Image a = testCard(32, 32), b = a;
   b.pixel(3, 4)[2] = 0;
