@@ -3,6 +3,7 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -15,7 +16,7 @@
 // table on a crafted DHT segment (fuzz/corpus/png/crash-jpeg-huffman-overflow, UBSan), and
 // every decoder compiled in is one more that a file given to `flurry compare` can reach.
 #define STBI_ONLY_PNG
-#define STBI_NO_STDIO  // readImage reads the file itself, so both paths drop empty IDATs
+#define STBI_NO_STDIO  // readImage reads the file itself, so both paths go through preparePng
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_FAILURE_USERMSG
 #include <stb/stb_image.h>
@@ -55,25 +56,40 @@ void adoptPixels(stbi_uc* data, int w, int h, Image& image) {
   stbi_image_free(data);
 }
 
-// The PNG's chunks less every IDAT of length 0; anything else (no PNG signature, a truncated
-// chunk) is kept as it is, for stb_image to refuse. stb_image copies an empty IDAT that comes
-// before any image data into its not yet allocated buffer, memcpy(NULL, p, 0) (UBSan: the
-// fuzz finding fuzz/corpus/png/crash-png-empty-idat): undefined, and a compiler may assume
-// the buffer non-null from then on. An empty IDAT holds no data, so no image changes.
-std::vector<std::uint8_t> withoutEmptyIdat(const std::uint8_t* bytes, std::size_t size) {
+// The PNG's chunks, checked and cleaned before stb_image sees them (fuzz findings, which the
+// fuzz lane replays from fuzz/corpus/png/):
+// - every IDAT of length 0 is dropped: stb_image copies one that comes before any image data
+//   into its unallocated buffer, memcpy(NULL, p, 0) (UBSan, crash-png-empty-idat), undefined,
+//   and a compiler may take the buffer for non-null from then on. It holds no data, so no image
+//   changes.
+// - a chunk whose data runs past the end of the file is refused: stb_image first grows its
+//   buffer to the declared length, up to 2 GB for a 189-byte file (oom-png-idat-length).
+// Bytes without the PNG signature, and a tail shorter than a chunk, pass for stb_image to judge.
+bool preparePng(const std::uint8_t* bytes, std::size_t size, std::vector<std::uint8_t>& out,
+                std::string& why) {
   static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (size < 8 || std::memcmp(bytes, kSignature, 8) != 0) return {bytes, bytes + size};
-  std::vector<std::uint8_t> out(bytes, bytes + 8);
+  if (size < 8 || std::memcmp(bytes, kSignature, 8) != 0) {
+    out.assign(bytes, bytes + size);
+    return true;
+  }
+  out.assign(bytes, bytes + 8);
   std::size_t at = 8;
   while (size - at >= 12) {  // length, type, CRC: a chunk is at least 12 bytes
     const std::uint8_t* c = bytes + at;
     const std::size_t length = std::size_t(c[0]) << 24 | c[1] << 16 | c[2] << 8 | c[3];
+    if (length > size - at - 8) {  // the CRC may be cut off: stb_image reads it as 0
+      std::string type(c + 4, c + 8);
+      for (char& ch : type) ch = std::isalpha(static_cast<unsigned char>(ch)) ? ch : '?';
+      why = "chunk " + type + " of " + std::to_string(length) + " bytes at byte " +
+            std::to_string(at) + " runs past the end of the file";
+      return false;
+    }
     const std::size_t whole = std::min(size - at, 12 + length);
     if (length != 0 || std::memcmp(c + 4, "IDAT", 4) != 0) out.insert(out.end(), c, c + whole);
     at += whole;
   }
   out.insert(out.end(), bytes + at, bytes + size);
-  return out;
+  return true;
 }
 
 }  // namespace
@@ -124,7 +140,12 @@ bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string&
     error = name + ": not a readable image (larger than 2 GB)";
     return false;
   }
-  const std::vector<std::uint8_t> png = withoutEmptyIdat(bytes, size);
+  std::vector<std::uint8_t> png;
+  std::string why;
+  if (!preparePng(bytes, size, png, why)) {
+    error = name + ": not a readable image (" + why + ")";
+    return false;
+  }
   int w = 0, h = 0, channels = 0;
   stbi_uc* data = stbi_load_from_memory(png.data(), int(png.size()), &w, &h, &channels, 4);
   if (!data) {

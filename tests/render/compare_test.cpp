@@ -167,6 +167,18 @@ TEST(ImageReader, EmptyIdatChunksChangeNothing) {
   EXPECT_EQ(error.rfind("crash: not a readable image", 0), 0u) << error;
 }
 
+// A chunk declaring more data than the file holds is refused before stb_image sees it: stb
+// grew its buffer to the declared length first, 2 GB for the 189-byte fuzz finding
+// oom-png-idat-length (libFuzzer: malloc(2147483648)).
+TEST(ImageReader, ChunkLongerThanTheFileIsRefusedUpFront) {
+  const std::vector<std::uint8_t> oom = corpusFile("png/oom-png-idat-length");
+  Image image;
+  std::string error;
+  EXPECT_FALSE(decodeImage(oom.data(), oom.size(), "oom", image, error));
+  EXPECT_EQ(error, "oom: not a readable image (chunk IDAT of 1347179589 bytes at byte 61 runs past "
+                   "the end of the file)");
+}
+
 TEST_F(Compare, JsonIsOneParseableObject) {
   Image a = testCard(32, 32), b = a;
   b.pixel(3, 4)[2] = 0;
