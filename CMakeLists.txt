@@ -39,7 +39,7 @@ if(FLURRY_FUZZ)
   endif()
   set(fuzz_sanitizers address,undefined,float-cast-overflow)
   target_compile_options(flurry_warnings INTERFACE -fsanitize=fuzzer-no-link,${fuzz_sanitizers}
-                                                   -fno-sanitize-recover=all -fno-omit-frame-pointer)
+                          -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(flurry_warnings INTERFACE -fsanitize=${fuzz_sanitizers})
 endif()
 
