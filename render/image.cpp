@@ -3,17 +3,21 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "io/output_file.h"
 
+// PNG only: flurry writes PNG and compares PNG. stb_image's JPEG decoder writes past a Huffman
+// table on a crafted DHT segment (fuzz/corpus/png/crash-jpeg-huffman-overflow, UBSan), and
+// every decoder compiled in is one more that a file given to `flurry compare` can reach.
 #define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
-#define STBI_ONLY_BMP
-#define STBI_ONLY_TGA
+#define STBI_NO_STDIO  // readImage reads the file itself, so both paths go through preparePng
 #define STB_IMAGE_IMPLEMENTATION
 #define STBI_FAILURE_USERMSG
 #include <stb/stb_image.h>
@@ -46,62 +50,76 @@ bool encodePng(const Image& image, std::FILE* file, const char** message) {
   return true;
 }
 
+// Moves stb_image's RGBA8 pixels into an Image and frees them.
+void adoptPixels(stbi_uc* data, int w, int h, Image& image) {
+  image = Image(w, h);
+  std::memcpy(image.rgba.data(), data, image.rgba.size());
+  stbi_image_free(data);
+}
+
+// The PNG's chunks, checked and cleaned before stb_image sees them (fuzz findings, which the
+// fuzz lane replays from fuzz/corpus/png/):
+// - every IDAT of length 0 is dropped: stb_image copies one that comes before any image data
+//   into its unallocated buffer, memcpy(NULL, p, 0) (UBSan, crash-png-empty-idat), undefined,
+//   and a compiler may take the buffer for non-null from then on. It holds no data, so no image
+//   changes.
+// - a chunk whose data runs past the end of the file is refused: stb_image first grows its
+//   buffer to the declared length, up to 2 GB for a 189-byte file (oom-png-idat-length).
+// Bytes without the PNG signature, and a tail shorter than a chunk, pass for stb_image to judge.
+bool preparePng(const std::uint8_t* bytes, std::size_t size, std::vector<std::uint8_t>& out,
+                std::string& why) {
+  static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (size < 8 || std::memcmp(bytes, kSignature, 8) != 0) {
+    out.assign(bytes, bytes + size);
+    return true;
+  }
+  out.assign(bytes, bytes + 8);
+  std::size_t at = 8;
+  while (size - at >= 12) {  // length, type, CRC: a chunk is at least 12 bytes
+    const std::uint8_t* c = bytes + at;
+    const std::size_t length = std::size_t(c[0]) << 24 | c[1] << 16 | c[2] << 8 | c[3];
+    if (length > size - at - 8) {  // the CRC may be cut off: stb_image reads it as 0
+      std::string type(c + 4, c + 8);
+      for (char& ch : type) ch = std::isalpha(static_cast<unsigned char>(ch)) ? ch : '?';
+      why = "chunk " + type + " of " + std::to_string(length) + " bytes at byte " +
+            std::to_string(at) + " runs past the end of the file";
+      return false;
+    }
+    const std::size_t whole = std::min(size - at, 12 + length);
+    if (length != 0 || std::memcmp(c + 4, "IDAT", 4) != 0) out.insert(out.end(), c, c + whole);
+    at += whole;
+  }
+  out.insert(out.end(), bytes + at, bytes + size);
+  return true;
+}
+
 // The most pixels an input may declare: the renderer's largest frame, 16384 x 16384.
 constexpr std::uint64_t kMaxImagePixels = 16384ull * 16384;
 // deflate's best ratio is 1032:1, so a PNG's data cannot hold more than that many bytes of
 // pixels per byte of file (plus its headers).
 constexpr std::uint64_t kDeflateRatio = 1032;
 
-// The size a file declares: a PNG's from its IHDR chunk as written (stb refuses some sizes in its
-// own words, "too large"), other formats' from stb. False when there is no header to read.
-struct Declared {
-  std::uint64_t width = 0, height = 0, channels = 0, fileBytes = 0;
-  bool png = false;
-};
-
-bool readDeclared(const std::string& path, Declared& d) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
-  unsigned char h[26] = {};
-  const bool header = std::fread(h, 1, sizeof h, f) == sizeof h;
-  d.png =
-      header && std::memcmp(h, "\x89PNG\r\n\x1a\n", 8) == 0 && std::memcmp(h + 12, "IHDR", 4) == 0;
-  std::fseek(f, 0, SEEK_END);
-  d.fileBytes = std::uint64_t(std::max(0L, std::ftell(f)));
-  std::fseek(f, 0, SEEK_SET);
-  int w = 0, ht = 0, n = 0;
-  const bool known = d.png || stbi_info_from_file(f, &w, &ht, &n) != 0;
-  std::fclose(f);
-  if (!known) return false;
-  if (!d.png) {
-    d.width = std::uint64_t(w), d.height = std::uint64_t(ht), d.channels = std::uint64_t(n);
-    return true;
-  }
-  auto be = [&](int at) {
-    return std::uint64_t(h[at]) << 24 | std::uint64_t(h[at + 1]) << 16 |
-           std::uint64_t(h[at + 2]) << 8 | std::uint64_t(h[at + 3]);
+// Refuses, from the IHDR chunk and before stb allocates anything, a PNG that declares more
+// pixels than flurry renders or than its bytes could hold (a 1 MB PNG declaring 16000 x 16000
+// made compare take 3.1 GB and 57 s). Bytes without an IHDR are left to stb to judge.
+bool plausibleSize(const std::uint8_t* bytes, std::size_t size, std::string& why) {
+  if (size < 26 || std::memcmp(bytes + 12, "IHDR", 4) != 0) return true;
+  auto be = [&](std::size_t at) {
+    return std::uint64_t(bytes[at]) << 24 | std::uint64_t(bytes[at + 1]) << 16 |
+           std::uint64_t(bytes[at + 2]) << 8 | std::uint64_t(bytes[at + 3]);
   };
   static const std::uint64_t channelsOfType[7] = {1, 0, 3, 1, 2, 0, 4};  // by colour type
-  d.width = be(16), d.height = be(20);
-  d.channels = h[25] < 7 ? channelsOfType[h[25]] : 4;
-  return true;
-}
-
-// Refuses, before stb allocates anything, an image that declares more pixels than flurry
-// renders, or a PNG that declares more than its file could hold (a 1 MB PNG declaring
-// 16000 x 16000 made compare take 3.1 GB and 57 s). Unreadable headers are left to stb.
-bool plausibleSize(const std::string& path, std::string& error) {
-  Declared d;
-  if (!readDeclared(path, d)) return true;
-  const std::uint64_t pixels = d.width * d.height;
-  const std::string size = std::to_string(d.width) + "x" + std::to_string(d.height);
+  const std::uint64_t w = be(16), h = be(20), pixels = w * h;
+  const std::uint64_t channels = bytes[25] < 7 ? channelsOfType[bytes[25]] : 4;
+  const std::string declared =
+      "declares " + std::to_string(w) + "x" + std::to_string(h) + " pixels";
   if (pixels > kMaxImagePixels) {
-    error = path + ": declares " + size + " pixels, more than flurry reads (16384x16384)";
+    why = declared + ", more than flurry reads (16384x16384)";
     return false;
   }
-  if (d.png && pixels * d.channels > kDeflateRatio * d.fileBytes + 65536) {
-    error = path + ": declares " + size + " pixels, more than its " + std::to_string(d.fileBytes) +
-            " bytes can hold; the file is damaged or truncated";
+  if (pixels * channels > kDeflateRatio * std::uint64_t(size) + 65536) {
+    why = declared + ", more than its " + std::to_string(size) +
+          " bytes can hold; the file is damaged or truncated";
     return false;
   }
   return true;
@@ -128,22 +146,46 @@ bool writePng(const Image& image, const std::string& path, std::string& error) {
 }
 
 bool readImage(const std::string& path, Image& image, std::string& error) {
-  if (!plausibleSize(path, error)) return false;
-  int w = 0, h = 0, channels = 0;
-  stbi_uc* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
-  if (!data) {
-    std::FILE* probe = std::fopen(path.c_str(), "rb");
-    if (!probe) {
-      error = path + ": cannot open (" + std::strerror(errno) + ")";
-    } else {
-      std::fclose(probe);
-      error = path + ": not a readable image (" + stbi_failure_reason() + ")";
-    }
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) {
+    error = path + ": cannot open (" + std::strerror(errno) + ")";
     return false;
   }
-  image = Image(w, h);
-  std::memcpy(image.rgba.data(), data, image.rgba.size());
-  stbi_image_free(data);
+  std::vector<std::uint8_t> bytes;
+  std::uint8_t chunk[1 << 16];
+  std::size_t got = 0;
+  while ((got = std::fread(chunk, 1, sizeof chunk, file)) > 0)
+    bytes.insert(bytes.end(), chunk, chunk + got);
+  const bool failed = std::ferror(file);
+  const int readErrno = errno;
+  std::fclose(file);
+  if (failed) {
+    error = path + ": cannot read (" + std::strerror(readErrno) + ")";
+    return false;
+  }
+  return decodeImage(bytes.data(), bytes.size(), path, image, error);
+}
+
+bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name, Image& image,
+                 std::string& error) {
+  // stb_image takes an int length; a larger buffer is no image it could read anyway.
+  if (size > std::size_t(std::numeric_limits<int>::max())) {
+    error = name + ": not a readable image (larger than 2 GB)";
+    return false;
+  }
+  std::vector<std::uint8_t> png;
+  std::string why;
+  if (!plausibleSize(bytes, size, why) || !preparePng(bytes, size, png, why)) {
+    error = name + ": not a readable image (" + why + ")";
+    return false;
+  }
+  int w = 0, h = 0, channels = 0;
+  stbi_uc* data = stbi_load_from_memory(png.data(), int(png.size()), &w, &h, &channels, 4);
+  if (!data) {
+    error = name + ": not a readable image (" + stbi_failure_reason() + ")";
+    return false;
+  }
+  adoptPixels(data, w, h, image);
   return true;
 }
 

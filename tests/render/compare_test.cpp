@@ -6,7 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <tuple>
+#include <vector>
 
 #include "render/image.h"
 #include "support/run_flurry.h"
@@ -157,6 +159,68 @@ TEST_F(Compare, TheOutputSaysWhichChannelsTheStatisticsCover) {
             std::string::npos);
   EXPECT_NE(runFlurry("compare --json " + a + " " + a).output.find("\"stats_over\": \"RGB\""),
             std::string::npos);
+}
+
+// The bytes of a file of the fuzz corpus (fuzz/corpus/).
+std::vector<std::uint8_t> corpusFile(const std::string& name) {
+  std::ifstream in(std::string(FLURRY_SOURCE_DIR) + "/fuzz/corpus/" + name, std::ios::binary);
+  EXPECT_TRUE(in) << name;
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// compare reads PNG only. stb_image's JPEG decoder wrote past a Huffman table on the fuzz
+// finding crash-jpeg-huffman-overflow (UBSan, index 257 of 257), so no JPEG is decoded at all,
+// a valid one neither; both are refused as unreadable with the input's name.
+TEST(ImageReader, DecodesPngAndRefusesJpeg) {
+  Image image;
+  std::string error;
+  const std::vector<std::uint8_t> png = corpusFile("png/rgba_4x4.png");
+  ASSERT_TRUE(decodeImage(png.data(), png.size(), "rgba_4x4.png", image, error)) << error;
+  ASSERT_EQ(image.width, 4);
+  ASSERT_EQ(image.height, 4);
+  const std::uint8_t* p = image.pixel(1, 2);  // written as (60 x, 60 y, 128, 255 - 10 x y)
+  EXPECT_EQ(std::vector<int>(p, p + 4), (std::vector<int>{60, 120, 128, 235}));
+  for (const std::string name : {"png/tiny.jpg", "png/crash-jpeg-huffman-overflow"}) {
+    const std::vector<std::uint8_t> bytes = corpusFile(name);
+    EXPECT_FALSE(decodeImage(bytes.data(), bytes.size(), name, image, error)) << name;
+    EXPECT_EQ(error.rfind(name + ": not a readable image", 0), 0u) << error;
+  }
+}
+
+// An empty IDAT chunk is legal PNG. stb_image copied one that came before any image data into
+// its unallocated buffer, memcpy(NULL, p, 0) (UBSan, fuzz finding crash-png-empty-idat, which
+// the fuzz lane replays), so the reader drops empty IDATs: the image must come out the same,
+// and the reproducer, which is no image, refused with its name.
+TEST(ImageReader, EmptyIdatChunksChangeNothing) {
+  const std::vector<std::uint8_t> png = corpusFile("png/rgba_4x4.png");
+  const std::uint8_t emptyIdat[12] = {0, 0, 0, 0, 'I', 'D', 'A', 'T', 0x35, 0xaf, 0x06, 0x1e};
+  const auto idat = png.begin() + 33, iend = png.end() - 12;  // after the signature and IHDR
+  std::vector<std::uint8_t> padded(png.begin(), idat);
+  padded.insert(padded.end(), emptyIdat, emptyIdat + 12);
+  padded.insert(padded.end(), idat, iend);
+  padded.insert(padded.end(), emptyIdat, emptyIdat + 12);
+  padded.insert(padded.end(), iend, png.end());
+  Image plain, withEmpty;
+  std::string error;
+  ASSERT_TRUE(decodeImage(png.data(), png.size(), "plain", plain, error)) << error;
+  ASSERT_TRUE(decodeImage(padded.data(), padded.size(), "padded", withEmpty, error)) << error;
+  EXPECT_EQ(withEmpty.width, 4);
+  EXPECT_EQ(withEmpty.rgba, plain.rgba);
+  const std::vector<std::uint8_t> crash = corpusFile("png/crash-png-empty-idat");
+  EXPECT_FALSE(decodeImage(crash.data(), crash.size(), "crash", withEmpty, error));
+  EXPECT_EQ(error.rfind("crash: not a readable image", 0), 0u) << error;
+}
+
+// A chunk declaring more data than the file holds is refused before stb_image sees it: stb
+// grew its buffer to the declared length first, 2 GB for the 189-byte fuzz finding
+// oom-png-idat-length (libFuzzer: malloc(2147483648)).
+TEST(ImageReader, ChunkLongerThanTheFileIsRefusedUpFront) {
+  const std::vector<std::uint8_t> oom = corpusFile("png/oom-png-idat-length");
+  Image image;
+  std::string error;
+  EXPECT_FALSE(decodeImage(oom.data(), oom.size(), "oom", image, error));
+  EXPECT_EQ(error, "oom: not a readable image (chunk IDAT of 1347179589 bytes at byte 61 runs past "
+                   "the end of the file)");
 }
 
 TEST_F(Compare, JsonIsOneParseableObject) {
