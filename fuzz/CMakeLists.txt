@@ -1,7 +1,7 @@
 # libFuzzer targets (FLURRY_FUZZ, clang only): the scene loader, the image reader of `flurry
 # compare` and the command line, each fed arbitrary bytes. The libraries they link are built
 # with the same sanitizers (the top-level CMakeLists.txt), so a bug deep in a loader is caught
-# where it happens. Run them with `./flurry fuzz`; docs/reliability-fuzzing.md says how.
+# where it happens. Run them with `./flurry fuzz`; docs/reliability.md says how.
 function(flurry_fuzz_target name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} flurry_warnings)
