@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 
@@ -36,6 +37,9 @@ bool osmesaSurvivesAChild(std::string& error) {
   const pid_t child = fork();
   if (child < 0) return true;  // cannot ask: try in-process as before
   if (child == 0) {
+    // A crash must kill the child by its signal, not go to a handler that exits with a code
+    // (AddressSanitizer's reports and exits 1, which reads as "no context").
+    for (int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) std::signal(sig, SIG_DFL);
     std::string ignored;
     _exit(createOSMesaNative(ignored) ? 0 : 1);
   }
