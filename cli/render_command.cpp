@@ -21,6 +21,7 @@
 #include "cli/progress.h"
 #include "cli/simulation_feed.h"
 #include "cli/validators.h"
+#include "render/camera.h"
 #include "render/context.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
@@ -226,6 +227,35 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   return p;
 }
 
+// A scene without [render.camera] is framed on the whole clip's motion, found by simulating it
+// once first (sim/clip_bounds.h): the loader's fit to the starting positions lost a thrown
+// particle half a second in. The clip is prewarm to prewarm + duration (--duration's), so a
+// --frame-range or a checkpoint's clip draws with the camera of the whole. Frames whose drawn
+// box still leaves the view (a perspective fit seen at an angle) are warned of by number.
+void frameTheClip(const RenderOptions& o, RenderPlan& p) {
+  p.scene.view.width = p.view.width, p.scene.view.height = p.view.height;
+  p.scene.view.fps = p.view.fps;
+  p.scene.model.duration = p.duration;  // --duration's clip is framed, not the scene's
+  const std::vector<sim::Box> boxes = scene::frameWholeClip(p.scene);
+  if (boxes.empty()) return;
+  p.view.camera = p.scene.view.camera;
+  const double start = p.scene.model.prewarm;
+  std::string out;
+  std::int64_t count = 0;
+  for (std::size_t f = 0; f < boxes.size(); ++f) {
+    const double t = start + double(f) / p.view.fps;
+    if (boxes[f].empty() ||
+        render::boxInView(p.view.camera, p.view.width, p.view.height, t, boxes[f].lo, boxes[f].hi))
+      continue;
+    if (++count <= 10) out += (out.empty() ? "" : ", ") + std::to_string(f);
+  }
+  if (count > 0 && !o.quiet)
+    std::fprintf(stderr,
+                 "flurry render: warning: drawn points leave the fitted view in %" PRId64
+                 " frames (%s%s); give [render.camera] to frame them\n",
+                 count, out.c_str(), count > 10 ? ", ..." : "");
+}
+
 // The GL context and the renderer, made before any output is opened: a machine without a
 // usable GL leaves nothing behind.
 Result<std::unique_ptr<render::Renderer>> createRenderer(
@@ -280,6 +310,7 @@ int runRender(RenderOptions o) {
   if (Status chosen = study::resolveAutoMethod(p.scene.model, p.scene.at("method"), cache, o.quiet);
       !chosen)
     return report(chosen.error(), "flurry render");
+  frameTheClip(o, p);
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   Progress progress("flurry render", p.last - p.first, o.quiet);

@@ -67,4 +67,17 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height, doubl
   return out;
 }
 
+bool boxInView(const Camera& camera, int width, int height, double t, const Eigen::Vector3d& lo,
+               const Eigen::Vector3d& hi) {
+  const Eigen::Matrix4f vp = cameraMatrices(camera, width, height, t).viewProjection;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector4f p(float(corner & 1 ? hi.x() : lo.x()),
+                            float(corner & 2 ? hi.y() : lo.y()),
+                            float(corner & 4 ? hi.z() : lo.z()), 1);
+    const Eigen::Vector4f c = vp * p;
+    if (c.w() <= 0 || std::abs(c.x()) > c.w() || std::abs(c.y()) > c.w()) return false;
+  }
+  return true;
+}
+
 }  // namespace flurry::render

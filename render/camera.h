@@ -15,4 +15,8 @@ struct CameraMatrices {
 };
 CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t);
 
+// Whether all 8 corners of the box [lo, hi] project inside the image (in front of the camera).
+bool boxInView(const Camera& camera, int width, int height, double t, const Eigen::Vector3d& lo,
+               const Eigen::Vector3d& hi);
+
 }  // namespace flurry::render

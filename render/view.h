@@ -35,7 +35,7 @@ struct View {
   // > 0: settled particles that keep their look (or fade linearly) through an epoch of this many
   // seconds of simulated time are drawn once an epoch into a cached layer (render/settled_layer.h).
   double settledLayer = 0;
-  bool cameraGiven = false;  // false: fit the initial particles (loader's default camera)
+  bool cameraGiven = false;  // false: fitted (the loader: initial particles; render: the clip)
 };
 
 }  // namespace flurry::render

@@ -7,9 +7,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "base/error.h"
 #include "render/view.h"
+#include "sim/clip_bounds.h"
 #include "sim/model.h"
 
 namespace flurry::scene {
@@ -37,6 +39,15 @@ struct LoadOptions {
 };
 
 LoadResult loadSceneFile(const std::string& path, const LoadOptions& options = {});
+
+// The camera the loader gives a scene without [render.camera], for the box [lo, hi] that must
+// stay in view: orthographic in 2D (a 20% margin each side), a perspective view from +z in 3D.
+render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension, float aspect);
+
+// For a scene without [render.camera]: simulates its clip once (prewarm to prewarm + duration,
+// at the view's fps) and fits the camera to every point drawn in it (sim/clip_bounds.h).
+// Returns the per-frame boxes (empty for a scene with a camera), for a check of the fit.
+std::vector<sim::Box> frameWholeClip(Scene& scene);
 // `name` is used in messages in place of a file name.
 LoadResult loadSceneString(const std::string& text, const std::string& name,
                            const LoadOptions& options = {});

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "scene/scene_loader.h"
+
 namespace flurry::scene::detail {
 namespace {
 
@@ -39,9 +41,9 @@ void subTable(Reader& parent, std::string_view name, F&& visit) {
   r.finish();
 }
 
-// Fits the initial particles: orthographic in 2D, a perspective view from +z in 3D.
+// Fits the initial particles and the emitters' boxes.
 render::Camera defaultCamera(const sim::Model& m, float aspect) {
-  std::vector<Vec3> points = m.positions;  // and the emitters' boxes
+  std::vector<Vec3> points = m.positions;
   for (const sim::Emitter& e : m.emitters) {
     points.push_back(e.boxMin);
     points.push_back(e.boxMax);
@@ -51,10 +53,20 @@ render::Camera defaultCamera(const sim::Model& m, float aspect) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const Vec3 centre = 0.5 * (lo + hi);
+  return fitCamera(lo, hi, m.dimension, aspect);
+}
+
+}  // namespace
+
+}  // namespace flurry::scene::detail
+
+namespace flurry::scene {
+
+render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension, float aspect) {
+  const sim::Vec3 centre = 0.5 * (lo + hi);
   const double extent = std::max(1.0, (hi - lo).maxCoeff());
   render::Camera c;
-  if (m.dimension == 2) {
+  if (dimension == 2) {
     c.kind = render::Camera::Kind::Orthographic;
     const double half = 0.6 * extent;
     c.rect = Eigen::Vector4f(float(centre.x() - half), float(centre.x() + half),
@@ -65,13 +77,27 @@ render::Camera defaultCamera(const sim::Model& m, float aspect) {
     const double radius = 0.5 * (hi - lo).norm() + 0.5;
     const double distance = 1.2 * radius / std::tan(0.5 * 45 * M_PI / 180) / std::min(1.0f, aspect);
     c.lookAt = centre.cast<float>();
-    c.position = (centre + Vec3(0, 0, distance + radius)).cast<float>();
+    c.position = (centre + sim::Vec3(0, 0, distance + radius)).cast<float>();
     c.farPlane = float(10 * (distance + 2 * radius));
   }
   return c;
 }
 
-}  // namespace
+std::vector<sim::Box> frameWholeClip(Scene& scene) {
+  if (scene.view.cameraGiven) return {};
+  const sim::Model& m = scene.model;
+  const double fps = scene.view.fps;
+  const std::int64_t frames = std::max<std::int64_t>(1, std::llround(m.duration * fps));
+  sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, fps, frames);
+  if (bounds.all.empty()) return {};
+  const float aspect = float(scene.view.width) / float(scene.view.height);
+  scene.view.camera = fitCamera(bounds.all.lo, bounds.all.hi, m.dimension, aspect);
+  return std::move(bounds.frame);
+}
+
+}  // namespace flurry::scene
+
+namespace flurry::scene::detail {
 
 render::View readView(Reader& top, sim::Model& m) {
   render::View v;

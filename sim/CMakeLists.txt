@@ -13,6 +13,7 @@ add_library(flurry_sim STATIC
   checkpoint.cpp
   draw.cpp
   memory.cpp
+  clip_bounds.cpp
   lifecycle.cpp
   local_global.cpp
   parallel.cpp)

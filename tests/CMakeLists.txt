@@ -51,7 +51,8 @@ gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels ENVIRONMENT "${
 
 # Camera maths, point ordering and the settled-layer policy, no GL: the CPU code of the pixel path
 # (flurry_camera), with the scene loader and the physics for the snow scene's draw lists.
-add_executable(flurry_camera_tests render/camera_test.cpp render/settled_layer_test.cpp)
+add_executable(flurry_camera_tests render/camera_test.cpp render/settled_layer_test.cpp
+                                   render/framing_test.cpp)
 target_link_libraries(flurry_camera_tests PRIVATE flurry_camera flurry_scene flurry_sim
                                                   GTest::gtest_main flurry_warnings)
 target_compile_definitions(flurry_camera_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,29 @@
+#include "sim/clip_bounds.h"
+
+#include "sim/draw.h"
+#include "sim/simulation.h"
+
+namespace flurry::sim {
+
+ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames) {
+  ClipBounds out;
+  auto simulation = Simulation::create(model);
+  DrawList list;
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const std::int64_t target = stepAtOrBefore(start + double(f) / fps, model.dt);
+    while (simulation->stepCount() < target) {
+      simulation->step();
+      if (simulation->findBlowUp()) return out;
+    }
+    list.clear();
+    appendToDrawList(*simulation, list);
+    Box box;
+    for (const PointVertex& p : list.points) box.add(Vec3(p.x, p.y, p.z));
+    for (const LineVertex& v : list.lines) box.add(Vec3(v.x, v.y, v.z));
+    out.frame.push_back(box);
+    out.all.add(box);
+  }
+  return out;
+}
+
+}  // namespace flurry::sim

@@ -1,0 +1,34 @@
+// Where a clip's drawn points go: the box around them at every frame time, found by simulating
+// the clip once (a pre-pass). A camera fitted to it holds the subject through the whole clip,
+// where a fit to the starting positions loses a thrown particle within half a second.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/model.h"
+
+namespace flurry::sim {
+
+struct Box {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  bool empty() const { return (lo.array() > hi.array()).any(); }
+  void add(const Vec3& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  void add(const Box& b) {
+    if (!b.empty()) add(b.lo), add(b.hi);
+  }
+};
+
+struct ClipBounds {
+  Box all;                 // every point of every frame
+  std::vector<Box> frame;  // per frame (empty: nothing drawn)
+};
+
+// Simulates `model` from t = 0 and boxes the drawn points at the frame times start + k / fps,
+// k < frames. A blow-up ends the pre-pass there (the render reports it at that frame).
+ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames);
+
+}  // namespace flurry::sim

@@ -1,0 +1,79 @@
+// Demo clips keep their subject in the picture: measured from the simulation's draw lists and
+// the camera's projection, no pixels. A scene without [render.camera] is framed on its whole
+// clip (scene::frameWholeClip); the loader's old fit to the starting positions lost the thrown
+// particle of seed_projectile at frame 15 of 30 and the oscillator's mass in 928 of 3000 frames.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "render/camera.h"
+#include "scene/scene_loader.h"
+#include "sim/draw.h"
+#include "sim/simulation.h"
+
+namespace flurry {
+namespace {
+
+struct Framing {
+  std::int64_t frames = 0, framesWithAllInside = 0;
+  std::string firstOut;  // "frame 15: point 0 at NDC (1.3, 0.2)"
+};
+
+// Every frame of the clip: does each drawn point's centre project inside the image?
+Framing measureFraming(const scene::Scene& s) {
+  const sim::Model& m = s.model;
+  const render::View& v = s.view;
+  auto simulation = sim::Simulation::create(m);
+  const std::int64_t frames = std::max<std::int64_t>(1, std::llround(m.duration * v.fps));
+  Framing out;
+  sim::DrawList list;
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const double t = m.prewarm + double(f) / v.fps;
+    const std::int64_t target = sim::stepAtOrBefore(t, m.dt);
+    while (simulation->stepCount() < target) simulation->step();
+    list.clear();
+    sim::appendToDrawList(*simulation, list);
+    const auto cam = render::cameraMatrices(v.camera, v.width, v.height, t);
+    bool inside = true;
+    for (std::size_t i = 0; i < list.points.size() && inside; ++i) {
+      const sim::PointVertex& p = list.points[i];
+      const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
+      inside = c.w() > 0 && std::abs(c.x()) <= c.w() && std::abs(c.y()) <= c.w();
+      if (!inside && out.firstOut.empty())
+        out.firstOut = "frame " + std::to_string(f) + ": point " + std::to_string(i) + " at NDC (" +
+                       std::to_string(c.x() / c.w()) + ", " + std::to_string(c.y() / c.w()) + ")";
+    }
+    ++out.frames;
+    out.framesWithAllInside += inside;
+  }
+  return out;
+}
+
+class DemoFraming : public testing::TestWithParam<std::string> {};
+
+TEST_P(DemoFraming, EveryDrawnParticleIsInsideTheViewIn995PerMilleOfFrames) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + GetParam());
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  scene::frameWholeClip(*loaded);  // as `flurry render` does for a scene without a camera
+  const Framing f = measureFraming(*loaded);
+  EXPECT_GE(double(f.framesWithAllInside), 0.995 * double(f.frames))
+      << f.framesWithAllInside << " of " << f.frames << " frames; first out: " << f.firstOut;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, DemoFraming,
+                         // Not yet: pendulum_chain (the chain stretches below its camera:
+                         // 120 of 150 frames), fireworks (fallen sparks below
+                         // the frame: 59 of 300), snow (the settled carpet past
+                         // the sides: 0 of 300). Issue 15.
+                         testing::Values("seed_projectile.toml", "seed_spring_pair.toml",
+                                         "oscillator.toml", "cloth.toml", "cloth_small.toml",
+                                         "cloth_drape.toml", "demo_burst.toml"),
+                         [](const auto& info) {
+                           std::string n = info.param.substr(0, info.param.find('.'));
+                           for (char& c : n)
+                             if (c == '_') c = 'X';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace flurry
