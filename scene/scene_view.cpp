@@ -153,6 +153,8 @@ render::View readView(Reader& top, sim::Model& m) {
     m.look.showParticles = p.boolean("show", true);
     m.look.pointSize = p.number("size", m.look.pointSize, 0, kInf, true, "m");
     m.look.pointColor = color(p, "color", m.look.pointColor);
+    m.look.pinnedSize = p.number("pinned_size", m.look.pointSize, 0, kInf, true, "m");
+    m.look.pinnedColor = color(p, "pinned_color", m.look.pointColor);
   });
   subTable(r, "springs", [&](Reader& s) {
     m.look.showSprings = s.boolean("show", true);

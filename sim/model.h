@@ -167,6 +167,9 @@ enum class Precision { Double, Float };
 struct Look {
   double pointSize = 0.05;  // m, diameter
   Eigen::Vector4d pointColor{1, 1, 1, 1};
+  // Pinned particles (1/m = 0: an anchor) drawn apart; by default as the others.
+  double pinnedSize = 0.05;
+  Eigen::Vector4d pinnedColor{1, 1, 1, 1};
   bool showParticles = true;
   bool showSprings = true;
   Eigen::Vector4d springColor{0.6, 0.7, 0.9, 1};

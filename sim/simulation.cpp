@@ -56,12 +56,14 @@ class SimulationImpl final : public Simulation {
   void appendPoints(DrawList& out) const override {
     if (lifecycle_) return lifecycle_->appendPoints(state_, time(), out);
     const Look& look = model_.look;
-    const std::uint8_t r = colorByte(look.pointColor[0]), g = colorByte(look.pointColor[1]),
-                       b = colorByte(look.pointColor[2]), a = colorByte(look.pointColor[3]);
+    auto vertex = [](const Vec3& x, double size, const Eigen::Vector4d& c) {
+      return PointVertex{float(x.x()),    float(x.y()),    float(x.z()),    float(size),
+                         colorByte(c[0]), colorByte(c[1]), colorByte(c[2]), colorByte(c[3])};
+    };
     for (std::size_t i = 0; i < state_.count; ++i) {
-      const Vec3 x = position(i);
-      out.points.push_back(
-          {float(x.x()), float(x.y()), float(x.z()), float(look.pointSize), r, g, b, a});
+      const bool pinned = state_.invMass[i] == 0;  // an anchor: drawn in its own look
+      out.points.push_back(pinned ? vertex(position(i), look.pinnedSize, look.pinnedColor)
+                                  : vertex(position(i), look.pointSize, look.pointColor));
     }
   }
   Vec3 position(std::size_t i) const override { return component(state_.x(), i); }

@@ -61,13 +61,12 @@ TEST_P(DemoFraming, EveryDrawnParticleIsInsideTheViewIn995PerMilleOfFrames) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, DemoFraming,
-                         // Not yet: pendulum_chain (the chain stretches below its camera:
-                         // 120 of 150 frames), fireworks (fallen sparks below
-                         // the frame: 59 of 300), snow (the settled carpet past
-                         // the sides: 0 of 300). Issue 15.
+                         // Not yet: fireworks (fallen sparks below
+                         // the frame: 59 of 300 frames), snow (the settled
+                         // carpet past the sides: 0 of 300). Issue 15.
                          testing::Values("seed_projectile.toml", "seed_spring_pair.toml",
-                                         "oscillator.toml", "cloth.toml", "cloth_small.toml",
-                                         "cloth_drape.toml", "demo_burst.toml"),
+                                         "oscillator.toml", "pendulum_chain.toml", "cloth.toml",
+                                         "cloth_small.toml", "cloth_drape.toml", "demo_burst.toml"),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.find('.'));
                            for (char& c : n)
