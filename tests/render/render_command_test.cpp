@@ -182,6 +182,39 @@ TEST_F(RenderCommand, AMesaDriverThatCrashesIsReportedAndLeavesNothing) {
   }
 }
 
+// Background gradients are dithered so they do not band. The bound: the dither is triangular
+// noise of up to one 8-bit step, independent from pixel to pixel, so whatever the gradient's
+// value a pixel keeps the level of the one above with probability at most 3/4 (the noise's
+// mass within half a step of 0). A run of L equal values then has probability at most
+// (3/4)^(L-1) from each row: over 720 rows fewer than 1 in 1000 columns hold a run of 48
+// (720 (3/4)^47 = 9e-4). Undithered, tests/render/scenes/gradient.toml's levels 5 to 16 over
+// 720 rows are bands of 72 rows.
+constexpr int kLongestDitheredRun = 48;
+
+TEST_F(RenderCommand, AGradientBackgroundIsDitheredNotBanded) {
+  const std::string scene = std::string(FLURRY_SOURCE_DIR) + "/tests/render/scenes/gradient.toml";
+  for (const char* msaa : {"", " --no-msaa"}) {
+    fs::remove_all(dir_ / "f");
+    auto r = runFlurry("render " + scene + " -q --frame-range 0:1 --frames " +
+                       (dir_ / "f").string() + msaa);
+    ASSERT_EQ(r.status, 0) << r.output;
+    Image img;
+    std::string error;
+    ASSERT_TRUE(readImage((dir_ / "f/frame_00000.png").string(), img, error)) << error;
+    for (int x : {0, img.width / 2, img.width - 1}) {
+      int longest = 1, run = 1;
+      for (int y = 1; y < img.height; ++y) {
+        run = img.pixel(x, y)[0] == img.pixel(x, y - 1)[0] ? run + 1 : 1;
+        longest = std::max(longest, run);
+      }
+      EXPECT_LT(longest, kLongestDitheredRun) << "column " << x << msaa;
+      // Still the gradient: levels 5 (top) to 16 (bottom), give or take the dither's step.
+      EXPECT_NEAR(img.pixel(x, 0)[0], 5, 1) << msaa;
+      EXPECT_NEAR(img.pixel(x, img.height - 1)[0], 15, 1) << msaa;
+    }
+  }
+}
+
 TEST_F(RenderCommand, BlowUpStopsBeforeAnyBadFrame) {
   std::ofstream(dir_ / "stiff.toml")
       << "dimension = 2\nduration = 100\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"
