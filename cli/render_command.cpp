@@ -233,12 +233,9 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
 // --frame-range or a checkpoint's clip draws with the camera of the whole. Frames whose drawn
 // box still leaves the view (a perspective fit seen at an angle) are warned of by number.
 void frameTheClip(const RenderOptions& o, RenderPlan& p) {
-  p.scene.view.width = p.view.width, p.scene.view.height = p.view.height;
-  p.scene.view.fps = p.view.fps;
-  p.scene.model.duration = p.duration;  // --duration's clip is framed, not the scene's
-  const std::vector<sim::Box> boxes = scene::frameWholeClip(p.scene);
+  // --duration's clip and the options' size and fps are framed, not the scene's.
+  const std::vector<sim::Box> boxes = scene::frameWholeClip(p.scene.model, p.duration, p.view);
   if (boxes.empty()) return;
-  p.view.camera = p.scene.view.camera;
   const double start = p.scene.model.prewarm;
   std::string out;
   std::int64_t count = 0;

@@ -44,10 +44,11 @@ LoadResult loadSceneFile(const std::string& path, const LoadOptions& options = {
 // stay in view: orthographic in 2D (a 20% margin each side), a perspective view from +z in 3D.
 render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension, float aspect);
 
-// For a scene without [render.camera]: simulates its clip once (prewarm to prewarm + duration,
-// at the view's fps) and fits the camera to every point drawn in it (sim/clip_bounds.h).
-// Returns the per-frame boxes (empty for a scene with a camera), for a check of the fit.
-std::vector<sim::Box> frameWholeClip(Scene& scene);
+// For a view without [render.camera]: simulates the clip once (prewarm to prewarm + duration,
+// at the view's fps) and fits view.camera to every point drawn in it (sim/clip_bounds.h), for
+// the view's size. Returns the per-frame boxes (empty for a view with a camera), for a check
+// of the fit.
+std::vector<sim::Box> frameWholeClip(const sim::Model& model, double duration, render::View& view);
 // `name` is used in messages in place of a file name.
 LoadResult loadSceneString(const std::string& text, const std::string& name,
                            const LoadOptions& options = {});

@@ -83,15 +83,13 @@ render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension
   return c;
 }
 
-std::vector<sim::Box> frameWholeClip(Scene& scene) {
-  if (scene.view.cameraGiven) return {};
-  const sim::Model& m = scene.model;
-  const double fps = scene.view.fps;
-  const std::int64_t frames = std::max<std::int64_t>(1, std::llround(m.duration * fps));
-  sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, fps, frames);
+std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, render::View& view) {
+  if (view.cameraGiven) return {};
+  const std::int64_t frames = std::max<std::int64_t>(1, std::llround(duration * view.fps));
+  sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, view.fps, frames);
   if (bounds.all.empty()) return {};
-  const float aspect = float(scene.view.width) / float(scene.view.height);
-  scene.view.camera = fitCamera(bounds.all.lo, bounds.all.hi, m.dimension, aspect);
+  const float aspect = float(view.width) / float(view.height);
+  view.camera = fitCamera(bounds.all.lo, bounds.all.hi, m.dimension, aspect);
   return std::move(bounds.frame);
 }
 

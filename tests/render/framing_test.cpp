@@ -54,7 +54,8 @@ class DemoFraming : public testing::TestWithParam<std::string> {};
 TEST_P(DemoFraming, EveryDrawnParticleIsInsideTheViewIn995PerMilleOfFrames) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + GetParam());
   ASSERT_TRUE(loaded) << loaded.error().text();
-  scene::frameWholeClip(*loaded);  // as `flurry render` does for a scene without a camera
+  // As `flurry render` does for a scene without a camera.
+  scene::frameWholeClip(loaded->model, loaded->model.duration, loaded->view);
   const Framing f = measureFraming(*loaded);
   EXPECT_GE(double(f.framesWithAllInside), 0.995 * double(f.frames))
       << f.framesWithAllInside << " of " << f.frames << " frames; first out: " << f.firstOut;
