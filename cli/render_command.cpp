@@ -219,7 +219,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   applyOverrides(o, p);
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
   if (Status ok = checkClipLength(p.duration, p.view.fps, p.scene.model); !ok) return ok.error();
-  const std::int64_t frameCount = std::max<std::int64_t>(1, std::llround(p.duration * p.view.fps));
+  const std::int64_t frameCount = render::clipFrameCount(p.duration, p.view.fps);
   if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
   if (!parseRange(o.frameRange, frameCount, p.first, p.last))
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 
 namespace flurry::render {
 
@@ -37,5 +40,10 @@ struct View {
   double settledLayer = 0;
   bool cameraGiven = false;  // false: fitted (the loader: initial particles; render: the clip)
 };
+
+// The frames of a clip of `duration` seconds at `fps`: at least one.
+inline std::int64_t clipFrameCount(double duration, double fps) {
+  return std::max<std::int64_t>(1, std::llround(duration * fps));
+}
 
 }  // namespace flurry::render

@@ -85,7 +85,7 @@ render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension
 
 std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, render::View& view) {
   if (view.cameraGiven) return {};
-  const std::int64_t frames = std::max<std::int64_t>(1, std::llround(duration * view.fps));
+  const std::int64_t frames = render::clipFrameCount(duration, view.fps);
   sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, view.fps, frames);
   if (bounds.all.empty()) return {};
   const float aspect = float(view.width) / float(view.height);

@@ -24,7 +24,7 @@ Framing measureFraming(const scene::Scene& s) {
   const sim::Model& m = s.model;
   const render::View& v = s.view;
   auto simulation = sim::Simulation::create(m);
-  const std::int64_t frames = std::max<std::int64_t>(1, std::llround(m.duration * v.fps));
+  const std::int64_t frames = render::clipFrameCount(m.duration, v.fps);
   Framing out;
   sim::DrawList list;
   for (std::int64_t f = 0; f < frames; ++f) {
