@@ -62,10 +62,12 @@ void adoptPixels(stbi_uc* data, int w, int h, Image& image) {
 // - every IDAT of length 0 is dropped: stb_image copies one that comes before any image data
 //   into its unallocated buffer, memcpy(NULL, p, 0) (UBSan, crash-png-empty-idat), undefined,
 //   and a compiler may take the buffer for non-null from then on. It holds no data, so no image
-//   changes.
+//   changes. That holds for the last chunk too when its CRC is cut off (length and type are
+//   enough for stb_image: crash-png-empty-idat-cut-crc).
 // - a chunk whose data runs past the end of the file is refused: stb_image first grows its
 //   buffer to the declared length, up to 2 GB for a 189-byte file (oom-png-idat-length).
-// Bytes without the PNG signature, and a tail shorter than a chunk, pass for stb_image to judge.
+// Bytes without the PNG signature, and a tail shorter than a length and a type, pass for
+// stb_image to judge.
 bool preparePng(const std::uint8_t* bytes, std::size_t size, std::vector<std::uint8_t>& out,
                 std::string& why) {
   static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -75,10 +77,10 @@ bool preparePng(const std::uint8_t* bytes, std::size_t size, std::vector<std::ui
   }
   out.assign(bytes, bytes + 8);
   std::size_t at = 8;
-  while (size - at >= 12) {  // length, type, CRC: a chunk is at least 12 bytes
+  while (size - at >= 8) {  // length and type; the CRC may be cut off: stb_image reads it as 0
     const std::uint8_t* c = bytes + at;
     const std::size_t length = std::size_t(c[0]) << 24 | c[1] << 16 | c[2] << 8 | c[3];
-    if (length > size - at - 8) {  // the CRC may be cut off: stb_image reads it as 0
+    if (length > size - at - 8) {
       std::string type(c + 4, c + 8);
       for (char& ch : type) ch = std::isalpha(static_cast<unsigned char>(ch)) ? ch : '?';
       why = "chunk " + type + " of " + std::to_string(length) + " bytes at byte " +

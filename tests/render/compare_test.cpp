@@ -206,9 +206,13 @@ TEST(ImageReader, EmptyIdatChunksChangeNothing) {
   ASSERT_TRUE(decodeImage(padded.data(), padded.size(), "padded", withEmpty, error)) << error;
   EXPECT_EQ(withEmpty.width, 4);
   EXPECT_EQ(withEmpty.rgba, plain.rgba);
-  const std::vector<std::uint8_t> crash = corpusFile("png/crash-png-empty-idat");
-  EXPECT_FALSE(decodeImage(crash.data(), crash.size(), "crash", withEmpty, error));
-  EXPECT_EQ(error.rfind("crash: not a readable image", 0), 0u) << error;
+  // The second reproducer ends in an empty IDAT whose CRC is cut off (CI fuzz lane, session 9):
+  // the sanitizer lane fails here if such a chunk reaches stb_image.
+  for (const char* name : {"png/crash-png-empty-idat", "png/crash-png-empty-idat-cut-crc"}) {
+    const std::vector<std::uint8_t> crash = corpusFile(name);
+    EXPECT_FALSE(decodeImage(crash.data(), crash.size(), "crash", withEmpty, error)) << name;
+    EXPECT_EQ(error.rfind("crash: not a readable image", 0), 0u) << error;
+  }
 }
 
 // A chunk declaring more data than the file holds is refused before stb_image sees it: stb
