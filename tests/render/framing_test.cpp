@@ -62,12 +62,12 @@ TEST_P(DemoFraming, EveryDrawnParticleIsInsideTheViewIn995PerMilleOfFrames) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, DemoFraming,
-                         // Not yet: fireworks (fallen sparks below
-                         // the frame: 59 of 300 frames), snow (the settled
-                         // carpet past the sides: 0 of 300). Issue 15.
+                         // Not yet: snow (the settled carpet past the sides: 0 of
+                         // 300 frames). Issue 15.
                          testing::Values("seed_projectile.toml", "seed_spring_pair.toml",
                                          "oscillator.toml", "pendulum_chain.toml", "cloth.toml",
-                                         "cloth_small.toml", "cloth_drape.toml", "demo_burst.toml"),
+                                         "cloth_small.toml", "cloth_drape.toml", "demo_burst.toml",
+                                         "fireworks.toml"),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.find('.'));
                            for (char& c : n)

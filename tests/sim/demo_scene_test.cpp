@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "scene/scene_loader.h"
+#include "sim/draw.h"
 #include "sim/simulation.h"
 
 namespace flurry {
@@ -29,6 +31,103 @@ TEST(PendulumChain, EveryLinkStaysWithinTwoPercentOfItsRestLengthAtEveryStep) {
   }
   EXPECT_LE(worst, kChainStrain);
   EXPECT_GT(worst, 0.0);  // the links do carry the chain's weight
+}
+
+// Issue 15's bars for fireworks, in clip time (the clip starts at the scene's prewarm).
+constexpr double kFirstBurstBy = 1.0;  // s: the sky was black for the first 1.8 s
+constexpr int kMaxWhiteHotFrames = 3;  // a burst was a saturated white disc for ~0.25 s
+// A point reads as white-hot while its dimmest channel is at least this share of its brightest:
+// heat h over a palette colour whose smallest channel is c gives (h + (1 - h) c) / 1, so 0.7
+// is h above 0.54 for the palette's most saturated colour (c = 0.2) and 0.35 for its palest.
+constexpr double kWhiteRatio = 0.7;
+
+// The fireworks clip, frame by frame: when and where each shell burst (its death), and how many
+// frames in a row each burst particle was drawn white-hot.
+struct FireworksRun {
+  sim::Model model;
+  double fps = 30;
+  std::vector<double> burstTimes;  // clip time of every shell's burst
+  std::size_t shells = 0;          // scheduled shells
+  int longestWhiteRun = 0;         // frames, over the particles of every pool
+  std::string longestWhiteAt;
+  std::size_t aliveAtEnd = 0;
+};
+
+FireworksRun runFireworks() {
+  FireworksRun run;
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/fireworks.toml");
+  EXPECT_TRUE(loaded) << loaded.error().text();
+  if (!loaded) return run;
+  run.model = loaded->model;
+  run.fps = loaded->view.fps;
+  const sim::Model& m = run.model;
+  // Slots: the emitters' rings in order (the scene has no initial particles).
+  std::vector<int> emitterOf;
+  for (std::size_t e = 0; e < m.emitters.size(); ++e) {
+    emitterOf.insert(emitterOf.end(), m.emitters[e].capacity(), int(e));
+    if (!m.emitters[e].isPool()) run.shells += m.emitters[e].times.size();
+  }
+  auto simulation = sim::Simulation::create(m);
+  EXPECT_EQ(simulation->particleCount(), emitterOf.size());
+  std::vector<char> wasAlive(emitterOf.size(), 0);
+  std::vector<int> whiteRun(emitterOf.size(), 0);
+  const std::int64_t frames = std::int64_t(m.duration * run.fps + 0.5);
+  const std::int64_t lastStep = sim::stepAtOrBefore(m.prewarm + m.duration, m.dt);
+  std::int64_t nextFrame = 0;
+  sim::DrawList list;
+  while (simulation->stepCount() <= lastStep) {
+    const double t = simulation->time();
+    for (std::size_t i = 0; i < emitterOf.size(); ++i) {
+      const bool alive = simulation->isAlive(i);
+      if (wasAlive[i] && !alive && !m.emitters[std::size_t(emitterOf[i])].isPool())
+        run.burstTimes.push_back(t - m.prewarm);
+      wasAlive[i] = alive;
+    }
+    if (nextFrame < frames &&
+        simulation->stepCount() == sim::stepAtOrBefore(m.prewarm + double(nextFrame) / run.fps, m.dt)) {
+      list.clear();
+      sim::appendToDrawList(*simulation, list);
+      std::size_t point = 0;
+      for (std::size_t i = 0; i < emitterOf.size(); ++i) {
+        if (!simulation->isAlive(i)) {
+          whiteRun[i] = 0;
+          continue;
+        }
+        const sim::PointVertex& p = list.points[point++];
+        const int hi = std::max({p.r, p.g, p.b}), lo = std::min({p.r, p.g, p.b});
+        const bool white = m.emitters[std::size_t(emitterOf[i])].isPool() && hi > 0 &&
+                           double(lo) >= kWhiteRatio * double(hi);
+        whiteRun[i] = white ? whiteRun[i] + 1 : 0;
+        if (whiteRun[i] > run.longestWhiteRun) {
+          run.longestWhiteRun = whiteRun[i];
+          run.longestWhiteAt = "slot " + std::to_string(i) + " of '" +
+                               m.emitters[std::size_t(emitterOf[i])].name + "' at frame " +
+                               std::to_string(nextFrame);
+        }
+      }
+      EXPECT_EQ(point, list.points.size());
+      ++nextFrame;
+    }
+    if (simulation->stepCount() == lastStep) break;
+    simulation->step();
+  }
+  run.aliveAtEnd = simulation->aliveCount();
+  return run;
+}
+
+TEST(FireworksDemo, TheFirstShellBurstsWithinASecondAndEveryOneBurstsAndFadesBeforeTheEnd) {
+  const FireworksRun run = runFireworks();
+  ASSERT_EQ(run.burstTimes.size(), run.shells) << "a shell still flying at the clip's end";
+  ASSERT_FALSE(run.burstTimes.empty());
+  EXPECT_GE(run.burstTimes.front(), 0.0);
+  EXPECT_LE(run.burstTimes.front(), kFirstBurstBy);
+  EXPECT_EQ(run.aliveAtEnd, 0u) << "sparks still alive at the clip's end";
+}
+
+TEST(FireworksDemo, BurstParticlesAreWhiteHotForAtMostThreeFrames) {
+  const FireworksRun run = runFireworks();
+  EXPECT_GT(run.longestWhiteRun, 0);  // the white-hot start is there
+  EXPECT_LE(run.longestWhiteRun, kMaxWhiteHotFrames) << run.longestWhiteAt;
 }
 
 }  // namespace
