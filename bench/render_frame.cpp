@@ -326,6 +326,28 @@ void SnowFadingFrame(benchmark::State& state) {
   timeSnowFrames(state, oneByOne, loaded->view, t, true, &kept);
 }
 
+// What the frame under the particles costs, an empty draw list at 1280x720 with MSAA and
+// scenes/cloth_drape.toml's camera: Arg 0 a flat clear, 1 the dithered background gradient,
+// 2 the scenery pass (its ground with a grid and its lit ball, shaders/scenery.frag).
+void Backdrop(benchmark::State& state) {
+  scene::LoadResult loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
+  if (!loaded) return state.SkipWithError(loaded.error().text().c_str());
+  render::View view = loaded->view;
+  if (state.range(0) < 2) view.scenery = {};
+  if (state.range(0) == 0) view.backgroundBottom = view.backgroundTop;
+  std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
+  const sim::DrawList empty;
+  render::Image image;
+  renderer->render(empty, view, 0, image);
+  const double cpu0 = cpuSeconds();
+  for (auto _ : state) {
+    renderer->render(empty, view, 0, image);
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+  state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
+}
+
 BENCHMARK(BaselinePoints)
     ->Arg(10000)
     ->Arg(100000)
@@ -343,6 +365,7 @@ BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime
 BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFadingFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(Backdrop)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 
 }  // namespace
 

@@ -53,6 +53,8 @@ namespace flurry::render {
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                           \
   X(PFNGLUNIFORM3FPROC, Uniform3f)                                           \
   X(PFNGLUNIFORM4FPROC, Uniform4f)                                           \
+  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                         \
+  X(PFNGLUNIFORM4FVPROC, Uniform4fv)                                         \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                             \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                               \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                         \

@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -18,9 +19,19 @@ extern const char* const lines_frag;
 extern const char* const background_vert;
 extern const char* const background_frag;
 extern const char* const layer_frag;
+extern const char* const scenery_frag;
 }  // namespace shaders
 
 namespace {
+
+// The scenery's light: above the camera and to its left, so the side of a ball that faces the
+// viewer is lit and its shadow falls behind it, away to the right.
+Eigen::Vector3f sceneryLight(const Camera& camera) {
+  const Eigen::Vector3f back = (camera.position - camera.lookAt).normalized();
+  const Eigen::Vector3f up = camera.up.normalized();
+  const Eigen::Vector3f right = up.cross(back).normalized();
+  return (back + 1.5f * up - 0.6f * right).normalized();
+}
 
 GlShader compile(const GlFunctions& gl, GLenum type, const char* source, std::string& error) {
   GlShader shader(gl, gl.CreateShader(type));
@@ -119,8 +130,9 @@ Status Renderer::init(int width, int height, bool msaa) {
   lineProgram_ = link(gl_, shaders::lines_vert, shaders::lines_frag, error);
   backgroundProgram_ = link(gl_, shaders::background_vert, shaders::background_frag, error);
   layerProgram_ = link(gl_, shaders::background_vert, shaders::layer_frag, error);
+  sceneryProgram_ = link(gl_, shaders::background_vert, shaders::scenery_frag, error);
   if (!pointProgram_ || !tentProgram_ || !spriteProgram_ || !lineProgram_ || !backgroundProgram_ ||
-      !layerProgram_)
+      !layerProgram_ || !sceneryProgram_)
     return noGl(error);
 
   gl_.GenVertexArrays(1, pointVao_.fresh(gl_));
@@ -190,10 +202,32 @@ Eigen::Vector2f Renderer::measureSpriteShift() {
   return {float(std::round(offset.x() * 8) / 8), float(std::round(offset.y() * 8) / 8)};
 }
 
-void Renderer::drawBackground(const View& view) {
+void Renderer::drawBackground(const View& view, const CameraMatrices& cam) {
   // A flat clear, or a vertical gradient drawn as one screen-covering triangle.
   gl_.Disable(GL_BLEND);
-  if (view.backgroundTop == view.backgroundBottom) {
+  if (!view.scenery.empty()) {
+    GLint target = 0;
+    gl_.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
+    const bool valid = sceneryTexture_ && sceneryDrawn_ == view.scenery &&
+                       sceneryCamera_ == cam.viewProjection && sceneryTop_ == view.backgroundTop &&
+                       sceneryBottom_ == view.backgroundBottom;
+    if (!valid) {
+      if (!sceneryTexture_) sceneryTexture_ = colorTexture(gl_, sceneryFbo_, width_, height_);
+      gl_.BindFramebuffer(GL_FRAMEBUFFER, sceneryFbo_);
+      drawScenery(view, cam);
+      sceneryDrawn_ = view.scenery;
+      sceneryCamera_ = cam.viewProjection;
+      sceneryTop_ = view.backgroundTop;
+      sceneryBottom_ = view.backgroundBottom;
+      gl_.BindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+    }
+    gl_.UseProgram(layerProgram_);  // texel for texel, opaque (uMix = 1, no blending)
+    gl_.BindTexture(GL_TEXTURE_2D, sceneryTexture_);
+    gl_.Uniform1f(gl_.GetUniformLocation(layerProgram_, "uMix"), 1.0f);
+    gl_.BindVertexArray(emptyVao_);
+    gl_.DrawArrays(GL_TRIANGLES, 0, 3);
+    gl_.BindTexture(GL_TEXTURE_2D, 0);
+  } else if (view.backgroundTop == view.backgroundBottom) {
     gl_.ClearColor(view.backgroundTop.x(), view.backgroundTop.y(), view.backgroundTop.z(), 1);
     gl_.Clear(GL_COLOR_BUFFER_BIT);
   } else {
@@ -205,6 +239,45 @@ void Renderer::drawBackground(const View& view) {
     gl_.BindVertexArray(emptyVao_);
     gl_.DrawArrays(GL_TRIANGLES, 0, 3);
   }
+}
+
+void Renderer::drawScenery(const View& view, const CameraMatrices& cam) {
+  const Scenery& s = view.scenery;
+  const GLuint p = sceneryProgram_;
+  gl_.UseProgram(p);
+  auto at = [&](const char* name) { return gl_.GetUniformLocation(p, name); };
+  const auto& t = view.backgroundBottom;  // swapped: clip-space y is flipped (see render)
+  const auto& b = view.backgroundTop;
+  gl_.Uniform3f(at("uTop"), t.x(), t.y(), t.z());
+  gl_.Uniform3f(at("uBottom"), b.x(), b.y(), b.z());
+  const Eigen::Matrix4f inverse = cam.viewProjection.inverse();
+  gl_.UniformMatrix4fv(at("uInverseViewProjection"), 1, GL_FALSE, inverse.data());
+  gl_.Uniform2f(at("uViewport"), float(width_), float(height_));
+  const std::size_t planes = std::min(s.planes.size(), Scenery::kMaxPlanes);
+  std::vector<float> point, normal, ball;
+  for (std::size_t i = 0; i < planes; ++i) {
+    point.insert(point.end(), s.planes[i].point.data(), s.planes[i].point.data() + 3);
+    normal.insert(normal.end(), s.planes[i].normal.data(), s.planes[i].normal.data() + 3);
+  }
+  const std::size_t balls = std::min(s.balls.size(), Scenery::kMaxBalls);
+  for (std::size_t i = 0; i < balls; ++i) {
+    ball.insert(ball.end(), s.balls[i].center.data(), s.balls[i].center.data() + 3);
+    ball.push_back(s.balls[i].radius);
+  }
+  gl_.Uniform1i(at("uPlaneCount"), GLint(planes));
+  if (planes) gl_.Uniform3fv(at("uPlanePoint"), GLsizei(planes), point.data());
+  if (planes) gl_.Uniform3fv(at("uPlaneNormal"), GLsizei(planes), normal.data());
+  gl_.Uniform1i(at("uBallCount"), GLint(balls));
+  if (balls) gl_.Uniform4fv(at("uBall"), GLsizei(balls), ball.data());
+  gl_.Uniform3f(at("uPlaneColor"), s.planeColor.x(), s.planeColor.y(), s.planeColor.z());
+  gl_.Uniform3f(at("uGridColor"), s.gridColor.x(), s.gridColor.y(), s.gridColor.z());
+  gl_.Uniform1f(at("uGridSpacing"), s.gridSpacing);
+  gl_.Uniform1f(at("uFade"), s.fade);
+  gl_.Uniform3f(at("uBallColor"), s.ballColor.x(), s.ballColor.y(), s.ballColor.z());
+  const Eigen::Vector3f light = sceneryLight(view.camera);
+  gl_.Uniform3f(at("uLight"), light.x(), light.y(), light.z());
+  gl_.BindVertexArray(emptyVao_);
+  gl_.DrawArrays(GL_TRIANGLES, 0, 3);
 }
 
 void Renderer::setBlend(const View& view) {
@@ -293,7 +366,7 @@ void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, cons
   if (layer.key >= 0)
     drawSettledLayer(layer, view, cam, target);
   else
-    drawBackground(view);
+    drawBackground(view, cam);
   setBlend(view);
 
   if (!list.lines.empty()) {

@@ -57,7 +57,9 @@ class Renderer {
   explicit Renderer(GlContext& context) : gl_(context.gl()) {}
   Status init(int width, int height, bool msaa);
   Eigen::Vector2f measureSpriteShift();
-  void drawBackground(const View& view);
+  // The background gradient, or with colliders to show the scenery pass in its place.
+  void drawBackground(const View& view, const CameraMatrices& cam);
+  void drawScenery(const View& view, const CameraMatrices& cam);
   void setBlend(const View& view);
   void drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam,
                   const std::vector<std::uint8_t>* exclude = nullptr);
@@ -76,7 +78,7 @@ class Renderer {
   GlFramebuffer msFbo_, fbo_;
   GlRenderbuffer msColor_, color_;
   GlProgram pointProgram_, tentProgram_, spriteProgram_, lineProgram_, backgroundProgram_,
-      layerProgram_;
+      layerProgram_, sceneryProgram_;
   GlVertexArray pointVao_, lineVao_, emptyVao_;
   GlBuffer pointVbo_, lineVbo_;
   std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
@@ -97,6 +99,14 @@ class Renderer {
   GlTexture endTexture_;
   std::vector<sim::PointVertex> endPoints_;  // also the layer's points at one frame's alphas
   int mixBox_[4] = {0, 0, 0, 0};
+  // The scenery pass is costly on a CPU GL (~80 ms at 1280x720): drawn once into sceneryTexture_
+  // (single-sampled: its edges are anti-aliased in the shader) for a camera, background and
+  // scenery, and copied under each frame.
+  GlFramebuffer sceneryFbo_;
+  GlTexture sceneryTexture_;
+  Scenery sceneryDrawn_;
+  Eigen::Matrix4f sceneryCamera_ = Eigen::Matrix4f::Zero();
+  Eigen::Vector3f sceneryTop_{-1, -1, -1}, sceneryBottom_{-1, -1, -1};
   bool cacheAtTime_ = false;  // the layer holds fading points at one frame's alphas: not reused
   // Without MSAA the mix is done on the CPU (mixOnCpu): both layers' box read back once an
   // epoch, mixed each frame and uploaded into mixTexture_.

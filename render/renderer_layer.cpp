@@ -27,7 +27,7 @@ void Renderer::drawSettledLayer(const SettledLayer& layer, const View& view,
                      cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
   if (!valid) {
     gl_.BindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
-    drawBackground(view);
+    drawBackground(view, cam);
     setBlend(view);
     // An orbiting camera moves every frame, so the layer is never reused: it is drawn once with
     // each fading point at this frame's alpha instead of at both ends. Decided by the view, not
@@ -140,7 +140,7 @@ void Renderer::drawEndLayer(const SettledLayer& layer, const View& view,
   mixBox_[0] = bx0, mixBox_[1] = by0, mixBox_[2] = std::max(0, bx1 - bx0);
   mixBox_[3] = std::max(0, by1 - by0);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, msaa_ ? endFbo_ : endTexFbo_);
-  drawBackground(view);
+  drawBackground(view, cam);
   setBlend(view);
   drawPoints(endPoints_, cam);
   if (msaa_) {

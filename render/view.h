@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace flurry::render {
 
@@ -27,6 +28,29 @@ struct Camera {
 
 enum class Blend { Alpha, Additive };
 
+// What the particles collide with, drawn under them in place of the plain background
+// (shaders/scenery.frag): plain geometry the scene loader copies from its colliders.
+struct Scenery {
+  static constexpr std::size_t kMaxPlanes = 4, kMaxBalls = 8;  // drawn; more are not
+  struct Plane {
+    Eigen::Vector3f point{0, 0, 0}, normal{0, 1, 0};  // normal: unit, towards the free side
+    bool operator==(const Plane&) const = default;
+  };
+  struct Ball {
+    Eigen::Vector3f center{0, 0, 0};
+    float radius = 1;
+    bool operator==(const Ball&) const = default;
+  };
+  std::vector<Plane> planes;
+  std::vector<Ball> balls;
+  Eigen::Vector3f planeColor{0.30f, 0.31f, 0.34f}, gridColor{0.42f, 0.43f, 0.47f};
+  Eigen::Vector3f ballColor{0.55f, 0.52f, 0.48f};
+  float gridSpacing = 1;  // m; 0: no grid
+  float fade = 40;        // m from the camera: a plane has faded into the background by here
+  bool empty() const { return planes.empty() && balls.empty(); }
+  bool operator==(const Scenery&) const = default;
+};
+
 struct View {
   int width = 1280, height = 720;
   double fps = 30;
@@ -39,6 +63,7 @@ struct View {
   // seconds of simulated time are drawn once an epoch into a cached layer (render/settled_layer.h).
   double settledLayer = 0;
   bool cameraGiven = false;  // false: fitted (the loader: initial particles; render: the clip)
+  Scenery scenery;
 };
 
 // The frames of a clip of `duration` seconds at `fps`: at least one.

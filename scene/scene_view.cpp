@@ -56,6 +56,28 @@ render::Camera defaultCamera(const sim::Model& m, float aspect) {
   return fitCamera(lo, hi, m.dimension, aspect);
 }
 
+// The colliders as geometry to draw ([render.planes], [render.spheres]: shown by default).
+void readScenery(Reader& r, const sim::Model& m, render::Scenery& out) {
+  bool planes = true, balls = true;
+  subTable(r, "planes", [&](Reader& p) {
+    planes = p.boolean("show", true);
+    out.planeColor = rgb(color(p, "color", {0.30, 0.31, 0.34, 1}));
+    out.gridColor = rgb(color(p, "grid_color", {0.42, 0.43, 0.47, 1}));
+    out.gridSpacing = float(p.number("grid", out.gridSpacing, 0, kInf, false, "m"));
+    out.fade = float(p.number("fade", out.fade, 0, kInf, true, "m"));
+  });
+  subTable(r, "spheres", [&](Reader& b) {
+    balls = b.boolean("show", true);
+    out.ballColor = rgb(color(b, "color", {0.55, 0.52, 0.48, 1}));
+  });
+  for (const sim::ColliderSpec& spec : m.colliders) {
+    if (const auto* p = std::get_if<sim::PlaneCollider>(&spec); p && planes)
+      out.planes.push_back({p->point.cast<float>(), p->normal.normalized().cast<float>()});
+    if (const auto* b = std::get_if<sim::SphereCollider>(&spec); b && balls)
+      out.balls.push_back({b->center.cast<float>(), float(b->radius)});
+  }
+}
+
 }  // namespace
 
 }  // namespace flurry::scene::detail
@@ -161,6 +183,7 @@ render::View readView(Reader& top, sim::Model& m) {
     m.look.strainScale = s.number("strain_scale", m.look.strainScale, 0, kInf, true, "");
     v.lineWidth = float(s.number("width", v.lineWidth, 0, 64, true, "px"));
   });
+  readScenery(r, m, v.scenery);
   r.finish();
   return v;
 }

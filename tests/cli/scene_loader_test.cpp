@@ -286,3 +286,36 @@ TEST(SceneLoader, SceneWithoutParticlesIsRejected) {
 
 }  // namespace
 }  // namespace flurry::scene
+
+namespace flurry {
+namespace {
+
+// The colliders become the scenery the renderer draws under the particles; [render.planes] and
+// [render.spheres] style them or turn them off.
+TEST(SceneLoader, CollidersAreCopiedIntoTheSceneryUnlessTurnedOff) {
+  const std::string base =
+      "dimension = 3\n[[particle]]\nposition = [0, 2, 0]\n"
+      "[[collider]]\ntype = \"plane\"\npoint = [0, -1, 0]\nnormal = [0, 2, 0]\n"
+      "[[collider]]\ntype = \"sphere\"\ncenter = [1, 0, 0]\nradius = 0.5\n";
+  auto shown = scene::loadSceneString(base + "[render.planes]\ngrid = 0.25\nfade = 9\n", "a.toml");
+  ASSERT_TRUE(shown) << shown.error().text();
+  const render::Scenery& s = shown->view.scenery;
+  ASSERT_EQ(s.planes.size(), 1u);
+  EXPECT_EQ(s.planes[0].normal, Eigen::Vector3f(0, 1, 0));  // made unit
+  EXPECT_EQ(s.planes[0].point, Eigen::Vector3f(0, -1, 0));
+  ASSERT_EQ(s.balls.size(), 1u);
+  EXPECT_EQ(s.balls[0].center, Eigen::Vector3f(1, 0, 0));
+  EXPECT_EQ(s.balls[0].radius, 0.5f);
+  EXPECT_EQ(s.gridSpacing, 0.25f);
+  EXPECT_EQ(s.fade, 9.0f);
+  auto hidden = scene::loadSceneString(
+      base + "[render.planes]\nshow = false\n[render.spheres]\nshow = false\n", "b.toml");
+  ASSERT_TRUE(hidden) << hidden.error().text();
+  EXPECT_TRUE(hidden->view.scenery.empty());
+  auto typo = scene::loadSceneString(base + "[render.planes]\ngird = 1\n", "c.toml");
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.error().text().find("grid"), std::string::npos) << typo.error().text();
+}
+
+}  // namespace
+}  // namespace flurry

@@ -215,6 +215,81 @@ TEST_F(RenderCommand, AGradientBackgroundIsDitheredNotBanded) {
   }
 }
 
+// A ball resting on the ground, seen from above and in front (the colliders drawn under the
+// particles, shaders/scenery.frag); `extra` is appended to the scene.
+std::string sceneryScene(const std::string& extra) {
+  return "dimension = 3\nduration = 0.1\n[[particle]]\nposition = [0, 30, 0]\n"
+         "[[collider]]\ntype = \"plane\"\npoint = [0, -1, 0]\n"
+         "[[collider]]\ntype = \"sphere\"\nradius = 1\n"
+         "[render]\nwidth = 320\nheight = 180\nbackground_top = [0.1, 0.1, 0.2]\n"
+         "background_bottom = [0.2, 0.2, 0.3]\n[render.camera]\nposition = [0, 1.5, 6]\n"
+         "look_at = [0, -0.3, 0]\n[render.points]\nshow = false\n" + extra;
+}
+
+TEST_F(RenderCommand, CollidersAreDrawnUnderTheParticlesAndCanBeTurnedOff) {
+  auto render = [&](const std::string& name, const std::string& extra) {
+    std::ofstream(dir_ / (name + ".toml")) << sceneryScene(extra);
+    auto r = runFlurry("render " + (dir_ / (name + ".toml")).string() +
+                       " -q --frame-range 0:1 --frames " + (dir_ / name).string());
+    EXPECT_EQ(r.status, 0) << r.output;
+    Image img;
+    std::string error;
+    EXPECT_TRUE(readImage((dir_ / name / "frame_00000.png").string(), img, error)) << error;
+    return img;
+  };
+  const Image shown = render("shown", "[render.planes]\ncolor = [0.3, 0.5, 0.3]\ngrid = 0\n"
+                                      "[render.spheres]\ncolor = [0.8, 0.4, 0.2]\n");
+  const Image hidden = render("hidden", "[render.planes]\nshow = false\n"
+                                        "[render.spheres]\nshow = false\n");
+  ASSERT_EQ(shown.width, 320);
+  ASSERT_EQ(hidden.width, 320);
+  // The ball's centre projects to about (160, 80): lit ball colour (hue 0.8 : 0.4 : 0.2).
+  const std::uint8_t* ball = shown.pixel(160, 80);
+  EXPECT_GT(ball[0], 100);
+  EXPECT_NEAR(double(ball[1]) / ball[0], 0.5, 0.05);
+  EXPECT_NEAR(double(ball[2]) / ball[0], 0.25, 0.05);
+  // The ground in front of the ball, near the camera: the plane's colour (0.3, 0.5, 0.3).
+  const std::uint8_t* ground = shown.pixel(20, 175);
+  EXPECT_NEAR(ground[0], 77, 4);
+  EXPECT_NEAR(ground[1], 128, 5);
+  // The sky at the top is the background's; with both turned off the whole frame is.
+  EXPECT_NEAR(shown.pixel(20, 0)[2], 51, 1);
+  for (int y : {0, 80, 175}) EXPECT_NEAR(hidden.pixel(160, y)[0], 26 + 25 * y / 179, 2) << y;
+  // The ground reaches the horizon without an edge: it fades into the background, so no two
+  // neighbouring rows of a column beside the ball differ by more than a few levels.
+  int steepest = 0;
+  for (int y = 1; y < shown.height; ++y)
+    steepest = std::max(steepest, std::abs(shown.pixel(20, y)[1] - shown.pixel(20, y - 1)[1]));
+  EXPECT_LE(steepest, 4);
+}
+
+// The grid is drawn where its cells are large on screen and gone before they shrink to a few
+// pixels, where they would alias into moire: near rows differ from the plain ground, rows just
+// below the horizon do not.
+TEST_F(RenderCommand, TheGroundGridFadesOutBeforeItCanAlias) {
+  Image with, without;
+  for (auto [name, grid] : {std::pair{"grid", "0.5"}, std::pair{"plain", "0"}}) {
+    std::ofstream(dir_ / (std::string(name) + ".toml"))
+        << sceneryScene(std::string("[render.planes]\ngrid = ") + grid + "\nfade = 1000\n");
+    auto r = runFlurry("render " + (dir_ / (std::string(name) + ".toml")).string() +
+                       " -q --no-msaa --frame-range 0:1 --frames " + (dir_ / name).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    std::string error;
+    ASSERT_TRUE(readImage((dir_ / name / "frame_00000.png").string(),
+                          std::string(name) == "grid" ? with : without, error))
+        << error;
+  }
+  // The camera looks 16.7 degrees down with a 45 degree field: the horizon is near row 25.
+  auto meanDifference = [&](int y0, int y1) {
+    double sum = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < 60; ++x) sum += std::abs(with.pixel(x, y)[1] - without.pixel(x, y)[1]);
+    return sum / double(60 * (y1 - y0));
+  };
+  EXPECT_GT(meanDifference(150, 180), 3.0);  // near: lines a cell of 0.5 m apart show
+  EXPECT_LT(meanDifference(28, 40), 0.5);    // far: faded out
+}
+
 TEST_F(RenderCommand, BlowUpStopsBeforeAnyBadFrame) {
   std::ofstream(dir_ / "stiff.toml")
       << "dimension = 2\nduration = 100\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"
