@@ -45,6 +45,8 @@ Image renderScene(const GoldenCase& g) {
   if (!loaded) return {};
   loaded->view.width = 160;
   loaded->view.height = 120;
+  // As `flurry render` frames a scene without a camera: on its whole clip.
+  scene::frameWholeClip(loaded->model, loaded->model.duration, loaded->view);
   auto sim = sim::Simulation::create(loaded->model);
   while (sim->time() + 1e-9 < g.time) sim->step();
   sim::DrawList list;
@@ -83,8 +85,8 @@ TEST_P(Golden, MatchesTheCommittedImage) {
                   << "), mean " << r.meanError << "; actual and diff written to out/test-failures/";
 }
 
-// The three drawing styles, then frames of the demo scenes (snow 1 s into its clip, after the
-// 9 s prewarm: ~1.5e5 flakes, 600 steps).
+// The three drawing styles, then a frame of every demo scene in scenes/ (snow 1 s into its
+// clip, after the 9 s prewarm: ~1.5e5 flakes, 600 steps).
 INSTANTIATE_TEST_SUITE_P(
     Styles, Golden,
     testing::Values(GoldenCase{"points", "tests/render/scenes/points.toml", 0.5},
@@ -94,7 +96,12 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
                     GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
                     GoldenCase{"snow", "scenes/snow.toml", 10.0},
-                    GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 2.0}),
+                    GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 2.0},
+                    GoldenCase{"cloth_small", "scenes/cloth_small.toml", 1.0},
+                    GoldenCase{"demo_burst", "scenes/demo_burst.toml", 1.5},
+                    GoldenCase{"oscillator", "scenes/oscillator.toml", 3.0},
+                    GoldenCase{"seed_projectile", "scenes/seed_projectile.toml", 0.5},
+                    GoldenCase{"seed_spring_pair", "scenes/seed_spring_pair.toml", 1.0}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // scenes/snow.toml and the draw list of its clip's first frame (after the prewarm).
