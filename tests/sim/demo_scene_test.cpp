@@ -33,6 +33,31 @@ TEST(PendulumChain, EveryLinkStaysWithinTwoPercentOfItsRestLengthAtEveryStep) {
   EXPECT_GT(worst, 0.0);  // the links do carry the chain's weight
 }
 
+// Issue 15's bar for the drape's motion: the 10 s clip lay still after ~4 s. Now the sheet is in
+// motion through the clip: its mean particle speed above 1 cm/s (a pixel a frame or more at the
+// scene's framing) in 90% of the frames at least.
+constexpr double kMovingMeanSpeed = 0.01;  // m/s
+constexpr double kMovingShare = 0.9;
+
+TEST(ClothDrape, TheSheetMovesThroughTheClip) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const sim::Model& m = loaded->model;
+  auto simulation = sim::Simulation::create(m);
+  const std::int64_t frames = std::int64_t(m.duration * loaded->view.fps + 0.5);
+  std::int64_t moving = 0;
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const std::int64_t target = sim::stepAtOrBefore(double(f) / loaded->view.fps, m.dt);
+    while (simulation->stepCount() < target) simulation->step();
+    ASSERT_FALSE(simulation->findBlowUp()) << "frame " << f;
+    double sum = 0;
+    for (std::size_t i = 0; i < simulation->particleCount(); ++i)
+      sum += simulation->velocity(i).norm();
+    moving += sum / double(simulation->particleCount()) > kMovingMeanSpeed;
+  }
+  EXPECT_GE(double(moving), kMovingShare * double(frames)) << moving << " of " << frames;
+}
+
 // Issue 15's bars for fireworks, in clip time (the clip starts at the scene's prewarm).
 constexpr double kFirstBurstBy = 1.0;  // s: the sky was black for the first 1.8 s
 constexpr int kMaxWhiteHotFrames = 3;  // a burst was a saturated white disc for ~0.25 s
