@@ -400,7 +400,8 @@ double estimateRendererBytes(int width, int height, bool msaa) {
   const double pixels = double(width) * double(height);
   const double target = 4 + (msaa ? 4 * 4 : 0);  // RGBA8, and its multisampled twin
   const double layers = 3 * 4 + 3 * 4;           // the layer textures and layerA_, layerB_, mixed_
-  return pixels * (target + layers + 4);         // + the read-back image
+  const double scenery = 4;                      // the colliders' cached pass (drawBackground)
+  return pixels * (target + layers + scenery + 4);  // + the read-back image
 }
 
 }  // namespace flurry::render
