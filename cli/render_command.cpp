@@ -1,5 +1,6 @@
 // `flurry render SCENE [-o clip.mp4|.webm|.gif] [--frames DIR] [--quality draft|final --crf N
-//  --preset P --codec C] [--width W --height H --fps F --duration S --frame-range A:B --seed N
+//  --preset P --codec C] [--method M --dt H] [--width W --height H --fps F --duration S
+//  --frame-range A:B --seed N
 //  --gl osmesa|egl|auto --no-msaa --threads N --quiet]`. With neither -o nor --frames the clip
 // goes to out/SCENE.mp4.
 #include <unistd.h>
@@ -18,6 +19,7 @@
 #include "cli/frame_pipeline.h"
 #include "cli/interrupt.h"
 #include "cli/memory_limit.h"
+#include "cli/model_overrides.h"
 #include "cli/progress.h"
 #include "cli/simulation_feed.h"
 #include "cli/validators.h"
@@ -27,6 +29,7 @@
 #include "scene/scene_loader.h"
 #include "sim/draw_list.h"
 #include "sim/memory.h"
+#include "sim/method.h"
 #include "sim/simulation.h"
 #include "study/auto_method.h"
 
@@ -46,10 +49,10 @@ constexpr int kEncoderNice = 10;
 constexpr double kEncoderBytesPerPixel = 120;
 
 struct RenderOptions {
-  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory;
+  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
-  double fps = 0, duration = 0, prewarm = -1;
+  double fps = 0, duration = 0, prewarm = -1, dt = 0;
   std::int64_t seed = -1;
   bool noMsaa = false, quiet = false;
 };
@@ -160,6 +163,19 @@ struct RenderPlan {
   std::int64_t first = 0, last = 0;
 };
 
+// --method and --dt replace the scene's integrator, as for `flurry sim`. With method = "auto"
+// the dt is the tool's choice: a --dt alone would be overridden by it, so it is refused.
+Status overrideIntegrator(const RenderOptions& o, RenderPlan& p) {
+  sim::Model& m = p.scene.model;
+  if (Status ok = overrideMethod(o.method, m); !ok) return ok;
+  if (o.dt <= 0) return {};
+  if (m.autoMethod)
+    return badInput("--dt with method = \"auto\" in the scene: give --method too",
+                    p.scene.at("method"));
+  m.dt = o.dt;
+  return sim::checkStepCount("prewarm", m.prewarm, m.dt);
+}
+
 void applyOverrides(const RenderOptions& o, RenderPlan& p) {
   p.view = p.scene.view;
   if (o.width > 0) p.view.width = o.width;
@@ -217,6 +233,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   RenderPlan p;
   p.scene = std::move(*loaded);
   applyOverrides(o, p);
+  if (Status ok = overrideIntegrator(o, p); !ok) return ok.error();
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
   if (Status ok = checkClipLength(p.duration, p.view.fps, p.scene.model); !ok) return ok.error();
   const std::int64_t frameCount = render::clipFrameCount(p.duration, p.view.fps);
@@ -359,6 +376,11 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
       ->default_str("the scene's, 0");
   cmd->add_option("--frame-range", o->frameRange, "Frames A:B to write, half-open [A, B)")
       ->default_str("all");
+  cmd->add_option("--method", o->method, "Integrator, overrides the scene: " + sim::methodList())
+      ->default_str("the scene's");
+  cmd->add_option("--dt", o->dt, "Time step in s, overrides the scene")
+      ->check(positiveNumber())
+      ->default_str("the scene's");
   cmd->add_option("--seed", o->seed, "Seed for every random choice, replaces the scene's")
       ->check(nonNegativeNumber())
       ->default_str("the scene's");

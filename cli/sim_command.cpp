@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/interrupt.h"
 #include "cli/memory_limit.h"
+#include "cli/model_overrides.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
 #include "scene/scene_loader.h"
@@ -66,16 +67,7 @@ int runSim(const SimOptions& o) {
   scene::LoadResult loaded = scene::loadSceneFile(o.scene);
   if (!loaded) return report(loaded.error(), "flurry sim");
   sim::Model model = std::move(loaded->model);
-  if (!o.method.empty()) {
-    auto m = sim::parseMethod(o.method);
-    if (!m) {
-      std::cerr << "flurry sim: unknown --method '" << o.method << "'; valid: " << sim::methodList()
-                << "\n";
-      return kBadInput;
-    }
-    model.method = *m;
-    model.autoMethod = false;
-  }
+  if (Status ok = overrideMethod(o.method, model); !ok) return report(ok.error(), "flurry sim");
   if (Status chosen = study::resolveAutoMethod(
           model, loaded->at("method"), o.dump.empty() ? "" : o.dump + ".method.json", o.quiet);
       !chosen)

@@ -223,7 +223,8 @@ std::string sceneryScene(const std::string& extra) {
          "[[collider]]\ntype = \"sphere\"\nradius = 1\n"
          "[render]\nwidth = 320\nheight = 180\nbackground_top = [0.1, 0.1, 0.2]\n"
          "background_bottom = [0.2, 0.2, 0.3]\n[render.camera]\nposition = [0, 1.5, 6]\n"
-         "look_at = [0, -0.3, 0]\n[render.points]\nshow = false\n" + extra;
+         "look_at = [0, -0.3, 0]\n[render.points]\nshow = false\n" +
+         extra;
 }
 
 TEST_F(RenderCommand, CollidersAreDrawnUnderTheParticlesAndCanBeTurnedOff) {
@@ -237,10 +238,12 @@ TEST_F(RenderCommand, CollidersAreDrawnUnderTheParticlesAndCanBeTurnedOff) {
     EXPECT_TRUE(readImage((dir_ / name / "frame_00000.png").string(), img, error)) << error;
     return img;
   };
-  const Image shown = render("shown", "[render.planes]\ncolor = [0.3, 0.5, 0.3]\ngrid = 0\n"
-                                      "[render.spheres]\ncolor = [0.8, 0.4, 0.2]\n");
-  const Image hidden = render("hidden", "[render.planes]\nshow = false\n"
-                                        "[render.spheres]\nshow = false\n");
+  const Image shown = render("shown",
+                             "[render.planes]\ncolor = [0.3, 0.5, 0.3]\ngrid = 0\n"
+                             "[render.spheres]\ncolor = [0.8, 0.4, 0.2]\n");
+  const Image hidden = render("hidden",
+                              "[render.planes]\nshow = false\n"
+                              "[render.spheres]\nshow = false\n");
   ASSERT_EQ(shown.width, 320);
   ASSERT_EQ(hidden.width, 320);
   // The ball's centre projects to about (160, 80): lit ball colour (hue 0.8 : 0.4 : 0.2).
@@ -341,6 +344,53 @@ TEST_F(RenderCommand, EveryDemoSceneRendersItsFirstFrame) {
       EXPECT_GT(distinct, 20) << scene << ": the frame shows nothing";  // (no shell, no flake yet)
     }
   }
+}
+
+}  // namespace
+}  // namespace flurry::render
+
+namespace flurry::render {
+namespace {
+
+std::vector<std::uint8_t> fileBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// --method and --dt on the render do what the same keys in the scene do: the frames are the
+// bytes of a render of the scene edited to say so (and differ from the scene's own method).
+TEST_F(RenderCommand, MethodAndDtOptionsRenderWhatTheSceneKeysWould) {
+  const std::string base =
+      "[[particle]]\nposition = [1, 0]\n[[particle]]\nposition = [0, 0]\n"
+      "[[spring]]\na = 0\nb = 1\nstiffness = 40\nrest = 0\n"
+      "[render]\nwidth = 64\nheight = 64\n[render.camera]\n"
+      "rect = [-1.5, 1.5, -1.5, 1.5]\n";
+  const std::string top = "dimension = 2\nduration = 1\npinned = [1]\n";
+  std::ofstream(dir_ / "scene.toml") << top << "method = \"symplectic_euler\"\ndt = 0.01\n" << base;
+  std::ofstream(dir_ / "edited.toml") << top << "method = \"euler\"\ndt = 0.05\n" << base;
+  const std::string frames = " -q --frame-range 20:21 --frames ";
+  auto overridden = runFlurry("render " + (dir_ / "scene.toml").string() +
+                              " --method euler --dt 0.05" + frames + (dir_ / "o").string());
+  ASSERT_EQ(overridden.status, 0) << overridden.output;
+  ASSERT_EQ(runFlurry("render " + (dir_ / "edited.toml").string() + frames + (dir_ / "e").string())
+                .status,
+            0);
+  ASSERT_EQ(
+      runFlurry("render " + (dir_ / "scene.toml").string() + frames + (dir_ / "s").string()).status,
+      0);
+  const auto o = fileBytes(dir_ / "o/frame_00020.png"), e = fileBytes(dir_ / "e/frame_00020.png"),
+             s = fileBytes(dir_ / "s/frame_00020.png");
+  ASSERT_FALSE(o.empty());
+  EXPECT_EQ(o, e);
+  EXPECT_NE(o, s);  // euler at 0.05 s has spiralled out by t = 0.67 s; the scene's has not
+
+  auto unknown = runFlurry("render " + (dir_ / "scene.toml").string() + " --method rk5" + frames +
+                           (dir_ / "u").string());
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.output.find("unknown --method 'rk5' (did you mean 'rk4'?); valid: euler"),
+            std::string::npos)
+      << unknown.output;
+  EXPECT_FALSE(fs::exists(dir_ / "u"));
 }
 
 }  // namespace
