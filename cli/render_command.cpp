@@ -52,7 +52,7 @@ struct RenderOptions {
   std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
-  double fps = 0, duration = 0, prewarm = -1, dt = 0;
+  double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1;
   std::int64_t seed = -1;
   bool noMsaa = false, quiet = false;
 };
@@ -159,6 +159,9 @@ struct RenderPlan {
   scene::Scene scene;
   render::View view;
   double duration = 0, start = 0;
+  // Frames per second of simulated time: the clip's fps over --speed (0.25: 4 frames for each
+  // 1/fps of simulated time, slow motion at the clip's fps).
+  double simFps = 30;
   std::unique_ptr<sim::Simulation> resumed;
   std::int64_t first = 0, last = 0;
 };
@@ -185,6 +188,7 @@ void applyOverrides(const RenderOptions& o, RenderPlan& p) {
     p.view.height = std::max(2, p.view.height / 2);
   }
   if (o.fps > 0) p.view.fps = o.fps;
+  p.simFps = p.view.fps / o.speed;
   if (o.noMsaa) p.view.msaa = false;
   p.duration = o.duration > 0 ? o.duration : p.scene.model.duration;
   if (o.prewarm >= 0) p.scene.model.prewarm = o.prewarm;
@@ -235,8 +239,8 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   applyOverrides(o, p);
   if (Status ok = overrideIntegrator(o, p); !ok) return ok.error();
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
-  if (Status ok = checkClipLength(p.duration, p.view.fps, p.scene.model); !ok) return ok.error();
-  const std::int64_t frameCount = render::clipFrameCount(p.duration, p.view.fps);
+  if (Status ok = checkClipLength(p.duration, p.simFps, p.scene.model); !ok) return ok.error();
+  const std::int64_t frameCount = render::clipFrameCount(p.duration, p.simFps);
   if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
   if (!parseRange(o.frameRange, frameCount, p.first, p.last))
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
@@ -251,13 +255,16 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
 // box still leaves the view (a perspective fit seen at an angle) are warned of by number.
 void frameTheClip(const RenderOptions& o, RenderPlan& p) {
   // --duration's clip and the options' size and fps are framed, not the scene's.
-  const std::vector<sim::Box> boxes = scene::frameWholeClip(p.scene.model, p.duration, p.view);
+  render::View sampled = p.view;  // framed at the frames' simulated times
+  sampled.fps = p.simFps;
+  const std::vector<sim::Box> boxes = scene::frameWholeClip(p.scene.model, p.duration, sampled);
+  p.view.camera = sampled.camera;
   if (boxes.empty()) return;
   const double start = p.scene.model.prewarm;
   std::string out;
   std::int64_t count = 0;
   for (std::size_t f = 0; f < boxes.size(); ++f) {
-    const double t = start + double(f) / p.view.fps;
+    const double t = start + double(f) / p.simFps;
     if (boxes[f].empty() ||
         render::boxInView(p.view.camera, p.view.width, p.view.height, t, boxes[f].lo, boxes[f].hi))
       continue;
@@ -328,7 +335,7 @@ int runRender(RenderOptions o) {
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   Progress progress("flurry render", p.last - p.first, o.quiet);
-  SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.view.fps, p.first, p.last);
+  SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last);
   std::unique_ptr<render::GlContext> context;
   auto renderer = createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
@@ -368,7 +375,11 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--fps", o->fps, "Frames per second of simulated time")
       ->check(positiveNumber())
       ->default_str("the scene's, 30");
-  cmd->add_option("--duration", o->duration, "Clip length in s")
+  cmd->add_option("--speed", o->speed,
+                  "Simulated seconds per second of clip: 0.25 is slow motion, 4 fast forward")
+      ->check(positiveNumber());
+  cmd->add_option("--duration", o->duration,
+                  "Simulated time the clip shows, s (it plays for duration / speed)")
       ->check(positiveNumber())
       ->default_str("the scene's");
   cmd->add_option("--prewarm", o->prewarm, "Seconds simulated before the first frame")

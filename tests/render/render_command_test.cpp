@@ -393,5 +393,33 @@ TEST_F(RenderCommand, MethodAndDtOptionsRenderWhatTheSceneKeysWould) {
   EXPECT_FALSE(fs::exists(dir_ / "u"));
 }
 
+// --speed 0.5 at 10 frames/s draws the frames of a 20 frames/s render, one for each 1/20 s of
+// simulated time, and plays them at 10: twice as many frames as the plain 10 frames/s clip.
+TEST_F(RenderCommand, SpeedSlowsTheClipDownFrameForFrame) {
+  std::ofstream(dir_ / "s.toml") << "dimension = 2\nduration = 1\n[[particle]]\n"
+                                    "position = [0, 0]\nvelocity = [1, 2]\n"
+                                    "[render]\nwidth = 48\nheight = 48\n";
+  const std::string scene = (dir_ / "s.toml").string();
+  ASSERT_EQ(
+      runFlurry("render " + scene + " -q --fps 10 --speed 0.5 --frames " + (dir_ / "slow").string())
+          .status,
+      0);
+  ASSERT_EQ(
+      runFlurry("render " + scene + " -q --fps 20 --frames " + (dir_ / "fast").string()).status, 0);
+  std::size_t slow = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "slow"))
+    slow += e.path().extension() == ".png";
+  EXPECT_EQ(slow, 20u);
+  const auto a = fileBytes(dir_ / "slow/frame_00007.png"),
+             b = fileBytes(dir_ / "fast/frame_00007.png");
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  auto clip =
+      runFlurry("render " + scene + " --fps 10 --speed 0.5 -o " + (dir_ / "c.mp4").string());
+  ASSERT_EQ(clip.status, 0) << clip.output;
+  EXPECT_NE(clip.output.find("20 frames"), std::string::npos) << clip.output;
+  EXPECT_NE(clip.output.find("(2.00 s at 10 fps)"), std::string::npos) << clip.output;
+}
+
 }  // namespace
 }  // namespace flurry::render
