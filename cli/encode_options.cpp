@@ -17,7 +17,7 @@ void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& output
   cmd->add_option("-o,--output", o.output, outputHelp);
   cmd->add_option("--quality", o.quality,
                   "draft: half size, x264 veryfast CRF 23 (VP9 realtime CRF 36); final: x264 "
-                  "slow CRF 18 (VP9 good CRF 30)")
+                  "slow CRF 19 tune ssim (VP9 good CRF 30)")
       ->check(CLI::IsMember({"draft", "final"}))
       ->capture_default_str();
   cmd->add_option("--crf", o.crf, "Constant rate factor, replaces the quality's (lower: better)")

@@ -96,15 +96,25 @@ class YuvEncoder final : public VideoEncoder {
   AVFrame* yuv_ = nullptr;
 };
 
-// Codec options by quality: x264 veryfast/CRF 23 (draft) and slow/CRF 18 (final, visually
-// lossless for these clips); VP9 realtime/CRF 36 and good/CRF 30 in constant-quality mode.
+// Codec options by quality: x264 veryfast/CRF 23 (draft) and slow/CRF 19 tuned for SSIM
+// (final); VP9 realtime/CRF 36 and good/CRF 30 in constant-quality mode. The final x264 setting
+// keeps SSIM >= 0.98 against the frames for snow (30.7 Mbit/s, SSIM 0.982) and fireworks at the
+// lowest bit rate measured with a margin (docs/performance.md, 2026-12-16): CRF 19.5 clears
+// 0.98 by 0.0001 only, CRF 20 misses it. `tune ssim` (psy-rd off, auto-variance AQ) takes 3%
+// fewer bits than plain slow for about the same SSIM; every other option tried (AQ mode and
+// strength, deblock, mb-tree, qcomp, chroma QP offset, DCT decimation) lay on the same curve of
+// SSIM against bit rate, and preset slower saved ~3% for twice the encode time. The tune is for
+// libx264 only: libx265 was not measured. --crf and --preset replace the CRF and the preset and
+// keep the tune.
 MuxerOptions codecOptions(const EncodeSettings& s) {
   const bool draft = s.quality == Quality::Draft;
-  const std::string crf = std::to_string(s.crf >= 0 ? s.crf : draft ? 23 : 18);
-  if (!isVpx(s.codec))
-    return {{{"preset", s.preset.empty() ? std::string(draft ? "veryfast" : "slow") : s.preset},
-             {"crf", crf}},
-            {}};
+  if (!isVpx(s.codec)) {
+    MuxerOptions o;
+    o.codec["preset"] = s.preset.empty() ? std::string(draft ? "veryfast" : "slow") : s.preset;
+    o.codec["crf"] = std::to_string(s.crf >= 0 ? s.crf : draft ? 23 : 19);
+    if (!draft && s.codec == "libx264") o.codec["tune"] = "ssim";
+    return o;
+  }
   // Constant quality: CRF with no bit-rate cap (b = 0).
   return {{{"deadline", s.preset.empty() ? std::string(draft ? "realtime" : "good") : s.preset},
            {"cpu-used", draft ? "8" : "4"},

@@ -21,7 +21,7 @@ struct EncodeSettings {
   Quality quality = Quality::Final;
   std::string codec;   // empty: the container's default (libx264, libvpx-vp9, gif)
   std::string preset;  // empty: by quality. x264/x265: veryfast..slow; VP9: realtime|good|best
-  int crf = -1;        // -1: by quality (x264 23 draft / 18 final; VP9 36 / 30)
+  int crf = -1;        // -1: by quality (x264 23 draft / 19 final; VP9 36 / 30)
   // The encoder's own threads (x264's frame threads and lookahead, libvpx's) run this much nicer
   // than the thread that opens it (0: as nice). `flurry render` draws on its calling thread,
   // the pipeline's critical path, while the encoder has frames queued and can wait.

@@ -100,6 +100,44 @@ TEST_F(Encoder, ColourBandsDecodeWithin35dBAtCrf18) {
   EXPECT_GE(worst, 35.0);
 }
 
+// x264 writes the options it ran with into the stream (an SEI message: "x264 - core N - ...
+// options: ... psy=0 ... crf=19.0 ... aq=2:1.00"), so the test reads them from the file rather
+// than trusting the dictionary handed to avcodec_open2 (an option it does not know is ignored).
+std::string x264Options(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const auto at = bytes.find("options: ");
+  if (at == std::string::npos) return "";
+  return " " + bytes.substr(at + 9, bytes.find('\0', at) - at - 9) + " ";
+}
+
+// The final quality's x264 setting, chosen by SSIM against the frames (docs/performance.md,
+// 2026-12-16): slow, tune ssim (psy-rd off, auto-variance AQ), CRF 19; --crf replaces the CRF
+// and keeps the tune; draft keeps x264's psy-rd and variance AQ.
+TEST_F(Encoder, FinalX264IsTunedForSsimAtCrf19AndCrfReplacesItsCrf) {
+  const auto optionsFor = [&](Quality quality, int crf) {
+    const std::string path = (dir_ / "bands.mp4").string();
+    EncodeSettings s = settingsFor(64, 64, 30);
+    s.quality = quality;
+    s.crf = crf;
+    std::string error;
+    EXPECT_TRUE(encodeBands(path, s, 2, error)) << error;
+    return x264Options(path);
+  };
+  const std::string chosen = optionsFor(Quality::Final, -1);
+  EXPECT_NE(chosen.find(" psy=0 "), std::string::npos) << chosen;
+  EXPECT_NE(chosen.find(" aq=2:1.00 "), std::string::npos) << chosen;
+  EXPECT_NE(chosen.find(" crf=19.0 "), std::string::npos) << chosen;
+  EXPECT_NE(chosen.find(" subme=8 "), std::string::npos) << chosen;  // preset slow's
+  const std::string crf25 = optionsFor(Quality::Final, 25);
+  EXPECT_NE(crf25.find(" crf=25.0 "), std::string::npos) << crf25;
+  EXPECT_NE(crf25.find(" psy=0 "), std::string::npos) << crf25;
+  const std::string draft = optionsFor(Quality::Draft, -1);
+  EXPECT_NE(draft.find(" psy=1 "), std::string::npos) << draft;
+  EXPECT_NE(draft.find(" aq=1:1.00 "), std::string::npos) << draft;
+  EXPECT_NE(draft.find(" crf=23.0 "), std::string::npos) << draft;
+}
+
 TEST_F(Encoder, WebmIsVp9) {
   const std::string path = (dir_ / "bands.webm").string();
   EncodeSettings s = settingsFor(160, 120, 24);
