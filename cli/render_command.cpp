@@ -20,6 +20,7 @@
 #include "cli/interrupt.h"
 #include "cli/memory_limit.h"
 #include "cli/model_overrides.h"
+#include "cli/overlays.h"
 #include "cli/progress.h"
 #include "cli/simulation_feed.h"
 #include "cli/validators.h"
@@ -49,7 +50,7 @@ constexpr int kEncoderNice = 10;
 constexpr double kEncoderBytesPerPixel = 120;
 
 struct RenderOptions {
-  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method;
+  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method, title;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1;
@@ -93,7 +94,8 @@ bool prepareFolder(const std::string& dir, std::string& error) {
 // each frame's time into the pipeline. Returns an exit code; on Ctrl-C it stops after the frame
 // being drawn (kInterruptedExit).
 int renderFrames(const RenderOptions& o, const render::View& view, SimulationFeed& feed,
-                 render::Renderer& renderer, FramePipeline& pipeline, Progress& progress) {
+                 render::Renderer& renderer, FramePipeline& pipeline, Progress& progress,
+                 FrameOverlays* overlays) {
   SimulationFeed::Frame frame;
   while (feed.next(frame)) {
     if (interrupted()) return kInterruptedExit;
@@ -105,6 +107,7 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
       return kBadInput;
     }
     renderer.render(*frame.list, view, frame.time, *image);
+    if (overlays) overlays->draw(*image, frame);
     feed.release();
     pipeline.submit(image, frame.index);
     progress.update(pipeline.written());
@@ -334,8 +337,17 @@ int runRender(RenderOptions o) {
   frameTheClip(o, p);
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
+  auto overlays =
+      FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title);
+  if (!overlays) {
+    Error e = overlays.error();
+    if (!p.view.font.empty()) e.where = p.scene.at("render.font");
+    return report(e, "flurry render");
+  }
+  const bool energies = *overlays && (*overlays)->needsEnergies();
   Progress progress("flurry render", p.last - p.first, o.quiet);
-  SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last);
+  SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last,
+                      energies);
   std::unique_ptr<render::GlContext> context;
   auto renderer = createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
@@ -344,7 +356,7 @@ int runRender(RenderOptions o) {
   if (!video) return report(video.error(), "flurry render");
   render::VideoEncoder* clip = video->get();
   FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2, kEncoderNice);
-  const int code = renderFrames(o, p.view, feed, **renderer, pipeline, progress);
+  const int code = renderFrames(o, p.view, feed, **renderer, pipeline, progress, overlays->get());
   progress.end();
   if (code != kOk && code != kInterruptedExit) return code;
   std::string target;
@@ -392,6 +404,8 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--dt", o->dt, "Time step in s, overrides the scene")
       ->check(positiveNumber())
       ->default_str("the scene's");
+  cmd->add_option("--title", o->title, "Text drawn at the top of every frame, on a box")
+      ->default_str("none");
   cmd->add_option("--seed", o->seed, "Seed for every random choice, replaces the scene's")
       ->check(nonNegativeNumber())
       ->default_str("the scene's");

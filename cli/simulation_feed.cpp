@@ -9,8 +9,9 @@
 namespace flurry::cli {
 
 SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
-                               double start, double fps, std::int64_t first, std::int64_t last)
-    : simulation_(std::move(simulation)), lists_(2), free_{0, 1} {
+                               double start, double fps, std::int64_t first, std::int64_t last,
+                               bool energies)
+    : simulation_(std::move(simulation)), lists_(2), stats_(2), energies_(energies), free_{0, 1} {
   thread_ = std::thread([this, &model, start, fps, first, last] {
     try {
       run(model, start, fps, first, last);
@@ -65,9 +66,15 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
     }
     lists_[std::size_t(slot)].clear();
     sim::appendToDrawList(*simulation, lists_[std::size_t(slot)]);
+    Stats& stats = stats_[std::size_t(slot)];
+    stats.alive = simulation->aliveCount();
+    if (energies_) {
+      stats.energy = simulation->energy();
+      stats.kinetic = simulation->kineticEnergy();
+    }
     {
       std::lock_guard lock(mutex_);
-      ready_.push_back({&lists_[std::size_t(slot)], frame, t});
+      ready_.push_back({&lists_[std::size_t(slot)], frame, t, &stats});
     }
     changed_.notify_all();
   }

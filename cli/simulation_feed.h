@@ -21,18 +21,26 @@ namespace flurry::cli {
 class SimulationFeed {
  public:
   enum class End { Running, Done, Interrupted, BlowUp, OutOfMemory };
+  // What overlays may show of the state drawn (render/text_template.h placeholders).
+  struct Stats {
+    std::size_t alive = 0;  // particles alive
+    double energy = 0;      // J, kinetic + gravitational + elastic (when asked for)
+    double kinetic = 0;     // J (when asked for)
+  };
   struct Frame {
     const sim::DrawList* list = nullptr;
     std::int64_t index = 0;  // frame number in the clip
     double time = 0;         // simulated seconds: prewarm + index / fps
+    const Stats* stats = nullptr;
   };
 
   // Frames [first, last) of a clip whose frame 0 is the state at `start` seconds (the scene's
   // prewarm, or a loaded checkpoint's time). `simulation`, when given, is at or before it (a
   // loaded checkpoint); else a simulation of `model` (which must outlive the feed) is created on
   // the feed's thread, beside the caller's GL set-up.
+  // `energies`: fill Stats' energies (a pass over the state and the springs a frame).
   SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation, double start,
-                 double fps, std::int64_t first, std::int64_t last);
+                 double fps, std::int64_t first, std::int64_t last, bool energies = false);
   ~SimulationFeed();  // stops the simulation thread
   SimulationFeed(const SimulationFeed&) = delete;
   SimulationFeed& operator=(const SimulationFeed&) = delete;
@@ -54,6 +62,8 @@ class SimulationFeed {
 
   std::unique_ptr<sim::Simulation> simulation_;
   std::vector<sim::DrawList> lists_;
+  std::vector<Stats> stats_;  // one per list
+  bool energies_ = false;
   std::vector<int> free_;  // indices into lists_
   std::deque<Frame> ready_;
   int current_ = -1;  // the list next() handed out

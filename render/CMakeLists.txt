@@ -42,6 +42,7 @@ add_library(flurry_render STATIC
   video.cpp
   video_muxer.cpp
   video_gif.cpp
+  text.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
 flurry_include_root(flurry_render render)
 target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry_view flurry_base
@@ -51,5 +52,5 @@ target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry
 
 # The camera and image settings alone (plain data): what the scene loader fills from [render].
 add_library(flurry_view INTERFACE)
-flurry_include_root(flurry_view render HEADERS view.h)
+flurry_include_root(flurry_view render HEADERS view.h text_template.h)
 target_link_libraries(flurry_view INTERFACE Eigen3::Eigen)

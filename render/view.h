@@ -4,8 +4,11 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace flurry::render {
@@ -51,6 +54,34 @@ struct Scenery {
   bool operator==(const Scenery&) const = default;
 };
 
+// A line (or lines) of text drawn over the frame (render/text.h): the text is a template whose
+// placeholders the render fills each frame (render/text_template.h).
+struct Overlay {
+  // The placeholders `flurry render` fills (docs/scene-format.md, [[overlay]]).
+  static constexpr std::array<std::string_view, 10> kPlaceholders = {
+      "t",      "frame",   "method",    "dt",    "particles",
+      "energy", "kinetic", "potential", "scene", "title"};
+  enum class Anchor {
+    TopLeft,
+    Top,
+    TopRight,
+    Left,
+    Center,
+    Right,
+    BottomLeft,
+    Bottom,
+    BottomRight
+  };
+  std::string text;
+  Anchor anchor = Anchor::TopLeft;
+  bool atGiven = false;
+  Eigen::Vector2f at{0, 0};  // px from the top-left at 720 rows, scaled with the height
+  float size = 24;           // px at 720 rows, scaled with the height
+  Eigen::Vector4f color{1, 1, 1, 1};
+  bool box = false;  // a backing box behind the text
+  Eigen::Vector4f boxColor{0, 0, 0, 0.55f};
+};
+
 struct View {
   int width = 1280, height = 720;
   double fps = 30;
@@ -64,6 +95,8 @@ struct View {
   double settledLayer = 0;
   bool cameraGiven = false;  // false: fitted (the loader: initial particles; render: the clip)
   Scenery scenery;
+  std::vector<Overlay> overlays;
+  std::string font;  // a TrueType file; empty: DejaVu Sans from fonts-dejavu-core (render/text.h)
 };
 
 // The frames of a clip of `duration` seconds at `fps`: at least one.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/text_template.h"
 #include "scene/scene_loader.h"
 
 namespace flurry::scene::detail {
@@ -76,6 +77,46 @@ void readScenery(Reader& r, const sim::Model& m, render::Scenery& out) {
     if (const auto* b = std::get_if<sim::SphereCollider>(&spec); b && balls)
       out.balls.push_back({b->center.cast<float>(), float(b->radius)});
   }
+}
+
+// Reads a string key (or the fallback when it is absent; std::nullopt: required).
+std::string text(Reader& r, std::string_view key, std::optional<std::string> fallback) {
+  const toml::node* n = r.node(key);
+  if (!n) {
+    if (fallback) return *fallback;
+    r.missing(key, "(a string)");
+  }
+  if (!n->is_string()) fail(*n, r.where(quoted(key) + " must be a string"));
+  return *n->value<std::string>();
+}
+
+// [[overlay]]: text drawn over every frame, its placeholders checked here.
+render::Overlay readOverlay(Reader& r) {
+  using A = render::Overlay::Anchor;
+  render::Overlay o;
+  o.text = text(r, "text", std::nullopt);
+  const std::vector<std::string_view> names(render::Overlay::kPlaceholders.begin(),
+                                            render::Overlay::kPlaceholders.end());
+  std::string why;
+  std::size_t at = 0;
+  if (!render::parseTextTemplate(o.text, names, why, at))
+    fail(*r.node("text"),
+         r.where("'text': " + why + " (at character " + std::to_string(at + 1) + ")"));
+  static const std::vector<std::string> anchors = {"top_left",    "top",    "top_right",
+                                                   "left",        "center", "right",
+                                                   "bottom_left", "bottom", "bottom_right"};
+  const std::string anchor = r.choice("anchor", "top_left", anchors);
+  o.anchor = A(std::find(anchors.begin(), anchors.end(), anchor) - anchors.begin());
+  if (r.has("at")) {
+    const Vec3 p = r.vector("at", std::nullopt, 2, "px");
+    o.atGiven = true;
+    o.at = Eigen::Vector2f(float(p.x()), float(p.y()));
+  }
+  o.size = float(r.number("size", 24, 0, 1000, true, "px"));
+  o.color = color(r, "color", {1, 1, 1, 1}).cast<float>();
+  o.box = r.boolean("box", false);
+  o.boxColor = color(r, "box_color", {0, 0, 0, 0.55}).cast<float>();
+  return o;
 }
 
 }  // namespace
@@ -184,7 +225,9 @@ render::View readView(Reader& top, sim::Model& m) {
     v.lineWidth = float(s.number("width", v.lineWidth, 0, 64, true, "px"));
   });
   readScenery(r, m, v.scenery);
+  v.font = text(r, "font", "");
   r.finish();
+  eachTable(top, "overlay", [&](Reader& o) { v.overlays.push_back(readOverlay(o)); });
   return v;
 }
 

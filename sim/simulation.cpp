@@ -130,6 +130,7 @@ class SimulationImpl final : public Simulation {
   }
 
   double energy() const override { return system_.energy(state_); }
+  double kineticEnergy() const override { return system_.kineticEnergy(state_); }
   std::int64_t forceEvaluations() const override { return system_.forceEvaluations(); }
   std::int64_t solverIterations() const override { return solverIterations_; }
 

@@ -58,7 +58,8 @@ class Simulation {
   virtual void saveState(std::vector<unsigned char>& out) const = 0;
   virtual Status loadState(const unsigned char* data, std::size_t size,
                            std::uint64_t expectedHash) = 0;
-  virtual double energy() const = 0;
+  virtual double energy() const = 0;  // kinetic + gravitational + elastic, J
+  virtual double kineticEnergy() const = 0;
   virtual std::int64_t forceEvaluations() const = 0;
   // Conjugate-gradient iterations summed over all implicit steps (0 for explicit methods).
   virtual std::int64_t solverIterations() const = 0;

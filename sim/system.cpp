@@ -302,6 +302,17 @@ double System<Real>::energy(const State<Real>& s) const {
   return e;
 }
 
+template <typename Real>
+double System<Real>::kineticEnergy(const State<Real>& s) const {
+  double e = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (s.invMass[i] == 0) continue;  // as energy(): pinned, empty and settled slots hold none
+    for (int k = 0; k < dim_; ++k)
+      e += 0.5 * double(s.mass[i]) * double(s.v(i, k)) * double(s.v(i, k));
+  }
+  return e;
+}
+
 template class System<float>;
 template class System<double>;
 

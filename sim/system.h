@@ -66,6 +66,8 @@ class System {
 
   // Kinetic + gravitational + elastic energy in J (drag and flows are not conservative).
   double energy(const State<Real>& s) const;
+  // Its kinetic part alone, J.
+  double kineticEnergy(const State<Real>& s) const;
 
   // Force evaluations since construction (for work-precision accounting).
   std::int64_t forceEvaluations() const { return evaluations_; }

@@ -29,9 +29,11 @@ gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT 
 
 # Scene files and the command line: bad input, exit codes, outputs never half-written.
 add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.cpp
-                                cli/bench_command_test.cpp cli/command_line_test.cpp)
+                                cli/bench_command_test.cpp cli/command_line_test.cpp
+                                cli/overlays_test.cpp)
 target_include_directories(flurry_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flurry_cli_tests PRIVATE flurry_scene GTest::gtest_main flurry_warnings)
+target_link_libraries(flurry_cli_tests PRIVATE flurry_cli flurry_scene GTest::gtest_main
+                                               flurry_warnings)
 target_compile_definitions(flurry_cli_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     FLURRY_BINARY="$<TARGET_FILE:flurry>"
                                                     FLURRY_SANITIZED=$<BOOL:${FLURRY_SANITIZE}>)
@@ -41,7 +43,8 @@ gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_
 # Pixels: own executable and label, as Magnum's *GLTest. Needs a GL context (OSMesa or EGL);
 # without one every test fails and says why.
 add_executable(flurry_pixel_tests render/analytic_test.cpp render/golden_test.cpp
-                                  render/render_command_test.cpp render/compare_test.cpp)
+                                  render/render_command_test.cpp render/compare_test.cpp
+                                  render/text_test.cpp)
 target_include_directories(flurry_pixel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_pixel_tests PRIVATE flurry_render flurry_scene flurry_sim
                                                  GTest::gtest_main flurry_warnings)

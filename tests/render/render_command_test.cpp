@@ -421,5 +421,50 @@ TEST_F(RenderCommand, SpeedSlowsTheClipDownFrameForFrame) {
   EXPECT_NE(clip.output.find("(2.00 s at 10 fps)"), std::string::npos) << clip.output;
 }
 
+// --title and [[overlay]] draw text on the frames, the same bytes every time; a bad placeholder
+// or an unreadable font is refused at its place in the scene, before anything is written.
+TEST_F(RenderCommand, OverlaysDrawTextAndBadOnesAreRefusedWithTheirPlace) {
+  const std::string base =
+      "dimension = 2\nduration = 0.1\n[[particle]]\nposition = [0, 0]\n"
+      "[render]\nwidth = 640\nheight = 360\n";
+  std::ofstream(dir_ / "hud.toml") << base << "[[overlay]]\ntext = \"t = {t:.2f} s, Δt = {dt}\"\n"
+                                   << "anchor = \"bottom_left\"\n";
+  const std::string hud = (dir_ / "hud.toml").string();
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(runFlurry("render " + hud + " -q --title Lecture --frames " + (dir_ / name).string())
+                  .status,
+              0);
+  ASSERT_EQ(runFlurry("render " + hud + " -q --frames " + (dir_ / "c").string()).status, 0);
+  const auto a = fileBytes(dir_ / "a/frame_00001.png"), b = fileBytes(dir_ / "b/frame_00001.png"),
+             c = fileBytes(dir_ / "c/frame_00001.png");
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);  // the title
+  Image text;
+  std::string error;
+  ASSERT_TRUE(readImage((dir_ / "c/frame_00001.png").string(), text, error)) << error;
+  // The bottom-left corner holds the time; the particle is in the middle; the rest is black.
+  int inked = 0;
+  for (int y = 300; y < 360; ++y)
+    for (int x = 0; x < 320; ++x) inked += text.pixel(x, y)[0] > 128;
+  EXPECT_GT(inked, 40);
+
+  std::ofstream(dir_ / "bad.toml") << base << "[[overlay]]\ntext = \"{tt}\"\n";
+  auto bad =
+      runFlurry("render " + (dir_ / "bad.toml").string() + " --frames " + (dir_ / "bad").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("bad.toml:9:8: 'text': unknown placeholder {tt}"), std::string::npos)
+      << bad.output;
+  std::ofstream(dir_ / "font.toml")
+      << base << "font = \"/no/such.ttf\"\n[[overlay]]\ntext = \"x\"\n";
+  auto font = runFlurry("render " + (dir_ / "font.toml").string() + " --frames " +
+                        (dir_ / "font").string());
+  EXPECT_EQ(font.status, 2);
+  EXPECT_NE(font.output.find("font.toml:8:8: /no/such.ttf: cannot read the font"),
+            std::string::npos)
+      << font.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  EXPECT_FALSE(fs::exists(dir_ / "font"));
+}
+
 }  // namespace
 }  // namespace flurry::render

@@ -1,0 +1,80 @@
+#include "cli/overlays.h"
+
+#include "sim/method.h"
+
+namespace flurry::cli {
+namespace {
+
+std::vector<std::string_view> placeholderNames() {
+  return {render::Overlay::kPlaceholders.begin(), render::Overlay::kPlaceholders.end()};
+}
+
+// --title: top centre, on a backing box.
+render::Overlay titleOverlay() {
+  render::Overlay o;
+  o.text = "{title}";
+  o.anchor = render::Overlay::Anchor::Top;
+  o.size = 30;
+  o.box = true;
+  return o;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View& view,
+                                                             const sim::Model& model,
+                                                             const std::string& sceneName,
+                                                             const std::string& title) {
+  std::vector<render::Overlay> overlays = view.overlays;
+  if (!title.empty()) overlays.insert(overlays.begin(), titleOverlay());
+  if (overlays.empty()) return std::unique_ptr<FrameOverlays>();
+  std::unique_ptr<FrameOverlays> out(new FrameOverlays());
+  for (const render::Overlay& o : overlays) {
+    std::string why;
+    std::size_t at = 0;
+    auto parsed = render::parseTextTemplate(o.text, placeholderNames(), why, at);
+    if (!parsed) return badInput("overlay text '" + o.text + "': " + why);
+    for (const render::TextSegment& s : *parsed)
+      out->energies_ =
+          out->energies_ || s.name == "energy" || s.name == "kinetic" || s.name == "potential";
+    out->templates_.push_back(std::move(*parsed));
+  }
+  const bool ownFont = !view.font.empty();
+  auto font = render::Font::load(ownFont ? view.font : render::kDefaultFontPath,
+                                 ownFont ? 0 : render::kDefaultFontHash);
+  if (!font) return font.error();
+  out->font_ = std::move(*font);
+  out->overlays_ = std::move(overlays);
+  out->method_ = std::string(sim::methodName(model.method));
+  out->dt_ = model.dt;
+  out->scene_ = sceneName;
+  out->title_ = title;
+  return out;
+}
+
+std::string FrameOverlays::text(std::size_t k, const SimulationFeed::Frame& frame) const {
+  const SimulationFeed::Stats stats = frame.stats ? *frame.stats : SimulationFeed::Stats{};
+  auto value = [&](const std::string& name) {
+    render::TextValue v;
+    auto word = [&](const std::string& s) { v.isText = true, v.text = s; };
+    if (name == "t") v.number = frame.time;
+    if (name == "frame") v.number = double(frame.index);
+    if (name == "dt") v.number = dt_;
+    if (name == "particles") v.number = double(stats.alive);
+    if (name == "energy") v.number = stats.energy;
+    if (name == "kinetic") v.number = stats.kinetic;
+    if (name == "potential") v.number = stats.energy - stats.kinetic;
+    if (name == "method") word(method_);
+    if (name == "scene") word(scene_);
+    if (name == "title") word(title_);
+    return v;
+  };
+  return render::expandTextTemplate(templates_[k], value);
+}
+
+void FrameOverlays::draw(render::Image& image, const SimulationFeed::Frame& frame) {
+  for (std::size_t k = 0; k < overlays_.size(); ++k)
+    render::drawText(image, *font_, text(k, frame), overlays_[k]);
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,42 @@
+// The text drawn over each frame of a render: the scene's [[overlay]] tables and --title, their
+// placeholders filled from the frame (time, frame, method, dt, particles, energies, scene, title).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "cli/simulation_feed.h"
+#include "render/image.h"
+#include "render/text.h"
+#include "render/text_template.h"
+#include "render/view.h"
+#include "sim/model.h"
+
+namespace flurry::cli {
+
+class FrameOverlays {
+ public:
+  // Null when there is nothing to draw. The font is read (and its bytes checked) here: a font
+  // that cannot be read is BadInput before any output is opened.
+  static Result<std::unique_ptr<FrameOverlays>> create(const render::View& view,
+                                                       const sim::Model& model,
+                                                       const std::string& sceneName,
+                                                       const std::string& title);
+  // Whether a placeholder asks for the energies (a pass over the state a frame).
+  bool needsEnergies() const { return energies_; }
+  void draw(render::Image& image, const SimulationFeed::Frame& frame);
+  // The text of overlay k for this frame (what draw() draws).
+  std::string text(std::size_t k, const SimulationFeed::Frame& frame) const;
+
+ private:
+  std::vector<render::Overlay> overlays_;
+  std::vector<render::TextTemplate> templates_;
+  std::shared_ptr<render::Font> font_;
+  std::string method_, scene_, title_;
+  double dt_ = 0;
+  bool energies_ = false;
+};
+
+}  // namespace flurry::cli

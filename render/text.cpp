@@ -1,0 +1,215 @@
+#include "render/text.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "base/fnv.h"
+
+#define STB_TRUETYPE_IMPLEMENTATION
+#define STBTT_STATIC
+#include <stb/stb_truetype.h>
+
+namespace flurry::render {
+
+struct Font::Info {
+  stbtt_fontinfo font;
+};
+
+namespace {
+
+bool readFile(const std::string& path, std::vector<std::uint8_t>& out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  std::uint8_t buffer[65536];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+    out.insert(out.end(), buffer, buffer + n);
+  const bool ok = !std::ferror(f);
+  std::fclose(f);
+  return ok;
+}
+
+// Blends `colour` with coverage a (0..1) over the pixel; the frame stays opaque.
+void blend(std::uint8_t* p, const Eigen::Vector4f& colour, float a) {
+  for (int c = 0; c < 3; ++c)
+    p[c] = std::uint8_t(std::lround(colour[c] * 255.0f * a + float(p[c]) * (1.0f - a)));
+  p[3] = std::uint8_t(std::lround(255.0f * a + float(p[3]) * (1.0f - a)));
+}
+
+void fillBox(Image& image, int x0, int y0, int x1, int y1, const Eigen::Vector4f& colour) {
+  x0 = std::max(0, x0), y0 = std::max(0, y0);
+  x1 = std::min(image.width, x1), y1 = std::min(image.height, y1);
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) blend(image.pixel(x, y), colour, colour[3]);
+}
+
+void blitGlyph(Image& image, const Font::Glyph& g, int x0, int y0, const Eigen::Vector4f& colour) {
+  for (int y = 0; y < g.height; ++y) {
+    const int py = y0 + y;
+    if (py < 0 || py >= image.height) continue;
+    for (int x = 0; x < g.width; ++x) {
+      const int px = x0 + x;
+      const std::uint8_t c = g.coverage[std::size_t(y) * std::size_t(g.width) + std::size_t(x)];
+      if (px < 0 || px >= image.width || c == 0) continue;
+      blend(image.pixel(px, py), colour, colour[3] * float(c) / 255.0f);
+    }
+  }
+}
+
+std::vector<std::u32string> splitLines(const std::u32string& text) {
+  std::vector<std::u32string> lines(1);
+  for (char32_t c : text) {
+    if (c == U'\n')
+      lines.emplace_back();
+    else
+      lines.back() += c;
+  }
+  return lines;
+}
+
+float lineWidth(Font& font, const std::u32string& line, float size) {
+  float w = 0;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    w += font.glyph(line[i], size).advance;
+    if (i + 1 < line.size()) w += font.kerning(line[i], line[i + 1], size);
+  }
+  return w;
+}
+
+}  // namespace
+
+Font::~Font() = default;
+
+std::uint64_t Font::fileHash(const std::string& path) {
+  std::vector<std::uint8_t> bytes;
+  if (!readFile(path, bytes)) return 0;
+  return fnv1a(bytes.data(), bytes.size());
+}
+
+Result<std::shared_ptr<Font>> Font::load(const std::string& path, std::uint64_t expectedHash) {
+  std::shared_ptr<Font> font(new Font());
+  if (!readFile(path, font->bytes_))
+    return badInput(path + ": cannot read the font (" + std::strerror(errno) +
+                    "); give a TrueType file (.ttf) as [render] font");
+  const std::uint64_t hash = fnv1a(font->bytes_.data(), font->bytes_.size());
+  if (expectedHash != 0 && hash != expectedHash) {
+    char text[80];
+    std::snprintf(text, sizeof text, "FNV-1a %016llx, expected %016llx",
+                  static_cast<unsigned long long>(hash),
+                  static_cast<unsigned long long>(expectedHash));
+    return badInput(path + ": not the DejaVu Sans of fonts-dejavu-core 2.37 (" + text +
+                    "); install that package, or give [render] font");
+  }
+  font->info_ = std::make_unique<Info>();
+  const int offset = stbtt_GetFontOffsetForIndex(font->bytes_.data(), 0);
+  if (offset < 0 || !stbtt_InitFont(&font->info_->font, font->bytes_.data(), offset))
+    return badInput(path + ": not a TrueType font stb_truetype can read; give a .ttf file");
+  return font;
+}
+
+const Font::Glyph& Font::glyph(char32_t codepoint, float sizePx) {
+  const auto key = std::make_pair(codepoint, int(std::lround(sizePx * 64)));
+  auto found = glyphs_.find(key);
+  if (found != glyphs_.end()) return found->second;
+  Glyph g;
+  const stbtt_fontinfo* f = &info_->font;
+  const float scale = stbtt_ScaleForPixelHeight(f, sizePx);
+  int advance = 0, bearing = 0;
+  stbtt_GetCodepointHMetrics(f, int(codepoint), &advance, &bearing);
+  g.advance = float(advance) * scale;
+  unsigned char* bitmap = stbtt_GetCodepointBitmap(f, scale, scale, int(codepoint), &g.width,
+                                                   &g.height, &g.left, &g.top);
+  if (bitmap) g.coverage.assign(bitmap, bitmap + std::size_t(g.width) * std::size_t(g.height));
+  stbtt_FreeBitmap(bitmap, nullptr);
+  return glyphs_.emplace(key, std::move(g)).first->second;
+}
+
+float Font::kerning(char32_t a, char32_t b, float sizePx) const {
+  const stbtt_fontinfo* f = &info_->font;
+  return float(stbtt_GetCodepointKernAdvance(f, int(a), int(b))) *
+         stbtt_ScaleForPixelHeight(f, sizePx);
+}
+
+float Font::ascent(float sizePx) const {
+  int ascent = 0, descent = 0, gap = 0;
+  stbtt_GetFontVMetrics(&info_->font, &ascent, &descent, &gap);
+  return float(ascent) * stbtt_ScaleForPixelHeight(&info_->font, sizePx);
+}
+
+float Font::lineHeight(float sizePx) const {
+  int ascent = 0, descent = 0, gap = 0;
+  stbtt_GetFontVMetrics(&info_->font, &ascent, &descent, &gap);
+  return float(ascent - descent + gap) * stbtt_ScaleForPixelHeight(&info_->font, sizePx);
+}
+
+std::u32string decodeUtf8(const std::string& text) {
+  std::u32string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const int length = c < 0x80         ? 1
+                       : (c >> 5) == 6  ? 2
+                       : (c >> 4) == 14 ? 3
+                       : (c >> 3) == 30 ? 4
+                                        : 0;
+    char32_t cp = length == 1 ? c : length == 2 ? c & 0x1f : length == 3 ? c & 0x0f : c & 0x07;
+    bool ok = length > 0 && i + std::size_t(length) <= text.size();
+    for (int k = 1; ok && k < length; ++k) {
+      const unsigned char next = static_cast<unsigned char>(text[i + std::size_t(k)]);
+      ok = (next >> 6) == 2;
+      cp = cp << 6 | (next & 0x3f);
+    }
+    out += ok ? cp : U'\uFFFD';
+    i += ok ? std::size_t(length) : 1;
+  }
+  return out;
+}
+
+void drawText(Image& image, Font& font, const std::string& text, const Overlay& style) {
+  using A = Overlay::Anchor;
+  const float scale = float(image.height) / 720.0f;
+  const float size = std::max(1.0f, style.size * scale);
+  const std::vector<std::u32string> lines = splitLines(decodeUtf8(text));
+  std::vector<float> widths;
+  float width = 0;
+  for (const auto& line : lines)
+    width = std::max(width, widths.emplace_back(lineWidth(font, line, size)));
+  const float height = font.lineHeight(size) * float(lines.size());
+  // Where the anchor point is, and which part of the text block sits on it.
+  const int column =
+      style.anchor == A::TopLeft || style.anchor == A::Left || style.anchor == A::BottomLeft ? 0
+      : style.anchor == A::Top || style.anchor == A::Center || style.anchor == A::Bottom     ? 1
+                                                                                             : 2;
+  const int row = style.anchor <= A::TopRight ? 0 : style.anchor <= A::Right ? 1 : 2;
+  const float margin = 0.6f * size;
+  const float px = style.atGiven ? style.at.x() * scale
+                                 : (column == 0   ? margin
+                                    : column == 1 ? 0.5f * float(image.width)
+                                                  : float(image.width) - margin);
+  const float py = style.atGiven ? style.at.y() * scale
+                                 : (row == 0   ? margin
+                                    : row == 1 ? 0.5f * float(image.height)
+                                               : float(image.height) - margin);
+  const float left = px - 0.5f * float(column) * width, top = py - 0.5f * float(row) * height;
+  if (style.box) {
+    const float pad = 0.3f * size;
+    fillBox(image, int(std::lround(left - pad)), int(std::lround(top - pad)),
+            int(std::lround(left + width + pad)), int(std::lround(top + height + pad)),
+            style.boxColor);
+  }
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    float pen = left + 0.5f * float(column) * (width - widths[l]);
+    const int baseline =
+        int(std::lround(top + font.ascent(size) + float(l) * font.lineHeight(size)));
+    for (std::size_t i = 0; i < lines[l].size(); ++i) {
+      const Font::Glyph& g = font.glyph(lines[l][i], size);
+      blitGlyph(image, g, int(std::lround(pen)) + g.left, baseline + g.top, style.color);
+      pen += g.advance +
+             (i + 1 < lines[l].size() ? font.kerning(lines[l][i], lines[l][i + 1], size) : 0);
+    }
+  }
+}
+
+}  // namespace flurry::render

@@ -1,0 +1,61 @@
+// Text on frames: UTF-8 drawn from a TrueType font (stb_truetype) onto an Image on the CPU, after
+// the frame is read back, so it is the same bytes on every GL and costs only the pixels it
+// covers. Each glyph is rasterised once per size and kept (the font's glyph cache).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "base/error.h"
+#include "render/image.h"
+#include "render/view.h"
+
+namespace flurry::render {
+
+// The default font, from Debian's fonts-dejavu-core 2.37: its bytes are checked (FNV-1a) so that
+// goldens do not drift with another version.
+inline constexpr const char* kDefaultFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+inline constexpr std::uint64_t kDefaultFontHash = 0xadadfef763426946ull;
+
+class Font {
+ public:
+  // Reads a TrueType file. `expectedHash` != 0: refuses a file with other bytes.
+  static Result<std::shared_ptr<Font>> load(const std::string& path, std::uint64_t expectedHash);
+  ~Font();
+  Font(const Font&) = delete;
+  Font& operator=(const Font&) = delete;
+
+  // The FNV-1a hash of a file's bytes (0 if it cannot be read).
+  static std::uint64_t fileHash(const std::string& path);
+
+  struct Glyph {
+    int width = 0, height = 0, left = 0, top = 0;  // bitmap and its offset from the pen, px
+    float advance = 0;                             // px
+    std::vector<std::uint8_t> coverage;            // width x height, 0..255
+  };
+  const Glyph& glyph(char32_t codepoint, float sizePx);
+  float kerning(char32_t a, char32_t b, float sizePx) const;
+  // Ascent (above the baseline) and the distance between baselines, px.
+  float ascent(float sizePx) const;
+  float lineHeight(float sizePx) const;
+
+ private:
+  Font() = default;
+  struct Info;
+  std::unique_ptr<Info> info_;
+  std::vector<std::uint8_t> bytes_;
+  std::map<std::pair<char32_t, int>, Glyph> glyphs_;  // by code point and size in 1/64 px
+};
+
+// UTF-8 to code points; a malformed byte becomes U+FFFD.
+std::u32string decodeUtf8(const std::string& text);
+
+// Draws `text` (lines split at '\n') onto `image` as the overlay places and colours it, its size
+// and position scaled by image.height / 720.
+void drawText(Image& image, Font& font, const std::string& text, const Overlay& style);
+
+}  // namespace flurry::render
