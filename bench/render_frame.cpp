@@ -348,6 +348,41 @@ void Backdrop(benchmark::State& state) {
   state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
 }
 
+// scenes/cloth.toml's frame 150 (t = 5 s) drawn four ways, the draw list built each time (the
+// normals and shading are part of the cost): Arg 0 as the old scene drew it (1.2 cm points and
+// every spring as a plain 1 px line), 1 springs shaded by the surface normal (1 px), 2 the
+// same 0.4 px wide (1 px at 40% alpha), 3 the surface as shaded triangles (the scene's own).
+void ClothFrame(benchmark::State& state) {
+  scene::LoadResult loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth.toml");
+  if (!loaded) return state.SkipWithError(loaded.error().text().c_str());
+  sim::Model model = loaded->model;
+  render::View view = loaded->view;
+  const int way = int(state.range(0));
+  model.look.showSurface = way == 3;
+  model.look.showSprings = way < 3;
+  model.look.showParticles = way == 0;
+  model.look.pointSize = 0.012;
+  model.look.springColorBy =
+      way == 0 ? sim::Look::SpringColoring::Plain : sim::Look::SpringColoring::Normal;
+  model.look.springColor = model.look.surfaceColor;
+  view.lineWidth = way == 2 ? 0.4f : 1.0f;
+  const double t = 5.0;
+  auto sim = sim::Simulation::create(model);
+  while (sim->stepCount() < sim::stepAtOrBefore(t, model.dt)) sim->step();
+  std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
+  sim::DrawList list;
+  render::Image image;
+  const double cpu0 = cpuSeconds();
+  for (auto _ : state) {
+    list.clear();
+    sim::appendToDrawList(*sim, list);
+    renderer->render(list, view, t, image);
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+  state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
+}
+
 BENCHMARK(BaselinePoints)
     ->Arg(10000)
     ->Arg(100000)
@@ -366,6 +401,7 @@ BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFadingFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(Backdrop)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(ClothFrame)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 
 }  // namespace
 

@@ -5,7 +5,7 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 # Embed shaders/*.{vert,geom,frag} as string constants so the binary runs from any folder.
-set(shader_names points.vert points.frag tent.frag sprites.frag lines.vert lines.frag background.vert background.frag
+set(shader_names points.vert points.frag tent.frag sprites.frag lines.vert lines.frag triangles.vert triangles.frag background.vert background.frag
                  layer.frag scenery.frag)
 set(shader_cpp "// Generated from shaders/ by render/CMakeLists.txt. Do not edit.\n")
 string(APPEND shader_cpp "namespace flurry::render::shaders {\n")

@@ -16,6 +16,8 @@ extern const char* const sprites_frag;
 extern const char* const tent_frag;
 extern const char* const lines_vert;
 extern const char* const lines_frag;
+extern const char* const triangles_vert;
+extern const char* const triangles_frag;
 extern const char* const background_vert;
 extern const char* const background_frag;
 extern const char* const layer_frag;
@@ -131,8 +133,9 @@ Status Renderer::init(int width, int height, bool msaa) {
   backgroundProgram_ = link(gl_, shaders::background_vert, shaders::background_frag, error);
   layerProgram_ = link(gl_, shaders::background_vert, shaders::layer_frag, error);
   sceneryProgram_ = link(gl_, shaders::background_vert, shaders::scenery_frag, error);
+  triangleProgram_ = link(gl_, shaders::triangles_vert, shaders::triangles_frag, error);
   if (!pointProgram_ || !tentProgram_ || !spriteProgram_ || !lineProgram_ || !backgroundProgram_ ||
-      !layerProgram_ || !sceneryProgram_)
+      !layerProgram_ || !sceneryProgram_ || !triangleProgram_)
     return noGl(error);
 
   gl_.GenVertexArrays(1, pointVao_.fresh(gl_));
@@ -150,6 +153,15 @@ Status Renderer::init(int width, int height, bool msaa) {
   gl_.BindVertexArray(lineVao_);
   gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
   setLineAttributes(gl_);
+
+  gl_.GenVertexArrays(1, triangleVao_.fresh(gl_));
+  gl_.GenBuffers(1, triangleVbo_.fresh(gl_));
+  gl_.BindVertexArray(triangleVao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, triangleVbo_);
+  const GLsizei ts = sizeof(sim::TriangleVertex);
+  gl_.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, ts, reinterpret_cast<void*>(0));
+  gl_.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, ts, reinterpret_cast<void*>(12));
+  for (GLuint a = 0; a < 2; ++a) gl_.EnableVertexAttribArray(a);
 
   gl_.GenVertexArrays(1, emptyVao_.fresh(gl_));
   gl_.BindVertexArray(0);
@@ -345,6 +357,53 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
   }
 }
 
+// No depth buffer: the triangles are drawn far to near (painter's order by the clip-space w of
+// each centroid, ties by index, so the order is deterministic), which is right for a sheet that
+// folds over itself and wrong only where two triangles cross, which cloth does not. Sorting the
+// demo cloth's 7938 triangles is a small share of its frame (docs/performance.md).
+void Renderer::drawTriangles(const std::vector<sim::TriangleVertex>& triangles,
+                             const CameraMatrices& cam) {
+  const std::size_t count = triangles.size() / 3;
+  if (count == 0) return;
+  const Eigen::RowVector4f depthRow = cam.viewProjection.row(3);
+  triangleDepth_.resize(count);
+  for (std::size_t t = 0; t < count; ++t) {
+    float w = 0;
+    for (int k = 0; k < 3; ++k) {
+      const sim::TriangleVertex& v = triangles[3 * t + std::size_t(k)];
+      w += depthRow.dot(Eigen::Vector4f(v.x, v.y, v.z, 1));
+    }
+    triangleDepth_[t] = {-w, std::uint32_t(t)};  // the farthest (largest w) first
+  }
+  std::sort(triangleDepth_.begin(), triangleDepth_.end());
+  sortedTriangles_.resize(triangles.size());
+  for (std::size_t t = 0; t < count; ++t)
+    std::copy_n(&triangles[3 * std::size_t(triangleDepth_[t].second)], 3, &sortedTriangles_[3 * t]);
+  gl_.UseProgram(triangleProgram_);
+  gl_.UniformMatrix4fv(gl_.GetUniformLocation(triangleProgram_, "uViewProjection"), 1, GL_FALSE,
+                       cam.viewProjection.data());
+  gl_.BindVertexArray(triangleVao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, triangleVbo_);
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(sortedTriangles_.size() * sizeof(sim::TriangleVertex)),
+                 sortedTriangles_.data(), GL_STREAM_DRAW);
+  gl_.DrawArrays(GL_TRIANGLES, 0, GLsizei(sortedTriangles_.size()));
+}
+
+void Renderer::drawLines(const std::vector<sim::LineVertex>& lines, const View& view,
+                         const CameraMatrices& cam) {
+  if (lines.empty()) return;
+  gl_.UseProgram(lineProgram_);
+  gl_.UniformMatrix4fv(gl_.GetUniformLocation(lineProgram_, "uViewProjection"), 1, GL_FALSE,
+                       cam.viewProjection.data());
+  gl_.Uniform2f(gl_.GetUniformLocation(lineProgram_, "uViewport"), float(width_), float(height_));
+  gl_.Uniform1f(gl_.GetUniformLocation(lineProgram_, "uLineWidth"), view.lineWidth);
+  gl_.BindVertexArray(lineVao_);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
+  gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(lines.size() * sizeof(sim::LineVertex)), lines.data(),
+                 GL_STREAM_DRAW);
+  gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(lines.size() / 2));
+}
+
 void Renderer::render(const sim::DrawList& list, const View& view, double time, Image& out) {
   if (view.settledLayer > 0)
     splitSettled(list, view.settledLayer, layer_);
@@ -369,18 +428,8 @@ void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, cons
     drawBackground(view, cam);
   setBlend(view);
 
-  if (!list.lines.empty()) {
-    gl_.UseProgram(lineProgram_);
-    gl_.UniformMatrix4fv(gl_.GetUniformLocation(lineProgram_, "uViewProjection"), 1, GL_FALSE,
-                         cam.viewProjection.data());
-    gl_.Uniform2f(gl_.GetUniformLocation(lineProgram_, "uViewport"), float(width_), float(height_));
-    gl_.Uniform1f(gl_.GetUniformLocation(lineProgram_, "uLineWidth"), view.lineWidth);
-    gl_.BindVertexArray(lineVao_);
-    gl_.BindBuffer(GL_ARRAY_BUFFER, lineVbo_);
-    gl_.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(list.lines.size() * sizeof(sim::LineVertex)),
-                   list.lines.data(), GL_STREAM_DRAW);
-    gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(list.lines.size() / 2));
-  }
+  drawTriangles(list.triangles, cam);
+  drawLines(list.lines, view, cam);
   drawPoints(list.points, cam, layer.key >= 0 ? &layer.inLayer : nullptr);
   gl_.BindVertexArray(0);
 

@@ -39,9 +39,9 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Background, then lines, then points, blended as the view says; read back into `out`. With
-  // view.settledLayer > 0 the settled points that allows come from a cached layer
-  // (render/settled_layer.h).
+  // Background, then triangles (far to near), then lines, then points, blended as the view says;
+  // read back into `out`. With view.settledLayer > 0 the settled points that allows come from a
+  // cached layer (render/settled_layer.h).
   void render(const sim::DrawList& list, const View& view, double time, Image& out);
   // The same with the layer given: its points drawn first (cached while they stay the same),
   // then the list's points but those layer.inLayer marks. layer.key < 0: no layer.
@@ -61,6 +61,9 @@ class Renderer {
   void drawBackground(const View& view, const CameraMatrices& cam);
   void drawScenery(const View& view, const CameraMatrices& cam);
   void setBlend(const View& view);
+  void drawTriangles(const std::vector<sim::TriangleVertex>& triangles, const CameraMatrices& cam);
+  void drawLines(const std::vector<sim::LineVertex>& lines, const View& view,
+                 const CameraMatrices& cam);
   void drawPoints(const std::vector<sim::PointVertex>& points, const CameraMatrices& cam,
                   const std::vector<std::uint8_t>* exclude = nullptr);
   void drawSettledLayer(const SettledLayer& layer, const View& view, const CameraMatrices& cam,
@@ -78,9 +81,12 @@ class Renderer {
   GlFramebuffer msFbo_, fbo_;
   GlRenderbuffer msColor_, color_;
   GlProgram pointProgram_, tentProgram_, spriteProgram_, lineProgram_, backgroundProgram_,
-      layerProgram_, sceneryProgram_;
-  GlVertexArray pointVao_, lineVao_, emptyVao_;
-  GlBuffer pointVbo_, lineVbo_;
+      layerProgram_, sceneryProgram_, triangleProgram_;
+  GlVertexArray pointVao_, lineVao_, triangleVao_, emptyVao_;
+  GlBuffer pointVbo_, lineVbo_, triangleVbo_;
+  // drawTriangles' painter's order: (depth, triangle) and the triangles so sorted.
+  std::vector<std::pair<float, std::uint32_t>> triangleDepth_;
+  std::vector<sim::TriangleVertex> sortedTriangles_;
   std::vector<sim::PointVertex> visible_;  // drawPoints' points, culled and in tile order
   SettledLayer layer_;                     // render()'s split of the list's settled points
   TileOrder tileOrder_;

@@ -84,6 +84,19 @@ sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltySphere>
   return sp;
 }
 
+sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Aerodynamic>) {
+  if (d != 3) fail(r.table().source(), r.where("'aerodynamic' pushes on sheets, which need 3D"));
+  sim::Aerodynamic a;
+  a.velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
+  a.coefficient = r.number("coefficient", 1.0, 0, kInf, false, "kg/(m^2 s)");
+  a.gust = r.number("gust", 0.0, 0, kInf, false, "m/s");
+  a.gustScale = r.number("gust_scale", 1.0, 0, kInf, true, "m");
+  a.gustFrequency = r.number("gust_frequency", 0.2, 0, kInf, false, "Hz");
+  a.gustModes = int(r.integer("gust_modes", 8, 1, 4096));
+  a.seed = std::uint64_t(r.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
+  return a;
+}
+
 // The collider kinds' readers, defined with the colliders below.
 sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::PlaneCollider>);
 sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::SphereCollider>);
@@ -159,6 +172,19 @@ void addGridSprings(sim::Model& m, int first, const std::int64_t counts[3], cons
       }
 }
 
+// A sheet's triangles (a grid one particle thick, in 3D): two a cell, split along the diagonal
+// from (a, b) to (a + 1, b + 1).
+void addGridFaces(sim::Model& m, int first, const std::int64_t counts[3]) {
+  if (m.dimension != 3 || counts[2] != 1) return;
+  const int nx = int(counts[0]);
+  for (int b = 0; b + 1 < int(counts[1]); ++b)
+    for (int a = 0; a + 1 < nx; ++a) {
+      const int i = first + b * nx + a;
+      m.faces.push_back({i, i + 1, i + nx + 1});
+      m.faces.push_back({i, i + nx + 1, i + nx});
+    }
+}
+
 // The springs a grid makes, bounded above before any is made: per particle one a kind and axis
 // (structural, bend), two a face (shear). 5e7 springs are 3.2 GB in the scene's two copies.
 void requireSpringCount(const toml::node& at, const Reader& r, double particles,
@@ -218,6 +244,7 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
         addParticle(m, x, velocity, mass);
       }
   addGridSprings(m, first, counts, springs);
+  addGridFaces(m, first, counts);
 }
 
 // The integrator: a method or "auto" (which alone takes a tolerance), and the implicit solver.

@@ -119,6 +119,17 @@ std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, rende
 
 namespace flurry::scene::detail {
 
+// [render.surface] and the light that shades it (and springs coloured by normal).
+static void readSurface(Reader& r, sim::Look& look) {
+  subTable(r, "surface", [&](Reader& s) {
+    look.showSurface = s.boolean("show", true);
+    look.surfaceColor = color(s, "color", look.surfaceColor);
+  });
+  look.light = r.vector("light", look.light, 3, "direction");
+  if (look.light.norm() == 0) fail(*r.node("light"), r.where("'light' must not be zero"));
+  look.ambient = r.number("ambient", look.ambient, 0, 1, false, "");
+}
+
 render::View readView(Reader& top, sim::Model& m) {
   render::View v;
   const toml::node* node = top.node("render");
@@ -179,10 +190,14 @@ render::View readView(Reader& top, sim::Model& m) {
   subTable(r, "springs", [&](Reader& s) {
     m.look.showSprings = s.boolean("show", true);
     m.look.springColor = color(s, "color", m.look.springColor);
-    m.look.springStrainColors = s.choice("color_by", "none", {"none", "strain"}) == "strain";
+    const std::string by = s.choice("color_by", "none", {"none", "strain", "normal"});
+    m.look.springColorBy = by == "strain"   ? sim::Look::SpringColoring::Strain
+                           : by == "normal" ? sim::Look::SpringColoring::Normal
+                                            : sim::Look::SpringColoring::Plain;
     m.look.strainScale = s.number("strain_scale", m.look.strainScale, 0, kInf, true, "");
     v.lineWidth = float(s.number("width", v.lineWidth, 0, 64, true, "px"));
   });
+  readSurface(r, m.look);
   readScenery(r, m, v.scenery);
   r.finish();
   return v;

@@ -16,6 +16,11 @@ void main() {
   vec4 b = uViewProjection * vec4(aPositionB, 1.0);
   bool atB = gl_VertexID >= 2;
   vColor = atB ? aColorB : aColorA;
+  // A line thinner than a pixel is drawn 1 px wide with its alpha scaled by its width (its
+  // coverage of the pixels it crosses): a 0.4 px quad would cover 0, 1 or 2 of the 4 MSAA samples
+  // by where it falls, so a moving sheet of them shimmers.
+  float width = max(uLineWidth, 1.0);
+  vColor.a *= min(uLineWidth, 1.0);
   if (a.w <= 0.0 || b.w <= 0.0) {  // behind the camera: dropped, not clipped
     gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
     return;
@@ -24,7 +29,7 @@ void main() {
   vec2 d = (b.xy / b.w - a.xy / a.w) * halfViewport;
   float len = length(d);
   vec2 dir = len > 0.0 ? d / len : vec2(1.0, 0.0);
-  vec2 offset = vec2(-dir.y, dir.x) * (0.5 * uLineWidth) / halfViewport;  // NDC
+  vec2 offset = vec2(-dir.y, dir.x) * (0.5 * width) / halfViewport;  // NDC
   float side = (gl_VertexID % 2 == 0) ? 1.0 : -1.0;
   vec4 p = atB ? b : a;
   gl_Position = vec4(p.xy + side * offset * p.w, p.zw);

@@ -30,6 +30,10 @@ struct LineVertex {
 };
 static_assert(sizeof(LineVertex) == 16);
 
+// A filled triangle's corner: a position and the colour there (shaded already; render/ only
+// interpolates it across the face).
+using TriangleVertex = LineVertex;
+
 // A point whose particle has come to rest for good (settled on a sticky collider), and what its
 // look will do from now on: facts for the renderer, which may cache such points in a layer
 // (render/settled_layer.h). Its colour stays what points[point] holds once it is past its
@@ -49,13 +53,15 @@ struct Fade {
 struct DrawList {
   double time = 0;  // s, the simulated time of the state drawn
   std::vector<PointVertex> points;
-  std::vector<LineVertex> lines;      // two vertices per segment
-  std::vector<SettledPoint> settled;  // the points of settled particles without trails
-  std::vector<Fade> fades;            // one per emitter, for `settled`
+  std::vector<LineVertex> lines;          // two vertices per segment
+  std::vector<TriangleVertex> triangles;  // three per triangle, drawn under the lines
+  std::vector<SettledPoint> settled;      // the points of settled particles without trails
+  std::vector<Fade> fades;                // one per emitter, for `settled`
   void clear() {
     time = 0;
     points.clear();
     lines.clear();
+    triangles.clear();
     settled.clear();
     fades.clear();
   }

@@ -324,6 +324,60 @@ class PenaltySphereForce final : public PenaltySurfaceForce<Real> {
   Real r_;
 };
 
+// Face pressure (model.h's Aerodynamic). Whole, not per particle: a face's force goes to its three
+// corners. Explicit in both solvers (no Jacobian): a particle of mass m among faces of total area
+// A_p is damped at rate c A_p / m, stable while c A_p dt / m stays well under 2 (the demo cloth:
+// 1e-3 m^2, 1 g, c = 4, dt = 1/60 s gives 0.07).
+template <typename Real>
+class AerodynamicForce final : public Force<Real> {
+ public:
+  AerodynamicForce(const Aerodynamic& spec, const Model& model)
+      : spec_(spec), faces_(model.faces), gusts_(gustField(spec), model) {}
+
+  void accumulate(double t, const PhaseView<Real>& s, Real* f) const override {
+    if (s.dim != 3) return;
+    const Real c(spec_.coefficient);
+    for (const Face& face : faces_) {
+      const std::size_t i[3] = {std::size_t(face.a), std::size_t(face.b), std::size_t(face.c)};
+      Vec3T<Real> x[3], v = Vec3T<Real>::Zero();
+      for (int k = 0; k < 3; ++k) {
+        x[k] = loadVec(s.x, s.n, 3, i[k]);
+        v += loadVec(s.v, s.n, 3, i[k]) / Real(3);
+      }
+      const Vec3T<Real> cross = (x[1] - x[0]).cross(x[2] - x[0]);  // |cross| = 2 A
+      const Real twiceArea = cross.norm();
+      if (twiceArea == Real(0)) continue;
+      const Vec3T<Real> n = cross / twiceArea;
+      const Vec3T<Real> u = airAt((x[0] + x[1] + x[2]) / Real(3), t);
+      // c A (n.(u - v)) n, a third to each corner: c (2A / 6) ...
+      const Vec3T<Real> share = c * twiceArea / Real(6) * n.dot(u - v) * n;
+      for (int k = 0; k < 3; ++k)
+        if (!s.skips(i[k])) addVec(f, s.n, 3, i[k], share);
+    }
+  }
+
+ private:
+  static Turbulence gustField(const Aerodynamic& spec) {
+    Turbulence t;
+    t.amplitude = spec.gust;
+    t.scale = spec.gustScale;
+    t.frequency = spec.gustFrequency;
+    t.modes = spec.gustModes;
+    t.coupling = 0;  // only its velocity field is used
+    t.seed = spec.seed;
+    return t;
+  }
+  Vec3T<Real> airAt(const Vec3T<Real>& x, double t) const {
+    Vec3 u = spec_.velocity;
+    if (spec_.gust > 0) u += gusts_.velocityAt(x.template cast<double>(), t, 3);
+    return u.template cast<Real>();
+  }
+
+  Aerodynamic spec_;
+  std::vector<Face> faces_;
+  TurbulenceForce<double> gusts_;
+};
+
 }  // namespace
 
 template <typename Real>
@@ -347,6 +401,11 @@ std::unique_ptr<Force<Real>> makeForce(const PenaltySphere& spec, const Model&) 
   return std::make_unique<PenaltySphereForce<Real>>(spec);
 }
 
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const Aerodynamic& spec, const Model& model) {
+  return std::make_unique<AerodynamicForce<Real>>(spec, model);
+}
+
 Vec3 flowVelocity(const Vortex& spec, const Model& model, const Vec3& x, double t) {
   return VortexForce<double>(spec).velocityAt(x, t, model.dimension);
 }
@@ -362,6 +421,7 @@ FLURRY_MAKE_FORCE(Vortex)
 FLURRY_MAKE_FORCE(Turbulence)
 FLURRY_MAKE_FORCE(PenaltyWall)
 FLURRY_MAKE_FORCE(PenaltySphere)
+FLURRY_MAKE_FORCE(Aerodynamic)
 #undef FLURRY_MAKE_FORCE
 
 }  // namespace flurry::sim

@@ -81,6 +81,8 @@ template <typename Real>
 std::unique_ptr<Force<Real>> makeForce(const PenaltyWall& spec, const Model& model);
 template <typename Real>
 std::unique_ptr<Force<Real>> makeForce(const PenaltySphere& spec, const Model& model);
+template <typename Real>
+std::unique_ptr<Force<Real>> makeForce(const Aerodynamic& spec, const Model& model);
 
 // All springs of the scene as one force, so the pass over them is one loop.
 template <typename Real>

@@ -85,8 +85,27 @@ struct PenaltySphere {
   double damping = 1.0;       // N s/m
 };
 
+// Air pressure on the faces of sheets (Model::faces; nothing without): each triangle, of area A
+// and unit normal n, feels f = c A (n.(u - v)) n, a third on each corner, v the mean velocity of
+// its corners and u the air's at its centroid: `velocity` plus, with gust > 0, a turbulence field
+// of that RMS speed (Turbulence's, coupled through the faces instead of per particle). Pressure
+// drag on a plate is normal to it; linear in the normal air speed, as WindDrag is linear.
+// Per-particle wind cannot fold a sheet: air varying across it pulls neighbours apart in the
+// plane as much as it bends it (the demo cloth stretched 11-40% under turbulence strong enough
+// to fold it), while a face force only pushes along the normal.
+struct Aerodynamic {
+  static constexpr std::string_view kType = "aerodynamic";  // the scene file's [[force]] type
+  Vec3 velocity{0, 0, 0};                                   // m/s
+  double coefficient = 1.0;    // c, kg/(m^2 s): N per m^2 of face per m/s of normal air speed
+  double gust = 0;             // RMS gust speed, m/s
+  double gustScale = 1.0;      // m
+  double gustFrequency = 0.2;  // Hz
+  int gustModes = 8;
+  std::uint64_t seed = 0;  // mixed with the scene seed
+};
+
 using ForceSpec = std::variant<Gravity, ConstantForce, WindDrag, LinearDrag, QuadraticDrag, Vortex,
-                               Turbulence, PenaltyWall, PenaltySphere>;
+                               Turbulence, PenaltyWall, PenaltySphere, Aerodynamic>;
 
 // Damped spring between particles a and b (the n-ary force of the lecture).
 struct Spring {
@@ -94,6 +113,11 @@ struct Spring {
   double stiffness = 1.0;  // k_s, N/m
   double damping = 0.0;    // k_d, N s/m
   double rest = 0.0;       // r, m
+};
+
+// A triangle of a sheet: particle indices, counter-clockwise seen from +z as the grid is laid out.
+struct Face {
+  int a = 0, b = 0, c = 0;
 };
 
 // Ground plane applied as a velocity-level constraint after each step: particles below it are
@@ -173,10 +197,20 @@ struct Look {
   bool showParticles = true;
   bool showSprings = true;
   Eigen::Vector4d springColor{0.6, 0.7, 0.9, 1};
-  // Springs coloured by strain e = (|x_a - x_b| - r) / r: springColor at rest, towards
+  // Plain: springColor. Strain, by e = (|x_a - x_b| - r) / r: springColor at rest, towards
   // kStretchColor as e reaches +strainScale, towards kCompressColor as it reaches -strainScale.
-  bool springStrainColors = false;
+  // Normal: each end's springColor scaled by the sheet's shade there (shade(), sim/draw.h).
+  enum class SpringColoring { Plain, Strain, Normal };
+  SpringColoring springColorBy = SpringColoring::Plain;
   double strainScale = 0.05;
+  // The sheets (Model::faces) as filled triangles under the springs, surfaceColor shaded per
+  // corner by the surface normal there against the light.
+  bool showSurface = false;
+  Eigen::Vector4d surfaceColor{0.8, 0.35, 0.25, 1};
+  // The light's direction (towards it, need not be unit) and the shade of a face edge-on to it:
+  // shade = ambient + (1 - ambient) |n.l|, two-sided because a sheet has no inside.
+  Vec3 light{0.3, 1.0, 0.8};
+  double ambient = 0.3;
 };
 
 struct Model {
@@ -212,6 +246,9 @@ struct Model {
 
   std::vector<ForceSpec> forces;
   std::vector<Spring> springs;
+  // The triangles of every sheet (a [[grid]] with counts [nx, ny, 1] in 3D), two a cell: the
+  // surface that aerodynamic forces push on and that the draw list shades and fills.
+  std::vector<Face> faces;
   std::vector<ColliderSpec> colliders;  // in the scene's order
   std::vector<Emitter> emitters;        // their slots follow the initial particles
   Look look;

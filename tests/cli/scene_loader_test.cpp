@@ -90,12 +90,52 @@ restitution = 0.2
               1e-15);  // rest defaults to the initial distance
 }
 
+TEST(SceneLoader, AerodynamicForceSurfaceAndLightLoad) {
+  LoadResult r = loadSceneString(R"(dimension = 3
+[[grid]]
+spacing = [1, 1, 0]
+counts = [4, 3, 1]
+[[force]]
+type = "aerodynamic"
+velocity = [0, 0, 2]
+coefficient = 3
+gust = 1.5
+gust_scale = 0.5
+gust_frequency = 0.3
+gust_modes = 4
+[render]
+light = [1, 2, 3]
+ambient = 0.5
+[render.surface]
+color = [0.1, 0.2, 0.3, 1]
+)",
+                                 "t.toml");
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_EQ(r->model.faces.size(), 2u * 3 * 2);  // two triangles a cell
+  const auto& a = std::get<sim::Aerodynamic>(r->model.forces.at(0));
+  EXPECT_EQ(a.velocity, sim::Vec3(0, 0, 2));
+  EXPECT_EQ(a.coefficient, 3.0);
+  EXPECT_EQ(a.gust, 1.5);
+  EXPECT_EQ(a.gustScale, 0.5);
+  EXPECT_EQ(a.gustFrequency, 0.3);
+  EXPECT_EQ(a.gustModes, 4);
+  EXPECT_TRUE(r->model.look.showSurface);
+  EXPECT_EQ(r->model.look.light, sim::Vec3(1, 2, 3));
+  EXPECT_EQ(r->model.look.ambient, 0.5);
+  EXPECT_EQ(r->model.look.surfaceColor, Eigen::Vector4d(0.1, 0.2, 0.3, 1));
+  // Sheets are 3D: a 2D scene has no faces to push on.
+  LoadResult flat =
+      loadSceneString(std::string(kMinimal) + "[[force]]\ntype = \"aerodynamic\"\n", "t.toml");
+  ASSERT_FALSE(flat);
+  EXPECT_NE(flat.error().text().find("3D"), std::string::npos) << flat.error().text();
+}
+
 TEST(SceneLoader, SpringsColourByStrainOrRejectTheValue) {
   LoadResult r = loadSceneString(
       std::string(kMinimal) + "[render.springs]\ncolor_by = \"strain\"\nstrain_scale = 0.1\n",
       "t.toml");
   ASSERT_TRUE(r) << r.error().text();
-  EXPECT_TRUE(r->model.look.springStrainColors);
+  EXPECT_EQ(r->model.look.springColorBy, sim::Look::SpringColoring::Strain);
   EXPECT_EQ(r->model.look.strainScale, 0.1);
   const std::string e =
       errorOf(std::string(kMinimal) + "[render.springs]\ncolor_by = \"stress\"\n");

@@ -19,7 +19,8 @@ struct Framing {
   std::string firstOut;  // "frame 15: point 0 at NDC (1.3, 0.2)"
 };
 
-// Every frame of the clip: does each drawn point's centre project inside the image?
+// Every frame of the clip: does each drawn point's centre, line end and triangle corner project
+// inside the image?
 Framing measureFraming(const scene::Scene& s) {
   const sim::Model& m = s.model;
   const render::View& v = s.view;
@@ -35,14 +36,21 @@ Framing measureFraming(const scene::Scene& s) {
     sim::appendToDrawList(*simulation, list);
     const auto cam = render::cameraMatrices(v.camera, v.width, v.height, t);
     bool inside = true;
-    for (std::size_t i = 0; i < list.points.size() && inside; ++i) {
-      const sim::PointVertex& p = list.points[i];
-      const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
+    // Points, and the corners of lines and triangles (a sheet drawn as a surface has no points).
+    const auto check = [&](const char* what, std::size_t i, float x, float y, float z) {
+      const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(x, y, z, 1);
       inside = c.w() > 0 && std::abs(c.x()) <= c.w() && std::abs(c.y()) <= c.w();
       if (!inside && out.firstOut.empty())
-        out.firstOut = "frame " + std::to_string(f) + ": point " + std::to_string(i) + " at NDC (" +
-                       std::to_string(c.x() / c.w()) + ", " + std::to_string(c.y() / c.w()) + ")";
-    }
+        out.firstOut = "frame " + std::to_string(f) + ": " + what + " " + std::to_string(i) +
+                       " at NDC (" + std::to_string(c.x() / c.w()) + ", " +
+                       std::to_string(c.y() / c.w()) + ")";
+    };
+    for (std::size_t i = 0; i < list.points.size() && inside; ++i)
+      check("point", i, list.points[i].x, list.points[i].y, list.points[i].z);
+    for (std::size_t i = 0; i < list.lines.size() && inside; ++i)
+      check("line vertex", i, list.lines[i].x, list.lines[i].y, list.lines[i].z);
+    for (std::size_t i = 0; i < list.triangles.size() && inside; ++i)
+      check("triangle vertex", i, list.triangles[i].x, list.triangles[i].y, list.triangles[i].z);
     ++out.frames;
     out.framesWithAllInside += inside;
   }

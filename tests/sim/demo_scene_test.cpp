@@ -1,7 +1,10 @@
 // The demo scenes do what their names claim, measured from the simulation.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -84,7 +87,8 @@ FireworksRun runFireworks() {
       wasAlive[i] = alive;
     }
     if (nextFrame < frames &&
-        simulation->stepCount() == sim::stepAtOrBefore(m.prewarm + double(nextFrame) / run.fps, m.dt)) {
+        simulation->stepCount() ==
+            sim::stepAtOrBefore(m.prewarm + double(nextFrame) / run.fps, m.dt)) {
       list.clear();
       sim::appendToDrawList(*simulation, list);
       std::size_t point = 0;
@@ -128,6 +132,113 @@ TEST(FireworksDemo, BurstParticlesAreWhiteHotForAtMostThreeFrames) {
   const FireworksRun run = runFireworks();
   EXPECT_GT(run.longestWhiteRun, 0);  // the white-hot start is there
   EXPECT_LE(run.longestWhiteRun, kMaxWhiteHotFrames) << run.longestWhiteAt;
+}
+
+// Issue 15's bars for the cloth: at most 5% strain (stretch or compression of any spring) at
+// every step; a sheet that folds, not a panel that tilts. The fold measure is the RMS distance
+// of the particles from their best-fitting plane (the square root of the smallest eigenvalue
+// of their position covariance): 0 for a flat sheet however it is tilted. The old scene (per-
+// particle wind on a sheet that only tilted) reached 0.043 m at most, 0.024 m on average
+// (sampled every 0.5 s); a fold of a 2 m sheet a tenth of its width deep is ~0.05 m.
+constexpr double kClothStrain = 0.05;
+constexpr double kFoldDepth = 0.05;    // m, above the old scene's largest
+constexpr double kFoldedShare = 0.8;   // of the frames after kFoldSettle
+constexpr double kFoldSettle = 1.0;    // s: the sheet starts flat and needs a gust to fold
+constexpr double kSecondTravel = 0.1;  // m: the free edge moves this far every second
+
+double outOfPlaneRms(const sim::Simulation& s, std::size_t n) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) mean += s.position(i);
+  mean /= double(n);
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = s.position(i) - mean;
+    covariance += d * d.transpose() / double(n);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+  return std::sqrt(std::max(0.0, eigen.eigenvalues()[0]));  // ascending
+}
+
+struct ClothRun {
+  double worstStrain = 0;
+  std::int64_t worstStep = 0;
+  int frames = 0, folded = 0;  // frames after kFoldSettle, and those folded past kFoldDepth
+  double meanFold = 0, maxFold = 0;
+  double leastTravel = 1e300;  // m: the free edge's least largest move over a second
+  std::string worstSpring;
+};
+
+// "particles 130-194 (rest 0.063 m) at -5.2%": where the worst strain is, to see what folds.
+std::string worstSpring(const sim::Simulation& s) {
+  const sim::Spring* worst = nullptr;
+  double e = 0;
+  for (const sim::Spring& sp : s.model().springs) {
+    const double strain =
+        ((s.position(std::size_t(sp.a)) - s.position(std::size_t(sp.b))).norm() - sp.rest) /
+        sp.rest;
+    if (std::abs(strain) >= std::abs(e)) {
+      e = strain;
+      worst = &sp;
+    }
+  }
+  if (!worst) return "no springs";
+  char text[96];
+  std::snprintf(text, sizeof text, "particles %d-%d (rest %.3f m) at %+.1f%%", worst->a, worst->b,
+                worst->rest, 100 * e);
+  return text;
+}
+
+ClothRun runCloth() {
+  ClothRun run;
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth.toml");
+  EXPECT_TRUE(loaded) << loaded.error().text();
+  if (!loaded) return run;
+  const sim::Model& m = loaded->model;
+  auto s = sim::Simulation::create(m);
+  const std::size_t n = s->particleCount();
+  const std::int64_t steps = sim::stepsToReach(m.duration, m.dt),
+                     perSecond = std::llround(1 / m.dt);
+  std::vector<Eigen::Vector3d> secondAgo(n);
+  for (std::size_t i = 0; i < n; ++i) secondAgo[i] = s->position(i);
+  for (std::int64_t k = 1; k <= steps; ++k) {
+    s->step();
+    EXPECT_FALSE(s->findBlowUp()) << "step " << k;
+    if (const double e = sim::maxSpringStrain(*s); e > run.worstStrain) {
+      run.worstStrain = e;
+      run.worstStep = k;
+      run.worstSpring = worstSpring(*s);
+    }
+    if (k % 2 == 0 && double(k) * m.dt > kFoldSettle) {  // every frame at 30 fps
+      const double fold = outOfPlaneRms(*s, n);
+      ++run.frames;
+      run.folded += fold > kFoldDepth;
+      run.meanFold += fold;
+      run.maxFold = std::max(run.maxFold, fold);
+    }
+    if (k % perSecond == 0) {
+      double travel = 0;  // the free (bottom, first) row of the 64-wide grid
+      for (std::size_t i = 0; i < 64; ++i) {
+        travel = std::max(travel, (s->position(i) - secondAgo[i]).norm());
+      }
+      for (std::size_t i = 0; i < n; ++i) secondAgo[i] = s->position(i);
+      run.leastTravel = std::min(run.leastTravel, travel);
+    }
+  }
+  run.meanFold /= std::max(1, run.frames);
+  return run;
+}
+
+TEST(ClothDemo, WavesAndFoldsThroughTheClipWithinFivePercentStrain) {
+  const ClothRun run = runCloth();
+  std::printf(
+      "[ cloth: max strain %.2f%% (step %lld); fold RMS mean %.3f m, max %.3f m, %d of %d "
+      "frames past %.2f m; free edge moves >= %.3f m every second; worst %s ]\n",
+      100 * run.worstStrain, (long long)run.worstStep, run.meanFold, run.maxFold, run.folded,
+      run.frames, kFoldDepth, run.leastTravel, run.worstSpring.c_str());
+  EXPECT_LE(run.worstStrain, kClothStrain)
+      << "at step " << run.worstStep << ": " << run.worstSpring;
+  EXPECT_GE(double(run.folded), kFoldedShare * double(run.frames));
+  EXPECT_GE(run.leastTravel, kSecondTravel);
 }
 
 }  // namespace

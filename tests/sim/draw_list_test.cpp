@@ -18,7 +18,7 @@ Model threeSprings() {
   m.velocities.assign(6, Vec3::Zero());
   m.masses.assign(6, 1.0);
   for (int k = 0; k < 3; ++k) m.springs.push_back({2 * k, 2 * k + 1, 10, 0, 1.0});
-  m.look.springStrainColors = true;
+  m.look.springColorBy = Look::SpringColoring::Strain;
   m.look.strainScale = 0.05;
   return m;
 }
@@ -51,7 +51,7 @@ TEST(DrawList, StrainBeyondTheScaleSaturatesAndPlainSpringsKeepTheirColour) {
   look.strainScale = 0.05;
   EXPECT_EQ(bytes(strainColor(look, 0.5)), bytes(strainColor(look, 0.05)));
   Model m = threeSprings();
-  m.look.springStrainColors = false;
+  m.look.springColorBy = Look::SpringColoring::Plain;
   auto sim = Simulation::create(m);
   DrawList list;
   appendToDrawList(*sim, list);
@@ -82,6 +82,80 @@ TEST(DrawList, SettledFlakesAreReportedAsFacts) {
     EXPECT_LT(s.birth, s.settled);
     EXPECT_GT(s.death, list.time);
   }
+}
+
+}  // namespace
+}  // namespace flurry::sim
+
+namespace flurry::sim {
+namespace {
+
+// A 3 x 2 sheet folded along its middle column: the left cell lies in z = 0 (normal +z), the
+// right one is bent up to x = 1 + cos(a), z = sin(a). Lit along +z with no ambient, a particle
+// on the left edge shades |n.l| = 1, one on the right edge |cos(a)|, both ends of each spring
+// by its own particle: the brightness follows |n.l| end by end.
+Model foldedSheet(double angle) {
+  auto r = scene::loadSceneString(R"(dimension = 3
+[[grid]]
+spacing = [1, 1, 0]
+counts = [3, 2, 1]
+structural = 1
+[render]
+light = [0, 0, 2]
+ambient = 0
+[render.springs]
+color = [1, 1, 1, 1]
+color_by = "normal"
+)",
+                                  "sheet");
+  EXPECT_TRUE(r) << r.error().text();
+  Model m = r->model;
+  for (int i : {2, 5})
+    m.positions[std::size_t(i)] = Vec3(1 + std::cos(angle), i / 3, std::sin(angle));
+  return m;
+}
+
+TEST(DrawList, SpringsShadedByTheSurfaceNormalFollowTwoSidedLambert) {
+  const double angle = 1.0;  // rad
+  const Model m = foldedSheet(angle);
+  ASSERT_EQ(m.faces.size(), 4u);  // two triangles a cell
+  auto sim = Simulation::create(m);
+  DrawList list;
+  appendToDrawList(*sim, list);
+  ASSERT_EQ(list.lines.size(), 2 * m.springs.size());
+  const std::uint8_t lit = colorByte(1.0), edgeOn = colorByte(std::abs(std::cos(angle)));
+  for (std::size_t s = 0; s < m.springs.size(); ++s)
+    for (int end = 0; end < 2; ++end) {
+      const int p = end == 0 ? m.springs[s].a : m.springs[s].b;
+      const LineVertex& v = list.lines[2 * s + std::size_t(end)];
+      if (p % 3 == 0) {
+        EXPECT_EQ(v.r, lit) << "particle " << p;
+      } else if (p % 3 == 2) {
+        EXPECT_EQ(v.r, edgeOn) << "particle " << p;
+      }
+      EXPECT_EQ(v.a, 255);  // shading changes the colour, not the opacity
+    }
+  // Two-sided: the sheet's back (light along -z) shades the same.
+  Look back = m.look;
+  back.light = -back.light;
+  EXPECT_DOUBLE_EQ(shade(back, Eigen::Vector3d(0, 0, 1)), shade(m.look, Eigen::Vector3d(0, 0, 1)));
+  EXPECT_DOUBLE_EQ(shade(m.look, Eigen::Vector3d::Zero()), 1.0);  // on no face: unshaded
+}
+
+TEST(DrawList, TheSurfaceIsItsFacesWithShadedCorners) {
+  Model m = foldedSheet(1.0);
+  m.look.showSprings = false;
+  m.look.showSurface = true;
+  m.look.surfaceColor = {0.5, 0.5, 0.5, 1};
+  auto sim = Simulation::create(m);
+  DrawList list;
+  appendToDrawList(*sim, list);
+  ASSERT_EQ(list.triangles.size(), 3 * m.faces.size());
+  EXPECT_TRUE(list.lines.empty());
+  const Face& f = m.faces[0];  // the left cell's: its corner 0 is particle 0, lit fully
+  EXPECT_EQ(f.a, 0);
+  EXPECT_EQ(list.triangles[0].r, colorByte(0.5));
+  EXPECT_EQ(list.triangles[0].x, 0.0f);
 }
 
 }  // namespace

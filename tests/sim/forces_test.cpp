@@ -392,3 +392,36 @@ TEST(Forces, PenaltySpherePushesOutAlongTheNormal) {
 
 }  // namespace
 }  // namespace flurry::sim
+
+namespace flurry::sim {
+namespace {
+
+// One right triangle (legs 2 m and 1 m in the z = 0 plane: area 1 m^2, normal z) in air
+// moving at u = (3, 0, 4) m/s, its corners at v = (0, 0, 1): by hand, f = c A (n.(u - v)) n
+// = 2 * 1 * (4 - 1) * z = 6 N along z, 2 N on each corner; the in-plane air (3 m/s along x)
+// pushes nothing. Tilting the triangle leaves |f| = c A |n.(u - v)|.
+TEST(Aerodynamic, PushesEachFaceAlongItsNormalByHand) {
+  Model m;
+  m.dimension = 3;
+  m.positions = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 1, 0)};
+  m.velocities.assign(3, Vec3(0, 0, 1));
+  m.masses.assign(3, 1.0);
+  m.faces.push_back({0, 1, 2});
+  Aerodynamic air;
+  air.velocity = Vec3(3, 0, 4);
+  air.coefficient = 2.0;
+  m.forces.push_back(air);
+  System<double> sys(m);
+  State<double> s = sys.initialState(m);
+  std::vector<double> f(s.dofs(), 0.0);
+  sys.forces(s, 0, s.x(), s.v(), f.data());
+  constexpr double kRoundOff = 1e-12;  // N: a few operations on numbers of order 1
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(f[i], 0.0, kRoundOff);      // x
+    EXPECT_NEAR(f[3 + i], 0.0, kRoundOff);  // y
+    EXPECT_NEAR(f[6 + i], 2.0, kRoundOff);  // z
+  }
+}
+
+}  // namespace
+}  // namespace flurry::sim

@@ -1,0 +1,11 @@
+#version 330 core
+// Filled triangles (a sheet's faces): colours are shaded in the draw list, interpolated here.
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec4 aColor;
+uniform mat4 uViewProjection;
+out vec4 vColor;
+
+void main() {
+  vColor = aColor;
+  gl_Position = uViewProjection * vec4(aPosition, 1.0);
+}
