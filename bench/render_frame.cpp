@@ -18,6 +18,7 @@
 #include "ratio_reporter.h"
 #include "render/context.h"
 #include "render/renderer.h"
+#include "render/text.h"
 #include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
@@ -383,6 +384,35 @@ void ClothFrame(benchmark::State& state) {
   state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
 }
 
+// What text on a frame costs: the first frame of scenes/snow.toml (as SnowFrame) with Arg 1 a
+// two-line HUD drawn over it after the read-back (render/text.h), as `flurry render` does for
+// [[overlay]] and --title; Arg 0 without; Arg 2 the text alone, drawn over the same image.
+void SnowFrameWithText(benchmark::State& state) {
+  std::optional<scene::Scene> loaded;
+  sim::DrawList list;
+  double t = 0;
+  if (!snowList(state, 0, loaded, list, t)) return;
+  auto font = render::Font::load(render::kDefaultFontPath, render::kDefaultFontHash);
+  if (!font) return state.SkipWithError(font.error().message.c_str());
+  render::Overlay title, hud;
+  title.anchor = render::Overlay::Anchor::Top;
+  title.size = 30;
+  title.box = true;
+  hud.anchor = render::Overlay::Anchor::BottomLeft;
+  const render::View& view = loaded->view;
+  std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, view.msaa);
+  render::Image image;
+  renderer->render(list, view, t, image);
+  for (auto _ : state) {
+    if (state.range(0) != 2) renderer->render(list, view, t, image);
+    if (state.range(0) != 0) {
+      render::drawText(image, **font, "Snow: 1.5e5 flakes, verlet in float", title);
+      render::drawText(image, **font, "verlet, Δt = 0.0333 s, t = 9.00 s\n152,331 particles", hud);
+    }
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+}
+
 BENCHMARK(BaselinePoints)
     ->Arg(10000)
     ->Arg(100000)
@@ -400,6 +430,7 @@ BENCHMARK(FlurryLines)->Arg(20000)->Unit(benchmark::kMillisecond)->MinWarmUpTime
 BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFadingFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(SnowFrameWithText)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(Backdrop)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(ClothFrame)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 
