@@ -10,6 +10,7 @@
 #include "gl_fixture.h"
 #include "render/compare.h"
 #include "render/renderer.h"
+#include "render/text.h"
 #include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
@@ -51,7 +52,14 @@ Image renderScene(const GoldenCase& g) {
   while (sim->time() + 1e-9 < g.time) sim->step();
   sim::DrawList list;
   sim::appendToDrawList(*sim, list);
-  return test::renderList(list, loaded->view, g.time);
+  Image image = test::renderList(list, loaded->view, g.time);
+  if (!loaded->view.overlays.empty()) {  // literal text: the goldens' scenes use no placeholders
+    auto font = Font::load(kDefaultFontPath, kDefaultFontHash);
+    EXPECT_TRUE(font) << font.error().message;
+    if (!font) return {};
+    for (const Overlay& o : loaded->view.overlays) drawText(image, **font, o.text, o);
+  }
+  return image;
 }
 
 class Golden : public testing::TestWithParam<GoldenCase> {};
@@ -92,6 +100,7 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(GoldenCase{"points", "tests/render/scenes/points.toml", 0.5},
                     GoldenCase{"lines", "tests/render/scenes/lines.toml", 0.5},
                     GoldenCase{"additive", "tests/render/scenes/additive.toml", 0.5},
+                    GoldenCase{"text", "tests/render/scenes/text.toml", 0.5},
                     GoldenCase{"fireworks", "scenes/fireworks.toml", 3.5},
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
                     GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
