@@ -26,6 +26,7 @@
 #include "cli/validators.h"
 #include "render/camera.h"
 #include "render/context.h"
+#include "render/image.h"
 #include "render/renderer.h"
 #include "scene/scene_loader.h"
 #include "sim/draw_list.h"
@@ -53,7 +54,7 @@ struct RenderOptions {
   std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method, title;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
-  double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1;
+  double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1, at = -1;
   std::int64_t seed = -1;
   bool noMsaa = false, quiet = false;
 };
@@ -232,6 +233,62 @@ Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
   return {};
 }
 
+bool isStill(const RenderOptions& o) {
+  return fs::path(o.video.output).extension() == ".png";
+}
+
+// -o FILE.png: one frame, the one at --at seconds into the clip (its last without --at).
+Status chooseStill(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
+  if (!isStill(o)) {
+    if (o.at >= 0) return badInput("--at picks the frame of a still: give -o FILE.png with it");
+    return {};
+  }
+  if (!o.frameRange.empty() || !o.frames.empty())
+    return badInput("-o " + o.video.output +
+                    " writes one still; --frame-range and --frames are for clips, give one");
+  const std::int64_t k = o.at >= 0 ? std::int64_t(std::llround(o.at * p.simFps)) : frameCount - 1;
+  if (k >= frameCount) {
+    std::ostringstream why;
+    why << "--at " << o.at << " s is past the clip's last frame, at "
+        << double(frameCount - 1) / p.simFps << " s; give an earlier --at or a longer --duration";
+    return badInput(why.str());
+  }
+  p.first = k, p.last = k + 1;
+  return {};
+}
+
+// The still: the feed's one frame drawn, with its overlays, and written as a PNG (to a temporary
+// name, renamed when complete).
+int renderStill(const RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
+                render::Renderer& renderer, FrameOverlays* overlays) {
+  SimulationFeed::Frame frame;
+  if (!feed.next(frame)) {
+    std::cerr << (feed.end() == SimulationFeed::End::BlowUp ? o.scene + ": " : "flurry render: ")
+              << feed.blowUp() << "\n";
+    return feed.end() == SimulationFeed::End::Interrupted ? kInterruptedExit
+           : feed.end() == SimulationFeed::End::BlowUp    ? kBlowUp
+                                                          : kBadInput;
+  }
+  render::Image image;
+  renderer.render(*frame.list, p.view, frame.time, image);
+  if (overlays) overlays->draw(image, frame);
+  feed.release();
+  std::string error;
+  std::error_code ec;  // a folder that cannot be made shows as writePng's error
+  if (const fs::path parent = fs::path(o.video.output).parent_path(); !parent.empty())
+    fs::create_directories(parent, ec);
+  if (!render::writePng(image, o.video.output, error)) {
+    std::cerr << "flurry render: " << error << "\n";
+    return kBadInput;
+  }
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "flurry render: %s: frame %" PRId64 ", %.4g s into the clip (t = %.4g s), %dx%d\n",
+                 o.video.output.c_str(), frame.index, double(frame.index) / p.simFps, frame.time,
+                 p.view.width, p.view.height);
+  return kOk;
+}
+
 Result<RenderPlan> planRender(const RenderOptions& o) {
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
@@ -248,6 +305,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   if (!parseRange(o.frameRange, frameCount, p.first, p.last))
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
                     std::to_string(frameCount) + " (the clip's frame count)");
+  if (Status ok = chooseStill(o, frameCount, p); !ok) return ok.error();
   return p;
 }
 
@@ -352,6 +410,7 @@ int runRender(RenderOptions o) {
   auto renderer = createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
+  if (isStill(o)) return renderStill(o, p, feed, **renderer, overlays->get());
   auto video = openOutputs(o, p);
   if (!video) return report(video.error(), "flurry render");
   render::VideoEncoder* clip = video->get();
@@ -374,7 +433,8 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Simulate a scene and render it to a video (.mp4, .webm, .gif) and/or PNG frames");
   cmd->add_option("scene", o->scene, "Scene file (.toml)")->required();
-  addEncodeOptions(cmd, o->video, "Video file: .mp4 (H.264), .webm (VP9) or .gif");
+  addEncodeOptions(cmd, o->video,
+                   "Video file: .mp4 (H.264), .webm (VP9) or .gif; or one still, .png (--at)");
   cmd->get_option("--output")->default_str("out/SCENE.mp4 unless --frames is given");
   cmd->add_option("--frames", o->frames, "Folder for frame_00000.png ... (with -o: both)")
       ->default_str("none");
@@ -404,6 +464,9 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--dt", o->dt, "Time step in s, overrides the scene")
       ->check(positiveNumber())
       ->default_str("the scene's");
+  cmd->add_option("--at", o->at, "With -o FILE.png: the still at this time into the clip, s")
+      ->check(nonNegativeNumber())
+      ->default_str("its last frame");
   cmd->add_option("--title", o->title, "Text drawn at the top of every frame, on a box")
       ->default_str("none");
   cmd->add_option("--seed", o->seed, "Seed for every random choice, replaces the scene's")

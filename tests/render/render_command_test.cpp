@@ -466,5 +466,27 @@ TEST_F(RenderCommand, OverlaysDrawTextAndBadOnesAreRefusedWithTheirPlace) {
   EXPECT_FALSE(fs::exists(dir_ / "font"));
 }
 
+// -o FILE.png writes one still: the frame --at names (the last without it), byte for byte the
+// frame a clip's --frames holds, written whole or not at all.
+TEST_F(RenderCommand, AStillIsTheFrameAtItsTime) {
+  std::ofstream(dir_ / "s.toml") << "dimension = 2\nduration = 1\n[[particle]]\n"
+                                    "position = [0, 0]\nvelocity = [1, 2]\n"
+                                    "[render]\nwidth = 48\nheight = 48\n";
+  const std::string scene = (dir_ / "s.toml").string();
+  ASSERT_EQ(runFlurry("render " + scene + " -q --frames " + (dir_ / "f").string()).status, 0);
+  auto at = runFlurry("render " + scene + " --at 0.5 -o " + (dir_ / "still/at.png").string());
+  ASSERT_EQ(at.status, 0) << at.output;
+  EXPECT_NE(at.output.find("frame 15, 0.5 s into the clip"), std::string::npos) << at.output;
+  ASSERT_EQ(runFlurry("render " + scene + " -q -o " + (dir_ / "last.png").string()).status, 0);
+  EXPECT_EQ(fileBytes(dir_ / "still/at.png"), fileBytes(dir_ / "f/frame_00015.png"));
+  EXPECT_EQ(fileBytes(dir_ / "last.png"), fileBytes(dir_ / "f/frame_00029.png"));
+  auto late = runFlurry("render " + scene + " --at 2 -o " + (dir_ / "late.png").string());
+  EXPECT_EQ(late.status, 2);
+  EXPECT_NE(late.output.find("--at 2 s is past the clip's last frame"), std::string::npos)
+      << late.output;
+  EXPECT_FALSE(fs::exists(dir_ / "late.png"));
+  EXPECT_EQ(runFlurry("render " + scene + " --at 0.5 --frames " + (dir_ / "g").string()).status, 2);
+}
+
 }  // namespace
 }  // namespace flurry::render
