@@ -8,6 +8,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -28,6 +29,7 @@
 #include "render/context.h"
 #include "render/image.h"
 #include "render/renderer.h"
+#include "render/text.h"
 #include "scene/scene_loader.h"
 #include "sim/draw_list.h"
 #include "sim/memory.h"
@@ -51,7 +53,7 @@ constexpr int kEncoderNice = 10;
 constexpr double kEncoderBytesPerPixel = 120;
 
 struct RenderOptions {
-  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method, title;
+  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method, title, sheet;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1, at = -1;
@@ -161,7 +163,9 @@ Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene) 
 // applied, the checkpoint it resumes from, and the frames [first, last) it writes.
 struct RenderPlan {
   scene::Scene scene;
-  render::View view;
+  render::View view;          // a sheet's tile, for --sheet
+  int columns = 0, rows = 0;  // --sheet; 0: none
+  std::vector<std::int64_t> sheetFrames;
   double duration = 0, start = 0;
   // Frames per second of simulated time: the clip's fps over --speed (0.25: 4 frames for each
   // 1/fps of simulated time, slow motion at the clip's fps).
@@ -234,7 +238,32 @@ Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
 }
 
 bool isStill(const RenderOptions& o) {
-  return fs::path(o.video.output).extension() == ".png";
+  return fs::path(o.video.output).extension() == ".png" && o.sheet.empty();
+}
+
+// --sheet CxR: C x R tiles of the scene's size over C and R, frames evenly spaced from the
+// clip's first to its last.
+Status chooseSheet(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
+  if (o.sheet.empty()) return {};
+  int c = 0, r = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(o.sheet.c_str(), "%d%c%d%c", &c, &x, &r, &rest) != 3 || x != 'x' || c < 1 ||
+      r < 1 || c * r > 100)
+    return badInput("--sheet '" + o.sheet + "' must be CxR, e.g. 4x3 (at most 100 tiles)");
+  if (fs::path(o.video.output).extension() != ".png" || !o.frames.empty() ||
+      !o.frameRange.empty() || o.at >= 0)
+    return badInput(
+        "--sheet writes one image: give -o FILE.png, without --frames, --frame-range "
+        "or --at");
+  p.columns = c, p.rows = r;
+  p.view.width = std::max(16, p.view.width / c);
+  p.view.height = std::max(16, p.view.height / r);
+  const int n = c * r;
+  for (int i = 0; i < n; ++i)
+    p.sheetFrames.push_back(n == 1 ? 0
+                                   : std::llround(double(i) * double(frameCount - 1) / (n - 1)));
+  p.first = 0, p.last = p.sheetFrames.back() + 1;
+  return {};
 }
 
 // -o FILE.png: one frame, the one at --at seconds into the clip (its last without --at).
@@ -289,6 +318,57 @@ int renderStill(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
   return kOk;
 }
 
+// Copies `tile` into the sheet at column c, row r.
+void placeTile(const render::Image& tile, int c, int r, render::Image& sheet) {
+  for (int y = 0; y < tile.height; ++y)
+    std::memcpy(sheet.pixel(c * tile.width, r * tile.height + y), tile.pixel(0, y),
+                std::size_t(tile.width) * 4);
+}
+
+// The sheet: each chosen frame drawn at the tile's size with its overlays and its time, placed
+// left to right, top to bottom; one PNG (a temporary name, renamed when complete).
+int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
+                render::Renderer& renderer, FrameOverlays* overlays,
+                const std::shared_ptr<render::Font>& font) {
+  render::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
+  render::Overlay label;
+  label.anchor = render::Overlay::Anchor::BottomLeft;
+  label.size = 40;
+  label.box = true;
+  std::size_t next = 0;
+  SimulationFeed::Frame frame;
+  while (next < p.sheetFrames.size() && feed.next(frame)) {
+    if (frame.index == p.sheetFrames[next]) {
+      renderer.render(*frame.list, p.view, frame.time, tile);
+      if (overlays) overlays->draw(tile, frame);
+      char text[64];
+      std::snprintf(text, sizeof text, "t = %.2f s", frame.time);
+      render::drawText(tile, *font, text, label);
+      placeTile(tile, int(next) % p.columns, int(next) / p.columns, sheet);
+      ++next;
+    }
+    feed.release();
+  }
+  if (next < p.sheetFrames.size()) {
+    std::cerr << (feed.end() == SimulationFeed::End::BlowUp ? o.scene + ": " : "flurry render: ")
+              << feed.blowUp() << "\n";
+    return feed.end() == SimulationFeed::End::Interrupted ? kInterruptedExit
+           : feed.end() == SimulationFeed::End::BlowUp    ? kBlowUp
+                                                          : kBadInput;
+  }
+  std::string error;
+  if (!render::writePng(sheet, o.video.output, error)) {
+    std::cerr << "flurry render: " << error << "\n";
+    return kBadInput;
+  }
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "flurry render: %s: %dx%d sheet of frames %" PRId64 "..%" PRId64 ", %dx%d\n",
+                 o.video.output.c_str(), p.columns, p.rows, p.sheetFrames.front(),
+                 p.sheetFrames.back(), sheet.width, sheet.height);
+  return kOk;
+}
+
 Result<RenderPlan> planRender(const RenderOptions& o) {
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
@@ -306,6 +386,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
                     std::to_string(frameCount) + " (the clip's frame count)");
   if (Status ok = chooseStill(o, frameCount, p); !ok) return ok.error();
+  if (Status ok = chooseSheet(o, frameCount, p); !ok) return ok.error();
   return p;
 }
 
@@ -411,6 +492,11 @@ int runRender(RenderOptions o) {
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
   if (isStill(o)) return renderStill(o, p, feed, **renderer, overlays->get());
+  if (p.columns > 0) {
+    auto font = render::Font::load(render::kDefaultFontPath, render::kDefaultFontHash);
+    if (!font) return report(font.error(), "flurry render");
+    return renderSheet(o, p, feed, **renderer, overlays->get(), *font);
+  }
   auto video = openOutputs(o, p);
   if (!video) return report(video.error(), "flurry render");
   render::VideoEncoder* clip = video->get();
@@ -464,6 +550,10 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--dt", o->dt, "Time step in s, overrides the scene")
       ->check(positiveNumber())
       ->default_str("the scene's");
+  cmd->add_option("--sheet", o->sheet,
+                  "With -o FILE.png: a contact sheet of CxR frames evenly spaced over the clip, "
+                  "each labelled with its time")
+      ->default_str("none");
   cmd->add_option("--at", o->at, "With -o FILE.png: the still at this time into the clip, s")
       ->check(nonNegativeNumber())
       ->default_str("its last frame");

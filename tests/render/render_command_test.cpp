@@ -488,5 +488,38 @@ TEST_F(RenderCommand, AStillIsTheFrameAtItsTime) {
   EXPECT_EQ(runFlurry("render " + scene + " --at 0.5 --frames " + (dir_ / "g").string()).status, 2);
 }
 
+// --sheet 2x2 of a 30-frame clip holds frames 0, 10, 19 and 29 at a quarter of the size each,
+// labelled with their times: a tile above its label is the still of that frame at the tile's
+// size.
+TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
+  std::ofstream(dir_ / "s.toml") << "dimension = 2\nduration = 1\n[[particle]]\n"
+                                    "position = [0, 0]\nvelocity = [1, 2]\n"
+                                    "[render]\nwidth = 192\nheight = 192\n";
+  const std::string scene = (dir_ / "s.toml").string();
+  auto r = runFlurry("render " + scene + " --sheet 2x2 -o " + (dir_ / "sheet.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2x2 sheet of frames 0..29, 192x192"), std::string::npos) << r.output;
+  ASSERT_EQ(runFlurry("render " + scene + " -q --width 96 --height 96 --at 0.3333 -o " +
+                      (dir_ / "f10.png").string())
+                .status,
+            0);
+  Image sheet, still;
+  std::string error;
+  ASSERT_TRUE(readImage((dir_ / "sheet.png").string(), sheet, error)) << error;
+  ASSERT_TRUE(readImage((dir_ / "f10.png").string(), still, error)) << error;
+  ASSERT_EQ(sheet.width, 192);
+  int differing = 0, labelled = 0;
+  for (int y = 0; y < 60; ++y)  // the label sits in the tile's bottom rows
+    for (int x = 0; x < 96; ++x)
+      differing += std::memcmp(sheet.pixel(96 + x, y), still.pixel(x, y), 4) != 0;
+  for (int y = 80; y < 96; ++y)
+    for (int x = 0; x < 48; ++x) labelled += sheet.pixel(96 + x, y)[0] != still.pixel(x, y)[0];
+  EXPECT_EQ(differing, 0);
+  EXPECT_GT(labelled, 20);  // "t = 0.33 s"
+  auto bad = runFlurry("render " + scene + " --sheet 2by2 -o " + (dir_ / "b.png").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("--sheet '2by2' must be CxR"), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace flurry::render
