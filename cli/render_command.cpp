@@ -325,14 +325,14 @@ void placeTile(const render::Image& tile, int c, int r, render::Image& sheet) {
                 std::size_t(tile.width) * 4);
 }
 
-// The sheet: each chosen frame drawn at the tile's size with its overlays and its time, placed
-// left to right, top to bottom; one PNG (a temporary name, renamed when complete).
+// The sheet: each chosen frame drawn at the tile's size with its overlays (or, without any, its
+// time), placed left to right, top to bottom; one PNG (a temporary name, renamed when complete).
 int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
                 render::Renderer& renderer, FrameOverlays* overlays,
                 const std::shared_ptr<render::Font>& font) {
   render::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
   render::Overlay label;
-  label.anchor = render::Overlay::Anchor::BottomLeft;
+  label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
   label.size = 40;
   label.box = true;
   std::size_t next = 0;
@@ -343,7 +343,7 @@ int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
       if (overlays) overlays->draw(tile, frame);
       char text[64];
       std::snprintf(text, sizeof text, "t = %.2f s", frame.time);
-      render::drawText(tile, *font, text, label);
+      if (!overlays) render::drawText(tile, *font, text, label);  // a scene's HUD says it itself
       placeTile(tile, int(next) % p.columns, int(next) / p.columns, sheet);
       ++next;
     }

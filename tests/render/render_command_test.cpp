@@ -510,11 +510,11 @@ TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
   ASSERT_TRUE(readImage((dir_ / "f10.png").string(), still, error)) << error;
   ASSERT_EQ(sheet.width, 192);
   int differing = 0, labelled = 0;
-  for (int y = 0; y < 60; ++y)  // the label sits in the tile's bottom rows
+  for (int y = 40; y < 96; ++y)  // the label sits in the tile's top right corner
     for (int x = 0; x < 96; ++x)
       differing += std::memcmp(sheet.pixel(96 + x, y), still.pixel(x, y), 4) != 0;
-  for (int y = 80; y < 96; ++y)
-    for (int x = 0; x < 48; ++x) labelled += sheet.pixel(96 + x, y)[0] != still.pixel(x, y)[0];
+  for (int y = 0; y < 16; ++y)
+    for (int x = 48; x < 96; ++x) labelled += sheet.pixel(96 + x, y)[0] != still.pixel(x, y)[0];
   EXPECT_EQ(differing, 0);
   EXPECT_GT(labelled, 20);  // "t = 0.33 s"
   auto bad = runFlurry("render " + scene + " --sheet 2by2 -o " + (dir_ / "b.png").string());
