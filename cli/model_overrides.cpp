@@ -7,13 +7,13 @@
 
 namespace flurry::cli {
 
-Status overrideMethod(const std::string& name, sim::Model& model) {
+Status overrideMethod(const std::string& name, sim::Model& model, const std::string& option) {
   if (name.empty()) return {};
   const std::optional<sim::Method> method = sim::parseMethod(name);
   if (!method) {
     std::vector<std::string_view> names;
     for (sim::Method m : sim::kAllMethods) names.push_back(sim::methodName(m));
-    return badInput("unknown --method '" + name + "'" + didYouMean(name, names) +
+    return badInput("unknown " + option + " '" + name + "'" + didYouMean(name, names) +
                     "; valid: " + sim::methodList());
   }
   model.method = *method;

@@ -10,6 +10,8 @@ namespace flurry::cli {
 
 // --method NAME replaces the scene's method (and turns method = "auto" off); an unknown name is
 // BadInput naming the valid ones and the nearest.
-Status overrideMethod(const std::string& name, sim::Model& model);
+// `option` names where the name came from in the message.
+Status overrideMethod(const std::string& name, sim::Model& model,
+                      const std::string& option = "--method");
 
 }  // namespace flurry::cli

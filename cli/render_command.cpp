@@ -8,6 +8,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -53,7 +54,8 @@ constexpr int kEncoderNice = 10;
 constexpr double kEncoderBytesPerPixel = 120;
 
 struct RenderOptions {
-  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method, title, sheet;
+  std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method, title, sheet,
+                                         compare;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1, at = -1;
@@ -164,8 +166,10 @@ Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene) 
 struct RenderPlan {
   scene::Scene scene;
   render::View view;          // a sheet's tile, for --sheet
-  int columns = 0, rows = 0;  // --sheet; 0: none
+  int columns = 0, rows = 0;  // --sheet and --compare; 0: none
   std::vector<std::int64_t> sheetFrames;
+  std::vector<sim::Model> compared;  // --compare: the scene's model under each choice
+  std::vector<std::string> comparedLabels;
   double duration = 0, start = 0;
   // Frames per second of simulated time: the clip's fps over --speed (0.25: 4 frames for each
   // 1/fps of simulated time, slow motion at the clip's fps).
@@ -369,6 +373,47 @@ int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
   return kOk;
 }
 
+// --compare "euler,verlet,rk4" or "dt=0.01,0.04": the scene's model under each choice, 2 to 4,
+// tiled 2x1, 3x1 or 2x2 in the frame (each tile that fraction of the frame size).
+Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
+  if (o.compare.empty()) return {};
+  if (!o.sheet.empty() || isStill(o) || !o.loadState.empty() || !o.method.empty() || o.dt > 0)
+    return badInput(
+        "--compare makes a clip of tiles: not with --sheet, a .png still, "
+        "--load-state, --method or --dt");
+  const bool dts = o.compare.rfind("dt=", 0) == 0;
+  std::stringstream list(dts ? o.compare.substr(3) : o.compare);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    sim::Model m = p.scene.model;
+    if (dts) {
+      char* end = nullptr;
+      const double dt = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != 0 || !(dt > 0) || !std::isfinite(dt))
+        return badInput("--compare: '" + item + "' is not a time step; write dt=0.01,0.04 (s)");
+      if (m.autoMethod)
+        return badInput(
+            "--compare dt=... with method = \"auto\" in the scene: the tool's dt "
+            "would replace them; give the scene a method");
+      m.dt = dt;
+      if (Status ok = sim::checkStepCount("duration", p.duration + m.prewarm, dt); !ok) return ok;
+      p.comparedLabels.push_back("dt = " + item + " s");
+    } else {
+      if (Status ok = overrideMethod(item, m, "--compare method"); !ok) return ok;
+      p.comparedLabels.push_back(item);
+    }
+    p.compared.push_back(std::move(m));
+  }
+  const int n = int(p.compared.size());
+  if (n < 2 || n > 4)
+    return badInput("--compare takes 2 to 4 choices, e.g. euler,rk4 or dt=0.01,0.04; got " +
+                    std::to_string(n));
+  p.columns = n == 4 ? 2 : n, p.rows = n == 4 ? 2 : 1;
+  p.view.width = std::max(16, p.view.width / p.columns);
+  p.view.height = std::max(16, p.view.height / p.rows);
+  return {};
+}
+
 Result<RenderPlan> planRender(const RenderOptions& o) {
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
@@ -387,6 +432,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
                     std::to_string(frameCount) + " (the clip's frame count)");
   if (Status ok = chooseStill(o, frameCount, p); !ok) return ok.error();
   if (Status ok = chooseSheet(o, frameCount, p); !ok) return ok.error();
+  if (Status ok = chooseCompare(o, p); !ok) return ok.error();
   return p;
 }
 
@@ -460,6 +506,114 @@ void printSummary(const RenderOptions& o, const RenderPlan& p, const render::Vid
                  context.backendName().c_str(), wall);
 }
 
+// One tile of a --compare clip: its simulation, overlays and the last frame it drew.
+struct CompareTile {
+  std::unique_ptr<SimulationFeed> feed;
+  std::unique_ptr<FrameOverlays> overlays;
+  render::Image last;
+  bool ended = false;
+  double blewUpAt = -1;  // s; < 0: did not blow up
+};
+
+// The tile's next frame into tile.last, labelled; once its run has blown up, its last good frame
+// stays, dimmed, with the time. False if the run ended otherwise (interrupted, out of memory).
+bool drawTile(CompareTile& tile, const std::string& label, const RenderPlan& p,
+              render::Renderer& renderer, render::Font& font) {
+  render::Overlay top;
+  top.anchor = render::Overlay::Anchor::Top;
+  top.size = 40;
+  top.box = true;
+  if (tile.ended) return tile.blewUpAt >= 0;
+  SimulationFeed::Frame frame;
+  if (tile.feed->next(frame)) {
+    renderer.render(*frame.list, p.view, frame.time, tile.last);
+    if (tile.overlays)  // the scene's HUD says what it wants; a label would cover it
+      tile.overlays->draw(tile.last, frame);
+    else
+      render::drawText(tile.last, font, label, top);
+    tile.feed->release();
+    return true;
+  }
+  tile.ended = true;
+  if (tile.feed->end() != SimulationFeed::End::BlowUp) return false;
+  tile.blewUpAt = tile.feed->blowUpTime();
+  if (tile.last.width == 0) tile.last = render::Image(p.view.width, p.view.height);
+  for (std::size_t i = 0; i < tile.last.rgba.size(); ++i)
+    if (i % 4 != 3) tile.last.rgba[i] = std::uint8_t(tile.last.rgba[i] * 2 / 5);
+  render::Overlay middle = top;
+  middle.anchor = render::Overlay::Anchor::Center;
+  char text[96];
+  std::snprintf(text, sizeof text, "%s\nblew up at t = %.4g s", label.c_str(), tile.blewUpAt);
+  render::drawText(tile.last, font, text, middle);
+  return true;
+}
+
+// --compare: each frame of the clip is the tiles' frames side by side, each tile the scene under
+// one choice; a tile whose run blows up holds its last good frame, dimmed, and the clip goes on.
+int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Progress& progress) {
+  auto font = render::Font::load(render::kDefaultFontPath, render::kDefaultFontHash);
+  if (!font) return report(font.error(), "flurry render");
+  std::vector<CompareTile> tiles(p.compared.size());
+  for (std::size_t k = 0; k < tiles.size(); ++k) {
+    auto overlays =
+        FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(), o.title);
+    if (!overlays) return report(overlays.error(), "flurry render");
+    tiles[k].overlays = std::move(*overlays);
+    const bool energies = tiles[k].overlays && tiles[k].overlays->needsEnergies();
+    tiles[k].feed = std::make_unique<SimulationFeed>(p.compared[k], nullptr, p.start, p.simFps,
+                                                     p.first, p.last, energies);
+  }
+  const int width = p.view.width * p.columns, height = p.view.height * p.rows;
+  std::string error;
+  if (!o.frames.empty() && !prepareFolder(o.frames, error))
+    return report(badInput(error), "flurry render");
+  std::unique_ptr<render::VideoEncoder> video;
+  if (!o.video.output.empty()) {
+    video = openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
+    if (!video) return report(badInput(error), "flurry render");
+  }
+  render::VideoEncoder* clip = video.get();
+  FramePipeline pipeline(std::move(video), o.frames, width, height, 2, kEncoderNice);
+  int code = kOk;
+  for (std::int64_t f = p.first; f < p.last && code == kOk; ++f) {
+    render::Image* image = pipeline.acquire();
+    if (interrupted() || !image) {
+      code = image ? kInterruptedExit : kBadInput;
+      break;
+    }
+    if (image->width != width || image->height != height) *image = render::Image(width, height);
+    for (std::size_t k = 0; k < tiles.size() && code == kOk; ++k) {
+      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, **font))
+        code =
+            tiles[k].feed->end() == SimulationFeed::End::Interrupted ? kInterruptedExit : kBadInput;
+      else
+        placeTile(tiles[k].last, int(k) % p.columns, int(k) / p.columns, *image);
+    }
+    pipeline.submit(image, f);
+    progress.update(pipeline.written());
+  }
+  progress.end();
+  if (code == kBadInput) {
+    pipeline.drain(error);
+    std::cerr << "flurry render: " << (error.empty() ? "a tile's run failed" : error) << "\n";
+    return code;
+  }
+  std::string target;
+  const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
+                                  code == kInterruptedExit, target);
+  if (finished != kOk) return finished;
+  for (std::size_t k = 0; k < tiles.size(); ++k)
+    if (tiles[k].blewUpAt >= 0 && !o.quiet)
+      std::fprintf(stderr,
+                   "flurry render: tile %zu (%s) blew up at t = %.4g s; its last good frame is "
+                   "held, dimmed\n",
+                   k + 1, p.comparedLabels[k].c_str(), tiles[k].blewUpAt);
+  if (!o.quiet && clip)
+    std::fprintf(stderr, "flurry render: %s, %zu tiles %dx%d\n",
+                 describeVideo(target, *clip).c_str(), tiles.size(), p.columns, p.rows);
+  return kOk;
+}
+
 int runRender(RenderOptions o) {
   // From the first moment: a Ctrl-C at any point ends cleanly, never with a temporary left.
   catchInterrupts();
@@ -474,6 +628,13 @@ int runRender(RenderOptions o) {
       !chosen)
     return report(chosen.error(), "flurry render");
   frameTheClip(o, p);
+  if (!p.compared.empty()) {
+    Progress progress("flurry render", p.last - p.first, o.quiet);
+    std::unique_ptr<render::GlContext> context;
+    auto renderer = createRenderer(o, p, context);
+    if (!renderer) return report(renderer.error(), "flurry render");
+    return runCompare(o, p, **renderer, progress);
+  }
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   auto overlays =
@@ -550,6 +711,10 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--dt", o->dt, "Time step in s, overrides the scene")
       ->check(positiveNumber())
       ->default_str("the scene's");
+  cmd->add_option("--compare", o->compare,
+                  "One clip of tiles, the scene under each choice: methods (euler,verlet,rk4) or "
+                  "steps (dt=0.01,0.04), 2 to 4")
+      ->default_str("none");
   cmd->add_option("--sheet", o->sheet,
                   "With -o FILE.png: a contact sheet of CxR frames evenly spaced over the clip, "
                   "each labelled with its time")

@@ -51,9 +51,14 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
     while (simulation->stepCount() < target) {
       if (stop_ || interrupted()) return finish(End::Interrupted);
       simulation->step();
-      if (auto blowUp = simulation->findBlowUp())
+      if (auto blowUp = simulation->findBlowUp()) {
+        {
+          std::lock_guard lock(mutex_);
+          blowUpTime_ = blowUp->time;
+        }
         return finish(End::BlowUp, sim::describeBlowUp(*blowUp, model) + " (before frame " +
                                        std::to_string(frame) + ", which is not written)");
+      }
     }
     if (frame < first) continue;
     int slot = -1;
@@ -108,6 +113,11 @@ SimulationFeed::End SimulationFeed::end() const {
 std::string SimulationFeed::blowUp() const {
   std::lock_guard lock(mutex_);
   return blowUp_;
+}
+
+double SimulationFeed::blowUpTime() const {
+  std::lock_guard lock(mutex_);
+  return blowUpTime_;
 }
 
 }  // namespace flurry::cli

@@ -54,6 +54,7 @@ class SimulationFeed {
   // For End::BlowUp: the step, the particle and a hint, and the first frame not written; for
   // End::OutOfMemory what failed.
   std::string blowUp() const;
+  double blowUpTime() const;  // for End::BlowUp: the simulated time of the step that blew up
 
  private:
   void run(const sim::Model& model, double start, double fps, std::int64_t first,
@@ -69,6 +70,7 @@ class SimulationFeed {
   int current_ = -1;  // the list next() handed out
   End end_ = End::Running;
   std::string blowUp_;
+  double blowUpTime_ = 0;
   std::atomic<bool> stop_{false};
   mutable std::mutex mutex_;
   std::condition_variable changed_;

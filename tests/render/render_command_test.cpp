@@ -522,5 +522,53 @@ TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
   EXPECT_NE(bad.output.find("--sheet '2by2' must be CxR"), std::string::npos) << bad.output;
 }
 
+// --compare euler,implicit_euler on a stiff spring: each tile below its label is the render of
+// that method at the tile's size, byte for byte; euler's run blows up, its tile holds its last
+// good frame, dimmed, the clip goes on to the end (exit 0), and the time it names is the one
+// `flurry sim` reports.
+TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
+  std::ofstream(dir_ / "stiff.toml")
+      << "dimension = 2\nduration = 40\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"
+         "[[particle]]\nposition = [0, 0]\n[[particle]]\nposition = [1, 0]\n"
+         "[[spring]]\na = 0\nb = 1\nstiffness = 10000\nrest = 0.5\n"
+         "[render]\nwidth = 128\nheight = 64\nfps = 2\n"
+         "[render.camera]\nrect = [-1.5, 1.5, -1.5, 1.5]\n";
+  const std::string scene = (dir_ / "stiff.toml").string();
+  auto r = runFlurry("render " + scene + " --compare euler,implicit_euler --frames " +
+                     (dir_ / "c").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto sim = runFlurry("sim " + scene);
+  const auto at = sim.output.find("(t = ");
+  ASSERT_NE(at, std::string::npos) << sim.output;  // euler blows up
+  const std::string time = sim.output.substr(at + 5, sim.output.find(' ', at + 5) - at - 5);
+  EXPECT_NE(r.output.find("tile 1 (euler) blew up at t = " + time + " s"), std::string::npos)
+      << r.output << " / " << sim.output;
+  ASSERT_EQ(runFlurry("render " + scene +
+                      " -q --method implicit_euler --width 64 --height 64 "
+                      "--frames " +
+                      (dir_ / "i").string())
+                .status,
+            0);
+  std::size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "c")) frames += e.path().extension() == ".png";
+  EXPECT_EQ(frames, 80u);  // to the end, past the blow-up
+  Image tiled, alone;
+  std::string error;
+  ASSERT_TRUE(readImage((dir_ / "c/frame_00079.png").string(), tiled, error)) << error;
+  ASSERT_TRUE(readImage((dir_ / "i/frame_00079.png").string(), alone, error)) << error;
+  ASSERT_EQ(tiled.width, 128);
+  int differing = 0;
+  for (int y = 24; y < 64; ++y)  // below the label
+    for (int x = 0; x < 64; ++x)
+      differing += std::memcmp(tiled.pixel(64 + x, y), alone.pixel(x, y), 4) != 0;
+  EXPECT_EQ(differing, 0);
+  auto bad =
+      runFlurry("render " + scene + " --compare euler,rk5 --frames " + (dir_ / "b").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output.find("unknown --compare method 'rk5' (did you mean 'rk4'?)"),
+            std::string::npos)
+      << bad.output;
+}
+
 }  // namespace
 }  // namespace flurry::render
