@@ -1,6 +1,7 @@
 #include "cli/overlays.h"
 
 #include "sim/method.h"
+#include "sim/simulation.h"
 
 namespace flurry::cli {
 namespace {
@@ -19,15 +20,42 @@ render::Overlay titleOverlay() {
   return o;
 }
 
+double seriesValue(const std::string& series, const sim::Simulation& s) {
+  if (series == "energy") return s.energy();
+  if (series == "kinetic") return s.kineticEnergy();
+  if (series == "potential") return s.energy() - s.kineticEnergy();
+  return sim::maxSpringStrain(s);
+}
+
+// The plots' series at the clip's frame times, from a run of its own (up to a blow-up).
+std::vector<render::PlotSeries> recordSeries(const sim::Model& model,
+                                             const std::vector<render::Plot>& plots, double start,
+                                             double fps, std::int64_t frames) {
+  std::vector<render::PlotSeries> out(plots.size());
+  if (plots.empty()) return out;
+  auto sim = sim::Simulation::create(model);
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const double t = start + double(f) / fps;
+    while (sim->stepCount() < sim::stepAtOrBefore(t, model.dt)) sim->step();
+    if (sim->findBlowUp()) break;
+    for (std::size_t k = 0; k < plots.size(); ++k) {
+      out[k].t.push_back(t);
+      out[k].y.push_back(seriesValue(plots[k].series, *sim));
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View& view,
                                                              const sim::Model& model,
                                                              const std::string& sceneName,
-                                                             const std::string& title) {
+                                                             const std::string& title, double start,
+                                                             double fps, std::int64_t frames) {
   std::vector<render::Overlay> overlays = view.overlays;
   if (!title.empty()) overlays.insert(overlays.begin(), titleOverlay());
-  if (overlays.empty()) return std::unique_ptr<FrameOverlays>();
+  if (overlays.empty() && view.plots.empty()) return std::unique_ptr<FrameOverlays>();
   std::unique_ptr<FrameOverlays> out(new FrameOverlays());
   for (const render::Overlay& o : overlays) {
     std::string why;
@@ -45,6 +73,8 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
   if (!font) return font.error();
   out->font_ = std::move(*font);
   out->overlays_ = std::move(overlays);
+  out->plots_ = view.plots;
+  out->series_ = recordSeries(model, view.plots, start, fps, frames);
   out->method_ = std::string(sim::methodName(model.method));
   out->dt_ = model.dt;
   out->scene_ = sceneName;
@@ -73,6 +103,8 @@ std::string FrameOverlays::text(std::size_t k, const SimulationFeed::Frame& fram
 }
 
 void FrameOverlays::draw(render::Image& image, const SimulationFeed::Frame& frame) {
+  for (std::size_t k = 0; k < plots_.size(); ++k)
+    render::drawPlot(image, *font_, series_[k], plots_[k], frame.time);
   for (std::size_t k = 0; k < overlays_.size(); ++k)
     render::drawText(image, *font_, text(k, frame), overlays_[k]);
 }

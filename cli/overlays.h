@@ -1,5 +1,6 @@
-// The text drawn over each frame of a render: the scene's [[overlay]] tables and --title, their
-// placeholders filled from the frame (time, frame, method, dt, particles, energies, scene, title).
+// What is drawn over each frame of a render: the scene's [[overlay]] tables and --title, their
+// placeholders filled from the frame (time, frame, method, dt, particles, energies, scene, title),
+// and its [[plot]] charts, whose series a pre-pass over the clip records.
 #pragma once
 
 #include <memory>
@@ -9,6 +10,7 @@
 #include "base/error.h"
 #include "cli/simulation_feed.h"
 #include "render/image.h"
+#include "render/plot.h"
 #include "render/text.h"
 #include "render/text_template.h"
 #include "render/view.h"
@@ -20,19 +22,25 @@ class FrameOverlays {
  public:
   // Null when there is nothing to draw. The font is read (and its bytes checked) here: a font
   // that cannot be read is BadInput before any output is opened.
+  // The clip's frames are at start + k / fps, k < frames (the plots' time axis).
   static Result<std::unique_ptr<FrameOverlays>> create(const render::View& view,
                                                        const sim::Model& model,
                                                        const std::string& sceneName,
-                                                       const std::string& title);
+                                                       const std::string& title, double start,
+                                                       double fps, std::int64_t frames);
   // Whether a placeholder asks for the energies (a pass over the state a frame).
   bool needsEnergies() const { return energies_; }
   void draw(render::Image& image, const SimulationFeed::Frame& frame);
   // The text of overlay k for this frame (what draw() draws).
   std::string text(std::size_t k, const SimulationFeed::Frame& frame) const;
+  // The recorded series of plot k.
+  const render::PlotSeries& series(std::size_t k) const { return series_[k]; }
 
  private:
   std::vector<render::Overlay> overlays_;
   std::vector<render::TextTemplate> templates_;
+  std::vector<render::Plot> plots_;
+  std::vector<render::PlotSeries> series_;
   std::shared_ptr<render::Font> font_;
   std::string method_, scene_, title_;
   double dt_ = 0;

@@ -556,7 +556,8 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
   std::vector<CompareTile> tiles(p.compared.size());
   for (std::size_t k = 0; k < tiles.size(); ++k) {
     auto overlays =
-        FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(), o.title);
+        FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(), o.title,
+                              p.start, p.simFps, render::clipFrameCount(p.duration, p.simFps));
     if (!overlays) return report(overlays.error(), "flurry render");
     tiles[k].overlays = std::move(*overlays);
     const bool energies = tiles[k].overlays && tiles[k].overlays->needsEnergies();
@@ -638,7 +639,8 @@ int runRender(RenderOptions o) {
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   auto overlays =
-      FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title);
+      FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title,
+                            p.start, p.simFps, render::clipFrameCount(p.duration, p.simFps));
   if (!overlays) {
     Error e = overlays.error();
     if (!p.view.font.empty()) e.where = p.scene.at("render.font");

@@ -43,6 +43,7 @@ add_library(flurry_render STATIC
   video_muxer.cpp
   video_gif.cpp
   text.cpp
+  plot.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
 flurry_include_root(flurry_render render)
 target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry_view flurry_base

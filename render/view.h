@@ -82,6 +82,21 @@ struct Overlay {
   Eigen::Vector4f boxColor{0, 0, 0, 0.55f};
 };
 
+// A chart of a series of the simulation against time, over the frame (render/plot.h).
+struct Plot {
+  static constexpr std::array<std::string_view, 4> kSeries = {"energy", "kinetic", "potential",
+                                                              "strain"};
+  std::string series = "energy";
+  std::string title;  // drawn above the chart; empty: the series' name and unit
+  Overlay::Anchor anchor = Overlay::Anchor::TopRight;
+  bool atGiven = false;
+  Eigen::Vector2f at{0, 0};        // px from the top-left at 720 rows
+  Eigen::Vector2f size{400, 220};  // px at 720 rows, the whole box
+  Eigen::Vector4f color{1.0f, 0.75f, 0.25f, 1};
+  Eigen::Vector4f axisColor{0.9f, 0.9f, 0.9f, 1};
+  Eigen::Vector4f boxColor{0, 0, 0, 0.55f};
+};
+
 struct View {
   int width = 1280, height = 720;
   double fps = 30;
@@ -96,6 +111,7 @@ struct View {
   bool cameraGiven = false;  // false: fitted (the loader: initial particles; render: the clip)
   Scenery scenery;
   std::vector<Overlay> overlays;
+  std::vector<Plot> plots;
   std::string font;  // a TrueType file; empty: DejaVu Sans from fonts-dejavu-core (render/text.h)
 };
 

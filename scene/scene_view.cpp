@@ -90,6 +90,31 @@ std::string text(Reader& r, std::string_view key, std::optional<std::string> fal
   return *n->value<std::string>();
 }
 
+// [[plot]]: a chart of a series against time over every frame.
+render::Plot readPlot(Reader& r) {
+  using A = render::Overlay::Anchor;
+  render::Plot p;
+  const std::vector<std::string> series(render::Plot::kSeries.begin(), render::Plot::kSeries.end());
+  p.series = r.choice("series", std::nullopt, series);
+  p.title = text(r, "title", "");
+  static const std::vector<std::string> anchors = {"top_left",    "top",    "top_right",
+                                                   "left",        "center", "right",
+                                                   "bottom_left", "bottom", "bottom_right"};
+  const std::string anchor = r.choice("anchor", "top_right", anchors);
+  p.anchor = A(std::find(anchors.begin(), anchors.end(), anchor) - anchors.begin());
+  if (r.has("at")) {
+    const Vec3 at = r.vector("at", std::nullopt, 2, "px");
+    p.atGiven = true;
+    p.at = Eigen::Vector2f(float(at.x()), float(at.y()));
+  }
+  const Vec3 size = r.vector("size", Vec3(400, 220, 0), 2, "px");
+  if (!(size.x() >= 40 && size.y() >= 40))
+    fail(*r.node("size"), r.where("'size' must be [width, height] of at least 40 px each"));
+  p.size = Eigen::Vector2f(float(size.x()), float(size.y()));
+  p.color = color(r, "color", p.color.cast<double>()).cast<float>();
+  return p;
+}
+
 // [[overlay]]: text drawn over every frame, its placeholders checked here.
 render::Overlay readOverlay(Reader& r) {
   using A = render::Overlay::Anchor;
@@ -243,6 +268,7 @@ render::View readView(Reader& top, sim::Model& m) {
   v.font = text(r, "font", "");
   r.finish();
   eachTable(top, "overlay", [&](Reader& o) { v.overlays.push_back(readOverlay(o)); });
+  eachTable(top, "plot", [&](Reader& o) { v.plots.push_back(readPlot(o)); });
   return v;
 }
 

@@ -1,10 +1,12 @@
 // The overlays' placeholders carry the simulation's values for the frame drawn.
+#include "cli/overlays.h"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
-#include "cli/overlays.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
 
@@ -27,7 +29,7 @@ TEST(Overlays, PlaceholdersAreTheFramesValues) {
       "{t:.2f}|{frame}|{method}|{dt}|{particles}|{energy:.9e}|{kinetic:.9e}|{potential:.9e}|"
       "{scene}|{title}";
   view.overlays = {o};
-  auto overlays = FrameOverlays::create(view, loaded->model, "pendulum_chain", "Chain");
+  auto overlays = FrameOverlays::create(view, loaded->model, "pendulum_chain", "Chain", 0, 30, 150);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   EXPECT_TRUE((*overlays)->needsEnergies());
@@ -36,13 +38,49 @@ TEST(Overlays, PlaceholdersAreTheFramesValues) {
   const SimulationFeed::Stats stats{sim->aliveCount(), sim->energy(), sim->kineticEnergy()};
   const SimulationFeed::Frame frame{nullptr, 30, sim->time(), &stats};
   const std::string expected =
-      "1.00|30|rk4|" + printed("%g", loaded->model.dt) + "|11|" +
-      printed("%.9e", sim->energy()) + "|" + printed("%.9e", sim->kineticEnergy()) + "|" +
+      "1.00|30|rk4|" + printed("%g", loaded->model.dt) + "|11|" + printed("%.9e", sim->energy()) +
+      "|" + printed("%.9e", sim->kineticEnergy()) + "|" +
       printed("%.9e", sim->energy() - sim->kineticEnergy()) + "|pendulum_chain|Chain";
   // The title is overlay 0 (--title), the scene's come after it.
   EXPECT_EQ((*overlays)->text(1, frame), expected);
   EXPECT_EQ((*overlays)->text(0, frame), "Chain");
   EXPECT_GT(sim->kineticEnergy(), 0.0);  // the chain is swinging at 1 s
+}
+
+// A [[plot]]'s series is the simulation's value at each frame time, and its polyline maps those
+// values into the chart's area: the first time to its left edge, the last to its right, the
+// padded range (5% each side) to its height.
+TEST(Overlays, APlotsPolylineIsTheSimulationsSeries) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/course/orbit.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  sim::Model model = loaded->model;
+  model.method = sim::Method::Euler;  // energy grows: a series with a range
+  render::View view = loaded->view;
+  view.overlays.clear();
+  render::Plot plot;
+  plot.series = "energy";
+  view.plots = {plot};
+  const double fps = 10;
+  auto overlays = FrameOverlays::create(view, model, "orbit", "", 0, fps, 200);
+  ASSERT_TRUE(overlays) << overlays.error().message;
+  ASSERT_TRUE(*overlays);
+  const render::PlotSeries& s = (*overlays)->series(0);
+  ASSERT_EQ(s.y.size(), 200u);
+  auto sim = sim::Simulation::create(model);
+  for (std::size_t f = 0; f < 200; ++f) {
+    while (sim->stepCount() < sim::stepAtOrBefore(double(f) / fps, model.dt)) sim->step();
+    ASSERT_EQ(s.y[f], sim->energy()) << f;
+    ASSERT_EQ(s.t[f], double(f) / fps);
+  }
+  const render::PlotArea area{100, 50, 300, 200};
+  const std::vector<Eigen::Vector2f> line = render::plotPolyline(s, area);
+  ASSERT_EQ(line.size(), 200u);
+  const auto [lo, hi] = std::minmax_element(s.y.begin(), s.y.end());
+  const double pad = 0.05 * (*hi - *lo);
+  EXPECT_FLOAT_EQ(line.front().x(), 100.0f);
+  EXPECT_FLOAT_EQ(line.back().x(), 400.0f);
+  for (std::size_t f = 0; f < 200; ++f)
+    EXPECT_NEAR(line[f].y(), 50 + (*hi + pad - s.y[f]) / (*hi - *lo + 2 * pad) * 200, 1e-3) << f;
 }
 
 }  // namespace

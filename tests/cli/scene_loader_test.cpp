@@ -357,5 +357,21 @@ TEST(SceneLoader, CollidersAreCopiedIntoTheSceneryUnlessTurnedOff) {
   EXPECT_NE(typo.error().text().find("grid"), std::string::npos) << typo.error().text();
 }
 
+// [[plot]] reads a series against time; an unknown series is refused at its place.
+TEST(SceneLoader, PlotsNameTheirSeries) {
+  const std::string base = "dimension = 2\n[[particle]]\nposition = [0, 0]\n";
+  auto ok = scene::loadSceneString(
+      base + "[[plot]]\nseries = \"kinetic\"\nanchor = \"bottom_right\"\nsize = [300, 150]\n",
+      "p.toml");
+  ASSERT_TRUE(ok) << ok.error().text();
+  ASSERT_EQ(ok->view.plots.size(), 1u);
+  EXPECT_EQ(ok->view.plots[0].series, "kinetic");
+  EXPECT_EQ(ok->view.plots[0].size, Eigen::Vector2f(300, 150));
+  auto bad = scene::loadSceneString(base + "[[plot]]\nseries = \"enrgy\"\n", "q.toml");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().text().rfind("q.toml:5:10: unknown series 'enrgy'", 0), 0u)
+      << bad.error().text();
+}
+
 }  // namespace
 }  // namespace flurry

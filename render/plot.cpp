@@ -1,0 +1,149 @@
+#include "render/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace flurry::render {
+namespace {
+
+void blendPixel(Image& image, int x, int y, const Eigen::Vector4f& c, float a) {
+  if (x < 0 || y < 0 || x >= image.width || y >= image.height || a <= 0) return;
+  std::uint8_t* p = image.pixel(x, y);
+  for (int k = 0; k < 3; ++k)
+    p[k] = std::uint8_t(std::lround(c[k] * 255.0f * a + float(p[k]) * (1.0f - a)));
+}
+
+// A tick step of 1, 2 or 5 times a power of ten giving 3 to 6 ticks over [lo, hi].
+double tickStep(double lo, double hi) {
+  const double span = std::max(hi - lo, 1e-300);
+  const double unit = std::pow(10.0, std::floor(std::log10(span / 5)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (span / (m * unit) <= 6) return m * unit;
+  return 10 * unit;
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return text;
+}
+
+// Text at a pixel point, the given part of it on the point (sizes at 720 rows, as overlays).
+void label(Image& image, Font& font, const std::string& text, float x, float y,
+           Overlay::Anchor anchor, float size, const Eigen::Vector4f& colour) {
+  const float scale = float(image.height) / 720.0f;
+  Overlay o;
+  o.atGiven = true;
+  o.at = Eigen::Vector2f(x / scale, y / scale);
+  o.anchor = anchor;
+  o.size = size;
+  o.color = colour;
+  drawText(image, font, text, o);
+}
+
+const char* seriesTitle(const std::string& series) {
+  if (series == "energy") return "energy, J";
+  if (series == "kinetic") return "kinetic energy, J";
+  if (series == "potential") return "potential energy, J";
+  return "max spring strain";
+}
+
+}  // namespace
+
+PlotArea plotArea(const Image& image, const Plot& plot) {
+  const float scale = float(image.height) / 720.0f;
+  const float w = plot.size.x() * scale, h = plot.size.y() * scale, margin = 16 * scale;
+  const int a = int(plot.anchor);
+  const int column = a % 3, row = a / 3;
+  float x = plot.atGiven ? plot.at.x() * scale
+                         : (column == 0   ? margin
+                            : column == 1 ? 0.5f * float(image.width)
+                                          : float(image.width) - margin);
+  float y = plot.atGiven ? plot.at.y() * scale
+                         : (row == 0   ? margin
+                            : row == 1 ? 0.5f * float(image.height)
+                                       : float(image.height) - margin);
+  x -= 0.5f * float(column) * w, y -= 0.5f * float(row) * h;
+  return {x + 0.17f * w, y + 0.15f * h, 0.78f * w, 0.68f * h};
+}
+
+std::pair<double, double> plotRange(const std::vector<double>& y) {
+  if (y.empty()) return {-1, 1};
+  const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+  if (*hi - *lo <= 1e-12 * std::max(1.0, std::abs(*hi))) return {*lo - 1, *hi + 1};
+  const double pad = 0.05 * (*hi - *lo);
+  return {*lo - pad, *hi + pad};
+}
+
+std::vector<Eigen::Vector2f> plotPolyline(const PlotSeries& s, const PlotArea& area) {
+  std::vector<Eigen::Vector2f> out;
+  if (s.t.empty()) return out;
+  const auto [y0, y1] = plotRange(s.y);
+  const double t0 = s.t.front(), t1 = std::max(s.t.back(), t0 + 1e-9);
+  for (std::size_t i = 0; i < s.t.size(); ++i)
+    out.emplace_back(area.left + float((s.t[i] - t0) / (t1 - t0)) * area.width,
+                     area.top + float((y1 - s.y[i]) / (y1 - y0)) * area.height);
+  return out;
+}
+
+void drawLine(Image& image, Eigen::Vector2f a, Eigen::Vector2f b, const Eigen::Vector4f& colour,
+              float width) {
+  const float r = 0.5f * width + 1;
+  const int x0 = int(std::floor(std::min(a.x(), b.x()) - r)),
+            x1 = int(std::ceil(std::max(a.x(), b.x()) + r));
+  const int y0 = int(std::floor(std::min(a.y(), b.y()) - r)),
+            y1 = int(std::ceil(std::max(a.y(), b.y()) + r));
+  const Eigen::Vector2f d = b - a;
+  const float length2 = std::max(d.squaredNorm(), 1e-12f);
+  for (int y = std::max(0, y0); y <= std::min(image.height - 1, y1); ++y)
+    for (int x = std::max(0, x0); x <= std::min(image.width - 1, x1); ++x) {
+      const Eigen::Vector2f p(float(x) + 0.5f, float(y) + 0.5f);
+      const float u = std::clamp((p - a).dot(d) / length2, 0.0f, 1.0f);
+      const float dist = (p - (a + u * d)).norm();
+      blendPixel(image, x, y, colour,
+                 colour[3] * std::clamp(0.5f * width + 0.5f - dist, 0.0f, 1.0f));
+    }
+}
+
+void drawPlot(Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now) {
+  const float scale = float(image.height) / 720.0f;
+  const PlotArea a = plotArea(image, plot);
+  const float bw = a.width / 0.78f, bh = a.height / 0.68f;
+  const float bx = a.left - 0.17f * bw, by = a.top - 0.15f * bh;
+  for (int y = int(by); y < int(by + bh); ++y)
+    for (int x = int(bx); x < int(bx + bw); ++x)
+      blendPixel(image, x, y, plot.boxColor, plot.boxColor[3]);
+  const float line = std::max(1.0f, 1.5f * scale);
+  const Eigen::Vector2f origin(a.left, a.top + a.height), right(a.left + a.width, a.top + a.height);
+  drawLine(image, origin, right, plot.axisColor, line);
+  drawLine(image, origin, Eigen::Vector2f(a.left, a.top), plot.axisColor, line);
+  const auto [y0, y1] = plotRange(s.y);
+  const double t0 = s.t.empty() ? 0 : s.t.front(),
+               t1 = s.t.empty() ? 1 : std::max(s.t.back(), t0 + 1e-9);
+  const double ty = tickStep(y0, y1), tt = tickStep(t0, t1);
+  for (double v = std::ceil(y0 / ty) * ty; v <= y1; v += ty) {
+    const float py = a.top + float((y1 - v) / (y1 - y0)) * a.height;
+    drawLine(image, {a.left - 4 * scale, py}, {a.left, py}, plot.axisColor, line);
+    label(image, font, number(v), a.left - 7 * scale, py, Overlay::Anchor::Right, 15,
+          plot.axisColor);
+  }
+  for (double v = std::ceil(t0 / tt) * tt; v <= t1 + 1e-9; v += tt) {
+    const float px = a.left + float((v - t0) / (t1 - t0)) * a.width;
+    drawLine(image, {px, a.top + a.height}, {px, a.top + a.height + 4 * scale}, plot.axisColor,
+             line);
+    label(image, font, number(v), px, a.top + a.height + 6 * scale, Overlay::Anchor::Top, 15,
+          plot.axisColor);
+  }
+  label(image, font, plot.title.empty() ? seriesTitle(plot.series) : plot.title, a.left,
+        a.top - 6 * scale, Overlay::Anchor::BottomLeft, 17, plot.axisColor);
+  const std::vector<Eigen::Vector2f> points = plotPolyline(s, a);
+  for (std::size_t i = 1; i < points.size(); ++i)
+    drawLine(image, points[i - 1], points[i], plot.color, line);
+  const float cx = a.left + float(std::clamp((now - t0) / (t1 - t0), 0.0, 1.0)) * a.width;
+  Eigen::Vector4f cursor = plot.axisColor;
+  cursor[3] *= 0.6f;
+  drawLine(image, {cx, a.top}, {cx, a.top + a.height}, cursor, line);
+}
+
+}  // namespace flurry::render

@@ -1,0 +1,39 @@
+// A chart over the frame: a series against time (energy, strain, ...) as a polyline with axes,
+// tick labels and a cursor at the frame's time, drawn on the CPU after read-back like the text
+// (render/text.h). The series is the whole clip's, known before the first frame.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "render/text.h"
+#include "render/view.h"
+
+namespace flurry::render {
+
+struct PlotSeries {
+  std::vector<double> t, y;  // s, and the value at each time (ascending t)
+};
+
+// The data area of a plot in image pixels (the box less its margins for the tick labels).
+struct PlotArea {
+  float left = 0, top = 0, width = 0, height = 0;
+};
+PlotArea plotArea(const Image& image, const Plot& plot);
+
+// The axis range of y: its extent padded by 5%, or +-1 around a constant series.
+std::pair<double, double> plotRange(const std::vector<double>& y);
+
+// The series' points in image pixels within `area` (t from its first to its last time).
+std::vector<Eigen::Vector2f> plotPolyline(const PlotSeries& s, const PlotArea& area);
+
+// An anti-aliased line of `width` px from a to b, blended over the image.
+void drawLine(Image& image, Eigen::Vector2f a, Eigen::Vector2f b, const Eigen::Vector4f& colour,
+              float width);
+
+// The whole plot: box, axes, ticks with labels, the polyline, and the cursor at time `now`.
+void drawPlot(Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now);
+
+}  // namespace flurry::render
