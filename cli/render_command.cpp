@@ -241,6 +241,15 @@ Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
   return {};
 }
 
+// Why the feed gave no frame where one was due: the message and the exit code.
+int reportFeedEnd(const RenderOptions& o, const SimulationFeed& feed) {
+  std::cerr << (feed.end() == SimulationFeed::End::BlowUp ? o.scene + ": " : "flurry render: ")
+            << feed.blowUp() << "\n";
+  return feed.end() == SimulationFeed::End::Interrupted ? kInterruptedExit
+         : feed.end() == SimulationFeed::End::BlowUp    ? kBlowUp
+                                                        : kBadInput;
+}
+
 bool isStill(const RenderOptions& o) {
   return fs::path(o.video.output).extension() == ".png" && o.sheet.empty();
 }
@@ -296,11 +305,7 @@ int renderStill(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
                 render::Renderer& renderer, FrameOverlays* overlays) {
   SimulationFeed::Frame frame;
   if (!feed.next(frame)) {
-    std::cerr << (feed.end() == SimulationFeed::End::BlowUp ? o.scene + ": " : "flurry render: ")
-              << feed.blowUp() << "\n";
-    return feed.end() == SimulationFeed::End::Interrupted ? kInterruptedExit
-           : feed.end() == SimulationFeed::End::BlowUp    ? kBlowUp
-                                                          : kBadInput;
+    return reportFeedEnd(o, feed);
   }
   render::Image image;
   renderer.render(*frame.list, p.view, frame.time, image);
@@ -354,11 +359,7 @@ int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
     feed.release();
   }
   if (next < p.sheetFrames.size()) {
-    std::cerr << (feed.end() == SimulationFeed::End::BlowUp ? o.scene + ": " : "flurry render: ")
-              << feed.blowUp() << "\n";
-    return feed.end() == SimulationFeed::End::Interrupted ? kInterruptedExit
-           : feed.end() == SimulationFeed::End::BlowUp    ? kBlowUp
-                                                          : kBadInput;
+    return reportFeedEnd(o, feed);
   }
   std::string error;
   if (!render::writePng(sheet, o.video.output, error)) {

@@ -90,23 +90,28 @@ std::string text(Reader& r, std::string_view key, std::optional<std::string> fal
   return *n->value<std::string>();
 }
 
+// `anchor` and `at` of an [[overlay]] or a [[plot]]: where it sits in the frame.
+void readPlace(Reader& r, const char* fallback, render::Overlay::Anchor& anchor, bool& atGiven,
+               Eigen::Vector2f& at) {
+  static const std::vector<std::string> anchors = {"top_left",    "top",    "top_right",
+                                                   "left",        "center", "right",
+                                                   "bottom_left", "bottom", "bottom_right"};
+  const std::string name = r.choice("anchor", fallback, anchors);
+  anchor =
+      render::Overlay::Anchor(std::find(anchors.begin(), anchors.end(), name) - anchors.begin());
+  if (!r.has("at")) return;
+  const Vec3 p = r.vector("at", std::nullopt, 2, "px");
+  atGiven = true;
+  at = Eigen::Vector2f(float(p.x()), float(p.y()));
+}
+
 // [[plot]]: a chart of a series against time over every frame.
 render::Plot readPlot(Reader& r) {
-  using A = render::Overlay::Anchor;
   render::Plot p;
   const std::vector<std::string> series(render::Plot::kSeries.begin(), render::Plot::kSeries.end());
   p.series = r.choice("series", std::nullopt, series);
   p.title = text(r, "title", "");
-  static const std::vector<std::string> anchors = {"top_left",    "top",    "top_right",
-                                                   "left",        "center", "right",
-                                                   "bottom_left", "bottom", "bottom_right"};
-  const std::string anchor = r.choice("anchor", "top_right", anchors);
-  p.anchor = A(std::find(anchors.begin(), anchors.end(), anchor) - anchors.begin());
-  if (r.has("at")) {
-    const Vec3 at = r.vector("at", std::nullopt, 2, "px");
-    p.atGiven = true;
-    p.at = Eigen::Vector2f(float(at.x()), float(at.y()));
-  }
+  readPlace(r, "top_right", p.anchor, p.atGiven, p.at);
   const Vec3 size = r.vector("size", Vec3(400, 220, 0), 2, "px");
   if (!(size.x() >= 40 && size.y() >= 40))
     fail(*r.node("size"), r.where("'size' must be [width, height] of at least 40 px each"));
@@ -117,7 +122,6 @@ render::Plot readPlot(Reader& r) {
 
 // [[overlay]]: text drawn over every frame, its placeholders checked here.
 render::Overlay readOverlay(Reader& r) {
-  using A = render::Overlay::Anchor;
   render::Overlay o;
   o.text = text(r, "text", std::nullopt);
   const std::vector<std::string_view> names(render::Overlay::kPlaceholders.begin(),
@@ -127,16 +131,7 @@ render::Overlay readOverlay(Reader& r) {
   if (!render::parseTextTemplate(o.text, names, why, at))
     fail(*r.node("text"),
          r.where("'text': " + why + " (at character " + std::to_string(at + 1) + ")"));
-  static const std::vector<std::string> anchors = {"top_left",    "top",    "top_right",
-                                                   "left",        "center", "right",
-                                                   "bottom_left", "bottom", "bottom_right"};
-  const std::string anchor = r.choice("anchor", "top_left", anchors);
-  o.anchor = A(std::find(anchors.begin(), anchors.end(), anchor) - anchors.begin());
-  if (r.has("at")) {
-    const Vec3 p = r.vector("at", std::nullopt, 2, "px");
-    o.atGiven = true;
-    o.at = Eigen::Vector2f(float(p.x()), float(p.y()));
-  }
+  readPlace(r, "top_left", o.anchor, o.atGiven, o.at);
   o.size = float(r.number("size", 24, 0, 1000, true, "px"));
   o.color = color(r, "color", {1, 1, 1, 1}).cast<float>();
   o.box = r.boolean("box", false);
