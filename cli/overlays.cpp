@@ -6,10 +6,6 @@
 namespace flurry::cli {
 namespace {
 
-std::vector<std::string_view> placeholderNames() {
-  return {render::Overlay::kPlaceholders.begin(), render::Overlay::kPlaceholders.end()};
-}
-
 // --title: top centre, on a backing box.
 render::Overlay titleOverlay() {
   render::Overlay o;
@@ -60,7 +56,7 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
   for (const render::Overlay& o : overlays) {
     std::string why;
     std::size_t at = 0;
-    auto parsed = render::parseTextTemplate(o.text, placeholderNames(), why, at);
+    auto parsed = render::parseTextTemplate(o.text, render::Overlay::kPlaceholders, why, at);
     if (!parsed) return badInput("overlay text '" + o.text + "': " + why);
     for (const render::TextSegment& s : *parsed)
       out->energies_ =

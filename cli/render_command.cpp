@@ -484,13 +484,13 @@ Result<std::unique_ptr<render::Renderer>> createRenderer(
   return std::move(*created);
 }
 
-// The PNG folder and the video's temporary, opened last of all.
-Result<std::unique_ptr<render::VideoEncoder>> openOutputs(RenderOptions& o, const RenderPlan& p) {
+// The PNG folder and the video's temporary for frames of width x height, opened last of all.
+Result<std::unique_ptr<render::VideoEncoder>> openOutputs(RenderOptions& o, const RenderPlan& p,
+                                                          int width, int height) {
   std::string error;
   if (!o.frames.empty() && !prepareFolder(o.frames, error)) return badInput(error);
   if (o.video.output.empty()) return std::unique_ptr<render::VideoEncoder>();
-  auto video =
-      openVideo(o.video, p.view.width, p.view.height, p.view.fps, false, error, kEncoderNice);
+  auto video = openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
   if (!video) return badInput(error);
   return video;
 }
@@ -566,16 +566,11 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
                                                      p.first, p.last, energies);
   }
   const int width = p.view.width * p.columns, height = p.view.height * p.rows;
+  auto video = openOutputs(o, p, width, height);
+  if (!video) return report(video.error(), "flurry render");
+  render::VideoEncoder* clip = video->get();
+  FramePipeline pipeline(std::move(*video), o.frames, width, height, 2, kEncoderNice);
   std::string error;
-  if (!o.frames.empty() && !prepareFolder(o.frames, error))
-    return report(badInput(error), "flurry render");
-  std::unique_ptr<render::VideoEncoder> video;
-  if (!o.video.output.empty()) {
-    video = openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
-    if (!video) return report(badInput(error), "flurry render");
-  }
-  render::VideoEncoder* clip = video.get();
-  FramePipeline pipeline(std::move(video), o.frames, width, height, 2, kEncoderNice);
   int code = kOk;
   for (std::int64_t f = p.first; f < p.last && code == kOk; ++f) {
     render::Image* image = pipeline.acquire();
@@ -661,7 +656,7 @@ int runRender(RenderOptions o) {
     if (!font) return report(font.error(), "flurry render");
     return renderSheet(o, p, feed, **renderer, overlays->get(), *font);
   }
-  auto video = openOutputs(o, p);
+  auto video = openOutputs(o, p, p.view.width, p.view.height);
   if (!video) return report(video.error(), "flurry render");
   render::VideoEncoder* clip = video->get();
   FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2, kEncoderNice);

@@ -54,17 +54,9 @@ const char* seriesTitle(const std::string& series) {
 PlotArea plotArea(const Image& image, const Plot& plot) {
   const float scale = float(image.height) / 720.0f;
   const float w = plot.size.x() * scale, h = plot.size.y() * scale, margin = 16 * scale;
-  const int a = int(plot.anchor);
-  const int column = a % 3, row = a / 3;
-  float x = plot.atGiven ? plot.at.x() * scale
-                         : (column == 0   ? margin
-                            : column == 1 ? 0.5f * float(image.width)
-                                          : float(image.width) - margin);
-  float y = plot.atGiven ? plot.at.y() * scale
-                         : (row == 0   ? margin
-                            : row == 1 ? 0.5f * float(image.height)
-                                       : float(image.height) - margin);
-  x -= 0.5f * float(column) * w, y -= 0.5f * float(row) * h;
+  const Eigen::Vector2f corner =
+      placeBlock(image, plot.anchor, plot.atGiven, plot.at, w, h, margin);
+  const float x = corner.x(), y = corner.y();
   return {x + 0.17f * w, y + 0.15f * h, 0.78f * w, 0.68f * h};
 }
 

@@ -167,8 +167,19 @@ std::u32string decodeUtf8(const std::string& text) {
   return out;
 }
 
+Eigen::Vector2f placeBlock(const Image& image, Overlay::Anchor anchor, bool atGiven,
+                           const Eigen::Vector2f& at, float width, float height, float margin) {
+  const float scale = float(image.height) / 720.0f;
+  const int column = int(anchor) % 3, row = int(anchor) / 3;  // Overlay::Anchor's order
+  auto along = [&](int k, float extent) {
+    return k == 0 ? margin : k == 1 ? 0.5f * extent : extent - margin;
+  };
+  const float x = atGiven ? at.x() * scale : along(column, float(image.width));
+  const float y = atGiven ? at.y() * scale : along(row, float(image.height));
+  return {x - 0.5f * float(column) * width, y - 0.5f * float(row) * height};
+}
+
 void drawText(Image& image, Font& font, const std::string& text, const Overlay& style) {
-  using A = Overlay::Anchor;
   const float scale = float(image.height) / 720.0f;
   const float size = std::max(1.0f, style.size * scale);
   const std::vector<std::u32string> lines = splitLines(decodeUtf8(text));
@@ -177,22 +188,10 @@ void drawText(Image& image, Font& font, const std::string& text, const Overlay& 
   for (const auto& line : lines)
     width = std::max(width, widths.emplace_back(lineWidth(font, line, size)));
   const float height = font.lineHeight(size) * float(lines.size());
-  // Where the anchor point is, and which part of the text block sits on it.
-  const int column =
-      style.anchor == A::TopLeft || style.anchor == A::Left || style.anchor == A::BottomLeft ? 0
-      : style.anchor == A::Top || style.anchor == A::Center || style.anchor == A::Bottom     ? 1
-                                                                                             : 2;
-  const int row = style.anchor <= A::TopRight ? 0 : style.anchor <= A::Right ? 1 : 2;
-  const float margin = 0.6f * size;
-  const float px = style.atGiven ? style.at.x() * scale
-                                 : (column == 0   ? margin
-                                    : column == 1 ? 0.5f * float(image.width)
-                                                  : float(image.width) - margin);
-  const float py = style.atGiven ? style.at.y() * scale
-                                 : (row == 0   ? margin
-                                    : row == 1 ? 0.5f * float(image.height)
-                                               : float(image.height) - margin);
-  const float left = px - 0.5f * float(column) * width, top = py - 0.5f * float(row) * height;
+  const Eigen::Vector2f corner =
+      placeBlock(image, style.anchor, style.atGiven, style.at, width, height, 0.6f * size);
+  const float left = corner.x(), top = corner.y();
+  const int column = int(style.anchor) % 3;  // lines align left, centred or right
   if (style.box) {
     const float pad = 0.3f * size;
     fillBox(image, int(std::lround(left - pad)), int(std::lround(top - pad)),

@@ -54,6 +54,12 @@ class Font {
 // UTF-8 to code points; a malformed byte becomes U+FFFD.
 std::u32string decodeUtf8(const std::string& text);
 
+// The top-left corner, in image pixels, of a block of width x height px placed as an overlay or
+// a plot says: `at` (px at 720 rows) when given, else the anchor's corner or edge of the image,
+// `margin` px in; the anchor names the part of the block that sits on that point.
+Eigen::Vector2f placeBlock(const Image& image, Overlay::Anchor anchor, bool atGiven,
+                           const Eigen::Vector2f& at, float width, float height, float margin);
+
 // Draws `text` (lines split at '\n') onto `image` as the overlay places and colours it, its size
 // and position scaled by image.height / 720.
 void drawText(Image& image, Font& font, const std::string& text, const Overlay& style);

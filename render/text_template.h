@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,7 +23,7 @@ using TextTemplate = std::vector<TextSegment>;
 // "{{" and "}}" are literal braces. Returns the template, or nothing with `error` saying what is
 // wrong at which byte (`at`).
 inline std::optional<TextTemplate> parseTextTemplate(std::string_view text,
-                                                     const std::vector<std::string_view>& names,
+                                                     std::span<const std::string_view> names,
                                                      std::string& error, std::size_t& at) {
   TextTemplate out(1);
   for (std::size_t i = 0; i < text.size(); ++i) {

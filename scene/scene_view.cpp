@@ -124,11 +124,9 @@ render::Plot readPlot(Reader& r) {
 render::Overlay readOverlay(Reader& r) {
   render::Overlay o;
   o.text = text(r, "text", std::nullopt);
-  const std::vector<std::string_view> names(render::Overlay::kPlaceholders.begin(),
-                                            render::Overlay::kPlaceholders.end());
   std::string why;
   std::size_t at = 0;
-  if (!render::parseTextTemplate(o.text, names, why, at))
+  if (!render::parseTextTemplate(o.text, render::Overlay::kPlaceholders, why, at))
     fail(*r.node("text"),
          r.where("'text': " + why + " (at character " + std::to_string(at + 1) + ")"));
   readPlace(r, "top_left", o.anchor, o.atGiven, o.at);
