@@ -61,6 +61,40 @@ TEST(ClothDrape, TheSheetMovesThroughTheClip) {
   EXPECT_GE(double(moving), kMovingShare * double(frames)) << moving << " of " << frames;
 }
 
+// Issue 15's bar for the drape at rest: its threads (the structural springs, the shortest) within
+// 5% of their rest length, stretched or compressed. At 1/60 s they rested at +8.7% / -11.7%.
+// Shear and bend springs are left out: a sheet takes the ball's shape by shearing and folding.
+constexpr double kRestStrain = 0.05;
+constexpr double kRestTime = 10.0;             // s: twice the clip, the sheet lies still
+constexpr double kRestKineticEnergy = 1e-3;    // J: 2.3 kg at under 3 cm/s
+constexpr double kStructuralRestShare = 1.01;  // rest length within 1% of the shortest
+
+TEST(ClothDrape, RestsOnTheBallWithinFivePercentStrain) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const sim::Model& m = loaded->model;
+  auto simulation = sim::Simulation::create(m);
+  for (std::int64_t k = 0, n = sim::stepsToReach(kRestTime, m.dt); k < n; ++k) simulation->step();
+  ASSERT_FALSE(simulation->findBlowUp());
+  EXPECT_LT(simulation->kineticEnergy(), kRestKineticEnergy);
+  double shortest = m.springs.front().rest;
+  for (const sim::Spring& s : m.springs) shortest = std::min(shortest, s.rest);
+  double stretched = 0, compressed = 0;
+  std::size_t threads = 0;
+  for (const sim::Spring& s : m.springs) {
+    if (s.rest > kStructuralRestShare * shortest) continue;
+    const double e =
+        ((simulation->position(s.a) - simulation->position(s.b)).norm() - s.rest) / s.rest;
+    stretched = std::max(stretched, e);
+    compressed = std::min(compressed, e);
+    ++threads;
+  }
+  EXPECT_EQ(threads, std::size_t(2 * 48 * 47));
+  EXPECT_LE(stretched, kRestStrain);
+  EXPECT_GE(compressed, -kRestStrain);
+  EXPECT_GT(stretched, 0.0);  // the sheet does hang on its threads
+}
+
 // Issue 15's bars for fireworks, in clip time (the clip starts at the scene's prewarm).
 constexpr double kFirstBurstBy = 1.0;  // s: the sky was black for the first 1.8 s
 constexpr int kMaxWhiteHotFrames = 3;  // a burst was a saturated white disc for ~0.25 s
