@@ -44,11 +44,18 @@ std::vector<render::PlotSeries> recordSeries(const sim::Model& model,
 
 }  // namespace
 
+Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view) {
+  const bool own = !view.font.empty();
+  return render::Font::load(own ? view.font : render::kDefaultFontPath,
+                            own ? 0 : render::kDefaultFontHash);
+}
+
 Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View& view,
                                                              const sim::Model& model,
                                                              const std::string& sceneName,
                                                              const std::string& title, double start,
-                                                             double fps, std::int64_t frames) {
+                                                             double fps, std::int64_t frames,
+                                                             std::shared_ptr<render::Font> font) {
   std::vector<render::Overlay> overlays = view.overlays;
   if (!title.empty()) overlays.insert(overlays.begin(), titleOverlay());
   if (overlays.empty() && view.plots.empty()) return std::unique_ptr<FrameOverlays>();
@@ -63,11 +70,7 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
           out->energies_ || s.name == "energy" || s.name == "kinetic" || s.name == "potential";
     out->templates_.push_back(std::move(*parsed));
   }
-  const bool ownFont = !view.font.empty();
-  auto font = render::Font::load(ownFont ? view.font : render::kDefaultFontPath,
-                                 ownFont ? 0 : render::kDefaultFontHash);
-  if (!font) return font.error();
-  out->font_ = std::move(*font);
+  out->font_ = std::move(font);
   out->overlays_ = std::move(overlays);
   out->plots_ = view.plots;
   out->series_ = recordSeries(model, view.plots, start, fps, frames);

@@ -18,16 +18,21 @@
 
 namespace flurry::cli {
 
+// The font a render's text is drawn in: the scene's [render] font, or DejaVu Sans checked
+// against its hash. Read once a render, before any output is opened (a font that cannot be read
+// is BadInput), and shared by the overlays, the plots and the sheet's and tiles' labels.
+Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view);
+
 class FrameOverlays {
  public:
-  // Null when there is nothing to draw. The font is read (and its bytes checked) here: a font
-  // that cannot be read is BadInput before any output is opened.
-  // The clip's frames are at start + k / fps, k < frames (the plots' time axis).
+  // Null when there is nothing to draw. The clip's frames are at start + k / fps, k < frames
+  // (the plots' time axis).
   static Result<std::unique_ptr<FrameOverlays>> create(const render::View& view,
                                                        const sim::Model& model,
                                                        const std::string& sceneName,
                                                        const std::string& title, double start,
-                                                       double fps, std::int64_t frames);
+                                                       double fps, std::int64_t frames,
+                                                       std::shared_ptr<render::Font> font);
   // Whether a placeholder asks for the energies (a pass over the state a frame).
   bool needsEnergies() const { return energies_; }
   void draw(render::Image& image, const SimulationFeed::Frame& frame);

@@ -225,12 +225,20 @@ Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
   return {};
 }
 
-// The simulation with its 2 draw lists in flight (cli/simulation_feed.h), the renderer, the
-// pipeline's 4 images (cli/frame_pipeline.h) and the
-// encoder's frames (x264's lookahead and references: kEncoderBytesPerPixel).
+// The simulation with its 2 draw lists in flight (cli/simulation_feed.h; --compare: one a
+// tile), the renderer at the view's (a tile's) size, the pipeline's 4 images of the frame
+// (cli/frame_pipeline.h) and the encoder's frames (x264's lookahead and references:
+// kEncoderBytesPerPixel).
 Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
-  const sim::MemoryEstimate sim = sim::estimateMemory(p.scene.model, 2);
-  const double pixels = double(p.view.width) * double(p.view.height);
+  sim::MemoryEstimate sim = sim::estimateMemory(p.scene.model, 2);
+  if (!p.compared.empty()) sim = {};
+  for (const sim::Model& m : p.compared) {
+    const sim::MemoryEstimate tile = sim::estimateMemory(m, 2);
+    sim.particles += tile.particles, sim.springs += tile.springs, sim.trails += tile.trails;
+    sim.drawLists += tile.drawLists;
+  }
+  const int tiles = std::max(1, p.columns) * std::max(1, p.rows);
+  const double pixels = double(p.view.width) * double(p.view.height) * tiles;
   const double frames = render::estimateRendererBytes(p.view.width, p.view.height, p.view.msaa) +
                         pixels * (4 * 4 + kEncoderBytesPerPixel);
   const double limit = o.maxMemory.empty() ? 0 : parseByteSize(o.maxMemory);
@@ -337,8 +345,7 @@ void placeTile(const render::Image& tile, int c, int r, render::Image& sheet) {
 // The sheet: each chosen frame drawn at the tile's size with its overlays (or, without any, its
 // time), placed left to right, top to bottom; one PNG (a temporary name, renamed when complete).
 int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
-                render::Renderer& renderer, FrameOverlays* overlays,
-                const std::shared_ptr<render::Font>& font) {
+                render::Renderer& renderer, FrameOverlays* overlays, render::Font& font) {
   render::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
   render::Overlay label;
   label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
@@ -352,7 +359,7 @@ int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
       if (overlays) overlays->draw(tile, frame);
       char text[64];
       std::snprintf(text, sizeof text, "t = %.2f s", frame.time);
-      if (!overlays) render::drawText(tile, *font, text, label);  // a scene's HUD says it itself
+      if (!overlays) render::drawText(tile, font, text, label);  // a scene's HUD says it itself
       placeTile(tile, int(next) % p.columns, int(next) / p.columns, sheet);
       ++next;
     }
@@ -427,13 +434,13 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
   if (Status ok = checkClipLength(p.duration, p.simFps, p.scene.model); !ok) return ok.error();
   const std::int64_t frameCount = render::clipFrameCount(p.duration, p.simFps);
-  if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
   if (!parseRange(o.frameRange, frameCount, p.first, p.last))
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
                     std::to_string(frameCount) + " (the clip's frame count)");
   if (Status ok = chooseStill(o, frameCount, p); !ok) return ok.error();
   if (Status ok = chooseSheet(o, frameCount, p); !ok) return ok.error();
   if (Status ok = chooseCompare(o, p); !ok) return ok.error();
+  if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
   return p;
 }
 
@@ -507,6 +514,20 @@ void printSummary(const RenderOptions& o, const RenderPlan& p, const render::Vid
                  context.backendName().c_str(), wall);
 }
 
+// The render's one font, read if anything draws text (overlays, plots, --title, a sheet's or
+// the tiles' labels): null otherwise, so a render without text needs no font file.
+Result<std::shared_ptr<render::Font>> renderFont(const RenderOptions& o, const RenderPlan& p) {
+  if (p.view.overlays.empty() && p.view.plots.empty() && o.title.empty() && p.columns == 0)
+    return std::shared_ptr<render::Font>();
+  auto font = loadRenderFont(p.view);
+  if (!font && !p.view.font.empty()) {
+    Error e = font.error();
+    e.where = p.scene.at("render.font");
+    return e;
+  }
+  return font;
+}
+
 // One tile of a --compare clip: its simulation, overlays and the last frame it drew.
 struct CompareTile {
   std::unique_ptr<SimulationFeed> feed;
@@ -551,14 +572,13 @@ bool drawTile(CompareTile& tile, const std::string& label, const RenderPlan& p,
 
 // --compare: each frame of the clip is the tiles' frames side by side, each tile the scene under
 // one choice; a tile whose run blows up holds its last good frame, dimmed, and the clip goes on.
-int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Progress& progress) {
-  auto font = render::Font::load(render::kDefaultFontPath, render::kDefaultFontHash);
-  if (!font) return report(font.error(), "flurry render");
+int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Progress& progress,
+               const std::shared_ptr<render::Font>& font) {
   std::vector<CompareTile> tiles(p.compared.size());
   for (std::size_t k = 0; k < tiles.size(); ++k) {
-    auto overlays =
-        FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(), o.title,
-                              p.start, p.simFps, render::clipFrameCount(p.duration, p.simFps));
+    auto overlays = FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
+                                          o.title, p.start, p.simFps,
+                                          render::clipFrameCount(p.duration, p.simFps), font);
     if (!overlays) return report(overlays.error(), "flurry render");
     tiles[k].overlays = std::move(*overlays);
     const bool energies = tiles[k].overlays && tiles[k].overlays->needsEnergies();
@@ -580,7 +600,7 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
     }
     if (image->width != width || image->height != height) *image = render::Image(width, height);
     for (std::size_t k = 0; k < tiles.size() && code == kOk; ++k) {
-      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, **font))
+      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, *font))
         code =
             tiles[k].feed->end() == SimulationFeed::End::Interrupted ? kInterruptedExit : kBadInput;
       else
@@ -625,23 +645,21 @@ int runRender(RenderOptions o) {
       !chosen)
     return report(chosen.error(), "flurry render");
   frameTheClip(o, p);
+  auto font = renderFont(o, p);
+  if (!font) return report(font.error(), "flurry render");
   if (!p.compared.empty()) {
     Progress progress("flurry render", p.last - p.first, o.quiet);
     std::unique_ptr<render::GlContext> context;
     auto renderer = createRenderer(o, p, context);
     if (!renderer) return report(renderer.error(), "flurry render");
-    return runCompare(o, p, **renderer, progress);
+    return runCompare(o, p, **renderer, progress, *font);
   }
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   auto overlays =
       FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title,
-                            p.start, p.simFps, render::clipFrameCount(p.duration, p.simFps));
-  if (!overlays) {
-    Error e = overlays.error();
-    if (!p.view.font.empty()) e.where = p.scene.at("render.font");
-    return report(e, "flurry render");
-  }
+                            p.start, p.simFps, render::clipFrameCount(p.duration, p.simFps), *font);
+  if (!overlays) return report(overlays.error(), "flurry render");
   const bool energies = *overlays && (*overlays)->needsEnergies();
   Progress progress("flurry render", p.last - p.first, o.quiet);
   SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last,
@@ -651,11 +669,7 @@ int runRender(RenderOptions o) {
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
   if (isStill(o)) return renderStill(o, p, feed, **renderer, overlays->get());
-  if (p.columns > 0) {
-    auto font = render::Font::load(render::kDefaultFontPath, render::kDefaultFontHash);
-    if (!font) return report(font.error(), "flurry render");
-    return renderSheet(o, p, feed, **renderer, overlays->get(), *font);
-  }
+  if (p.columns > 0) return renderSheet(o, p, feed, **renderer, overlays->get(), **font);
   auto video = openOutputs(o, p, p.view.width, p.view.height);
   if (!video) return report(video.error(), "flurry render");
   render::VideoEncoder* clip = video->get();

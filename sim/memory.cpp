@@ -68,7 +68,7 @@ std::string MemoryEstimate::largest() const {
   for (const auto& p : parts)
     if (p.first > best->first) best = &p;
   std::ostringstream out;
-  out.precision(2);
+  out.precision(best->first >= 1e11 ? 3 : 2);  // "167 GB", not "1.7e+02 GB"
   out << "most of it " << best->second << ", " << best->first / 1e9 << " GB";
   return out.str();
 }

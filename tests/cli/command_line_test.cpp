@@ -91,6 +91,11 @@ TEST_F(CommandLine, AScenePastTheMemoryLimitIsRefusedWithTheFigure) {
   EXPECT_TRUE(has(r.output, "needs about 103")) << r.output;
   EXPECT_TRUE(has(r.output, "most of it the draw lists")) << r.output;
   EXPECT_TRUE(has(r.output, "more than --max-memory, 17.2 GB")) << r.output;
+  // --compare runs a simulation a tile: two tiles need twice the draw lists.
+  r = runFlurry("render " + (dir_ / "trail.toml").string() +
+                " -q --compare euler,rk4 --max-memory 16G -o " + (dir_ / "x.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "most of it the draw lists, 167 GB")) << r.output;
   r = runFlurry("sim " + (dir_ / "trail.toml").string() + " -q --max-memory 8G");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_TRUE(has(r.output, "most of it the trails, 15 GB")) << r.output;

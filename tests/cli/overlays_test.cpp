@@ -29,7 +29,10 @@ TEST(Overlays, PlaceholdersAreTheFramesValues) {
       "{t:.2f}|{frame}|{method}|{dt}|{particles}|{energy:.9e}|{kinetic:.9e}|{potential:.9e}|"
       "{scene}|{title}";
   view.overlays = {o};
-  auto overlays = FrameOverlays::create(view, loaded->model, "pendulum_chain", "Chain", 0, 30, 150);
+  auto font = loadRenderFont(view);
+  ASSERT_TRUE(font) << font.error().message;
+  auto overlays =
+      FrameOverlays::create(view, loaded->model, "pendulum_chain", "Chain", 0, 30, 150, *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   EXPECT_TRUE((*overlays)->needsEnergies());
@@ -61,7 +64,9 @@ TEST(Overlays, APlotsPolylineIsTheSimulationsSeries) {
   plot.series = "energy";
   view.plots = {plot};
   const double fps = 10;
-  auto overlays = FrameOverlays::create(view, model, "orbit", "", 0, fps, 200);
+  auto font = loadRenderFont(view);
+  ASSERT_TRUE(font) << font.error().message;
+  auto overlays = FrameOverlays::create(view, model, "orbit", "", 0, fps, 200, *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   const render::PlotSeries& s = (*overlays)->series(0);

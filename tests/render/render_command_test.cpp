@@ -465,6 +465,15 @@ TEST_F(RenderCommand, OverlaysDrawTextAndBadOnesAreRefusedWithTheirPlace) {
       << font.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
   EXPECT_FALSE(fs::exists(dir_ / "font"));
+  // A sheet's time labels are drawn in the scene's font too: one font for all text of a render.
+  std::ofstream(dir_ / "sheet_font.toml") << base << "font = \"/no/such.ttf\"\n";
+  auto sheet = runFlurry("render " + (dir_ / "sheet_font.toml").string() + " --sheet 2x1 -o " +
+                         (dir_ / "sheet.png").string());
+  EXPECT_EQ(sheet.status, 2);
+  EXPECT_NE(sheet.output.find("sheet_font.toml:8:8: /no/such.ttf: cannot read the font"),
+            std::string::npos)
+      << sheet.output;
+  EXPECT_FALSE(fs::exists(dir_ / "sheet.png"));
 }
 
 // -o FILE.png writes one still: the frame --at names (the last without it), byte for byte the
@@ -531,7 +540,7 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
       << "dimension = 2\nduration = 40\ndt = 0.1\nmethod = \"euler\"\npinned = [0]\n"
          "[[particle]]\nposition = [0, 0]\n[[particle]]\nposition = [1, 0]\n"
          "[[spring]]\na = 0\nb = 1\nstiffness = 10000\nrest = 0.5\n"
-         "[render]\nwidth = 128\nheight = 64\nfps = 2\n"
+         "[render]\nwidth = 128\nheight = 64\nfps = 2\nbackground = [0.5, 0.6, 0.7]\n"
          "[render.camera]\nrect = [-1.5, 1.5, -1.5, 1.5]\n";
   const std::string scene = (dir_ / "stiff.toml").string();
   auto r = runFlurry("render " + scene + " --compare euler,implicit_euler --frames " +
@@ -562,6 +571,26 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
     for (int x = 0; x < 64; ++x)
       differing += std::memcmp(tiled.pixel(64 + x, y), alone.pixel(x, y), 4) != 0;
   EXPECT_EQ(differing, 0);
+  // The blown-up tile holds its last good frame at 2/5 of its brightness: the bottom rows (under
+  // the centred message) of the last frame's left tile are some earlier frame's, dimmed.
+  auto dimmedBottom = [&](const Image& held, const Image& good) {
+    for (int y = 56; y < 64; ++y)
+      for (int x = 0; x < 64; ++x)
+        for (int c = 0; c < 3; ++c)
+          if (held.pixel(x, y)[c] != good.pixel(x, y)[c] * 2 / 5) return false;
+    return true;
+  };
+  int heldFrom = -1;
+  for (int f = 0; f < 79 && heldFrom < 0; ++f) {
+    Image earlier;
+    char name[32];
+    std::snprintf(name, sizeof name, "c/frame_%05d.png", f);
+    ASSERT_TRUE(readImage((dir_ / name).string(), earlier, error)) << error;
+    if (dimmedBottom(tiled, earlier)) heldFrom = f;
+  }
+  EXPECT_GE(heldFrom, 0) << "the held tile is no earlier frame's, dimmed";
+  EXPECT_GT(tiled.pixel(0, 63)[2], 0);  // a background to dim: not black
+  EXPECT_LT(tiled.pixel(0, 63)[2], tiled.pixel(64, 63)[2]);
   auto bad =
       runFlurry("render " + scene + " --compare euler,rk5 --frames " + (dir_ / "b").string());
   EXPECT_EQ(bad.status, 2);
