@@ -23,11 +23,17 @@ double tickStep(double lo, double hi) {
   return 10 * unit;
 }
 
-std::string number(double v) {
+}  // namespace
+
+std::string tickLabel(double v, double step) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.3g", std::abs(v) < 1e-12 ? 0.0 : v);
+  if (std::abs(v) < 1e-6 * step) return "0";
+  const int digits = int(std::floor(std::log10(std::abs(v))) - std::floor(std::log10(step))) + 1;
+  std::snprintf(text, sizeof text, "%.*g", std::clamp(digits, 1, 12), v);
   return text;
 }
+
+namespace {
 
 // Text at a pixel point, the given part of it on the point (sizes at 720 rows, as overlays).
 void label(Image& image, Font& font, const std::string& text, float x, float y,
@@ -98,35 +104,56 @@ void drawLine(Image& image, Eigen::Vector2f a, Eigen::Vector2f b, const Eigen::V
     }
 }
 
-void drawPlot(Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now) {
-  const float scale = float(image.height) / 720.0f;
-  const PlotArea a = plotArea(image, plot);
+namespace {
+
+// The chart's axes' spans: values y0..y1 (plotRange's) and times t0..t1 (the series').
+struct PlotSpans {
+  double y0, y1, t0, t1;
+};
+
+// The backing box (with room left and below the area for the tick labels) and the two axes.
+void drawFrame(Image& image, const PlotArea& a, const Plot& plot, float line) {
   const float bw = a.width / 0.78f, bh = a.height / 0.68f;
   const float bx = a.left - 0.17f * bw, by = a.top - 0.15f * bh;
   for (int y = int(by); y < int(by + bh); ++y)
     for (int x = int(bx); x < int(bx + bw); ++x)
       blendPixel(image, x, y, plot.boxColor, plot.boxColor[3]);
-  const float line = std::max(1.0f, 1.5f * scale);
   const Eigen::Vector2f origin(a.left, a.top + a.height), right(a.left + a.width, a.top + a.height);
   drawLine(image, origin, right, plot.axisColor, line);
   drawLine(image, origin, Eigen::Vector2f(a.left, a.top), plot.axisColor, line);
+}
+
+// Ticks at 1-2-5 steps on both axes, each with its number.
+void drawTicks(Image& image, Font& font, const PlotArea& a, const Plot& plot, const PlotSpans& r,
+               float line) {
+  const float scale = float(image.height) / 720.0f;
+  const double ty = tickStep(r.y0, r.y1), tt = tickStep(r.t0, r.t1);
+  for (double v = std::ceil(r.y0 / ty) * ty; v <= r.y1; v += ty) {
+    const float py = a.top + float((r.y1 - v) / (r.y1 - r.y0)) * a.height;
+    drawLine(image, {a.left - 4 * scale, py}, {a.left, py}, plot.axisColor, line);
+    label(image, font, tickLabel(v, ty), a.left - 7 * scale, py, Overlay::Anchor::Right, 15,
+          plot.axisColor);
+  }
+  for (double v = std::ceil(r.t0 / tt) * tt; v <= r.t1 + 1e-9; v += tt) {
+    const float px = a.left + float((v - r.t0) / (r.t1 - r.t0)) * a.width;
+    drawLine(image, {px, a.top + a.height}, {px, a.top + a.height + 4 * scale}, plot.axisColor,
+             line);
+    label(image, font, tickLabel(v, tt), px, a.top + a.height + 6 * scale, Overlay::Anchor::Top, 15,
+          plot.axisColor);
+  }
+}
+
+}  // namespace
+
+void drawPlot(Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now) {
+  const float scale = float(image.height) / 720.0f;
+  const float line = std::max(1.0f, 1.5f * scale);
+  const PlotArea a = plotArea(image, plot);
+  drawFrame(image, a, plot, line);
   const auto [y0, y1] = plotRange(s.y);
   const double t0 = s.t.empty() ? 0 : s.t.front(),
                t1 = s.t.empty() ? 1 : std::max(s.t.back(), t0 + 1e-9);
-  const double ty = tickStep(y0, y1), tt = tickStep(t0, t1);
-  for (double v = std::ceil(y0 / ty) * ty; v <= y1; v += ty) {
-    const float py = a.top + float((y1 - v) / (y1 - y0)) * a.height;
-    drawLine(image, {a.left - 4 * scale, py}, {a.left, py}, plot.axisColor, line);
-    label(image, font, number(v), a.left - 7 * scale, py, Overlay::Anchor::Right, 15,
-          plot.axisColor);
-  }
-  for (double v = std::ceil(t0 / tt) * tt; v <= t1 + 1e-9; v += tt) {
-    const float px = a.left + float((v - t0) / (t1 - t0)) * a.width;
-    drawLine(image, {px, a.top + a.height}, {px, a.top + a.height + 4 * scale}, plot.axisColor,
-             line);
-    label(image, font, number(v), px, a.top + a.height + 6 * scale, Overlay::Anchor::Top, 15,
-          plot.axisColor);
-  }
+  drawTicks(image, font, a, plot, {y0, y1, t0, t1}, line);
   label(image, font, plot.title.empty() ? seriesTitle(plot.series) : plot.title, a.left,
         a.top - 6 * scale, Overlay::Anchor::BottomLeft, 17, plot.axisColor);
   const std::vector<Eigen::Vector2f> points = plotPolyline(s, a);

@@ -26,6 +26,10 @@ PlotArea plotArea(const Image& image, const Plot& plot);
 // The axis range of y: its extent padded by 5%, or +-1 around a constant series.
 std::pair<double, double> plotRange(const std::vector<double>& y);
 
+// A tick's number with the digits its step needs: ticks 0.999998 and 0.999999 of a nearly
+// constant energy read as such, not all as "1" (as "%.3g" wrote them).
+std::string tickLabel(double v, double step);
+
 // The series' points in image pixels within `area` (t from its first to its last time).
 std::vector<Eigen::Vector2f> plotPolyline(const PlotSeries& s, const PlotArea& area);
 

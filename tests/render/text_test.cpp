@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "render/plot.h"
 #include "render/text_template.h"
 
 namespace flurry::render {
@@ -130,6 +131,16 @@ TEST(FontFile, AnUnreadableOrDifferentFontIsRefusedWithWhatToDo) {
             std::string::npos)
       << other.error().message;
   EXPECT_EQ(Font::fileHash(kDefaultFontPath), kDefaultFontHash);
+}
+
+TEST(PlotTicks, LabelsHaveTheDigitsTheirStepNeeds) {
+  EXPECT_EQ(tickLabel(0.999998, 1e-6), "0.999998");  // "%.3g" gave "1" for every tick
+  EXPECT_EQ(tickLabel(1.0, 1e-6), "1");
+  EXPECT_EQ(tickLabel(15, 5), "15");
+  EXPECT_EQ(tickLabel(0.25, 0.05), "0.25");
+  EXPECT_EQ(tickLabel(2e-17, 0.5), "0");  // a tick at zero summed from steps
+  EXPECT_EQ(tickLabel(-4, 2), "-4");
+  EXPECT_EQ(tickLabel(3e6, 1e6), "3e+06");
 }
 
 }  // namespace
