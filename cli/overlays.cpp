@@ -16,27 +16,57 @@ render::Overlay titleOverlay() {
   return o;
 }
 
-double seriesValue(const std::string& series, const sim::Simulation& s) {
+// The reference run of a "distance" plot: the scene under the plot's method and step.
+std::unique_ptr<sim::Simulation> referenceRun(const sim::Model& model, const render::Plot& plot) {
+  if (plot.series != "distance") return nullptr;
+  sim::Model m = model;
+  m.method = *sim::parseMethod(plot.referenceMethod);
+  m.dt = plot.referenceDt > 0 ? plot.referenceDt : model.dt / 10;
+  return sim::Simulation::create(m);
+}
+
+// The largest distance of a particle from itself in the reference run, m.
+double distance(const sim::Simulation& s, const sim::Simulation& reference) {
+  double d = 0;
+  for (std::size_t i = 0; i < s.particleCount(); ++i)
+    d = std::max(d, (s.position(i) - reference.position(i)).norm());
+  return d;
+}
+
+double seriesValue(const std::string& series, const sim::Simulation& s,
+                   const sim::Simulation* reference) {
   if (series == "energy") return s.energy();
   if (series == "kinetic") return s.kineticEnergy();
   if (series == "potential") return s.energy() - s.kineticEnergy();
+  if (series == "distance") return distance(s, *reference);
   return sim::maxSpringStrain(s);
 }
 
-// The plots' series at the clip's frame times, from a run of its own (up to a blow-up).
+// Steps `sim` to the last step at or before t; false once it has blown up.
+bool advance(sim::Simulation& sim, double t) {
+  while (sim.stepCount() < sim::stepAtOrBefore(t, sim.model().dt)) sim.step();
+  return !sim.findBlowUp();
+}
+
+// The plots' series at the clip's frame times, from a run of its own (up to a blow-up of it or
+// of a reference run).
 std::vector<render::PlotSeries> recordSeries(const sim::Model& model,
                                              const std::vector<render::Plot>& plots, double start,
                                              double fps, std::int64_t frames) {
   std::vector<render::PlotSeries> out(plots.size());
   if (plots.empty()) return out;
   auto sim = sim::Simulation::create(model);
+  std::vector<std::unique_ptr<sim::Simulation>> references;
+  for (const render::Plot& p : plots) references.push_back(referenceRun(model, p));
   for (std::int64_t f = 0; f < frames; ++f) {
     const double t = start + double(f) / fps;
-    while (sim->stepCount() < sim::stepAtOrBefore(t, model.dt)) sim->step();
-    if (sim->findBlowUp()) break;
+    if (!advance(*sim, t)) break;
     for (std::size_t k = 0; k < plots.size(); ++k) {
+      // At the run's own time (its last step at or before the frame's), not the frame's: the
+      // reference between two of the run's steps would add the run's motion over the gap.
+      if (references[k] && !advance(*references[k], sim->time())) continue;
       out[k].t.push_back(t);
-      out[k].y.push_back(seriesValue(plots[k].series, *sim));
+      out[k].y.push_back(seriesValue(plots[k].series, *sim, references[k].get()));
     }
   }
   return out;

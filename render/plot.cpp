@@ -52,6 +52,7 @@ const char* seriesTitle(const std::string& series) {
   if (series == "energy") return "energy, J";
   if (series == "kinetic") return "kinetic energy, J";
   if (series == "potential") return "potential energy, J";
+  if (series == "distance") return "distance from the reference run, m";
   return "max spring strain";
 }
 

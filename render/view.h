@@ -84,9 +84,13 @@ struct Overlay {
 
 // A chart of a series of the simulation against time, over the frame (render/plot.h).
 struct Plot {
-  static constexpr std::array<std::string_view, 4> kSeries = {"energy", "kinetic", "potential",
-                                                              "strain"};
+  static constexpr std::array<std::string_view, 5> kSeries = {"energy", "kinetic", "potential",
+                                                              "strain", "distance"};
   std::string series = "energy";
+  // "distance": the largest distance of a particle from itself in a reference run of the same
+  // scene and seed under this method (a sim::Method's name) and step (s; 0: a tenth of the run's).
+  std::string referenceMethod;
+  double referenceDt = 0;
   std::string title;  // drawn above the chart; empty: the series' name and unit
   Overlay::Anchor anchor = Overlay::Anchor::TopRight;
   bool atGiven = false;

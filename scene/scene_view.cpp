@@ -7,6 +7,8 @@
 
 #include "render/text_template.h"
 #include "scene/scene_loader.h"
+#include "sim/method.h"
+#include "sim/simulation.h"
 
 namespace flurry::scene::detail {
 namespace {
@@ -106,10 +108,34 @@ void readPlace(Reader& r, const char* fallback, render::Overlay::Anchor& anchor,
 }
 
 // [[plot]]: a chart of a series against time over every frame.
-render::Plot readPlot(Reader& r) {
+// series = "distance": the reference run's method and step. Its particles are the run's, one
+// for one, so a scene with emitters (whose particles are born at step times) has none.
+void readReference(Reader& r, const sim::Model& m, render::Plot& p) {
+  if (p.series != "distance") {
+    for (const char* key : {"reference_method", "reference_dt"})
+      if (r.has(key))
+        fail(*r.node(key),
+             r.where(std::string("'") + key + "' only applies with series = \"distance\""));
+    return;
+  }
+  if (!m.emitters.empty())
+    fail(*r.node("series"), r.where("series = \"distance\" compares each particle with itself in "
+                                    "a reference run: not for a scene with emitters"));
+  std::vector<std::string> methods;
+  for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
+  p.referenceMethod = r.choice("reference_method", "rk4", methods);
+  p.referenceDt = r.number("reference_dt", 0.0, 0, kInf, true, "s");
+  if (r.has("reference_dt")) {
+    const Status ok = sim::checkStepCount("duration", m.duration + m.prewarm, p.referenceDt);
+    if (!ok) fail(*r.node("reference_dt"), r.where(ok.error().message));
+  }
+}
+
+render::Plot readPlot(Reader& r, const sim::Model& m) {
   render::Plot p;
   const std::vector<std::string> series(render::Plot::kSeries.begin(), render::Plot::kSeries.end());
   p.series = r.choice("series", std::nullopt, series);
+  readReference(r, m, p);
   p.title = text(r, "title", "");
   readPlace(r, "top_right", p.anchor, p.atGiven, p.at);
   const Vec3 size = r.vector("size", Vec3(400, 220, 0), 2, "px");
@@ -261,7 +287,7 @@ render::View readView(Reader& top, sim::Model& m) {
   v.font = text(r, "font", "");
   r.finish();
   eachTable(top, "overlay", [&](Reader& o) { v.overlays.push_back(readOverlay(o)); });
-  eachTable(top, "plot", [&](Reader& o) { v.plots.push_back(readPlot(o)); });
+  eachTable(top, "plot", [&](Reader& o) { v.plots.push_back(readPlot(o, m)); });
   return v;
 }
 

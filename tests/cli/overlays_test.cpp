@@ -88,5 +88,47 @@ TEST(Overlays, APlotsPolylineIsTheSimulationsSeries) {
     EXPECT_NEAR(line[f].y(), 50 + (*hi + pad - s.y[f]) / (*hi - *lo + 2 * pad) * 200, 1e-3) << f;
 }
 
+// series = "distance": the largest distance of a particle from itself in a reference run (the
+// scene under reference_method at reference_dt), at each frame's state (the run's last step at or
+// before it, and the reference at that step's time): 0 against a run of the same
+// method and step, growing for Euler against RK4 at a tenth of the step (the default).
+TEST(Overlays, ADistancePlotIsTheLargestDistanceFromTheReferenceRun) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/course/orbit.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  sim::Model model = loaded->model;
+  model.method = sim::Method::Euler;
+  render::View view = loaded->view;
+  view.overlays.clear();
+  render::Plot against, itself;
+  against.series = itself.series = "distance";
+  against.referenceMethod = "rk4";
+  itself.referenceMethod = "euler";
+  itself.referenceDt = model.dt;
+  view.plots = {against, itself};
+  const double fps = 10;
+  auto font = loadRenderFont(view);
+  ASSERT_TRUE(font) << font.error().message;
+  auto overlays = FrameOverlays::create(view, model, "orbit", "", 0, fps, 100, *font);
+  ASSERT_TRUE(overlays && *overlays);
+  const render::PlotSeries& s = (*overlays)->series(0);
+  ASSERT_EQ(s.y.size(), 100u);
+  sim::Model exact = model;
+  exact.method = sim::Method::RK4;
+  exact.dt = model.dt / 10;
+  auto run = sim::Simulation::create(model), reference = sim::Simulation::create(exact);
+  for (std::size_t f = 0; f < 100; ++f) {
+    const double t = double(f) / fps;
+    while (run->stepCount() < sim::stepAtOrBefore(t, model.dt)) run->step();
+    // At the run's time: frames (1/10 s) fall between its steps (1/10 s, not aligned to them).
+    while (reference->stepCount() < sim::stepAtOrBefore(run->time(), exact.dt)) reference->step();
+    double d = 0;
+    for (std::size_t i = 0; i < run->particleCount(); ++i)
+      d = std::max(d, (run->position(i) - reference->position(i)).norm());
+    ASSERT_EQ(s.y[f], d) << f;
+    ASSERT_EQ((*overlays)->series(1).y[f], 0.0) << f;  // the run against itself
+  }
+  EXPECT_GT(s.y.back(), 10 * s.y[10]);  // Euler spirals out of the orbit
+}
+
 }  // namespace
 }  // namespace flurry::cli

@@ -371,6 +371,33 @@ TEST(SceneLoader, PlotsNameTheirSeries) {
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().text().rfind("q.toml:5:10: unknown series 'enrgy'", 0), 0u)
       << bad.error().text();
+  auto distance = scene::loadSceneString(
+      "dt = 0.01\n" + base + "[[plot]]\nseries = \"distance\"\nreference_method = \"midpoint\"\n",
+      "d.toml");
+  ASSERT_TRUE(distance) << distance.error().text();
+  EXPECT_EQ(distance->view.plots[0].referenceMethod, "midpoint");
+  EXPECT_EQ(distance->view.plots[0].referenceDt, 0.0);  // a tenth of the run's, when drawn
+  auto misplaced = scene::loadSceneString(
+      base + "[[plot]]\nseries = \"energy\"\nreference_dt = 0.01\n", "e.toml");
+  ASSERT_FALSE(misplaced);
+  EXPECT_EQ(misplaced.error().text().rfind(
+                "e.toml:6:16: 'reference_dt' only applies with series = \"distance\"", 0),
+            0u)
+      << misplaced.error().text();
+  auto emitted = scene::loadSceneString(
+      "dimension = 2\n[[emitter]]\nrate = 10\nlifetime = 1\n[[plot]]\nseries = \"distance\"\n",
+      "m.toml");
+  ASSERT_FALSE(emitted);
+  EXPECT_NE(
+      emitted.error().text().find("m.toml:6:10: series = \"distance\" compares each particle"),
+      std::string::npos)
+      << emitted.error().text();
+  auto method = scene::loadSceneString(
+      base + "[[plot]]\nseries = \"distance\"\nreference_method = \"rk5\"\n", "r.toml");
+  ASSERT_FALSE(method);
+  EXPECT_NE(method.error().text().find("r.toml:6:20: unknown reference_method 'rk5'"),
+            std::string::npos)
+      << method.error().text();
 }
 
 }  // namespace

@@ -75,11 +75,12 @@ INSTANTIATE_TEST_SUITE_P(Scenes, DemoFraming,
                          testing::Values("seed_projectile.toml", "seed_spring_pair.toml",
                                          "oscillator.toml", "pendulum_chain.toml", "cloth.toml",
                                          "cloth_small.toml", "cloth_drape.toml", "demo_burst.toml",
-                                         "fireworks.toml"),
+                                         "fireworks.toml", "course/orbit.toml",
+                                         "course/orbit_charts.toml"),
                          [](const auto& info) {
                            std::string n = info.param.substr(0, info.param.find('.'));
                            for (char& c : n)
-                             if (c == '_') c = 'X';
+                             if (c == '_' || c == '/') c = 'X';
                            return n;
                          });
 
