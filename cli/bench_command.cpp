@@ -1,4 +1,5 @@
-// `flurry bench accuracy SCENE [--methods LIST] [--dts LIST] [--until T] [-o DIR] [--no-plot]`
+// `flurry bench accuracy SCENE [--methods LIST] [--dts LIST] [--until T] [--min-time S] [-o DIR]
+//  [--no-plot]`
 // `flurry bench stability SCENE [--methods LIST] [-o DIR] [--no-plot]`
 #include <cinttypes>
 #include <cmath>
@@ -25,6 +26,7 @@ struct BenchOptions {
   std::string scene, out = "out/bench", methods;
   std::vector<double> dts;
   double until = 0, energyDt = 0;
+  double minTime = 0.2;  // s: each point's runs repeated to this, their median wall time kept
   bool noPlot = false;
 };
 
@@ -96,6 +98,77 @@ void plot(const BenchOptions& o, const char* kind) {
               << " failed; is python3-matplotlib installed?); the CSV and JSON are complete\n";
 }
 
+using RunsByMethod = std::map<sim::Method, std::vector<study::Run>>;
+
+std::string runsCsv(const RunsByMethod& byMethod) {
+  std::string csv =
+      "method,dt,steps,force_evals,work,wall_s,repetitions,error_final,error_l2,blew_up\n";
+  for (const auto& [method, runs] : byMethod)
+    for (const study::Run& r : runs) {
+      char line[512];
+      std::snprintf(
+          line, sizeof line, "%s,%.17g,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6g,%d,%.9g,%.9g,%d\n",
+          std::string(sim::methodName(method)).c_str(), r.dt, r.steps, r.forceEvals, r.work,
+          r.wallSeconds, r.repetitions, r.errorFinal, r.errorL2, r.blewUp ? 1 : 0);
+      csv += line;
+    }
+  return csv;
+}
+
+std::string runsJson(const RunsByMethod& byMethod) {
+  std::string json;
+  for (const auto& [method, runs] : byMethod)
+    for (const study::Run& r : runs)
+      json += std::string(json.empty() ? "" : ",\n") + "    {\"method\": \"" +
+              std::string(sim::methodName(method)) + "\", \"dt\": " + num(r.dt) +
+              ", \"steps\": " + std::to_string(r.steps) +
+              ", \"force_evals\": " + std::to_string(r.forceEvals) +
+              ", \"work\": " + std::to_string(r.work) + ", \"wall_s\": " + num(r.wallSeconds) +
+              ", \"repetitions\": " + std::to_string(r.repetitions) +
+              ", \"error_final\": " + num(r.errorFinal) + ", \"error_l2\": " + num(r.errorL2) +
+              ", \"blew_up\": " + (r.blewUp ? "true" : "false") + "}";
+  return json;
+}
+
+// "methods" and "orders" (each fitted order with the dt range and count of the runs fitted), and
+// the orders on stderr.
+std::string ordersJson(const RunsByMethod& byMethod, double size) {
+  std::string orders, names;
+  for (const auto& [method, runs] : byMethod) {
+    const std::string name(sim::methodName(method));
+    names += std::string(names.empty() ? "" : ", ") + "\"" + name + "\"";
+    const auto fit = study::fittedOrder(runs, size);
+    orders += std::string(orders.empty() ? "" : ", ") + "\"" + name + "\": ";
+    orders += fit ? "{\"order\": " + num(fit->order) + ", \"dt_min\": " + num(fit->dtMin) +
+                        ", \"dt_max\": " + num(fit->dtMax) +
+                        ", \"points\": " + std::to_string(fit->points) + "}"
+                  : "null";
+    if (fit)
+      std::fprintf(stderr, "  %-17s fitted order %.3f over dt = %.4g..%.4g s (%d runs)\n",
+                   name.c_str(), fit->order, fit->dtMin, fit->dtMax, fit->points);
+    else
+      std::fprintf(stderr, "  %-17s fitted order n/a\n", name.c_str());
+  }
+  return "  \"methods\": [" + names + "],\n  \"orders\": {" + orders + "},\n";
+}
+
+// The reference at T/8 multiples (dopri5 at 1e-12) and how far fehlberg78 at 1e-13 is from it.
+Result<double> crossCheckedReference(const BenchOptions& o, const sim::Model& model,
+                                     study::Trajectory& reference) {
+  std::vector<double> times;
+  for (int k = 1; k <= 8; ++k) times.push_back(model.duration * k / 8);
+  if (Status ok = study::referenceTrajectory(model, times, study::ReferenceStepper::DormandPrince5,
+                                             1e-12, reference);
+      !ok)
+    return badInput(ok.error().message, SourceLocation{o.scene});
+  study::Trajectory check;  // the same scene passed above: the cross-check cannot be refused
+  (void)study::referenceTrajectory(model, times, study::ReferenceStepper::Fehlberg78, 1e-13, check);
+  const double difference = study::maxDifference(reference, check);
+  std::fprintf(stderr, "reference: dopri5 at 1e-12; fehlberg78 at 1e-13 differs by %.3g m\n",
+               difference);
+  return difference;
+}
+
 int runAccuracy(const BenchOptions& o) {
   sim::Model model;
   std::vector<sim::Method> methods;
@@ -105,58 +178,22 @@ int runAccuracy(const BenchOptions& o) {
   std::vector<double> dts = o.dts;
   if (dts.empty())
     for (int j = 0; j < 9; ++j) dts.push_back(T / 8 / std::pow(2.0, j));
-  std::vector<double> times;
-  for (int k = 1; k <= 8; ++k) times.push_back(T * k / 8);
-  study::Trajectory reference, check;
-  if (Status ok = study::referenceTrajectory(model, times, study::ReferenceStepper::DormandPrince5,
-                                             1e-12, reference);
-      !ok)
-    return report(badInput(ok.error().message, SourceLocation{o.scene}), "flurry bench");
-  // The same scene passed above: the cross-check cannot be refused.
-  (void)study::referenceTrajectory(model, times, study::ReferenceStepper::Fehlberg78, 1e-13, check);
-  const double crossCheck = study::maxDifference(reference, check);
-  std::fprintf(stderr, "reference: dopri5 at 1e-12; fehlberg78 at 1e-13 differs by %.3g m\n",
-               crossCheck);
-
-  std::string csv = "method,dt,steps,force_evals,work,wall_s,error_final,error_l2,blew_up\n";
-  std::string runsJson;
+  study::Trajectory reference;
+  const Result<double> crossCheck = crossCheckedReference(o, model, reference);
+  if (!crossCheck) return report(crossCheck.error(), "flurry bench");
   std::map<sim::Method, std::vector<study::Run>> byMethod;
   for (sim::Method method : methods)
-    for (double dt : dts) {
-      study::Run r = study::runAgainst(model, method, dt, reference);
-      byMethod[method].push_back(r);
-      char line[512];
-      std::snprintf(line, sizeof line,
-                    "%s,%.17g,%" PRId64 ",%" PRId64 ",%" PRId64 ",%.6g,%.9g,%.9g,%d\n",
-                    std::string(sim::methodName(method)).c_str(), dt, r.steps, r.forceEvals, r.work,
-                    r.wallSeconds, r.errorFinal, r.errorL2, r.blewUp ? 1 : 0);
-      csv += line;
-      runsJson += std::string(runsJson.empty() ? "" : ",\n") + "    {\"method\": \"" +
-                  std::string(sim::methodName(method)) + "\", \"dt\": " + num(dt) +
-                  ", \"steps\": " + std::to_string(r.steps) +
-                  ", \"force_evals\": " + std::to_string(r.forceEvals) +
-                  ", \"work\": " + std::to_string(r.work) + ", \"wall_s\": " + num(r.wallSeconds) +
-                  ", \"error_final\": " + num(r.errorFinal) + ", \"error_l2\": " + num(r.errorL2) +
-                  ", \"blew_up\": " + (r.blewUp ? "true" : "false") + "}";
-    }
-  std::string orders, methodNames;
-  const double size = study::sceneSize(model);
-  for (auto& [method, runs] : byMethod) {
-    methodNames += std::string(methodNames.empty() ? "" : ", ") + "\"" +
-                   std::string(sim::methodName(method)) + "\"";
-    auto order = study::fittedOrder(runs, size);
-    orders += std::string(orders.empty() ? "" : ", ") + "\"" +
-              std::string(sim::methodName(method)) + "\": " + (order ? num(*order) : "null");
-    std::fprintf(stderr, "  %-17s fitted order %s\n", std::string(sim::methodName(method)).c_str(),
-                 order ? num(*order).c_str() : "n/a");
-  }
-  std::string json =
+    for (double dt : dts)
+      byMethod[method].push_back(study::runAgainst(model, method, dt, reference, o.minTime));
+  const std::string json =
       "{\n  \"scene\": \"" + o.scene + "\",\n  \"until\": " + num(T) +
+      ",\n  \"min_time_s\": " + num(o.minTime) +
       ",\n  \"reference\": {\"stepper\": \"runge_kutta_dopri5\", \"tolerance\": 1e-12, "
       "\"cross_check\": {\"stepper\": \"runge_kutta_fehlberg78\", \"tolerance\": 1e-13, "
       "\"max_difference\": " +
-      num(crossCheck) + "}},\n  \"methods\": [" + methodNames + "],\n  \"orders\": {" + orders +
-      "},\n  \"runs\": [\n" + runsJson + "\n  ]\n}\n";
+      num(*crossCheck) + "}},\n" + ordersJson(byMethod, study::sceneSize(model)) +
+      "  \"runs\": [\n" + runsJson(byMethod) + "\n  ]\n}\n";
+  const std::string csv = runsCsv(byMethod);
   if (!writeText(o.out, "accuracy.csv", csv) || !writeText(o.out, "accuracy.json", json))
     return kBadInput;
   plot(o, "accuracy");
@@ -240,6 +277,11 @@ void addBenchCommand(CLI::App& app, int* exitCode) {
   accuracy->add_option("--until", o->until, "End time T in s")
       ->check(positiveNumber())
       ->default_str("the scene's duration");
+  accuracy
+      ->add_option("--min-time", o->minTime,
+                   "Repeat each run until its runs add up to S seconds; report the median")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   accuracy->callback([o, exitCode] { *exitCode = runAccuracy(*o); });
   CLI::App* stability = bench->add_subcommand(
       "stability", "Largest stable dt of each method (bisection to 1%) and energy over time");

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Sparse>
+#include <algorithm>
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cmath>
@@ -85,7 +86,10 @@ double maxDifference(const Trajectory& a, const Trajectory& b) {
   return worst;
 }
 
-Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref) {
+namespace {
+
+// One timed run of runAgainst.
+Run runOnce(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref) {
   sim::Model m = model;
   m.method = method;
   m.dt = dt;
@@ -120,21 +124,58 @@ Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Tra
   return r;
 }
 
-std::optional<double> fittedOrder(const std::vector<Run>& runs, double size) {
-  std::vector<double> lx, ly;
-  for (const Run& r : runs)
-    if (!r.blewUp && r.errorFinal > 1e-11 && r.errorFinal < 0.1 * size) {
-      lx.push_back(std::log(r.dt));
-      ly.push_back(std::log(r.errorFinal));
-    }
-  if (lx.size() < 2) return std::nullopt;
+// Least-squares slope of y against x.
+std::optional<double> slope(const double* x, const double* y, std::size_t n) {
   double mx = 0, my = 0;
-  for (std::size_t i = 0; i < lx.size(); ++i) mx += lx[i] / lx.size(), my += ly[i] / ly.size();
+  for (std::size_t i = 0; i < n; ++i) mx += x[i] / double(n), my += y[i] / double(n);
   double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < lx.size(); ++i)
-    sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
+  for (std::size_t i = 0; i < n; ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
   if (sxx == 0) return std::nullopt;
   return sxy / sxx;
+}
+
+// Whether every local slope of points [a, b) lies within the band around their fitted slope.
+bool straight(const std::vector<double>& lx, const std::vector<double>& ly, std::size_t a,
+              std::size_t b, double fit) {
+  const double band = 0.2 + 0.1 * std::abs(fit);
+  for (std::size_t i = a + 1; i < b; ++i)
+    if (std::abs((ly[i] - ly[i - 1]) / (lx[i] - lx[i - 1]) - fit) > band) return false;
+  return true;
+}
+
+}  // namespace
+
+Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref,
+               double minSeconds) {
+  Run r = runOnce(model, method, dt, ref);
+  std::vector<double> times{r.wallSeconds};
+  for (double total = r.wallSeconds; total < minSeconds && !r.blewUp;) {
+    times.push_back(runOnce(model, method, dt, ref).wallSeconds);
+    total += times.back();
+  }
+  std::sort(times.begin(), times.end());
+  const std::size_t n = times.size();
+  r.wallSeconds = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+  r.repetitions = int(n);
+  return r;
+}
+
+std::optional<OrderFit> fittedOrder(const std::vector<Run>& runs, double size) {
+  std::vector<const Run*> usable;
+  for (const Run& r : runs)
+    if (!r.blewUp && r.errorFinal > 1e-11 && r.errorFinal < 0.1 * size) usable.push_back(&r);
+  std::sort(usable.begin(), usable.end(), [](const Run* a, const Run* b) { return a->dt < b->dt; });
+  std::vector<double> lx, ly;
+  for (const Run* r : usable) lx.push_back(std::log(r->dt)), ly.push_back(std::log(r->errorFinal));
+  std::optional<OrderFit> best;
+  for (std::size_t n = lx.size(); n >= 2 && !best; --n)          // the longest window first
+    for (std::size_t a = 0; a + n <= lx.size() && !best; ++a) {  // then the smallest dts
+      const auto fit = slope(&lx[a], &ly[a], n);
+      if (fit && straight(lx, ly, a, a + n, *fit))
+        best = OrderFit{*fit, usable[a]->dt, usable[a + n - 1]->dt, int(n)};
+    }
+  return best;
 }
 
 double maxAngularFrequency(const sim::Model& model) {

@@ -35,20 +35,35 @@ struct Run {
   double dt = 0;
   std::int64_t steps = 0;
   std::int64_t forceEvals = 0;
-  std::int64_t work = 0;  // force evaluations, plus CG iterations for implicit Euler
-  double wallSeconds = 0;
-  double errorFinal = 0;  // max over particles of |x - x_ref| at the last sample time
-  double errorL2 = 0;     // sqrt(mean over sample times of that max error squared)
-  bool blewUp = false;    // NaN/inf, or a position error above 1000 x the scene's size
+  std::int64_t work = 0;   // force evaluations, plus CG iterations for implicit Euler
+  double wallSeconds = 0;  // the median over the repetitions
+  int repetitions = 1;     // runs timed (each the whole run)
+  double errorFinal = 0;   // max over particles of |x - x_ref| at the last sample time
+  double errorL2 = 0;      // sqrt(mean over sample times of that max error squared)
+  bool blewUp = false;     // NaN/inf, or a position error above 1000 x the scene's size
 };
 
 // Runs model with method at dt to the reference's last time, comparing at its times (each must
-// be a multiple of dt up to rounding; others compare the last step before them).
-Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref);
+// be a multiple of dt up to rounding; others compare the last step before them). The run is
+// repeated until the repetitions' wall times add up to minSeconds, and wallSeconds is their
+// median (as Google Benchmark repeats to a minimum time): one sample of a 1 ms run is mostly
+// the machine's noise. The runs are deterministic: every repetition has the same errors.
+Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref,
+               double minSeconds = 0);
 
-// Fitted convergence order: slope of log(error_final) against log(dt) over the runs that did
-// not blow up and whose error is above rounding (1e-11) and below 0.1 of the scene's size.
-std::optional<double> fittedOrder(const std::vector<Run>& runs, double sceneSize);
+// A convergence order and the runs it was fitted over.
+struct OrderFit {
+  double order = 0;             // slope of log(error_final) against log(dt)
+  double dtMin = 0, dtMax = 0;  // s: the fitted runs' range of dt
+  int points = 0;               // how many runs were fitted
+};
+
+// The order over the asymptotic range: of the runs that did not blow up, with an error above
+// rounding (1e-11) and below 0.1 of the scene's size, sorted by dt, the longest window of
+// neighbours whose local slopes all lie within 0.2 + 0.1 |order| of the window's fitted order
+// (of equal ones, the one at smaller dt). Pre-asymptotic runs (implicit Euler's error
+// saturating at large dt, where it damps the motion away) fall outside it, as does a floor.
+std::optional<OrderFit> fittedOrder(const std::vector<Run>& runs, double sceneSize);
 
 // The largest natural frequency of the linearised springs (and walls) at the initial state,
 // sqrt(lambda_max(M^-1/2 K M^-1/2)) in rad/s; 0 when the scene has no stiffness.

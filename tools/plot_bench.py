@@ -60,6 +60,76 @@ def save(fig, out_dir, name, svg=False):
     plt.close(fig)
 
 
+def order_fit(orders, m):
+    """accuracy.json's fit for method m: {"order", "dt_min", "dt_max", "points"}, or None. An
+    older file's bare number is read as a fit over every run."""
+    fit = orders.get(m)
+    if isinstance(fit, (int, float)):
+        return {"order": float(fit), "dt_min": 0.0, "dt_max": math.inf, "points": None}
+    return fit
+
+
+def work_precision(data, methods, until, scene, out_dir):
+    """Error against wall time (the median of each point's repetitions) and against force
+    evaluations (the machine-independent work), side by side."""
+    markers, colours = method_styles(methods)
+    errors = [finite(r["error_final"]) for r in data]
+    worst = max([e for e in errors if e] or [1.0])
+    fig, (wall, evals) = plt.subplots(1, 2, figsize=SIZE_IN, sharex=True)
+    axes = ((wall, lambda r: max(float(r["wall_s"]) / until, 1e-9),
+             "wall time per simulated second (s/s)"),
+            (evals, lambda r: max(float(r["work"]), 1.0), "force evaluations (+ CG iterations)"))
+    for ax, cost, label in axes:
+        for m in methods:
+            runs = [r for r in data if r["method"] == m]
+            ok = [r for r in runs if r["blew_up"] == "0" and finite(r["error_final"])]
+            ax.plot([max(float(r["error_final"]), 1e-16) for r in ok], [cost(r) for r in ok],
+                    marker=markers[m], color=colours[m], label=m)
+            bad = [r for r in runs if r not in ok]
+            if bad:  # blown-up runs: crosses at the right edge, at their cost
+                ax.scatter([worst * 5] * len(bad), [cost(r) for r in bad], marker="x", s=60,
+                           color=colours[m])
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("error at the final time (m)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+    wall.legend(fontsize="small")
+    fig.suptitle(f"Work against precision: {scene} (x: blew up)")
+    save(fig, out_dir, "work_precision", svg=True)
+
+
+def convergence(data, methods, orders, scene, out_dir):
+    """Error against dt; the runs the order was fitted over filled, the others hollow."""
+    markers, colours = method_styles(methods)
+    fig, ax = plt.subplots(figsize=SIZE_IN)
+    for m in methods:
+        ok = [r for r in data if r["method"] == m and r["blew_up"] == "0" and finite(r["error_final"])]
+        fit = order_fit(orders, m)
+        label = f"{m} (order n/a)"
+        if fit:
+            label = f"{m} (order {fit['order']:.2f}"
+            if fit["points"]:
+                label += f", {fit['points']} runs, dt {fit['dt_min']:.3g}-{fit['dt_max']:.3g} s"
+            label += ")"
+        xs = [float(r["dt"]) for r in ok]
+        ys = [max(float(r["error_final"]), 1e-16) for r in ok]
+        ax.plot(xs, ys, color=colours[m], label=label)
+        fitted = [bool(fit) and fit["dt_min"] * (1 - 1e-9) <= x <= fit["dt_max"] * (1 + 1e-9)
+                  for x in xs]
+        for x, y, f in zip(xs, ys, fitted):
+            ax.plot([x], [y], marker=markers[m], color=colours[m],
+                    markerfacecolor=colours[m] if f else "none")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("time step dt (s)")
+    ax.set_ylabel("error at the final time (m)")
+    ax.set_title(f"Convergence: {scene} (hollow: not in the order's fit)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    save(fig, out_dir, "convergence")
+
+
 def accuracy(out_dir):
     data = rows(os.path.join(out_dir, "accuracy.csv"))
     with open(os.path.join(out_dir, "accuracy.json")) as f:
@@ -68,46 +138,8 @@ def accuracy(out_dir):
     scene = os.path.basename(meta["scene"])
     methods = [m for m in names_in(data, meta.get("methods", []))
                if any(r["method"] == m for r in data)]
-    markers, colours = method_styles(methods)
-    errors = [finite(r["error_final"]) for r in data]
-    worst = max([e for e in errors if e] or [1.0])
-
-    fig, ax = plt.subplots(figsize=SIZE_IN)
-    for m in methods:
-        runs = [r for r in data if r["method"] == m]
-        ok = [r for r in runs if r["blew_up"] == "0" and finite(r["error_final"])]
-        xs = [max(float(r["error_final"]), 1e-16) for r in ok]
-        ys = [max(float(r["wall_s"]) / until, 1e-9) for r in ok]
-        ax.plot(xs, ys, marker=markers[m], color=colours[m], label=m)
-        bad = [r for r in runs if r not in ok]
-        if bad:  # blown-up runs: crosses at the right edge, at their cost
-            ax.scatter([worst * 5] * len(bad), [max(float(r["wall_s"]) / until, 1e-9) for r in bad],
-                       marker="x", s=60, color=colours[m])
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("error at the final time, max over particles (m)")
-    ax.set_ylabel("wall time per simulated second (s/s)")
-    ax.set_title(f"Work against precision: {scene} (x: blew up)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
-    save(fig, out_dir, "work_precision", svg=True)
-
-    fig, ax = plt.subplots(figsize=SIZE_IN)
-    orders = meta.get("orders", {})
-    for m in methods:
-        ok = [r for r in data if r["method"] == m and r["blew_up"] == "0" and finite(r["error_final"])]
-        order = orders.get(m)
-        label = f"{m} (order {order:.2f})" if order is not None else f"{m} (order n/a)"
-        ax.plot([float(r["dt"]) for r in ok], [max(float(r["error_final"]), 1e-16) for r in ok],
-                marker=markers[m], color=colours[m], label=label)
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("time step dt (s)")
-    ax.set_ylabel("error at the final time (m)")
-    ax.set_title(f"Convergence: {scene}")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
-    save(fig, out_dir, "convergence")
+    work_precision(data, methods, until, scene, out_dir)
+    convergence(data, methods, meta.get("orders", {}), scene, out_dir)
 
 
 def stability(out_dir):

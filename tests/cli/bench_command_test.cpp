@@ -38,12 +38,14 @@ std::pair<int, int> pngSize(const fs::path& p) {
 class BenchCommand : public flurry::test::TempDirTest {};
 
 TEST_F(BenchCommand, AccuracyWritesARowForEveryMethodAndDtAndTheCharts) {
-  auto r = runFlurry("bench accuracy " + kScenes +
-                     "seed_spring_pair.toml --dts 0.5,0.25,0.125 -o " + dir_.string());
+  auto r =
+      runFlurry("bench accuracy " + kScenes +
+                "seed_spring_pair.toml --dts 0.5,0.25,0.125 --min-time 0.02 -o " + dir_.string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto csv = lines(dir_ / "accuracy.csv");
   ASSERT_EQ(csv.size(), 1u + 6 * 3) << r.output;
-  EXPECT_EQ(csv[0], "method,dt,steps,force_evals,work,wall_s,error_final,error_l2,blew_up");
+  EXPECT_EQ(csv[0],
+            "method,dt,steps,force_evals,work,wall_s,repetitions,error_final,error_l2,blew_up");
   for (const char* method :
        {"euler,", "symplectic_euler,", "midpoint,", "rk4,", "verlet,", "implicit_euler,"})
     for (const char* dt : {"0.5,", "0.25,", "0.125,"}) {
@@ -58,6 +60,11 @@ TEST_F(BenchCommand, AccuracyWritesARowForEveryMethodAndDtAndTheCharts) {
   text << json.rdbuf();
   EXPECT_NE(text.str().find("\"cross_check\""), std::string::npos);
   EXPECT_NE(text.str().find("\"orders\""), std::string::npos);
+  // Each order says which runs it was fitted over: RK4's three errors fall at its order.
+  EXPECT_NE(text.str().find("\"rk4\": {\"order\": "), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("\"dt_min\": 0.125, \"dt_max\": 0.5, \"points\": 3"), std::string::npos)
+      << text.str();
+  EXPECT_NE(text.str().find("\"repetitions\": "), std::string::npos);
   for (const char* chart : {"work_precision.png", "convergence.png"}) {
     EXPECT_GT(fs::file_size(dir_ / chart), 10000u) << chart;
     EXPECT_EQ(pngSize(dir_ / chart), std::make_pair(1200, 750)) << chart;

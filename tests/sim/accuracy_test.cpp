@@ -60,8 +60,51 @@ TEST(Accuracy, SpringPairErrorsFallAtEachMethodsOrder) {
     for (std::size_t j = 1; j < runs.size(); ++j) EXPECT_GT(runs[j].steps, runs[j - 1].steps);
     auto fitted = fittedOrder(runs, sceneSize(m));
     ASSERT_TRUE(fitted) << sim::methodName(method);
-    EXPECT_NEAR(*fitted, order, 0.2) << sim::methodName(method);
+    EXPECT_NEAR(fitted->order, order, 0.2) << sim::methodName(method);
+    EXPECT_GE(fitted->points, 3) << sim::methodName(method);
   }
+}
+
+// Synthetic runs: error = dt^2 below dt = 0.1, saturating at 0.02 above it (a damped motion's
+// error stops growing with dt), and a rounding floor of 2e-11 at the smallest dts. The fit takes
+// the straight part only, and says which runs: fitted over every usable run, the slope was 1.2.
+constexpr double kSyntheticOrderTolerance = 1e-9;
+
+TEST(Accuracy, TheOrderIsFittedOverTheAsymptoticRunsOnly) {
+  std::vector<study::Run> runs;
+  for (double dt : {1e-6, 3e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 1.0, 3.0}) {
+    study::Run r{sim::Method::Midpoint, dt};
+    r.errorFinal = dt < 1e-5 ? 2e-11 * (1 + dt) : dt <= 0.1 ? dt * dt : 0.01 + 0.01 * dt / 3;
+    runs.push_back(r);
+  }
+  auto fit = fittedOrder(runs, 1.0);
+  ASSERT_TRUE(fit);
+  EXPECT_NEAR(fit->order, 2.0, kSyntheticOrderTolerance);
+  EXPECT_EQ(fit->points, 5);  // 1e-5 ... 0.1
+  EXPECT_DOUBLE_EQ(fit->dtMin, 1e-5);
+  EXPECT_DOUBLE_EQ(fit->dtMax, 0.1);
+  runs.resize(2);  // only the floor: two points make a line, however flat
+  fit = fittedOrder(runs, 1.0);
+  ASSERT_TRUE(fit);
+  EXPECT_EQ(fit->points, 2);
+  runs.resize(1);
+  EXPECT_FALSE(fittedOrder(runs, 1.0));
+}
+
+// Each point's wall time is the median of repetitions adding up to the minimum time; the
+// repetitions change no error (the runs are deterministic).
+TEST(Accuracy, AShortRunIsRepeatedToTheMinimumTime) {
+  const sim::Model m = scene("seed_spring_pair.toml");
+  Trajectory ref;
+  ASSERT_TRUE(
+      referenceTrajectory(m, eighths(m.duration), ReferenceStepper::DormandPrince5, 1e-12, ref));
+  const study::Run once = runAgainst(m, sim::Method::RK4, m.duration / 8, ref);
+  const study::Run repeated = runAgainst(m, sim::Method::RK4, m.duration / 8, ref, 0.05);
+  EXPECT_EQ(once.repetitions, 1);
+  EXPECT_GT(repeated.repetitions, 1);  // 80 steps of 2 particles: microseconds a run
+  EXPECT_EQ(repeated.errorFinal, once.errorFinal);
+  EXPECT_EQ(repeated.work, once.work);
+  EXPECT_LT(repeated.wallSeconds, 0.05);  // a run's time, not the repetitions' sum
 }
 
 // The command's criterion (energy window means, 1000 steps at least) against theory, 1%.
