@@ -168,14 +168,18 @@ std::optional<OrderFit> fittedOrder(const std::vector<Run>& runs, double size) {
   std::sort(usable.begin(), usable.end(), [](const Run* a, const Run* b) { return a->dt < b->dt; });
   std::vector<double> lx, ly;
   for (const Run* r : usable) lx.push_back(std::log(r->dt)), ly.push_back(std::log(r->errorFinal));
-  std::optional<OrderFit> best;
-  for (std::size_t n = lx.size(); n >= 2 && !best; --n)          // the longest window first
-    for (std::size_t a = 0; a + n <= lx.size() && !best; ++a) {  // then the smallest dts
-      const auto fit = slope(&lx[a], &ly[a], n);
-      if (fit && straight(lx, ly, a, a + n, *fit))
-        best = OrderFit{*fit, usable[a]->dt, usable[a + n - 1]->dt, int(n)};
-    }
-  return best;
+  auto fitOver = [&](std::size_t a, std::size_t n) -> std::optional<OrderFit> {
+    const auto fit = slope(&lx[a], &ly[a], n);
+    if (!fit || !straight(lx, ly, a, a + n, *fit)) return std::nullopt;
+    return OrderFit{*fit, usable[a]->dt, usable[a + n - 1]->dt, int(n)};
+  };
+  // From the smallest dt up (the asymptote is there), the first start with a straight window of
+  // 3 runs at least, grown as far as it stays straight; else the two smallest dts.
+  for (std::size_t a = 0; a + 3 <= lx.size(); ++a)
+    for (std::size_t n = lx.size() - a; n >= 3; --n)
+      if (auto fit = fitOver(a, n)) return fit;
+  if (lx.size() >= 2) return fitOver(0, 2);
+  return std::nullopt;
 }
 
 double maxAngularFrequency(const sim::Model& model) {

@@ -59,10 +59,11 @@ struct OrderFit {
 };
 
 // The order over the asymptotic range: of the runs that did not blow up, with an error above
-// rounding (1e-11) and below 0.1 of the scene's size, sorted by dt, the longest window of
-// neighbours whose local slopes all lie within 0.2 + 0.1 |order| of the window's fitted order
-// (of equal ones, the one at smaller dt). Pre-asymptotic runs (implicit Euler's error
-// saturating at large dt, where it damps the motion away) fall outside it, as does a floor.
+// rounding (1e-11) and below 0.1 of the scene's size, sorted by dt, the window of at least 3
+// neighbours nearest the smallest dt whose local slopes all lie within 0.2 + 0.1 |order| of the
+// window's fitted order, grown as far as it stays so; with no such window, the two smallest dts.
+// Pre-asymptotic runs (implicit Euler's error saturating at large dt, where it damps the motion
+// away) fall outside it, as does a floor at the smallest dts.
 std::optional<OrderFit> fittedOrder(const std::vector<Run>& runs, double sceneSize);
 
 // The largest natural frequency of the linearised springs (and walls) at the initial state,

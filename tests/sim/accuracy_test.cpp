@@ -67,14 +67,17 @@ TEST(Accuracy, SpringPairErrorsFallAtEachMethodsOrder) {
 
 // Synthetic runs: error = dt^2 below dt = 0.1, saturating at 0.02 above it (a damped motion's
 // error stops growing with dt), and a rounding floor of 2e-11 at the smallest dts. The fit takes
-// the straight part only, and says which runs: fitted over every usable run, the slope was 1.2.
+// the straight part nearest the smallest dt, and says which runs: fitted over every usable run,
+// the slope was 1.2; the longest straight window is the saturated one (slope ~0.1).
 constexpr double kSyntheticOrderTolerance = 1e-9;
 
 TEST(Accuracy, TheOrderIsFittedOverTheAsymptoticRunsOnly) {
   std::vector<study::Run> runs;
-  for (double dt : {1e-6, 3e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 1.0, 3.0}) {
+  for (double dt : {1e-6, 3e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0}) {
     study::Run r{sim::Method::Midpoint, dt};
-    r.errorFinal = dt < 1e-5 ? 2e-11 * (1 + dt) : dt <= 0.1 ? dt * dt : 0.01 + 0.01 * dt / 3;
+    r.errorFinal = dt < 1e-5   ? 2e-11 * (1 + dt)
+                   : dt <= 0.1 ? dt * dt
+                               : 0.01 * std::pow(dt / 0.1, 0.1);
     runs.push_back(r);
   }
   auto fit = fittedOrder(runs, 1.0);
