@@ -17,6 +17,7 @@
 #include "base/fnv.h"
 #include "scene/scene_emitters.h"
 #include "scene/scene_reader.h"
+#include "scene/scene_trails.h"
 #include "scene/scene_view.h"
 #include "sim/random.h"
 #include "sim/simulation.h"
@@ -403,6 +404,7 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   readForces(top, m);
   readSprings(top, m);
   readColliders(top, m);
+  readTrails(top, m);
   checkSolverFits(top, m);
   view = readView(top, m);
   top.finish();

@@ -206,6 +206,23 @@ class Reader {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A colour under `key`: [r, g, b] or [r, g, b, a], each 0 to 1 (alpha 1 when not given).
+inline Eigen::Vector4d color(Reader& r, std::string_view key, const Eigen::Vector4d& fallback) {
+  const toml::node* n = r.node(key);
+  if (!n) return fallback;
+  const toml::array* a = n->as_array();
+  const std::string expect = quoted(key) + " must be [r, g, b] or [r, g, b, a], each 0 to 1";
+  if (!a || (a->size() != 3 && a->size() != 4)) fail(*n, r.where(expect));
+  Eigen::Vector4d c(0, 0, 0, 1);
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    std::optional<double> v = e.value<double>();
+    if (!e.is_number() || !v || *v < 0 || *v > 1) fail(e, r.where(expect));
+    c[int(k)] = *v;
+  }
+  return c;
+}
+
 // Visits an array of tables ([[name]]), giving each a Reader.
 template <typename F>
 void eachTable(Reader& top, std::string_view name, F&& visit) {

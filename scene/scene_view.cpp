@@ -11,22 +11,6 @@
 namespace flurry::scene::detail {
 namespace {
 
-Eigen::Vector4d color(Reader& r, std::string_view key, const Eigen::Vector4d& fallback) {
-  const toml::node* n = r.node(key);
-  if (!n) return fallback;
-  const toml::array* a = n->as_array();
-  const std::string expect = quoted(key) + " must be [r, g, b] or [r, g, b, a], each 0 to 1";
-  if (!a || (a->size() != 3 && a->size() != 4)) fail(*n, r.where(expect));
-  Eigen::Vector4d c(0, 0, 0, 1);
-  for (std::size_t k = 0; k < a->size(); ++k) {
-    const toml::node& e = *a->get(k);
-    std::optional<double> v = e.value<double>();
-    if (!e.is_number() || !v || *v < 0 || *v > 1) fail(e, r.where(expect));
-    c[int(k)] = *v;
-  }
-  return c;
-}
-
 Eigen::Vector3f rgb(const Eigen::Vector4d& c) {
   return c.head<3>().cast<float>();
 }

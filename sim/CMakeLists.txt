@@ -15,6 +15,7 @@ add_library(flurry_sim STATIC
   memory.cpp
   clip_bounds.cpp
   lifecycle.cpp
+  trails.cpp
   local_global.cpp
   parallel.cpp)
 flurry_include_root(flurry_sim sim)

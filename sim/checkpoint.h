@@ -22,7 +22,8 @@
 
 namespace flurry::sim {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// 2: the state gained its `paths` array ([[trail]] samples); a version 1 body lacks its length.
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 // What identifies the scene a checkpoint belongs to: the file's bytes (Model::sourceHash) and
 // the seed (which --seed may replace). The method, dt and thread count are not in it.

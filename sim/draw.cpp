@@ -77,6 +77,7 @@ void appendToDrawList(const Simulation& sim, DrawList& out) {
   const Model& m = sim.model();
   const Look& look = m.look;
   out.time = sim.time();
+  sim.appendTrails(out);  // first: under the springs, which draw in order after them
   if (look.showParticles) sim.appendPoints(out);
   const bool springs = look.showSprings && !m.springs.empty();
   const bool surface = look.showSurface && !m.faces.empty();

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "sim/draw_list.h"
+#include "sim/trails.h"
 
 namespace flurry::sim {
 namespace {
@@ -45,6 +46,7 @@ MemoryEstimate estimateMemory(const Model& m, int drawLists) {
     slots += double(e.capacity());
     trailSamples += double(e.capacity()) * double(e.trail);
   }
+  trailSamples += trailSampleCount(m);  // the [[trail]]s' paths
   const double springs = double(m.springs.size());
   MemoryEstimate out;
   out.particles = slots * perSlot(m, real) + double(m.particleCount()) * perInitialParticle();

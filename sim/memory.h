@@ -13,7 +13,7 @@ namespace flurry::sim {
 struct MemoryEstimate {
   double particles = 0;  // the state, the integrator's scratch, the model's copies, emitter slots
   double springs = 0;    // with implicit_euler, the Jacobian's triplets and matrix
-  double trails = 0;     // the emitters' trail samples
+  double trails = 0;     // the trail samples: emitters' and [[trail]]s'
   double drawLists = 0;  // the draw lists in flight
   double total() const { return particles + springs + trails + drawLists; }
   // "2e+07 particle slots: 4.1 GB": the largest part, for a refusal's message.

@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -184,6 +186,16 @@ struct Emitter {
   std::size_t capacity() const;
 };
 
+// The path of each of some initial particles ([[trail]] in the scene), drawn as line segments
+// through samples of its positions (sim/trails.h): the last `length` seconds, fading towards the
+// tail, or with length = kWholePath the whole path at full alpha.
+struct Trail {
+  static constexpr double kWholePath = std::numeric_limits<double>::infinity();
+  std::vector<int> particles;            // indices of initial particles, ascending
+  double length = kWholePath;            // s of history drawn
+  std::optional<Eigen::Vector4d> color;  // none: each particle's own (the look's)
+};
+
 enum class Precision { Double, Float };
 
 // How the particles look in the draw list (sim/draw_list.h): sizes in world units, colours as
@@ -251,6 +263,7 @@ struct Model {
   std::vector<Face> faces;
   std::vector<ColliderSpec> colliders;  // in the scene's order
   std::vector<Emitter> emitters;        // their slots follow the initial particles
+  std::vector<Trail> trails;
   Look look;
 
   std::size_t particleCount() const { return positions.size(); }  // initial particles

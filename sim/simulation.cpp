@@ -10,6 +10,7 @@
 #include "sim/lifecycle.h"
 #include "sim/random.h"
 #include "sim/state_io.h"
+#include "sim/trails.h"
 
 namespace flurry::sim {
 namespace {
@@ -26,6 +27,10 @@ class SimulationImpl final : public Simulation {
       lifecycle_ = std::make_unique<const Lifecycle<Real>>(model_);
       lifecycle_->start(state_);
     }
+    if (!model_.trails.empty()) {
+      trails_ = std::make_unique<const Trails<Real>>(model_);
+      trails_->start(state_);
+    }
   }
 
   std::int64_t stepCount() const override { return state_.step; }
@@ -37,6 +42,7 @@ class SimulationImpl final : public Simulation {
     ++state_.step;
     solverIterations_ += integrator_.lastSolverIterations();
     if (lifecycle_) lifecycle_->ageAndEmit(state_, time());  // age and emit
+    if (trails_) trails_->sample(state_);                    // the trails' samples
   }
 
   std::size_t particleCount() const override { return state_.count; }
@@ -65,6 +71,9 @@ class SimulationImpl final : public Simulation {
       out.points.push_back(pinned ? vertex(position(i), look.pinnedSize, look.pinnedColor)
                                   : vertex(position(i), look.pointSize, look.pointColor));
     }
+  }
+  void appendTrails(DrawList& out) const override {
+    if (trails_) trails_->appendLines(state_, out);
   }
   Vec3 position(std::size_t i) const override { return component(state_.x(), i); }
   Vec3 velocity(std::size_t i) const override { return component(state_.v(), i); }
@@ -117,6 +126,7 @@ class SimulationImpl final : public Simulation {
                    std::uint64_t expectedHash) override {
     State<Real> loaded = system_.initialState(model_);
     if (lifecycle_) lifecycle_->start(loaded);  // the arrays' sizes this model expects
+    if (trails_) trails_->start(loaded);
     if (Status read = readState(data, size, loaded); !read) return read;
     if (const std::uint64_t got = sim::stateHash(loaded); got != expectedHash) {
       char text[96];
@@ -146,6 +156,7 @@ class SimulationImpl final : public Simulation {
   Integrator<Real> integrator_;  // scratch only (sim/integrators.h)
   std::int64_t solverIterations_ = 0;
   std::unique_ptr<const Lifecycle<Real>> lifecycle_;  // only with emitters
+  std::unique_ptr<const Trails<Real>> trails_;        // only with [[trail]]s
 };
 
 }  // namespace

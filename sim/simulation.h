@@ -42,6 +42,8 @@ class Simulation {
   // The living particles as points: per-particle size and brightness where an emitter drew
   // them, the look's otherwise; alpha fading over an emitted particle's last `fade` seconds.
   virtual void appendPoints(DrawList& out) const = 0;
+  // The [[trail]] particles' paths as segments (sim/trails.h); nothing in a scene without them.
+  virtual void appendTrails(DrawList& out) const = 0;
   virtual Vec3 position(std::size_t i) const = 0;
   virtual Vec3 velocity(std::size_t i) const = 0;
   // All positions as interleaved float xyz (z = 0 in 2D), 3 * particleCount() values.

@@ -35,6 +35,10 @@ struct State {
   std::vector<std::int64_t> emitted;
   std::vector<float> trail;
 
+  // Samples of the [[trail]] particles' paths (sim/trails.h), xyz floats, only for scenes with
+  // trails (empty otherwise, which leaves the hash of a scene without them as it was).
+  std::vector<float> paths;
+
   // Derived from invMass (not stored, not hashed): kept up to date by setMass and freeze.
   MovingBlocks moving;
 

@@ -1,6 +1,7 @@
 #include "sim/state_io.h"
 
 #include <cstring>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -14,11 +15,14 @@ namespace {
 template <typename S>
 auto storedArrays(S& s) {
   return std::tie(s.phase, s.mass, s.invMass, s.birth, s.death, s.settled, s.size, s.brightness,
-                  s.colour, s.alive, s.emitted, s.trail);
+                  s.colour, s.alive, s.emitted, s.trail, s.paths);
 }
-constexpr const char* kArrayNames[] = {"phase",  "mass",    "invMass", "birth",
-                                       "death",  "settled", "size",    "brightness",
-                                       "colour", "alive",   "emitted", "trail"};
+constexpr const char* kArrayNames[] = {"phase",   "mass",  "invMass",    "birth",  "death",
+                                       "settled", "size",  "brightness", "colour", "alive",
+                                       "emitted", "trail", "paths"};
+
+static_assert(std::size(kArrayNames) ==
+              std::tuple_size_v<decltype(storedArrays(std::declval<State<double>&>()))>);
 
 struct Reader {
   const unsigned char* data;

@@ -21,6 +21,7 @@ add_executable(flurry_physics_tests
   sim/draw_list_test.cpp
   sim/kernels_test.cpp
   sim/checkpoint_test.cpp
+  sim/trail_test.cpp
   sim/demo_scene_test.cpp)
 target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene flurry_study GTest::gtest_main
                                                    flurry_warnings)

@@ -324,6 +324,68 @@ TEST(SceneLoader, SceneWithoutParticlesIsRejected) {
   EXPECT_NE(errorOf("dimension = 2\n").find("no particles"), std::string::npos);
 }
 
+// Three particles in a row (lines 1 to 7); a [[trail]] table follows from line 8.
+const char* kThree = R"(dimension = 2
+[[particle]]
+position = [0, 0]
+[[particle]]
+position = [1, 0]
+[[particle]]
+position = [2, 0]
+)";
+
+// [[trail]] chooses particles by index (kept sorted) or every n-th, for seconds or the whole path.
+TEST(SceneLoader, TrailsChooseParticlesByIndexOrEveryNth) {
+  auto r = loadSceneString(std::string(kThree) +
+                               "[[grid]]\ncounts = [7, 1]\nspacing = [1, 1]\n"
+                               "[[trail]]\nevery = 3\nlength = \"all\"\n"
+                               "[[trail]]\nparticles = [7, 2]\nlength = 0.5\n"
+                               "color = [1, 0.8, 0.2]\n",
+                           "t.toml");
+  ASSERT_TRUE(r) << r.error().text();
+  const std::vector<sim::Trail>& t = r->model.trails;
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].particles, (std::vector<int>{0, 3, 6, 9}));
+  EXPECT_EQ(t[0].length, sim::Trail::kWholePath);
+  EXPECT_FALSE(t[0].color);
+  EXPECT_EQ(t[1].particles, (std::vector<int>{2, 7}));
+  EXPECT_EQ(t[1].length, 0.5);
+  ASSERT_TRUE(t[1].color);
+  EXPECT_EQ(*t[1].color, Eigen::Vector4d(1, 0.8, 0.2, 1));
+}
+
+TEST(SceneLoader, TrailErrorsNameTheirPlace) {
+  const std::string trail = std::string(kThree) + "[[trail]]\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"particles = [1, 70]\nlength = 1\n",
+       "t.toml:9:17: particle 70 does not exist; the scene has 3 (indices 0 to 2) (in [[trail]] "
+       "#1)"},
+      {"particles = [1, 1]\nlength = 1\n", "t.toml:9:17: particle 1 is listed twice"},
+      {"particles = []\nlength = 1\n", "t.toml:9:13: 'particles' must be a non-empty array"},
+      {"particles = [1]\nevery = 2\nlength = 1\n",
+       "t.toml:10:9: give 'particles' or 'every', not both"},
+      {"length = 1\n", "t.toml:8:1: missing key 'particles' (particle indices) or 'every'"},
+      {"every = 0\nlength = 1\n", "t.toml:9:9: 'every' must be in [1, "},
+      {"every = 1\n", "t.toml:8:1: missing key 'length', the seconds of history drawn"},
+      {"every = 1\nlength = -1\n",
+       "t.toml:10:10: 'length' must be the seconds of history drawn (a number > 0) or \"all\" "
+       "(the whole path), got -1"},
+      {"every = 1\nlength = \"forever\"\n", "t.toml:10:10: 'length' must be the seconds"},
+      {"every = 1\nlength = 1\ncolor = [2, 0, 0]\n", "t.toml:11:10: 'color' must be [r, g, b]"},
+      {"every = 1\nlength = 1e6\n", "t.toml:8:1: the trails would keep 3e+07 samples"},
+      {"every = 1\nlength = 1\nwidth = 2\n", "t.toml:11:1: unknown key 'width'"},
+  };
+  for (const auto& [keys, says] : cases) {
+    const std::string e = errorOf(trail + keys);
+    EXPECT_TRUE(startsWith(e, says)) << keys << "gave: " << e;
+  }
+  // Emitted particles have trails of their own ('trail' in [[emitter]]), not [[trail]]s.
+  const std::string e =
+      errorOf("[[emitter]]\nrate = 1\nlifetime = 1\n[[trail]]\nevery = 1\nlength = 1\n");
+  EXPECT_TRUE(startsWith(e, "t.toml:5:9: a trail follows [[particle]] and [[grid]] particles"))
+      << e;
+}
+
 }  // namespace
 }  // namespace flurry::scene
 

@@ -191,7 +191,7 @@ TEST_F(SimCommand, ABadCheckpointExitsTwoSaysWhichAndWritesNothing) {
   std::string flipped = bytes;
   flipped[bytes.size() / 2] = char(flipped[bytes.size() / 2] ^ 0x40);
   std::string version = bytes;
-  version[8] = 2;
+  version[8] = 7;
   const std::pair<std::string, std::string> cases[] = {
       {"sim " + kScenes + "pendulum_chain.toml --load-state " + ck, "another scene"},
       {"sim " + kScenes + "cloth.toml --dt 0.01 --load-state " + ck, "pass --dt"},
@@ -199,7 +199,7 @@ TEST_F(SimCommand, ABadCheckpointExitsTwoSaysWhichAndWritesNothing) {
        "truncated"},
       {"sim " + kScenes + "cloth.toml --load-state " + writeBytes("f.ck", flipped), "corrupted"},
       {"sim " + kScenes + "cloth.toml --load-state " + writeBytes("v.ck", version),
-       "format version 2"},
+       "format version 7"},
       {"sim " + kScenes + "cloth.toml --load-state " + writeBytes("n.ck", "not one"),
        "not a flurry checkpoint"},
       {"sim " + kScenes + "cloth.toml --load-state " + (dir_ / "missing.ck").string(),
