@@ -325,18 +325,12 @@ TEST(SceneLoader, SceneWithoutParticlesIsRejected) {
 }
 
 // Three particles in a row (lines 1 to 7); a [[trail]] table follows from line 8.
-const char* kThree = R"(dimension = 2
-[[particle]]
-position = [0, 0]
-[[particle]]
-position = [1, 0]
-[[particle]]
-position = [2, 0]
-)";
+const std::string kThree =
+    std::string(kMinimal) + "[[particle]]\nposition = [1, 0]\n[[particle]]\nposition = [2, 0]\n";
 
 // [[trail]] chooses particles by index (kept sorted) or every n-th, for seconds or the whole path.
 TEST(SceneLoader, TrailsChooseParticlesByIndexOrEveryNth) {
-  auto r = loadSceneString(std::string(kThree) +
+  auto r = loadSceneString(kThree +
                                "[[grid]]\ncounts = [7, 1]\nspacing = [1, 1]\n"
                                "[[trail]]\nevery = 3\nlength = \"all\"\n"
                                "[[trail]]\nparticles = [7, 2]\nlength = 0.5\n"
@@ -355,7 +349,7 @@ TEST(SceneLoader, TrailsChooseParticlesByIndexOrEveryNth) {
 }
 
 TEST(SceneLoader, TrailErrorsNameTheirPlace) {
-  const std::string trail = std::string(kThree) + "[[trail]]\n";
+  const std::string trail = kThree + "[[trail]]\n";
   const std::pair<std::string, std::string> cases[] = {
       {"particles = [1, 70]\nlength = 1\n",
        "t.toml:9:17: particle 70 does not exist; the scene has 3 (indices 0 to 2) (in [[trail]] "
