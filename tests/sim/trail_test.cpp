@@ -13,6 +13,7 @@
 #include "scene/scene_loader.h"
 #include "sim/checkpoint.h"
 #include "sim/draw.h"
+#include "sim/memory.h"
 #include "sim/trails.h"
 #include "support.h"
 
@@ -150,6 +151,16 @@ length = 0.5
   }
   // A sample every step at dt = 0.01 s: 30 segments each back to step 0.
   EXPECT_EQ(list.lines.size(), 4u * 2 * 30);
+}
+
+// A 2 s trail at a sample a step (dt = 1/120 s) keeps 241 samples: 12 B each in the state, a
+// segment (two 16 B vertices) each in every draw list, as flurry sim and render estimate.
+TEST(Trail, TheMemoryEstimateCountsItsSamples) {
+  const Model m = thrown(1.0 / 120, 2.0);
+  EXPECT_EQ(estimateMemory(m, 0).trails, 241 * 12.0);
+  Model without = m;
+  without.trails.clear();
+  EXPECT_EQ(estimateMemory(m, 3).drawLists - estimateMemory(without, 3).drawLists, 3 * 241 * 32.0);
 }
 
 TEST(Trail, TheStateHashCoversTheSamples) {
