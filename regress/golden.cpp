@@ -1,0 +1,149 @@
+#include "regress/golden.h"
+
+#include <cctype>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "io/output_file.h"
+#include "regress/json.h"
+
+namespace flurry::regress {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string number(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+std::string thresholdsJson(const Thresholds& t) {
+  const render::CompareThresholds& c = t.compare;
+  std::string out = "{\"warn\": " + number(c.warn) + ", \"warnpercent\": " + number(c.warnPercent) +
+                    ", \"fail\": " + number(c.fail) +
+                    ", \"failpercent\": " + number(c.failPercent) +
+                    ", \"hardfail\": " + number(c.hardFail);
+  if (t.maxMean) out += ", \"mean\": " + number(*t.maxMean);
+  if (t.minSsim) out += ", \"ssim\": " + number(*t.minSsim);
+  return out + ", \"reason\": " + json::quote(t.reason) + "}";
+}
+
+const json::Value& member(const json::Value& v, const char* key, json::Value::Type type,
+                          const std::string& name) {
+  const json::Value* m = v.find(key);
+  if (!m || m->type != type)
+    throw badInput(name + ": the sidecar lacks '" + key + "' or it has the wrong type");
+  return *m;
+}
+
+void readThresholds(const json::Value& t, Thresholds& out) {
+  auto get = [&](const char* key, double& to) {
+    if (const json::Value* v = t.find(key); v && v->type == json::Value::Type::Number)
+      to = v->number;
+  };
+  get("warn", out.compare.warn), get("warnpercent", out.compare.warnPercent);
+  get("fail", out.compare.fail), get("failpercent", out.compare.failPercent);
+  get("hardfail", out.compare.hardFail);
+  if (const json::Value* v = t.find("mean")) out.maxMean = v->number;
+  if (const json::Value* v = t.find("ssim")) out.minSsim = v->number;
+  if (const json::Value* v = t.find("reason")) out.reason = v->string;
+}
+
+}  // namespace
+
+std::string toJson(const Sidecar& s) {
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016" PRIx64, s.stateHash);
+  return "{\n  \"state_hash\": \"" + std::string(hash) +
+         "\",\n  \"flurry_version\": " + json::quote(s.flurryVersion) +
+         ",\n  \"gl_renderer\": " + json::quote(s.glRenderer) +
+         ",\n  \"gl_version\": " + json::quote(s.glVersion) +
+         ",\n  \"width\": " + std::to_string(s.width) +
+         ",\n  \"height\": " + std::to_string(s.height) +
+         ",\n  \"frame\": " + std::to_string(s.frame) + ",\n  \"time\": " + number(s.time) +
+         ",\n  \"thresholds\": " + thresholdsJson(s.thresholds) + "\n}\n";
+}
+
+// The JSON reader returns errors; a missing member throws one here, caught once below.
+Result<Sidecar> parseSidecar(const std::string& text, const std::string& name) {
+  Result<json::Value> parsed = json::parse(text, name);
+  if (!parsed) return parsed.error();
+  using Type = json::Value::Type;
+  try {
+    Sidecar s;
+    const std::string hash = member(*parsed, "state_hash", Type::String, name).string;
+    char* end = nullptr;
+    s.stateHash = std::strtoull(hash.c_str(), &end, 16);
+    if (hash.empty() || *end) throw badInput(name + ": 'state_hash' is not a hex number");
+    s.flurryVersion = member(*parsed, "flurry_version", Type::String, name).string;
+    s.glRenderer = member(*parsed, "gl_renderer", Type::String, name).string;
+    s.glVersion = member(*parsed, "gl_version", Type::String, name).string;
+    s.width = int(member(*parsed, "width", Type::Number, name).number);
+    s.height = int(member(*parsed, "height", Type::Number, name).number);
+    s.frame = std::int64_t(member(*parsed, "frame", Type::Number, name).number);
+    s.time = member(*parsed, "time", Type::Number, name).number;
+    readThresholds(member(*parsed, "thresholds", Type::Object, name), s.thresholds);
+    return s;
+  } catch (const Error& e) {
+    return e;
+  }
+}
+
+std::string rendererSlug(const std::string& renderer) {
+  std::string out;
+  for (const char c : renderer) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.';
+    if (keep)
+      out += char(std::tolower(static_cast<unsigned char>(c)));
+    else if (!out.empty() && out.back() != '-')
+      out += '-';
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out;
+}
+
+GoldenPaths findGolden(const std::string& folder, const std::string& name,
+                       const std::string& slug) {
+  GoldenPaths p;
+  const fs::path variant = fs::path(folder) / (name + "." + slug + ".png");
+  std::error_code ec;
+  p.variant = !slug.empty() && fs::exists(variant, ec);
+  p.png = p.variant ? variant.string() : (fs::path(folder) / (name + ".png")).string();
+  p.sidecar = fs::path(p.png).replace_extension(".json").string();
+  p.exists = fs::exists(p.png, ec) || fs::exists(p.sidecar, ec);
+  return p;
+}
+
+Result<Golden> readGolden(const GoldenPaths& paths) {
+  Golden g;
+  std::string error;
+  if (!render::readImage(paths.png, g.image, error))
+    return Error{ErrorKind::Unreadable, "corrupt golden: " + error, {}};
+  Result<std::vector<unsigned char>> bytes = io::readFile(paths.sidecar);
+  if (!bytes) return Error{ErrorKind::Unreadable, "golden sidecar: " + bytes.error().message, {}};
+  Result<Sidecar> sidecar = parseSidecar(std::string(bytes->begin(), bytes->end()), paths.sidecar);
+  if (!sidecar) return Error{ErrorKind::Unreadable, sidecar.error().message, {}};
+  g.sidecar = *sidecar;
+  return g;
+}
+
+Status writeGolden(const render::Image& image, const Sidecar& sidecar, const GoldenPaths& paths) {
+  std::error_code ec;
+  fs::create_directories(fs::path(paths.png).parent_path(), ec);
+  io::TempPath png(paths.png);
+  std::string error;
+  if (!render::writePng(image, png.path(), error)) return badInput(error);
+  const std::string text = toJson(sidecar);
+  io::TempPath json(paths.sidecar);
+  if (Status ok = io::writeFileAtomically(json.path(),
+                                          std::vector<unsigned char>(text.begin(), text.end()));
+      !ok)
+    return ok;
+  if (Status ok = png.commit(); !ok) return ok;
+  return json.commit();
+}
+
+}  // namespace flurry::regress

@@ -1,0 +1,34 @@
+// A small JSON reader and the string escaping the writers need: the goldens' sidecars are read
+// back with it, and the tests parse results.json with it. Not a general library: numbers are
+// doubles (a state hash is therefore written as a hex string), and nesting is bounded.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+
+namespace flurry::regress::json {
+
+struct Value {
+  enum class Type { Null, Bool, Number, String, Array, Object };
+  Type type = Type::Null;
+  bool boolean = false;
+  double number = 0;
+  std::string string;
+  std::vector<Value> array;
+  std::map<std::string, Value> object;
+
+  // The member `key` of an object, or nullptr (also for a non-object).
+  const Value* find(const std::string& key) const;
+};
+
+// The document, or BadInput "name: what is wrong at byte N".
+Result<Value> parse(const std::string& text, const std::string& name);
+
+// `text` as a JSON string literal, quotes included.
+std::string quote(const std::string& text);
+
+}  // namespace flurry::regress::json

@@ -1,0 +1,173 @@
+#include "regress/report.h"
+
+#include <algorithm>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "io/output_file.h"
+#include "regress/json.h"
+
+namespace flurry::regress {
+namespace {
+
+namespace fs = std::filesystem;
+
+int rank(Verdict v) {
+  switch (v) {
+    case Verdict::CouldNotRun:
+      return 0;
+    case Verdict::PhysicsChanged:
+      return 1;
+    case Verdict::DrawingChanged:
+      return 2;
+    case Verdict::MissingGolden:
+      return 3;
+    case Verdict::Warning:
+      return 4;
+    case Verdict::Updated:
+      return 5;
+    case Verdict::Pass:
+      return 6;
+  }
+  return 6;
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";  // PSNR of identical images; JSON has no infinity
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v);
+  return buffer;
+}
+
+std::string hex(std::uint64_t v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%016" PRIx64, v);
+  return buffer;
+}
+
+std::string metricsJson(const FrameResult& r) {
+  if (!r.compared) return "null";
+  const render::CompareResult& m = r.metrics;
+  return "{\"mean_error\": " + number(m.meanError) + ", \"rms_error\": " + number(m.rmsError) +
+         ", \"psnr_db\": " + number(m.psnr) + ", \"max_error\": " + number(m.maxError) +
+         ", \"warn_pixels\": " + std::to_string(m.warnPixels) +
+         ", \"fail_pixels\": " + std::to_string(m.failPixels) +
+         ", \"pixels\": " + std::to_string(m.pixels) + ", \"ssim\": " + number(r.ssim) + "}";
+}
+
+std::string frameJson(const FrameResult& r) {
+  const render::CompareThresholds& c = r.thresholds.compare;
+  return "    {\"name\": " + json::quote(r.name) + ", \"case\": " + json::quote(r.caseName) +
+         ", \"frame\": " + std::to_string(r.frame) + ", \"time\": " + number(r.time) +
+         ", \"verdict\": " + json::quote(verdictName(r.verdict)) +
+         ", \"why\": " + json::quote(r.why) + ",\n     \"state_hash\": \"" + hex(r.stateHash) +
+         "\", \"golden_hash\": \"" + hex(r.goldenHash) +
+         "\", \"golden\": " + json::quote(r.golden) + ", \"seconds\": " + number(r.seconds) +
+         ",\n     \"metrics\": " + metricsJson(r) +
+         ",\n     \"thresholds\": {\"warn\": " + number(c.warn) +
+         ", \"warnpercent\": " + number(c.warnPercent) + ", \"fail\": " + number(c.fail) +
+         ", \"failpercent\": " + number(c.failPercent) + ", \"hardfail\": " + number(c.hardFail) +
+         ", \"mean\": " + (r.thresholds.maxMean ? number(*r.thresholds.maxMean) : "null") +
+         ", \"ssim\": " + (r.thresholds.minSsim ? number(*r.thresholds.minSsim) : "null") +
+         ", \"reason\": " + json::quote(r.thresholds.reason) +
+         "},\n     \"images\": {\"golden\": " + json::quote(r.goldenImage) +
+         ", \"new\": " + json::quote(r.newImage) + ", \"diff\": " + json::quote(r.diff) + "}}";
+}
+
+std::string xmlEscape(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+int count(const std::vector<FrameResult>& results, bool (*pick)(Verdict)) {
+  return int(std::count_if(results.begin(), results.end(),
+                           [&](const FrameResult& r) { return pick(r.verdict); }));
+}
+bool couldNotRun(Verdict v) {
+  return v == Verdict::CouldNotRun;
+}
+
+}  // namespace
+
+std::vector<FrameResult> failuresFirst(std::vector<FrameResult> results) {
+  std::stable_sort(results.begin(), results.end(), [](const FrameResult& a, const FrameResult& b) {
+    return rank(a.verdict) < rank(b.verdict);
+  });
+  return results;
+}
+
+std::string resultsJson(const RunInfo& run, const std::vector<FrameResult>& sorted) {
+  std::string out = "{\n  \"suite\": " + json::quote(run.suite) +
+                    ",\n  \"flurry_version\": " + json::quote(run.flurryVersion) +
+                    ",\n  \"gl_renderer\": " + json::quote(run.glRenderer) +
+                    ",\n  \"gl_version\": " + json::quote(run.glVersion) +
+                    ",\n  \"seconds\": " + number(run.seconds) +
+                    ",\n  \"exit_code\": " + std::to_string(run.exitCode) +
+                    ",\n  \"failures\": " + std::to_string(count(sorted, isFailure)) +
+                    ",\n  \"errors\": " + std::to_string(count(sorted, couldNotRun)) +
+                    ",\n  \"frames\": [\n";
+  for (std::size_t i = 0; i < sorted.size(); ++i)
+    out += frameJson(sorted[i]) + (i + 1 < sorted.size() ? ",\n" : "\n");
+  return out + "  ]\n}\n";
+}
+
+std::string junitXml(const RunInfo& run, const std::vector<FrameResult>& sorted) {
+  const std::string suite = xmlEscape(run.suite);
+  std::string out =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" + suite +
+      "\" tests=\"" + std::to_string(sorted.size()) + "\" failures=\"" +
+      std::to_string(count(sorted, isFailure)) + "\" errors=\"" +
+      std::to_string(count(sorted, couldNotRun)) + "\" time=\"" + number(run.seconds) + "\">\n";
+  for (const FrameResult& r : sorted) {
+    out += "    <testcase classname=\"" + suite + "." + xmlEscape(r.caseName) + "\" name=\"" +
+           xmlEscape(r.name) + "\" time=\"" + number(r.seconds) + "\"";
+    const std::string message = xmlEscape(std::string(verdictName(r.verdict)) + ": " + r.why);
+    if (r.verdict == Verdict::CouldNotRun)
+      out += ">\n      <error message=\"" + message + "\"/>\n    </testcase>\n";
+    else if (isFailure(r.verdict))
+      out += ">\n      <failure message=\"" + message + "\"/>\n    </testcase>\n";
+    else
+      out += "/>\n";
+  }
+  return out + "  </testsuite>\n</testsuites>\n";
+}
+
+Status writeReports(const std::string& folder, const RunInfo& run,
+                    const std::vector<FrameResult>& results) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  const std::vector<FrameResult> sorted = failuresFirst(results);
+  const std::pair<const char*, std::string> files[] = {
+      {"results.json", resultsJson(run, sorted)},
+      {"junit.xml", junitXml(run, sorted)},
+      {"report.html", reportHtml(run, sorted)},
+  };
+  for (const auto& [name, text] : files)
+    if (Status ok = io::writeFileAtomically((fs::path(folder) / name).string(),
+                                            std::vector<unsigned char>(text.begin(), text.end()));
+        !ok)
+      return ok;
+  return {};
+}
+
+}  // namespace flurry::regress

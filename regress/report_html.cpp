@@ -1,0 +1,101 @@
+// report.html: one self-contained page (styles and script inline, images beside it).
+#include <cinttypes>
+#include <cstdio>
+
+#include "regress/report.h"
+
+namespace flurry::regress {
+namespace {
+
+std::string html(const std::string& text) {
+  std::string out;
+  for (const char c : text)
+    out += c == '<'   ? "&lt;"
+           : c == '>' ? "&gt;"
+           : c == '&' ? "&amp;"
+           : c == '"' ? "&quot;"
+                      : std::string(1, c);
+  return out;
+}
+
+// The page's head: hovering or clicking the golden shows the new image in its place (Blender's
+// report), so a moved sprite jumps out where side by side it hides.
+constexpr const char* kHead = R"(<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>flurry regress: %s</title>
+<style>
+body{font:14px sans-serif;margin:1em;background:#fafafa}
+table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;vertical-align:top}
+tr.fail td.verdict{background:#f8c0c0}tr.error td.verdict{background:#e0a0ff}
+tr.warning td.verdict{background:#fff0a0}tr.pass td.verdict{background:#c8f0c8}
+img{image-rendering:pixelated;max-width:320px;cursor:pointer;display:block}
+td.metrics{font-family:monospace;white-space:pre}
+</style>
+<script>
+function swap(img){var o=img.dataset.other;img.dataset.other=img.src;img.src=o;}
+</script></head><body>
+<h1>flurry regress: %s</h1>
+<p>%d frames: %d failed, %d could not run. Exit code %d. GL: %s (%s); flurry %s; %.2f s.</p>
+<table id="results"><tr><th>frame</th><th>verdict</th><th>golden (hover or click: new)</th>
+<th>new</th><th>diff</th><th>metrics</th></tr>
+)";
+
+std::string rowClass(Verdict v) {
+  if (v == Verdict::CouldNotRun) return "error";
+  if (isFailure(v)) return "fail";
+  return v == Verdict::Warning ? "warning" : "pass";
+}
+
+std::string image(const std::string& src, const std::string& other) {
+  if (src.empty()) return "<td>none</td>";
+  if (other.empty()) return "<td><img src=\"" + html(src) + "\"></td>";
+  return "<td><img class=\"swap\" src=\"" + html(src) + "\" data-other=\"" + html(other) +
+         "\" onmouseenter=\"swap(this)\" onmouseleave=\"swap(this)\" onclick=\"swap(this)\"></td>";
+}
+
+std::string metrics(const FrameResult& r) {
+  const render::CompareThresholds& c = r.thresholds.compare;
+  char buffer[512];
+  if (!r.compared) {
+    std::snprintf(buffer, sizeof buffer, "state %016" PRIx64, r.stateHash);
+    return buffer;
+  }
+  const render::CompareResult& m = r.metrics;
+  std::snprintf(buffer, sizeof buffer,
+                "mean %.3g  max %.3g  PSNR %.1f dB  SSIM %.5f\n%lld px > warn %.3g, %lld > fail "
+                "%.3g\nstate %016" PRIx64 "\ngolden %016" PRIx64,
+                m.meanError, m.maxError, m.psnr, r.ssim, m.warnPixels, c.warn, m.failPixels, c.fail,
+                r.stateHash, r.goldenHash);
+  std::string out = buffer;
+  if (!r.thresholds.reason.empty()) out += "\nthresholds: " + r.thresholds.reason;
+  return html(out);
+}
+
+std::string row(const FrameResult& r) {
+  char when[96];
+  std::snprintf(when, sizeof when, "frame %" PRId64 ", %.4g s", r.frame, r.time);
+  return "<tr class=\"" + rowClass(r.verdict) + "\" data-verdict=\"" + verdictName(r.verdict) +
+         "\"><td><b>" + html(r.name) + "</b><br>" + when + "</td><td class=\"verdict\"><b>" +
+         verdictName(r.verdict) + "</b><br>" + html(r.why) + "</td>" +
+         image(r.goldenImage, r.newImage) + image(r.newImage, "") + image(r.diff, "") +
+         "<td class=\"metrics\">" + metrics(r) + "</td></tr>\n";
+}
+
+}  // namespace
+
+std::string reportHtml(const RunInfo& run, const std::vector<FrameResult>& sorted) {
+  int failed = 0, errors = 0;
+  for (const FrameResult& r : sorted) {
+    failed += isFailure(r.verdict);
+    errors += r.verdict == Verdict::CouldNotRun;
+  }
+  const std::string suite = html(run.suite);
+  std::vector<char> head(4096 + 2 * suite.size() + run.glRenderer.size() + run.glVersion.size());
+  std::snprintf(head.data(), head.size(), kHead, suite.c_str(), suite.c_str(), int(sorted.size()),
+                failed, errors, run.exitCode, html(run.glRenderer).c_str(),
+                html(run.glVersion).c_str(), html(run.flurryVersion).c_str(), run.seconds);
+  std::string out = head.data();
+  for (const FrameResult& r : sorted) out += row(r);
+  return out + "</table>\n</body></html>\n";
+}
+
+}  // namespace flurry::regress

@@ -1,0 +1,218 @@
+// Verdicts, exit codes, goldens' sidecars and variants, and the reports read back.
+#include "regress/verdict.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "regress/golden.h"
+#include "regress/json.h"
+#include "regress/report.h"
+#include "support/temp_dir.h"
+
+namespace flurry::regress {
+namespace {
+
+namespace fs = std::filesystem;
+
+render::CompareResult measured(double maxError, double mean, long long warnPixels,
+                               long long failPixels, render::Verdict v) {
+  render::CompareResult r;
+  r.maxError = maxError, r.meanError = mean, r.warnPixels = warnPixels;
+  r.failPixels = failPixels, r.pixels = 100, r.verdict = v;
+  return r;
+}
+
+TEST(Judge, AnotherStateHashIsPhysicsChangedEvenWithEqualPixels) {
+  std::string why;
+  const auto same = measured(0, 0, 0, 0, render::Verdict::Pass);
+  EXPECT_EQ(judge(1, 2, same, 1.0, Thresholds{}, why), Verdict::PhysicsChanged);
+  EXPECT_NE(why.find("state hash"), std::string::npos) << why;
+  EXPECT_NE(why.find("within the thresholds"), std::string::npos) << why;
+}
+
+TEST(Judge, SameStateOverThePixelThresholdsIsDrawingChanged) {
+  std::string why;
+  const auto over = measured(0.5, 0.01, 10, 10, render::Verdict::Fail);
+  EXPECT_EQ(judge(7, 7, over, 0.9, Thresholds{}, why), Verdict::DrawingChanged);
+  EXPECT_NE(why.find("above fail"), std::string::npos) << why;
+}
+
+TEST(Judge, MeanAndSsimThresholdsFailOnTheirOwn) {
+  std::string why;
+  Thresholds t;
+  t.maxMean = 0.002;
+  const auto quiet = measured(0.01, 0.003, 0, 0, render::Verdict::Pass);
+  EXPECT_EQ(judge(7, 7, quiet, 1.0, t, why), Verdict::DrawingChanged);
+  EXPECT_NE(why.find("mean error"), std::string::npos) << why;
+  Thresholds s;
+  s.minSsim = 0.99;
+  EXPECT_EQ(judge(7, 7, measured(0, 0, 0, 0, render::Verdict::Pass), 0.98, s, why),
+            Verdict::DrawingChanged);
+  EXPECT_NE(why.find("SSIM"), std::string::npos) << why;
+}
+
+TEST(Judge, CompareWarningIsAWarningAndCleanIsAPass) {
+  std::string why;
+  EXPECT_EQ(judge(7, 7, measured(0.02, 0, 3, 0, render::Verdict::Warning), 1, {}, why),
+            Verdict::Warning);
+  EXPECT_EQ(judge(7, 7, measured(0, 0, 0, 0, render::Verdict::Pass), 1, {}, why), Verdict::Pass);
+}
+
+std::vector<FrameResult> frames(std::initializer_list<Verdict> verdicts) {
+  std::vector<FrameResult> out;
+  int k = 0;
+  for (Verdict v : verdicts) {
+    FrameResult r;
+    r.name = r.caseName = "c" + std::to_string(k++);
+    r.verdict = v;
+    r.why = "because <" + std::to_string(k) + ">";
+    out.push_back(r);
+  }
+  return out;
+}
+
+TEST(SuiteExitCode, IsCompareConventions) {
+  EXPECT_EQ(suiteExitCode(frames({Verdict::Pass, Verdict::Updated})), 0);
+  EXPECT_EQ(suiteExitCode(frames({Verdict::Pass, Verdict::Warning})), 1);
+  EXPECT_EQ(suiteExitCode(frames({Verdict::Warning, Verdict::DrawingChanged})), 2);
+  EXPECT_EQ(suiteExitCode(frames({Verdict::MissingGolden})), 2);
+  EXPECT_EQ(suiteExitCode(frames({Verdict::PhysicsChanged, Verdict::CouldNotRun})), 4);
+}
+
+TEST(Golden, SidecarRoundTrips) {
+  Sidecar s;
+  s.stateHash = 0xfedcba9876543210ull;  // above 2^53: written as hex, never as a double
+  s.flurryVersion = "0.1.0";
+  s.glRenderer = "llvmpipe (LLVM 15.0.6, 256 bits)";
+  s.glVersion = "4.5 (Compatibility Profile) Mesa 22.3.6";
+  s.width = 160, s.height = 120, s.frame = 30, s.time = 1.0;
+  s.thresholds.compare.fail = 0.1;
+  s.thresholds.maxMean = 0.002;
+  s.thresholds.reason = "a \"quoted\" reason";
+  auto back = parseSidecar(toJson(s), "x.json");
+  ASSERT_TRUE(back) << back.error().text();
+  EXPECT_EQ(back->stateHash, s.stateHash);
+  EXPECT_EQ(back->glRenderer, s.glRenderer);
+  EXPECT_EQ(back->glVersion, s.glVersion);
+  EXPECT_EQ(back->width, 160);
+  EXPECT_EQ(back->frame, 30);
+  EXPECT_EQ(back->thresholds.compare.fail, 0.1);
+  EXPECT_EQ(back->thresholds.maxMean, 0.002);
+  EXPECT_EQ(back->thresholds.reason, s.thresholds.reason);
+  EXPECT_FALSE(parseSidecar("{\"state_hash\": 3}", "x.json"));
+  EXPECT_FALSE(parseSidecar("{\"state_hash\": \"12\"", "x.json"));
+}
+
+TEST(Golden, RendererSlugIsAFileName) {
+  EXPECT_EQ(rendererSlug("llvmpipe (LLVM 15.0.6, 256 bits)"), "llvmpipe-llvm-15.0.6-256-bits");
+  EXPECT_EQ(rendererSlug("NVIDIA H100/PCIe/SSE2"), "nvidia-h100-pcie-sse2");
+}
+
+class GoldenFiles : public test::TempDirTest {
+ protected:
+  std::vector<std::string> files() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir_)) out.push_back(e.path().filename());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+TEST_F(GoldenFiles, TheRenderersVariantIsPreferred) {
+  const std::string slug = "llvmpipe-llvm-15.0.6-256-bits";
+  std::ofstream(dir_ / "a.png") << "x";
+  EXPECT_EQ(findGolden(dir_, "a", slug).png, (dir_ / "a.png").string());
+  EXPECT_FALSE(findGolden(dir_, "a", slug).variant);
+  std::ofstream(dir_ / ("a." + slug + ".png")) << "x";
+  const GoldenPaths p = findGolden(dir_, "a", slug);
+  EXPECT_TRUE(p.variant);
+  EXPECT_EQ(p.png, (dir_ / ("a." + slug + ".png")).string());
+  EXPECT_EQ(p.sidecar, (dir_ / ("a." + slug + ".json")).string());
+  EXPECT_FALSE(findGolden(dir_, "a", "other-gpu").variant);
+  EXPECT_FALSE(findGolden(dir_, "b", slug).exists);
+}
+
+TEST_F(GoldenFiles, WrittenPairReadsBackAndLeavesNoTemporaries) {
+  render::Image image(3, 2);
+  image.rgba[0] = 200;
+  Sidecar s;
+  s.stateHash = 42;
+  s.width = 3, s.height = 2;
+  const GoldenPaths p = findGolden(dir_, "a", "");
+  ASSERT_TRUE(writeGolden(image, s, p));
+  EXPECT_EQ(files(), (std::vector<std::string>{"a.json", "a.png"}));
+  auto back = readGolden(findGolden(dir_, "a", ""));
+  ASSERT_TRUE(back) << back.error().text();
+  EXPECT_EQ(back->image.rgba, image.rgba);
+  EXPECT_EQ(back->sidecar.stateHash, 42u);
+}
+
+TEST_F(GoldenFiles, AFailedWriteLeavesNothing) {
+  render::Image image(3, 2);
+  GoldenPaths p = findGolden(dir_, "a", "");
+  p.sidecar = (dir_ / "missing-folder" / "a.json").string();  // cannot be written
+  EXPECT_FALSE(writeGolden(image, Sidecar{}, p));
+  EXPECT_EQ(files(), std::vector<std::string>{});
+}
+
+TEST_F(GoldenFiles, CorruptGoldenIsUnreadableNamingIt) {
+  std::ofstream(dir_ / "a.png") << "not a png";
+  std::ofstream(dir_ / "a.json") << "{}";
+  auto g = readGolden(findGolden(dir_, "a", ""));
+  ASSERT_FALSE(g);
+  EXPECT_EQ(g.error().kind, ErrorKind::Unreadable);
+  EXPECT_NE(g.error().message.find("a.png"), std::string::npos) << g.error().message;
+}
+
+TEST(Report, ResultsJsonParsesBackFailuresFirst) {
+  RunInfo run{"suite.toml", "0.1.0", "llvmpipe", "4.5", 1.5, 2};
+  auto sorted = failuresFirst(
+      frames({Verdict::Pass, Verdict::DrawingChanged, Verdict::Warning, Verdict::PhysicsChanged}));
+  auto doc = json::parse(resultsJson(run, sorted), "results.json");
+  ASSERT_TRUE(doc) << doc.error().text();
+  EXPECT_EQ(doc->find("exit_code")->number, 2);
+  EXPECT_EQ(doc->find("failures")->number, 2);
+  const auto& list = doc->find("frames")->array;
+  ASSERT_EQ(list.size(), 4u);
+  EXPECT_EQ(list[0].find("verdict")->string, "physics changed");
+  EXPECT_EQ(list[1].find("verdict")->string, "drawing changed");
+  EXPECT_EQ(list[2].find("verdict")->string, "warning");
+  EXPECT_EQ(list[3].find("verdict")->string, "pass");
+  EXPECT_EQ(list[0].find("why")->string, "because <4>");
+}
+
+TEST(Report, JunitHasOneTestcaseAFrameAndMarksFailuresAndErrors) {
+  RunInfo run{"suite.toml", "0.1.0", "llvmpipe", "4.5", 1.5, 4};
+  const std::string xml = junitXml(
+      run, failuresFirst(frames({Verdict::Pass, Verdict::DrawingChanged, Verdict::CouldNotRun})));
+  const std::regex testcase("<testcase classname=\"[^\"]*\" name=\"(c[0-9])\"");
+  std::vector<std::string> names;
+  for (std::sregex_iterator it(xml.begin(), xml.end(), testcase), end; it != end; ++it)
+    names.push_back((*it)[1]);
+  EXPECT_EQ(names, (std::vector<std::string>{"c2", "c1", "c0"}));
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"1\" errors=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<failure message=\"drawing changed: because &lt;2&gt;\"/>"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<error message=\"could not run: because &lt;3&gt;\"/>"), std::string::npos);
+}
+
+TEST(Report, HtmlRowsComeFailuresFirst) {
+  RunInfo run{"suite.toml", "0.1.0", "llvmpipe", "4.5", 1.5, 2};
+  const std::string page =
+      reportHtml(run, failuresFirst(frames({Verdict::Pass, Verdict::MissingGolden})));
+  const auto missing = page.find("data-verdict=\"missing golden\"");
+  const auto pass = page.find("data-verdict=\"pass\"");
+  ASSERT_NE(missing, std::string::npos);
+  ASSERT_NE(pass, std::string::npos);
+  EXPECT_LT(missing, pass);
+  EXPECT_NE(page.find("because &lt;2&gt;"), std::string::npos);  // escaped
+}
+
+}  // namespace
+}  // namespace flurry::regress
