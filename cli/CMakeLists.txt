@@ -3,11 +3,12 @@
 add_library(flurry_cli STATIC app.cpp validators.cpp memory_limit.cpp model_overrides.cpp overlays.cpp sim_command.cpp render_command.cpp
                               encode_command.cpp compare_command.cpp encode_options.cpp
                               frame_pipeline.cpp simulation_feed.cpp progress.cpp interrupt.cpp
-                              bench_command.cpp)
+                              bench_command.cpp regress_command.cpp regress_frames.cpp)
 flurry_include_root(flurry_cli cli)
-target_link_libraries(flurry_cli PUBLIC flurry_scene flurry_render flurry_study flurry_io flurry_sim
+target_link_libraries(flurry_cli PUBLIC flurry_scene flurry_render flurry_study flurry_io flurry_sim flurry_regress
                                         CLI11::CLI11 flurry_warnings)
-target_compile_definitions(flurry_cli PRIVATE FLURRY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+target_compile_definitions(flurry_cli PRIVATE FLURRY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
+                                            FLURRY_VERSION="${PROJECT_VERSION}")
 
 add_executable(flurry main.cpp)
 target_link_libraries(flurry PRIVATE flurry_cli flurry_warnings)

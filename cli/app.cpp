@@ -75,6 +75,7 @@ void addCommands(CLI::App& app, int* exitCode) {
   addEncodeCommand(app, exitCode);
   addCompareCommand(app, exitCode);
   addBenchCommand(app, exitCode);
+  addRegressCommand(app, exitCode);
 }
 
 int parseAndRun(CLI::App& app, int argc, const char* const* argv, const int* exitCode) {

@@ -13,5 +13,6 @@ void addRenderCommand(CLI::App& app, int* exitCode);
 void addEncodeCommand(CLI::App& app, int* exitCode);
 void addCompareCommand(CLI::App& app, int* exitCode);
 void addBenchCommand(CLI::App& app, int* exitCode);
+void addRegressCommand(CLI::App& app, int* exitCode);
 
 }  // namespace flurry::cli

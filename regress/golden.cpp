@@ -14,9 +14,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The shortest of 15 or 17 digits that reads back as v: 0.1, not 0.10000000000000001.
 std::string number(double v) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  std::snprintf(buffer, sizeof buffer, "%.15g", v);
+  if (std::strtod(buffer, nullptr) != v) std::snprintf(buffer, sizeof buffer, "%.17g", v);
   return buffer;
 }
 
@@ -113,7 +115,7 @@ GoldenPaths findGolden(const std::string& folder, const std::string& name,
   p.variant = !slug.empty() && fs::exists(variant, ec);
   p.png = p.variant ? variant.string() : (fs::path(folder) / (name + ".png")).string();
   p.sidecar = fs::path(p.png).replace_extension(".json").string();
-  p.exists = fs::exists(p.png, ec) || fs::exists(p.sidecar, ec);
+  p.exists = fs::exists(p.png, ec) && fs::exists(p.sidecar, ec);
   return p;
 }
 

@@ -31,8 +31,9 @@ Result<Sidecar> parseSidecar(const std::string& text, const std::string& name);
 // of characters other than letters, digits and '.' one '-'.
 std::string rendererSlug(const std::string& renderer);
 
-// Where the golden of `name` is: the variant for `slug` if it exists, else name.png (which may
-// not exist either: `exists` says).
+// Where the golden of `name` is: the variant for `slug` if its PNG exists, else name.png. A
+// golden `exists` when its PNG and its sidecar both do: a PNG alone (a golden of the GoogleTest
+// golden test) is missing, and --update=missing writes the pair.
 struct GoldenPaths {
   std::string png, sidecar;
   bool variant = false, exists = false;

@@ -53,6 +53,30 @@ target_compile_definitions(flurry_pixel_tests PRIVATE FLURRY_SOURCE_DIR="${PROJE
 add_dependencies(flurry_pixel_tests flurry)
 gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
 
+# Regression suites: the suite file, verdicts, SSIM, sidecars and reports, no GL; then
+# `flurry regress` end to end (its binary makes the GL context), and the project's own goldens
+# as a suite run by the command it ships (tests/render/goldens.toml).
+add_executable(flurry_regress_tests regress/suite_test.cpp regress/ssim_test.cpp
+                                    regress/verdict_test.cpp)
+target_include_directories(flurry_regress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flurry_regress_tests PRIVATE flurry_regress GTest::gtest_main flurry_warnings)
+gtest_discover_tests(flurry_regress_tests PROPERTIES LABELS cli ENVIRONMENT "${test_environment}")
+
+add_executable(flurry_regress_command_tests regress/regress_command_test.cpp)
+target_include_directories(flurry_regress_command_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flurry_regress_command_tests PRIVATE flurry_regress GTest::gtest_main
+                                                           flurry_warnings)
+target_compile_definitions(flurry_regress_command_tests PRIVATE FLURRY_BINARY="$<TARGET_FILE:flurry>")
+add_dependencies(flurry_regress_command_tests flurry)
+gtest_discover_tests(flurry_regress_command_tests PROPERTIES LABELS pixels
+                     ENVIRONMENT "${test_environment}")
+
+add_test(NAME Regress.ProjectGoldens
+         COMMAND flurry regress ${CMAKE_CURRENT_SOURCE_DIR}/render/goldens.toml --report
+                 ${PROJECT_BINARY_DIR}/regress/goldens -q)
+set_tests_properties(Regress.ProjectGoldens PROPERTIES LABELS pixels
+                                                       ENVIRONMENT "${test_environment}")
+
 # Camera maths, point ordering and the settled-layer policy, no GL: the CPU code of the pixel path
 # (flurry_camera), with the scene loader and the physics for the snow scene's draw lists.
 add_executable(flurry_camera_tests render/camera_test.cpp render/settled_layer_test.cpp

@@ -1,0 +1,266 @@
+// `flurry regress SUITE.toml [--goldens DIR] [--report DIR] [--update[=missing|all]]
+//  [--filter GLOB] [--jobs N] [--gl B] [-q]`: every case's frames drawn and compared with their
+// goldens; report.html, results.json and junit.xml in the report folder. Exit codes as
+// `flurry compare`: 0 all pass, 1 warnings, 2 failures (or a bad suite), 4 a case could not run.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/regress_frames.h"
+#include "cli/validators.h"
+#include "io/output_file.h"
+#include "regress/golden.h"
+#include "regress/report.h"
+#include "regress/ssim.h"
+#include "render/compare.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kCouldNotRun = exitCode(ErrorKind::Unreadable);  // 4, as compare's unreadable input
+
+struct RegressOptions {
+  std::string suite, goldens, report, update = "none", filter, gl = "auto";
+  int jobs = 1;
+  bool quiet = false;
+};
+
+// What every frame is judged with: this machine's GL and where things go.
+struct RunContext {
+  const RegressOptions* o = nullptr;
+  std::string goldens, report, slug;
+  regress::RunInfo info;
+};
+
+std::string glString(render::GlContext& context, GLenum name) {
+  const GLubyte* s = context.gl().GetString(name);
+  return s ? reinterpret_cast<const char*>(s) : "unknown";
+}
+
+// The report's copy of an image, written (atomically) beside report.html.
+std::string reportImage(const RunContext& run, const std::string& name, const render::Image& image,
+                        std::string& error) {
+  if (image.width == 0) return {};
+  if (!render::writePng(image, (fs::path(run.report) / name).string(), error)) return {};
+  return name;
+}
+
+regress::Sidecar sidecarFor(const RunContext& run, const regress::Case& c, const DrawnFrame& d) {
+  regress::Sidecar s;
+  s.stateHash = d.stateHash;
+  s.flurryVersion = run.info.flurryVersion;
+  s.glRenderer = run.info.glRenderer;
+  s.glVersion = run.info.glVersion;
+  s.width = d.image.width, s.height = d.image.height;
+  s.frame = d.frame, s.time = d.time;
+  s.thresholds = c.thresholds;
+  return s;
+}
+
+// A golden that exists: compared, its hash checked (a corrupt one could not run).
+void compareWithGolden(const regress::GoldenPaths& paths, const DrawnFrame& d,
+                       regress::FrameResult& r, render::Image& golden) {
+  Result<regress::Golden> read = regress::readGolden(paths);
+  if (!read) {
+    r.verdict = regress::Verdict::CouldNotRun;
+    r.why = read.error().message;
+    return;
+  }
+  golden = std::move(read->image);
+  r.goldenHash = read->sidecar.stateHash;
+  if (golden.width != d.image.width || golden.height != d.image.height) {
+    r.verdict = r.goldenHash != d.stateHash ? regress::Verdict::PhysicsChanged
+                                            : regress::Verdict::DrawingChanged;
+    r.why = "the golden is " + std::to_string(golden.width) + "x" + std::to_string(golden.height) +
+            ", the new frame " + std::to_string(d.image.width) + "x" +
+            std::to_string(d.image.height);
+    return;
+  }
+  r.metrics = render::compareImages(d.image, golden, r.thresholds.compare);
+  r.ssim = regress::ssim(d.image, golden);
+  r.compared = true;
+  r.verdict = regress::judge(r.goldenHash, d.stateHash, r.metrics, r.ssim, r.thresholds, r.why);
+}
+
+// --update: writes the golden (and its sidecar) where it was found, or as name.png.
+void updateGolden(const RunContext& run, const regress::Case& c, const DrawnFrame& d,
+                  const regress::GoldenPaths& paths, regress::FrameResult& r) {
+  if (Status ok = regress::writeGolden(d.image, sidecarFor(run, c, d), paths); !ok) {
+    r.verdict = regress::Verdict::CouldNotRun;
+    r.why = ok.error().message;
+    return;
+  }
+  r.verdict = regress::Verdict::Updated;
+  r.goldenHash = d.stateHash;
+  r.why = "wrote " + paths.png + " and its sidecar";
+}
+
+regress::FrameResult judgeFrame(const RunContext& run, const regress::Case& c, const DrawnFrame& d,
+                                const std::string& name) {
+  regress::FrameResult r;
+  r.caseName = c.name, r.name = name, r.frame = d.frame, r.time = d.time;
+  r.stateHash = d.stateHash;
+  r.thresholds = c.thresholds;
+  const regress::GoldenPaths paths = regress::findGolden(run.goldens, name, run.slug);
+  const std::string& update = run.o->update;
+  render::Image golden;
+  if (update == "all" || (update == "missing" && !paths.exists)) {
+    updateGolden(run, c, d, paths, r);
+  } else if (!paths.exists) {
+    r.verdict = regress::Verdict::MissingGolden;
+    r.why = "no golden " + paths.png + " with its sidecar " +
+            fs::path(paths.sidecar).filename().string() + "; write them with --update=missing";
+  } else {
+    r.golden = paths.png;
+    compareWithGolden(paths, d, r, golden);
+  }
+  std::string error;
+  r.newImage = reportImage(run, name + ".new.png", d.image, error);
+  r.goldenImage = reportImage(run, name + ".golden.png", golden, error);
+  if (r.compared)
+    r.diff = reportImage(run, name + ".diff.png", render::errorHeatMap(d.image, golden), error);
+  if (!error.empty()) r.verdict = regress::Verdict::CouldNotRun, r.why = error;
+  return r;
+}
+
+// The golden's name of frame k of case c: the case's name, or name-fK for a case of several.
+std::string frameName(const regress::Case& c, std::size_t frames, std::int64_t k) {
+  return frames == 1 ? c.name : c.name + "-f" + std::to_string(k);
+}
+
+void printResult(const RegressOptions& o, const regress::FrameResult& r) {
+  if (o.quiet && r.verdict == regress::Verdict::Pass) return;
+  std::printf("%-16s %s: %s\n", regress::verdictName(r.verdict), r.name.c_str(), r.why.c_str());
+  std::fflush(stdout);
+}
+
+// Every case of a group that could not run, named, with the reason.
+void groupFailed(const CaseGroup& g, const Error& e, std::vector<regress::FrameResult>& out) {
+  for (const regress::Case* c : g.cases) {
+    regress::FrameResult r;
+    r.caseName = r.name = c->name;
+    r.verdict = regress::Verdict::CouldNotRun;
+    r.why = e.text();
+    r.thresholds = c->thresholds;
+    std::cerr << "flurry regress: case '" << c->name << "' could not run: " << e.text() << "\n";
+    out.push_back(std::move(r));
+  }
+}
+
+void runGroup(const RunContext& run, const CaseGroup& g, render::GlContext& context,
+              std::vector<regress::FrameResult>& out) {
+  Result<GroupFrames> drawn = drawGroup(g, context, run.report);
+  if (!drawn) return groupFailed(g, drawn.error(), out);
+  for (const regress::Case* c : g.cases) {
+    const std::vector<std::int64_t>& wanted = drawn->wanted[c->name];
+    for (std::int64_t k : wanted) {
+      regress::FrameResult r =
+          judgeFrame(run, *c, drawn->frames[k], frameName(*c, wanted.size(), k));
+      r.seconds = drawn->seconds / double(wanted.size() * g.cases.size());
+      if (r.verdict == regress::Verdict::CouldNotRun)
+        std::cerr << "flurry regress: case '" << c->name << "' could not run: " << r.why << "\n";
+      printResult(*run.o, r);
+      out.push_back(std::move(r));
+    }
+  }
+}
+
+// The cases --filter keeps; BadInput when it keeps none (a typo would pass an empty suite).
+Result<std::vector<const regress::Case*>> selectCases(const regress::Suite& suite,
+                                                      const std::string& filter) {
+  std::vector<const regress::Case*> out;
+  for (const regress::Case& c : suite.cases)
+    if (regress::matchesFilter(c.name, filter)) out.push_back(&c);
+  if (out.empty())
+    return badInput("--filter '" + filter + "' matches none of the suite's " +
+                    std::to_string(suite.cases.size()) + " cases");
+  return out;
+}
+
+std::string defaultReport(const std::string& suite) {
+  return (fs::path("out") / "regress" / fs::path(suite).stem()).string();
+}
+
+int finish(RunContext& run, std::vector<regress::FrameResult>& results,
+           std::chrono::steady_clock::time_point start) {
+  run.info.exitCode = regress::suiteExitCode(results);
+  run.info.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (Status ok = regress::writeReports(run.report, run.info, results); !ok)
+    return report(ok.error(), "flurry regress");
+  int failed = 0;
+  for (const auto& r : results) failed += regress::isFailure(r.verdict);
+  if (!run.o->quiet || run.info.exitCode != 0)
+    std::fprintf(stderr, "flurry regress: %zu frames, %d failed, exit %d; report %s/report.html\n",
+                 results.size(), failed, run.info.exitCode, run.report.c_str());
+  return run.info.exitCode;
+}
+
+int runRegress(const RegressOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<regress::Suite> suite = regress::loadSuite(o.suite);
+  if (!suite) return report(suite.error(), "flurry regress");
+  auto cases = selectCases(*suite, o.filter);
+  if (!cases) return report(cases.error(), "flurry regress");
+  const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
+                                  : o.gl == "egl"  ? render::Backend::Egl
+                                                   : render::Backend::Auto;
+  render::ContextResult context = render::createContext(backend, render::Raster::Threads);
+  if (!context) {
+    std::cerr << "flurry regress: no case could run: no GL context (--gl " << o.gl
+              << "): " << context.error().message << "\n";
+    return kCouldNotRun;
+  }
+  RunContext run{&o,
+                 o.goldens.empty() ? suite->goldens : o.goldens,
+                 o.report.empty() ? defaultReport(o.suite) : o.report,
+                 "",
+                 {}};
+  run.info = {
+      o.suite, FLURRY_VERSION, glString(**context, GL_RENDERER), glString(**context, GL_VERSION), 0,
+      0};
+  run.slug = regress::rendererSlug(run.info.glRenderer);
+  std::error_code ec;
+  fs::create_directories(run.report, ec);
+  std::vector<regress::FrameResult> results;
+  for (const CaseGroup& g : groupCases(*cases)) runGroup(run, g, **context, results);
+  return finish(run, results, start);
+}
+
+}  // namespace
+
+void addRegressCommand(CLI::App& app, int* exitCode) {
+  auto o = std::make_shared<RegressOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "regress",
+      "Run a regression suite against its goldens: exit 0 pass, 1 warning, 2 fail, 4 a case "
+      "could not run");
+  cmd->add_option("suite", o->suite, "Suite file (.toml)")->required();
+  cmd->add_option("--goldens", o->goldens, "Goldens folder")->default_str("the suite's goldens");
+  cmd->add_option("--report", o->report, "Report folder")->default_str("out/regress/SUITE");
+  cmd->add_option("--update", o->update,
+                  "Write goldens: missing (only absent ones) or all (--update alone: all)")
+      ->expected(0, 1)
+      ->default_str("none")
+      ->check(CLI::IsMember({"missing", "all", ""}));
+  cmd->add_option("--filter", o->filter, "Only the cases whose name matches this glob")
+      ->default_str("all");
+  cmd->add_option("--jobs", o->jobs, "Reserved: the cases run in sequence on one GL context")
+      ->check(numberIn(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--gl", o->gl, "GL backend")
+      ->check(CLI::IsMember({"auto", "osmesa", "egl"}))
+      ->capture_default_str();
+  cmd->add_flag("--quiet,-q", o->quiet, "Print only the frames that did not pass");
+  cmd->callback([o, exitCode, cmd] {
+    if (cmd->count("--update") > 0 && (o->update.empty() || o->update == "none")) o->update = "all";
+    *exitCode = runRegress(*o);
+  });
+}
+
+}  // namespace flurry::cli

@@ -1,0 +1,150 @@
+#include "cli/regress_frames.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "cli/model_overrides.h"
+#include "cli/overlays.h"
+#include "render/renderer.h"
+#include "scene/scene_loader.h"
+#include "sim/draw.h"
+#include "sim/simulation.h"
+#include "study/auto_method.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string groupKey(const regress::Case& c) {
+  std::ostringstream key;
+  key << c.scene << '|' << (c.seed ? std::to_string(*c.seed) : "-") << '|' << c.method << '|'
+      << c.dt << '|' << c.width << 'x' << c.height;
+  return key.str();
+}
+
+// The scene with the case's seed, method, dt and size applied, framed as `flurry render` frames
+// it: on the whole clip (scene::frameWholeClip).
+Result<scene::Scene> loadCase(const regress::Case& c, const std::string& cacheFolder) {
+  scene::LoadOptions options;
+  options.seed = c.seed;
+  scene::LoadResult loaded = scene::loadSceneFile(c.scene, options);
+  if (!loaded) return loaded.error();
+  sim::Model& m = loaded->model;
+  if (Status ok = overrideMethod(c.method, m, "method"); !ok) return ok.error();
+  if (c.dt > 0) {
+    if (m.autoMethod)
+      return badInput("dt with method = \"auto\" in the scene: give the case a method too",
+                      c.where);
+    m.dt = c.dt;
+    if (Status ok = sim::checkStepCount("prewarm", m.prewarm, m.dt); !ok) return ok.error();
+  }
+  const std::string cache =
+      (fs::path(cacheFolder) / (fs::path(c.scene).stem().string() + ".method.json")).string();
+  if (Status ok = study::resolveAutoMethod(m, loaded->at("method"), cache, true); !ok)
+    return ok.error();
+  if (c.width > 0) loaded->view.width = c.width;
+  if (c.height > 0) loaded->view.height = c.height;
+  scene::frameWholeClip(m, m.duration, loaded->view);
+  return loaded;
+}
+
+// The frame indices a case asks for: times become round(T * fps), as `--at` does; each must be
+// a frame of the clip.
+Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const scene::Scene& s) {
+  const double fps = s.view.fps;
+  const std::int64_t count = render::clipFrameCount(s.model.duration, fps);
+  std::vector<std::int64_t> out = c.frames;
+  for (double t : c.times) out.push_back(std::int64_t(std::llround(t * fps)));
+  for (std::int64_t k : out)
+    if (k >= count) {
+      std::ostringstream why;
+      why << "case '" << c.name << "': frame " << k << " is past the clip's last frame, "
+          << count - 1 << " (at " << double(count - 1) / fps << " s)";
+      return badInput(why.str(), c.where);
+    }
+  return out;
+}
+
+// Steps to frame k's time (the last state at or before it, as the render's feed does), or the
+// blow-up that stopped it.
+Status stepTo(sim::Simulation& sim, const sim::Model& model, double t) {
+  const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
+  while (sim.stepCount() < target) {
+    sim.step();
+    if (auto blowUp = sim.findBlowUp())
+      return Error{ErrorKind::BlowUp, sim::describeBlowUp(*blowUp, model), {}};
+  }
+  return {};
+}
+
+// Simulates once through the sorted frames, drawing each with the scene's overlays.
+Status drawFrames(const scene::Scene& s, const std::set<std::int64_t>& frames,
+                  render::Renderer& renderer, FrameOverlays* overlays, GroupFrames& out) {
+  const sim::Model& m = s.model;
+  auto sim = sim::Simulation::create(m);
+  sim::DrawList list;
+  SimulationFeed::Stats stats;
+  for (std::int64_t k : frames) {
+    DrawnFrame& d = out.frames[k];
+    d.frame = k;
+    d.time = double(k) / s.view.fps;
+    const double t = m.prewarm + d.time;
+    if (Status ok = stepTo(*sim, m, t); !ok) return ok;
+    list.clear();
+    sim::appendToDrawList(*sim, list);
+    stats.alive = sim->aliveCount();
+    if (overlays && overlays->needsEnergies())
+      stats.energy = sim->energy(), stats.kinetic = sim->kineticEnergy();
+    d.stateHash = sim->stateHash();
+    renderer.render(list, s.view, t, d.image);
+    if (overlays) overlays->draw(d.image, SimulationFeed::Frame{&list, k, t, &stats});
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<CaseGroup> groupCases(const std::vector<const regress::Case*>& cases) {
+  std::vector<CaseGroup> groups;
+  std::map<std::string, std::size_t> index;
+  for (const regress::Case* c : cases) {
+    auto [at, added] = index.emplace(groupKey(*c), groups.size());
+    if (added) groups.emplace_back();
+    groups[at->second].cases.push_back(c);
+  }
+  return groups;
+}
+
+Result<GroupFrames> drawGroup(const CaseGroup& group, render::GlContext& context,
+                              const std::string& cacheFolder) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<scene::Scene> loaded = loadCase(*group.cases.front(), cacheFolder);
+  if (!loaded) return loaded.error();
+  const scene::Scene& s = *loaded;
+  GroupFrames out;
+  std::set<std::int64_t> all;
+  for (const regress::Case* c : group.cases) {
+    auto indices = frameIndices(*c, s);
+    if (!indices) return indices.error();
+    out.wanted[c->name] = *indices;
+    all.insert(indices->begin(), indices->end());
+  }
+  // A fresh renderer a group: its settled-layer cache belongs to one clip.
+  auto renderer = render::Renderer::create(context, s.view.width, s.view.height, s.view.msaa);
+  if (!renderer) return renderer.error();
+  const double fps = s.view.fps;
+  auto overlays =
+      FrameOverlays::create(s.view, s.model, fs::path(s.file).stem().string(), "", s.model.prewarm,
+                            fps, render::clipFrameCount(s.model.duration, fps));
+  if (!overlays) return overlays.error();
+  if (Status ok = drawFrames(s, all, **renderer, overlays->get(), out); !ok) return ok.error();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace flurry::cli

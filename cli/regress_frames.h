@@ -1,0 +1,43 @@
+// The drawing half of `flurry regress`: a group of cases that share a scene, its overrides and
+// a size is simulated once, up to its last requested frame, and each requested frame drawn as
+// `flurry render -o x.png --at T` draws it (framed on the whole clip, with the scene's overlays),
+// with the state hash at that frame. All groups share one GL context.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "regress/suite.h"
+#include "render/context.h"
+#include "render/image.h"
+
+namespace flurry::cli {
+
+struct DrawnFrame {
+  std::int64_t frame = 0;
+  double time = 0;  // s into the clip
+  std::uint64_t stateHash = 0;
+  render::Image image;
+};
+
+// Cases with the same scene, seed, method, dt and size: one simulation draws them all.
+struct CaseGroup {
+  std::vector<const regress::Case*> cases;
+};
+std::vector<CaseGroup> groupCases(const std::vector<const regress::Case*>& cases);
+
+struct GroupFrames {
+  std::map<std::int64_t, DrawnFrame> frames;                // by frame index
+  std::map<std::string, std::vector<std::int64_t>> wanted;  // case name -> its frame indices
+  double seconds = 0;                                       // simulating and drawing
+};
+
+// The group's frames; an Error (naming the scene or frame) when it cannot run. `cacheFolder`
+// holds method = "auto"'s choice, as `flurry render` keeps it beside its output.
+Result<GroupFrames> drawGroup(const CaseGroup& group, render::GlContext& context,
+                              const std::string& cacheFolder);
+
+}  // namespace flurry::cli

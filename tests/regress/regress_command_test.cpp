@@ -1,0 +1,285 @@
+// `flurry regress` end to end: three scenes against goldens the suite just made, then the same
+// suite with the physics or the drawing changed; updates, variants, corrupt goldens and the
+// reports read back. Runs the built binary, which makes its own GL context.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "regress/golden.h"
+#include "regress/json.h"
+#include "support/run_flurry.h"
+#include "support/temp_dir.h"
+
+namespace flurry::regress {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A 3D cloud of sprites (jittered by the seed, pushed by turbulence), a 2D throw and a spring:
+// three scenes, each a few hundred steps at most.
+const char* kCloud = R"(dimension = 3
+duration = 1.0
+dt = 0.01
+seed = 3
+[[grid]]
+origin = [-1, 0, -1]
+spacing = [0.5, 0.5, 0.5]
+counts = [5, 3, 5]
+jitter = 0.05
+mass = 0.01
+[[force]]
+type = "gravity"
+[[force]]
+type = "turbulence"
+amplitude = 1.0
+coupling = 0.02
+[render]
+background_top = [0.05, 0.07, 0.15]
+background_bottom = [0.25, 0.28, 0.35]
+[render.camera]
+position = [0, 1.5, 4]
+look_at = [0, 0.3, 0]
+[render.points]
+size = POINT_SIZE
+color = [1, 1, 1, 0.8]
+)";
+
+const char* kThrow = R"(dimension = 2
+duration = 1.0
+dt = 0.05
+[[particle]]
+position = [-2, 0]
+velocity = [1, 3]
+[[force]]
+type = "gravity"
+acceleration = [0, -5]
+[render.points]
+size = 0.2
+color = COLOR
+)";
+
+const char* kSpring = R"(dimension = 2
+duration = 2.0
+dt = 0.02
+method = "verlet"
+pinned = [0]
+[[particle]]
+position = [0, 0]
+[[particle]]
+position = [1, 0]
+[[spring]]
+a = 0
+b = 1
+stiffness = 4.0
+rest = 0.0
+)";
+
+class RegressCommand : public test::TempDirTest {
+ protected:
+  void SetUp() override {
+    TempDirTest::SetUp();
+    writeScenes(0.12, "[0.8, 0.2, 0.1, 1]");
+    writeSuite("");
+  }
+  void writeScenes(double pointSize, const std::string& color) {
+    std::string cloud = kCloud, thrown = kThrow;
+    cloud.replace(cloud.find("POINT_SIZE"), 10, std::to_string(pointSize));
+    thrown.replace(thrown.find("COLOR"), 5, color);
+    std::ofstream(dir_ / "cloud.toml") << cloud;
+    std::ofstream(dir_ / "throw.toml") << thrown;
+    std::ofstream(dir_ / "spring.toml") << kSpring;
+  }
+  // `cloudExtra` goes into the cloud's case (an override, thresholds).
+  void writeSuite(const std::string& cloudExtra, const std::string& throwExtra = "") {
+    std::ofstream(dir_ / "suite.toml")
+        << "[defaults]\nwidth = 96\nheight = 64\n"
+           "[[case]]\nname = \"cloud\"\nscene = \"cloud.toml\"\ntimes = [0.5]\n"
+        << cloudExtra << "\n[[case]]\nname = \"throw\"\nscene = \"throw.toml\"\nframes = [5, 15]\n"
+        << throwExtra << "\n[[case]]\nname = \"spring\"\nscene = \"spring.toml\"\ntimes = [1]\n";
+  }
+  test::Result regress(const std::string& args = "") {
+    return test::runFlurry("regress " + (dir_ / "suite.toml").string() + " --report " +
+                           (dir_ / "report").string() + " " + args);
+  }
+  json::Value results() {
+    auto doc = json::parse(read(dir_ / "report" / "results.json"), "results.json");
+    EXPECT_TRUE(doc) << doc.error().text();
+    return doc ? *doc : json::Value{};
+  }
+  // The verdict of frame `name` in results.json.
+  std::string verdict(const std::string& name) {
+    for (const json::Value& f : results().find("frames")->array)
+      if (f.find("name")->string == name) return f.find("verdict")->string;
+    return "absent";
+  }
+  std::vector<std::string> temporaries() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir_))
+      if (e.path().filename().string().find(".tmp-") != std::string::npos) out.push_back(e.path());
+    return out;
+  }
+  void makeGoldens() {
+    const test::Result made = regress("--update=missing");
+    ASSERT_EQ(made.status, 0) << made.output;
+  }
+  fs::path golden(const std::string& name) const { return dir_ / "golden" / name; }
+};
+
+TEST_F(RegressCommand, PassesAgainstGoldensItJustMade) {
+  makeGoldens();
+  for (const char* f : {"cloud.png", "cloud.json", "throw-f5.png", "throw-f15.json", "spring.png"})
+    EXPECT_TRUE(fs::exists(golden(f))) << f;
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 0) << r.output;
+  const json::Value doc = results();
+  ASSERT_EQ(doc.find("frames")->array.size(), 4u);
+  for (const json::Value& f : doc.find("frames")->array) {
+    EXPECT_EQ(f.find("verdict")->string, "pass") << f.find("name")->string;
+    EXPECT_EQ(f.find("metrics")->find("ssim")->number, 1.0);
+  }
+  auto sidecar = parseSidecar(read(golden("throw-f15.json")), "throw-f15.json");
+  ASSERT_TRUE(sidecar) << sidecar.error().text();
+  EXPECT_EQ(sidecar->frame, 15);
+  EXPECT_EQ(sidecar->width, 96);
+  EXPECT_EQ(sidecar->glRenderer, doc.find("gl_renderer")->string);
+  EXPECT_FALSE(sidecar->glVersion.empty());
+  EXPECT_EQ(temporaries(), std::vector<std::string>{});
+}
+
+TEST_F(RegressCommand, ChangedDtOrSeedIsPhysicsChanged) {
+  makeGoldens();
+  writeSuite("dt = 0.005");
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(verdict("cloud"), "physics changed");
+  EXPECT_EQ(verdict("spring"), "pass");
+  EXPECT_NE(r.output.find("physics changed"), std::string::npos) << r.output;
+  writeSuite("seed = 4");
+  EXPECT_EQ(regress().status, 2);
+  EXPECT_EQ(verdict("cloud"), "physics changed");
+}
+
+TEST_F(RegressCommand, ChangedPointSizeOrColourIsDrawingChanged) {
+  makeGoldens();
+  writeScenes(0.3, "[0.1, 0.2, 0.8, 1]");
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(verdict("cloud"), "drawing changed");
+  EXPECT_EQ(verdict("throw-f5"), "drawing changed");
+  EXPECT_EQ(verdict("spring"), "pass");
+}
+
+TEST_F(RegressCommand, SmallChangeUnderFailIsAWarningExit1) {
+  makeGoldens();
+  writeScenes(0.12, "[0.82, 0.2, 0.1, 1]");  // ~5 8-bit steps of red: over warn, under fail
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(verdict("throw-f5"), "warning");
+}
+
+TEST_F(RegressCommand, UpdateMissingWritesOnlyTheMissing) {
+  makeGoldens();
+  writeScenes(0.3, "[0.8, 0.2, 0.1, 1]");  // the cloud's drawing changes
+  const std::string cloud = read(golden("cloud.png")), spring = read(golden("spring.png"));
+  fs::remove(golden("spring.png"));
+  fs::remove(golden("spring.json"));
+  const test::Result r = regress("--update=missing");
+  EXPECT_EQ(r.status, 2) << r.output;  // the cloud is still compared, and fails
+  EXPECT_EQ(verdict("spring"), "updated");
+  EXPECT_EQ(verdict("cloud"), "drawing changed");
+  EXPECT_EQ(read(golden("cloud.png")), cloud);
+  EXPECT_EQ(read(golden("spring.png")), spring);
+  EXPECT_TRUE(fs::exists(golden("spring.json")));
+  EXPECT_EQ(regress("--update").status, 0);  // --update alone rewrites all
+  EXPECT_NE(read(golden("cloud.png")), cloud);
+  EXPECT_EQ(regress().status, 0);
+}
+
+TEST_F(RegressCommand, MissingGoldenFailsAndSaysHowToWriteIt) {
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(verdict("cloud"), "missing golden");
+  EXPECT_NE(r.output.find("--update=missing"), std::string::npos) << r.output;
+}
+
+TEST_F(RegressCommand, CorruptGoldenIsExit4NamingIt) {
+  makeGoldens();
+  std::ofstream(golden("spring.png"), std::ios::trunc) << "not a png";
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("case 'spring' could not run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("spring.png"), std::string::npos) << r.output;
+  EXPECT_EQ(verdict("spring"), "could not run");
+  EXPECT_EQ(verdict("cloud"), "pass");  // the other cases still ran
+}
+
+TEST_F(RegressCommand, SceneThatCannotLoadIsExit4NamingTheCase) {
+  makeGoldens();
+  std::ofstream(dir_ / "throw.toml", std::ios::trunc) << "dimension = 5\n";
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("case 'throw' could not run"), std::string::npos) << r.output;
+}
+
+TEST_F(RegressCommand, RenderersVariantIsPreferred) {
+  makeGoldens();
+  const std::string slug = rendererSlug(results().find("gl_renderer")->string);
+  fs::copy_file(golden("spring.png"), golden("spring." + slug + ".png"));
+  fs::copy_file(golden("spring.json"), golden("spring." + slug + ".json"));
+  fs::copy_file(golden("cloud.png"), golden("spring.png"), fs::copy_options::overwrite_existing);
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 0) << r.output;  // the base golden is wrong, the variant right
+  for (const json::Value& f : results().find("frames")->array)
+    if (f.find("name")->string == "spring")
+      EXPECT_EQ(f.find("golden")->string, golden("spring." + slug + ".png").string());
+}
+
+TEST_F(RegressCommand, FilterRunsTheMatchingCases) {
+  makeGoldens();
+  EXPECT_EQ(regress("--filter 'sp*'").status, 0);
+  EXPECT_EQ(results().find("frames")->array.size(), 1u);
+  const test::Result none = regress("--filter 'zz*'");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.output.find("matches none"), std::string::npos) << none.output;
+}
+
+TEST_F(RegressCommand, BadSuiteIsExit2WithFileLineColumn) {
+  std::ofstream(dir_ / "suite.toml", std::ios::trunc)
+      << "[[case]]\nname = \"a\"\nscene = \"cloud.toml\"\ntimes = [0.5]\nwidht = 3\n";
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("suite.toml:5:1: unknown key 'widht'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
+}
+
+TEST_F(RegressCommand, ReportsListFailuresFirstWithTheirImages) {
+  makeGoldens();
+  writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
+  EXPECT_EQ(regress().status, 2);
+  const std::string page = read(dir_ / "report" / "report.html");
+  const std::regex row("<tr class=\"[a-z]+\" data-verdict=\"([a-z ]+)\"><td><b>([a-z0-9-]+)<");
+  std::vector<std::string> order;
+  for (std::sregex_iterator it(page.begin(), page.end(), row), end; it != end; ++it)
+    order.push_back((*it)[2].str() + ":" + (*it)[1].str());
+  EXPECT_EQ(order,
+            (std::vector<std::string>{"throw-f5:drawing changed", "throw-f15:drawing changed",
+                                      "cloud:pass", "spring:pass"}));
+  for (const char* f : {"throw-f5.new.png", "throw-f5.golden.png", "throw-f5.diff.png"})
+    EXPECT_TRUE(fs::exists(dir_ / "report" / f)) << f;
+  const std::string xml = read(dir_ / "report" / "junit.xml");
+  EXPECT_NE(xml.find("tests=\"4\" failures=\"2\" errors=\"0\""), std::string::npos) << xml;
+  EXPECT_EQ(temporaries(), std::vector<std::string>{});
+}
+
+}  // namespace
+}  // namespace flurry::regress
