@@ -243,11 +243,12 @@ void addRegressCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("suite", o->suite, "Suite file (.toml)")->required();
   cmd->add_option("--goldens", o->goldens, "Goldens folder")->default_str("the suite's goldens");
   cmd->add_option("--report", o->report, "Report folder")->default_str("out/regress/SUITE");
+  // With no value CLI11 takes the default string: --update alone is --update=all.
   cmd->add_option("--update", o->update,
-                  "Write goldens: missing (only absent ones) or all (--update alone: all)")
+                  "Write goldens: missing (only absent ones) or all; --update alone: all")
       ->expected(0, 1)
-      ->default_str("none")
-      ->check(CLI::IsMember({"missing", "all", ""}));
+      ->default_str("all")
+      ->check(CLI::IsMember({"missing", "all"}));
   cmd->add_option("--filter", o->filter, "Only the cases whose name matches this glob")
       ->default_str("all");
   cmd->add_option("--jobs", o->jobs, "Reserved: the cases run in sequence on one GL context")
@@ -257,10 +258,7 @@ void addRegressCommand(CLI::App& app, int* exitCode) {
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}))
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", o->quiet, "Print only the frames that did not pass");
-  cmd->callback([o, exitCode, cmd] {
-    if (cmd->count("--update") > 0 && (o->update.empty() || o->update == "none")) o->update = "all";
-    *exitCode = runRegress(*o);
-  });
+  cmd->callback([o, exitCode] { *exitCode = runRegress(*o); });
 }
 
 }  // namespace flurry::cli

@@ -118,7 +118,8 @@ class RegressCommand : public test::TempDirTest {
   }
   // The verdict of frame `name` in results.json.
   std::string verdict(const std::string& name) {
-    for (const json::Value& f : results().find("frames")->array)
+    const json::Value doc = results();  // kept: a temporary would die before the loop body
+    for (const json::Value& f : doc.find("frames")->array)
       if (f.find("name")->string == name) return f.find("verdict")->string;
     return "absent";
   }
@@ -197,11 +198,11 @@ TEST_F(RegressCommand, UpdateMissingWritesOnlyTheMissing) {
   EXPECT_EQ(r.status, 2) << r.output;  // the cloud is still compared, and fails
   EXPECT_EQ(verdict("spring"), "updated");
   EXPECT_EQ(verdict("cloud"), "drawing changed");
-  EXPECT_EQ(read(golden("cloud.png")), cloud);
-  EXPECT_EQ(read(golden("spring.png")), spring);
+  EXPECT_TRUE(read(golden("cloud.png")) == cloud);  // == : a failure must not print the PNGs
+  EXPECT_TRUE(read(golden("spring.png")) == spring);
   EXPECT_TRUE(fs::exists(golden("spring.json")));
   EXPECT_EQ(regress("--update").status, 0);  // --update alone rewrites all
-  EXPECT_NE(read(golden("cloud.png")), cloud);
+  EXPECT_FALSE(read(golden("cloud.png")) == cloud);
   EXPECT_EQ(regress().status, 0);
 }
 
@@ -239,9 +240,12 @@ TEST_F(RegressCommand, RenderersVariantIsPreferred) {
   fs::copy_file(golden("cloud.png"), golden("spring.png"), fs::copy_options::overwrite_existing);
   const test::Result r = regress();
   EXPECT_EQ(r.status, 0) << r.output;  // the base golden is wrong, the variant right
-  for (const json::Value& f : results().find("frames")->array)
-    if (f.find("name")->string == "spring")
+  const json::Value doc = results();
+  for (const json::Value& f : doc.find("frames")->array) {
+    if (f.find("name")->string == "spring") {
       EXPECT_EQ(f.find("golden")->string, golden("spring." + slug + ".png").string());
+    }
+  }
 }
 
 TEST_F(RegressCommand, FilterRunsTheMatchingCases) {
