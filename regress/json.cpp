@@ -65,42 +65,42 @@ struct Parser {
     return true;
   }
 
+  // Items separated by ',' up to `close` (the opening bracket is read): an object's members or
+  // an array's elements, each read by `item`.
+  template <typename F>
+  bool sequence(char close, F&& item) {
+    skipSpace();
+    if (at < s.size() && s[at] == close) return ++at, true;
+    for (;;) {
+      if (!item()) return false;
+      skipSpace();
+      if (at < s.size() && s[at] == ',') {
+        ++at;
+        continue;
+      }
+      if (at < s.size() && s[at] == close) return ++at, true;
+      return fail(std::string("expected ',' or '") + close + "'");
+    }
+  }
+
   bool members(Value& v, int depth) {
     v.type = Value::Type::Object;
-    skipSpace();
-    if (at < s.size() && s[at] == '}') return ++at, true;
-    for (;;) {
+    return sequence('}', [&] {
       std::string key;
       skipSpace();
       if (!string(key)) return false;
       skipSpace();
       if (at >= s.size() || s[at++] != ':') return fail("expected ':'");
-      if (!value(v.object[key], depth + 1)) return false;
-      skipSpace();
-      if (at < s.size() && s[at] == ',') {
-        ++at;
-        continue;
-      }
-      if (at < s.size() && s[at] == '}') return ++at, true;
-      return fail("expected ',' or '}'");
-    }
+      return value(v.object[key], depth + 1);
+    });
   }
 
   bool elements(Value& v, int depth) {
     v.type = Value::Type::Array;
-    skipSpace();
-    if (at < s.size() && s[at] == ']') return ++at, true;
-    for (;;) {
+    return sequence(']', [&] {
       v.array.emplace_back();
-      if (!value(v.array.back(), depth + 1)) return false;
-      skipSpace();
-      if (at < s.size() && s[at] == ',') {
-        ++at;
-        continue;
-      }
-      if (at < s.size() && s[at] == ']') return ++at, true;
-      return fail("expected ',' or ']'");
-    }
+      return value(v.array.back(), depth + 1);
+    });
   }
 
   bool value(Value& v, int depth) {

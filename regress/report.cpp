@@ -14,26 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int rank(Verdict v) {
-  switch (v) {
-    case Verdict::CouldNotRun:
-      return 0;
-    case Verdict::PhysicsChanged:
-      return 1;
-    case Verdict::DrawingChanged:
-      return 2;
-    case Verdict::MissingGolden:
-      return 3;
-    case Verdict::Warning:
-      return 4;
-    case Verdict::Updated:
-      return 5;
-    case Verdict::Pass:
-      return 6;
-  }
-  return 6;
-}
-
 std::string number(double v) {
   if (!std::isfinite(v)) return "null";  // PSNR of identical images; JSON has no infinity
   char buffer[64];
@@ -76,7 +56,17 @@ std::string frameJson(const FrameResult& r) {
          ", \"new\": " + json::quote(r.newImage) + ", \"diff\": " + json::quote(r.diff) + "}}";
 }
 
-std::string xmlEscape(const std::string& text) {
+int count(const std::vector<FrameResult>& results, bool (*pick)(Verdict)) {
+  return int(std::count_if(results.begin(), results.end(),
+                           [&](const FrameResult& r) { return pick(r.verdict); }));
+}
+bool couldNotRun(Verdict v) {
+  return v == Verdict::CouldNotRun;
+}
+
+}  // namespace
+
+std::string escapeMarkup(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
@@ -99,19 +89,9 @@ std::string xmlEscape(const std::string& text) {
   return out;
 }
 
-int count(const std::vector<FrameResult>& results, bool (*pick)(Verdict)) {
-  return int(std::count_if(results.begin(), results.end(),
-                           [&](const FrameResult& r) { return pick(r.verdict); }));
-}
-bool couldNotRun(Verdict v) {
-  return v == Verdict::CouldNotRun;
-}
-
-}  // namespace
-
 std::vector<FrameResult> failuresFirst(std::vector<FrameResult> results) {
   std::stable_sort(results.begin(), results.end(), [](const FrameResult& a, const FrameResult& b) {
-    return rank(a.verdict) < rank(b.verdict);
+    return a.verdict < b.verdict;  // the enum is in the report's order
   });
   return results;
 }
@@ -132,16 +112,16 @@ std::string resultsJson(const RunInfo& run, const std::vector<FrameResult>& sort
 }
 
 std::string junitXml(const RunInfo& run, const std::vector<FrameResult>& sorted) {
-  const std::string suite = xmlEscape(run.suite);
+  const std::string suite = escapeMarkup(run.suite);
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" + suite +
       "\" tests=\"" + std::to_string(sorted.size()) + "\" failures=\"" +
       std::to_string(count(sorted, isFailure)) + "\" errors=\"" +
       std::to_string(count(sorted, couldNotRun)) + "\" time=\"" + number(run.seconds) + "\">\n";
   for (const FrameResult& r : sorted) {
-    out += "    <testcase classname=\"" + suite + "." + xmlEscape(r.caseName) + "\" name=\"" +
-           xmlEscape(r.name) + "\" time=\"" + number(r.seconds) + "\"";
-    const std::string message = xmlEscape(std::string(verdictName(r.verdict)) + ": " + r.why);
+    out += "    <testcase classname=\"" + suite + "." + escapeMarkup(r.caseName) + "\" name=\"" +
+           escapeMarkup(r.name) + "\" time=\"" + number(r.seconds) + "\"";
+    const std::string message = escapeMarkup(std::string(verdictName(r.verdict)) + ": " + r.why);
     if (r.verdict == Verdict::CouldNotRun)
       out += ">\n      <error message=\"" + message + "\"/>\n    </testcase>\n";
     else if (isFailure(r.verdict))

@@ -21,9 +21,12 @@ struct RunInfo {
   int exitCode = 0;
 };
 
-// Failures first (could not run, physics, drawing, missing), then warnings, updates and passes;
-// the suite's order within each.
+// Failures first (could not run, physics, drawing, missing), then warnings, updates and passes
+// (Verdict's order); the suite's order within each.
 std::vector<FrameResult> failuresFirst(std::vector<FrameResult> results);
+
+// `text` with <, >, & and " as entities: for XML attributes and HTML alike.
+std::string escapeMarkup(const std::string& text);
 
 std::string resultsJson(const RunInfo& run, const std::vector<FrameResult>& sorted);
 std::string junitXml(const RunInfo& run, const std::vector<FrameResult>& sorted);

@@ -7,17 +7,6 @@
 namespace flurry::regress {
 namespace {
 
-std::string html(const std::string& text) {
-  std::string out;
-  for (const char c : text)
-    out += c == '<'   ? "&lt;"
-           : c == '>' ? "&gt;"
-           : c == '&' ? "&amp;"
-           : c == '"' ? "&quot;"
-                      : std::string(1, c);
-  return out;
-}
-
 // The page's head: hovering or clicking the golden shows the new image in its place (Blender's
 // report), so a moved sprite jumps out where side by side it hides.
 constexpr const char* kHead = R"(<!DOCTYPE html>
@@ -47,8 +36,9 @@ std::string rowClass(Verdict v) {
 
 std::string image(const std::string& src, const std::string& other) {
   if (src.empty()) return "<td>none</td>";
-  if (other.empty()) return "<td><img src=\"" + html(src) + "\"></td>";
-  return "<td><img class=\"swap\" src=\"" + html(src) + "\" data-other=\"" + html(other) +
+  if (other.empty()) return "<td><img src=\"" + escapeMarkup(src) + "\"></td>";
+  return "<td><img class=\"swap\" src=\"" + escapeMarkup(src) + "\" data-other=\"" +
+         escapeMarkup(other) +
          "\" onmouseenter=\"swap(this)\" onmouseleave=\"swap(this)\" onclick=\"swap(this)\"></td>";
 }
 
@@ -67,17 +57,17 @@ std::string metrics(const FrameResult& r) {
                 r.stateHash, r.goldenHash);
   std::string out = buffer;
   if (!r.thresholds.reason.empty()) out += "\nthresholds: " + r.thresholds.reason;
-  return html(out);
+  return escapeMarkup(out);
 }
 
 std::string row(const FrameResult& r) {
   char when[96];
   std::snprintf(when, sizeof when, "frame %" PRId64 ", %.4g s", r.frame, r.time);
   return "<tr class=\"" + rowClass(r.verdict) + "\" data-verdict=\"" + verdictName(r.verdict) +
-         "\"><td><b>" + html(r.name) + "</b><br>" + when + "</td><td class=\"verdict\"><b>" +
-         verdictName(r.verdict) + "</b><br>" + html(r.why) + "</td>" +
-         image(r.goldenImage, r.newImage) + image(r.newImage, "") + image(r.diff, "") +
-         "<td class=\"metrics\">" + metrics(r) + "</td></tr>\n";
+         "\"><td><b>" + escapeMarkup(r.name) + "</b><br>" + when +
+         "</td><td class=\"verdict\"><b>" + verdictName(r.verdict) + "</b><br>" +
+         escapeMarkup(r.why) + "</td>" + image(r.goldenImage, r.newImage) + image(r.newImage, "") +
+         image(r.diff, "") + "<td class=\"metrics\">" + metrics(r) + "</td></tr>\n";
 }
 
 }  // namespace
@@ -88,11 +78,12 @@ std::string reportHtml(const RunInfo& run, const std::vector<FrameResult>& sorte
     failed += isFailure(r.verdict);
     errors += r.verdict == Verdict::CouldNotRun;
   }
-  const std::string suite = html(run.suite);
+  const std::string suite = escapeMarkup(run.suite);
   std::vector<char> head(4096 + 2 * suite.size() + run.glRenderer.size() + run.glVersion.size());
   std::snprintf(head.data(), head.size(), kHead, suite.c_str(), suite.c_str(), int(sorted.size()),
-                failed, errors, run.exitCode, html(run.glRenderer).c_str(),
-                html(run.glVersion).c_str(), html(run.flurryVersion).c_str(), run.seconds);
+                failed, errors, run.exitCode, escapeMarkup(run.glRenderer).c_str(),
+                escapeMarkup(run.glVersion).c_str(), escapeMarkup(run.flurryVersion).c_str(),
+                run.seconds);
   std::string out = head.data();
   for (const FrameResult& r : sorted) out += row(r);
   return out + "</table>\n</body></html>\n";

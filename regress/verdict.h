@@ -14,14 +14,15 @@
 
 namespace flurry::regress {
 
+// In the report's order, worst first (failuresFirst sorts by it).
 enum class Verdict {
-  Pass,
-  Warning,         // compare's warning level: some pixels above `warn`
-  Updated,         // --update wrote the golden
+  CouldNotRun,     // the scene, the golden or the frame could not be read or made
   PhysicsChanged,  // the state hash differs from the golden's
   DrawingChanged,  // the same state, pixels over the thresholds (or another size)
   MissingGolden,
-  CouldNotRun,  // the scene, the golden or the frame could not be read or made
+  Warning,  // compare's warning level: some pixels above `warn`
+  Updated,  // --update wrote the golden
+  Pass,
 };
 
 const char* verdictName(Verdict v);  // "pass", "physics changed", ...

@@ -66,7 +66,8 @@ add_executable(flurry_regress_command_tests regress/regress_command_test.cpp)
 target_include_directories(flurry_regress_command_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_regress_command_tests PRIVATE flurry_regress GTest::gtest_main
                                                            flurry_warnings)
-target_compile_definitions(flurry_regress_command_tests PRIVATE FLURRY_BINARY="$<TARGET_FILE:flurry>")
+target_compile_definitions(flurry_regress_command_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                                FLURRY_BINARY="$<TARGET_FILE:flurry>")
 add_dependencies(flurry_regress_command_tests flurry)
 gtest_discover_tests(flurry_regress_command_tests PROPERTIES LABELS pixels
                      ENVIRONMENT "${test_environment}")

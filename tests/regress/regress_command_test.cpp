@@ -25,8 +25,8 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-// A 3D cloud of sprites (jittered by the seed, pushed by turbulence), a 2D throw and a spring:
-// three scenes, each a few hundred steps at most.
+// A 3D cloud of sprites (jittered by the seed, pushed by turbulence), a 2D throw, and the
+// shipped spring pair: three scenes, each a few hundred steps at most.
 const char* kCloud = R"(dimension = 3
 duration = 1.0
 dt = 0.01
@@ -68,22 +68,6 @@ size = 0.2
 color = COLOR
 )";
 
-const char* kSpring = R"(dimension = 2
-duration = 2.0
-dt = 0.02
-method = "verlet"
-pinned = [0]
-[[particle]]
-position = [0, 0]
-[[particle]]
-position = [1, 0]
-[[spring]]
-a = 0
-b = 1
-stiffness = 4.0
-rest = 0.0
-)";
-
 class RegressCommand : public test::TempDirTest {
  protected:
   void SetUp() override {
@@ -97,7 +81,8 @@ class RegressCommand : public test::TempDirTest {
     thrown.replace(thrown.find("COLOR"), 5, color);
     std::ofstream(dir_ / "cloud.toml") << cloud;
     std::ofstream(dir_ / "throw.toml") << thrown;
-    std::ofstream(dir_ / "spring.toml") << kSpring;
+    const fs::path spring = fs::path(FLURRY_SOURCE_DIR) / "scenes" / "seed_spring_pair.toml";
+    fs::copy_file(spring, dir_ / "spring.toml", fs::copy_options::overwrite_existing);
   }
   // `cloudExtra` goes into the cloud's case (an override, thresholds).
   void writeSuite(const std::string& cloudExtra, const std::string& throwExtra = "") {
