@@ -20,3 +20,10 @@ target_link_libraries(pipeline PRIVATE flurry_render flurry_scene flurry_sim ben
 target_compile_definitions(pipeline PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             FLURRY_BINARY="$<TARGET_FILE:flurry>")
 add_dependencies(pipeline flurry)
+
+add_executable(regress_suite regress_suite.cpp)
+target_link_libraries(regress_suite PRIVATE flurry_render flurry_scene flurry_sim benchmark::benchmark
+                                            flurry_warnings)
+target_compile_definitions(regress_suite PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 FLURRY_BINARY="$<TARGET_FILE:flurry>")
+add_dependencies(regress_suite flurry)

@@ -139,24 +139,25 @@ void printResult(const RegressOptions& o, const regress::FrameResult& r) {
   std::fflush(stdout);
 }
 
-// Every case of a group that could not run, named, with the reason.
-void groupFailed(const CaseGroup& g, const Error& e, std::vector<regress::FrameResult>& out) {
-  for (const regress::Case* c : g.cases) {
-    regress::FrameResult r;
-    r.caseName = r.name = c->name;
-    r.verdict = regress::Verdict::CouldNotRun;
-    r.why = e.text();
-    r.thresholds = c->thresholds;
-    std::cerr << "flurry regress: case '" << c->name << "' could not run: " << e.text() << "\n";
-    out.push_back(std::move(r));
-  }
+// A case that could not run, named, with the reason.
+void caseFailed(const regress::Case& c, const Error& e, std::vector<regress::FrameResult>& out) {
+  regress::FrameResult r;
+  r.caseName = r.name = c.name;
+  r.verdict = regress::Verdict::CouldNotRun;
+  r.why = e.text();
+  r.thresholds = c.thresholds;
+  std::cerr << "flurry regress: case '" << c.name << "' could not run: " << e.text() << "\n";
+  out.push_back(std::move(r));
 }
 
 void runGroup(const RunContext& run, const CaseGroup& g, render::GlContext& context,
               std::vector<regress::FrameResult>& out) {
   Result<GroupFrames> drawn = drawGroup(g, context, run.report);
-  if (!drawn) return groupFailed(g, drawn.error(), out);
   for (const regress::Case* c : g.cases) {
+    if (!drawn || drawn->failed.count(c->name)) {
+      caseFailed(*c, drawn ? drawn->failed.at(c->name) : drawn.error(), out);
+      continue;
+    }
     const std::vector<std::int64_t>& wanted = drawn->wanted[c->name];
     for (std::int64_t k : wanted) {
       regress::FrameResult r =

@@ -130,7 +130,10 @@ Result<GroupFrames> drawGroup(const CaseGroup& group, render::GlContext& context
   std::set<std::int64_t> all;
   for (const regress::Case* c : group.cases) {
     auto indices = frameIndices(*c, s);
-    if (!indices) return indices.error();
+    if (!indices) {
+      out.failed.emplace(c->name, indices.error());
+      continue;
+    }
     out.wanted[c->name] = *indices;
     all.insert(indices->begin(), indices->end());
   }

@@ -32,10 +32,12 @@ std::vector<CaseGroup> groupCases(const std::vector<const regress::Case*>& cases
 struct GroupFrames {
   std::map<std::int64_t, DrawnFrame> frames;                // by frame index
   std::map<std::string, std::vector<std::int64_t>> wanted;  // case name -> its frame indices
-  double seconds = 0;                                       // simulating and drawing
+  std::map<std::string, Error> failed;  // the cases that cannot run (a frame past the clip)
+  double seconds = 0;                   // simulating and drawing
 };
 
-// The group's frames; an Error (naming the scene or frame) when it cannot run. `cacheFolder`
+// The group's frames; an Error (naming the scene) when none of its cases can run. A case whose
+// frames are past the clip is in `failed`, and the others still run. `cacheFolder`
 // holds method = "auto"'s choice, as `flurry render` keeps it beside its output.
 Result<GroupFrames> drawGroup(const CaseGroup& group, render::GlContext& context,
                               const std::string& cacheFolder);

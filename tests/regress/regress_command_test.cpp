@@ -217,6 +217,20 @@ TEST_F(RegressCommand, SceneThatCannotLoadIsExit4NamingTheCase) {
   EXPECT_NE(r.output.find("case 'throw' could not run"), std::string::npos) << r.output;
 }
 
+// A case of the cloud's group (same scene and size) asks for a frame past the clip: it alone
+// cannot run; the cloud is still drawn from the group's one simulation.
+TEST_F(RegressCommand, FramePastTheClipStopsOnlyItsCase) {
+  makeGoldens();
+  std::ofstream(dir_ / "suite.toml", std::ios::app)
+      << "[[case]]\nname = \"late\"\nscene = \"cloud.toml\"\ntimes = [5]\n";
+  const test::Result r = regress();
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("case 'late' could not run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("past the clip's last frame, 29"), std::string::npos) << r.output;
+  EXPECT_EQ(verdict("late"), "could not run");
+  EXPECT_EQ(verdict("cloud"), "pass");
+}
+
 TEST_F(RegressCommand, RenderersVariantIsPreferred) {
   makeGoldens();
   const std::string slug = rendererSlug(results().find("gl_renderer")->string);
