@@ -183,6 +183,19 @@ Result<std::vector<const regress::Case*>> selectCases(const regress::Suite& suit
   return out;
 }
 
+// The report folder exists and takes a file, found before anything runs: an unwritable --report
+// is bad input (2), as compare's unwritable --diff.
+Status prepareReport(const std::string& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  io::OutputFile probe((fs::path(folder) / "report.html").string());  // removed, never committed
+  if (ec || !probe.ok())
+    return badInput(folder +
+                    ": cannot write the report into this folder; choose a writable "
+                    "--report DIR");
+  return {};
+}
+
 std::string defaultReport(const std::string& suite) {
   return (fs::path("out") / "regress" / fs::path(suite).stem()).string();
 }
@@ -226,8 +239,7 @@ int runRegress(const RegressOptions& o) {
       o.suite, FLURRY_VERSION, glString(**context, GL_RENDERER), glString(**context, GL_VERSION), 0,
       0};
   run.slug = regress::rendererSlug(run.info.glRenderer);
-  std::error_code ec;
-  fs::create_directories(run.report, ec);
+  if (Status ok = prepareReport(run.report); !ok) return report(ok.error(), "flurry regress");
   std::vector<regress::FrameResult> results;
   for (const CaseGroup& g : groupCases(*cases)) runGroup(run, g, **context, results);
   return finish(run, results, start);

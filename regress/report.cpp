@@ -112,7 +112,8 @@ std::string resultsJson(const RunInfo& run, const std::vector<FrameResult>& sort
 }
 
 std::string junitXml(const RunInfo& run, const std::vector<FrameResult>& sorted) {
-  const std::string suite = escapeMarkup(run.suite);
+  // "goldens.snow": the suite file's stem and the case, as CI systems group classes by dots.
+  const std::string suite = escapeMarkup(fs::path(run.suite).stem().string());
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" + suite +
       "\" tests=\"" + std::to_string(sorted.size()) + "\" failures=\"" +

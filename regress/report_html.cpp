@@ -9,7 +9,8 @@ namespace {
 
 // The page's head: hovering or clicking the golden shows the new image in its place (Blender's
 // report), so a moved sprite jumps out where side by side it hides.
-constexpr const char* kHead = R"(<!DOCTYPE html>
+// clang-format off
+constexpr const char* kHead = R"html(<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>flurry regress: %s</title>
 <style>
 body{font:14px sans-serif;margin:1em;background:#fafafa}
@@ -20,13 +21,18 @@ img{image-rendering:pixelated;max-width:320px;cursor:pointer;display:block}
 td.metrics{font-family:monospace;white-space:pre}
 </style>
 <script>
-function swap(img){var o=img.dataset.other;img.dataset.other=img.src;img.src=o;}
+// Hovering shows the new frame in the golden's place; a click pins it until the next click.
+function show(img,fresh){img.src=fresh?img.dataset.fresh:img.dataset.golden;
+img.title=fresh?"new (click: pin or unpin)":"golden (hover: new)";}
+function pin(img){img.dataset.pinned=img.dataset.pinned==="1"?"0":"1";
+show(img,img.dataset.pinned==="1");}
 </script></head><body>
 <h1>flurry regress: %s</h1>
 <p>%d frames: %d failed, %d could not run. Exit code %d. GL: %s (%s); flurry %s; %.2f s.</p>
-<table id="results"><tr><th>frame</th><th>verdict</th><th>golden (hover or click: new)</th>
+<table id="results"><tr><th>frame</th><th>verdict</th><th>golden (hover: new; click: pin)</th>
 <th>new</th><th>diff</th><th>metrics</th></tr>
-)";
+)html";
+// clang-format on
 
 std::string rowClass(Verdict v) {
   if (v == Verdict::CouldNotRun) return "error";
@@ -34,12 +40,14 @@ std::string rowClass(Verdict v) {
   return v == Verdict::Warning ? "warning" : "pass";
 }
 
-std::string image(const std::string& src, const std::string& other) {
+// A cell with the image at `src`; with `fresh`, hovering shows that image instead (kHead's script).
+std::string image(const std::string& src, const std::string& fresh) {
   if (src.empty()) return "<td>none</td>";
-  if (other.empty()) return "<td><img src=\"" + escapeMarkup(src) + "\"></td>";
-  return "<td><img class=\"swap\" src=\"" + escapeMarkup(src) + "\" data-other=\"" +
-         escapeMarkup(other) +
-         "\" onmouseenter=\"swap(this)\" onmouseleave=\"swap(this)\" onclick=\"swap(this)\"></td>";
+  if (fresh.empty()) return "<td><img src=\"" + escapeMarkup(src) + "\"></td>";
+  return "<td><img class=\"swap\" src=\"" + escapeMarkup(src) + "\" data-golden=\"" +
+         escapeMarkup(src) + "\" data-fresh=\"" + escapeMarkup(fresh) +
+         "\" title=\"golden (hover: new)\" onmouseenter=\"show(this,true)\" "
+         "onmouseleave=\"show(this,this.dataset.pinned==='1')\" onclick=\"pin(this)\"></td>";
 }
 
 std::string metrics(const FrameResult& r) {

@@ -265,6 +265,16 @@ TEST_F(RegressCommand, BadSuiteIsExit2WithFileLineColumn) {
   EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
 }
 
+TEST_F(RegressCommand, UnwritableReportIsExit2BeforeAnythingRuns) {
+  std::ofstream(dir_ / "file") << "x";
+  const test::Result r =
+      test::runFlurry("regress " + (dir_ / "suite.toml").string() + " --update=all --report " +
+                      (dir_ / "file" / "r").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("choose a writable --report DIR"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "golden"));  // nothing was written
+}
+
 TEST_F(RegressCommand, ReportsListFailuresFirstWithTheirImages) {
   makeGoldens();
   writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
