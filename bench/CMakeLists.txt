@@ -14,16 +14,14 @@ target_link_libraries(integrators PRIVATE flurry_sim flurry_scene Boost::headers
 add_executable(cloth cloth.cpp)
 target_link_libraries(cloth PRIVATE flurry_sim flurry_scene benchmark::benchmark flurry_warnings)
 
-add_executable(pipeline pipeline.cpp)
-target_link_libraries(pipeline PRIVATE flurry_render flurry_scene flurry_sim benchmark::benchmark
-                                       flurry_warnings)
-target_compile_definitions(pipeline PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                            FLURRY_BINARY="$<TARGET_FILE:flurry>")
-add_dependencies(pipeline flurry)
-
-add_executable(regress_suite regress_suite.cpp)
-target_link_libraries(regress_suite PRIVATE flurry_render flurry_scene flurry_sim benchmark::benchmark
-                                            flurry_warnings)
-target_compile_definitions(regress_suite PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                 FLURRY_BINARY="$<TARGET_FILE:flurry>")
-add_dependencies(regress_suite flurry)
+# Benchmarks that run the flurry binary as a child, next to the same work done in-process.
+function(flurry_binary_bench name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE flurry_render flurry_scene flurry_sim benchmark::benchmark
+                                        flurry_warnings)
+  target_compile_definitions(${name} PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FLURRY_BINARY="$<TARGET_FILE:flurry>")
+  add_dependencies(${name} flurry)
+endfunction()
+flurry_binary_bench(pipeline)
+flurry_binary_bench(regress_suite)
