@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/interrupt.h"
 #include "cli/regress_frames.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
@@ -146,7 +147,8 @@ void caseFailed(const regress::Case& c, const Error& e, std::vector<regress::Fra
   r.verdict = regress::Verdict::CouldNotRun;
   r.why = e.text();
   r.thresholds = c.thresholds;
-  std::cerr << "flurry regress: case '" << c.name << "' could not run: " << e.text() << "\n";
+  if (e.kind != ErrorKind::Interrupted)  // the run's end says it once
+    std::cerr << "flurry regress: case '" << c.name << "' could not run: " << e.text() << "\n";
   out.push_back(std::move(r));
 }
 
@@ -216,6 +218,7 @@ int finish(RunContext& run, std::vector<regress::FrameResult>& results,
 }
 
 int runRegress(const RegressOptions& o) {
+  catchInterrupts();  // from the first moment: a Ctrl-C never leaves a temporary
   const auto start = std::chrono::steady_clock::now();
   Result<regress::Suite> suite = regress::loadSuite(o.suite);
   if (!suite) return report(suite.error(), "flurry regress");
@@ -241,7 +244,15 @@ int runRegress(const RegressOptions& o) {
   run.slug = regress::rendererSlug(run.info.glRenderer);
   if (Status ok = prepareReport(run.report); !ok) return report(ok.error(), "flurry regress");
   std::vector<regress::FrameResult> results;
-  for (const CaseGroup& g : groupCases(*cases)) runGroup(run, g, **context, results);
+  for (const CaseGroup& g : groupCases(*cases)) {
+    runGroup(run, g, **context, results);
+    // Ctrl-C: the goldens written so far are whole pairs; no report of half a suite is written.
+    if (interrupted()) {
+      std::cerr << "flurry regress: interrupted after " << results.size()
+                << " frames; no report written\n";
+      return kInterruptedExit;
+    }
+  }
   return finish(run, results, start);
 }
 

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "cli/interrupt.h"
 #include "cli/model_overrides.h"
 #include "cli/overlays.h"
 #include "render/renderer.h"
@@ -71,10 +72,11 @@ Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const sce
 }
 
 // Steps to frame k's time (the last state at or before it, as the render's feed does), or the
-// blow-up that stopped it.
+// blow-up or Ctrl-C that stopped it.
 Status stepTo(sim::Simulation& sim, const sim::Model& model, double t) {
   const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
   while (sim.stepCount() < target) {
+    if (interrupted()) return Error{ErrorKind::Interrupted, "interrupted", {}};
     sim.step();
     if (auto blowUp = sim.findBlowUp())
       return Error{ErrorKind::BlowUp, sim::describeBlowUp(*blowUp, model), {}};

@@ -265,6 +265,28 @@ TEST_F(RegressCommand, BadSuiteIsExit2WithFileLineColumn) {
   EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
 }
 
+// Ctrl-C during the snow (seconds of prewarm): exit 130, the goldens written so far are whole
+// pairs, no report of half the suite and no temporary anywhere.
+TEST_F(RegressCommand, CtrlCLeavesWholeGoldensAndNoReport) {
+  std::ofstream(dir_ / "suite.toml", std::ios::app)
+      << "[[case]]\nname = \"snow\"\nscene = \"" << FLURRY_SOURCE_DIR
+      << "/scenes/snow.toml\"\ntimes = [1]\n";
+  const test::Result r = test::runFlurry("regress " + (dir_ / "suite.toml").string() +
+                                             " --update=all --report " + (dir_ / "report").string(),
+                                         "timeout --preserve-status -s INT 1");
+  EXPECT_EQ(r.status, 130) << r.output;
+  EXPECT_NE(r.output.find("interrupted after"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
+  EXPECT_FALSE(fs::exists(golden("snow.png")));
+  std::error_code ec;  // every golden written is a whole pair: a PNG with its sidecar
+  for (const auto& e : fs::directory_iterator(dir_ / "golden", ec)) {
+    const bool png = e.path().extension() == ".png";
+    EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(png ? ".json" : ".png")))
+        << e.path();
+  }
+  EXPECT_EQ(temporaries(), std::vector<std::string>{});
+}
+
 TEST_F(RegressCommand, UnwritableReportIsExit2BeforeAnythingRuns) {
   std::ofstream(dir_ / "file") << "x";
   const test::Result r =
