@@ -1,7 +1,8 @@
 // A suite run's three reports, in one folder that holds everything they show (the images are
 // written beside them, so the folder can be archived or served as it is):
 //  - report.html: one row per frame, failures first; golden, new and diff heat map side by side
-//    (hover or click the golden to swap it with the new image); the metrics; the verdict and why.
+//    (hovering over the golden shows the new image in its place, a click pins it); the metrics;
+//    the verdict and why.
 //  - results.json: the same figures for scripts (Filament's compare_results.json).
 //  - junit.xml: one testcase per frame, for CI systems.
 // Each file is written to a temporary name and renamed when complete.

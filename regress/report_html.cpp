@@ -7,7 +7,7 @@
 namespace flurry::regress {
 namespace {
 
-// The page's head: hovering or clicking the golden shows the new image in its place (Blender's
+// The page's head: hovering over the golden shows the new image in its place (Blender's
 // report), so a moved sprite jumps out where side by side it hides.
 // clang-format off
 constexpr const char* kHead = R"html(<!DOCTYPE html>
