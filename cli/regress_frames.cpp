@@ -143,9 +143,15 @@ Result<GroupFrames> drawGroup(const CaseGroup& group, render::GlContext& context
   auto renderer = render::Renderer::create(context, s.view.width, s.view.height, s.view.msaa);
   if (!renderer) return renderer.error();
   const double fps = s.view.fps;
+  std::shared_ptr<render::Font> font;
+  if (!s.view.overlays.empty() || !s.view.plots.empty()) {
+    auto loaded = loadRenderFont(s.view);
+    if (!loaded) return loaded.error();
+    font = std::move(*loaded);
+  }
   auto overlays =
       FrameOverlays::create(s.view, s.model, fs::path(s.file).stem().string(), "", s.model.prewarm,
-                            fps, render::clipFrameCount(s.model.duration, fps));
+                            fps, render::clipFrameCount(s.model.duration, fps), font);
   if (!overlays) return overlays.error();
   if (Status ok = drawFrames(s, all, **renderer, overlays->get(), out); !ok) return ok.error();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -265,12 +265,13 @@ TEST_F(RegressCommand, BadSuiteIsExit2WithFileLineColumn) {
   EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
 }
 
-// Ctrl-C during the snow (seconds of prewarm): exit 130, the goldens written so far are whole
-// pairs, no report of half the suite and no temporary anywhere.
+// Ctrl-C during the snow (18 s of it to simulate: several seconds on 2 cores, where 10 s of it
+// took under the second before the interrupt on a quiet machine): exit 130, the goldens written
+// so far are whole pairs, no report of half the suite and no temporary anywhere.
 TEST_F(RegressCommand, CtrlCLeavesWholeGoldensAndNoReport) {
   std::ofstream(dir_ / "suite.toml", std::ios::app)
       << "[[case]]\nname = \"snow\"\nscene = \"" << FLURRY_SOURCE_DIR
-      << "/scenes/snow.toml\"\ntimes = [1]\n";
+      << "/scenes/snow.toml\"\ntimes = [9]\n";
   const test::Result r = test::runFlurry("regress " + (dir_ / "suite.toml").string() +
                                              " --update=all --report " + (dir_ / "report").string(),
                                          "timeout --preserve-status -s INT 1");

@@ -101,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"lines", "tests/render/scenes/lines.toml", 0.5},
                     GoldenCase{"additive", "tests/render/scenes/additive.toml", 0.5},
                     GoldenCase{"text", "tests/render/scenes/text.toml", 0.5},
-                    GoldenCase{"trail", "tests/render/scenes/trail.toml", 0.75},
+                    GoldenCase{"trail", "tests/render/scenes/trail.toml", 0.8},
                     GoldenCase{"fireworks", "scenes/fireworks.toml", 3.5},
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
                     GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
