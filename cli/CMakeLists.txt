@@ -1,6 +1,6 @@
 # The flurry command: wires the libraries into subcommands, nothing more. The commands are a
 # library of their own so that the fuzz targets (fuzz/) parse the same command line.
-add_library(flurry_cli STATIC app.cpp validators.cpp memory_limit.cpp model_overrides.cpp overlays.cpp sim_command.cpp render_command.cpp
+add_library(flurry_cli STATIC app.cpp validators.cpp memory_limit.cpp model_overrides.cpp overlays.cpp sim_command.cpp render_command.cpp render_plan.cpp
                               encode_command.cpp compare_command.cpp encode_options.cpp
                               frame_pipeline.cpp simulation_feed.cpp progress.cpp interrupt.cpp
                               bench_command.cpp regress_command.cpp regress_frames.cpp)

@@ -1,0 +1,278 @@
+#include "cli/render_plan.h"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "cli/checkpoint_file.h"
+#include "cli/memory_limit.h"
+#include "cli/model_overrides.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "sim/memory.h"
+#include "sim/method.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The encoder's memory a pixel of the frame (x264's lookahead, references and analysis planes)
+// measured from peak RSS: 64x64 134 MB; 1920x1080 522 MB and 3840x2160 1602 MB, 178 B a pixel in
+// all, of which 120 are neither the renderer's nor the pipeline's.
+constexpr double kEncoderBytesPerPixel = 120;
+
+// "A:B" is the half-open range of frame indices [A, B); either side may be empty.
+bool parseRange(const std::string& text, std::int64_t count, std::int64_t& first,
+                std::int64_t& last) {
+  first = 0;
+  last = count;
+  if (text.empty()) return true;
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) return false;
+  try {
+    if (colon > 0) first = std::stoll(text.substr(0, colon));
+    if (colon + 1 < text.size()) last = std::stoll(text.substr(colon + 1));
+  } catch (const std::exception&) {
+    return false;
+  }
+  return first >= 0 && first < last && last <= count;
+}
+
+// The most frames one clip has: 10^7 is 93 hours at 30 frames/s.
+constexpr double kMaxFrames = 1e7;
+
+// --duration, --fps and --prewarm may ask for more than one run takes; the scene's own values
+// were checked when it loaded.
+Status checkClipLength(double duration, double fps, const sim::Model& model) {
+  if (Status ok = sim::checkStepCount("duration", duration, model.dt); !ok) return ok;
+  if (Status ok = sim::checkStepCount("prewarm", model.prewarm, model.dt); !ok) return ok;
+  if (duration * fps <= kMaxFrames) return {};
+  std::ostringstream why;
+  why << "duration x fps = " << duration << " s x " << fps << " frames/s = " << duration * fps
+      << " frames, more than one clip has (1e7); give a shorter --duration or a lower --fps";
+  return badInput(why.str());
+}
+
+// --method and --dt replace the scene's integrator, as for `flurry sim`. With method = "auto"
+// the dt is the tool's choice: a --dt alone would be overridden by it, so it is refused.
+Status overrideIntegrator(const RenderOptions& o, RenderPlan& p) {
+  sim::Model& m = p.scene.model;
+  if (Status ok = overrideMethod(o.method, m); !ok) return ok;
+  if (o.dt <= 0) return {};
+  if (m.autoMethod)
+    return badInput("--dt with method = \"auto\" in the scene: give --method too",
+                    p.scene.at("method"));
+  m.dt = o.dt;
+  return sim::checkStepCount("prewarm", m.prewarm, m.dt);
+}
+
+void applyOverrides(const RenderOptions& o, RenderPlan& p) {
+  p.view = p.scene.view;
+  if (o.width > 0) p.view.width = o.width;
+  if (o.height > 0) p.view.height = o.height;
+  if (o.video.draft()) {  // draft halves the resolution: drawn small, not scaled down
+    p.view.width = std::max(2, p.view.width / 2);
+    p.view.height = std::max(2, p.view.height / 2);
+  }
+  if (o.fps > 0) p.view.fps = o.fps;
+  p.simFps = p.view.fps / o.speed;
+  if (o.noMsaa) p.view.msaa = false;
+  p.duration = o.duration > 0 ? o.duration : p.scene.model.duration;
+  if (o.prewarm >= 0) p.scene.model.prewarm = o.prewarm;
+  if (o.threads > 0) p.scene.model.threads = o.threads;
+  p.start = p.scene.model.prewarm;
+}
+
+// A checkpoint is loaded (and refused) before any output is opened; the clip starts at its time
+// instead of the prewarm.
+Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
+  if (o.loadState.empty()) return {};
+  if (o.prewarm >= 0)
+    return badInput("--prewarm and --load-state both say where the clip starts; give one");
+  if (p.scene.model.autoMethod)
+    return badInput(
+        "method = \"auto\" cannot resume from a checkpoint; give the method and dt "
+        "the checkpoint was saved with",
+        p.scene.at("method"));
+  p.resumed = sim::Simulation::create(p.scene.model);
+  if (auto info = loadCheckpointFile(o.loadState, *p.resumed); !info) return info.error();
+  p.start = p.resumed->time();
+  return {};
+}
+
+// The simulation with its 2 draw lists in flight (cli/simulation_feed.h; --compare: one a
+// tile), the renderer at the view's (a tile's) size, the pipeline's 4 images of the frame
+// (cli/frame_pipeline.h) and the encoder's frames (x264's lookahead and references:
+// kEncoderBytesPerPixel).
+Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
+  sim::MemoryEstimate sim = sim::estimateMemory(p.scene.model, 2);
+  if (!p.compared.empty()) sim = {};
+  for (const sim::Model& m : p.compared) {
+    const sim::MemoryEstimate tile = sim::estimateMemory(m, 2);
+    sim.particles += tile.particles, sim.springs += tile.springs, sim.trails += tile.trails;
+    sim.drawLists += tile.drawLists;
+  }
+  const int tiles = std::max(1, p.columns) * std::max(1, p.rows);
+  const double pixels = double(p.view.width) * double(p.view.height) * tiles;
+  const double frames = render::estimateRendererBytes(p.view.width, p.view.height, p.view.msaa) +
+                        pixels * (4 * 4 + kEncoderBytesPerPixel);
+  const double limit = o.maxMemory.empty() ? 0 : parseByteSize(o.maxMemory);
+  const std::string largest =
+      frames > sim.total() ? "most of it the frames, " + bytesText(frames) : sim.largest();
+  Status ok = checkMemory(kRenderProcessBytes + sim.total() + frames, limit, largest);
+  if (!ok) return badInput(o.scene + ": " + ok.error().message);
+  return {};
+}
+
+// --sheet CxR: C x R tiles of the scene's size over C and R, frames evenly spaced from the
+// clip's first to its last.
+Status chooseSheet(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
+  if (o.sheet.empty()) return {};
+  int c = 0, r = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(o.sheet.c_str(), "%d%c%d%c", &c, &x, &r, &rest) != 3 || x != 'x' || c < 1 ||
+      r < 1 || c * r > 100)
+    return badInput("--sheet '" + o.sheet + "' must be CxR, e.g. 4x3 (at most 100 tiles)");
+  if (fs::path(o.video.output).extension() != ".png" || !o.frames.empty() ||
+      !o.frameRange.empty() || o.at >= 0)
+    return badInput(
+        "--sheet writes one image: give -o FILE.png, without --frames, --frame-range "
+        "or --at");
+  p.columns = c, p.rows = r;
+  p.view.width = std::max(16, p.view.width / c);
+  p.view.height = std::max(16, p.view.height / r);
+  const int n = c * r;
+  for (int i = 0; i < n; ++i)
+    p.sheetFrames.push_back(n == 1 ? 0
+                                   : std::llround(double(i) * double(frameCount - 1) / (n - 1)));
+  p.first = 0, p.last = p.sheetFrames.back() + 1;
+  return {};
+}
+
+// -o FILE.png: one frame, the one at --at seconds into the clip (its last without --at).
+Status chooseStill(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
+  if (!isStill(o)) {
+    if (o.at >= 0) return badInput("--at picks the frame of a still: give -o FILE.png with it");
+    return {};
+  }
+  if (!o.frameRange.empty() || !o.frames.empty())
+    return badInput("-o " + o.video.output +
+                    " writes one still; --frame-range and --frames are for clips, give one");
+  const std::int64_t k = o.at >= 0 ? std::int64_t(std::llround(o.at * p.simFps)) : frameCount - 1;
+  if (k >= frameCount) {
+    std::ostringstream why;
+    why << "--at " << o.at << " s is past the clip's last frame, at "
+        << double(frameCount - 1) / p.simFps << " s; give an earlier --at or a longer --duration";
+    return badInput(why.str());
+  }
+  p.first = k, p.last = k + 1;
+  return {};
+}
+
+// --compare "euler,verlet,rk4" or "dt=0.01,0.04": the scene's model under each choice, 2 to 4,
+// tiled 2x1, 3x1 or 2x2 in the frame (each tile that fraction of the frame size).
+Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
+  if (o.compare.empty()) return {};
+  if (!o.sheet.empty() || isStill(o) || !o.loadState.empty() || !o.method.empty() || o.dt > 0)
+    return badInput(
+        "--compare makes a clip of tiles: not with --sheet, a .png still, "
+        "--load-state, --method or --dt");
+  const bool dts = o.compare.rfind("dt=", 0) == 0;
+  std::stringstream list(dts ? o.compare.substr(3) : o.compare);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    sim::Model m = p.scene.model;
+    if (dts) {
+      char* end = nullptr;
+      const double dt = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != 0 || !(dt > 0) || !std::isfinite(dt))
+        return badInput("--compare: '" + item + "' is not a time step; write dt=0.01,0.04 (s)");
+      if (m.autoMethod)
+        return badInput(
+            "--compare dt=... with method = \"auto\" in the scene: the tool's dt "
+            "would replace them; give the scene a method");
+      m.dt = dt;
+      if (Status ok = sim::checkStepCount("duration", p.duration + m.prewarm, dt); !ok) return ok;
+      p.comparedLabels.push_back("dt = " + item + " s");
+    } else {
+      if (Status ok = overrideMethod(item, m, "--compare method"); !ok) return ok;
+      p.comparedLabels.push_back(item);
+    }
+    p.compared.push_back(std::move(m));
+  }
+  const int n = int(p.compared.size());
+  if (n < 2 || n > 4)
+    return badInput("--compare takes 2 to 4 choices, e.g. euler,rk4 or dt=0.01,0.04; got " +
+                    std::to_string(n));
+  p.columns = n == 4 ? 2 : n, p.rows = n == 4 ? 2 : 1;
+  p.view.width = std::max(16, p.view.width / p.columns);
+  p.view.height = std::max(16, p.view.height / p.rows);
+  return {};
+}
+
+}  // namespace
+
+Result<RenderPlan> planRender(const RenderOptions& o) {
+  scene::LoadOptions loadOptions;
+  if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
+  scene::LoadResult loaded = scene::loadSceneFile(o.scene, loadOptions);
+  if (!loaded) return loaded.error();
+  RenderPlan p;
+  p.scene = std::move(*loaded);
+  applyOverrides(o, p);
+  if (Status ok = overrideIntegrator(o, p); !ok) return ok.error();
+  if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
+  if (Status ok = checkClipLength(p.duration, p.simFps, p.scene.model); !ok) return ok.error();
+  const std::int64_t frameCount = render::clipFrameCount(p.duration, p.simFps);
+  if (!parseRange(o.frameRange, frameCount, p.first, p.last))
+    return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
+                    std::to_string(frameCount) + " (the clip's frame count)");
+  if (Status ok = chooseStill(o, frameCount, p); !ok) return ok.error();
+  if (Status ok = chooseSheet(o, frameCount, p); !ok) return ok.error();
+  if (Status ok = chooseCompare(o, p); !ok) return ok.error();
+  if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
+  return p;
+}
+
+void frameTheClip(const RenderOptions& o, RenderPlan& p) {
+  // --duration's clip and the options' size and fps are framed, not the scene's.
+  render::View sampled = p.view;  // framed at the frames' simulated times
+  sampled.fps = p.simFps;
+  const std::vector<sim::Box> boxes = scene::frameWholeClip(p.scene.model, p.duration, sampled);
+  p.view.camera = sampled.camera;
+  if (boxes.empty()) return;
+  const double start = p.scene.model.prewarm;
+  std::string out;
+  std::int64_t count = 0;
+  for (std::size_t f = 0; f < boxes.size(); ++f) {
+    const double t = start + double(f) / p.simFps;
+    if (boxes[f].empty() ||
+        render::boxInView(p.view.camera, p.view.width, p.view.height, t, boxes[f].lo, boxes[f].hi))
+      continue;
+    if (++count <= 10) out += (out.empty() ? "" : ", ") + std::to_string(f);
+  }
+  if (count > 0 && !o.quiet)
+    std::fprintf(stderr,
+                 "flurry render: warning: drawn points leave the fitted view in %" PRId64
+                 " frames (%s%s); give [render.camera] to frame them\n",
+                 count, out.c_str(), count > 10 ? ", ..." : "");
+}
+bool isStill(const RenderOptions& o) {
+  return fs::path(o.video.output).extension() == ".png" && o.sheet.empty();
+}
+
+Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene) {
+  if (error.kind != ErrorKind::BadInput) return error;
+  if (o.width > 0 || o.height > 0 || o.video.draft()) {
+    error.message += "; choose a smaller --width/--height";
+    return error;
+  }
+  error.message += "; choose a smaller width and height";
+  error.where = scene.at(scene.keys.count("render.width") ? "render.width" : "render.height");
+  return error;
+}
+
+}  // namespace flurry::cli
