@@ -274,47 +274,61 @@ bool drawTile(CompareTile& tile, const std::string& label, const RenderPlan& p,
   return true;
 }
 
-// --compare: each frame of the clip is the tiles' frames side by side, each tile the scene under
-// one choice; a tile whose run blows up holds its last good frame, dimmed, and the clip goes on.
-int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Progress& progress,
-               const std::shared_ptr<render::Font>& font) {
+// Each tile's simulation feed and overlays (its model's own method and dt in the HUD).
+Result<std::vector<CompareTile>> makeTiles(const RenderOptions& o, const RenderPlan& p,
+                                           const std::shared_ptr<render::Font>& font) {
   std::vector<CompareTile> tiles(p.compared.size());
   for (std::size_t k = 0; k < tiles.size(); ++k) {
     auto overlays = FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
                                           o.title, p.start, p.simFps,
                                           render::clipFrameCount(p.duration, p.simFps), font);
-    if (!overlays) return report(overlays.error(), "flurry render");
+    if (!overlays) return overlays.error();
     tiles[k].overlays = std::move(*overlays);
     const bool energies = tiles[k].overlays && tiles[k].overlays->needsEnergies();
     tiles[k].feed = std::make_unique<SimulationFeed>(p.compared[k], nullptr, p.start, p.simFps,
                                                      p.first, p.last, energies);
   }
+  return tiles;
+}
+
+// The frames of the clip, each the tiles' next frames side by side. An exit code: kBadInput if
+// a tile's run ended other than by blowing up (or the pipeline failed), kInterruptedExit on
+// Ctrl-C.
+int drawComparedFrames(const RenderPlan& p, std::vector<CompareTile>& tiles,
+                       render::Renderer& renderer, render::Font& font, FramePipeline& pipeline,
+                       Progress& progress) {
   const int width = p.view.width * p.columns, height = p.view.height * p.rows;
-  auto video = openOutputs(o, p, width, height);
-  if (!video) return report(video.error(), "flurry render");
-  render::VideoEncoder* clip = video->get();
-  FramePipeline pipeline(std::move(*video), o.frames, width, height, 2, kEncoderNice);
-  std::string error;
-  int code = kOk;
-  for (std::int64_t f = p.first; f < p.last && code == kOk; ++f) {
+  for (std::int64_t f = p.first; f < p.last; ++f) {
     render::Image* image = pipeline.acquire();
-    if (interrupted() || !image) {
-      code = image ? kInterruptedExit : kBadInput;
-      break;
-    }
+    if (interrupted() || !image) return image ? kInterruptedExit : kBadInput;
     if (image->width != width || image->height != height) *image = render::Image(width, height);
-    for (std::size_t k = 0; k < tiles.size() && code == kOk; ++k) {
-      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, *font))
-        code =
-            tiles[k].feed->end() == SimulationFeed::End::Interrupted ? kInterruptedExit : kBadInput;
-      else
-        placeTile(tiles[k].last, int(k) % p.columns, int(k) / p.columns, *image);
+    for (std::size_t k = 0; k < tiles.size(); ++k) {
+      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, font))
+        return tiles[k].feed->end() == SimulationFeed::End::Interrupted ? kInterruptedExit
+                                                                        : kBadInput;
+      placeTile(tiles[k].last, int(k) % p.columns, int(k) / p.columns, *image);
     }
     pipeline.submit(image, f);
     progress.update(pipeline.written());
   }
+  return kOk;
+}
+
+// --compare: each frame of the clip is the tiles' frames side by side, each tile the scene under
+// one choice; a tile whose run blows up holds its last good frame, dimmed, and the clip goes on.
+int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Progress& progress,
+               const std::shared_ptr<render::Font>& font) {
+  auto tiles = makeTiles(o, p, font);
+  if (!tiles) return report(tiles.error(), "flurry render");
+  auto video = openOutputs(o, p, p.view.width * p.columns, p.view.height * p.rows);
+  if (!video) return report(video.error(), "flurry render");
+  render::VideoEncoder* clip = video->get();
+  FramePipeline pipeline(std::move(*video), o.frames, p.view.width * p.columns,
+                         p.view.height * p.rows, 2, kEncoderNice);
+  const int code = drawComparedFrames(p, *tiles, renderer, *font, pipeline, progress);
   progress.end();
   if (code == kBadInput) {
+    std::string error;
     pipeline.drain(error);
     std::cerr << "flurry render: " << (error.empty() ? "a tile's run failed" : error) << "\n";
     return code;
@@ -322,24 +336,42 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
   std::string target;
   const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
                                   code == kInterruptedExit, target);
-  if (finished != kOk) return finished;
-  for (std::size_t k = 0; k < tiles.size(); ++k)
-    if (tiles[k].blewUpAt >= 0 && !o.quiet)
+  if (finished != kOk || o.quiet) return finished;
+  for (std::size_t k = 0; k < tiles->size(); ++k)
+    if ((*tiles)[k].blewUpAt >= 0)
       std::fprintf(stderr,
                    "flurry render: tile %zu (%s) blew up at t = %.4g s; its last good frame is "
                    "held, dimmed\n",
-                   k + 1, p.comparedLabels[k].c_str(), tiles[k].blewUpAt);
-  if (!o.quiet && clip)
+                   k + 1, p.comparedLabels[k].c_str(), (*tiles)[k].blewUpAt);
+  if (clip)
     std::fprintf(stderr, "flurry render: %s, %zu tiles %dx%d\n",
-                 describeVideo(target, *clip).c_str(), tiles.size(), p.columns, p.rows);
+                 describeVideo(target, *clip).c_str(), tiles->size(), p.columns, p.rows);
   return kOk;
 }
 
-int runRender(RenderOptions o) {
-  // From the first moment: a Ctrl-C at any point ends cleanly, never with a temporary left.
-  catchInterrupts();
+// The clip: frames into the pipeline (PNGs, the video, or both), then the summary.
+int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
+               render::Renderer& renderer, const render::GlContext& context,
+               FrameOverlays* overlays, Progress& progress) {
+  auto video = openOutputs(o, p, p.view.width, p.view.height);
+  if (!video) return report(video.error(), "flurry render");
+  render::VideoEncoder* clip = video->get();
+  FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2, kEncoderNice);
+  const int code = renderFrames(o, p.view, feed, renderer, pipeline, progress, overlays);
+  progress.end();
+  if (code != kOk && code != kInterruptedExit) return code;
+  std::string target;
+  const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
+                                  code == kInterruptedExit, target);
+  if (finished != kOk) return finished;
+  printSummary(o, p, clip, target, context, progress.seconds());
+  return kOk;
+}
+
+// The plan, with method = "auto" resolved (cached beside the output) and the camera framed.
+Result<RenderPlan> settlePlan(RenderOptions& o) {
   Result<RenderPlan> planned = planRender(o);
-  if (!planned) return report(planned.error(), "flurry render");
+  if (!planned) return planned;
   RenderPlan& p = *planned;
   if (o.video.output.empty() && o.frames.empty())
     o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
@@ -347,46 +379,40 @@ int runRender(RenderOptions o) {
                                               : o.video.output + ".method.json";
   if (Status chosen = study::resolveAutoMethod(p.scene.model, p.scene.at("method"), cache, o.quiet);
       !chosen)
-    return report(chosen.error(), "flurry render");
+    return chosen.error();
   frameTheClip(o, p);
+  return planned;
+}
+
+int runRender(RenderOptions o) {
+  // From the first moment: a Ctrl-C at any point ends cleanly, never with a temporary left.
+  catchInterrupts();
+  Result<RenderPlan> planned = settlePlan(o);
+  if (!planned) return report(planned.error(), "flurry render");
+  RenderPlan& p = *planned;
   auto font = renderFont(o, p);
   if (!font) return report(font.error(), "flurry render");
+  Progress progress("flurry render", p.last - p.first, o.quiet);
+  std::unique_ptr<render::GlContext> context;
   if (!p.compared.empty()) {
-    Progress progress("flurry render", p.last - p.first, o.quiet);
-    std::unique_ptr<render::GlContext> context;
     auto renderer = createRenderer(o, p, context);
     if (!renderer) return report(renderer.error(), "flurry render");
     return runCompare(o, p, **renderer, progress, *font);
   }
-  // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
-  // created and the shaders compiled; the wall time reported counts from here.
   auto overlays =
       FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title,
                             p.start, p.simFps, render::clipFrameCount(p.duration, p.simFps), *font);
   if (!overlays) return report(overlays.error(), "flurry render");
-  const bool energies = *overlays && (*overlays)->needsEnergies();
-  Progress progress("flurry render", p.last - p.first, o.quiet);
+  // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
+  // created and the shaders compiled; the wall time reported counts from here.
   SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last,
-                      energies);
-  std::unique_ptr<render::GlContext> context;
+                      *overlays && (*overlays)->needsEnergies());
   auto renderer = createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
   if (isStill(o)) return renderStill(o, p, feed, **renderer, overlays->get());
   if (p.columns > 0) return renderSheet(o, p, feed, **renderer, overlays->get(), **font);
-  auto video = openOutputs(o, p, p.view.width, p.view.height);
-  if (!video) return report(video.error(), "flurry render");
-  render::VideoEncoder* clip = video->get();
-  FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2, kEncoderNice);
-  const int code = renderFrames(o, p.view, feed, **renderer, pipeline, progress, overlays->get());
-  progress.end();
-  if (code != kOk && code != kInterruptedExit) return code;
-  std::string target;
-  const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
-                                  code == kInterruptedExit, target);
-  if (finished != kOk) return finished;
-  printSummary(o, p, clip, target, *context, progress.seconds());
-  return kOk;
+  return renderClip(o, p, feed, **renderer, *context, overlays->get(), progress);
 }
 
 }  // namespace
