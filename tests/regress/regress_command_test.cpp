@@ -3,13 +3,17 @@
 // reports read back. Runs the built binary, which makes its own GL context.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "regress/golden.h"
 #include "regress/json.h"
+#include "render/image.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -315,6 +319,56 @@ TEST_F(RegressCommand, ReportsListFailuresFirstWithTheirImages) {
   const std::string xml = read(dir_ / "report" / "junit.xml");
   EXPECT_NE(xml.find("tests=\"4\" failures=\"2\" errors=\"0\""), std::string::npos) << xml;
   EXPECT_EQ(temporaries(), std::vector<std::string>{});
+}
+
+// The report as its reader sees it: opened in headless Chromium (Debian's chromium, which the
+// wrapper installs), its screenshot is not blank, and the page's DOM, after its script has run,
+// lists one row per frame with the failures first.
+constexpr double kInkedShare = 0.02;  // of the screenshot away from the page's background
+constexpr int kPageColours = 50;      // text, tints and the frames' images: far more than 50
+
+std::string chromium(const fs::path& profile) {
+  return "chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
+         "--hide-scrollbars --user-data-dir=" +
+         profile.string();
+}
+
+TEST_F(RegressCommand, TheReportRendersInHeadlessChromium) {
+  makeGoldens();
+  writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
+  EXPECT_EQ(regress().status, 2);
+  const std::string page = "file://" + (dir_ / "report" / "report.html").string();
+  const fs::path shot = dir_ / "shot.png";
+  const std::string browser = chromium(dir_ / "chromium");
+  ASSERT_EQ(std::system((browser + " --window-size=1200,800 --screenshot=" + shot.string() + " " +
+                         page + " >/dev/null 2>&1")
+                            .c_str()),
+            0)
+      << "chromium (Debian's chromium package) did not run";
+  render::Image image;
+  std::string error;
+  ASSERT_TRUE(render::readImage(shot.string(), image, error)) << error;
+  const std::uint8_t* background = image.pixel(image.width - 1, image.height - 1);
+  std::set<std::uint32_t> colours;
+  std::size_t inked = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* c = image.pixel(x, y);
+      inked += std::memcmp(c, background, 3) != 0;
+      colours.insert(std::uint32_t(c[0]) << 16 | std::uint32_t(c[1]) << 8 | c[2]);
+    }
+  EXPECT_GT(double(inked), kInkedShare * image.width * image.height);
+  EXPECT_GT(int(colours.size()), kPageColours);
+  const test::Result dom = test::runShell(browser + " --dump-dom " + page + " 2>/dev/null");
+  ASSERT_EQ(dom.status, 0);
+  const std::regex row("<tr class=\"[a-z]+\" data-verdict=\"([a-z ]+)\"><td><b>([a-z0-9-]+)<");
+  std::vector<std::string> order;
+  for (std::sregex_iterator it(dom.output.begin(), dom.output.end(), row), end; it != end; ++it)
+    order.push_back((*it)[2].str() + ":" + (*it)[1].str());
+  EXPECT_EQ(order,
+            (std::vector<std::string>{"throw-f5:drawing changed", "throw-f15:drawing changed",
+                                      "cloud:pass", "spring:pass"}))
+      << dom.output;
 }
 
 }  // namespace

@@ -13,9 +13,8 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-// `env` is prepended to the command line, e.g. "LP_NUM_THREADS=2".
-inline Result runFlurry(const std::string& args, const std::string& env = "") {
-  const std::string command = env + (env.empty() ? "" : " ") + FLURRY_BINARY + " " + args + " 2>&1";
+// Runs a shell command line, capturing its stdout (redirect stderr in it to capture that too).
+inline Result runShell(const std::string& command) {
   Result r{-1, ""};
   std::FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -25,6 +24,11 @@ inline Result runFlurry(const std::string& args, const std::string& env = "") {
   const int raw = pclose(pipe);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return r;
+}
+
+// `env` is prepended to the command line, e.g. "LP_NUM_THREADS=2".
+inline Result runFlurry(const std::string& args, const std::string& env = "") {
+  return runShell(env + (env.empty() ? "" : " ") + FLURRY_BINARY + " " + args + " 2>&1");
 }
 
 }  // namespace flurry::test
