@@ -4,7 +4,10 @@
 // `flurry compare`: 0 all pass, 1 warnings, 2 failures (or a bad suite), 4 a case could not run.
 #include <chrono>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
+#include <functional>
+#include <future>
 #include <iostream>
 #include <memory>
 
@@ -152,9 +155,9 @@ void caseFailed(const regress::Case& c, const Error& e, std::vector<regress::Fra
   out.push_back(std::move(r));
 }
 
-void runGroup(const RunContext& run, const CaseGroup& g, render::GlContext& context,
-              std::vector<regress::FrameResult>& out) {
-  Result<GroupFrames> drawn = drawGroup(g, context, run.report);
+// The group's frames judged against their goldens, in the suite's order.
+void judgeGroup(const RunContext& run, const CaseGroup& g, Result<GroupFrames> drawn,
+                std::vector<regress::FrameResult>& out) {
   for (const regress::Case* c : g.cases) {
     if (!drawn || drawn->failed.count(c->name)) {
       caseFailed(*c, drawn ? drawn->failed.at(c->name) : drawn.error(), out);
@@ -171,6 +174,30 @@ void runGroup(const RunContext& run, const CaseGroup& g, render::GlContext& cont
       out.push_back(std::move(r));
     }
   }
+}
+
+// Up to --jobs groups simulated at once, each on a thread of its own (no GL there), while the
+// groups are drawn and judged in the suite's order on the GL context's thread: the results and
+// every golden byte are those of --jobs 1. False on Ctrl-C (the simulations stop at their next
+// step; the futures wait for them).
+bool runGroups(const RunContext& run, const std::vector<CaseGroup>& groups,
+               render::GlContext& context, std::vector<regress::FrameResult>& out) {
+  std::deque<std::future<Result<SimulatedGroupPtr>>> simulating;
+  std::size_t next = 0;
+  auto launch = [&] {
+    for (; next < groups.size() && simulating.size() < std::size_t(run.o->jobs); ++next)
+      simulating.push_back(std::async(std::launch::async, simulateGroup, std::cref(groups[next]),
+                                      std::cref(run.report)));
+  };
+  for (const CaseGroup& g : groups) {
+    launch();
+    Result<SimulatedGroupPtr> simulated = simulating.front().get();
+    simulating.pop_front();
+    launch();  // the next simulates while this one is drawn
+    if (interrupted()) return false;
+    judgeGroup(run, g, simulated ? drawGroup(**simulated, context) : simulated.error(), out);
+  }
+  return !interrupted();
 }
 
 // The cases --filter keeps; BadInput when it keeps none (a typo would pass an empty suite).
@@ -244,14 +271,11 @@ int runRegress(const RegressOptions& o) {
   run.slug = regress::rendererSlug(run.info.glRenderer);
   if (Status ok = prepareReport(run.report); !ok) return report(ok.error(), "flurry regress");
   std::vector<regress::FrameResult> results;
-  for (const CaseGroup& g : groupCases(*cases)) {
-    runGroup(run, g, **context, results);
+  if (!runGroups(run, groupCases(*cases), **context, results)) {
     // Ctrl-C: the goldens written so far are whole pairs; no report of half a suite is written.
-    if (interrupted()) {
-      std::cerr << "flurry regress: interrupted after " << results.size()
-                << " frames; no report written\n";
-      return kInterruptedExit;
-    }
+    std::cerr << "flurry regress: interrupted after " << results.size()
+              << " frames; no report written\n";
+    return kInterruptedExit;
   }
   return finish(run, results, start);
 }
@@ -275,7 +299,9 @@ void addRegressCommand(CLI::App& app, int* exitCode) {
       ->check(CLI::IsMember({"missing", "all"}));
   cmd->add_option("--filter", o->filter, "Only the cases whose name matches this glob")
       ->default_str("all");
-  cmd->add_option("--jobs", o->jobs, "Reserved: the cases run in sequence on one GL context")
+  cmd->add_option("--jobs", o->jobs,
+                  "Scenes simulated at once, on threads of their own; drawn in order on one GL "
+                  "context")
       ->check(numberIn(1, 256))
       ->capture_default_str();
   cmd->add_option("--gl", o->gl, "GL backend")

@@ -84,29 +84,44 @@ Status stepTo(sim::Simulation& sim, const sim::Model& model, double t) {
   return {};
 }
 
-// Simulates once through the sorted frames, drawing each with the scene's overlays.
-Status drawFrames(const scene::Scene& s, const std::set<std::int64_t>& frames,
-                  render::Renderer& renderer, FrameOverlays* overlays, GroupFrames& out) {
-  const sim::Model& m = s.model;
-  auto sim = sim::Simulation::create(m);
+// A requested frame's state, as the draw needs it.
+struct SimulatedFrame {
+  double t = 0;  // simulated seconds: prewarm + the frame's time
+  std::uint64_t stateHash = 0;
   sim::DrawList list;
   SimulationFeed::Stats stats;
-  for (std::int64_t k : frames) {
-    DrawnFrame& d = out.frames[k];
+};
+
+// Simulates once through the sorted frames, keeping each one's draw list.
+Status simulateFrames(const scene::Scene& s, bool energies, GroupFrames& out,
+                      std::map<std::int64_t, SimulatedFrame>& frames) {
+  const sim::Model& m = s.model;
+  auto sim = sim::Simulation::create(m);
+  for (auto& [k, d] : out.frames) {
     d.frame = k;
     d.time = double(k) / s.view.fps;
-    const double t = m.prewarm + d.time;
-    if (Status ok = stepTo(*sim, m, t); !ok) return ok;
-    list.clear();
-    sim::appendToDrawList(*sim, list);
-    stats.alive = sim->aliveCount();
-    if (overlays && overlays->needsEnergies())
-      stats.energy = sim->energy(), stats.kinetic = sim->kineticEnergy();
-    d.stateHash = sim->stateHash();
-    renderer.render(list, s.view, t, d.image);
-    if (overlays) overlays->draw(d.image, SimulationFeed::Frame{&list, k, t, &stats});
+    SimulatedFrame& f = frames[k];
+    f.t = m.prewarm + d.time;
+    if (Status ok = stepTo(*sim, m, f.t); !ok) return ok;
+    sim::appendToDrawList(*sim, f.list);
+    f.stats.alive = sim->aliveCount();
+    if (energies) f.stats.energy = sim->energy(), f.stats.kinetic = sim->kineticEnergy();
+    d.stateHash = f.stateHash = sim->stateHash();
   }
   return {};
+}
+
+// The scene's overlays and plots (a plot's series recorded by a run of its own), null without.
+Result<std::unique_ptr<FrameOverlays>> groupOverlays(const scene::Scene& s) {
+  std::shared_ptr<render::Font> font;
+  if (!s.view.overlays.empty() || !s.view.plots.empty()) {
+    auto loaded = loadRenderFont(s.view);
+    if (!loaded) return loaded.error();
+    font = std::move(*loaded);
+  }
+  return FrameOverlays::create(s.view, s.model, fs::path(s.file).stem().string(), "",
+                               s.model.prewarm, s.view.fps,
+                               render::clipFrameCount(s.model.duration, s.view.fps), font);
 }
 
 }  // namespace
@@ -122,40 +137,53 @@ std::vector<CaseGroup> groupCases(const std::vector<const regress::Case*>& cases
   return groups;
 }
 
-Result<GroupFrames> drawGroup(const CaseGroup& group, render::GlContext& context,
-                              const std::string& cacheFolder) {
+struct SimulatedGroup {
+  scene::Scene scene;
+  GroupFrames out;  // the cases' frame indices and failures; frames without images yet
+  std::map<std::int64_t, SimulatedFrame> frames;
+  std::unique_ptr<FrameOverlays> overlays;
+};
+
+void SimulatedGroupDeleter::operator()(SimulatedGroup* g) const {
+  delete g;
+}
+
+Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::string& cacheFolder) {
   const auto start = std::chrono::steady_clock::now();
   Result<scene::Scene> loaded = loadCase(*group.cases.front(), cacheFolder);
   if (!loaded) return loaded.error();
-  const scene::Scene& s = *loaded;
-  GroupFrames out;
-  std::set<std::int64_t> all;
+  SimulatedGroupPtr g(new SimulatedGroup{std::move(*loaded), {}, {}, {}});
   for (const regress::Case* c : group.cases) {
-    auto indices = frameIndices(*c, s);
+    auto indices = frameIndices(*c, g->scene);
     if (!indices) {
-      out.failed.emplace(c->name, indices.error());
+      g->out.failed.emplace(c->name, indices.error());
       continue;
     }
-    out.wanted[c->name] = *indices;
-    all.insert(indices->begin(), indices->end());
+    g->out.wanted[c->name] = *indices;
+    for (std::int64_t k : *indices) g->out.frames[k];
   }
+  auto overlays = groupOverlays(g->scene);
+  if (!overlays) return overlays.error();
+  g->overlays = std::move(*overlays);
+  const bool energies = g->overlays && g->overlays->needsEnergies();
+  if (Status ok = simulateFrames(g->scene, energies, g->out, g->frames); !ok) return ok.error();
+  g->out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return g;
+}
+
+Result<GroupFrames> drawGroup(SimulatedGroup& g, render::GlContext& context) {
+  const auto start = std::chrono::steady_clock::now();
+  const scene::Scene& s = g.scene;
   // A fresh renderer a group: its settled-layer cache belongs to one clip.
   auto renderer = render::Renderer::create(context, s.view.width, s.view.height, s.view.msaa);
   if (!renderer) return renderer.error();
-  const double fps = s.view.fps;
-  std::shared_ptr<render::Font> font;
-  if (!s.view.overlays.empty() || !s.view.plots.empty()) {
-    auto loaded = loadRenderFont(s.view);
-    if (!loaded) return loaded.error();
-    font = std::move(*loaded);
+  for (auto& [k, d] : g.out.frames) {
+    const SimulatedFrame& f = g.frames.at(k);
+    (*renderer)->render(f.list, s.view, f.t, d.image);
+    if (g.overlays) g.overlays->draw(d.image, SimulationFeed::Frame{&f.list, k, f.t, &f.stats});
   }
-  auto overlays =
-      FrameOverlays::create(s.view, s.model, fs::path(s.file).stem().string(), "", s.model.prewarm,
-                            fps, render::clipFrameCount(s.model.duration, fps), font);
-  if (!overlays) return overlays.error();
-  if (Status ok = drawFrames(s, all, **renderer, overlays->get(), out); !ok) return ok.error();
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+  g.out.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return std::move(g.out);
 }
 
 }  // namespace flurry::cli

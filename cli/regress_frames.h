@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,21 @@ struct GroupFrames {
   double seconds = 0;                   // simulating and drawing
 };
 
-// The group's frames; an Error (naming the scene) when none of its cases can run. A case whose
-// frames are past the clip is in `failed`, and the others still run. `cacheFolder`
-// holds method = "auto"'s choice, as `flurry render` keeps it beside its output.
-Result<GroupFrames> drawGroup(const CaseGroup& group, render::GlContext& context,
-                              const std::string& cacheFolder);
+// A group simulated, not yet drawn: the scene, each requested frame's draw list, statistics
+// and state hash, and its overlays (a plot's series recorded). Made without GL, so groups can
+// be simulated on threads of their own while another is drawn (`--jobs`).
+struct SimulatedGroup;
+struct SimulatedGroupDeleter {
+  void operator()(SimulatedGroup* g) const;
+};
+using SimulatedGroupPtr = std::unique_ptr<SimulatedGroup, SimulatedGroupDeleter>;
+
+// The group simulated; an Error (naming the scene) when none of its cases can run. A case whose
+// frames are past the clip is in `failed`, and the others still run. `cacheFolder` holds
+// method = "auto"'s choice, as `flurry render` keeps it beside its output.
+Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::string& cacheFolder);
+
+// Its frames drawn, each as `flurry render --at` draws it, on the one GL context.
+Result<GroupFrames> drawGroup(SimulatedGroup& group, render::GlContext& context);
 
 }  // namespace flurry::cli

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -318,6 +319,25 @@ TEST_F(RegressCommand, ReportsListFailuresFirstWithTheirImages) {
     EXPECT_TRUE(fs::exists(dir_ / "report" / f)) << f;
   const std::string xml = read(dir_ / "report" / "junit.xml");
   EXPECT_NE(xml.find("tests=\"4\" failures=\"2\" errors=\"0\""), std::string::npos) << xml;
+  EXPECT_EQ(temporaries(), std::vector<std::string>{});
+}
+
+// --jobs 3 simulates the three scenes at once on threads of their own and draws them in order:
+// the goldens it writes are --jobs 1's byte for byte, and the verdicts the same.
+TEST_F(RegressCommand, JobsWriteTheSameGoldensAndVerdicts) {
+  makeGoldens();
+  std::map<std::string, std::string> one;
+  for (const auto& e : fs::directory_iterator(dir_ / "golden"))
+    one[e.path().filename().string()] = read(e.path());
+  ASSERT_EQ(one.size(), 8u);  // 4 frames: a PNG and a sidecar each
+  const test::Result made = regress("--jobs 3 --update=all");
+  ASSERT_EQ(made.status, 0) << made.output;
+  for (const auto& [name, bytes] : one) EXPECT_EQ(read(golden(name)), bytes) << name;
+  writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
+  EXPECT_EQ(regress("--jobs 3").status, 2);
+  EXPECT_EQ(verdict("throw-f5"), "drawing changed");
+  EXPECT_EQ(verdict("cloud"), "pass");
+  EXPECT_EQ(verdict("spring"), "pass");
   EXPECT_EQ(temporaries(), std::vector<std::string>{});
 }
 
