@@ -11,9 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
-#include "scene/scene_loader.h"
+#include "scene/cloth_sheet.h"
 #include "sim/simulation.h"
 
 namespace {
@@ -21,30 +20,7 @@ namespace {
 using namespace flurry;
 
 sim::Model cloth(int n, bool localGlobal) {
-  char text[1024];
-  std::snprintf(text, sizeof text, R"(dimension = 3
-dt = 0.0166666666666667
-method = "implicit_euler"
-[[grid]]
-origin = [-1.0, 0.5, 0.0]
-spacing = [%.9g, %.9g, 0.0]
-counts = [%d, %d, 1]
-mass = %.9g
-structural = 2000.0
-shear = 500.0
-bend = 50.0
-spring_damping = 0.02
-pin = "top"
-[[force]]
-type = "gravity"
-[[force]]
-type = "drag"
-coefficient = 0.0005
-)",
-                2.0 / (n - 1), 2.0 / (n - 1), n, n, 4.096 / (n * n));  // 4.1 kg of cloth in all
-  auto r = scene::loadSceneString(text, "cloth");
-  if (!r) std::fprintf(stderr, "%s\n", r.error().text().c_str());
-  sim::Model m = r->model;
+  sim::Model m = scene::clothSheet(n);
   if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
   return m;
 }

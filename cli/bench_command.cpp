@@ -1,6 +1,7 @@
 // `flurry bench accuracy SCENE [--methods LIST] [--dts LIST] [--until T] [--min-time S] [-o DIR]
 //  [--no-plot]`
 // `flurry bench stability SCENE [--methods LIST] [-o DIR] [--no-plot]`
+// `flurry bench cloth [SCENE] [--sizes LIST] [--until T] [--min-time S] [-o DIR] [--no-plot]`
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -13,9 +14,11 @@
 #include "cli/commands.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
+#include "scene/cloth_sheet.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
 #include "study/accuracy.h"
+#include "study/cloth_bench.h"
 
 namespace flurry::cli {
 namespace {
@@ -28,6 +31,7 @@ struct BenchOptions {
   double until = 0, energyDt = 0;
   double minTime = 0.2;  // s: each point's runs repeated to this, their median wall time kept
   bool noPlot = false;
+  std::vector<int> sizes{64, 128};  // bench cloth: the sheets, n x n
 };
 
 bool parseMethods(const std::string& text, std::vector<sim::Method>& out) {
@@ -254,6 +258,157 @@ int runStability(const BenchOptions& o) {
   return kOk;
 }
 
+// bench cloth: the converged implicit Euler solution (Chebyshev local/global to an update of
+// 1e-10 m a step, checked against 1e-11 m) and a small-dt reference (velocity Verlet at dt/256,
+// checked against dt/512: the motion the implicit Euler step approximates).
+constexpr double kConvergedTolerance = 1e-10;  // m
+constexpr int kSmallDtDivisor = 256;
+
+struct ClothReferences {
+  std::vector<sim::Vec3> converged, smallDt;
+  double convergedCheck = 0, smallDtCheck = 0;  // m: against the tighter solve, the half dt
+  double convergedIterations = 0;               // a step
+};
+
+ClothReferences clothReferences(const sim::Model& model, double until) {
+  ClothReferences r;
+  r.converged = study::positionsAfter(study::convergedSetting(model, kConvergedTolerance), until,
+                                      nullptr, &r.convergedIterations);
+  r.convergedCheck = study::maxDistance(
+      r.converged,
+      study::positionsAfter(study::convergedSetting(model, kConvergedTolerance / 10), until));
+  sim::Model m = model;
+  m.method = sim::Method::Verlet;
+  m.precision = sim::Precision::Double;
+  m.dt = model.dt / kSmallDtDivisor;
+  r.smallDt = study::positionsAfter(m, until);
+  m.dt /= 2;
+  r.smallDtCheck = study::maxDistance(r.smallDt, study::positionsAfter(m, until));
+  return r;
+}
+
+struct ClothCase {
+  std::string name;  // "64x64", or the scene file
+  sim::Model model;
+  ClothReferences refs;
+  std::vector<study::ClothRun> runs;
+};
+
+std::string clothCsv(const std::vector<ClothCase>& cases) {
+  std::string csv =
+      "case,particles,setting,ms_per_step,time_vs_local_global_2,repetitions,iterations_per_step,"
+      "error_converged_m,error_small_dt_m,max_strain\n";
+  for (const ClothCase& c : cases) {
+    double baseline = 0;
+    for (const auto& r : c.runs)
+      if (r.setting == "local_global_2") baseline = r.msPerStep;
+    for (const auto& r : c.runs) {
+      char line[512];
+      std::snprintf(line, sizeof line, "%s,%zu,%s,%.6g,%.4g,%d,%.4g,%.6g,%.6g,%.6g\n",
+                    c.name.c_str(), c.model.particleCount(), r.setting.c_str(), r.msPerStep,
+                    baseline > 0 ? r.msPerStep / baseline : 0.0, r.repetitions, r.iterationsPerStep,
+                    r.errorConverged, r.errorSmallDt, r.maxStrain);
+      csv += line;
+    }
+  }
+  return csv;
+}
+
+std::string clothJson(const BenchOptions& o, const std::vector<ClothCase>& cases) {
+  std::string json = "{\n  \"until\": " + num(o.until) + ",\n  \"min_time_s\": " + num(o.minTime) +
+                     ",\n  \"cases\": [";
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const ClothCase& c = cases[k];
+    json += std::string(k ? "," : "") + "\n    {\"case\": \"" + c.name +
+            "\", \"particles\": " + std::to_string(c.model.particleCount()) +
+            ", \"dt\": " + num(c.model.dt) +
+            ",\n     \"converged\": {\"solver\": \"chebyshev local/global\", \"tolerance_m\": " +
+            num(kConvergedTolerance) +
+            ", \"iterations_per_step\": " + num(c.refs.convergedIterations) +
+            ", \"change_at_tolerance_over_10_m\": " + num(c.refs.convergedCheck) +
+            "},\n     \"small_dt\": {\"method\": \"verlet\", \"dt\": " +
+            num(c.model.dt / kSmallDtDivisor) +
+            ", \"change_at_half_dt_m\": " + num(c.refs.smallDtCheck) + "},\n     \"runs\": [";
+    for (std::size_t i = 0; i < c.runs.size(); ++i) {
+      const auto& r = c.runs[i];
+      json += std::string(i ? "," : "") + "\n       {\"setting\": \"" + r.setting +
+              "\", \"ms_per_step\": " + num(r.msPerStep) +
+              ", \"repetitions\": " + std::to_string(r.repetitions) +
+              ", \"iterations_per_step\": " + num(r.iterationsPerStep) +
+              ", \"error_converged_m\": " + num(r.errorConverged) +
+              ", \"error_small_dt_m\": " + num(r.errorSmallDt) +
+              ", \"max_strain\": " + num(r.maxStrain) + "}";
+    }
+    json += "]}";
+  }
+  return json + "\n  ]\n}\n";
+}
+
+// The cases: the scene given, else the bench sheet at each size.
+bool clothCases(const BenchOptions& o, std::vector<ClothCase>& cases) {
+  if (o.scene.empty()) {
+    for (int n : o.sizes)
+      cases.push_back({std::to_string(n) + "x" + std::to_string(n), scene::clothSheet(n)});
+    return true;
+  }
+  auto loaded = scene::loadSceneFile(o.scene);
+  if (!loaded) {
+    std::cerr << loaded.error().text() << "\n";
+    return false;
+  }
+  cases.push_back({o.scene, loaded->model});
+  return true;
+}
+
+int runClothBench(BenchOptions o) {
+  std::vector<ClothCase> cases;
+  if (!clothCases(o, cases)) return kBadInput;
+  if (o.until <= 0) o.until = 1.0;
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  for (ClothCase& c : cases) {
+    c.refs = clothReferences(c.model, o.until);
+    std::fprintf(stderr,
+                 "%s: converged solve %.0f iterations a step, changes %.3g m at 1/10 the "
+                 "tolerance; small-dt reference changes %.3g m at half its dt\n",
+                 c.name.c_str(), c.refs.convergedIterations, c.refs.convergedCheck,
+                 c.refs.smallDtCheck);
+    for (const auto& setting : study::clothSettings()) {
+      c.runs.push_back(
+          study::runCloth(c.model, setting, o.until, c.refs.converged, c.refs.smallDt, o.minTime));
+      const auto& r = c.runs.back();
+      std::fprintf(stderr,
+                   "  %-22s %9.3f ms/step %7.1f it/step  %.3g m from converged, %.3g m "
+                   "from small dt\n",
+                   r.setting.c_str(), r.msPerStep, r.iterationsPerStep, r.errorConverged,
+                   r.errorSmallDt);
+    }
+  }
+  if (!writeText(o.out, "cloth.csv", clothCsv(cases)) ||
+      !writeText(o.out, "cloth.json", clothJson(o, cases)))
+    return kBadInput;
+  plot(o, "cloth");
+  std::fprintf(stderr, "flurry bench cloth: wrote %s/cloth.csv, cloth.json\n", o.out.c_str());
+  return kOk;
+}
+
+void addClothCommand(CLI::App* bench, const std::shared_ptr<BenchOptions>& o, int* exitCode) {
+  CLI::App* cloth = bench->add_subcommand(
+      "cloth", "Cloth solvers: ms a step against the error from the converged implicit Euler");
+  cloth->add_option("scene", o->scene, "Scene file (.toml)")->default_str("the bench sheet");
+  cloth->add_option("--sizes", o->sizes, "Sheets n x n without a scene")
+      ->delimiter(',')
+      ->check(CLI::Range(4, 1024))
+      ->default_str("64,128");
+  cloth->add_option("--until", o->until, "Span in s")->check(positiveNumber())->default_str("1");
+  cloth->add_option("--min-time", o->minTime, "Repeat each run to S seconds; report the median")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cloth->add_option("-o,--out", o->out, "Output folder")->default_str("out/bench");
+  cloth->add_flag("--no-plot", o->noPlot, "Write CSV and JSON only, no chart");
+  cloth->callback([o, exitCode] { *exitCode = runClothBench(*o); });
+}
+
 }  // namespace
 
 void addBenchCommand(CLI::App& app, int* exitCode) {
@@ -293,6 +448,7 @@ void addBenchCommand(CLI::App& app, int* exitCode) {
       ->check(positiveNumber())
       ->default_str("wh = 0.3");
   stability->callback([o, exitCode] { *exitCode = runStability(*o); });
+  addClothCommand(bench, o, exitCode);
 }
 
 }  // namespace flurry::cli

@@ -1,6 +1,6 @@
 # Scene files (TOML, toml++) to sim::Model and render::View; kept out of sim/ so the physics
 # links Eigen only.
-add_library(flurry_scene STATIC scene_emitters.cpp scene_loader.cpp scene_view.cpp)
+add_library(flurry_scene STATIC cloth_sheet.cpp scene_emitters.cpp scene_loader.cpp scene_view.cpp)
 flurry_include_root(flurry_scene scene)
 target_link_libraries(flurry_scene PUBLIC flurry_sim flurry_view PRIVATE PkgConfig::TOMLPP
                                                                          flurry_warnings)

@@ -248,6 +248,32 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
 }
 
 // The integrator: a method or "auto" (which alone takes a tolerance), and the implicit solver.
+// implicit_solver and the local/global keys. Acceleration, rho and tolerance only mean something
+// to the local/global solver: given with CG they are refused rather than silently ignored.
+void readLocalGlobal(Reader& top, sim::Model& m) {
+  const bool localGlobal =
+      top.choice("implicit_solver", "cg", {"cg", "local_global"}) == "local_global";
+  if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
+  m.localGlobalIterations = int(top.integer("local_global_iterations", 2, 1, 1000));
+  for (const char* key :
+       {"local_global_acceleration", "local_global_rho", "local_global_tolerance"})
+    if (top.has(key) && !localGlobal)
+      fail(*top.node(key),
+           "'" + std::string(key) + "' only applies with implicit_solver = " + "\"local_global\"");
+  if (top.choice("local_global_acceleration", "none", {"none", "chebyshev"}) == "chebyshev")
+    m.localGlobalAcceleration = sim::Model::Acceleration::Chebyshev;
+  if (top.has("local_global_rho")) {
+    // rho >= 1 is a plain iteration that does not converge; below 1e-4 from 1 Chebyshev's
+    // weights are 2 to rounding.
+    m.localGlobalRho = top.number("local_global_rho", std::nullopt, 0, 0.9999, true, "1");
+    if (m.localGlobalAcceleration != sim::Model::Acceleration::Chebyshev)
+      fail(*top.node("local_global_rho"),
+           "'local_global_rho' only applies with local_global_acceleration = \"chebyshev\"");
+  }
+  if (top.has("local_global_tolerance"))
+    m.localGlobalTolerance = top.number("local_global_tolerance", std::nullopt, 0, kInf, true, "m");
+}
+
 void readIntegrator(Reader& top, sim::Model& m) {
   std::vector<std::string> methods;
   for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
@@ -255,9 +281,7 @@ void readIntegrator(Reader& top, sim::Model& m) {
   const std::string method = top.choice("method", "symplectic_euler", methods);
   m.autoMethod = method == "auto";
   if (!m.autoMethod) m.method = *sim::parseMethod(method);
-  if (top.choice("implicit_solver", "cg", {"cg", "local_global"}) == "local_global")
-    m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
-  m.localGlobalIterations = int(top.integer("local_global_iterations", 2, 1, 1000));
+  readLocalGlobal(top, m);
   if (m.autoMethod || top.has("tolerance")) {
     m.tolerance = top.number("tolerance", std::nullopt, 0, kInf, true, "m");
     if (!m.autoMethod)

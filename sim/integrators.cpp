@@ -9,12 +9,12 @@ namespace flurry::sim {
 
 template <typename Real>
 Integrator<Real>::Integrator(const System<Real>& system, Method method,
-                             Model::ImplicitSolver solver, int localGlobalIterations)
+                             Model::ImplicitSolver solver, const LocalGlobalSettings& localGlobal)
     : sys_(system),
       method_(method),
       dofs_(std::size_t(system.dim()) * system.count()),
       solver_(solver),
-      localGlobalIterations_(localGlobalIterations) {
+      localGlobalSettings_(localGlobal) {
   const Eigen::Index phase = Eigen::Index(2 * dofs_);
   k1_.resize(phase);
   tmp_.resize(phase);
@@ -284,7 +284,7 @@ void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h
       free[i] = s.invMass[i] > 0;
     }
     localGlobal_ = std::make_unique<LocalGlobalSolver>(sys_.springs(), mass, free, s.dim, double(h),
-                                                       localGlobalIterations_);
+                                                       localGlobalSettings_);
     localGlobalDt_ = double(h);
     localGlobalBuffers_.resize(3 * N);
   }

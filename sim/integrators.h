@@ -22,7 +22,7 @@ class Integrator {
  public:
   Integrator(const System<Real>& system, Method method,
              Model::ImplicitSolver solver = Model::ImplicitSolver::ConjugateGradient,
-             int localGlobalIterations = 2);
+             const LocalGlobalSettings& localGlobal = {});
   Method method() const { return method_; }
 
   // Advances s.phase from time t by h. Constraints are the caller's next stage.
@@ -51,7 +51,7 @@ class Integrator {
   Vector k1_, k2_, k3_, k4_, tmp_;
   JacobianTriplets<Real> jac_;
   Model::ImplicitSolver solver_;
-  int localGlobalIterations_;
+  LocalGlobalSettings localGlobalSettings_;
   std::unique_ptr<LocalGlobalSolver> localGlobal_;  // factored on the first step (needs h)
   double localGlobalDt_ = 0;
   std::vector<double> localGlobalBuffers_;  // x_n, y, x_{n+1}

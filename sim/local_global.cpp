@@ -4,13 +4,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace flurry::sim {
 
+// Chebyshev restarts when the update grows past this factor of the smallest since its start.
+constexpr double kRestartGrowth = 4;
+// Plain iterations before the weights: two updates give the step's rate (chooseStepRho).
+constexpr int kPlain = 2;
+
 LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
                                      const std::vector<double>& mass, const std::vector<bool>& free,
-                                     int dim, double h, int iterations)
-    : dim_(dim), iterations_(iterations), n_(mass.size()) {
+                                     int dim, double h, const LocalGlobalSettings& settings)
+    : settings_(settings), dim_(dim), n_(mass.size()) {
   std::vector<int> unknown(n_, -1);  // particle -> free unknown in particle order
   free_ = 0;
   for (std::size_t i = 0; i < n_; ++i)
@@ -75,6 +81,45 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
   X_.assign(3 * n_, 0.0);
   R_.assign(3 * n_, 0.0);
   rhs0_.assign(3 * free_, 0.0);
+  if (settings_.acceleration == Model::Acceleration::Chebyshev) {
+    previous_.assign(3 * free_, 0.0);
+    rho_ = settings_.rho > 0 ? settings_.rho : estimateRho();
+  }
+}
+
+LocalGlobalSettings localGlobalSettings(const Model& model) {
+  return {model.localGlobalIterations, model.localGlobalAcceleration, model.localGlobalRho,
+          model.localGlobalTolerance};
+}
+
+// Chebyshev's rho from the matrix alone, so that it is the same whichever step factors it (a
+// checkpoint restored into a fresh solver steps on bit for bit). Linearised about rest length,
+// the local step is exact along a spring and drops its stiffness across it: for motion across
+// every spring (a sheet flapping, which converges slowest) an iteration maps an error v to
+// A^-1 (A - M) v = v - A^-1 M v. Its largest eigenvalue is 1 - min v^T M v / v^T A v, and the
+// Rayleigh quotient of power iterates approaches it from below: an underestimate only slows
+// Chebyshev, where an overestimate makes it diverge (solve() then restarts it).
+double LocalGlobalSolver::estimateRho() {
+  constexpr int kPowerIterations = 30;  // rho to ~1e-3 below the measured rate on the sheets
+  if (free_ == 0) return 0;
+  std::vector<double> v(3 * free_, 0.0), w(3 * free_, 0.0);
+  for (std::size_t j = 0; j < free_; ++j) v[3 * j] = 1;  // a pinned sheet's lowest mode: one sign
+  for (int it = 0; it < kPowerIterations; ++it) {
+    for (std::size_t j = 0; j < free_; ++j) w[3 * j] = mass_[j] * v[3 * j];
+    backSubstitute(w.data());
+    double norm = 0;
+    for (std::size_t j = 0; j < free_; ++j) norm = std::max(norm, std::abs(v[3 * j] -= w[3 * j]));
+    if (norm == 0) return 0;
+    for (std::size_t j = 0; j < free_; ++j) v[3 * j] /= norm;
+  }
+  double vMv = 0, vLv = 0;  // v^T M v and v^T (A - M) v
+  for (std::size_t j = 0; j < free_; ++j) vMv += mass_[j] * v[3 * j] * v[3 * j];
+  for (std::size_t s = 0; s < a_.size(); ++s) {
+    const std::size_t a = std::size_t(a_[s]), b = std::size_t(b_[s]);
+    const double d = (a < free_ ? v[3 * a] : 0.0) - (b < free_ ? v[3 * b] : 0.0);
+    vLv += (wk_[s] + wc_[s]) * d * d;
+  }
+  return vLv / (vMv + vLv);
 }
 
 // Local step and the right-hand side together: for each spring, with e the current end-to-end
@@ -134,7 +179,8 @@ void LocalGlobalSolver::backSubstitute(double* b) const {
   }
 }
 
-void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
+// The iterate, the inertial part of the right-hand side and the e_s^n, in slots.
+void LocalGlobalSolver::prepare(const double* xn, const double* y, const double* x) {
   // R holds x_n by slot until the first local step, for the e_s^n.
   for (std::size_t i = 0; i < n_; ++i)
     for (std::size_t k = 0; k < 3; ++k) {
@@ -155,12 +201,79 @@ void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
       if (b >= free_) rhs0_[3 * a + k] += w * X_[3 * b + k];
     }
   }
-  for (int it = 0; it < iterations_; ++it) {
-    localStep();
-    backSubstitute(R_.data());
-    std::copy(X_.begin() + std::ptrdiff_t(3 * free_), X_.end(),
-              R_.begin() + std::ptrdiff_t(3 * free_));  // fixed rows back from scratch
-    std::swap(X_, R_);
+}
+
+// One local/global iteration, x^ = A^-1 R(x_k), then with Chebyshev weight omega
+//   x_{k+1} = omega (x^ - x_{k-1}) + x_{k-1}   (omega = 1: the plain iterate).
+// Returns the plain update max |x^ - x_k| = max |A^-1 grad g(x_k)|: the local step at x_k gives
+// the quadratic model whose gradient A x_k - R(x_k) is g's own there (the auxiliary d and p are
+// optimal, so their variation drops out).
+double LocalGlobalSolver::iterate(double omega) {
+  localStep();
+  backSubstitute(R_.data());
+  double* X = X_.data();
+  double* R = R_.data();
+  double update = 0;
+  const std::size_t rows = 3 * free_;
+  if (previous_.empty()) {
+    for (std::size_t j = 0; j < rows; ++j) update = std::max(update, std::abs(R[j] - X[j]));
+  } else {
+    double* P = previous_.data();
+    for (std::size_t j = 0; j < rows; ++j) {
+      update = std::max(update, std::abs(R[j] - X[j]));
+      const double next = omega * (R[j] - P[j]) + P[j];
+      P[j] = X[j];
+      R[j] = next;
+    }
+  }
+  std::copy(X_.begin() + std::ptrdiff_t(rows), X_.end(),
+            R_.begin() + std::ptrdiff_t(rows));  // fixed rows back from scratch
+  std::swap(X_, R_);
+  return update;
+}
+
+// Wang 2015's weights after kPlain unaccelerated iterations: omega = 1, then 2 / (2 - rho^2),
+// then omega <- 4 / (4 - rho^2 omega), which rises towards 2 / (1 + sqrt(1 - rho^2)).
+double LocalGlobalSolver::chebyshevWeight(int j, double omega) const {
+  const double rho2 = stepRho_ * stepRho_;
+  if (j < kPlain) return 1;
+  if (j == kPlain) return 2 / (2 - rho2);
+  return 4 / (4 - rho2 * omega);
+}
+
+// rho for this step: the scene's, else the ratio of the last two plain updates, at most the
+// matrix's bound. The matrix bound holds for motion across the springs (flapping); a sheet
+// moving in its plane converges much faster (~0.2 a step on a 12 x 12 sheet against a bound of
+// ~0.9), and weights for the bound would then amplify its modes. The early ratio underestimates
+// the asymptotic one (the fast modes are still decaying): safe, if less accelerated.
+void LocalGlobalSolver::chooseStepRho(double update, double previousUpdate) {
+  if (settings_.rho > 0) {
+    stepRho_ = settings_.rho;
+    return;
+  }
+  stepRho_ = previousUpdate > 0 ? std::min(rho_, update / previousUpdate) : 0.0;
+}
+
+void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
+  prepare(xn, y, x);
+  const bool chebyshev = !previous_.empty();
+  double omega = 1, smallest = std::numeric_limits<double>::infinity(), previousUpdate = 0;
+  int start = 0;  // the iteration Chebyshev's weights count from
+  lastIterations_ = 0;
+  for (int k = 0; k < settings_.iterations; ++k) {
+    omega = chebyshev ? chebyshevWeight(k - start, omega) : 1;
+    lastUpdate_ = iterate(omega);
+    lastIterations_ = k + 1;
+    if (lastUpdate_ <= settings_.tolerance) break;
+    if (chebyshev && k - start == kPlain - 1) chooseStepRho(lastUpdate_, previousUpdate);
+    // A rho above the true rate makes the weights amplify the slowest mode: growth of the
+    // update is the sign, and the weights start again from 1 (plain) at the current iterate.
+    if (chebyshev && lastUpdate_ > kRestartGrowth * smallest) {
+      start = k + 1;
+      smallest = std::numeric_limits<double>::infinity();
+    }
+    smallest = std::min(smallest, lastUpdate_);
+    previousUpdate = lastUpdate_;
   }
   for (std::size_t i = 0; i < n_; ++i)
     for (int k = 0; k < dim_; ++k)

@@ -14,6 +14,15 @@
 // few back-substitutions with the three coordinates as one n x 3 right-hand side. Forces other
 // than the springs (gravity, drag, wind) enter y explicitly. Pinned particles are eliminated.
 //
+// The iteration converges linearly, at a rate rho set by the motion across the springs (the
+// local step drops their stiffness there): rho ~ 0.99 on a 64 x 64 sheet at 1/60 s, so two
+// iterations leave cm in the path after a second. Chebyshev acceleration (Wang 2015, "A
+// Chebyshev Semi-Iterative Approach for Accelerating Projective and Position-based Dynamics")
+// extrapolates x_{k+1} = omega_{k+1} (x^_{k+1} - x_{k-1}) + x_{k-1} with omega_1 = 1,
+// omega_2 = 2 / (2 - rho^2), omega_{k+1} = 4 / (4 - rho^2 omega_k): the error shrinks like a
+// Chebyshev polynomial, ~ 1 - sqrt(2 (1 - rho)) an iteration. Each step may stop early once the
+// update |x^_{k+1} - x_k| = |A^-1 grad g(x_k)| (the plain step from x_k) falls below a tolerance.
+//
 // Damping was explicit (in y) before: that is unstable once h c / m passes ~0.3 (a 256 x 256
 // sheet of the demo cloth tore itself to 100% strain), which the implicit form is not.
 #pragma once
@@ -25,22 +34,39 @@
 
 namespace flurry::sim {
 
+// How a step iterates: a count (the cap, with a tolerance), plain or Chebyshev-accelerated.
+struct LocalGlobalSettings {
+  int iterations = 2;
+  Model::Acceleration acceleration = Model::Acceleration::None;
+  double rho = 0;        // Chebyshev's spectral radius; 0: estimateRho()
+  double tolerance = 0;  // m, on max |x^_{k+1} - x_k|; 0: always `iterations`
+};
+LocalGlobalSettings localGlobalSettings(const Model& model);
+
 class LocalGlobalSolver {
  public:
   // free[i]: particle i moves (not pinned). Factors M + sum w_s A_s for this step h.
   LocalGlobalSolver(const std::vector<Spring>& springs, const std::vector<double>& mass,
-                    const std::vector<bool>& free, int dim, double h, int iterations);
+                    const std::vector<bool>& free, int dim, double h,
+                    const LocalGlobalSettings& settings);
 
   // x_{n+1} from x_n and y; planar double arrays of dim * n (x[k * n + i]). x holds the first
   // guess on entry: it only sets the directions of the first local step, and x_n + h v_n (the
   // motion without the explicit forces) gives better ones than y. Fixed particles stay there.
   void solve(const double* xn, const double* y, double* x);
-  int iterations() const { return iterations_; }
+  int iterations() const { return lastIterations_; }  // taken by the last solve
+  double lastUpdate() const { return lastUpdate_; }   // m: max |x^_{k+1} - x_k| of its last one
+  double rho() const { return rho_; }                 // Chebyshev's, given or the matrix's bound
   std::size_t factorNonZeros() const { return std::size_t(Lp_.back()); }
 
  private:
+  void prepare(const double* xn, const double* y, const double* x);
   void localStep();
   void backSubstitute(double* b) const;
+  double iterate(double omega);
+  double chebyshevWeight(int j, double omega) const;
+  void chooseStepRho(double update, double previousUpdate);
+  double estimateRho();
 
   // Springs as structure of arrays; ends are slots: free unknowns in the factor's (fill-reducing)
   // order, 0..m-1, then the fixed particles. Springs between two fixed particles are dropped.
@@ -53,7 +79,10 @@ class LocalGlobalSolver {
   std::vector<int> Lp_, Li_;
   std::vector<double> Lx_, invD_;
   std::vector<double> X_, R_, rhs0_;  // iterate, right-hand side, its constant part: 3 per slot
-  int dim_, iterations_;
+  std::vector<double> previous_;      // Chebyshev's x_{k-1}, 3 per free slot
+  LocalGlobalSettings settings_;
+  double rho_ = 0, stepRho_ = 0, lastUpdate_ = 0;  // rho_: given or the matrix's bound
+  int dim_, lastIterations_ = 0;
   std::size_t n_, free_;
 };
 

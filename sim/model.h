@@ -226,7 +226,16 @@ struct Model {
   // iterations of Liu et al. 2013 (a constant matrix factored once; springs only, no emitters).
   enum class ImplicitSolver { ConjugateGradient, LocalGlobal };
   ImplicitSolver implicitSolver = ImplicitSolver::ConjugateGradient;
-  int localGlobalIterations = 2;
+  int localGlobalIterations = 2;  // the count, or with a tolerance the cap
+  // Chebyshev semi-iterative acceleration of the local/global iterations (Wang 2015), with the
+  // spectral radius rho of the plain iteration; 0: estimated from the factored matrix
+  // (LocalGlobalSolver::estimateRho).
+  enum class Acceleration { None, Chebyshev };
+  Acceleration localGlobalAcceleration = Acceleration::None;
+  double localGlobalRho = 0;
+  // m; > 0: iterate until the plain local/global update max |A^-1 grad g(x)| is at most this
+  // (docs/methods.md), at most localGlobalIterations times. 0: always localGlobalIterations.
+  double localGlobalTolerance = 0;
   double tolerance = 0;
   std::uint64_t seed = 0;
   // FNV-1a of the scene file's bytes (set by the scene loader; 0 for a model built in code): a

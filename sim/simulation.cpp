@@ -21,7 +21,7 @@ class SimulationImpl final : public Simulation {
       : Simulation(model),
         system_(model_),
         state_(system_.initialState(model_)),
-        integrator_(system_, model_.method, model_.implicitSolver, model_.localGlobalIterations) {
+        integrator_(system_, model_.method, model_.implicitSolver, localGlobalSettings(model_)) {
     if (!model_.emitters.empty()) {
       lifecycle_ = std::make_unique<const Lifecycle<Real>>(model_);
       lifecycle_->start(state_);

@@ -1,5 +1,5 @@
 # Accuracy and stability studies and the automatic choice of method and dt (Boost.Odeint,
 # header-only, for the reference solutions).
-add_library(flurry_study STATIC accuracy.cpp auto_method.cpp)
+add_library(flurry_study STATIC accuracy.cpp auto_method.cpp cloth_bench.cpp)
 flurry_include_root(flurry_study study)
 target_link_libraries(flurry_study PUBLIC flurry_sim PRIVATE flurry_io Boost::headers flurry_warnings)

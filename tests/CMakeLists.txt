@@ -17,6 +17,7 @@ add_executable(flurry_physics_tests
   sim/accuracy_test.cpp
   sim/emitter_test.cpp
   sim/cloth_test.cpp
+  sim/local_global_test.cpp
   sim/fireworks_test.cpp
   sim/draw_list_test.cpp
   sim/kernels_test.cpp

@@ -4,6 +4,7 @@
     plot_bench.py accuracy DIR    # DIR/accuracy.csv, accuracy.json -> work_precision.png/.svg,
                                   #   convergence.png
     plot_bench.py stability DIR   # DIR/stability.csv, energy.csv -> stability.png, energy.png
+    plot_bench.py cloth DIR       # DIR/cloth.csv -> cloth_work_precision.png/.svg
 
 Every PNG is 1200 x 750 px (8 x 5 in at 150 dpi), sized for a slide.
 """
@@ -189,7 +190,45 @@ def stability(out_dir):
     save(fig, out_dir, "energy")
 
 
+def cloth_family(setting):
+    """The solver a cloth setting belongs to: its name less the trailing count or tolerance."""
+    for family in ("local_global_tol", "chebyshev_tol", "local_global", "chebyshev"):
+        if setting.startswith(family):
+            return family
+    return setting
+
+
+def cloth(out_dir):
+    """ms a step against the error from the converged implicit Euler solution (left) and from the
+    small-dt reference (right), one panel row per case; each iteration series joined by a line,
+    the 1 mm goal dashed."""
+    data = rows(os.path.join(out_dir, "cloth.csv"))
+    cases = names_in([{"method": r["case"]} for r in data])
+    families = names_in([{"method": cloth_family(r["setting"])} for r in data])
+    markers, colours = method_styles(families)
+    fig, axes = plt.subplots(len(cases), 2, figsize=(SIZE_IN[0], SIZE_IN[1]), squeeze=False)
+    for row, case in zip(axes, cases):
+        runs = [r for r in data if r["case"] == case]
+        for ax, column, label in ((row[0], "error_converged_m", "from converged implicit Euler"),
+                                  (row[1], "error_small_dt_m", "from small-dt reference")):
+            for fam in families:
+                pts = [(max(float(r[column]), 1e-12), float(r["ms_per_step"]))
+                       for r in runs if cloth_family(r["setting"]) == fam]
+                if pts:
+                    ax.plot(*zip(*pts), marker=markers[fam], color=colours[fam], label=fam)
+            ax.axvline(1e-3, linestyle="--", color="grey", linewidth=1)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel(f"max position error after the run (m), {label}", fontsize="small")
+            ax.set_ylabel(f"{case}: ms a step", fontsize="small")
+            ax.grid(True, which="both", alpha=0.3)
+    axes[0][0].legend(fontsize="x-small")
+    fig.suptitle("Cloth solvers: time a step against error (dashed: 1 mm)")
+    save(fig, out_dir, "cloth_work_precision", svg=True)
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("accuracy", "stability"):
+    kinds = {"accuracy": accuracy, "stability": stability, "cloth": cloth}
+    if len(sys.argv) != 3 or sys.argv[1] not in kinds:
         sys.exit(__doc__)
-    {"accuracy": accuracy, "stability": stability}[sys.argv[1]](sys.argv[2])
+    kinds[sys.argv[1]](sys.argv[2])

@@ -266,6 +266,40 @@ TEST(SceneLoader, UnknownMethodListsTheValidOnes) {
       << e;
 }
 
+TEST(SceneLoader, LocalGlobalAccelerationAndToleranceLoad) {
+  LoadResult r = loadSceneString(
+      std::string("implicit_solver = \"local_global\"\nlocal_global_iterations = 50\n"
+                  "local_global_acceleration = \"chebyshev\"\nlocal_global_rho = 0.99\n"
+                  "local_global_tolerance = 1e-6\n") +
+          kMinimal,
+      "t.toml");
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_EQ(r->model.localGlobalAcceleration, sim::Model::Acceleration::Chebyshev);
+  EXPECT_EQ(r->model.localGlobalRho, 0.99);
+  EXPECT_EQ(r->model.localGlobalTolerance, 1e-6);
+}
+
+TEST(SceneLoader, LocalGlobalKeysAreRefusedWhereTheyMeanNothing) {
+  std::string e = errorOf(std::string("local_global_tolerance = 1e-6\n") + kMinimal);
+  EXPECT_TRUE(startsWith(e,
+                         "t.toml:1:26: 'local_global_tolerance' only applies with "
+                         "implicit_solver = \"local_global\""))
+      << e;
+  const std::string lg = "implicit_solver = \"local_global\"\n";
+  e = errorOf(lg + "local_global_acceleration = \"anderson\"\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e, "t.toml:2:29:")) << e;
+  EXPECT_NE(e.find("none, chebyshev"), std::string::npos) << e;
+  e = errorOf(lg + "local_global_rho = 0.9\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e,
+                         "t.toml:2:20: 'local_global_rho' only applies with "
+                         "local_global_acceleration = \"chebyshev\""))
+      << e;
+  e = errorOf(lg + "local_global_acceleration = \"chebyshev\"\nlocal_global_rho = 1\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e, "t.toml:3:20: 'local_global_rho' must be > 0 and <= 0.9999")) << e;
+  e = errorOf(lg + "local_global_tolerance = 0\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e, "t.toml:2:26: 'local_global_tolerance' must be > 0 (m)")) << e;
+}
+
 TEST(SceneLoader, MissingFileSaysSo) {
   LoadResult r = loadSceneFile("/nonexistent/scene.toml");
   EXPECT_FALSE(r);

@@ -1,0 +1,95 @@
+#include "study/cloth_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "sim/simulation.h"
+
+namespace flurry::study {
+
+std::vector<ClothSetting> clothSettings() {
+  using Acc = sim::Model::Acceleration;
+  std::vector<ClothSetting> out;
+  for (Acc acc : {Acc::None, Acc::Chebyshev})
+    for (int k : {1, 2, 5, 10, 20}) {
+      const char* prefix = acc == Acc::None ? "local_global_" : "chebyshev_";
+      out.push_back({prefix + std::to_string(k), sim::Model::ImplicitSolver::LocalGlobal, acc, k});
+    }
+  // Tolerances on the per-step update, capped at 100 iterations: the loose one is about what
+  // 10 plain iterations reach on the 64 x 64 sheet, the tight one sub-millimetre after 1 s.
+  for (Acc acc : {Acc::None, Acc::Chebyshev})
+    for (double tol : {1e-5, 1e-6}) {
+      char name[64];
+      std::snprintf(name, sizeof name, "%s_tol_%g", acc == Acc::None ? "local_global" : "chebyshev",
+                    tol);
+      out.push_back({name, sim::Model::ImplicitSolver::LocalGlobal, acc, 100, tol});
+    }
+  out.push_back({"newton_cg", sim::Model::ImplicitSolver::ConjugateGradient, Acc::None, 0});
+  return out;
+}
+
+sim::Model withSetting(const sim::Model& model, const ClothSetting& setting) {
+  sim::Model m = model;
+  m.method = sim::Method::ImplicitEuler;
+  m.precision = sim::Precision::Double;
+  m.implicitSolver = setting.solver;
+  m.localGlobalAcceleration = setting.acceleration;
+  if (setting.iterations > 0) m.localGlobalIterations = setting.iterations;
+  m.localGlobalTolerance = setting.tolerance;
+  return m;
+}
+
+sim::Model convergedSetting(const sim::Model& model, double tolerance) {
+  return withSetting(model, {"converged", sim::Model::ImplicitSolver::LocalGlobal,
+                             sim::Model::Acceleration::Chebyshev, kReferenceCap, tolerance});
+}
+
+std::vector<sim::Vec3> positionsAfter(const sim::Model& model, double seconds, double* wallSeconds,
+                                      double* iterationsPerStep, double* maxStrain) {
+  auto s = sim::Simulation::create(model);
+  const std::int64_t steps = sim::stepAtOrBefore(seconds, model.dt);
+  const auto start = std::chrono::steady_clock::now();
+  while (s->stepCount() < steps) s->step();
+  if (wallSeconds)
+    *wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (iterationsPerStep)
+    *iterationsPerStep = double(s->solverIterations()) / double(std::max<std::int64_t>(1, steps));
+  if (maxStrain) *maxStrain = sim::maxSpringStrain(*s);
+  std::vector<sim::Vec3> x(s->particleCount());
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = s->position(i);
+  return x;
+}
+
+double maxDistance(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    d = std::max(d, (a[i] - b[i]).norm());
+  return d;
+}
+
+ClothRun runCloth(const sim::Model& model, const ClothSetting& setting, double seconds,
+                  const std::vector<sim::Vec3>& converged, const std::vector<sim::Vec3>& smallDt,
+                  double minSeconds) {
+  const sim::Model m = withSetting(model, setting);
+  ClothRun r{setting.name};
+  double wall = 0;
+  const auto x = positionsAfter(m, seconds, &wall, &r.iterationsPerStep, &r.maxStrain);
+  r.errorConverged = maxDistance(x, converged);
+  r.errorSmallDt = maxDistance(x, smallDt);
+  // Repeated to minSeconds, the median kept: one sample of a short run is mostly the machine's
+  // noise (the runs are deterministic, so the errors are the first run's).
+  std::vector<double> walls{wall};
+  for (double total = wall; total < minSeconds; total += walls.back()) {
+    (void)positionsAfter(m, seconds, &wall);
+    walls.push_back(wall);
+  }
+  std::nth_element(walls.begin(), walls.begin() + std::ptrdiff_t(walls.size() / 2), walls.end());
+  const double steps = double(std::max<std::int64_t>(1, sim::stepAtOrBefore(seconds, model.dt)));
+  r.msPerStep = 1e3 * walls[walls.size() / 2] / steps;
+  r.repetitions = int(walls.size());
+  return r;
+}
+
+}  // namespace flurry::study

@@ -1,0 +1,54 @@
+// Cloth solvers side by side (`flurry bench cloth`): for each implicit Euler solver and setting,
+// the time a step takes and how far the sheet is after a span from the converged implicit Euler
+// solution at the same dt and from a small-dt reference.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/model.h"
+
+namespace flurry::study {
+
+// One way of solving the implicit Euler step.
+struct ClothSetting {
+  std::string name;  // e.g. "local_global_5", "chebyshev_tol_1e-05", "newton_cg"
+  sim::Model::ImplicitSolver solver = sim::Model::ImplicitSolver::LocalGlobal;
+  sim::Model::Acceleration acceleration = sim::Model::Acceleration::None;
+  int iterations = 2;    // the count, or the cap with a tolerance
+  double tolerance = 0;  // m (sim::Model::localGlobalTolerance)
+};
+
+// Local/global and Chebyshev at 1, 2, 5, 10, 20 iterations, both with tolerances, Newton-CG.
+std::vector<ClothSetting> clothSettings();
+sim::Model withSetting(const sim::Model& model, const ClothSetting& setting);
+
+// The converged implicit Euler solution at the model's dt: Chebyshev local/global until the
+// update is below `tolerance` (capped at kReferenceCap iterations a step).
+constexpr int kReferenceCap = 100000;
+sim::Model convergedSetting(const sim::Model& model, double tolerance);
+
+struct ClothRun {
+  std::string setting;
+  double msPerStep = 0;  // median over the repetitions of the whole run
+  int repetitions = 1;
+  double iterationsPerStep = 0;  // local/global or CG iterations
+  double errorConverged = 0;     // m: max |x - x_converged| at the end
+  double errorSmallDt = 0;       // m: max |x - x_small_dt| at the end
+  double maxStrain = 0;          // largest spring strain at the end
+};
+
+// Positions after `seconds` of the model at its own dt, and the steps' wall time.
+std::vector<sim::Vec3> positionsAfter(const sim::Model& model, double seconds,
+                                      double* wallSeconds = nullptr,
+                                      double* iterationsPerStep = nullptr,
+                                      double* maxStrain = nullptr);
+
+// Runs the setting to `seconds`, repeated until the runs add up to minSeconds (median kept).
+ClothRun runCloth(const sim::Model& model, const ClothSetting& setting, double seconds,
+                  const std::vector<sim::Vec3>& converged, const std::vector<sim::Vec3>& smallDt,
+                  double minSeconds);
+
+double maxDistance(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b);
+
+}  // namespace flurry::study

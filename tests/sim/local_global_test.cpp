@@ -1,0 +1,130 @@
+// Chebyshev-accelerated local/global (Wang 2015) and the tolerance stopping rule: the same fixed
+// point as the plain iterations, reached in fewer; a stop as soon as the step is converged;
+// replays bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene/scene_loader.h"
+#include "support.h"
+
+namespace flurry::sim {
+namespace {
+
+using Acc = Model::Acceleration;
+
+// The demo cloth's springs on a 12 x 12 sheet pinned along the top (tests/sim/cloth_test.cpp's),
+// solved by local/global with the given acceleration, tolerance and cap.
+Model sheet(Acc acceleration, double tolerance, int cap) {
+  auto r = scene::loadSceneString(R"(dimension = 3
+dt = 0.0166666666666667
+method = "implicit_euler"
+implicit_solver = "local_global"
+[[grid]]
+origin = [-0.2, 0.5, 0]
+spacing = [0.031746, 0.031746, 0]
+counts = [12, 12, 1]
+mass = 0.001
+structural = 2000.0
+shear = 500.0
+bend = 50.0
+spring_damping = 0.02
+pin = "top"
+[[force]]
+type = "gravity"
+)",
+                                  "sheet");
+  EXPECT_TRUE(r) << r.error().text();
+  Model m = r->model;
+  m.localGlobalAcceleration = acceleration;
+  m.localGlobalTolerance = tolerance;
+  m.localGlobalIterations = cap;
+  return m;
+}
+
+// The sheet thrown out of its plane at 1 m/s: it flaps, the motion across the springs that the
+// plain iterations converge slowest (hanging in its plane it converges in ~13 a step).
+Model thrown(Model m) {
+  for (Vec3& v : m.velocities) v = Vec3(0, 0, 1);
+  return m;
+}
+
+double maxDistance(const Simulation& a, const Simulation& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.particleCount(); ++i)
+    d = std::max(d, (a.position(i) - b.position(i)).norm());
+  return d;
+}
+
+// Both solved to an update of 1e-10 m a step over half a second of the sheet falling taut. The
+// error left in each step is ~ update rho / (1 - rho), rho ~ 0.99 here: ~1e-8 m a step, so 30
+// steps stay well inside 1e-6 m of each other while a 2-iteration plain solve is mm away.
+constexpr double kConverged = 1e-10;      // m, the update both stop at
+constexpr double kSameFixedPoint = 1e-6;  // m, after 30 steps
+constexpr int kCap = 20000;               // never reached: both converge (checked)
+// Chebyshev's rate ~ 1 - sqrt(2 (1 - rho)) an iteration against plain's rho: 2x fewer at least.
+constexpr int kFewer = 2;
+
+TEST(LocalGlobal, ChebyshevReachesTheSameFixedPointInFewerIterations) {
+  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 30);
+  auto chebyshev = test::runSteps(thrown(sheet(Acc::Chebyshev, kConverged, kCap)), 30);
+  EXPECT_LT(maxDistance(*plain, *chebyshev), kSameFixedPoint);
+  EXPECT_LT(plain->solverIterations(), 30 * kCap);  // converged, not capped
+  EXPECT_LT(kFewer * chebyshev->solverIterations(), plain->solverIterations())
+      << "plain " << plain->solverIterations() << ", chebyshev " << chebyshev->solverIterations();
+  auto two = test::runSteps(thrown(sheet(Acc::None, 0, 2)), 30);
+  EXPECT_GT(maxDistance(*plain, *two), 100 * kSameFixedPoint);  // the test can tell them apart
+}
+
+// A rho above the true rate makes the weights amplify the slowest mode; the restart on growth
+// of the update must still bring it to the same fixed point.
+TEST(LocalGlobal, ChebyshevWithTooLargeRhoStillConverges) {
+  Model m = thrown(sheet(Acc::Chebyshev, kConverged, kCap));
+  m.localGlobalRho = 0.9999;
+  auto over = test::runSteps(m, 30);
+  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 30);
+  EXPECT_LT(maxDistance(*plain, *over), kSameFixedPoint);
+  EXPECT_LT(over->solverIterations(), 30 * kCap);
+}
+
+// The first step of a sheet at rest in its hanging shape starts at the answer (x_n + h v_n with
+// v = 0 and the springs already balancing gravity): one iteration shows the update is below the
+// tolerance. The first step of the flat sheet flung sideways at 3 m/s is far from converged
+// after 20 iterations, so the cap ends it.
+constexpr double kTolerance = 1e-6;  // m
+constexpr int kSmallCap = 20;
+
+TEST(LocalGlobal, ToleranceStopsAnEasyStepEarlyAndAHardOneAtTheCap) {
+  Model hanging = sheet(Acc::Chebyshev, kConverged, kCap);
+  auto settled = test::runSteps(hanging, 60 * 30);  // 30 s: at rest
+  Model easy = sheet(Acc::Chebyshev, kTolerance, kSmallCap);
+  for (std::size_t i = 0; i < easy.positions.size(); ++i) {
+    easy.positions[i] = settled->position(i);
+    easy.velocities[i] = Vec3::Zero();
+  }
+  auto e = test::runSteps(easy, 1);
+  EXPECT_LE(e->solverIterations(), 2);
+  Model hard = sheet(Acc::Chebyshev, kTolerance, kSmallCap);
+  for (std::size_t i = 0; i < hard.velocities.size(); ++i)
+    hard.velocities[i] = Vec3(0, 0, i % 2 ? 3.0 : -3.0);
+  EXPECT_EQ(test::runSteps(hard, 1)->solverIterations(), kSmallCap);
+}
+
+// Chebyshev's rho comes from the matrix, not from the step that factored it, and the stopping
+// rule depends on the state alone: two runs give the same bytes.
+TEST(LocalGlobal, ChebyshevWithToleranceIsDeterministic) {
+  const Model m = sheet(Acc::Chebyshev, kTolerance, 100);
+  auto straight = test::runSteps(m, 120);
+  EXPECT_EQ(straight->stateHash(), test::runSteps(m, 120)->stateHash());
+  // Restored halfway into a fresh simulation, whose solver factors at step 60, not 0.
+  std::vector<unsigned char> saved;
+  auto half = test::runSteps(m, 60);
+  half->saveState(saved);
+  auto restored = Simulation::create(m);
+  ASSERT_TRUE(restored->loadState(saved.data(), saved.size(), half->stateHash()));
+  for (int i = 0; i < 60; ++i) restored->step();
+  EXPECT_EQ(restored->stateHash(), straight->stateHash());
+}
+
+}  // namespace
+}  // namespace flurry::sim
