@@ -259,9 +259,9 @@ int runStability(const BenchOptions& o) {
 }
 
 // bench cloth: the converged implicit Euler solution (Chebyshev local/global to an update of
-// 1e-10 m a step, checked against 1e-11 m) and a small-dt reference (velocity Verlet at dt/256,
+// 1e-11 m a step, checked against 1e-12 m) and a small-dt reference (velocity Verlet at dt/256,
 // checked against dt/512: the motion the implicit Euler step approximates).
-constexpr double kConvergedTolerance = 1e-10;  // m
+constexpr double kConvergedTolerance = 1e-11;  // m
 constexpr int kSmallDtDivisor = 256;
 
 struct ClothReferences {
@@ -348,7 +348,7 @@ std::string clothJson(const BenchOptions& o, const std::vector<ClothCase>& cases
 bool clothCases(const BenchOptions& o, std::vector<ClothCase>& cases) {
   if (o.scene.empty()) {
     for (int n : o.sizes)
-      cases.push_back({std::to_string(n) + "x" + std::to_string(n), scene::clothSheet(n)});
+      cases.push_back({std::to_string(n) + "x" + std::to_string(n), scene::clothSheet(n), {}, {}});
     return true;
   }
   auto loaded = scene::loadSceneFile(o.scene);
@@ -356,7 +356,7 @@ bool clothCases(const BenchOptions& o, std::vector<ClothCase>& cases) {
     std::cerr << loaded.error().text() << "\n";
     return false;
   }
-  cases.push_back({o.scene, loaded->model});
+  cases.push_back({o.scene, loaded->model, {}, {}});
   return true;
 }
 

@@ -65,7 +65,6 @@ class LocalGlobalSolver {
   void backSubstitute(double* b) const;
   double iterate(double omega);
   double chebyshevWeight(int j, double omega) const;
-  void chooseStepRho(double update, double previousUpdate);
   double estimateRho();
 
   // Springs as structure of arrays; ends are slots: free unknowns in the factor's (fill-reducing)
@@ -81,7 +80,7 @@ class LocalGlobalSolver {
   std::vector<double> X_, R_, rhs0_;  // iterate, right-hand side, its constant part: 3 per slot
   std::vector<double> previous_;      // Chebyshev's x_{k-1}, 3 per free slot
   LocalGlobalSettings settings_;
-  double rho_ = 0, stepRho_ = 0, lastUpdate_ = 0;  // rho_: given or the matrix's bound
+  double rho_ = 0, lastUpdate_ = 0;  // rho_: given or the matrix's bound
   int dim_, lastIterations_ = 0;
   std::size_t n_, free_;
 };

@@ -17,10 +17,10 @@ std::vector<ClothSetting> clothSettings() {
       const char* prefix = acc == Acc::None ? "local_global_" : "chebyshev_";
       out.push_back({prefix + std::to_string(k), sim::Model::ImplicitSolver::LocalGlobal, acc, k});
     }
-  // Tolerances on the per-step update, capped at 100 iterations: the loose one is about what
-  // 10 plain iterations reach on the 64 x 64 sheet, the tight one sub-millimetre after 1 s.
+  // Tolerances on the per-step update, capped at 100 iterations. The error left in a step is
+  // ~ tol rho / (1 - rho), rho ~ 0.99 where the sheet flaps: these aim at 1 mm and 0.1 mm.
   for (Acc acc : {Acc::None, Acc::Chebyshev})
-    for (double tol : {1e-5, 1e-6}) {
+    for (double tol : {1e-6, 1e-7}) {
       char name[64];
       std::snprintf(name, sizeof name, "%s_tol_%g", acc == Acc::None ? "local_global" : "chebyshev",
                     tol);

@@ -56,23 +56,23 @@ double maxDistance(const Simulation& a, const Simulation& b) {
   return d;
 }
 
-// Both solved to an update of 1e-10 m a step over half a second of the sheet falling taut. The
-// error left in each step is ~ update rho / (1 - rho), rho ~ 0.99 here: ~1e-8 m a step, so 30
-// steps stay well inside 1e-6 m of each other while a 2-iteration plain solve is mm away.
-constexpr double kConverged = 1e-10;      // m, the update both stop at
-constexpr double kSameFixedPoint = 1e-6;  // m, after 30 steps
+// Both solved to an update of 1e-11 m a step over 10 steps of the thrown sheet. The error left
+// in a step is ~ update rho / (1 - rho), rho ~ 0.998 plain here: ~5e-9 m a step, so 10 steps
+// stay inside 1e-6 m of each other while a 2-iteration plain solve is far further away.
+constexpr double kConverged = 1e-11;      // m, the update both stop at
+constexpr double kSameFixedPoint = 1e-6;  // m, after 10 steps
 constexpr int kCap = 20000;               // never reached: both converge (checked)
 // Chebyshev's rate ~ 1 - sqrt(2 (1 - rho)) an iteration against plain's rho: 2x fewer at least.
 constexpr int kFewer = 2;
 
 TEST(LocalGlobal, ChebyshevReachesTheSameFixedPointInFewerIterations) {
-  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 30);
-  auto chebyshev = test::runSteps(thrown(sheet(Acc::Chebyshev, kConverged, kCap)), 30);
+  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 10);
+  auto chebyshev = test::runSteps(thrown(sheet(Acc::Chebyshev, kConverged, kCap)), 10);
   EXPECT_LT(maxDistance(*plain, *chebyshev), kSameFixedPoint);
-  EXPECT_LT(plain->solverIterations(), 30 * kCap);  // converged, not capped
+  EXPECT_LT(plain->solverIterations(), 10 * kCap);  // converged, not capped
   EXPECT_LT(kFewer * chebyshev->solverIterations(), plain->solverIterations())
       << "plain " << plain->solverIterations() << ", chebyshev " << chebyshev->solverIterations();
-  auto two = test::runSteps(thrown(sheet(Acc::None, 0, 2)), 30);
+  auto two = test::runSteps(thrown(sheet(Acc::None, 0, 2)), 10);
   EXPECT_GT(maxDistance(*plain, *two), 100 * kSameFixedPoint);  // the test can tell them apart
 }
 
@@ -81,10 +81,10 @@ TEST(LocalGlobal, ChebyshevReachesTheSameFixedPointInFewerIterations) {
 TEST(LocalGlobal, ChebyshevWithTooLargeRhoStillConverges) {
   Model m = thrown(sheet(Acc::Chebyshev, kConverged, kCap));
   m.localGlobalRho = 0.9999;
-  auto over = test::runSteps(m, 30);
-  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 30);
+  auto over = test::runSteps(m, 10);
+  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 10);
   EXPECT_LT(maxDistance(*plain, *over), kSameFixedPoint);
-  EXPECT_LT(over->solverIterations(), 30 * kCap);
+  EXPECT_LT(over->solverIterations(), 10 * kCap);
 }
 
 // The first step of a sheet at rest in its hanging shape starts at the answer (x_n + h v_n with
