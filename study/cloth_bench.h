@@ -25,7 +25,7 @@ sim::Model withSetting(const sim::Model& model, const ClothSetting& setting);
 
 // The converged implicit Euler solution at the model's dt: Chebyshev local/global until the
 // update is below `tolerance` (capped at kReferenceCap iterations a step).
-constexpr int kReferenceCap = 100000;
+constexpr int kReferenceCap = 20000;
 sim::Model convergedSetting(const sim::Model& model, double tolerance);
 
 struct ClothRun {

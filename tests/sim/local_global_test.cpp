@@ -4,8 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
-#include "scene/scene_loader.h"
+#include "scene/cloth_sheet.h"
 #include "support.h"
 
 namespace flurry::sim {
@@ -13,29 +14,11 @@ namespace {
 
 using Acc = Model::Acceleration;
 
-// The demo cloth's springs on a 12 x 12 sheet pinned along the top (tests/sim/cloth_test.cpp's),
-// solved by local/global with the given acceleration, tolerance and cap.
+// The cloth bench's sheet (scene/cloth_sheet.h) at 12 x 12, solved by local/global with the
+// given acceleration, tolerance and cap.
 Model sheet(Acc acceleration, double tolerance, int cap) {
-  auto r = scene::loadSceneString(R"(dimension = 3
-dt = 0.0166666666666667
-method = "implicit_euler"
-implicit_solver = "local_global"
-[[grid]]
-origin = [-0.2, 0.5, 0]
-spacing = [0.031746, 0.031746, 0]
-counts = [12, 12, 1]
-mass = 0.001
-structural = 2000.0
-shear = 500.0
-bend = 50.0
-spring_damping = 0.02
-pin = "top"
-[[force]]
-type = "gravity"
-)",
-                                  "sheet");
-  EXPECT_TRUE(r) << r.error().text();
-  Model m = r->model;
+  Model m = scene::clothSheet(12);
+  m.implicitSolver = Model::ImplicitSolver::LocalGlobal;
   m.localGlobalAcceleration = acceleration;
   m.localGlobalTolerance = tolerance;
   m.localGlobalIterations = cap;
@@ -57,19 +40,23 @@ double maxDistance(const Simulation& a, const Simulation& b) {
 }
 
 // Both solved to an update of 1e-11 m a step over 10 steps of the thrown sheet. The error left
-// in a step is ~ update rho / (1 - rho), rho ~ 0.998 plain here: ~5e-9 m a step, so 10 steps
+// in a step is ~ update rho / (1 - rho), rho ~ 0.999 plain here: ~1e-8 m a step, so 10 steps
 // stay inside 1e-6 m of each other while a 2-iteration plain solve is far further away.
 constexpr double kConverged = 1e-11;      // m, the update both stop at
 constexpr double kSameFixedPoint = 1e-6;  // m, after 10 steps
 constexpr int kCap = 20000;               // never reached: both converge (checked)
-// Chebyshev's rate ~ 1 - sqrt(2 (1 - rho)) an iteration against plain's rho: 2x fewer at least.
-constexpr int kFewer = 2;
+// Chebyshev's rate ~ 1 - sqrt(2 (1 - rho)) an iteration against plain's rho: measured 6x fewer
+// (1771 against 10716 iterations), asserted 4x.
+constexpr int kFewer = 4;
 
 TEST(LocalGlobal, ChebyshevReachesTheSameFixedPointInFewerIterations) {
   auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 10);
   auto chebyshev = test::runSteps(thrown(sheet(Acc::Chebyshev, kConverged, kCap)), 10);
   EXPECT_LT(maxDistance(*plain, *chebyshev), kSameFixedPoint);
   EXPECT_LT(plain->solverIterations(), 10 * kCap);  // converged, not capped
+  std::printf(
+      "[ thrown 12x12 sheet, 10 steps to 1e-11 m: plain %lld, chebyshev %lld iterations ]\n",
+      (long long)plain->solverIterations(), (long long)chebyshev->solverIterations());
   EXPECT_LT(kFewer * chebyshev->solverIterations(), plain->solverIterations())
       << "plain " << plain->solverIterations() << ", chebyshev " << chebyshev->solverIterations();
   auto two = test::runSteps(thrown(sheet(Acc::None, 0, 2)), 10);
