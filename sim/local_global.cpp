@@ -10,9 +10,8 @@ namespace flurry::sim {
 
 // Chebyshev restarts when the update grows past this factor of the smallest since its start.
 constexpr double kRestartGrowth = 4;
-// Plain iterations before the weights: the first moves the guess x_n + h v_n furthest, by
-// modes far from the slowest one that the weights are tuned for.
-constexpr int kPlain = 1;
+// Plain iterations before the weights: two updates give the step's rate (chooseStepRho).
+constexpr int kPlain = 2;
 
 LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
                                      const std::vector<double>& mass, const std::vector<bool>& free,
@@ -98,12 +97,11 @@ LocalGlobalSettings localGlobalSettings(const Model& model) {
 // the local step is exact along a spring and drops its stiffness across it: for motion across
 // every spring (a sheet flapping, which converges slowest) an iteration maps an error v to
 // A^-1 (A - M) v = v - A^-1 M v. Its largest eigenvalue is 1 - min v^T M v / v^T A v, and the
-// Rayleigh quotient of power iterates approaches it from below. On a linear iteration with
-// eigenvalues in [0, lambda], Chebyshev for rho converges at ~rho / (1 + sqrt(1 - rho^2)) for
-// rho >= lambda, so too large a rho costs speed (a sheet moving in its own plane converges at
-// ~0.2 plain against this bound of ~0.9: weights for 0.9 are slower there than plain); too small
-// a rho leaves the modes above it to converge only slowly. The local step is nonlinear, so a rho
-// far off can also make the update grow: solve() then restarts the weights.
+// Rayleigh quotient of power iterates approaches it from below. It is only a cap (see
+// chooseStepRho): a sheet moving in its own plane converges far faster than this bound (0.2 a
+// step against 0.9 on a 12 x 12 sheet), and weights for the bound overshoot there. Measured on
+// the 64 x 64 bench sheet with rho = this bound: 2 iterations a step blew up (3e16 m after 1 s),
+// 5 and 10 ended 2 m from the converged path.
 double LocalGlobalSolver::estimateRho() {
   constexpr int kPowerIterations = 30;  // rho to ~1e-3 below the measured rate on the sheets
   if (free_ == 0) return 0;
@@ -240,16 +238,30 @@ double LocalGlobalSolver::iterate(double omega) {
 // Wang 2015's weights after kPlain unaccelerated iterations: omega = 1, then 2 / (2 - rho^2),
 // then omega <- 4 / (4 - rho^2 omega), which rises towards 2 / (1 + sqrt(1 - rho^2)).
 double LocalGlobalSolver::chebyshevWeight(int j, double omega) const {
-  const double rho2 = rho_ * rho_;
+  const double rho2 = stepRho_ * stepRho_;
   if (j < kPlain) return 1;
   if (j == kPlain) return 2 / (2 - rho2);
   return 4 / (4 - rho2 * omega);
 }
 
+// rho for this step: the scene's, else the ratio of the last two plain updates, at most the
+// matrix's bound. The matrix bound holds for motion across the springs (flapping); a sheet
+// moving in its plane converges much faster (~0.2 a step on a 12 x 12 sheet against a bound of
+// ~0.9), and weights for the bound would then amplify its modes. The early ratio underestimates
+// the asymptotic one (the fast modes are still decaying): safe, if less accelerated. Where the
+// slow modes dominate (a sheet thrown out of its plane) a scene does better to give rho.
+void LocalGlobalSolver::chooseStepRho(double update, double previousUpdate) {
+  if (settings_.rho > 0) {
+    stepRho_ = settings_.rho;
+    return;
+  }
+  stepRho_ = previousUpdate > 0 ? std::min(rho_, update / previousUpdate) : 0.0;
+}
+
 void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
   prepare(xn, y, x);
   const bool chebyshev = !previous_.empty();
-  double omega = 1, smallest = std::numeric_limits<double>::infinity();
+  double omega = 1, smallest = std::numeric_limits<double>::infinity(), previousUpdate = 0;
   int start = 0;  // the iteration Chebyshev's weights count from
   lastIterations_ = 0;
   for (int k = 0; k < settings_.iterations; ++k) {
@@ -257,6 +269,7 @@ void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
     lastUpdate_ = iterate(omega);
     lastIterations_ = k + 1;
     if (lastUpdate_ <= settings_.tolerance) break;
+    if (chebyshev && k - start == kPlain - 1) chooseStepRho(lastUpdate_, previousUpdate);
     // A rho above the true rate makes the weights amplify the slowest mode: growth of the
     // update is the sign, and the weights start again from 1 (plain) at the current iterate.
     if (chebyshev && lastUpdate_ > kRestartGrowth * smallest) {
@@ -264,6 +277,7 @@ void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
       smallest = std::numeric_limits<double>::infinity();
     }
     smallest = std::min(smallest, lastUpdate_);
+    previousUpdate = lastUpdate_;
   }
   for (std::size_t i = 0; i < n_; ++i)
     for (int k = 0; k < dim_; ++k)

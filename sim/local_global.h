@@ -15,8 +15,9 @@
 // than the springs (gravity, drag, wind) enter y explicitly. Pinned particles are eliminated.
 //
 // The iteration converges linearly, at a rate rho set by the motion across the springs (the
-// local step drops their stiffness there): rho ~ 0.99 on a 64 x 64 sheet at 1/60 s, so two
-// iterations leave cm in the path after a second. Chebyshev acceleration (Wang 2015, "A
+// local step drops their stiffness there): slowly where a sheet flaps (2 iterations leave
+// scenes/cloth.toml 5.4 cm from the converged path after 1 s), fast where it hangs in its
+// plane (1.9 um on the 64 x 64 bench sheet). Chebyshev acceleration (Wang 2015, "A
 // Chebyshev Semi-Iterative Approach for Accelerating Projective and Position-based Dynamics")
 // extrapolates x_{k+1} = omega_{k+1} (x^_{k+1} - x_{k-1}) + x_{k-1} with omega_1 = 1,
 // omega_2 = 2 / (2 - rho^2), omega_{k+1} = 4 / (4 - rho^2 omega_k): the error shrinks like a
@@ -65,6 +66,7 @@ class LocalGlobalSolver {
   void backSubstitute(double* b) const;
   double iterate(double omega);
   double chebyshevWeight(int j, double omega) const;
+  void chooseStepRho(double update, double previousUpdate);
   double estimateRho();
 
   // Springs as structure of arrays; ends are slots: free unknowns in the factor's (fill-reducing)
@@ -80,7 +82,7 @@ class LocalGlobalSolver {
   std::vector<double> X_, R_, rhs0_;  // iterate, right-hand side, its constant part: 3 per slot
   std::vector<double> previous_;      // Chebyshev's x_{k-1}, 3 per free slot
   LocalGlobalSettings settings_;
-  double rho_ = 0, lastUpdate_ = 0;  // rho_: given or the matrix's bound
+  double rho_ = 0, stepRho_ = 0, lastUpdate_ = 0;  // rho_: given or the matrix's bound
   int dim_, lastIterations_ = 0;
   std::size_t n_, free_;
 };

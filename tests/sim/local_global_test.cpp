@@ -45,13 +45,16 @@ double maxDistance(const Simulation& a, const Simulation& b) {
 constexpr double kConverged = 1e-11;      // m, the update both stop at
 constexpr double kSameFixedPoint = 1e-6;  // m, after 10 steps
 constexpr int kCap = 20000;               // never reached: both converge (checked)
-// Chebyshev's rate ~ 1 - sqrt(2 (1 - rho)) an iteration against plain's rho: measured 6x fewer
-// (1771 against 10716 iterations), asserted 4x.
+// With rho = 0.99 given, Chebyshev needed 9x fewer iterations than plain
+// (1206 against 10716), asserted 4x. The default rho (chooseStepRho) gains little here.
 constexpr int kFewer = 4;
+constexpr double kThrownRho = 0.99;
 
 TEST(LocalGlobal, ChebyshevReachesTheSameFixedPointInFewerIterations) {
   auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 10);
-  auto chebyshev = test::runSteps(thrown(sheet(Acc::Chebyshev, kConverged, kCap)), 10);
+  Model tuned = thrown(sheet(Acc::Chebyshev, kConverged, kCap));
+  tuned.localGlobalRho = kThrownRho;
+  auto chebyshev = test::runSteps(tuned, 10);
   EXPECT_LT(maxDistance(*plain, *chebyshev), kSameFixedPoint);
   EXPECT_LT(plain->solverIterations(), 10 * kCap);  // converged, not capped
   std::printf(
