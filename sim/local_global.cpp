@@ -98,10 +98,10 @@ LocalGlobalSettings localGlobalSettings(const Model& model) {
 // every spring (a sheet flapping, which converges slowest) an iteration maps an error v to
 // A^-1 (A - M) v = v - A^-1 M v. Its largest eigenvalue is 1 - min v^T M v / v^T A v, and the
 // Rayleigh quotient of power iterates approaches it from below. It is only a cap (see
-// chooseStepRho): a sheet moving in its own plane converges far faster than this bound (0.2 a
-// step against 0.9 on a 12 x 12 sheet), and weights for the bound overshoot there. Measured on
-// the 64 x 64 bench sheet with rho = this bound: 2 iterations a step blew up (3e16 m after 1 s),
-// 5 and 10 ended 2 m from the converged path.
+// chooseStepRho): a sheet moving in its own plane converges far faster than this bound (~13
+// plain iterations a step to 1e-10 m on a 12 x 12 sheet), and weights for the bound overshoot.
+// Measured on the 64 x 64 bench sheet with rho = this bound: 2 iterations a step blew up (3e16 m
+// after 1 s), 5 and 10 ended 2 m from the converged path.
 double LocalGlobalSolver::estimateRho() {
   constexpr int kPowerIterations = 30;  // rho to ~1e-3 below the measured rate on the sheets
   if (free_ == 0) return 0;
@@ -246,10 +246,10 @@ double LocalGlobalSolver::chebyshevWeight(int j, double omega) const {
 
 // rho for this step: the scene's, else the ratio of the last two plain updates, at most the
 // matrix's bound. The matrix bound holds for motion across the springs (flapping); a sheet
-// moving in its plane converges much faster (~0.2 a step on a 12 x 12 sheet against a bound of
-// ~0.9), and weights for the bound would then amplify its modes. The early ratio underestimates
-// the asymptotic one (the fast modes are still decaying): safe, if less accelerated. Where the
-// slow modes dominate (a sheet thrown out of its plane) a scene does better to give rho.
+// moving in its plane converges much faster, and weights for the bound would overshoot there. The
+// early ratio underestimates the asymptotic one (the fast modes are still decaying): safe, if less
+// accelerated. Where the slow modes dominate (a sheet thrown out of its plane) a scene does better
+// to give rho.
 void LocalGlobalSolver::chooseStepRho(double update, double previousUpdate) {
   if (settings_.rho > 0) {
     stepRho_ = settings_.rho;
