@@ -270,8 +270,8 @@ void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
     lastIterations_ = k + 1;
     if (lastUpdate_ <= settings_.tolerance) break;
     if (chebyshev && k - start == kPlain - 1) chooseStepRho(lastUpdate_, previousUpdate);
-    // A rho above the true rate makes the weights amplify the slowest mode: growth of the
-    // update is the sign, and the weights start again from 1 (plain) at the current iterate.
+    // A rho above the rate of the modes still moving over-relaxes them (and the local step is
+    // nonlinear): growth of the update is the sign; the weights start again from 1 (plain).
     if (chebyshev && lastUpdate_ > kRestartGrowth * smallest) {
       start = k + 1;
       smallest = std::numeric_limits<double>::infinity();
