@@ -270,20 +270,26 @@ TEST_F(RegressCommand, BadSuiteIsExit2WithFileLineColumn) {
   EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
 }
 
-// Ctrl-C during the snow (18 s of it to simulate: several seconds on 2 cores, where 10 s of it
-// took under the second before the interrupt on a quiet machine): exit 130, the goldens written
-// so far are whole pairs, no report of half the suite and no temporary anywhere.
+// Ctrl-C 3 s in, while a storm of 2e6 particles simulates (8 s of it in a release build on 2
+// cores; snow's 18 s took under a second on a quiet machine, and under ASan a 1 s interrupt
+// could land before main had caught it): exit 130, the goldens written so far are whole pairs,
+// no report of half the suite and no temporary anywhere.
 TEST_F(RegressCommand, CtrlCLeavesWholeGoldensAndNoReport) {
+  std::ofstream(dir_ / "storm.toml")
+      << "dimension = 3\nduration = 20.0\ndt = 0.0333333333333333\n[[emitter]]\nrate = 200000\n"
+         "lifetime = 10.0\nbox_min = [-5, 0, -5]\nbox_max = [5, 5, 5]\n[[force]]\n"
+         "type = \"gravity\"\n"
+         // A camera: without one the clip is simulated once more first, to frame it.
+         "[render.camera]\nposition = [0, 2, 20]\nlook_at = [0, 2, 0]\n";
   std::ofstream(dir_ / "suite.toml", std::ios::app)
-      << "[[case]]\nname = \"snow\"\nscene = \"" << FLURRY_SOURCE_DIR
-      << "/scenes/snow.toml\"\ntimes = [9]\n";
+      << "[[case]]\nname = \"storm\"\nscene = \"storm.toml\"\ntimes = [19.9]\n";
   const test::Result r = test::runFlurry("regress " + (dir_ / "suite.toml").string() +
                                              " --update=all --report " + (dir_ / "report").string(),
-                                         "timeout --preserve-status -s INT 1");
+                                         "timeout --preserve-status -s INT 3");
   EXPECT_EQ(r.status, 130) << r.output;
   EXPECT_NE(r.output.find("interrupted after"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
-  EXPECT_FALSE(fs::exists(golden("snow.png")));
+  EXPECT_FALSE(fs::exists(golden("storm.png")));
   std::error_code ec;  // every golden written is a whole pair: a PNG with its sidecar
   for (const auto& e : fs::directory_iterator(dir_ / "golden", ec)) {
     const bool png = e.path().extension() == ".png";
