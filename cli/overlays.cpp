@@ -25,20 +25,12 @@ std::unique_ptr<sim::Simulation> referenceRun(const sim::Model& model, const ren
   return sim::Simulation::create(m);
 }
 
-// The largest distance of a particle from itself in the reference run, m.
-double distance(const sim::Simulation& s, const sim::Simulation& reference) {
-  double d = 0;
-  for (std::size_t i = 0; i < s.particleCount(); ++i)
-    d = std::max(d, (s.position(i) - reference.position(i)).norm());
-  return d;
-}
-
 double seriesValue(const std::string& series, const sim::Simulation& s,
                    const sim::Simulation* reference) {
   if (series == "energy") return s.energy();
   if (series == "kinetic") return s.kineticEnergy();
   if (series == "potential") return s.energy() - s.kineticEnergy();
-  if (series == "distance") return distance(s, *reference);
+  if (series == "distance") return sim::maxDistance(s, *reference);
   return sim::maxSpringStrain(s);
 }
 

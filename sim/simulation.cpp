@@ -195,6 +195,13 @@ double maxSpringStrain(const Simulation& sim) {
   return worst;
 }
 
+double maxDistance(const Simulation& a, const Simulation& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < std::min(a.particleCount(), b.particleCount()); ++i)
+    d = std::max(d, (a.position(i) - b.position(i)).norm());
+  return d;
+}
+
 std::int64_t stepAtOrBefore(double t, double dt) {
   // The small allowance keeps t = k dt on step k when t / dt rounds just below k.
   return std::int64_t(std::floor(t / dt + 1e-9));

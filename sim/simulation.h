@@ -88,6 +88,10 @@ Status checkStepCount(const char* what, double t, double dt);
 // how far a cloth is from its rest shape.
 double maxSpringStrain(const Simulation& sim);
 
+// The largest distance of a particle from itself in another run of the same scene (over the
+// particles both have), m: how far two methods, steps or solvers have drifted apart.
+double maxDistance(const Simulation& a, const Simulation& b);
+
 // The last step at or before time t (frame times against the simulation step).
 std::int64_t stepAtOrBefore(double t, double dt);
 

@@ -24,12 +24,6 @@ std::vector<sim::Vec3> positionsOf(const Phase& X, std::size_t n, int dim) {
 }
 
 // Samples of a run: the step nearest below each reference time.
-double maxError(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b) {
-  double worst = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
-  return worst;
-}
-
 }  // namespace
 
 Status referenceTrajectory(const sim::Model& model, const std::vector<double>& times,
@@ -82,7 +76,7 @@ Status referenceTrajectory(const sim::Model& model, const std::vector<double>& t
 double maxDifference(const Trajectory& a, const Trajectory& b) {
   double worst = 0;
   for (std::size_t k = 0; k < std::min(a.times.size(), b.times.size()); ++k)
-    worst = std::max(worst, maxError(a.positions[k], b.positions[k]));
+    worst = std::max(worst, maxDistance(a.positions[k], b.positions[k]));
   return worst;
 }
 
@@ -110,7 +104,7 @@ Run runOnce(const sim::Model& model, sim::Method method, double dt, const Trajec
     }
     if (r.blewUp) break;
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = s->position(i);
-    const double e = maxError(x, ref.positions[k]);
+    const double e = maxDistance(x, ref.positions[k]);
     if (!std::isfinite(e) || e > divergence) r.blewUp = true;  // diverged, if still finite
     sumSquares += e * e;
     r.errorFinal = e;
@@ -146,18 +140,31 @@ bool straight(const std::vector<double>& lx, const std::vector<double>& ly, std:
 
 }  // namespace
 
+double maxDistance(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    worst = std::max(worst, (a[i] - b[i]).norm());
+  return worst;
+}
+
+RepeatedTime repeatToMinimum(double first, double minSeconds,
+                             const std::function<double()>& rerun) {
+  std::vector<double> times{first};
+  for (double total = first; total < minSeconds; total += times.back()) times.push_back(rerun());
+  std::sort(times.begin(), times.end());
+  const std::size_t n = times.size();
+  return {n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]), int(n)};
+}
+
 Run runAgainst(const sim::Model& model, sim::Method method, double dt, const Trajectory& ref,
                double minSeconds) {
   Run r = runOnce(model, method, dt, ref);
-  std::vector<double> times{r.wallSeconds};
-  for (double total = r.wallSeconds; total < minSeconds && !r.blewUp;) {
-    times.push_back(runOnce(model, method, dt, ref).wallSeconds);
-    total += times.back();
-  }
-  std::sort(times.begin(), times.end());
-  const std::size_t n = times.size();
-  r.wallSeconds = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
-  r.repetitions = int(n);
+  // A blown-up run's time means nothing: it is not repeated.
+  const RepeatedTime t = repeatToMinimum(r.wallSeconds, r.blewUp ? 0 : minSeconds, [&] {
+    return runOnce(model, method, dt, ref).wallSeconds;
+  });
+  r.wallSeconds = t.median;
+  r.repetitions = t.repetitions;
   return r;
 }
 

@@ -3,6 +3,7 @@
 // stability limits by bisection. Used by `flurry bench accuracy|stability` and method = "auto".
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -29,6 +30,18 @@ Status referenceTrajectory(const sim::Model& model, const std::vector<double>& t
 
 // Largest position difference between two trajectories at their common times.
 double maxDifference(const Trajectory& a, const Trajectory& b);
+
+// Largest distance between the same particle's positions in a and b (over their common ones), m.
+double maxDistance(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b);
+
+// A run's wall time, repeated until the repetitions add up to minSeconds (as Google Benchmark
+// repeats to a minimum time): one sample of a 1 ms run is mostly the machine's noise. `first`
+// is the first run's time, `rerun` runs it again and returns its time.
+struct RepeatedTime {
+  double median = 0;  // s
+  int repetitions = 1;
+};
+RepeatedTime repeatToMinimum(double first, double minSeconds, const std::function<double()>& rerun);
 
 struct Run {
   sim::Method method;

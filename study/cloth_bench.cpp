@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "sim/simulation.h"
+#include "study/accuracy.h"
 
 namespace flurry::study {
 
@@ -62,13 +63,6 @@ std::vector<sim::Vec3> positionsAfter(const sim::Model& model, double seconds, d
   return x;
 }
 
-double maxDistance(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
-    d = std::max(d, (a[i] - b[i]).norm());
-  return d;
-}
-
 ClothRun runCloth(const sim::Model& model, const ClothSetting& setting, double seconds,
                   const std::vector<sim::Vec3>& converged, const std::vector<sim::Vec3>& smallDt,
                   double minSeconds) {
@@ -78,17 +72,14 @@ ClothRun runCloth(const sim::Model& model, const ClothSetting& setting, double s
   const auto x = positionsAfter(m, seconds, &wall, &r.iterationsPerStep, &r.maxStrain);
   r.errorConverged = maxDistance(x, converged);
   r.errorSmallDt = maxDistance(x, smallDt);
-  // Repeated to minSeconds, the median kept: one sample of a short run is mostly the machine's
-  // noise (the runs are deterministic, so the errors are the first run's).
-  std::vector<double> walls{wall};
-  for (double total = wall; total < minSeconds; total += walls.back()) {
+  // The runs are deterministic: the errors are the first run's.
+  const RepeatedTime t = repeatToMinimum(wall, minSeconds, [&] {
     (void)positionsAfter(m, seconds, &wall);
-    walls.push_back(wall);
-  }
-  std::nth_element(walls.begin(), walls.begin() + std::ptrdiff_t(walls.size() / 2), walls.end());
+    return wall;
+  });
   const double steps = double(std::max<std::int64_t>(1, sim::stepAtOrBefore(seconds, model.dt)));
-  r.msPerStep = 1e3 * walls[walls.size() / 2] / steps;
-  r.repetitions = int(walls.size());
+  r.msPerStep = 1e3 * t.median / steps;
+  r.repetitions = t.repetitions;
   return r;
 }
 

@@ -49,6 +49,4 @@ ClothRun runCloth(const sim::Model& model, const ClothSetting& setting, double s
                   const std::vector<sim::Vec3>& converged, const std::vector<sim::Vec3>& smallDt,
                   double minSeconds);
 
-double maxDistance(const std::vector<sim::Vec3>& a, const std::vector<sim::Vec3>& b);
-
 }  // namespace flurry::study

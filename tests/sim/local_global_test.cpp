@@ -32,13 +32,6 @@ Model thrown(Model m) {
   return m;
 }
 
-double maxDistance(const Simulation& a, const Simulation& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < a.particleCount(); ++i)
-    d = std::max(d, (a.position(i) - b.position(i)).norm());
-  return d;
-}
-
 // Both solved to an update of 1e-11 m a step over 10 steps of the thrown sheet. The error left
 // in a step is ~ update rho / (1 - rho), rho ~ 0.999 plain here: ~1e-8 m a step, so 10 steps
 // stay inside 1e-6 m of each other while a 2-iteration plain solve is far further away.
