@@ -4,6 +4,7 @@
 
 #include "base/suggest.h"
 #include "sim/method.h"
+#include "sim/simulation.h"
 
 namespace flurry::cli {
 
@@ -19,6 +20,16 @@ Status overrideMethod(const std::string& name, sim::Model& model, const std::str
   model.method = *method;
   model.autoMethod = false;
   return {};
+}
+
+Status overrideDt(double dt, sim::Model& model, const std::string& option,
+                  const std::string& remedy, const SourceLocation& where) {
+  if (dt <= 0) return {};
+  if (model.autoMethod)
+    return badInput(option + " with method = \"auto\" in the scene: give " + remedy + " too",
+                    where);
+  model.dt = dt;
+  return sim::checkStepCount("prewarm", model.prewarm, model.dt);
 }
 
 }  // namespace flurry::cli

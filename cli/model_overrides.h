@@ -14,4 +14,11 @@ namespace flurry::cli {
 Status overrideMethod(const std::string& name, sim::Model& model,
                       const std::string& option = "--method");
 
+// dt > 0 replaces the scene's step (dt <= 0 leaves it). With method = "auto" the step is the
+// tool's choice, which would override a dt alone: refused at `where` (the scene's method key),
+// "<option> with method = "auto" in the scene: give <remedy> too". The prewarm's step count is
+// checked at the new dt.
+Status overrideDt(double dt, sim::Model& model, const std::string& option,
+                  const std::string& remedy, const SourceLocation& where);
+
 }  // namespace flurry::cli

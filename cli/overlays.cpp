@@ -34,14 +34,8 @@ double seriesValue(const std::string& series, const sim::Simulation& s,
   return sim::maxSpringStrain(s);
 }
 
-// Steps `sim` to the last step at or before t; false once it has blown up.
-bool advance(sim::Simulation& sim, double t) {
-  while (sim.stepCount() < sim::stepAtOrBefore(t, sim.model().dt)) sim.step();
-  return !sim.findBlowUp();
-}
-
 // The plots' series at the clip's frame times, from a run of its own (up to a blow-up of it or
-// of a reference run).
+// of a reference run, or Ctrl-C).
 std::vector<render::PlotSeries> recordSeries(const sim::Model& model,
                                              const std::vector<render::Plot>& plots, double start,
                                              double fps, std::int64_t frames) {
@@ -52,11 +46,11 @@ std::vector<render::PlotSeries> recordSeries(const sim::Model& model,
   for (const render::Plot& p : plots) references.push_back(referenceRun(model, p));
   for (std::int64_t f = 0; f < frames; ++f) {
     const double t = start + double(f) / fps;
-    if (!advance(*sim, t)) break;
+    if (!stepTo(*sim, t)) break;
     for (std::size_t k = 0; k < plots.size(); ++k) {
       // At the run's own time (its last step at or before the frame's), not the frame's: the
       // reference between two of the run's steps would add the run's motion over the gap.
-      if (references[k] && !advance(*references[k], sim->time())) continue;
+      if (references[k] && !stepTo(*references[k], sim->time())) continue;
       out[k].t.push_back(t);
       out[k].y.push_back(seriesValue(plots[k].series, *sim, references[k].get()));
     }
@@ -70,6 +64,19 @@ Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view) {
   const bool own = !view.font.empty();
   return render::Font::load(own ? view.font : render::kDefaultFontPath,
                             own ? 0 : render::kDefaultFontHash);
+}
+
+Result<std::shared_ptr<render::Font>> fontForText(const scene::Scene& scene,
+                                                  const render::View& view, bool otherText) {
+  if (view.overlays.empty() && view.plots.empty() && !otherText)
+    return std::shared_ptr<render::Font>();
+  auto font = loadRenderFont(view);
+  if (!font && !view.font.empty()) {
+    Error e = font.error();
+    e.where = scene.at("render.font");
+    return e;
+  }
+  return font;
 }
 
 Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View& view,

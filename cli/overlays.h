@@ -14,6 +14,7 @@
 #include "render/text.h"
 #include "render/text_template.h"
 #include "render/view.h"
+#include "scene/scene_loader.h"
 #include "sim/model.h"
 
 namespace flurry::cli {
@@ -22,6 +23,12 @@ namespace flurry::cli {
 // against its hash. Read once a render, before any output is opened (a font that cannot be read
 // is BadInput), and shared by the overlays, the plots and the sheet's and tiles' labels.
 Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view);
+
+// The same, read only if something draws text: the view's overlays or plots, or `otherText` (a
+// title, a sheet's or the tiles' labels); null otherwise, so a render without text needs no font
+// file. An unreadable [render] font is reported at that key of the scene.
+Result<std::shared_ptr<render::Font>> fontForText(const scene::Scene& scene,
+                                                  const render::View& view, bool otherText);
 
 class FrameOverlays {
  public:

@@ -7,7 +7,6 @@
 #include <set>
 #include <sstream>
 
-#include "cli/interrupt.h"
 #include "cli/model_overrides.h"
 #include "cli/overlays.h"
 #include "render/renderer.h"
@@ -37,13 +36,7 @@ Result<scene::Scene> loadCase(const regress::Case& c, const std::string& cacheFo
   if (!loaded) return loaded.error();
   sim::Model& m = loaded->model;
   if (Status ok = overrideMethod(c.method, m, "method"); !ok) return ok.error();
-  if (c.dt > 0) {
-    if (m.autoMethod)
-      return badInput("dt with method = \"auto\" in the scene: give the case a method too",
-                      c.where);
-    m.dt = c.dt;
-    if (Status ok = sim::checkStepCount("prewarm", m.prewarm, m.dt); !ok) return ok.error();
-  }
+  if (Status ok = overrideDt(c.dt, m, "dt", "the case a method", c.where); !ok) return ok.error();
   const std::string cache =
       (fs::path(cacheFolder) / (fs::path(c.scene).stem().string() + ".method.json")).string();
   if (Status ok = study::resolveAutoMethod(m, loaded->at("method"), cache, true); !ok)
@@ -71,19 +64,6 @@ Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const sce
   return out;
 }
 
-// Steps to frame k's time (the last state at or before it, as the render's feed does), or the
-// blow-up or Ctrl-C that stopped it.
-Status stepTo(sim::Simulation& sim, const sim::Model& model, double t) {
-  const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
-  while (sim.stepCount() < target) {
-    if (interrupted()) return Error{ErrorKind::Interrupted, "interrupted", {}};
-    sim.step();
-    if (auto blowUp = sim.findBlowUp())
-      return Error{ErrorKind::BlowUp, sim::describeBlowUp(*blowUp, model), {}};
-  }
-  return {};
-}
-
 // A requested frame's state, as the draw needs it.
 struct SimulatedFrame {
   double t = 0;  // simulated seconds: prewarm + the frame's time
@@ -102,7 +82,7 @@ Status simulateFrames(const scene::Scene& s, bool energies, GroupFrames& out,
     d.time = double(k) / s.view.fps;
     SimulatedFrame& f = frames[k];
     f.t = m.prewarm + d.time;
-    if (Status ok = stepTo(*sim, m, f.t); !ok) return ok;
+    if (Status ok = stepTo(*sim, f.t); !ok) return ok;
     sim::appendToDrawList(*sim, f.list);
     f.stats.alive = sim->aliveCount();
     if (energies) f.stats.energy = sim->energy(), f.stats.kinetic = sim->kineticEnergy();
@@ -113,15 +93,11 @@ Status simulateFrames(const scene::Scene& s, bool energies, GroupFrames& out,
 
 // The scene's overlays and plots (a plot's series recorded by a run of its own), null without.
 Result<std::unique_ptr<FrameOverlays>> groupOverlays(const scene::Scene& s) {
-  std::shared_ptr<render::Font> font;
-  if (!s.view.overlays.empty() || !s.view.plots.empty()) {
-    auto loaded = loadRenderFont(s.view);
-    if (!loaded) return loaded.error();
-    font = std::move(*loaded);
-  }
+  auto font = fontForText(s, s.view, false);
+  if (!font) return font.error();
   return FrameOverlays::create(s.view, s.model, fs::path(s.file).stem().string(), "",
                                s.model.prewarm, s.view.fps,
-                               render::clipFrameCount(s.model.duration, s.view.fps), font);
+                               render::clipFrameCount(s.model.duration, s.view.fps), *font);
 }
 
 }  // namespace

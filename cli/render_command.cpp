@@ -218,20 +218,6 @@ void printSummary(const RenderOptions& o, const RenderPlan& p, const render::Vid
                  context.backendName().c_str(), wall);
 }
 
-// The render's one font, read if anything draws text (overlays, plots, --title, a sheet's or
-// the tiles' labels): null otherwise, so a render without text needs no font file.
-Result<std::shared_ptr<render::Font>> renderFont(const RenderOptions& o, const RenderPlan& p) {
-  if (p.view.overlays.empty() && p.view.plots.empty() && o.title.empty() && p.columns == 0)
-    return std::shared_ptr<render::Font>();
-  auto font = loadRenderFont(p.view);
-  if (!font && !p.view.font.empty()) {
-    Error e = font.error();
-    e.where = p.scene.at("render.font");
-    return e;
-  }
-  return font;
-}
-
 // One tile of a --compare clip: its simulation, overlays and the last frame it drew.
 struct CompareTile {
   std::unique_ptr<SimulationFeed> feed;
@@ -390,7 +376,7 @@ int runRender(RenderOptions o) {
   Result<RenderPlan> planned = settlePlan(o);
   if (!planned) return report(planned.error(), "flurry render");
   RenderPlan& p = *planned;
-  auto font = renderFont(o, p);
+  auto font = fontForText(p.scene, p.view, !o.title.empty() || p.columns > 0);
   if (!font) return report(font.error(), "flurry render");
   Progress progress("flurry render", p.last - p.first, o.quiet);
   std::unique_ptr<render::GlContext> context;

@@ -61,12 +61,7 @@ Status checkClipLength(double duration, double fps, const sim::Model& model) {
 Status overrideIntegrator(const RenderOptions& o, RenderPlan& p) {
   sim::Model& m = p.scene.model;
   if (Status ok = overrideMethod(o.method, m); !ok) return ok;
-  if (o.dt <= 0) return {};
-  if (m.autoMethod)
-    return badInput("--dt with method = \"auto\" in the scene: give --method too",
-                    p.scene.at("method"));
-  m.dt = o.dt;
-  return sim::checkStepCount("prewarm", m.prewarm, m.dt);
+  return overrideDt(o.dt, m, "--dt", "--method", p.scene.at("method"));
 }
 
 void applyOverrides(const RenderOptions& o, RenderPlan& p) {

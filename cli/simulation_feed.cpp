@@ -8,6 +8,17 @@
 
 namespace flurry::cli {
 
+Status stepTo(sim::Simulation& sim, double t) {
+  const std::int64_t target = sim::stepAtOrBefore(t, sim.model().dt);
+  while (sim.stepCount() < target) {
+    if (interrupted()) return Error{ErrorKind::Interrupted, "interrupted", {}};
+    sim.step();
+    if (auto blowUp = sim.findBlowUp())
+      return Error{ErrorKind::BlowUp, sim::describeBlowUp(*blowUp, sim.model()), {}};
+  }
+  return {};
+}
+
 SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
                                double start, double fps, std::int64_t first, std::int64_t last,
                                bool energies)

@@ -13,10 +13,16 @@
 #include <thread>
 #include <vector>
 
+#include "base/error.h"
 #include "sim/draw_list.h"
 #include "sim/simulation.h"
 
 namespace flurry::cli {
+
+// Steps `sim` to the last step at or before time t, as the feed does between frames, checking
+// for a blow-up after each step and for Ctrl-C before it: BlowUp (describeBlowUp's message) or
+// Interrupted. For the passes without a feed: a plot's series, `flurry regress`'s frames.
+Status stepTo(sim::Simulation& sim, double t);
 
 class SimulationFeed {
  public:
