@@ -14,6 +14,7 @@
 #include "cli/commands.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
+#include "regress/json.h"
 #include "scene/cloth_sheet.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
@@ -24,6 +25,7 @@ namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
+namespace json = regress::json;
 
 struct BenchOptions {
   std::string scene, out = "out/bench", methods;
@@ -52,13 +54,6 @@ bool parseMethods(const std::string& text, std::vector<sim::Method>& out) {
     out.push_back(*m);
   }
   return !out.empty();
-}
-
-std::string num(double v) {
-  if (std::isinf(v) || std::isnan(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
 }
 
 bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Method>& methods) {
@@ -124,12 +119,14 @@ std::string runsJson(const RunsByMethod& byMethod) {
   for (const auto& [method, runs] : byMethod)
     for (const study::Run& r : runs)
       json += std::string(json.empty() ? "" : ",\n") + "    {\"method\": \"" +
-              std::string(sim::methodName(method)) + "\", \"dt\": " + num(r.dt) +
+              std::string(sim::methodName(method)) + "\", \"dt\": " + json::number(r.dt) +
               ", \"steps\": " + std::to_string(r.steps) +
               ", \"force_evals\": " + std::to_string(r.forceEvals) +
-              ", \"work\": " + std::to_string(r.work) + ", \"wall_s\": " + num(r.wallSeconds) +
+              ", \"work\": " + std::to_string(r.work) +
+              ", \"wall_s\": " + json::number(r.wallSeconds) +
               ", \"repetitions\": " + std::to_string(r.repetitions) +
-              ", \"error_final\": " + num(r.errorFinal) + ", \"error_l2\": " + num(r.errorL2) +
+              ", \"error_final\": " + json::number(r.errorFinal) +
+              ", \"error_l2\": " + json::number(r.errorL2) +
               ", \"blew_up\": " + (r.blewUp ? "true" : "false") + "}";
   return json;
 }
@@ -143,8 +140,9 @@ std::string ordersJson(const RunsByMethod& byMethod, double size) {
     names += std::string(names.empty() ? "" : ", ") + "\"" + name + "\"";
     const auto fit = study::fittedOrder(runs, size);
     orders += std::string(orders.empty() ? "" : ", ") + "\"" + name + "\": ";
-    orders += fit ? "{\"order\": " + num(fit->order) + ", \"dt_min\": " + num(fit->dtMin) +
-                        ", \"dt_max\": " + num(fit->dtMax) +
+    orders += fit ? "{\"order\": " + json::number(fit->order) +
+                        ", \"dt_min\": " + json::number(fit->dtMin) +
+                        ", \"dt_max\": " + json::number(fit->dtMax) +
                         ", \"points\": " + std::to_string(fit->points) + "}"
                   : "null";
     if (fit)
@@ -190,12 +188,12 @@ int runAccuracy(const BenchOptions& o) {
     for (double dt : dts)
       byMethod[method].push_back(study::runAgainst(model, method, dt, reference, o.minTime));
   const std::string json =
-      "{\n  \"scene\": \"" + o.scene + "\",\n  \"until\": " + num(T) +
-      ",\n  \"min_time_s\": " + num(o.minTime) +
+      "{\n  \"scene\": \"" + o.scene + "\",\n  \"until\": " + json::number(T) +
+      ",\n  \"min_time_s\": " + json::number(o.minTime) +
       ",\n  \"reference\": {\"stepper\": \"runge_kutta_dopri5\", \"tolerance\": 1e-12, "
       "\"cross_check\": {\"stepper\": \"runge_kutta_fehlberg78\", \"tolerance\": 1e-13, "
       "\"max_difference\": " +
-      num(*crossCheck) + "}},\n" + ordersJson(byMethod, study::sceneSize(model)) +
+      json::number(*crossCheck) + "}},\n" + ordersJson(byMethod, study::sceneSize(model)) +
       "  \"runs\": [\n" + runsJson(byMethod) + "\n  ]\n}\n";
   const std::string csv = runsCsv(byMethod);
   if (!writeText(o.out, "accuracy.csv", csv) || !writeText(o.out, "accuracy.json", json))
@@ -220,13 +218,15 @@ int runStability(const BenchOptions& o) {
     auto theory = study::theoreticalLimit(method);
     char line[512];
     std::snprintf(line, sizeof line, "%s,%s,%.9g,%s,%s,%s\n",
-                  std::string(sim::methodName(method)).c_str(), dt ? num(*dt).c_str() : "inf",
-                  omega, dt && omega > 0 ? num(*dt * omega).c_str() : "",
-                  theory ? num(*theory).c_str() : "", study::theoryText(method).c_str());
+                  std::string(sim::methodName(method)).c_str(),
+                  dt ? json::number(*dt).c_str() : "inf", omega,
+                  dt && omega > 0 ? json::number(*dt * omega).c_str() : "",
+                  theory ? json::number(*theory).c_str() : "", study::theoryText(method).c_str());
     csv += line;
     std::fprintf(stderr, "  %-17s max stable dt %-12s wh %-10s theory %s\n",
-                 std::string(sim::methodName(method)).c_str(), dt ? num(*dt).c_str() : "unbounded",
-                 dt && omega > 0 ? num(*dt * omega).c_str() : "-",
+                 std::string(sim::methodName(method)).c_str(),
+                 dt ? json::number(*dt).c_str() : "unbounded",
+                 dt && omega > 0 ? json::number(*dt * omega).c_str() : "-",
                  study::theoryText(method).c_str());
   }
   // Energy over time for every method at one common dt: wh = 0.3 where w is known.
@@ -315,29 +315,30 @@ std::string clothCsv(const std::vector<ClothCase>& cases) {
 }
 
 std::string clothJson(const BenchOptions& o, const std::vector<ClothCase>& cases) {
-  std::string json = "{\n  \"until\": " + num(o.until) + ",\n  \"min_time_s\": " + num(o.minTime) +
-                     ",\n  \"cases\": [";
+  std::string json = "{\n  \"until\": " + json::number(o.until) +
+                     ",\n  \"min_time_s\": " + json::number(o.minTime) + ",\n  \"cases\": [";
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const ClothCase& c = cases[k];
     json += std::string(k ? "," : "") + "\n    {\"case\": \"" + c.name +
             "\", \"particles\": " + std::to_string(c.model.particleCount()) +
-            ", \"dt\": " + num(c.model.dt) +
+            ", \"dt\": " + json::number(c.model.dt) +
             ",\n     \"converged\": {\"solver\": \"chebyshev local/global\", \"tolerance_m\": " +
-            num(kConvergedTolerance) +
-            ", \"iterations_per_step\": " + num(c.refs.convergedIterations) +
-            ", \"change_at_tolerance_over_10_m\": " + num(c.refs.convergedCheck) +
+            json::number(kConvergedTolerance) +
+            ", \"iterations_per_step\": " + json::number(c.refs.convergedIterations) +
+            ", \"change_at_tolerance_over_10_m\": " + json::number(c.refs.convergedCheck) +
             "},\n     \"small_dt\": {\"method\": \"verlet\", \"dt\": " +
-            num(c.model.dt / kSmallDtDivisor) +
-            ", \"change_at_half_dt_m\": " + num(c.refs.smallDtCheck) + "},\n     \"runs\": [";
+            json::number(c.model.dt / kSmallDtDivisor) +
+            ", \"change_at_half_dt_m\": " + json::number(c.refs.smallDtCheck) +
+            "},\n     \"runs\": [";
     for (std::size_t i = 0; i < c.runs.size(); ++i) {
       const auto& r = c.runs[i];
       json += std::string(i ? "," : "") + "\n       {\"setting\": \"" + r.setting +
-              "\", \"ms_per_step\": " + num(r.msPerStep) +
+              "\", \"ms_per_step\": " + json::number(r.msPerStep) +
               ", \"repetitions\": " + std::to_string(r.repetitions) +
-              ", \"iterations_per_step\": " + num(r.iterationsPerStep) +
-              ", \"error_converged_m\": " + num(r.errorConverged) +
-              ", \"error_small_dt_m\": " + num(r.errorSmallDt) +
-              ", \"max_strain\": " + num(r.maxStrain) + "}";
+              ", \"iterations_per_step\": " + json::number(r.iterationsPerStep) +
+              ", \"error_converged_m\": " + json::number(r.errorConverged) +
+              ", \"error_small_dt_m\": " + json::number(r.errorSmallDt) +
+              ", \"max_strain\": " + json::number(r.maxStrain) + "}";
     }
     json += "]}";
   }

@@ -1,5 +1,6 @@
 #include "regress/json.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -145,6 +146,13 @@ Result<Value> parse(const std::string& text, const std::string& name) {
     p.fail("trailing characters");
   }
   return badInput(name + ": not valid JSON: " + p.error);
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v);
+  return buffer;
 }
 
 std::string quote(const std::string& text) {

@@ -31,4 +31,8 @@ Result<Value> parse(const std::string& text, const std::string& name);
 // `text` as a JSON string literal, quotes included.
 std::string quote(const std::string& text);
 
+// `v` with 9 significant digits, or null when not finite (JSON has no infinity: the PSNR of
+// identical images, the error of a blown-up run).
+std::string number(double v);
+
 }  // namespace flurry::regress::json

@@ -14,13 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";  // PSNR of identical images; JSON has no infinity
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.9g", v);
-  return buffer;
-}
-
 std::string hex(std::uint64_t v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%016" PRIx64, v);
@@ -30,27 +23,30 @@ std::string hex(std::uint64_t v) {
 std::string metricsJson(const FrameResult& r) {
   if (!r.compared) return "null";
   const render::CompareResult& m = r.metrics;
-  return "{\"mean_error\": " + number(m.meanError) + ", \"rms_error\": " + number(m.rmsError) +
-         ", \"psnr_db\": " + number(m.psnr) + ", \"max_error\": " + number(m.maxError) +
+  return "{\"mean_error\": " + json::number(m.meanError) +
+         ", \"rms_error\": " + json::number(m.rmsError) + ", \"psnr_db\": " + json::number(m.psnr) +
+         ", \"max_error\": " + json::number(m.maxError) +
          ", \"warn_pixels\": " + std::to_string(m.warnPixels) +
          ", \"fail_pixels\": " + std::to_string(m.failPixels) +
-         ", \"pixels\": " + std::to_string(m.pixels) + ", \"ssim\": " + number(r.ssim) + "}";
+         ", \"pixels\": " + std::to_string(m.pixels) + ", \"ssim\": " + json::number(r.ssim) + "}";
 }
 
 std::string frameJson(const FrameResult& r) {
   const render::CompareThresholds& c = r.thresholds.compare;
   return "    {\"name\": " + json::quote(r.name) + ", \"case\": " + json::quote(r.caseName) +
-         ", \"frame\": " + std::to_string(r.frame) + ", \"time\": " + number(r.time) +
+         ", \"frame\": " + std::to_string(r.frame) + ", \"time\": " + json::number(r.time) +
          ", \"verdict\": " + json::quote(verdictName(r.verdict)) +
          ", \"why\": " + json::quote(r.why) + ",\n     \"state_hash\": \"" + hex(r.stateHash) +
          "\", \"golden_hash\": \"" + hex(r.goldenHash) +
-         "\", \"golden\": " + json::quote(r.golden) + ", \"seconds\": " + number(r.seconds) +
+         "\", \"golden\": " + json::quote(r.golden) + ", \"seconds\": " + json::number(r.seconds) +
          ",\n     \"metrics\": " + metricsJson(r) +
-         ",\n     \"thresholds\": {\"warn\": " + number(c.warn) +
-         ", \"warnpercent\": " + number(c.warnPercent) + ", \"fail\": " + number(c.fail) +
-         ", \"failpercent\": " + number(c.failPercent) + ", \"hardfail\": " + number(c.hardFail) +
-         ", \"mean\": " + (r.thresholds.maxMean ? number(*r.thresholds.maxMean) : "null") +
-         ", \"ssim\": " + (r.thresholds.minSsim ? number(*r.thresholds.minSsim) : "null") +
+         ",\n     \"thresholds\": {\"warn\": " + json::number(c.warn) +
+         ", \"warnpercent\": " + json::number(c.warnPercent) +
+         ", \"fail\": " + json::number(c.fail) +
+         ", \"failpercent\": " + json::number(c.failPercent) +
+         ", \"hardfail\": " + json::number(c.hardFail) +
+         ", \"mean\": " + (r.thresholds.maxMean ? json::number(*r.thresholds.maxMean) : "null") +
+         ", \"ssim\": " + (r.thresholds.minSsim ? json::number(*r.thresholds.minSsim) : "null") +
          ", \"reason\": " + json::quote(r.thresholds.reason) +
          "},\n     \"images\": {\"golden\": " + json::quote(r.goldenImage) +
          ", \"new\": " + json::quote(r.newImage) + ", \"diff\": " + json::quote(r.diff) + "}}";
@@ -101,7 +97,7 @@ std::string resultsJson(const RunInfo& run, const std::vector<FrameResult>& sort
                     ",\n  \"flurry_version\": " + json::quote(run.flurryVersion) +
                     ",\n  \"gl_renderer\": " + json::quote(run.glRenderer) +
                     ",\n  \"gl_version\": " + json::quote(run.glVersion) +
-                    ",\n  \"seconds\": " + number(run.seconds) +
+                    ",\n  \"seconds\": " + json::number(run.seconds) +
                     ",\n  \"exit_code\": " + std::to_string(run.exitCode) +
                     ",\n  \"failures\": " + std::to_string(count(sorted, isFailure)) +
                     ",\n  \"errors\": " + std::to_string(count(sorted, couldNotRun)) +
@@ -118,10 +114,11 @@ std::string junitXml(const RunInfo& run, const std::vector<FrameResult>& sorted)
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" + suite +
       "\" tests=\"" + std::to_string(sorted.size()) + "\" failures=\"" +
       std::to_string(count(sorted, isFailure)) + "\" errors=\"" +
-      std::to_string(count(sorted, couldNotRun)) + "\" time=\"" + number(run.seconds) + "\">\n";
+      std::to_string(count(sorted, couldNotRun)) + "\" time=\"" + json::number(run.seconds) +
+      "\">\n";
   for (const FrameResult& r : sorted) {
     out += "    <testcase classname=\"" + suite + "." + escapeMarkup(r.caseName) + "\" name=\"" +
-           escapeMarkup(r.name) + "\" time=\"" + number(r.seconds) + "\"";
+           escapeMarkup(r.name) + "\" time=\"" + json::number(r.seconds) + "\"";
     const std::string message = escapeMarkup(std::string(verdictName(r.verdict)) + ": " + r.why);
     if (r.verdict == Verdict::CouldNotRun)
       out += ">\n      <error message=\"" + message + "\"/>\n    </testcase>\n";
