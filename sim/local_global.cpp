@@ -266,18 +266,18 @@ void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
   lastIterations_ = 0;
   for (int k = 0; k < settings_.iterations; ++k) {
     omega = chebyshev ? chebyshevWeight(k - start, omega) : 1;
-    lastUpdate_ = iterate(omega);
+    const double update = iterate(omega);
     lastIterations_ = k + 1;
-    if (lastUpdate_ <= settings_.tolerance) break;
-    if (chebyshev && k - start == kPlain - 1) chooseStepRho(lastUpdate_, previousUpdate);
+    if (update <= settings_.tolerance) break;
+    if (chebyshev && k - start == kPlain - 1) chooseStepRho(update, previousUpdate);
     // A rho above the rate of the modes still moving over-relaxes them (and the local step is
     // nonlinear): growth of the update is the sign; the weights start again from 1 (plain).
-    if (chebyshev && lastUpdate_ > kRestartGrowth * smallest) {
+    if (chebyshev && update > kRestartGrowth * smallest) {
       start = k + 1;
       smallest = std::numeric_limits<double>::infinity();
     }
-    smallest = std::min(smallest, lastUpdate_);
-    previousUpdate = lastUpdate_;
+    smallest = std::min(smallest, update);
+    previousUpdate = update;
   }
   for (std::size_t i = 0; i < n_; ++i)
     for (int k = 0; k < dim_; ++k)

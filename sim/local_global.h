@@ -56,7 +56,6 @@ class LocalGlobalSolver {
   // motion without the explicit forces) gives better ones than y. Fixed particles stay there.
   void solve(const double* xn, const double* y, double* x);
   int iterations() const { return lastIterations_; }  // taken by the last solve
-  double lastUpdate() const { return lastUpdate_; }   // m: max |x^_{k+1} - x_k| of its last one
   double rho() const { return rho_; }                 // Chebyshev's, given or the matrix's bound
   std::size_t factorNonZeros() const { return std::size_t(Lp_.back()); }
 
@@ -82,7 +81,7 @@ class LocalGlobalSolver {
   std::vector<double> X_, R_, rhs0_;  // iterate, right-hand side, its constant part: 3 per slot
   std::vector<double> previous_;      // Chebyshev's x_{k-1}, 3 per free slot
   LocalGlobalSettings settings_;
-  double rho_ = 0, stepRho_ = 0, lastUpdate_ = 0;  // rho_: given or the matrix's bound
+  double rho_ = 0, stepRho_ = 0;  // rho_: given or the matrix's bound
   int dim_, lastIterations_ = 0;
   std::size_t n_, free_;
 };
