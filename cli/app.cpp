@@ -76,6 +76,7 @@ void addCommands(CLI::App& app, int* exitCode) {
   addCompareCommand(app, exitCode);
   addBenchCommand(app, exitCode);
   addRegressCommand(app, exitCode);
+  addFarmCommand(app, exitCode);
 }
 
 int parseAndRun(CLI::App& app, int argc, const char* const* argv, const int* exitCode) {

@@ -31,7 +31,8 @@ struct BenchOptions {
   std::string scene, out = "out/bench", methods;
   std::vector<double> dts;
   double until = 0, energyDt = 0;
-  double minTime = 0.2;  // s: each point's runs repeated to this, their median wall time kept
+  double minTime = 0.2;    // s: each point's runs repeated to this, their median wall time kept
+  std::int64_t seed = -1;  // replaces the scene's (a sweep's seeds, docs/farm.md); -1: the scene's
   bool noPlot = false;
   std::vector<int> sizes{64, 128};  // bench cloth: the sheets, n x n
 };
@@ -57,7 +58,9 @@ bool parseMethods(const std::string& text, std::vector<sim::Method>& out) {
 }
 
 bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Method>& methods) {
-  auto loaded = scene::loadSceneFile(o.scene);
+  scene::LoadOptions options;
+  if (o.seed >= 0) options.seed = std::uint64_t(o.seed);
+  auto loaded = scene::loadSceneFile(o.scene, options);
   if (!loaded) {
     std::cerr << loaded.error().text() << "\n";
     return false;
@@ -430,6 +433,9 @@ void addBenchCommand(CLI::App& app, int* exitCode) {
       ->delimiter(',')
       ->check(positiveNumber())
       ->default_str("T/8 halving 8 times");
+  accuracy->add_option("--seed", o->seed, "Seed for every random choice, replaces the scene's")
+      ->check(nonNegativeNumber())
+      ->default_str("the scene's");
   accuracy->add_option("--until", o->until, "End time T in s")
       ->check(positiveNumber())
       ->default_str("the scene's duration");

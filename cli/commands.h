@@ -14,5 +14,6 @@ void addEncodeCommand(CLI::App& app, int* exitCode);
 void addCompareCommand(CLI::App& app, int* exitCode);
 void addBenchCommand(CLI::App& app, int* exitCode);
 void addRegressCommand(CLI::App& app, int* exitCode);
+void addFarmCommand(CLI::App& app, int* exitCode);
 
 }  // namespace flurry::cli

@@ -123,3 +123,21 @@ add_test(NAME Tools.PlotBenchDrawsEveryMethodItsFilesName
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_bench_test.py
                  ${PROJECT_SOURCE_DIR}/tools)
 set_tests_properties(Tools.PlotBenchDrawsEveryMethodItsFilesName PROPERTIES LABELS cli)
+
+# The farm's plans, scripts and errors, no cluster (label cli, with the other command tests).
+target_sources(flurry_cli_tests PRIVATE cli/farm_command_test.cpp)
+
+# The farm: `flurry farm` on a real single-node Slurm that each test starts from Debian's
+# packages (./flurry installs them) in a temporary folder, on free ports, and stops by the
+# daemons' process ids (tests/farm/slurm_cluster.py). The daemons run as root (SlurmUser=root);
+# as another user the tests exit 77, which ctest reports as skipped, never as passed. One at a
+# time: each takes both CPUs of its node.
+function(flurry_farm_test name script)
+  add_test(NAME Farm.${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/farm/${script}
+                   $<TARGET_FILE:flurry> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Farm.${name} PROPERTIES LABELS farm TIMEOUT 120 SKIP_RETURN_CODE 77
+                                               RESOURCE_LOCK slurm
+                                               ENVIRONMENT "${test_environment}")
+endfunction()
+flurry_farm_test(SweepGathersEveryRun sweep_test.py)

@@ -5,6 +5,7 @@
                                   #   convergence.png
     plot_bench.py stability DIR   # DIR/stability.csv, energy.csv -> stability.png, energy.png
     plot_bench.py cloth DIR       # DIR/cloth.csv -> cloth_work_precision.png/.svg
+    plot_bench.py sweep DIR       # DIR/sweep.csv (`flurry farm gather`) -> sweep.png
 
 Every PNG is 1200 x 750 px (8 x 5 in at 150 dpi), sized for a slide.
 """
@@ -227,8 +228,45 @@ def cloth(out_dir):
     save(fig, out_dir, "cloth_work_precision", svg=True)
 
 
+def sweep(out_dir):
+    """A farm sweep's runs (`flurry farm gather`'s sweep.csv): error against dt, one panel a
+    scene, one line a method through the median over the seeds, each seed's run a dot."""
+    data = rows(os.path.join(out_dir, "sweep.csv"))
+    scenes = names_in([{"method": r["scene"]} for r in data])
+    methods = names_in(data)
+    markers, colours = method_styles(methods)
+    columns = min(3, max(1, len(scenes)))
+    grid = (len(scenes) + columns - 1) // columns
+    fig, axes = plt.subplots(grid, columns, figsize=SIZE_IN, squeeze=False)
+    for ax, scene in zip([a for line in axes for a in line], scenes):
+        for m in methods:
+            runs = [r for r in data if r["scene"] == scene and r["method"] == m
+                    and r["blew_up"] == "0" and finite(r["error_final"])]
+            by_dt = {}
+            for r in runs:
+                by_dt.setdefault(float(r["dt"]), []).append(max(float(r["error_final"]), 1e-16))
+            if not by_dt:
+                continue
+            dts = sorted(by_dt)
+            medians = [sorted(by_dt[d])[len(by_dt[d]) // 2] for d in dts]
+            ax.plot(dts, medians, marker=markers[m], color=colours[m], label=m)
+            for d in dts:
+                ax.scatter([d] * len(by_dt[d]), by_dt[d], s=8, color=colours[m], alpha=0.5)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(scene, fontsize="small")
+        ax.set_xlabel("time step dt (s)", fontsize="small")
+        ax.set_ylabel("error at the final time (m)", fontsize="small")
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in [a for line in axes for a in line][len(scenes):]:
+        ax.set_visible(False)
+    axes[0][0].legend(fontsize="x-small")
+    fig.suptitle(f"Sweep: {len(data)} runs (lines: median over the seeds)")
+    save(fig, out_dir, "sweep")
+
+
 if __name__ == "__main__":
-    kinds = {"accuracy": accuracy, "stability": stability, "cloth": cloth}
+    kinds = {"accuracy": accuracy, "stability": stability, "cloth": cloth, "sweep": sweep}
     if len(sys.argv) != 3 or sys.argv[1] not in kinds:
         sys.exit(__doc__)
     kinds[sys.argv[1]](sys.argv[2])

@@ -45,7 +45,14 @@ with tempfile.TemporaryDirectory() as d:
             w.writerow([m, 0.1, 0, 1])
             w.writerow([m, 0.1, 1, 1.1])
     plot_bench.stability(d)
+    with open(os.path.join(d, "sweep.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["scene", "seed"] + fields)
+        for m in ("euler", "leapfrog"):
+            for seed in (1, 2):
+                w.writerow(["s", seed, m, 0.1, 10, 10, 10, 1e-3, 0.1, 0.1, 0])
+    plot_bench.sweep(d)
 
-for chart in ("work_precision", "convergence", "energy"):
+for chart in ("work_precision", "convergence", "energy", "sweep"):
     assert any(label.startswith("leapfrog") for label in legends[chart]), (chart, legends[chart])
 print("leapfrog drawn in", sorted(legends))

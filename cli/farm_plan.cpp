@@ -1,0 +1,161 @@
+#include "cli/farm_plan.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/render_plan.h"
+#include "io/output_file.h"
+#include "regress/json.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace json = regress::json;
+
+// %.17g: a dt or a time that reads back to the same bits (json::number keeps 9 digits).
+std::string exact(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+std::string absolute(const std::string& path) {
+  return fs::absolute(path).lexically_normal().string();
+}
+
+// The running binary, for the scripts to call: the same build on every node of a cluster whose
+// file system is shared. --flurry names another (a module's).
+Result<std::string> flurryBinary(const FarmOptions& o) {
+  if (!o.flurry.empty()) {
+    if (!fs::is_regular_file(o.flurry))
+      return badInput("--flurry " + o.flurry + " is not a file; give the flurry binary's path");
+    return absolute(o.flurry);
+  }
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return badInput("cannot tell this binary's path (/proc/self/exe); give --flurry PATH");
+  return self.string();
+}
+
+// The options every plan shares; the binary and OUT made absolute.
+Status planCommon(const FarmOptions& o, FarmPlan& p) {
+  if (o.out.empty()) return badInput("give the output folder, -o OUT");
+  if (o.partition.find_first_of(" \t\n'\"$") != std::string::npos ||
+      o.time.find_first_of(" \t\n'\"$") != std::string::npos)
+    return badInput("--partition and --time are single words, e.g. --partition gpu --time 1:00:00");
+  Result<std::string> binary = flurryBinary(o);
+  if (!binary) return binary.error();
+  p.flurry = *binary, p.out = absolute(o.out);
+  // #SBATCH lines are not shell: a path with a blank or a quote would be read as two.
+  if (p.out.find_first_of(" \t\n'\"$%") != std::string::npos)
+    return badInput("-o " + p.out +
+                    ": the scripts' #SBATCH lines take no blanks, quotes, '$' "
+                    "or '%' in the path; give another folder");
+  p.partition = o.partition, p.time = o.time, p.throttle = o.throttle, p.threads = o.threads;
+  return {};
+}
+
+}  // namespace
+
+std::string farmFile(const FarmPlan& plan, const std::string& name) {
+  return (fs::path(plan.out) / name).string();
+}
+std::string bakeDir(const FarmPlan& plan) {
+  return farmFile(plan, "bake");
+}
+std::string framesDir(const FarmPlan& plan) {
+  return farmFile(plan, "frames");
+}
+std::string clipPath(const FarmPlan& plan) {
+  return farmFile(plan, "clip.mp4");
+}
+std::string failedRecord(const FarmPlan& plan, const std::string& name) {
+  return farmFile(plan, "status/" + name + ".failed");
+}
+std::string taskName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "task_%04d", index);
+  return name;
+}
+
+std::vector<FarmChunk> splitFrames(std::int64_t frames, int chunks) {
+  std::vector<FarmChunk> out;
+  for (int i = 0; i < chunks; ++i)
+    out.push_back({i, frames * i / chunks, frames * (i + 1) / chunks});
+  return out;
+}
+
+Result<FarmPlan> planClip(const FarmOptions& o) {
+  if (o.chunks < 1) return badInput("give --chunks K, the number of render tasks (>= 1)");
+  RenderOptions r;  // the frame count as `flurry render` settles it with the same options
+  r.scene = o.scene, r.width = o.width, r.height = o.height, r.seed = o.seed;
+  r.threads = o.threads;
+  Result<RenderPlan> render = planRender(r);
+  if (!render) return render.error();
+  FarmPlan p;
+  if (Status ok = planCommon(o, p); !ok) return ok.error();
+  p.frames = render->last;
+  if (o.chunks > p.frames)
+    return badInput("--chunks " + std::to_string(o.chunks) + " is more than the clip's " +
+                    std::to_string(p.frames) + " frames; give at most " + std::to_string(p.frames));
+  p.scene = absolute(o.scene);
+  p.width = o.width, p.height = o.height, p.seed = o.seed, p.every = o.every;
+  p.fps = render->view.fps;
+  p.chunks = splitFrames(p.frames, o.chunks);
+  return p;
+}
+
+Result<FarmPlan> planSweep(const FarmOptions& o) {
+  FarmPlan p;
+  if (Status ok = planCommon(o, p); !ok) return ok.error();
+  if (Status ok = readSweepFile(o.sweep, p); !ok) return ok.error();
+  return p;
+}
+
+std::string arrayList(std::vector<int> indices) {
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  std::string out;
+  for (std::size_t i = 0; i < indices.size();) {
+    std::size_t j = i;
+    while (j + 1 < indices.size() && indices[j + 1] == indices[j] + 1) ++j;
+    out += (out.empty() ? "" : ",") + std::to_string(indices[i]);
+    if (j > i) out += "-" + std::to_string(indices[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+std::string encodeFarmJson(const FarmPlan& p) {
+  std::string s = "{\n  \"version\": 1,\n  \"kind\": \"" +
+                  std::string(p.kind == FarmPlan::Kind::Clip ? "clip" : "sweep") + "\",\n";
+  s += "  \"out\": " + json::quote(p.out) + ",\n  \"flurry\": " + json::quote(p.flurry) + ",\n";
+  s += "  \"partition\": " + json::quote(p.partition) + ", \"time\": " + json::quote(p.time) +
+       ", \"throttle\": " + std::to_string(p.throttle) +
+       ", \"threads\": " + std::to_string(p.threads) + ",\n";
+  if (p.kind == FarmPlan::Kind::Clip) {
+    s += "  \"scene\": " + json::quote(p.scene) + ", \"width\": " + std::to_string(p.width) +
+         ", \"height\": " + std::to_string(p.height) + ", \"seed\": " + std::to_string(p.seed) +
+         ",\n  \"every\": " + exact(p.every) + ", \"fps\": " + exact(p.fps) +
+         ", \"frames\": " + std::to_string(p.frames) + ",\n  \"chunks\": [";
+    for (const FarmChunk& c : p.chunks)
+      s += std::string(c.index ? "," : "") + "\n    {\"index\": " + std::to_string(c.index) +
+           ", \"first\": " + std::to_string(c.first) + ", \"last\": " + std::to_string(c.last) +
+           "}";
+    s += "\n  ],\n  \"scripts\": [\"bake.sbatch\", \"render.sbatch\", \"encode.sbatch\"]\n}\n";
+    return s;
+  }
+  s += "  \"sweep\": " + json::quote(p.sweep) + ", \"until\": " + exact(p.until) +
+       ",\n  \"tasks\": [";
+  for (const SweepTask& t : p.tasks)
+    s += std::string(t.index ? "," : "") + "\n    {\"index\": " + std::to_string(t.index) +
+         ", \"scene\": " + json::quote(t.scene) + ", \"method\": " + json::quote(t.method) +
+         ", \"dt\": " + exact(t.dt) + ", \"seed\": " + std::to_string(t.seed) +
+         ", \"dir\": " + json::quote(t.dir) + "}";
+  s += "\n  ],\n  \"scripts\": [\"sweep.sbatch\", \"gather.sbatch\"]\n}\n";
+  return s;
+}
+
+}  // namespace flurry::cli

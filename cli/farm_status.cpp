@@ -1,0 +1,104 @@
+#include "cli/farm_status.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "cli/exit_code.h"
+#include "cli/farm_scripts.h"
+#include "io/output_file.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using State = TaskStatus::State;
+
+const char* stateName(State s) {
+  switch (s) {
+    case State::Done:
+      return "done";
+    case State::Missing:
+      return "missing";
+    case State::Failed:
+      return "failed";
+  }
+  return "?";  // not reached: every state is a case above
+}
+
+// The line that submits what is not done: the whole chain when its first job (the bake) is
+// not done, else the array tasks not done and the final job after them, else the final job.
+std::string resubmission(const FarmPlan& plan, const std::vector<TaskStatus>& all) {
+  std::vector<int> tasks;
+  bool rest = false;
+  for (const TaskStatus& t : all) {
+    if (t.state == State::Done) continue;
+    if (t.name == "bake") return submitCommand(plan);
+    if (t.index >= 0) tasks.push_back(t.index);
+    rest = true;
+  }
+  return rest ? resubmitCommand(plan, tasks) : std::string();
+}
+
+}  // namespace
+
+std::string failureText(const FarmPlan& plan, const std::string& name) {
+  const std::string path = failedRecord(plan, name);
+  if (!fs::exists(path)) return {};
+  Result<std::vector<unsigned char>> bytes = io::readFile(path);
+  if (!bytes) return "a failure record that cannot be read: " + path;
+  std::string text(bytes->begin(), bytes->end());
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+  return text;
+}
+
+TaskStatus notDone(const FarmPlan& plan, const std::string& record, TaskStatus status) {
+  const std::string failure = failureText(plan, record);
+  if (failure.empty()) {
+    status.state = State::Missing;
+    return status;
+  }
+  status.state = State::Failed;
+  status.detail += (status.detail.empty() ? "" : "; ") + failure;
+  return status;
+}
+
+std::vector<TaskStatus> sweepStatus(const FarmPlan& plan) {
+  std::vector<TaskStatus> all;
+  for (const SweepTask& t : plan.tasks) {
+    char detail[512];
+    std::snprintf(detail, sizeof detail, "%s %s dt %.9g seed %lld",
+                  fs::path(t.scene).filename().c_str(), t.method.c_str(), t.dt,
+                  static_cast<long long>(t.seed));
+    TaskStatus s{State::Done, "run " + std::to_string(t.index), detail, t.index};
+    // bench writes accuracy.csv through a temporary name: present means complete.
+    if (!fs::exists(fs::path(farmFile(plan, t.dir)) / "accuracy.csv"))
+      s = notDone(plan, taskName(t.index), s);
+    all.push_back(s);
+  }
+  TaskStatus csv{State::Done, "sweep.csv", farmFile(plan, "sweep.csv")};
+  if (!fs::exists(farmFile(plan, "sweep.csv"))) csv = notDone(plan, "gather", csv);
+  all.push_back(csv);
+  return all;
+}
+
+int runFarmStatus(const std::string& out) {
+  Result<FarmPlan> plan = readFarmJson(out);
+  if (!plan) return report(plan.error(), "flurry farm status");
+  const std::vector<TaskStatus> all =
+      plan->kind == FarmPlan::Kind::Clip ? clipStatus(*plan) : sweepStatus(*plan);
+  int done = 0;
+  for (const TaskStatus& t : all) {
+    std::printf("%-10s %-8s %s\n", t.name.c_str(), stateName(t.state), t.detail.c_str());
+    done += t.state == State::Done;
+  }
+  const std::string again = resubmission(*plan, all);
+  if (again.empty()) {
+    std::printf("all %d done\n", done);
+    return kOk;
+  }
+  std::printf("%d of %zu done; resubmit the rest with:\n%s\n", done, all.size(), again.c_str());
+  return 1;
+}
+
+}  // namespace flurry::cli

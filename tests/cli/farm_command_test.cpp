@@ -1,0 +1,118 @@
+// `flurry farm slurm` and `flurry farm status` without a cluster: the chunks split the clip,
+// the scripts and farm.json are written, bad input is refused with its place, and the status of
+// a folder no job has touched lists everything as missing with the line that submits it all.
+// The runs through a real Slurm are tests/farm/ (label farm).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli/farm_plan.h"
+#include "cli/farm_scripts.h"
+#include "support/run_flurry.h"
+#include "support/temp_dir.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using flurry::test::runFlurry;
+
+const std::string kClip = std::string(FLURRY_SOURCE_DIR) + "/tests/farm/small_clip.toml";
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(FarmPlan, ChunksSplitTheFramesEvenlyAndCoverThemOnce) {
+  const auto chunks = flurry::cli::splitFrames(10, 3);
+  ASSERT_EQ(chunks.size(), 3u);
+  EXPECT_EQ(chunks[0].first, 0);
+  for (std::size_t i = 1; i < chunks.size(); ++i) EXPECT_EQ(chunks[i].first, chunks[i - 1].last);
+  EXPECT_EQ(chunks.back().last, 10);
+  for (const auto& c : chunks) EXPECT_GE(c.last - c.first, 3);  // 3, 3, 4: never 2 and 5
+}
+
+TEST(FarmPlan, ArrayListsJoinRunsAsSbatchTakesThem) {
+  EXPECT_EQ(flurry::cli::arrayList({9, 1, 3, 2, 7, 10, 2}), "1-3,7,9-10");
+  EXPECT_EQ(flurry::cli::arrayList({4}), "4");
+}
+
+TEST(FarmPlan, ShellQuotingSurvivesQuotes) {
+  EXPECT_EQ(flurry::cli::shellQuote("it's"), "'it'\\''s'");
+  const auto r = flurry::test::runShell("printf %s " + flurry::cli::shellQuote("a 'b' $c"));
+  EXPECT_EQ(r.output, "a 'b' $c");
+}
+
+class FarmCommand : public flurry::test::TempDirTest {};
+
+TEST_F(FarmCommand, WritesTheScriptsThePlanAndTheOneSubmitLine) {
+  const fs::path out = dir_ / "out";
+  auto r = runFlurry("farm slurm " + kClip + " --chunks 4 -o " + out.string() +
+                     " --throttle 2 --width 160 --height 90 --partition debug --time 5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("sbatch '" + (out / "bake.sbatch").string() + "'"), std::string::npos);
+  const std::string render = readText(out / "render.sbatch");
+  EXPECT_NE(render.find("#SBATCH --array=0-3%2"), std::string::npos) << render;
+  EXPECT_NE(render.find("#SBATCH --partition=debug"), std::string::npos);
+  EXPECT_NE(render.find("#SBATCH --time=5"), std::string::npos);
+  EXPECT_NE(render.find("3) range=36:48 ;;"), std::string::npos);  // 48 frames in 4 chunks
+  EXPECT_NE(render.find("--width 160 --height 90"), std::string::npos);
+  EXPECT_NE(readText(out / "bake.sbatch").find("--dependency=afterok:"), std::string::npos);
+  auto plan = flurry::cli::readFarmJson(out.string());
+  ASSERT_TRUE(plan) << plan.error().text();
+  EXPECT_EQ(plan->frames, 48);
+  ASSERT_EQ(plan->chunks.size(), 4u);
+  EXPECT_EQ(plan->chunks[2].first, 24);
+  EXPECT_TRUE(fs::path(plan->flurry).is_absolute());
+}
+
+TEST_F(FarmCommand, StatusOfAnUntouchedPlanResubmitsTheWholeChain) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(runFlurry("farm slurm " + kClip + " --chunks 3 -o " + out.string()).status, 0);
+  auto r = runFlurry("farm status " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("chunk 2    missing"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sbatch '" + (out / "bake.sbatch").string() + "'"), std::string::npos);
+}
+
+TEST_F(FarmCommand, MoreChunksThanFramesAreRefused) {
+  auto r = runFlurry("farm slurm " + kClip + " --chunks 49 -o " + (dir_ / "o").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("more than the clip's 48 frames"), std::string::npos) << r.output;
+}
+
+TEST_F(FarmCommand, ASweepKeyThatIsUnknownIsNamedWithItsPlace) {
+  std::ofstream(dir_ / "sweep.toml") << "scenes = [\"" << FLURRY_SOURCE_DIR
+                                     << "/scenes/oscillator.toml\"]\nmethods = [\"rk4\"]\n"
+                                        "dts = [0.01]\nseed = [1]\n";
+  auto r = runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " +
+                     (dir_ / "o").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("sweep.toml:4:1: unknown key 'seed' (did you mean 'seeds'?)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "farm.json"));
+}
+
+TEST_F(FarmCommand, ASweepIsOneTaskAPointOfTheGrid) {
+  std::ofstream(dir_ / "sweep.toml") << "scenes = [\"" << FLURRY_SOURCE_DIR
+                                     << "/scenes/oscillator.toml\"]\nmethods = [\"rk4\", "
+                                        "\"euler\"]\ndts = [0.01, 0.02, 0.04]\nseeds = [1, 2]\n";
+  const fs::path out = dir_ / "o";
+  auto r = runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " +
+                     out.string() + " --throttle 3");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("--array=0-11%3"), std::string::npos) << r.output;
+  auto plan = flurry::cli::readFarmJson(out.string());
+  ASSERT_TRUE(plan) << plan.error().text();
+  ASSERT_EQ(plan->tasks.size(), 12u);  // 1 scene x 2 methods x 3 dts x 2 seeds
+  EXPECT_EQ(plan->tasks[11].method, "euler");
+  EXPECT_EQ(plan->tasks[11].dt, 0.04);
+  EXPECT_EQ(plan->tasks[11].seed, 2);
+}
+
+}  // namespace
