@@ -53,7 +53,8 @@ class Fields {
     return f && f->type == type ? f : nullptr;
   }
   void fail(const char* key, const char* what) {
-    error_ = "'" + std::string(key) + "' is missing or not " + what;
+    error_.assign(1, '\'');  // appended: GCC 12 warns falsely (-Wrestrict) on "'" + string
+    error_.append(key).append("' is missing or not ").append(what);
   }
   const Value& v_;
   const std::string& file_;
@@ -111,8 +112,12 @@ Result<FarmPlan> readFarmJson(const std::string& out) {
   if (!root) return root.error();
   FarmPlan p;
   if (Status ok = readPlan(*root, file, p); !ok) return ok.error();
-  // The folder may have moved since it was planned; its files are where it is now.
-  p.out = fs::absolute(out).lexically_normal().string();
+  // The scripts write where the plan says, by absolute path: a moved folder is a new plan.
+  std::error_code ec;
+  if (!fs::equivalent(p.out, out, ec))
+    return badInput("the plan is of " + p.out + ", its scripts write there; write a plan for " +
+                        out + " with `flurry farm slurm -o`",
+                    SourceLocation{file});
   return p;
 }
 

@@ -41,15 +41,17 @@ std::string header(const FarmPlan& p, const std::string& job, const std::string&
 }
 
 // The body's start: strict mode, the paths, and record_failure, which leaves
-// OUT/status/NAME.failed (exit status, job, log) for `flurry farm status`; it is written to a
-// temporary name and renamed, as every output is. The files stay the truth: a chunk with a
-// failure record whose frames are complete (a later run) is done.
+// OUT/status/NAME.failed (exit status, job, log and the log's last line: flurry's error) for
+// `flurry farm status`; it is written to a temporary name and renamed, as every output is. The
+// files stay the truth: a chunk with a failure record whose frames are complete (a later run)
+// is done.
 std::string prologue(const FarmPlan& p) {
   return "set -euo pipefail\nflurry=" + shellQuote(p.flurry) + "\nout=" + shellQuote(p.out) +
          "\n"
          "record_failure() {  # NAME STATUS LOG\n"
          "  mkdir -p \"$out/status\"\n"
-         "  printf 'exit %s, job %s, log %s\\n' \"$2\" \"${SLURM_JOB_ID:-none}\" \"$3\" \\\n"
+         "  printf 'exit %s, job %s, log %s: %s\\n' \"$2\" \"${SLURM_JOB_ID:-none}\" \"$3\" \\\n"
+         "    \"$(tail -n 1 \"$3\" 2>/dev/null || true)\" \\\n"
          "    >\"$out/status/$1.failed.tmp-$$\"\n"
          "  mv \"$out/status/$1.failed.tmp-$$\" \"$out/status/$1.failed\"\n"
          "}\n";

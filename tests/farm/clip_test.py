@@ -55,6 +55,11 @@ def status(out):
     return r.returncode, lines, resubmit
 
 
+def resubmits_broken(line):
+    """The line resubmits the broken chunk alone (with the plan's throttle), then the encode."""
+    return bool(line) and re.search(rf"--array={BROKEN}(%\d+)? .*encode\.sbatch", line)
+
+
 def clip_frames(path):
     r = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
                         "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", path],
@@ -125,7 +130,7 @@ def main():
         print(f"2. chunk {BROKEN} made to fail")
         frame = sabotage(out, plan)
         code, lines, resubmit = status(out)
-        if code != 1 or not resubmit or f"--array={BROKEN} " not in resubmit:
+        if code != 1 or not resubmits_broken(resubmit):
             fail(f"status after the sabotage (exit {code}) does not resubmit chunk {BROKEN} "
                  "alone:\n" + "\n".join(lines), out)
         encode = submit(cluster, resubmit, out)
@@ -134,7 +139,7 @@ def main():
             fail(f"the encode job {encode} is {state} after a failed chunk, not CANCELLED", out)
         code, lines, resubmit = status(out)
         named = [l for l in lines if l.startswith(f"chunk {BROKEN} ") and " failed " in l]
-        if code != 1 or not named or f"--array={BROKEN} " not in (resubmit or ""):
+        if code != 1 or not named or not resubmits_broken(resubmit):
             fail(f"status does not name chunk {BROKEN} as failed:\n" + "\n".join(lines), out)
         print("  " + named[0])
 

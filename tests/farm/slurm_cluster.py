@@ -22,6 +22,7 @@ import shutil
 import signal
 import socket
 import subprocess
+import sys
 import tempfile
 import time
 
@@ -284,5 +285,8 @@ def cluster_or_skip():
     if reason:
         print("SKIPPED: " + reason, flush=True)
         raise SystemExit(SKIP)
+    # A SIGTERM (ctest's timeout, a Ctrl-C'd make) ends the test through the context managers,
+    # which stop the daemons; Python's default would leave them running.
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))
     with SlurmCluster() as c:
         yield c
