@@ -79,6 +79,34 @@ TEST_F(FarmCommand, StatusOfAnUntouchedPlanResubmitsTheWholeChain) {
   EXPECT_NE(r.output.find("sbatch '" + (out / "bake.sbatch").string() + "'"), std::string::npos);
 }
 
+// A script whose flurry failed leaves OUT/status/NAME.failed; the status names the chunk failed
+// with the record's text (here without a bake, so the line resubmits the whole chain).
+TEST_F(FarmCommand, AFailureRecordMakesTheChunkFailedWithItsText) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(runFlurry("farm slurm " + kClip + " --chunks 3 -o " + out.string()).status, 0);
+  std::ofstream(out / "status" / "task_0001.failed") << "exit 2, job 7, log L: disk full\n";
+  auto r = runFlurry("farm status " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("chunk 1    failed   frames 16:32"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("exit 2, job 7, log L: disk full\n"), std::string::npos) << r.output;
+}
+
+TEST_F(FarmCommand, GatherRefusesWhileARunHasNoResults) {
+  std::ofstream(dir_ / "sweep.toml") << "scenes = [\"" << FLURRY_SOURCE_DIR
+                                     << "/scenes/oscillator.toml\"]\nmethods = [\"rk4\"]\n"
+                                        "dts = [0.01, 0.02]\n";
+  const fs::path out = dir_ / "o";
+  ASSERT_EQ(
+      runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " + out.string())
+          .status,
+      0);
+  auto r = runFlurry("farm gather " + out.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("runs 0-1 have no accuracy.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--array=0-1 "), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+}
+
 TEST_F(FarmCommand, MoreChunksThanFramesAreRefused) {
   auto r = runFlurry("farm slurm " + kClip + " --chunks 49 -o " + (dir_ / "o").string());
   EXPECT_EQ(r.status, 2);
