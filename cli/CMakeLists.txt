@@ -3,7 +3,8 @@
 add_library(flurry_cli STATIC app.cpp validators.cpp memory_limit.cpp model_overrides.cpp overlays.cpp sim_command.cpp render_command.cpp render_plan.cpp
                               encode_command.cpp compare_command.cpp encode_options.cpp
                               frame_pipeline.cpp simulation_feed.cpp progress.cpp interrupt.cpp
-                              bench_command.cpp regress_command.cpp regress_frames.cpp)
+                              bench_command.cpp regress_command.cpp regress_frames.cpp
+                              bake_command.cpp bake_manifest.cpp chunk_record.cpp json_fields.cpp)
 flurry_include_root(flurry_cli cli)
 target_link_libraries(flurry_cli PUBLIC flurry_scene flurry_render flurry_study flurry_io flurry_sim flurry_regress
                                         CLI11::CLI11 flurry_warnings)

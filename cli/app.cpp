@@ -72,6 +72,7 @@ void addCommands(CLI::App& app, int* exitCode) {
   app.set_help_all_flag("--help-all", "Help for every subcommand");
   addSimCommand(app, exitCode);
   addRenderCommand(app, exitCode);
+  addBakeCommand(app, exitCode);
   addEncodeCommand(app, exitCode);
   addCompareCommand(app, exitCode);
   addBenchCommand(app, exitCode);

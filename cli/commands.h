@@ -10,6 +10,7 @@ namespace flurry::cli {
 // Registers `flurry sim` on app; the callback stores its exit code in *exitCode.
 void addSimCommand(CLI::App& app, int* exitCode);
 void addRenderCommand(CLI::App& app, int* exitCode);
+void addBakeCommand(CLI::App& app, int* exitCode);
 void addEncodeCommand(CLI::App& app, int* exitCode);
 void addCompareCommand(CLI::App& app, int* exitCode);
 void addBenchCommand(CLI::App& app, int* exitCode);

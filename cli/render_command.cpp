@@ -1,6 +1,6 @@
 // `flurry render SCENE [-o clip.mp4|.webm|.gif] [--frames DIR] [--quality draft|final --crf N
 //  --preset P --codec C] [--method M --dt H] [--width W --height H --fps F --duration S
-//  --frame-range A:B --seed N
+//  --frame-range A:B --seed N --from BAKE
 //  --gl osmesa|egl|auto --no-msaa --threads N --quiet]`. With neither -o nor --frames the clip
 // goes to out/SCENE.mp4.
 #include <unistd.h>
@@ -13,6 +13,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli/chunk_record.h"
 #include "cli/commands.h"
 #include "cli/encode_options.h"
 #include "cli/frame_pipeline.h"
@@ -27,6 +28,7 @@
 #include "render/renderer.h"
 #include "render/text.h"
 #include "scene/scene_loader.h"
+#include "sim/checkpoint.h"
 #include "sim/draw_list.h"
 #include "sim/simulation.h"
 #include "study/auto_method.h"
@@ -335,6 +337,23 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
   return kOk;
 }
 
+// A --frame-range into --frames (a clip, not a sheet, still or --compare) leaves a chunk record.
+bool recordsChunk(const RenderOptions& o) {
+  return !o.frameRange.empty() && !o.frames.empty() && o.compare.empty() && o.sheet.empty() &&
+         !isStill(o);
+}
+
+// What identifies the chunk's frames: the scene and seed, the range and the size.
+ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
+  ChunkRecord r;
+  r.scene = o.scene;
+  r.sceneHash = sim::checkpointSceneHash(p.scene.model);
+  r.seed = p.scene.model.seed;
+  r.first = p.first, r.last = p.last;
+  r.width = p.view.width, r.height = p.view.height;
+  return r;
+}
+
 // The clip: frames into the pipeline (PNGs, the video, or both), then the summary.
 int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
                render::Renderer& renderer, const render::GlContext& context,
@@ -350,32 +369,55 @@ int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
   const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
                                   code == kInterruptedExit, target);
   if (finished != kOk) return finished;
+  if (code == kOk && recordsChunk(o)) {
+    if (Status ok = writeChunkRecord(chunkIdentity(o, p), o.frames, feed.stateHashes()); !ok)
+      return report(ok.error(), "flurry render");
+  }
   printSummary(o, p, clip, target, context, progress.seconds());
   return kOk;
 }
 
 // The plan, with method = "auto" resolved (cached beside the output) and the camera framed.
-Result<RenderPlan> settlePlan(RenderOptions& o) {
-  Result<RenderPlan> planned = planRender(o);
-  if (!planned) return planned;
-  RenderPlan& p = *planned;
+Status settlePlan(RenderOptions& o, RenderPlan& p) {
   if (o.video.output.empty() && o.frames.empty())
     o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
                                               : o.video.output + ".method.json";
   if (Status chosen = study::resolveAutoMethod(p.scene.model, p.scene.at("method"), cache, o.quiet);
       !chosen)
-    return chosen.error();
+    return chosen;
   frameTheClip(o, p);
-  return planned;
+  return {};
+}
+
+// A chunk (--frame-range with --frames, no video) whose record matches and whose frames all
+// hash as recorded is not rendered again; one that must be loses its old record first, so that
+// a record is only ever of a complete chunk.
+bool chunkIsRendered(const RenderOptions& o, const RenderPlan& p) {
+  if (!recordsChunk(o) || !o.video.output.empty()) return false;
+  const std::string why = whyRenderAgain(chunkIdentity(o, p), o.frames);
+  if (why.empty()) {
+    std::fprintf(stderr,
+                 "flurry render: frames %" PRId64 "..%" PRId64
+                 " already rendered (hashes match); skipped\n",
+                 p.first, p.last - 1);
+    return true;
+  }
+  std::error_code ec;
+  if (fs::remove(chunkRecordPath(o.frames, p.first, p.last), ec) && !o.quiet)
+    std::fprintf(stderr, "flurry render: rendering frames %" PRId64 "..%" PRId64 " again: %s\n",
+                 p.first, p.last - 1, why.c_str());
+  return false;
 }
 
 int runRender(RenderOptions o) {
   // From the first moment: a Ctrl-C at any point ends cleanly, never with a temporary left.
   catchInterrupts();
-  Result<RenderPlan> planned = settlePlan(o);
+  Result<RenderPlan> planned = planRender(o);
   if (!planned) return report(planned.error(), "flurry render");
   RenderPlan& p = *planned;
+  if (chunkIsRendered(o, p)) return kOk;
+  if (Status ok = settlePlan(o, p); !ok) return report(ok.error(), "flurry render");
   auto font = fontForText(p.scene, p.view, !o.title.empty() || p.columns > 0);
   if (!font) return report(font.error(), "flurry render");
   Progress progress("flurry render", p.last - p.first, o.quiet);
@@ -392,7 +434,7 @@ int runRender(RenderOptions o) {
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
   SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last,
-                      *overlays && (*overlays)->needsEnergies());
+                      *overlays && (*overlays)->needsEnergies(), recordsChunk(o));
   auto renderer = createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
@@ -464,6 +506,10 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--load-state", o->loadState,
                   "Start the clip at a checkpoint's time (`flurry sim --save-state`)")
       ->default_str("the scene's prewarm");
+  cmd->add_option("--from", o->from,
+                  "Start from the latest checkpoint at or before the first frame of a bake "
+                  "(`flurry bake`), with its seed, method and dt")
+      ->default_str("none");
   cmd->add_option("--max-memory", o->maxMemory,
                   "Refuse a render estimated to need more memory than this (512M, 4G)")
       ->check(byteSize())

@@ -11,6 +11,7 @@
 #include "cli/model_overrides.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "sim/checkpoint.h"
 #include "sim/memory.h"
 #include "sim/method.h"
 
@@ -95,6 +96,87 @@ Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
   p.resumed = sim::Simulation::create(p.scene.model);
   if (auto info = loadCheckpointFile(o.loadState, *p.resumed); !info) return info.error();
   p.start = p.resumed->time();
+  return {};
+}
+
+// --from takes where the clip starts, its seed, method and dt from the bake: the options that
+// would say otherwise are refused, each by name, as are the renders that are not frames of the
+// baked clip.
+Status checkFromOptions(const RenderOptions& o) {
+  if (o.from.empty()) return {};
+  const std::string why = "; the bake in " + o.from + " fixed them (" + manifestPath(o.from) +
+                          "): drop it, or bake again with it";
+  if (!o.loadState.empty())
+    return badInput("--from and --load-state both say where the clip starts; give one");
+  if (o.prewarm >= 0) return badInput("--from and --prewarm: where the clip starts" + why);
+  if (!o.method.empty()) return badInput("--from and --method: the method" + why);
+  if (o.dt > 0) return badInput("--from and --dt: the time step" + why);
+  if (o.seed >= 0) return badInput("--from and --seed: the seed" + why);
+  if (!o.compare.empty() || !o.sheet.empty() || isStill(o))
+    return badInput(
+        "--from renders frames of the baked clip: not with --compare, --sheet or a still "
+        "(-o FILE.png); give --frame-range A:B with --frames DIR or -o CLIP");
+  return {};
+}
+
+// The bake's method and dt replace the scene's (its seed was given to the loader), and the
+// scene must be the one baked: the hash of its file's bytes and the seed.
+Status applyBake(const RenderOptions& o, RenderPlan& p) {
+  if (!p.bake) return {};
+  const BakeManifest& b = *p.bake;
+  const SourceLocation file{manifestPath(o.from)};
+  sim::Model& m = p.scene.model;
+  if (Status ok = overrideMethod(b.method, m, "the manifest's 'method'"); !ok)
+    return badInput(ok.error().message, file);
+  m.dt = b.dt;
+  if (const std::uint64_t mine = sim::checkpointSceneHash(m); mine != b.sceneHash) {
+    char why[256];
+    std::snprintf(why, sizeof why,
+                  "'scene_hash' %016" PRIx64 " is not %s's (%016" PRIx64 " with seed %" PRIu64
+                  "): the bake is of another scene file ('scene': %s) or of this one before it "
+                  "changed; bake this scene again",
+                  b.sceneHash, o.scene.c_str(), mine, m.seed, b.scene.c_str());
+    return badInput(why, file);
+  }
+  if (p.simFps != b.fps || p.duration != b.duration) {
+    std::ostringstream why;
+    why << "the bake is of a clip of " << b.duration << " s at " << b.fps
+        << " frames/s, this render's is " << p.duration << " s at " << p.simFps
+        << "; drop --fps, --speed and --duration, or bake the clip you render";
+    return badInput(why.str(), file);
+  }
+  return {};
+}
+
+// The latest checkpoint at or before frame `first`'s step, loaded (sim::loadCheckpoint checks
+// its header against the scene and its state against its hash) and checked against the
+// manifest's state hash. The clip still starts at the prewarm: the feed steps on from the
+// checkpoint to each frame's step, as a run from t = 0 does.
+Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
+  if (!p.bake) return {};
+  const BakeManifest& b = *p.bake;
+  const double dt = p.scene.model.dt;
+  const std::int64_t target = sim::stepAtOrBefore(p.start + double(p.first) / p.simFps, dt);
+  std::size_t k = b.checkpoints.size();
+  while (k > 0 && b.checkpoints[k - 1].step > target) --k;
+  if (k == 0)
+    return badInput("no checkpoint at or before frame " + std::to_string(p.first) + " (step " +
+                        std::to_string(target) + "); bake the scene again",
+                    SourceLocation{manifestPath(o.from)});
+  const BakedCheckpoint& c = b.checkpoints[k - 1];
+  const std::string path = (fs::path(o.from) / c.file).string();
+  p.resumed = sim::Simulation::create(p.scene.model);
+  auto info = loadCheckpointFile(path, *p.resumed);
+  if (!info) return info.error();
+  if (info->stateHash != c.stateHash || info->step != c.step) {
+    char why[256];
+    std::snprintf(why, sizeof why,
+                  "state hash %016" PRIx64 " at step %" PRId64 ", where %s says %016" PRIx64
+                  " at step %" PRId64 ": the file is not the one baked; bake the scene again",
+                  info->stateHash, info->step, manifestPath(o.from).c_str(), c.stateHash, c.step);
+    return badInput(why, SourceLocation{path});
+  }
+  p.bakedCheckpoint = k - 1;
   return {};
 }
 
@@ -211,14 +293,24 @@ Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
 }  // namespace
 
 Result<RenderPlan> planRender(const RenderOptions& o) {
+  if (Status ok = checkFromOptions(o); !ok) return ok.error();
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
+  std::optional<BakeManifest> bake;
+  if (!o.from.empty()) {  // read first: the bake's seed is the loader's
+    auto read = readManifest(o.from);
+    if (!read) return read.error();
+    loadOptions.seed = read->seed;
+    bake = std::move(*read);
+  }
   scene::LoadResult loaded = scene::loadSceneFile(o.scene, loadOptions);
   if (!loaded) return loaded.error();
   RenderPlan p;
   p.scene = std::move(*loaded);
+  p.bake = std::move(bake);
   applyOverrides(o, p);
   if (Status ok = overrideIntegrator(o, p); !ok) return ok.error();
+  if (Status ok = applyBake(o, p); !ok) return ok.error();
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
   if (Status ok = checkClipLength(p.duration, p.simFps, p.scene.model); !ok) return ok.error();
   const std::int64_t frameCount = render::clipFrameCount(p.duration, p.simFps);
@@ -228,11 +320,19 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   if (Status ok = chooseStill(o, frameCount, p); !ok) return ok.error();
   if (Status ok = chooseSheet(o, frameCount, p); !ok) return ok.error();
   if (Status ok = chooseCompare(o, p); !ok) return ok.error();
+  if (Status ok = resumeFromBake(o, p); !ok) return ok.error();
   if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
   return p;
 }
 
 void frameTheClip(const RenderOptions& o, RenderPlan& p) {
+  if (p.bake) {  // the fit frameWholeClip makes, to the box the bake recorded
+    if (p.bake->cameraFitted && !p.view.cameraGiven && !p.bake->bounds.empty())
+      p.view.camera =
+          scene::fitCamera(p.bake->bounds.lo, p.bake->bounds.hi, p.scene.model.dimension,
+                           float(p.view.width) / float(p.view.height));
+    return;
+  }
   // --duration's clip and the options' size and fps are framed, not the scene's.
   render::View sampled = p.view;  // framed at the frames' simulated times
   sampled.fps = p.simFps;

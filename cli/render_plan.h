@@ -5,10 +5,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
+#include "cli/bake_manifest.h"
 #include "cli/encode_options.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
@@ -20,7 +22,7 @@ namespace flurry::cli {
 // `flurry render`'s options as given (0 or empty: the scene's own).
 struct RenderOptions {
   std::string scene, frames, frameRange, gl = "auto", loadState, maxMemory, method, title, sheet,
-                                         compare;
+                                         compare, from;
   EncodeOptions video;
   int width = 0, height = 0, threads = 0;
   double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1, at = -1;
@@ -43,6 +45,10 @@ struct RenderPlan {
   double simFps = 30;
   std::unique_ptr<sim::Simulation> resumed;
   std::int64_t first = 0, last = 0;
+  // --from DIR: the bake's manifest (its seed, method and dt are the render's; its box frames a
+  // scene without a camera) and the checkpoint the clip resumes from.
+  std::optional<BakeManifest> bake;
+  std::size_t bakedCheckpoint = 0;
 };
 
 // Loads the scene and settles the plan: BadInput, with the key's or the option's place, for
@@ -52,8 +58,10 @@ Result<RenderPlan> planRender(const RenderOptions& o);
 // A scene without [render.camera] is framed on the whole clip's motion, found by simulating it
 // once first (sim/clip_bounds.h): the loader's fit to the starting positions lost a thrown
 // particle half a second in. The clip is prewarm to prewarm + duration (--duration's), so a
-// --frame-range or a checkpoint's clip draws with the camera of the whole. Frames whose drawn
-// box still leaves the view (a perspective fit seen at an angle) are warned of by number.
+// --frame-range or a checkpoint's clip draws with the camera of the whole. With --from the bake
+// has boxed the clip already: the camera is fitted to its box without simulating again. Frames
+// whose drawn box still leaves the view (a perspective fit seen at an angle) are warned of by
+// number.
 void frameTheClip(const RenderOptions& o, RenderPlan& p);
 
 // -o FILE.png without --sheet: one frame.

@@ -21,8 +21,13 @@ Status stepTo(sim::Simulation& sim, double t) {
 
 SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
                                double start, double fps, std::int64_t first, std::int64_t last,
-                               bool energies)
-    : simulation_(std::move(simulation)), lists_(2), stats_(2), energies_(energies), free_{0, 1} {
+                               bool energies, bool hashes)
+    : simulation_(std::move(simulation)),
+      lists_(2),
+      stats_(2),
+      energies_(energies),
+      hashes_(hashes),
+      free_{0, 1} {
   thread_ = std::thread([this, &model, start, fps, first, last] {
     try {
       run(model, start, fps, first, last);
@@ -88,9 +93,11 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
       stats.energy = simulation->energy();
       stats.kinetic = simulation->kineticEnergy();
     }
+    const std::uint64_t hash = hashes_ ? simulation->stateHash() : 0;
     {
       std::lock_guard lock(mutex_);
       ready_.push_back({&lists_[std::size_t(slot)], frame, t, &stats});
+      if (hashes_) stateHashes_.push_back(hash);
     }
     changed_.notify_all();
   }
@@ -129,6 +136,11 @@ std::string SimulationFeed::blowUp() const {
 double SimulationFeed::blowUpTime() const {
   std::lock_guard lock(mutex_);
   return blowUpTime_;
+}
+
+std::vector<std::uint64_t> SimulationFeed::stateHashes() const {
+  std::lock_guard lock(mutex_);
+  return stateHashes_;
 }
 
 }  // namespace flurry::cli

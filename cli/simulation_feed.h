@@ -45,8 +45,11 @@ class SimulationFeed {
   // loaded checkpoint); else a simulation of `model` (which must outlive the feed) is created on
   // the feed's thread, beside the caller's GL set-up.
   // `energies`: fill Stats' energies (a pass over the state and the springs a frame).
+  // `hashes`: record each frame's sim::stateHash (a pass over the state a frame), for
+  // stateHashes().
   SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation, double start,
-                 double fps, std::int64_t first, std::int64_t last, bool energies = false);
+                 double fps, std::int64_t first, std::int64_t last, bool energies = false,
+                 bool hashes = false);
   ~SimulationFeed();  // stops the simulation thread
   SimulationFeed(const SimulationFeed&) = delete;
   SimulationFeed& operator=(const SimulationFeed&) = delete;
@@ -61,6 +64,8 @@ class SimulationFeed {
   // End::OutOfMemory what failed.
   std::string blowUp() const;
   double blowUpTime() const;  // for End::BlowUp: the simulated time of the step that blew up
+  // With `hashes`: the state hash of each frame handed out so far, frame `first` first.
+  std::vector<std::uint64_t> stateHashes() const;
 
  private:
   void run(const sim::Model& model, double start, double fps, std::int64_t first,
@@ -70,7 +75,8 @@ class SimulationFeed {
   std::unique_ptr<sim::Simulation> simulation_;
   std::vector<sim::DrawList> lists_;
   std::vector<Stats> stats_;  // one per list
-  bool energies_ = false;
+  bool energies_ = false, hashes_ = false;
+  std::vector<std::uint64_t> stateHashes_;
   std::vector<int> free_;  // indices into lists_
   std::deque<Frame> ready_;
   int current_ = -1;  // the list next() handed out

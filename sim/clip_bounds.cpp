@@ -5,6 +5,15 @@
 
 namespace flurry::sim {
 
+Box drawnBox(const Simulation& simulation, DrawList& scratch) {
+  scratch.clear();
+  appendToDrawList(simulation, scratch);
+  Box box;
+  for (const PointVertex& p : scratch.points) box.add(Vec3(p.x, p.y, p.z));
+  for (const LineVertex& v : scratch.lines) box.add(Vec3(v.x, v.y, v.z));
+  return box;
+}
+
 ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames) {
   ClipBounds out;
   auto simulation = Simulation::create(model);
@@ -15,11 +24,7 @@ ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t
       simulation->step();
       if (simulation->findBlowUp()) return out;
     }
-    list.clear();
-    appendToDrawList(*simulation, list);
-    Box box;
-    for (const PointVertex& p : list.points) box.add(Vec3(p.x, p.y, p.z));
-    for (const LineVertex& v : list.lines) box.add(Vec3(v.x, v.y, v.z));
+    const Box box = drawnBox(*simulation, list);
     out.frame.push_back(box);
     out.all.add(box);
   }

@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/draw_list.h"
 #include "sim/model.h"
 
 namespace flurry::sim {
+
+class Simulation;
 
 struct Box {
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
@@ -26,6 +29,10 @@ struct ClipBounds {
   Box all;                 // every point of every frame
   std::vector<Box> frame;  // per frame (empty: nothing drawn)
 };
+
+// The box around the points and line vertices `simulation` draws now (`scratch` is reused for
+// its draw list). `flurry bake` boxes its frames with it as the pre-pass below does.
+Box drawnBox(const Simulation& simulation, DrawList& scratch);
 
 // Simulates `model` from t = 0 and boxes the drawn points at the frame times start + k / fps,
 // k < frames. A blow-up ends the pre-pass there (the render reports it at that frame).

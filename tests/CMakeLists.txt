@@ -32,7 +32,7 @@ gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT 
 # Scene files and the command line: bad input, exit codes, outputs never half-written.
 add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.cpp
                                 cli/bench_command_test.cpp cli/command_line_test.cpp
-                                cli/overlays_test.cpp)
+                                cli/overlays_test.cpp cli/bake_command_test.cpp)
 target_include_directories(flurry_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_cli_tests PRIVATE flurry_cli flurry_scene GTest::gtest_main
                                                flurry_warnings)
@@ -46,7 +46,7 @@ gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_
 # without one every test fails and says why.
 add_executable(flurry_pixel_tests render/analytic_test.cpp render/golden_test.cpp
                                   render/render_command_test.cpp render/compare_test.cpp
-                                  render/text_test.cpp)
+                                  render/text_test.cpp render/bake_render_test.cpp)
 target_include_directories(flurry_pixel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_pixel_tests PRIVATE flurry_render flurry_scene flurry_sim
                                                  GTest::gtest_main flurry_warnings)

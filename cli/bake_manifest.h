@@ -1,0 +1,53 @@
+// The manifest of a bake (`flurry bake`, docs/commands.md): what clip of which scene was
+// simulated, with which seed, method and dt, the checkpoints taken on the way, and, for a scene
+// without [render.camera], the box that every frame's drawn points lie in, so that a chunk
+// rendered from a checkpoint is framed as the whole clip is without simulating the whole clip.
+// Written last, atomically: a folder with a manifest holds a complete bake.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "render/view.h"
+#include "sim/clip_bounds.h"
+
+namespace flurry::cli {
+
+// 1: the first format.
+inline constexpr int kBakeManifestVersion = 1;
+
+struct BakedCheckpoint {
+  std::string file;  // beside the manifest
+  std::int64_t step = 0;
+  double time = 0;  // s, step x dt
+  std::uint64_t stateHash = 0;
+};
+
+struct BakeManifest {
+  std::string scene;  // the path the bake was given
+  std::uint64_t sceneHash = 0, seed = 0;
+  std::string method;
+  double dt = 0, fps = 0, prewarm = 0, duration = 0, every = 0;
+  std::int64_t frames = 0;
+  // A scene without [render.camera]: every drawn point of every frame (empty if none was drawn)
+  // and the camera fitted to it at the scene's width x height.
+  bool cameraFitted = false;
+  sim::Box bounds;
+  render::Camera camera;
+  int width = 0, height = 0;
+  std::vector<BakedCheckpoint> checkpoints;  // by step, ascending
+};
+
+// "DIR/manifest.json"
+std::string manifestPath(const std::string& dir);
+// "state_000042.flck"
+std::string checkpointName(std::size_t index);
+
+std::string encodeManifest(const BakeManifest& manifest);
+// Reads and checks DIR/manifest.json; BadInput located at the file, naming the field.
+Result<BakeManifest> readManifest(const std::string& dir);
+
+}  // namespace flurry::cli

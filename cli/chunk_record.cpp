@@ -1,0 +1,156 @@
+#include "cli/chunk_record.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include "base/fnv.h"
+#include "cli/frame_pipeline.h"
+#include "cli/json_fields.h"
+#include "io/output_file.h"
+#include "regress/json.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace jf = json_fields;
+using regress::json::Value;
+
+const std::string kRemedy = "delete it, and the chunk is rendered again";
+
+Result<ChunkFrame> readFrame(const Value& entry, const std::string& file) {
+  if (entry.type != Value::Type::Object)
+    return badInput("'frames' must hold objects {index, file, hash, state_hash}; " + kRemedy,
+                    SourceLocation{file});
+  ChunkFrame f;
+  auto index = jf::integer(entry, "index", file, kRemedy);
+  if (!index) return index.error();
+  auto name = jf::text(entry, "file", file, kRemedy);
+  if (!name) return name.error();
+  auto hash = jf::hash(entry, "hash", file, kRemedy);
+  if (!hash) return hash.error();
+  auto state = jf::hash(entry, "state_hash", file, kRemedy);
+  if (!state) return state.error();
+  if (name->empty() || fs::path(*name).filename() != *name)
+    return badInput("frame file '" + *name + "' must be a name beside the record; " + kRemedy,
+                    SourceLocation{file});
+  f.index = *index, f.file = *name, f.hash = *hash, f.stateHash = *state;
+  return f;
+}
+
+Status readHeader(const Value& root, const std::string& file, ChunkRecord& r) {
+  auto version = jf::integer(root, "version", file, kRemedy);
+  if (!version) return version.error();
+  if (*version != kChunkRecordVersion)
+    return badInput(
+        "'version' " + std::to_string(*version) + " is not one this flurry reads; " + kRemedy,
+        SourceLocation{file});
+  auto scene = jf::text(root, "scene", file, kRemedy);
+  if (!scene) return scene.error();
+  auto hash = jf::hash(root, "scene_hash", file, kRemedy);
+  if (!hash) return hash.error();
+  std::int64_t seed = 0, width = 0, height = 0;
+  std::int64_t* fields[] = {&seed, &r.first, &r.last, &width, &height};
+  const char* keys[] = {"seed", "first", "last", "width", "height"};
+  for (int i = 0; i < 5; ++i) {
+    auto v = jf::integer(root, keys[i], file, kRemedy);
+    if (!v) return v.error();
+    *fields[i] = *v;
+  }
+  r.scene = *scene, r.sceneHash = *hash, r.seed = std::uint64_t(seed);
+  r.width = int(width), r.height = int(height);
+  return {};
+}
+
+}  // namespace
+
+std::string chunkRecordPath(const std::string& dir, std::int64_t first, std::int64_t last) {
+  return (fs::path(dir) / ("chunk_" + std::to_string(first) + "_" + std::to_string(last) + ".json"))
+      .string();
+}
+
+std::string encodeChunkRecord(const ChunkRecord& r) {
+  std::ostringstream out;
+  out << "{\n  \"format\": \"flurry-chunk\",\n  \"version\": " << kChunkRecordVersion
+      << ",\n  \"scene\": " << regress::json::quote(r.scene) << ",\n  \"scene_hash\": \""
+      << jf::hex16(r.sceneHash) << "\",\n  \"seed\": " << r.seed << ",\n  \"first\": " << r.first
+      << ",\n  \"last\": " << r.last << ",\n  \"width\": " << r.width
+      << ",\n  \"height\": " << r.height << ",\n  \"frames\": [";
+  for (std::size_t i = 0; i < r.frames.size(); ++i) {
+    const ChunkFrame& f = r.frames[i];
+    out << (i ? ",\n" : "\n") << "    {\"index\": " << f.index << ", \"file\": \"" << f.file
+        << "\", \"hash\": \"" << jf::hex16(f.hash) << "\", \"state_hash\": \""
+        << jf::hex16(f.stateHash) << "\"}";
+  }
+  out << "\n  ]\n}\n";
+  return out.str();
+}
+
+Result<ChunkRecord> readChunkRecord(const std::string& path) {
+  auto bytes = io::readFile(path);
+  if (!bytes) return bytes.error();
+  auto root = regress::json::parse(std::string(bytes->begin(), bytes->end()), path);
+  if (!root) return root.error();
+  if (root->type != Value::Type::Object)
+    return badInput("not a chunk record (a JSON object); " + kRemedy, SourceLocation{path});
+  ChunkRecord r;
+  if (Status ok = readHeader(*root, path, r); !ok) return ok.error();
+  auto frames = jf::array(*root, "frames", path, kRemedy);
+  if (!frames) return frames.error();
+  for (const Value& entry : (*frames)->array) {
+    auto f = readFrame(entry, path);
+    if (!f) return f.error();
+    r.frames.push_back(*f);
+  }
+  return r;
+}
+
+Result<std::uint64_t> fileHash(const std::string& path) {
+  auto bytes = io::readFile(path);
+  if (!bytes) return bytes.error();
+  return fnv1a(bytes->data(), bytes->size());
+}
+
+std::string whyRenderAgain(const ChunkRecord& want, const std::string& dir) {
+  const std::string path = chunkRecordPath(dir, want.first, want.last);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "no chunk record " + path;
+  auto have = readChunkRecord(path);
+  if (!have) return have.error().text();
+  if (have->sceneHash != want.sceneHash || have->seed != want.seed)
+    return path + " is of another scene or seed";
+  if (have->width != want.width || have->height != want.height)
+    return path + " is of frames of another size";
+  if (have->frames.size() != std::size_t(want.last - want.first))
+    return path + " does not list every frame of the range";
+  for (std::size_t i = 0; i < have->frames.size(); ++i) {
+    const ChunkFrame& f = have->frames[i];
+    if (f.index != want.first + std::int64_t(i)) return path + " lists frames out of order";
+    const std::string frame = (fs::path(dir) / f.file).string();
+    auto hash = fileHash(frame);
+    if (!hash) return frame + " is missing";
+    if (*hash != f.hash) return frame + " differs from the recorded hash";
+  }
+  return {};
+}
+
+Status writeChunkRecord(ChunkRecord want, const std::string& dir,
+                        const std::vector<std::uint64_t>& stateHashes) {
+  const std::string path = chunkRecordPath(dir, want.first, want.last);
+  if (stateHashes.size() != std::size_t(want.last - want.first))
+    return badInput("the simulation handed out " + std::to_string(stateHashes.size()) +
+                    " frames of the chunk's " + std::to_string(want.last - want.first) +
+                    "; no record written to " + path);
+  want.frames.clear();
+  for (std::int64_t f = want.first; f < want.last; ++f) {
+    const std::string frame = framePath(dir, f);
+    auto hash = fileHash(frame);
+    if (!hash) return hash.error();
+    want.frames.push_back(
+        {f, fs::path(frame).filename().string(), *hash, stateHashes[std::size_t(f - want.first)]});
+  }
+  const std::string text = encodeChunkRecord(want);
+  return io::writeFileAtomically(path, std::vector<unsigned char>(text.begin(), text.end()));
+}
+
+}  // namespace flurry::cli

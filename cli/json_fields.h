@@ -1,0 +1,37 @@
+// The typed reads and writes that the bake's manifest and the chunk records share: a field of a
+// JSON object read with an error that names the file and the key, and 64-bit hashes written as
+// 16 hex digits (regress/json.h reads numbers as doubles, which would lose a hash's low bits).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "base/error.h"
+#include "regress/json.h"
+
+namespace flurry::cli::json_fields {
+
+using regress::json::Value;
+
+// "0123456789abcdef"
+std::string hex16(std::uint64_t h);
+
+// The shortest of %.15g, %.16g and %.17g that reads back to the same bits (times, the clip's
+// box): 0.3, not 0.29999999999999999.
+std::string exact(double v);
+
+// The member `key` of `object` as a number, string, integer (a whole number within 2^53) or
+// 16-hex-digit hash; BadInput located at `file`: "'key' is missing or not a ..." and `remedy`.
+Result<double> number(const Value& object, const char* key, const std::string& file,
+                      const std::string& remedy);
+Result<std::int64_t> integer(const Value& object, const char* key, const std::string& file,
+                             const std::string& remedy);
+Result<std::string> text(const Value& object, const char* key, const std::string& file,
+                         const std::string& remedy);
+Result<std::uint64_t> hash(const Value& object, const char* key, const std::string& file,
+                           const std::string& remedy);
+// The member `key` that must be an array (of objects, numbers, ...).
+Result<const Value*> array(const Value& object, const char* key, const std::string& file,
+                           const std::string& remedy);
+
+}  // namespace flurry::cli::json_fields

@@ -1,0 +1,175 @@
+// `flurry bake` end to end, without GL: the checkpoints and the manifest, checked against
+// `flurry sim`'s state hashes; bad options; a failed or interrupted bake leaves no manifest.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "regress/json.h"
+#include "support/run_flurry.h"
+#include "support/temp_dir.h"
+#include "support/tiny_scenes.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using flurry::regress::json::Value;
+using flurry::test::runFlurry;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// "state hash 0123456789abcdef" from flurry sim's summary line.
+std::string hashIn(const std::string& output) {
+  const auto at = output.find("state hash ");
+  return at == std::string::npos ? "" : output.substr(at + 11, 16);
+}
+
+class BakeCommand : public flurry::test::TempDirTest {
+ protected:
+  std::string scene() {
+    std::ofstream(dir_ / "fountain.toml") << flurry::test::kFramedFountain;
+    return (dir_ / "fountain.toml").string();
+  }
+  Value manifest(const fs::path& bake) {
+    auto parsed = flurry::regress::json::parse(read(bake / "manifest.json"), "manifest.json");
+    EXPECT_TRUE(bool(parsed)) << (parsed ? "" : parsed.error().message);
+    return parsed ? *parsed : Value{};
+  }
+};
+
+// Every 0.3 s of the clip's 0 .. 1.45 s, and at its start (the 0.25 s prewarm): steps 0, 25,
+// 30, 60, 90, 120 at dt = 0.01, each the state `flurry sim` reaches at that time.
+TEST_F(BakeCommand, CheckpointsEverySAndAtTheClipsStartAreSimsStates) {
+  const std::string fountain = scene();
+  const fs::path bake = dir_ / "bake";
+  auto r = runFlurry("bake " + fountain + " --every 0.3 -q -o " + bake.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Value m = manifest(bake);
+  EXPECT_EQ(m.find("version")->number, 1);
+  EXPECT_EQ(m.find("scene")->string, fountain);
+  EXPECT_EQ(m.find("scene_hash")->string.size(), 16u);
+  EXPECT_EQ(m.find("seed")->number, 11);
+  EXPECT_EQ(m.find("method")->string, "symplectic_euler");
+  EXPECT_EQ(m.find("dt")->number, 0.01);
+  EXPECT_EQ(m.find("fps")->number, 10);
+  EXPECT_EQ(m.find("prewarm")->number, 0.25);
+  EXPECT_EQ(m.find("duration")->number, 1.2);
+  EXPECT_EQ(m.find("frames")->number, 12);
+  EXPECT_EQ(m.find("bounds")->type, Value::Type::Object);  // no camera: the clip's box
+  EXPECT_EQ(m.find("camera")->find("kind")->string, "perspective");
+  const std::vector<Value>& list = m.find("checkpoints")->array;
+  const std::vector<int> steps = {0, 25, 30, 60, 90, 120};
+  ASSERT_EQ(list.size(), steps.size());
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "state_%06zu.flck", k);
+    EXPECT_EQ(list[k].find("file")->string, name);
+    EXPECT_TRUE(fs::exists(bake / name)) << name;
+    EXPECT_EQ(list[k].find("step")->number, steps[k]);
+    EXPECT_EQ(list[k].find("time")->number, steps[k] * 0.01);
+    auto sim = runFlurry("sim " + fountain + " --steps " + std::to_string(steps[k]));
+    EXPECT_EQ(list[k].find("state_hash")->string, hashIn(sim.output)) << sim.output;
+  }
+  // The same checkpoints with 2 threads; a scene with a camera records no box.
+  const fs::path two = dir_ / "two";
+  ASSERT_EQ(runFlurry("bake " + fountain + " --every 0.3 -q --threads 2 -o " + two.string()).status,
+            0);
+  for (std::size_t k = 0; k < steps.size(); ++k)
+    EXPECT_EQ(manifest(two).find("checkpoints")->array[k].find("state_hash")->string,
+              list[k].find("state_hash")->string);
+  const std::string points = std::string(FLURRY_SOURCE_DIR) + "/tests/render/scenes/points.toml";
+  ASSERT_EQ(runFlurry("bake " + points + " --every 0.5 -q -o " + (dir_ / "cam").string()).status,
+            0);
+  EXPECT_EQ(manifest(dir_ / "cam").find("bounds")->type, Value::Type::Null);
+  EXPECT_EQ(manifest(dir_ / "cam").find("checkpoints")->array.size(), 3u);  // 0, 0.5, 1 s
+}
+
+TEST_F(BakeCommand, OptionsReplaceTheScenesSeedMethodAndDt) {
+  const std::string fountain = scene();
+  const fs::path bake = dir_ / "bake";
+  auto r = runFlurry("bake " + fountain + " --every 1 --seed 5 --method rk4 --dt 0.005 -o " +
+                     bake.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("manifest.json"), std::string::npos) << r.output;
+  const Value m = manifest(bake);
+  EXPECT_EQ(m.find("seed")->number, 5);
+  EXPECT_EQ(m.find("method")->string, "rk4");
+  EXPECT_EQ(m.find("dt")->number, 0.005);
+  auto sim = runFlurry("sim " + fountain + " --method rk4 --dt 0.005 --steps 200");
+  EXPECT_NE(m.find("checkpoints")->array[2].find("state_hash")->string, hashIn(sim.output))
+      << "seed 5 must differ from the scene's 11";
+}
+
+TEST_F(BakeCommand, BadOptionsNameTheOptionAndWriteNothing) {
+  const std::string fountain = scene();
+  const std::string out = " -o " + (dir_ / "bake").string();
+  for (const char* bad : {" --every 0", " --every -1", " --every x", " --every nan"}) {
+    auto r = runFlurry("bake " + fountain + bad + out);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("--every"), std::string::npos) << bad << ": " << r.output;
+  }
+  auto r = runFlurry("bake " + fountain + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--every"), std::string::npos) << r.output;
+  r = runFlurry("bake " + fountain + " --every 0.5");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--output"), std::string::npos) << r.output;
+  r = runFlurry("bake " + fountain + " --every 1e-9" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("give a larger --every"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bake/manifest.json"));
+  r = runFlurry("bake " + fountain + " --every 0.5 -o /proc/flurry-cannot-write");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("choose a writable -o DIR"), std::string::npos) << r.output;
+  r = runFlurry("bake " + fountain + " --every 0.5 --method nope" + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--method"), std::string::npos) << r.output;
+}
+
+// A blow-up exits 3 and an interrupted bake 130; neither leaves a manifest, not even the one an
+// earlier bake wrote into the folder (its checkpoints are being overwritten).
+TEST_F(BakeCommand, AFailedOrInterruptedBakeLeavesNoManifest) {
+  std::ofstream(dir_ / "stiff.toml") << R"(dimension = 2
+duration = 100
+dt = 0.1
+method = "euler"
+pinned = [0]
+[[particle]]
+position = [0, 0]
+[[particle]]
+position = [1, 0]
+[[spring]]
+a = 0
+b = 1
+stiffness = 10000
+rest = 0.5
+)";
+  const fs::path bake = dir_ / "bake";
+  const std::string stiff = (dir_ / "stiff.toml").string();
+  ASSERT_EQ(runFlurry("bake " + stiff + " --every 0.1 --method implicit_euler -q -o " +
+                      bake.string())
+                .status,
+            0);
+  ASSERT_TRUE(fs::exists(bake / "manifest.json"));
+  auto r = runFlurry("bake " + stiff + " --every 0.1 -q -o " + bake.string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("numerical blow-up"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bake / "manifest.json"));
+  // Snow's 13,500 flakes a second take minutes to bake: interrupted a second in.
+  const std::string snow = std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml";
+  r = flurry::test::runShell("timeout --preserve-status -s INT 1 " + std::string(FLURRY_BINARY) +
+                             " bake " + snow + " --every 1 -o " + bake.string() + " 2>&1");
+  EXPECT_EQ(r.status, 130) << r.output;
+  EXPECT_NE(r.output.find("no manifest"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bake / "manifest.json"));
+  for (const auto& e : fs::directory_iterator(bake))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+}  // namespace
