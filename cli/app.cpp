@@ -72,11 +72,11 @@ void addCommands(CLI::App& app, int* exitCode) {
   app.set_help_all_flag("--help-all", "Help for every subcommand");
   addSimCommand(app, exitCode);
   addRenderCommand(app, exitCode);
-  addBakeCommand(app, exitCode);
   addEncodeCommand(app, exitCode);
   addCompareCommand(app, exitCode);
   addBenchCommand(app, exitCode);
   addRegressCommand(app, exitCode);
+  addBakeCommand(app, exitCode);
 }
 
 int parseAndRun(CLI::App& app, int argc, const char* const* argv, const int* exitCode) {

@@ -57,6 +57,16 @@ Status readHeader(const Value& root, const std::string& file, ChunkRecord& r) {
     if (!v) return v.error();
     *fields[i] = *v;
   }
+  double* clip[] = {&r.dt, &r.fps, &r.start, &r.duration};
+  const char* clipKeys[] = {"dt", "fps", "start", "duration"};
+  for (int i = 0; i < 4; ++i) {
+    auto v = jf::number(root, clipKeys[i], file, kRemedy);
+    if (!v) return v.error();
+    *clip[i] = *v;
+  }
+  auto method = jf::text(root, "method", file, kRemedy);
+  if (!method) return method.error();
+  r.method = *method;
   r.scene = *scene, r.sceneHash = *hash, r.seed = std::uint64_t(seed);
   r.width = int(width), r.height = int(height);
   return {};
@@ -75,7 +85,10 @@ std::string encodeChunkRecord(const ChunkRecord& r) {
       << ",\n  \"scene\": " << regress::json::quote(r.scene) << ",\n  \"scene_hash\": \""
       << jf::hex16(r.sceneHash) << "\",\n  \"seed\": " << r.seed << ",\n  \"first\": " << r.first
       << ",\n  \"last\": " << r.last << ",\n  \"width\": " << r.width
-      << ",\n  \"height\": " << r.height << ",\n  \"frames\": [";
+      << ",\n  \"height\": " << r.height << ",\n  \"method\": \"" << r.method
+      << "\",\n  \"dt\": " << jf::exact(r.dt) << ",\n  \"fps\": " << jf::exact(r.fps)
+      << ",\n  \"start\": " << jf::exact(r.start) << ",\n  \"duration\": " << jf::exact(r.duration)
+      << ",\n  \"frames\": [";
   for (std::size_t i = 0; i < r.frames.size(); ++i) {
     const ChunkFrame& f = r.frames[i];
     out << (i ? ",\n" : "\n") << "    {\"index\": " << f.index << ", \"file\": \"" << f.file
@@ -121,6 +134,9 @@ std::string whyRenderAgain(const ChunkRecord& want, const std::string& dir) {
     return path + " is of another scene or seed";
   if (have->width != want.width || have->height != want.height)
     return path + " is of frames of another size";
+  if (have->method != want.method || have->dt != want.dt || have->fps != want.fps ||
+      have->start != want.start || have->duration != want.duration)
+    return path + " is of another clip (method, dt, fps, start or duration)";
   if (have->frames.size() != std::size_t(want.last - want.first))
     return path + " does not list every frame of the range";
   for (std::size_t i = 0; i < have->frames.size(); ++i) {

@@ -26,6 +26,9 @@ struct ChunkRecord {
   std::uint64_t sceneHash = 0, seed = 0;
   std::int64_t first = 0, last = 0;  // frames [first, last)
   int width = 0, height = 0;
+  // The clip the frames are of: frame k at start + k / fps s, of `duration` s, simulated so.
+  std::string method;
+  double dt = 0, fps = 0, start = 0, duration = 0;
   std::vector<ChunkFrame> frames;
 };
 
@@ -39,9 +42,9 @@ Result<ChunkRecord> readChunkRecord(const std::string& path);
 // FNV-1a 64 of the file's bytes.
 Result<std::uint64_t> fileHash(const std::string& path);
 
-// Why the chunk `want` (its scene hash, seed, range and size) must be rendered again into `dir`:
-// no record, another scene, seed, range or size, or a frame missing or not as recorded. Empty
-// when every frame is there with its recorded hash.
+// Why the chunk `want` (its scene hash, seed, range, size and clip) must be rendered again into
+// `dir`: no record, another scene, seed, size or clip, or a frame missing or not as recorded.
+// Empty when every frame is there with its recorded hash.
 std::string whyRenderAgain(const ChunkRecord& want, const std::string& dir);
 
 // Writes the record of the chunk `want` just rendered into `dir`: each frame's frame_%05d.png

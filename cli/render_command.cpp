@@ -30,6 +30,7 @@
 #include "scene/scene_loader.h"
 #include "sim/checkpoint.h"
 #include "sim/draw_list.h"
+#include "sim/method.h"
 #include "sim/simulation.h"
 #include "study/auto_method.h"
 
@@ -351,6 +352,10 @@ ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
   r.seed = p.scene.model.seed;
   r.first = p.first, r.last = p.last;
   r.width = p.view.width, r.height = p.view.height;
+  const sim::Model& m = p.scene.model;
+  r.method = m.autoMethod ? "auto" : std::string(sim::methodName(m.method));
+  r.dt = m.autoMethod ? 0 : m.dt;  // the tool's choice comes later; the scene's bytes decide it
+  r.fps = p.simFps, r.start = p.start, r.duration = p.duration;
   return r;
 }
 

@@ -104,18 +104,27 @@ Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
 // baked clip.
 Status checkFromOptions(const RenderOptions& o) {
   if (o.from.empty()) return {};
-  const std::string why = "; the bake in " + o.from + " fixed them (" + manifestPath(o.from) +
-                          "): drop it, or bake again with it";
-  if (!o.loadState.empty())
-    return badInput("--from and --load-state both say where the clip starts; give one");
-  if (o.prewarm >= 0) return badInput("--from and --prewarm: where the clip starts" + why);
-  if (!o.method.empty()) return badInput("--from and --method: the method" + why);
-  if (o.dt > 0) return badInput("--from and --dt: the time step" + why);
-  if (o.seed >= 0) return badInput("--from and --seed: the seed" + why);
-  if (!o.compare.empty() || !o.sheet.empty() || isStill(o))
-    return badInput(
-        "--from renders frames of the baked clip: not with --compare, --sheet or a still "
-        "(-o FILE.png); give --frame-range A:B with --frames DIR or -o CLIP");
+  const std::string fixed = "; the bake in " + o.from + " fixed it (" + manifestPath(o.from) +
+                            "): drop it, or bake again with it";
+  const std::string clip =
+      ": --from renders frames of the baked clip; give --frame-range A:B with --frames DIR or "
+      "-o CLIP";
+  const struct {
+    bool given;
+    const char* option;
+    std::string why;
+  } refused[] = {
+      {!o.loadState.empty(), "--load-state", " both say where the clip starts; give one"},
+      {o.prewarm >= 0, "--prewarm", ": where the clip starts" + fixed},
+      {!o.method.empty(), "--method", ": the method" + fixed},
+      {o.dt > 0, "--dt", ": the time step" + fixed},
+      {o.seed >= 0, "--seed", ": the seed" + fixed},
+      {!o.compare.empty(), "--compare", clip},
+      {!o.sheet.empty(), "--sheet", clip},
+      {isStill(o), "a still (-o FILE.png)", clip},
+  };
+  for (const auto& r : refused)
+    if (r.given) return badInput(std::string("--from and ") + r.option + r.why);
   return {};
 }
 

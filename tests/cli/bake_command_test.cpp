@@ -152,10 +152,10 @@ rest = 0.5
 )";
   const fs::path bake = dir_ / "bake";
   const std::string stiff = (dir_ / "stiff.toml").string();
-  ASSERT_EQ(runFlurry("bake " + stiff + " --every 0.1 --method implicit_euler -q -o " +
-                      bake.string())
-                .status,
-            0);
+  ASSERT_EQ(
+      runFlurry("bake " + stiff + " --every 0.1 --method implicit_euler -q -o " + bake.string())
+          .status,
+      0);
   ASSERT_TRUE(fs::exists(bake / "manifest.json"));
   auto r = runFlurry("bake " + stiff + " --every 0.1 -q -o " + bake.string());
   EXPECT_EQ(r.status, 3) << r.output;

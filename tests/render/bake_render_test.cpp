@@ -46,8 +46,8 @@ TEST_F(BakeRender, ChunksFromABakeAreTheFullRendersFramesByteForByte) {
             0);
   auto baked = runFlurry("bake " + fountain_ + " --every 0.3 -q -o " + (dir_ / "bake").string());
   ASSERT_EQ(baked.status, 0) << baked.output;
-  const std::string from = " --from " + (dir_ / "bake").string() + " -q --frames " +
-                           (dir_ / "chunks").string();
+  const std::string from =
+      " --from " + (dir_ / "bake").string() + " -q --frames " + (dir_ / "chunks").string();
   auto a = runFlurry("render " + fountain_ + " --frame-range 0:5" + from);
   ASSERT_EQ(a.status, 0) << a.output;
   auto b = runFlurry("render " + fountain_ + " --frame-range 5:12 --threads 2" + from);
@@ -57,9 +57,9 @@ TEST_F(BakeRender, ChunksFromABakeAreTheFullRendersFramesByteForByte) {
     EXPECT_EQ(bytes(dir_ / "full" / frameName(f)), bytes(dir_ / "chunks" / frameName(f))) << f;
   }
   // Without the bake's box a chunk would be framed on its own start (the loader's fit).
-  auto mid = runFlurry("render " + fountain_ + " --frame-range 8:9 --from " +
-                       (dir_ / "bake").string() + " -q --width 128 --frames " +
-                       (dir_ / "wide").string());
+  auto mid =
+      runFlurry("render " + fountain_ + " --frame-range 8:9 --from " + (dir_ / "bake").string() +
+                " -q --width 128 --frames " + (dir_ / "wide").string());
   ASSERT_EQ(mid.status, 0) << mid.output;
   ASSERT_EQ(runFlurry("render " + fountain_ + " --frame-range 8:9 -q --width 128 --frames " +
                       (dir_ / "wide-full").string())
@@ -71,14 +71,14 @@ TEST_F(BakeRender, ChunksFromABakeAreTheFullRendersFramesByteForByte) {
 // A scene with a camera and [[trail]]s (their samples are in the state, so in the checkpoint).
 TEST_F(BakeRender, TrailsResumeFromACheckpointExactly) {
   const std::string trail = std::string(FLURRY_SOURCE_DIR) + "/tests/render/scenes/trail.toml";
-  ASSERT_EQ(runFlurry("render " + trail + " -q --frame-range 10:20 --frames " +
-                      (dir_ / "full").string())
-                .status,
-            0);
+  ASSERT_EQ(
+      runFlurry("render " + trail + " -q --frame-range 10:20 --frames " + (dir_ / "full").string())
+          .status,
+      0);
   ASSERT_EQ(runFlurry("bake " + trail + " --every 0.25 -q -o " + (dir_ / "bake").string()).status,
             0);
-  auto r = runFlurry("render " + trail + " --frame-range 10:20 --from " +
-                     (dir_ / "bake").string() + " -q --frames " + (dir_ / "chunk").string());
+  auto r = runFlurry("render " + trail + " --frame-range 10:20 --from " + (dir_ / "bake").string() +
+                     " -q --frames " + (dir_ / "chunk").string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (int f = 10; f < 20; ++f)
     EXPECT_EQ(bytes(dir_ / "full" / frameName(f)), bytes(dir_ / "chunk" / frameName(f))) << f;
@@ -132,8 +132,7 @@ TEST_F(BakeRender, ABrokenManifestOrAnOptionTheBakeFixedIsRefusedByName) {
     auto r = runFlurry("render " + fountain_ + bad + from);
     EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
     const std::string option = std::string(bad).substr(1, std::string(bad).find(' ', 1) - 1);
-    EXPECT_NE(r.output.find("--from and " + option), std::string::npos) << bad << ": "
-                                                                         << r.output;
+    EXPECT_NE(r.output.find("--from and " + option), std::string::npos) << bad << ": " << r.output;
   }
   auto r = runFlurry("render " + fountain_ + " --from " + bake.string() + " -q -o " +
                      (dir_ / "still.png").string());
@@ -169,8 +168,8 @@ TEST_F(BakeRender, ChunkRecordsSkipIntactChunksAndRenderBrokenOnesAgain) {
                           "\"file\": \"frame_00005.png\"", "\"hash\": \"", "\"state_hash\": \""})
     EXPECT_NE(record.find(key), std::string::npos) << key << " in " << record;
   EXPECT_EQ(record.find("frame_00006.png"), std::string::npos) << record;
-  ASSERT_EQ(runFlurry("bake " + fountain_ + " --every 0.3 -q -o " + (dir_ / "bake").string()).status,
-            0);
+  ASSERT_EQ(
+      runFlurry("bake " + fountain_ + " --every 0.3 -q -o " + (dir_ / "bake").string()).status, 0);
   ASSERT_EQ(runFlurry(chunk + (dir_ / "g").string() + " --from " + (dir_ / "bake").string()).status,
             0);
   EXPECT_EQ(bytes(dir_ / "g/chunk_2_6.json"), record);  // the same frames, the same states
@@ -195,6 +194,11 @@ TEST_F(BakeRender, ChunkRecordsSkipIntactChunksAndRenderBrokenOnesAgain) {
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output.find("skipped"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(frames / "chunk_2_5.json"));
+  // The same range of another clip (other frame times) is not the recorded chunk.
+  r = runFlurry(chunk + frames.string() + " --fps 20");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("skipped"), std::string::npos) << r.output;
+  EXPECT_NE(bytes(frames / "chunk_2_6.json").find("\"fps\": 20"), std::string::npos);
 }
 
 }  // namespace

@@ -37,8 +37,8 @@ TEST_F(RenderCommand, WritesNumberedFramesForTheRange) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir_ / "f")) names.push_back(e.path().filename());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names,
-            (std::vector<std::string>{"frame_00003.png", "frame_00004.png", "frame_00005.png"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"chunk_3_6.json", "frame_00003.png", "frame_00004.png",
+                                             "frame_00005.png"}));  // the record: bake_render_test
   Image img;
   std::string error;
   ASSERT_TRUE(readImage((dir_ / "f/frame_00004.png").string(), img, error)) << error;
