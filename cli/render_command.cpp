@@ -344,7 +344,8 @@ bool recordsChunk(const RenderOptions& o) {
          !isStill(o);
 }
 
-// What identifies the chunk's frames: the scene and seed, the range and the size.
+// What identifies the chunk's frames: the scene and seed, the range, the size and the clip (its
+// frame times and how it was simulated).
 ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
   ChunkRecord r;
   r.scene = o.scene;
@@ -513,7 +514,7 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
       ->default_str("the scene's prewarm");
   cmd->add_option("--from", o->from,
                   "Start from the latest checkpoint at or before the first frame of a bake "
-                  "(`flurry bake`), with its seed, method and dt")
+                  "(`flurry bake`), with its seed, method and dt (docs/farm.md)")
       ->default_str("none");
   cmd->add_option("--max-memory", o->maxMemory,
                   "Refuse a render estimated to need more memory than this (512M, 4G)")
