@@ -200,10 +200,12 @@ std::string encodeManifest(const BakeManifest& m) {
 Result<BakeManifest> readManifest(const std::string& dir) {
   const std::string file = manifestPath(dir);
   auto bytes = io::readFile(file);
-  if (!bytes)
-    return badInput("no bake manifest here (" + bytes.error().message +
-                        "); bake one first: " + "flurry bake SCENE --every S -o " + dir,
-                    SourceLocation{file});
+  if (!bytes) {  // its message names the file
+    Error missing = bytes.error();
+    missing.message +=
+        "; no bake there: bake one first (flurry bake SCENE --every S -o " + dir + ")";
+    return missing;
+  }
   auto root = regress::json::parse(std::string(bytes->begin(), bytes->end()), file);
   if (!root) return root.error();
   if (root->type != Value::Type::Object)
