@@ -76,6 +76,7 @@ void addCommands(CLI::App& app, int* exitCode) {
   addCompareCommand(app, exitCode);
   addBenchCommand(app, exitCode);
   addRegressCommand(app, exitCode);
+  addBakeCommand(app, exitCode);
   addFarmCommand(app, exitCode);
 }
 

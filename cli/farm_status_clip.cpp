@@ -1,10 +1,11 @@
-// The status of a clip's plan: the bake (its manifest), each chunk (its record and its frames),
-// the clip. Before `flurry render` writes and reads chunk records (issue 20, part A) this checks
-// that the files are there; their hashes are checked through part A's reader once it lands.
-#include <cstdio>
+// The status of a clip's plan: the bake (its manifest), each chunk (its record and every frame
+// hashing as recorded: the test `flurry render` itself makes before it skips a chunk), the clip.
 #include <filesystem>
 
+#include "cli/bake_manifest.h"
+#include "cli/chunk_record.h"
 #include "cli/farm_status.h"
+#include "cli/render_plan.h"
 
 namespace flurry::cli {
 namespace {
@@ -12,42 +13,50 @@ namespace {
 namespace fs = std::filesystem;
 using State = TaskStatus::State;
 
-std::string framePath(const FarmPlan& plan, std::int64_t k) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(k));
-  return (fs::path(framesDir(plan)) / name).string();
+// What the chunks' records must say: the render's own identity (chunkIdentity) under the options
+// the render script gives. Planned once, for the first chunk: the identity is the same for every
+// range but for its first and last frame, and a plan from the bake loads one checkpoint.
+Result<ChunkRecord> wantedChunk(const FarmPlan& plan) {
+  RenderOptions o;
+  o.scene = plan.scene, o.from = bakeDir(plan), o.frames = framesDir(plan);
+  o.frameRange =
+      std::to_string(plan.chunks.front().first) + ":" + std::to_string(plan.chunks.front().last);
+  o.width = plan.width, o.height = plan.height, o.threads = plan.threads;
+  Result<RenderPlan> planned = planRender(o);
+  if (!planned) return planned.error();
+  return chunkIdentity(o, *planned);
 }
 
-// Why the chunk is not done, or empty.
-std::string whyNotDone(const FarmPlan& plan, const FarmChunk& c) {
-  const std::string record = (fs::path(framesDir(plan)) / ("chunk_" + std::to_string(c.first) +
-                                                           "_" + std::to_string(c.last) + ".json"))
-                                 .string();
-  if (!fs::is_regular_file(record)) return "no chunk record " + record;
-  for (std::int64_t k = c.first; k < c.last; ++k)
-    if (!fs::is_regular_file(framePath(plan, k))) return framePath(plan, k) + " is missing";
-  return {};
+TaskStatus chunkStatus(const FarmPlan& plan, const FarmChunk& c, const Result<ChunkRecord>& want) {
+  TaskStatus s{State::Done, "chunk " + std::to_string(c.index),
+               "frames " + std::to_string(c.first) + ":" + std::to_string(c.last), c.index};
+  std::string why;
+  if (want) {
+    ChunkRecord range = *want;
+    range.first = c.first, range.last = c.last;
+    why = whyRenderAgain(range, framesDir(plan));
+  } else {
+    why = want.error().text();
+  }
+  if (why.empty()) return s;
+  // A failure record says why the last run failed; without one, what is missing says it.
+  const TaskStatus failed = notDone(plan, taskName(c.index), s);
+  if (failed.state == State::Failed) return failed;
+  s.state = State::Missing, s.detail += ": " + why;
+  return s;
 }
 
 }  // namespace
 
 std::vector<TaskStatus> clipStatus(const FarmPlan& plan) {
   std::vector<TaskStatus> all;
-  const std::string manifest = (fs::path(bakeDir(plan)) / "manifest.json").string();
-  TaskStatus baked{State::Done, "bake", manifest};
-  if (!fs::is_regular_file(manifest)) baked = notDone(plan, "bake", baked);
-  all.push_back(baked);
-  for (const FarmChunk& c : plan.chunks) {
-    TaskStatus s{State::Done, "chunk " + std::to_string(c.index),
-                 "frames " + std::to_string(c.first) + ":" + std::to_string(c.last), c.index};
-    const std::string why = whyNotDone(plan, c);
-    if (!why.empty()) {
-      TaskStatus failed = notDone(plan, taskName(c.index), s);
-      s.state = State::Missing, s.detail += ": " + why;
-      if (failed.state == State::Failed) s = failed;
-    }
-    all.push_back(s);
-  }
+  const bool baked = bool(readManifest(bakeDir(plan)));
+  TaskStatus bake{State::Done, "bake", manifestPath(bakeDir(plan))};
+  if (!baked) bake = notDone(plan, "bake", bake);
+  all.push_back(bake);
+  const Result<ChunkRecord> want =
+      baked ? wantedChunk(plan) : Result<ChunkRecord>(badInput("waits for the bake"));
+  for (const FarmChunk& c : plan.chunks) all.push_back(chunkStatus(plan, c, want));
   TaskStatus clip{State::Done, "clip", clipPath(plan)};
   if (!fs::exists(clipPath(plan))) clip = notDone(plan, "encode", clip);
   all.push_back(clip);
