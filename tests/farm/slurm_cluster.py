@@ -70,8 +70,8 @@ def node_line():
     slurmd matches against the configuration, and the CPUs, sockets and memory are the box's."""
     out = subprocess.run(["slurmd", "-C"], capture_output=True, text=True, check=True).stdout
     words = out.splitlines()[0].split()
-    # RealMemory a little under the measure: a node that reports less than it is configured
-    # with is drained.
+    # No RealMemory: a node that reports less memory than it is configured with is drained,
+    # and the jobs ask for none (select/cons_tres with CR_Core schedules cores only).
     words = [w for w in words if not w.startswith("RealMemory=")]
     return " ".join(words) + " NodeAddr=127.0.0.1 State=UNKNOWN"
 
