@@ -77,6 +77,7 @@ void addCommands(CLI::App& app, int* exitCode) {
   addBenchCommand(app, exitCode);
   addRegressCommand(app, exitCode);
   addBakeCommand(app, exitCode);
+  addFarmCommand(app, exitCode);
 }
 
 int parseAndRun(CLI::App& app, int argc, const char* const* argv, const int* exitCode) {

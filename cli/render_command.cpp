@@ -344,22 +344,6 @@ bool recordsChunk(const RenderOptions& o) {
          !isStill(o);
 }
 
-// What identifies the chunk's frames: the scene and seed, the range, the size and the clip (its
-// frame times and how it was simulated).
-ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
-  ChunkRecord r;
-  r.scene = o.scene;
-  r.sceneHash = sim::checkpointSceneHash(p.scene.model);
-  r.seed = p.scene.model.seed;
-  r.first = p.first, r.last = p.last;
-  r.width = p.view.width, r.height = p.view.height;
-  const sim::Model& m = p.scene.model;
-  r.method = m.autoMethod ? "auto" : std::string(sim::methodName(m.method));
-  r.dt = m.autoMethod ? 0 : m.dt;  // the tool's choice comes later; the scene's bytes decide it
-  r.fps = p.simFps, r.start = p.start, r.duration = p.duration;
-  return r;
-}
-
 // The clip: frames into the pipeline (PNGs, the video, or both), then the summary.
 int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
                render::Renderer& renderer, const render::GlContext& context,

@@ -364,6 +364,21 @@ void frameTheClip(const RenderOptions& o, RenderPlan& p) {
                  " frames (%s%s); give [render.camera] to frame them\n",
                  count, out.c_str(), count > 10 ? ", ..." : "");
 }
+
+ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
+  ChunkRecord r;
+  r.scene = o.scene;
+  r.sceneHash = sim::checkpointSceneHash(p.scene.model);
+  r.seed = p.scene.model.seed;
+  r.first = p.first, r.last = p.last;
+  r.width = p.view.width, r.height = p.view.height;
+  const sim::Model& m = p.scene.model;
+  r.method = m.autoMethod ? "auto" : std::string(sim::methodName(m.method));
+  r.dt = m.autoMethod ? 0 : m.dt;  // the tool's choice comes later; the scene's bytes decide it
+  r.fps = p.simFps, r.start = p.start, r.duration = p.duration;
+  return r;
+}
+
 bool isStill(const RenderOptions& o) {
   return fs::path(o.video.output).extension() == ".png" && o.sheet.empty();
 }

@@ -11,6 +11,7 @@
 
 #include "base/error.h"
 #include "cli/bake_manifest.h"
+#include "cli/chunk_record.h"
 #include "cli/encode_options.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
@@ -63,6 +64,11 @@ Result<RenderPlan> planRender(const RenderOptions& o);
 // whose drawn box still leaves the view (a perspective fit seen at an angle) are warned of by
 // number.
 void frameTheClip(const RenderOptions& o, RenderPlan& p);
+
+// What identifies the chunk's frames: the scene and seed, the range, the size and the clip (its
+// frame times and how it was simulated).
+// Shared with `flurry farm status`, which asks whether a chunk needs rendering as the render does.
+ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p);
 
 // -o FILE.png without --sheet: one frame.
 bool isStill(const RenderOptions& o);

@@ -1,0 +1,66 @@
+// The status of a clip's plan: the bake (its manifest), each chunk (its record and every frame
+// hashing as recorded: the test `flurry render` itself makes before it skips a chunk), the clip.
+#include <filesystem>
+
+#include "cli/bake_manifest.h"
+#include "cli/chunk_record.h"
+#include "cli/farm_status.h"
+#include "cli/render_plan.h"
+
+namespace flurry::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using State = TaskStatus::State;
+
+// What the chunks' records must say: the render's own identity (chunkIdentity) under the options
+// the render script gives. Planned once, for the first chunk: the identity is the same for every
+// range but for its first and last frame, and a plan from the bake loads one checkpoint.
+Result<ChunkRecord> wantedChunk(const FarmPlan& plan) {
+  RenderOptions o;
+  o.scene = plan.scene, o.from = bakeDir(plan), o.frames = framesDir(plan);
+  o.frameRange =
+      std::to_string(plan.chunks.front().first) + ":" + std::to_string(plan.chunks.front().last);
+  o.width = plan.width, o.height = plan.height, o.threads = plan.threads;
+  Result<RenderPlan> planned = planRender(o);
+  if (!planned) return planned.error();
+  return chunkIdentity(o, *planned);
+}
+
+TaskStatus chunkStatus(const FarmPlan& plan, const FarmChunk& c, const Result<ChunkRecord>& want) {
+  TaskStatus s{State::Done, "chunk " + std::to_string(c.index),
+               "frames " + std::to_string(c.first) + ":" + std::to_string(c.last), c.index};
+  std::string why;
+  if (want) {
+    ChunkRecord range = *want;
+    range.first = c.first, range.last = c.last;
+    why = whyRenderAgain(range, framesDir(plan));
+  } else {
+    why = want.error().text();
+  }
+  if (why.empty()) return s;
+  // A failure record says why the last run failed; without one, what is missing says it.
+  const TaskStatus failed = notDone(plan, taskName(c.index), s);
+  if (failed.state == State::Failed) return failed;
+  s.state = State::Missing, s.detail += ": " + why;
+  return s;
+}
+
+}  // namespace
+
+std::vector<TaskStatus> clipStatus(const FarmPlan& plan) {
+  std::vector<TaskStatus> all;
+  const bool baked = bool(readManifest(bakeDir(plan)));
+  TaskStatus bake{State::Done, "bake", manifestPath(bakeDir(plan))};
+  if (!baked) bake = notDone(plan, "bake", bake);
+  all.push_back(bake);
+  const Result<ChunkRecord> want =
+      baked ? wantedChunk(plan) : Result<ChunkRecord>(badInput("waits for the bake"));
+  for (const FarmChunk& c : plan.chunks) all.push_back(chunkStatus(plan, c, want));
+  TaskStatus clip{State::Done, "clip", clipPath(plan)};
+  if (!fs::exists(clipPath(plan))) clip = notDone(plan, "encode", clip);
+  all.push_back(clip);
+  return all;
+}
+
+}  // namespace flurry::cli
