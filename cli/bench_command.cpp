@@ -261,8 +261,8 @@ int runStability(const BenchOptions& o) {
   return kOk;
 }
 
-// bench cloth: the converged implicit Euler solution (Chebyshev local/global to an update of
-// 1e-11 m a step, checked against 1e-12 m) and a small-dt reference (velocity Verlet at dt/256,
+// bench cloth: the converged implicit Euler solution (Newton to a step of 1e-11 m, checked
+// against 1e-12 m) and a small-dt reference (velocity Verlet at dt/256,
 // checked against dt/512: the motion the implicit Euler step approximates).
 constexpr double kConvergedTolerance = 1e-11;  // m
 constexpr int kSmallDtDivisor = 256;

@@ -252,17 +252,30 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
 // implicit_solver and the local/global keys. Acceleration, rho and tolerance only mean something
 // to the local/global solver: given with CG they are refused rather than silently ignored.
 void readLocalGlobal(Reader& top, sim::Model& m) {
-  const bool localGlobal =
-      top.choice("implicit_solver", "cg", {"cg", "local_global"}) == "local_global";
+  const std::string solver = top.choice("implicit_solver", "cg", {"cg", "local_global", "newton"});
+  const bool localGlobal = solver == "local_global";
   if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
+  if (solver == "newton") m.implicitSolver = sim::Model::ImplicitSolver::Newton;
+  for (const char* key : {"newton_iterations", "newton_tolerance"})
+    if (top.has(key) && solver != "newton")
+      fail(*top.node(key),
+           "'" + std::string(key) + "' only applies with implicit_solver = \"newton\"");
+  m.newtonIterations = int(top.integer("newton_iterations", 20, 1, 1000));
+  m.newtonTolerance = top.number("newton_tolerance", 1e-9, 0, kInf, true, "m");
   m.localGlobalIterations = int(top.integer("local_global_iterations", 2, 1, 1000));
-  for (const char* key :
-       {"local_global_acceleration", "local_global_rho", "local_global_tolerance"})
+  for (const char* key : {"local_global_acceleration", "local_global_rho", "local_global_tolerance",
+                          "local_global_history"})
     if (top.has(key) && !localGlobal)
       fail(*top.node(key),
            "'" + std::string(key) + "' only applies with implicit_solver = " + "\"local_global\"");
-  if (top.choice("local_global_acceleration", "none", {"none", "chebyshev"}) == "chebyshev")
-    m.localGlobalAcceleration = sim::Model::Acceleration::Chebyshev;
+  const std::string acceleration =
+      top.choice("local_global_acceleration", "none", {"none", "chebyshev", "lbfgs"});
+  if (acceleration == "chebyshev") m.localGlobalAcceleration = sim::Model::Acceleration::Chebyshev;
+  if (acceleration == "lbfgs") m.localGlobalAcceleration = sim::Model::Acceleration::LBFGS;
+  if (top.has("local_global_history") && acceleration != "lbfgs")
+    fail(*top.node("local_global_history"),
+         "'local_global_history' only applies with local_global_acceleration = \"lbfgs\"");
+  m.localGlobalHistory = int(top.integer("local_global_history", 5, 1, 64));
   if (top.has("local_global_rho")) {
     // rho >= 1 is a plain iteration that does not converge; below 1e-4 from 1 Chebyshev's
     // weights are 2 to rounding.
@@ -409,10 +422,11 @@ void readColliders(Reader& top, sim::Model& m) {
 
 // Local-global factors its matrix once for one set of particles; emitters change the set.
 void checkSolverFits(Reader& top, const sim::Model& m) {
-  if (m.implicitSolver == sim::Model::ImplicitSolver::LocalGlobal && !m.emitters.empty())
+  if (m.implicitSolver != sim::Model::ImplicitSolver::ConjugateGradient && !m.emitters.empty())
     fail(*top.node("implicit_solver"),
-         "implicit_solver = \"local_global\" factors a fixed set "
-         "of particles once: it cannot be used with [[emitter]]s");
+         std::string("implicit_solver = \"") +
+             (m.implicitSolver == sim::Model::ImplicitSolver::Newton ? "newton" : "local_global") +
+             "\" factors a fixed set of particles once: it cannot be used with [[emitter]]s");
 }
 
 // One stage a table, in the order the keys are asked for: that order decides which error a

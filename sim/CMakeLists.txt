@@ -17,6 +17,8 @@ add_library(flurry_sim STATIC
   lifecycle.cpp
   trails.cpp
   local_global.cpp
+  local_global_lbfgs.cpp
+  newton_springs.cpp
   parallel.cpp)
 flurry_include_root(flurry_sim sim)
 find_package(Threads REQUIRED)

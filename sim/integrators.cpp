@@ -230,7 +230,7 @@ void Integrator<Real>::verlet(State<Real>& s, double t, Real h) {
 // definite since only symmetric, negative semi-definite Jacobian parts are kept).
 template <typename Real>
 void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
-  if (solver_ == Model::ImplicitSolver::LocalGlobal) return implicitEulerLocalGlobal(s, t, h);
+  if (solver_ != Model::ImplicitSolver::ConjugateGradient) return implicitEulerLocalGlobal(s, t, h);
   using Sparse = Eigen::SparseMatrix<Real>;
   const std::size_t n = s.count;
   const int N = int(dofs_);
@@ -276,15 +276,19 @@ void Integrator<Real>::implicitEuler(State<Real>& s, double t, Real h) {
 template <typename Real>
 void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h) {
   const std::size_t n = s.count, N = dofs_;
-  if (!localGlobal_ || localGlobalDt_ != double(h)) {
+  if ((!localGlobal_ && !newton_) || localGlobalDt_ != double(h)) {
     std::vector<double> mass(n);
     std::vector<bool> free(n);
     for (std::size_t i = 0; i < n; ++i) {
       mass[i] = double(s.mass[i]);
       free[i] = s.invMass[i] > 0;
     }
-    localGlobal_ = std::make_unique<LocalGlobalSolver>(sys_.springs(), mass, free, s.dim, double(h),
-                                                       localGlobalSettings_);
+    if (solver_ == Model::ImplicitSolver::Newton)
+      newton_ = std::make_unique<NewtonSpringSolver>(sys_.springs(), mass, free, s.dim, double(h),
+                                                     localGlobalSettings_.newton);
+    else
+      localGlobal_ = std::make_unique<LocalGlobalSolver>(sys_.springs(), mass, free, s.dim,
+                                                         double(h), localGlobalSettings_);
     localGlobalDt_ = double(h);
     localGlobalBuffers_.resize(3 * N);
   }
@@ -300,12 +304,15 @@ void Integrator<Real>::implicitEulerLocalGlobal(State<Real>& s, double t, Real h
     x[d] = xn[d] + hd * double(s.v()[d]);
     y[d] = x[d] + hd * hd * invm * double(f[d]);
   }
-  localGlobal_->solve(xn, y, x);
+  if (newton_)
+    newton_->solve(xn, y, x);
+  else
+    localGlobal_->solve(xn, y, x);
   for (std::size_t d = 0; d < N; ++d) {
     s.v()[d] = Real((x[d] - xn[d]) / hd);
     s.x()[d] = Real(x[d]);
   }
-  cgIterations_ = localGlobal_->iterations();
+  cgIterations_ = newton_ ? newton_->iterations() : localGlobal_->iterations();
 }
 
 template class Integrator<float>;

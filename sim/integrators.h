@@ -53,6 +53,7 @@ class Integrator {
   Model::ImplicitSolver solver_;
   LocalGlobalSettings localGlobalSettings_;
   std::unique_ptr<LocalGlobalSolver> localGlobal_;  // factored on the first step (needs h)
+  std::unique_ptr<NewtonSpringSolver> newton_;      // or Newton's, made on the first step
   double localGlobalDt_ = 0;
   std::vector<double> localGlobalBuffers_;  // x_n, y, x_{n+1}
   int cgIterations_ = 0;

@@ -81,6 +81,14 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
   X_.assign(3 * n_, 0.0);
   R_.assign(3 * n_, 0.0);
   rhs0_.assign(3 * free_, 0.0);
+  if (settings_.acceleration == Model::Acceleration::LBFGS) {
+    y_.assign(3 * free_, 0.0);
+    G_ = d_ = trialG_ = y_;
+    trial_.assign(3 * n_, 0.0);
+    s_.assign(3 * free_ * std::size_t(settings_.history), 0.0);
+    yk_ = s_;
+    rhoK_.assign(std::size_t(settings_.history), 0.0);
+  }
   if (settings_.acceleration == Model::Acceleration::Chebyshev) {
     previous_.assign(3 * free_, 0.0);
     rho_ = settings_.rho > 0 ? settings_.rho : estimateRho();
@@ -88,8 +96,9 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
 }
 
 LocalGlobalSettings localGlobalSettings(const Model& model) {
-  return {model.localGlobalIterations, model.localGlobalAcceleration, model.localGlobalRho,
-          model.localGlobalTolerance};
+  return {model.localGlobalIterations, model.localGlobalAcceleration,
+          model.localGlobalRho,        model.localGlobalHistory,
+          model.localGlobalTolerance,  {model.newtonIterations, model.newtonTolerance}};
 }
 
 // Chebyshev's rho from the matrix alone, so that it is the same whichever step factors it (a
@@ -191,6 +200,7 @@ void LocalGlobalSolver::prepare(const double* xn, const double* y, const double*
       X_[j] = int(k) < dim_ ? x[k * n_ + i] : 0.0;
       R_[j] = int(k) < dim_ ? xn[k * n_ + i] : 0.0;
       if (slot_[i] < int(free_)) rhs0_[j] = int(k) < dim_ ? mass_[j / 3] * y[k * n_ + i] : 0.0;
+      if (slot_[i] < int(free_) && !y_.empty()) y_[j] = int(k) < dim_ ? y[k * n_ + i] : 0.0;
     }
   for (std::size_t s = 0; s < a_.size(); ++s)
     for (std::size_t k = 0; k < 3; ++k)
@@ -260,6 +270,13 @@ void LocalGlobalSolver::chooseStepRho(double update, double previousUpdate) {
 
 void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
   prepare(xn, y, x);
+  if (!y_.empty()) {
+    solveLbfgs();
+    for (std::size_t i = 0; i < n_; ++i)
+      for (int k = 0; k < dim_; ++k)
+        x[std::size_t(k) * n_ + i] = X_[3 * std::size_t(slot_[i]) + std::size_t(k)];
+    return;
+  }
   const bool chebyshev = !previous_.empty();
   double omega = 1, smallest = std::numeric_limits<double>::infinity(), previousUpdate = 0;
   int start = 0;  // the iteration Chebyshev's weights count from

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "sim/model.h"
+#include "sim/newton_springs.h"
 
 namespace flurry::sim {
 
@@ -39,8 +40,10 @@ namespace flurry::sim {
 struct LocalGlobalSettings {
   int iterations = 2;
   Model::Acceleration acceleration = Model::Acceleration::None;
-  double rho = 0;        // Chebyshev's spectral radius; 0: estimateRho()
-  double tolerance = 0;  // m, on max |x^_{k+1} - x_k|; 0: always `iterations`
+  double rho = 0;         // Chebyshev's spectral radius; 0: estimateRho()
+  int history = 5;        // L-BFGS's (s, y) pairs
+  double tolerance = 0;   // m, on max |x^_{k+1} - x_k|; 0: always `iterations`
+  NewtonSettings newton;  // implicit_solver = "newton"
 };
 LocalGlobalSettings localGlobalSettings(const Model& model);
 
@@ -67,6 +70,11 @@ class LocalGlobalSolver {
   double chebyshevWeight(int j, double omega) const;
   void chooseStepRho(double update, double previousUpdate);
   double estimateRho();
+  // L-BFGS (sim/local_global_lbfgs.cpp).
+  void solveLbfgs();
+  double energyAndGradient(const double* X, double* G) const;
+  void lbfgsDirection(const double* G, double* d, int stored, int newest) const;
+  bool lbfgsLineSearch(double& energy, double slope);
 
   // Springs as structure of arrays; ends are slots: free unknowns in the factor's (fill-reducing)
   // order, 0..m-1, then the fixed particles. Springs between two fixed particles are dropped.
@@ -80,6 +88,9 @@ class LocalGlobalSolver {
   std::vector<double> Lx_, invD_;
   std::vector<double> X_, R_, rhs0_;  // iterate, right-hand side, its constant part: 3 per slot
   std::vector<double> previous_;      // Chebyshev's x_{k-1}, 3 per free slot
+  // L-BFGS: y by slot (3 per free slot), the gradient, direction, trial iterate (3 per slot)
+  // and its gradient, and the history's s and y pairs (3 per free slot each) with 1 / s.y.
+  std::vector<double> y_, G_, d_, trial_, trialG_, s_, yk_, rhoK_;
   LocalGlobalSettings settings_;
   double rho_ = 0, stepRho_ = 0;  // rho_: given or the matrix's bound
   int dim_, lastIterations_ = 0;

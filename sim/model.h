@@ -234,20 +234,26 @@ struct Model {
   // method = "auto" in the scene: the tool picks method and dt for this position tolerance (m)
   // before simulating (study/accuracy.h, chooseMethod); until then `method` and `dt` are defaults.
   bool autoMethod = false;
-  // How implicit Euler solves its step: Baraff-Witkin (one Newton step, CG) or the local/global
-  // iterations of Liu et al. 2013 (a constant matrix factored once; springs only, no emitters).
-  enum class ImplicitSolver { ConjugateGradient, LocalGlobal };
+  // How implicit Euler solves its step: Baraff-Witkin (one Newton step, CG), the local/global
+  // iterations of Liu et al. 2013 (a constant matrix factored once; springs only, no emitters),
+  // or Newton's method to convergence (sim/newton_springs.h; springs only, no emitters).
+  enum class ImplicitSolver { ConjugateGradient, LocalGlobal, Newton };
   ImplicitSolver implicitSolver = ImplicitSolver::ConjugateGradient;
   int localGlobalIterations = 2;  // the count, or with a tolerance the cap
   // Chebyshev semi-iterative acceleration of the local/global iterations (Wang 2015), with the
   // spectral radius rho of the plain iteration; 0: estimated from the factored matrix
   // (LocalGlobalSolver::estimateRho).
-  enum class Acceleration { None, Chebyshev };
+  // Or L-BFGS with the factored matrix as its first Hessian (Liu, Bouaziz & Kavan 2017), keeping
+  // localGlobalHistory pairs.
+  enum class Acceleration { None, Chebyshev, LBFGS };
   Acceleration localGlobalAcceleration = Acceleration::None;
   double localGlobalRho = 0;
+  int localGlobalHistory = 5;
   // m; > 0: iterate until the plain local/global update max |A^-1 grad g(x)| is at most this
   // (docs/methods.md), at most localGlobalIterations times. 0: always localGlobalIterations.
   double localGlobalTolerance = 0;
+  int newtonIterations = 20;      // the cap a step
+  double newtonTolerance = 1e-9;  // m, on the last Newton step's max |dx|
   double tolerance = 0;
   std::uint64_t seed = 0;
   // FNV-1a of the scene file's bytes (set by the scene loader; 0 for a model built in code): a

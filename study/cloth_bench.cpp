@@ -27,7 +27,16 @@ std::vector<ClothSetting> clothSettings() {
                     tol);
       out.push_back({name, sim::Model::ImplicitSolver::LocalGlobal, acc, 100, tol});
     }
+  for (int k : {5, 10, 20})
+    out.push_back(
+        {"lbfgs_" + std::to_string(k), sim::Model::ImplicitSolver::LocalGlobal, Acc::LBFGS, k});
+  for (double tol : {1e-6, 1e-7}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "lbfgs_tol_%g", tol);
+    out.push_back({name, sim::Model::ImplicitSolver::LocalGlobal, Acc::LBFGS, 100, tol});
+  }
   out.push_back({"newton_cg", sim::Model::ImplicitSolver::ConjugateGradient, Acc::None, 0});
+  out.push_back({"newton_1e-6", sim::Model::ImplicitSolver::Newton, Acc::None, 20, 1e-6});
   return out;
 }
 
@@ -39,12 +48,17 @@ sim::Model withSetting(const sim::Model& model, const ClothSetting& setting) {
   m.localGlobalAcceleration = setting.acceleration;
   if (setting.iterations > 0) m.localGlobalIterations = setting.iterations;
   m.localGlobalTolerance = setting.tolerance;
+  if (setting.solver == sim::Model::ImplicitSolver::Newton) {
+    m.newtonIterations = setting.iterations;
+    m.newtonTolerance = setting.tolerance;
+    m.localGlobalTolerance = 0;
+  }
   return m;
 }
 
 sim::Model convergedSetting(const sim::Model& model, double tolerance) {
-  return withSetting(model, {"converged", sim::Model::ImplicitSolver::LocalGlobal,
-                             sim::Model::Acceleration::Chebyshev, kReferenceCap, tolerance});
+  return withSetting(model, {"converged", sim::Model::ImplicitSolver::Newton,
+                             sim::Model::Acceleration::None, kReferenceCap, tolerance});
 }
 
 std::vector<sim::Vec3> positionsAfter(const sim::Model& model, double seconds, double* wallSeconds,

@@ -19,13 +19,14 @@ struct ClothSetting {
   double tolerance = 0;  // m (sim::Model::localGlobalTolerance)
 };
 
-// Local/global and Chebyshev at 1, 2, 5, 10, 20 iterations, both with tolerances, Newton-CG.
+// Local/global and Chebyshev at 1, 2, 5, 10, 20 iterations, both with tolerances, L-BFGS at 5,
+// 10, 20 and with tolerances, Newton-CG (one linearised step) and Newton to 1e-6 m.
 std::vector<ClothSetting> clothSettings();
 sim::Model withSetting(const sim::Model& model, const ClothSetting& setting);
 
-// The converged implicit Euler solution at the model's dt: Chebyshev local/global until the
-// update is below `tolerance` (capped at kReferenceCap iterations a step).
-constexpr int kReferenceCap = 20000;
+// The converged implicit Euler solution at the model's dt: Newton's method (sim/newton_springs.h)
+// until its step is below `tolerance` (capped at kReferenceCap iterations a step).
+constexpr int kReferenceCap = 100;
 sim::Model convergedSetting(const sim::Model& model, double tolerance);
 
 struct ClothRun {

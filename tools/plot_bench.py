@@ -193,7 +193,8 @@ def stability(out_dir):
 
 def cloth_family(setting):
     """The solver a cloth setting belongs to: its name less the trailing count or tolerance."""
-    for family in ("local_global_tol", "chebyshev_tol", "local_global", "chebyshev"):
+    for family in ("local_global_tol", "chebyshev_tol", "lbfgs_tol", "local_global", "chebyshev",
+                   "lbfgs", "newton_cg", "newton"):
         if setting.startswith(family):
             return family
     return setting

@@ -288,7 +288,7 @@ TEST(SceneLoader, LocalGlobalKeysAreRefusedWhereTheyMeanNothing) {
   const std::string lg = "implicit_solver = \"local_global\"\n";
   e = errorOf(lg + "local_global_acceleration = \"anderson\"\n" + kMinimal);
   EXPECT_TRUE(startsWith(e, "t.toml:2:29:")) << e;
-  EXPECT_NE(e.find("none, chebyshev"), std::string::npos) << e;
+  EXPECT_NE(e.find("none, chebyshev, lbfgs"), std::string::npos) << e;
   e = errorOf(lg + "local_global_rho = 0.9\n" + kMinimal);
   EXPECT_TRUE(startsWith(e,
                          "t.toml:2:20: 'local_global_rho' only applies with "
@@ -298,6 +298,45 @@ TEST(SceneLoader, LocalGlobalKeysAreRefusedWhereTheyMeanNothing) {
   EXPECT_TRUE(startsWith(e, "t.toml:3:20: 'local_global_rho' must be > 0 and <= 0.9999")) << e;
   e = errorOf(lg + "local_global_tolerance = 0\n" + kMinimal);
   EXPECT_TRUE(startsWith(e, "t.toml:2:26: 'local_global_tolerance' must be > 0 (m)")) << e;
+}
+
+TEST(SceneLoader, LbfgsAndNewtonLoad) {
+  LoadResult r = loadSceneString(
+      std::string("implicit_solver = \"local_global\"\nlocal_global_acceleration = \"lbfgs\"\n"
+                  "local_global_history = 8\n") +
+          kMinimal,
+      "t.toml");
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_EQ(r->model.localGlobalAcceleration, sim::Model::Acceleration::LBFGS);
+  EXPECT_EQ(r->model.localGlobalHistory, 8);
+  r = loadSceneString(std::string("implicit_solver = \"newton\"\nnewton_iterations = 30\n"
+                                  "newton_tolerance = 1e-10\n") +
+                          kMinimal,
+                      "t.toml");
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_EQ(r->model.implicitSolver, sim::Model::ImplicitSolver::Newton);
+  EXPECT_EQ(r->model.newtonIterations, 30);
+  EXPECT_EQ(r->model.newtonTolerance, 1e-10);
+}
+
+TEST(SceneLoader, LbfgsAndNewtonKeysAreRefusedWhereTheyMeanNothing) {
+  const std::string lg = "implicit_solver = \"local_global\"\n";
+  std::string e = errorOf(lg + "local_global_history = 5\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e,
+                         "t.toml:2:24: 'local_global_history' only applies with "
+                         "local_global_acceleration = \"lbfgs\""))
+      << e;
+  e = errorOf(lg + "local_global_acceleration = \"lbfgs\"\nlocal_global_history = 65\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e, "t.toml:3:24: 'local_global_history' must be")) << e;
+  e = errorOf(lg + "newton_tolerance = 1e-9\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e,
+                         "t.toml:2:20: 'newton_tolerance' only applies with "
+                         "implicit_solver = \"newton\""))
+      << e;
+  e = errorOf(
+      "dimension = 2\nimplicit_solver = \"newton\"\n[[emitter]]\nrate = 10\nlifetime = 1\n"
+      "box_min = [0, 0]\n");
+  EXPECT_NE(e.find("implicit_solver = \"newton\" factors a fixed set"), std::string::npos) << e;
 }
 
 TEST(SceneLoader, MissingFileSaysSo) {

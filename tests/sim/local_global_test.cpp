@@ -59,6 +59,37 @@ TEST(LocalGlobal, ChebyshevReachesTheSameFixedPointInFewerIterations) {
   EXPECT_GT(maxDistance(*plain, *two), 100 * kSameFixedPoint);  // the test can tell them apart
 }
 
+// L-BFGS with the local/global matrix as its first Hessian (Liu, Bouaziz & Kavan 2017) on the
+// same thrown sheet: the same fixed point in far fewer iterations than plain, with no rho to
+// choose (Chebyshev needs its rho tuned to do as well: 1206 iterations).
+constexpr int kLbfgsFewer = 4;  // measured 6.7x (1593 against 10716 iterations)
+
+TEST(LocalGlobal, LbfgsReachesTheSameFixedPointInFewerIterations) {
+  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 10);
+  auto lbfgs = test::runSteps(thrown(sheet(Acc::LBFGS, kConverged, kCap)), 10);
+  std::printf("[ thrown 12x12 sheet, 10 steps to 1e-11 m: plain %lld, lbfgs %lld iterations ]\n",
+              (long long)plain->solverIterations(), (long long)lbfgs->solverIterations());
+  EXPECT_LT(maxDistance(*plain, *lbfgs), kSameFixedPoint);
+  EXPECT_LT(kLbfgsFewer * lbfgs->solverIterations(), plain->solverIterations());
+}
+
+// Newton's method (sim/newton_springs.h) solved to a step of 1e-11 m lands on the same fixed
+// point as plain local/global, in a handful of iterations a step.
+constexpr int kNewtonIterationsPerStep = 10;
+
+TEST(NewtonSprings, ReachesLocalGlobalsFixedPointInAFewIterations) {
+  auto plain = test::runSteps(thrown(sheet(Acc::None, kConverged, kCap)), 10);
+  Model m = thrown(sheet(Acc::None, 0, 2));
+  m.implicitSolver = Model::ImplicitSolver::Newton;
+  m.newtonTolerance = kConverged;
+  m.newtonIterations = 100;
+  auto newton = test::runSteps(m, 10);
+  std::printf("[ thrown 12x12 sheet, 10 steps: newton %lld iterations ]\n",
+              (long long)newton->solverIterations());
+  EXPECT_LT(maxDistance(*plain, *newton), kSameFixedPoint);
+  EXPECT_LE(newton->solverIterations(), 10 * kNewtonIterationsPerStep);
+}
+
 // A rho above the true rate makes the weights amplify the slowest mode; the restart on growth
 // of the update must still bring it to the same fixed point.
 TEST(LocalGlobal, ChebyshevWithTooLargeRhoStillConverges) {
