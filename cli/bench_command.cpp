@@ -297,6 +297,18 @@ struct ClothCase {
   std::vector<study::ClothRun> runs;
 };
 
+// Issue 19's goal: within 1 mm of the converged solution after the run.
+constexpr double kClothGoal = 1e-3;  // m
+
+// The setting with the fewest ms a step among those within `goal` of the converged solution
+// ("" if none): what a scene asking for that accuracy should use.
+std::string cheapestWithin(const ClothCase& c, double goal) {
+  const study::ClothRun* best = nullptr;
+  for (const auto& r : c.runs)
+    if (r.errorConverged <= goal && (!best || r.msPerStep < best->msPerStep)) best = &r;
+  return best ? best->setting : "";
+}
+
 std::string clothCsv(const std::vector<ClothCase>& cases) {
   std::string csv =
       "case,particles,setting,ms_per_step,time_vs_local_global_2,repetitions,iterations_per_step,"
@@ -324,8 +336,9 @@ std::string clothJson(const BenchOptions& o, const std::vector<ClothCase>& cases
     const ClothCase& c = cases[k];
     json += std::string(k ? "," : "") + "\n    {\"case\": \"" + c.name +
             "\", \"particles\": " + std::to_string(c.model.particleCount()) +
-            ", \"dt\": " + json::number(c.model.dt) +
-            ",\n     \"converged\": {\"solver\": \"chebyshev local/global\", \"tolerance_m\": " +
+            ", \"dt\": " + json::number(c.model.dt) + ",\n     \"cheapest_within_1mm\": \"" +
+            cheapestWithin(c, kClothGoal) + "\"" +
+            ",\n     \"converged\": {\"solver\": \"newton\", \"tolerance_m\": " +
             json::number(kConvergedTolerance) +
             ", \"iterations_per_step\": " + json::number(c.refs.convergedIterations) +
             ", \"change_at_tolerance_over_10_m\": " + json::number(c.refs.convergedCheck) +
@@ -387,6 +400,9 @@ int runClothBench(BenchOptions o) {
                    r.setting.c_str(), r.msPerStep, r.iterationsPerStep, r.errorConverged,
                    r.errorSmallDt);
     }
+    const std::string cheapest = cheapestWithin(c, kClothGoal);
+    std::fprintf(stderr, "%s: cheapest within 1 mm of converged: %s\n", c.name.c_str(),
+                 cheapest.empty() ? "none" : cheapest.c_str());
   }
   if (!writeText(o.out, "cloth.csv", clothCsv(cases)) ||
       !writeText(o.out, "cloth.json", clothJson(o, cases)))

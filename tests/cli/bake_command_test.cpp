@@ -135,21 +135,7 @@ TEST_F(BakeCommand, BadOptionsNameTheOptionAndWriteNothing) {
 // A blow-up exits 3 and an interrupted bake 130; neither leaves a manifest, not even the one an
 // earlier bake wrote into the folder (its checkpoints are being overwritten).
 TEST_F(BakeCommand, AFailedOrInterruptedBakeLeavesNoManifest) {
-  std::ofstream(dir_ / "stiff.toml") << R"(dimension = 2
-duration = 100
-dt = 0.1
-method = "euler"
-pinned = [0]
-[[particle]]
-position = [0, 0]
-[[particle]]
-position = [1, 0]
-[[spring]]
-a = 0
-b = 1
-stiffness = 10000
-rest = 0.5
-)";
+  std::ofstream(dir_ / "stiff.toml") << flurry::test::kBlowUp;
   const fs::path bake = dir_ / "bake";
   const std::string stiff = (dir_ / "stiff.toml").string();
   ASSERT_EQ(

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "support/run_flurry.h"
@@ -53,6 +54,25 @@ TEST_F(BenchCommand, ClothWritesARowForEverySettingAndSizeAndTheChart) {
         << setting;
   for (const std::string& l : csv) EXPECT_EQ(l.find("nan"), l.npos) << l;
   EXPECT_TRUE(fs::exists(dir_ / "cloth.json"));
+  // Each case names its cheapest setting within 1 mm: one of its rows, the fastest of those.
+  std::ifstream in(dir_ / "cloth.json");
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "\"cheapest_within_1mm\": \"";
+  const auto at = json.find(key);
+  ASSERT_NE(at, json.npos) << json;
+  const std::string cheapest =
+      json.substr(at + key.size(), json.find('"', at + key.size()) - at - key.size());
+  double best = 1e300, named = -1;
+  for (const std::string& l : csv) {
+    if (l.rfind("6x6,", 0) != 0) continue;
+    std::stringstream row(l);
+    std::string cell[9];
+    for (auto& c : cell) std::getline(row, c, ',');
+    if (std::stod(cell[7]) > 1e-3) continue;
+    best = std::min(best, std::stod(cell[3]));
+    if (cell[2] == cheapest) named = std::stod(cell[3]);
+  }
+  EXPECT_EQ(named, best) << cheapest;
   EXPECT_EQ(pngSize(dir_ / "cloth_work_precision.png"), std::make_pair(1200, 750)) << r.output;
 }
 

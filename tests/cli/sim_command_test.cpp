@@ -8,6 +8,7 @@
 
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
+#include "support/tiny_scenes.h"
 
 namespace {
 
@@ -105,22 +106,7 @@ TEST_F(SimCommand, UnwritableDumpExitsTwo) {
 }
 
 TEST_F(SimCommand, BlowUpExitsThreeNamingStepAndParticleAndLeavesNoDump) {
-  // A stiff spring (w = 100 rad/s) with explicit Euler at dt = 0.1: energy x1e2 per step.
-  fs::path scene = write("stiff.toml", R"(dimension = 2
-duration = 100
-dt = 0.1
-method = "euler"
-pinned = [0]
-[[particle]]
-position = [0, 0]
-[[particle]]
-position = [1, 0]
-[[spring]]
-a = 0
-b = 1
-stiffness = 10000
-rest = 0.5
-)");
+  fs::path scene = write("stiff.toml", flurry::test::kBlowUp);
   Result r = flurry("sim " + scene.string() + " --dump " + (dir_ / "out.csv").string());
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("numerical blow-up at step "), std::string::npos) << r.output;

@@ -38,4 +38,22 @@ size = 0.08
 color = [1, 0.8, 0.4, 0.9]
 )";
 
+// A stiff spring (w = 100 rad/s) with explicit Euler at dt = 0.1: energy x1e2 a step, so it
+// blows up within a few steps.
+inline constexpr const char* kBlowUp = R"(dimension = 2
+duration = 100
+dt = 0.1
+method = "euler"
+pinned = [0]
+[[particle]]
+position = [0, 0]
+[[particle]]
+position = [1, 0]
+[[spring]]
+a = 0
+b = 1
+stiffness = 10000
+rest = 0.5
+)";
+
 }  // namespace flurry::test
