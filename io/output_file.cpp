@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -13,15 +14,34 @@ namespace flurry::io {
 
 namespace {
 
-// The pid in "<name>.tmp-<pid>" or "<name>.spool-<pid>", or 0.
+// This machine's name as a temporary carries it: the short host name, letters, digits and '-'.
+const std::string& hostTag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    if (gethostname(name, sizeof name - 1) != 0) return std::string("localhost");
+    std::string t;
+    for (const char* c = name; *c && *c != '.'; ++c)
+      t += std::isalnum(static_cast<unsigned char>(*c)) || *c == '-' ? *c : '-';
+    return t.empty() ? std::string("localhost") : t;
+  }();
+  return tag;
+}
+
+// The pid in "<name>.tmp-<pid>.<host>" or "<name>.spool-<pid>.<host>" (or without ".<host>",
+// as flurry named them before) when the host is this one; 0 otherwise. A pid on another machine
+// (folders shared by a render farm's nodes) says nothing about processes here: such files are
+// never taken for stale.
 long temporaryOwner(const std::string& name) {
   for (const char* mark : {".tmp-", ".spool-"}) {
     const std::size_t at = name.rfind(mark);
     if (at == std::string::npos || at == 0) continue;
-    const std::string digits = name.substr(at + std::strlen(mark));
+    const std::string rest = name.substr(at + std::strlen(mark));
+    const std::size_t dot = rest.find('.');
+    const std::string digits = rest.substr(0, dot);
     if (digits.empty() || digits.size() > 9 ||
         digits.find_first_not_of("0123456789") != std::string::npos)
       continue;
+    if (dot != std::string::npos && rest.substr(dot + 1) != hostTag()) return 0;
     return std::stol(digits);
   }
   return 0;
@@ -39,6 +59,10 @@ void sweepOnce(const std::string& target) {
 
 }  // namespace
 
+std::string temporaryName(const std::string& target, const char* mark) {
+  return target + mark + std::to_string(getpid()) + "." + hostTag();
+}
+
 int removeStaleTemporaries(const std::string& folder) {
   std::error_code ec;
   int removed = 0;
@@ -54,7 +78,7 @@ int removeStaleTemporaries(const std::string& folder) {
 }
 
 TempPath::TempPath(std::string target)
-    : target_(std::move(target)), temp_(target_ + ".tmp-" + std::to_string(getpid())) {
+    : target_(std::move(target)), temp_(temporaryName(target_, ".tmp-")) {
   sweepOnce(target_);
 }
 

@@ -14,8 +14,8 @@ namespace flurry::io {
 
 class TempPath {
  public:
-  // "<target>.tmp-<pid>": beside the target, so the rename stays on one file system. The first
-  // TempPath in a folder clears that folder's stale temporaries (removeStaleTemporaries).
+  // "<target>.tmp-<pid>.<host>": beside the target, so the rename stays on one file system. The
+  // first TempPath in a folder clears that folder's stale temporaries (removeStaleTemporaries).
   explicit TempPath(std::string target);
   ~TempPath();  // removes the temporary unless committed
   TempPath(const TempPath&) = delete;
@@ -55,9 +55,15 @@ class OutputFile {
   std::FILE* file_ = nullptr;
 };
 
-// Removes the temporaries that a killed flurry left in `folder`: "<name>.tmp-<pid>" and
-// "<name>.spool-<pid>" (the GIF's frame spool) whose process no longer exists. A process that
-// is alive, or that cannot be asked (another user's), keeps its files. Returns how many went.
+// "<target><mark><pid>.<host>" (mark ".tmp-" or ".spool-"): whose process on which machine
+// writes it, so that nodes of a render farm writing into one shared folder never take each
+// other's files for stale.
+std::string temporaryName(const std::string& target, const char* mark);
+
+// Removes the temporaries that a killed flurry left in `folder`: "<name>.tmp-<pid>.<host>" and
+// "<name>.spool-<pid>.<host>" (the GIF's frame spool; also the older names without ".<host>")
+// of this machine whose process no longer exists. A process that is alive, or that cannot be
+// asked (another user's), keeps its files; so do other machines'. Returns how many went.
 int removeStaleTemporaries(const std::string& folder);
 
 // The bytes to path, atomically. BadInput naming the path on failure.

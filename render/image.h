@@ -18,7 +18,7 @@ struct Image {
 };
 
 // Writes PNG (compression level 1, SUB filter: ~4x faster than stb_image_write's defaults on
-// busy frames) to "<path>.tmp-<pid>" and renames it onto path when complete. On failure returns
+// busy frames) to "<path>.tmp-<pid>.<host>" and renames it onto path when complete. On failure returns
 // false with a message and leaves nothing under path.
 bool writePng(const Image& image, const std::string& path, std::string& error);
 

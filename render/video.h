@@ -40,7 +40,7 @@ void makeThreadNicer(int more);
 
 class VideoEncoder {
  public:
-  // Checks the settings and opens "<path>.tmp-<pid>" (in path's folder) for writing. Null with a
+  // Checks the settings and opens "<path>.tmp-<pid>.<host>" (in path's folder) for writing. Null with a
   // message that lists the valid choices on a bad extension, codec or preset, or if the folder
   // cannot be written.
   static std::unique_ptr<VideoEncoder> open(const std::string& path, const EncodeSettings& settings,

@@ -3,12 +3,12 @@
 // appends it to a spool file beside the output; finish() takes the palette and sends the
 // spooled frames through paletteuse (Sierra dithering) into the GIF encoder. A palette per
 // frame (palettegen stats_mode=single) would stream in one pass but flickers: rejected.
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <vector>
 
+#include "io/output_file.h"
 #include "render/video_muxer.h"
 
 extern "C" {
@@ -216,8 +216,8 @@ std::unique_ptr<VideoEncoder> openGif(const std::string& path, const EncodeSetti
   auto muxer = Muxer::open(path, "gif", "gif", settings.width, settings.height, AV_PIX_FMT_PAL8,
                            settings.fps, MuxerOptions{{}, {{"loop", "0"}}}, error);
   if (!muxer) return nullptr;
-  auto encoder = std::make_unique<GifEncoder>(settings, std::move(muxer),
-                                              path + ".spool-" + std::to_string(getpid()));
+  auto encoder =
+      std::make_unique<GifEncoder>(settings, std::move(muxer), io::temporaryName(path, ".spool-"));
   if (!encoder->init(error)) return nullptr;
   return encoder;
 }

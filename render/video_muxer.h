@@ -26,7 +26,7 @@ std::string avErrorText(int code);
 
 class Muxer {
  public:
-  // Opens "<path>.tmp-<pid>" with the container's muxer and `codec` at width x height in
+  // Opens "<path>.tmp-<pid>.<host>" with the container's muxer and `codec` at width x height in
   // pixel format `format`, frame rate fps, tagged BT.709 (primaries, transfer, matrix) in
   // limited range for YUV. Null with a message on failure.
   static std::unique_ptr<Muxer> open(const std::string& path, const std::string& container,
