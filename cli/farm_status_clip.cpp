@@ -46,6 +46,21 @@ TaskStatus chunkStatus(const FarmPlan& plan, const FarmChunk& c, const Result<Ch
   return s;
 }
 
+// The clip is out of date when a chunk's frames were rendered again after it was encoded (a
+// retry after the encode ran): the newest chunk record is younger than the clip.
+std::string clipOutOfDate(const FarmPlan& plan) {
+  std::error_code ec;
+  const auto clipTime = fs::last_write_time(clipPath(plan), ec);
+  if (ec) return {};
+  for (const FarmChunk& c : plan.chunks) {
+    const auto recordTime =
+        fs::last_write_time(chunkRecordPath(framesDir(plan), c.first, c.last), ec);
+    if (!ec && recordTime > clipTime)
+      return "older than chunk " + std::to_string(c.index) + "'s frames: encode again";
+  }
+  return {};
+}
+
 }  // namespace
 
 std::vector<TaskStatus> clipStatus(const FarmPlan& plan) {
@@ -58,7 +73,11 @@ std::vector<TaskStatus> clipStatus(const FarmPlan& plan) {
       baked ? wantedChunk(plan) : Result<ChunkRecord>(badInput("waits for the bake"));
   for (const FarmChunk& c : plan.chunks) all.push_back(chunkStatus(plan, c, want));
   TaskStatus clip{State::Done, "clip", clipPath(plan)};
-  if (!fs::exists(clipPath(plan))) clip = notDone(plan, "encode", clip);
+  if (!fs::exists(clipPath(plan))) {
+    clip = notDone(plan, "encode", clip);
+  } else if (const std::string stale = clipOutOfDate(plan); !stale.empty()) {
+    clip.state = State::Missing, clip.detail += ": " + stale;
+  }
   all.push_back(clip);
   return all;
 }

@@ -4,6 +4,7 @@
 // The runs through a real Slurm are tests/farm/ (label farm).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -89,6 +90,33 @@ TEST_F(FarmCommand, AFailureRecordMakesTheChunkFailedWithItsText) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("chunk 1    failed   frames 16:32"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("exit 2, job 7, log L: disk full\n"), std::string::npos) << r.output;
+}
+
+// The plan's jobs run by hand (the commands its scripts run): everything done; then a chunk
+// rendered again after the encode makes the clip out of date, and the status says to encode.
+TEST_F(FarmCommand, AClipOlderThanAChunksFramesIsToBeEncodedAgain) {
+  const fs::path out = dir_ / "out";
+  const std::string o = out.string();
+  ASSERT_EQ(
+      runFlurry("farm slurm " + kClip + " --chunks 2 -o " + o + " --width 64 --height 36").status,
+      0);
+  ASSERT_EQ(runFlurry("bake " + kClip + " --every 1 -o " + o + "/bake -q").status, 0);
+  for (const char* range : {"0:24", "24:48"})
+    ASSERT_EQ(runFlurry("render " + kClip + " --frame-range " + range + " --from " + o +
+                        "/bake --frames " + o + "/frames -q --width 64 --height 36")
+                  .status,
+              0);
+  ASSERT_EQ(
+      runFlurry("encode " + o + "/frames/frame_%05d.png -o " + o + "/clip.mp4 --fps 30 -q").status,
+      0);
+  auto r = runFlurry("farm status " + o);
+  EXPECT_EQ(r.status, 0) << r.output;
+  const fs::path record = out / "frames" / "chunk_24_48.json";
+  fs::last_write_time(record, fs::last_write_time(out / "clip.mp4") + std::chrono::seconds(10));
+  r = runFlurry("farm status " + o);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("older than chunk 1's frames: encode again"), std::string::npos)
+      << r.output;
 }
 
 TEST_F(FarmCommand, GatherRefusesWhileARunHasNoResults) {
