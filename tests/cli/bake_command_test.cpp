@@ -149,8 +149,9 @@ TEST_F(BakeCommand, AFailedOrInterruptedBakeLeavesNoManifest) {
   EXPECT_FALSE(fs::exists(bake / "manifest.json"));
   // Snow's 13,500 flakes a second take minutes to bake: interrupted a second in.
   const std::string snow = std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml";
-  r = flurry::test::runShell("timeout --preserve-status -s INT 1 " + std::string(FLURRY_BINARY) +
-                             " bake " + snow + " --every 1 -o " + bake.string() + " 2>&1");
+  r = flurry::test::runShell("timeout --foreground --preserve-status -s INT 1 " +
+                             std::string(FLURRY_BINARY) + " bake " + snow + " --every 1 -o " +
+                             bake.string() + " 2>&1");
   EXPECT_EQ(r.status, 130) << r.output;
   EXPECT_NE(r.output.find("no manifest"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(bake / "manifest.json"));

@@ -285,7 +285,10 @@ TEST_F(RegressCommand, CtrlCLeavesWholeGoldensAndNoReport) {
       << "[[case]]\nname = \"storm\"\nscene = \"storm.toml\"\ntimes = [19.9]\n";
   const test::Result r = test::runFlurry("regress " + (dir_ / "suite.toml").string() +
                                              " --update=all --report " + (dir_ / "report").string(),
-                                         "timeout --preserve-status -s INT 3");
+                                         "timeout --foreground --preserve-status -s INT 3");
+  // --foreground: one SIGINT. Without it timeout signals the child and then its whole process
+  // group, and a second SIGINT arriving after the handler ran is flurry's "stop now": it died
+  // of the signal (status 130, no message) under load: twice on 2026-12-16, plain and ASan.
   EXPECT_EQ(r.status, 130) << r.output;
   EXPECT_NE(r.output.find("interrupted after"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "report" / "results.json"));
