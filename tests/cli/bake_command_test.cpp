@@ -147,9 +147,10 @@ TEST_F(BakeCommand, AFailedOrInterruptedBakeLeavesNoManifest) {
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("numerical blow-up"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(bake / "manifest.json"));
-  // Snow's 13,500 flakes a second take minutes to bake: interrupted a second in.
+  // Snow's 13,500 flakes a second take minutes to bake: interrupted 3 s in (at 1 s, under ASan
+  // on a loaded box, the signal came before main had caught SIGINT: status 130, no message).
   const std::string snow = std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml";
-  r = flurry::test::runShell("timeout --foreground --preserve-status -s INT 1 " +
+  r = flurry::test::runShell("timeout --foreground --preserve-status -s INT 3 " +
                              std::string(FLURRY_BINARY) + " bake " + snow + " --every 1 -o " +
                              bake.string() + " 2>&1");
   EXPECT_EQ(r.status, 130) << r.output;
