@@ -270,13 +270,17 @@ void LocalGlobalSolver::chooseStepRho(double update, double previousUpdate) {
 
 void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
   prepare(xn, y, x);
-  if (!y_.empty()) {
+  if (!y_.empty())
     solveLbfgs();
-    for (std::size_t i = 0; i < n_; ++i)
-      for (int k = 0; k < dim_; ++k)
-        x[std::size_t(k) * n_ + i] = X_[3 * std::size_t(slot_[i]) + std::size_t(k)];
-    return;
-  }
+  else
+    solveIterations();
+  for (std::size_t i = 0; i < n_; ++i)
+    for (int k = 0; k < dim_; ++k)
+      x[std::size_t(k) * n_ + i] = X_[3 * std::size_t(slot_[i]) + std::size_t(k)];
+}
+
+// Plain or Chebyshev-accelerated iterations until the update is at most the tolerance.
+void LocalGlobalSolver::solveIterations() {
   const bool chebyshev = !previous_.empty();
   double omega = 1, smallest = std::numeric_limits<double>::infinity(), previousUpdate = 0;
   int start = 0;  // the iteration Chebyshev's weights count from
@@ -296,9 +300,6 @@ void LocalGlobalSolver::solve(const double* xn, const double* y, double* x) {
     smallest = std::min(smallest, update);
     previousUpdate = update;
   }
-  for (std::size_t i = 0; i < n_; ++i)
-    for (int k = 0; k < dim_; ++k)
-      x[std::size_t(k) * n_ + i] = X_[3 * std::size_t(slot_[i]) + std::size_t(k)];
 }
 
 }  // namespace flurry::sim

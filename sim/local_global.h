@@ -64,6 +64,7 @@ class LocalGlobalSolver {
 
  private:
   void prepare(const double* xn, const double* y, const double* x);
+  void solveIterations();
   void localStep();
   void backSubstitute(double* b) const;
   double iterate(double omega);

@@ -38,6 +38,8 @@ NewtonSpringSolver::NewtonSpringSolver(const std::vector<Spring>& springs,
     if (a < 0 && b < 0) continue;  // between two fixed particles: no unknown involved
     a_.push_back(a);
     b_.push_back(b);
+    particleA_.push_back(std::size_t(s.a));
+    particleB_.push_back(std::size_t(s.b));
     rest_.push_back(s.rest);
     wk_.push_back(h * h * s.stiffness);
     wc_.push_back(h * s.damping);
@@ -80,10 +82,8 @@ NewtonSpringSolver::NewtonSpringSolver(const std::vector<Spring>& springs,
 
 // The iterate and the target by unknown, the fixed positions and the e_s^n.
 void NewtonSpringSolver::prepare(const double* xn, const double* y, const double* x) {
-  std::vector<double> start(3 * n_, 0.0);  // x_n, 3 per particle
   for (std::size_t i = 0; i < n_; ++i)
     for (std::size_t k = 0; k < 3 && int(k) < dim_; ++k) {
-      start[3 * i + k] = xn[k * n_ + i];
       const int u = unknown_[i];
       if (u >= 0) {
         X_[3 * std::size_t(u) + k] = x[k * n_ + i];
@@ -92,17 +92,14 @@ void NewtonSpringSolver::prepare(const double* xn, const double* y, const double
         fixed_[3 * std::size_t(-1 - u) + k] = x[k * n_ + i];
       }
     }
-  // e_s^n needs the particles of each end: recover them from the unknown indices.
-  std::vector<std::size_t> particleOf(free_), fixedParticle(fixed_.size() / 3);
-  for (std::size_t i = 0; i < n_; ++i)
-    (unknown_[i] >= 0 ? particleOf[std::size_t(unknown_[i])]
-                      : fixedParticle[std::size_t(-1 - unknown_[i])]) = i;
-  auto particle = [&](int u) {
-    return u >= 0 ? particleOf[std::size_t(u)] : fixedParticle[std::size_t(-1 - u)];
-  };
   for (std::size_t s = 0; s < a_.size(); ++s)
-    for (std::size_t k = 0; k < 3; ++k)
-      en_[3 * s + k] = start[3 * particle(a_[s]) + k] - start[3 * particle(b_[s]) + k];
+    for (std::size_t k = 0; k < 3 && int(k) < dim_; ++k)
+      en_[3 * s + k] = xn[k * n_ + particleA_[s]] - xn[k * n_ + particleB_[s]];
+}
+
+// An end's position: a free unknown's in X, else the fixed particle's.
+const double* NewtonSpringSolver::endOf(const std::vector<double>& X, int u) const {
+  return u >= 0 ? &X[3 * std::size_t(u)] : &fixed_[3 * std::size_t(-1 - u)];
 }
 
 // G(X) (see the header) and |G|^2.
@@ -110,8 +107,7 @@ double NewtonSpringSolver::residual(const std::vector<double>& X, std::vector<do
   for (std::size_t j = 0; j < 3 * free_; ++j) G[j] = mass_[j / 3] * (X[j] - Y_[j]);
   for (std::size_t s = 0; s < a_.size(); ++s) {
     const int a = a_[s], b = b_[s];
-    const double* pa = a >= 0 ? &X[3 * std::size_t(a)] : &fixed_[3 * std::size_t(-1 - a)];
-    const double* pb = b >= 0 ? &X[3 * std::size_t(b)] : &fixed_[3 * std::size_t(-1 - b)];
+    const double *pa = endOf(X, a), *pb = endOf(X, b);
     double e[3], len2 = 0;
     for (int k = 0; k < 3; ++k) e[k] = pa[k] - pb[k], len2 += e[k] * e[k];
     if (len2 == 0) continue;  // no direction: no force, as the force code does
@@ -140,8 +136,7 @@ void NewtonSpringSolver::assemble(const std::vector<double>& X) {
     for (int k = 0; k < 3; ++k) values[diagonalOf_[9 * j + std::size_t(4 * k)]] = mass_[j];
   for (std::size_t s = 0; s < a_.size(); ++s) {
     const int a = a_[s], b = b_[s];
-    const double* pa = a >= 0 ? &X[3 * std::size_t(a)] : &fixed_[3 * std::size_t(-1 - a)];
-    const double* pb = b >= 0 ? &X[3 * std::size_t(b)] : &fixed_[3 * std::size_t(-1 - b)];
+    const double *pa = endOf(X, a), *pb = endOf(X, b);
     double u[3], q[3], len2 = 0;
     for (int k = 0; k < 3; ++k) u[k] = pa[k] - pb[k], len2 += u[k] * u[k];
     if (len2 == 0) continue;  // no direction: no force, no derivative (as residual())

@@ -41,15 +41,17 @@ class NewtonSpringSolver {
  private:
   void prepare(const double* xn, const double* y, const double* x);
   double residual(const std::vector<double>& X, std::vector<double>& G) const;
+  const double* endOf(const std::vector<double>& X, int u) const;
   void assemble(const std::vector<double>& X);
   bool lineSearch(double& norm2);
 
-  std::vector<int> a_, b_;              // ends: free unknown index, or -1 - fixed index
-  std::vector<double> rest_, wk_, wc_;  // r, h^2 k, h c
-  std::vector<double> en_;              // e_s^n, 3 per spring
-  std::vector<double> mass_;            // by free unknown
-  std::vector<int> unknown_;            // particle -> free unknown or -1 - fixed index
-  std::vector<double> X_, Y_, fixed_;   // iterate and target (3 per unknown), fixed positions
+  std::vector<int> a_, b_;                          // ends: free unknown index, or -1 - fixed index
+  std::vector<std::size_t> particleA_, particleB_;  // the ends' particles, for e_s^n
+  std::vector<double> rest_, wk_, wc_;              // r, h^2 k, h c
+  std::vector<double> en_;                          // e_s^n, 3 per spring
+  std::vector<double> mass_;                        // by free unknown
+  std::vector<int> unknown_;                        // particle -> free unknown or -1 - fixed index
+  std::vector<double> X_, Y_, fixed_;  // iterate and target (3 per unknown), fixed positions
   std::vector<double> G_, trial_, trialG_, dx_;
   std::vector<int> valueOf_;     // per spring, 4 blocks of 9: slots in K's value array (-1: none)
   std::vector<int> diagonalOf_;  // per unknown, 9 slots of its diagonal block
