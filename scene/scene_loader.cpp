@@ -427,6 +427,14 @@ void checkSolverFits(Reader& top, const sim::Model& m) {
          std::string("implicit_solver = \"") +
              (m.implicitSolver == sim::Model::ImplicitSolver::Newton ? "newton" : "local_global") +
              "\" factors a fixed set of particles once: it cannot be used with [[emitter]]s");
+  // L-BFGS's line search needs an energy, which contact inside the solve has not: its colliders
+  // would be projections after the step, through which a sheet falls at the frame step.
+  if (m.localGlobalAcceleration == sim::Model::Acceleration::LBFGS)
+    for (const sim::ColliderSpec& c : m.colliders)
+      if (sim::contactInSolve(c))
+        fail(*top.node("local_global_acceleration"),
+             "local_global_acceleration = \"lbfgs\" takes no contact inside its solve: with a "
+             "[[collider]] of restitution 0 use \"none\" or \"chebyshev\"");
 }
 
 // One stage a table, in the order the keys are asked for: that order decides which error a

@@ -18,6 +18,7 @@ add_library(flurry_sim STATIC
   trails.cpp
   local_global.cpp
   local_global_lbfgs.cpp
+  local_global_contact.cpp
   newton_springs.cpp
   parallel.cpp)
 flurry_include_root(flurry_sim sim)

@@ -93,12 +93,17 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
     previous_.assign(3 * free_, 0.0);
     rho_ = settings_.rho > 0 ? settings_.rho : estimateRho();
   }
+  if (settings_.acceleration != Model::Acceleration::LBFGS) prepareContact(A);
 }
 
 LocalGlobalSettings localGlobalSettings(const Model& model) {
-  return {model.localGlobalIterations, model.localGlobalAcceleration,
-          model.localGlobalRho,        model.localGlobalHistory,
-          model.localGlobalTolerance,  {model.newtonIterations, model.newtonTolerance}};
+  return {model.localGlobalIterations,
+          model.localGlobalAcceleration,
+          model.localGlobalRho,
+          model.localGlobalHistory,
+          model.localGlobalTolerance,
+          {model.newtonIterations, model.newtonTolerance},
+          model.colliders};
 }
 
 // Chebyshev's rho from the matrix alone, so that it is the same whichever step factors it (a
@@ -205,6 +210,8 @@ void LocalGlobalSolver::prepare(const double* xn, const double* y, const double*
   for (std::size_t s = 0; s < a_.size(); ++s)
     for (std::size_t k = 0; k < 3; ++k)
       en_[3 * s + k] = R_[3 * std::size_t(a_[s]) + k] - R_[3 * std::size_t(b_[s]) + k];
+  if (!xnSlots_.empty())
+    std::copy(R_.begin(), R_.begin() + std::ptrdiff_t(3 * free_), xnSlots_.begin());
   // The constant part of the right-hand side: M y, and each spring's pull w x_fixed to a pin.
   for (std::size_t s = 0; s < a_.size(); ++s) {
     const std::size_t a = std::size_t(a_[s]), b = std::size_t(b_[s]);
@@ -221,8 +228,9 @@ void LocalGlobalSolver::prepare(const double* xn, const double* y, const double*
 // Returns the plain update max |x^ - x_k| = max |A^-1 grad g(x_k)|: the local step at x_k gives
 // the quadratic model whose gradient A x_k - R(x_k) is g's own there (the auxiliary d and p are
 // optimal, so their variation drops out).
-double LocalGlobalSolver::iterate(double omega) {
+double LocalGlobalSolver::iterate(double omega, bool first) {
   localStep();
+  if (contact_) addContactTargets(first);
   backSubstitute(R_.data());
   double* X = X_.data();
   double* R = R_.data();
@@ -287,7 +295,7 @@ void LocalGlobalSolver::solveIterations() {
   lastIterations_ = 0;
   for (int k = 0; k < settings_.iterations; ++k) {
     omega = chebyshev ? chebyshevWeight(k - start, omega) : 1;
-    const double update = iterate(omega);
+    const double update = iterate(omega, k == 0);
     lastIterations_ = k + 1;
     if (update <= settings_.tolerance) break;
     if (chebyshev && k - start == kPlain - 1) chooseStepRho(update, previousUpdate);

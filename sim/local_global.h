@@ -29,6 +29,7 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <memory>
 #include <vector>
 
 #include "sim/model.h"
@@ -44,6 +45,9 @@ struct LocalGlobalSettings {
   int history = 5;        // L-BFGS's (s, y) pairs
   double tolerance = 0;   // m, on max |x^_{k+1} - x_k|; 0: always `iterations`
   NewtonSettings newton;  // implicit_solver = "newton"
+  // Contact inside the plain and Chebyshev iterations (sim/local_global_contact.cpp); sticky
+  // planes are left to the step's constraints (they freeze what they catch).
+  std::vector<ColliderSpec> colliders;
 };
 LocalGlobalSettings localGlobalSettings(const Model& model);
 
@@ -53,6 +57,7 @@ class LocalGlobalSolver {
   LocalGlobalSolver(const std::vector<Spring>& springs, const std::vector<double>& mass,
                     const std::vector<bool>& free, int dim, double h,
                     const LocalGlobalSettings& settings);
+  ~LocalGlobalSolver();
 
   // x_{n+1} from x_n and y; planar double arrays of dim * n (x[k * n + i]). x holds the first
   // guess on entry: it only sets the directions of the first local step, and x_n + h v_n (the
@@ -67,9 +72,14 @@ class LocalGlobalSolver {
   void solveIterations();
   void localStep();
   void backSubstitute(double* b) const;
-  double iterate(double omega);
+  double iterate(double omega, bool first);  // first: of the step
   double chebyshevWeight(int j, double omega) const;
   void chooseStepRho(double update, double previousUpdate);
+  // Contact (sim/local_global_contact.cpp).
+  void prepareContact(const Eigen::SparseMatrix<double>& A);
+  void addContactTargets(bool first);
+  bool contactTarget(std::size_t j, double* p) const;
+  void refactor();
   double estimateRho();
   // L-BFGS (sim/local_global_lbfgs.cpp).
   void solveLbfgs();
@@ -92,6 +102,19 @@ class LocalGlobalSolver {
   // L-BFGS: y by slot (3 per free slot), the gradient, direction, trial iterate (3 per slot)
   // and its gradient, and the history's s and y pairs (3 per free slot each) with 1 / s.y.
   std::vector<double> y_, G_, d_, trial_, trialG_, s_, yk_, rhoK_;
+  // Contact: the colliders it takes, the diagonal of A by free slot (the same for x, y and z),
+  // x_n and A X (3 per free slot), which free slots are held this step and which the factor
+  // holds, and the matrix to factor again when they differ.
+  std::vector<PlaneCollider> planes_;
+  std::vector<SphereCollider> spheres_;
+  std::vector<double> diag_, xnSlots_, AX_;
+  std::vector<unsigned char> held_, factoredHeld_;
+  struct ContactMatrix {
+    Eigen::SparseMatrix<double> A;  // M + sum w A_s over the free unknowns, as factored first
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor;
+    std::vector<double*> diagonal;  // by free slot: its entry in A
+  };
+  std::unique_ptr<ContactMatrix> contact_;
   LocalGlobalSettings settings_;
   double rho_ = 0, stepRho_ = 0;  // rho_: given or the matrix's bound
   int dim_, lastIterations_ = 0;

@@ -148,6 +148,19 @@ struct SphereCollider {
 // Every collider kind; System sorts them by kind (planes first, then balls).
 using ColliderSpec = std::variant<PlaneCollider, SphereCollider>;
 
+// Whether the local/global solver takes this collider's contact inside its iterations
+// (sim/local_global_contact.cpp): not a sticky plane (it freezes what it catches) nor one with
+// restitution (it bounces): those are velocity responses, left to the step's constraints.
+inline bool contactInSolve(const ColliderSpec& c) {
+  return std::visit(
+      [](const auto& k) {
+        if constexpr (requires { k.sticky; })
+          if (k.sticky) return false;
+        return k.restitution == 0;
+      },
+      c);
+}
+
 // Emits particles over a box, at a steady rate or at scheduled times: the k-th particle is born
 // at start + k / rate (or at times[k]), with position, velocity, mass, size, brightness, colour
 // and lifetime drawn from hashCounter(seed, emitter, k), and dies at the end of its lifetime,

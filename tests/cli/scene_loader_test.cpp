@@ -339,6 +339,21 @@ TEST(SceneLoader, LbfgsAndNewtonKeysAreRefusedWhereTheyMeanNothing) {
   EXPECT_NE(e.find("implicit_solver = \"newton\" factors a fixed set"), std::string::npos) << e;
 }
 
+// Contact inside the local/global solve needs plain or Chebyshev iterations; a bouncing
+// collider (restitution) is a response after the step, which L-BFGS may have.
+TEST(SceneLoader, LbfgsWithAColliderItCannotHoldIsRefused) {
+  const std::string lbfgs =
+      "implicit_solver = \"local_global\"\nlocal_global_acceleration = \"lbfgs\"\n";
+  std::string e = errorOf(lbfgs + kMinimal + "[[collider]]\ntype = \"sphere\"\n");
+  EXPECT_TRUE(startsWith(e,
+                         "t.toml:2:29: local_global_acceleration = \"lbfgs\" takes no contact "
+                         "inside its solve"))
+      << e;
+  LoadResult r = loadSceneString(
+      lbfgs + kMinimal + "[[collider]]\ntype = \"plane\"\nrestitution = 0.5\n", "t.toml");
+  EXPECT_TRUE(r) << r.error().text();
+}
+
 TEST(SceneLoader, MissingFileSaysSo) {
   LoadResult r = loadSceneFile("/nonexistent/scene.toml");
   EXPECT_FALSE(r);

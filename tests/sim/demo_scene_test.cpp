@@ -61,8 +61,9 @@ TEST(ClothDrape, TheSheetMovesThroughTheClip) {
   EXPECT_GE(double(moving), kMovingShare * double(frames)) << moving << " of " << frames;
 }
 
-// Issue 15's bar for the drape at rest: its threads (the structural springs, the shortest) within
-// 5% of their rest length, stretched or compressed. At 1/60 s they rested at +8.7% / -11.7%.
+// Issue 15's bar for the drape at rest, and issue 19's at the frame step: its threads (the
+// structural springs, the shortest) within 5% of their rest length, stretched or compressed, at
+// a step of one frame. Projected after the step, at 1/60 s they rested at +8.7% / -11.7%.
 // Shear and bend springs are left out: a sheet takes the ball's shape by shearing and folding.
 constexpr double kRestStrain = 0.05;
 constexpr double kRestTime = 10.0;             // s: twice the clip, the sheet lies still
@@ -73,6 +74,7 @@ TEST(ClothDrape, RestsOnTheBallWithinFivePercentStrain) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
   const sim::Model& m = loaded->model;
+  EXPECT_NEAR(m.dt, 1 / loaded->view.fps, 1e-12);  // a step a frame
   auto simulation = sim::Simulation::create(m);
   for (std::int64_t k = 0, n = sim::stepsToReach(kRestTime, m.dt); k < n; ++k) simulation->step();
   ASSERT_FALSE(simulation->findBlowUp());

@@ -140,5 +140,93 @@ TEST(LocalGlobal, ChebyshevWithToleranceIsDeterministic) {
   EXPECT_EQ(restored->stateHash(), straight->stateHash());
 }
 
+// Contact inside the local/global solve (sim/local_global_contact.cpp). A particle at rest on a
+// plane tilted by theta, under gravity, at the frame step: Coulomb friction holds it while
+// tan(theta) < mu, and otherwise it slides at a = g (sin(theta) - mu cos(theta)) (implicit Euler's
+// discrete x_n = a h^2 n (n + 1) / 2 from rest).
+constexpr double kTilt = 0.5;            // rad: tan 0.546
+constexpr double kFrameStep = 1.0 / 30;  // s
+constexpr int kSlideSteps = 30;
+// m: the hold is a pin of weight 1e6 times the row, so the particle leaks ~1e-6 of the push (g h^2)
+// a step; 30 steps move a held one ~2e-7 m.
+constexpr double kSlideTolerance = 1e-6;
+
+Model onTiltedPlane(double mu) {
+  Model m;
+  m.dimension = 3;
+  m.dt = kFrameStep;
+  m.method = Method::ImplicitEuler;
+  m.implicitSolver = Model::ImplicitSolver::LocalGlobal;
+  m.positions = {Vec3::Zero()};
+  m.velocities = {Vec3::Zero()};
+  m.masses = {0.01};
+  m.forces = {Gravity{}};
+  m.colliders = {PlaneCollider{Vec3::Zero(), Vec3(-std::sin(kTilt), std::cos(kTilt), 0), 0.0, mu}};
+  return m;
+}
+
+TEST(LocalGlobalContact, FrictionHoldsAParticleOnASlopeBelowItsAngleAndLetsItSlideAbove) {
+  auto held = test::runSteps(onTiltedPlane(0.6), kSlideSteps);
+  EXPECT_LT(held->position(0).norm(), kSlideTolerance);
+  constexpr double mu = 0.2;
+  auto slid = test::runSteps(onTiltedPlane(mu), kSlideSteps);
+  const double a = 9.81 * (std::sin(kTilt) - mu * std::cos(kTilt));
+  const double expected = a * kFrameStep * kFrameStep * kSlideSteps * (kSlideSteps + 1) / 2;
+  const Vec3 down(-std::cos(kTilt), -std::sin(kTilt), 0);  // along the slope
+  EXPECT_NEAR(slid->position(0).dot(down), expected, kSlideTolerance);
+  EXPECT_NEAR(slid->position(0).dot(Vec3(-std::sin(kTilt), std::cos(kTilt), 0)), 0.0,
+              kSlideTolerance);  // on the plane, not in it
+}
+
+// The drape's failure at the frame step: projected after the step, the sheet resting on the
+// ball sank g h^2 into it each step and the springs out of the pushed ring carried it (34% at
+// 1/30 s on scenes/cloth_drape.toml). A 16 x 16 sheet laid on the ball at 1/30 s, held in the
+// solve, rests with its threads within 2% (1.2% measured); the conjugate-gradient solver, whose
+// contact is the projection after the step, stretches them past 5% (so the bound can fail).
+constexpr double kHeldRestStrain = 0.02;
+constexpr double kProjectedRestStrain = 0.05;
+
+Model sheetOnBall(Model::ImplicitSolver solver) {
+  Model m = scene::clothSheet(16);
+  for (Vec3& x : m.positions) x = Vec3(x.x(), 1.02, x.y() - 1.5);  // flat, 2 cm above the top
+  m.pinned.clear();
+  m.dt = kFrameStep;
+  m.implicitSolver = solver;
+  m.localGlobalIterations = 10;
+  m.colliders = {SphereCollider{Vec3::Zero(), 1.0, 0.0, 0.8}};
+  return m;
+}
+
+double maxThreadStrain(const Simulation& s) {
+  double worst = 0, shortest = s.model().springs.front().rest;
+  for (const Spring& spring : s.model().springs) shortest = std::min(shortest, spring.rest);
+  for (const Spring& spring : s.model().springs)
+    if (spring.rest < 1.01 * shortest)
+      worst = std::max(
+          worst, std::abs((s.position(spring.a) - s.position(spring.b)).norm() / spring.rest - 1));
+  return worst;
+}
+
+TEST(LocalGlobalContact, ASheetRestsOnABallAtTheFrameStepWithoutTheProjectionsStretch) {
+  auto held = test::runSteps(sheetOnBall(Model::ImplicitSolver::LocalGlobal), 150);
+  EXPECT_LT(maxThreadStrain(*held), kHeldRestStrain);
+  auto projected = test::runSteps(sheetOnBall(Model::ImplicitSolver::ConjugateGradient), 150);
+  EXPECT_GT(maxThreadStrain(*projected), kProjectedRestStrain) << maxThreadStrain(*held);
+}
+
+// Which particles are held, and so the factor, follow from the state: a run restored halfway
+// (its fresh solver factored without contact) steps on bit for bit.
+TEST(LocalGlobalContact, RestoredMidContactStepsOnBitForBit) {
+  const Model m = sheetOnBall(Model::ImplicitSolver::LocalGlobal);
+  auto straight = test::runSteps(m, 40);
+  std::vector<unsigned char> saved;
+  auto half = test::runSteps(m, 20);
+  half->saveState(saved);
+  auto restored = Simulation::create(m);
+  ASSERT_TRUE(restored->loadState(saved.data(), saved.size(), half->stateHash()));
+  for (int i = 0; i < 20; ++i) restored->step();
+  EXPECT_EQ(restored->stateHash(), straight->stateHash());
+}
+
 }  // namespace
 }  // namespace flurry::sim
