@@ -14,6 +14,19 @@ target_link_libraries(integrators PRIVATE flurry_sim flurry_scene Boost::headers
 add_executable(cloth cloth.cpp)
 target_link_libraries(cloth PRIVATE flurry_sim flurry_scene benchmark::benchmark flurry_warnings)
 
+# Bullet 3.24's btSoftBody next to flurry's cloth (issue 19). Only this benchmark links Bullet:
+# sim/ stays Eigen only. Required: a missing libbullet-dev stops the configure with the package's
+# name (./flurry installs it). An imported target's include directories are SYSTEM, so Bullet's
+# own warnings stay out of -Wall -Wextra.
+pkg_check_modules(BULLET IMPORTED_TARGET bullet>=3.24)
+if(NOT BULLET_FOUND)
+  message(FATAL_ERROR "bench/bullet_cloth needs Bullet >= 3.24 (bullet.pc): on Debian 12, "
+                      "apt-get install libbullet-dev (./flurry installs it)")
+endif()
+add_executable(bullet_cloth bullet_cloth.cpp)
+target_link_libraries(bullet_cloth PRIVATE flurry_sim flurry_scene PkgConfig::BULLET
+                                           benchmark::benchmark flurry_warnings)
+
 # Benchmarks that run the flurry binary as a child, next to the same work done in-process.
 function(flurry_binary_bench name)
   add_executable(${name} ${name}.cpp)

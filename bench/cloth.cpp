@@ -3,8 +3,8 @@
 // thread, solved by Liu et al.'s local/global iterations (the default count, factored once) and
 // by Baraff-Witkin's Newton step with Jacobi-preconditioned CG. Reports ms per step, solver
 // iterations per step and the largest spring strain over every step run (the first half second,
-// when the sheet falls taut, then the timed ones). Anchor from the issue: Bullet's btSoftBody
-// takes ~1.8 ms per step at 64 x 64 (10 iterations) with ~95% strain.
+// when the sheet falls taut, then the timed ones). Bullet's btSoftBody on the same sheet, in the
+// same run as flurry's local/global: bench/bullet_cloth.cpp.
 //
 //   ./build/bench/cloth
 #include <benchmark/benchmark.h>

@@ -1,0 +1,177 @@
+// Flurry's cloth next to Bullet 3.24's btSoftBody in one run (issue 19): the bench sheet of
+// scene::clothSheet(n) (n x n nodes over 2 m x 2 m, 4.096 kg, pinned along the top, gravity) at
+// dt = 1/60 s, one step a frame, single thread. Bullet: a btSoftRigidDynamicsWorld, the patch from
+// btSoftBodyHelpers::CreatePatch with one diagonal a quad and bending links
+// (generateBendingConstraints(2)), 10 position iterations, as the issue's filer measured it.
+// Flurry: implicit Euler by local/global iterations (the default count), plain and L-BFGS.
+// Every benchmark first takes 30 untimed steps (the sheet falls taut), then kTimedSteps timed
+// ones, and reports the largest |length / rest - 1| over its springs (links) over every step.
+// main() prints each flurry time per step over Bullet's at the same size.
+//
+// The two are not the same model: Bullet projects each link towards its rest length a few times
+// a step (position-based, no stiffness), so its strain says how far 10 iterations are from
+// inextensible cloth; flurry's strain is that of springs with finite stiffness, solved
+// implicitly.
+//
+//   ./build/bench/bullet_cloth
+#include <BulletSoftBody/btSoftBodyHelpers.h>
+#include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
+#include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
+#include <benchmark/benchmark.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "ratio_reporter.h"
+#include "scene/cloth_sheet.h"
+#include "sim/simulation.h"
+
+namespace {
+
+using namespace flurry;
+
+constexpr int kSettleSteps = 30;  // half a second: the sheet falls taut, untimed
+// 2 s of simulated time: enough steps that one slow step on the shared box moves the mean
+// little, few enough that the whole binary runs in seconds.
+constexpr int kTimedSteps = 120;
+constexpr double kDt = 1.0 / 60;
+constexpr double kSheetMass = 4.096;  // kg, scene::clothSheet's
+
+// Bullet's world and the sheet in it. Members are built in this order and torn down in the
+// reverse one: the world refers to the dispatcher, broadphase, solver and configuration.
+struct BulletSheet {
+  btSoftBodyRigidBodyCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btSoftRigidDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::unique_ptr<btSoftBody> sheet;
+
+  explicit BulletSheet(int n);
+  ~BulletSheet() { world.removeSoftBody(sheet.get()); }
+};
+
+BulletSheet::BulletSheet(int n) {
+  // The world's constructor points its soft-body info at the broadphase and dispatcher and
+  // initialises the sparse SDF; its gravity there is -10, flurry's -9.81.
+  btSoftBodyWorldInfo& info = world.getWorldInfo();
+  info.m_gravity = btVector3(0, -9.81, 0);
+  world.setGravity(info.m_gravity);
+  // Row 0 of the patch is the top edge (y = 2.5 m), node (ix, iy) at index iy * n + ix. Bullet's
+  // `fixeds` flags pin corners only, so no flag here: the whole top row is pinned below.
+  sheet.reset(btSoftBodyHelpers::CreatePatch(info, btVector3(-1, 2.5, 0), btVector3(1, 2.5, 0),
+                                             btVector3(-1, 0.5, 0), btVector3(1, 0.5, 0), n, n, 0,
+                                             true));
+  // Every node the same mass as flurry's particles, kSheetMass / n^2, then mass 0 (pinned) on
+  // the top row. setTotalMass would spread the mass over the free nodes only.
+  for (int i = 0; i < n * n; ++i) sheet->setMass(i, btScalar(kSheetMass / (n * n)));
+  for (int i = 0; i < n; ++i) sheet->setMass(i, 0);
+  sheet->generateBendingConstraints(2);
+  sheet->m_cfg.piterations = 10;
+  world.addSoftBody(sheet.get());
+}
+
+// The largest |length / rest length - 1| over the sheet's links, bending links included (flurry
+// counts its bend springs too).
+double maxLinkStrain(const btSoftBody& sheet) {
+  double strain = 0;
+  for (int i = 0; i < sheet.m_links.size(); ++i) {
+    const btSoftBody::Link& link = sheet.m_links[i];
+    const double length = (link.m_n[1]->m_x - link.m_n[0]->m_x).length();
+    strain = std::max(strain, std::abs(length / link.m_rl - 1));
+  }
+  return strain;
+}
+
+void BulletCloth(benchmark::State& state) {
+  auto bullet = std::make_unique<BulletSheet>(int(state.range(0)));
+  // maxSubSteps 0: exactly one step of kDt a call, no interpolation between fixed substeps.
+  double strain = 0;
+  for (int i = 0; i < kSettleSteps; ++i) {
+    bullet->world.stepSimulation(kDt, 0);
+    strain = std::max(strain, maxLinkStrain(*bullet->sheet));
+  }
+  for (auto _ : state) {
+    bullet->world.stepSimulation(kDt, 0);
+    state.PauseTiming();
+    strain = std::max(strain, maxLinkStrain(*bullet->sheet));
+    state.ResumeTiming();
+  }
+  state.counters["max_strain_%"] = 100 * strain;
+  state.counters["links"] = double(bullet->sheet->m_links.size());
+}
+
+// bench/cloth.cpp's ClothLocalGlobal, with the acceleration of the local/global iterations.
+void Flurry(benchmark::State& state, sim::Model::Acceleration acceleration) {
+  sim::Model m = scene::clothSheet(int(state.range(0)));
+  m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
+  m.localGlobalAcceleration = acceleration;
+  auto sim = sim::Simulation::create(std::move(m));
+  double strain = 0;
+  for (int i = 0; i < kSettleSteps; ++i) {
+    sim->step();
+    strain = std::max(strain, sim::maxSpringStrain(*sim));
+  }
+  const auto iterations0 = sim->solverIterations();
+  for (auto _ : state) {
+    sim->step();
+    state.PauseTiming();
+    strain = std::max(strain, sim::maxSpringStrain(*sim));
+    state.ResumeTiming();
+  }
+  state.counters["iterations_per_step"] =
+      double(sim->solverIterations() - iterations0) / double(state.iterations());
+  state.counters["max_strain_%"] = 100 * strain;
+  state.counters["springs"] = double(sim->model().springs.size());
+}
+
+void FlurryCloth(benchmark::State& s) {
+  Flurry(s, sim::Model::Acceleration::None);
+}
+void FlurryClothLbfgs(benchmark::State& s) {
+  Flurry(s, sim::Model::Acceleration::LBFGS);
+}
+
+BENCHMARK(BulletCloth)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(kTimedSteps);
+BENCHMARK(FlurryCloth)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(kTimedSteps);
+BENCHMARK(FlurryClothLbfgs)
+    ->Arg(64)
+    ->Arg(128)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kTimedSteps);
+
+// "FlurryCloth/64 / BulletCloth/64 = 0.67x time per step" for each flurry run with a Bullet run
+// of its size, and both strains.
+void printRatios(const bench::RatioReporter& reporter) {
+  std::printf("\nflurry time per step / Bullet's (goal: <= 1x, issue 19):\n");
+  for (const char* n : {"64", "128"}) {
+    const std::string bulletName = std::string("BulletCloth/") + n;
+    const auto* bullet = reporter.find(bulletName);
+    if (!bullet) continue;
+    for (const char* flurry : {"FlurryCloth/", "FlurryClothLbfgs/"}) {
+      const std::string name = flurry + std::string(n);
+      const auto* ours = reporter.find(name);
+      if (!ours) continue;
+      std::printf(
+          "  %s / %s = %.2fx time per step (%.3f vs %.3f ms); max strain %.2f%% vs %.1f%%\n",
+          name.c_str(), bulletName.c_str(), ours->realTimeNs / bullet->realTimeNs,
+          ours->realTimeNs / 1e6, bullet->realTimeNs / 1e6, ours->counters.at("max_strain_%"),
+          bullet->counters.at("max_strain_%"));
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  flurry::bench::RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  printRatios(reporter);
+  benchmark::Shutdown();
+  return 0;
+}
