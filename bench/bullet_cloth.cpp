@@ -6,7 +6,9 @@
 // Flurry: implicit Euler by local/global iterations (the default count), plain and L-BFGS.
 // Every benchmark first takes 30 untimed steps (the sheet falls taut), then kTimedSteps timed
 // ones, and reports the largest |length / rest - 1| over its springs (links) over every step.
-// main() prints each flurry time per step over Bullet's at the same size.
+// Flurry's runs also report how far the sheet is after 1 s from the converged implicit Euler
+// path (local/global to an update of 1e-12 m a step). main() prints each flurry time per step
+// over Bullet's at the same size, with that distance: issue 19's goal, in one run.
 //
 // The two are not the same model: Bullet projects each link towards its rest length a few times
 // a step (position-based, no stiffness), so its strain says how far 10 iterations are from
@@ -23,8 +25,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ratio_reporter.h"
 #include "scene/cloth_sheet.h"
@@ -40,6 +44,13 @@ constexpr int kSettleSteps = 30;  // half a second: the sheet falls taut, untime
 constexpr int kTimedSteps = 120;
 constexpr double kDt = 1.0 / 60;
 constexpr double kSheetMass = 4.096;  // kg, scene::clothSheet's
+// The goal's measure: after 1 s (60 steps) within 1 mm of the converged path.
+constexpr int kErrorStep = 60;
+constexpr double kGoalMm = 1.0;
+// The converged path: each step's update to this (its error is ~ update rho / (1 - rho), far
+// below a nanometre here; `flurry bench cloth`'s Newton reference agrees to ~2e-10 m).
+constexpr double kConverged = 1e-12;  // m
+constexpr int kConvergedCap = 100000;
 
 // Bullet's world and the sheet in it. Members are built in this order and torn down in the
 // reverse one: the world refers to the dispatcher, broadphase, solver and configuration.
@@ -105,13 +116,40 @@ void BulletCloth(benchmark::State& state) {
   state.counters["links"] = double(bullet->sheet->m_links.size());
 }
 
-// bench/cloth.cpp's ClothLocalGlobal, with the acceleration of the local/global iterations.
-void Flurry(benchmark::State& state, sim::Model::Acceleration acceleration) {
-  sim::Model m = scene::clothSheet(int(state.range(0)));
+sim::Model flurrySheet(int n, sim::Model::Acceleration acceleration) {
+  sim::Model m = scene::clothSheet(n);
   m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
   m.localGlobalAcceleration = acceleration;
+  return m;
+}
+
+// The sheet's particles after kErrorStep converged steps, computed once for each size.
+const std::vector<Eigen::Vector3d>& convergedAtErrorStep(int n) {
+  static std::map<int, std::vector<Eigen::Vector3d>> cache;
+  auto [it, fresh] = cache.try_emplace(n);
+  if (!fresh) return it->second;
+  sim::Model m = flurrySheet(n, sim::Model::Acceleration::None);
+  m.localGlobalTolerance = kConverged;
+  m.localGlobalIterations = kConvergedCap;
   auto sim = sim::Simulation::create(std::move(m));
-  double strain = 0;
+  for (int i = 0; i < kErrorStep; ++i) sim->step();
+  for (std::size_t i = 0; i < sim->particleCount(); ++i) it->second.push_back(sim->position(i));
+  return it->second;
+}
+
+double mmFrom(const sim::Simulation& sim, const std::vector<Eigen::Vector3d>& reference) {
+  double worst = 0;
+  for (std::size_t i = 0; i < reference.size(); ++i)
+    worst = std::max(worst, (sim.position(i) - reference[i]).norm());
+  return 1e3 * worst;
+}
+
+// bench/cloth.cpp's ClothLocalGlobal, with the acceleration of the local/global iterations.
+void Flurry(benchmark::State& state, sim::Model::Acceleration acceleration) {
+  const int n = int(state.range(0));
+  const auto& reference = convergedAtErrorStep(n);
+  auto sim = sim::Simulation::create(flurrySheet(n, acceleration));
+  double strain = 0, mm = -1;
   for (int i = 0; i < kSettleSteps; ++i) {
     sim->step();
     strain = std::max(strain, sim::maxSpringStrain(*sim));
@@ -121,8 +159,10 @@ void Flurry(benchmark::State& state, sim::Model::Acceleration acceleration) {
     sim->step();
     state.PauseTiming();
     strain = std::max(strain, sim::maxSpringStrain(*sim));
+    if (sim->stepCount() == kErrorStep) mm = mmFrom(*sim, reference);
     state.ResumeTiming();
   }
+  state.counters["mm_from_converged_1s"] = mm;
   state.counters["iterations_per_step"] =
       double(sim->solverIterations() - iterations0) / double(state.iterations());
   state.counters["max_strain_%"] = 100 * strain;
@@ -145,7 +185,7 @@ BENCHMARK(FlurryClothLbfgs)
     ->Iterations(kTimedSteps);
 
 // "FlurryCloth/64 / BulletCloth/64 = 0.67x time per step" for each flurry run with a Bullet run
-// of its size, and both strains.
+// of its size, both strains, flurry's distance from the converged path and the goal's verdict.
 void printRatios(const bench::RatioReporter& reporter) {
   std::printf("\nflurry time per step / Bullet's (goal: <= 1x, issue 19):\n");
   for (const char* n : {"64", "128"}) {
@@ -156,12 +196,28 @@ void printRatios(const bench::RatioReporter& reporter) {
       const std::string name = flurry + std::string(n);
       const auto* ours = reporter.find(name);
       if (!ours) continue;
+      const double ratio = ours->realTimeNs / bullet->realTimeNs;
+      const double mm = ours->counters.at("mm_from_converged_1s");
       std::printf(
-          "  %s / %s = %.2fx time per step (%.3f vs %.3f ms); max strain %.2f%% vs %.1f%%\n",
-          name.c_str(), bulletName.c_str(), ours->realTimeNs / bullet->realTimeNs,
-          ours->realTimeNs / 1e6, bullet->realTimeNs / 1e6, ours->counters.at("max_strain_%"),
-          bullet->counters.at("max_strain_%"));
+          "  %s / %s = %.2fx time per step (%.3f vs %.3f ms); max strain %.2f%% vs %.1f%%; "
+          "%.3g mm from converged after 1 s: goal %s\n",
+          name.c_str(), bulletName.c_str(), ratio, ours->realTimeNs / 1e6, bullet->realTimeNs / 1e6,
+          ours->counters.at("max_strain_%"), bullet->counters.at("max_strain_%"), mm,
+          ratio <= 1 && mm >= 0 && mm <= kGoalMm ? "met" : "not met");
     }
+  }
+}
+
+// Issue 19's other goal: 128 x 128 at no more than 4.5x the 64 x 64 time (4x the particles).
+constexpr double kScalingGoal = 4.5;
+
+void printScaling(const bench::RatioReporter& reporter) {
+  std::printf("\n128 x 128 over 64 x 64 (4x the particles; goal for flurry: <= %.1fx):\n",
+              kScalingGoal);
+  for (const char* name : {"BulletCloth", "FlurryCloth", "FlurryClothLbfgs"}) {
+    const auto* small = reporter.find(std::string(name) + "/64");
+    const auto* large = reporter.find(std::string(name) + "/128");
+    if (small && large) std::printf("  %s: %.2fx\n", name, large->realTimeNs / small->realTimeNs);
   }
 }
 
@@ -172,6 +228,7 @@ int main(int argc, char** argv) {
   flurry::bench::RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   printRatios(reporter);
+  printScaling(reporter);
   benchmark::Shutdown();
   return 0;
 }
