@@ -373,6 +373,14 @@ bool clothCases(const BenchOptions& o, std::vector<ClothCase>& cases) {
     std::cerr << loaded.error().text() << "\n";
     return false;
   }
+  // Newton, the converged reference, takes contact as a projection after the step, while plain
+  // and Chebyshev local/global hold it inside theirs: their steps would not be the same step.
+  if (!loaded->model.colliders.empty()) {
+    std::cerr << o.scene
+              << ": the converged reference (Newton) cannot follow contact, which local/global "
+                 "holds inside its solve: remove the [[collider]] tables for bench cloth\n";
+    return false;
+  }
   cases.push_back({o.scene, loaded->model, {}, {}});
   return true;
 }

@@ -134,6 +134,11 @@ TEST_F(BenchCommand, BadInputIsRefused) {
   auto r = runFlurry("bench accuracy " + (dir_ / "ground.toml").string() + " -o " + dir_.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("cannot follow contact constraints"), std::string::npos) << r.output;
+  r = runFlurry("bench cloth " + kScenes + "cloth_drape.toml -o " + dir_.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("cloth_drape.toml: the converged reference (Newton) cannot follow"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST_F(BenchCommand, AutoMethodIsChosenOnceThenCached) {
