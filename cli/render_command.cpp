@@ -408,6 +408,7 @@ int runRender(RenderOptions o) {
   RenderPlan& p = *planned;
   if (chunkIsRendered(o, p)) return kOk;
   if (Status ok = settlePlan(o, p); !ok) return report(ok.error(), "flurry render");
+  if (interrupted()) return reportInterruptedBeforeFrames("flurry render");  // in the framing pass
   auto font = fontForText(p.scene, p.view, !o.title.empty() || p.columns > 0);
   if (!font) return report(font.error(), "flurry render");
   Progress progress("flurry render", p.last - p.first, o.quiet);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/checkpoint_file.h"
+#include "cli/interrupt.h"
 #include "cli/memory_limit.h"
 #include "cli/model_overrides.h"
 #include "render/camera.h"
@@ -345,7 +346,8 @@ void frameTheClip(const RenderOptions& o, RenderPlan& p) {
   // --duration's clip and the options' size and fps are framed, not the scene's.
   render::View sampled = p.view;  // framed at the frames' simulated times
   sampled.fps = p.simFps;
-  const std::vector<sim::Box> boxes = scene::frameWholeClip(p.scene.model, p.duration, sampled);
+  const std::vector<sim::Box> boxes =
+      scene::frameWholeClip(p.scene.model, p.duration, sampled, interrupted);
   p.view.camera = sampled.camera;
   if (boxes.empty()) return;
   const double start = p.scene.model.prewarm;

@@ -3,6 +3,7 @@
 // Keys and units: docs/scene-format.md.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -47,8 +48,9 @@ render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension
 // For a view without [render.camera]: simulates the clip once (prewarm to prewarm + duration,
 // at the view's fps) and fits view.camera to every point drawn in it (sim/clip_bounds.h), for
 // the view's size. Returns the per-frame boxes (empty for a view with a camera), for a check
-// of the fit.
-std::vector<sim::Box> frameWholeClip(const sim::Model& model, double duration, render::View& view);
+// of the fit. `stop` (polled each frame) ends the pre-pass early: no fit, no boxes.
+std::vector<sim::Box> frameWholeClip(const sim::Model& model, double duration, render::View& view,
+                                     const std::function<bool()>& stop = {});
 // `name` is used in messages in place of a file name.
 LoadResult loadSceneString(const std::string& text, const std::string& name,
                            const LoadOptions& options = {});

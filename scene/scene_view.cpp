@@ -174,11 +174,12 @@ render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension
   return c;
 }
 
-std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, render::View& view) {
+std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, render::View& view,
+                                     const std::function<bool()>& stop) {
   if (view.cameraGiven) return {};
   const std::int64_t frames = render::clipFrameCount(duration, view.fps);
-  sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, view.fps, frames);
-  if (bounds.all.empty()) return {};
+  sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, view.fps, frames, stop);
+  if (bounds.stopped || bounds.all.empty()) return {};
   const float aspect = float(view.width) / float(view.height);
   view.camera = fitCamera(bounds.all.lo, bounds.all.hi, m.dimension, aspect);
   return std::move(bounds.frame);

@@ -14,11 +14,16 @@ Box drawnBox(const Simulation& simulation, DrawList& scratch) {
   return box;
 }
 
-ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames) {
+ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames,
+                      const std::function<bool()>& stop) {
   ClipBounds out;
   auto simulation = Simulation::create(model);
   DrawList list;
   for (std::int64_t f = 0; f < frames; ++f) {
+    if (stop && stop()) {
+      out.stopped = true;
+      return out;
+    }
     const std::int64_t target = stepAtOrBefore(start + double(f) / fps, model.dt);
     while (simulation->stepCount() < target) {
       simulation->step();

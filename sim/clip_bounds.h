@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "sim/draw_list.h"
@@ -28,6 +29,7 @@ struct Box {
 struct ClipBounds {
   Box all;                 // every point of every frame
   std::vector<Box> frame;  // per frame (empty: nothing drawn)
+  bool stopped = false;    // `stop` said so before the last frame
 };
 
 // The box around the points and line vertices `simulation` draws now (`scratch` is reused for
@@ -35,7 +37,9 @@ struct ClipBounds {
 Box drawnBox(const Simulation& simulation, DrawList& scratch);
 
 // Simulates `model` from t = 0 and boxes the drawn points at the frame times start + k / fps,
-// k < frames. A blow-up ends the pre-pass there (the render reports it at that frame).
-ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames);
+// k < frames. A blow-up ends the pre-pass there (the render reports it at that frame), and so
+// does `stop` returning true (asked before each frame: a Ctrl-C during a long pre-pass).
+ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames,
+                      const std::function<bool()>& stop = {});
 
 }  // namespace flurry::sim

@@ -21,6 +21,26 @@ bool has(const std::string& text, const std::string& part) {
 
 class CommandLine : public flurry::test::TempDirTest {};
 
+// A scene without a camera is simulated once before the first frame to frame the whole clip;
+// a Ctrl-C during that pass ends it there (it was noticed only after the pass, minutes later
+// for a long clip). 90,000 particles for 6000 s: the pass alone would take ~4 minutes; the INT
+// comes at 2 s, and the outer timeout's KILL (status 137) marks a pass that was not stopped.
+TEST_F(CommandLine, ACtrlCDuringTheFramingPassStopsAtOnce) {
+  std::ofstream(dir_ / "long.toml") << "dimension = 2\nduration = 6000\n[[grid]]\n"
+                                       "origin = [0, 0]\nspacing = [0.01, 0.01]\n"
+                                       "counts = [300, 300]\n[[force]]\ntype = \"gravity\"\n";
+  const fs::path clip = dir_ / "long.mp4";
+  auto r = flurry::test::runShell(
+      "timeout -s KILL 60 timeout --foreground --preserve-status -s "
+      "INT 2 " +
+      std::string(FLURRY_BINARY) + " render " + (dir_ / "long.toml").string() + " -o " +
+      clip.string() + " 2>&1");
+  EXPECT_EQ(r.status, 130) << r.output;
+  EXPECT_NE(r.output.find("interrupted before the first frame"), std::string::npos) << r.output;
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().extension(), ".toml") << e.path();  // no clip, no temporary
+}
+
 TEST_F(CommandLine, AMistypedCommandGetsTheNearestOne) {
   auto r = runFlurry("rendr " + kScenes + "snow.toml");
   EXPECT_EQ(r.status, 2) << r.output;
