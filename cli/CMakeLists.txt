@@ -10,7 +10,7 @@ target_sources(flurry_cli PRIVATE farm_command.cpp farm_plan.cpp farm_json.cpp f
                                   farm_sweep.cpp farm_status.cpp farm_status_clip.cpp
                                   farm_gather.cpp)
 flurry_include_root(flurry_cli cli)
-target_link_libraries(flurry_cli PUBLIC flurry_scene flurry_render flurry_study flurry_io flurry_sim flurry_regress
+target_link_libraries(flurry_cli PUBLIC flurry_scene flurry_render flurry_study flurry_io flurry_json flurry_sim flurry_regress
                                         CLI11::CLI11 flurry_warnings)
 target_link_libraries(flurry_cli PRIVATE PkgConfig::TOMLPP)  # the sweep file
 target_compile_definitions(flurry_cli PRIVATE FLURRY_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"

@@ -7,14 +7,14 @@
 
 #include "cli/json_fields.h"
 #include "io/output_file.h"
-#include "regress/json.h"
+#include "json/json.h"
 
 namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
 namespace jf = json_fields;
-using regress::json::Value;
+using json::Value;
 
 const std::string kRemedy = "bake the scene again (flurry bake SCENE --every S -o DIR)";
 
@@ -172,7 +172,7 @@ std::string checkpointName(std::size_t index) {
 std::string encodeManifest(const BakeManifest& m) {
   std::ostringstream out;
   out << "{\n  \"format\": \"flurry-bake\",\n  \"version\": " << kBakeManifestVersion
-      << ",\n  \"scene\": " << regress::json::quote(m.scene) << ",\n  \"scene_hash\": \""
+      << ",\n  \"scene\": " << json::quote(m.scene) << ",\n  \"scene_hash\": \""
       << jf::hex16(m.sceneHash) << "\",\n  \"seed\": " << m.seed << ",\n  \"method\": \""
       << m.method << "\",\n  \"dt\": " << jf::exact(m.dt) << ",\n  \"fps\": " << jf::exact(m.fps)
       << ",\n  \"prewarm\": " << jf::exact(m.prewarm)
@@ -206,7 +206,7 @@ Result<BakeManifest> readManifest(const std::string& dir) {
         "; no bake there: bake one first (flurry bake SCENE --every S -o " + dir + ")";
     return missing;
   }
-  auto root = regress::json::parse(std::string(bytes->begin(), bytes->end()), file);
+  auto root = json::parse(std::string(bytes->begin(), bytes->end()), file);
   if (!root) return root.error();
   if (root->type != Value::Type::Object)
     return badInput("not a bake manifest (a JSON object); " + kRemedy, SourceLocation{file});

@@ -14,7 +14,7 @@
 #include "cli/commands.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
-#include "regress/json.h"
+#include "json/json.h"
 #include "scene/cloth_sheet.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
@@ -25,7 +25,6 @@ namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
-namespace json = regress::json;
 
 struct BenchOptions {
   std::string scene, out = "out/bench", methods;

@@ -7,14 +7,14 @@
 #include "cli/frame_pipeline.h"
 #include "cli/json_fields.h"
 #include "io/output_file.h"
-#include "regress/json.h"
+#include "json/json.h"
 
 namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
 namespace jf = json_fields;
-using regress::json::Value;
+using json::Value;
 
 const std::string kRemedy = "delete it, and the chunk is rendered again";
 
@@ -82,7 +82,7 @@ std::string chunkRecordPath(const std::string& dir, std::int64_t first, std::int
 std::string encodeChunkRecord(const ChunkRecord& r) {
   std::ostringstream out;
   out << "{\n  \"format\": \"flurry-chunk\",\n  \"version\": " << kChunkRecordVersion
-      << ",\n  \"scene\": " << regress::json::quote(r.scene) << ",\n  \"scene_hash\": \""
+      << ",\n  \"scene\": " << json::quote(r.scene) << ",\n  \"scene_hash\": \""
       << jf::hex16(r.sceneHash) << "\",\n  \"seed\": " << r.seed << ",\n  \"first\": " << r.first
       << ",\n  \"last\": " << r.last << ",\n  \"width\": " << r.width
       << ",\n  \"height\": " << r.height << ",\n  \"method\": \"" << r.method
@@ -102,7 +102,7 @@ std::string encodeChunkRecord(const ChunkRecord& r) {
 Result<ChunkRecord> readChunkRecord(const std::string& path) {
   auto bytes = io::readFile(path);
   if (!bytes) return bytes.error();
-  auto root = regress::json::parse(std::string(bytes->begin(), bytes->end()), path);
+  auto root = json::parse(std::string(bytes->begin(), bytes->end()), path);
   if (!root) return root.error();
   if (root->type != Value::Type::Object)
     return badInput("not a chunk record (a JSON object); " + kRemedy, SourceLocation{path});

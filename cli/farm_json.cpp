@@ -6,13 +6,13 @@
 
 #include "cli/farm_plan.h"
 #include "io/output_file.h"
-#include "regress/json.h"
+#include "json/json.h"
 
 namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using regress::json::Value;
+using json::Value;
 
 // Reads the fields of one object; the first field that is missing or of the wrong type stops
 // it with an error that names the file and the field.
@@ -108,7 +108,7 @@ Result<FarmPlan> readFarmJson(const std::string& out) {
                     SourceLocation{file});
   Result<std::vector<unsigned char>> bytes = io::readFile(file);
   if (!bytes) return bytes.error();
-  Result<Value> root = regress::json::parse(std::string(bytes->begin(), bytes->end()), file);
+  Result<Value> root = json::parse(std::string(bytes->begin(), bytes->end()), file);
   if (!root) return root.error();
   FarmPlan p;
   if (Status ok = readPlan(*root, file, p); !ok) return ok.error();

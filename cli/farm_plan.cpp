@@ -6,13 +6,12 @@
 
 #include "cli/render_plan.h"
 #include "io/output_file.h"
-#include "regress/json.h"
+#include "json/json.h"
 
 namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
-namespace json = regress::json;
 
 // %.17g: a dt or a time that reads back to the same bits (json::number keeps 9 digits).
 std::string exact(double v) {

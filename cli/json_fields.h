@@ -1,17 +1,17 @@
 // The typed reads and writes that the bake's manifest and the chunk records share: a field of a
 // JSON object read with an error that names the file and the key, and 64-bit hashes written as
-// 16 hex digits (regress/json.h reads numbers as doubles, which would lose a hash's low bits).
+// 16 hex digits (json/json.h reads numbers as doubles, which would lose a hash's low bits).
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "base/error.h"
-#include "regress/json.h"
+#include "json/json.h"
 
 namespace flurry::cli::json_fields {
 
-using regress::json::Value;
+using json::Value;
 
 // "0123456789abcdef"
 std::string hex16(std::uint64_t h);

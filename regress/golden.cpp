@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "io/output_file.h"
-#include "regress/json.h"
+#include "json/json.h"
 
 namespace flurry::regress {
 namespace {

@@ -2,4 +2,5 @@
 # header-only, for the reference solutions).
 add_library(flurry_study STATIC accuracy.cpp auto_method.cpp cloth_bench.cpp)
 flurry_include_root(flurry_study study)
-target_link_libraries(flurry_study PUBLIC flurry_sim PRIVATE flurry_io Boost::headers flurry_warnings)
+target_link_libraries(flurry_study PUBLIC flurry_sim PRIVATE flurry_io flurry_json Boost::headers
+                                                        flurry_warnings)

@@ -9,6 +9,7 @@
 
 #include "base/fnv.h"
 #include "io/output_file.h"
+#include "json/json.h"
 #include "study/accuracy.h"
 
 namespace flurry::study {
@@ -24,30 +25,26 @@ std::string cacheKey(const sim::Model& model) {
   return key;
 }
 
-// Reads {"key": "...", "method": "...", "dt": ...} as written below; false if absent or stale.
+// Reads {"key": "...", "method": "...", "dt": ...} as written below; false if absent, stale
+// or not that (a cache is only ever a shortcut: the choice is made again).
 bool readCache(const std::string& path, const std::string& key, sim::Method& method, double& dt) {
   std::ifstream in(path);
   if (!in) return false;
   std::stringstream text;
   text << in.rdbuf();
-  const std::string s = text.str();
-  auto field = [&](const std::string& name) {
-    const auto at = s.find("\"" + name + "\": ");
-    if (at == std::string::npos) return std::string();
-    auto begin = at + name.size() + 4;
-    if (s[begin] == '"') ++begin;
-    const auto end = s.find_first_of("\",}", begin);
-    return s.substr(begin, end - begin);
-  };
-  auto m = sim::parseMethod(field("method"));
-  if (field("key") != key || !m) return false;
-  try {
-    dt = std::stod(field("dt"));
-  } catch (const std::exception&) {
+  const Result<json::Value> root = json::parse(text.str(), path);
+  if (!root) return false;
+  const json::Value* k = root->find("key");
+  const json::Value* m = root->find("method");
+  const json::Value* d = root->find("dt");
+  if (!k || !m || !d || k->type != json::Value::Type::String || k->string != key ||
+      m->type != json::Value::Type::String || d->type != json::Value::Type::Number)
     return false;
-  }
-  method = *m;
-  return dt > 0;
+  const auto parsed = sim::parseMethod(m->string);
+  if (!parsed || !(d->number > 0)) return false;
+  method = *parsed;
+  dt = d->number;
+  return true;
 }
 
 }  // namespace
@@ -72,9 +69,9 @@ Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
     io::OutputFile f(cachePath);
     if (f.ok())
       std::fprintf(f.file(),
-                   "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": \"%s\"}\n",
+                   "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": %s}\n",
                    key.c_str(), std::string(sim::methodName(choice.method)).c_str(), choice.dt,
-                   choice.reason.c_str());
+                   json::quote(choice.reason).c_str());
     if (!f.ok() || !f.commit())
       std::cerr << "flurry: could not cache the choice: " << f.error() << "\n";
   }

@@ -35,7 +35,7 @@ add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.c
                                 cli/overlays_test.cpp cli/bake_command_test.cpp
                                 cli/output_file_test.cpp)
 target_include_directories(flurry_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flurry_cli_tests PRIVATE flurry_cli flurry_scene GTest::gtest_main
+target_link_libraries(flurry_cli_tests PRIVATE flurry_cli flurry_scene flurry_json GTest::gtest_main
                                                flurry_warnings)
 target_compile_definitions(flurry_cli_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     FLURRY_BINARY="$<TARGET_FILE:flurry>"

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "regress/json.h"
+#include "json/json.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 #include "support/tiny_scenes.h"
@@ -14,7 +14,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using flurry::regress::json::Value;
+using flurry::json::Value;
 using flurry::test::runFlurry;
 
 std::string read(const fs::path& p) {
@@ -37,7 +37,7 @@ class BakeCommand : public flurry::test::TempDirTest {
     return (dir_ / "fountain.toml").string();
   }
   Value manifest(const fs::path& bake) {
-    auto parsed = flurry::regress::json::parse(read(bake / "manifest.json"), "manifest.json");
+    auto parsed = flurry::json::parse(read(bake / "manifest.json"), "manifest.json");
     EXPECT_TRUE(bool(parsed)) << (parsed ? "" : parsed.error().message);
     return parsed ? *parsed : Value{};
   }

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "json/json.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -158,6 +159,15 @@ TEST_F(BenchCommand, AutoMethodIsChosenOnceThenCached) {
   auto second = runFlurry(args);
   ASSERT_EQ(second.status, 0) << second.output;
   EXPECT_NE(second.output.find("(cached in"), std::string::npos) << second.output;
+  // The cache is JSON (its reason quoted as a JSON string); a damaged one is chosen again.
+  std::ifstream cached(dir_ / "a.csv.method.json");
+  std::stringstream json;
+  json << cached.rdbuf();
+  EXPECT_TRUE(flurry::json::parse(json.str(), "a.csv.method.json")) << json.str();
+  std::ofstream(dir_ / "a.csv.method.json") << json.str().substr(0, json.str().size() / 2);
+  auto third = runFlurry(args);
+  ASSERT_EQ(third.status, 0) << third.output;
+  EXPECT_NE(third.output.find("least work"), std::string::npos) << third.output;
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "regress/golden.h"
-#include "regress/json.h"
+#include "json/json.h"
 #include "render/image.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "regress/golden.h"
-#include "regress/json.h"
+#include "json/json.h"
 #include "regress/report.h"
 #include "support/temp_dir.h"
 

@@ -1,6 +1,7 @@
-// A small JSON reader and the string escaping the writers need: the goldens' sidecars are read
-// back with it, and the tests parse results.json with it. Not a general library: numbers are
-// doubles (a state hash is therefore written as a hex string), and nesting is bounded.
+// A small JSON reader and the string escaping the writers need: the goldens' sidecars, the bake's
+// manifest, chunk records, farm plans and the automatic method's cache are read back with it,
+// and the tests parse results.json with it. Not a general library: numbers are doubles (a state
+// hash is therefore written as a hex string), and nesting is bounded.
 #pragma once
 
 #include <map>
@@ -10,7 +11,7 @@
 
 #include "base/error.h"
 
-namespace flurry::regress::json {
+namespace flurry::json {
 
 struct Value {
   enum class Type { Null, Bool, Number, String, Array, Object };
@@ -35,4 +36,4 @@ std::string quote(const std::string& text);
 // identical images, the error of a blown-up run).
 std::string number(double v);
 
-}  // namespace flurry::regress::json
+}  // namespace flurry::json

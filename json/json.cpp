@@ -1,10 +1,10 @@
-#include "regress/json.h"
+#include "json/json.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-namespace flurry::regress::json {
+namespace flurry::json {
 namespace {
 
 // Deeper documents are refused: the recursion below must not exhaust the stack on hostile input.
@@ -174,4 +174,4 @@ std::string quote(const std::string& text) {
   return out + "\"";
 }
 
-}  // namespace flurry::regress::json
+}  // namespace flurry::json
