@@ -10,6 +10,7 @@
 #include "cli/model_overrides.h"
 #include "cli/overlays.h"
 #include "render/renderer.h"
+#include "render/view.h"
 #include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
@@ -53,7 +54,7 @@ Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const sce
   const double fps = s.view.fps;
   const std::int64_t count = render::clipFrameCount(s.model.duration, fps);
   std::vector<std::int64_t> out = c.frames;
-  for (double t : c.times) out.push_back(std::int64_t(std::llround(t * fps)));
+  for (double t : c.times) out.push_back(render::frameAtTime(t, fps));
   for (std::int64_t k : out)
     if (k >= count) {
       std::ostringstream why;

@@ -12,6 +12,7 @@
 #include "cli/model_overrides.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "render/view.h"
 #include "sim/checkpoint.h"
 #include "sim/memory.h"
 #include "sim/method.h"
@@ -248,7 +249,7 @@ Status chooseStill(const RenderOptions& o, std::int64_t frameCount, RenderPlan& 
   if (!o.frameRange.empty() || !o.frames.empty())
     return badInput("-o " + o.video.output +
                     " writes one still; --frame-range and --frames are for clips, give one");
-  const std::int64_t k = o.at >= 0 ? std::int64_t(std::llround(o.at * p.simFps)) : frameCount - 1;
+  const std::int64_t k = o.at >= 0 ? render::frameAtTime(o.at, p.simFps) : frameCount - 1;
   if (k >= frameCount) {
     std::ostringstream why;
     why << "--at " << o.at << " s is past the clip's last frame, at "

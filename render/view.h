@@ -124,4 +124,10 @@ inline std::int64_t clipFrameCount(double duration, double fps) {
   return std::max<std::int64_t>(1, std::llround(duration * fps));
 }
 
+// The frame shown at `t` seconds into the clip: the nearest, round(t * fps) (`flurry render
+// --at`, a regression case's `times`).
+inline std::int64_t frameAtTime(double t, double fps) {
+  return std::int64_t(std::llround(t * fps));
+}
+
 }  // namespace flurry::render
