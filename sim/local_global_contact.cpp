@@ -1,22 +1,23 @@
 // Contact inside the local/global iterations. Projected after the step, as the other
 // integrators' contact is, a sheet resting on a ball sinks by ~g h^2 each step and is pushed back
 // out, and the springs from the pushed particles to the free ones beside them carry that
-// difference as strain: g h^2 / spacing, 8.5% on scenes/cloth_drape.toml at 1/60 s, 34% at 1/30
-// s, whatever the iterations or the stiffness. Here the particles the step's first iteration
-// would push into a collider are held for the step: each iteration places a held particle i at
-// a target p_i with a weight far above the rest of its row of A (a soft pin), and the springs
-// and the particles around solve against it. p_i is where i's own row puts it with its
-// neighbours where the iterate has them, x_f = x_k + (R - A x_k)_i / A_ii, pushed out to the
-// collider's surface, and its motion along the surface over the step (p - x_n, less the normal
-// part) cut by Coulomb friction, mu times the push (the row's units make the push its normal
-// force and the motion its tangential one, so a particle stuck by friction stays where it was).
-// Held particles thus relax as Jacobi iterations do while the rest is solved exactly; a held
-// particle that x_f takes away from the surface follows x_f (it lifts off). Holding changes A's
-// diagonal, so the factor is computed again (numerically, the pattern and its ordering stay)
+// difference as strain: g h^2 / spacing, whatever the iterations or the stiffness (on
+// scenes/cloth_drape.toml 8.5% at 1/60 s, 8.7% measured; 34% at 1/30 s by the same estimate). Here
+// the particles the step's first iteration would push into a collider are held for the step: each
+// iteration places a held particle i at a target p_i with a weight far above the rest of its row of
+// A (a soft pin), and the springs and the particles around solve against it. p_i is where i's own
+// row puts it with its neighbours where the iterate has them, x_f = x_k + (R - A x_k)_i / A_ii,
+// pushed out to the collider's surface, and its motion along the surface over the step (p - x_n,
+// less the normal part) cut by Coulomb friction, mu times the push (the row's units make the push
+// its normal force and the motion its tangential one, so a particle stuck by friction stays where
+// it was). Held particles thus relax as Jacobi iterations do while the rest is solved exactly; a
+// held particle that x_f takes away from the surface follows x_f (it lifts off). Holding changes
+// A's diagonal, so the factor is computed again (numerically, the pattern and its ordering stay)
 // whenever the held set changes: at rest, never. Sticky planes and colliders with restitution
 // are left to the step's constraints (one freezes, the other bounces: velocity responses), and
 // so is L-BFGS, whose line search needs an energy.
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "sim/local_global.h"
@@ -70,6 +71,7 @@ void LocalGlobalSolver::refactor() {
   for (Eigen::Index j = 0; j < Eigen::Index(free_); ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator e(L, j); e; ++e)
       if (e.row() > j) Lx_[p++] = e.value();
+  assert(p == Lx_.size() && "the first factor's pattern: the same ordering");
   for (std::size_t j = 0; j < free_; ++j)
     invD_[j] = 1 / contact_->factor.vectorD()[Eigen::Index(j)];
   factoredHeld_ = held_;

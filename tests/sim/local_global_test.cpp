@@ -179,10 +179,11 @@ TEST(LocalGlobalContact, FrictionHoldsAParticleOnASlopeBelowItsAngleAndLetsItSli
 }
 
 // The drape's failure at the frame step: projected after the step, the sheet resting on the
-// ball sank g h^2 into it each step and the springs out of the pushed ring carried it (34% at
-// 1/30 s on scenes/cloth_drape.toml). A 16 x 16 sheet laid on the ball at 1/30 s, held in the
-// solve, rests with its threads within 2% (1.2% measured); the conjugate-gradient solver, whose
-// contact is the projection after the step, stretches them past 5% (so the bound can fail).
+// ball sank g h^2 into it each step and the springs out of the pushed ring carried it (g h^2 /
+// spacing: 8.7% measured at 1/60 s on scenes/cloth_drape.toml). A 16 x 16 sheet laid on the
+// ball at 1/30 s, held in the solve, rests with its threads within 2% (1.2% measured); the
+// conjugate-gradient solver, whose contact is the projection after the step, stretches them
+// past 5% (so the bound can fail).
 constexpr double kHeldRestStrain = 0.02;
 constexpr double kProjectedRestStrain = 0.05;
 
