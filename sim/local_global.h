@@ -45,8 +45,8 @@ struct LocalGlobalSettings {
   int history = 5;        // L-BFGS's (s, y) pairs
   double tolerance = 0;   // m, on max |x^_{k+1} - x_k|; 0: always `iterations`
   NewtonSettings newton;  // implicit_solver = "newton"
-  // Contact inside the plain and Chebyshev iterations (sim/local_global_contact.cpp); sticky
-  // planes are left to the step's constraints (they freeze what they catch).
+  // Contact inside the plain and Chebyshev iterations (sim/local_global_contact.cpp), for the
+  // colliders contactInSolve() takes (sim/model.h); the others are left to the step's constraints.
   std::vector<ColliderSpec> colliders;
 };
 LocalGlobalSettings localGlobalSettings(const Model& model);
