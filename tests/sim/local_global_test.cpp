@@ -124,20 +124,25 @@ TEST(LocalGlobal, ToleranceStopsAnEasyStepEarlyAndAHardOneAtTheCap) {
   EXPECT_EQ(test::runSteps(hard, 1)->solverIterations(), kSmallCap);
 }
 
+// The state hash after `steps` steps of `m` run straight, and after a checkpoint taken halfway
+// was restored into a fresh simulation (whose solver factors at the halfway step, not at 0).
+std::pair<std::uint64_t, std::uint64_t> straightAndRestoredHalfway(const Model& m, int steps) {
+  std::vector<unsigned char> saved;
+  auto half = test::runSteps(m, steps / 2);
+  half->saveState(saved);
+  auto restored = Simulation::create(m);
+  EXPECT_TRUE(restored->loadState(saved.data(), saved.size(), half->stateHash()));
+  for (int i = steps / 2; i < steps; ++i) restored->step();
+  return {test::runSteps(m, steps)->stateHash(), restored->stateHash()};
+}
+
 // Chebyshev's rho comes from the matrix, not from the step that factored it, and the stopping
 // rule depends on the state alone: two runs give the same bytes.
 TEST(LocalGlobal, ChebyshevWithToleranceIsDeterministic) {
   const Model m = sheet(Acc::Chebyshev, kTolerance, 100);
-  auto straight = test::runSteps(m, 120);
-  EXPECT_EQ(straight->stateHash(), test::runSteps(m, 120)->stateHash());
-  // Restored halfway into a fresh simulation, whose solver factors at step 60, not 0.
-  std::vector<unsigned char> saved;
-  auto half = test::runSteps(m, 60);
-  half->saveState(saved);
-  auto restored = Simulation::create(m);
-  ASSERT_TRUE(restored->loadState(saved.data(), saved.size(), half->stateHash()));
-  for (int i = 0; i < 60; ++i) restored->step();
-  EXPECT_EQ(restored->stateHash(), straight->stateHash());
+  EXPECT_EQ(test::runSteps(m, 120)->stateHash(), test::runSteps(m, 120)->stateHash());
+  const auto [straight, restored] = straightAndRestoredHalfway(m, 120);
+  EXPECT_EQ(restored, straight);
 }
 
 // Contact inside the local/global solve (sim/local_global_contact.cpp). A particle at rest on a
@@ -218,15 +223,9 @@ TEST(LocalGlobalContact, ASheetRestsOnABallAtTheFrameStepWithoutTheProjectionsSt
 // Which particles are held, and so the factor, follow from the state: a run restored halfway
 // (its fresh solver factored without contact) steps on bit for bit.
 TEST(LocalGlobalContact, RestoredMidContactStepsOnBitForBit) {
-  const Model m = sheetOnBall(Model::ImplicitSolver::LocalGlobal);
-  auto straight = test::runSteps(m, 40);
-  std::vector<unsigned char> saved;
-  auto half = test::runSteps(m, 20);
-  half->saveState(saved);
-  auto restored = Simulation::create(m);
-  ASSERT_TRUE(restored->loadState(saved.data(), saved.size(), half->stateHash()));
-  for (int i = 0; i < 20; ++i) restored->step();
-  EXPECT_EQ(restored->stateHash(), straight->stateHash());
+  const auto [straight, restored] =
+      straightAndRestoredHalfway(sheetOnBall(Model::ImplicitSolver::LocalGlobal), 40);
+  EXPECT_EQ(restored, straight);
 }
 
 }  // namespace
