@@ -2,6 +2,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -40,7 +41,7 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
   Eigen::SparseMatrix<double> A(m, m);
   A.setFromTriplets(t.begin(), t.end());
   // AMD (Eigen's default) keeps the fill of L within ~2x of nested dissection on these grids.
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(A);
+  auto factor = std::make_unique<Factor>(A);
 
   // Slots: a free particle sits where the fill-reducing permutation puts it, so that the
   // iterate and the right-hand side are used by the factor in place; fixed particles follow.
@@ -52,21 +53,10 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
       slot_[i] = int(fixed++);
       continue;
     }
-    slot_[i] = factor.permutationP().indices()[unknown[i]];
+    slot_[i] = factor->permutationP().indices()[unknown[i]];
     mass_[std::size_t(slot_[i])] = mass[i];
   }
-  const auto& L = factor.matrixL().nestedExpression();
-  Lp_.assign(1, 0);
-  for (Eigen::Index j = 0; j < m; ++j) {
-    for (Eigen::SparseMatrix<double>::InnerIterator e(L, j); e; ++e)
-      if (e.row() > j) {
-        Li_.push_back(int(e.row()));
-        Lx_.push_back(e.value());
-      }
-    Lp_.push_back(int(Li_.size()));
-  }
-  invD_.resize(free_);
-  for (std::size_t j = 0; j < free_; ++j) invD_[j] = 1 / factor.vectorD()[Eigen::Index(j)];
+  copyFactor(*factor);
 
   for (const Spring& s : springs) {
     const int a = slot_[std::size_t(s.a)], b = slot_[std::size_t(s.b)];
@@ -93,7 +83,30 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
     previous_.assign(3 * free_, 0.0);
     rho_ = settings_.rho > 0 ? settings_.rho : estimateRho();
   }
-  if (settings_.acceleration != Model::Acceleration::LBFGS) prepareContact(A);
+  if (settings_.acceleration != Model::Acceleration::LBFGS) prepareContact(A, factor);
+}
+
+void LocalGlobalSolver::copyFactor(const Factor& factor) {
+  const bool pattern = Lp_.empty();
+  if (pattern) Lp_.assign(1, 0);
+  const auto& L = factor.matrixL().nestedExpression();
+  std::size_t p = 0;
+  for (Eigen::Index j = 0; j < L.cols(); ++j) {
+    for (Eigen::SparseMatrix<double>::InnerIterator e(L, j); e; ++e) {
+      if (e.row() <= j) continue;
+      if (pattern) {
+        Li_.push_back(int(e.row()));
+        Lx_.push_back(e.value());
+      } else {
+        Lx_[p] = e.value();
+      }
+      ++p;
+    }
+    if (pattern) Lp_.push_back(int(p));
+  }
+  assert(p == Lx_.size() && "a numeric refactor keeps the pattern");
+  invD_.resize(free_);
+  for (std::size_t j = 0; j < free_; ++j) invD_[j] = 1 / factor.vectorD()[Eigen::Index(j)];
 }
 
 LocalGlobalSettings localGlobalSettings(const Model& model) {

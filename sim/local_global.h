@@ -75,8 +75,11 @@ class LocalGlobalSolver {
   double iterate(double omega, bool first);  // first: of the step
   double chebyshevWeight(int j, double omega) const;
   void chooseStepRho(double update, double previousUpdate);
-  // Contact (sim/local_global_contact.cpp).
-  void prepareContact(const Eigen::SparseMatrix<double>& A);
+  using Factor = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>;
+  // L's strictly lower entries (with their pattern the first time) and 1/D, from `factor`.
+  void copyFactor(const Factor& factor);
+  // Contact (sim/local_global_contact.cpp): keeps A and its factor when a collider is taken.
+  void prepareContact(Eigen::SparseMatrix<double>& A, std::unique_ptr<Factor>& factor);
   void addContactTargets(bool first);
   bool contactTarget(std::size_t j, double* p) const;
   void refactor();
@@ -110,9 +113,9 @@ class LocalGlobalSolver {
   std::vector<double> diag_, xnSlots_, AX_;
   std::vector<unsigned char> held_, factoredHeld_;
   struct ContactMatrix {
-    Eigen::SparseMatrix<double> A;  // M + sum w A_s over the free unknowns, as factored first
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor;
-    std::vector<double*> diagonal;  // by free slot: its entry in A
+    Eigen::SparseMatrix<double> A;   // M + sum w A_s over the free unknowns, as factored first
+    std::unique_ptr<Factor> factor;  // the first factor: its ordering is the slots'
+    std::vector<double*> diagonal;   // by free slot: its entry in A
   };
   std::unique_ptr<ContactMatrix> contact_;
   LocalGlobalSettings settings_;

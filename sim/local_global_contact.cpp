@@ -17,7 +17,6 @@
 // are left to the step's constraints (one freezes, the other bounces: velocity responses), and
 // so is L-BFGS, whose line search needs an energy.
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 
 #include "sim/local_global.h"
@@ -30,7 +29,8 @@ constexpr double kHold = 1e6;
 
 LocalGlobalSolver::~LocalGlobalSolver() = default;
 
-void LocalGlobalSolver::prepareContact(const Eigen::SparseMatrix<double>& A) {
+void LocalGlobalSolver::prepareContact(Eigen::SparseMatrix<double>& A,
+                                       std::unique_ptr<Factor>& factor) {
   for (const ColliderSpec& spec : settings_.colliders) {
     if (!contactInSolve(spec)) continue;
     if (const auto* plane = std::get_if<PlaneCollider>(&spec)) planes_.push_back(*plane);
@@ -44,11 +44,11 @@ void LocalGlobalSolver::prepareContact(const Eigen::SparseMatrix<double>& A) {
   for (SphereCollider& s : spheres_)
     if (dim_ < 3) s.center.z() = 0;
   contact_ = std::make_unique<ContactMatrix>();
-  contact_->A = A;
-  contact_->factor.analyzePattern(contact_->A);  // the same ordering as the first factor's
+  contact_->A = std::move(A);
+  contact_->factor = std::move(factor);  // analysed once: a refactor keeps its ordering
   contact_->diagonal.assign(free_, nullptr);
   diag_.assign(free_, 0.0);
-  const auto& unknownOf = contact_->factor.permutationPinv().indices();
+  const auto& unknownOf = contact_->factor->permutationPinv().indices();
   for (std::size_t j = 0; j < free_; ++j) {
     contact_->diagonal[j] =
         &contact_->A.coeffRef(unknownOf[Eigen::Index(j)], unknownOf[Eigen::Index(j)]);
@@ -60,20 +60,12 @@ void LocalGlobalSolver::prepareContact(const Eigen::SparseMatrix<double>& A) {
   factoredHeld_ = held_;
 }
 
-// The factor of A with kHold more on the diagonal of each held slot, into L and 1/D (the pattern
-// is the first factor's, so L's values are copied column by column over the same entries).
+// The factor of A with kHold more on the diagonal of each held slot, into L and 1/D.
 void LocalGlobalSolver::refactor() {
   for (std::size_t j = 0; j < free_; ++j)
     *contact_->diagonal[j] = diag_[j] * (held_[j] ? 1 + kHold : 1);
-  contact_->factor.factorize(contact_->A);
-  const auto& L = contact_->factor.matrixL().nestedExpression();
-  std::size_t p = 0;
-  for (Eigen::Index j = 0; j < Eigen::Index(free_); ++j)
-    for (Eigen::SparseMatrix<double>::InnerIterator e(L, j); e; ++e)
-      if (e.row() > j) Lx_[p++] = e.value();
-  assert(p == Lx_.size() && "the first factor's pattern: the same ordering");
-  for (std::size_t j = 0; j < free_; ++j)
-    invD_[j] = 1 / contact_->factor.vectorD()[Eigen::Index(j)];
+  contact_->factor->factorize(contact_->A);
+  copyFactor(*contact_->factor);
   factoredHeld_ = held_;
 }
 
@@ -130,36 +122,34 @@ bool LocalGlobalSolver::contactTarget(std::size_t j, double* p) const {
   return touched;
 }
 
-// After the local step, before the solve: A x_k over the free rows (the diagonal, less each
-// spring's pull from a free neighbour; a fixed neighbour's is in rhs0), then the targets. The
-// step's first iteration chooses the held slots (those its targets push) and factors again if
-// they changed; each iteration adds kHold A_ii p_i to a held slot's right-hand side.
+// After the local step, before the solve: A x_k over the rows that need it (the diagonal, less
+// each spring's pull from a free neighbour; a fixed neighbour's is in rhs0), then the targets.
+// The step's first iteration looks at every free slot and holds those its targets push (and
+// factors again if they changed); later ones only at the held slots. A held slot's right-hand
+// side gets kHold A_ii p_i (its own row is read for x_f before that).
 void LocalGlobalSolver::addContactTargets(bool first) {
   const double* X = X_.data();
   double* AX = AX_.data();
-  for (std::size_t j = 0; j < 3 * free_; ++j) AX[j] = diag_[j / 3] * X[j];
+  for (std::size_t j = 0; j < 3 * free_; ++j)
+    if (first || held_[j / 3]) AX[j] = diag_[j / 3] * X[j];
   for (std::size_t s = 0; s < a_.size(); ++s) {
     const std::size_t a = std::size_t(a_[s]), b = std::size_t(b_[s]);
-    if (a >= free_ || b >= free_) continue;
+    if (a >= free_ || b >= free_ || (!first && !held_[a] && !held_[b])) continue;
     const double w = wk_[s] + wc_[s];
     for (std::size_t k = 0; k < 3; ++k) {
       AX[3 * a + k] -= w * X[3 * b + k];
       AX[3 * b + k] -= w * X[3 * a + k];
     }
   }
-  // Each slot's target overwrites its A x_k, read just before (a held slot whose x_f is clear
-  // of every collider follows x_f).
-  double* targets = AX;
   for (std::size_t j = 0; j < free_; ++j) {
-    double p[3];
+    if (!first && !held_[j]) continue;
+    double p[3];  // a held slot whose x_f is clear of every collider follows x_f
     const bool touched = contactTarget(j, p);
     if (first) held_[j] = touched;
-    for (std::size_t k = 0; k < 3; ++k) targets[3 * j + k] = p[k];
+    if (held_[j])
+      for (std::size_t k = 0; k < 3; ++k) R_[3 * j + k] += kHold * diag_[j] * p[k];
   }
   if (first && held_ != factoredHeld_) refactor();
-  for (std::size_t j = 0; j < free_; ++j)
-    if (held_[j])
-      for (std::size_t k = 0; k < 3; ++k) R_[3 * j + k] += kHold * diag_[j] * targets[3 * j + k];
 }
 
 }  // namespace flurry::sim
