@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "cloth_steps.h"
 #include "ratio_reporter.h"
 #include "scene/cloth_sheet.h"
 #include "sim/simulation.h"
@@ -38,7 +39,6 @@ namespace {
 
 using namespace flurry;
 
-constexpr int kSettleSteps = 30;  // half a second: the sheet falls taut, untimed
 // 2 s of simulated time: enough steps that one slow step on the shared box moves the mean
 // little, few enough that the whole binary runs in seconds.
 constexpr int kTimedSteps = 120;
@@ -102,7 +102,7 @@ void BulletCloth(benchmark::State& state) {
   auto bullet = std::make_unique<BulletSheet>(int(state.range(0)));
   // maxSubSteps 0: exactly one step of kDt a call, no interpolation between fixed substeps.
   double strain = 0;
-  for (int i = 0; i < kSettleSteps; ++i) {
+  for (int i = 0; i < bench::kClothSettleSteps; ++i) {
     bullet->world.stepSimulation(kDt, 0);
     strain = std::max(strain, maxLinkStrain(*bullet->sheet));
   }
@@ -149,24 +149,11 @@ void Flurry(benchmark::State& state, sim::Model::Acceleration acceleration) {
   const int n = int(state.range(0));
   const auto& reference = convergedAtErrorStep(n);
   auto sim = sim::Simulation::create(flurrySheet(n, acceleration));
-  double strain = 0, mm = -1;
-  for (int i = 0; i < kSettleSteps; ++i) {
-    sim->step();
-    strain = std::max(strain, sim::maxSpringStrain(*sim));
-  }
-  const auto iterations0 = sim->solverIterations();
-  for (auto _ : state) {
-    sim->step();
-    state.PauseTiming();
-    strain = std::max(strain, sim::maxSpringStrain(*sim));
+  double mm = -1;
+  bench::timeClothSteps(state, *sim, [&] {
     if (sim->stepCount() == kErrorStep) mm = mmFrom(*sim, reference);
-    state.ResumeTiming();
-  }
+  });
   state.counters["mm_from_converged_1s"] = mm;
-  state.counters["iterations_per_step"] =
-      double(sim->solverIterations() - iterations0) / double(state.iterations());
-  state.counters["max_strain_%"] = 100 * strain;
-  state.counters["springs"] = double(sim->model().springs.size());
 }
 
 void FlurryCloth(benchmark::State& s) {

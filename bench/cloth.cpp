@@ -9,9 +9,7 @@
 //   ./build/bench/cloth
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <cmath>
-
+#include "cloth_steps.h"
 #include "scene/cloth_sheet.h"
 #include "sim/simulation.h"
 
@@ -27,24 +25,7 @@ sim::Model cloth(int n, bool localGlobal) {
 
 void Cloth(benchmark::State& state, bool localGlobal) {
   auto sim = sim::Simulation::create(cloth(int(state.range(0)), localGlobal));
-  double strain = 0;
-  for (int i = 0; i < 30; ++i) {  // half a second: the sheet falls taut
-    sim->step();
-    strain = std::max(strain, sim::maxSpringStrain(*sim));
-  }
-  const auto iterations0 = sim->solverIterations();
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    sim->step();
-    ++steps;
-    state.PauseTiming();
-    strain = std::max(strain, sim::maxSpringStrain(*sim));
-    state.ResumeTiming();
-  }
-  state.counters["iterations_per_step"] =
-      double(sim->solverIterations() - iterations0) / double(steps);
-  state.counters["max_strain_%"] = 100 * strain;
-  state.counters["springs"] = double(sim->model().springs.size());
+  bench::timeClothSteps(state, *sim);
 }
 
 void ClothCG(benchmark::State& s) {
