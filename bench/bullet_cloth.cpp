@@ -3,7 +3,8 @@
 // dt = 1/60 s, one step a frame, single thread. Bullet: a btSoftRigidDynamicsWorld, the patch from
 // btSoftBodyHelpers::CreatePatch with one diagonal a quad and bending links
 // (generateBendingConstraints(2)), 10 position iterations, as the filer measured it.
-// Flurry: implicit Euler by local/global iterations (the default count), plain and L-BFGS.
+// Flurry: implicit Euler by local/global iterations (the default count), plain, L-BFGS, and
+// plain with a multigrid cycle for the global solve.
 // Every benchmark first takes 30 untimed steps (the sheet falls taut), then kTimedSteps timed
 // ones, and reports the largest |length / rest - 1| over its springs (links) over every step.
 // Flurry's runs also report how far the sheet is after 1 s from the converged implicit Euler
@@ -42,6 +43,9 @@ using namespace flurry;
 // 2 s of simulated time: enough steps that one slow step on the shared box moves the mean
 // little, few enough that the whole binary runs in seconds.
 constexpr int kTimedSteps = 120;
+// Each benchmark runs this many times from a fresh sheet and reports the median (the ratios use
+// it): single 120-step runs of the 128 x 128 multigrid solve spread 4.5-5.8 ms on this box.
+constexpr int kRepetitions = 5;
 constexpr double kDt = 1.0 / 60;
 constexpr double kSheetMass = 4.096;  // kg, scene::clothSheet's
 // The goal's measure: after 1 s (60 steps) within 1 mm of the converged path.
@@ -116,10 +120,12 @@ void BulletCloth(benchmark::State& state) {
   state.counters["links"] = double(bullet->sheet->m_links.size());
 }
 
-sim::Model flurrySheet(int n, sim::Model::Acceleration acceleration) {
+sim::Model flurrySheet(int n, sim::Model::Acceleration acceleration,
+                       sim::Model::GlobalSolve solve = sim::Model::GlobalSolve::Direct) {
   sim::Model m = scene::clothSheet(n);
   m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
   m.localGlobalAcceleration = acceleration;
+  m.localGlobalSolve = solve;
   return m;
 }
 
@@ -145,10 +151,11 @@ double mmFrom(const sim::Simulation& sim, const std::vector<Eigen::Vector3d>& re
 }
 
 // bench/cloth.cpp's ClothLocalGlobal, with the acceleration of the local/global iterations.
-void Flurry(benchmark::State& state, sim::Model::Acceleration acceleration) {
+void Flurry(benchmark::State& state, sim::Model::Acceleration acceleration,
+            sim::Model::GlobalSolve solve = sim::Model::GlobalSolve::Direct) {
   const int n = int(state.range(0));
   const auto& reference = convergedAtErrorStep(n);
-  auto sim = sim::Simulation::create(flurrySheet(n, acceleration));
+  auto sim = sim::Simulation::create(flurrySheet(n, acceleration, solve));
   double mm = -1;
   bench::timeClothSteps(state, *sim, [&] {
     if (sim->stepCount() == kErrorStep) mm = mmFrom(*sim, reference);
@@ -162,14 +169,34 @@ void FlurryCloth(benchmark::State& s) {
 void FlurryClothLbfgs(benchmark::State& s) {
   Flurry(s, sim::Model::Acceleration::LBFGS);
 }
+void FlurryClothMultigrid(benchmark::State& s) {
+  Flurry(s, sim::Model::Acceleration::None, sim::Model::GlobalSolve::Multigrid);
+}
 
-BENCHMARK(BulletCloth)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(kTimedSteps);
-BENCHMARK(FlurryCloth)->Arg(64)->Arg(128)->Unit(benchmark::kMillisecond)->Iterations(kTimedSteps);
+BENCHMARK(BulletCloth)
+    ->Arg(64)
+    ->Arg(128)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kTimedSteps)
+    ->Repetitions(kRepetitions);
+BENCHMARK(FlurryCloth)
+    ->Arg(64)
+    ->Arg(128)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kTimedSteps)
+    ->Repetitions(kRepetitions);
 BENCHMARK(FlurryClothLbfgs)
     ->Arg(64)
     ->Arg(128)
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(kTimedSteps);
+    ->Iterations(kTimedSteps)
+    ->Repetitions(kRepetitions);
+BENCHMARK(FlurryClothMultigrid)
+    ->Arg(64)
+    ->Arg(128)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(kTimedSteps)
+    ->Repetitions(kRepetitions);
 
 // "FlurryCloth/64 / BulletCloth/64 = 0.67x time per step" for each flurry run with a Bullet run
 // of its size, both strains, flurry's distance from the converged path and the goal's verdict.
@@ -179,7 +206,7 @@ void printRatios(const bench::RatioReporter& reporter) {
     const std::string bulletName = std::string("BulletCloth/") + n;
     const auto* bullet = reporter.find(bulletName);
     if (!bullet) continue;
-    for (const char* flurry : {"FlurryCloth/", "FlurryClothLbfgs/"}) {
+    for (const char* flurry : {"FlurryCloth/", "FlurryClothLbfgs/", "FlurryClothMultigrid/"}) {
       const std::string name = flurry + std::string(n);
       const auto* ours = reporter.find(name);
       if (!ours) continue;
@@ -201,7 +228,8 @@ constexpr double kScalingGoal = 4.5;
 void printScaling(const bench::RatioReporter& reporter) {
   std::printf("\n128 x 128 over 64 x 64 (4x the particles; goal for flurry: <= %.1fx):\n",
               kScalingGoal);
-  for (const char* name : {"BulletCloth", "FlurryCloth", "FlurryClothLbfgs"}) {
+  for (const char* name :
+       {"BulletCloth", "FlurryCloth", "FlurryClothLbfgs", "FlurryClothMultigrid"}) {
     const auto* small = reporter.find(std::string(name) + "/64");
     const auto* large = reporter.find(std::string(name) + "/128");
     if (small && large) std::printf("  %s: %.2fx\n", name, large->realTimeNs / small->realTimeNs);

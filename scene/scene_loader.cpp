@@ -248,26 +248,8 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
   addGridFaces(m, first, counts);
 }
 
-// The integrator: a method or "auto" (which alone takes a tolerance), and the implicit solver.
-// implicit_solver and the local/global keys. Acceleration, rho and tolerance only mean something
-// to the local/global solver: given with CG they are refused rather than silently ignored.
-void readLocalGlobal(Reader& top, sim::Model& m) {
-  const std::string solver = top.choice("implicit_solver", "cg", {"cg", "local_global", "newton"});
-  const bool localGlobal = solver == "local_global";
-  if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
-  if (solver == "newton") m.implicitSolver = sim::Model::ImplicitSolver::Newton;
-  for (const char* key : {"newton_iterations", "newton_tolerance"})
-    if (top.has(key) && solver != "newton")
-      fail(*top.node(key),
-           "'" + std::string(key) + "' only applies with implicit_solver = \"newton\"");
-  m.newtonIterations = int(top.integer("newton_iterations", 20, 1, 1000));
-  m.newtonTolerance = top.number("newton_tolerance", 1e-9, 0, kInf, true, "m");
-  m.localGlobalIterations = int(top.integer("local_global_iterations", 2, 1, 1000));
-  for (const char* key : {"local_global_acceleration", "local_global_rho", "local_global_tolerance",
-                          "local_global_history"})
-    if (top.has(key) && !localGlobal)
-      fail(*top.node(key),
-           "'" + std::string(key) + "' only applies with implicit_solver = " + "\"local_global\"");
+// local_global_acceleration and the keys of each acceleration.
+void readLocalGlobalAcceleration(Reader& top, sim::Model& m) {
   const std::string acceleration =
       top.choice("local_global_acceleration", "none", {"none", "chebyshev", "lbfgs"});
   if (acceleration == "chebyshev") m.localGlobalAcceleration = sim::Model::Acceleration::Chebyshev;
@@ -284,8 +266,33 @@ void readLocalGlobal(Reader& top, sim::Model& m) {
       fail(*top.node("local_global_rho"),
            "'local_global_rho' only applies with local_global_acceleration = \"chebyshev\"");
   }
+}
+
+// The integrator: a method or "auto" (which alone takes a tolerance), and the implicit solver.
+// implicit_solver and the local/global keys. Acceleration, rho and tolerance only mean something
+// to the local/global solver: given with CG they are refused rather than silently ignored.
+void readLocalGlobal(Reader& top, sim::Model& m) {
+  const std::string solver = top.choice("implicit_solver", "cg", {"cg", "local_global", "newton"});
+  const bool localGlobal = solver == "local_global";
+  if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
+  if (solver == "newton") m.implicitSolver = sim::Model::ImplicitSolver::Newton;
+  for (const char* key : {"newton_iterations", "newton_tolerance"})
+    if (top.has(key) && solver != "newton")
+      fail(*top.node(key),
+           "'" + std::string(key) + "' only applies with implicit_solver = \"newton\"");
+  m.newtonIterations = int(top.integer("newton_iterations", 20, 1, 1000));
+  m.newtonTolerance = top.number("newton_tolerance", 1e-9, 0, kInf, true, "m");
+  m.localGlobalIterations = int(top.integer("local_global_iterations", 2, 1, 1000));
+  for (const char* key : {"local_global_acceleration", "local_global_rho", "local_global_tolerance",
+                          "local_global_history", "local_global_solve"})
+    if (top.has(key) && !localGlobal)
+      fail(*top.node(key),
+           "'" + std::string(key) + "' only applies with implicit_solver = " + "\"local_global\"");
+  readLocalGlobalAcceleration(top, m);
   if (top.has("local_global_tolerance"))
     m.localGlobalTolerance = top.number("local_global_tolerance", std::nullopt, 0, kInf, true, "m");
+  if (top.choice("local_global_solve", "direct", {"direct", "multigrid"}) == "multigrid")
+    m.localGlobalSolve = sim::Model::GlobalSolve::Multigrid;
 }
 
 void readIntegrator(Reader& top, sim::Model& m) {

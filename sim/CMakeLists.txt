@@ -19,6 +19,7 @@ add_library(flurry_sim STATIC
   local_global.cpp
   local_global_lbfgs.cpp
   local_global_contact.cpp
+  multigrid.cpp
   newton_springs.cpp
   parallel.cpp)
 flurry_include_root(flurry_sim sim)

@@ -14,18 +14,15 @@ constexpr double kRestartGrowth = 4;
 // Plain iterations before the weights: two updates give the step's rate (chooseStepRho).
 constexpr int kPlain = 2;
 
-LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
-                                     const std::vector<double>& mass, const std::vector<bool>& free,
-                                     int dim, double h, const LocalGlobalSettings& settings)
-    : settings_(settings), dim_(dim), n_(mass.size()) {
-  std::vector<int> unknown(n_, -1);  // particle -> free unknown in particle order
-  free_ = 0;
-  for (std::size_t i = 0; i < n_; ++i)
-    if (free[i]) unknown[i] = int(free_++);
-
-  // M + sum_s w_s (e_a - e_b)(e_a - e_b)^T over the free unknowns.
+Eigen::SparseMatrix<double> localGlobalMatrix(const std::vector<Spring>& springs,
+                                              const std::vector<double>& mass,
+                                              const std::vector<bool>& free, double h) {
+  std::vector<int> unknown(mass.size(), -1);
+  int count = 0;
+  for (std::size_t i = 0; i < mass.size(); ++i)
+    if (free[i]) unknown[i] = count++;
   std::vector<Eigen::Triplet<double>> t;
-  for (std::size_t i = 0; i < n_; ++i)
+  for (std::size_t i = 0; i < mass.size(); ++i)
     if (unknown[i] >= 0) t.emplace_back(unknown[i], unknown[i], mass[i]);
   for (const Spring& s : springs) {
     const int a = unknown[std::size_t(s.a)], b = unknown[std::size_t(s.b)];
@@ -37,11 +34,24 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
       t.emplace_back(b, a, -w);
     }
   }
-  const auto m = Eigen::Index(free_);
-  Eigen::SparseMatrix<double> A(m, m);
+  Eigen::SparseMatrix<double> A(count, count);
   A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
+                                     const std::vector<double>& mass, const std::vector<bool>& free,
+                                     int dim, double h, const LocalGlobalSettings& settings)
+    : settings_(settings), dim_(dim), n_(mass.size()) {
+  std::vector<int> unknown(n_, -1);  // particle -> free unknown in particle order
+  free_ = 0;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (free[i]) unknown[i] = int(free_++);
+  Eigen::SparseMatrix<double> A = localGlobalMatrix(springs, mass, free, h);
   // AMD (Eigen's default) keeps the fill of L within ~2x of nested dissection on these grids.
-  auto factor = std::make_unique<Factor>(A);
+  // Multigrid keeps the particles' order: its aggregates follow the mesh's neighbours either way.
+  const bool direct = settings_.globalSolve == Model::GlobalSolve::Direct || free_ == 0;
+  auto factor = direct ? std::make_unique<Factor>(A) : nullptr;
 
   // Slots: a free particle sits where the fill-reducing permutation puts it, so that the
   // iterate and the right-hand side are used by the factor in place; fixed particles follow.
@@ -53,10 +63,15 @@ LocalGlobalSolver::LocalGlobalSolver(const std::vector<Spring>& springs,
       slot_[i] = int(fixed++);
       continue;
     }
-    slot_[i] = factor->permutationP().indices()[unknown[i]];
+    slot_[i] = direct ? factor->permutationP().indices()[unknown[i]] : unknown[i];
     mass_[std::size_t(slot_[i])] = mass[i];
   }
-  copyFactor(*factor);
+  if (direct) {
+    copyFactor(*factor);
+  } else {
+    multigrid_ = std::make_unique<Multigrid>(A);
+    cycled_.assign(3 * free_, 0.0);
+  }
 
   for (const Spring& s : springs) {
     const int a = slot_[std::size_t(s.a)], b = slot_[std::size_t(s.b)];
@@ -115,8 +130,23 @@ LocalGlobalSettings localGlobalSettings(const Model& model) {
           model.localGlobalRho,
           model.localGlobalHistory,
           model.localGlobalTolerance,
+          model.localGlobalSolve,
           {model.newtonIterations, model.newtonTolerance},
           model.colliders};
+}
+
+void LocalGlobalSolver::applyInverse(double* b) {
+  if (!multigrid_) return backSubstitute(b);
+  std::fill(cycled_.begin(), cycled_.end(), 0.0);
+  multigrid_->cycle(b, cycled_.data());
+  std::copy(cycled_.begin(), cycled_.end(), b);
+}
+
+void LocalGlobalSolver::globalStep() {
+  if (!multigrid_) return backSubstitute(R_.data());
+  std::copy(X_.begin(), X_.begin() + std::ptrdiff_t(cycled_.size()), cycled_.begin());
+  multigrid_->cycle(R_.data(), cycled_.data());
+  std::copy(cycled_.begin(), cycled_.end(), R_.begin());
 }
 
 // Chebyshev's rho from the matrix alone, so that it is the same whichever step factors it (a
@@ -136,7 +166,7 @@ double LocalGlobalSolver::estimateRho() {
   for (std::size_t j = 0; j < free_; ++j) v[3 * j] = 1;  // a pinned sheet's lowest mode: one sign
   for (int it = 0; it < kPowerIterations; ++it) {
     for (std::size_t j = 0; j < free_; ++j) w[3 * j] = mass_[j] * v[3 * j];
-    backSubstitute(w.data());
+    applyInverse(w.data());
     double norm = 0;
     for (std::size_t j = 0; j < free_; ++j) norm = std::max(norm, std::abs(v[3 * j] -= w[3 * j]));
     if (norm == 0) return 0;
@@ -244,7 +274,7 @@ void LocalGlobalSolver::prepare(const double* xn, const double* y, const double*
 double LocalGlobalSolver::iterate(double omega, bool first) {
   localStep();
   if (contact_) addContactTargets(first);
-  backSubstitute(R_.data());
+  globalStep();
   double* X = X_.data();
   double* R = R_.data();
   double update = 0;

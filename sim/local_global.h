@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "sim/model.h"
+#include "sim/multigrid.h"
 #include "sim/newton_springs.h"
 
 namespace flurry::sim {
@@ -41,15 +42,22 @@ namespace flurry::sim {
 struct LocalGlobalSettings {
   int iterations = 2;
   Model::Acceleration acceleration = Model::Acceleration::None;
-  double rho = 0;         // Chebyshev's spectral radius; 0: estimateRho()
-  int history = 5;        // L-BFGS's (s, y) pairs
-  double tolerance = 0;   // m, on max |x^_{k+1} - x_k|; 0: always `iterations`
+  double rho = 0;        // Chebyshev's spectral radius; 0: estimateRho()
+  int history = 5;       // L-BFGS's (s, y) pairs
+  double tolerance = 0;  // m, on max |x^_{k+1} - x_k|; 0: always `iterations`
+  Model::GlobalSolve globalSolve = Model::GlobalSolve::Direct;
   NewtonSettings newton;  // implicit_solver = "newton"
   // Contact inside the plain and Chebyshev iterations (sim/local_global_contact.cpp), for the
   // colliders contactInSolve() takes (sim/model.h); the others are left to the step's constraints.
   std::vector<ColliderSpec> colliders;
 };
 LocalGlobalSettings localGlobalSettings(const Model& model);
+
+// The global step's matrix M + sum_s (h^2 k_s + h c_s) (e_a - e_b)(e_a - e_b)^T over the free
+// particles (free[i]), in their order.
+Eigen::SparseMatrix<double> localGlobalMatrix(const std::vector<Spring>& springs,
+                                              const std::vector<double>& mass,
+                                              const std::vector<bool>& free, double h);
 
 class LocalGlobalSolver {
  public:
@@ -65,13 +73,16 @@ class LocalGlobalSolver {
   void solve(const double* xn, const double* y, double* x);
   int iterations() const { return lastIterations_; }  // taken by the last solve
   double rho() const { return rho_; }                 // Chebyshev's, given or the matrix's bound
-  std::size_t factorNonZeros() const { return std::size_t(Lp_.back()); }
 
  private:
   void prepare(const double* xn, const double* y, const double* x);
   void solveIterations();
   void localStep();
   void backSubstitute(double* b) const;
+  // b := A^-1 b (the factor), or one V-cycle for it from 0: a fixed linear operator.
+  void applyInverse(double* b);
+  // R := A^-1 R for the global step: the factor, or one V-cycle from the iterate X.
+  void globalStep();
   double iterate(double omega, bool first);  // first: of the step
   double chebyshevWeight(int j, double omega) const;
   void chooseStepRho(double update, double previousUpdate);
@@ -87,7 +98,7 @@ class LocalGlobalSolver {
   // L-BFGS (sim/local_global_lbfgs.cpp).
   void solveLbfgs();
   double energyAndGradient(const double* X, double* G) const;
-  void lbfgsDirection(const double* G, double* d, int stored, int newest) const;
+  void lbfgsDirection(const double* G, double* d, int stored, int newest);
   bool lbfgsLineSearch(double& energy, double slope);
 
   // Springs as structure of arrays; ends are slots: free unknowns in the factor's (fill-reducing)
@@ -100,8 +111,10 @@ class LocalGlobalSolver {
   // L (unit lower, compressed columns) and 1/D of P (M + sum w A) P^T = L D L^T.
   std::vector<int> Lp_, Li_;
   std::vector<double> Lx_, invD_;
-  std::vector<double> X_, R_, rhs0_;  // iterate, right-hand side, its constant part: 3 per slot
-  std::vector<double> previous_;      // Chebyshev's x_{k-1}, 3 per free slot
+  std::vector<double> X_, R_, rhs0_;      // iterate, right-hand side, its constant part: 3 per slot
+  std::vector<double> previous_;          // Chebyshev's x_{k-1}, 3 per free slot
+  std::unique_ptr<Multigrid> multigrid_;  // globalSolve = Multigrid: in place of L and D
+  std::vector<double> cycled_;            // its iterate, 3 per free slot
   // L-BFGS: y by slot (3 per free slot), the gradient, direction, trial iterate (3 per slot)
   // and its gradient, and the history's s and y pairs (3 per free slot each) with 1 / s.y.
   std::vector<double> y_, G_, d_, trial_, trialG_, s_, yk_, rhoK_;

@@ -48,10 +48,12 @@ void LocalGlobalSolver::prepareContact(Eigen::SparseMatrix<double>& A,
   contact_->factor = std::move(factor);  // analysed once: a refactor keeps its ordering
   contact_->diagonal.assign(free_, nullptr);
   diag_.assign(free_, 0.0);
-  const auto& unknownOf = contact_->factor->permutationPinv().indices();
   for (std::size_t j = 0; j < free_; ++j) {
-    contact_->diagonal[j] =
-        &contact_->A.coeffRef(unknownOf[Eigen::Index(j)], unknownOf[Eigen::Index(j)]);
+    // Multigrid keeps the particles' order: slot j is unknown j.
+    const Eigen::Index u = contact_->factor
+                               ? contact_->factor->permutationPinv().indices()[Eigen::Index(j)]
+                               : Eigen::Index(j);
+    contact_->diagonal[j] = &contact_->A.coeffRef(u, u);
     diag_[j] = *contact_->diagonal[j];
   }
   xnSlots_.assign(3 * free_, 0.0);
@@ -60,12 +62,18 @@ void LocalGlobalSolver::prepareContact(Eigen::SparseMatrix<double>& A,
   factoredHeld_ = held_;
 }
 
-// The factor of A with kHold more on the diagonal of each held slot, into L and 1/D.
+// The factor of A with kHold more on the diagonal of each held slot, into L and 1/D; or the
+// multigrid hierarchy of it, built again (the held rows' couplings turn weak, so each is an
+// aggregate of its own that the smoother solves).
 void LocalGlobalSolver::refactor() {
   for (std::size_t j = 0; j < free_; ++j)
     *contact_->diagonal[j] = diag_[j] * (held_[j] ? 1 + kHold : 1);
-  contact_->factor->factorize(contact_->A);
-  copyFactor(*contact_->factor);
+  if (multigrid_) {
+    multigrid_ = std::make_unique<Multigrid>(contact_->A);
+  } else {
+    contact_->factor->factorize(contact_->A);
+    copyFactor(*contact_->factor);
+  }
   factoredHeld_ = held_;
 }
 

@@ -60,7 +60,7 @@ double LocalGlobalSolver::energyAndGradient(const double* X, double* G) const {
 
 // d = -H G by the two-loop recursion over the `stored` newest pairs (ring buffer, `newest` the
 // last written), H_0 = A^-1.
-void LocalGlobalSolver::lbfgsDirection(const double* G, double* d, int stored, int newest) const {
+void LocalGlobalSolver::lbfgsDirection(const double* G, double* d, int stored, int newest) {
   const std::size_t rows = 3 * free_, m = std::size_t(settings_.history);
   double alpha[64];
   std::memcpy(d, G, sizeof(double) * rows);
@@ -69,7 +69,7 @@ void LocalGlobalSolver::lbfgsDirection(const double* G, double* d, int stored, i
     alpha[i] = rhoK_[k] * dot(&s_[k * rows], d, rows);
     for (std::size_t j = 0; j < rows; ++j) d[j] -= alpha[i] * yk_[k * rows + j];
   }
-  backSubstitute(d);
+  applyInverse(d);
   for (int i = stored - 1; i >= 0; --i) {
     const std::size_t k = (std::size_t(newest) + m - std::size_t(i)) % m;
     const double beta = rhoK_[k] * dot(&yk_[k * rows], d, rows);

@@ -262,6 +262,11 @@ struct Model {
   Acceleration localGlobalAcceleration = Acceleration::None;
   double localGlobalRho = 0;
   int localGlobalHistory = 5;
+  // The global step's linear solve: a sparse LDL^T factor (exact, back-substitutions whose cost
+  // grows as N log N with fill), or one V-cycle of algebraic multigrid from the last iterate
+  // (sim/multigrid.h; inexact, linear cost, the same fixed point).
+  enum class GlobalSolve { Direct, Multigrid };
+  GlobalSolve localGlobalSolve = GlobalSolve::Direct;
   // m; > 0: iterate until the plain local/global update max |A^-1 grad g(x)| is at most this
   // (docs/methods.md), at most localGlobalIterations times. 0: always localGlobalIterations.
   double localGlobalTolerance = 0;

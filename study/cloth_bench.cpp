@@ -35,6 +35,15 @@ std::vector<ClothSetting> clothSettings() {
     std::snprintf(name, sizeof name, "lbfgs_tol_%g", tol);
     out.push_back({name, sim::Model::ImplicitSolver::LocalGlobal, Acc::LBFGS, 100, tol});
   }
+  constexpr auto kMultigrid = sim::Model::GlobalSolve::Multigrid;
+  for (int k : {1, 2, 5, 10, 20})
+    out.push_back({"multigrid_" + std::to_string(k), sim::Model::ImplicitSolver::LocalGlobal,
+                   Acc::None, k, 0, kMultigrid});
+  for (double tol : {1e-6, 1e-7}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "multigrid_tol_%g", tol);
+    out.push_back({name, sim::Model::ImplicitSolver::LocalGlobal, Acc::None, 100, tol, kMultigrid});
+  }
   out.push_back({"newton_cg", sim::Model::ImplicitSolver::ConjugateGradient, Acc::None, 0});
   out.push_back({"newton_1e-6", sim::Model::ImplicitSolver::Newton, Acc::None, 20, 1e-6});
   return out;
@@ -48,6 +57,7 @@ sim::Model withSetting(const sim::Model& model, const ClothSetting& setting) {
   m.localGlobalAcceleration = setting.acceleration;
   if (setting.iterations > 0) m.localGlobalIterations = setting.iterations;
   m.localGlobalTolerance = setting.tolerance;
+  m.localGlobalSolve = setting.solve;
   if (setting.solver == sim::Model::ImplicitSolver::Newton) {
     m.newtonIterations = setting.iterations;
     m.newtonTolerance = setting.tolerance;

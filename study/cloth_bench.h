@@ -17,10 +17,12 @@ struct ClothSetting {
   sim::Model::Acceleration acceleration = sim::Model::Acceleration::None;
   int iterations = 2;    // the count, or the cap with a tolerance
   double tolerance = 0;  // m (sim::Model::localGlobalTolerance)
+  sim::Model::GlobalSolve solve = sim::Model::GlobalSolve::Direct;
 };
 
 // Local/global and Chebyshev at 1, 2, 5, 10, 20 iterations, both with tolerances, L-BFGS at 5,
-// 10, 20 and with tolerances, Newton-CG (one linearised step) and Newton to 1e-6 m.
+// 10, 20 and with tolerances, local/global with a multigrid cycle for its solve at 1, 2, 5, 10,
+// 20 and with tolerances, Newton-CG (one linearised step) and Newton to 1e-6 m.
 std::vector<ClothSetting> clothSettings();
 sim::Model withSetting(const sim::Model& model, const ClothSetting& setting);
 

@@ -18,6 +18,7 @@ add_executable(flurry_physics_tests
   sim/emitter_test.cpp
   sim/cloth_test.cpp
   sim/local_global_test.cpp
+  sim/multigrid_test.cpp
   sim/fireworks_test.cpp
   sim/draw_list_test.cpp
   sim/kernels_test.cpp

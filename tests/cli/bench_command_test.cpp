@@ -39,16 +39,17 @@ std::pair<int, int> pngSize(const fs::path& p) {
 
 class BenchCommand : public flurry::test::TempDirTest {};
 
-// Two small sheets for a tenth of a second: a row for each of the 21 settings of each, every
+// Two small sheets for a tenth of a second: a row for each of the 28 settings of each, every
 // error finite, and the chart at its stated size.
 TEST_F(BenchCommand, ClothWritesARowForEverySettingAndSizeAndTheChart) {
   auto r = runFlurry("bench cloth --sizes 6,8 --until 0.1 --min-time 0 -o " + dir_.string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto csv = lines(dir_ / "cloth.csv");
-  ASSERT_EQ(csv.size(), 1u + 2 * 21) << r.output;
+  ASSERT_EQ(csv.size(), 1u + 2 * 28) << r.output;
   EXPECT_EQ(csv[0].rfind("case,particles,setting,ms_per_step,time_vs_local_global_2,", 0), 0u);
   for (const char* setting : {",local_global_2,", ",chebyshev_20,", ",chebyshev_tol_1e-07,",
-                              ",newton_cg,", ",lbfgs_10,", ",lbfgs_tol_1e-07,", ",newton_1e-6,"})
+                              ",newton_cg,", ",lbfgs_10,", ",lbfgs_tol_1e-07,", ",newton_1e-6,",
+                              ",multigrid_2,", ",multigrid_tol_1e-07,"})
     EXPECT_EQ(std::count_if(csv.begin(), csv.end(),
                             [&](const std::string& l) { return l.find(setting) != l.npos; }),
               2)

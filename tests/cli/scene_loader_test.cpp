@@ -319,6 +319,24 @@ TEST(SceneLoader, LbfgsAndNewtonLoad) {
   EXPECT_EQ(r->model.newtonTolerance, 1e-10);
 }
 
+TEST(SceneLoader, TheGlobalSolveIsDirectUnlessMultigridIsAskedForByAKnownName) {
+  const std::string lg = "implicit_solver = \"local_global\"\n";
+  LoadResult r = loadSceneString(lg + kMinimal, "t.toml");
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_EQ(r->model.localGlobalSolve, sim::Model::GlobalSolve::Direct);
+  r = loadSceneString(lg + "local_global_solve = \"multigrid\"\n" + kMinimal, "t.toml");
+  ASSERT_TRUE(r) << r.error().text();
+  EXPECT_EQ(r->model.localGlobalSolve, sim::Model::GlobalSolve::Multigrid);
+  std::string e = errorOf(lg + "local_global_solve = \"amg\"\n" + kMinimal);
+  EXPECT_TRUE(startsWith(e, "t.toml:2:22:")) << e;
+  EXPECT_NE(e.find("direct, multigrid"), std::string::npos) << e;
+  e = errorOf("local_global_solve = \"multigrid\"\n" + std::string(kMinimal));
+  EXPECT_TRUE(startsWith(e,
+                         "t.toml:1:22: 'local_global_solve' only applies with "
+                         "implicit_solver = \"local_global\""))
+      << e;
+}
+
 TEST(SceneLoader, LbfgsAndNewtonKeysAreRefusedWhereTheyMeanNothing) {
   const std::string lg = "implicit_solver = \"local_global\"\n";
   std::string e = errorOf(lg + "local_global_history = 5\n" + kMinimal);

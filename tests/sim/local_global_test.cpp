@@ -192,8 +192,8 @@ TEST(LocalGlobalContact, FrictionHoldsAParticleOnASlopeBelowItsAngleAndLetsItSli
 constexpr double kHeldRestStrain = 0.02;
 constexpr double kProjectedRestStrain = 0.05;
 
-Model sheetOnBall(Model::ImplicitSolver solver) {
-  Model m = scene::clothSheet(16);
+Model sheetOnBall(Model::ImplicitSolver solver, int n = 16) {
+  Model m = scene::clothSheet(n);
   for (Vec3& x : m.positions) x = Vec3(x.x(), 1.02, x.y() - 1.5);  // flat, 2 cm above the top
   m.pinned.clear();
   m.dt = kFrameStep;
@@ -225,6 +225,32 @@ TEST(LocalGlobalContact, ASheetRestsOnABallAtTheFrameStepWithoutTheProjectionsSt
 TEST(LocalGlobalContact, RestoredMidContactStepsOnBitForBit) {
   const auto [straight, restored] =
       straightAndRestoredHalfway(sheetOnBall(Model::ImplicitSolver::LocalGlobal), 40);
+  EXPECT_EQ(restored, straight);
+}
+
+// With a multigrid cycle for the global step (sim/multigrid.h) contact rebuilds the hierarchy
+// where the factor would be computed again: a 24 x 24 sheet (576 particles, two levels) rests on
+// the ball as the direct solve's does, and replays bit for bit from a restored state.
+Model multigridSheetOnBall() {
+  Model m = sheetOnBall(Model::ImplicitSolver::LocalGlobal, 24);
+  m.localGlobalSolve = Model::GlobalSolve::Multigrid;
+  return m;
+}
+
+TEST(LocalGlobalContact, AMultigridSolveHoldsTheSheetOnTheBallAsTheDirectOneDoes) {
+  auto direct = test::runSteps(sheetOnBall(Model::ImplicitSolver::LocalGlobal, 24), 150);
+  auto cycled = test::runSteps(multigridSheetOnBall(), 150);
+  std::printf("[ 24 x 24 on the ball, 150 steps: thread strain direct %.4f, multigrid %.4f ]\n",
+              maxThreadStrain(*direct), maxThreadStrain(*cycled));
+  EXPECT_LT(maxThreadStrain(*cycled), kHeldRestStrain);
+  double lowest = 1e9;  // the ball's top is at y = 1: a sheet that fell through ends far below
+  for (std::size_t i = 0; i < cycled->particleCount(); ++i)
+    lowest = std::min(lowest, cycled->position(i).y());
+  EXPECT_GT(lowest, -1.0);
+}
+
+TEST(LocalGlobalContact, AMultigridSolveRestoredMidContactStepsOnBitForBit) {
+  const auto [straight, restored] = straightAndRestoredHalfway(multigridSheetOnBall(), 40);
   EXPECT_EQ(restored, straight);
 }
 
