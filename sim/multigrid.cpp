@@ -132,6 +132,52 @@ void Multigrid::addLevel(Sparse A) {
   levels_.push_back(std::move(level));
 }
 
+namespace {
+
+// P0: 1 / sqrt(its size) on each node's aggregate (orthonormal columns).
+Sparse tentative(const std::vector<int>& of, int count) {
+  std::vector<int> size(std::size_t(count), 0);
+  for (int a : of) ++size[std::size_t(a)];
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t i = 0; i < of.size(); ++i)
+    t.emplace_back(Eigen::Index(i), of[i], 1 / std::sqrt(double(size[std::size_t(of[i])])));
+  Sparse P0(Eigen::Index(of.size()), count);
+  P0.setFromTriplets(t.begin(), t.end());
+  return P0;
+}
+
+// A with its weak couplings moved onto the diagonal (Vanek et al.'s filtered matrix): smoothing
+// P0 with it spreads an aggregate's basis function along strong couplings only, which keeps P
+// and the coarse operators sparse. Returns I - omega D^-1 A_F, omega = 4 / (3 rho(D^-1 A_F)),
+// rho bounded by Gershgorin (at most 2 for M + a Laplacian).
+Sparse prolongationSmoother(const Sparse& A, const std::vector<double>& diagonal) {
+  const Eigen::Index n = A.rows();
+  std::vector<Eigen::Triplet<double>> t;
+  std::vector<double> d(std::size_t(n), 0.0);
+  double rho = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double& di = d[std::size_t(i)];
+    double off = 0;
+    for (Sparse::InnerIterator e(A, i); e; ++e) {
+      if (e.col() == i || !strong(diagonal, i, e)) {
+        di += e.value();
+        continue;
+      }
+      t.emplace_back(i, e.col(), e.value());
+      off += std::abs(e.value());
+    }
+    rho = std::max(rho, (std::abs(di) + off) / di);
+  }
+  const double omega = 4 / (3 * rho);
+  for (auto& e : t) e = {e.row(), e.col(), -omega * e.value() / d[std::size_t(e.row())]};
+  for (Eigen::Index i = 0; i < n; ++i) t.emplace_back(i, i, 1 - omega);
+  Sparse S(n, n);
+  S.setFromTriplets(t.begin(), t.end());
+  return S;
+}
+
+}  // namespace
+
 // The next level's operator from `fine`, with fine's prolongation to it; false where the
 // aggregation keeps too many unknowns to pay.
 bool Multigrid::coarsen(Level& fine, Sparse& coarse) const {
@@ -142,28 +188,7 @@ bool Multigrid::coarsen(Level& fine, Sparse& coarse) const {
   int count = 0;
   const std::vector<int> of = aggregate(A, diagonal, count);
   if (double(count) > kStalled * double(n)) return false;
-
-  std::vector<int> size(std::size_t(count), 0);
-  for (int a : of) ++size[std::size_t(a)];
-  std::vector<Eigen::Triplet<double>> t;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const int a = of[std::size_t(i)];
-    t.emplace_back(i, a, 1 / std::sqrt(double(size[std::size_t(a)])));
-  }
-  Sparse P0(n, count);
-  P0.setFromTriplets(t.begin(), t.end());
-  // omega = 4 / (3 rho(D^-1 A)), rho bounded by Gershgorin (at most 2 for M + a Laplacian).
-  double rho = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    double row = 0;
-    for (Sparse::InnerIterator e(A, i); e; ++e) row += std::abs(e.value());
-    rho = std::max(rho, row / diagonal[std::size_t(i)]);
-  }
-  const double omega = 4 / (3 * rho);
-  Eigen::VectorXd invD(n);
-  for (Eigen::Index i = 0; i < n; ++i) invD[i] = 1 / diagonal[std::size_t(i)];
-  const Sparse DinvA = invD.asDiagonal() * A;
-  fine.P = P0 - omega * Sparse(DinvA * P0);
+  fine.P = prolongationSmoother(A, diagonal) * tentative(of, count);
   fine.P.makeCompressed();
   fine.R = fine.P.transpose();
   fine.R.makeCompressed();

@@ -7,8 +7,9 @@
 //
 // Set-up, once: each level's unknowns are grouped into aggregates of strongly coupled neighbours;
 // the tentative prolongation P0 is constant on each aggregate (a Laplacian's smoothest mode),
-// smoothed by one damped Jacobi step, P = (I - omega D^-1 A) P0, and the coarse operator is the
-// Galerkin product P^T A P, until the coarsest level is small enough to factor. The cycle
+// smoothed by one damped Jacobi step on the filtered matrix (A with its weak couplings lumped
+// onto the diagonal), P = (I - omega D_F^-1 A_F) P0, and the coarse operator is the Galerkin
+// product P^T A P, until the coarsest level is small enough to factor. The cycle
 // smooths by Gauss-Seidel, forward before the coarse correction and backward after, so that a
 // cycle from x = 0 is a symmetric positive definite approximation of A^-1; it corrects each
 // level twice from the next coarser one (a W-cycle), which keeps its rate whatever the depth.

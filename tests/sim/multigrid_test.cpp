@@ -60,7 +60,7 @@ double factorPerCycle(int n, int cycles) {
   return std::pow(error(x) / first, 1.0 / (cycles - 1));
 }
 
-// Measured 0.24-0.25 a cycle on 32, 64 and 128 squared sheets (2, 3 and 4 levels); a cycle that
+// Measured 0.22-0.24 a cycle on 32, 64 and 128 squared sheets (2, 3 and 4 levels); a cycle that
 // did not reach the coarse modes would slow down as the sheet grows (a smoother alone: ~1 - c/n^2).
 constexpr double kFactorPerCycle = 0.3;
 
@@ -74,7 +74,7 @@ TEST(Multigrid, ACycleCutsTheErrorByTheSameFactorWhateverTheSheetsSize) {
 
 // Its work (the matrix entries a cycle reads) grows with the particles, where the direct
 // factor's fill grows faster (5.6x from 64^2 to 128^2, docs/performance.md).
-constexpr double kLinearWork = 1.15;  // times the growth of the unknowns
+constexpr double kLinearWork = 1.1;  // times the growth of the unknowns (1.067 measured)
 
 TEST(Multigrid, ItsWorkGrowsAsTheParticles) {
   const auto small = sheetMatrix(64), large = sheetMatrix(128);
