@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 SIZE_IN, DPI = (8, 5), 150
 
@@ -54,8 +55,9 @@ def finite(text):
     return v if math.isfinite(v) else None
 
 
-def save(fig, out_dir, name, svg=False):
-    fig.tight_layout()
+def save(fig, out_dir, name, svg=False, rect=None):
+    """rect: the part of the figure the panels fill (tight_layout's), room left for a legend."""
+    fig.tight_layout(rect=rect)
     fig.savefig(os.path.join(out_dir, name + ".png"), dpi=DPI)
     if svg:
         fig.savefig(os.path.join(out_dir, name + ".svg"))
@@ -193,8 +195,8 @@ def stability(out_dir):
 
 def cloth_family(setting):
     """The solver a cloth setting belongs to: its name less the trailing count or tolerance."""
-    for family in ("local_global_tol", "chebyshev_tol", "lbfgs_tol", "local_global", "chebyshev",
-                   "lbfgs", "newton_cg", "newton"):
+    for family in ("local_global_tol", "chebyshev_tol", "lbfgs_tol", "multigrid_tol",
+                   "local_global", "chebyshev", "lbfgs", "multigrid", "newton_cg", "newton"):
         if setting.startswith(family):
             return family
     return setting
@@ -221,12 +223,17 @@ def cloth(out_dir):
             ax.axvline(1e-3, linestyle="--", color="grey", linewidth=1)
             ax.set_xscale("log")
             ax.set_yscale("log")
-            ax.set_xlabel(f"max position error after the run (m), {label}", fontsize="small")
+            # Every setting is about as far from the small-dt reference (implicit Euler's own
+            # error): labelled minor ticks over so narrow a range overprint each other.
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            ax.set_xlabel(f"max position error after the run (m),\n{label}", fontsize="small")
             ax.set_ylabel(f"{case}: ms a step", fontsize="small")
             ax.grid(True, which="both", alpha=0.3)
-    axes[0][0].legend(fontsize="x-small")
+    # One legend beside the panels, not over the points of the first.
+    handles, labels = axes[0][0].get_legend_handles_labels()
     fig.suptitle("Cloth solvers: time a step against error (dashed: 1 mm)")
-    save(fig, out_dir, "cloth_work_precision", svg=True)
+    fig.legend(handles, labels, loc="center right", fontsize="x-small")
+    save(fig, out_dir, "cloth_work_precision", svg=True, rect=(0, 0, 0.82, 1))
 
 
 def sweep(out_dir):
