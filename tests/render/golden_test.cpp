@@ -94,7 +94,7 @@ TEST_P(Golden, MatchesTheCommittedImage) {
 }
 
 // The three drawing styles, then a frame of every demo scene in scenes/ (snow 1 s into its
-// clip, after the 9 s prewarm: ~1.5e5 flakes, 600 steps).
+// clip, after the 38 s prewarm: ~3.7e5 flakes, 1170 steps).
 INSTANTIATE_TEST_SUITE_P(
     Styles, Golden,
     testing::Values(GoldenCase{"points", "tests/render/scenes/points.toml", 0.5},
@@ -105,7 +105,7 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"fireworks", "scenes/fireworks.toml", 3.5},
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
                     GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
-                    GoldenCase{"snow", "scenes/snow.toml", 10.0},
+                    GoldenCase{"snow", "scenes/snow.toml", 39.0},
                     GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 2.0},
                     GoldenCase{"cloth_small", "scenes/cloth_small.toml", 1.0},
                     GoldenCase{"demo_burst", "scenes/demo_burst.toml", 1.5},
@@ -143,6 +143,53 @@ TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
   const std::size_t drawn = list.points.size();
   EXPECT_GE(onScreen, 100000u) << "of " << drawn << " drawn";
   std::printf("snow: %zu of %zu flakes on screen\n", onScreen, drawn);
+}
+
+// The settled carpet thins out with distance and never ends in an edge inside the view. The
+// first frame's settled flakes are binned by view depth (4 m bands from 5 to 45 m) and by their
+// place across the image (8 columns); each cell holds them at least kMinRatio as densely per m²
+// of ground as the cell in front of it and the one nearer the image's centre. The scene's rings
+// step the density by half (0.5 where a cell straddles the step, flake noise ~3%); a field that
+// ends inside the view (the old 18 x 17 m one ended 21 m away) leaves empty cells beside full.
+TEST(SnowScene, TheSettledCarpetHasNoEdgeInTheView) {
+  constexpr int kBands = 10, kColumns = 8;
+  constexpr double kNear = 5, kBandDepth = 4, kMinRatio = 0.4;
+  sim::DrawList list;
+  scene::LoadResult loaded = snowFirstFrame(list);
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const View& view = loaded->view;
+  const CameraMatrices cam =
+      cameraMatrices(view.camera, view.width, view.height, loaded->model.prewarm);
+  double count[kBands][kColumns] = {};
+  for (const sim::SettledPoint& s : list.settled) {
+    const sim::PointVertex& p = list.points[s.point];
+    const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
+    const double across = c.x() / c.w(), depth = c.w();  // w: the depth along the view
+    const int band = int(std::floor((depth - kNear) / kBandDepth));
+    if (p.a == 0 || depth <= 0 || std::abs(across) >= 1 || band < 0 || band >= kBands) continue;
+    count[band][int((across + 1) / 2 * kColumns)] += 1;
+  }
+  // A cell's ground: its depths times the width its columns see there, which grows with depth.
+  const double halfWidth = std::tan(0.5 * view.camera.fovDegrees * M_PI / 180) * view.width /
+                           view.height;  // per metre of depth
+  auto density = [&](int band, int col) {
+    const double d0 = kNear + band * kBandDepth, d1 = d0 + kBandDepth;
+    return count[band][col] / ((d1 * d1 - d0 * d0) / 2 * (2 * halfWidth / kColumns));
+  };
+  for (int band = 0; band < kBands; ++band)
+    for (int col = 0; col < kColumns; ++col) {
+      const double here = density(band, col);
+      if (band > 0) {
+        EXPECT_GE(here, kMinRatio * density(band - 1, col)) << band << ", " << col;
+      }
+      const int inner = col < kColumns / 2 ? col + 1 : col - 1;  // towards the centre
+      if (col != kColumns / 2 - 1 && col != kColumns / 2) {
+        EXPECT_GE(here, kMinRatio * density(band, inner)) << band << ", " << col;
+      }
+    }
+  EXPECT_GT(density(0, kColumns / 2), 100.0);  // flakes per m² in front of the camera
+  std::printf("snow carpet: %.0f flakes per m^2 at 5-9 m, %.0f at 41-45 m (centre)\n",
+              density(0, kColumns / 2), density(kBands - 1, kColumns / 2));
 }
 
 // The tile order of drawPoints (visibleInTileOrder) only changes which of two overlapping flakes

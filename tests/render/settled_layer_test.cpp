@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
@@ -20,7 +22,8 @@ Snow snow() {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   EXPECT_TRUE(loaded) << loaded.error().text();
   Snow s{loaded->model, loaded->view.settledLayer};
-  s.model.emitters[0].rate = 400;  // a test's emission rate
+  s.model.emitters.resize(1);      // the field in front of the camera alone,
+  s.model.emitters[0].rate = 400;  // at a test's emission rate
   return s;
 }
 
@@ -59,16 +62,18 @@ TEST(SettledLayer, HoldsGroundFlakesThatDoNotChangeThisEpoch) {
   EXPECT_EQ(b.points.size(), sim->aliveCount());
 }
 
-// Later in the snowfall flakes on the ground fade (the last 3 s of their 14): those fading
-// through the whole epoch [14, 15) join the layer with their alpha at both ends, which differ by
-// one epoch of the fade, 0.9 * 255 / 3 = 76.5 (76 or 77 after rounding each); the layer is the
-// same from any frame of the epoch, and its mix is the frame's place in it.
+// Later in the snowfall flakes on the ground fade (the last 3 s of their lifetime L): those
+// fading through the whole epoch [L, L + 1) join the layer with their alpha at both ends, which
+// differ by one epoch of the fade, 0.9 * 255 / 3 = 76.5 (76 or 77 after rounding each); the layer
+// is the same from any frame of the epoch, and its mix is the frame's place in it.
 TEST(SettledLayer, FlakesFadingThroughTheEpochJoinWithBothAlphas) {
   Snow s = snow();
   ASSERT_EQ(s.model.emitters[0].fade, 3.0);
   ASSERT_EQ(s.epoch, 1.0);
+  const double life = s.model.emitters[0].lifetime;
+  ASSERT_EQ(life, std::floor(life));  // an epoch starts at L
   auto sim = sim::Simulation::create(s.model);
-  while (sim->time() < 14.0 - 1e-9) sim->step();
+  while (sim->time() < life - 1e-9) sim->step();
   sim::DrawList a;
   sim::appendToDrawList(*sim, a);
   for (std::int64_t k = sim::stepsToReach(0.5, s.model.dt); k > 0; --k) sim->step();
@@ -77,8 +82,8 @@ TEST(SettledLayer, FlakesFadingThroughTheEpochJoinWithBothAlphas) {
   SettledLayer la, lb;
   splitSettled(a, s.epoch, la);
   splitSettled(b, s.epoch, lb);
-  EXPECT_EQ(la.key, 14);
-  EXPECT_EQ(lb.key, 14);
+  EXPECT_EQ(la.key, std::int64_t(life));
+  EXPECT_EQ(lb.key, std::int64_t(life));
   EXPECT_NEAR(la.mix, 0.0f, 1e-6);
   EXPECT_NEAR(lb.mix, 0.5f, 1e-5);
   ASSERT_EQ(lb.endAlpha.size(), lb.points.size());

@@ -65,6 +65,7 @@ TEST(DrawList, SettledFlakesAreReportedAsFacts) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
   Model m = loaded->model;
+  m.emitters.resize(1);  // the field in front of the camera alone, at a test's rate
   m.emitters[0].rate = 400;
   auto sim = Simulation::create(m);
   while (sim->time() < 9.0 - 1e-9) sim->step();

@@ -77,6 +77,7 @@ TEST(Snow, NoFlakeGoesBelowTheGroundAndFlakesSettle) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
   Model m = loaded->model;
+  m.emitters.resize(1);      // the field in front of the camera alone:
   m.emitters[0].rate = 400;  // the scene's physics at a test's size
   auto s = Simulation::create(m);
   const std::int64_t steps = stepsToReach(8, m.dt), every = std::max<std::int64_t>(1, steps / 16);
@@ -154,6 +155,7 @@ TEST(Snow, ItsStepKeepsFlakesWithinATenthOfAPixel) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
   Model m = loaded->model;
+  m.emitters.resize(1);  // the field in front of the camera alone, at a test's rate
   m.emitters[0].rate = 1000;
   const double T = 6, dt = m.dt;
   const Flakes ref = snowFlakes(m, Method::RK4, dt / 16, T);
@@ -176,9 +178,11 @@ TEST(Snow, ItsStepKeepsFlakesWithinATenthOfAPixel) {
 TEST(Snow, DefaultSceneHasAHundredThousandFlakesAlive) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
-  const Emitter& e = loaded->model.emitters.at(0);
-  // Alive at the first frame (t = prewarm) and after it: rate x min(t, lifetime).
-  EXPECT_GE(e.rate * std::min(loaded->model.prewarm, e.lifetime), 1e5) << "too few flakes";
+  // Alive at the first frame (t = prewarm) and after it: the sum of rate x min(t, lifetime).
+  double alive = 0;
+  for (const Emitter& e : loaded->model.emitters)
+    alive += e.rate * std::min(loaded->model.prewarm, e.lifetime);
+  EXPECT_GE(alive, 1e5) << "too few flakes";
 }
 
 // The moving runs (the 64-slot blocks an explicit step may not pass over) follow births and
