@@ -65,23 +65,27 @@ std::vector<int> aggregate(const Sparse& A, const std::vector<double>& diagonal,
   return of;
 }
 
-// rows of 3: y = b - A x
-void residual(const Sparse& A, const double* b, const double* x, double* r) {
+// rows of 3: r = b_i - (A x)_i for row i (A compressed, row major)
+inline void rowResidual(const Sparse& A, const double* b, const double* x, Eigen::Index i,
+                        double* r) {
   const int* outer = A.outerIndexPtr();
   const int* inner = A.innerIndexPtr();
   const double* value = A.valuePtr();
-  for (Eigen::Index i = 0; i < A.rows(); ++i) {
-    double r0 = b[3 * i], r1 = b[3 * i + 1], r2 = b[3 * i + 2];
-    for (int p = outer[i]; p < outer[i + 1]; ++p) {
-      const double* xj = x + 3 * std::ptrdiff_t(inner[p]);
-      r0 -= value[p] * xj[0];
-      r1 -= value[p] * xj[1];
-      r2 -= value[p] * xj[2];
-    }
-    r[3 * i] = r0;
-    r[3 * i + 1] = r1;
-    r[3 * i + 2] = r2;
+  double r0 = b[3 * i], r1 = b[3 * i + 1], r2 = b[3 * i + 2];
+  for (int p = outer[i]; p < outer[i + 1]; ++p) {
+    const double* xj = x + 3 * std::ptrdiff_t(inner[p]);
+    r0 -= value[p] * xj[0];
+    r1 -= value[p] * xj[1];
+    r2 -= value[p] * xj[2];
   }
+  r[0] = r0;
+  r[1] = r1;
+  r[2] = r2;
+}
+
+// rows of 3: r = b - A x
+void residual(const Sparse& A, const double* b, const double* x, double* r) {
+  for (Eigen::Index i = 0; i < A.rows(); ++i) rowResidual(A, b, x, i, r + 3 * i);
 }
 
 // rows of 3: y (+)= M x, M row major
@@ -198,24 +202,15 @@ bool Multigrid::coarsen(Level& fine, Sparse& coarse) const {
 }
 
 void Multigrid::smooth(const Level& level, const double* b, double* x, bool forward) const {
-  const Sparse& A = level.A;
-  const int* outer = A.outerIndexPtr();
-  const int* inner = A.innerIndexPtr();
-  const double* value = A.valuePtr();
-  const Eigen::Index n = A.rows();
+  const Eigen::Index n = level.A.rows();
   for (Eigen::Index k = 0; k < n; ++k) {
     const Eigen::Index i = forward ? k : n - 1 - k;
-    double r0 = b[3 * i], r1 = b[3 * i + 1], r2 = b[3 * i + 2];
-    for (int p = outer[i]; p < outer[i + 1]; ++p) {
-      const double* xj = x + 3 * std::ptrdiff_t(inner[p]);
-      r0 -= value[p] * xj[0];
-      r1 -= value[p] * xj[1];
-      r2 -= value[p] * xj[2];
-    }
+    double r[3];
+    rowResidual(level.A, b, x, i, r);
     const double d = level.invDiagonal[std::size_t(i)];
-    x[3 * i] += r0 * d;
-    x[3 * i + 1] += r1 * d;
-    x[3 * i + 2] += r2 * d;
+    x[3 * i] += r[0] * d;
+    x[3 * i + 1] += r[1] * d;
+    x[3 * i + 2] += r[2] * d;
   }
 }
 
