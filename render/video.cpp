@@ -98,8 +98,8 @@ class YuvEncoder final : public VideoEncoder {
 
 // Codec options by quality: x264 veryfast/CRF 23 (draft) and slow/CRF 19 tuned for SSIM
 // (final); VP9 realtime/CRF 36 and good/CRF 30 in constant-quality mode. The final x264 setting
-// is the lowest bit rate measured that keeps SSIM >= 0.98 against the frames for snow (11.4
-// Mbit/s, 0.983) and fireworks (2.1 Mbit/s, 0.995); CRF 20 gives snow 0.9798
+// is the lowest bit rate measured that keeps SSIM >= 0.98 against the frames for snow (11.6
+// Mbit/s, 0.983) and fireworks (2.1 Mbit/s, 0.995); CRF 20 gives snow 0.9794
 // (docs/performance.md, 2026-12-21). `tune ssim` (psy-rd off, auto-variance AQ) takes 3%
 // fewer bits than plain slow for about the same SSIM; every other option tried (AQ mode and
 // strength, deblock, mb-tree, qcomp, chroma QP offset, DCT decimation) lay on the same curve of

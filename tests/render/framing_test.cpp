@@ -83,7 +83,7 @@ TEST_P(DemoFraming, EveryDrawnParticleIsInsideTheViewIn995PerMilleOfFrames) {
 // past its sides, so some flake is outside the view in every frame (0 of 300). Its camera is the
 // scene's own, and what it must hold is the snowfall: the share of flakes inside the view.
 TEST(SnowFraming, MostFlakesAreInsideTheViewInEveryFrame) {
-  constexpr double kLeastShare = 0.75;  // 0.79 at the first frame: the field reaches past the
+  constexpr double kLeastShare = 0.75;  // 0.795 at the least: the field reaches past the
                                         // sides so that its carpet has no edge in the picture
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();

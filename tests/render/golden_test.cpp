@@ -94,7 +94,7 @@ TEST_P(Golden, MatchesTheCommittedImage) {
 }
 
 // The three drawing styles, then a frame of every demo scene in scenes/ (snow 1 s into its
-// clip, after the 38 s prewarm: ~3.7e5 flakes, 1170 steps).
+// clip, after the 30 s prewarm: ~2.9e5 flakes, 930 steps).
 INSTANTIATE_TEST_SUITE_P(
     Styles, Golden,
     testing::Values(GoldenCase{"points", "tests/render/scenes/points.toml", 0.5},
@@ -105,7 +105,7 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"fireworks", "scenes/fireworks.toml", 3.5},
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
                     GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
-                    GoldenCase{"snow", "scenes/snow.toml", 39.0},
+                    GoldenCase{"snow", "scenes/snow.toml", 31.0},
                     GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 2.0},
                     GoldenCase{"cloth_small", "scenes/cloth_small.toml", 1.0},
                     GoldenCase{"demo_burst", "scenes/demo_burst.toml", 1.5},

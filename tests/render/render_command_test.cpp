@@ -96,12 +96,12 @@ TEST_F(RenderCommand, SnowSettledLayerKeepsFrameRangesExactAndLooksTheSame) {
 }
 
 // A clip resumed from a checkpoint (`render --load-state`) starts at the checkpoint's time and
-// draws the frames a whole render draws there, byte for byte: snow 38 s of prewarm + 5 s in, with
+// draws the frames a whole render draws there, byte for byte: snow 30 s of prewarm + 5 s in, with
 // settled flakes, fading ones and the settled layer's epochs.
 TEST_F(RenderCommand, AClipFromACheckpointIsTheWholeClipsFrames) {
   const std::string snow = std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml";
-  const std::string ck = (dir_ / "snow43.ck").string();
-  ASSERT_EQ(runFlurry("sim " + snow + " --until 43 --save-state " + ck + " -q").status, 0);
+  const std::string ck = (dir_ / "snow35.ck").string();
+  ASSERT_EQ(runFlurry("sim " + snow + " --until 35 --save-state " + ck + " -q").status, 0);
   const std::string small = " --width 320 --height 180 -q --frames ";
   auto resumed = runFlurry("render " + snow + " --load-state " + ck + " --frame-range 0:3" + small +
                            (dir_ / "resumed").string());
