@@ -64,7 +64,8 @@ void addCompareCommand(CLI::App& app, int* exitCode) {
       "Compare two images: exit 0 pass, 1 warning, 2 fail, 3 sizes differ, 4 unreadable");
   cmd->add_option("a", o->a, "First image")->required();
   cmd->add_option("b", o->b, "Second image")->required();
-  cmd->add_option("--diff", o->diff, "Write a heat map of the error (PNG, errors x20)");
+  cmd->add_option("--diff", o->diff, "Write a heat map of the error (PNG, errors x20)")
+      ->check(replaceableOutput());
   cmd->add_option("--warn", o->t.warn, "Per-channel error above which a pixel warns (0..1)")
       ->check(numberIn(0.0, 1.0))
       ->capture_default_str();

@@ -14,7 +14,7 @@ namespace flurry::cli {
 namespace fs = std::filesystem;
 
 void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& outputHelp) {
-  cmd->add_option("-o,--output", o.output, outputHelp);
+  cmd->add_option("-o,--output", o.output, outputHelp)->check(replaceableOutput());
   cmd->add_option("--quality", o.quality,
                   "draft: half size, x264 veryfast CRF 23 (VP9 realtime CRF 36); final: x264 "
                   "slow CRF 19 tune ssim (VP9 good CRF 30)")

@@ -174,7 +174,7 @@ void addSimCommand(CLI::App& app, int* exitCode) {
       ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--dump", o->dump, "Write the state as CSV: step,time,id,x,y,z,vx,vy,vz (%.17g)")
-      ->check(fileNameEnding(".csv", "CSV"))
+      ->check(fileNameEnding(".csv", "CSV") & replaceableOutput())
       ->default_str("no dump");
   cmd->add_option("--threads", o->threads, "Threads for per-particle forces (same results)")
       ->check(numberIn(1, 256))
@@ -184,6 +184,7 @@ void addSimCommand(CLI::App& app, int* exitCode) {
       ->default_str("start at t = 0");
   cmd->add_option("--save-state", o->saveState,
                   "Write a checkpoint of the final state (binary; docs/commands.md)")
+      ->check(replaceableOutput())
       ->default_str("none");
   cmd->add_option("--max-memory", o->maxMemory,
                   "Refuse a scene estimated to need more memory than this (512M, 4G)")

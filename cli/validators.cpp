@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/memory_limit.h"
+#include "io/output_file.h"
 
 namespace flurry::cli {
 namespace {
@@ -78,6 +79,16 @@ CLI::Validator fileNameEnding(std::string extension, std::string format) {
         return text + ": writes " + format + "; give a name ending in " + extension;
       },
       "FILE" + extension);
+}
+
+const CLI::Validator& replaceableOutput() {
+  static const CLI::Validator v(
+      [](std::string& path) -> std::string {
+        Status ok = io::checkOutputTarget(path);
+        return ok ? std::string() : ok.error().message;
+      },
+      "FILE");
+  return v;
 }
 
 }  // namespace flurry::cli

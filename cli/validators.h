@@ -17,4 +17,8 @@ const CLI::Validator& byteSize();
 // A file name ending in `extension` (".csv"): what the option writes is that format.
 CLI::Validator fileNameEnding(std::string extension, std::string format);
 
+// An output path that may be written: absent, or a regular file (io::checkOutputTarget). A
+// device, FIFO, folder or symbolic link there is refused before any work is done.
+const CLI::Validator& replaceableOutput();
+
 }  // namespace flurry::cli

@@ -1,8 +1,11 @@
 #include "io/output_file.h"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstring>
@@ -57,7 +60,56 @@ void sweepOnce(const std::string& target) {
   if (swept.insert(folder).second) removeStaleTemporaries(folder);
 }
 
+// "a folder", "a FIFO", ... for a mode that is not a regular file's.
+const char* fileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISLNK(mode)) return "a symbolic link";
+  return "not a regular file";
+}
+
+std::string sizeText(std::uintmax_t bytes) {
+  return std::to_string(bytes) + " bytes";
+}
+
+// Closes the descriptor when it goes out of scope.
+struct Descriptor {
+  int fd = -1;
+  ~Descriptor() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// Opens `path` without blocking and checks that it is a regular file; its size into `size`.
+Status openInput(const std::string& path, std::string_view what, Descriptor& in,
+                 std::uintmax_t& size) {
+  in.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (in.fd < 0)
+    return badInput(path + ": cannot read the " + std::string(what) + " (" + std::strerror(errno) +
+                    ")");
+  struct stat st {};
+  if (::fstat(in.fd, &st) != 0)
+    return badInput(path + ": cannot read the " + std::string(what) + " (" + std::strerror(errno) +
+                    ")");
+  if (!S_ISREG(st.st_mode))
+    return badInput(path + ": is " + fileKind(st.st_mode) + ", not a " + std::string(what) +
+                    "; give the path of a regular file");
+  size = std::uintmax_t(st.st_size);
+  return {};
+}
+
 }  // namespace
+
+Status checkOutputTarget(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return {};  // absent (or unreachable: the write will say)
+  if (S_ISREG(st.st_mode)) return {};
+  return badInput(path + ": exists and is " + fileKind(st.st_mode) +
+                  "; flurry replaces only regular files: give another output path");
+}
 
 std::string temporaryName(const std::string& target, const char* mark) {
   return target + mark + std::to_string(getpid()) + "." + hostTag();
@@ -94,6 +146,10 @@ void TempPath::discard() {
 
 Status TempPath::commitAs(const std::string& target) {
   if (done_) return badInput(target + ": nothing to rename into place");
+  if (Status ok = checkOutputTarget(target); !ok) {
+    discard();
+    return ok;
+  }
   if (std::rename(temp_.c_str(), target.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     discard();
@@ -104,6 +160,10 @@ Status TempPath::commitAs(const std::string& target) {
 }
 
 OutputFile::OutputFile(std::string target) : temp_(std::move(target)) {
+  if (Status ok = checkOutputTarget(temp_.target()); !ok) {
+    error_ = ok.error().message;
+    return;
+  }
   file_ = std::fopen(temp_.path().c_str(), "wb");
   if (!file_) error_ = temp_.target() + ": cannot write (" + std::strerror(errno) + ")";
 }
@@ -137,18 +197,46 @@ Status writeFileAtomically(const std::string& path, const std::vector<unsigned c
   return {};
 }
 
-Result<std::vector<unsigned char>> readFile(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return badInput(path + ": cannot read (" + std::strerror(errno) + ")");
-  std::vector<unsigned char> bytes;
-  unsigned char buffer[1 << 16];
-  std::size_t got;
-  while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0)
-    bytes.insert(bytes.end(), buffer, buffer + got);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) return badInput(path + ": cannot read (a read error; is it a folder?)");
+Result<std::uintmax_t> inputFileSize(const std::string& path, std::string_view what) {
+  Descriptor in;
+  std::uintmax_t size = 0;
+  if (Status opened = openInput(path, what, in, size); !opened) return opened.error();
+  return size;
+}
+
+Result<std::vector<unsigned char>> readFile(const std::string& path, std::uintmax_t maxBytes,
+                                            std::string_view what, bool prefixOnly) {
+  Descriptor in;
+  std::uintmax_t size = 0;
+  if (Status opened = openInput(path, what, in, size); !opened) return opened.error();
+  if (size > maxBytes && !prefixOnly)
+    return badInput(path + ": " + sizeText(size) + ", more than any " + std::string(what) +
+                    " flurry reads (at most " + sizeText(maxBytes) + ")");
+  // Read to the end, but never past the limit: a file that grows while it is read is refused too.
+  const std::uintmax_t want = std::min(size, maxBytes);
+  std::vector<unsigned char> bytes(std::size_t(want) + 1);
+  std::size_t got = 0;
+  while (got < bytes.size()) {
+    const ssize_t n = ::read(in.fd, bytes.data() + got, bytes.size() - got);
+    if (n == 0) break;
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0)
+      return badInput(path + ": cannot read the " + std::string(what) + " (" +
+                      std::strerror(errno) + ")");
+    got += std::size_t(n);
+  }
+  if (got > want && !prefixOnly)
+    return badInput(path + ": grew while it was read; give a " + std::string(what) +
+                    " that no other program is writing");
+  bytes.resize(std::min<std::size_t>(got, std::size_t(want)));
   return bytes;
+}
+
+Result<std::string> readTextFile(const std::string& path, std::uintmax_t maxBytes,
+                                 std::string_view what) {
+  Result<std::vector<unsigned char>> bytes = readFile(path, maxBytes, what);
+  if (!bytes) return bytes.error();
+  return std::string(bytes->begin(), bytes->end());
 }
 
 }  // namespace flurry::io

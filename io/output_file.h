@@ -4,8 +4,10 @@
 // themselves, FFmpeg's muxer, take a TempPath's path.)
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "base/error.h"
@@ -66,9 +68,32 @@ std::string temporaryName(const std::string& target, const char* mark);
 // asked (another user's), keeps its files; so do other machines'. Returns how many went.
 int removeStaleTemporaries(const std::string& folder);
 
+// An output may replace a regular file, never anything else: a folder, a device (as root,
+// renaming over /dev/null would replace it), a FIFO, a socket, or a symbolic link (which a
+// rename would replace by a file rather than write through). OK when `path` does not exist or
+// is a regular file; BadInput saying what it is otherwise. OutputFile and TempPath::commit check
+// it again, so a target that changed meanwhile is still never replaced.
+Status checkOutputTarget(const std::string& path);
+
 // The bytes to path, atomically. BadInput naming the path on failure.
 Status writeFileAtomically(const std::string& path, const std::vector<unsigned char>& bytes);
-// The whole file. BadInput naming the path when it cannot be read.
-Result<std::vector<unsigned char>> readFile(const std::string& path);
+
+// Inputs are checked before they are read: a regular file (a FIFO would block the read until a
+// writer comes, a device or /proc file may never end) of at most `maxBytes`. `what` names the
+// input in messages ("scene file", "checkpoint"). The open never blocks (O_NONBLOCK), and the
+// type is taken from the opened file (fstat), so a path swapped after the check is no danger.
+inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t(1) << 30;  // 1 GiB
+// The file's size, after the type check.
+Result<std::uintmax_t> inputFileSize(const std::string& path, std::string_view what = "input file");
+// The whole file, or its first `maxBytes` bytes when `prefixOnly` (a header read before deciding
+// whether the rest is worth reading). BadInput naming the path when it cannot be read, is not a
+// regular file, or is larger than maxBytes (unless prefixOnly).
+Result<std::vector<unsigned char>> readFile(const std::string& path,
+                                            std::uintmax_t maxBytes = kMaxInputBytes,
+                                            std::string_view what = "input file",
+                                            bool prefixOnly = false);
+// The file as text, with the same checks.
+Result<std::string> readTextFile(const std::string& path, std::uintmax_t maxBytes,
+                                 std::string_view what);
 
 }  // namespace flurry::io

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "io/output_file.h"
 #include "scene/scene_reader.h"  // the scene loader's checked table reader: the same errors
 #include "sim/method.h"
 
@@ -172,15 +173,13 @@ Result<Suite> parseSuite(const std::string& text, const std::string& name,
 }
 
 Result<Suite> loadSuite(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return badInput(
-        "cannot open the suite file; give a TOML file of [[case]] tables, e.g. "
-        "tests/render/goldens.toml",
-        SourceLocation{path});
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parseSuite(buffer.str(), path, fs::path(path).parent_path().string());
+  // A suite is a hand-written list of cases: a few kB.
+  constexpr std::uintmax_t kMaxSuiteBytes = std::uintmax_t(16) << 20;
+  Result<std::string> text = io::readTextFile(path, kMaxSuiteBytes, "suite file");
+  if (!text)
+    return badInput(text.error().message +
+                    "; give a TOML file of [[case]] tables, e.g. tests/render/goldens.toml");
+  return parseSuite(*text, path, fs::path(path).parent_path().string());
 }
 
 bool matchesFilter(const std::string& name, const std::string& pattern) {

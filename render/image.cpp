@@ -148,24 +148,13 @@ bool writePng(const Image& image, const std::string& path, std::string& error) {
 }
 
 bool readImage(const std::string& path, Image& image, std::string& error) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (!file) {
-    error = path + ": cannot open (" + std::strerror(errno) + ")";
+  // A PNG of the largest image flurry takes (16384 x 16384 RGBA) stored uncompressed is 1 GiB.
+  Result<std::vector<unsigned char>> bytes = io::readFile(path, io::kMaxInputBytes, "PNG image");
+  if (!bytes) {
+    error = bytes.error().message;
     return false;
   }
-  std::vector<std::uint8_t> bytes;
-  std::uint8_t chunk[1 << 16];
-  std::size_t got = 0;
-  while ((got = std::fread(chunk, 1, sizeof chunk, file)) > 0)
-    bytes.insert(bytes.end(), chunk, chunk + got);
-  const bool failed = std::ferror(file);
-  const int readErrno = errno;
-  std::fclose(file);
-  if (failed) {
-    error = path + ": cannot read (" + std::strerror(readErrno) + ")";
-    return false;
-  }
-  return decodeImage(bytes.data(), bytes.size(), path, image, error);
+  return decodeImage(bytes->data(), bytes->size(), path, image, error);
 }
 
 bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name, Image& image,

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "base/fnv.h"
+#include "io/output_file.h"
 #include "scene/scene_emitters.h"
 #include "scene/scene_reader.h"
 #include "scene/scene_trails.h"
@@ -24,6 +25,10 @@
 
 namespace flurry::scene {
 namespace {
+
+// A scene is text a person wrote: the largest in scenes/ is a few kB. 16 MiB leaves room for
+// generated ones and keeps /dev/zero-like inputs from being read until memory runs out.
+constexpr std::uintmax_t kMaxSceneBytes = std::uintmax_t(16) << 20;
 
 using namespace detail;
 
@@ -495,14 +500,11 @@ LoadResult parse(const std::string& text, const std::string& name, const LoadOpt
 }  // namespace
 
 LoadResult loadSceneFile(const std::string& path, const LoadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return badInput(std::string("cannot open the scene file (") + std::strerror(errno) +
-                        "); give the path of a .toml scene, e.g. scenes/seed_projectile.toml",
-                    SourceLocation{path});
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path, options);
+  Result<std::string> text = io::readTextFile(path, kMaxSceneBytes, "scene file");
+  if (!text)
+    return badInput(text.error().message +
+                    "; give the path of a .toml scene, e.g. scenes/seed_projectile.toml");
+  return parse(*text, path, options);
 }
 
 LoadResult loadSceneString(const std::string& text, const std::string& name,

@@ -28,11 +28,10 @@ std::string cacheKey(const sim::Model& model) {
 // Reads {"key": "...", "method": "...", "dt": ...} as written below; false if absent, stale
 // or not that (a cache is only ever a shortcut: the choice is made again).
 bool readCache(const std::string& path, const std::string& key, sim::Method& method, double& dt) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::stringstream text;
-  text << in.rdbuf();
-  const Result<json::Value> root = json::parse(text.str(), path);
+  // A cache is a line of JSON; anything else (a FIFO, a huge file) is no cache.
+  const Result<std::string> text = io::readTextFile(path, 1 << 16, "method cache");
+  if (!text) return false;
+  const Result<json::Value> root = json::parse(*text, path);
   if (!root) return false;
   const json::Value* k = root->find("key");
   const json::Value* m = root->find("method");

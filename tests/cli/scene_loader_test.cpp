@@ -375,7 +375,7 @@ TEST(SceneLoader, LbfgsWithAColliderItCannotHoldIsRefused) {
 TEST(SceneLoader, MissingFileSaysSo) {
   LoadResult r = loadSceneFile("/nonexistent/scene.toml");
   EXPECT_FALSE(r);
-  EXPECT_TRUE(startsWith(r.error().text(), "/nonexistent/scene.toml: cannot open"))
+  EXPECT_TRUE(startsWith(r.error().text(), "/nonexistent/scene.toml: cannot read the scene file"))
       << r.error().text();
 }
 

@@ -1,6 +1,8 @@
 // `flurry sim` end to end: outputs, exit codes, and nothing left half-written.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -231,6 +233,67 @@ normal = [0, 1]
   EXPECT_NE(r.output.find(scene.string() + ":4:10: the reference solver cannot follow contact"),
             std::string::npos)
       << r.output;
+}
+
+// Every input is checked to be a regular file of a plausible size before it is read: a FIFO with
+// no writer hung the read (and Ctrl-C on it said "Interrupted system call"), /dev/zero was read
+// until memory ran out, a 4 GiB sparse file that is no checkpoint took 108 s and 4.3 GB before
+// its missing magic number was noticed.
+TEST_F(SimCommand, InputsThatAreNoRegularFileOrTooLargeAreRefusedAtOnce) {
+  const std::string fifo = (dir_ / "fifo").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string scene = kScenes + "seed_projectile.toml";
+  {
+    std::ofstream sparse(dir_ / "sparse.ck");
+    sparse.seekp((std::streamoff(1) << 32) - 1);  // 4 GiB, a hole but for the last byte
+    sparse.put('x');
+  }
+  std::string huge = "FLURRYCK";
+  huge.resize(1 << 20, '\0');  // a checkpoint's magic, then far more than this scene's state
+  const std::string hugeCk = write("huge.ck", huge).string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"sim " + fifo, fifo + ": is a FIFO (named pipe), not a scene file"},
+      {"sim /dev/zero", "/dev/zero: is a character device, not a scene file"},
+      {"sim " + dir_.string(), dir_.string() + ": is a folder, not a scene file"},
+      {"sim " + scene + " --load-state " + fifo, fifo + ": is a FIFO (named pipe), not a checkpoint"},
+      {"sim " + scene + " --load-state /dev/zero", "is a character device, not a checkpoint"},
+      {"sim " + scene + " --load-state " + (dir_ / "sparse.ck").string(),
+       "not a flurry checkpoint"},
+      {"sim " + scene + " --load-state " + hugeCk, "1048576 bytes, where a checkpoint of this"},
+  };
+  for (const auto& [args, says] : cases) {
+    const auto start = std::chrono::steady_clock::now();
+    Result r = flurry(args + " -q");
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << args << "\n" << r.output;
+    // Not a timing goal: a guard against reading the 4 GiB (108 s) or waiting on the FIFO.
+    EXPECT_LT(seconds, 20) << args;
+  }
+}
+
+// An output may replace a regular file only. A rename over a FIFO, a device or a symbolic link
+// made it a regular file: as root, `--save-state /dev/null` would have replaced /dev/null.
+TEST_F(SimCommand, AnOutputThatExistsAndIsNoRegularFileIsRefusedAndKept) {
+  const std::string fifo = (dir_ / "fifo.ck").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path link = dir_ / "null.csv";
+  fs::create_symlink("/dev/null", link);
+  const std::string scene = kScenes + "seed_projectile.toml";
+  const std::pair<std::string, std::string> cases[] = {
+      {"sim " + scene + " --save-state " + fifo, fifo + ": exists and is a FIFO (named pipe)"},
+      {"sim " + scene + " --dump " + link.string(), "null.csv: exists and is a symbolic link"},
+      {"sim " + scene + " --save-state " + dir_.string(), ": exists and is a folder"},
+  };
+  for (const auto& [args, says] : cases) {
+    Result r = flurry(args + " -q");
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(says), std::string::npos) << args << "\n" << r.output;
+  }
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(files(), (std::vector<std::string>{"fifo.ck", "null.csv"}));
 }
 
 }  // namespace
