@@ -76,12 +76,7 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, double t) const {
       }
     }
     // Births due by t: particle k at start + k / rate, or at times[k].
-    std::int64_t due = s.emitted[e];
-    if (!em.times.empty()) {
-      while (due < std::int64_t(em.times.size()) && em.times[std::size_t(due)] <= t + 1e-9) ++due;
-    } else if (!em.isPool() && t >= em.start) {
-      due = std::int64_t(std::floor((t - em.start) * em.rate + 1e-9)) + 1;
-    }
+    const std::int64_t due = dueBy(e, s.emitted[e], t);
     for (std::int64_t k = s.emitted[e]; k < due; ++k) spawn(s, e, k, t);
     s.emitted[e] = std::max(s.emitted[e], due);
     if (em.trail > 0) {  // one sample a step into each living slot's ring
@@ -93,6 +88,37 @@ void Lifecycle<Real>::ageAndEmit(State<Real>& s, double t) const {
       }
     }
   }
+}
+
+template <typename Real>
+std::int64_t Lifecycle<Real>::dueBy(std::size_t e, std::int64_t emitted, double t) const {
+  const Emitter& em = model_.emitters[e];
+  std::int64_t due = emitted;
+  if (!em.times.empty()) {
+    while (due < std::int64_t(em.times.size()) && em.times[std::size_t(due)] <= t + 1e-9) ++due;
+  } else if (!em.isPool() && t >= em.start) {
+    due = std::int64_t(std::floor((t - em.start) * em.rate + 1e-9)) + 1;
+  }
+  return due;
+}
+
+template <typename Real>
+Status Lifecycle<Real>::checkState(const State<Real>& s, double t) const {
+  for (std::size_t e = 0; e < model_.emitters.size(); ++e) {
+    if (model_.emitters[e].isPool()) continue;
+    // Every step leaves emitted = max(emitted, due), and due never falls, so it is due exactly.
+    // (A count below it would be born all at once; a negative one picks slots outside the pool.)
+    const std::int64_t due = dueBy(e, 0, t);
+    if (s.emitted[e] != due)
+      return badInput("corrupted: emitter " + std::to_string(e + 1) + " has " +
+                      std::to_string(s.emitted[e]) + " births, where " + std::to_string(due) +
+                      " are due by t = " + std::to_string(t) + " s");
+  }
+  for (std::size_t i = 0; i < model_.particleCount(); ++i)
+    if (!s.alive[i])
+      return badInput("corrupted: the scene's particle " + std::to_string(i) +
+                      " is marked dead (only emitted particles die)");
+  return {};
 }
 
 template <typename Real>

@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "base/error.h"
+
 #include "sim/draw_list.h"
 #include "sim/model.h"
 #include "sim/state.h"
@@ -23,6 +25,11 @@ class Lifecycle {
   // due are born, trails take a sample.
   void ageAndEmit(State<Real>& state, double t) const;
 
+  // What a state read from outside (a checkpoint) must hold for this model at time t, beyond
+  // checkStateValues: each emitter's birth count is the one due by t (a pool's is any count:
+  // its births follow bursts), and the scene's own particles are alive. BadInput saying which.
+  Status checkState(const State<Real>& state, double t) const;
+
   // Points for the living (emitted ones with their own size, colour, heat and fade) and trail
   // segments, fading towards their tails; for the settled ones without trails, the facts of
   // their look over the rest of their life (DrawList::settled), whatever the renderer caches.
@@ -33,6 +40,8 @@ class Lifecycle {
              const Vec3* atVelocity = nullptr, const float* colour = nullptr,
              const std::size_t* parentSlot = nullptr) const;
   void burst(State<Real>& state, std::size_t slot, double t) const;
+  // The births of emitter e due by time t, given `emitted` so far (a pool's: `emitted`).
+  std::int64_t dueBy(std::size_t e, std::int64_t emitted, double t) const;
   std::size_t slotOf(std::size_t e, std::int64_t k) const {
     return base_[e] + std::size_t(k % std::int64_t(model_.emitters[e].capacity()));
   }

@@ -128,6 +128,10 @@ class SimulationImpl final : public Simulation {
     if (lifecycle_) lifecycle_->start(loaded);  // the arrays' sizes this model expects
     if (trails_) trails_->start(loaded);
     if (Status read = readState(data, size, loaded); !read) return read;
+    if (Status values = checkStateValues(loaded); !values) return values;
+    const double t = double(loaded.step) * model_.dt;
+    if (lifecycle_)
+      if (Status births = lifecycle_->checkState(loaded, t); !births) return births;
     if (const std::uint64_t got = sim::stateHash(loaded); got != expectedHash) {
       char text[96];
       std::snprintf(text, sizeof text, "corrupted: its state hashes to %016llx, not %016llx",

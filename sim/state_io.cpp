@@ -1,7 +1,9 @@
 #include "sim/state_io.h"
 
+#include <cmath>
 #include <cstring>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -124,6 +126,59 @@ Status readState(const unsigned char* data, std::size_t size, State<Real>& s) {
   return {};
 }
 
+namespace {
+
+// The first index of `a` whose value fails `ok`, or -1.
+template <typename T, typename Ok>
+std::ptrdiff_t firstBad(const std::vector<T>& a, Ok ok) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!ok(a[i])) return std::ptrdiff_t(i);
+  return -1;
+}
+
+std::string badValue(const char* array, std::ptrdiff_t index, const char* wanted) {
+  return "corrupted: its " + std::string(array) + " array holds a value at index " +
+         std::to_string(index) + " that is not " + wanted;
+}
+
+}  // namespace
+
+template <typename Real>
+Status checkStateValues(const State<Real>& s) {
+  if (s.step > (std::int64_t(1) << 53))
+    return badInput("corrupted: step " + std::to_string(s.step) +
+                    " is past 2^53, where a run's time would no longer be exact");
+  auto finite = [](auto v) { return std::isfinite(v); };
+  auto nonNegative = [](auto v) { return std::isfinite(v) && v >= 0; };
+  std::ptrdiff_t at = -1;
+  if ((at = firstBad(s.phase, finite)) >= 0) return badInput(badValue("phase", at, "finite"));
+  if ((at = firstBad(s.mass, nonNegative)) >= 0)
+    return badInput(badValue("mass", at, "a finite mass >= 0"));
+  if ((at = firstBad(s.invMass, nonNegative)) >= 0)
+    return badInput(badValue("invMass", at, "a finite 1/mass >= 0"));
+  for (const auto* times : {&s.birth, &s.death})
+    if ((at = firstBad(*times, finite)) >= 0)
+      return badInput(badValue(times == &s.birth ? "birth" : "death", at, "a finite time"));
+  // Settled: when a particle came to rest, +inf while it moves.
+  if ((at = firstBad(s.settled, [](double t) { return !std::isnan(t) && t > -std::numeric_limits<double>::infinity(); })) >= 0)
+    return badInput(badValue("settled", at, "a time or +inf"));
+  for (const auto* look : {&s.size, &s.brightness, &s.colour, &s.trail, &s.paths})
+    if ((at = firstBad(*look, finite)) >= 0)
+      return badInput(badValue(look == &s.size         ? "size"
+                               : look == &s.brightness ? "brightness"
+                               : look == &s.colour     ? "colour"
+                               : look == &s.trail      ? "trail"
+                                                       : "paths",
+                               at, "finite"));
+  if ((at = firstBad(s.alive, [](std::uint8_t a) { return a <= 1; })) >= 0)
+    return badInput(badValue("alive", at, "0 or 1"));
+  if ((at = firstBad(s.emitted, [](std::int64_t n) { return n >= 0; })) >= 0)
+    return badInput(badValue("emitted", at, "a count >= 0"));
+  return {};
+}
+
+template Status checkStateValues(const State<float>&);
+template Status checkStateValues(const State<double>&);
 template std::uint64_t stateHash(const State<float>&);
 template std::uint64_t stateHash(const State<double>&);
 template void writeState(const State<float>&, std::vector<unsigned char>&);

@@ -38,4 +38,12 @@ std::int64_t stateStep(const unsigned char* data, std::size_t size);
 template <typename Real>
 Status readState(const unsigned char* data, std::size_t size, State<Real>& s);
 
+// The values of a read state that no model could accept, whatever it is: a step past 2^53 (its
+// time would not be exact), a non-finite position, velocity, mass, time or look, a negative
+// mass, a slot alive flag other than 0 or 1, a negative birth count. A checkpoint's checksum and
+// hash only say that the bytes are the ones written; these say they are a state. The model's own
+// checks (births due, the initial particles alive) are the Lifecycle's.
+template <typename Real>
+Status checkStateValues(const State<Real>& s);
+
 }  // namespace flurry::sim

@@ -48,18 +48,27 @@ std::int64_t trailSampleSteps(double dt) {
   return std::max<std::int64_t>(1, std::llround(kTrailSampleInterval / dt));
 }
 
-std::int64_t trailSamples(const Trail& trail, double dt) {
-  if (trail.length == Trail::kWholePath) return kWholePathSamples;
+namespace {
+
+// The samples a particle's trail needs, uncapped (a double: a length of 1e300 s is a figure to
+// report, not an integer to wrap).
+double samplesWanted(const Trail& trail, double dt) {
+  if (trail.length == Trail::kWholePath) return double(kWholePathSamples);
   const double interval = double(trailSampleSteps(dt)) * dt;
   // The 1e-9 keeps a length that is a whole number of intervals from one sample more.
-  const double needed = std::ceil(trail.length / interval - 1e-9) + 1;
-  return std::int64_t(std::min(needed, kMaxTrailSamples + 1));  // past the limit: refused
+  return std::ceil(trail.length / interval - 1e-9) + 1;
+}
+
+}  // namespace
+
+std::int64_t trailSamples(const Trail& trail, double dt) {
+  // Past the limit the loader refuses the scene; the cap only keeps the cast defined.
+  return std::int64_t(std::min(samplesWanted(trail, dt), kMaxTrailSamples + 1));
 }
 
 double trailSampleCount(const Model& m) {
   double total = 0;
-  for (const Trail& t : m.trails)
-    total += double(t.particles.size()) * double(trailSamples(t, m.dt));
+  for (const Trail& t : m.trails) total += double(t.particles.size()) * samplesWanted(t, m.dt);
   return total;
 }
 

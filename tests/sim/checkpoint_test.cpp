@@ -7,7 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <string>
+
+#include "base/fnv.h"
 
 #include "scene/scene_loader.h"
 #include "support.h"
@@ -147,6 +151,78 @@ TEST_F(BadCheckpoint, AnotherDtIsRefused) {
   stepTo(*target, 0.5);
   before = target->stateHash();
   expectRefused(bytes, "pass --dt");
+}
+
+// A checkpoint whose checksum and state hash are right, with one field changed: what a hand or
+// a bug could write. Body layout (sim/state_io.cpp): i32 dim, u64 count, i64 step, then each
+// array as u64 byte length and bytes, in the order phase, mass, invMass, birth, death, settled,
+// size, brightness, colour, alive, emitted, trail, paths.
+class ResealedCheckpoint : public BadCheckpoint {
+ protected:
+  static constexpr std::size_t kBody = 52, kStateHash = 36;  // sim/checkpoint.h's header
+  // The offset of array `index`'s first byte in the checkpoint.
+  std::size_t arrayAt(int index) const {
+    std::size_t at = kBody + 4 + 8 + 8;
+    for (int a = 0;; ++a) {
+      std::uint64_t length = 0;
+      std::memcpy(&length, bytes.data() + at, 8);
+      if (a == index) return at + 8;
+      at += 8 + std::size_t(length);
+    }
+  }
+  template <typename T>
+  void put(std::size_t at, T value) {
+    std::memcpy(bytes.data() + at, &value, sizeof value);
+  }
+  // The state hash and checksum recomputed over the changed bytes.
+  std::vector<unsigned char> resealed() const {
+    std::vector<unsigned char> b = bytes;
+    std::uint64_t h = fnv1a(b.data() + kBody + 12, 8);  // the step
+    for (int a = 0; a < 13; ++a) {
+      const std::size_t at = arrayAt(a);
+      std::uint64_t length = 0;
+      std::memcpy(&length, b.data() + at - 8, 8);
+      h = fnv1a(b.data() + at, std::size_t(length), h);
+    }
+    std::memcpy(b.data() + kStateHash, &h, 8);
+    const std::uint64_t sum = fnv1a(b.data(), b.size() - 8);
+    std::memcpy(b.data() + b.size() - 8, &sum, 8);
+    return b;
+  }
+};
+
+TEST_F(ResealedCheckpoint, UnchangedItLoads) {
+  EXPECT_TRUE(loadCheckpoint(resealed(), *target));
+}
+
+// emitted = -5 made `k % capacity` a negative slot index: a heap write out of bounds (exit 134
+// in `sim`, a segfault in `render`); -1e12 had the next step give birth 10^12 times.
+TEST_F(ResealedCheckpoint, ABirthCountOtherThanTheOneDueIsRefused) {
+  constexpr int kEmitted = 10;
+  std::int64_t due = 0;
+  std::memcpy(&due, bytes.data() + arrayAt(kEmitted), 8);
+  for (const std::int64_t bad : {std::int64_t(-5), std::int64_t(-1000000000000), due - 1,
+                                 due + 1, std::int64_t(1) << 62}) {
+    put(arrayAt(kEmitted), bad);
+    expectRefused(resealed(), bad < 0 ? "a count >= 0" : "births, where");
+  }
+}
+
+TEST_F(ResealedCheckpoint, ValuesNoStateHoldsAreRefused) {
+  const std::vector<unsigned char> good = bytes;
+  auto refusedWith = [&](auto change, const std::string& says) {
+    bytes = good;
+    change();
+    expectRefused(resealed(), says);
+  };
+  refusedWith([&] { put(kBody + 12, std::int64_t(1) << 60); }, "past 2^53");
+  refusedWith([&] { put(arrayAt(0), std::nan("")); }, "phase array");
+  refusedWith([&] { put(arrayAt(0) + 8, HUGE_VAL); }, "phase array");
+  refusedWith([&] { put(arrayAt(1), -1.0); }, "mass >= 0");
+  refusedWith([&] { put(arrayAt(4), std::nan("")); }, "death array");
+  refusedWith([&] { put(arrayAt(5), -HUGE_VAL); }, "settled array");
+  refusedWith([&] { put(arrayAt(7), std::nanf("")); }, "brightness array");
+  refusedWith([&] { put(arrayAt(9), std::uint8_t(7)); }, "0 or 1");
 }
 
 // The hash covers every array a step changes: a state that differs only in a settle time or a
