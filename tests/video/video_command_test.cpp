@@ -256,6 +256,25 @@ TEST_F(VideoCommand, CtrlCLeavesAPlayablePartialClip) {
   EXPECT_EQ(files(), (std::vector<std::string>{"clip.partial.mp4", "log.txt"}));
 }
 
+// GNU timeout (without --foreground) sends SIGTERM to its child and again to the child's group:
+// the same signal from the same process, moments apart, is one request to stop, which keeps the
+// frames so far. (Taken as "stop now", it died with 143 and left its temporary.)
+TEST_F(VideoCommand, ASignalRepeatedByItsSenderIsOneInterruption) {
+  const std::string log = path("log.txt");
+  const pid_t pid = spawnFlurry({"render", kScene, "--width", "320", "--height", "180",
+                                 "--duration", "30", "-o", path("clip.mp4")},
+                                log);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read(log).find("frame ") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the first one is handled by now
+  kill(pid, SIGTERM);
+  EXPECT_EQ(waitFor(pid), 130) << read(log);
+  EXPECT_EQ(files(), (std::vector<std::string>{"clip.partial.mp4", "log.txt"})) << read(log);
+}
+
 // A Ctrl-C at any moment of the start-up (scene, GL context, encoder) ends with 130 and leaves no
 // temporary; a partial clip is kept only when it has a frame. The handler was installed after
 // the GL context, the video's temporary opened before it: 0.1-1.2 s in, the process died with
