@@ -472,7 +472,9 @@ TEST(SceneLoader, TrailErrorsNameTheirPlace) {
        "(the whole path), got -1"},
       {"every = 1\nlength = \"forever\"\n", "t.toml:10:10: 'length' must be the seconds"},
       {"every = 1\nlength = 1\ncolor = [2, 0, 0]\n", "t.toml:11:10: 'color' must be [r, g, b]"},
-      {"every = 1\nlength = 1e6\n", "t.toml:8:1: the trails would keep 3e+07 samples"},
+      {"every = 1\nlength = 1e6\n", "t.toml:8:1: the trails would keep 3e+08 samples"},
+      // The real figures, 3 particles x 1e8 or 1e11 samples (it said 3e+07, capped, for both).
+      {"every = 1\nlength = 1e9\n", "t.toml:8:1: the trails would keep 3e+11 samples"},
       {"every = 1\nlength = 1\nwidth = 2\n", "t.toml:11:1: unknown key 'width'"},
   };
   for (const auto& [keys, says] : cases) {
