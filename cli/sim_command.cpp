@@ -91,7 +91,8 @@ int runSim(const SimOptions& o) {
   const std::int64_t end = o.steps >= 0   ? simulation->stepCount() + o.steps
                            : o.until >= 0 ? sim::stepsToReach(o.until, model.dt)
                                           : sim::stepsToReach(model.duration, model.dt);
-  if (end < simulation->stepCount()) {
+  // (--steps cannot end before it: a checkpoint's step is below 2^53, checkStateValues.)
+  if (o.steps < 0 && end < simulation->stepCount()) {
     std::ostringstream why;
     why << "--until " << (o.until >= 0 ? o.until : model.duration)
         << " s is before the checkpoint's time, " << simulation->time()
