@@ -190,7 +190,7 @@ int runAccuracy(const BenchOptions& o) {
     for (double dt : dts)
       byMethod[method].push_back(study::runAgainst(model, method, dt, reference, o.minTime));
   const std::string json =
-      "{\n  \"scene\": \"" + o.scene + "\",\n  \"until\": " + json::number(T) +
+      "{\n  \"scene\": " + json::quote(o.scene) + ",\n  \"until\": " + json::number(T) +
       ",\n  \"min_time_s\": " + json::number(o.minTime) +
       ",\n  \"reference\": {\"stepper\": \"runge_kutta_dopri5\", \"tolerance\": 1e-12, "
       "\"cross_check\": {\"stepper\": \"runge_kutta_fehlberg78\", \"tolerance\": 1e-13, "

@@ -34,8 +34,7 @@ bool fromProcess(const siginfo_t* info) {
 extern "C" void onInterrupt(int signal, siginfo_t* info, void*) {
   if (flag) {
     const bool repeat = signal == firstSignal && fromProcess(info) && firstFromProcess &&
-                        info->si_pid == firstSender &&
-                        secondsSince(firstAt) < kRepeatWindowSeconds;
+                        info->si_pid == firstSender && secondsSince(firstAt) < kRepeatWindowSeconds;
     if (repeat) return;
     // A second request: stop now, the default way.
     std::signal(signal, SIG_DFL);

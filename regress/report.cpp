@@ -78,8 +78,16 @@ std::string escapeMarkup(const std::string& text) {
       case '"':
         out += "&quot;";
         break;
+      case '\'':
+        out += "&#39;";
+        break;
       default:
-        out += c;
+        // XML 1.0 allows no control character but tab, newline and carriage return, not even as
+        // a reference (&#1; is malformed): each other one becomes U+FFFD, the replacement mark.
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
+          out += "&#xFFFD;";
+        else
+          out += c;
     }
   }
   return out;

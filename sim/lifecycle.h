@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "base/error.h"
-
 #include "sim/draw_list.h"
 #include "sim/model.h"
 #include "sim/state.h"

@@ -160,7 +160,9 @@ Status checkStateValues(const State<Real>& s) {
     if ((at = firstBad(*times, finite)) >= 0)
       return badInput(badValue(times == &s.birth ? "birth" : "death", at, "a finite time"));
   // Settled: when a particle came to rest, +inf while it moves.
-  if ((at = firstBad(s.settled, [](double t) { return !std::isnan(t) && t > -std::numeric_limits<double>::infinity(); })) >= 0)
+  if ((at = firstBad(s.settled, [](double t) {
+         return !std::isnan(t) && t > -std::numeric_limits<double>::infinity();
+       })) >= 0)
     return badInput(badValue("settled", at, "a time or +inf"));
   for (const auto* look : {&s.size, &s.brightness, &s.colour, &s.trail, &s.paths})
     if ((at = firstBad(*look, finite)) >= 0)

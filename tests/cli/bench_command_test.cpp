@@ -47,9 +47,9 @@ TEST_F(BenchCommand, ClothWritesARowForEverySettingAndSizeAndTheChart) {
   auto csv = lines(dir_ / "cloth.csv");
   ASSERT_EQ(csv.size(), 1u + 2 * 28) << r.output;
   EXPECT_EQ(csv[0].rfind("case,particles,setting,ms_per_step,time_vs_local_global_2,", 0), 0u);
-  for (const char* setting : {",local_global_2,", ",chebyshev_20,", ",chebyshev_tol_1e-07,",
-                              ",newton_cg,", ",lbfgs_10,", ",lbfgs_tol_1e-07,", ",newton_1e-6,",
-                              ",multigrid_2,", ",multigrid_tol_1e-07,"})
+  for (const char* setting :
+       {",local_global_2,", ",chebyshev_20,", ",chebyshev_tol_1e-07,", ",newton_cg,", ",lbfgs_10,",
+        ",lbfgs_tol_1e-07,", ",newton_1e-6,", ",multigrid_2,", ",multigrid_tol_1e-07,"})
     EXPECT_EQ(std::count_if(csv.begin(), csv.end(),
                             [&](const std::string& l) { return l.find(setting) != l.npos; }),
               2)
@@ -79,9 +79,11 @@ TEST_F(BenchCommand, ClothWritesARowForEverySettingAndSizeAndTheChart) {
 }
 
 TEST_F(BenchCommand, AccuracyWritesARowForEveryMethodAndDtAndTheCharts) {
-  auto r =
-      runFlurry("bench accuracy " + kScenes +
-                "seed_spring_pair.toml --dts 0.5,0.25,0.125 --min-time 0.02 -o " + dir_.string());
+  // A scene path with a quote and a backslash in it: the JSON carries it escaped.
+  const fs::path scene = dir_ / "spring \"pair\"\\1.toml";
+  fs::copy_file(kScenes + "seed_spring_pair.toml", scene);
+  auto r = runFlurry("bench accuracy '" + scene.string() +
+                     "' --dts 0.5,0.25,0.125 --min-time 0.02 -o " + dir_.string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto csv = lines(dir_ / "accuracy.csv");
   ASSERT_EQ(csv.size(), 1u + 6 * 3) << r.output;
@@ -99,6 +101,11 @@ TEST_F(BenchCommand, AccuracyWritesARowForEveryMethodAndDtAndTheCharts) {
   std::ifstream json(dir_ / "accuracy.json");
   std::stringstream text;
   text << json.rdbuf();
+  const flurry::Result<flurry::json::Value> parsed =
+      flurry::json::parse(text.str(), "accuracy.json");
+  ASSERT_TRUE(parsed) << parsed.error().text();
+  ASSERT_NE(parsed->find("scene"), nullptr);
+  EXPECT_EQ(parsed->find("scene")->string, scene.string());
   EXPECT_NE(text.str().find("\"cross_check\""), std::string::npos);
   EXPECT_NE(text.str().find("\"orders\""), std::string::npos);
   // Each order says which runs it was fitted over: RK4's three errors fall at its order.

@@ -9,8 +9,8 @@
 #include <regex>
 #include <sstream>
 
-#include "regress/golden.h"
 #include "json/json.h"
+#include "regress/golden.h"
 #include "regress/report.h"
 #include "support/temp_dir.h"
 
@@ -212,6 +212,13 @@ TEST(Report, HtmlRowsComeFailuresFirst) {
   ASSERT_NE(pass, std::string::npos);
   EXPECT_LT(missing, pass);
   EXPECT_NE(page.find("because &lt;2&gt;"), std::string::npos);  // escaped
+}
+
+// Text in the JUnit XML and the HTML report: markup and quotes escaped, and control characters
+// (which XML 1.0 allows in no form but tab, newline and carriage return) replaced.
+TEST(Report, MarkupEscapesQuotesAndControlCharacters) {
+  EXPECT_EQ(escapeMarkup("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
+  EXPECT_EQ(escapeMarkup(std::string("x\x01y\x1b[0m\tz\n")), "x&#xFFFD;y&#xFFFD;[0m\tz\n");
 }
 
 }  // namespace

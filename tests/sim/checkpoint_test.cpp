@@ -12,7 +12,6 @@
 #include <string>
 
 #include "base/fnv.h"
-
 #include "scene/scene_loader.h"
 #include "support.h"
 
@@ -201,8 +200,8 @@ TEST_F(ResealedCheckpoint, ABirthCountOtherThanTheOneDueIsRefused) {
   constexpr int kEmitted = 10;
   std::int64_t due = 0;
   std::memcpy(&due, bytes.data() + arrayAt(kEmitted), 8);
-  for (const std::int64_t bad : {std::int64_t(-5), std::int64_t(-1000000000000), due - 1,
-                                 due + 1, std::int64_t(1) << 62}) {
+  for (const std::int64_t bad :
+       {std::int64_t(-5), std::int64_t(-1000000000000), due - 1, due + 1, std::int64_t(1) << 62}) {
     put(arrayAt(kEmitted), bad);
     expectRefused(resealed(), bad < 0 ? "a count >= 0" : "births, where");
   }
