@@ -1,5 +1,6 @@
 // `flurry sim SCENE [--method M] [--dt H] [--steps N | --until T] [--every K] [--dump FILE.csv]
 //  [--load-state FILE] [--save-state FILE]`
+#include <algorithm>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
@@ -68,11 +69,14 @@ int runSim(const SimOptions& o) {
   if (!loaded) return report(loaded.error(), "flurry sim");
   sim::Model model = std::move(loaded->model);
   if (Status ok = overrideMethod(o.method, model); !ok) return report(ok.error(), "flurry sim");
+  // Before the auto method's choice, as render, bake and regress do: --dt with method = "auto"
+  // is refused, not run through the study and then silently replaced.
+  if (Status ok = overrideDt(o.dt, model, "--dt", "--method", loaded->at("method")); !ok)
+    return report(ok.error(), "flurry sim");
   if (Status chosen = study::resolveAutoMethod(
           model, loaded->at("method"), o.dump.empty() ? "" : o.dump + ".method.json", o.quiet);
       !chosen)
     return report(chosen.error(), "flurry sim");
-  if (o.dt > 0) model.dt = o.dt;
   if (o.threads > 0) model.threads = o.threads;
   if (Status ok = checkRunLength(o, model); !ok) return report(ok.error(), "flurry sim");
   const sim::MemoryEstimate need = sim::estimateMemory(model, 0);
@@ -112,21 +116,23 @@ int runSim(const SimOptions& o) {
   }
 
   if (dump) writeRows(dump->file(), *simulation);
-  for (std::int64_t i = 0; i < steps; ++i) {
-    if (interrupted()) {  // the dump's temporary is removed: a CSV cut short is not a result
+  // To each dumped step (every K-th, and the last), or straight to the end without a dump.
+  while (simulation->stepCount() < end) {
+    const std::int64_t next =
+        dump ? std::min(end, (simulation->stepCount() / o.every + 1) * o.every) : end;
+    const Status reached = simulation->advanceTo(next, interrupted);
+    if (!reached && reached.error().kind == ErrorKind::Interrupted) {
+      // The dump's temporary is removed: a CSV cut short is not a result.
       std::fprintf(stderr,
                    "flurry sim: interrupted at step %" PRId64 " (t = %g s); nothing written\n",
                    simulation->stepCount(), simulation->time());
       return kInterruptedExit;
     }
-    simulation->step();
-    if (auto blowUp = simulation->findBlowUp()) {
-      std::cerr << o.scene << ": " << sim::describeBlowUp(*blowUp, model) << "\n";
+    if (!reached) {
+      std::cerr << o.scene << ": " << reached.error().message << "\n";
       return kBlowUp;  // the dump's temporary is removed, nothing lands under the target name
     }
-    const bool last = i + 1 == steps;
-    if (dump && (simulation->stepCount() % o.every == 0 || last))
-      writeRows(dump->file(), *simulation);
+    if (dump) writeRows(dump->file(), *simulation);
   }
   if (dump && !dump->commit()) {
     std::cerr << "flurry sim: " << dump->error() << "\n";

@@ -9,14 +9,7 @@
 namespace flurry::cli {
 
 Status stepTo(sim::Simulation& sim, double t) {
-  const std::int64_t target = sim::stepAtOrBefore(t, sim.model().dt);
-  while (sim.stepCount() < target) {
-    if (interrupted()) return Error{ErrorKind::Interrupted, "interrupted", {}};
-    sim.step();
-    if (auto blowUp = sim.findBlowUp())
-      return Error{ErrorKind::BlowUp, sim::describeBlowUp(*blowUp, sim.model()), {}};
-  }
-  return {};
+  return sim.advanceTo(sim::stepAtOrBefore(t, sim.model().dt), interrupted);
 }
 
 SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
@@ -64,17 +57,15 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
   for (std::int64_t frame = 0; frame < last; ++frame) {
     const double t = start + double(frame) / fps;
     const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
-    while (simulation->stepCount() < target) {
-      if (stop_ || interrupted()) return finish(End::Interrupted);
-      simulation->step();
-      if (auto blowUp = simulation->findBlowUp()) {
-        {
-          std::lock_guard lock(mutex_);
-          blowUpTime_ = blowUp->time;
-        }
-        return finish(End::BlowUp, sim::describeBlowUp(*blowUp, model) + " (before frame " +
-                                       std::to_string(frame) + ", which is not written)");
+    const Status reached = simulation->advanceTo(target, [this] { return stop_ || interrupted(); });
+    if (!reached && reached.error().kind == ErrorKind::Interrupted) return finish(End::Interrupted);
+    if (!reached) {
+      {
+        std::lock_guard lock(mutex_);
+        blowUpTime_ = simulation->time();  // the step that blew up
       }
+      return finish(End::BlowUp, reached.error().message + " (before frame " +
+                                     std::to_string(frame) + ", which is not written)");
     }
     if (frame < first) continue;
     int slot = -1;

@@ -25,9 +25,9 @@ ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t
       return out;
     }
     const std::int64_t target = stepAtOrBefore(start + double(f) / fps, model.dt);
-    while (simulation->stepCount() < target) {
-      simulation->step();
-      if (simulation->findBlowUp()) return out;
+    if (Status reached = simulation->advanceTo(target, stop); !reached) {
+      out.stopped = reached.error().kind == ErrorKind::Interrupted;
+      return out;  // a blow-up: the bounds so far (the feed reports it)
     }
     const Box box = drawnBox(*simulation, list);
     out.frame.push_back(box);

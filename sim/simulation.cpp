@@ -170,6 +170,16 @@ std::unique_ptr<Simulation> Simulation::create(const Model& model) {
   return std::make_unique<SimulationImpl<double>>(model);
 }
 
+Status Simulation::advanceTo(std::int64_t target, const StopToken& stop) {
+  while (stepCount() < target) {
+    if (stop && stop()) return Error{ErrorKind::Interrupted, "interrupted", {}};
+    step();
+    if (std::optional<BlowUp> blowUp = findBlowUp())
+      return Error{ErrorKind::BlowUp, describeBlowUp(*blowUp, model_), {}};
+  }
+  return {};
+}
+
 std::int64_t stepsToReach(double t, double dt) {
   double steps = t / dt;
   double nearest = std::round(steps);

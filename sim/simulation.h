@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,6 +23,9 @@ struct BlowUp {
   std::string quantity;  // "position" or "velocity"
 };
 
+// Asked between steps whether to stop; an empty token never stops.
+using StopToken = std::function<bool()>;
+
 class Simulation {
  public:
   // The model is copied; it is not changed afterwards.
@@ -34,6 +38,13 @@ class Simulation {
 
   // One step of model().dt: integrate, then apply constraints.
   virtual void step() = 0;
+  // Steps until stepCount() reaches `target` (nothing when it already has), checking after each
+  // step that the state is finite, and before each whether `stop` asks to stop (Ctrl-C, a
+  // feed's shutdown: anything that polls cheaply). The one stepping loop of every caller, so a
+  // blow-up is never stepped past and a stop is seen within one step. An Error of kind BlowUp
+  // (describeBlowUp's text; stepCount() is the step that blew up) or Interrupted ("interrupted")
+  // when it ends early.
+  Status advanceTo(std::int64_t target, const StopToken& stop = {});
   // Slots: the initial particles, then every emitter's ring of slots (alive or not).
   virtual std::size_t particleCount() const = 0;
   virtual bool isAlive(std::size_t i) const = 0;

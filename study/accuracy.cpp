@@ -94,15 +94,10 @@ Run runOnce(const sim::Model& model, sim::Method method, double dt, const Trajec
   double sumSquares = 0;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < ref.times.size() && !r.blewUp; ++k) {
-    const std::int64_t target = sim::stepAtOrBefore(ref.times[k], dt);
-    while (s->stepCount() < target) {
-      s->step();
-      if (s->findBlowUp()) {
-        r.blewUp = true;
-        break;
-      }
+    if (!s->advanceTo(sim::stepAtOrBefore(ref.times[k], dt))) {
+      r.blewUp = true;
+      break;
     }
-    if (r.blewUp) break;
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = s->position(i);
     const double e = maxDistance(x, ref.positions[k]);
     if (!std::isfinite(e) || e > divergence) r.blewUp = true;  // diverged, if still finite
@@ -232,9 +227,9 @@ bool blowsUp(const sim::Model& model, sim::Method method, double dt, std::int64_
   const std::int64_t window = std::max<std::int64_t>(1, steps / 10);
   double first = 0, last = 0;
   for (std::int64_t i = 1; i <= steps; ++i) {
-    s->step();
+    if (!s->advanceTo(i)) return true;
     const double e = s->energy();
-    if (!std::isfinite(e) || s->findBlowUp()) return true;
+    if (!std::isfinite(e)) return true;
     if (i <= window) first += std::abs(e) / double(window);
     if (i > steps - window) last += std::abs(e) / double(window);
     if (i % 64 == 0 || i == steps)

@@ -235,6 +235,28 @@ normal = [0, 1]
       << r.output;
 }
 
+// `sim --dt` with method = "auto" is refused as render, bake and regress refuse it. It ran the
+// study, chose a dt, and then replaced the choice with --dt without a word.
+TEST_F(SimCommand, ADtWithTheAutoMethodIsRefusedAtTheMethodKey) {
+  const fs::path scene = write("auto.toml", R"(dimension = 2
+duration = 1.0
+dt = 0.5
+method = "auto"
+tolerance = 1e-3
+
+[[particle]]
+position = [-2, 0]
+velocity = [0, 3]
+mass = 1
+)");
+  Result r = flurry("sim " + scene.string() + " --dt 0.01");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(scene.string() +
+                          ":4:10: --dt with method = \"auto\" in the scene: give --method too"),
+            std::string::npos)
+      << r.output;
+}
+
 // Every input is checked to be a regular file of a plausible size before it is read: a FIFO with
 // no writer hung the read (and Ctrl-C on it said "Interrupted system call"), /dev/zero was read
 // until memory ran out, a 4 GiB sparse file that is no checkpoint took 108 s and 4.3 GB before

@@ -87,6 +87,34 @@ TEST(Cloth, SymplecticEulerBlowsUpAtTheFrameStep) {
   EXPECT_NE(describeBlowUp(*blowUp, s->model()).find("implicit_euler"), std::string::npos);
 }
 
+// advanceTo, the one stepping loop, stops on the step that blew up (the one a step-by-step scan
+// finds) with describeBlowUp's text, and before the first step after a stop is asked for.
+TEST(Simulation, AdvanceToStopsAtTheBlowUpStepOrWhenAskedTo) {
+  const Model m = smallCloth(Method::SymplecticEuler);
+  auto scanned = Simulation::create(m);
+  std::optional<BlowUp> blowUp;
+  while (scanned->stepCount() < 600 && !blowUp) {
+    scanned->step();
+    blowUp = scanned->findBlowUp();
+  }
+  ASSERT_TRUE(blowUp);
+  auto advanced = Simulation::create(m);
+  const Status reached = advanced->advanceTo(600);
+  ASSERT_FALSE(reached);
+  EXPECT_EQ(reached.error().kind, ErrorKind::BlowUp);
+  EXPECT_EQ(reached.error().message, describeBlowUp(*blowUp, m));
+  EXPECT_EQ(advanced->stepCount(), blowUp->step);
+
+  auto stopped = Simulation::create(smallCloth(Method::ImplicitEuler));
+  int asked = 0;
+  const Status early = stopped->advanceTo(100, [&] { return ++asked > 10; });
+  ASSERT_FALSE(early);
+  EXPECT_EQ(early.error().kind, ErrorKind::Interrupted);
+  EXPECT_EQ(stopped->stepCount(), 10);
+  EXPECT_TRUE(stopped->advanceTo(12));  // no token: on to the target
+  EXPECT_EQ(stopped->stepCount(), 12);
+}
+
 // A particle hanging from a pinned one on a spring settles where k x = m g: extension m g / k.
 TEST(Cloth, HangingSpringSagsByMgOverKWithBothSolvers) {
   Model m;
