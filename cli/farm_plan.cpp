@@ -1,7 +1,11 @@
 #include "cli/farm_plan.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "cli/render_plan.h"
@@ -41,19 +45,28 @@ Result<std::string> flurryBinary(const FarmOptions& o) {
 // The options every plan shares; the binary and OUT made absolute.
 Status planCommon(const FarmOptions& o, FarmPlan& p) {
   if (o.out.empty()) return badInput("give the output folder, -o OUT");
-  if (o.partition.find_first_of(" \t\n'\"$") != std::string::npos ||
-      o.time.find_first_of(" \t\n'\"$") != std::string::npos)
-    return badInput("--partition and --time are single words, e.g. --partition gpu --time 1:00:00");
+  if (Status ok = checkSbatchText("--partition", o.partition); !ok) return ok;
+  if (Status ok = checkSbatchText("--time", o.time); !ok) return ok;
   Result<std::string> binary = flurryBinary(o);
   if (!binary) return binary.error();
   p.flurry = *binary, p.out = absolute(o.out);
-  // #SBATCH lines are not shell: a path with a blank or a quote would be read as two.
-  if (p.out.find_first_of(" \t\n'\"$%") != std::string::npos)
-    return badInput("-o " + p.out +
-                    ": the scripts' #SBATCH lines take no blanks, quotes, '$' "
-                    "or '%' in the path; give another folder");
+  if (Status ok = checkSbatchText("-o", p.out); !ok) return ok;
   p.partition = o.partition, p.time = o.time, p.throttle = o.throttle, p.threads = o.threads;
   return {};
+}
+
+// A character as the message shows it: 'x', or \xNN for a control character.
+std::string shown(unsigned char c) {
+  char text[8];
+  std::snprintf(text, sizeof text, c < 0x20 || c == 0x7f ? "\\x%02x" : "'%c'", c);
+  return text;
+}
+
+// The text with each control character as \xNN: a message keeps to its one line.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) out += c < 0x20 || c == 0x7f ? shown(c) : std::string(1, char(c));
+  return out;
 }
 
 }  // namespace
@@ -88,6 +101,11 @@ std::vector<FarmChunk> splitFrames(std::int64_t frames, int chunks) {
 
 Result<FarmPlan> planClip(const FarmOptions& o) {
   if (o.chunks < 1) return badInput("give --chunks K, the number of render tasks (>= 1)");
+  // farm.json keeps numbers as JSON doubles: a seed past 2^53 would not read back as given.
+  if (o.seed > (std::int64_t(1) << 53))
+    return badInput("--seed " + std::to_string(o.seed) +
+                    " is past 2^53 (9007199254740992), which farm.json cannot keep; give a "
+                    "smaller seed");
   RenderOptions r;  // the frame count as `flurry render` settles it with the same options
   r.scene = o.scene, r.width = o.width, r.height = o.height, r.seed = o.seed;
   r.threads = o.threads;
@@ -111,6 +129,35 @@ Result<FarmPlan> planSweep(const FarmOptions& o) {
   if (Status ok = planCommon(o, p); !ok) return ok.error();
   if (Status ok = readSweepFile(o.sweep, p); !ok) return ok.error();
   return p;
+}
+
+// sbatch reads an #SBATCH line up to an unquoted '#', takes '\\' as an escape and quotes as
+// quoting, and Slurm's file name patterns take '%' (and turn off after a '\\'). Escaping them
+// would work for sbatch but not for the same text in `scontrol show job` and the logs' names;
+// refusing them keeps every path one plain word everywhere.
+Status checkSbatchText(const std::string& what, const std::string& text) {
+  for (unsigned char c : text) {
+    if (c >= 0x20 && c != 0x7f && !std::strchr(" '\"\\#%$", c)) continue;
+    return badInput(what + " " + printable(text) + ": " + shown(c) +
+                    " cannot be in a script's #SBATCH line (sbatch reads '#' as a comment, '\\' "
+                    "as an escape, '%' as a file name pattern; blanks, quotes, '$' and control "
+                    "characters are refused too); give " +
+                    (what == "-o" ? "another folder" : "it without them"));
+  }
+  return {};
+}
+
+Status checkRegularFile(const std::string& path, const std::string& what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    return badInput("cannot read (" + std::string(std::strerror(errno)) + "); give a " + what,
+                    SourceLocation{path});
+  if (S_ISREG(st.st_mode)) return {};
+  const char* kind = S_ISDIR(st.st_mode)    ? "a folder"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                     : S_ISSOCK(st.st_mode) ? "a socket"
+                                            : "a device";
+  return badInput(std::string("is ") + kind + ", not a " + what, SourceLocation{path});
 }
 
 std::string arrayList(std::vector<int> indices) {

@@ -80,6 +80,18 @@ std::string encodeFarmJson(const FarmPlan& plan);
 // Reads OUT/farm.json back; BadInput located at the file, naming the field.
 Result<FarmPlan> readFarmJson(const std::string& out);
 
+// Refuses a text a script's `#SBATCH` line would not carry as written (-o OUT in --output,
+// --partition, --time): a blank, a quote, a control character (a new line starts another
+// line), '#' (sbatch reads the rest as a comment), '\' (an escape; in --output it also turns
+// the file name's patterns off), '%' (a pattern) or '$'. BadInput naming `what` and the
+// character, e.g. "-o /x/s#1: '#' cannot be in ...".
+Status checkSbatchText(const std::string& what, const std::string& text);
+
+// Refuses an input of the farm that is not a regular file, by stat() before anything opens
+// it (a FIFO would hang the read, a folder reads as empty): "PATH: is a folder, not a
+// sweep file". `what` names what it should be ("sweep file", "farm.json").
+Status checkRegularFile(const std::string& path, const std::string& what);
+
 // "0-3,7,9-10": the indices, ascending, with runs joined, as sbatch --array takes them.
 std::string arrayList(std::vector<int> indices);
 

@@ -3,11 +3,14 @@
 // a folder no job has touched lists everything as missing with the line that submits it all.
 // The runs through a real Slurm are tests/farm/ (label farm).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "cli/farm_plan.h"
 #include "cli/farm_scripts.h"
@@ -18,6 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using flurry::test::runFlurry;
+using flurry::test::runShell;
 
 const std::string kClip = std::string(FLURRY_SOURCE_DIR) + "/tests/farm/small_clip.toml";
 
@@ -169,6 +173,31 @@ TEST_F(FarmCommand, ASweepIsOneTaskAPointOfTheGrid) {
   EXPECT_EQ(plan->tasks[11].method, "euler");
   EXPECT_EQ(plan->tasks[11].dt, 0.04);
   EXPECT_EQ(plan->tasks[11].seed, 2);
+}
+
+// Issue 29: sbatch reads an unquoted '#' on an #SBATCH line as a comment and '\' as an escape:
+// with -o s#1 the logs went outside OUT, with s\2 the bake failed before its script ran. They,
+// and the other characters an #SBATCH line cannot carry, are refused, and nothing is written.
+TEST_F(FarmCommand, TextAnSbatchLineCannotCarryIsRefusedNamingTheCharacter) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"-o '" + (dir_ / "s#1").string() + "'", "s#1: '#' cannot be in a script's #SBATCH line"},
+      {"-o '" + (dir_ / "s\\2").string() + "'", "s\\2: '\\' cannot be in a script's #SBATCH"},
+      {"-o '" + (dir_ / "s\n3").string() + "'", "s\\x0a3: \\x0a cannot be in"},
+      {"-o " + (dir_ / "o").string() + " --partition 'a#b'", "--partition a#b: '#' cannot be"},
+      {"-o " + (dir_ / "o").string() + " --time '1\\0'", "--time 1\\0: '\\' cannot be"},
+      {"-o " + (dir_ / "o").string() + " --time \"$(printf '1\\t')\"", "--time 1\\x09: \\x09"},
+  };
+  for (const auto& [args, message] : cases) {
+    auto r = runFlurry("farm slurm " + kClip + " --chunks 2 " + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << ": " << r.output;
+  }
+  // A seed farm.json (JSON doubles) could not keep: written, then refused by every status.
+  auto r = runFlurry("farm slurm " + kClip + " --chunks 2 -o " + (dir_ / "o").string() +
+                     " --seed 9007199254740993");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--seed 9007199254740993 is past 2^53"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::is_empty(dir_));  // no OUT was made, no script, no farm.json
 }
 
 }  // namespace
