@@ -32,6 +32,21 @@ std::string readText(const fs::path& p) {
   return s.str();
 }
 
+// `text` with its first `from` replaced by `to`; fails the test when `from` is not there.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "no " << from << " in\n" << text;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+// A sweep file of the oscillator (no colliders, no emitters: bench accuracy takes it) with
+// `rest` after its scenes and methods.
+void writeSweep(const fs::path& file, const std::string& rest,
+                const std::string& scene = std::string(FLURRY_SOURCE_DIR) +
+                                           "/scenes/oscillator.toml") {
+  std::ofstream(file) << "scenes = [\"" << scene << "\"]\nmethods = [\"rk4\"]\n" << rest;
+}
+
 TEST(FarmPlan, ChunksSplitTheFramesEvenlyAndCoverThemOnce) {
   const auto chunks = flurry::cli::splitFrames(10, 3);
   ASSERT_EQ(chunks.size(), 3u);
@@ -198,6 +213,68 @@ TEST_F(FarmCommand, TextAnSbatchLineCannotCarryIsRefusedNamingTheCharacter) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--seed 9007199254740993 is past 2^53"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::is_empty(dir_));  // no OUT was made, no script, no farm.json
+}
+
+// Issue 29: without 'seeds' every run was given --seed -1, which bench accuracy refuses. The
+// runs take each scene's own seed (docs/farm.md), written into the plan and the script.
+TEST_F(FarmCommand, ASweepWithoutSeedsRunsEachScenesOwnSeed) {
+  std::ofstream(dir_ / "seeded.toml")
+      << replaced(readText(std::string(FLURRY_SOURCE_DIR) + "/scenes/oscillator.toml"),
+                  "duration = 100.0", "duration = 2.0\nseed = 42");
+  writeSweep(dir_ / "sweep.toml", "dts = [0.01, 0.02]\n", (dir_ / "seeded.toml").string());
+  const fs::path out = dir_ / "out";
+  auto r =
+      runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto plan = flurry::cli::readFarmJson(out.string());
+  ASSERT_TRUE(plan) << plan.error().text();
+  ASSERT_EQ(plan->tasks.size(), 2u);
+  for (const auto& t : plan->tasks) EXPECT_EQ(t.seed, 42);
+  const std::string script = readText(out / "sweep.sbatch");
+  EXPECT_NE(script.find("dt=0.02 seed=42 dir="), std::string::npos) << script;
+  EXPECT_EQ(script.find("seed=-1"), std::string::npos) << script;
+}
+
+// Issue 29: bench accuracy's reference solver refuses colliders and emitters; a sweep of such a
+// scene was submitted and every run failed. It is refused at plan time, naming scene and why.
+TEST_F(FarmCommand, ASweepSceneBenchAccuracyRefusesIsRefusedAtPlanTime) {
+  const std::string fireworks = std::string(FLURRY_SOURCE_DIR) + "/scenes/fireworks.toml";
+  for (const auto& [scene, why] :
+       {std::pair{kClip, "[[collider]] tables"}, std::pair{fireworks, "[[emitter]] tables"}}) {
+    writeSweep(dir_ / "sweep.toml", "dts = [0.01]\n", scene);
+    auto r = runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " +
+                       (dir_ / "o").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find("sweep.toml:1:11: scene " + scene + " has " + why), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+  }
+}
+
+// A run of no step, or of more than one run takes (1e9 steps), is refused with its figures at
+// the dt's place; so is a seed that farm.json (JSON doubles) could not keep.
+TEST_F(FarmCommand, ASweepsStepCountsAndSeedsAreCheckedWithTheirFigures) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"dts = [1e-300]\n",
+       "sweep.toml:3:8: duration / dt = 100 s / 1e-300 s = 1e+302 steps, "
+       "more than one run takes (1e+09)"},
+      {"dts = [0.01]\nuntil = 1e300\n",
+       "sweep.toml:3:8: until / dt = 1e+300 s / 0.01 s = 1e+302 steps, more than one run takes"},
+      {"dts = [0.01, 1000]\n",
+       "sweep.toml:3:14: duration / dt = 100 s / 1000 s = 0.1 steps, "
+       "less than the one step a run takes; give a dt of at most 100 s"},
+      {"dts = [0.01]\nseeds = [9007199254740993]\n",
+       "sweep.toml:4:10: 'seeds' holds whole "
+       "numbers from 0 to 2^53"},
+  };
+  for (const auto& [rest, message] : cases) {
+    writeSweep(dir_ / "sweep.toml", rest);
+    auto r = runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " +
+                       (dir_ / "o").string());
+    EXPECT_EQ(r.status, 2) << rest << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << rest << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+  }
 }
 
 }  // namespace
