@@ -25,20 +25,24 @@ std::string csvField(const std::string& text) {
 }
 
 // The run's rows with "scene,seed," in front; its header into `header` (the same for every
-// run: one bench wrote them all). False when the run has no results.
+// run: one bench wrote them all). False when the run has no results: no accuracy.csv, none of
+// its rows, or a header of another bench (a CSV that is not this sweep's).
 bool appendRun(const FarmPlan& plan, const SweepTask& t, std::string& header, std::string& rows) {
   const std::string path = (fs::path(farmFile(plan, t.dir)) / "accuracy.csv").string();
-  if (!fs::exists(path)) return false;
+  if (!fs::is_regular_file(path)) return false;  // stat() first: a FIFO would hang the read
   Result<std::vector<unsigned char>> bytes = io::readFile(path);
   if (!bytes) return false;
   std::istringstream in(std::string(bytes->begin(), bytes->end()));
-  std::string line;
-  if (!std::getline(in, line)) return false;
-  if (header.empty()) header = "scene,seed," + line + "\n";
+  std::string line, own;
+  if (!std::getline(in, line) || line.empty()) return false;
+  const std::string runHeader = "scene,seed," + line + "\n";
+  if (!header.empty() && runHeader != header) return false;
   const std::string prefix =
       csvField(fs::path(t.scene).stem().string()) + "," + std::to_string(t.seed) + ",";
   while (std::getline(in, line))
-    if (!line.empty()) rows += prefix + line + "\n";
+    if (!line.empty()) own += prefix + line + "\n";
+  if (own.empty()) return false;
+  header = runHeader, rows += own;
   return true;
 }
 
@@ -68,7 +72,7 @@ int runFarmGather(const std::string& out) {
     if (!appendRun(*plan, t, header, rows)) missing.push_back(t.index);
   if (!missing.empty()) {
     std::cerr << "flurry farm gather: runs " << arrayList(missing)
-              << " have no accuracy.csv; run them again with:\n"
+              << " have no accuracy.csv (or one without results); run them again with:\n"
               << resubmitCommand(*plan, missing) << "\n";
     return 1;
   }

@@ -44,7 +44,10 @@ std::string resubmission(const FarmPlan& plan, const std::vector<TaskStatus>& al
 
 std::string failureText(const FarmPlan& plan, const std::string& name) {
   const std::string path = failedRecord(plan, name);
-  if (!fs::exists(path)) return {};
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(path, ec))) return {};
+  // Checked before it is opened: a FIFO in its place would hang the status.
+  if (Status ok = checkRegularFile(path, "failure record"); !ok) return ok.error().text();
   Result<std::vector<unsigned char>> bytes = io::readFile(path);
   if (!bytes) return "a failure record that cannot be read: " + path;
   std::string text(bytes->begin(), bytes->end());
@@ -72,12 +75,12 @@ std::vector<TaskStatus> sweepStatus(const FarmPlan& plan) {
                   static_cast<long long>(t.seed));
     TaskStatus s{State::Done, "run " + std::to_string(t.index), detail, t.index};
     // bench writes accuracy.csv through a temporary name: present means complete.
-    if (!fs::exists(fs::path(farmFile(plan, t.dir)) / "accuracy.csv"))
+    if (!fs::is_regular_file(fs::path(farmFile(plan, t.dir)) / "accuracy.csv"))
       s = notDone(plan, taskName(t.index), s);
     all.push_back(s);
   }
   TaskStatus csv{State::Done, "sweep.csv", farmFile(plan, "sweep.csv")};
-  if (!fs::exists(farmFile(plan, "sweep.csv"))) csv = notDone(plan, "gather", csv);
+  if (!fs::is_regular_file(farmFile(plan, "sweep.csv"))) csv = notDone(plan, "gather", csv);
   all.push_back(csv);
   return all;
 }

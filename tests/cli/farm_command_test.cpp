@@ -39,6 +39,12 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return at == std::string::npos ? text : text.replace(at, from.size(), to);
 }
 
+// runFlurry under `timeout`: a read that hangs (a FIFO) fails the test with 124 instead of
+// hanging it; 20 s is far past the 0.3 s a refusal takes.
+flurry::test::Result runFlurryWithin20s(const std::string& args) {
+  return runShell("timeout 20 " + std::string(FLURRY_BINARY) + " " + args + " 2>&1");
+}
+
 // A sweep file of the oscillator (no colliders, no emitters: bench accuracy takes it) with
 // `rest` after its scenes and methods.
 void writeSweep(const fs::path& file, const std::string& rest,
@@ -190,6 +196,92 @@ TEST_F(FarmCommand, ASweepIsOneTaskAPointOfTheGrid) {
   EXPECT_EQ(plan->tasks[11].seed, 2);
 }
 
+// Issue 29: an empty list in farm.json crashed the status (chunks.front()) and let gather exit 0
+// with an empty sweep.csv and a matplotlib traceback. Both are exit 2, naming the file.
+TEST_F(FarmCommand, AnEmptyChunkOrTaskListIsExitTwoNamingThePlan) {
+  const fs::path clip = dir_ / "clip", sweep = dir_ / "sweep";
+  ASSERT_EQ(runFlurry("farm slurm " + kClip + " --chunks 3 -o " + clip.string()).status, 0);
+  const std::string json = readText(clip / "farm.json");
+  std::ofstream(clip / "farm.json")
+      << json.substr(0, json.find("\"chunks\": [") + 11) + json.substr(json.find("\n  ],"));
+  auto r = runFlurry("farm status " + clip.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find((clip / "farm.json").string() + ": 'chunks' holds 0 chunks"),
+            std::string::npos)
+      << r.output;
+  writeSweep(dir_ / "sweep.toml", "dts = [0.01]\n");
+  ASSERT_EQ(
+      runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " + sweep.string())
+          .status,
+      0);
+  const std::string plan = readText(sweep / "farm.json");
+  std::ofstream(sweep / "farm.json")
+      << plan.substr(0, plan.find("\"tasks\": [") + 10) + plan.substr(plan.find("\n  ],"));
+  for (const char* command : {"farm gather ", "farm status "}) {
+    r = runFlurry(command + sweep.string());
+    EXPECT_EQ(r.status, 2) << command << r.output;
+    EXPECT_NE(r.output.find((sweep / "farm.json").string() + ": 'tasks' holds 0 runs"),
+              std::string::npos)
+        << r.output;
+  }
+  EXPECT_FALSE(fs::exists(sweep / "sweep.csv"));
+}
+
+// Each field of a clip's plan is checked against what it vouches for; every edit below was
+// accepted before (the status ran on, exit 1) and is now exit 2 naming the field.
+TEST_F(FarmCommand, EveryFieldOfAClipsPlanIsCheckedAgainstWhatItVouchesFor) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(runFlurry("farm slurm " + kClip + " --chunks 3 -o " + out.string()).status, 0);
+  const std::string good = readText(out / "farm.json");
+  const std::vector<std::pair<std::pair<std::string, std::string>, std::string>> edits = {
+      {{"\"first\": 16", "\"first\": 10"}, "chunks[1]: starts at frame 10, not at 16"},
+      {{"\"last\": 48", "\"last\": 40"},
+       "chunks[2]: the last chunk ends at frame 40, not at the clip's 48"},
+      {{"\"index\": 2", "\"index\": 7"}, "chunks[2]: 'index' is 7, not a whole number from 2"},
+      {{"\"throttle\": 0", "\"throttle\": -3"}, "'throttle' is -3, not a whole number from 0"},
+      {{"\"frames\": 48", "\"frames\": 48.5"}, "'frames' is 48.5, not a whole number from 1"},
+      {{"\"fps\": 30", "\"fps\": 1e999"}, "'fps' is inf, not a number > 0"},
+      {{"\"kind\": \"clip\"", "\"kind\": \"clap\""}, "'kind' is \"clap\", not \"clip\""},
+      {{"\"version\": 1", "\"version\": 2"}, "'version' is 2, not a whole number from 1 to 1"},
+      {{"\"width\": 0", "\"width\": 1e6"}, "'width' is 1e+06, not a whole number from 0"},
+      {{"\"seed\": -1", "\"seed\": -2"}, "'seed' is -2, not a whole number from -1"},
+      {{"\"partition\": \"\"", "\"partition\": \"a#b\""}, "'partition' a#b: '#' cannot be"},
+  };
+  for (const auto& [edit, message] : edits) {
+    std::ofstream(out / "farm.json") << replaced(good, edit.first, edit.second);
+    auto r = runFlurry("farm status " + out.string());
+    EXPECT_EQ(r.status, 2) << edit.second << ": " << r.output;
+    EXPECT_NE(r.output.find((out / "farm.json").string() + ": " + message), std::string::npos)
+        << edit.second << ": " << r.output;
+  }
+}
+
+// A sweep's runs: the folder of each is its own under OUT (gather reads it), the method and
+// seed ones bench takes.
+TEST_F(FarmCommand, EveryFieldOfASweepsRunIsCheckedAgainstWhatItVouchesFor) {
+  writeSweep(dir_ / "sweep.toml", "dts = [0.01]\n");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(
+      runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " + out.string())
+          .status,
+      0);
+  const std::string good = readText(out / "farm.json");
+  const std::vector<std::pair<std::pair<std::string, std::string>, std::string>> edits = {
+      {{"\"sweep/task_0000\"", "\"../../x\""}, "tasks[0]: 'dir' ../../x is not the run's folder"},
+      {{"\"rk4\"", "\"rk5\""}, "tasks[0]: 'method' rk5 is no integrator"},
+      {{"\"seed\": 0", "\"seed\": -1"}, "tasks[0]: 'seed' is -1, not a whole number from 0"},
+      {{"\"dt\": 0.01", "\"dt\": 0"}, "tasks[0]: 'dt' is 0, not a number > 0"},
+      {{"\"until\": 0", "\"until\": -1"}, "'until' is -1, not a number >= 0"},
+  };
+  for (const auto& [edit, message] : edits) {
+    std::ofstream(out / "farm.json") << replaced(good, edit.first, edit.second);
+    auto r = runFlurry("farm gather " + out.string());
+    EXPECT_EQ(r.status, 2) << edit.second << ": " << r.output;
+    EXPECT_NE(r.output.find((out / "farm.json").string() + ": " + message), std::string::npos)
+        << edit.second << ": " << r.output;
+  }
+}
+
 // Issue 29: sbatch reads an unquoted '#' on an #SBATCH line as a comment and '\' as an escape:
 // with -o s#1 the logs went outside OUT, with s\2 the bake failed before its script ran. They,
 // and the other characters an #SBATCH line cannot carry, are refused, and nothing is written.
@@ -275,6 +367,58 @@ TEST_F(FarmCommand, ASweepsStepCountsAndSeedsAreCheckedWithTheirFigures) {
     EXPECT_NE(r.output.find(message), std::string::npos) << rest << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "o"));
   }
+}
+
+// Issue 29: a folder given as the sweep file said "missing key 'scenes'", a FIFO hung. Every
+// input of the farm is checked by stat() before it is opened.
+TEST_F(FarmCommand, AFolderOrAFifoIsRefusedAsNoSweepFileOrPlanAndNeverHangs) {
+  fs::create_directories(dir_ / "folder");
+  ASSERT_EQ(mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  for (const auto& [input, message] : {std::pair{"folder", "folder: is a folder, not a sweep file"},
+                                       std::pair{"fifo", "fifo: is a FIFO (named pipe), not a"}}) {
+    auto r = runFlurryWithin20s("farm slurm --sweep " + (dir_ / input).string() + " -o " +
+                                (dir_ / "o").string());
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+  }
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(runFlurry("farm slurm " + kClip + " --chunks 2 -o " + out.string()).status, 0);
+  ASSERT_EQ(mkfifo((out / "status" / "bake.failed").c_str(), 0600), 0);
+  auto r = runFlurryWithin20s("farm status " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;  // not 124: the record is told, never opened
+  EXPECT_NE(r.output.find("bake.failed: is a FIFO (named pipe), not a failure record"),
+            std::string::npos)
+      << r.output;
+  fs::remove(out / "farm.json");
+  ASSERT_EQ(mkfifo((out / "farm.json").c_str(), 0600), 0);
+  r = runFlurryWithin20s("farm status " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("farm.json: is a FIFO (named pipe), not a plan"), std::string::npos)
+      << r.output;
+  fs::remove(out / "farm.json");
+  fs::create_directories(out / "farm.json");
+  r = runFlurry("farm status " + out.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("farm.json: is a folder, not a plan"), std::string::npos) << r.output;
+}
+
+// A run whose accuracy.csv is there but holds no result (a header only) is not gathered into
+// an empty sweep.csv: gather names it and exits 1, as for a missing one.
+TEST_F(FarmCommand, GatherRefusesARunWhoseCsvHoldsNoResults) {
+  writeSweep(dir_ / "sweep.toml", "dts = [0.01]\n");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(
+      runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " + out.string())
+          .status,
+      0);
+  fs::create_directories(out / "sweep" / "task_0000");
+  std::ofstream(out / "sweep" / "task_0000" / "accuracy.csv") << "method,dt,steps\n";
+  auto r = runFlurry("farm gather " + out.string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("runs 0 have no accuracy.csv (or one without results)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
 }
 
 }  // namespace
