@@ -1,6 +1,7 @@
 #include "cli/chunk_record.h"
 
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "base/fnv.h"
@@ -17,6 +18,10 @@ namespace jf = json_fields;
 using json::Value;
 
 const std::string kRemedy = "delete it, and the chunk is rendered again";
+
+// The render's own limits: frames in one clip (cli/render_plan.cpp) and an image's side.
+constexpr double kMaxChunkFrame = 1e7;
+constexpr std::int64_t kMaxImageSide = 16384;
 
 Result<ChunkFrame> readFrame(const Value& entry, const std::string& file) {
   if (entry.type != Value::Type::Object)
@@ -66,9 +71,43 @@ Status readHeader(const Value& root, const std::string& file, ChunkRecord& r) {
   }
   auto method = jf::text(root, "method", file, kRemedy);
   if (!method) return method.error();
+  // Each range-checked before it becomes an int or a count: a record is edited text.
+  if (seed < 0 || r.first < 0 || r.last <= r.first || double(r.last) > kMaxChunkFrame)
+    return badInput("'seed' must be >= 0 and 'first', 'last' frames 0 <= first < last <= 1e7; " +
+                        kRemedy,
+                    SourceLocation{file});
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide)
+    return badInput("'width' and 'height' must be 1 to 16384 pixels; " + kRemedy,
+                    SourceLocation{file});
+  if (!(r.dt > 0) || !(r.fps > 0) || r.start < 0 || !(r.duration > 0))
+    return badInput("'dt', 'fps' and 'duration' must be > 0, 'start' >= 0; " + kRemedy,
+                    SourceLocation{file});
   r.method = *method;
   r.scene = *scene, r.sceneHash = *hash, r.seed = std::uint64_t(seed);
   r.width = int(width), r.height = int(height);
+  return {};
+}
+
+// Why frame entry `i` of the record at `path` does not vouch for frame want.first + i: its
+// index, its file (the name the render writes for that index, once, a regular file: not a
+// link or a folder) or its bytes' hash. Empty when it does.
+std::string whyFrameIsNotAsRecorded(const ChunkRecord& want, const std::string& dir,
+                                    const std::string& path, std::size_t i, const ChunkFrame& f,
+                                    std::set<std::string>& seen) {
+  const std::int64_t index = want.first + std::int64_t(i);
+  if (f.index != index) return path + " lists frames out of order";
+  const std::string frame = framePath(dir, index);
+  const std::string name = fs::path(frame).filename().string();
+  if (f.file != name)
+    return path + ": frame " + std::to_string(index) + "'s 'file' is '" + f.file +
+           "', not the render's " + name;
+  if (!seen.insert(f.file).second) return path + " lists " + f.file + " twice";
+  std::error_code ec;
+  if (fs::symlink_status(frame, ec).type() != fs::file_type::regular)
+    return frame + " is missing or not a regular file";
+  auto hash = fileHash(frame);
+  if (!hash) return frame + " is missing";
+  if (*hash != f.hash) return frame + " differs from the recorded hash";
   return {};
 }
 
@@ -139,14 +178,11 @@ std::string whyRenderAgain(const ChunkRecord& want, const std::string& dir) {
     return path + " is of another clip (method, dt, fps, start or duration)";
   if (have->frames.size() != std::size_t(want.last - want.first))
     return path + " does not list every frame of the range";
-  for (std::size_t i = 0; i < have->frames.size(); ++i) {
-    const ChunkFrame& f = have->frames[i];
-    if (f.index != want.first + std::int64_t(i)) return path + " lists frames out of order";
-    const std::string frame = (fs::path(dir) / f.file).string();
-    auto hash = fileHash(frame);
-    if (!hash) return frame + " is missing";
-    if (*hash != f.hash) return frame + " differs from the recorded hash";
-  }
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < have->frames.size(); ++i)
+    if (std::string why = whyFrameIsNotAsRecorded(want, dir, path, i, have->frames[i], seen);
+        !why.empty())
+      return why;
   return {};
 }
 

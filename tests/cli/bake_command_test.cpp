@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
+#include "cli/chunk_record.h"
 #include "json/json.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
@@ -158,6 +160,88 @@ TEST_F(BakeCommand, AFailedOrInterruptedBakeLeavesNoManifest) {
   EXPECT_FALSE(fs::exists(bake / "manifest.json"));
   for (const auto& e : fs::directory_iterator(bake))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// A chunk record vouches for frame k only through the file the render writes for k
+// (frame_0000k.png), listed once, a regular file with the recorded hash (issue 29): a record that
+// names frame 3 for every index of 2..5 once skipped the chunk with frames 4 and 5 missing.
+TEST_F(BakeCommand, AChunkRecordsFileIsTiedToItsIndexOnceAndARegularFile) {
+  using flurry::cli::ChunkRecord;
+  const fs::path frames = dir_ / "frames";
+  fs::create_directories(frames);
+  ChunkRecord want;
+  want.scene = "fountain.toml", want.sceneHash = 7, want.seed = 11;
+  want.first = 2, want.last = 6, want.width = 96, want.height = 64;
+  want.method = "symplectic_euler", want.dt = 0.01, want.fps = 10, want.start = 0.25;
+  want.duration = 1.2;
+  for (int k = 2; k < 6; ++k)
+    std::ofstream(frames / ("frame_0000" + std::to_string(k) + ".png")) << "png " << k;
+  ASSERT_TRUE(bool(flurry::cli::writeChunkRecord(want, frames.string(), {1, 2, 3, 4})));
+  ASSERT_EQ(flurry::cli::whyRenderAgain(want, frames.string()), "");  // the honest record
+  const std::string record = flurry::cli::chunkRecordPath(frames.string(), 2, 6);
+  auto honest = flurry::cli::readChunkRecord(record);
+  ASSERT_TRUE(bool(honest)) << honest.error().message;
+  const auto rewrite = [&](const std::function<void(ChunkRecord&)>& edit) {
+    ChunkRecord r = *honest;
+    edit(r);
+    std::ofstream(record) << flurry::cli::encodeChunkRecord(r);
+    return flurry::cli::whyRenderAgain(want, frames.string());
+  };
+  // Every entry names frame 3 (with its hash), and frames 4 and 5 are gone.
+  fs::remove(frames / "frame_00004.png"), fs::remove(frames / "frame_00005.png");
+  std::string why = rewrite([](ChunkRecord& r) {
+    for (auto& f : r.frames) f.file = r.frames[1].file, f.hash = r.frames[1].hash;
+  });
+  EXPECT_NE(why.find("frame 2's 'file' is 'frame_00003.png', not the render's frame_00002.png"),
+            std::string::npos)
+      << why;
+  // Frame 5 in place of 4, each the render's name: the file beside the record must be 4's.
+  why = rewrite([](ChunkRecord& r) { r.frames[2].file = "frame_00005.png"; });
+  EXPECT_NE(why.find("frame 4's 'file'"), std::string::npos) << why;
+  // A folder or a link where a frame should be is no frame.
+  std::ofstream(frames / "frame_00005.png") << "png 5";
+  fs::create_directory(frames / "frame_00004.png");
+  why = rewrite([](ChunkRecord&) {});
+  EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos)
+      << why;
+  fs::remove(frames / "frame_00004.png");
+  fs::create_symlink(frames / "frame_00003.png", frames / "frame_00004.png");
+  why = rewrite([](ChunkRecord&) {});
+  EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos)
+      << why;
+}
+
+// The record's numbers are range-checked before they become counts or sizes (issue 29).
+TEST_F(BakeCommand, AChunkRecordsNumbersAreRangeChecked) {
+  const fs::path path = dir_ / "chunk_2_6.json";
+  const std::string good =
+      "{\"format\": \"flurry-chunk\", \"version\": 1, \"scene\": \"a.toml\", "
+      "\"scene_hash\": \"0000000000000007\", \"seed\": 11, \"first\": 2, \"last\": 6, "
+      "\"width\": 96, \"height\": 64, \"method\": \"rk4\", \"dt\": 0.01, \"fps\": 10, "
+      "\"start\": 0.25, \"duration\": 1.2, \"frames\": []}";
+  std::ofstream(path) << good;
+  ASSERT_TRUE(bool(flurry::cli::readChunkRecord(path.string())));
+  const struct {
+    const char *from, *to, *field;
+  } bad[] = {
+      {"\"width\": 96", "\"width\": 4294967392", "'width' and 'height'"},
+      {"\"height\": 64", "\"height\": 0", "'width' and 'height'"},
+      {"\"last\": 6", "\"last\": 2", "'first', 'last'"},
+      {"\"first\": 2", "\"first\": -3", "'first', 'last'"},
+      {"\"seed\": 11", "\"seed\": -1", "'seed'"},
+      {"\"dt\": 0.01", "\"dt\": 0", "'dt', 'fps'"},
+      {"\"fps\": 10", "\"fps\": 1e999", "'fps'"},
+      {"\"first\": 2", "\"first\": 2.5", "'first'"},
+  };
+  for (const auto& b : bad) {
+    std::string text = good;
+    text.replace(text.find(b.from), std::string(b.from).size(), b.to);
+    std::ofstream(path) << text;
+    auto r = flurry::cli::readChunkRecord(path.string());
+    ASSERT_FALSE(bool(r)) << b.to;
+    EXPECT_NE(r.error().text().find(path.string() + ": "), std::string::npos) << r.error().text();
+    EXPECT_NE(r.error().text().find(b.field), std::string::npos) << r.error().text();
+  }
 }
 
 }  // namespace
