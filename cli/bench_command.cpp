@@ -182,6 +182,16 @@ int runAccuracy(const BenchOptions& o) {
   std::vector<double> dts = o.dts;
   if (dts.empty())
     for (int j = 0; j < 9; ++j) dts.push_back(T / 8 / std::pow(2.0, j));
+  // Each run steps from 0 to T: at least one step (a row of 0 steps is no run) and no more than
+  // one run takes, refused before the reference is computed; --until also at the scene's dt, as
+  // `flurry sim --until` (the reference follows the scene as finely as its dt or finer).
+  if (o.until > 0)
+    if (Status ok = sim::checkStepCount("--until", T, model.dt); !ok)
+      return report(badInput(o.scene + ": " + ok.error().message), "flurry bench");
+  for (double dt : dts)
+    if (Status ok = checkStepSpan(o.until > 0 ? "--until" : "duration", T, dt); !ok)
+      return report(badInput("--dts " + json::number(dt) + ": " + ok.error().message),
+                    "flurry bench");
   study::Trajectory reference;
   const Result<double> crossCheck = crossCheckedReference(o, model, reference);
   if (!crossCheck) return report(crossCheck.error(), "flurry bench");

@@ -10,6 +10,7 @@
 #include "cli/interrupt.h"
 #include "cli/memory_limit.h"
 #include "cli/model_overrides.h"
+#include "cli/validators.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/view.h"
@@ -42,21 +43,6 @@ bool parseRange(const std::string& text, std::int64_t count, std::int64_t& first
     return false;
   }
   return first >= 0 && first < last && last <= count;
-}
-
-// The most frames one clip has: 10^7 is 93 hours at 30 frames/s.
-constexpr double kMaxFrames = 1e7;
-
-// --duration, --fps and --prewarm may ask for more than one run takes; the scene's own values
-// were checked when it loaded.
-Status checkClipLength(double duration, double fps, const sim::Model& model) {
-  if (Status ok = sim::checkStepCount("duration", duration, model.dt); !ok) return ok;
-  if (Status ok = sim::checkStepCount("prewarm", model.prewarm, model.dt); !ok) return ok;
-  if (duration * fps <= kMaxFrames) return {};
-  std::ostringstream why;
-  why << "duration x fps = " << duration << " s x " << fps << " frames/s = " << duration * fps
-      << " frames, more than one clip has (1e7); give a shorter --duration or a lower --fps";
-  return badInput(why.str());
 }
 
 // --method and --dt replace the scene's integrator, as for `flurry sim`. With method = "auto"
@@ -249,14 +235,15 @@ Status chooseStill(const RenderOptions& o, std::int64_t frameCount, RenderPlan& 
   if (!o.frameRange.empty() || !o.frames.empty())
     return badInput("-o " + o.video.output +
                     " writes one still; --frame-range and --frames are for clips, give one");
-  const std::int64_t k = o.at >= 0 ? render::frameAtTime(o.at, p.simFps) : frameCount - 1;
-  if (k >= frameCount) {
+  const std::optional<std::int64_t> k =
+      o.at >= 0 ? frameInClip(o.at, p.simFps, frameCount) : frameCount - 1;
+  if (!k) {
     std::ostringstream why;
     why << "--at " << o.at << " s is past the clip's last frame, at "
         << double(frameCount - 1) / p.simFps << " s; give an earlier --at or a longer --duration";
     return badInput(why.str());
   }
-  p.first = k, p.last = k + 1;
+  p.first = *k, p.last = *k + 1;
   return {};
 }
 
@@ -323,7 +310,11 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   if (Status ok = overrideIntegrator(o, p); !ok) return ok.error();
   if (Status ok = applyBake(o, p); !ok) return ok.error();
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
-  if (Status ok = checkClipLength(p.duration, p.simFps, p.scene.model); !ok) return ok.error();
+  // --duration, --fps and --prewarm may ask for more than one run takes; the scene's own values
+  // were checked when it loaded.
+  if (Status ok = checkClipLength(p.duration, p.simFps, p.scene.model.prewarm, p.scene.model.dt);
+      !ok)
+    return ok.error();
   const std::int64_t frameCount = render::clipFrameCount(p.duration, p.simFps);
   if (!parseRange(o.frameRange, frameCount, p.first, p.last))
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
