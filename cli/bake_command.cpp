@@ -35,9 +35,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// More checkpoints than this is a mistake in --every (each holds the whole state).
-constexpr double kMaxCheckpoints = 1e5;
-
 struct BakeOptions {
   std::string scene, output, method;
   double every = 0, dt = 0;
@@ -67,24 +64,19 @@ Status prepareFolder(const std::string& dir) {
   return {};
 }
 
-// t = 0, S, 2S, ... up to the clip's end, each snapped to the nearest step, and the step of the
-// clip's first frame (the last at or before the prewarm: the one frame 0 is drawn from).
+// The checkpoints' steps (bakedSteps, which the manifest's reader checks against), at most
+// kMaxCheckpoints of them.
 Status chooseSteps(const BakeOptions& o, BakePlan& p) {
   const sim::Model& m = p.scene.model;
   const double end = m.prewarm + m.duration;
-  // The relative slack keeps t = end when end / S is a whole number that rounding made 9.999...
-  const double count = std::floor(end / o.every * (1 + 1e-12)) + 1;
+  const double count = checkpointCount(o.every, end);
   if (count > kMaxCheckpoints) {
     std::ostringstream why;
     why << "--every " << o.every << " s takes " << count << " checkpoints over the clip's " << end
         << " s, more than 1e5; give a larger --every";
     return badInput(why.str());
   }
-  for (std::int64_t k = 0; k < std::int64_t(count); ++k)
-    p.steps.push_back(std::llround(double(k) * o.every / m.dt));
-  p.steps.push_back(sim::stepAtOrBefore(m.prewarm, m.dt));
-  std::sort(p.steps.begin(), p.steps.end());
-  p.steps.erase(std::unique(p.steps.begin(), p.steps.end()), p.steps.end());
+  p.steps = bakedSteps(o.every, m.dt, m.prewarm, m.duration);
   return {};
 }
 

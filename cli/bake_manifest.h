@@ -12,12 +12,16 @@
 
 #include "base/error.h"
 #include "render/view.h"
+#include "sim/checkpoint.h"
 #include "sim/clip_bounds.h"
 
 namespace flurry::cli {
 
 // 1: the first format.
 inline constexpr int kBakeManifestVersion = 1;
+
+// More checkpoints than this is a mistake in --every (each holds the whole state).
+inline constexpr double kMaxCheckpoints = 1e5;
 
 struct BakedCheckpoint {
   std::string file;  // beside the manifest
@@ -46,8 +50,25 @@ std::string manifestPath(const std::string& dir);
 // "state_000042.flck"
 std::string checkpointName(std::size_t index);
 
+// The checkpoints a bake every `every` s of a clip takes over t = 0 .. prewarm + duration: t = 0,
+// S, 2S, ... each at the nearest step, and the clip's first frame's step (the last at or before
+// the prewarm); ascending, unique. checkpointCount is how many of the first kind: refuse more
+// than kMaxCheckpoints before asking for them.
+double checkpointCount(double every, double end);
+std::vector<std::int64_t> bakedSteps(double every, double dt, double prewarm, double duration);
+
 std::string encodeManifest(const BakeManifest& manifest);
-// Reads and checks DIR/manifest.json; BadInput located at the file, naming the field.
+// Reads and checks DIR/manifest.json, every field against what it vouches for: the clip's
+// numbers against each other and the limits of a run, 'bounds' finite and not inverted, the
+// camera the fit of the bounds, the checkpoints those a bake of the clip takes, each a regular
+// file. BadInput located at the file, naming the field.
 Result<BakeManifest> readManifest(const std::string& dir);
+
+// The header of checkpoint `c` of the bake in `dir` (read with sim::readCheckpointInfo) against
+// what the manifest says of the bake: scene hash (scene and seed), method and dt. BadInput at the
+// manifest naming the field. (Its step and state hash are the file's own: the caller's message
+// names the file.)
+Status checkBakedCheckpoint(const std::string& dir, const BakeManifest& manifest,
+                            const BakedCheckpoint& c, const sim::CheckpointInfo& info);
 
 }  // namespace flurry::cli

@@ -135,6 +135,12 @@ Status applyBake(const RenderOptions& o, RenderPlan& p) {
                   b.sceneHash, o.scene.c_str(), mine, m.seed, b.scene.c_str());
     return badInput(why, file);
   }
+  // The scene's bytes are the baked ones: a scene without [render.camera] has its clip's box.
+  if (b.cameraFitted == p.scene.view.cameraGiven)
+    return badInput(std::string("'bounds' is ") + (b.cameraFitted ? "a box" : "null") + ", but " +
+                        o.scene + (b.cameraFitted ? " has" : " has no") +
+                        " [render.camera]: the manifest is not the bake's; bake this scene again",
+                    file);
   if (p.simFps != b.fps || p.duration != b.duration) {
     std::ostringstream why;
     why << "the bake is of a clip of " << b.duration << " s at " << b.fps
@@ -162,17 +168,25 @@ Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
                     SourceLocation{manifestPath(o.from)});
   const BakedCheckpoint& c = b.checkpoints[k - 1];
   const std::string path = (fs::path(o.from) / c.file).string();
-  p.resumed = sim::Simulation::create(p.scene.model);
-  auto info = loadCheckpointFile(path, *p.resumed);
-  if (!info) return info.error();
-  if (info->stateHash != c.stateHash || info->step != c.step) {
+  // Its header first, against every field of the manifest it vouches for (the method above
+  // all: sim::loadCheckpoint takes the model's), then its state.
+  auto bytes = io::readFile(path);
+  if (!bytes) return bytes.error();
+  auto header = sim::readCheckpointInfo(*bytes);
+  if (!header) return badInput(header.error().message, SourceLocation{path});
+  if (Status ok = checkBakedCheckpoint(o.from, b, c, *header); !ok) return ok;
+  if (header->stateHash != c.stateHash || header->step != c.step) {
     char why[256];
     std::snprintf(why, sizeof why,
                   "state hash %016" PRIx64 " at step %" PRId64 ", where %s says %016" PRIx64
                   " at step %" PRId64 ": the file is not the one baked; bake the scene again",
-                  info->stateHash, info->step, manifestPath(o.from).c_str(), c.stateHash, c.step);
+                  header->stateHash, header->step, manifestPath(o.from).c_str(), c.stateHash,
+                  c.step);
     return badInput(why, SourceLocation{path});
   }
+  p.resumed = sim::Simulation::create(p.scene.model);
+  auto info = sim::loadCheckpoint(*bytes, *p.resumed);
+  if (!info) return badInput(info.error().message, SourceLocation{path});
   p.bakedCheckpoint = k - 1;
   return {};
 }

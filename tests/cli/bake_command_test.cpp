@@ -244,4 +244,82 @@ TEST_F(BakeCommand, AChunkRecordsNumbersAreRangeChecked) {
   }
 }
 
+// Every field of a manifest is checked against what it vouches for before a chunk renders from
+// it (issue 29): edited, each once rendered wrong (black) frames with exit 0. Each is refused
+// with exit 2 at the manifest, naming the field, before any frame (no GL is needed to see it).
+TEST_F(BakeCommand, AnEditedManifestFieldIsRefusedNamingIt) {
+  const std::string fountain = scene();
+  const fs::path bake = dir_ / "bake";
+  ASSERT_EQ(runFlurry("bake " + fountain + " --every 0.3 -q -o " + bake.string()).status, 0);
+  const std::string good = read(bake / "manifest.json");
+  const auto between = [&](const std::string& open, const std::string& close) {
+    const auto at = good.find(open);
+    return good.substr(at, good.find(close, at) - at + close.size());
+  };
+  const std::string bounds = between("\"bounds\": {", "]}");
+  const std::string lo = between("\"lo\": [", "]"), hi = between("\"hi\": [", "]");
+  const std::string hiNumbers = hi.substr(7), loNumbers = lo.substr(7);
+  const struct {
+    std::string from, to, field;
+  } edits[] = {
+      {lo, "\"lo\": [1e999, 0, 0]", "'bounds.lo' must be 3 finite numbers"},
+      {hi, "\"hi\": [1e308, 1e308, 1e308]", "'bounds.hi' must be 3 finite numbers"},
+      {lo, "\"lo\": [-1e308, 0, 0]", "'bounds.lo' must be 3 finite numbers"},
+      {bounds, "\"bounds\": {\"lo\": [" + hiNumbers + ", \"hi\": [" + loNumbers + "}",
+       "'bounds' is inverted"},
+      {bounds, "\"bounds\": {\"lo\": [0, 0, 0], \"hi\": [0, 0, 0]}",
+       "'camera' is not the fit of 'bounds'"},
+      {bounds, "\"bounds\": null", "'camera' must be null"},
+      {"\"method\": \"symplectic_euler\"", "\"method\": \"rk4\"",
+       "'method' is rk4, where the header of state_000003.flck"},
+      {"\"method\": \"symplectic_euler\"", "\"method\": \"leapfrog\"", "'method' is 'leapfrog'; it is one of"},
+      {"\"dt\": 0.01", "\"dt\": 0.02", "'checkpoints[1]' is at step 25"},
+      {"\"dt\": 0.01", "\"dt\": 1e-300", "'dt': duration / dt = 1.2 s / 1e-300 s"},
+      {"\"frames\": 12", "\"frames\": 13", "'frames' is 13; a clip of 1.2 s at 10 frames/s has 12"},
+      {"\"frames\": 12", "\"frames\": 1e300", "'frames' is missing or not a whole number"},
+      {"\"every\": 0.3", "\"every\": 0.4", "'checkpoints' lists 6 checkpoints"},
+      {"\"every\": 0.3", "\"every\": 1e-300", "'every' 1e-300 s takes more than 1e5"},
+      {"\"fps\": 10", "\"fps\": 1e999", "'fps' is missing or not a number"},
+      {"\"state_000002.flck\"", "\"state_000003.flck\"",
+       "'checkpoints[2]' 'file' is 'state_000003.flck', not the bake's state_000002.flck"},
+      {"\"format\": \"flurry-bake\"", "\"format\": \"flurry-chunk\"", "'format'"},
+  };
+  const std::string render = "render " + fountain + " --from " + bake.string() +
+                             " --frame-range 4:6 -q --frames " + (dir_ / "frames").string();
+  for (const auto& e : edits) {
+    std::string text = good;
+    ASSERT_NE(text.find(e.from), std::string::npos) << e.from;
+    text.replace(text.find(e.from), e.from.size(), e.to);
+    std::ofstream(bake / "manifest.json", std::ios::trunc) << text;
+    auto r = runFlurry(render);
+    EXPECT_EQ(r.status, 2) << e.to << ": " << r.output;
+    EXPECT_NE(r.output.find((bake / "manifest.json").string() + ": " + e.field),
+              std::string::npos)
+        << e.to << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "frames" / "frame_00004.png")) << e.to;
+  }
+  // 'bounds' and 'camera' both null, as for a scene with a camera: this scene has none.
+  std::string noBox = good;
+  noBox.replace(noBox.find(bounds), bounds.size(), "\"bounds\": null");
+  const auto camera = noBox.find("\"camera\": {");
+  noBox.replace(camera, noBox.find("},", camera) + 1 - camera, "\"camera\": null");
+  std::ofstream(bake / "manifest.json", std::ios::trunc) << noBox;
+  auto r = runFlurry(render);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("manifest.json: 'bounds' is null, but " + fountain +
+                          " has no [render.camera]"),
+            std::string::npos)
+      << r.output;
+  // A checkpoint that is a folder, or gone, is named by the manifest's entry.
+  std::ofstream(bake / "manifest.json", std::ios::trunc) << good;
+  fs::remove(bake / "state_000004.flck");
+  fs::create_directory(bake / "state_000004.flck");
+  r = runFlurry(render);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("'checkpoints[4]' " + (bake / "state_000004.flck").string() +
+                          " is missing or not a regular file"),
+            std::string::npos)
+      << r.output;
+}
+
 }  // namespace
