@@ -77,6 +77,13 @@ void compareWithGolden(const regress::GoldenPaths& paths, const DrawnFrame& d,
   }
   golden = std::move(read->image);
   r.goldenHash = read->sidecar.stateHash;
+  if (read->sidecar.frame != d.frame) {  // the golden of another frame: no verdict of this one
+    r.verdict = regress::Verdict::CouldNotRun;
+    r.why = paths.sidecar + ": the golden is of frame " + std::to_string(read->sidecar.frame) +
+            ", this case draws frame " + std::to_string(d.frame) +
+            " here: write it again with --update=all";
+    return;
+  }
   if (golden.width != d.image.width || golden.height != d.image.height) {
     r.verdict = r.goldenHash != d.stateHash ? regress::Verdict::PhysicsChanged
                                             : regress::Verdict::DrawingChanged;

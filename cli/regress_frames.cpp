@@ -9,6 +9,7 @@
 
 #include "cli/model_overrides.h"
 #include "cli/overlays.h"
+#include "cli/validators.h"
 #include "render/renderer.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
@@ -37,7 +38,13 @@ Result<scene::Scene> loadCase(const regress::Case& c, const std::string& cacheFo
   if (!loaded) return loaded.error();
   sim::Model& m = loaded->model;
   if (Status ok = overrideMethod(c.method, m, "method"); !ok) return ok.error();
-  if (Status ok = overrideDt(c.dt, m, "dt", "the case a method", c.where); !ok) return ok.error();
+  if (Status ok = overrideDt(c.dt, m, "dt", "the case a method", c.where); !ok)
+    return badInput("case '" + c.name + "': " + ok.error().message, c.dtAt);
+  // The case's dt against the scene's clip, as `flurry render --dt` is checked (the scene's own
+  // dt was checked when it loaded).
+  if (c.dt > 0)
+    if (Status ok = checkClipLength(m.duration, loaded->view.fps, m.prewarm, m.dt); !ok)
+      return badInput("case '" + c.name + "': 'dt' " + ok.error().message, c.dtAt);
   const std::string cache =
       (fs::path(cacheFolder) / (fs::path(c.scene).stem().string() + ".method.json")).string();
   if (Status ok = study::resolveAutoMethod(m, loaded->at("method"), cache, true); !ok)
@@ -48,20 +55,31 @@ Result<scene::Scene> loadCase(const regress::Case& c, const std::string& cacheFo
   return loaded;
 }
 
-// The frame indices a case asks for: times become round(T * fps), as `--at` does; each must be
-// a frame of the clip.
+// The frame indices a case asks for: times become round(T * fps), as `--at` does (frameInClip,
+// in double first: 1e300 s is past the clip, not a wrapped index); each must be a frame of the
+// clip, or the error points at the value in the suite.
 Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const scene::Scene& s) {
   const double fps = s.view.fps;
   const std::int64_t count = render::clipFrameCount(s.model.duration, fps);
-  std::vector<std::int64_t> out = c.frames;
-  for (double t : c.times) out.push_back(render::frameAtTime(t, fps));
-  for (std::int64_t k : out)
-    if (k >= count) {
+  std::ostringstream last;
+  last << "the clip's last frame, " << count - 1 << " (at " << double(count - 1) / fps << " s)";
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < c.frames.size(); ++i) {
+    if (c.frames[i] >= count)
+      return badInput("case '" + c.name + "': frame " + std::to_string(c.frames[i]) +
+                          " is past " + last.str(),
+                      c.framesAt.size() > i ? c.framesAt[i] : c.where);
+    out.push_back(c.frames[i]);
+  }
+  for (std::size_t i = 0; i < c.times.size(); ++i) {
+    const std::optional<std::int64_t> k = frameInClip(c.times[i], fps, count);
+    if (!k) {
       std::ostringstream why;
-      why << "case '" << c.name << "': frame " << k << " is past the clip's last frame, "
-          << count - 1 << " (at " << double(count - 1) / fps << " s)";
-      return badInput(why.str(), c.where);
+      why << "case '" << c.name << "': time " << c.times[i] << " s is past " << last.str();
+      return badInput(why.str(), c.timesAt.size() > i ? c.timesAt[i] : c.where);
     }
+    out.push_back(*k);
+  }
   return out;
 }
 

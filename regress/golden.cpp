@@ -2,9 +2,11 @@
 
 #include <cctype>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 
 #include "io/output_file.h"
 #include "json/json.h"
@@ -41,17 +43,35 @@ const json::Value& member(const json::Value& v, const char* key, json::Value::Ty
   return *m;
 }
 
-void readThresholds(const json::Value& t, Thresholds& out) {
-  auto get = [&](const char* key, double& to) {
-    if (const json::Value* v = t.find(key); v && v->type == json::Value::Type::Number)
-      to = v->number;
+// The largest image side and the most frames of a clip, as `flurry render` checks them.
+constexpr double kMaxSide = 16384, kMaxFrames = 1e7;
+
+// The number `key`, whole when `whole`, in [lo, hi]: a sidecar is edited text, and a value read
+// here becomes an int or is compared with the frame drawn.
+double bounded(const json::Value& v, const char* key, double lo, double hi, bool whole,
+               const std::string& name) {
+  const double x = member(v, key, json::Value::Type::Number, name).number;
+  if (!(x >= lo && x <= hi) || (whole && x != std::floor(x))) {
+    char range[96];
+    std::snprintf(range, sizeof range, "%s %.17g to %.17g", whole ? "a whole number" : "a number",
+                  lo, hi);
+    throw badInput(name + ": '" + key + "' must be " + range + "; write the golden again with "
+                   "--update=all");
+  }
+  return x;
+}
+
+// Each threshold in the range a suite may give it (regress/suite.cpp).
+void readThresholds(const json::Value& t, Thresholds& out, const std::string& name) {
+  auto get = [&](const char* key, double lo, double hi, double& to) {
+    if (t.find(key)) to = bounded(t, key, lo, hi, false, name);
   };
-  get("warn", out.compare.warn), get("warnpercent", out.compare.warnPercent);
-  get("fail", out.compare.fail), get("failpercent", out.compare.failPercent);
-  get("hardfail", out.compare.hardFail);
-  if (const json::Value* v = t.find("mean")) out.maxMean = v->number;
-  if (const json::Value* v = t.find("ssim")) out.minSsim = v->number;
-  if (const json::Value* v = t.find("reason")) out.reason = v->string;
+  get("warn", 0, 1, out.compare.warn), get("warnpercent", 0, 100, out.compare.warnPercent);
+  get("fail", 0, 1, out.compare.fail), get("failpercent", 0, 100, out.compare.failPercent);
+  get("hardfail", 0, 1, out.compare.hardFail);
+  if (t.find("mean")) out.maxMean = bounded(t, "mean", 0, 1, false, name);
+  if (t.find("ssim")) out.minSsim = bounded(t, "ssim", -1, 1, false, name);
+  if (t.find("reason")) out.reason = member(t, "reason", json::Value::Type::String, name).string;
 }
 
 }  // namespace
@@ -77,17 +97,17 @@ Result<Sidecar> parseSidecar(const std::string& text, const std::string& name) {
   try {
     Sidecar s;
     const std::string hash = member(*parsed, "state_hash", Type::String, name).string;
-    char* end = nullptr;
-    s.stateHash = std::strtoull(hash.c_str(), &end, 16);
-    if (hash.empty() || *end) throw badInput(name + ": 'state_hash' is not a hex number");
+    if (hash.size() != 16 || hash.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+      throw badInput(name + ": 'state_hash' is not 16 hex digits");
+    s.stateHash = std::strtoull(hash.c_str(), nullptr, 16);
     s.flurryVersion = member(*parsed, "flurry_version", Type::String, name).string;
     s.glRenderer = member(*parsed, "gl_renderer", Type::String, name).string;
     s.glVersion = member(*parsed, "gl_version", Type::String, name).string;
-    s.width = int(member(*parsed, "width", Type::Number, name).number);
-    s.height = int(member(*parsed, "height", Type::Number, name).number);
-    s.frame = std::int64_t(member(*parsed, "frame", Type::Number, name).number);
-    s.time = member(*parsed, "time", Type::Number, name).number;
-    readThresholds(member(*parsed, "thresholds", Type::Object, name), s.thresholds);
+    s.width = int(bounded(*parsed, "width", 1, kMaxSide, true, name));
+    s.height = int(bounded(*parsed, "height", 1, kMaxSide, true, name));
+    s.frame = std::int64_t(bounded(*parsed, "frame", 0, kMaxFrames, true, name));
+    s.time = bounded(*parsed, "time", 0, std::numeric_limits<double>::max(), false, name);
+    readThresholds(member(*parsed, "thresholds", Type::Object, name), s.thresholds, name);
     return s;
   } catch (const Error& e) {
     return e;
@@ -129,6 +149,13 @@ Result<Golden> readGolden(const GoldenPaths& paths) {
   Result<Sidecar> sidecar = parseSidecar(std::string(bytes->begin(), bytes->end()), paths.sidecar);
   if (!sidecar) return Error{ErrorKind::Unreadable, sidecar.error().message, {}};
   g.sidecar = *sidecar;
+  if (g.sidecar.width != g.image.width || g.sidecar.height != g.image.height)
+    return Error{ErrorKind::Unreadable,
+                 paths.sidecar + ": its golden is " + std::to_string(g.sidecar.width) + "x" +
+                     std::to_string(g.sidecar.height) + ", where " + paths.png + " is " +
+                     std::to_string(g.image.width) + "x" + std::to_string(g.image.height) +
+                     ": not the pair --update wrote; write it again with --update=all",
+                 {}};
   return g;
 }
 

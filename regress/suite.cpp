@@ -63,8 +63,13 @@ void subTable(Reader& r, std::string_view key, const std::string& label, F&& vis
   sub.finish();
 }
 
+SourceLocation locate(const toml::node& n, const std::string& file) {
+  return SourceLocation{file, int(n.source().begin.line), int(n.source().begin.column)};
+}
+
 template <typename T>
-std::vector<T> numberList(Reader& r, std::string_view key, const char* what) {
+std::vector<T> numberList(Reader& r, std::string_view key, const char* what,
+                          std::vector<SourceLocation>& at, const std::string& file) {
   std::vector<T> out;
   const toml::node* n = r.node(key);
   if (!n) return out;
@@ -77,24 +82,28 @@ std::vector<T> numberList(Reader& r, std::string_view key, const char* what) {
     if (!ok || !v || !(*v >= 0) || !std::isfinite(*v))
       fail(e, r.where(quoted(key) + " must hold " + what + " >= 0"));
     out.push_back(std::is_integral_v<T> ? T(*e.value<std::int64_t>()) : T(*v));
+    at.push_back(locate(e, file));
   }
   return out;
 }
 
-void readFrames(Reader& r, Case& c) {
-  c.times = numberList<double>(r, "times", "times in s into the clip");
-  c.frames = numberList<std::int64_t>(r, "frames", "frame indices");
+void readFrames(Reader& r, Case& c, const std::string& file) {
+  c.times = numberList<double>(r, "times", "times in s into the clip", c.timesAt, file);
+  c.frames = numberList<std::int64_t>(r, "frames", "frame indices", c.framesAt, file);
   if (c.times.empty() == c.frames.empty())
     fail(r.table().source(), r.where("give one of 'times' (s into the clip, as `flurry render "
                                      "--at`) or 'frames' (indices), e.g. times = [0.5]"));
 }
 
-void readOverrides(Reader& r, Case& c) {
+void readOverrides(Reader& r, Case& c, const std::string& file) {
   if (r.node("seed")) c.seed = std::uint64_t(r.integer("seed", std::nullopt, 0, INT64_MAX));
   std::vector<std::string> methods;
   for (sim::Method m : sim::kAllMethods) methods.emplace_back(sim::methodName(m));
   if (r.node("method")) c.method = r.choice("method", std::nullopt, methods);
-  if (r.node("dt")) c.dt = r.number("dt", std::nullopt, 0, kInf, true, "s");
+  if (const toml::node* n = r.node("dt")) {
+    c.dt = r.number("dt", std::nullopt, 0, kInf, true, "s");
+    c.dtAt = locate(*n, file);
+  }
 }
 
 void readSize(Reader& r, int& width, int& height) {
@@ -121,9 +130,9 @@ Case readCase(Reader& r, const Case& defaults, const fs::path& folder, std::set<
   c.name = text(r, "name", true, "the golden's file name, e.g. name = \"snow\"");
   checkName(r, c.name, seen);
   c.scene = (folder / text(r, "scene", true, "a scene file relative to the suite")).string();
-  readFrames(r, c);
+  readFrames(r, c, file);
   readSize(r, c.width, c.height);
-  readOverrides(r, c);
+  readOverrides(r, c, file);
   subTable(r, "thresholds", "case '" + c.name + "' thresholds",
            [&](Reader& t) { readThresholds(t, c.thresholds); });
   const toml::source_region& at = r.table().source();

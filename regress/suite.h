@@ -34,6 +34,10 @@ struct Case {
   double dt = 0;       // 0: the scene's
   Thresholds thresholds;
   SourceLocation where;  // the [[case]] table, for errors found when it runs
+  // Where each of `times` and `frames`, and `dt`, is written: checked against the scene's clip
+  // when the case runs (render's checks: cli/validators.h), an error points at the value.
+  std::vector<SourceLocation> timesAt, framesAt;
+  SourceLocation dtAt;
 };
 
 struct Suite {

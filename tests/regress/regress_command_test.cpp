@@ -350,6 +350,72 @@ TEST_F(RegressCommand, JobsWriteTheSameGoldensAndVerdicts) {
   EXPECT_EQ(temporaries(), std::vector<std::string>{});
 }
 
+// A case's times and dt are checked against its scene's clip as `flurry render` checks --at and
+// --dt (cli/validators.h), at the value's line and column (issue 29): times = [1e300] once
+// wrapped to frame -9223372036854775808 and dt = 1e-300 drew frame 0 as frame 1, both written
+// as goldens with exit 0. Each case alone cannot run; no golden is written for it.
+TEST_F(RegressCommand, ACasesTimesAndDtAreCheckedAsRenderChecksThem) {
+  std::ofstream(dir_ / "suite.toml", std::ios::app)
+      << "[[case]]\nname = \"far\"\nscene = \"cloud.toml\"\ntimes = [0.5, 1e300]\n"
+         "[[case]]\nname = \"fine\"\nscene = \"throw.toml\"\nframes = [1]\ndt = 1e-300\n";
+  const test::Result r = regress("--update=missing");
+  EXPECT_EQ(r.status, 4) << r.output;
+  const std::string suite = (dir_ / "suite.toml").string();
+  EXPECT_NE(r.output.find(suite + ":21:15: case 'far': time 1e+300 s is past the clip's last "
+                                  "frame, 29 (at "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(suite + ":26:6: case 'fine': 'dt' duration / dt = 1 s / 1e-300 s = "
+                                  "1e+300 steps, more than one run takes (1e+09)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(verdict("far"), "could not run");
+  EXPECT_EQ(verdict("fine"), "could not run");
+  EXPECT_EQ(verdict("cloud"), "updated");  // the group's other case still ran
+  for (const auto& e : fs::directory_iterator(dir_ / "golden")) {
+    EXPECT_NE(e.path().filename().string().rfind("far", 0), 0u) << e.path();
+    EXPECT_NE(e.path().filename().string().rfind("fine", 0), 0u) << e.path();
+  }
+}
+
+// Every field of a golden's sidecar is checked against what it vouches for (issue 29): its
+// frame and size whole numbers in range, the frame the one the case draws, the size its PNG's,
+// the hash 16 hex digits. Each edit makes the frame one that could not run, naming the field.
+TEST_F(RegressCommand, ASidecarsFieldsAreCheckedAgainstTheFrameAndThePng) {
+  makeGoldens();
+  const std::string good = read(golden("spring.json"));
+  const std::regex frameField("\"frame\": ([0-9]+)");
+  std::smatch frame;
+  ASSERT_TRUE(std::regex_search(good, frame, frameField)) << good;
+  const std::string other = std::to_string(std::stoll(frame[1].str()) + 1);
+  const std::string hash = good.substr(good.find("\"state_hash\": \"") + 15, 16);
+  const struct {
+    std::string from, to, why;
+  } edits[] = {
+      {frame[0].str(), "\"frame\": -9223372036854775808", "'frame' must be a whole number 0 to"},
+      {frame[0].str(), "\"frame\": 1e300", "'frame' must be a whole number 0 to"},
+      {frame[0].str(), "\"frame\": 2.5", "'frame' must be a whole number 0 to"},
+      {frame[0].str(), "\"frame\": " + other,
+       "the golden is of frame " + other + ", this case draws frame " + frame[1].str()},
+      {"\"width\": 96", "\"width\": 97", "its golden is 97x64, where"},
+      {"\"width\": 96", "\"width\": 1e300", "'width' must be a whole number 1 to 16384"},
+      {"\"height\": 64", "\"height\": 0", "'height' must be a whole number 1 to 16384"},
+      {hash, hash + "0", "'state_hash' is not 16 hex digits"},
+      {"\"time\": ", "\"time\": -", "'time' must be a number 0 to"},
+  };
+  for (const auto& e : edits) {
+    std::string text = good;
+    text.replace(text.find(e.from), e.from.size(), e.to);
+    std::ofstream(golden("spring.json"), std::ios::trunc) << text;
+    const test::Result r = regress();
+    EXPECT_EQ(r.status, 4) << e.to << ": " << r.output;
+    EXPECT_NE(r.output.find("spring.json"), std::string::npos) << e.to << ": " << r.output;
+    EXPECT_NE(r.output.find(e.why), std::string::npos) << e.to << ": " << r.output;
+    EXPECT_EQ(verdict("spring"), "could not run") << e.to;
+    EXPECT_EQ(verdict("cloud"), "pass") << e.to;
+  }
+}
+
 // The report as its reader sees it: opened in headless Chromium (Debian's chromium, which the
 // wrapper installs), its screenshot is not blank, and the page's DOM, after its script has run,
 // lists one row per frame with the failures first.

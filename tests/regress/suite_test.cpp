@@ -60,6 +60,20 @@ ssim = 0.99
   EXPECT_EQ(points.thresholds.maxMean, 0.002);  // the default stays where the case is silent
 }
 
+// Each time, frame and dt knows where it is written: checked against the scene's clip when the
+// case runs, an error points at the value (issue 29).
+TEST(Suite, EachTimeFrameAndDtKnowsItsLineAndColumn) {
+  auto s = parse("[[case]]\nname = \"a\"\nscene = \"a.toml\"\ntimes = [0.5, 1e300]\n"
+                 "dt = 1e-300\n[[case]]\nname = \"b\"\nscene = \"a.toml\"\nframes = [3]\n");
+  ASSERT_TRUE(s) << s.error().text();
+  const Case& a = s->cases[0];
+  ASSERT_EQ(a.timesAt.size(), 2u);
+  EXPECT_EQ(a.timesAt[1].text(), "suite.toml:4:15");
+  EXPECT_EQ(a.dtAt.text(), "suite.toml:5:6");
+  ASSERT_EQ(s->cases[1].framesAt.size(), 1u);
+  EXPECT_EQ(s->cases[1].framesAt[0].text(), "suite.toml:9:11");
+}
+
 TEST(Suite, DefaultGoldensFolderIsBesideTheSuite) {
   auto s = parse("[[case]]\nname = \"a\"\nscene = \"a.toml\"\ntimes = [0]\n");
   ASSERT_TRUE(s) << s.error().text();

@@ -108,6 +108,38 @@ TEST(Golden, SidecarRoundTrips) {
   EXPECT_FALSE(parseSidecar("{\"state_hash\": \"12\"", "x.json"));
 }
 
+// Each number of a sidecar is whole where it is a count and in range before it becomes an int
+// or is compared (issue 29): 1e300 once wrapped, -1 and 2.5 were frames.
+TEST(Golden, SidecarNumbersAreWholeAndInRange) {
+  Sidecar s;
+  s.width = 160, s.height = 120, s.frame = 30, s.time = 1.0;
+  const std::string good = toJson(s);
+  ASSERT_TRUE(parseSidecar(good, "x.json"));
+  const struct {
+    const char *from, *to, *why;
+  } bad[] = {
+      {"\"frame\": 30", "\"frame\": 1e300", "x.json: 'frame' must be a whole number 0 to 1"},
+      {"\"frame\": 30", "\"frame\": -1", "'frame' must be"},
+      {"\"frame\": 30", "\"frame\": 2.5", "'frame' must be"},
+      {"\"width\": 160", "\"width\": 4294967456", "'width' must be a whole number 1 to 16384"},
+      {"\"height\": 120", "\"height\": 0", "'height' must be"},
+      {"\"time\": 1", "\"time\": 1e999", "'time' must be"},
+      {"\"warn\": ", "\"warn\": 7", "'warn' must be a number 0 to 1"},
+      {"\"state_hash\": \"0000000000000000\"", "\"state_hash\": \"00000000000000000\"",
+       "'state_hash' is not 16 hex digits"},
+      {"\"state_hash\": \"0000000000000000\"", "\"state_hash\": \"000000000000000g\"",
+       "'state_hash' is not 16 hex digits"},
+  };
+  for (const auto& b : bad) {
+    std::string text = good;
+    ASSERT_NE(text.find(b.from), std::string::npos) << b.from;
+    text.replace(text.find(b.from), std::string(b.from).size(), b.to);
+    auto r = parseSidecar(text, "x.json");
+    ASSERT_FALSE(r) << b.to;
+    EXPECT_NE(r.error().text().find(b.why), std::string::npos) << r.error().text();
+  }
+}
+
 TEST(Golden, RendererSlugIsAFileName) {
   EXPECT_EQ(rendererSlug("llvmpipe (LLVM 15.0.6, 256 bits)"), "llvmpipe-llvm-15.0.6-256-bits");
   EXPECT_EQ(rendererSlug("NVIDIA H100/PCIe/SSE2"), "nvidia-h100-pcie-sse2");
