@@ -2,6 +2,10 @@
 //  [--filter GLOB] [--jobs N] [--gl B] [-q]`: every case's frames drawn and compared with their
 // goldens; report.html, results.json and junit.xml in the report folder. Exit codes as
 // `flurry compare`: 0 all pass, 1 warnings, 2 failures (or a bad suite), 4 a case could not run.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -219,8 +223,49 @@ Result<std::vector<const regress::Case*>> selectCases(const regress::Suite& suit
   return out;
 }
 
-// The report folder exists and takes a file, found before anything runs: an unwritable --report
-// is bad input (2), as compare's unwritable --diff.
+// The report folder's lock: held by the run writing into it, from before its first image to
+// after its report, so that a report is one run's verdicts with that run's images. Two runs into
+// one folder would otherwise interleave their images and the last to finish would write its
+// verdicts over them. flock is released when the process ends, however it ends (SIGKILL too):
+// no stale lock. Refused, not waited for: a second run waiting for minutes on a long suite
+// looks hung; "give another --report" says what to do.
+constexpr const char* kReportLock = ".flurry-regress.lock";
+
+// The pid the holder wrote into the lock, for the message ("" if unreadable).
+std::string lockHolder(int fd) {
+  char text[32] = {};
+  const ssize_t n = ::pread(fd, text, sizeof text - 1, 0);
+  return n > 0 ? std::string(text, std::size_t(n)) : "";
+}
+
+// Takes the lock (its descriptor stays open until the process ends), then clears the old run's
+// report files: while this run writes its images, no report of another run shows them.
+Status lockReport(const std::string& folder) {
+  const std::string path = (fs::path(folder) / kReportLock).string();
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    return badInput(folder + ": cannot create the report's lock " + kReportLock +
+                    "; choose a writable --report DIR");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const std::string holder = lockHolder(fd);
+    ::close(fd);
+    return badInput(folder + ": another flurry regress" +
+                    (holder.empty() ? "" : " (pid " + holder + ")") +
+                    " is writing its report into this folder; wait for it to end, or give "
+                    "another --report DIR");
+  }
+  const std::string pid = std::to_string(::getpid());
+  // The pid is for another run's message only: a failed write just leaves it out.
+  const bool noted = ::ftruncate(fd, 0) == 0 && ::pwrite(fd, pid.data(), pid.size(), 0) > 0;
+  (void)noted;
+  std::error_code ec;
+  for (const char* name : {"report.html", "results.json", "junit.xml"})
+    fs::remove(fs::path(folder) / name, ec);
+  return {};
+}
+
+// The report folder exists, takes a file and is this run's (lockReport), found before anything
+// runs: an unwritable --report is bad input (2), as compare's unwritable --diff.
 Status prepareReport(const std::string& folder) {
   std::error_code ec;
   fs::create_directories(folder, ec);
@@ -229,7 +274,7 @@ Status prepareReport(const std::string& folder) {
     return badInput(folder +
                     ": cannot write the report into this folder; choose a writable "
                     "--report DIR");
-  return {};
+  return lockReport(folder);
 }
 
 std::string defaultReport(const std::string& suite) {

@@ -416,6 +416,55 @@ TEST_F(RegressCommand, ASidecarsFieldsAreCheckedAgainstTheFrameAndThePng) {
   }
 }
 
+// Two runs into one --report folder at once (issue 29): the folder is locked (flock on its
+// .flurry-regress.lock) by the run that gets it first, and the other is refused at once with
+// exit 2, before it writes anything there; so the report is one run's verdicts with that run's
+// images. Before, both exited 0 and the report showed one suite's verdicts with the other's
+// images. Each suite draws a case "x" of its own scene, slow enough (200,000 particles at 1 s:
+// seconds of simulation) that the two runs overlap.
+TEST_F(RegressCommand, TwoRunsIntoOneReportFolderAreOneRunsReport) {
+  const std::string slow =
+      "dimension = 3\nduration = 2.0\ndt = 0.0333333333333333\n[[emitter]]\nrate = 200000\n"
+      "lifetime = 10.0\nbox_min = [-5, 0, -5]\nbox_max = [5, 5, 5]\n[[force]]\n"
+      "type = \"gravity\"\n[render.camera]\nposition = [0, 2, 20]\nlook_at = [0, 2, 0]\n"
+      "[render.points]\ncolor = COLOR\n";
+  for (const char* run : {"a", "b"}) {
+    std::string scene = slow;
+    scene.replace(scene.find("COLOR"), 5, run[0] == 'a' ? "[1, 0, 0, 1]" : "[0, 0, 1, 1]");
+    std::ofstream(dir_ / (std::string(run) + ".toml")) << scene;
+    std::ofstream(dir_ / (std::string(run) + "-suite.toml"))
+        << "goldens = \"golden-" << run << "\"\n[defaults]\nwidth = 96\nheight = 64\n"
+        << "[[case]]\nname = \"x\"\nscene = \"" << run << ".toml\"\ntimes = [1]\n";
+  }
+  const fs::path report = dir_ / "report";
+  const auto command = [&](const char* run) {
+    std::ostringstream line;  // (flurry regress SUITE ... > run.log 2>&1; echo $? > run.rc)
+    line << "(" << FLURRY_BINARY << " regress " << (dir_ / run).string() << "-suite.toml"
+         << " --update=all --report " << report.string() << " > " << (dir_ / run).string()
+         << ".log 2>&1; echo $? > " << (dir_ / run).string() << ".rc)";
+    return line.str();
+  };
+  ASSERT_EQ(test::runShell(command("a") + " & " + command("b") + " & wait").status, 0);
+  const int a = std::stoi(read(dir_ / "a.rc")), b = std::stoi(read(dir_ / "b.rc"));
+  ASSERT_EQ(std::min(a, b), 0) << read(dir_ / "a.log") << read(dir_ / "b.log");
+  ASSERT_EQ(std::max(a, b), 2) << "both ran: " << read(dir_ / "a.log") << read(dir_ / "b.log");
+  const std::string winner = a == 0 ? "a" : "b", loser = a == 0 ? "b" : "a";
+  EXPECT_NE(read(dir_ / (loser + ".log"))
+                .find(report.string() + ": another flurry regress (pid "),
+            std::string::npos)
+      << read(dir_ / (loser + ".log"));
+  EXPECT_FALSE(fs::exists(dir_ / ("golden-" + loser))) << "the refused run wrote nothing";
+  EXPECT_EQ(results().find("suite")->string, (dir_ / (winner + "-suite.toml")).string());
+  EXPECT_EQ(read(report / "x.new.png"), read(dir_ / ("golden-" + winner) / "x.png"));
+  // The lock goes with the run: the next run into the folder is this one's report.
+  ASSERT_EQ(test::runFlurry("regress " + (dir_ / (loser + "-suite.toml")).string() +
+                            " --update=all --report " + report.string())
+                .status,
+            0);
+  EXPECT_EQ(results().find("suite")->string, (dir_ / (loser + "-suite.toml")).string());
+  EXPECT_EQ(read(report / "x.new.png"), read(dir_ / ("golden-" + loser) / "x.png"));
+}
+
 // The report as its reader sees it: opened in headless Chromium (Debian's chromium, which the
 // wrapper installs), its screenshot is not blank, and the page's DOM, after its script has run,
 // lists one row per frame with the failures first.
