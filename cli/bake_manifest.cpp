@@ -76,15 +76,15 @@ Result<sim::Vec3> vec3(const Value& object, const char* key, const std::string& 
   if (!ok)
     return badInput(std::string("'bounds.") + key +
                         "' must be 3 finite numbers within 1e9 m of the origin (a box no scene "
-                        "draws is no bake's); " + kRemedy,
+                        "draws is no bake's); " +
+                        kRemedy,
                     SourceLocation{file});
   return v;
 }
 
 Status readBounds(const Value& root, const std::string& file, BakeManifest& m) {
   const Value* bounds = root.find("bounds");
-  if (!bounds)
-    return badInput("'bounds' is missing; " + kRemedy, SourceLocation{file});
+  if (!bounds) return badInput("'bounds' is missing; " + kRemedy, SourceLocation{file});
   if (bounds->type == Value::Type::Null) return {};  // the scene has a camera
   if (bounds->type != Value::Type::Object)
     return badInput("'bounds' must be null or {\"lo\": [x, y, z], \"hi\": [x, y, z]}; " + kRemedy,
@@ -143,8 +143,8 @@ Status readCamera(const Value& root, const std::string& file, BakeManifest& m) {
   auto kind = jf::text(*camera, "kind", file, kRemedy);
   if (!kind) return kind.error();
   const int dimension = *kind == "orthographic" ? 2 : 3;
-  m.camera = scene::fitCamera(m.bounds.lo, m.bounds.hi, dimension,
-                              float(m.width) / float(m.height));
+  m.camera =
+      scene::fitCamera(m.bounds.lo, m.bounds.hi, dimension, float(m.width) / float(m.height));
   render::Camera read;
   const render::Camera& c = m.camera;
   const bool same =
@@ -196,20 +196,19 @@ Status readCheckpoints(const Value& root, const std::string& file, BakeManifest&
     if (!c) return c.error();
     const std::string at = "'checkpoints[" + std::to_string(i) + "]' ";
     if (c->file != checkpointName(i))
-      return badInput(at + "'file' is '" + c->file + "', not the bake's " + checkpointName(i) +
-                          "; " + kRemedy,
-                      SourceLocation{file});
+      return badInput(
+          at + "'file' is '" + c->file + "', not the bake's " + checkpointName(i) + "; " + kRemedy,
+          SourceLocation{file});
     if (c->step != steps[i] || c->time != double(c->step) * m.dt)
-      return badInput(at + "is at step " + std::to_string(c->step) + ", t = " +
-                          jf::exact(c->time) + " s; the bake takes it at step " +
-                          std::to_string(steps[i]) + ", t = " +
-                          jf::exact(double(steps[i]) * m.dt) + " s; " + kRemedy,
+      return badInput(at + "is at step " + std::to_string(c->step) + ", t = " + jf::exact(c->time) +
+                          " s; the bake takes it at step " + std::to_string(steps[i]) +
+                          ", t = " + jf::exact(double(steps[i]) * m.dt) + " s; " + kRemedy,
                       SourceLocation{file});
     std::error_code ec;
     if (fs::symlink_status(fs::path(dir) / c->file, ec).type() != fs::file_type::regular)
-      return badInput(at + (fs::path(dir) / c->file).string() +
-                          " is missing or not a regular file; " + kRemedy,
-                      SourceLocation{file});
+      return badInput(
+          at + (fs::path(dir) / c->file).string() + " is missing or not a regular file; " + kRemedy,
+          SourceLocation{file});
     m.checkpoints.push_back(*c);
   }
   return {};
@@ -237,9 +236,9 @@ Status readClip(const Value& root, const std::string& file, BakeManifest& m) {
   if (!spans)
     return badInput("'dt': " + spans.error().message + "; " + kRemedy, SourceLocation{file});
   if (checkpointCount(m.every, m.prewarm + m.duration) > kMaxCheckpoints)
-    return badInput("'every' " + jf::exact(m.every) + " s takes more than 1e5 checkpoints; " +
-                        kRemedy,
-                    SourceLocation{file});
+    return badInput(
+        "'every' " + jf::exact(m.every) + " s takes more than 1e5 checkpoints; " + kRemedy,
+        SourceLocation{file});
   if (const std::int64_t count = render::clipFrameCount(m.duration, m.fps); m.frames != count)
     return badInput("'frames' is " + std::to_string(m.frames) + "; a clip of " +
                         jf::exact(m.duration) + " s at " + jf::exact(m.fps) + " frames/s has " +
@@ -359,8 +358,8 @@ std::vector<std::int64_t> bakedSteps(double every, double dt, double prewarm, do
   return steps;
 }
 
-Status checkBakedCheckpoint(const std::string& dir, const BakeManifest& m,
-                            const BakedCheckpoint& c, const sim::CheckpointInfo& info) {
+Status checkBakedCheckpoint(const std::string& dir, const BakeManifest& m, const BakedCheckpoint& c,
+                            const sim::CheckpointInfo& info) {
   const std::string method(sim::methodName(info.method));
   const struct {
     bool same;

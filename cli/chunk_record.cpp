@@ -73,9 +73,9 @@ Status readHeader(const Value& root, const std::string& file, ChunkRecord& r) {
   if (!method) return method.error();
   // Each range-checked before it becomes an int or a count: a record is edited text.
   if (seed < 0 || r.first < 0 || r.last <= r.first || double(r.last) > kMaxChunkFrame)
-    return badInput("'seed' must be >= 0 and 'first', 'last' frames 0 <= first < last <= 1e7; " +
-                        kRemedy,
-                    SourceLocation{file});
+    return badInput(
+        "'seed' must be >= 0 and 'first', 'last' frames 0 <= first < last <= 1e7; " + kRemedy,
+        SourceLocation{file});
   if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide)
     return badInput("'width' and 'height' must be 1 to 16384 pixels; " + kRemedy,
                     SourceLocation{file});

@@ -66,9 +66,9 @@ Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const sce
   std::vector<std::int64_t> out;
   for (std::size_t i = 0; i < c.frames.size(); ++i) {
     if (c.frames[i] >= count)
-      return badInput("case '" + c.name + "': frame " + std::to_string(c.frames[i]) +
-                          " is past " + last.str(),
-                      c.framesAt.size() > i ? c.framesAt[i] : c.where);
+      return badInput(
+          "case '" + c.name + "': frame " + std::to_string(c.frames[i]) + " is past " + last.str(),
+          c.framesAt.size() > i ? c.framesAt[i] : c.where);
     out.push_back(c.frames[i]);
   }
   for (std::size_t i = 0; i < c.times.size(); ++i) {

@@ -55,7 +55,8 @@ double bounded(const json::Value& v, const char* key, double lo, double hi, bool
     char range[96];
     std::snprintf(range, sizeof range, "%s %.17g to %.17g", whole ? "a whole number" : "a number",
                   lo, hi);
-    throw badInput(name + ": '" + key + "' must be " + range + "; write the golden again with "
+    throw badInput(name + ": '" + key + "' must be " + range +
+                   "; write the golden again with "
                    "--update=all");
   }
   return x;

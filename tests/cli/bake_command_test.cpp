@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "cli/chunk_record.h"
@@ -202,13 +202,11 @@ TEST_F(BakeCommand, AChunkRecordsFileIsTiedToItsIndexOnceAndARegularFile) {
   std::ofstream(frames / "frame_00005.png") << "png 5";
   fs::create_directory(frames / "frame_00004.png");
   why = rewrite([](ChunkRecord&) {});
-  EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos)
-      << why;
+  EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos) << why;
   fs::remove(frames / "frame_00004.png");
   fs::create_symlink(frames / "frame_00003.png", frames / "frame_00004.png");
   why = rewrite([](ChunkRecord&) {});
-  EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos)
-      << why;
+  EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos) << why;
 }
 
 // The record's numbers are range-checked before they become counts or sizes (issue 29).
@@ -272,7 +270,8 @@ TEST_F(BakeCommand, AnEditedManifestFieldIsRefusedNamingIt) {
       {bounds, "\"bounds\": null", "'camera' must be null"},
       {"\"method\": \"symplectic_euler\"", "\"method\": \"rk4\"",
        "'method' is rk4, where the header of state_000003.flck"},
-      {"\"method\": \"symplectic_euler\"", "\"method\": \"leapfrog\"", "'method' is 'leapfrog'; it is one of"},
+      {"\"method\": \"symplectic_euler\"", "\"method\": \"leapfrog\"",
+       "'method' is 'leapfrog'; it is one of"},
       {"\"dt\": 0.01", "\"dt\": 0.02", "'checkpoints[1]' is at step 25"},
       {"\"dt\": 0.01", "\"dt\": 1e-300", "'dt': duration / dt = 1.2 s / 1e-300 s"},
       {"\"frames\": 12", "\"frames\": 13", "'frames' is 13; a clip of 1.2 s at 10 frames/s has 12"},
@@ -293,8 +292,7 @@ TEST_F(BakeCommand, AnEditedManifestFieldIsRefusedNamingIt) {
     std::ofstream(bake / "manifest.json", std::ios::trunc) << text;
     auto r = runFlurry(render);
     EXPECT_EQ(r.status, 2) << e.to << ": " << r.output;
-    EXPECT_NE(r.output.find((bake / "manifest.json").string() + ": " + e.field),
-              std::string::npos)
+    EXPECT_NE(r.output.find((bake / "manifest.json").string() + ": " + e.field), std::string::npos)
         << e.to << ": " << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "frames" / "frame_00004.png")) << e.to;
   }
@@ -306,9 +304,9 @@ TEST_F(BakeCommand, AnEditedManifestFieldIsRefusedNamingIt) {
   std::ofstream(bake / "manifest.json", std::ios::trunc) << noBox;
   auto r = runFlurry(render);
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("manifest.json: 'bounds' is null, but " + fountain +
-                          " has no [render.camera]"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find("manifest.json: 'bounds' is null, but " + fountain + " has no [render.camera]"),
+      std::string::npos)
       << r.output;
   // A checkpoint that is a folder, or gone, is named by the manifest's entry.
   std::ofstream(bake / "manifest.json", std::ios::trunc) << good;

@@ -63,8 +63,9 @@ ssim = 0.99
 // Each time, frame and dt knows where it is written: checked against the scene's clip when the
 // case runs, an error points at the value (issue 29).
 TEST(Suite, EachTimeFrameAndDtKnowsItsLineAndColumn) {
-  auto s = parse("[[case]]\nname = \"a\"\nscene = \"a.toml\"\ntimes = [0.5, 1e300]\n"
-                 "dt = 1e-300\n[[case]]\nname = \"b\"\nscene = \"a.toml\"\nframes = [3]\n");
+  auto s = parse(
+      "[[case]]\nname = \"a\"\nscene = \"a.toml\"\ntimes = [0.5, 1e300]\n"
+      "dt = 1e-300\n[[case]]\nname = \"b\"\nscene = \"a.toml\"\nframes = [3]\n");
   ASSERT_TRUE(s) << s.error().text();
   const Case& a = s->cases[0];
   ASSERT_EQ(a.timesAt.size(), 2u);
