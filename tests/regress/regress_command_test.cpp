@@ -350,6 +350,121 @@ TEST_F(RegressCommand, JobsWriteTheSameGoldensAndVerdicts) {
   EXPECT_EQ(temporaries(), std::vector<std::string>{});
 }
 
+// A case's times and dt are checked against its scene's clip as `flurry render` checks --at and
+// --dt (cli/validators.h), at the value's line and column (issue 29): times = [1e300] once
+// wrapped to frame -9223372036854775808 and dt = 1e-300 drew frame 0 as frame 1, both written
+// as goldens with exit 0. Each case alone cannot run; no golden is written for it.
+TEST_F(RegressCommand, ACasesTimesAndDtAreCheckedAsRenderChecksThem) {
+  std::ofstream(dir_ / "suite.toml", std::ios::app)
+      << "[[case]]\nname = \"far\"\nscene = \"cloud.toml\"\ntimes = [0.5, 1e300]\n"
+         "[[case]]\nname = \"fine\"\nscene = \"throw.toml\"\nframes = [1]\ndt = 1e-300\n";
+  const test::Result r = regress("--update=missing");
+  EXPECT_EQ(r.status, 4) << r.output;
+  const std::string suite = (dir_ / "suite.toml").string();
+  EXPECT_NE(r.output.find(suite + ":21:15: case 'far': time 1e+300 s is past the clip's last "
+                                  "frame, 29 (at "),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(suite + ":26:6: case 'fine': 'dt' duration / dt = 1 s / 1e-300 s = "
+                                  "1e+300 steps, more than one run takes (1e+09)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(verdict("far"), "could not run");
+  EXPECT_EQ(verdict("fine"), "could not run");
+  EXPECT_EQ(verdict("cloud"), "updated");  // the group's other case still ran
+  for (const auto& e : fs::directory_iterator(dir_ / "golden")) {
+    EXPECT_NE(e.path().filename().string().rfind("far", 0), 0u) << e.path();
+    EXPECT_NE(e.path().filename().string().rfind("fine", 0), 0u) << e.path();
+  }
+}
+
+// Every field of a golden's sidecar is checked against what it vouches for (issue 29): its
+// frame and size whole numbers in range, the frame the one the case draws, the size its PNG's,
+// the hash 16 hex digits. Each edit makes the frame one that could not run, naming the field.
+TEST_F(RegressCommand, ASidecarsFieldsAreCheckedAgainstTheFrameAndThePng) {
+  makeGoldens();
+  const std::string good = read(golden("spring.json"));
+  const std::regex frameField("\"frame\": ([0-9]+)");
+  std::smatch frame;
+  ASSERT_TRUE(std::regex_search(good, frame, frameField)) << good;
+  const std::string other = std::to_string(std::stoll(frame[1].str()) + 1);
+  const std::string hash = good.substr(good.find("\"state_hash\": \"") + 15, 16);
+  const struct {
+    std::string from, to, why;
+  } edits[] = {
+      {frame[0].str(), "\"frame\": -9223372036854775808", "'frame' must be a whole number 0 to"},
+      {frame[0].str(), "\"frame\": 1e300", "'frame' must be a whole number 0 to"},
+      {frame[0].str(), "\"frame\": 2.5", "'frame' must be a whole number 0 to"},
+      {frame[0].str(), "\"frame\": " + other,
+       "the golden is of frame " + other + ", this case draws frame " + frame[1].str()},
+      {"\"width\": 96", "\"width\": 97", "its golden is 97x64, where"},
+      {"\"width\": 96", "\"width\": 1e300", "'width' must be a whole number 1 to 16384"},
+      {"\"height\": 64", "\"height\": 0", "'height' must be a whole number 1 to 16384"},
+      {hash, hash + "0", "'state_hash' is not 16 hex digits"},
+      {"\"time\": ", "\"time\": -", "'time' must be a number 0 to"},
+  };
+  for (const auto& e : edits) {
+    std::string text = good;
+    text.replace(text.find(e.from), e.from.size(), e.to);
+    std::ofstream(golden("spring.json"), std::ios::trunc) << text;
+    const test::Result r = regress();
+    EXPECT_EQ(r.status, 4) << e.to << ": " << r.output;
+    EXPECT_NE(r.output.find("spring.json"), std::string::npos) << e.to << ": " << r.output;
+    EXPECT_NE(r.output.find(e.why), std::string::npos) << e.to << ": " << r.output;
+    EXPECT_EQ(verdict("spring"), "could not run") << e.to;
+    EXPECT_EQ(verdict("cloud"), "pass") << e.to;
+  }
+}
+
+// Two runs into one --report folder at once (issue 29): the folder is locked (flock on its
+// .flurry-regress.lock) by the run that gets it first, and the other is refused at once with
+// exit 2, before it writes anything there; so the report is one run's verdicts with that run's
+// images. Before, both exited 0 and the report showed one suite's verdicts with the other's
+// images. Each suite draws a case "x" of its own scene, slow enough (200,000 particles at 1 s:
+// seconds of simulation) that the two runs overlap.
+TEST_F(RegressCommand, TwoRunsIntoOneReportFolderAreOneRunsReport) {
+  const std::string slow =
+      "dimension = 3\nduration = 2.0\ndt = 0.0333333333333333\n[[emitter]]\nrate = 200000\n"
+      "lifetime = 10.0\nbox_min = [-5, 0, -5]\nbox_max = [5, 5, 5]\n[[force]]\n"
+      "type = \"gravity\"\n[render.camera]\nposition = [0, 2, 20]\nlook_at = [0, 2, 0]\n"
+      "[render.points]\ncolor = COLOR\n";
+  for (const char* run : {"a", "b"}) {
+    std::string scene = slow;
+    scene.replace(scene.find("COLOR"), 5, run[0] == 'a' ? "[1, 0, 0, 1]" : "[0, 0, 1, 1]");
+    std::ofstream(dir_ / (std::string(run) + ".toml")) << scene;
+    std::ofstream(dir_ / (std::string(run) + "-suite.toml"))
+        << "goldens = \"golden-" << run << "\"\n[defaults]\nwidth = 96\nheight = 64\n"
+        << "[[case]]\nname = \"x\"\nscene = \"" << run << ".toml\"\ntimes = [1]\n";
+  }
+  const fs::path report = dir_ / "report";
+  const auto command = [&](const char* run) {
+    std::ostringstream line;  // (flurry regress SUITE ... > run.log 2>&1; echo $? > run.rc)
+    line << "(" << FLURRY_BINARY << " regress " << (dir_ / run).string() << "-suite.toml"
+         << " --update=all --report " << report.string() << " > " << (dir_ / run).string()
+         << ".log 2>&1; echo $? > " << (dir_ / run).string() << ".rc)";
+    return line.str();
+  };
+  ASSERT_EQ(test::runShell(command("a") + " & " + command("b") + " & wait").status, 0);
+  const int a = std::stoi(read(dir_ / "a.rc")), b = std::stoi(read(dir_ / "b.rc"));
+  ASSERT_EQ(std::min(a, b), 0) << read(dir_ / "a.log") << read(dir_ / "b.log");
+  ASSERT_EQ(std::max(a, b), 2) << "both ran: " << read(dir_ / "a.log") << read(dir_ / "b.log");
+  const std::string winner = a == 0 ? "a" : "b", loser = a == 0 ? "b" : "a";
+  EXPECT_NE(read(dir_ / (loser + ".log"))
+                .find(report.string() + ": another flurry regress (pid "),
+            std::string::npos)
+      << read(dir_ / (loser + ".log"));
+  EXPECT_FALSE(fs::exists(dir_ / ("golden-" + loser))) << "the refused run wrote nothing";
+  EXPECT_EQ(results().find("suite")->string, (dir_ / (winner + "-suite.toml")).string());
+  EXPECT_EQ(read(report / "x.new.png"), read(dir_ / ("golden-" + winner) / "x.png"));
+  // The lock goes with the run: the next run into the folder is this one's report.
+  ASSERT_EQ(test::runFlurry("regress " + (dir_ / (loser + "-suite.toml")).string() +
+                            " --update=all --report " + report.string())
+                .status,
+            0);
+  EXPECT_EQ(results().find("suite")->string, (dir_ / (loser + "-suite.toml")).string());
+  EXPECT_EQ(read(report / "x.new.png"), read(dir_ / ("golden-" + loser) / "x.png"));
+}
+
 // The report as its reader sees it: opened in headless Chromium (Debian's chromium, which the
 // wrapper installs), its screenshot is not blank, and the page's DOM, after its script has run,
 // lists one row per frame with the failures first.
