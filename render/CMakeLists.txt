@@ -43,6 +43,7 @@ add_library(flurry_render STATIC
   video_muxer.cpp
   video_gif.cpp
   text.cpp
+  truetype_check.cpp
   plot.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
 flurry_include_root(flurry_render render)

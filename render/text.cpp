@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "base/fnv.h"
+#include "render/truetype_check.h"
 
 #define STB_TRUETYPE_IMPLEMENTATION
 #define STBTT_STATIC
@@ -20,12 +21,14 @@ struct Font::Info {
 
 namespace {
 
-bool readFile(const std::string& path, std::vector<std::uint8_t>& out) {
+// Reads up to `limit` bytes and one more (so that a longer file is seen to be longer).
+bool readFile(const std::string& path, std::vector<std::uint8_t>& out,
+              std::size_t limit = std::size_t(-1) - 1) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return false;
   std::uint8_t buffer[65536];
   std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
+  while (out.size() <= limit && (n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
     out.insert(out.end(), buffer, buffer + n);
   const bool ok = !std::ferror(f);
   std::fclose(f);
@@ -91,7 +94,7 @@ std::uint64_t Font::fileHash(const std::string& path) {
 
 Result<std::shared_ptr<Font>> Font::load(const std::string& path, std::uint64_t expectedHash) {
   std::shared_ptr<Font> font(new Font());
-  if (!readFile(path, font->bytes_))
+  if (!readFile(path, font->bytes_, kMaxFontBytes))
     return badInput(path + ": cannot read the font (" + std::strerror(errno) +
                     "); give a TrueType file (.ttf) as [render] font");
   const std::uint64_t hash = fnv1a(font->bytes_.data(), font->bytes_.size());
@@ -103,11 +106,23 @@ Result<std::shared_ptr<Font>> Font::load(const std::string& path, std::uint64_t 
     return badInput(path + ": not the DejaVu Sans of fonts-dejavu-core 2.37 (" + text +
                     "); install that package, or give [render] font");
   }
+  // stb_truetype reads wherever the file's offsets point: the font is proved safe first.
+  const std::string wrong = checkTrueType(font->bytes_.data(), font->bytes_.size());
+  if (!wrong.empty())
+    return badInput(path + ": not a usable TrueType font (" + wrong +
+                    "); give a .ttf file as [render] font");
   font->info_ = std::make_unique<Info>();
-  const int offset = stbtt_GetFontOffsetForIndex(font->bytes_.data(), 0);
-  if (offset < 0 || !stbtt_InitFont(&font->info_->font, font->bytes_.data(), offset))
-    return badInput(path + ": not a TrueType font stb_truetype can read; give a .ttf file");
+  if (!stbtt_InitFont(&font->info_->font, font->bytes_.data(), 0))
+    return badInput(path + ": not a usable TrueType font (stb_truetype refuses it)" +
+                    "; give a .ttf file as [render] font");
   return font;
+}
+
+int Font::glyphIndex(char32_t codepoint) const {
+  // checkTrueType proved stb's reads for glyphs below numGlyphs only; a cmap may map a code
+  // point to any index (format 12 to any 32-bit one), and such a glyph is the missing glyph.
+  const int g = stbtt_FindGlyphIndex(&info_->font, int(codepoint));
+  return g >= 0 && g < info_->font.numGlyphs ? g : 0;
 }
 
 const Font::Glyph& Font::glyph(char32_t codepoint, float sizePx) {
@@ -117,11 +132,18 @@ const Font::Glyph& Font::glyph(char32_t codepoint, float sizePx) {
   Glyph g;
   const stbtt_fontinfo* f = &info_->font;
   const float scale = stbtt_ScaleForPixelHeight(f, sizePx);
+  const int index = glyphIndex(codepoint);
   int advance = 0, bearing = 0;
-  stbtt_GetCodepointHMetrics(f, int(codepoint), &advance, &bearing);
+  stbtt_GetGlyphHMetrics(f, index, &advance, &bearing);
   g.advance = float(advance) * scale;
-  unsigned char* bitmap = stbtt_GetCodepointBitmap(f, scale, scale, int(codepoint), &g.width,
-                                                   &g.height, &g.left, &g.top);
+  // stb allocates width x height in an int, from the glyph's own box: a box far larger than the
+  // size asked for (a font's wrong box, or a glyph at thousands of px) is not drawn.
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  stbtt_GetGlyphBitmapBox(f, index, scale, scale, &x0, &y0, &x1, &y1);
+  if (double(x1 - x0) * double(y1 - y0) > kMaxGlyphPixels)
+    return glyphs_.emplace(key, std::move(g)).first->second;
+  unsigned char* bitmap =
+      stbtt_GetGlyphBitmap(f, scale, scale, index, &g.width, &g.height, &g.left, &g.top);
   if (bitmap) g.coverage.assign(bitmap, bitmap + std::size_t(g.width) * std::size_t(g.height));
   stbtt_FreeBitmap(bitmap, nullptr);
   return glyphs_.emplace(key, std::move(g)).first->second;
@@ -129,7 +151,7 @@ const Font::Glyph& Font::glyph(char32_t codepoint, float sizePx) {
 
 float Font::kerning(char32_t a, char32_t b, float sizePx) const {
   const stbtt_fontinfo* f = &info_->font;
-  return float(stbtt_GetCodepointKernAdvance(f, int(a), int(b))) *
+  return float(stbtt_GetGlyphKernAdvance(f, glyphIndex(a), glyphIndex(b))) *
          stbtt_ScaleForPixelHeight(f, sizePx);
 }
 

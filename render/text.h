@@ -23,7 +23,10 @@ inline constexpr std::uint64_t kDefaultFontHash = 0xadadfef763426946ull;
 
 class Font {
  public:
-  // Reads a TrueType file. `expectedHash` != 0: refuses a file with other bytes.
+  // A glyph's bitmap may have this many pixels (4096 x 4096); a larger one is not drawn.
+  static constexpr double kMaxGlyphPixels = 4096.0 * 4096.0;
+  // Reads a TrueType file. `expectedHash` != 0: refuses a file with other bytes. A file that
+  // stb_truetype cannot read safely (render/truetype_check.h) is BadInput, saying what is wrong.
   static Result<std::shared_ptr<Font>> load(const std::string& path, std::uint64_t expectedHash);
   ~Font();
   Font(const Font&) = delete;
@@ -45,6 +48,8 @@ class Font {
 
  private:
   Font() = default;
+  // The glyph stb draws for a code point; 0 (the missing glyph) past the font's glyphs.
+  int glyphIndex(char32_t codepoint) const;
   struct Info;
   std::unique_ptr<Info> info_;
   std::vector<std::uint8_t> bytes_;

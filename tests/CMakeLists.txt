@@ -144,3 +144,9 @@ function(flurry_farm_test name script)
 endfunction()
 flurry_farm_test(ClipThroughSlurmMatchesOneMachine clip_test.py)
 flurry_farm_test(SweepGathersEveryRun sweep_test.py)
+
+# Fonts on the CPU, no GL: a bad [render] font is refused before stb_truetype reads it.
+add_executable(flurry_text_tests render/font_test.cpp)
+target_include_directories(flurry_text_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flurry_text_tests PRIVATE flurry_render GTest::gtest_main flurry_warnings)
+gtest_discover_tests(flurry_text_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
