@@ -88,6 +88,10 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
   std::vector<render::Overlay> overlays = view.overlays;
   if (!title.empty()) overlays.insert(overlays.begin(), titleOverlay());
   if (overlays.empty() && view.plots.empty()) return std::unique_ptr<FrameOverlays>();
+  // Here the frame is known (the scene's size, --width, --height, a sheet's or a tile's share).
+  for (const render::Plot& plot : view.plots)
+    if (Status fits = render::checkPlotFits(plot, view.width, view.height); !fits)
+      return fits.error();
   std::unique_ptr<FrameOverlays> out(new FrameOverlays());
   for (const render::Overlay& o : overlays) {
     std::string why;

@@ -55,4 +55,4 @@ target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry
 # The camera and image settings alone (plain data): what the scene loader fills from [render].
 add_library(flurry_view INTERFACE)
 flurry_include_root(flurry_view render HEADERS view.h text_template.h)
-target_link_libraries(flurry_view INTERFACE Eigen3::Eigen)
+target_link_libraries(flurry_view INTERFACE Eigen3::Eigen flurry_base)

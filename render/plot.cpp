@@ -3,9 +3,28 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace flurry::render {
 namespace {
+
+// A pixel coordinate as an int, clamped to [-1, limit + 1] first: a box or line far outside the
+// image (or not finite) costs no more than one at its edge, and its conversion is defined.
+int clampedPixel(float v, int limit) {
+  if (!(v > -1.0f)) return -1;
+  if (!(v < float(limit) + 1.0f)) return limit + 1;
+  return int(v);
+}
+int floorPixel(float v, int limit) {
+  return clampedPixel(std::floor(v), limit);
+}
+int ceilPixel(float v, int limit) {
+  return clampedPixel(std::ceil(v), limit);
+}
+
+// A tick loop ends after this many ticks even if its step no longer moves the value (a step
+// below the value's precision); tickStep gives 3 to 7.
+constexpr int kMaxTicks = 16;
 
 void blendPixel(Image& image, int x, int y, const Eigen::Vector4f& c, float a) {
   if (x < 0 || y < 0 || x >= image.width || y >= image.height || a <= 0) return;
@@ -58,6 +77,27 @@ const char* seriesTitle(const std::string& series) {
 
 }  // namespace
 
+Status checkPlotFits(const Plot& plot, int width, int height) {
+  const double rows = 720, columns = 720.0 * width / height;  // the frame in px at 720 rows
+  std::ostringstream frame;
+  frame << "the " << width << "x" << height << " frame it is drawn on, " << columns
+        << " x 720 px at 720 rows";
+  if (plot.size.x() > columns || plot.size.y() > rows) {
+    std::ostringstream why;
+    why << "'size' = [" << plot.size.x() << ", " << plot.size.y() << "] px is larger than "
+        << frame.str() << "; give a size of at most [" << std::floor(columns) << ", 720]";
+    return badInput(why.str(), plot.sizeAt);
+  }
+  if (plot.atGiven && !(plot.at.x() >= 0 && plot.at.x() <= columns && plot.at.y() >= 0 &&
+                        plot.at.y() <= rows)) {
+    std::ostringstream why;
+    why << "'at' = [" << plot.at.x() << ", " << plot.at.y() << "] px is outside "
+        << frame.str() << "; give a point in [0, " << std::floor(columns) << "] x [0, 720]";
+    return badInput(why.str(), plot.atAt);
+  }
+  return {};
+}
+
 PlotArea plotArea(const Image& image, const Plot& plot) {
   const float scale = float(image.height) / 720.0f;
   const float w = plot.size.x() * scale, h = plot.size.y() * scale, margin = 16 * scale;
@@ -89,10 +129,10 @@ std::vector<Eigen::Vector2f> plotPolyline(const PlotSeries& s, const PlotArea& a
 void drawLine(Image& image, Eigen::Vector2f a, Eigen::Vector2f b, const Eigen::Vector4f& colour,
               float width) {
   const float r = 0.5f * width + 1;
-  const int x0 = int(std::floor(std::min(a.x(), b.x()) - r)),
-            x1 = int(std::ceil(std::max(a.x(), b.x()) + r));
-  const int y0 = int(std::floor(std::min(a.y(), b.y()) - r)),
-            y1 = int(std::ceil(std::max(a.y(), b.y()) + r));
+  const int x0 = floorPixel(std::min(a.x(), b.x()) - r, image.width),
+            x1 = ceilPixel(std::max(a.x(), b.x()) + r, image.width);
+  const int y0 = floorPixel(std::min(a.y(), b.y()) - r, image.height),
+            y1 = ceilPixel(std::max(a.y(), b.y()) + r, image.height);
   const Eigen::Vector2f d = b - a;
   const float length2 = std::max(d.squaredNorm(), 1e-12f);
   for (int y = std::max(0, y0); y <= std::min(image.height - 1, y1); ++y)
@@ -116,9 +156,13 @@ struct PlotSpans {
 void drawFrame(Image& image, const PlotArea& a, const Plot& plot, float line) {
   const float bw = a.width / 0.78f, bh = a.height / 0.68f;
   const float bx = a.left - 0.17f * bw, by = a.top - 0.15f * bh;
-  for (int y = int(by); y < int(by + bh); ++y)
-    for (int x = int(bx); x < int(bx + bw); ++x)
-      blendPixel(image, x, y, plot.boxColor, plot.boxColor[3]);
+  // Clipped to the image before the loop: a box of 1e9 px spun for minutes (issue 29).
+  const int x0 = std::max(0, clampedPixel(bx, image.width)),
+            x1 = std::min(image.width, clampedPixel(bx + bw, image.width));
+  const int y0 = std::max(0, clampedPixel(by, image.height)),
+            y1 = std::min(image.height, clampedPixel(by + bh, image.height));
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) blendPixel(image, x, y, plot.boxColor, plot.boxColor[3]);
   const Eigen::Vector2f origin(a.left, a.top + a.height), right(a.left + a.width, a.top + a.height);
   drawLine(image, origin, right, plot.axisColor, line);
   drawLine(image, origin, Eigen::Vector2f(a.left, a.top), plot.axisColor, line);
@@ -129,13 +173,16 @@ void drawTicks(Image& image, Font& font, const PlotArea& a, const Plot& plot, co
                float line) {
   const float scale = float(image.height) / 720.0f;
   const double ty = tickStep(r.y0, r.y1), tt = tickStep(r.t0, r.t1);
-  for (double v = std::ceil(r.y0 / ty) * ty; v <= r.y1; v += ty) {
+  int ticks = 0;
+  for (double v = std::ceil(r.y0 / ty) * ty; v <= r.y1 && ticks < kMaxTicks; v += ty, ++ticks) {
     const float py = a.top + float((r.y1 - v) / (r.y1 - r.y0)) * a.height;
     drawLine(image, {a.left - 4 * scale, py}, {a.left, py}, plot.axisColor, line);
     label(image, font, tickLabel(v, ty), a.left - 7 * scale, py, Overlay::Anchor::Right, 15,
           plot.axisColor);
   }
-  for (double v = std::ceil(r.t0 / tt) * tt; v <= r.t1 + 1e-9; v += tt) {
+  ticks = 0;
+  for (double v = std::ceil(r.t0 / tt) * tt; v <= r.t1 + 1e-9 && ticks < kMaxTicks;
+       v += tt, ++ticks) {
     const float px = a.left + float((v - r.t0) / (r.t1 - r.t0)) * a.width;
     drawLine(image, {px, a.top + a.height}, {px, a.top + a.height + 4 * scale}, plot.axisColor,
              line);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "render/image.h"
 #include "render/text.h"
 #include "render/view.h"
@@ -16,6 +17,11 @@ namespace flurry::render {
 struct PlotSeries {
   std::vector<double> t, y;  // s, and the value at each time (ascending t)
 };
+
+// Whether the plot fits the frame it is drawn on, width x height px: its size no larger than the
+// frame and its `at` inside it, both in px at 720 rows (the frame is 720 x width / height by 720
+// of them). BadInput at the plot's `size` or `at` key, with both figures.
+Status checkPlotFits(const Plot& plot, int width, int height);
 
 // The data area of a plot in image pixels (the box less its margins for the tick labels).
 struct PlotArea {

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "base/error.h"
+
 namespace flurry::render {
 
 struct Camera {
@@ -84,6 +86,10 @@ struct Overlay {
 
 // A chart of a series of the simulation against time, over the frame (render/plot.h).
 struct Plot {
+  // A plot's box may be at most this many px (at 720 rows) each way, and `at` this far from the
+  // top-left corner, whatever the frame: the scene loader's bound, before the frame is known
+  // (render::checkPlotFits checks against the frame).
+  static constexpr double kMaxExtent = 16384;
   static constexpr std::array<std::string_view, 5> kSeries = {"energy", "kinetic", "potential",
                                                               "strain", "distance"};
   std::string series = "energy";
@@ -96,6 +102,9 @@ struct Plot {
   bool atGiven = false;
   Eigen::Vector2f at{0, 0};        // px from the top-left at 720 rows
   Eigen::Vector2f size{400, 220};  // px at 720 rows, the whole box
+  // Where the scene gave `size` and `at` (its [[plot]] table where it left them out): the frame
+  // is known only when the plot is laid out (--width and --height come later), and checked then.
+  SourceLocation sizeAt, atAt;
   Eigen::Vector4f color{1.0f, 0.75f, 0.25f, 1};
   Eigen::Vector4f axisColor{0.9f, 0.9f, 0.9f, 1};
   Eigen::Vector4f boxColor{0, 0, 0, 0.55f};

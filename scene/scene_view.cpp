@@ -115,6 +115,12 @@ void readReference(Reader& r, const sim::Model& m, render::Plot& p) {
   }
 }
 
+// Where `key` was given, or the table's place when it was not.
+SourceLocation placeOf(Reader& r, std::string_view key) {
+  const toml::source_region& at = r.has(key) ? r.node(key)->source() : r.table().source();
+  return {at.path ? *at.path : std::string(), int(at.begin.line), int(at.begin.column)};
+}
+
 render::Plot readPlot(Reader& r, const sim::Model& m) {
   render::Plot p;
   const std::vector<std::string> series(render::Plot::kSeries.begin(), render::Plot::kSeries.end());
@@ -122,10 +128,19 @@ render::Plot readPlot(Reader& r, const sim::Model& m) {
   readReference(r, m, p);
   p.title = text(r, "title", "");
   readPlace(r, "top_right", p.anchor, p.atGiven, p.at);
+  // The frame is checked against when the plot is laid out (render::checkPlotFits); here, a
+  // bound for any frame, so that no later arithmetic sees 1e9 px.
+  const double most = render::Plot::kMaxExtent;
+  if (p.atGiven && !(p.at.x() >= 0 && p.at.y() >= 0 && p.at.x() <= most && p.at.y() <= most))
+    fail(*r.node("at"), r.where("'at' must be [x, y] px from the frame's top-left corner, each "
+                                "from 0 to " + format(most)));
   const Vec3 size = r.vector("size", Vec3(400, 220, 0), 2, "px");
-  if (!(size.x() >= 40 && size.y() >= 40))
-    fail(*r.node("size"), r.where("'size' must be [width, height] of at least 40 px each"));
+  if (!(size.x() >= 40 && size.y() >= 40 && size.x() <= most && size.y() <= most))
+    fail(*r.node("size"), r.where("'size' must be [width, height] of 40 to " + format(most) +
+                                  " px each"));
   p.size = Eigen::Vector2f(float(size.x()), float(size.y()));
+  p.sizeAt = placeOf(r, "size");
+  p.atAt = placeOf(r, "at");
   p.color = color(r, "color", p.color.cast<double>()).cast<float>();
   return p;
 }
