@@ -93,11 +93,11 @@ std::uint64_t Font::fileHash(const std::string& path) {
 }
 
 Result<std::shared_ptr<Font>> Font::load(const std::string& path, std::uint64_t expectedHash) {
-  std::shared_ptr<Font> font(new Font());
-  if (!readFile(path, font->bytes_, kMaxFontBytes))
+  std::vector<std::uint8_t> bytes;
+  if (!readFile(path, bytes, kMaxFontBytes))
     return badInput(path + ": cannot read the font (" + std::strerror(errno) +
                     "); give a TrueType file (.ttf) as [render] font");
-  const std::uint64_t hash = fnv1a(font->bytes_.data(), font->bytes_.size());
+  const std::uint64_t hash = fnv1a(bytes.data(), bytes.size());
   if (expectedHash != 0 && hash != expectedHash) {
     char text[80];
     std::snprintf(text, sizeof text, "FNV-1a %016llx, expected %016llx",
@@ -106,14 +106,21 @@ Result<std::shared_ptr<Font>> Font::load(const std::string& path, std::uint64_t 
     return badInput(path + ": not the DejaVu Sans of fonts-dejavu-core 2.37 (" + text +
                     "); install that package, or give [render] font");
   }
+  return fromBytes(std::move(bytes), path);
+}
+
+Result<std::shared_ptr<Font>> Font::fromBytes(std::vector<std::uint8_t> bytes,
+                                              const std::string& name) {
+  std::shared_ptr<Font> font(new Font());
+  font->bytes_ = std::move(bytes);
   // stb_truetype reads wherever the file's offsets point: the font is proved safe first.
   const std::string wrong = checkTrueType(font->bytes_.data(), font->bytes_.size());
   if (!wrong.empty())
-    return badInput(path + ": not a usable TrueType font (" + wrong +
+    return badInput(name + ": not a usable TrueType font (" + wrong +
                     "); give a .ttf file as [render] font");
   font->info_ = std::make_unique<Info>();
   if (!stbtt_InitFont(&font->info_->font, font->bytes_.data(), 0))
-    return badInput(path + ": not a usable TrueType font (stb_truetype refuses it)" +
+    return badInput(name + ": not a usable TrueType font (stb_truetype refuses it)" +
                     "; give a .ttf file as [render] font");
   return font;
 }

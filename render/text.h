@@ -28,6 +28,9 @@ class Font {
   // Reads a TrueType file. `expectedHash` != 0: refuses a file with other bytes. A file that
   // stb_truetype cannot read safely (render/truetype_check.h) is BadInput, saying what is wrong.
   static Result<std::shared_ptr<Font>> load(const std::string& path, std::uint64_t expectedHash);
+  // The same from a file's bytes; `name` stands for the file in messages (the fuzz target's way).
+  static Result<std::shared_ptr<Font>> fromBytes(std::vector<std::uint8_t> bytes,
+                                                 const std::string& name);
   ~Font();
   Font(const Font&) = delete;
   Font& operator=(const Font&) = delete;
