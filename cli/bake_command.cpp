@@ -153,10 +153,14 @@ Status simulateClip(const BakeOptions& o, const BakePlan& p, BakeManifest& manif
     for (; next < p.steps.size() && p.steps[next] == s->stepCount(); ++next)
       if (Status ok = checkpoint(o, *s, manifest); !ok) return ok;
     if (s->stepCount() >= lastStep) break;
-    if (interrupted()) return Error{ErrorKind::Interrupted, "interrupted", {}};
-    s->step();
-    if (auto blowUp = s->findBlowUp())
-      return Error{ErrorKind::BlowUp, o.scene + ": " + sim::describeBlowUp(*blowUp, m), {}};
+    // On to the next frame or checkpoint, whichever comes first.
+    std::int64_t target = lastStep;
+    if (frame < p.frames) target = std::min(target, frameStep(frame));
+    if (next < p.steps.size()) target = std::min(target, p.steps[next]);
+    if (Status reached = s->advanceTo(target, interrupted); !reached) {
+      if (reached.error().kind == ErrorKind::Interrupted) return reached;
+      return Error{ErrorKind::BlowUp, o.scene + ": " + reached.error().message, {}};
+    }
   }
   progress.end();
   return {};

@@ -109,6 +109,12 @@ Result<CheckpointInfo> loadCheckpoint(const std::vector<unsigned char>& bytes,
         << " s: pass --dt " << info->dt;
     return badInput(out.str());
   }
+  // The method is part of the state's meaning: the integrator's scratch is not stored, but a
+  // state stepped on by another method is not the run that saved it.
+  if (info->method != model.method)
+    return badInput("saved by a run of " + std::string(methodName(info->method)) +
+                    ", this run steps with " + std::string(methodName(model.method)) +
+                    ": pass --method " + std::string(methodName(info->method)));
   const std::size_t body = bytes.size() - kHeaderBytes - kChecksumBytes;
   if (Status loaded = simulation.loadState(bytes.data() + kHeaderBytes, body, info->stateHash);
       !loaded)

@@ -68,7 +68,10 @@ std::vector<FrameResult> frames(std::initializer_list<Verdict> verdicts) {
   int k = 0;
   for (Verdict v : verdicts) {
     FrameResult r;
-    r.name = r.caseName = "c" + std::to_string(k++);
+    // Appended, not "c" + to_string(k): GCC 12 takes that for an overlapping memcpy (-Wrestrict).
+    r.caseName = "c";
+    r.caseName += std::to_string(k++);
+    r.name = r.caseName;
     r.verdict = v;
     r.why = "because <" + std::to_string(k) + ">";
     out.push_back(r);

@@ -152,6 +152,18 @@ TEST_F(BadCheckpoint, AnotherDtIsRefused) {
   expectRefused(bytes, "pass --dt");
 }
 
+// The method is in the header and compared: a symplectic Euler state stepped on by RK4 is no
+// run of either (a bake's method edited to rk4 rendered wrong frames with exit 0).
+TEST_F(BadCheckpoint, AnotherMethodIsRefused) {
+  Model other = model;
+  other.method = other.method == Method::RK4 ? Method::SymplecticEuler : Method::RK4;
+  target = Simulation::create(other);
+  model = other;
+  stepTo(*target, 0.5);
+  before = target->stateHash();
+  expectRefused(bytes, "pass --method");
+}
+
 // A checkpoint whose checksum and state hash are right, with one field changed: what a hand or
 // a bug could write. Body layout (sim/state_io.cpp): i32 dim, u64 count, i64 step, then each
 // array as u64 byte length and bytes, in the order phase, mass, invMass, birth, death, settled,
