@@ -89,7 +89,7 @@ const CLI::Validator& replaceableOutput() {
         Status ok = io::checkOutputTarget(path);
         return ok ? std::string() : ok.error().message;
       },
-      "FILE");
+      "");  // no word in the help: the option's own text says what it writes
   return v;
 }
 

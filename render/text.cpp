@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "base/fnv.h"
+#include "io/output_file.h"
 #include "render/truetype_check.h"
 
 #define STB_TRUETYPE_IMPLEMENTATION
@@ -20,20 +21,6 @@ struct Font::Info {
 };
 
 namespace {
-
-// Reads up to `limit` bytes and one more (so that a longer file is seen to be longer).
-bool readFile(const std::string& path, std::vector<std::uint8_t>& out,
-              std::size_t limit = std::size_t(-1) - 1) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
-  std::uint8_t buffer[65536];
-  std::size_t n = 0;
-  while (out.size() <= limit && (n = std::fread(buffer, 1, sizeof buffer, f)) > 0)
-    out.insert(out.end(), buffer, buffer + n);
-  const bool ok = !std::ferror(f);
-  std::fclose(f);
-  return ok;
-}
 
 // Blends `colour` with coverage a (0..1) over the pixel; the frame stays opaque.
 void blend(std::uint8_t* p, const Eigen::Vector4f& colour, float a) {
@@ -87,16 +74,16 @@ float lineWidth(Font& font, const std::u32string& line, float size) {
 Font::~Font() = default;
 
 std::uint64_t Font::fileHash(const std::string& path) {
-  std::vector<std::uint8_t> bytes;
-  if (!readFile(path, bytes)) return 0;
-  return fnv1a(bytes.data(), bytes.size());
+  Result<std::vector<unsigned char>> bytes = io::readFile(path, kMaxFontBytes, "font");
+  return bytes ? fnv1a(bytes->data(), bytes->size()) : 0;
 }
 
 Result<std::shared_ptr<Font>> Font::load(const std::string& path, std::uint64_t expectedHash) {
-  std::vector<std::uint8_t> bytes;
-  if (!readFile(path, bytes, kMaxFontBytes))
-    return badInput(path + ": cannot read the font (" + std::strerror(errno) +
-                    "); give a TrueType file (.ttf) as [render] font");
+  // A regular file (a FIFO would block the read) of at most kMaxFontBytes.
+  Result<std::vector<unsigned char>> read = io::readFile(path, kMaxFontBytes, "font");
+  if (!read)
+    return badInput(read.error().message + "; give a TrueType file (.ttf) as [render] font");
+  std::vector<std::uint8_t> bytes = std::move(*read);
   const std::uint64_t hash = fnv1a(bytes.data(), bytes.size());
   if (expectedHash != 0 && hash != expectedHash) {
     char text[80];

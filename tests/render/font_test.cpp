@@ -2,6 +2,7 @@
 // (render/truetype_check.h): "FILE: not a usable TrueType font (what is wrong)", never a crash.
 // CPU only, no GL.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -52,7 +53,9 @@ class BadFont : public testing::Test {
     return std::uint32_t(bytes_[at]) << 24 | std::uint32_t(bytes_[at + 1]) << 16 |
            std::uint32_t(bytes_[at + 2]) << 8 | bytes_[at + 3];
   }
-  std::uint32_t u16(std::size_t at) const { return std::uint32_t(bytes_[at]) << 8 | bytes_[at + 1]; }
+  std::uint32_t u16(std::size_t at) const {
+    return std::uint32_t(bytes_[at]) << 8 | bytes_[at + 1];
+  }
   bool longLoca() const { return u16(u32(record("head")) + 50) == 1; }
   // Where glyph g's record starts in the file.
   std::size_t glyphAt(std::size_t g) const {
@@ -95,15 +98,15 @@ TEST(TrueTypeCheck, DejaVuSansIsUsableAndDrawsAsBefore) {
 // The finding of issue 29: the first 500 to 200,000 bytes of DejaVu Sans crashed in Font::load
 // (stb_truetype read past the buffer); 12 and 100 bytes were refused.
 TEST_F(BadFont, EveryTruncationIsRefusedSayingWhatIsCutShort) {
-  for (std::size_t length : {std::size_t(0), std::size_t(11), std::size_t(12), std::size_t(100),
-                             std::size_t(500), std::size_t(1000), std::size_t(5000),
-                             std::size_t(20000), std::size_t(100000), std::size_t(200000),
-                             bytes_.size() / 2, bytes_.size() - 1}) {
+  for (std::size_t length :
+       {std::size_t(0), std::size_t(11), std::size_t(12), std::size_t(100), std::size_t(500),
+        std::size_t(1000), std::size_t(5000), std::size_t(20000), std::size_t(100000),
+        std::size_t(200000), bytes_.size() / 2, bytes_.size() - 1}) {
     const std::vector<std::uint8_t> cut(bytes_.begin(), bytes_.begin() + std::ptrdiff_t(length));
-    const std::string why = length < 12 ? "shorter than the 12-byte header"
-                            : length < 400 ? "table directory"
-                                           : "runs past the end of the " + std::to_string(length) +
-                                                 "-byte file";
+    const std::string why =
+        length < 12    ? "shorter than the 12-byte header"
+        : length < 400 ? "table directory"
+                       : "runs past the end of the " + std::to_string(length) + "-byte file";
     expectRefused(cut, "cut_" + std::to_string(length) + ".ttf", why);
   }
 }
@@ -146,7 +149,7 @@ TEST_F(BadFont, ACompositeGlyphThatUsesItselfIsRefused) {
   for (std::size_t g = 1; g < glyphs; ++g) {
     const std::size_t at = glyphAt(g);
     if (at == glyphAt(g + 1) || !(b[at] & 0x80)) continue;  // empty, or not a composite
-    put16(b, at + 12, std::uint32_t(g));  // its first component: itself
+    put16(b, at + 12, std::uint32_t(g));                    // its first component: itself
     expectRefused(b, "cycle.ttf", "glyph " + std::to_string(g) + " is a component of itself");
     return;
   }
@@ -161,8 +164,7 @@ TEST_F(BadFont, RandomlyCorruptedFontsAreRefusedOrDrawnNeverCrash) {
   int refused = 0;
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<std::uint8_t> b = bytes_;
-    for (int k = 0; k < 4; ++k)
-      b[random() % (directoryAndMetrics + 4096)] = std::uint8_t(random());
+    for (int k = 0; k < 4; ++k) b[random() % (directoryAndMetrics + 4096)] = std::uint8_t(random());
     auto font = Font::load(write(b, "random.ttf"), 0);
     if (!font) {
       ++refused;
@@ -172,6 +174,20 @@ TEST_F(BadFont, RandomlyCorruptedFontsAreRefusedOrDrawnNeverCrash) {
       (void)(*font)->glyph(c, 20), (void)(*font)->kerning(c, U'A', 20);
   }
   EXPECT_GT(refused, 0);
+}
+
+// A font that is no regular file is refused before it is opened for reading: a FIFO with no
+// writer hung the read, a device would be read until memory ran out.
+TEST_F(BadFont, AFifoOrADeviceIsRefusedWithoutReadingIt) {
+  const std::string fifo = (dir_ / "font.ttf").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {fifo, std::string("/dev/zero")}) {
+    Result<std::shared_ptr<Font>> font = Font::load(path, 0);
+    ASSERT_FALSE(font) << path;
+    EXPECT_NE(font.error().message.find(path + ": is a "), std::string::npos)
+        << font.error().message;
+    EXPECT_NE(font.error().message.find(", not a font"), std::string::npos) << font.error().message;
+  }
 }
 
 }  // namespace
