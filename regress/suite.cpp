@@ -2,6 +2,7 @@
 
 #include <fnmatch.h>
 
+#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -141,6 +142,43 @@ Case readCase(Reader& r, const Case& defaults, const fs::path& folder, std::set<
   return c;
 }
 
+std::string lowered(std::string text) {
+  for (char& c : text) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+// Whether `name` starts with `stem` + `mark` and, for "-f", goes on in digits alone.
+bool extends(const std::string& name, const std::string& stem, const std::string& mark) {
+  if (name.size() <= stem.size() + mark.size() || name.compare(0, stem.size(), stem) != 0 ||
+      name.compare(stem.size(), mark.size(), mark) != 0)
+    return false;
+  return mark != "-f" ||
+         name.find_first_not_of("0123456789", stem.size() + mark.size()) == std::string::npos;
+}
+
+// Each case's goldens are NAME.png, NAME-fK.png for a case of several frames (K its frame
+// index), and NAME.RENDERER.png for a renderer's variant: no two cases may write one file, with
+// names compared ignoring case (as a case-insensitive file system, macOS's, compares them).
+void checkNamesDoNotCollide(const std::vector<Case>& cases) {
+  for (const Case& a : cases)
+    for (const Case& b : cases) {
+      if (&a == &b) continue;
+      const std::string x = lowered(a.name), y = lowered(b.name);
+      const bool several = a.times.size() + a.frames.size() > 1;
+      std::string why;
+      if (x == y && &a < &b)
+        why = "the same golden file as case '" + a.name + "' on a file system that ignores case";
+      else if (several && extends(y, x, "-f"))
+        why = "the name of a frame of case '" + a.name + "' (" + a.name + "-fK.png)";
+      else if (extends(y, x, "."))
+        why = "the name of a renderer's variant of case '" + a.name + "' (" + a.name +
+              ".RENDERER.png)";
+      if (!why.empty())
+        throw scene::detail::SceneError{b.where.line, b.where.column,
+                                        "case '" + b.name + "': " + why + "; give it another name"};
+    }
+}
+
 Suite readSuite(const toml::table& root, const std::string& name, const fs::path& folder) {
   Reader top(root, "");
   Suite suite;
@@ -157,6 +195,7 @@ Suite readSuite(const toml::table& root, const std::string& name, const fs::path
   scene::detail::eachTable(top, "case", [&](Reader& r) {
     suite.cases.push_back(readCase(r, defaults, folder, seen, name));
   });
+  checkNamesDoNotCollide(suite.cases);
   if (suite.cases.empty())
     fail(root.source(),
          "the suite has no cases; add one: [[case]] name = \"a\" scene = "

@@ -124,6 +124,29 @@ TEST(Suite, NamesAreUniqueFileNames) {
   EXPECT_NE(slash.error().message.find("file name"), std::string::npos);
 }
 
+// Names whose goldens could be one file: the same name in another case (a case-insensitive
+// file system), a frame of a case of several frames (NAME-fK.png), a renderer's variant
+// (NAME.RENDERER.png). Each is refused at the later case's table.
+TEST(Suite, NamesWhoseGoldensCouldBeOneFileAreRefused) {
+  const std::string a = "[[case]]\nname = \"snow\"\nscene = \"a.toml\"\ntimes = [0, 1]\n";
+  for (const auto& [other, says] : std::vector<std::pair<std::string, std::string>>{
+           {"Snow", "a file system that ignores case"},
+           {"snow-f30", "a frame of case 'snow'"},
+           {"snow.llvmpipe", "a renderer's variant of case 'snow'"}}) {
+    auto both = parse(a + "[[case]]\nname = \"" + other + "\"\nscene = \"b.toml\"\ntimes = [0]\n");
+    ASSERT_FALSE(both) << other;
+    EXPECT_NE(both.error().message.find("case '" + other + "': "), std::string::npos)
+        << both.error().message;
+    EXPECT_NE(both.error().message.find(says), std::string::npos) << both.error().message;
+    EXPECT_EQ(both.error().where->line, 5) << other;
+  }
+  // A case of one frame has no -fK goldens; names that only look alike are fine.
+  EXPECT_TRUE(
+      parse("[[case]]\nname = \"a\"\nscene = \"a.toml\"\ntimes = [0]\n"
+            "[[case]]\nname = \"a-f1\"\nscene = \"a.toml\"\ntimes = [0]\n"
+            "[[case]]\nname = \"a-fx\"\nscene = \"a.toml\"\ntimes = [0]\n"));
+}
+
 TEST(Suite, UnknownMethodListsTheValidOnes) {
   auto s = parse("[[case]]\nname = \"a\"\nscene = \"a.toml\"\ntimes = [0]\nmethod = \"rk5\"\n");
   ASSERT_FALSE(s);
