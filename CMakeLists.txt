@@ -22,9 +22,12 @@ target_compile_options(flurry_warnings INTERFACE -Wall -Wextra -Werror=switch -f
 if(FLURRY_NATIVE)
   target_compile_options(flurry_warnings INTERFACE -march=native)
 endif()
+# The sanitizer lane also runs the asserts (programmer errors: a model that breaks an invariant
+# of sim/validate.h, an index out of range): -UNDEBUG after the Release flags' -DNDEBUG.
 if(FLURRY_SANITIZE)
   target_compile_options(flurry_warnings INTERFACE -fsanitize=address,undefined
-                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all)
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=all
+                                                   -UNDEBUG)
   target_link_options(flurry_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 # The fuzz build instruments every flurry library for coverage (fuzzer-no-link) and sanitizes it;

@@ -22,6 +22,7 @@
 #include "scene/scene_view.h"
 #include "sim/random.h"
 #include "sim/simulation.h"
+#include "sim/validate.h"
 
 namespace flurry::scene {
 namespace {
@@ -488,6 +489,12 @@ LoadResult parse(const std::string& text, const std::string& name, const LoadOpt
     scene.file = name;
     scene.model = readScene(root, options, scene.view, scene.keys);
     scene.model.sourceHash = fnv1a(text.data(), text.size());
+    // The keys' checks should leave nothing for this to find; it is what the step relies on.
+    if (Status valid = sim::validate(scene.model); !valid)
+      return badInput(valid.error().message +
+                          " (a model the scene's keys make but the "
+                          "simulation cannot step; please report it)",
+                      SourceLocation{name});
     return scene;
   } catch (const toml::parse_error& e) {
     return badInput(std::string(e.description()),

@@ -8,6 +8,7 @@ add_library(flurry_sim STATIC
   system.cpp
   integrators.cpp
   simulation.cpp
+  validate.cpp
   moving_blocks.cpp
   state_io.cpp
   checkpoint.cpp

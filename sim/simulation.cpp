@@ -1,6 +1,7 @@
 #include "sim/simulation.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include "sim/random.h"
 #include "sim/state_io.h"
 #include "sim/trails.h"
+#include "sim/validate.h"
 
 namespace flurry::sim {
 namespace {
@@ -166,6 +168,15 @@ class SimulationImpl final : public Simulation {
 }  // namespace
 
 std::unique_ptr<Simulation> Simulation::create(const Model& model) {
+#ifndef NDEBUG
+  // The loader refuses what breaks an invariant with the key's place; a model made any other way
+  // (a test, a benchmark, a checkpoint's scene) is held to them here, in the builds with
+  // assertions (the sanitizer lane).
+  if (const Status valid = validate(model); !valid) {
+    std::fprintf(stderr, "Simulation::create: %s\n", valid.error().message.c_str());
+    assert(false && "the model breaks an invariant of sim/validate.h");
+  }
+#endif
   if (model.precision == Precision::Float) return std::make_unique<SimulationImpl<float>>(model);
   return std::make_unique<SimulationImpl<double>>(model);
 }

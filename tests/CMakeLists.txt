@@ -24,7 +24,8 @@ add_executable(flurry_physics_tests
   sim/kernels_test.cpp
   sim/checkpoint_test.cpp
   sim/trail_test.cpp
-  sim/demo_scene_test.cpp)
+  sim/demo_scene_test.cpp
+  sim/validate_test.cpp)
 target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene flurry_study GTest::gtest_main
                                                    flurry_warnings)
 target_compile_definitions(flurry_physics_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
