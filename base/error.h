@@ -25,6 +25,7 @@ struct SourceLocation {
 
 enum class ErrorKind {
   BadInput,     // a scene, option, checkpoint or path the user gave is wrong
+  Io,           // reading or writing a file failed midway: a full disk, a file size limit, EIO
   Unreadable,   // an input file cannot be read or decoded (compare's inputs)
   NoGl,         // this machine cannot do it: no GL context, or a limit of the GL driver
   BlowUp,       // the simulation's state became non-finite
@@ -42,6 +43,10 @@ struct Error {
 
 inline Error badInput(std::string message, std::optional<SourceLocation> where = std::nullopt) {
   return {ErrorKind::BadInput, std::move(message), std::move(where)};
+}
+
+inline Error ioError(std::string message) {
+  return {ErrorKind::Io, std::move(message), std::nullopt};
 }
 
 // A value or the Error that kept it from being made.

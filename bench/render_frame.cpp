@@ -231,8 +231,7 @@ void WritePng(benchmark::State& state) {
   render::Image image;
   renderer->render(list, benchView(), 0, image);  // a busy frame: gradient and 1e5 sprites
   const std::string path = (std::filesystem::temp_directory_path() / "flurry-bench.png").string();
-  std::string error;
-  for (auto _ : state) render::writePng(image, path, error);
+  for (auto _ : state) benchmark::DoNotOptimize(render::writePng(image, path));
   std::filesystem::remove(path);
 }
 

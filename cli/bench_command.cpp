@@ -81,8 +81,8 @@ bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Met
 bool writeText(const std::string& dir, const std::string& name, const std::string& text) {
   io::OutputFile f((fs::path(dir) / name).string());
   if (f.ok()) std::fputs(text.c_str(), f.file());
-  if (!f.ok() || !f.commit()) {
-    std::cerr << "flurry bench: " << f.error() << "\n";
+  if (Status written = f.commit(); !written) {
+    std::cerr << "flurry bench: " << written.error().message << "\n";
     return false;
   }
   return true;

@@ -35,11 +35,15 @@ int runCompare(const CompareOptions& o) {
     return kSizesDiffer;
   }
   const render::CompareResult r = render::compareImages(a, b, o.t);
-  // An output that cannot be written is bad input (2), like a bad option; 4 is for inputs.
-  if (!o.diff.empty() && !render::writePng(render::errorHeatMap(a, b), o.diff, error)) {
-    std::cerr << "flurry compare: " << error << "; choose a writable path for --diff\n";
-    return kBadInput;
-  }
+  // An output that cannot be opened is bad input (2), like a bad option; 4 is for inputs; a
+  // write that fails midway (a full disk) is an I/O error (74).
+  if (!o.diff.empty())
+    if (Status written = render::writePng(render::errorHeatMap(a, b), o.diff); !written) {
+      if (written.error().kind == ErrorKind::Io) return report(written.error(), "flurry compare");
+      std::cerr << "flurry compare: " << written.error().message
+                << "; choose a writable path for --diff\n";
+      return kBadInput;
+    }
   if (o.json) {
     std::cout << render::toJson(r) << "\n";
   } else {

@@ -71,15 +71,11 @@ int reportInterruptedBeforeFrames(const char* command) {
 int finishClip(FramePipeline& pipeline, const char* command, const std::string& output,
                bool interrupted, std::string& path) {
   path = interrupted && !output.empty() ? partialPath(output) : output;
-  std::string error;
   // No frame at all: a .partial clip would have no video stream (the pipeline's destructor
   // abandons the temporary).
-  if (interrupted && pipeline.drain(error) && pipeline.written() == 0)
+  if (interrupted && pipeline.drain() && pipeline.written() == 0)
     return reportInterruptedBeforeFrames(command);
-  if (!pipeline.finish(path, error)) {
-    std::fprintf(stderr, "%s: %s\n", command, error.c_str());
-    return kBadInput;
-  }
+  if (Status finished = pipeline.finish(path); !finished) return report(finished.error(), command);
   if (!interrupted) return kOk;
   std::fprintf(stderr, "%s: interrupted after %" PRId64 " frames", command, pipeline.written());
   if (!output.empty())

@@ -15,6 +15,8 @@ constexpr int exitCode(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::BadInput:
       return 2;
+    case ErrorKind::Io:
+      return 74;  // EX_IOERR of sysexits.h: the input was fine, the file system failed
     case ErrorKind::Unreadable:
       return 4;  // `flurry compare`'s inputs (OpenImageIO idiff's convention)
     case ErrorKind::NoGl:
@@ -27,9 +29,15 @@ constexpr int exitCode(ErrorKind kind) {
   return 2;  // not reached: every kind is a case above
 }
 
+// Every kind, for the test that holds docs/commands.md's table to exitCode().
+inline constexpr ErrorKind kErrorKinds[] = {ErrorKind::BadInput,   ErrorKind::Io,
+                                            ErrorKind::Unreadable, ErrorKind::NoGl,
+                                            ErrorKind::BlowUp,     ErrorKind::Interrupted};
+
 inline constexpr int kOk = 0;
 inline constexpr int kNoGl = exitCode(ErrorKind::NoGl);
 inline constexpr int kBadInput = exitCode(ErrorKind::BadInput);
+inline constexpr int kIoError = exitCode(ErrorKind::Io);
 inline constexpr int kBlowUp = exitCode(ErrorKind::BlowUp);
 inline constexpr int kInterruptedExit = exitCode(ErrorKind::Interrupted);
 

@@ -64,19 +64,18 @@ void FramePipeline::writerLoop() {
     writing_ = true;
     const bool skip = failed_;
     lock.unlock();
-    std::string error;
-    bool ok = false;
+    Status ok;
     try {  // an exception must not leave the thread: it would abort the process
-      ok = skip || !video_ || video_->write(*image, error);
-      ok = ok && (skip || framesDir_.empty() ||
-                  render::writePng(*image, framePath(framesDir_, index), error));
+      if (!skip && video_) ok = video_->write(*image);
+      if (!skip && ok && !framesDir_.empty())
+        ok = render::writePng(*image, framePath(framesDir_, index));
     } catch (const std::bad_alloc&) {
-      error = "out of memory while writing frame " + std::to_string(index);
+      ok = badInput("out of memory while writing frame " + std::to_string(index));
     }
     lock.lock();
     if (!skip && !ok) {
       failed_ = true;
-      error_ = error;
+      error_ = ok.error();
     }
     if (!skip && ok) ++written_;
     free_.push_back(image);
@@ -85,16 +84,16 @@ void FramePipeline::writerLoop() {
   }
 }
 
-bool FramePipeline::drain(std::string& error) {
+Status FramePipeline::drain() {
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return queue_.empty() && !writing_; });
-  if (failed_) error = error_;
-  return !failed_;
+  if (failed_) return error_;
+  return {};
 }
 
-bool FramePipeline::finish(const std::string& path, std::string& error) {
-  if (!drain(error)) return false;
-  return !video_ || video_->finish(path, error);
+Status FramePipeline::finish(const std::string& path) {
+  if (Status drained = drain(); !drained) return drained;
+  return video_ ? video_->finish(path) : Status();
 }
 
 std::int64_t FramePipeline::written() const {

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/error.h"
 #include "render/image.h"
 #include "render/video.h"
 
@@ -31,10 +32,11 @@ class FramePipeline {
   render::Image* acquire();
   // Queues the acquired image as frame `index` (the number in frame_%05d.png).
   void submit(render::Image* image, std::int64_t index);
-  // Waits until every queued frame is written. False with the writer's message if one failed.
-  bool drain(std::string& error);
+  // Waits until every queued frame is written; the writer's Error if one failed (Io for a full
+  // disk).
+  Status drain();
   // Drains, then finishes the video under `path` (its target, or NAME.partial.EXT).
-  bool finish(const std::string& path, std::string& error);
+  Status finish(const std::string& path);
 
   std::int64_t written() const;  // frames the writer has finished
   bool failed() const;
@@ -51,7 +53,7 @@ class FramePipeline {
   std::condition_variable changed_;
   bool stop_ = false, failed_ = false, writing_ = false;
   std::int64_t written_ = 0;
-  std::string error_;
+  Error error_;
   std::thread writer_;
 };
 

@@ -54,7 +54,10 @@ std::string glString(render::GlContext& context, GLenum name) {
 std::string reportImage(const RunContext& run, const std::string& name, const render::Image& image,
                         std::string& error) {
   if (image.width == 0) return {};
-  if (!render::writePng(image, (fs::path(run.report) / name).string(), error)) return {};
+  if (Status written = render::writePng(image, (fs::path(run.report) / name).string()); !written) {
+    error = written.error().message;
+    return {};
+  }
   return name;
 }
 

@@ -59,6 +59,17 @@ bool prepareFolder(const std::string& dir, std::string& error) {
   return true;
 }
 
+// Why the feed ended, said once, as an exit code (0 when it simply finished): a blow-up is the
+// scene's, named by its file; an interrupt is said only where no later line says it.
+int reportFeedEnd(const RenderOptions& o, const SimulationFeed& feed, bool sayInterrupted = true) {
+  const Status end = feed.end();
+  if (end) return kOk;
+  Error error = end.error();
+  if (error.kind == ErrorKind::Interrupted && !sayInterrupted) return kInterruptedExit;
+  if (error.kind == ErrorKind::BlowUp) error.where = SourceLocation{o.scene};
+  return report(error, "flurry render");
+}
+
 // Simulates at dt (on the feed's thread, a frame ahead) and draws the last state at or before
 // each frame's time into the pipeline. Returns an exit code; on Ctrl-C it stops after the frame
 // being drawn (kInterruptedExit).
@@ -70,10 +81,8 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
     if (interrupted()) return kInterruptedExit;
     render::Image* image = pipeline.acquire();
     if (!image) {  // the writer failed: say why, stop drawing
-      std::string error;
-      pipeline.drain(error);
-      std::cerr << "flurry render: " << error << "\n";
-      return kBadInput;
+      const Status drained = pipeline.drain();
+      return drained ? kBadInput : report(drained.error(), "flurry render");
     }
     renderer.render(*frame.list, view, frame.time, *image);
     if (overlays) overlays->draw(*image, frame);
@@ -81,29 +90,7 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
     pipeline.submit(image, frame.index);
     progress.update(pipeline.written());
   }
-  switch (feed.end()) {
-    case SimulationFeed::End::BlowUp:
-      std::cerr << o.scene << ": " << feed.blowUp() << "\n";
-      return kBlowUp;
-    case SimulationFeed::End::Interrupted:
-      return kInterruptedExit;
-    case SimulationFeed::End::OutOfMemory:
-      std::cerr << "flurry render: " << feed.blowUp() << "\n";
-      return kBadInput;
-    case SimulationFeed::End::Done:
-    case SimulationFeed::End::Running:  // not after next() returned false
-      return kOk;
-  }
-  return kOk;
-}
-
-// Why the feed gave no frame where one was due: the message and the exit code.
-int reportFeedEnd(const RenderOptions& o, const SimulationFeed& feed) {
-  std::cerr << (feed.end() == SimulationFeed::End::BlowUp ? o.scene + ": " : "flurry render: ")
-            << feed.blowUp() << "\n";
-  return feed.end() == SimulationFeed::End::Interrupted ? kInterruptedExit
-         : feed.end() == SimulationFeed::End::BlowUp    ? kBlowUp
-                                                        : kBadInput;
+  return reportFeedEnd(o, feed, /*sayInterrupted=*/false);  // the clip's end says it
 }
 
 // The still: the feed's one frame drawn, with its overlays, and written as a PNG (to a temporary
@@ -118,14 +105,11 @@ int renderStill(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
   renderer.render(*frame.list, p.view, frame.time, image);
   if (overlays) overlays->draw(image, frame);
   feed.release();
-  std::string error;
   std::error_code ec;  // a folder that cannot be made shows as writePng's error
   if (const fs::path parent = fs::path(o.video.output).parent_path(); !parent.empty())
     fs::create_directories(parent, ec);
-  if (!render::writePng(image, o.video.output, error)) {
-    std::cerr << "flurry render: " << error << "\n";
-    return kBadInput;
-  }
+  if (Status written = render::writePng(image, o.video.output); !written)
+    return report(written.error(), "flurry render");
   if (!o.quiet)
     std::fprintf(stderr,
                  "flurry render: %s: frame %" PRId64 ", %.4g s into the clip (t = %.4g s), %dx%d\n",
@@ -167,11 +151,8 @@ int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
   if (next < p.sheetFrames.size()) {
     return reportFeedEnd(o, feed);
   }
-  std::string error;
-  if (!render::writePng(sheet, o.video.output, error)) {
-    std::cerr << "flurry render: " << error << "\n";
-    return kBadInput;
-  }
+  if (Status written = render::writePng(sheet, o.video.output); !written)
+    return report(written.error(), "flurry render");
   if (!o.quiet)
     std::fprintf(stderr,
                  "flurry render: %s: %dx%d sheet of frames %" PRId64 "..%" PRId64 ", %dx%d\n",
@@ -250,7 +231,8 @@ bool drawTile(CompareTile& tile, const std::string& label, const RenderPlan& p,
     return true;
   }
   tile.ended = true;
-  if (tile.feed->end() != SimulationFeed::End::BlowUp) return false;
+  if (const Status end = tile.feed->end(); end || end.error().kind != ErrorKind::BlowUp)
+    return false;
   tile.blewUpAt = tile.feed->blowUpTime();
   if (tile.last.width == 0) tile.last = render::Image(p.view.width, p.view.height);
   for (std::size_t i = 0; i < tile.last.rgba.size(); ++i)
@@ -292,9 +274,10 @@ int drawComparedFrames(const RenderPlan& p, std::vector<CompareTile>& tiles,
     if (interrupted() || !image) return image ? kInterruptedExit : kBadInput;
     if (image->width != width || image->height != height) *image = render::Image(width, height);
     for (std::size_t k = 0; k < tiles.size(); ++k) {
-      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, font))
-        return tiles[k].feed->end() == SimulationFeed::End::Interrupted ? kInterruptedExit
-                                                                        : kBadInput;
+      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, font)) {
+        const Status end = tiles[k].feed->end();
+        return !end && end.error().kind == ErrorKind::Interrupted ? kInterruptedExit : kBadInput;
+      }
       placeTile(tiles[k].last, int(k) % p.columns, int(k) / p.columns, *image);
     }
     pipeline.submit(image, f);
@@ -317,9 +300,9 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
   const int code = drawComparedFrames(p, *tiles, renderer, *font, pipeline, progress);
   progress.end();
   if (code == kBadInput) {
-    std::string error;
-    pipeline.drain(error);
-    std::cerr << "flurry render: " << (error.empty() ? "a tile's run failed" : error) << "\n";
+    if (const Status drained = pipeline.drain(); !drained)
+      return report(drained.error(), "flurry render");
+    std::cerr << "flurry render: a tile's run failed\n";
     return code;
   }
   std::string target;

@@ -109,7 +109,8 @@ int runSim(const SimOptions& o) {
   if (!o.dump.empty()) {
     dump = std::make_unique<io::OutputFile>(o.dump);
     if (!dump->ok()) {
-      std::cerr << "flurry sim: " << dump->error() << "; choose a writable path for --dump\n";
+      std::cerr << "flurry sim: " << dump->error().message
+                << "; choose a writable path for --dump\n";
       return kBadInput;
     }
     std::fputs("step,time,id,x,y,z,vx,vy,vz\n", dump->file());
@@ -134,13 +135,13 @@ int runSim(const SimOptions& o) {
     }
     if (dump) writeRows(dump->file(), *simulation);
   }
-  if (dump && !dump->commit()) {
-    std::cerr << "flurry sim: " << dump->error() << "\n";
-    return kBadInput;
-  }
+  if (dump)
+    if (Status written = dump->commit(); !written) return report(written.error(), "flurry sim");
   if (!o.saveState.empty()) {
     if (Status saved = saveCheckpointFile(o.saveState, *simulation); !saved)
-      return report(badInput(saved.error().message + "; choose a writable --save-state"),
+      return report(saved.error().kind == ErrorKind::Io
+                        ? saved.error()
+                        : badInput(saved.error().message + "; choose a writable --save-state"),
                     "flurry sim");
   }
   const double wall =

@@ -114,14 +114,20 @@ void SimulationFeed::release() {
   changed_.notify_all();
 }
 
-SimulationFeed::End SimulationFeed::end() const {
+Status SimulationFeed::end() const {
   std::lock_guard lock(mutex_);
-  return end_;
-}
-
-std::string SimulationFeed::blowUp() const {
-  std::lock_guard lock(mutex_);
-  return blowUp_;
+  switch (end_) {
+    case End::Running:
+    case End::Done:
+      return {};
+    case End::Interrupted:
+      return Error{ErrorKind::Interrupted, "interrupted", {}};
+    case End::BlowUp:
+      return Error{ErrorKind::BlowUp, blowUp_, {}};
+    case End::OutOfMemory:
+      return badInput(blowUp_);
+  }
+  return {};  // not reached: every End is a case above
 }
 
 double SimulationFeed::blowUpTime() const {

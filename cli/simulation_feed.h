@@ -26,7 +26,6 @@ Status stepTo(sim::Simulation& sim, double t);
 
 class SimulationFeed {
  public:
-  enum class End { Running, Done, Interrupted, BlowUp, OutOfMemory };
   // What overlays may show of the state drawn (render/text_template.h placeholders).
   struct Stats {
     std::size_t alive = 0;  // particles alive
@@ -59,17 +58,18 @@ class SimulationFeed {
   bool next(Frame& frame);
   void release();  // the frame from next() is drawn: its list may be refilled
 
-  End end() const;
-  // For End::BlowUp: the step, the particle and a hint, and the first frame not written; for
-  // End::OutOfMemory what failed.
-  std::string blowUp() const;
-  double blowUpTime() const;  // for End::BlowUp: the simulated time of the step that blew up
+  // Why no frame is left: OK when the clip was simulated to its end (or is still running); an
+  // Error of kind BlowUp (the step, the particle, a hint and the first frame not written),
+  // Interrupted, or BadInput for running out of memory (what failed).
+  Status end() const;
+  double blowUpTime() const;  // after a BlowUp: the simulated time of the step that blew up
   // With `hashes`: the state hash of each frame handed out so far, frame `first` first.
   std::vector<std::uint64_t> stateHashes() const;
 
  private:
   void run(const sim::Model& model, double start, double fps, std::int64_t first,
            std::int64_t last);
+  enum class End { Running, Done, Interrupted, BlowUp, OutOfMemory };
   void finish(End end, std::string message = {});
 
   std::unique_ptr<sim::Simulation> simulation_;

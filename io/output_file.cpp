@@ -153,7 +153,7 @@ Status TempPath::commitAs(const std::string& target) {
   if (std::rename(temp_.c_str(), target.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     discard();
-    return badInput(target + ": cannot rename the finished file into place (" + why + ")");
+    return ioError(target + ": cannot rename the finished file into place (" + why + ")");
   }
   done_ = true;
   return {};
@@ -161,40 +161,35 @@ Status TempPath::commitAs(const std::string& target) {
 
 OutputFile::OutputFile(std::string target) : temp_(std::move(target)) {
   if (Status ok = checkOutputTarget(temp_.target()); !ok) {
-    error_ = ok.error().message;
+    error_ = ok.error();
     return;
   }
   file_ = std::fopen(temp_.path().c_str(), "wb");
-  if (!file_) error_ = temp_.target() + ": cannot write (" + std::strerror(errno) + ")";
+  if (!file_) error_ = badInput(temp_.target() + ": cannot write (" + std::strerror(errno) + ")");
 }
 
 OutputFile::~OutputFile() {
   if (file_) std::fclose(file_);  // the TempPath then removes the temporary
 }
 
-bool OutputFile::commit() {
-  if (!file_) return false;
+Status OutputFile::commit() {
+  if (!file_) return error_;
   bool failed = std::ferror(file_) != 0;
   failed = (std::fclose(file_) != 0) || failed;
   file_ = nullptr;
   if (failed) {
-    error_ = temp_.target() + ": writing failed (" + std::strerror(errno) + "; disk full?)";
+    const std::string why = std::strerror(errno);
     temp_.discard();
-    return false;
+    return ioError(temp_.target() + ": writing failed (" + why + "; disk full?)");
   }
-  if (Status renamed = temp_.commit(); !renamed) {
-    error_ = renamed.error().message;
-    return false;
-  }
-  return true;
+  return temp_.commit();
 }
 
 Status writeFileAtomically(const std::string& path, const std::vector<unsigned char>& bytes) {
   OutputFile out(path);
-  if (!out.ok()) return badInput(out.error());
+  if (!out.ok()) return out.error();
   if (!bytes.empty()) std::fwrite(bytes.data(), 1, bytes.size(), out.file());
-  if (!out.commit()) return badInput(out.error());
-  return {};
+  return out.commit();
 }
 
 Result<std::uintmax_t> inputFileSize(const std::string& path, std::string_view what) {

@@ -26,7 +26,8 @@ class TempPath {
   const std::string& target() const { return target_; }
   const std::string& path() const { return temp_; }
   // Renames the temporary onto the target (or onto another name beside it: an interrupted clip
-  // lands as X.partial.mp4); on failure removes it and says why.
+  // lands as X.partial.mp4); on failure removes it and says why (BadInput when the target is not
+  // a regular file, Io when the rename itself fails).
   Status commit() { return commitAs(target_); }
   Status commitAs(const std::string& target);
   // Removes the temporary now (a failed write).
@@ -46,14 +47,16 @@ class OutputFile {
   OutputFile& operator=(const OutputFile&) = delete;
 
   bool ok() const { return file_ != nullptr; }
-  const std::string& error() const { return error_; }
+  // Why it could not be opened (BadInput: the path is not writable or not a regular file).
+  const Error& error() const { return error_; }
   std::FILE* file() { return file_; }
-  // Flushes, closes and renames onto the target. False (with error()) if any write failed.
-  bool commit();
+  // Flushes, closes and renames onto the target. An Io error if a write failed (a full disk, a
+  // file size limit), and the temporary is gone.
+  Status commit();
 
  private:
   TempPath temp_;
-  std::string error_;
+  Error error_;
   std::FILE* file_ = nullptr;
 };
 
@@ -75,7 +78,8 @@ int removeStaleTemporaries(const std::string& folder);
 // it again, so a target that changed meanwhile is still never replaced.
 Status checkOutputTarget(const std::string& path);
 
-// The bytes to path, atomically. BadInput naming the path on failure.
+// The bytes to path, atomically. BadInput naming the path when it cannot be opened, Io when a
+// write fails.
 Status writeFileAtomically(const std::string& path, const std::vector<unsigned char>& bytes);
 
 // Inputs are checked before they are read: a regular file (a FIFO would block the read until a

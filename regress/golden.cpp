@@ -164,8 +164,7 @@ Status writeGolden(const render::Image& image, const Sidecar& sidecar, const Gol
   std::error_code ec;
   fs::create_directories(fs::path(paths.png).parent_path(), ec);
   io::TempPath png(paths.png);
-  std::string error;
-  if (!render::writePng(image, png.path(), error)) return badInput(error);
+  if (Status written = render::writePng(image, png.path()); !written) return written;
   const std::string text = toJson(sidecar);
   io::TempPath json(paths.sidecar);
   if (Status ok = io::writeFileAtomically(json.path(),

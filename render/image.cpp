@@ -129,22 +129,13 @@ bool plausibleSize(const std::uint8_t* bytes, std::size_t size, std::string& why
 
 }  // namespace
 
-bool writePng(const Image& image, const std::string& path, std::string& error) {
+Status writePng(const Image& image, const std::string& path) {
   io::OutputFile file(path);
-  if (!file.ok()) {
-    error = file.error();
-    return false;
-  }
+  if (!file.ok()) return file.error();
   const char* message = "";
-  if (!encodePng(image, file.file(), &message)) {
-    error = path + ": writing the PNG failed (" + message + ")";
-    return false;  // the temporary goes with `file`
-  }
-  if (!file.commit()) {
-    error = file.error();
-    return false;
-  }
-  return true;
+  if (!encodePng(image, file.file(), &message))  // the temporary goes with `file`
+    return ioError(path + ": writing the PNG failed (" + message + ")");
+  return file.commit();
 }
 
 bool readImage(const std::string& path, Image& image, std::string& error) {

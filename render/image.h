@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "base/error.h"
+
 namespace flurry::render {
 
 struct Image {
@@ -18,15 +20,15 @@ struct Image {
 };
 
 // Writes PNG (compression level 1, SUB filter: ~4x faster than stb_image_write's defaults on
-// busy frames) to "<path>.tmp-<pid>.<host>" and renames it onto path when complete. On failure returns
-// false with a message and leaves nothing under path.
-bool writePng(const Image& image, const std::string& path, std::string& error);
+// busy frames) to "<path>.tmp-<pid>.<host>" and renames it onto path when complete. On failure
+// leaves nothing under path: BadInput when the path cannot be written, Io when a write fails.
+Status writePng(const Image& image, const std::string& path);
 
 // Reads a PNG (any bit depth and colour type, through stb_image) as RGBA8.
 bool readImage(const std::string& path, Image& image, std::string& error);
 // The same from a file's bytes in memory (the fuzz target's entry); `name` stands for the file
 // in messages.
-bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name,
-                 Image& image, std::string& error);
+bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name, Image& image,
+                 std::string& error);
 
 }  // namespace flurry::render

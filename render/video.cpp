@@ -70,8 +70,7 @@ class YuvEncoder final : public VideoEncoder {
     return true;
   }
 
-  bool write(const Image& frame, std::string& error) override {
-    if (!checkSize(frame, error)) return false;
+  bool encodeFrame(const Image& frame, std::string& error) override {
     if (av_frame_make_writable(yuv_) < 0) return fail("out of memory", error);
     const std::uint8_t* src[1] = {frame.rgba.data()};
     const int srcStride[1] = {4 * frame.width};
@@ -82,7 +81,7 @@ class YuvEncoder final : public VideoEncoder {
     return true;
   }
 
-  bool finish(const std::string& path, std::string& error) override {
+  bool close(const std::string& path, std::string& error) override {
     return muxer_->finish(path, error);
   }
 
@@ -161,6 +160,19 @@ std::string checkSettings(const std::string& path, const std::string& container,
 }
 
 }  // namespace
+
+Status VideoEncoder::write(const Image& frame) {
+  std::string error;
+  if (!checkSize(frame, error)) return badInput(error);
+  if (!encodeFrame(frame, error)) return ioError(error);
+  return {};
+}
+
+Status VideoEncoder::finish(const std::string& path) {
+  std::string error;
+  if (!close(path, error)) return ioError(error);
+  return {};
+}
 
 bool VideoEncoder::checkSize(const Image& frame, std::string& error) const {
   if (frame.width == settings_.inputWidth && frame.height == settings_.inputHeight) return true;

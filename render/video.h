@@ -40,27 +40,32 @@ void makeThreadNicer(int more);
 
 class VideoEncoder {
  public:
-  // Checks the settings and opens "<path>.tmp-<pid>.<host>" (in path's folder) for writing. Null with a
-  // message that lists the valid choices on a bad extension, codec or preset, or if the folder
-  // cannot be written.
+  // Checks the settings and opens "<path>.tmp-<pid>.<host>" (in path's folder) for writing. Null
+  // with a message that lists the valid choices on a bad extension, codec or preset, or if the
+  // folder cannot be written.
   static std::unique_ptr<VideoEncoder> open(const std::string& path, const EncodeSettings& settings,
                                             std::string& error);
   virtual ~VideoEncoder() = default;  // an unfinished encoder removes its temporary file
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
-  // Encodes one frame of inputWidth x inputHeight. False with a message when writing failed
-  // (a full disk, say); the encoder is then unusable and its temporary file goes with it.
-  virtual bool write(const Image& frame, std::string& error) = 0;
+  // Encodes one frame of inputWidth x inputHeight (BadInput for another size). An Io error when
+  // encoding or writing failed (a full disk, say): the encoder is then unusable and its
+  // temporary file goes with it.
+  Status write(const Image& frame);
   // Flushes the encoder, writes the trailer and renames the temporary file onto `path` (the
-  // target given to open, or another name such as "NAME.partial.mp4").
-  virtual bool finish(const std::string& path, std::string& error) = 0;
+  // target given to open, or another name such as "NAME.partial.mp4"). Io on failure.
+  Status finish(const std::string& path);
 
   std::int64_t frames() const { return frames_; }
   const EncodeSettings& settings() const { return settings_; }
 
  protected:
   explicit VideoEncoder(const EncodeSettings& settings) : settings_(settings) {}
+  // The encoders' own steps behind write and finish: false with a message. Once open has
+  // checked the settings, what fails is the encoder or the file system, never the input.
+  virtual bool encodeFrame(const Image& frame, std::string& error) = 0;
+  virtual bool close(const std::string& path, std::string& error) = 0;
   // False with a message when `frame` is not inputWidth x inputHeight.
   bool checkSize(const Image& frame, std::string& error) const;
   EncodeSettings settings_;

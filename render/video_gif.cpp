@@ -119,8 +119,7 @@ class GifEncoder final : public VideoEncoder {
                         error);
   }
 
-  bool write(const Image& image, std::string& error) override {
-    if (!checkSize(image, error)) return false;
+  bool encodeFrame(const Image& image, std::string& error) override {
     if (std::fwrite(image.rgba.data(), 1, image.rgba.size(), spool_) != image.rgba.size()) {
       error = spoolPath_ + ": writing the GIF's spool file failed (disk full?)";
       return false;
@@ -131,7 +130,7 @@ class GifEncoder final : public VideoEncoder {
     return true;
   }
 
-  bool finish(const std::string& path, std::string& error) override {
+  bool close(const std::string& path, std::string& error) override {
     if (frames_ == 0) {
       error = "no frames to make a GIF of";
       return false;

@@ -71,8 +71,8 @@ Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
                    "{\"key\": \"%s\", \"method\": \"%s\", \"dt\": %.17g, \"reason\": %s}\n",
                    key.c_str(), std::string(sim::methodName(choice.method)).c_str(), choice.dt,
                    json::quote(choice.reason).c_str());
-    if (!f.ok() || !f.commit())
-      std::cerr << "flurry: could not cache the choice: " << f.error() << "\n";
+    if (Status written = f.commit(); !written)
+      std::cerr << "flurry: could not cache the choice: " << written.error().message << "\n";
   }
   return {};
 }

@@ -4,7 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <string>
 
+#include "cli/exit_code.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -145,5 +148,24 @@ TEST_F(CommandLine, AFailedAllocationIsExitTwoWithAMessage) {
   EXPECT_TRUE(has(r.output, "out of memory")) << r.output;
 }
 #endif
+
+// docs/commands.md's one table of exit codes holds what cli/exit_code.h gives each kind of
+// error, and no code that none gives but compare's verdicts (1 warning, 2 failure, 3 sizes).
+TEST(ExitCodes, TheTableHasARowForEveryErrorKind) {
+  std::ifstream in(kScenes + "../docs/commands.md");
+  std::string line;
+  bool inSection = false;
+  std::set<int> documented;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) inSection = line == "## Exit codes";
+    if (!inSection || line.rfind("| ", 0) != 0) continue;
+    const std::string first = line.substr(2, line.find(" |", 2) - 2);
+    if (!first.empty() && first.find_first_not_of("0123456789") == std::string::npos)
+      documented.insert(std::stoi(first));
+  }
+  std::set<int> given{0, 1, 2, 3};  // done, and compare's verdicts
+  for (flurry::ErrorKind kind : flurry::cli::kErrorKinds) given.insert(flurry::cli::exitCode(kind));
+  EXPECT_EQ(documented, given);
+}
 
 }  // namespace

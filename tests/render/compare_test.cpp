@@ -38,7 +38,8 @@ class Compare : public flurry::test::TempDirTest {
  protected:
   std::string save(const Image& img, const std::string& name) {
     std::string error;
-    EXPECT_TRUE(writePng(img, (dir_ / name).string(), error)) << error;
+    const Status written = writePng(img, (dir_ / name).string());
+    EXPECT_TRUE(written) << written.error().message;
     return (dir_ / name).string();
   }
 };
@@ -223,8 +224,9 @@ TEST(ImageReader, ChunkLongerThanTheFileIsRefusedUpFront) {
   Image image;
   std::string error;
   EXPECT_FALSE(decodeImage(oom.data(), oom.size(), "oom", image, error));
-  EXPECT_EQ(error, "oom: not a readable image (chunk IDAT of 1347179589 bytes at byte 61 runs past "
-                   "the end of the file)");
+  EXPECT_EQ(error,
+            "oom: not a readable image (chunk IDAT of 1347179589 bytes at byte 61 runs past "
+            "the end of the file)");
 }
 
 TEST_F(Compare, JsonIsOneParseableObject) {

@@ -72,7 +72,8 @@ TEST_P(Golden, MatchesTheCommittedImage) {
   ASSERT_GT(actual.width, 0);
   std::string error;
   if (std::getenv("FLURRY_UPDATE_GOLDENS")) {
-    ASSERT_TRUE(writePng(actual, golden.string(), error)) << error;
+    const Status written = writePng(actual, golden.string());
+    ASSERT_TRUE(written) << written.error().message;
     std::printf("updated %s\n", golden.c_str());
     return;
   }
@@ -86,8 +87,8 @@ TEST_P(Golden, MatchesTheCommittedImage) {
   if (!ok) {
     const fs::path dir = fs::path(FLURRY_SOURCE_DIR) / "out/test-failures";
     fs::create_directories(dir);
-    writePng(actual, (dir / (name + ".actual.png")).string(), error);
-    writePng(errorHeatMap(actual, expected), (dir / (name + ".diff.png")).string(), error);
+    (void)writePng(actual, (dir / (name + ".actual.png")).string());
+    (void)writePng(errorHeatMap(actual, expected), (dir / (name + ".diff.png")).string());
   }
   EXPECT_TRUE(ok) << name << ": max error " << r.maxError << " at (" << r.maxX << ", " << r.maxY
                   << "), mean " << r.meanError << "; actual and diff written to out/test-failures/";

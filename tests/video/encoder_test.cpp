@@ -51,8 +51,15 @@ bool encodeBands(const std::string& path, EncodeSettings s, int frames, std::str
   auto video = VideoEncoder::open(path, s, error);
   if (!video) return false;
   for (int k = 0; k < frames; ++k)
-    if (!video->write(colourBands(s.inputWidth, s.inputHeight, k), error)) return false;
-  return video->finish(path, error);
+    if (Status written = video->write(colourBands(s.inputWidth, s.inputHeight, k)); !written) {
+      error = written.error().message;
+      return false;
+    }
+  if (Status finished = video->finish(path); !finished) {
+    error = finished.error().message;
+    return false;
+  }
+  return true;
 }
 
 TEST_F(Encoder, Mp4IsH264Yuv420pWithTheFramesRateAndColourTagsAsked) {
@@ -212,8 +219,10 @@ TEST_F(Encoder, AFrameOfAnotherSizeIsAnErrorAndNothingIsLeft) {
   {
     auto video = VideoEncoder::open(path, settingsFor(64, 64, 30), error);
     ASSERT_TRUE(video) << error;
-    ASSERT_TRUE(video->write(colourBands(64, 64, 0), error)) << error;
-    EXPECT_FALSE(video->write(colourBands(32, 64, 1), error));
+    ASSERT_TRUE(video->write(colourBands(64, 64, 0)));
+    const Status wrongSize = video->write(colourBands(32, 64, 1));
+    ASSERT_FALSE(wrongSize);
+    error = wrongSize.error().message;
     EXPECT_NE(error.find("32x64"), std::string::npos) << error;
   }  // abandoned: the temporary goes
   EXPECT_TRUE(fs::is_empty(dir_));
@@ -257,8 +266,8 @@ TEST_F(Encoder, ThreadNiceMakesTheEncodersThreadsNicerNotTheCallerAndNotTheBits)
   if (std::thread::hardware_concurrency() > 1) {
     EXPECT_GT(started, 0);
   }
-  for (int k = 0; k < 20; ++k) ASSERT_TRUE(video->write(colourBands(320, 240, k), error)) << error;
-  ASSERT_TRUE(video->finish(nicer, error)) << error;
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(video->write(colourBands(320, 240, k)));
+  ASSERT_TRUE(video->finish(nicer));
   video.reset();
   s.threadNice = 0;
   ASSERT_TRUE(encodeBands(plain, s, 20, error)) << error;

@@ -170,7 +170,7 @@ TEST_F(VideoCommand, EncodeRejectsAGapOrAFrameOfAnotherSize) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("frame_00003.png: missing, a gap in the sequence"), std::string::npos)
       << r.output;
-  writePng(Image(16, 16), path("f/frame_00003.png"), r.output);
+  ASSERT_TRUE(writePng(Image(16, 16), path("f/frame_00003.png")));
   r = runFlurry("encode " + path("f") + " -o " + path("size.mp4") + " -q");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("frame_00003.png: is 16x16, the first frame"), std::string::npos)
@@ -220,13 +220,23 @@ TEST_F(VideoCommand, BadOutputsAreClearErrors) {
 }
 
 // A full disk, simulated with a 64 KiB file size limit: writes fail with EFBIG, flurry says so,
-// exits non-zero and leaves neither the clip nor its temporary.
+// exits with the I/O error's code (74, EX_IOERR; it was 2, as if the input were bad) and leaves
+// neither the clip nor its temporary. The same for PNG frames and for sim's dump.
 TEST_F(VideoCommand, AFullDiskIsAnErrorAndLeavesNothing) {
   auto r = runFlurry("render " + kScene + kSmall + "--duration 2 -q -o " + path("clip.mp4"),
                      "ulimit -f 64 &&");
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.status, 74) << r.output;
   EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
   EXPECT_TRUE(files().empty()) << r.output;
+  r = runFlurry(
+      "render " + kScene + " --width 640 --height 360 --duration 1 -q --frames " + path("f"),
+      "ulimit -f 1 &&");
+  EXPECT_EQ(r.status, 74) << r.output;
+  EXPECT_NE(r.output.find("writing"), std::string::npos) << r.output;
+  r = runFlurry("sim " + kScene + " --dump " + path("d.csv") + " -q", "ulimit -f 1 &&");
+  EXPECT_EQ(r.status, 74) << r.output;
+  EXPECT_NE(r.output.find("writing failed"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("d.csv")));
 }
 
 TEST_F(VideoCommand, CtrlCLeavesAPlayablePartialClip) {
