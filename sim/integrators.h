@@ -28,6 +28,14 @@ class Integrator {
   // Advances s.phase from time t by h. Constraints are the caller's next stage.
   void advance(State<Real>& s, double t, Real h);
 
+  // The phase-sized scratch vectors held: what the memory estimate counts for the method
+  // (MethodTraits::scratchVectors, sim/method.h).
+  int scratchVectors() const {
+    int n = 0;
+    for (const Vector* k : {&k1_, &k2_, &k3_, &k4_, &tmp_}) n += k->size() > 0 ? 1 : 0;
+    return n;
+  }
+
   // Conjugate-gradient iterations of the last implicit step (0 for the other methods).
   int lastSolverIterations() const { return cgIterations_; }
 

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "sim/draw_list.h"
+#include "sim/method.h"
 #include "sim/trails.h"
 
 namespace flurry::sim {
@@ -17,9 +18,7 @@ constexpr double kImplicitBytesPerSpring = 300;
 double perSlot(const Model& m, double real) {
   const double dim = m.dimension;
   const double state = 2 * dim * real + 2 * real;
-  // k1 and tmp always, k2 for midpoint and RK4, k3 and k4 for RK4 (sim/integrators.cpp)
-  const double vectors = m.method == Method::RK4 ? 5 : m.method == Method::Midpoint ? 3 : 2;
-  const double scratch = vectors * 2 * dim * real;
+  const double scratch = methodTraits(m.method).scratchVectors * 2 * dim * real;
   const double bookkeeping = 3 * 8 + 3 * 4 + 1 + 8 + 4;
   return state + scratch + bookkeeping;
 }

@@ -7,34 +7,20 @@
 namespace flurry::sim {
 
 std::string_view methodName(Method m) {
-  switch (m) {
-    case Method::Euler:
-      return "euler";
-    case Method::SymplecticEuler:
-      return "symplectic_euler";
-    case Method::Midpoint:
-      return "midpoint";
-    case Method::RK4:
-      return "rk4";
-    case Method::Verlet:
-      return "verlet";
-    case Method::ImplicitEuler:
-      return "implicit_euler";
-  }
-  return "?";
+  return isMethod(m) ? methodTraits(m).name : "?";
 }
 
 std::optional<Method> parseMethod(std::string_view name) {
-  for (Method m : kAllMethods)
-    if (methodName(m) == name) return m;
+  for (const MethodTraits& t : kMethodTraits)
+    if (t.name == name) return t.method;
   return std::nullopt;
 }
 
 std::string methodList() {
   std::string out;
-  for (Method m : kAllMethods) {
+  for (const MethodTraits& t : kMethodTraits) {
     if (!out.empty()) out += ", ";
-    out += methodName(m);
+    out += t.name;
   }
   return out;
 }

@@ -269,38 +269,15 @@ std::optional<double> maxStableDt(const sim::Model& model, sim::Method method, d
   return lo;
 }
 
-// Switches without default: a new method without its theory does not compile (-Wswitch is in
-// -Wall; the return after the switch is not reached).
 std::optional<double> theoreticalLimit(sim::Method method) {
-  switch (method) {
-    case sim::Method::SymplecticEuler:
-    case sim::Method::Verlet:
-      return 2.0;
-    case sim::Method::RK4:
-      return 2.0 * std::sqrt(2.0);
-    case sim::Method::Euler:
-    case sim::Method::Midpoint:
-    case sim::Method::ImplicitEuler:
-      return std::nullopt;  // Euler and midpoint: unstable at any wh; implicit: stable at any
-  }
-  return std::nullopt;
+  const double limit = sim::methodTraits(method).oscillatorLimit;
+  // Euler and midpoint: unstable at any wh; implicit: stable at any.
+  if (limit <= 0 || limit == sim::kUnconditionallyStable) return std::nullopt;
+  return limit;
 }
 
 std::string theoryText(sim::Method method) {
-  switch (method) {
-    case sim::Method::Euler:
-      return "none: energy x(1+(wh)^2) every step";
-    case sim::Method::Midpoint:
-      return "none: energy x(1+(wh)^4/4) every step";
-    case sim::Method::ImplicitEuler:
-      return "unbounded";
-    case sim::Method::RK4:
-      return "wh = 2 sqrt 2 = 2.828";
-    case sim::Method::SymplecticEuler:
-    case sim::Method::Verlet:
-      return "wh = 2";
-  }
-  return "";
+  return std::string(sim::methodTraits(method).stabilityText);
 }
 
 double sceneSize(const sim::Model& model) {

@@ -11,6 +11,7 @@ add_executable(flurry_physics_tests
   sim/seed_test.cpp
   sim/closed_form_test.cpp
   sim/convergence_test.cpp
+  sim/method_traits_test.cpp
   sim/stability_test.cpp
   sim/forces_test.cpp
   sim/determinism_test.cpp

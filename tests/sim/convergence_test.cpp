@@ -8,22 +8,13 @@
 namespace flurry::sim {
 namespace {
 
-struct Expected {
-  Method method;
-  double order;
-};
-
-void PrintTo(const Expected& e, std::ostream* os) {
-  *os << methodName(e.method) << " order " << e.order;
-}
-
-class Convergence : public testing::TestWithParam<Expected> {};
+class Convergence : public testing::TestWithParam<MethodTraits> {};
 
 // Position error at T = 2 (w = 1) for h = T/20 ... T/320: small enough to be asymptotic, large
 // enough that RK4's smallest error (~1e-10) stays far above rounding (~1e-15). The issue's
 // +-0.15 band is the tolerance on the fitted slope.
 TEST_P(Convergence, MeasuredOrderMatchesTheory) {
-  const Expected e = GetParam();
+  const MethodTraits e = GetParam();
   const double w = 1.0, T = 2.0;
   std::vector<double> dts, errors;
   for (int steps : {20, 40, 80, 160, 320}) {
@@ -34,15 +25,12 @@ TEST_P(Convergence, MeasuredOrderMatchesTheory) {
   }
   const double slope = test::logLogSlope(dts, errors);
   EXPECT_NEAR(slope, e.order, 0.15)
-      << methodName(e.method) << " errors " << errors.front() << " .. " << errors.back();
+      << e.name << " errors " << errors.front() << " .. " << errors.back();
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllMethods, Convergence,
-    testing::Values(Expected{Method::Euler, 1}, Expected{Method::SymplecticEuler, 1},
-                    Expected{Method::Midpoint, 2}, Expected{Method::Verlet, 2},
-                    Expected{Method::RK4, 4}, Expected{Method::ImplicitEuler, 1}),
-    [](const auto& info) { return std::string(methodName(info.param.method)); });
+// Every row of the method table: its order is measured, a new method's too.
+INSTANTIATE_TEST_SUITE_P(AllMethods, Convergence, testing::ValuesIn(kMethodTraits),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // With velocity-dependent forces Verlet must stay second order (docs/methods.md): damped
 // oscillator, error against the closed form.
