@@ -1,5 +1,6 @@
 #include "cli/overlays.h"
 
+#include "render/overlay_placeholders.h"
 #include "sim/method.h"
 #include "sim/simulation.h"
 
@@ -96,11 +97,11 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
   for (const render::Overlay& o : overlays) {
     std::string why;
     std::size_t at = 0;
-    auto parsed = render::parseTextTemplate(o.text, render::Overlay::kPlaceholders, why, at);
+    auto parsed = render::parseTextTemplate(o.text, render::kOverlayPlaceholderNames, why, at);
     if (!parsed) return badInput("overlay text '" + o.text + "': " + why);
     for (const render::TextSegment& s : *parsed)
-      out->energies_ =
-          out->energies_ || s.name == "energy" || s.name == "kinetic" || s.name == "potential";
+      if (!s.name.empty())
+        out->energies_ = out->energies_ || render::findOverlayPlaceholder(s.name)->needsEnergies;
     out->templates_.push_back(std::move(*parsed));
   }
   out->font_ = std::move(font);
@@ -116,20 +117,18 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
 
 std::string FrameOverlays::text(std::size_t k, const SimulationFeed::Frame& frame) const {
   const SimulationFeed::Stats stats = frame.stats ? *frame.stats : SimulationFeed::Stats{};
+  const render::OverlayValues values{.time = frame.time,
+                                     .frame = frame.index,
+                                     .method = method_,
+                                     .dt = dt_,
+                                     .particles = stats.alive,
+                                     .energy = stats.energy,
+                                     .kinetic = stats.kinetic,
+                                     .scene = scene_,
+                                     .title = title_};
+  // Every name in a template was one of the table's (checked in create).
   auto value = [&](const std::string& name) {
-    render::TextValue v;
-    auto word = [&](const std::string& s) { v.isText = true, v.text = s; };
-    if (name == "t") v.number = frame.time;
-    if (name == "frame") v.number = double(frame.index);
-    if (name == "dt") v.number = dt_;
-    if (name == "particles") v.number = double(stats.alive);
-    if (name == "energy") v.number = stats.energy;
-    if (name == "kinetic") v.number = stats.kinetic;
-    if (name == "potential") v.number = stats.energy - stats.kinetic;
-    if (name == "method") word(method_);
-    if (name == "scene") word(scene_);
-    if (name == "title") word(title_);
-    return v;
+    return render::findOverlayPlaceholder(name)->value(values);
   };
   return render::expandTextTemplate(templates_[k], value);
 }

@@ -103,8 +103,7 @@ Status simulateFrames(const scene::Scene& s, bool energies, GroupFrames& out,
     f.t = m.prewarm + d.time;
     if (Status ok = stepTo(*sim, f.t); !ok) return ok;
     sim::appendToDrawList(*sim, f.list);
-    f.stats.alive = sim->aliveCount();
-    if (energies) f.stats.energy = sim->energy(), f.stats.kinetic = sim->kineticEnergy();
+    f.stats = SimulationFeed::statsOf(*sim, energies);
     d.stateHash = f.stateHash = sim->stateHash();
   }
   return {};

@@ -12,6 +12,16 @@ Status stepTo(sim::Simulation& sim, double t) {
   return sim.advanceTo(sim::stepAtOrBefore(t, sim.model().dt), interrupted);
 }
 
+SimulationFeed::Stats SimulationFeed::statsOf(const sim::Simulation& sim, bool energies) {
+  Stats stats;
+  stats.alive = sim.aliveCount();
+  if (energies) {
+    stats.energy = sim.energy();
+    stats.kinetic = sim.kineticEnergy();
+  }
+  return stats;
+}
+
 SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
                                double start, double fps, std::int64_t first, std::int64_t last,
                                bool energies, bool hashes)
@@ -79,11 +89,7 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
     lists_[std::size_t(slot)].clear();
     sim::appendToDrawList(*simulation, lists_[std::size_t(slot)]);
     Stats& stats = stats_[std::size_t(slot)];
-    stats.alive = simulation->aliveCount();
-    if (energies_) {
-      stats.energy = simulation->energy();
-      stats.kinetic = simulation->kineticEnergy();
-    }
+    stats = statsOf(*simulation, energies_);
     const std::uint64_t hash = hashes_ ? simulation->stateHash() : 0;
     {
       std::lock_guard lock(mutex_);

@@ -33,6 +33,8 @@ class SimulationFeed {
     double energy = 0;      // J, kinetic + gravitational + elastic (when asked for)
     double kinetic = 0;     // J (when asked for)
   };
+  // The stats of the state `sim` is in; the energies only when asked for.
+  static Stats statsOf(const sim::Simulation& sim, bool energies);
   struct Frame {
     const sim::DrawList* list = nullptr;
     std::int64_t index = 0;  // frame number in the clip

@@ -54,5 +54,5 @@ target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry
 
 # The camera and image settings alone (plain data): what the scene loader fills from [render].
 add_library(flurry_view INTERFACE)
-flurry_include_root(flurry_view render HEADERS view.h text_template.h)
+flurry_include_root(flurry_view render HEADERS view.h text_template.h overlay_placeholders.h)
 target_link_libraries(flurry_view INTERFACE Eigen3::Eigen flurry_base)

@@ -57,12 +57,9 @@ struct Scenery {
 };
 
 // A line (or lines) of text drawn over the frame (render/text.h): the text is a template whose
-// placeholders the render fills each frame (render/text_template.h).
+// placeholders the render fills each frame (render/text_template.h, the placeholders'
+// table render/overlay_placeholders.h).
 struct Overlay {
-  // The placeholders `flurry render` fills (docs/scene-format.md, [[overlay]]).
-  static constexpr std::array<std::string_view, 10> kPlaceholders = {
-      "t",      "frame",   "method",    "dt",    "particles",
-      "energy", "kinetic", "potential", "scene", "title"};
   enum class Anchor {
     TopLeft,
     Top,

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/overlay_placeholders.h"
 #include "render/text_template.h"
 #include "scene/scene_loader.h"
 #include "sim/method.h"
@@ -151,7 +152,7 @@ render::Overlay readOverlay(Reader& r) {
   o.text = text(r, "text", std::nullopt);
   std::string why;
   std::size_t at = 0;
-  if (!render::parseTextTemplate(o.text, render::Overlay::kPlaceholders, why, at))
+  if (!render::parseTextTemplate(o.text, render::kOverlayPlaceholderNames, why, at))
     fail(*r.node("text"),
          r.where("'text': " + why + " (at character " + std::to_string(at + 1) + ")"));
   readPlace(r, "top_left", o.anchor, o.atGiven, o.at);

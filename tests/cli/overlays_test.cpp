@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <set>
 #include <string>
 
+#include "render/overlay_placeholders.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
 
@@ -48,6 +51,55 @@ TEST(Overlays, PlaceholdersAreTheFramesValues) {
   EXPECT_EQ((*overlays)->text(1, frame), expected);
   EXPECT_EQ((*overlays)->text(0, frame), "Chain");
   EXPECT_GT(sim->kineticEnergy(), 0.0);  // the chain is swinging at 1 s
+}
+
+// Every placeholder in the table shows a value of its own: with every value the frame has
+// distinct (and none 0), no two placeholders draw the same text, so none was left unmapped (an
+// unmapped one drew 0) or mapped to another's value.
+TEST(Overlays, EveryPlaceholderShowsAValueOfItsOwn) {
+  auto loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/pendulum_chain.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  render::View view = loaded->view;
+  view.overlays.clear();
+  for (const render::OverlayPlaceholder& p : render::kOverlayPlaceholders) {
+    render::Overlay o;
+    o.text = "{" + std::string(p.name) + "}";
+    view.overlays.push_back(o);
+  }
+  sim::Model model = loaded->model;
+  model.dt = 0.0025;
+  auto font = loadRenderFont(view);
+  ASSERT_TRUE(font) << font.error().message;
+  auto overlays = FrameOverlays::create(view, model, "chain", "Title", 0, 30, 10, *font);
+  ASSERT_TRUE(overlays) << overlays.error().message;
+  ASSERT_TRUE(*overlays);
+  const SimulationFeed::Stats stats{11, 13.5, 4.25};  // potential: 9.25
+  const SimulationFeed::Frame frame{nullptr, 7, 1.75, &stats};
+  std::set<std::string> shown;
+  for (std::size_t k = 0; k < render::kOverlayPlaceholders.size(); ++k) {
+    const std::string text = (*overlays)->text(k, frame);
+    EXPECT_NE(text, "0") << render::kOverlayPlaceholders[k].name;
+    EXPECT_TRUE(shown.insert(text).second) << render::kOverlayPlaceholders[k].name << ": " << text;
+  }
+  EXPECT_EQ(shown, (std::set<std::string>{"1.75", "7", "rk4", "0.0025", "11", "13.5", "4.25",
+                                          "9.25", "chain", "Title"}));
+}
+
+// docs/scene-format.md's placeholder table is the code's: each row's name and words, in order.
+TEST(Overlays, TheDocsListExactlyTheTablesPlaceholders) {
+  std::ifstream in(std::string(FLURRY_SOURCE_DIR) + "/docs/scene-format.md");
+  std::string line;
+  while (std::getline(in, line) && line != "| placeholder | value |") {
+  }
+  ASSERT_TRUE(std::getline(in, line));  // |---|---|
+  std::vector<std::string> rows;
+  while (std::getline(in, line) && line.rfind("| `", 0) == 0) rows.push_back(line);
+  ASSERT_EQ(rows.size(), render::kOverlayPlaceholders.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const render::OverlayPlaceholder& p = render::kOverlayPlaceholders[k];
+    EXPECT_EQ(rows[k], "| `" + std::string(p.name) + "` | " + std::string(p.description) + " |");
+  }
 }
 
 // A [[plot]]'s series is the simulation's value at each frame time, and its polyline maps those
