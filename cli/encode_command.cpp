@@ -100,7 +100,8 @@ int runEncode(EncodeCommandOptions o) {
     return kBadInput;
   }
   if (o.video.output.empty()) {
-    std::cerr << "flurry encode: -o FILE is required: a .mp4, .webm or .gif to write\n";
+    std::cerr << "flurry encode: -o FILE is required: a " << render::videoExtensions(" or ")
+              << " to write\n";
     return kBadInput;
   }
   auto video = openVideo(o.video, first.width, first.height, o.fps, o.video.draft(), error);
@@ -147,7 +148,8 @@ void addEncodeCommand(CLI::App& app, int* exitCode) {
   CLI::App* cmd = app.add_subcommand("encode", "Encode a PNG sequence into a video");
   cmd->add_option("input", o->input, "Frames: a pattern such as 'DIR/frame_%05d.png', or DIR")
       ->required();
-  addEncodeOptions(cmd, o->video, "Video file: .mp4 (H.264), .webm (VP9) or .gif (required)");
+  addEncodeOptions(cmd, o->video,
+                   "Video file: " + render::videoExtensionList(" or ") + " (required)");
   cmd->add_option("--fps", o->fps, "Frames per second of the video")
       ->check(positiveNumber())
       ->capture_default_str();

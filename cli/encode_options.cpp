@@ -26,9 +26,7 @@ void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& output
   cmd->add_option("--preset", o.preset,
                   "x264/x265 preset (ultrafast..veryslow) or VP9 deadline (realtime|good|best)")
       ->default_str("by --quality");
-  cmd->add_option("--codec", o.codec,
-                  "Encoder: libx264 or libx265 (.mp4), libvpx-vp9 or libvpx "
-                  "(.webm), gif (.gif)")
+  cmd->add_option("--codec", o.codec, "Encoder: " + render::videoCodecList())
       ->default_str("by extension");
 }
 

@@ -438,11 +438,13 @@ int runRender(RenderOptions o) {
 
 void addRenderCommand(CLI::App& app, int* exitCode) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "render", "Simulate a scene and render it to a video (.mp4, .webm, .gif) and/or PNG frames");
+  CLI::App* cmd =
+      app.add_subcommand("render", "Simulate a scene and render it to a video (" +
+                                       render::videoExtensions() + ") and/or PNG frames");
   cmd->add_option("scene", o->scene, "Scene file (.toml)")->required();
-  addEncodeOptions(cmd, o->video,
-                   "Video file: .mp4 (H.264), .webm (VP9) or .gif; or one still, .png (--at)");
+  addEncodeOptions(
+      cmd, o->video,
+      "Video file: " + render::videoExtensionList(" or ") + "; or one still, .png (--at)");
   cmd->get_option("--output")->default_str("out/SCENE.mp4 unless --frames is given");
   cmd->add_option("--frames", o->frames, "Folder for frame_00000.png ... (with -o: both)")
       ->default_str("none");

@@ -170,23 +170,63 @@ bool VideoEncoder::checkSize(const Image& frame, std::string& error) const {
   return false;
 }
 
+namespace {
+
+// ".mp4". (append, not "." + string: GCC 12 inlines that into a false -Wrestrict.)
+std::string dotted(const VideoContainer& c) {
+  return std::string(".").append(c.name);
+}
+
+// "a, b, c" with `last` before the last item.
+template <typename Item>
+std::string joinContainers(std::string_view last, Item item) {
+  std::string out;
+  for (std::size_t k = 0; k < kVideoContainers.size(); ++k) {
+    if (k > 0) out += k + 1 == kVideoContainers.size() ? last : ", ";
+    out += item(kVideoContainers[k]);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string containerFor(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".mp4" || ext == ".webm" || ext == ".gif") return ext.substr(1);
+  for (const VideoContainer& c : kVideoContainers)
+    if (ext == dotted(c)) return std::string(c.name);
   return "";
 }
 
-std::string videoExtensionList() {
-  return ".mp4 (H.264), .webm (VP9), .gif";
+std::string videoExtensionList(std::string_view last) {
+  return joinContainers(last, [](const VideoContainer& c) {
+    std::string out = dotted(c);
+    if (!c.stream.empty()) out += " (" + std::string(c.stream) + ")";
+    return out;
+  });
+}
+
+std::string videoExtensions(std::string_view last) {
+  return joinContainers(last, dotted);
+}
+
+std::string videoCodecList() {
+  return joinContainers(", ", [](const VideoContainer& c) {
+    std::string out;
+    for (std::string_view codec : c.codecs)
+      if (!codec.empty()) out += (out.empty() ? "" : " or ") + std::string(codec);
+    return out + " (" + dotted(c) + ")";
+  });
 }
 
 std::vector<std::string> codecsFor(const std::string& container) {
-  if (container == "mp4") return {"libx264", "libx265"};
-  if (container == "webm") return {"libvpx-vp9", "libvpx"};
-  if (container == "gif") return {"gif"};
-  return {};
+  std::vector<std::string> out;
+  for (const VideoContainer& c : kVideoContainers)
+    if (c.name == container)
+      for (std::string_view codec : c.codecs)
+        if (!codec.empty()) out.emplace_back(codec);
+  return out;
 }
 
 std::unique_ptr<VideoEncoder> VideoEncoder::open(const std::string& path,

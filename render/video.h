@@ -3,9 +3,11 @@
 // clip is never held in memory (the GIF's second pass reads a spool file beside the output).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "render/image.h"
@@ -28,10 +30,31 @@ struct EncodeSettings {
   int threadNice = 0;
 };
 
-// The container a path's extension names: "mp4", "webm", "gif", or empty if none of those.
+// The containers a video may be written in: the one list that the extension check, the
+// encoder, the help texts and their messages read (docs/commands.md names each, tested).
+struct VideoContainer {
+  std::string_view name;    // the extension without its dot, and FFmpeg's muxer
+  std::string_view stream;  // what the help says it holds ("H.264"); empty: nothing to say
+  // The encoders it takes, its default first; an empty entry is none.
+  std::array<std::string_view, 2> codecs;
+};
+
+inline constexpr std::array kVideoContainers = {
+    VideoContainer{"mp4", "H.264", {"libx264", "libx265"}},
+    VideoContainer{"webm", "VP9", {"libvpx-vp9", "libvpx"}},
+    VideoContainer{"gif", "", {"gif", ""}},
+};
+
+// The container a path's extension names (in any case): "mp4", "webm", "gif", or empty if none
+// of kVideoContainers.
 std::string containerFor(const std::string& path);
-// What a user may ask for, for error messages: ".mp4, .webm, .gif" and a container's codecs.
-std::string videoExtensionList();
+// What a user may ask for, for messages and --help, `last` before the last item:
+// ".mp4 (H.264), .webm (VP9), .gif" ...
+std::string videoExtensionList(std::string_view last = ", ");
+// ... ".mp4, .webm, .gif" ...
+std::string videoExtensions(std::string_view last = ", ");
+// ... and "libx264 or libx265 (.mp4), libvpx-vp9 or libvpx (.webm), gif (.gif)".
+std::string videoCodecList();
 std::vector<std::string> codecsFor(const std::string& container);
 
 // Raises the calling thread's nice value by `more` (> 0; lowering needs privileges). Threads it

@@ -191,6 +191,50 @@ TEST_F(Encoder, DraftHalvesTheSizeAndOddSizesRoundToEven) {
   EXPECT_EQ(info.height, 120);
 }
 
+// The messages and help texts read the container table; these are their words.
+TEST(VideoContainers, ListsAndTheExtensionCheckReadTheTable) {
+  EXPECT_EQ(videoExtensionList(), ".mp4 (H.264), .webm (VP9), .gif");
+  EXPECT_EQ(videoExtensionList(" or "), ".mp4 (H.264), .webm (VP9) or .gif");
+  EXPECT_EQ(videoExtensions(" or "), ".mp4, .webm or .gif");
+  EXPECT_EQ(videoCodecList(),
+            "libx264 or libx265 (.mp4), libvpx-vp9 or libvpx (.webm), gif (.gif)");
+  for (const VideoContainer& c : kVideoContainers) {
+    const std::string name(c.name);
+    EXPECT_EQ(containerFor("out/clip." + name), name);
+    std::string upper = name;
+    for (char& ch : upper) ch = char(std::toupper(static_cast<unsigned char>(ch)));
+    EXPECT_EQ(containerFor("CLIP." + upper), name);
+    ASSERT_FALSE(codecsFor(name).empty()) << name;
+    EXPECT_EQ(codecsFor(name).front(), c.codecs[0]) << name;  // the default
+  }
+  EXPECT_EQ(containerFor("clip.avi"), "");
+  EXPECT_EQ(containerFor("clip.png"), "");
+  EXPECT_TRUE(codecsFor("avi").empty());
+}
+
+// docs/commands.md names each container: in `flurry render`'s synopsis, in the --codec row with
+// its encoders, and with a paragraph of its own under **Formats.**.
+TEST(VideoContainers, DocsCommandsNamesEachContainerAndItsCodecs) {
+  std::ifstream in(std::string(FLURRY_SOURCE_DIR) + "/docs/commands.md");
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(docs.empty());
+  std::string synopsis = "flurry render SCENE [-o FILE", codecRow = "| `--codec C` | ";
+  for (std::size_t k = 0; k < kVideoContainers.size(); ++k) {
+    const VideoContainer& c = kVideoContainers[k];
+    const std::string ext = std::string(".").append(c.name);
+    synopsis += ext + "|";
+    std::string codecs;
+    for (std::string_view codec : c.codecs)
+      if (!codec.empty()) codecs += (codecs.empty() ? "`" : ", `") + std::string(codec) + "`";
+    codecRow += (k ? "; " : "") + codecs + " (" + ext + ")";
+    const std::string paragraph =
+        "\n- `" + ext + "`: " + (c.stream.empty() ? "" : std::string(c.stream) + " (");
+    EXPECT_NE(docs.find(paragraph), std::string::npos) << paragraph;
+  }
+  EXPECT_NE(docs.find(synopsis + ".png]"), std::string::npos) << synopsis;
+  EXPECT_NE(docs.find(codecRow + " | by extension |"), std::string::npos) << codecRow;
+}
+
 TEST_F(Encoder, BadExtensionCodecOrPresetListsTheValidOnes) {
   std::string error;
   EXPECT_FALSE(VideoEncoder::open((dir_ / "clip.avi").string(), settingsFor(64, 64, 30), error));

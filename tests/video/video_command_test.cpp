@@ -117,6 +117,25 @@ TEST_F(VideoCommand, RenderHelpListsEveryOptionWithItsDefault) {
     EXPECT_NE(r.output.find(option), std::string::npos) << option << "\n" << r.output;
 }
 
+// The help texts name every container of the table (render/video.h).
+TEST_F(VideoCommand, HelpTextsNameEveryVideoContainer) {
+  const std::pair<const char*, const char*> helps[] = {
+      {"render --help", "Video file: .mp4 (H.264), .webm (VP9) or .gif; or one still, .png (--at)"},
+      {"encode --help", "Video file: .mp4 (H.264), .webm (VP9) or .gif (required)"}};
+  for (auto [command, output] : helps) {
+    auto r = runFlurry(command);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find(output), std::string::npos) << command << "\n" << r.output;
+    EXPECT_NE(r.output.find("Encoder: libx264 or libx265 (.mp4), libvpx-vp9 or libvpx (.webm), "
+                            "gif (.gif)"),
+              std::string::npos)
+        << command << "\n"
+        << r.output;
+  }
+  EXPECT_NE(runFlurry("--help").output.find("render it to a video (.mp4, .webm, .gif) and/or"),
+            std::string::npos);
+}
+
 TEST_F(VideoCommand, SummaryLineNamesPathFramesDurationSize) {
   auto r = runFlurry("render " + kScene + kSmall + "--duration 0.2 -o " + path("c.mp4"));
   ASSERT_EQ(r.status, 0) << r.output;
