@@ -209,10 +209,8 @@ TEST_F(SimCommand, ABadCheckpointExitsTwoSaysWhichAndWritesNothing) {
 
 namespace {
 
-// An error found after loading that stems from a scene key names that key's line: here
-// method = "auto" on a scene the accuracy study cannot follow (contact), found by the study.
-TEST_F(SimCommand, AnErrorAfterLoadingNamesTheKeysLine) {
-  const fs::path scene = write("auto.toml", R"(dimension = 2
+// One particle, method = "auto" on line 4 (column 10 is its value).
+const std::string kAutoParticle = R"(dimension = 2
 duration = 1.0
 dt = 0.5
 method = "auto"
@@ -222,7 +220,12 @@ tolerance = 1e-3
 position = [-2, 0]
 velocity = [0, 3]
 mass = 1
+)";
 
+// An error found after loading that stems from a scene key names that key's line: here
+// method = "auto" on a scene the accuracy study cannot follow (contact), found by the study.
+TEST_F(SimCommand, AnErrorAfterLoadingNamesTheKeysLine) {
+  const fs::path scene = write("auto.toml", kAutoParticle + R"(
 [[collider]]
 type = "plane"
 point = [0, -1]
@@ -238,17 +241,7 @@ normal = [0, 1]
 // `sim --dt` with method = "auto" is refused as render, bake and regress refuse it. It ran the
 // study, chose a dt, and then replaced the choice with --dt without a word.
 TEST_F(SimCommand, ADtWithTheAutoMethodIsRefusedAtTheMethodKey) {
-  const fs::path scene = write("auto.toml", R"(dimension = 2
-duration = 1.0
-dt = 0.5
-method = "auto"
-tolerance = 1e-3
-
-[[particle]]
-position = [-2, 0]
-velocity = [0, 3]
-mass = 1
-)");
+  const fs::path scene = write("auto.toml", kAutoParticle);
   Result r = flurry("sim " + scene.string() + " --dt 0.01");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find(scene.string() +

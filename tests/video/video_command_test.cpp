@@ -45,6 +45,13 @@ class VideoCommand : public flurry::test::TempDirTest {
     std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), {}};
   }
+  // Waits (60 s at most) until the run's log shows its first progress line: frames are flowing.
+  void waitForTheFirstFrame(const std::string& log) const {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (read(log).find("frame ") == std::string::npos &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 };
 
 // A child flurry with stdout and stderr into `log`; waitFor gives its exit code (128 + signal
@@ -263,11 +270,7 @@ TEST_F(VideoCommand, CtrlCLeavesAPlayablePartialClip) {
   const pid_t pid = spawnFlurry({"render", kScene, "--width", "320", "--height", "180",
                                  "--duration", "30", "-o", path("clip.mp4")},
                                 log);
-  // Wait for the first progress line, then interrupt mid-clip.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read(log).find("frame ") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  waitForTheFirstFrame(log);                                    // then interrupt mid-clip
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // some frames into the clip
   kill(pid, SIGINT);
   EXPECT_EQ(waitFor(pid), 130);
@@ -293,10 +296,7 @@ TEST_F(VideoCommand, ASignalRepeatedByItsSenderIsOneInterruption) {
   const pid_t pid = spawnFlurry({"render", kScene, "--width", "320", "--height", "180",
                                  "--duration", "30", "-o", path("clip.mp4")},
                                 log);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read(log).find("frame ") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  waitForTheFirstFrame(log);
   kill(pid, SIGTERM);
   std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the first one is handled by now
   kill(pid, SIGTERM);
@@ -335,10 +335,7 @@ TEST_F(VideoCommand, TheTemporariesOfAKilledRunAreClearedByTheNext) {
   const pid_t pid = spawnFlurry({"render", kScene, "--width", "320", "--height", "180",
                                  "--duration", "30", "-o", path("clip.gif"), "--frames", path("f")},
                                 log);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read(log).find("frame ") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  waitForTheFirstFrame(log);
   kill(pid, SIGKILL);
   EXPECT_EQ(waitFor(pid), 128 + SIGKILL);
   const std::string dead = std::to_string(pid), alive = std::to_string(getpid());
