@@ -23,12 +23,11 @@ constexpr int kSizesDiffer = 3;  // a verdict of compare's, not an error
 constexpr int kUnreadable = exitCode(ErrorKind::Unreadable);
 
 int runCompare(const CompareOptions& o) {
-  render::Image a, b;
-  std::string error;
-  if (!render::readImage(o.a, a, error) || !render::readImage(o.b, b, error)) {
-    std::cerr << "flurry compare: " << error << "\n";
-    return kUnreadable;
-  }
+  Result<render::Image> readA = render::readImage(o.a);
+  Result<render::Image> readB = readA ? render::readImage(o.b) : readA;
+  if (!readB) return report(readB.error(), "flurry compare");  // Unreadable: 4
+  const render::Image& a = *readA;
+  const render::Image& b = *readB;
   if (a.width != b.width || a.height != b.height) {
     std::cerr << "flurry compare: sizes differ: " << o.a << " is " << a.width << "x" << a.height
               << ", " << o.b << " is " << b.width << "x" << b.height << "\n";

@@ -94,11 +94,16 @@ int runEncode(EncodeCommandOptions o) {
   }
   if (fs::is_directory(pattern)) pattern = (fs::path(pattern) / "frame_%05d.png").string();
   const std::vector<std::string> paths = findSequence(pattern, error);
-  render::Image first;
-  if (paths.empty() || !render::readImage(paths.front(), first, error)) {
+  if (paths.empty()) {
     std::cerr << "flurry encode: " << error << "\n";
     return kBadInput;
   }
+  Result<render::Image> read = render::readImage(paths.front());
+  if (!read) {  // bad input to encode (2), whatever compare would call it
+    std::cerr << "flurry encode: " << read.error().message << "\n";
+    return kBadInput;
+  }
+  const render::Image first = std::move(*read);
   if (o.video.output.empty()) {
     std::cerr << "flurry encode: -o FILE is required: a " << render::videoExtensions(" or ")
               << " to write\n";
@@ -117,7 +122,12 @@ int runEncode(EncodeCommandOptions o) {
     if ((stopped = interrupted())) break;
     render::Image* image = pipeline.acquire();
     if (!image) break;
-    if (!render::readImage(paths[k], *image, error)) break;
+    if (Result<render::Image> frame = render::readImage(paths[k]); frame) {
+      *image = std::move(*frame);
+    } else {
+      error = frame.error().message;
+      break;
+    }
     if (image->width != first.width || image->height != first.height)
       error = paths[k] + ": is " + std::to_string(image->width) + "x" +
               std::to_string(image->height) + ", the first frame " + paths.front() + " is " +

@@ -9,16 +9,17 @@
 #include "render/image.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  flurry::render::Image image;
-  std::string error;
-  if (flurry::render::decodeImage(data, size, "fuzz.png", image, error)) {
+  const flurry::Result<flurry::render::Image> image =
+      flurry::render::decodeImage(data, size, "fuzz.png");
+  if (image) {
     // compare's loops trust width x height x 4 bytes (ASan checks the copy out of stb_image).
-    const std::size_t expected = std::size_t(image.width) * std::size_t(image.height) * 4;
-    if (image.width <= 0 || image.height <= 0 || image.rgba.size() != expected) std::abort();
+    const std::size_t expected = std::size_t(image->width) * std::size_t(image->height) * 4;
+    if (image->width <= 0 || image->height <= 0 || image->rgba.size() != expected) std::abort();
     return 0;
   }
-  if (error.rfind("fuzz.png: ", 0) != 0) {
-    std::fprintf(stderr, "fuzz_png: error without the input's name: '%s'\n", error.c_str());
+  if (image.error().message.rfind("fuzz.png: ", 0) != 0) {
+    std::fprintf(stderr, "fuzz_png: error without the input's name: '%s'\n",
+                 image.error().message.c_str());
     std::abort();
   }
   return 0;

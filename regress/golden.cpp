@@ -142,9 +142,9 @@ GoldenPaths findGolden(const std::string& folder, const std::string& name,
 
 Result<Golden> readGolden(const GoldenPaths& paths) {
   Golden g;
-  std::string error;
-  if (!render::readImage(paths.png, g.image, error))
-    return Error{ErrorKind::Unreadable, "corrupt golden: " + error, {}};
+  Result<render::Image> image = render::readImage(paths.png);
+  if (!image) return Error{ErrorKind::Unreadable, "corrupt golden: " + image.error().message, {}};
+  g.image = std::move(*image);
   Result<std::vector<unsigned char>> bytes = io::readFile(paths.sidecar);
   if (!bytes) return Error{ErrorKind::Unreadable, "golden sidecar: " + bytes.error().message, {}};
   Result<Sidecar> sidecar = parseSidecar(std::string(bytes->begin(), bytes->end()), paths.sidecar);

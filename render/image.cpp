@@ -138,37 +138,29 @@ Status writePng(const Image& image, const std::string& path) {
   return file.commit();
 }
 
-bool readImage(const std::string& path, Image& image, std::string& error) {
+Result<Image> readImage(const std::string& path) {
   // A PNG of the largest image flurry takes (16384 x 16384 RGBA) stored uncompressed is 1 GiB.
   Result<std::vector<unsigned char>> bytes = io::readFile(path, io::kMaxInputBytes, "PNG image");
-  if (!bytes) {
-    error = bytes.error().message;
-    return false;
-  }
-  return decodeImage(bytes->data(), bytes->size(), path, image, error);
+  if (!bytes) return Error{ErrorKind::Unreadable, bytes.error().message, {}};
+  return decodeImage(bytes->data(), bytes->size(), path);
 }
 
-bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name, Image& image,
-                 std::string& error) {
+Result<Image> decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name) {
+  auto unreadable = [&](const std::string& why) {
+    return Error{ErrorKind::Unreadable, name + ": not a readable image (" + why + ")", {}};
+  };
   // stb_image takes an int length; a larger buffer is no image it could read anyway.
-  if (size > std::size_t(std::numeric_limits<int>::max())) {
-    error = name + ": not a readable image (larger than 2 GB)";
-    return false;
-  }
+  if (size > std::size_t(std::numeric_limits<int>::max())) return unreadable("larger than 2 GB");
   std::vector<std::uint8_t> png;
   std::string why;
-  if (!plausibleSize(bytes, size, why) || !preparePng(bytes, size, png, why)) {
-    error = name + ": not a readable image (" + why + ")";
-    return false;
-  }
+  if (!plausibleSize(bytes, size, why) || !preparePng(bytes, size, png, why))
+    return unreadable(why);
   int w = 0, h = 0, channels = 0;
   stbi_uc* data = stbi_load_from_memory(png.data(), int(png.size()), &w, &h, &channels, 4);
-  if (!data) {
-    error = name + ": not a readable image (" + stbi_failure_reason() + ")";
-    return false;
-  }
+  if (!data) return unreadable(stbi_failure_reason());
+  Image image;
   adoptPixels(data, w, h, image);
-  return true;
+  return image;
 }
 
 }  // namespace flurry::render

@@ -24,11 +24,11 @@ struct Image {
 // leaves nothing under path: BadInput when the path cannot be written, Io when a write fails.
 Status writePng(const Image& image, const std::string& path);
 
-// Reads a PNG (any bit depth and colour type, through stb_image) as RGBA8.
-bool readImage(const std::string& path, Image& image, std::string& error);
+// Reads a PNG (any bit depth and colour type, through stb_image) as RGBA8. Unreadable naming
+// the file when it is missing, no regular file, too large, or no PNG stb_image can decode.
+Result<Image> readImage(const std::string& path);
 // The same from a file's bytes in memory (the fuzz target's entry); `name` stands for the file
 // in messages.
-bool decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name, Image& image,
-                 std::string& error);
+Result<Image> decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name);
 
 }  // namespace flurry::render

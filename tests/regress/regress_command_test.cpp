@@ -12,9 +12,10 @@
 #include <set>
 #include <sstream>
 
-#include "regress/golden.h"
 #include "json/json.h"
+#include "regress/golden.h"
 #include "render/image.h"
+#include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -449,8 +450,7 @@ TEST_F(RegressCommand, TwoRunsIntoOneReportFolderAreOneRunsReport) {
   ASSERT_EQ(std::min(a, b), 0) << read(dir_ / "a.log") << read(dir_ / "b.log");
   ASSERT_EQ(std::max(a, b), 2) << "both ran: " << read(dir_ / "a.log") << read(dir_ / "b.log");
   const std::string winner = a == 0 ? "a" : "b", loser = a == 0 ? "b" : "a";
-  EXPECT_NE(read(dir_ / (loser + ".log"))
-                .find(report.string() + ": another flurry regress (pid "),
+  EXPECT_NE(read(dir_ / (loser + ".log")).find(report.string() + ": another flurry regress (pid "),
             std::string::npos)
       << read(dir_ / (loser + ".log"));
   EXPECT_FALSE(fs::exists(dir_ / ("golden-" + loser))) << "the refused run wrote nothing";
@@ -491,7 +491,7 @@ TEST_F(RegressCommand, TheReportRendersInHeadlessChromium) {
       << "chromium (Debian's chromium package) did not run";
   render::Image image;
   std::string error;
-  ASSERT_TRUE(render::readImage(shot.string(), image, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng(shot.string(), image, error)) << error;
   const std::uint8_t* background = image.pixel(image.width - 1, image.height - 1);
   std::set<std::uint32_t> colours;
   std::size_t inked = 0;

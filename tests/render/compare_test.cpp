@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "render/image.h"
+#include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -89,7 +90,7 @@ TEST_F(Compare, FiveByFiveRedSquareFailsAtAnySize) {
     EXPECT_EQ(run.status, 2) << run.output;
     Image diff;
     std::string error;
-    ASSERT_TRUE(readImage((dir_ / "d.png").string(), diff, error)) << error;
+    ASSERT_TRUE(flurry::test::readPng((dir_ / "d.png").string(), diff, error)) << error;
     EXPECT_GT(diff.pixel(72, 42)[0], 200);  // the heat map shows the square
     EXPECT_EQ(diff.pixel(10, 10)[0], 0);    // and nothing elsewhere
   }
@@ -176,14 +177,15 @@ TEST(ImageReader, DecodesPngAndRefusesJpeg) {
   Image image;
   std::string error;
   const std::vector<std::uint8_t> png = corpusFile("png/rgba_4x4.png");
-  ASSERT_TRUE(decodeImage(png.data(), png.size(), "rgba_4x4.png", image, error)) << error;
+  ASSERT_TRUE(flurry::test::decodePng(png.data(), png.size(), "rgba_4x4.png", image, error))
+      << error;
   ASSERT_EQ(image.width, 4);
   ASSERT_EQ(image.height, 4);
   const std::uint8_t* p = image.pixel(1, 2);  // written as (60 x, 60 y, 128, 255 - 10 x y)
   EXPECT_EQ(std::vector<int>(p, p + 4), (std::vector<int>{60, 120, 128, 235}));
   for (const std::string name : {"png/tiny.jpg", "png/crash-jpeg-huffman-overflow"}) {
     const std::vector<std::uint8_t> bytes = corpusFile(name);
-    EXPECT_FALSE(decodeImage(bytes.data(), bytes.size(), name, image, error)) << name;
+    EXPECT_FALSE(flurry::test::decodePng(bytes.data(), bytes.size(), name, image, error)) << name;
     EXPECT_EQ(error.rfind(name + ": not a readable image", 0), 0u) << error;
   }
 }
@@ -203,15 +205,17 @@ TEST(ImageReader, EmptyIdatChunksChangeNothing) {
   padded.insert(padded.end(), iend, png.end());
   Image plain, withEmpty;
   std::string error;
-  ASSERT_TRUE(decodeImage(png.data(), png.size(), "plain", plain, error)) << error;
-  ASSERT_TRUE(decodeImage(padded.data(), padded.size(), "padded", withEmpty, error)) << error;
+  ASSERT_TRUE(flurry::test::decodePng(png.data(), png.size(), "plain", plain, error)) << error;
+  ASSERT_TRUE(flurry::test::decodePng(padded.data(), padded.size(), "padded", withEmpty, error))
+      << error;
   EXPECT_EQ(withEmpty.width, 4);
   EXPECT_EQ(withEmpty.rgba, plain.rgba);
   // The second reproducer ends in an empty IDAT whose CRC is cut off (CI fuzz lane, session 9):
   // the sanitizer lane fails here if such a chunk reaches stb_image.
   for (const char* name : {"png/crash-png-empty-idat", "png/crash-png-empty-idat-cut-crc"}) {
     const std::vector<std::uint8_t> crash = corpusFile(name);
-    EXPECT_FALSE(decodeImage(crash.data(), crash.size(), "crash", withEmpty, error)) << name;
+    EXPECT_FALSE(flurry::test::decodePng(crash.data(), crash.size(), "crash", withEmpty, error))
+        << name;
     EXPECT_EQ(error.rfind("crash: not a readable image", 0), 0u) << error;
   }
 }
@@ -223,7 +227,7 @@ TEST(ImageReader, ChunkLongerThanTheFileIsRefusedUpFront) {
   const std::vector<std::uint8_t> oom = corpusFile("png/oom-png-idat-length");
   Image image;
   std::string error;
-  EXPECT_FALSE(decodeImage(oom.data(), oom.size(), "oom", image, error));
+  EXPECT_FALSE(flurry::test::decodePng(oom.data(), oom.size(), "oom", image, error));
   EXPECT_EQ(error,
             "oom: not a readable image (chunk IDAT of 1347179589 bytes at byte 61 runs past "
             "the end of the file)");

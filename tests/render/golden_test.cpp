@@ -14,6 +14,7 @@
 #include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
+#include "support/read_png.h"
 
 namespace flurry::render {
 namespace {
@@ -78,7 +79,7 @@ TEST_P(Golden, MatchesTheCommittedImage) {
     return;
   }
   Image expected;
-  ASSERT_TRUE(readImage(golden.string(), expected, error))
+  ASSERT_TRUE(flurry::test::readPng(golden.string(), expected, error))
       << error << " (regenerate with FLURRY_UPDATE_GOLDENS=1 ./flurry test -L pixels)";
   ASSERT_EQ(actual.width, expected.width);
   ASSERT_EQ(actual.height, expected.height);

@@ -11,6 +11,7 @@
 #include "render/compare.h"
 #include "render/image.h"
 #include "sim/simulation.h"
+#include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -41,7 +42,7 @@ TEST_F(RenderCommand, WritesNumberedFramesForTheRange) {
                                              "frame_00005.png"}));  // the record: bake_render_test
   Image img;
   std::string error;
-  ASSERT_TRUE(readImage((dir_ / "f/frame_00004.png").string(), img, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "f/frame_00004.png").string(), img, error)) << error;
   EXPECT_EQ(img.width, 160);
   EXPECT_EQ(img.height, 120);
 }
@@ -85,8 +86,8 @@ TEST_F(RenderCommand, SnowSettledLayerKeepsFrameRangesExactAndLooksTheSame) {
   for (const char* frame : {"frame_00151.png", "frame_00164.png"}) {
     Image layered, flat;
     std::string error;
-    ASSERT_TRUE(readImage((dir_ / "all" / frame).string(), layered, error)) << error;
-    ASSERT_TRUE(readImage((dir_ / "flat" / frame).string(), flat, error)) << error;
+    ASSERT_TRUE(flurry::test::readPng((dir_ / "all" / frame).string(), layered, error)) << error;
+    ASSERT_TRUE(flurry::test::readPng((dir_ / "flat" / frame).string(), flat, error)) << error;
     const CompareResult r = compareImages(layered, flat, CompareThresholds{});
     std::printf("%s: layered against every flake one by one: mean error %.2e\n", frame,
                 r.meanError);
@@ -146,8 +147,9 @@ TEST_F(RenderCommand, OsmesaAndEglAgreeWithinOneStep) {
   ASSERT_EQ(b.status, 0) << b.output;
   Image ia, ib;
   std::string error;
-  ASSERT_TRUE(readImage((dir_ / "osmesa/frame_00002.png").string(), ia, error)) << error;
-  ASSERT_TRUE(readImage((dir_ / "egl/frame_00002.png").string(), ib, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "osmesa/frame_00002.png").string(), ia, error))
+      << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "egl/frame_00002.png").string(), ib, error)) << error;
   EXPECT_LE(compareImages(ia, ib, {}).maxError, 1.0 / 255 + 1e-12);
 }
 
@@ -201,7 +203,7 @@ TEST_F(RenderCommand, AGradientBackgroundIsDitheredNotBanded) {
     ASSERT_EQ(r.status, 0) << r.output;
     Image img;
     std::string error;
-    ASSERT_TRUE(readImage((dir_ / "f/frame_00000.png").string(), img, error)) << error;
+    ASSERT_TRUE(flurry::test::readPng((dir_ / "f/frame_00000.png").string(), img, error)) << error;
     for (int x : {0, img.width / 2, img.width - 1}) {
       int longest = 1, run = 1;
       for (int y = 1; y < img.height; ++y) {
@@ -236,7 +238,8 @@ TEST_F(RenderCommand, CollidersAreDrawnUnderTheParticlesAndCanBeTurnedOff) {
     EXPECT_EQ(r.status, 0) << r.output;
     Image img;
     std::string error;
-    EXPECT_TRUE(readImage((dir_ / name / "frame_00000.png").string(), img, error)) << error;
+    EXPECT_TRUE(flurry::test::readPng((dir_ / name / "frame_00000.png").string(), img, error))
+        << error;
     return img;
   };
   const Image shown = render("shown",
@@ -279,8 +282,8 @@ TEST_F(RenderCommand, TheGroundGridFadesOutBeforeItCanAlias) {
                        " -q --no-msaa --frame-range 0:1 --frames " + (dir_ / name).string());
     ASSERT_EQ(r.status, 0) << r.output;
     std::string error;
-    ASSERT_TRUE(readImage((dir_ / name / "frame_00000.png").string(),
-                          std::string(name) == "grid" ? with : without, error))
+    ASSERT_TRUE(flurry::test::readPng((dir_ / name / "frame_00000.png").string(),
+                                      std::string(name) == "grid" ? with : without, error))
         << error;
   }
   // The camera looks 16.7 degrees down with a 45 degree field: the horizon is near row 25.
@@ -335,7 +338,7 @@ TEST_F(RenderCommand, EveryDemoSceneRendersItsFirstFrame) {
     ASSERT_EQ(r.status, 0) << scene << ": " << r.output;
     Image img;
     std::string error;
-    ASSERT_TRUE(readImage((out / "frame_00000.png").string(), img, error)) << error;
+    ASSERT_TRUE(flurry::test::readPng((out / "frame_00000.png").string(), img, error)) << error;
     EXPECT_EQ(img.width, 160);
     // Pixels that differ from their row's first pixel (backgrounds are vertical gradients).
     int distinct = 0;
@@ -442,7 +445,7 @@ TEST_F(RenderCommand, OverlaysDrawTextAndBadOnesAreRefusedWithTheirPlace) {
   EXPECT_NE(a, c);  // the title
   Image text;
   std::string error;
-  ASSERT_TRUE(readImage((dir_ / "c/frame_00001.png").string(), text, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "c/frame_00001.png").string(), text, error)) << error;
   // The bottom-left corner holds the time; the particle is in the middle; the rest is black.
   int inked = 0;
   for (int y = 300; y < 360; ++y)
@@ -515,8 +518,8 @@ TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
             0);
   Image sheet, still;
   std::string error;
-  ASSERT_TRUE(readImage((dir_ / "sheet.png").string(), sheet, error)) << error;
-  ASSERT_TRUE(readImage((dir_ / "f10.png").string(), still, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "sheet.png").string(), sheet, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "f10.png").string(), still, error)) << error;
   ASSERT_EQ(sheet.width, 192);
   int differing = 0, labelled = 0;
   for (int y = 40; y < 96; ++y)  // the label sits in the tile's top right corner
@@ -563,8 +566,8 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   EXPECT_EQ(frames, 80u);  // to the end, past the blow-up
   Image tiled, alone;
   std::string error;
-  ASSERT_TRUE(readImage((dir_ / "c/frame_00079.png").string(), tiled, error)) << error;
-  ASSERT_TRUE(readImage((dir_ / "i/frame_00079.png").string(), alone, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "c/frame_00079.png").string(), tiled, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "i/frame_00079.png").string(), alone, error)) << error;
   ASSERT_EQ(tiled.width, 128);
   int differing = 0;
   for (int y = 24; y < 64; ++y)  // below the label
@@ -585,7 +588,7 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
     Image earlier;
     char name[32];
     std::snprintf(name, sizeof name, "c/frame_%05d.png", f);
-    ASSERT_TRUE(readImage((dir_ / name).string(), earlier, error)) << error;
+    ASSERT_TRUE(flurry::test::readPng((dir_ / name).string(), earlier, error)) << error;
     if (dimmedBottom(tiled, earlier)) heldFrom = f;
   }
   EXPECT_GE(heldFrom, 0) << "the held tile is no earlier frame's, dimmed";

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "render/image.h"
+#include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 #include "video/video_probe.h"
@@ -104,7 +105,7 @@ TEST_F(VideoCommand, VideoAndFramesAtOnceAgree) {
     std::string error;
     char name[32];
     std::snprintf(name, sizeof name, "f/frame_%05d.png", k++);
-    ASSERT_TRUE(readImage(path(name), png, error)) << error;
+    ASSERT_TRUE(flurry::test::readPng(path(name), png, error)) << error;
     worst = std::min(worst, flurry::test::psnrRgb(png, decoded));
   });
   EXPECT_EQ(info.frames, 15);
