@@ -17,13 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// %.17g: a dt or a time that reads back to the same bits (json::number keeps 9 digits).
-std::string exact(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
 std::string absolute(const std::string& path) {
   return fs::absolute(path).lexically_normal().string();
 }
@@ -184,7 +177,7 @@ std::string encodeFarmJson(const FarmPlan& p) {
   if (p.kind == FarmPlan::Kind::Clip) {
     s += "  \"scene\": " + json::quote(p.scene) + ", \"width\": " + std::to_string(p.width) +
          ", \"height\": " + std::to_string(p.height) + ", \"seed\": " + std::to_string(p.seed) +
-         ",\n  \"every\": " + exact(p.every) + ", \"fps\": " + exact(p.fps) +
+         ",\n  \"every\": " + json::exact(p.every) + ", \"fps\": " + json::exact(p.fps) +
          ", \"frames\": " + std::to_string(p.frames) + ",\n  \"chunks\": [";
     for (const FarmChunk& c : p.chunks)
       s += std::string(c.index ? "," : "") + "\n    {\"index\": " + std::to_string(c.index) +
@@ -193,12 +186,12 @@ std::string encodeFarmJson(const FarmPlan& p) {
     s += "\n  ],\n  \"scripts\": [\"bake.sbatch\", \"render.sbatch\", \"encode.sbatch\"]\n}\n";
     return s;
   }
-  s += "  \"sweep\": " + json::quote(p.sweep) + ", \"until\": " + exact(p.until) +
+  s += "  \"sweep\": " + json::quote(p.sweep) + ", \"until\": " + json::exact(p.until) +
        ",\n  \"tasks\": [";
   for (const SweepTask& t : p.tasks)
     s += std::string(t.index ? "," : "") + "\n    {\"index\": " + std::to_string(t.index) +
          ", \"scene\": " + json::quote(t.scene) + ", \"method\": " + json::quote(t.method) +
-         ", \"dt\": " + exact(t.dt) + ", \"seed\": " + std::to_string(t.seed) +
+         ", \"dt\": " + json::exact(t.dt) + ", \"seed\": " + std::to_string(t.seed) +
          ", \"dir\": " + json::quote(t.dir) + "}";
   s += "\n  ],\n  \"scripts\": [\"sweep.sbatch\", \"gather.sbatch\"]\n}\n";
   return s;

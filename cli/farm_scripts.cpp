@@ -2,15 +2,10 @@
 
 #include <cstdio>
 
+#include "json/json.h"
+
 namespace flurry::cli {
 namespace {
-
-// %.17g: the dt a sweep's run is given reads back to the same bits.
-std::string exact(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
 
 const char* arrayScript(const FarmPlan& p) {
   return p.kind == FarmPlan::Kind::Clip ? "render.sbatch" : "sweep.sbatch";
@@ -91,8 +86,8 @@ std::string bakeScript(const FarmPlan& p) {
        "encode=$(sbatch --parsable --dependency=afterok:\"$render\" \"$out/encode.sbatch\")\n"
        "echo \"flurry farm: bake job $SLURM_JOB_ID, render array $render, encode job "
        "${encode%%;*}\"\n";
-  std::string bake = "\"$flurry\" bake " + shellQuote(p.scene) + " --every " + exact(p.every) +
-                     " -o \"$out/bake\" -q";
+  std::string bake = "\"$flurry\" bake " + shellQuote(p.scene) + " --every " +
+                     json::exact(p.every) + " -o \"$out/bake\" -q";
   if (p.seed >= 0) bake += " --seed " + std::to_string(p.seed);
   if (p.threads > 0) bake += " --threads " + std::to_string(p.threads);
   return s + runRecorded(bake, "bake", "$out/logs/bake_${SLURM_JOB_ID}.log");
@@ -121,7 +116,7 @@ std::string encodeScript(const FarmPlan& p) {
   s += prologue(p);
   const std::string encode =
       "\"$flurry\" encode \"$out/frames/frame_%05d.png\" -o \"$out/clip.mp4\" --fps " +
-      exact(p.fps) + " -q";
+      json::exact(p.fps) + " -q";
   return s + runRecorded(encode, "encode", "$out/logs/encode_${SLURM_JOB_ID}.log");
 }
 
@@ -132,13 +127,13 @@ std::string sweepScript(const FarmPlan& p) {
   s += prologue(p) + "case \"${SLURM_ARRAY_TASK_ID:?submit it with sbatch --array}\" in\n";
   for (const SweepTask& t : p.tasks)
     s += "  " + std::to_string(t.index) + ") scene=" + shellQuote(t.scene) +
-         " method=" + shellQuote(t.method) + " dt=" + exact(t.dt) +
+         " method=" + shellQuote(t.method) + " dt=" + json::exact(t.dt) +
          " seed=" + std::to_string(t.seed) + " dir=" + shellQuote(t.dir) + " ;;\n";
   s += noSuchTask(p, p.tasks.size());
   std::string bench =
       "\"$flurry\" bench accuracy \"$scene\" --methods \"$method\" --dts \"$dt\" --seed "
       "\"$seed\" -o \"$out/$dir\" --no-plot";
-  if (p.until > 0) bench += " --until " + exact(p.until);
+  if (p.until > 0) bench += " --until " + json::exact(p.until);
   return s + runRecorded(bench, taskName(), taskLog("sweep"));
 }
 

@@ -31,15 +31,6 @@ std::string hex16(std::uint64_t h) {
   return text;
 }
 
-std::string exact(double v) {
-  char text[40];
-  for (int digits = 15; digits <= 17; ++digits) {  // the shortest of these that reads back
-    std::snprintf(text, sizeof text, "%.*g", digits, v);
-    if (std::strtod(text, nullptr) == v) break;
-  }
-  return text;
-}
-
 Result<double> number(const Value& object, const char* key, const std::string& file,
                       const std::string& remedy) {
   const Value* v = member(object, key, Value::Type::Number);

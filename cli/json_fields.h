@@ -16,9 +16,8 @@ using json::Value;
 // "0123456789abcdef"
 std::string hex16(std::uint64_t h);
 
-// The shortest of %.15g, %.16g and %.17g that reads back to the same bits (times, the clip's
-// box): 0.3, not 0.29999999999999999.
-std::string exact(double v);
+// The round-trip writer of numbers (times, the clip's box): json::exact.
+using json::exact;
 
 // The member `key` of `object` as a number, string, integer (a whole number within 2^53) or
 // 16-hex-digit hash; BadInput located at `file`: "'key' is missing or not a ..." and `remedy`.

@@ -155,6 +155,15 @@ std::string number(double v) {
   return buffer;
 }
 
+std::string exact(double v) {
+  char text[40];
+  for (int digits = 15; digits <= 17; ++digits) {  // the shortest of these that reads back
+    std::snprintf(text, sizeof text, "%.*g", digits, v);
+    if (std::strtod(text, nullptr) == v) break;
+  }
+  return text;
+}
+
 std::string quote(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {

@@ -36,4 +36,10 @@ std::string quote(const std::string& text);
 // identical images, the error of a blown-up run).
 std::string number(double v);
 
+// The shortest of %.15g, %.16g and %.17g that reads back to the same bits: 0.3, not
+// 0.29999999999999999. The one writer of a number that must survive a round trip exactly (a
+// dt, a time, a box, a threshold: bake manifests, chunk records, sidecars, farm plans and
+// scripts). Finite values only: callers check first.
+std::string exact(double v);
+
 }  // namespace flurry::json

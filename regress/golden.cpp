@@ -16,22 +16,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The shortest of 15 or 17 digits that reads back as v: 0.1, not 0.10000000000000001.
-std::string number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.15g", v);
-  if (std::strtod(buffer, nullptr) != v) std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
 std::string thresholdsJson(const Thresholds& t) {
   const render::CompareThresholds& c = t.compare;
-  std::string out = "{\"warn\": " + number(c.warn) + ", \"warnpercent\": " + number(c.warnPercent) +
-                    ", \"fail\": " + number(c.fail) +
-                    ", \"failpercent\": " + number(c.failPercent) +
-                    ", \"hardfail\": " + number(c.hardFail);
-  if (t.maxMean) out += ", \"mean\": " + number(*t.maxMean);
-  if (t.minSsim) out += ", \"ssim\": " + number(*t.minSsim);
+  std::string out =
+      "{\"warn\": " + json::exact(c.warn) + ", \"warnpercent\": " + json::exact(c.warnPercent) +
+      ", \"fail\": " + json::exact(c.fail) + ", \"failpercent\": " + json::exact(c.failPercent) +
+      ", \"hardfail\": " + json::exact(c.hardFail);
+  if (t.maxMean) out += ", \"mean\": " + json::exact(*t.maxMean);
+  if (t.minSsim) out += ", \"ssim\": " + json::exact(*t.minSsim);
   return out + ", \"reason\": " + json::quote(t.reason) + "}";
 }
 
@@ -86,7 +78,7 @@ std::string toJson(const Sidecar& s) {
          ",\n  \"gl_version\": " + json::quote(s.glVersion) +
          ",\n  \"width\": " + std::to_string(s.width) +
          ",\n  \"height\": " + std::to_string(s.height) +
-         ",\n  \"frame\": " + std::to_string(s.frame) + ",\n  \"time\": " + number(s.time) +
+         ",\n  \"frame\": " + std::to_string(s.frame) + ",\n  \"time\": " + json::exact(s.time) +
          ",\n  \"thresholds\": " + thresholdsJson(s.thresholds) + "\n}\n";
 }
 
