@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -244,6 +245,21 @@ TEST_F(VideoCommand, BadOutputsAreClearErrors) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("cannot create the folder"), std::string::npos) << r.output;
   EXPECT_EQ(files(), std::vector<std::string>{"file"});
+  // An output that exists and is no regular file is refused before any frame, and kept: the
+  // rename made a FIFO or a link a regular file (render -o, compare --diff).
+  ASSERT_EQ(::mkfifo(path("fifo.mp4").c_str(), 0600), 0);
+  fs::create_symlink("/dev/null", path("null.png"));
+  r = runFlurry("render " + kScene + kSmall + "-q -o " + path("fifo.mp4"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("fifo.mp4: exists and is a FIFO (named pipe)"), std::string::npos)
+      << r.output;
+  const std::string png = std::string(FLURRY_SOURCE_DIR) + "/tests/render/golden/points.png";
+  r = runFlurry("compare " + png + " " + png + " --diff " + path("null.png"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("null.png: exists and is a symbolic link"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(fs::is_fifo(path("fifo.mp4")));
+  EXPECT_TRUE(fs::is_symlink(path("null.png")));
 }
 
 // A full disk, simulated with a 64 KiB file size limit: writes fail with EFBIG, flurry says so,
