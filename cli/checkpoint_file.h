@@ -1,7 +1,6 @@
 // Checkpoint files for the commands: read (and refuse, naming the file) or write atomically.
 #pragma once
 
-#include <cstring>
 #include <string>
 
 #include "base/error.h"
@@ -19,10 +18,10 @@ inline Result<sim::CheckpointInfo> loadCheckpointFile(const std::string& path,
                                                       sim::Simulation& simulation) {
   Result<std::vector<unsigned char>> head = io::readFile(path, 8, "checkpoint", true);
   if (!head) return head.error();
-  if (head->size() < 8 || std::memcmp(head->data(), "FLURRYCK", 8) != 0)
+  if (!sim::hasCheckpointMagic(*head))
     return badInput("not a flurry checkpoint (no FLURRYCK magic number at its start)",
                     SourceLocation{path});
-  const std::size_t expected = sim::encodeCheckpoint(simulation).size();
+  const std::size_t expected = sim::checkpointSize(simulation);
   Result<std::uintmax_t> size = io::inputFileSize(path, "checkpoint");
   if (!size) return size.error();
   if (*size > expected)

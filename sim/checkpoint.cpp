@@ -53,8 +53,16 @@ std::vector<unsigned char> encodeCheckpoint(const Simulation& simulation) {
   return out;
 }
 
+std::size_t checkpointSize(const Simulation& simulation) {
+  return kHeaderBytes + simulation.savedStateBytes() + kChecksumBytes;
+}
+
+bool hasCheckpointMagic(const std::vector<unsigned char>& bytes) {
+  return bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0;
+}
+
 Result<CheckpointInfo> readCheckpointInfo(const std::vector<unsigned char>& bytes) {
-  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+  if (!hasCheckpointMagic(bytes))
     return badInput("not a flurry checkpoint (no FLURRYCK magic number at its start)");
   if (bytes.size() < kHeaderBytes + kChecksumBytes)
     return badInput("truncated: " + std::to_string(bytes.size()) + " bytes, less than a header");

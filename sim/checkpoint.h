@@ -30,6 +30,11 @@ inline constexpr std::uint32_t kCheckpointVersion = 2;
 std::uint64_t checkpointSceneHash(const Model& model);
 
 std::vector<unsigned char> encodeCheckpoint(const Simulation& simulation);
+// The length of encodeCheckpoint(simulation), without encoding it: every checkpoint of this
+// model has it.
+std::size_t checkpointSize(const Simulation& simulation);
+// Whether the bytes begin with the checkpoint's magic number ("FLURRYCK").
+bool hasCheckpointMagic(const std::vector<unsigned char>& bytes);
 
 // What a checkpoint's header says, read without loading it.
 struct CheckpointInfo {

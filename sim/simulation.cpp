@@ -124,6 +124,7 @@ class SimulationImpl final : public Simulation {
 
   std::uint64_t stateHash() const override { return sim::stateHash(state_); }
   void saveState(std::vector<unsigned char>& out) const override { writeState(state_, out); }
+  std::size_t savedStateBytes() const override { return stateBytes(state_); }
   Status loadState(const unsigned char* data, std::size_t size,
                    std::uint64_t expectedHash) override {
     State<Real> loaded = system_.initialState(model_);

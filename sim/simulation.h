@@ -69,6 +69,9 @@ class Simulation {
   // what is wrong and changes nothing. Stepping on from a loaded state gives the bits an
   // uninterrupted run gives. Checkpoint files: sim/checkpoint.h.
   virtual void saveState(std::vector<unsigned char>& out) const = 0;
+  // How many bytes saveState appends (the state's arrays have this model's sizes whatever the
+  // step, so a checkpoint's length is known before one is read).
+  virtual std::size_t savedStateBytes() const = 0;
   virtual Status loadState(const unsigned char* data, std::size_t size,
                            std::uint64_t expectedHash) = 0;
   virtual double energy() const = 0;  // kinetic + gravitational + elastic, J

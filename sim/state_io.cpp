@@ -69,6 +69,14 @@ void writeState(const State<Real>& s, std::vector<unsigned char>& out) {
       storedArrays(s));
 }
 
+template <typename Real>
+std::size_t stateBytes(const State<Real>& s) {
+  std::size_t bytes = sizeof(std::int32_t) + sizeof(std::uint64_t) + sizeof(std::int64_t);
+  std::apply([&](const auto&... arrays) { ((bytes += 8 + arrays.size() * sizeof arrays[0]), ...); },
+             storedArrays(s));
+  return bytes;
+}
+
 std::int64_t stateStep(const unsigned char* data, std::size_t size) {
   Reader in{data, size};
   std::int32_t dim = 0;
@@ -183,6 +191,8 @@ template Status checkStateValues(const State<float>&);
 template Status checkStateValues(const State<double>&);
 template std::uint64_t stateHash(const State<float>&);
 template std::uint64_t stateHash(const State<double>&);
+template std::size_t stateBytes(const State<float>&);
+template std::size_t stateBytes(const State<double>&);
 template void writeState(const State<float>&, std::vector<unsigned char>&);
 template void writeState(const State<double>&, std::vector<unsigned char>&);
 template Status readState(const unsigned char*, std::size_t, State<float>&);

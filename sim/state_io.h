@@ -24,6 +24,10 @@ void appendBytes(std::vector<unsigned char>& out, const T& value) {
   out.insert(out.end(), p, p + sizeof value);
 }
 
+// The number of bytes writeState appends for s, without writing them.
+template <typename Real>
+std::size_t stateBytes(const State<Real>& s);
+
 // Appends dim, count, step and each array (its byte length, then its bytes; native byte order).
 template <typename Real>
 void writeState(const State<Real>& s, std::vector<unsigned char>& out);

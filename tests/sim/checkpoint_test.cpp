@@ -49,6 +49,7 @@ TEST_P(Checkpoint, SaveLoadAndContinueIsOneUninterruptedRun) {
     auto first = Simulation::create(m);
     stepTo(*first, c.t1);
     const std::vector<unsigned char> bytes = encodeCheckpoint(*first);
+    EXPECT_EQ(bytes.size(), checkpointSize(*first));  // known before a file is read
     first.reset();  // nothing of the first run survives but the bytes
 
     auto resumed = Simulation::create(m);
