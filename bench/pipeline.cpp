@@ -122,7 +122,7 @@ void BM_ConventionalPngThenFfmpeg(benchmark::State& state) {
     const sim::Model& model = loaded->model;
     auto simulation = sim::Simulation::create(model);
     sim::DrawList list;
-    render::Image image;
+    media::Image image;
     const std::int64_t frames = std::llround(seconds * 30);
     for (std::int64_t frame = 0; frame < frames; ++frame) {
       const double t = model.prewarm + double(frame) / 30;

@@ -106,7 +106,7 @@ void renderScene(render::GlContext& gl, const std::string& scene, std::vector<do
   if (!renderer) std::exit(1);
   auto sim = sim::Simulation::create(loaded->model);
   sim::DrawList list;
-  render::Image image;
+  media::Image image;
   std::sort(times.begin(), times.end());
   for (double t : times) {
     const double at = loaded->model.prewarm + t;

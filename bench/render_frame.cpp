@@ -113,7 +113,7 @@ void Flurry(benchmark::State& state, bool springs) {
   std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
   const render::View view = benchView();
   sim::DrawList list;
-  render::Image image;
+  media::Image image;
   for (auto _ : state) {
     list.clear();
     sim::appendToDrawList(*sim, list);
@@ -228,10 +228,10 @@ void WritePng(benchmark::State& state) {
   std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
   sim::DrawList list;
   sim::appendToDrawList(*sim, list);
-  render::Image image;
+  media::Image image;
   renderer->render(list, benchView(), 0, image);  // a busy frame: gradient and 1e5 sprites
   const std::string path = (std::filesystem::temp_directory_path() / "flurry-bench.png").string();
-  for (auto _ : state) benchmark::DoNotOptimize(render::writePng(image, path));
+  for (auto _ : state) benchmark::DoNotOptimize(media::writePng(image, path));
   std::filesystem::remove(path);
 }
 
@@ -262,7 +262,7 @@ void timeSnowFrames(benchmark::State& state, const sim::DrawList& list, const re
                     double t, bool ordering, const render::SettledLayer* layer = nullptr) {
   std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, view.msaa);
   renderer->setPointOrdering(ordering);
-  render::Image image;
+  media::Image image;
   auto draw = [&] {
     if (layer)
       renderer->render(list, *layer, view, t, image);
@@ -338,7 +338,7 @@ void Backdrop(benchmark::State& state) {
   if (state.range(0) == 0) view.backgroundBottom = view.backgroundTop;
   std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
   const sim::DrawList empty;
-  render::Image image;
+  media::Image image;
   renderer->render(empty, view, 0, image);
   const double cpu0 = cpuSeconds();
   for (auto _ : state) {
@@ -372,7 +372,7 @@ void ClothFrame(benchmark::State& state) {
   while (sim->stepCount() < sim::stepAtOrBefore(t, model.dt)) sim->step();
   std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, true);
   sim::DrawList list;
-  render::Image image;
+  media::Image image;
   const double cpu0 = cpuSeconds();
   for (auto _ : state) {
     list.clear();
@@ -400,7 +400,7 @@ void SnowFrameWithText(benchmark::State& state) {
   hud.anchor = render::Overlay::Anchor::BottomLeft;
   const render::View& view = loaded->view;
   std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, view.msaa);
-  render::Image image;
+  media::Image image;
   renderer->render(list, view, t, image);
   for (auto _ : state) {
     if (state.range(0) != 2) renderer->render(list, view, t, image);

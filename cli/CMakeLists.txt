@@ -4,7 +4,7 @@ add_library(flurry_cli STATIC app.cpp validators.cpp memory_limit.cpp model_over
                               encode_command.cpp compare_command.cpp encode_options.cpp
                               frame_pipeline.cpp simulation_feed.cpp progress.cpp interrupt.cpp
                               bench_command.cpp regress_command.cpp regress_frames.cpp
-                              bake_command.cpp bake_manifest.cpp chunk_record.cpp json_fields.cpp)
+                              bake_command.cpp bake_manifest.cpp chunk_record.cpp)
 # `flurry farm` (docs/farm.md): Slurm batch scripts, their status, a sweep's gather.
 target_sources(flurry_cli PRIVATE farm_command.cpp farm_plan.cpp farm_json.cpp farm_scripts.cpp
                                   farm_sweep.cpp farm_status.cpp farm_status_clip.cpp

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <sstream>
 
-#include "cli/json_fields.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
+#include "json/fields.h"
 #include "json/json.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
@@ -20,7 +20,7 @@ namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
-namespace jf = json_fields;
+namespace jf = json::fields;
 using json::Value;
 
 const std::string kRemedy = "bake the scene again (flurry bake SCENE --every S -o DIR)";

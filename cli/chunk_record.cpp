@@ -6,15 +6,15 @@
 
 #include "base/fnv.h"
 #include "cli/frame_pipeline.h"
-#include "cli/json_fields.h"
 #include "io/output_file.h"
+#include "json/fields.h"
 #include "json/json.h"
 
 namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
-namespace jf = json_fields;
+namespace jf = json::fields;
 using json::Value;
 
 const std::string kRemedy = "delete it, and the chunk is rendered again";

@@ -7,15 +7,15 @@
 
 #include "cli/commands.h"
 #include "cli/validators.h"
-#include "render/compare.h"
-#include "render/image.h"
+#include "media/compare.h"
+#include "media/image.h"
 
 namespace flurry::cli {
 namespace {
 
 struct CompareOptions {
   std::string a, b, diff;
-  render::CompareThresholds t;
+  media::CompareThresholds t;
   bool json = false;
 };
 
@@ -23,35 +23,35 @@ constexpr int kSizesDiffer = 3;  // a verdict of compare's, not an error
 constexpr int kUnreadable = exitCode(ErrorKind::Unreadable);
 
 int runCompare(const CompareOptions& o) {
-  Result<render::Image> readA = render::readImage(o.a);
-  Result<render::Image> readB = readA ? render::readImage(o.b) : readA;
+  Result<media::Image> readA = media::readImage(o.a);
+  Result<media::Image> readB = readA ? media::readImage(o.b) : readA;
   if (!readB) return report(readB.error(), "flurry compare");  // Unreadable: 4
-  const render::Image& a = *readA;
-  const render::Image& b = *readB;
+  const media::Image& a = *readA;
+  const media::Image& b = *readB;
   if (a.width != b.width || a.height != b.height) {
     std::cerr << "flurry compare: sizes differ: " << o.a << " is " << a.width << "x" << a.height
               << ", " << o.b << " is " << b.width << "x" << b.height << "\n";
     return kSizesDiffer;
   }
-  const render::CompareResult r = render::compareImages(a, b, o.t);
+  const media::CompareResult r = media::compareImages(a, b, o.t);
   // An output that cannot be opened is bad input (2), like a bad option; 4 is for inputs; a
   // write that fails midway (a full disk) is an I/O error (74).
   if (!o.diff.empty())
-    if (Status written = render::writePng(render::errorHeatMap(a, b), o.diff); !written) {
+    if (Status written = media::writePng(media::errorHeatMap(a, b), o.diff); !written) {
       if (written.error().kind == ErrorKind::Io) return report(written.error(), "flurry compare");
       std::cerr << "flurry compare: " << written.error().message
                 << "; choose a writable path for --diff\n";
       return kBadInput;
     }
   if (o.json) {
-    std::cout << render::toJson(r) << "\n";
+    std::cout << media::toJson(r) << "\n";
   } else {
     static const char* channels = "RGBA";
     std::printf(
         "%s: %s vs %s\n  mean error %.6g, RMS %.6g, PSNR %.2f dB (over %s)\n"
         "  max error %.6g at (%d, %d) channel %c\n"
         "  %lld of %lld pixels above warn %.4g, %lld above fail %.4g\n",
-        render::verdictName(r.verdict), o.a.c_str(), o.b.c_str(), r.meanError, r.rmsError, r.psnr,
+        media::verdictName(r.verdict), o.a.c_str(), o.b.c_str(), r.meanError, r.rmsError, r.psnr,
         r.statChannels == 3 ? "R, G, B: both opaque" : "R, G, B, A", r.maxError, r.maxX, r.maxY,
         channels[r.maxChannel], r.warnPixels, r.pixels, o.t.warn, r.failPixels, o.t.fail);
   }

@@ -98,14 +98,14 @@ int runEncode(EncodeCommandOptions o) {
     std::cerr << "flurry encode: " << error << "\n";
     return kBadInput;
   }
-  Result<render::Image> read = render::readImage(paths.front());
+  Result<media::Image> read = media::readImage(paths.front());
   if (!read) {  // bad input to encode (2), whatever compare would call it
     std::cerr << "flurry encode: " << read.error().message << "\n";
     return kBadInput;
   }
-  const render::Image first = std::move(*read);
+  const media::Image first = std::move(*read);
   if (o.video.output.empty()) {
-    std::cerr << "flurry encode: -o FILE is required: a " << render::videoExtensions(" or ")
+    std::cerr << "flurry encode: -o FILE is required: a " << media::videoExtensions(" or ")
               << " to write\n";
     return kBadInput;
   }
@@ -114,15 +114,15 @@ int runEncode(EncodeCommandOptions o) {
     std::cerr << "flurry encode: " << error << "\n";
     return kBadInput;
   }
-  render::VideoEncoder* clip = video.get();
+  media::VideoEncoder* clip = video.get();
   FramePipeline pipeline(std::move(video), "", first.width, first.height);
   Progress progress("flurry encode", std::int64_t(paths.size()), o.quiet);
   bool stopped = false;
   for (std::size_t k = 0; k < paths.size() && error.empty(); ++k) {
     if ((stopped = interrupted())) break;
-    render::Image* image = pipeline.acquire();
+    media::Image* image = pipeline.acquire();
     if (!image) break;
-    if (Result<render::Image> frame = render::readImage(paths[k]); frame) {
+    if (Result<media::Image> frame = media::readImage(paths[k]); frame) {
       *image = std::move(*frame);
     } else {
       error = frame.error().message;
@@ -159,7 +159,7 @@ void addEncodeCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("input", o->input, "Frames: a pattern such as 'DIR/frame_%05d.png', or DIR")
       ->required();
   addEncodeOptions(cmd, o->video,
-                   "Video file: " + render::videoExtensionList(" or ") + " (required)");
+                   "Video file: " + media::videoExtensionList(" or ") + " (required)");
   cmd->add_option("--fps", o->fps, "Frames per second of the video")
       ->check(positiveNumber())
       ->capture_default_str();

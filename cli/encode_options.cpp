@@ -26,14 +26,14 @@ void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& output
   cmd->add_option("--preset", o.preset,
                   "x264/x265 preset (ultrafast..veryslow) or VP9 deadline (realtime|good|best)")
       ->default_str("by --quality");
-  cmd->add_option("--codec", o.codec, "Encoder: " + render::videoCodecList())
+  cmd->add_option("--codec", o.codec, "Encoder: " + media::videoCodecList())
       ->default_str("by extension");
 }
 
-std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int width, int height,
-                                                double fps, bool halve, std::string& error,
-                                                int threadNice) {
-  render::EncodeSettings s;
+std::unique_ptr<media::VideoEncoder> openVideo(const EncodeOptions& o, int width, int height,
+                                               double fps, bool halve, std::string& error,
+                                               int threadNice) {
+  media::EncodeSettings s;
   s.inputWidth = width;
   s.inputHeight = height;
   if (halve) {
@@ -41,7 +41,7 @@ std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int widt
     s.height = std::max(2, height / 2);
   }
   s.fps = fps;
-  s.quality = o.draft() ? render::Quality::Draft : render::Quality::Final;
+  s.quality = o.draft() ? media::Quality::Draft : media::Quality::Final;
   s.codec = o.codec;
   s.preset = o.preset;
   s.crf = o.crf;
@@ -53,7 +53,7 @@ std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int widt
             "); choose a writable -o path";
     return nullptr;
   }
-  return render::VideoEncoder::open(o.output, s, error);
+  return media::VideoEncoder::open(o.output, s, error);
 }
 
 std::string partialPath(const std::string& target) {
@@ -83,8 +83,8 @@ int finishClip(FramePipeline& pipeline, const char* command, const std::string& 
   return kInterruptedExit;
 }
 
-std::string describeVideo(const std::string& path, const render::VideoEncoder& video) {
-  const render::EncodeSettings& s = video.settings();
+std::string describeVideo(const std::string& path, const media::VideoEncoder& video) {
+  const media::EncodeSettings& s = video.settings();
   std::error_code ec;
   const std::uintmax_t bytes = fs::file_size(path, ec);
   char text[512];

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cli/frame_pipeline.h"
-#include "render/video.h"
+#include "media/video.h"
 
 namespace flurry::cli {
 
@@ -23,10 +23,10 @@ void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& output
 // Creates the output's folder and opens the encoder for frames of width x height. Null with a
 // message (bad extension, codec or preset with the valid ones listed; folder not writable).
 // draft halves the video's size unless the frames are already drawn at the draft size.
-// threadNice: render::EncodeSettings::threadNice.
-std::unique_ptr<render::VideoEncoder> openVideo(const EncodeOptions& o, int width, int height,
-                                                double fps, bool halve, std::string& error,
-                                                int threadNice = 0);
+// threadNice: media::EncodeSettings::threadNice.
+std::unique_ptr<media::VideoEncoder> openVideo(const EncodeOptions& o, int width, int height,
+                                               double fps, bool halve, std::string& error,
+                                               int threadNice = 0);
 
 // out/snow.mp4 -> out/snow.partial.mp4: where an interrupted clip's frames so far go.
 std::string partialPath(const std::string& target);
@@ -43,6 +43,6 @@ int finishClip(FramePipeline& pipeline, const char* command, const std::string& 
                bool interrupted, std::string& path);
 
 // "out/snow.mp4: 300 frames (10.00 s at 30 fps), 1280x720 libx264, 8.1 MB"
-std::string describeVideo(const std::string& path, const render::VideoEncoder& video);
+std::string describeVideo(const std::string& path, const media::VideoEncoder& video);
 
 }  // namespace flurry::cli

@@ -8,7 +8,7 @@
 #include "cli/farm_plan.h"
 #include "io/output_file.h"
 #include "scene/scene_loader.h"
-#include "scene/scene_reader.h"  // the scene loader's checked table reader: the same errors
+#include "scene/toml_reader.h"  // the scene loader's checked table reader: the same errors
 #include "sim/method.h"
 #include "sim/simulation.h"
 
@@ -16,14 +16,14 @@ namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using scene::detail::fail;
-using scene::detail::quoted;
-using scene::detail::Reader;
+using scene::fail;
+using scene::quoted;
+using scene::TableReader;
 
 // The most runs one sweep submits: Slurm's default MaxArraySize is 1001 (indices 0-1000).
 constexpr std::size_t kMaxTasks = 1000;
 
-const toml::array& nonEmptyArray(Reader& r, std::string_view key, const std::string& example) {
+const toml::array& nonEmptyArray(TableReader& r, std::string_view key, const std::string& example) {
   const toml::node* n = r.node(key);
   if (!n) r.missing(key, ", an array, e.g. " + std::string(key) + " = " + example);
   const toml::array* a = n->as_array();
@@ -47,7 +47,7 @@ constexpr std::int64_t kMaxSeed = std::int64_t(1) << 53;
 // The scenes, each loaded (an error in one is reported at its own key), relative to the sweep.
 // bench accuracy's reference solver refuses emitters and colliders (study/accuracy.cpp): they
 // are refused here, before any run is submitted that would fail.
-std::vector<SweepScene> readScenes(Reader& r, const fs::path& folder) {
+std::vector<SweepScene> readScenes(TableReader& r, const fs::path& folder) {
   std::vector<SweepScene> out;
   for (const toml::node& e : nonEmptyArray(r, "scenes", "[\"../scenes/oscillator.toml\"]")) {
     if (!e.is_string()) fail(e, "'scenes' must hold scene file names (strings)");
@@ -71,7 +71,7 @@ std::vector<SweepScene> readScenes(Reader& r, const fs::path& folder) {
   return out;
 }
 
-std::vector<std::string> readMethods(Reader& r) {
+std::vector<std::string> readMethods(TableReader& r) {
   std::vector<std::string> out;
   for (const toml::node& e : nonEmptyArray(r, "methods", "[\"symplectic_euler\", \"rk4\"]")) {
     const std::optional<std::string> name = e.value<std::string>();
@@ -85,7 +85,7 @@ std::vector<std::string> readMethods(Reader& r) {
 // The time steps, each giving every scene a run of 1 to kMaxSteps steps over its span (until,
 // or the scene's duration): at dt = 1e-300 a run would never end, at a dt past the span it
 // would take no step.
-std::vector<double> readDts(Reader& r, const std::vector<SweepScene>& scenes, double until) {
+std::vector<double> readDts(TableReader& r, const std::vector<SweepScene>& scenes, double until) {
   std::vector<double> out;
   for (const toml::node& e : nonEmptyArray(r, "dts", "[0.01, 0.005]")) {
     const std::optional<double> v = e.value<double>();
@@ -110,7 +110,7 @@ std::vector<double> readDts(Reader& r, const std::vector<SweepScene>& scenes, do
 }
 
 // The seeds; without the key, none: each scene's own seed is its runs' (docs/farm.md).
-std::vector<std::int64_t> readSeeds(Reader& r) {
+std::vector<std::int64_t> readSeeds(TableReader& r) {
   if (!r.node("seeds")) return {};  // node(), not has(): a key asked for is a valid one
   std::vector<std::int64_t> out;
   for (const toml::node& e : nonEmptyArray(r, "seeds", "[1, 2, 3]")) {
@@ -122,12 +122,11 @@ std::vector<std::int64_t> readSeeds(Reader& r) {
 }
 
 void readSweep(const toml::table& root, const fs::path& folder, FarmPlan& p) {
-  Reader top(root, "");
+  TableReader top(root, "");
   const std::vector<SweepScene> scenes = readScenes(top, folder);
   const std::vector<std::string> methods = readMethods(top);
   // Read before the dts, whose step counts it sets; toml++ keeps the keys' places either way.
-  if (top.node("until"))
-    p.until = top.number("until", std::nullopt, 0, scene::detail::kInf, true, "s");
+  if (top.node("until")) p.until = top.number("until", std::nullopt, 0, scene::kInf, true, "s");
   const std::vector<double> dts = readDts(top, scenes, p.until);
   const std::vector<std::int64_t> seeds = readSeeds(top);
   top.finish();
@@ -161,7 +160,7 @@ Status readSweepFile(const std::string& path, FarmPlan& p) {
     const toml::source_position at = e.source().begin;
     return badInput(std::string(e.description()),
                     SourceLocation{path, int(at.line), int(at.column)});
-  } catch (const scene::detail::SceneError& e) {
+  } catch (const scene::SceneError& e) {
     return badInput(e.message, SourceLocation{path, e.line, e.column});
   }
   p.sweep = fs::absolute(path).lexically_normal().string();

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <new>
 
-#include "render/video.h"
+#include "media/video.h"
 
 namespace flurry::cli {
 
@@ -15,15 +15,15 @@ std::string framePath(const std::string& dir, std::int64_t frame) {
   return (std::filesystem::path(dir) / name).string();
 }
 
-FramePipeline::FramePipeline(std::unique_ptr<render::VideoEncoder> video, std::string framesDir,
+FramePipeline::FramePipeline(std::unique_ptr<media::VideoEncoder> video, std::string framesDir,
                              int width, int height, int depth, int writerNice)
     : video_(std::move(video)), framesDir_(std::move(framesDir)) {
   // depth waiting + one being written + one being drawn.
   pool_.reserve(std::size_t(depth) + 2);
   for (int k = 0; k < depth + 2; ++k) pool_.emplace_back(width, height);
-  for (render::Image& image : pool_) free_.push_back(&image);
+  for (media::Image& image : pool_) free_.push_back(&image);
   writer_ = std::thread([this, writerNice] {
-    render::makeThreadNicer(writerNice);
+    media::makeThreadNicer(writerNice);
     writerLoop();
   });
 }
@@ -37,16 +37,16 @@ FramePipeline::~FramePipeline() {
   writer_.join();
 }
 
-render::Image* FramePipeline::acquire() {
+media::Image* FramePipeline::acquire() {
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return failed_ || !free_.empty(); });
   if (failed_) return nullptr;
-  render::Image* image = free_.back();
+  media::Image* image = free_.back();
   free_.pop_back();
   return image;
 }
 
-void FramePipeline::submit(render::Image* image, std::int64_t index) {
+void FramePipeline::submit(media::Image* image, std::int64_t index) {
   {
     std::lock_guard lock(mutex_);
     queue_.emplace_back(image, index);
@@ -68,7 +68,7 @@ void FramePipeline::writerLoop() {
     try {  // an exception must not leave the thread: it would abort the process
       if (!skip && video_) ok = video_->write(*image);
       if (!skip && ok && !framesDir_.empty())
-        ok = render::writePng(*image, framePath(framesDir_, index));
+        ok = media::writePng(*image, framePath(framesDir_, index));
     } catch (const std::bad_alloc&) {
       ok = badInput("out of memory while writing frame " + std::to_string(index));
     }

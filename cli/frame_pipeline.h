@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "base/error.h"
-#include "render/image.h"
-#include "render/video.h"
+#include "media/image.h"
+#include "media/video.h"
 
 namespace flurry::cli {
 
@@ -21,17 +21,17 @@ class FramePipeline {
  public:
   // `video` may be null (PNG frames only); `framesDir` may be empty (video only). `depth` frames
   // may wait for the writer while the caller draws another. The writer thread runs `writerNice`
-  // nicer than the caller (render::makeThreadNicer): the drawing is the critical path.
-  FramePipeline(std::unique_ptr<render::VideoEncoder> video, std::string framesDir, int width,
+  // nicer than the caller (media::makeThreadNicer): the drawing is the critical path.
+  FramePipeline(std::unique_ptr<media::VideoEncoder> video, std::string framesDir, int width,
                 int height, int depth = 2, int writerNice = 0);
   ~FramePipeline();  // stops the writer; an unfinished video is abandoned (temporary removed)
   FramePipeline(const FramePipeline&) = delete;
   FramePipeline& operator=(const FramePipeline&) = delete;
 
   // A free image to draw into (blocks while the writer is behind). Null once the writer failed.
-  render::Image* acquire();
+  media::Image* acquire();
   // Queues the acquired image as frame `index` (the number in frame_%05d.png).
-  void submit(render::Image* image, std::int64_t index);
+  void submit(media::Image* image, std::int64_t index);
   // Waits until every queued frame is written; the writer's Error if one failed (Io for a full
   // disk).
   Status drain();
@@ -44,11 +44,11 @@ class FramePipeline {
  private:
   void writerLoop();
 
-  std::unique_ptr<render::VideoEncoder> video_;
+  std::unique_ptr<media::VideoEncoder> video_;
   std::string framesDir_;
-  std::vector<render::Image> pool_;
-  std::vector<render::Image*> free_;
-  std::vector<std::pair<render::Image*, std::int64_t>> queue_;  // FIFO, front at index 0
+  std::vector<media::Image> pool_;
+  std::vector<media::Image*> free_;
+  std::vector<std::pair<media::Image*, std::int64_t>> queue_;  // FIFO, front at index 0
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   bool stop_ = false, failed_ = false, writing_ = false;

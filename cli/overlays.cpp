@@ -133,7 +133,7 @@ std::string FrameOverlays::text(std::size_t k, const SimulationFeed::Frame& fram
   return render::expandTextTemplate(templates_[k], value);
 }
 
-void FrameOverlays::draw(render::Image& image, const SimulationFeed::Frame& frame) {
+void FrameOverlays::draw(media::Image& image, const SimulationFeed::Frame& frame) {
   for (std::size_t k = 0; k < plots_.size(); ++k)
     render::drawPlot(image, *font_, series_[k], plots_[k], frame.time);
   for (std::size_t k = 0; k < overlays_.size(); ++k)

@@ -9,7 +9,7 @@
 
 #include "base/error.h"
 #include "cli/simulation_feed.h"
-#include "render/image.h"
+#include "media/image.h"
 #include "render/plot.h"
 #include "render/text.h"
 #include "render/text_template.h"
@@ -42,7 +42,7 @@ class FrameOverlays {
                                                        std::shared_ptr<render::Font> font);
   // Whether a placeholder asks for the energies (a pass over the state a frame).
   bool needsEnergies() const { return energies_; }
-  void draw(render::Image& image, const SimulationFeed::Frame& frame);
+  void draw(media::Image& image, const SimulationFeed::Frame& frame);
   // The text of overlay k for this frame (what draw() draws).
   std::string text(std::size_t k, const SimulationFeed::Frame& frame) const;
   // The recorded series of plot k.

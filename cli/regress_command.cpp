@@ -20,10 +20,10 @@
 #include "cli/regress_frames.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
+#include "media/compare.h"
 #include "regress/golden.h"
 #include "regress/report.h"
 #include "regress/ssim.h"
-#include "render/compare.h"
 
 namespace flurry::cli {
 namespace {
@@ -51,10 +51,10 @@ std::string glString(render::GlContext& context, GLenum name) {
 }
 
 // The report's copy of an image, written (atomically) beside report.html.
-std::string reportImage(const RunContext& run, const std::string& name, const render::Image& image,
+std::string reportImage(const RunContext& run, const std::string& name, const media::Image& image,
                         std::string& error) {
   if (image.width == 0) return {};
-  if (Status written = render::writePng(image, (fs::path(run.report) / name).string()); !written) {
+  if (Status written = media::writePng(image, (fs::path(run.report) / name).string()); !written) {
     error = written.error().message;
     return {};
   }
@@ -75,7 +75,7 @@ regress::Sidecar sidecarFor(const RunContext& run, const regress::Case& c, const
 
 // A golden that exists: compared, its hash checked (a corrupt one could not run).
 void compareWithGolden(const regress::GoldenPaths& paths, const DrawnFrame& d,
-                       regress::FrameResult& r, render::Image& golden) {
+                       regress::FrameResult& r, media::Image& golden) {
   Result<regress::Golden> read = regress::readGolden(paths);
   if (!read) {
     r.verdict = regress::Verdict::CouldNotRun;
@@ -99,7 +99,7 @@ void compareWithGolden(const regress::GoldenPaths& paths, const DrawnFrame& d,
             std::to_string(d.image.height);
     return;
   }
-  r.metrics = render::compareImages(d.image, golden, r.thresholds.compare);
+  r.metrics = media::compareImages(d.image, golden, r.thresholds.compare);
   r.ssim = regress::ssim(d.image, golden);
   r.compared = true;
   r.verdict = regress::judge(r.goldenHash, d.stateHash, r.metrics, r.ssim, r.thresholds, r.why);
@@ -126,7 +126,7 @@ regress::FrameResult judgeFrame(const RunContext& run, const regress::Case& c, c
   r.thresholds = c.thresholds;
   const regress::GoldenPaths paths = regress::findGolden(run.goldens, name, run.slug);
   const std::string& update = run.o->update;
-  render::Image golden;
+  media::Image golden;
   if (update == "all" || (update == "missing" && !paths.exists)) {
     updateGolden(run, c, d, paths, r);
   } else if (!paths.exists) {
@@ -141,7 +141,7 @@ regress::FrameResult judgeFrame(const RunContext& run, const regress::Case& c, c
   r.newImage = reportImage(run, name + ".new.png", d.image, error);
   r.goldenImage = reportImage(run, name + ".golden.png", golden, error);
   if (r.compared)
-    r.diff = reportImage(run, name + ".diff.png", render::errorHeatMap(d.image, golden), error);
+    r.diff = reportImage(run, name + ".diff.png", media::errorHeatMap(d.image, golden), error);
   if (!error.empty()) r.verdict = regress::Verdict::CouldNotRun, r.why = error;
   return r;
 }

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "base/error.h"
+#include "media/image.h"
 #include "regress/suite.h"
 #include "render/context.h"
-#include "render/image.h"
 
 namespace flurry::cli {
 
@@ -21,7 +21,7 @@ struct DrawnFrame {
   std::int64_t frame = 0;
   double time = 0;  // s into the clip
   std::uint64_t stateHash = 0;
-  render::Image image;
+  media::Image image;
 };
 
 // Cases with the same scene, seed, method, dt and size: one simulation draws them all.

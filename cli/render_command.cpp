@@ -23,8 +23,8 @@
 #include "cli/render_plan.h"
 #include "cli/simulation_feed.h"
 #include "cli/validators.h"
+#include "media/image.h"
 #include "render/context.h"
-#include "render/image.h"
 #include "render/renderer.h"
 #include "render/text.h"
 #include "scene/scene_loader.h"
@@ -40,7 +40,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // The encoder's threads and the frame writer run this much nicer than the drawing thread
-// (render::EncodeSettings::threadNice): with frames queued they can wait, while every
+// (media::EncodeSettings::threadNice): with frames queued they can wait, while every
 // millisecond the drawing waits for a core is lost (snow, 2 cores: 13.2 s against 13.9 s).
 constexpr int kEncoderNice = 10;
 
@@ -79,7 +79,7 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
   SimulationFeed::Frame frame;
   while (feed.next(frame)) {
     if (interrupted()) return kInterruptedExit;
-    render::Image* image = pipeline.acquire();
+    media::Image* image = pipeline.acquire();
     if (!image) {  // the writer failed: say why, stop drawing
       const Status drained = pipeline.drain();
       return drained ? kBadInput : report(drained.error(), "flurry render");
@@ -101,14 +101,14 @@ int renderStill(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
   if (!feed.next(frame)) {
     return reportFeedEnd(o, feed);
   }
-  render::Image image;
+  media::Image image;
   renderer.render(*frame.list, p.view, frame.time, image);
   if (overlays) overlays->draw(image, frame);
   feed.release();
   std::error_code ec;  // a folder that cannot be made shows as writePng's error
   if (const fs::path parent = fs::path(o.video.output).parent_path(); !parent.empty())
     fs::create_directories(parent, ec);
-  if (Status written = render::writePng(image, o.video.output); !written)
+  if (Status written = media::writePng(image, o.video.output); !written)
     return report(written.error(), "flurry render");
   if (!o.quiet)
     std::fprintf(stderr,
@@ -119,7 +119,7 @@ int renderStill(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
 }
 
 // Copies `tile` into the sheet at column c, row r.
-void placeTile(const render::Image& tile, int c, int r, render::Image& sheet) {
+void placeTile(const media::Image& tile, int c, int r, media::Image& sheet) {
   for (int y = 0; y < tile.height; ++y)
     std::memcpy(sheet.pixel(c * tile.width, r * tile.height + y), tile.pixel(0, y),
                 std::size_t(tile.width) * 4);
@@ -129,7 +129,7 @@ void placeTile(const render::Image& tile, int c, int r, render::Image& sheet) {
 // time), placed left to right, top to bottom; one PNG (a temporary name, renamed when complete).
 int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
                 render::Renderer& renderer, FrameOverlays* overlays, render::Font& font) {
-  render::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
+  media::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
   render::Overlay label;
   label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
   label.size = 40;
@@ -151,7 +151,7 @@ int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
   if (next < p.sheetFrames.size()) {
     return reportFeedEnd(o, feed);
   }
-  if (Status written = render::writePng(sheet, o.video.output); !written)
+  if (Status written = media::writePng(sheet, o.video.output); !written)
     return report(written.error(), "flurry render");
   if (!o.quiet)
     std::fprintf(stderr,
@@ -180,17 +180,17 @@ Result<std::unique_ptr<render::Renderer>> createRenderer(
 }
 
 // The PNG folder and the video's temporary for frames of width x height, opened last of all.
-Result<std::unique_ptr<render::VideoEncoder>> openOutputs(RenderOptions& o, const RenderPlan& p,
-                                                          int width, int height) {
+Result<std::unique_ptr<media::VideoEncoder>> openOutputs(RenderOptions& o, const RenderPlan& p,
+                                                         int width, int height) {
   std::string error;
   if (!o.frames.empty() && !prepareFolder(o.frames, error)) return badInput(error);
-  if (o.video.output.empty()) return std::unique_ptr<render::VideoEncoder>();
+  if (o.video.output.empty()) return std::unique_ptr<media::VideoEncoder>();
   auto video = openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
   if (!video) return badInput(error);
   return video;
 }
 
-void printSummary(const RenderOptions& o, const RenderPlan& p, const render::VideoEncoder* clip,
+void printSummary(const RenderOptions& o, const RenderPlan& p, const media::VideoEncoder* clip,
                   const std::string& target, const render::GlContext& context, double wall) {
   if (o.quiet) return;
   if (clip)
@@ -206,7 +206,7 @@ void printSummary(const RenderOptions& o, const RenderPlan& p, const render::Vid
 struct CompareTile {
   std::unique_ptr<SimulationFeed> feed;
   std::unique_ptr<FrameOverlays> overlays;
-  render::Image last;
+  media::Image last;
   bool ended = false;
   double blewUpAt = -1;  // s; < 0: did not blow up
 };
@@ -234,7 +234,7 @@ bool drawTile(CompareTile& tile, const std::string& label, const RenderPlan& p,
   if (const Status end = tile.feed->end(); end || end.error().kind != ErrorKind::BlowUp)
     return false;
   tile.blewUpAt = tile.feed->blowUpTime();
-  if (tile.last.width == 0) tile.last = render::Image(p.view.width, p.view.height);
+  if (tile.last.width == 0) tile.last = media::Image(p.view.width, p.view.height);
   for (std::size_t i = 0; i < tile.last.rgba.size(); ++i)
     if (i % 4 != 3) tile.last.rgba[i] = std::uint8_t(tile.last.rgba[i] * 2 / 5);
   render::Overlay middle = top;
@@ -270,9 +270,9 @@ int drawComparedFrames(const RenderPlan& p, std::vector<CompareTile>& tiles,
                        Progress& progress) {
   const int width = p.view.width * p.columns, height = p.view.height * p.rows;
   for (std::int64_t f = p.first; f < p.last; ++f) {
-    render::Image* image = pipeline.acquire();
+    media::Image* image = pipeline.acquire();
     if (interrupted() || !image) return image ? kInterruptedExit : kBadInput;
-    if (image->width != width || image->height != height) *image = render::Image(width, height);
+    if (image->width != width || image->height != height) *image = media::Image(width, height);
     for (std::size_t k = 0; k < tiles.size(); ++k) {
       if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, font)) {
         const Status end = tiles[k].feed->end();
@@ -294,7 +294,7 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
   if (!tiles) return report(tiles.error(), "flurry render");
   auto video = openOutputs(o, p, p.view.width * p.columns, p.view.height * p.rows);
   if (!video) return report(video.error(), "flurry render");
-  render::VideoEncoder* clip = video->get();
+  media::VideoEncoder* clip = video->get();
   FramePipeline pipeline(std::move(*video), o.frames, p.view.width * p.columns,
                          p.view.height * p.rows, 2, kEncoderNice);
   const int code = drawComparedFrames(p, *tiles, renderer, *font, pipeline, progress);
@@ -333,7 +333,7 @@ int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
                FrameOverlays* overlays, Progress& progress) {
   auto video = openOutputs(o, p, p.view.width, p.view.height);
   if (!video) return report(video.error(), "flurry render");
-  render::VideoEncoder* clip = video->get();
+  media::VideoEncoder* clip = video->get();
   FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2, kEncoderNice);
   const int code = renderFrames(o, p.view, feed, renderer, pipeline, progress, overlays);
   progress.end();
@@ -423,11 +423,11 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd =
       app.add_subcommand("render", "Simulate a scene and render it to a video (" +
-                                       render::videoExtensions() + ") and/or PNG frames");
+                                       media::videoExtensions() + ") and/or PNG frames");
   cmd->add_option("scene", o->scene, "Scene file (.toml)")->required();
   addEncodeOptions(
       cmd, o->video,
-      "Video file: " + render::videoExtensionList(" or ") + "; or one still, .png (--at)");
+      "Video file: " + media::videoExtensionList(" or ") + "; or one still, .png (--at)");
   cmd->get_option("--output")->default_str("out/SCENE.mp4 unless --frames is given");
   cmd->add_option("--frames", o->frames, "Folder for frame_00000.png ... (with -o: both)")
       ->default_str("none");

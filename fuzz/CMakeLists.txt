@@ -13,7 +13,7 @@ function(flurry_fuzz_target name)
 endfunction()
 
 flurry_fuzz_target(fuzz_scene flurry_scene)
-flurry_fuzz_target(fuzz_png flurry_render)
+flurry_fuzz_target(fuzz_png flurry_media)
 flurry_fuzz_target(fuzz_cli flurry_cli)
 flurry_fuzz_target(fuzz_checkpoint flurry_scene flurry_sim flurry_draw_list)
 # The scene its seeds were saved from (they hold its hash).

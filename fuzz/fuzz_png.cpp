@@ -1,4 +1,4 @@
-// The image reader of `flurry compare` (stb_image through render::decodeImage) on arbitrary
+// The image reader of `flurry compare` (stb_image through media::decodeImage) on arbitrary
 // bytes: an image or an error naming the input, never a crash or a sanitizer report.
 #include <cstddef>
 #include <cstdint>
@@ -6,11 +6,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "render/image.h"
+#include "media/image.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const flurry::Result<flurry::render::Image> image =
-      flurry::render::decodeImage(data, size, "fuzz.png");
+  const flurry::Result<flurry::media::Image> image =
+      flurry::media::decodeImage(data, size, "fuzz.png");
   if (image) {
     // compare's loops trust width x height x 4 bytes (ASan checks the copy out of stb_image).
     const std::size_t expected = std::size_t(image->width) * std::size_t(image->height) * 4;

@@ -4,5 +4,5 @@
 add_library(flurry_regress STATIC ssim.cpp suite.cpp golden.cpp verdict.cpp report.cpp
                                   report_html.cpp)
 flurry_include_root(flurry_regress regress)
-target_link_libraries(flurry_regress PUBLIC flurry_render flurry_json flurry_base
+target_link_libraries(flurry_regress PUBLIC flurry_media flurry_json flurry_base
                       PRIVATE flurry_scene flurry_io PkgConfig::TOMLPP flurry_warnings)

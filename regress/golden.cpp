@@ -17,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string thresholdsJson(const Thresholds& t) {
-  const render::CompareThresholds& c = t.compare;
+  const media::CompareThresholds& c = t.compare;
   std::string out =
       "{\"warn\": " + json::exact(c.warn) + ", \"warnpercent\": " + json::exact(c.warnPercent) +
       ", \"fail\": " + json::exact(c.fail) + ", \"failpercent\": " + json::exact(c.failPercent) +
@@ -134,7 +134,7 @@ GoldenPaths findGolden(const std::string& folder, const std::string& name,
 
 Result<Golden> readGolden(const GoldenPaths& paths) {
   Golden g;
-  Result<render::Image> image = render::readImage(paths.png);
+  Result<media::Image> image = media::readImage(paths.png);
   if (!image) return Error{ErrorKind::Unreadable, "corrupt golden: " + image.error().message, {}};
   g.image = std::move(*image);
   Result<std::vector<unsigned char>> bytes = io::readFile(paths.sidecar);
@@ -152,11 +152,11 @@ Result<Golden> readGolden(const GoldenPaths& paths) {
   return g;
 }
 
-Status writeGolden(const render::Image& image, const Sidecar& sidecar, const GoldenPaths& paths) {
+Status writeGolden(const media::Image& image, const Sidecar& sidecar, const GoldenPaths& paths) {
   std::error_code ec;
   fs::create_directories(fs::path(paths.png).parent_path(), ec);
   io::TempPath png(paths.png);
-  if (Status written = render::writePng(image, png.path()); !written) return written;
+  if (Status written = media::writePng(image, png.path()); !written) return written;
   const std::string text = toJson(sidecar);
   io::TempPath json(paths.sidecar);
   if (Status ok = io::writeFileAtomically(json.path(),

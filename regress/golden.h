@@ -10,7 +10,7 @@
 
 #include "base/error.h"
 #include "regress/suite.h"
-#include "render/image.h"
+#include "media/image.h"
 
 namespace flurry::regress {
 
@@ -41,13 +41,13 @@ struct GoldenPaths {
 GoldenPaths findGolden(const std::string& folder, const std::string& name, const std::string& slug);
 
 struct Golden {
-  render::Image image;
+  media::Image image;
   Sidecar sidecar;
 };
 // Unreadable naming the file when the PNG or its sidecar cannot be read or decoded.
 Result<Golden> readGolden(const GoldenPaths& paths);
 // The PNG and the sidecar, each to a temporary name, renamed only when both are complete: an
 // error leaves the old pair (or none) in place.
-Status writeGolden(const render::Image& image, const Sidecar& sidecar, const GoldenPaths& paths);
+Status writeGolden(const media::Image& image, const Sidecar& sidecar, const GoldenPaths& paths);
 
 }  // namespace flurry::regress

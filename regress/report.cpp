@@ -22,7 +22,7 @@ std::string hex(std::uint64_t v) {
 
 std::string metricsJson(const FrameResult& r) {
   if (!r.compared) return "null";
-  const render::CompareResult& m = r.metrics;
+  const media::CompareResult& m = r.metrics;
   return "{\"mean_error\": " + json::number(m.meanError) +
          ", \"rms_error\": " + json::number(m.rmsError) + ", \"psnr_db\": " + json::number(m.psnr) +
          ", \"max_error\": " + json::number(m.maxError) +
@@ -32,7 +32,7 @@ std::string metricsJson(const FrameResult& r) {
 }
 
 std::string frameJson(const FrameResult& r) {
-  const render::CompareThresholds& c = r.thresholds.compare;
+  const media::CompareThresholds& c = r.thresholds.compare;
   return "    {\"name\": " + json::quote(r.name) + ", \"case\": " + json::quote(r.caseName) +
          ", \"frame\": " + std::to_string(r.frame) + ", \"time\": " + json::number(r.time) +
          ", \"verdict\": " + json::quote(verdictName(r.verdict)) +

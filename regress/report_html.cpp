@@ -51,13 +51,13 @@ std::string image(const std::string& src, const std::string& fresh) {
 }
 
 std::string metrics(const FrameResult& r) {
-  const render::CompareThresholds& c = r.thresholds.compare;
+  const media::CompareThresholds& c = r.thresholds.compare;
   char buffer[512];
   if (!r.compared) {
     std::snprintf(buffer, sizeof buffer, "state %016" PRIx64, r.stateHash);
     return buffer;
   }
-  const render::CompareResult& m = r.metrics;
+  const media::CompareResult& m = r.metrics;
   std::snprintf(buffer, sizeof buffer,
                 "mean %.3g  max %.3g  PSNR %.1f dB  SSIM %.5f\n%lld px > warn %.3g, %lld > fail "
                 "%.3g\nstate %016" PRIx64 "\ngolden %016" PRIx64,

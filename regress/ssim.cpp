@@ -15,7 +15,7 @@ constexpr double kC2 = (0.03 * kDynamicRange) * (0.03 * kDynamicRange);
 constexpr int kWindow = 11;  // the paper's circular-symmetric Gaussian window, sigma 1.5
 constexpr double kSigma = 1.5;
 
-std::vector<double> luma(const render::Image& image) {
+std::vector<double> luma(const media::Image& image) {
   std::vector<double> out(std::size_t(image.width) * image.height);
   for (std::size_t i = 0; i < out.size(); ++i) {
     const std::uint8_t* p = &image.rgba[i * 4];
@@ -69,7 +69,7 @@ std::vector<Moments> filterRows(const std::vector<double>& a, const std::vector<
 
 }  // namespace
 
-double ssim(const render::Image& a, const render::Image& b) {
+double ssim(const media::Image& a, const media::Image& b) {
   const int width = a.width, height = a.height;
   if (width <= 0 || height <= 0) return 1;
   const int size = std::min({kWindow, width, height});

@@ -4,7 +4,7 @@
 // a lost texture or a changed contrast costs much, where the mean error cannot tell them apart.
 #pragma once
 
-#include "render/image.h"
+#include "media/image.h"
 
 namespace flurry::regress {
 
@@ -12,6 +12,6 @@ namespace flurry::regress {
 // images, lower as structure differs (negative for inverted structure). 11x11 Gaussian windows
 // (sigma 1.5) over every window that fits; an image under 11 px a side uses windows of its
 // smaller side.
-double ssim(const render::Image& a, const render::Image& b);
+double ssim(const media::Image& a, const media::Image& b);
 
 }  // namespace flurry::regress

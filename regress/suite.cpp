@@ -11,25 +11,25 @@
 #include <type_traits>
 
 #include "io/output_file.h"
-#include "scene/scene_reader.h"  // the scene loader's checked table reader: the same errors
+#include "scene/toml_reader.h"  // the scene loader's checked table reader: the same errors
 #include "sim/method.h"
 
 namespace flurry::regress {
 namespace {
 
 namespace fs = std::filesystem;
-using scene::detail::fail;
-using scene::detail::kInf;
-using scene::detail::quoted;
-using scene::detail::Reader;
+using scene::fail;
+using scene::kInf;
+using scene::quoted;
+using scene::TableReader;
 
-std::optional<double> optionalNumber(Reader& r, std::string_view key, double lo, double hi,
+std::optional<double> optionalNumber(TableReader& r, std::string_view key, double lo, double hi,
                                      const char* unit) {
   if (!r.node(key)) return std::nullopt;
   return r.number(key, std::nullopt, lo, hi, false, unit);
 }
 
-std::string text(Reader& r, std::string_view key, bool required, const std::string& what) {
+std::string text(TableReader& r, std::string_view key, bool required, const std::string& what) {
   const toml::node* n = r.node(key);
   if (!n) {
     if (required) r.missing(key, what);
@@ -41,8 +41,8 @@ std::string text(Reader& r, std::string_view key, bool required, const std::stri
 }
 
 // Keys given in `r` replace those of `t` (a case's over the suite's defaults).
-void readThresholds(Reader& r, Thresholds& t) {
-  render::CompareThresholds& c = t.compare;
+void readThresholds(TableReader& r, Thresholds& t) {
+  media::CompareThresholds& c = t.compare;
   c.warn = optionalNumber(r, "warn", 0, 1, "per-channel error").value_or(c.warn);
   c.warnPercent = optionalNumber(r, "warnpercent", 0, 100, "% of pixels").value_or(c.warnPercent);
   c.fail = optionalNumber(r, "fail", 0, 1, "per-channel error").value_or(c.fail);
@@ -56,11 +56,11 @@ void readThresholds(Reader& r, Thresholds& t) {
 
 // The sub-table `key` of r, read by `visit` with its own reader (unknown keys rejected).
 template <typename F>
-void subTable(Reader& r, std::string_view key, const std::string& label, F&& visit) {
+void subTable(TableReader& r, std::string_view key, const std::string& label, F&& visit) {
   const toml::node* n = r.node(key);
   if (!n) return;
   if (!n->is_table()) fail(*n, r.where(quoted(key) + " must be a table, e.g. [case.thresholds]"));
-  Reader sub(*n->as_table(), label);
+  TableReader sub(*n->as_table(), label);
   visit(sub);
   sub.finish();
 }
@@ -70,7 +70,7 @@ SourceLocation locate(const toml::node& n, const std::string& file) {
 }
 
 template <typename T>
-std::vector<T> numberList(Reader& r, std::string_view key, const char* what,
+std::vector<T> numberList(TableReader& r, std::string_view key, const char* what,
                           std::vector<SourceLocation>& at, const std::string& file) {
   std::vector<T> out;
   const toml::node* n = r.node(key);
@@ -89,7 +89,7 @@ std::vector<T> numberList(Reader& r, std::string_view key, const char* what,
   return out;
 }
 
-void readFrames(Reader& r, Case& c, const std::string& file) {
+void readFrames(TableReader& r, Case& c, const std::string& file) {
   c.times = numberList<double>(r, "times", "times in s into the clip", c.timesAt, file);
   c.frames = numberList<std::int64_t>(r, "frames", "frame indices", c.framesAt, file);
   if (c.times.empty() == c.frames.empty())
@@ -97,7 +97,7 @@ void readFrames(Reader& r, Case& c, const std::string& file) {
                                      "--at`) or 'frames' (indices), e.g. times = [0.5]"));
 }
 
-void readOverrides(Reader& r, Case& c, const std::string& file) {
+void readOverrides(TableReader& r, Case& c, const std::string& file) {
   if (r.node("seed")) c.seed = std::uint64_t(r.integer("seed", std::nullopt, 0, INT64_MAX));
   std::vector<std::string> methods;
   for (sim::Method m : sim::kAllMethods) methods.emplace_back(sim::methodName(m));
@@ -108,13 +108,13 @@ void readOverrides(Reader& r, Case& c, const std::string& file) {
   }
 }
 
-void readSize(Reader& r, int& width, int& height) {
+void readSize(TableReader& r, int& width, int& height) {
   width = int(r.integer("width", width, 1, 16384));
   height = int(r.integer("height", height, 1, 16384));
 }
 
 // A name becomes file names: letters, digits, '_', '-' and '.', not starting with '.'.
-void checkName(Reader& r, const std::string& name, std::set<std::string>& seen) {
+void checkName(TableReader& r, const std::string& name, std::set<std::string>& seen) {
   const bool slug = name.find_first_not_of(
                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
                         "0123456789_-.") == std::string::npos;
@@ -126,8 +126,8 @@ void checkName(Reader& r, const std::string& name, std::set<std::string>& seen) 
     fail(*r.node("name"), r.where("a second case named '" + name + "'; names must be unique"));
 }
 
-Case readCase(Reader& r, const Case& defaults, const fs::path& folder, std::set<std::string>& seen,
-              const std::string& file) {
+Case readCase(TableReader& r, const Case& defaults, const fs::path& folder,
+              std::set<std::string>& seen, const std::string& file) {
   Case c = defaults;
   c.name = text(r, "name", true, "the golden's file name, e.g. name = \"snow\"");
   checkName(r, c.name, seen);
@@ -136,7 +136,7 @@ Case readCase(Reader& r, const Case& defaults, const fs::path& folder, std::set<
   readSize(r, c.width, c.height);
   readOverrides(r, c, file);
   subTable(r, "thresholds", "case '" + c.name + "' thresholds",
-           [&](Reader& t) { readThresholds(t, c.thresholds); });
+           [&](TableReader& t) { readThresholds(t, c.thresholds); });
   const toml::source_region& at = r.table().source();
   c.where = SourceLocation{file, int(at.begin.line), int(at.begin.column)};
   return c;
@@ -174,25 +174,25 @@ void checkNamesDoNotCollide(const std::vector<Case>& cases) {
         why = "the name of a renderer's variant of case '" + a.name + "' (" + a.name +
               ".RENDERER.png)";
       if (!why.empty())
-        throw scene::detail::SceneError{b.where.line, b.where.column,
-                                        "case '" + b.name + "': " + why + "; give it another name"};
+        throw scene::SceneError{b.where.line, b.where.column,
+                                "case '" + b.name + "': " + why + "; give it another name"};
     }
 }
 
 Suite readSuite(const toml::table& root, const std::string& name, const fs::path& folder) {
-  Reader top(root, "");
+  TableReader top(root, "");
   Suite suite;
   suite.file = name;
   suite.goldens = (folder / text(top, "goldens", false, "the goldens' folder")).string();
   if (!top.has("goldens")) suite.goldens = (folder / "golden").string();
   Case defaults;
-  subTable(top, "defaults", "[defaults]", [&](Reader& d) {
+  subTable(top, "defaults", "[defaults]", [&](TableReader& d) {
     readSize(d, defaults.width, defaults.height);
     subTable(d, "thresholds", "[defaults.thresholds]",
-             [&](Reader& t) { readThresholds(t, defaults.thresholds); });
+             [&](TableReader& t) { readThresholds(t, defaults.thresholds); });
   });
   std::set<std::string> seen;
-  scene::detail::eachTable(top, "case", [&](Reader& r) {
+  scene::eachTable(top, "case", [&](TableReader& r) {
     suite.cases.push_back(readCase(r, defaults, folder, seen, name));
   });
   checkNamesDoNotCollide(suite.cases);
@@ -215,7 +215,7 @@ Result<Suite> parseSuite(const std::string& text, const std::string& name,
   } catch (const toml::parse_error& e) {
     return badInput(std::string(e.description()),
                     SourceLocation{name, int(e.source().begin.line), int(e.source().begin.column)});
-  } catch (const scene::detail::SceneError& e) {
+  } catch (const scene::SceneError& e) {
     return badInput(e.message, SourceLocation{name, e.line, e.column});
   }
 }

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "base/error.h"
-#include "render/compare.h"
+#include "media/compare.h"
 
 namespace flurry::regress {
 
@@ -18,7 +18,7 @@ namespace flurry::regress {
 // an SSIM below `minSsim` (either unset: not checked). `reason` says why the values are what
 // they are; it is shown beside them in the report.
 struct Thresholds {
-  render::CompareThresholds compare;
+  media::CompareThresholds compare;
   std::optional<double> maxMean, minSsim;
   std::string reason;
 };

@@ -14,12 +14,12 @@ std::string format(const char* pattern, double a, double b) {
 }
 
 // Which of the pixel thresholds failed, first found first: the report's one-line reason.
-std::string pixelFailure(const render::CompareResult& r, double ssim, const Thresholds& t) {
-  const render::CompareThresholds& c = t.compare;
+std::string pixelFailure(const media::CompareResult& r, double ssim, const Thresholds& t) {
+  const media::CompareThresholds& c = t.compare;
   const double total = double(std::max(1LL, r.pixels));
-  if (r.verdict == render::Verdict::Fail && r.maxError > c.hardFail)
+  if (r.verdict == media::Verdict::Fail && r.maxError > c.hardFail)
     return format("max error %.4g above hardfail %.4g", r.maxError, c.hardFail);
-  if (r.verdict == render::Verdict::Fail)
+  if (r.verdict == media::Verdict::Fail)
     return format("%.4g%% of pixels above fail, more than failpercent %.4g%%",
                   100.0 * double(r.failPixels) / total, c.failPercent) +
            format(" (fail %.4g, max error %.4g)", c.fail, r.maxError);
@@ -56,7 +56,7 @@ bool isFailure(Verdict v) {
          v == Verdict::MissingGolden;
 }
 
-Verdict judge(std::uint64_t goldenHash, std::uint64_t newHash, const render::CompareResult& r,
+Verdict judge(std::uint64_t goldenHash, std::uint64_t newHash, const media::CompareResult& r,
               double ssim, const Thresholds& t, std::string& why) {
   const std::string pixels = pixelFailure(r, ssim, t);
   if (goldenHash != newHash) {
@@ -72,7 +72,7 @@ Verdict judge(std::uint64_t goldenHash, std::uint64_t newHash, const render::Com
     why = "same state hash, but " + pixels;
     return Verdict::DrawingChanged;
   }
-  if (r.verdict == render::Verdict::Warning) {
+  if (r.verdict == media::Verdict::Warning) {
     why = format("%.0f pixels above warn %.4g", double(r.warnPixels), t.compare.warn);
     return Verdict::Warning;
   }

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "regress/suite.h"
-#include "render/compare.h"
+#include "media/compare.h"
 
 namespace flurry::regress {
 
@@ -37,7 +37,7 @@ struct FrameResult {
   std::string why;  // one sentence: which figure crossed which threshold, or the error
   std::uint64_t stateHash = 0, goldenHash = 0;
   bool compared = false;  // the metrics below were measured
-  render::CompareResult metrics;
+  media::CompareResult metrics;
   double ssim = 1;
   Thresholds thresholds;
   std::string golden;                       // the golden's path (empty: none)
@@ -46,7 +46,7 @@ struct FrameResult {
 };
 
 // The verdict and why for a frame compared with its golden (same size), given the hashes.
-Verdict judge(std::uint64_t goldenHash, std::uint64_t newHash, const render::CompareResult& r,
+Verdict judge(std::uint64_t goldenHash, std::uint64_t newHash, const media::CompareResult& r,
               double ssim, const Thresholds& t, std::string& why);
 
 // compare's codes: 0 all pass (or updated), 1 warnings, 2 failures, 4 a case could not run.

@@ -1,8 +1,7 @@
-# GL context, drawing, image and video I/O. Sees the draw list (sim/draw_list.h, plain data) and
-# nothing else of sim/: never forces.
+# GL context and drawing; frames are media::Image (media/). Sees the draw list
+# (sim/draw_list.h, plain data) and nothing else of sim/: never forces.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 # Embed shaders/*.{vert,geom,frag} as string constants so the binary runs from any folder.
 set(shader_names points.vert points.frag tent.frag sprites.frag lines.vert lines.frag triangles.vert triangles.frag background.vert background.frag
@@ -37,20 +36,14 @@ add_library(flurry_render STATIC
   gl_object.cpp
   renderer.cpp
   renderer_layer.cpp
-  image.cpp
-  compare.cpp
-  video.cpp
-  video_muxer.cpp
-  video_gif.cpp
   text.cpp
   truetype_check.cpp
   plot.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp)
 flurry_include_root(flurry_render render)
-target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry_view flurry_base
-                             Eigen3::Eigen
-                      PRIVATE flurry_io PkgConfig::OSMESA PkgConfig::EGL PkgConfig::PNG
-                              PkgConfig::FFMPEG flurry_warnings)
+target_link_libraries(flurry_render PUBLIC flurry_camera flurry_draw_list flurry_view flurry_media
+                             flurry_base Eigen3::Eigen
+                      PRIVATE flurry_io PkgConfig::OSMESA PkgConfig::EGL flurry_warnings)
 
 # The camera and image settings alone (plain data): what the scene loader fills from [render].
 add_library(flurry_view INTERFACE)

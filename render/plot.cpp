@@ -26,7 +26,7 @@ int ceilPixel(float v, int limit) {
 // below the value's precision); tickStep gives 3 to 7.
 constexpr int kMaxTicks = 16;
 
-void blendPixel(Image& image, int x, int y, const Eigen::Vector4f& c, float a) {
+void blendPixel(media::Image& image, int x, int y, const Eigen::Vector4f& c, float a) {
   if (x < 0 || y < 0 || x >= image.width || y >= image.height || a <= 0) return;
   std::uint8_t* p = image.pixel(x, y);
   for (int k = 0; k < 3; ++k)
@@ -55,7 +55,7 @@ std::string tickLabel(double v, double step) {
 namespace {
 
 // Text at a pixel point, the given part of it on the point (sizes at 720 rows, as overlays).
-void label(Image& image, Font& font, const std::string& text, float x, float y,
+void label(media::Image& image, Font& font, const std::string& text, float x, float y,
            Overlay::Anchor anchor, float size, const Eigen::Vector4f& colour) {
   const float scale = float(image.height) / 720.0f;
   Overlay o;
@@ -88,17 +88,17 @@ Status checkPlotFits(const Plot& plot, int width, int height) {
         << frame.str() << "; give a size of at most [" << std::floor(columns) << ", 720]";
     return badInput(why.str(), plot.sizeAt);
   }
-  if (plot.atGiven && !(plot.at.x() >= 0 && plot.at.x() <= columns && plot.at.y() >= 0 &&
-                        plot.at.y() <= rows)) {
+  if (plot.atGiven &&
+      !(plot.at.x() >= 0 && plot.at.x() <= columns && plot.at.y() >= 0 && plot.at.y() <= rows)) {
     std::ostringstream why;
-    why << "'at' = [" << plot.at.x() << ", " << plot.at.y() << "] px is outside "
-        << frame.str() << "; give a point in [0, " << std::floor(columns) << "] x [0, 720]";
+    why << "'at' = [" << plot.at.x() << ", " << plot.at.y() << "] px is outside " << frame.str()
+        << "; give a point in [0, " << std::floor(columns) << "] x [0, 720]";
     return badInput(why.str(), plot.atAt);
   }
   return {};
 }
 
-PlotArea plotArea(const Image& image, const Plot& plot) {
+PlotArea plotArea(const media::Image& image, const Plot& plot) {
   const float scale = float(image.height) / 720.0f;
   const float w = plot.size.x() * scale, h = plot.size.y() * scale, margin = 16 * scale;
   const Eigen::Vector2f corner =
@@ -126,8 +126,8 @@ std::vector<Eigen::Vector2f> plotPolyline(const PlotSeries& s, const PlotArea& a
   return out;
 }
 
-void drawLine(Image& image, Eigen::Vector2f a, Eigen::Vector2f b, const Eigen::Vector4f& colour,
-              float width) {
+void drawLine(media::Image& image, Eigen::Vector2f a, Eigen::Vector2f b,
+              const Eigen::Vector4f& colour, float width) {
   const float r = 0.5f * width + 1;
   const int x0 = floorPixel(std::min(a.x(), b.x()) - r, image.width),
             x1 = ceilPixel(std::max(a.x(), b.x()) + r, image.width);
@@ -153,7 +153,7 @@ struct PlotSpans {
 };
 
 // The backing box (with room left and below the area for the tick labels) and the two axes.
-void drawFrame(Image& image, const PlotArea& a, const Plot& plot, float line) {
+void drawFrame(media::Image& image, const PlotArea& a, const Plot& plot, float line) {
   const float bw = a.width / 0.78f, bh = a.height / 0.68f;
   const float bx = a.left - 0.17f * bw, by = a.top - 0.15f * bh;
   // Clipped to the image before the loop: a box of 1e9 px spun for minutes (issue 29).
@@ -169,8 +169,8 @@ void drawFrame(Image& image, const PlotArea& a, const Plot& plot, float line) {
 }
 
 // Ticks at 1-2-5 steps on both axes, each with its number.
-void drawTicks(Image& image, Font& font, const PlotArea& a, const Plot& plot, const PlotSpans& r,
-               float line) {
+void drawTicks(media::Image& image, Font& font, const PlotArea& a, const Plot& plot,
+               const PlotSpans& r, float line) {
   const float scale = float(image.height) / 720.0f;
   const double ty = tickStep(r.y0, r.y1), tt = tickStep(r.t0, r.t1);
   int ticks = 0;
@@ -193,7 +193,7 @@ void drawTicks(Image& image, Font& font, const PlotArea& a, const Plot& plot, co
 
 }  // namespace
 
-void drawPlot(Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now) {
+void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now) {
   const float scale = float(image.height) / 720.0f;
   const float line = std::max(1.0f, 1.5f * scale);
   const PlotArea a = plotArea(image, plot);

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "base/error.h"
-#include "render/image.h"
+#include "media/image.h"
 #include "render/text.h"
 #include "render/view.h"
 
@@ -27,7 +27,7 @@ Status checkPlotFits(const Plot& plot, int width, int height);
 struct PlotArea {
   float left = 0, top = 0, width = 0, height = 0;
 };
-PlotArea plotArea(const Image& image, const Plot& plot);
+PlotArea plotArea(const media::Image& image, const Plot& plot);
 
 // The axis range of y: its extent padded by 5%, or +-1 around a constant series.
 std::pair<double, double> plotRange(const std::vector<double>& y);
@@ -40,10 +40,10 @@ std::string tickLabel(double v, double step);
 std::vector<Eigen::Vector2f> plotPolyline(const PlotSeries& s, const PlotArea& area);
 
 // An anti-aliased line of `width` px from a to b, blended over the image.
-void drawLine(Image& image, Eigen::Vector2f a, Eigen::Vector2f b, const Eigen::Vector4f& colour,
-              float width);
+void drawLine(media::Image& image, Eigen::Vector2f a, Eigen::Vector2f b,
+              const Eigen::Vector4f& colour, float width);
 
 // The whole plot: box, axes, ticks with labels, the polyline, and the cursor at time `now`.
-void drawPlot(Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now);
+void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now);
 
 }  // namespace flurry::render

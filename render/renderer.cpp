@@ -195,7 +195,7 @@ Eigen::Vector2f Renderer::measureSpriteShift() {
     centres.push_back({(c.x() / c.w() + 1) * 0.5 * width_, (1 - c.y() / c.w()) * 0.5 * height_});
     list.points.push_back({world.x(), world.y(), 0, 6, 255, 255, 255, 255});
   }
-  Image image;
+  media::Image image;
   render(list, v, 0, image);
   Eigen::Vector2d offset(0, 0);
   for (const Eigen::Vector2d& c : centres) {
@@ -404,7 +404,7 @@ void Renderer::drawLines(const std::vector<sim::LineVertex>& lines, const View& 
   gl_.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(lines.size() / 2));
 }
 
-void Renderer::render(const sim::DrawList& list, const View& view, double time, Image& out) {
+void Renderer::render(const sim::DrawList& list, const View& view, double time, media::Image& out) {
   if (view.settledLayer > 0)
     splitSettled(list, view.settledLayer, layer_);
   else
@@ -413,7 +413,7 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
 }
 
 void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, const View& view,
-                      double time, Image& out) {
+                      double time, media::Image& out) {
   CameraMatrices cam = cameraMatrices(view.camera, width_, height_, time);
   // GL's framebuffer rows run bottom-up and images top-down: flipping clip-space y makes
   // glReadPixels deliver the image in its final order, with no copy to flip it afterwards.
@@ -441,7 +441,7 @@ void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, cons
   }
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  if (out.width != width_ || out.height != height_) out = Image(width_, height_);
+  if (out.width != width_ || out.height != height_) out = media::Image(width_, height_);
   gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
 }
 

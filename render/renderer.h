@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "base/error.h"
+#include "media/image.h"
 #include "render/camera.h"
 #include "render/context.h"
 #include "render/gl_object.h"
-#include "render/image.h"
 #include "render/point_order.h"
 #include "render/settled_layer.h"
 #include "render/view.h"
@@ -42,11 +42,11 @@ class Renderer {
   // Background, then triangles (far to near), then lines, then points, blended as the view says;
   // read back into `out`. With view.settledLayer > 0 the settled points that allows come from a
   // cached layer (render/settled_layer.h).
-  void render(const sim::DrawList& list, const View& view, double time, Image& out);
+  void render(const sim::DrawList& list, const View& view, double time, media::Image& out);
   // The same with the layer given: its points drawn first (cached while they stay the same),
   // then the list's points but those layer.inLayer marks. layer.key < 0: no layer.
   void render(const sim::DrawList& list, const SettledLayer& layer, const View& view, double time,
-              Image& out);
+              media::Image& out);
   const Limits& limits() const { return limits_; }
   // Points outside the clip volume are dropped and the rest drawn in screen-tile order
   // (visibleInTileOrder). On by default; off (drawn as given, GL clips; small points still

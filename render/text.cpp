@@ -29,14 +29,15 @@ void blend(std::uint8_t* p, const Eigen::Vector4f& colour, float a) {
   p[3] = std::uint8_t(std::lround(255.0f * a + float(p[3]) * (1.0f - a)));
 }
 
-void fillBox(Image& image, int x0, int y0, int x1, int y1, const Eigen::Vector4f& colour) {
+void fillBox(media::Image& image, int x0, int y0, int x1, int y1, const Eigen::Vector4f& colour) {
   x0 = std::max(0, x0), y0 = std::max(0, y0);
   x1 = std::min(image.width, x1), y1 = std::min(image.height, y1);
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) blend(image.pixel(x, y), colour, colour[3]);
 }
 
-void blitGlyph(Image& image, const Font::Glyph& g, int x0, int y0, const Eigen::Vector4f& colour) {
+void blitGlyph(media::Image& image, const Font::Glyph& g, int x0, int y0,
+               const Eigen::Vector4f& colour) {
   for (int y = 0; y < g.height; ++y) {
     const int py = y0 + y;
     if (py < 0 || py >= image.height) continue;
@@ -183,7 +184,7 @@ std::u32string decodeUtf8(const std::string& text) {
   return out;
 }
 
-Eigen::Vector2f placeBlock(const Image& image, Overlay::Anchor anchor, bool atGiven,
+Eigen::Vector2f placeBlock(const media::Image& image, Overlay::Anchor anchor, bool atGiven,
                            const Eigen::Vector2f& at, float width, float height, float margin) {
   const float scale = float(image.height) / 720.0f;
   const int column = int(anchor) % 3, row = int(anchor) / 3;  // Overlay::Anchor's order
@@ -195,7 +196,7 @@ Eigen::Vector2f placeBlock(const Image& image, Overlay::Anchor anchor, bool atGi
   return {x - 0.5f * float(column) * width, y - 0.5f * float(row) * height};
 }
 
-void drawText(Image& image, Font& font, const std::string& text, const Overlay& style) {
+void drawText(media::Image& image, Font& font, const std::string& text, const Overlay& style) {
   const float scale = float(image.height) / 720.0f;
   const float size = std::max(1.0f, style.size * scale);
   const std::vector<std::u32string> lines = splitLines(decodeUtf8(text));

@@ -1,5 +1,5 @@
-// Text on frames: UTF-8 drawn from a TrueType font (stb_truetype) onto an Image on the CPU, after
-// the frame is read back, so it is the same bytes on every GL and costs only the pixels it
+// Text on frames: UTF-8 drawn from a TrueType font (stb_truetype) onto an media::Image on the CPU,
+// after the frame is read back, so it is the same bytes on every GL and costs only the pixels it
 // covers. Each glyph is rasterised once per size and kept (the font's glyph cache).
 #pragma once
 
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "base/error.h"
-#include "render/image.h"
+#include "media/image.h"
 #include "render/view.h"
 
 namespace flurry::render {
@@ -65,11 +65,11 @@ std::u32string decodeUtf8(const std::string& text);
 // The top-left corner, in image pixels, of a block of width x height px placed as an overlay or
 // a plot says: `at` (px at 720 rows) when given, else the anchor's corner or edge of the image,
 // `margin` px in; the anchor names the part of the block that sits on that point.
-Eigen::Vector2f placeBlock(const Image& image, Overlay::Anchor anchor, bool atGiven,
+Eigen::Vector2f placeBlock(const media::Image& image, Overlay::Anchor anchor, bool atGiven,
                            const Eigen::Vector2f& at, float width, float height, float margin);
 
 // Draws `text` (lines split at '\n') onto `image` as the overlay places and colours it, its size
 // and position scaled by image.height / 720.
-void drawText(Image& image, Font& font, const std::string& text, const Overlay& style);
+void drawText(media::Image& image, Font& font, const std::string& text, const Overlay& style);
 
 }  // namespace flurry::render

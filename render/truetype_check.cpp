@@ -1,11 +1,13 @@
 // What stb_truetype (Debian's libstb-dev, 2022-09) reads, and where it is proved in bounds here:
 //   stbtt_InitFont            the table directory, 'head' +50, 'maxp' +4, 'cmap' and the
 //                             encoding record it keeps (the last Unicode one)   checkDirectory,
-//                                                                               checkMetrics, checkCmap
+//                                                                               checkMetrics,
+//                                                                               checkCmap
 //   stbtt_FindGlyphIndex      the cmap subtable (formats 0, 4, 6, 12, 13)       checkSubtable
 //   stbtt_GetGlyphHMetrics    'hhea' +34 and 'hmtx' for a glyph < numGlyphs     checkMetrics
-//   stbtt_GetGlyphKernAdvance 'GPOS' pair adjustments, or else 'kern'           checkGpos, checkKern
-//   stbtt_GetGlyphBitmap      'loca', the glyph's 'glyf' record, its components checkLoca, checkGlyphs
+//   stbtt_GetGlyphKernAdvance 'GPOS' pair adjustments, or else 'kern'           checkGpos,
+//   checkKern stbtt_GetGlyphBitmap      'loca', the glyph's 'glyf' record, its components
+//   checkLoca, checkGlyphs
 // Each check mirrors the reads of stb's code (not the OpenType spec's wider rules), so a font
 // that passes is one stb reads inside the buffer; offsets are computed in 64 bits.
 #include "render/truetype_check.h"
@@ -96,9 +98,8 @@ std::map<std::string, Table> checkDirectory(const Bytes& b) {
       unusable("table " + t.name + " starts at byte " + num(t.offset) +
                ", inside the table directory");
     if (t.offset + t.length > b.size())
-      unusable("table " + t.name + " (bytes " + num(t.offset) + " to " +
-               num(t.offset + t.length) + ") runs past the end of the " + num(b.size()) +
-               "-byte file");
+      unusable("table " + t.name + " (bytes " + num(t.offset) + " to " + num(t.offset + t.length) +
+               ") runs past the end of the " + num(b.size()) + "-byte file");
     out.emplace(tag, t);
   }
   return out;
@@ -119,9 +120,7 @@ class TableReader {
     need(t_, at, 2, what);
     return b_.u16(t_.offset + at);
   }
-  std::int16_t s16(std::uint64_t at, const char* what) const {
-    return std::int16_t(u16(at, what));
-  }
+  std::int16_t s16(std::uint64_t at, const char* what) const { return std::int16_t(u16(at, what)); }
   std::uint32_t u32(std::uint64_t at, const char* what) const {
     need(t_, at, 4, what);
     return b_.u32(t_.offset + at);
@@ -191,7 +190,8 @@ std::vector<std::uint64_t> checkLoca(const Bytes& b, const std::map<std::string,
 // components of a composite.
 struct Component {
   int glyph = 0;
-  double matrix[6] = {1, 0, 0, 1, 0, 0};  // stb's mtx: x' = m (a x + c y + e), y' = n (b x + d y + f)
+  double matrix[6] = {1, 0, 0,
+                      1, 0, 0};  // stb's mtx: x' = m (a x + c y + e), y' = n (b x + d y + f)
 };
 struct GlyphFacts {
   std::int64_t points = 0;
@@ -352,7 +352,8 @@ void checkGlyphs(const Bytes& b, const std::map<std::string, Table>& tables, con
   for (std::uint64_t g = 0; g < std::uint64_t(m.glyphs); ++g) {
     const std::uint64_t at = loca[g], end = loca[g + 1];
     if (at == end) continue;  // an empty glyph: stb reads nothing of it
-    if (end - at < 10) unusable(glyphName(g) + " is " + num(end - at) + " bytes, less than its header");
+    if (end - at < 10)
+      unusable(glyphName(g) + " is " + num(end - at) + " bytes, less than its header");
     // The record ends where the next glyph starts: reads past `end` are refused as past 'glyf'.
     const Table own{glyphName(g) + " of 'glyf'", glyf.table().offset + at, end - at};
     const TableReader record(b, own);

@@ -28,7 +28,7 @@ struct EmitterTally {
 // The most slots all emitters together may hold (about 2 GB of state).
 constexpr double kMaxSlots = 2e7;
 
-void readTimes(Reader& r, sim::Emitter& e) {
+void readTimes(TableReader& r, sim::Emitter& e) {
   const toml::node* times = r.node("times");
   if (!times) return;
   const toml::array* a = times->as_array();
@@ -43,7 +43,7 @@ void readTimes(Reader& r, sim::Emitter& e) {
 }
 
 // Capacity is rate x lifetime slots: refuse what would not fit before allocating anything.
-double checkedCapacity(Reader& r, const sim::Emitter& e, const toml::node* rateNode,
+double checkedCapacity(TableReader& r, const sim::Emitter& e, const toml::node* rateNode,
                        std::size_t slots) {
   const double capacity =
       e.times.empty() ? std::ceil(e.rate * e.lifetime) + 1 : double(e.times.size());
@@ -56,7 +56,7 @@ double checkedCapacity(Reader& r, const sim::Emitter& e, const toml::node* rateN
 }
 
 // Where and how particles are born: the box, the velocity and the mass.
-void readBirth(Reader& r, sim::Emitter& e, int d) {
+void readBirth(TableReader& r, sim::Emitter& e, int d) {
   e.start = r.number("start", 0.0, 0, kInf, false, "s");
   e.boxMin = r.vector("box_min", Vec3::Zero(), d, "m");
   e.boxMax = r.vector("box_max", e.boxMin, d, "m");
@@ -69,7 +69,7 @@ void readBirth(Reader& r, sim::Emitter& e, int d) {
   e.massMax = r.number("mass_max", e.massMin, e.massMin, kInf, false, "kg");
 }
 
-void readColors(Reader& r, sim::Emitter& e) {
+void readColors(TableReader& r, sim::Emitter& e) {
   const toml::node* colors = r.node("colors");
   if (!colors) return;
   const toml::array* a = colors->as_array();
@@ -89,7 +89,7 @@ void readColors(Reader& r, sim::Emitter& e) {
 }
 
 // How particles are drawn: size, brightness, palette, the white-hot start and the trail.
-void readLook(Reader& r, sim::Emitter& e, const sim::Look& look) {
+void readLook(TableReader& r, sim::Emitter& e, const sim::Look& look) {
   e.sizeMin = r.number("size_min", look.pointSize, 0, kInf, true, "m");
   e.sizeMax = r.number("size_max", e.sizeMin, e.sizeMin, kInf, false, "m");
   e.brightnessMin = r.number("brightness_min", 1.0, 0, 1, false, "1");
@@ -100,7 +100,7 @@ void readLook(Reader& r, sim::Emitter& e, const sim::Look& look) {
 }
 
 // A dying particle's burst into a pool: the pool's name is resolved once all emitters are read.
-BurstRequest readBurst(Reader& r, sim::Emitter& e) {
+BurstRequest readBurst(TableReader& r, sim::Emitter& e) {
   const toml::node* b = r.node("burst");
   if (!b) return {};
   if (!b->is_string())
@@ -113,7 +113,7 @@ BurstRequest readBurst(Reader& r, sim::Emitter& e) {
   return {*b->value<std::string>(), b};
 }
 
-sim::Emitter readEmitter(Reader& r, const sim::Model& m, EmitterTally& tally) {
+sim::Emitter readEmitter(TableReader& r, const sim::Model& m, EmitterTally& tally) {
   tally.tables.push_back(r.table().source());
   sim::Emitter e;
   e.name = "emitter " + std::to_string(m.emitters.size() + 1);
@@ -194,9 +194,10 @@ void sizePools(sim::Model& m) {
 
 }  // namespace
 
-void readEmitters(Reader& top, sim::Model& m) {
+void readEmitters(TableReader& top, sim::Model& m) {
   EmitterTally tally;
-  eachTable(top, "emitter", [&](Reader& r) { m.emitters.push_back(readEmitter(r, m, tally)); });
+  eachTable(top, "emitter",
+            [&](TableReader& r) { m.emitters.push_back(readEmitter(r, m, tally)); });
   resolveBursts(m, tally.bursts);
   sizePools(m);
   std::size_t largest = 0;  // the pool to name in the error

@@ -2,10 +2,10 @@
 // pools they fill.
 #pragma once
 
-#include "scene/scene_reader.h"
+#include "scene/toml_reader.h"
 
 namespace flurry::scene::detail {
 
-void readEmitters(Reader& top, sim::Model& m);
+void readEmitters(TableReader& top, sim::Model& m);
 
 }  // namespace flurry::scene::detail

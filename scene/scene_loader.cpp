@@ -17,9 +17,9 @@
 #include "base/fnv.h"
 #include "io/output_file.h"
 #include "scene/scene_emitters.h"
-#include "scene/scene_reader.h"
 #include "scene/scene_trails.h"
 #include "scene/scene_view.h"
+#include "scene/toml_reader.h"
 #include "sim/random.h"
 #include "sim/simulation.h"
 #include "sim/validate.h"
@@ -35,25 +35,25 @@ using namespace detail;
 
 // One reader per force kind, picked by overload: a ForceSpec alternative without one does not
 // compile, and the valid `type` names are the alternatives' kType.
-sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Gravity>) {
+sim::ForceSpec readKind(TableReader& r, int d, std::type_identity<sim::Gravity>) {
   return sim::Gravity{r.vector("acceleration", Vec3(0, -9.81, 0), d, "m/s^2")};
 }
-sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::ConstantForce>) {
+sim::ForceSpec readKind(TableReader& r, int d, std::type_identity<sim::ConstantForce>) {
   return sim::ConstantForce{r.vector("force", std::nullopt, d, "N")};
 }
-sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::WindDrag>) {
+sim::ForceSpec readKind(TableReader& r, int d, std::type_identity<sim::WindDrag>) {
   sim::WindDrag w;
   w.velocity = r.vector("velocity", std::nullopt, d, "m/s");
   w.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
   return w;
 }
-sim::ForceSpec readKind(Reader& r, int, std::type_identity<sim::LinearDrag>) {
+sim::ForceSpec readKind(TableReader& r, int, std::type_identity<sim::LinearDrag>) {
   return sim::LinearDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/s")};
 }
-sim::ForceSpec readKind(Reader& r, int, std::type_identity<sim::QuadraticDrag>) {
+sim::ForceSpec readKind(TableReader& r, int, std::type_identity<sim::QuadraticDrag>) {
   return sim::QuadraticDrag{r.number("coefficient", std::nullopt, 0, kInf, false, "kg/m")};
 }
-sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Vortex>) {
+sim::ForceSpec readKind(TableReader& r, int d, std::type_identity<sim::Vortex>) {
   sim::Vortex v;
   v.center = r.vector("center", Vec3::Zero(), d, "m");
   if (d == 3) v.axis = r.vector("axis", Vec3(0, 0, 1), d, "unit vector");
@@ -63,7 +63,7 @@ sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Vortex>) {
   v.coupling = r.number("coupling", 1.0, 0, kInf, false, "kg/s");
   return v;
 }
-sim::ForceSpec readKind(Reader& r, int, std::type_identity<sim::Turbulence>) {
+sim::ForceSpec readKind(TableReader& r, int, std::type_identity<sim::Turbulence>) {
   sim::Turbulence t;
   t.amplitude = r.number("amplitude", 1.0, 0, kInf, false, "m/s");
   t.scale = r.number("scale", 1.0, 0, kInf, true, "m");
@@ -73,7 +73,7 @@ sim::ForceSpec readKind(Reader& r, int, std::type_identity<sim::Turbulence>) {
   t.seed = std::uint64_t(r.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
   return t;
 }
-sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltyWall>) {
+sim::ForceSpec readKind(TableReader& r, int d, std::type_identity<sim::PenaltyWall>) {
   sim::PenaltyWall w;
   w.point = r.vector("point", Vec3::Zero(), d, "m");
   w.normal = r.vector("normal", Vec3(0, 1, 0), d, "unit vector");
@@ -82,7 +82,7 @@ sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltyWall>) 
   w.damping = r.number("damping", 1.0, 0, kInf, false, "N s/m");
   return w;
 }
-sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltySphere>) {
+sim::ForceSpec readKind(TableReader& r, int d, std::type_identity<sim::PenaltySphere>) {
   sim::PenaltySphere sp;
   sp.center = r.vector("center", Vec3::Zero(), d, "m");
   sp.radius = r.number("radius", 0.5, 0, kInf, true, "m");
@@ -91,7 +91,7 @@ sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::PenaltySphere>
   return sp;
 }
 
-sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Aerodynamic>) {
+sim::ForceSpec readKind(TableReader& r, int d, std::type_identity<sim::Aerodynamic>) {
   if (d != 3) fail(r.table().source(), r.where("'aerodynamic' pushes on sheets, which need 3D"));
   sim::Aerodynamic a;
   a.velocity = r.vector("velocity", Vec3::Zero(), d, "m/s");
@@ -105,13 +105,14 @@ sim::ForceSpec readKind(Reader& r, int d, std::type_identity<sim::Aerodynamic>) 
 }
 
 // The collider kinds' readers, defined with the colliders below.
-sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::PlaneCollider>);
-sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::SphereCollider>);
+sim::ColliderSpec readKind(TableReader& r, int d, std::type_identity<sim::PlaneCollider>);
+sim::ColliderSpec readKind(TableReader& r, int d, std::type_identity<sim::SphereCollider>);
 
 // A table of one of Spec's kinds, chosen by its `type` (the alternatives' kType; `fallback` when
 // absent, none: required), read by that kind's readKind overload.
 template <typename Spec, std::size_t... I>
-Spec readVariant(Reader& r, int d, std::optional<std::string> fallback, std::index_sequence<I...>) {
+Spec readVariant(TableReader& r, int d, std::optional<std::string> fallback,
+                 std::index_sequence<I...>) {
   const std::string type = r.choice("type", std::move(fallback),
                                     {std::string(std::variant_alternative_t<I, Spec>::kType)...});
   Spec out;
@@ -126,12 +127,12 @@ Spec readVariant(Reader& r, int d, std::optional<std::string> fallback, std::ind
 }
 
 template <typename Spec>
-Spec readVariant(Reader& r, int d, std::optional<std::string> fallback = std::nullopt) {
+Spec readVariant(TableReader& r, int d, std::optional<std::string> fallback = std::nullopt) {
   return readVariant<Spec>(r, d, std::move(fallback),
                            std::make_index_sequence<std::variant_size_v<Spec>>{});
 }
 
-sim::ForceSpec readForce(Reader& r, const sim::Model& m) {
+sim::ForceSpec readForce(TableReader& r, const sim::Model& m) {
   return readVariant<sim::ForceSpec>(r, m.dimension);
 }
 
@@ -194,7 +195,7 @@ void addGridFaces(sim::Model& m, int first, const std::int64_t counts[3]) {
 
 // The springs a grid makes, bounded above before any is made: per particle one a kind and axis
 // (structural, bend), two a face (shear). 5e7 springs are 3.2 GB in the scene's two copies.
-void requireSpringCount(const toml::node& at, const Reader& r, double particles,
+void requireSpringCount(const toml::node& at, const TableReader& r, double particles,
                         const GridSprings& s, int d) {
   const double perParticle =
       (s.structural > 0 ? d : 0) + (s.bend > 0 ? d : 0) + (s.shear > 0 ? (d == 3 ? 6 : 2) : 0);
@@ -203,7 +204,7 @@ void requireSpringCount(const toml::node& at, const Reader& r, double particles,
                    format(particles * perParticle) + "; use fewer particles or spring kinds"));
 }
 
-void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
+void readGrid(TableReader& r, sim::Model& m, std::uint64_t gridIndex) {
   const int d = m.dimension;
   Vec3 origin = r.vector("origin", Vec3::Zero(), d, "m");
   Vec3 spacing = r.vector("spacing", std::nullopt, d, "m");
@@ -255,7 +256,7 @@ void readGrid(Reader& r, sim::Model& m, std::uint64_t gridIndex) {
 }
 
 // local_global_acceleration and the keys of each acceleration.
-void readLocalGlobalAcceleration(Reader& top, sim::Model& m) {
+void readLocalGlobalAcceleration(TableReader& top, sim::Model& m) {
   const std::string acceleration =
       top.choice("local_global_acceleration", "none", {"none", "chebyshev", "lbfgs"});
   if (acceleration == "chebyshev") m.localGlobalAcceleration = sim::Model::Acceleration::Chebyshev;
@@ -277,7 +278,7 @@ void readLocalGlobalAcceleration(Reader& top, sim::Model& m) {
 // The integrator: a method or "auto" (which alone takes a tolerance), and the implicit solver.
 // implicit_solver and the local/global keys. Acceleration, rho and tolerance only mean something
 // to the local/global solver: given with CG they are refused rather than silently ignored.
-void readLocalGlobal(Reader& top, sim::Model& m) {
+void readLocalGlobal(TableReader& top, sim::Model& m) {
   const std::string solver = top.choice("implicit_solver", "cg", {"cg", "local_global", "newton"});
   const bool localGlobal = solver == "local_global";
   if (localGlobal) m.implicitSolver = sim::Model::ImplicitSolver::LocalGlobal;
@@ -301,7 +302,7 @@ void readLocalGlobal(Reader& top, sim::Model& m) {
     m.localGlobalSolve = sim::Model::GlobalSolve::Multigrid;
 }
 
-void readIntegrator(Reader& top, sim::Model& m) {
+void readIntegrator(TableReader& top, sim::Model& m) {
   std::vector<std::string> methods;
   for (sim::Method meth : sim::kAllMethods) methods.emplace_back(sim::methodName(meth));
   methods.emplace_back("auto");
@@ -318,7 +319,7 @@ void readIntegrator(Reader& top, sim::Model& m) {
 
 // A span the step count cannot reach (sim::kMaxSteps) is reported at dt when the scene gives dt,
 // else at the span: the smaller dt is usually the mistake.
-void requireStepCount(Reader& top, const char* span, double t, double dt) {
+void requireStepCount(TableReader& top, const char* span, double t, double dt) {
   const Status ok = sim::checkStepCount(span, t, dt);
   if (ok) return;
   const toml::node* at = top.has("dt") ? top.node("dt") : top.node(span);
@@ -327,7 +328,7 @@ void requireStepCount(Reader& top, const char* span, double t, double dt) {
 }
 
 // The top-level settings: time span, step, threads, integrator, seed and precision.
-sim::Model readSettings(Reader& top, const LoadOptions& options) {
+sim::Model readSettings(TableReader& top, const LoadOptions& options) {
   sim::Model m;
   m.dimension = int(top.integer("dimension", 3, 2, 3));
   m.duration = top.number("duration", 10.0, 0, kInf, true, "s");
@@ -346,8 +347,8 @@ sim::Model readSettings(Reader& top, const LoadOptions& options) {
 }
 
 // [[particle]] one by one, then [[grid]] blocks of them.
-void readParticles(Reader& top, sim::Model& m) {
-  eachTable(top, "particle", [&](Reader& r) {
+void readParticles(TableReader& top, sim::Model& m) {
+  eachTable(top, "particle", [&](TableReader& r) {
     Vec3 x = r.vector("position", std::nullopt, m.dimension, "m");
     Vec3 v = r.vector("velocity", Vec3::Zero(), m.dimension, "m/s");
     double mass = r.number("mass", 1.0, 0, kInf, true, "kg");
@@ -355,17 +356,17 @@ void readParticles(Reader& top, sim::Model& m) {
     addParticle(m, x, v, mass);
   });
   std::uint64_t grids = 0;
-  eachTable(top, "grid", [&](Reader& r) { readGrid(r, m, grids++); });
+  eachTable(top, "grid", [&](TableReader& r) { readGrid(r, m, grids++); });
 }
 
-void requireParticles(const Reader& top, const sim::Model& m) {
+void requireParticles(const TableReader& top, const sim::Model& m) {
   if (m.positions.empty() && m.emitters.empty())
     fail(top.table().source(),
          "the scene has no particles; add [[particle]], [[grid]] or [[emitter]] tables");
 }
 
 // The index of an existing particle under `key`; the particles are all in by now.
-int particleIndex(Reader& r, std::string_view key, const sim::Model& m) {
+int particleIndex(TableReader& r, std::string_view key, const sim::Model& m) {
   const long long n = (long long)m.positions.size();
   const toml::node* node = r.node(key);
   int i = int(r.integer(key, std::nullopt, 0, std::numeric_limits<int>::max()));
@@ -377,7 +378,7 @@ int particleIndex(Reader& r, std::string_view key, const sim::Model& m) {
 }
 
 // The top-level `pinned` array: particles held in place, by index.
-void readPinned(Reader& top, sim::Model& m) {
+void readPinned(TableReader& top, sim::Model& m) {
   const toml::node* pins = top.node("pinned");
   if (!pins) return;
   const long long n = (long long)m.positions.size();
@@ -390,12 +391,12 @@ void readPinned(Reader& top, sim::Model& m) {
   }
 }
 
-void readForces(Reader& top, sim::Model& m) {
-  eachTable(top, "force", [&](Reader& r) { m.forces.push_back(readForce(r, m)); });
+void readForces(TableReader& top, sim::Model& m) {
+  eachTable(top, "force", [&](TableReader& r) { m.forces.push_back(readForce(r, m)); });
 }
 
-void readSprings(Reader& top, sim::Model& m) {
-  eachTable(top, "spring", [&](Reader& r) {
+void readSprings(TableReader& top, sim::Model& m) {
+  eachTable(top, "spring", [&](TableReader& r) {
     sim::Spring s;
     s.a = particleIndex(r, "a", m);
     s.b = particleIndex(r, "b", m);
@@ -407,7 +408,7 @@ void readSprings(Reader& top, sim::Model& m) {
   });
 }
 
-sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::SphereCollider>) {
+sim::ColliderSpec readKind(TableReader& r, int d, std::type_identity<sim::SphereCollider>) {
   sim::SphereCollider c;
   c.center = r.vector("center", Vec3::Zero(), d, "m");
   c.radius = r.number("radius", 1.0, 0, kInf, true, "m");
@@ -416,7 +417,7 @@ sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::SphereColli
   return c;
 }
 
-sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::PlaneCollider>) {
+sim::ColliderSpec readKind(TableReader& r, int d, std::type_identity<sim::PlaneCollider>) {
   sim::PlaneCollider c;
   c.point = r.vector("point", Vec3::Zero(), d, "m");
   c.normal = r.vector("normal", Vec3(0, 1, 0), d, "unit vector");
@@ -427,14 +428,14 @@ sim::ColliderSpec readKind(Reader& r, int d, std::type_identity<sim::PlaneCollid
   return c;
 }
 
-void readColliders(Reader& top, sim::Model& m) {
-  eachTable(top, "collider", [&](Reader& r) {
+void readColliders(TableReader& top, sim::Model& m) {
+  eachTable(top, "collider", [&](TableReader& r) {
     m.colliders.push_back(readVariant<sim::ColliderSpec>(r, m.dimension, "plane"));
   });
 }
 
 // Local-global factors its matrix once for one set of particles; emitters change the set.
-void checkSolverFits(Reader& top, const sim::Model& m) {
+void checkSolverFits(TableReader& top, const sim::Model& m) {
   if (m.implicitSolver != sim::Model::ImplicitSolver::ConjugateGradient && !m.emitters.empty())
     fail(*top.node("implicit_solver"),
          std::string("implicit_solver = \"") +
@@ -454,7 +455,7 @@ void checkSolverFits(Reader& top, const sim::Model& m) {
 // scene with several gets first, and the list of valid keys an unknown one is told.
 sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view,
                      KeyLog& keys) {
-  Reader top(root, "", &keys);
+  TableReader top(root, "", &keys);
   sim::Model m = readSettings(top, options);
   readParticles(top, m);
   readEmitters(top, m);

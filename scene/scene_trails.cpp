@@ -13,7 +13,7 @@ namespace flurry::scene::detail {
 namespace {
 
 // `particles = [i, j, ...]`: existing initial particles, each once.
-std::vector<int> readIds(Reader& r, const toml::node& list, long long n) {
+std::vector<int> readIds(TableReader& r, const toml::node& list, long long n) {
   const toml::array* a = list.as_array();
   if (!a || a->empty())
     fail(list, r.where("'particles' must be a non-empty array of particle indices"));
@@ -33,7 +33,7 @@ std::vector<int> readIds(Reader& r, const toml::node& list, long long n) {
 }
 
 // Which particles: `particles` (indices) or `every` (0, n, 2n, ...), exactly one of the two.
-std::vector<int> readSelection(Reader& r, const sim::Model& m) {
+std::vector<int> readSelection(TableReader& r, const sim::Model& m) {
   const long long n = (long long)m.particleCount();
   const toml::node* ids = r.node("particles");
   const toml::node* every = r.node("every");
@@ -51,7 +51,7 @@ std::vector<int> readSelection(Reader& r, const sim::Model& m) {
 }
 
 // `length`: seconds of history (> 0), or "all" for the whole path.
-double readLength(Reader& r) {
+double readLength(TableReader& r) {
   const toml::node* n = r.node("length");
   const std::string expect =
       "'length' must be the seconds of history drawn (a number > 0) or \"all\" (the whole path)";
@@ -66,7 +66,7 @@ double readLength(Reader& r) {
   return *v;
 }
 
-sim::Trail readTrail(Reader& r, const sim::Model& m) {
+sim::Trail readTrail(TableReader& r, const sim::Model& m) {
   sim::Trail t;
   t.particles = readSelection(r, m);
   t.length = readLength(r);
@@ -76,8 +76,8 @@ sim::Trail readTrail(Reader& r, const sim::Model& m) {
 
 }  // namespace
 
-void readTrails(Reader& top, sim::Model& m) {
-  eachTable(top, "trail", [&](Reader& r) {
+void readTrails(TableReader& top, sim::Model& m) {
+  eachTable(top, "trail", [&](TableReader& r) {
     m.trails.push_back(readTrail(r, m));
     // Checked as each is added, so the error names the trail that passes the limit.
     const double samples = sim::trailSampleCount(m);

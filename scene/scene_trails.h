@@ -1,11 +1,11 @@
 // Internal to the scene loader: reads the [[trail]] tables, the particles whose paths are drawn.
 #pragma once
 
-#include "scene/scene_reader.h"
+#include "scene/toml_reader.h"
 
 namespace flurry::scene::detail {
 
 // After the particles are read: the trails name them by index.
-void readTrails(Reader& top, sim::Model& m);
+void readTrails(TableReader& top, sim::Model& m);
 
 }  // namespace flurry::scene::detail

@@ -19,12 +19,12 @@ Eigen::Vector3f rgb(const Eigen::Vector4d& c) {
 }
 
 template <typename F>
-void subTable(Reader& parent, std::string_view name, F&& visit) {
+void subTable(TableReader& parent, std::string_view name, F&& visit) {
   const toml::node* n = parent.node(name);
   if (!n) return;
   if (!n->is_table()) fail(*n, parent.where(quoted(name) + " must be a table"));
-  Reader r(*n->as_table(), std::string("[render.").append(name).append("]"), parent.log(),
-           parent.prefix() + std::string(name) + ".");
+  TableReader r(*n->as_table(), std::string("[render.").append(name).append("]"), parent.log(),
+                parent.prefix() + std::string(name) + ".");
   visit(r);
   r.finish();
 }
@@ -45,16 +45,16 @@ render::Camera defaultCamera(const sim::Model& m, float aspect) {
 }
 
 // The colliders as geometry to draw ([render.planes], [render.spheres]: shown by default).
-void readScenery(Reader& r, const sim::Model& m, render::Scenery& out) {
+void readScenery(TableReader& r, const sim::Model& m, render::Scenery& out) {
   bool planes = true, balls = true;
-  subTable(r, "planes", [&](Reader& p) {
+  subTable(r, "planes", [&](TableReader& p) {
     planes = p.boolean("show", true);
     out.planeColor = rgb(color(p, "color", {0.30, 0.31, 0.34, 1}));
     out.gridColor = rgb(color(p, "grid_color", {0.42, 0.43, 0.47, 1}));
     out.gridSpacing = float(p.number("grid", out.gridSpacing, 0, kInf, false, "m"));
     out.fade = float(p.number("fade", out.fade, 0, kInf, true, "m"));
   });
-  subTable(r, "spheres", [&](Reader& b) {
+  subTable(r, "spheres", [&](TableReader& b) {
     balls = b.boolean("show", true);
     out.ballColor = rgb(color(b, "color", {0.55, 0.52, 0.48, 1}));
   });
@@ -67,7 +67,7 @@ void readScenery(Reader& r, const sim::Model& m, render::Scenery& out) {
 }
 
 // Reads a string key (or the fallback when it is absent; std::nullopt: required).
-std::string text(Reader& r, std::string_view key, std::optional<std::string> fallback) {
+std::string text(TableReader& r, std::string_view key, std::optional<std::string> fallback) {
   const toml::node* n = r.node(key);
   if (!n) {
     if (fallback) return *fallback;
@@ -78,7 +78,7 @@ std::string text(Reader& r, std::string_view key, std::optional<std::string> fal
 }
 
 // `anchor` and `at` of an [[overlay]] or a [[plot]]: where it sits in the frame.
-void readPlace(Reader& r, const char* fallback, render::Overlay::Anchor& anchor, bool& atGiven,
+void readPlace(TableReader& r, const char* fallback, render::Overlay::Anchor& anchor, bool& atGiven,
                Eigen::Vector2f& at) {
   static const std::vector<std::string> anchors = {"top_left",    "top",    "top_right",
                                                    "left",        "center", "right",
@@ -95,7 +95,7 @@ void readPlace(Reader& r, const char* fallback, render::Overlay::Anchor& anchor,
 // [[plot]]: a chart of a series against time over every frame.
 // series = "distance": the reference run's method and step. Its particles are the run's, one
 // for one, so a scene with emitters (whose particles are born at step times) has none.
-void readReference(Reader& r, const sim::Model& m, render::Plot& p) {
+void readReference(TableReader& r, const sim::Model& m, render::Plot& p) {
   if (p.series != "distance") {
     for (const char* key : {"reference_method", "reference_dt"})
       if (r.has(key))
@@ -117,12 +117,12 @@ void readReference(Reader& r, const sim::Model& m, render::Plot& p) {
 }
 
 // Where `key` was given, or the table's place when it was not.
-SourceLocation placeOf(Reader& r, std::string_view key) {
+SourceLocation placeOf(TableReader& r, std::string_view key) {
   const toml::source_region& at = r.has(key) ? r.node(key)->source() : r.table().source();
   return {at.path ? *at.path : std::string(), int(at.begin.line), int(at.begin.column)};
 }
 
-render::Plot readPlot(Reader& r, const sim::Model& m) {
+render::Plot readPlot(TableReader& r, const sim::Model& m) {
   render::Plot p;
   const std::vector<std::string> series(render::Plot::kSeries.begin(), render::Plot::kSeries.end());
   p.series = r.choice("series", std::nullopt, series);
@@ -134,11 +134,12 @@ render::Plot readPlot(Reader& r, const sim::Model& m) {
   const double most = render::Plot::kMaxExtent;
   if (p.atGiven && !(p.at.x() >= 0 && p.at.y() >= 0 && p.at.x() <= most && p.at.y() <= most))
     fail(*r.node("at"), r.where("'at' must be [x, y] px from the frame's top-left corner, each "
-                                "from 0 to " + format(most)));
+                                "from 0 to " +
+                                format(most)));
   const Vec3 size = r.vector("size", Vec3(400, 220, 0), 2, "px");
   if (!(size.x() >= 40 && size.y() >= 40 && size.x() <= most && size.y() <= most))
-    fail(*r.node("size"), r.where("'size' must be [width, height] of 40 to " + format(most) +
-                                  " px each"));
+    fail(*r.node("size"),
+         r.where("'size' must be [width, height] of 40 to " + format(most) + " px each"));
   p.size = Eigen::Vector2f(float(size.x()), float(size.y()));
   p.sizeAt = placeOf(r, "size");
   p.atAt = placeOf(r, "at");
@@ -147,7 +148,7 @@ render::Plot readPlot(Reader& r, const sim::Model& m) {
 }
 
 // [[overlay]]: text drawn over every frame, its placeholders checked here.
-render::Overlay readOverlay(Reader& r) {
+render::Overlay readOverlay(TableReader& r) {
   render::Overlay o;
   o.text = text(r, "text", std::nullopt);
   std::string why;
@@ -206,8 +207,8 @@ std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, rende
 namespace flurry::scene::detail {
 
 // [render.surface] and the light that shades it (and springs coloured by normal).
-static void readSurface(Reader& r, sim::Look& look) {
-  subTable(r, "surface", [&](Reader& s) {
+static void readSurface(TableReader& r, sim::Look& look) {
+  subTable(r, "surface", [&](TableReader& s) {
     look.showSurface = s.boolean("show", true);
     look.surfaceColor = color(s, "color", look.surfaceColor);
   });
@@ -216,12 +217,12 @@ static void readSurface(Reader& r, sim::Look& look) {
   look.ambient = r.number("ambient", look.ambient, 0, 1, false, "");
 }
 
-render::View readView(Reader& top, sim::Model& m) {
+render::View readView(TableReader& top, sim::Model& m) {
   render::View v;
   const toml::node* node = top.node("render");
   if (node && !node->is_table()) fail(*node, "'render' must be a table, written [render]");
   const toml::table empty;
-  Reader r(node ? *node->as_table() : empty, "[render]", top.log(), "render.");
+  TableReader r(node ? *node->as_table() : empty, "[render]", top.log(), "render.");
   v.width = int(r.integer("width", 1280, 1, 16384));
   v.height = int(r.integer("height", 720, 1, 16384));
   v.fps = r.number("fps", 30.0, 0, 1000, true, "frames/s");
@@ -236,7 +237,7 @@ render::View readView(Reader& top, sim::Model& m) {
   v.backgroundBottom = rgb(color(r, "background_bottom", flat));
 
   v.camera = defaultCamera(m, float(v.width) / float(v.height));
-  subTable(r, "camera", [&](Reader& c) {
+  subTable(r, "camera", [&](TableReader& c) {
     v.cameraGiven = true;
     render::Camera& cam = v.camera;
     const std::string kind = c.choice("type", m.dimension == 2 ? "orthographic" : "perspective",
@@ -266,14 +267,14 @@ render::View readView(Reader& top, sim::Model& m) {
     if ((cam.lookAt - cam.position).norm() == 0)
       fail(c.table().source(), c.where("the camera's position and look_at must differ"));
   });
-  subTable(r, "points", [&](Reader& p) {
+  subTable(r, "points", [&](TableReader& p) {
     m.look.showParticles = p.boolean("show", true);
     m.look.pointSize = p.number("size", m.look.pointSize, 0, kInf, true, "m");
     m.look.pointColor = color(p, "color", m.look.pointColor);
     m.look.pinnedSize = p.number("pinned_size", m.look.pointSize, 0, kInf, true, "m");
     m.look.pinnedColor = color(p, "pinned_color", m.look.pointColor);
   });
-  subTable(r, "springs", [&](Reader& s) {
+  subTable(r, "springs", [&](TableReader& s) {
     m.look.showSprings = s.boolean("show", true);
     m.look.springColor = color(s, "color", m.look.springColor);
     const std::string by = s.choice("color_by", "none", {"none", "strain", "normal"});
@@ -287,8 +288,8 @@ render::View readView(Reader& top, sim::Model& m) {
   readScenery(r, m, v.scenery);
   v.font = text(r, "font", "");
   r.finish();
-  eachTable(top, "overlay", [&](Reader& o) { v.overlays.push_back(readOverlay(o)); });
-  eachTable(top, "plot", [&](Reader& o) { v.plots.push_back(readPlot(o, m)); });
+  eachTable(top, "overlay", [&](TableReader& o) { v.overlays.push_back(readOverlay(o)); });
+  eachTable(top, "plot", [&](TableReader& o) { v.plots.push_back(readPlot(o, m)); });
   return v;
 }
 

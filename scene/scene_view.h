@@ -2,10 +2,10 @@
 #pragma once
 
 #include "render/view.h"
-#include "scene/scene_reader.h"
+#include "scene/toml_reader.h"
 
 namespace flurry::scene::detail {
 
-render::View readView(Reader& top, sim::Model& model);
+render::View readView(TableReader& top, sim::Model& model);
 
 }  // namespace flurry::scene::detail

@@ -96,7 +96,7 @@ gtest_discover_tests(flurry_camera_tests PROPERTIES LABELS pixels ENVIRONMENT "$
 # Video: encode with render::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.
 add_executable(flurry_video_tests video/encoder_test.cpp video/video_command_test.cpp)
 target_include_directories(flurry_video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flurry_video_tests PRIVATE flurry_render PkgConfig::FFMPEG GTest::gtest_main
+target_link_libraries(flurry_video_tests PRIVATE flurry_media PkgConfig::FFMPEG GTest::gtest_main
                                                  flurry_warnings)
 target_compile_definitions(flurry_video_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       FLURRY_BINARY="$<TARGET_FILE:flurry>")
@@ -120,6 +120,9 @@ flurry_layering_probe(scene_sees_renderer flurry_scene TRUE)
 flurry_layering_probe(scene_sees_view flurry_scene FALSE)
 flurry_layering_probe(sim_sees_io flurry_sim TRUE)
 flurry_layering_probe(sim_sees_scene flurry_sim TRUE)
+flurry_layering_probe(regress_sees_renderer flurry_regress TRUE)
+flurry_layering_probe(regress_sees_media flurry_regress FALSE)
+flurry_layering_probe(media_sees_renderer flurry_media TRUE)
 
 # The chart script takes the method names from the files it reads. Debian's python3, which has
 # python3-matplotlib (./flurry installs both).

@@ -14,7 +14,7 @@
 
 #include "json/json.h"
 #include "regress/golden.h"
-#include "render/image.h"
+#include "media/image.h"
 #include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
@@ -489,7 +489,7 @@ TEST_F(RegressCommand, TheReportRendersInHeadlessChromium) {
                             .c_str()),
             0)
       << "chromium (Debian's chromium package) did not run";
-  render::Image image;
+  media::Image image;
   std::string error;
   ASSERT_TRUE(flurry::test::readPng(shot.string(), image, error)) << error;
   const std::uint8_t* background = image.pixel(image.width - 1, image.height - 1);

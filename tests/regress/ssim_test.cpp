@@ -6,14 +6,14 @@
 namespace flurry::regress {
 namespace {
 
-render::Image uniform(int w, int h, std::uint8_t v) {
-  render::Image image(w, h);
+media::Image uniform(int w, int h, std::uint8_t v) {
+  media::Image image(w, h);
   for (std::size_t i = 0; i < image.rgba.size(); ++i) image.rgba[i] = i % 4 == 3 ? 255 : v;
   return image;
 }
 
-render::Image checker(int w, int h, bool inverted) {
-  render::Image image = uniform(w, h, 0);
+media::Image checker(int w, int h, bool inverted) {
+  media::Image image = uniform(w, h, 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::uint8_t v = ((x + y) % 2 == 0) != inverted ? 255 : 0;
@@ -26,7 +26,7 @@ render::Image checker(int w, int h, bool inverted) {
 constexpr double kSumTolerance = 1e-12;
 
 TEST(Ssim, IdenticalImagesAreOne) {
-  const render::Image a = checker(40, 30, false);
+  const media::Image a = checker(40, 30, false);
   EXPECT_NEAR(ssim(a, a), 1.0, kSumTolerance);
 }
 

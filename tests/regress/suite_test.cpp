@@ -79,7 +79,7 @@ TEST(Suite, DefaultGoldensFolderIsBesideTheSuite) {
   auto s = parse("[[case]]\nname = \"a\"\nscene = \"a.toml\"\ntimes = [0]\n");
   ASSERT_TRUE(s) << s.error().text();
   EXPECT_EQ(s->goldens, "/s/golden");
-  EXPECT_EQ(s->cases[0].thresholds.compare.fail, render::CompareThresholds{}.fail);
+  EXPECT_EQ(s->cases[0].thresholds.compare.fail, media::CompareThresholds{}.fail);
 }
 
 TEST(Suite, UnknownKeyIsNamedAtItsLineWithTheNearestValidKey) {

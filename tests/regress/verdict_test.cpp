@@ -19,9 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-render::CompareResult measured(double maxError, double mean, long long warnPixels,
-                               long long failPixels, render::Verdict v) {
-  render::CompareResult r;
+media::CompareResult measured(double maxError, double mean, long long warnPixels,
+                               long long failPixels, media::Verdict v) {
+  media::CompareResult r;
   r.maxError = maxError, r.meanError = mean, r.warnPixels = warnPixels;
   r.failPixels = failPixels, r.pixels = 100, r.verdict = v;
   return r;
@@ -29,7 +29,7 @@ render::CompareResult measured(double maxError, double mean, long long warnPixel
 
 TEST(Judge, AnotherStateHashIsPhysicsChangedEvenWithEqualPixels) {
   std::string why;
-  const auto same = measured(0, 0, 0, 0, render::Verdict::Pass);
+  const auto same = measured(0, 0, 0, 0, media::Verdict::Pass);
   EXPECT_EQ(judge(1, 2, same, 1.0, Thresholds{}, why), Verdict::PhysicsChanged);
   EXPECT_NE(why.find("state hash"), std::string::npos) << why;
   EXPECT_NE(why.find("within the thresholds"), std::string::npos) << why;
@@ -37,7 +37,7 @@ TEST(Judge, AnotherStateHashIsPhysicsChangedEvenWithEqualPixels) {
 
 TEST(Judge, SameStateOverThePixelThresholdsIsDrawingChanged) {
   std::string why;
-  const auto over = measured(0.5, 0.01, 10, 10, render::Verdict::Fail);
+  const auto over = measured(0.5, 0.01, 10, 10, media::Verdict::Fail);
   EXPECT_EQ(judge(7, 7, over, 0.9, Thresholds{}, why), Verdict::DrawingChanged);
   EXPECT_NE(why.find("above fail"), std::string::npos) << why;
 }
@@ -46,21 +46,21 @@ TEST(Judge, MeanAndSsimThresholdsFailOnTheirOwn) {
   std::string why;
   Thresholds t;
   t.maxMean = 0.002;
-  const auto quiet = measured(0.01, 0.003, 0, 0, render::Verdict::Pass);
+  const auto quiet = measured(0.01, 0.003, 0, 0, media::Verdict::Pass);
   EXPECT_EQ(judge(7, 7, quiet, 1.0, t, why), Verdict::DrawingChanged);
   EXPECT_NE(why.find("mean error"), std::string::npos) << why;
   Thresholds s;
   s.minSsim = 0.99;
-  EXPECT_EQ(judge(7, 7, measured(0, 0, 0, 0, render::Verdict::Pass), 0.98, s, why),
+  EXPECT_EQ(judge(7, 7, measured(0, 0, 0, 0, media::Verdict::Pass), 0.98, s, why),
             Verdict::DrawingChanged);
   EXPECT_NE(why.find("SSIM"), std::string::npos) << why;
 }
 
 TEST(Judge, CompareWarningIsAWarningAndCleanIsAPass) {
   std::string why;
-  EXPECT_EQ(judge(7, 7, measured(0.02, 0, 3, 0, render::Verdict::Warning), 1, {}, why),
+  EXPECT_EQ(judge(7, 7, measured(0.02, 0, 3, 0, media::Verdict::Warning), 1, {}, why),
             Verdict::Warning);
-  EXPECT_EQ(judge(7, 7, measured(0, 0, 0, 0, render::Verdict::Pass), 1, {}, why), Verdict::Pass);
+  EXPECT_EQ(judge(7, 7, measured(0, 0, 0, 0, media::Verdict::Pass), 1, {}, why), Verdict::Pass);
 }
 
 std::vector<FrameResult> frames(std::initializer_list<Verdict> verdicts) {
@@ -173,7 +173,7 @@ TEST_F(GoldenFiles, TheRenderersVariantIsPreferred) {
 }
 
 TEST_F(GoldenFiles, WrittenPairReadsBackAndLeavesNoTemporaries) {
-  render::Image image(3, 2);
+  media::Image image(3, 2);
   image.rgba[0] = 200;
   Sidecar s;
   s.stateHash = 42;
@@ -188,7 +188,7 @@ TEST_F(GoldenFiles, WrittenPairReadsBackAndLeavesNoTemporaries) {
 }
 
 TEST_F(GoldenFiles, AFailedWriteLeavesNothing) {
-  render::Image image(3, 2);
+  media::Image image(3, 2);
   GoldenPaths p = findGolden(dir_, "a", "");
   p.sidecar = (dir_ / "missing-folder" / "a.json").string();  // cannot be written
   EXPECT_FALSE(writeGolden(image, Sidecar{}, p));

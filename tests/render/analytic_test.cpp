@@ -23,7 +23,7 @@ Eigen::Vector2d project(const View& v, const Eigen::Vector3f& p) {
 }
 
 // Intensity-weighted centroid of the red channel, in pixel coordinates (centres at .5).
-Eigen::Vector2d centroid(const Image& img) {
+Eigen::Vector2d centroid(const media::Image& img) {
   double sx = 0, sy = 0, s = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
@@ -48,7 +48,7 @@ TEST(Pixels, PointLandsOnItsProjectionPerspective) {
   const float size = 5 * depth / cameraMatrices(v.camera, v.width, v.height, 0).pixelsPerUnit;
   sim::DrawList list;
   list.points.push_back(point(p.x(), p.y(), p.z(), size));
-  Image img = renderList(list, v);
+  media::Image img = renderList(list, v);
   Eigen::Vector2d expected = project(v, p);
   EXPECT_GT(img.pixel(int(expected.x()), int(expected.y()))[0], 250);  // the centre is lit
   EXPECT_LT((centroid(img) - expected).norm(), kCentroidTolerancePx)
@@ -62,7 +62,7 @@ TEST(Pixels, PointLandsOnItsProjectionOrthographic) {
   const Eigen::Vector3f p(0.53125f, 0.71875f, 0);
   sim::DrawList list;
   list.points.push_back(point(p.x(), p.y(), p.z(), 5.0f / 16));
-  Image img = renderList(list, v);
+  media::Image img = renderList(list, v);
   EXPECT_NEAR(project(v, p).x(), 40.5, 1e-4);
   EXPECT_NEAR(project(v, p).y(), 12.5, 1e-4);
   EXPECT_GT(img.pixel(40, 12)[0], 250);
@@ -85,7 +85,7 @@ TEST(Pixels, MultisampledPointsLandOnTheirProjection) {
       const float size = px * w / cameraMatrices(v.camera, v.width, v.height, 0).pixelsPerUnit;
       sim::DrawList list;
       list.points.push_back(point(p.x(), p.y(), p.z(), size));
-      const Image img = renderList(list, v);
+      const media::Image img = renderList(list, v);
       const Eigen::Vector2d expected = project(v, p);
       EXPECT_LT((centroid(img) - expected).norm(), 0.15)
           << px << " px: centroid " << centroid(img).transpose() << " expected "
@@ -103,7 +103,7 @@ TEST(Pixels, OrthographicRectIsInWorldCoordinates) {
   v.camera.rect = {1, 5, 1.5, 4.5};  // 4 x 3 m, 16 px/m: world (3, 3) is pixel (32, 24)
   sim::DrawList list;
   list.points.push_back(point(3.03125f, 2.96875f, 0, 5.0f / 16));  // centre of pixel (32, 24)
-  Image img = renderList(list, v);
+  media::Image img = renderList(list, v);
   EXPECT_GT(img.pixel(32, 24)[0], 250);
   EXPECT_LT((centroid(img) - Eigen::Vector2d(32.5, 24.5)).norm(), kCentroidTolerancePx);
 }
@@ -117,7 +117,7 @@ TEST(Pixels, HorizontalLineCoversItsRow) {
   sim::DrawList list;
   list.lines.push_back({-3, y, 0, 255, 255, 255, 255});
   list.lines.push_back({3, y, 0, 255, 255, 255, 255});
-  Image img = renderList(list, v);
+  media::Image img = renderList(list, v);
   for (int x = 0; x < v.width; ++x) {
     EXPECT_EQ(img.pixel(x, 20)[0], 255) << "x " << x;
     EXPECT_EQ(img.pixel(x, 18)[0], 0) << "x " << x;
@@ -130,7 +130,7 @@ TEST(Pixels, HalfAlphaWhitePointOverBlackIsHalfGrey) {
   View v = smallView(Camera::Kind::Orthographic);
   sim::DrawList list;
   list.points.push_back(point(0, 0, 0, 1.0f, 255, 255, 255, 128));  // 16 px; alpha 128/255
-  Image img = renderList(list, v);
+  media::Image img = renderList(list, v);
   const double expected = 255.0 * 128 / 255;  // a * 1 + (1 - a) * 0
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(img.pixel(32, 24)[c], expected, 1.0) << "channel " << c;
   EXPECT_EQ(img.pixel(32, 24)[3], 255);  // frames stay opaque
@@ -144,9 +144,9 @@ TEST(Pixels, AdditiveSparksAdd) {
   list.points.push_back(point(0, 0, 0, 1.0f, 100, 60, 20, 255));
   list.points.push_back(point(0, 0, 0, 1.0f, 100, 60, 20, 255));
   v.blend = Blend::Additive;
-  Image added = renderList(list, v);
+  media::Image added = renderList(list, v);
   v.blend = Blend::Alpha;
-  Image blended = renderList(list, v);
+  media::Image blended = renderList(list, v);
   const double bg = std::round(0.1 * 255);
   const int rgb[3] = {100, 60, 20};
   for (int c = 0; c < 3; ++c) {
@@ -181,7 +181,7 @@ TEST(Pixels, SpritesAreTheirDiscAtEverySizeAndSubpixelOffset) {
       list.points.push_back(point(float(-10 + px / 16), float(7.5 - py / 16), 0, d / 16));
       expected.push_back({px, py, d});
     }
-  Image img = renderList(list, v);
+  media::Image img = renderList(list, v);
   int lit = 0;
   for (const Eigen::Vector3d& e : expected) {
     // Discs under 3 px: the 3 px profile, dimmed by (px / 3)^2.
@@ -230,7 +230,7 @@ TEST(Pixels, SmallPointsKeepTheirBrightnessAtAnySubpixelOffset) {
         list.points.push_back(point(float(-8 + px / 16), float(2 - py / 16), 0, size / 16));
         centres.push_back({px, py});
       }
-      const Image img = renderList(list, v);
+      const media::Image img = renderList(list, v);
       const double want = 255 * 0.075 * std::numbers::pi * size * size;  // under 3 px
       double lo = 1e9, hi = 0, mean = 0;
       for (const Eigen::Vector2d& c : centres) {
@@ -302,7 +302,7 @@ TEST(Pixels, SettledLayerFollowsItsPointsNotItsKey) {
   auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
   ASSERT_TRUE(created) << created.error().text();
   std::unique_ptr<Renderer> renderer = std::move(*created);
-  Image first, second;
+  media::Image first, second;
   renderer->render(a, la, v, 0, first);
   renderer->render(b, lb, v, 0, second);
   EXPECT_EQ(first.rgba, renderList(a, la, v).rgba);
@@ -342,9 +342,9 @@ TEST(Pixels, FadingSettledPointsMixTheLayerAtBothEnds) {
       auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
       ASSERT_TRUE(created) << created.error().text();
       std::unique_ptr<Renderer> renderer = std::move(*created);
-      Image got;
+      media::Image got;
       renderer->render(live, mixed, v, 0, got);
-      const Image want = renderList(live, expected, v);
+      const media::Image want = renderList(live, expected, v);
       int worst = 0;
       for (std::size_t i = 0; i < got.rgba.size(); ++i)
         worst = std::max(worst, std::abs(int(got.rgba[i]) - int(want.rgba[i])));
@@ -356,7 +356,7 @@ TEST(Pixels, FadingSettledPointsMixTheLayerAtBothEnds) {
       // The mix shows: the fading point is dimmer than at its start alpha.
       SettledLayer start = mixed;
       start.endAlpha.clear();
-      const Image atStart = renderList(live, start, v);
+      const media::Image atStart = renderList(live, start, v);
       const Eigen::Vector2d c = project(v, {-1, 0, 0});
       if (mix > 0.5f) {
         EXPECT_LT(got.pixel(int(c.x()), int(c.y()))[0] + 20,
@@ -388,15 +388,15 @@ TEST(Pixels, FadingSettledPointsUnderAMovingCameraAreDrawnAtTheFramesAlpha) {
   ASSERT_TRUE(created) << created.error().text();
   std::unique_ptr<Renderer> renderer = std::move(*created);
   for (const double t : {0.0, 0.25, 0.5}) {  // the camera turns 10 degrees a frame
-    Image got;
+    media::Image got;
     renderer->render(none, mixed, v, t, got);
     EXPECT_EQ(got.rgba, renderList(none, expected, v, t).rgba) << "t " << t;
   }
   View still = v;  // no orbit: the mixed layer, within rounding, and not the same bytes
   still.camera.orbitDegreesPerSecond = 0;
-  Image got;
+  media::Image got;
   renderer->render(none, mixed, still, 0, got);
-  const Image want = renderList(none, expected, still, 0);
+  const media::Image want = renderList(none, expected, still, 0);
   int worst = 0;
   for (std::size_t i = 0; i < got.rgba.size(); ++i)
     worst = std::max(worst, std::abs(int(got.rgba[i]) - int(want.rgba[i])));
@@ -428,7 +428,7 @@ TEST(Pixels, CullingAndTileOrderChangeNoPixel) {
     auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
     ASSERT_TRUE(created) << created.error().text();
     std::unique_ptr<Renderer> renderer = std::move(*created);
-    Image ordered, given;
+    media::Image ordered, given;
     renderer->render(list, v, 0, ordered);
     renderer->setPointOrdering(false);
     renderer->render(list, v, 0, given);

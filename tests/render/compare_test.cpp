@@ -1,5 +1,5 @@
 // Image comparison (`flurry compare` and its library), idiff conventions.
-#include "render/compare.h"
+#include "media/compare.h"
 
 #include <gtest/gtest.h>
 
@@ -10,12 +10,12 @@
 #include <tuple>
 #include <vector>
 
-#include "render/image.h"
+#include "media/image.h"
 #include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
-namespace flurry::render {
+namespace flurry::media {
 namespace {
 
 namespace fs = std::filesystem;
@@ -258,4 +258,4 @@ TEST_F(Compare, JsonIsOneParseableObject) {
 }
 
 }  // namespace
-}  // namespace flurry::render
+}  // namespace flurry::media

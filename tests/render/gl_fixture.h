@@ -26,19 +26,19 @@ inline GlContext* sharedContext(std::string* why = nullptr) {
   } while (0)
 
 // The list drawn by a fresh renderer, with the settled layer given (key < 0: none).
-inline Image renderList(const sim::DrawList& list, const SettledLayer& layer, const View& view,
-                        double t = 0) {
+inline media::Image renderList(const sim::DrawList& list, const SettledLayer& layer,
+                               const View& view, double t = 0) {
   auto renderer = Renderer::create(*sharedContext(), view.width, view.height, view.msaa);
   EXPECT_TRUE(renderer) << renderer.error().text();
-  Image image;
+  media::Image image;
   if (renderer) (*renderer)->render(list, layer, view, t, image);
   return image;
 }
 
-inline Image renderList(const sim::DrawList& list, const View& view, double t = 0) {
+inline media::Image renderList(const sim::DrawList& list, const View& view, double t = 0) {
   auto renderer = Renderer::create(*sharedContext(), view.width, view.height, view.msaa);
   EXPECT_TRUE(renderer) << renderer.error().text();
-  Image image;
+  media::Image image;
   if (renderer) (*renderer)->render(list, view, t, image);
   return image;
 }

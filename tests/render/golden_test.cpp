@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "gl_fixture.h"
-#include "render/compare.h"
+#include "media/compare.h"
 #include "render/renderer.h"
 #include "render/text.h"
 #include "scene/scene_loader.h"
@@ -41,7 +41,7 @@ void PrintTo(const GoldenCase& g, std::ostream* os) {
 }
 
 // Renders the frame at `time` at 160 x 120 (the demo scenes' own size is 1280 x 720).
-Image renderScene(const GoldenCase& g) {
+media::Image renderScene(const GoldenCase& g) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/" + g.scene);
   EXPECT_TRUE(loaded) << loaded.error().text();
   if (!loaded) return {};
@@ -53,7 +53,7 @@ Image renderScene(const GoldenCase& g) {
   while (sim->time() + 1e-9 < g.time) sim->step();
   sim::DrawList list;
   sim::appendToDrawList(*sim, list);
-  Image image = test::renderList(list, loaded->view, g.time);
+  media::Image image = test::renderList(list, loaded->view, g.time);
   if (!loaded->view.overlays.empty()) {  // literal text: the goldens' scenes use no placeholders
     auto font = Font::load(kDefaultFontPath, kDefaultFontHash);
     EXPECT_TRUE(font) << font.error().message;
@@ -69,27 +69,28 @@ TEST_P(Golden, MatchesTheCommittedImage) {
   FLURRY_REQUIRE_GL();
   const std::string name = GetParam().name;
   const fs::path golden = fs::path(FLURRY_SOURCE_DIR) / "tests/render/golden" / (name + ".png");
-  Image actual = renderScene(GetParam());
+  media::Image actual = renderScene(GetParam());
   ASSERT_GT(actual.width, 0);
   std::string error;
   if (std::getenv("FLURRY_UPDATE_GOLDENS")) {
-    const Status written = writePng(actual, golden.string());
+    const Status written = media::writePng(actual, golden.string());
     ASSERT_TRUE(written) << written.error().message;
     std::printf("updated %s\n", golden.c_str());
     return;
   }
-  Image expected;
+  media::Image expected;
   ASSERT_TRUE(flurry::test::readPng(golden.string(), expected, error))
       << error << " (regenerate with FLURRY_UPDATE_GOLDENS=1 ./flurry test -L pixels)";
   ASSERT_EQ(actual.width, expected.width);
   ASSERT_EQ(actual.height, expected.height);
-  CompareResult r = compareImages(actual, expected, CompareThresholds{});
+  media::CompareResult r = media::compareImages(actual, expected, media::CompareThresholds{});
   const bool ok = r.maxError <= kMaxPixelError && r.meanError <= kMaxMeanError;
   if (!ok) {
     const fs::path dir = fs::path(FLURRY_SOURCE_DIR) / "out/test-failures";
     fs::create_directories(dir);
-    (void)writePng(actual, (dir / (name + ".actual.png")).string());
-    (void)writePng(errorHeatMap(actual, expected), (dir / (name + ".diff.png")).string());
+    (void)media::writePng(actual, (dir / (name + ".actual.png")).string());
+    (void)media::writePng(media::errorHeatMap(actual, expected),
+                          (dir / (name + ".diff.png")).string());
   }
   EXPECT_TRUE(ok) << name << ": max error " << r.maxError << " at (" << r.maxX << ", " << r.maxY
                   << "), mean " << r.meanError << "; actual and diff written to out/test-failures/";
@@ -209,11 +210,11 @@ TEST(SnowScene, TileOrderLooksTheSame) {
   auto created = Renderer::create(*test::sharedContext(), v.width, v.height, v.msaa);
   ASSERT_TRUE(created) << created.error().text();
   std::unique_ptr<Renderer> renderer = std::move(*created);
-  Image ordered, given;
+  media::Image ordered, given;
   renderer->render(list, v, model.prewarm, ordered);
   renderer->setPointOrdering(false);
   renderer->render(list, v, model.prewarm, given);
-  const CompareResult r = compareImages(ordered, given, CompareThresholds{});
+  const media::CompareResult r = media::compareImages(ordered, given, media::CompareThresholds{});
   std::printf("snow, tile order against as given: mean error %.2e, max %.3f\n", r.meanError,
               r.maxError);
   EXPECT_LT(r.meanError, 1e-3);

@@ -1,6 +1,8 @@
 // [[plot]] sizes and places against the frame they are drawn on, and drawPlot's work bounded
 // whatever it is given (issue 29: a 1e9 px plot on a 64x48 clip spun for minutes). CPU only; the
 // end-to-end cases stop before any GL context is made.
+#include "render/plot.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -9,7 +11,6 @@
 #include <limits>
 #include <string>
 
-#include "render/plot.h"
 #include "render/text.h"
 #include "scene/scene_loader.h"
 #include "support/run_flurry.h"
@@ -66,7 +67,7 @@ TEST(PlotFits, ASizeOrPlaceOutsideTheFrameIsRefusedAtItsKey) {
 TEST(PlotDrawing, WorkIsBoundedWhateverThePlotAndSeries) {
   auto font = Font::load(kDefaultFontPath, kDefaultFontHash);
   ASSERT_TRUE(font) << font.error().message;
-  Image image(64, 48);
+  media::Image image(64, 48);
   PlotSeries constant{{0, 1, 2}, {1e20, 1e20, 1e20}};  // ticks of 0.5 do not move 1e20
   PlotSeries ramp{{0, 1, 2}, {0, 1, 2}};
   Plot plot;

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "render/compare.h"
-#include "render/image.h"
+#include "media/compare.h"
+#include "media/image.h"
 #include "sim/simulation.h"
 #include "support/read_png.h"
 #include "support/run_flurry.h"
@@ -40,7 +40,7 @@ TEST_F(RenderCommand, WritesNumberedFramesForTheRange) {
   std::sort(names.begin(), names.end());
   EXPECT_EQ(names, (std::vector<std::string>{"chunk_3_6.json", "frame_00003.png", "frame_00004.png",
                                              "frame_00005.png"}));  // the record: bake_render_test
-  Image img;
+  media::Image img;
   std::string error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "f/frame_00004.png").string(), img, error)) << error;
   EXPECT_EQ(img.width, 160);
@@ -84,11 +84,11 @@ TEST_F(RenderCommand, SnowSettledLayerKeepsFrameRangesExactAndLooksTheSame) {
                 .status,
             0);
   for (const char* frame : {"frame_00151.png", "frame_00164.png"}) {
-    Image layered, flat;
+    media::Image layered, flat;
     std::string error;
     ASSERT_TRUE(flurry::test::readPng((dir_ / "all" / frame).string(), layered, error)) << error;
     ASSERT_TRUE(flurry::test::readPng((dir_ / "flat" / frame).string(), flat, error)) << error;
-    const CompareResult r = compareImages(layered, flat, CompareThresholds{});
+    const media::CompareResult r = media::compareImages(layered, flat, media::CompareThresholds{});
     std::printf("%s: layered against every flake one by one: mean error %.2e\n", frame,
                 r.meanError);
     EXPECT_LT(r.meanError, 1e-3) << frame;
@@ -145,12 +145,12 @@ TEST_F(RenderCommand, OsmesaAndEglAgreeWithinOneStep) {
   auto b = runFlurry(args + (dir_ / "egl").string() + " --gl egl");
   ASSERT_EQ(a.status, 0) << a.output;
   ASSERT_EQ(b.status, 0) << b.output;
-  Image ia, ib;
+  media::Image ia, ib;
   std::string error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "osmesa/frame_00002.png").string(), ia, error))
       << error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "egl/frame_00002.png").string(), ib, error)) << error;
-  EXPECT_LE(compareImages(ia, ib, {}).maxError, 1.0 / 255 + 1e-12);
+  EXPECT_LE(media::compareImages(ia, ib, {}).maxError, 1.0 / 255 + 1e-12);
 }
 
 TEST_F(RenderCommand, BadInputIsAClearErrorAndWritesNothing) {
@@ -201,7 +201,7 @@ TEST_F(RenderCommand, AGradientBackgroundIsDitheredNotBanded) {
     auto r = runFlurry("render " + scene + " -q --frame-range 0:1 --frames " +
                        (dir_ / "f").string() + msaa);
     ASSERT_EQ(r.status, 0) << r.output;
-    Image img;
+    media::Image img;
     std::string error;
     ASSERT_TRUE(flurry::test::readPng((dir_ / "f/frame_00000.png").string(), img, error)) << error;
     for (int x : {0, img.width / 2, img.width - 1}) {
@@ -236,18 +236,18 @@ TEST_F(RenderCommand, CollidersAreDrawnUnderTheParticlesAndCanBeTurnedOff) {
     auto r = runFlurry("render " + (dir_ / (name + ".toml")).string() +
                        " -q --frame-range 0:1 --frames " + (dir_ / name).string());
     EXPECT_EQ(r.status, 0) << r.output;
-    Image img;
+    media::Image img;
     std::string error;
     EXPECT_TRUE(flurry::test::readPng((dir_ / name / "frame_00000.png").string(), img, error))
         << error;
     return img;
   };
-  const Image shown = render("shown",
-                             "[render.planes]\ncolor = [0.3, 0.5, 0.3]\ngrid = 0\n"
-                             "[render.spheres]\ncolor = [0.8, 0.4, 0.2]\n");
-  const Image hidden = render("hidden",
-                              "[render.planes]\nshow = false\n"
-                              "[render.spheres]\nshow = false\n");
+  const media::Image shown = render("shown",
+                                    "[render.planes]\ncolor = [0.3, 0.5, 0.3]\ngrid = 0\n"
+                                    "[render.spheres]\ncolor = [0.8, 0.4, 0.2]\n");
+  const media::Image hidden = render("hidden",
+                                     "[render.planes]\nshow = false\n"
+                                     "[render.spheres]\nshow = false\n");
   ASSERT_EQ(shown.width, 320);
   ASSERT_EQ(hidden.width, 320);
   // The ball's centre projects to about (160, 80): lit ball colour (hue 0.8 : 0.4 : 0.2).
@@ -274,7 +274,7 @@ TEST_F(RenderCommand, CollidersAreDrawnUnderTheParticlesAndCanBeTurnedOff) {
 // pixels, where they would alias into moire: near rows differ from the plain ground, rows just
 // below the horizon do not.
 TEST_F(RenderCommand, TheGroundGridFadesOutBeforeItCanAlias) {
-  Image with, without;
+  media::Image with, without;
   for (auto [name, grid] : {std::pair{"grid", "0.5"}, std::pair{"plain", "0"}}) {
     std::ofstream(dir_ / (std::string(name) + ".toml"))
         << sceneryScene(std::string("[render.planes]\ngrid = ") + grid + "\nfade = 1000\n");
@@ -336,7 +336,7 @@ TEST_F(RenderCommand, EveryDemoSceneRendersItsFirstFrame) {
                        ".toml -q --width 160 --height 90 --prewarm 0 --frame-range 0:1 --frames " +
                        out.string());
     ASSERT_EQ(r.status, 0) << scene << ": " << r.output;
-    Image img;
+    media::Image img;
     std::string error;
     ASSERT_TRUE(flurry::test::readPng((out / "frame_00000.png").string(), img, error)) << error;
     EXPECT_EQ(img.width, 160);
@@ -443,7 +443,7 @@ TEST_F(RenderCommand, OverlaysDrawTextAndBadOnesAreRefusedWithTheirPlace) {
              c = fileBytes(dir_ / "c/frame_00001.png");
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);  // the title
-  Image text;
+  media::Image text;
   std::string error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "c/frame_00001.png").string(), text, error)) << error;
   // The bottom-left corner holds the time; the particle is in the middle; the rest is black.
@@ -516,7 +516,7 @@ TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
                       (dir_ / "f10.png").string())
                 .status,
             0);
-  Image sheet, still;
+  media::Image sheet, still;
   std::string error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "sheet.png").string(), sheet, error)) << error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "f10.png").string(), still, error)) << error;
@@ -564,7 +564,7 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   std::size_t frames = 0;
   for (const auto& e : fs::directory_iterator(dir_ / "c")) frames += e.path().extension() == ".png";
   EXPECT_EQ(frames, 80u);  // to the end, past the blow-up
-  Image tiled, alone;
+  media::Image tiled, alone;
   std::string error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "c/frame_00079.png").string(), tiled, error)) << error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "i/frame_00079.png").string(), alone, error)) << error;
@@ -576,7 +576,7 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   EXPECT_EQ(differing, 0);
   // The blown-up tile holds its last good frame at 2/5 of its brightness: the bottom rows (under
   // the centred message) of the last frame's left tile are some earlier frame's, dimmed.
-  auto dimmedBottom = [&](const Image& held, const Image& good) {
+  auto dimmedBottom = [&](const media::Image& held, const media::Image& good) {
     for (int y = 56; y < 64; ++y)
       for (int x = 0; x < 64; ++x)
         for (int c = 0; c < 3; ++c)
@@ -585,7 +585,7 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   };
   int heldFrom = -1;
   for (int f = 0; f < 79 && heldFrom < 0; ++f) {
-    Image earlier;
+    media::Image earlier;
     char name[32];
     std::snprintf(name, sizeof name, "c/frame_%05d.png", f);
     ASSERT_TRUE(flurry::test::readPng((dir_ / name).string(), earlier, error)) << error;

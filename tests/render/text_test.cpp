@@ -59,7 +59,7 @@ class Text : public testing::Test {
     font_ = *f;
   }
   // The box around the pixels that differ from the black background.
-  static std::array<int, 4> inkBox(const Image& image) {
+  static std::array<int, 4> inkBox(const media::Image& image) {
     std::array<int, 4> b = {image.width, image.height, -1, -1};
     for (int y = 0; y < image.height; ++y)
       for (int x = 0; x < image.width; ++x)
@@ -67,8 +67,8 @@ class Text : public testing::Test {
           b = {std::min(b[0], x), std::min(b[1], y), std::max(b[2], x), std::max(b[3], y)};
     return b;
   }
-  static Image black(int w, int h) {
-    Image image(w, h);
+  static media::Image black(int w, int h) {
+    media::Image image(w, h);
     for (std::size_t i = 3; i < image.rgba.size(); i += 4) image.rgba[i] = 255;
     return image;
   }
@@ -82,7 +82,7 @@ TEST_F(Text, AnchorsPlaceTheTextAtTheCornersScaledWithTheHeight) {
   o.size = 24;
   for (int height : {720, 360}) {
     const float s = float(height) / 720;
-    Image image = black(height * 16 / 9, height);
+    media::Image image = black(height * 16 / 9, height);
     drawText(image, *font_, "Hg", o);
     auto b = inkBox(image);
     EXPECT_NEAR(b[0], 14.4 * s, 2.5) << height;  // H's left bearing is ~2 px
@@ -112,7 +112,7 @@ TEST_F(Text, TheSameTextGivesTheSameBytesAndABoxBehindIt) {
   Overlay o;
   o.box = true;
   o.boxColor = {0.5f, 0.5f, 0.5f, 1};
-  Image a = black(320, 180), b = black(320, 180);
+  media::Image a = black(320, 180), b = black(320, 180);
   drawText(a, *font_, "t = 1.00 s", o);
   drawText(b, *font_, "t = 1.00 s", o);
   EXPECT_EQ(a.rgba, b.rgba);

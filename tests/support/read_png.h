@@ -1,4 +1,4 @@
-// Tests read many PNGs into images they already hold: render::readImage's Result unwrapped into
+// Tests read many PNGs into images they already hold: media::readImage's Result unwrapped into
 // an Image and a message, for ASSERT_TRUE(readPng(path, image, error)) << error.
 #pragma once
 
@@ -7,11 +7,11 @@
 #include <string>
 #include <utility>
 
-#include "render/image.h"
+#include "media/image.h"
 
 namespace flurry::test {
 
-inline bool unwrapImage(Result<render::Image> read, render::Image& image, std::string& error) {
+inline bool unwrapImage(Result<media::Image> read, media::Image& image, std::string& error) {
   if (!read) {
     error = read.error().message;
     return false;
@@ -20,13 +20,13 @@ inline bool unwrapImage(Result<render::Image> read, render::Image& image, std::s
   return true;
 }
 
-inline bool readPng(const std::string& path, render::Image& image, std::string& error) {
-  return unwrapImage(render::readImage(path), image, error);
+inline bool readPng(const std::string& path, media::Image& image, std::string& error) {
+  return unwrapImage(media::readImage(path), image, error);
 }
 
 inline bool decodePng(const std::uint8_t* bytes, std::size_t size, const std::string& name,
-                      render::Image& image, std::string& error) {
-  return unwrapImage(render::decodeImage(bytes, size, name), image, error);
+                      media::Image& image, std::string& error) {
+  return unwrapImage(media::decodeImage(bytes, size, name), image, error);
 }
 
 }  // namespace flurry::test

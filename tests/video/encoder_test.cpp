@@ -1,4 +1,4 @@
-// render::VideoEncoder against FFmpeg's own decoders: what goes in comes back out, in the
+// media::VideoEncoder against FFmpeg's own decoders: what goes in comes back out, in the
 // container, codec, size, frame count, rate and colour tags asked for.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,11 +10,11 @@
 #include <sstream>
 #include <thread>
 
-#include "render/video.h"
+#include "media/video.h"
 #include "support/temp_dir.h"
 #include "video/video_probe.h"
 
-namespace flurry::render {
+namespace flurry::media {
 namespace {
 
 namespace fs = std::filesystem;
@@ -323,4 +323,4 @@ TEST_F(Encoder, ThreadNiceMakesTheEncodersThreadsNicerNotTheCallerAndNotTheBits)
 }
 
 }  // namespace
-}  // namespace flurry::render
+}  // namespace flurry::media

@@ -16,13 +16,13 @@
 #include <sstream>
 #include <thread>
 
-#include "render/image.h"
+#include "media/image.h"
 #include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 #include "video/video_probe.h"
 
-namespace flurry::render {
+namespace flurry::media {
 namespace {
 
 namespace fs = std::filesystem;
@@ -126,7 +126,7 @@ TEST_F(VideoCommand, RenderHelpListsEveryOptionWithItsDefault) {
     EXPECT_NE(r.output.find(option), std::string::npos) << option << "\n" << r.output;
 }
 
-// The help texts name every container of the table (render/video.h).
+// The help texts name every container of the table (media/video.h).
 TEST_F(VideoCommand, HelpTextsNameEveryVideoContainer) {
   const std::pair<const char*, const char*> helps[] = {
       {"render --help", "Video file: .mp4 (H.264), .webm (VP9) or .gif; or one still, .png (--at)"},
@@ -392,4 +392,4 @@ TEST_F(VideoCommand, PeakMemoryIsFlatAsTheClipGetsLonger) {
 }
 
 }  // namespace
-}  // namespace flurry::render
+}  // namespace flurry::media

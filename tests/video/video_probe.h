@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "render/image.h"
+#include "media/image.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -36,7 +36,7 @@ struct VideoInfo {
 // onFrame, if given, receives each decoded frame converted to RGBA (BT.709 matrix, the range the
 // stream is tagged with).
 inline VideoInfo probeVideo(const std::string& path,
-                            const std::function<void(const render::Image&)>& onFrame = {}) {
+                            const std::function<void(const media::Image&)>& onFrame = {}) {
   VideoInfo info;
   AVFormatContext* format = nullptr;
   if (avformat_open_input(&format, path.c_str(), nullptr, nullptr) < 0) {
@@ -75,7 +75,7 @@ inline VideoInfo probeVideo(const std::string& path,
   AVPacket* packet = av_packet_alloc();
   AVFrame* frame = av_frame_alloc();
   SwsContext* sws = nullptr;
-  render::Image rgba(par->width, par->height);
+  media::Image rgba(par->width, par->height);
   auto receive = [&] {
     while (avcodec_receive_frame(ctx, frame) >= 0) {
       ++info.frames;
@@ -112,7 +112,7 @@ inline VideoInfo probeVideo(const std::string& path,
 }
 
 // PSNR in dB of b against a over the RGB channels (alpha ignored); infinity if identical.
-inline double psnrRgb(const render::Image& a, const render::Image& b) {
+inline double psnrRgb(const media::Image& a, const media::Image& b) {
   double sum = 0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < a.rgba.size(); ++i) {

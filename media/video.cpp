@@ -1,6 +1,6 @@
 // H.264/MP4 and VP9/WebM: RGBA -> sws_scale (BT.709 matrix, limited range) -> yuv420p ->
 // avcodec_send_frame / avcodec_receive_packet -> muxer. GIF lives in video_gif.cpp.
-#include "render/video.h"
+#include "media/video.h"
 
 #include <unistd.h>
 
@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "render/video_muxer.h"
+#include "video_muxer.h"  // this library's own header
 
 extern "C" {
 #include <libavutil/imgutils.h>
@@ -16,7 +16,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
-namespace flurry::render {
+namespace flurry::media {
 namespace {
 
 namespace fs = std::filesystem;
@@ -268,4 +268,4 @@ std::unique_ptr<VideoEncoder> VideoEncoder::open(const std::string& path,
   return encoder;
 }
 
-}  // namespace flurry::render
+}  // namespace flurry::media

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "io/output_file.h"
-#include "render/video_muxer.h"
+#include "video_muxer.h"  // this library's own header
 
 extern "C" {
 #include <libavfilter/avfilter.h>
@@ -18,7 +18,7 @@ extern "C" {
 #include <libavutil/opt.h>
 }
 
-namespace flurry::render {
+namespace flurry::media {
 namespace {
 
 // A filter graph with named buffer sources and one buffer sink "out".
@@ -221,4 +221,4 @@ std::unique_ptr<VideoEncoder> openGif(const std::string& path, const EncodeSetti
   return encoder;
 }
 
-}  // namespace flurry::render
+}  // namespace flurry::media

@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "render/image.h"
+#include "media/image.h"
 
-namespace flurry::render {
+namespace flurry::media {
 
 enum class Quality { Draft, Final };
 
@@ -95,4 +95,4 @@ class VideoEncoder {
   std::int64_t frames_ = 0;
 };
 
-}  // namespace flurry::render
+}  // namespace flurry::media

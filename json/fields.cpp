@@ -1,4 +1,4 @@
-#include "cli/json_fields.h"
+#include "json/fields.h"
 
 #include <cctype>
 #include <cinttypes>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-namespace flurry::cli::json_fields {
+namespace flurry::json::fields {
 namespace {
 
 // Doubles hold every integer up to 2^53 exactly; a step count or seed beyond is not read back.
@@ -70,4 +70,4 @@ Result<const Value*> array(const Value& object, const char* key, const std::stri
   return v;
 }
 
-}  // namespace flurry::cli::json_fields
+}  // namespace flurry::json::fields

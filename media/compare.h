@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "render/image.h"
+#include "media/image.h"
 
-namespace flurry::render {
+namespace flurry::media {
 
 struct CompareThresholds {
   // Defaults: a re-render on the same machine is bit-identical and passes; a change of one 8-bit
@@ -42,4 +42,4 @@ Image errorHeatMap(const Image& a, const Image& b, double gain = 20);
 const char* verdictName(Verdict v);
 std::string toJson(const CompareResult& r);
 
-}  // namespace flurry::render
+}  // namespace flurry::media

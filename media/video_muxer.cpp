@@ -1,4 +1,4 @@
-#include "render/video_muxer.h"
+#include "video_muxer.h"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -13,7 +13,7 @@ extern "C" {
 #include <libavutil/opt.h>
 }
 
-namespace flurry::render {
+namespace flurry::media {
 
 void makeThreadNicer(int more) {
   if (more <= 0) return;
@@ -166,4 +166,4 @@ bool Muxer::finish(const std::string& path, std::string& error) {
   return true;
 }
 
-}  // namespace flurry::render
+}  // namespace flurry::media

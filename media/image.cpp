@@ -1,4 +1,4 @@
-#include "render/image.h"
+#include "media/image.h"
 
 #include <png.h>
 
@@ -22,7 +22,7 @@
 #define STBI_FAILURE_USERMSG
 #include <stb/stb_image.h>
 
-namespace flurry::render {
+namespace flurry::media {
 namespace {
 
 // libpng reports errors by longjmp; this function holds no C++ objects with destructors
@@ -163,4 +163,4 @@ Result<Image> decodeImage(const std::uint8_t* bytes, std::size_t size, const std
   return image;
 }
 
-}  // namespace flurry::render
+}  // namespace flurry::media

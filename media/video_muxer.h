@@ -7,14 +7,14 @@
 #include <string>
 
 #include "io/output_file.h"
-#include "render/video.h"
+#include "media/video.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 }
 
-namespace flurry::render {
+namespace flurry::media {
 
 struct MuxerOptions {
   std::map<std::string, std::string> codec, format;  // AVOptions of the encoder and the muxer
@@ -60,4 +60,4 @@ class Muxer {
 std::unique_ptr<VideoEncoder> openGif(const std::string& path, const EncodeSettings& settings,
                                       std::string& error);
 
-}  // namespace flurry::render
+}  // namespace flurry::media

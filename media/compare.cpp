@@ -1,11 +1,11 @@
-#include "render/compare.h"
+#include "media/compare.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
-namespace flurry::render {
+namespace flurry::media {
 
 namespace {
 
@@ -104,4 +104,4 @@ std::string toJson(const CompareResult& r) {
   return buffer;
 }
 
-}  // namespace flurry::render
+}  // namespace flurry::media

@@ -1,6 +1,8 @@
-// The checked reader of scene tables: remembers which keys were asked for and rejects all
-// others; every error carries the line and column of the offending key or value.
-// Internal to the scene loader (scene/scene_*.cpp).
+// The checked reader of TOML tables that every flurry file format in TOML shares (scenes,
+// regression suites, farm sweeps): it remembers which keys were asked for and rejects all others
+// ("did you mean"), and every error carries the line and column of the offending key or value.
+// Errors are thrown as SceneError inside a read and caught by the format's loader, which turns
+// them into a base::Error located at the file.
 #pragma once
 
 #include <toml++/toml.h>
@@ -18,7 +20,7 @@
 #include "base/suggest.h"
 #include "sim/model.h"
 
-namespace flurry::scene::detail {
+namespace flurry::scene {
 
 using sim::Vec3;
 
@@ -54,10 +56,10 @@ using KeyLog = std::map<std::string, SourceLocation, std::less<>>;
 
 // Reads one table, remembering which keys were asked for; finish() rejects all others. With a
 // log, every key found is entered in it under `prefix` + its name.
-class Reader {
+class TableReader {
  public:
-  Reader(const toml::table& table, std::string where, KeyLog* log = nullptr,
-         std::string prefix = "")
+  TableReader(const toml::table& table, std::string where, KeyLog* log = nullptr,
+              std::string prefix = "")
       : t_(table), where_(std::move(where)), log_(log), prefix_(std::move(prefix)) {}
 
   const toml::node* node(std::string_view key) {
@@ -207,7 +209,8 @@ class Reader {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A colour under `key`: [r, g, b] or [r, g, b, a], each 0 to 1 (alpha 1 when not given).
-inline Eigen::Vector4d color(Reader& r, std::string_view key, const Eigen::Vector4d& fallback) {
+inline Eigen::Vector4d color(TableReader& r, std::string_view key,
+                             const Eigen::Vector4d& fallback) {
   const toml::node* n = r.node(key);
   if (!n) return fallback;
   const toml::array* a = n->as_array();
@@ -223,9 +226,9 @@ inline Eigen::Vector4d color(Reader& r, std::string_view key, const Eigen::Vecto
   return c;
 }
 
-// Visits an array of tables ([[name]]), giving each a Reader.
+// Visits an array of tables ([[name]]), giving each a TableReader.
 template <typename F>
-void eachTable(Reader& top, std::string_view name, F&& visit) {
+void eachTable(TableReader& top, std::string_view name, F&& visit) {
   const toml::node* n = top.node(name);
   if (!n) return;
   const toml::array* a = n->as_array();
@@ -233,10 +236,10 @@ void eachTable(Reader& top, std::string_view name, F&& visit) {
     fail(*n, quoted(name) + " must be an array of tables, written [[" + std::string(name) + "]]");
   int index = 0;
   for (const toml::node& e : *a) {
-    Reader r(*e.as_table(), "[[" + std::string(name) + "]] #" + std::to_string(++index));
+    TableReader r(*e.as_table(), "[[" + std::string(name) + "]] #" + std::to_string(++index));
     visit(r);
     r.finish();
   }
 }
 
-}  // namespace flurry::scene::detail
+}  // namespace flurry::scene

@@ -9,7 +9,7 @@
 #include "base/error.h"
 #include "json/json.h"
 
-namespace flurry::cli::json_fields {
+namespace flurry::json::fields {
 
 using json::Value;
 
@@ -33,4 +33,4 @@ Result<std::uint64_t> hash(const Value& object, const char* key, const std::stri
 Result<const Value*> array(const Value& object, const char* key, const std::string& file,
                            const std::string& remedy);
 
-}  // namespace flurry::cli::json_fields
+}  // namespace flurry::json::fields

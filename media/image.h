@@ -8,7 +8,7 @@
 
 #include "base/error.h"
 
-namespace flurry::render {
+namespace flurry::media {
 
 struct Image {
   int width = 0, height = 0;
@@ -31,4 +31,4 @@ Result<Image> readImage(const std::string& path);
 // in messages.
 Result<Image> decodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& name);
 
-}  // namespace flurry::render
+}  // namespace flurry::media

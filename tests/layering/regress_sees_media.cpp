@@ -1,0 +1,3 @@
+// Must compile: the control for regress_sees_renderer.cpp.
+#include "media/compare.h"
+#include "regress/verdict.h"

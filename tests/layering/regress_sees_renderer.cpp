@@ -1,0 +1,2 @@
+// Must not compile: regress/ judges images (media/) and never draws them: no GL.
+#include "render/renderer.h"
