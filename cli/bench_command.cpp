@@ -15,6 +15,7 @@
 #include "cli/validators.h"
 #include "io/output_file.h"
 #include "json/json.h"
+#include "scene/clip_checks.h"
 #include "scene/cloth_sheet.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
@@ -189,7 +190,7 @@ int runAccuracy(const BenchOptions& o) {
     if (Status ok = sim::checkStepCount("--until", T, model.dt); !ok)
       return report(badInput(o.scene + ": " + ok.error().message), "flurry bench");
   for (double dt : dts)
-    if (Status ok = checkStepSpan(o.until > 0 ? "--until" : "duration", T, dt); !ok)
+    if (Status ok = scene::checkStepSpan(o.until > 0 ? "--until" : "duration", T, dt); !ok)
       return report(badInput("--dts " + json::number(dt) + ": " + ok.error().message),
                     "flurry bench");
   study::Trajectory reference;

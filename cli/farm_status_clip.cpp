@@ -2,8 +2,8 @@
 // hashing as recorded: the test `flurry render` itself makes before it skips a chunk), the clip.
 #include <filesystem>
 
-#include "cli/bake_manifest.h"
-#include "cli/chunk_record.h"
+#include "bake/chunk_record.h"
+#include "bake/manifest.h"
 #include "cli/farm_status.h"
 #include "cli/render_plan.h"
 
@@ -16,7 +16,7 @@ using State = TaskStatus::State;
 // What the chunks' records must say: the render's own identity (chunkIdentity) under the options
 // the render script gives. Planned once, for the first chunk: the identity is the same for every
 // range but for its first and last frame, and a plan from the bake loads one checkpoint.
-Result<ChunkRecord> wantedChunk(const FarmPlan& plan) {
+Result<bake::ChunkRecord> wantedChunk(const FarmPlan& plan) {
   RenderOptions o;
   o.scene = plan.scene, o.from = bakeDir(plan), o.frames = framesDir(plan);
   o.frameRange =
@@ -27,14 +27,15 @@ Result<ChunkRecord> wantedChunk(const FarmPlan& plan) {
   return chunkIdentity(o, *planned);
 }
 
-TaskStatus chunkStatus(const FarmPlan& plan, const FarmChunk& c, const Result<ChunkRecord>& want) {
+TaskStatus chunkStatus(const FarmPlan& plan, const FarmChunk& c,
+                       const Result<bake::ChunkRecord>& want) {
   TaskStatus s{State::Done, "chunk " + std::to_string(c.index),
                "frames " + std::to_string(c.first) + ":" + std::to_string(c.last), c.index};
   std::string why;
   if (want) {
-    ChunkRecord range = *want;
+    bake::ChunkRecord range = *want;
     range.first = c.first, range.last = c.last;
-    why = whyRenderAgain(range, framesDir(plan));
+    why = bake::whyRenderAgain(range, framesDir(plan));
   } else {
     why = want.error().text();
   }
@@ -54,7 +55,7 @@ std::string clipOutOfDate(const FarmPlan& plan) {
   if (ec) return {};
   for (const FarmChunk& c : plan.chunks) {
     const auto recordTime =
-        fs::last_write_time(chunkRecordPath(framesDir(plan), c.first, c.last), ec);
+        fs::last_write_time(bake::chunkRecordPath(framesDir(plan), c.first, c.last), ec);
     if (!ec && recordTime > clipTime)
       return "older than chunk " + std::to_string(c.index) + "'s frames: encode again";
   }
@@ -65,12 +66,12 @@ std::string clipOutOfDate(const FarmPlan& plan) {
 
 std::vector<TaskStatus> clipStatus(const FarmPlan& plan) {
   std::vector<TaskStatus> all;
-  const bool baked = bool(readManifest(bakeDir(plan)));
-  TaskStatus bake{State::Done, "bake", manifestPath(bakeDir(plan))};
+  const bool baked = bool(bake::readManifest(bakeDir(plan)));
+  TaskStatus bake{State::Done, "bake", bake::manifestPath(bakeDir(plan))};
   if (!baked) bake = notDone(plan, "bake", bake);
   all.push_back(bake);
-  const Result<ChunkRecord> want =
-      baked ? wantedChunk(plan) : Result<ChunkRecord>(badInput("waits for the bake"));
+  const Result<bake::ChunkRecord> want =
+      baked ? wantedChunk(plan) : Result<bake::ChunkRecord>(badInput("waits for the bake"));
   for (const FarmChunk& c : plan.chunks) all.push_back(chunkStatus(plan, c, want));
   TaskStatus clip{State::Done, "clip", clipPath(plan)};
   if (!fs::exists(clipPath(plan))) {

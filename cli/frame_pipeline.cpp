@@ -5,15 +5,10 @@
 #include <filesystem>
 #include <new>
 
+#include "bake/chunk_record.h"
 #include "media/video.h"
 
 namespace flurry::cli {
-
-std::string framePath(const std::string& dir, std::int64_t frame) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%05" PRId64 ".png", frame);
-  return (std::filesystem::path(dir) / name).string();
-}
 
 FramePipeline::FramePipeline(std::unique_ptr<media::VideoEncoder> video, std::string framesDir,
                              int width, int height, int depth, int writerNice)
@@ -68,7 +63,7 @@ void FramePipeline::writerLoop() {
     try {  // an exception must not leave the thread: it would abort the process
       if (!skip && video_) ok = video_->write(*image);
       if (!skip && ok && !framesDir_.empty())
-        ok = media::writePng(*image, framePath(framesDir_, index));
+        ok = media::writePng(*image, bake::framePath(framesDir_, index));
     } catch (const std::bad_alloc&) {
       ok = badInput("out of memory while writing frame " + std::to_string(index));
     }

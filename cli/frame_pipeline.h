@@ -57,7 +57,4 @@ class FramePipeline {
   std::thread writer_;
 };
 
-// "DIR/frame_00042.png"
-std::string framePath(const std::string& dir, std::int64_t frame);
-
 }  // namespace flurry::cli

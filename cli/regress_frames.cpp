@@ -7,11 +7,12 @@
 #include <set>
 #include <sstream>
 
-#include "cli/model_overrides.h"
 #include "cli/overlays.h"
 #include "cli/validators.h"
 #include "render/renderer.h"
 #include "render/view.h"
+#include "scene/clip_checks.h"
+#include "scene/model_overrides.h"
 #include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
@@ -37,13 +38,13 @@ Result<scene::Scene> loadCase(const regress::Case& c, const std::string& cacheFo
   scene::LoadResult loaded = scene::loadSceneFile(c.scene, options);
   if (!loaded) return loaded.error();
   sim::Model& m = loaded->model;
-  if (Status ok = overrideMethod(c.method, m, "method"); !ok) return ok.error();
-  if (Status ok = overrideDt(c.dt, m, "dt", "the case a method", c.where); !ok)
+  if (Status ok = scene::overrideMethod(c.method, m, "method"); !ok) return ok.error();
+  if (Status ok = scene::overrideDt(c.dt, m, "dt", "the case a method", c.where); !ok)
     return badInput("case '" + c.name + "': " + ok.error().message, c.dtAt);
   // The case's dt against the scene's clip, as `flurry render --dt` is checked (the scene's own
   // dt was checked when it loaded).
   if (c.dt > 0)
-    if (Status ok = checkClipLength(m.duration, loaded->view.fps, m.prewarm, m.dt); !ok)
+    if (Status ok = scene::checkClipLength(m.duration, loaded->view.fps, m.prewarm, m.dt); !ok)
       return badInput("case '" + c.name + "': 'dt' " + ok.error().message, c.dtAt);
   const std::string cache =
       (fs::path(cacheFolder) / (fs::path(c.scene).stem().string() + ".method.json")).string();
@@ -72,7 +73,7 @@ Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const sce
     out.push_back(c.frames[i]);
   }
   for (std::size_t i = 0; i < c.times.size(); ++i) {
-    const std::optional<std::int64_t> k = frameInClip(c.times[i], fps, count);
+    const std::optional<std::int64_t> k = scene::frameInClip(c.times[i], fps, count);
     if (!k) {
       std::ostringstream why;
       why << "case '" << c.name << "': time " << c.times[i] << " s is past " << last.str();

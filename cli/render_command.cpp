@@ -13,7 +13,7 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/chunk_record.h"
+#include "bake/chunk_record.h"
 #include "cli/commands.h"
 #include "cli/encode_options.h"
 #include "cli/frame_pipeline.h"
@@ -343,7 +343,7 @@ int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
                                   code == kInterruptedExit, target);
   if (finished != kOk) return finished;
   if (code == kOk && recordsChunk(o)) {
-    if (Status ok = writeChunkRecord(chunkIdentity(o, p), o.frames, feed.stateHashes()); !ok)
+    if (Status ok = bake::writeChunkRecord(chunkIdentity(o, p), o.frames, feed.stateHashes()); !ok)
       return report(ok.error(), "flurry render");
   }
   printSummary(o, p, clip, target, context, progress.seconds());
@@ -368,7 +368,7 @@ Status settlePlan(RenderOptions& o, RenderPlan& p) {
 // a record is only ever of a complete chunk.
 bool chunkIsRendered(const RenderOptions& o, const RenderPlan& p) {
   if (!recordsChunk(o) || !o.video.output.empty()) return false;
-  const std::string why = whyRenderAgain(chunkIdentity(o, p), o.frames);
+  const std::string why = bake::whyRenderAgain(chunkIdentity(o, p), o.frames);
   if (why.empty()) {
     std::fprintf(stderr,
                  "flurry render: frames %" PRId64 "..%" PRId64
@@ -377,7 +377,7 @@ bool chunkIsRendered(const RenderOptions& o, const RenderPlan& p) {
     return true;
   }
   std::error_code ec;
-  if (fs::remove(chunkRecordPath(o.frames, p.first, p.last), ec) && !o.quiet)
+  if (fs::remove(bake::chunkRecordPath(o.frames, p.first, p.last), ec) && !o.quiet)
     std::fprintf(stderr, "flurry render: rendering frames %" PRId64 "..%" PRId64 " again: %s\n",
                  p.first, p.last - 1, why.c_str());
   return false;

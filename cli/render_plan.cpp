@@ -6,14 +6,15 @@
 #include <filesystem>
 #include <sstream>
 
-#include "cli/checkpoint_file.h"
+#include "bake/checkpoint_file.h"
 #include "cli/interrupt.h"
 #include "cli/memory_limit.h"
-#include "cli/model_overrides.h"
 #include "cli/validators.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/view.h"
+#include "scene/clip_checks.h"
+#include "scene/model_overrides.h"
 #include "sim/checkpoint.h"
 #include "sim/memory.h"
 #include "sim/method.h"
@@ -49,8 +50,8 @@ bool parseRange(const std::string& text, std::int64_t count, std::int64_t& first
 // the dt is the tool's choice: a --dt alone would be overridden by it, so it is refused.
 Status overrideIntegrator(const RenderOptions& o, RenderPlan& p) {
   sim::Model& m = p.scene.model;
-  if (Status ok = overrideMethod(o.method, m); !ok) return ok;
-  return overrideDt(o.dt, m, "--dt", "--method", p.scene.at("method"));
+  if (Status ok = scene::overrideMethod(o.method, m); !ok) return ok;
+  return scene::overrideDt(o.dt, m, "--dt", "--method", p.scene.at("method"));
 }
 
 void applyOverrides(const RenderOptions& o, RenderPlan& p) {
@@ -82,7 +83,7 @@ Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
         "the checkpoint was saved with",
         p.scene.at("method"));
   p.resumed = sim::Simulation::create(p.scene.model);
-  if (auto info = loadCheckpointFile(o.loadState, *p.resumed); !info) return info.error();
+  if (auto info = bake::loadCheckpointFile(o.loadState, *p.resumed); !info) return info.error();
   p.start = p.resumed->time();
   return {};
 }
@@ -92,7 +93,7 @@ Status resumeFromCheckpoint(const RenderOptions& o, RenderPlan& p) {
 // baked clip.
 Status checkFromOptions(const RenderOptions& o) {
   if (o.from.empty()) return {};
-  const std::string fixed = "; the bake in " + o.from + " fixed it (" + manifestPath(o.from) +
+  const std::string fixed = "; the bake in " + o.from + " fixed it (" + bake::manifestPath(o.from) +
                             "): drop it, or bake again with it";
   const std::string clip =
       ": --from renders frames of the baked clip; give --frame-range A:B with --frames DIR or "
@@ -120,10 +121,10 @@ Status checkFromOptions(const RenderOptions& o) {
 // scene must be the one baked: the hash of its file's bytes and the seed.
 Status applyBake(const RenderOptions& o, RenderPlan& p) {
   if (!p.bake) return {};
-  const BakeManifest& b = *p.bake;
-  const SourceLocation file{manifestPath(o.from)};
+  const bake::BakeManifest& b = *p.bake;
+  const SourceLocation file{bake::manifestPath(o.from)};
   sim::Model& m = p.scene.model;
-  if (Status ok = overrideMethod(b.method, m, "the manifest's 'method'"); !ok)
+  if (Status ok = scene::overrideMethod(b.method, m, "the manifest's 'method'"); !ok)
     return badInput(ok.error().message, file);
   m.dt = b.dt;
   if (const std::uint64_t mine = sim::checkpointSceneHash(m); mine != b.sceneHash) {
@@ -157,7 +158,7 @@ Status applyBake(const RenderOptions& o, RenderPlan& p) {
 // checkpoint to each frame's step, as a run from t = 0 does.
 Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
   if (!p.bake) return {};
-  const BakeManifest& b = *p.bake;
+  const bake::BakeManifest& b = *p.bake;
   const double dt = p.scene.model.dt;
   const std::int64_t target = sim::stepAtOrBefore(p.start + double(p.first) / p.simFps, dt);
   std::size_t k = b.checkpoints.size();
@@ -165,8 +166,8 @@ Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
   if (k == 0)
     return badInput("no checkpoint at or before frame " + std::to_string(p.first) + " (step " +
                         std::to_string(target) + "); bake the scene again",
-                    SourceLocation{manifestPath(o.from)});
-  const BakedCheckpoint& c = b.checkpoints[k - 1];
+                    SourceLocation{bake::manifestPath(o.from)});
+  const bake::BakedCheckpoint& c = b.checkpoints[k - 1];
   const std::string path = (fs::path(o.from) / c.file).string();
   // Its header first, against every field of the manifest it vouches for (the method above
   // all: sim::loadCheckpoint takes the model's), then its state.
@@ -174,13 +175,13 @@ Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
   if (!bytes) return bytes.error();
   auto header = sim::readCheckpointInfo(*bytes);
   if (!header) return badInput(header.error().message, SourceLocation{path});
-  if (Status ok = checkBakedCheckpoint(o.from, b, c, *header); !ok) return ok;
+  if (Status ok = bake::checkBakedCheckpoint(o.from, b, c, *header); !ok) return ok;
   if (header->stateHash != c.stateHash || header->step != c.step) {
     char why[256];
     std::snprintf(why, sizeof why,
                   "state hash %016" PRIx64 " at step %" PRId64 ", where %s says %016" PRIx64
                   " at step %" PRId64 ": the file is not the one baked; bake the scene again",
-                  header->stateHash, header->step, manifestPath(o.from).c_str(), c.stateHash,
+                  header->stateHash, header->step, bake::manifestPath(o.from).c_str(), c.stateHash,
                   c.step);
     return badInput(why, SourceLocation{path});
   }
@@ -250,7 +251,7 @@ Status chooseStill(const RenderOptions& o, std::int64_t frameCount, RenderPlan& 
     return badInput("-o " + o.video.output +
                     " writes one still; --frame-range and --frames are for clips, give one");
   const std::optional<std::int64_t> k =
-      o.at >= 0 ? frameInClip(o.at, p.simFps, frameCount) : frameCount - 1;
+      o.at >= 0 ? scene::frameInClip(o.at, p.simFps, frameCount) : frameCount - 1;
   if (!k) {
     std::ostringstream why;
     why << "--at " << o.at << " s is past the clip's last frame, at "
@@ -287,7 +288,7 @@ Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
       if (Status ok = sim::checkStepCount("duration", p.duration + m.prewarm, dt); !ok) return ok;
       p.comparedLabels.push_back("dt = " + item + " s");
     } else {
-      if (Status ok = overrideMethod(item, m, "--compare method"); !ok) return ok;
+      if (Status ok = scene::overrideMethod(item, m, "--compare method"); !ok) return ok;
       p.comparedLabels.push_back(item);
     }
     p.compared.push_back(std::move(m));
@@ -308,9 +309,9 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   if (Status ok = checkFromOptions(o); !ok) return ok.error();
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
-  std::optional<BakeManifest> bake;
+  std::optional<bake::BakeManifest> bake;
   if (!o.from.empty()) {  // read first: the bake's seed is the loader's
-    auto read = readManifest(o.from);
+    auto read = bake::readManifest(o.from);
     if (!read) return read.error();
     loadOptions.seed = read->seed;
     bake = std::move(*read);
@@ -326,7 +327,8 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   if (Status ok = resumeFromCheckpoint(o, p); !ok) return ok.error();
   // --duration, --fps and --prewarm may ask for more than one run takes; the scene's own values
   // were checked when it loaded.
-  if (Status ok = checkClipLength(p.duration, p.simFps, p.scene.model.prewarm, p.scene.model.dt);
+  if (Status ok =
+          scene::checkClipLength(p.duration, p.simFps, p.scene.model.prewarm, p.scene.model.dt);
       !ok)
     return ok.error();
   const std::int64_t frameCount = render::clipFrameCount(p.duration, p.simFps);
@@ -373,8 +375,8 @@ void frameTheClip(const RenderOptions& o, RenderPlan& p) {
                  count, out.c_str(), count > 10 ? ", ..." : "");
 }
 
-ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
-  ChunkRecord r;
+bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
+  bake::ChunkRecord r;
   r.scene = o.scene;
   r.sceneHash = sim::checkpointSceneHash(p.scene.model);
   r.seed = p.scene.model.seed;

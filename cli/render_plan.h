@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "bake/chunk_record.h"
+#include "bake/manifest.h"
 #include "base/error.h"
-#include "cli/bake_manifest.h"
-#include "cli/chunk_record.h"
 #include "cli/encode_options.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
@@ -48,7 +48,7 @@ struct RenderPlan {
   std::int64_t first = 0, last = 0;
   // --from DIR: the bake's manifest (its seed, method and dt are the render's; its box frames a
   // scene without a camera) and the checkpoint the clip resumes from.
-  std::optional<BakeManifest> bake;
+  std::optional<bake::BakeManifest> bake;
   std::size_t bakedCheckpoint = 0;
 };
 
@@ -68,7 +68,7 @@ void frameTheClip(const RenderOptions& o, RenderPlan& p);
 // What identifies the chunk's frames: the scene and seed, the range, the size and the clip (its
 // frame times and how it was simulated).
 // Shared with `flurry farm status`, which asks whether a chunk needs rendering as the render does.
-ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p);
+bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p);
 
 // -o FILE.png without --sheet: one frame.
 bool isStill(const RenderOptions& o);

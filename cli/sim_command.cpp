@@ -8,13 +8,13 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/checkpoint_file.h"
+#include "bake/checkpoint_file.h"
 #include "cli/commands.h"
 #include "cli/interrupt.h"
 #include "cli/memory_limit.h"
-#include "cli/model_overrides.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
+#include "scene/model_overrides.h"
 #include "scene/scene_loader.h"
 #include "sim/memory.h"
 #include "sim/simulation.h"
@@ -68,10 +68,11 @@ int runSim(const SimOptions& o) {
   scene::LoadResult loaded = scene::loadSceneFile(o.scene);
   if (!loaded) return report(loaded.error(), "flurry sim");
   sim::Model model = std::move(loaded->model);
-  if (Status ok = overrideMethod(o.method, model); !ok) return report(ok.error(), "flurry sim");
+  if (Status ok = scene::overrideMethod(o.method, model); !ok)
+    return report(ok.error(), "flurry sim");
   // Before the auto method's choice, as render, bake and regress do: --dt with method = "auto"
   // is refused, not run through the study and then silently replaced.
-  if (Status ok = overrideDt(o.dt, model, "--dt", "--method", loaded->at("method")); !ok)
+  if (Status ok = scene::overrideDt(o.dt, model, "--dt", "--method", loaded->at("method")); !ok)
     return report(ok.error(), "flurry sim");
   if (Status chosen = study::resolveAutoMethod(
           model, loaded->at("method"), o.dump.empty() ? "" : o.dump + ".method.json", o.quiet);
@@ -87,7 +88,7 @@ int runSim(const SimOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   auto simulation = sim::Simulation::create(model);
   if (!o.loadState.empty()) {
-    if (auto info = loadCheckpointFile(o.loadState, *simulation); !info)
+    if (auto info = bake::loadCheckpointFile(o.loadState, *simulation); !info)
       return report(info.error(), "flurry sim");
   }
   // --until and the scene's duration are times from the simulation's start; --steps counts on
@@ -138,7 +139,7 @@ int runSim(const SimOptions& o) {
   if (dump)
     if (Status written = dump->commit(); !written) return report(written.error(), "flurry sim");
   if (!o.saveState.empty()) {
-    if (Status saved = saveCheckpointFile(o.saveState, *simulation); !saved)
+    if (Status saved = bake::saveCheckpointFile(o.saveState, *simulation); !saved)
       return report(saved.error().kind == ErrorKind::Io
                         ? saved.error()
                         : badInput(saved.error().message + "; choose a writable --save-state"),

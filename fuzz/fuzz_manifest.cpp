@@ -1,4 +1,4 @@
-// The bake manifest reader (cli::readManifest: flurry's JSON reader and every field check) on
+// The bake manifest reader (bake::readManifest: flurry's JSON reader and every field check) on
 // arbitrary bytes as DIR/manifest.json: a manifest or an error naming the file, never a crash,
 // an uncaught exception or a sanitizer report.
 #include <cstddef>
@@ -7,12 +7,12 @@
 #include <cstdlib>
 #include <string>
 
-#include "cli/bake_manifest.h"
+#include "bake/manifest.h"
 #include "fuzz_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = flurry::fuzz::writeInput(data, size, "manifest.json");
-  auto manifest = flurry::cli::readManifest(flurry::fuzz::scratchFolder().string());
+  auto manifest = flurry::bake::readManifest(flurry::fuzz::scratchFolder().string());
   if (manifest) return 0;
   const std::string message = manifest.error().text();
   if (message.find(path) == std::string::npos) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -232,6 +233,19 @@ Result<std::string> readTextFile(const std::string& path, std::uintmax_t maxByte
   Result<std::vector<unsigned char>> bytes = readFile(path, maxBytes, what);
   if (!bytes) return bytes.error();
   return std::string(bytes->begin(), bytes->end());
+}
+
+bool writableFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec && !std::filesystem::is_directory(dir)) return false;
+  const std::filesystem::path probe =
+      std::filesystem::path(dir) / (".flurry-probe-" + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) return false;
+  std::fclose(f);
+  std::filesystem::remove(probe, ec);
+  return true;
 }
 
 }  // namespace flurry::io

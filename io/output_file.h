@@ -78,6 +78,11 @@ int removeStaleTemporaries(const std::string& folder);
 // it again, so a target that changed meanwhile is still never replaced.
 Status checkOutputTarget(const std::string& path);
 
+// The folder exists (created if need be) and accepts a new file: false if it cannot be made or
+// written into (a probe file is created and removed). The caller's message says what was to go
+// there.
+bool writableFolder(const std::string& dir);
+
 // The bytes to path, atomically. BadInput naming the path when it cannot be opened, Io when a
 // write fails.
 Status writeFileAtomically(const std::string& path, const std::vector<unsigned char>& bytes);

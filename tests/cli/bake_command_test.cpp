@@ -7,7 +7,7 @@
 #include <functional>
 #include <sstream>
 
-#include "cli/chunk_record.h"
+#include "bake/chunk_record.h"
 #include "json/json.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
@@ -166,46 +166,46 @@ TEST_F(BakeCommand, AFailedOrInterruptedBakeLeavesNoManifest) {
 // (frame_0000k.png), listed once, a regular file with the recorded hash (issue 29): a record that
 // names frame 3 for every index of 2..5 once skipped the chunk with frames 4 and 5 missing.
 TEST_F(BakeCommand, AChunkRecordsFileIsTiedToItsIndexOnceAndARegularFile) {
-  using flurry::cli::ChunkRecord;
+  using flurry::bake::ChunkRecord;
   const fs::path frames = dir_ / "frames";
   fs::create_directories(frames);
-  ChunkRecord want;
+  flurry::bake::ChunkRecord want;
   want.scene = "fountain.toml", want.sceneHash = 7, want.seed = 11;
   want.first = 2, want.last = 6, want.width = 96, want.height = 64;
   want.method = "symplectic_euler", want.dt = 0.01, want.fps = 10, want.start = 0.25;
   want.duration = 1.2;
   for (int k = 2; k < 6; ++k)
     std::ofstream(frames / ("frame_0000" + std::to_string(k) + ".png")) << "png " << k;
-  ASSERT_TRUE(bool(flurry::cli::writeChunkRecord(want, frames.string(), {1, 2, 3, 4})));
-  ASSERT_EQ(flurry::cli::whyRenderAgain(want, frames.string()), "");  // the honest record
-  const std::string record = flurry::cli::chunkRecordPath(frames.string(), 2, 6);
-  auto honest = flurry::cli::readChunkRecord(record);
+  ASSERT_TRUE(bool(flurry::bake::writeChunkRecord(want, frames.string(), {1, 2, 3, 4})));
+  ASSERT_EQ(flurry::bake::whyRenderAgain(want, frames.string()), "");  // the honest record
+  const std::string record = flurry::bake::chunkRecordPath(frames.string(), 2, 6);
+  auto honest = flurry::bake::readChunkRecord(record);
   ASSERT_TRUE(bool(honest)) << honest.error().message;
-  const auto rewrite = [&](const std::function<void(ChunkRecord&)>& edit) {
-    ChunkRecord r = *honest;
+  const auto rewrite = [&](const std::function<void(flurry::bake::ChunkRecord&)>& edit) {
+    flurry::bake::ChunkRecord r = *honest;
     edit(r);
-    std::ofstream(record) << flurry::cli::encodeChunkRecord(r);
-    return flurry::cli::whyRenderAgain(want, frames.string());
+    std::ofstream(record) << flurry::bake::encodeChunkRecord(r);
+    return flurry::bake::whyRenderAgain(want, frames.string());
   };
   // Every entry names frame 3 (with its hash), and frames 4 and 5 are gone.
   fs::remove(frames / "frame_00004.png"), fs::remove(frames / "frame_00005.png");
-  std::string why = rewrite([](ChunkRecord& r) {
+  std::string why = rewrite([](flurry::bake::ChunkRecord& r) {
     for (auto& f : r.frames) f.file = r.frames[1].file, f.hash = r.frames[1].hash;
   });
   EXPECT_NE(why.find("frame 2's 'file' is 'frame_00003.png', not the render's frame_00002.png"),
             std::string::npos)
       << why;
   // Frame 5 in place of 4, each the render's name: the file beside the record must be 4's.
-  why = rewrite([](ChunkRecord& r) { r.frames[2].file = "frame_00005.png"; });
+  why = rewrite([](flurry::bake::ChunkRecord& r) { r.frames[2].file = "frame_00005.png"; });
   EXPECT_NE(why.find("frame 4's 'file'"), std::string::npos) << why;
   // A folder or a link where a frame should be is no frame.
   std::ofstream(frames / "frame_00005.png") << "png 5";
   fs::create_directory(frames / "frame_00004.png");
-  why = rewrite([](ChunkRecord&) {});
+  why = rewrite([](flurry::bake::ChunkRecord&) {});
   EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos) << why;
   fs::remove(frames / "frame_00004.png");
   fs::create_symlink(frames / "frame_00003.png", frames / "frame_00004.png");
-  why = rewrite([](ChunkRecord&) {});
+  why = rewrite([](flurry::bake::ChunkRecord&) {});
   EXPECT_NE(why.find("frame_00004.png is missing or not a regular file"), std::string::npos) << why;
 }
 
@@ -218,7 +218,7 @@ TEST_F(BakeCommand, AChunkRecordsNumbersAreRangeChecked) {
       "\"width\": 96, \"height\": 64, \"method\": \"rk4\", \"dt\": 0.01, \"fps\": 10, "
       "\"start\": 0.25, \"duration\": 1.2, \"frames\": []}";
   std::ofstream(path) << good;
-  ASSERT_TRUE(bool(flurry::cli::readChunkRecord(path.string())));
+  ASSERT_TRUE(bool(flurry::bake::readChunkRecord(path.string())));
   const struct {
     const char *from, *to, *field;
   } bad[] = {
@@ -235,7 +235,7 @@ TEST_F(BakeCommand, AChunkRecordsNumbersAreRangeChecked) {
     std::string text = good;
     text.replace(text.find(b.from), std::string(b.from).size(), b.to);
     std::ofstream(path) << text;
-    auto r = flurry::cli::readChunkRecord(path.string());
+    auto r = flurry::bake::readChunkRecord(path.string());
     ASSERT_FALSE(bool(r)) << b.to;
     EXPECT_NE(r.error().text().find(path.string() + ": "), std::string::npos) << r.error().text();
     EXPECT_NE(r.error().text().find(b.field), std::string::npos) << r.error().text();

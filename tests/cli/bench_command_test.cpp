@@ -147,15 +147,18 @@ TEST_F(BenchCommand, BadInputIsRefused) {
   // CSV row of 0 steps. seed_spring_pair.toml runs 10 s at dt = 0.01.
   const fs::path out = dir_ / "spans";
   for (const auto& [args, why] : std::vector<std::pair<std::string, std::string>>{
-           {"--dts 1e-300", "--dts 1e-300: duration / dt = 10 s / 1e-300 s = 1e+301 steps, more "
-                            "than one run takes (1e+09)"},
-           {"--dts 0.1,100", "--dts 100: duration / dt = 10 s / 100 s = 0.1 steps, less than one "
-                             "step"},
-           {"--until 1e300", "seed_spring_pair.toml: --until / dt = 1e+300 s / 0.01 s = 1e+302 "
-                             "steps, more than one run takes"},
+           {"--dts 1e-300",
+            "--dts 1e-300: duration / dt = 10 s / 1e-300 s = 1e+301 steps, more "
+            "than one run takes (1e+09)"},
+           {"--dts 0.1,100",
+            "--dts 100: duration / dt = 10 s / 100 s = 0.1 steps, less than one "
+            "step"},
+           {"--until 1e300",
+            "seed_spring_pair.toml: --until / dt = 1e+300 s / 0.01 s = 1e+302 "
+            "steps, more than one run takes"},
            {"--until 1 --dts 2", "--dts 2: --until / dt = 1 s / 2 s = 0.5 steps"}}) {
-    r = runFlurry("bench accuracy " + kScenes + "seed_spring_pair.toml " + args +
-                  " --no-plot -o " + out.string());
+    r = runFlurry("bench accuracy " + kScenes + "seed_spring_pair.toml " + args + " --no-plot -o " +
+                  out.string());
     EXPECT_EQ(r.status, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find(why), std::string::npos) << args << ": " << r.output;
     EXPECT_FALSE(fs::exists(out / "accuracy.csv")) << args;

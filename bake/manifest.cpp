@@ -1,4 +1,4 @@
-#include "cli/bake_manifest.h"
+#include "bake/manifest.h"
 
 #include <algorithm>
 #include <cinttypes>
@@ -7,16 +7,16 @@
 #include <filesystem>
 #include <sstream>
 
-#include "cli/validators.h"
 #include "io/output_file.h"
 #include "json/fields.h"
 #include "json/json.h"
 #include "render/view.h"
+#include "scene/clip_checks.h"
 #include "scene/scene_loader.h"
 #include "sim/method.h"
 #include "sim/simulation.h"
 
-namespace flurry::cli {
+namespace flurry::bake {
 namespace {
 
 namespace fs = std::filesystem;
@@ -231,7 +231,7 @@ Status readClip(const Value& root, const std::string& file, BakeManifest& m) {
   if (!(m.dt > 0) || !(m.fps > 0) || m.prewarm < 0 || !(m.duration > 0) || !(m.every > 0))
     return badInput("'dt', 'fps', 'duration' and 'every' must be > 0, 'prewarm' >= 0; " + kRemedy,
                     SourceLocation{file});
-  Status spans = checkClipLength(m.duration, m.fps, m.prewarm, m.dt);
+  Status spans = scene::checkClipLength(m.duration, m.fps, m.prewarm, m.dt);
   if (spans) spans = sim::checkStepCount("prewarm + duration", m.prewarm + m.duration, m.dt);
   if (!spans)
     return badInput("'dt': " + spans.error().message + "; " + kRemedy, SourceLocation{file});
@@ -380,4 +380,4 @@ Status checkBakedCheckpoint(const std::string& dir, const BakeManifest& m, const
   return {};
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::bake

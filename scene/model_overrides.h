@@ -1,4 +1,5 @@
-// Options that replace the scene's integrator, for `flurry sim` and `flurry render` alike.
+// Options that replace a scene's integrator, for every command that runs one (sim, render, bake,
+// regress).
 #pragma once
 
 #include <string>
@@ -6,7 +7,7 @@
 #include "base/error.h"
 #include "sim/model.h"
 
-namespace flurry::cli {
+namespace flurry::scene {
 
 // --method NAME replaces the scene's method (and turns method = "auto" off); an unknown name is
 // BadInput naming the valid ones and the nearest.
@@ -21,4 +22,4 @@ Status overrideMethod(const std::string& name, sim::Model& model,
 Status overrideDt(double dt, sim::Model& model, const std::string& option,
                   const std::string& remedy, const SourceLocation& where);
 
-}  // namespace flurry::cli
+}  // namespace flurry::scene

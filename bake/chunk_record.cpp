@@ -1,16 +1,17 @@
-#include "cli/chunk_record.h"
+#include "bake/chunk_record.h"
 
+#include <cinttypes>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <sstream>
 
 #include "base/fnv.h"
-#include "cli/frame_pipeline.h"
 #include "io/output_file.h"
 #include "json/fields.h"
 #include "json/json.h"
 
-namespace flurry::cli {
+namespace flurry::bake {
 namespace {
 
 namespace fs = std::filesystem;
@@ -113,6 +114,12 @@ std::string whyFrameIsNotAsRecorded(const ChunkRecord& want, const std::string& 
 
 }  // namespace
 
+std::string framePath(const std::string& dir, std::int64_t frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05" PRId64 ".png", frame);
+  return (std::filesystem::path(dir) / name).string();
+}
+
 std::string chunkRecordPath(const std::string& dir, std::int64_t first, std::int64_t last) {
   return (fs::path(dir) / ("chunk_" + std::to_string(first) + "_" + std::to_string(last) + ".json"))
       .string();
@@ -205,4 +212,4 @@ Status writeChunkRecord(ChunkRecord want, const std::string& dir,
   return io::writeFileAtomically(path, std::vector<unsigned char>(text.begin(), text.end()));
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::bake

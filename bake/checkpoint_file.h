@@ -7,7 +7,7 @@
 #include "io/output_file.h"
 #include "sim/checkpoint.h"
 
-namespace flurry::cli {
+namespace flurry::bake {
 
 // Loads the checkpoint at `path` into the simulation; an error is located at the file. The file
 // is checked before it is read whole: a regular file (not a FIFO or /dev/zero), a checkpoint
@@ -39,4 +39,4 @@ inline Status saveCheckpointFile(const std::string& path, const sim::Simulation&
   return io::writeFileAtomically(path, sim::encodeCheckpoint(simulation));
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::bake

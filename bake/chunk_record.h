@@ -10,7 +10,7 @@
 
 #include "base/error.h"
 
-namespace flurry::cli {
+namespace flurry::bake {
 
 // 1: the first format.
 inline constexpr int kChunkRecordVersion = 1;
@@ -32,6 +32,9 @@ struct ChunkRecord {
   std::vector<ChunkFrame> frames;
 };
 
+// "DIR/frame_00042.png"
+std::string framePath(const std::string& dir, std::int64_t frame);
+
 // "DIR/chunk_A_B.json"
 std::string chunkRecordPath(const std::string& dir, std::int64_t first, std::int64_t last);
 
@@ -52,4 +55,4 @@ std::string whyRenderAgain(const ChunkRecord& want, const std::string& dir);
 Status writeChunkRecord(ChunkRecord want, const std::string& dir,
                         const std::vector<std::uint64_t>& stateHashes);
 
-}  // namespace flurry::cli
+}  // namespace flurry::bake

@@ -1,4 +1,4 @@
-#include "cli/model_overrides.h"
+#include "scene/model_overrides.h"
 
 #include <vector>
 
@@ -6,7 +6,7 @@
 #include "sim/method.h"
 #include "sim/simulation.h"
 
-namespace flurry::cli {
+namespace flurry::scene {
 
 Status overrideMethod(const std::string& name, sim::Model& model, const std::string& option) {
   if (name.empty()) return {};
@@ -32,4 +32,4 @@ Status overrideDt(double dt, sim::Model& model, const std::string& option,
   return sim::checkStepCount("prewarm", model.prewarm, model.dt);
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::scene

@@ -15,7 +15,7 @@
 #include "sim/checkpoint.h"
 #include "sim/clip_bounds.h"
 
-namespace flurry::cli {
+namespace flurry::bake {
 
 // 1: the first format.
 inline constexpr int kBakeManifestVersion = 1;
@@ -71,4 +71,4 @@ Result<BakeManifest> readManifest(const std::string& dir);
 Status checkBakedCheckpoint(const std::string& dir, const BakeManifest& manifest,
                             const BakedCheckpoint& c, const sim::CheckpointInfo& info);
 
-}  // namespace flurry::cli
+}  // namespace flurry::bake
