@@ -10,8 +10,8 @@
 #include "bake/bake.h"
 #include "cli/commands.h"
 #include "cli/interrupt.h"
-#include "cli/progress.h"
 #include "cli/validators.h"
+#include "pipeline/progress.h"
 #include "sim/method.h"
 
 namespace flurry::cli {
@@ -32,7 +32,8 @@ int runBakeCommand(const bake::BakeOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   Result<bake::BakePlan> planned = bake::planBake(o);
   if (!planned) return report(planned.error(), "flurry bake");
-  Progress progress("flurry bake", planned->frames, o.quiet);  // the clip's frames simulated
+  pipeline::Progress progress("flurry bake", planned->frames,
+                              o.quiet);  // the clip's frames simulated
   std::size_t written = 0;
   Result<bake::BakeManifest> baked = bake::runBake(
       o, *planned, [&](std::int64_t k) { progress.update(k); }, interrupted, &written);

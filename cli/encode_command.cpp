@@ -10,10 +10,10 @@
 
 #include "cli/commands.h"
 #include "cli/encode_options.h"
-#include "cli/frame_pipeline.h"
 #include "cli/interrupt.h"
-#include "cli/progress.h"
 #include "cli/validators.h"
+#include "pipeline/frame_pipeline.h"
+#include "pipeline/progress.h"
 
 namespace flurry::cli {
 namespace {
@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 
 struct EncodeCommandOptions {
   std::string input;
-  EncodeOptions video;
+  pipeline::EncodeOptions video;
   double fps = 30;
   bool quiet = false;
 };
@@ -109,14 +109,15 @@ int runEncode(EncodeCommandOptions o) {
               << " to write\n";
     return kBadInput;
   }
-  auto video = openVideo(o.video, first.width, first.height, o.fps, o.video.draft(), error);
+  auto video =
+      pipeline::openVideo(o.video, first.width, first.height, o.fps, o.video.draft(), error);
   if (!video) {
     std::cerr << "flurry encode: " << error << "\n";
     return kBadInput;
   }
   media::VideoEncoder* clip = video.get();
-  FramePipeline pipeline(std::move(video), "", first.width, first.height);
-  Progress progress("flurry encode", std::int64_t(paths.size()), o.quiet);
+  pipeline::FramePipeline pipeline(std::move(video), "", first.width, first.height);
+  pipeline::Progress progress("flurry encode", std::int64_t(paths.size()), o.quiet);
   bool stopped = false;
   for (std::size_t k = 0; k < paths.size() && error.empty(); ++k) {
     if ((stopped = interrupted())) break;
@@ -146,8 +147,8 @@ int runEncode(EncodeCommandOptions o) {
   const int finished = finishClip(pipeline, "flurry encode", o.video.output, stopped, target);
   if (finished != kOk) return finished;
   if (!o.quiet)
-    std::fprintf(stderr, "flurry encode: %s, in %.1f s\n", describeVideo(target, *clip).c_str(),
-                 progress.seconds());
+    std::fprintf(stderr, "flurry encode: %s, in %.1f s\n",
+                 pipeline::describeVideo(target, *clip).c_str(), progress.seconds());
   return kOk;
 }
 

@@ -1,4 +1,5 @@
-// The video options `flurry render` and `flurry encode` share, and what both do with them.
+// The video options of `flurry render` and `flurry encode` on the command line, and how both end
+// a clip (pipeline/encode_options.h: the options and the encoder they open).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -6,30 +7,15 @@
 #include <memory>
 #include <string>
 
-#include "cli/frame_pipeline.h"
-#include "media/video.h"
+#include "pipeline/encode_options.h"
+#include "pipeline/frame_pipeline.h"
 
 namespace flurry::cli {
 
-struct EncodeOptions {
-  std::string output, quality = "final", codec, preset;
-  int crf = -1;
-  bool draft() const { return quality == "draft"; }
-};
+using pipeline::EncodeOptions;
 
 // -o/--output, --quality, --crf, --preset, --codec on cmd.
-void addEncodeOptions(CLI::App* cmd, EncodeOptions& o, const std::string& outputHelp);
-
-// Creates the output's folder and opens the encoder for frames of width x height. Null with a
-// message (bad extension, codec or preset with the valid ones listed; folder not writable).
-// draft halves the video's size unless the frames are already drawn at the draft size.
-// threadNice: media::EncodeSettings::threadNice.
-std::unique_ptr<media::VideoEncoder> openVideo(const EncodeOptions& o, int width, int height,
-                                               double fps, bool halve, std::string& error,
-                                               int threadNice = 0);
-
-// out/snow.mp4 -> out/snow.partial.mp4: where an interrupted clip's frames so far go.
-std::string partialPath(const std::string& target);
+void addEncodeOptions(CLI::App* cmd, pipeline::EncodeOptions& o, const std::string& outputHelp);
 
 // "flurry render: interrupted before the first frame; nothing was written" on stderr; returns
 // kInterruptedExit.
@@ -39,10 +25,7 @@ int reportInterruptedBeforeFrames(const char* command);
 // video under `output` (empty: the pipeline has none), or under partialPath(output) when
 // `interrupted`. Prints why it failed, or what an interruption kept. Returns kOk,
 // kInterruptedExit or kBadInput; `path` is where the video went.
-int finishClip(FramePipeline& pipeline, const char* command, const std::string& output,
+int finishClip(pipeline::FramePipeline& pipeline, const char* command, const std::string& output,
                bool interrupted, std::string& path);
-
-// "out/snow.mp4: 300 frames (10.00 s at 30 fps), 1280x720 libx264, 8.1 MB"
-std::string describeVideo(const std::string& path, const media::VideoEncoder& video);
 
 }  // namespace flurry::cli

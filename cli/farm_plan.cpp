@@ -8,9 +8,9 @@
 #include <cstring>
 #include <filesystem>
 
-#include "cli/render_plan.h"
 #include "io/output_file.h"
 #include "json/json.h"
+#include "pipeline/render_plan.h"
 
 namespace flurry::cli {
 namespace {
@@ -99,10 +99,10 @@ Result<FarmPlan> planClip(const FarmOptions& o) {
     return badInput("--seed " + std::to_string(o.seed) +
                     " is past 2^53 (9007199254740992), which farm.json cannot keep; give a "
                     "smaller seed");
-  RenderOptions r;  // the frame count as `flurry render` settles it with the same options
+  pipeline::RenderOptions r;  // the frame count as `flurry render` settles it with the same options
   r.scene = o.scene, r.width = o.width, r.height = o.height, r.seed = o.seed;
   r.threads = o.threads;
-  Result<RenderPlan> render = planRender(r);
+  Result<pipeline::RenderPlan> render = pipeline::planRender(r);
   if (!render) return render.error();
   FarmPlan p;
   if (Status ok = planCommon(o, p); !ok) return ok.error();

@@ -5,7 +5,7 @@
 #include "bake/chunk_record.h"
 #include "bake/manifest.h"
 #include "cli/farm_status.h"
-#include "cli/render_plan.h"
+#include "pipeline/render_plan.h"
 
 namespace flurry::cli {
 namespace {
@@ -17,14 +17,14 @@ using State = TaskStatus::State;
 // the render script gives. Planned once, for the first chunk: the identity is the same for every
 // range but for its first and last frame, and a plan from the bake loads one checkpoint.
 Result<bake::ChunkRecord> wantedChunk(const FarmPlan& plan) {
-  RenderOptions o;
+  pipeline::RenderOptions o;
   o.scene = plan.scene, o.from = bakeDir(plan), o.frames = framesDir(plan);
   o.frameRange =
       std::to_string(plan.chunks.front().first) + ":" + std::to_string(plan.chunks.front().last);
   o.width = plan.width, o.height = plan.height, o.threads = plan.threads;
-  Result<RenderPlan> planned = planRender(o);
+  Result<pipeline::RenderPlan> planned = pipeline::planRender(o);
   if (!planned) return planned.error();
-  return chunkIdentity(o, *planned);
+  return pipeline::chunkIdentity(o, *planned);
 }
 
 TaskStatus chunkStatus(const FarmPlan& plan, const FarmChunk& c,

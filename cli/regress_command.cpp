@@ -17,10 +17,10 @@
 
 #include "cli/commands.h"
 #include "cli/interrupt.h"
-#include "cli/regress_frames.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
 #include "media/compare.h"
+#include "pipeline/regress_frames.h"
 #include "regress/golden.h"
 #include "regress/report.h"
 #include "regress/ssim.h"
@@ -61,7 +61,8 @@ std::string reportImage(const RunContext& run, const std::string& name, const me
   return name;
 }
 
-regress::Sidecar sidecarFor(const RunContext& run, const regress::Case& c, const DrawnFrame& d) {
+regress::Sidecar sidecarFor(const RunContext& run, const regress::Case& c,
+                            const pipeline::DrawnFrame& d) {
   regress::Sidecar s;
   s.stateHash = d.stateHash;
   s.flurryVersion = run.info.flurryVersion;
@@ -74,7 +75,7 @@ regress::Sidecar sidecarFor(const RunContext& run, const regress::Case& c, const
 }
 
 // A golden that exists: compared, its hash checked (a corrupt one could not run).
-void compareWithGolden(const regress::GoldenPaths& paths, const DrawnFrame& d,
+void compareWithGolden(const regress::GoldenPaths& paths, const pipeline::DrawnFrame& d,
                        regress::FrameResult& r, media::Image& golden) {
   Result<regress::Golden> read = regress::readGolden(paths);
   if (!read) {
@@ -106,7 +107,7 @@ void compareWithGolden(const regress::GoldenPaths& paths, const DrawnFrame& d,
 }
 
 // --update: writes the golden (and its sidecar) where it was found, or as name.png.
-void updateGolden(const RunContext& run, const regress::Case& c, const DrawnFrame& d,
+void updateGolden(const RunContext& run, const regress::Case& c, const pipeline::DrawnFrame& d,
                   const regress::GoldenPaths& paths, regress::FrameResult& r) {
   if (Status ok = regress::writeGolden(d.image, sidecarFor(run, c, d), paths); !ok) {
     r.verdict = regress::Verdict::CouldNotRun;
@@ -118,8 +119,8 @@ void updateGolden(const RunContext& run, const regress::Case& c, const DrawnFram
   r.why = "wrote " + paths.png + " and its sidecar";
 }
 
-regress::FrameResult judgeFrame(const RunContext& run, const regress::Case& c, const DrawnFrame& d,
-                                const std::string& name) {
+regress::FrameResult judgeFrame(const RunContext& run, const regress::Case& c,
+                                const pipeline::DrawnFrame& d, const std::string& name) {
   regress::FrameResult r;
   r.caseName = c.name, r.name = name, r.frame = d.frame, r.time = d.time;
   r.stateHash = d.stateHash;
@@ -170,8 +171,8 @@ void caseFailed(const regress::Case& c, const Error& e, std::vector<regress::Fra
 }
 
 // The group's frames judged against their goldens, in the suite's order.
-void judgeGroup(const RunContext& run, const CaseGroup& g, Result<GroupFrames> drawn,
-                std::vector<regress::FrameResult>& out) {
+void judgeGroup(const RunContext& run, const pipeline::CaseGroup& g,
+                Result<pipeline::GroupFrames> drawn, std::vector<regress::FrameResult>& out) {
   for (const regress::Case* c : g.cases) {
     if (!drawn || drawn->failed.count(c->name)) {
       caseFailed(*c, drawn ? drawn->failed.at(c->name) : drawn.error(), out);
@@ -194,22 +195,23 @@ void judgeGroup(const RunContext& run, const CaseGroup& g, Result<GroupFrames> d
 // groups are drawn and judged in the suite's order on the GL context's thread: the results and
 // every golden byte are those of --jobs 1. False on Ctrl-C (the simulations stop at their next
 // step; the futures wait for them).
-bool runGroups(const RunContext& run, const std::vector<CaseGroup>& groups,
+bool runGroups(const RunContext& run, const std::vector<pipeline::CaseGroup>& groups,
                render::GlContext& context, std::vector<regress::FrameResult>& out) {
-  std::deque<std::future<Result<SimulatedGroupPtr>>> simulating;
+  std::deque<std::future<Result<pipeline::SimulatedGroupPtr>>> simulating;
   std::size_t next = 0;
   auto launch = [&] {
     for (; next < groups.size() && simulating.size() < std::size_t(run.o->jobs); ++next)
-      simulating.push_back(std::async(std::launch::async, simulateGroup, std::cref(groups[next]),
-                                      std::cref(run.report)));
+      simulating.push_back(std::async(std::launch::async, pipeline::simulateGroup,
+                                      std::cref(groups[next]), std::cref(run.report)));
   };
-  for (const CaseGroup& g : groups) {
+  for (const pipeline::CaseGroup& g : groups) {
     launch();
-    Result<SimulatedGroupPtr> simulated = simulating.front().get();
+    Result<pipeline::SimulatedGroupPtr> simulated = simulating.front().get();
     simulating.pop_front();
     launch();  // the next simulates while this one is drawn
     if (interrupted()) return false;
-    judgeGroup(run, g, simulated ? drawGroup(**simulated, context) : simulated.error(), out);
+    judgeGroup(run, g, simulated ? pipeline::drawGroup(**simulated, context) : simulated.error(),
+               out);
   }
   return !interrupted();
 }
@@ -326,7 +328,7 @@ int runRegress(const RegressOptions& o) {
   run.slug = regress::rendererSlug(run.info.glRenderer);
   if (Status ok = prepareReport(run.report); !ok) return report(ok.error(), "flurry regress");
   std::vector<regress::FrameResult> results;
-  if (!runGroups(run, groupCases(*cases), **context, results)) {
+  if (!runGroups(run, pipeline::groupCases(*cases), **context, results)) {
     // Ctrl-C: the goldens written so far are whole pairs; no report of half a suite is written.
     std::cerr << "flurry regress: interrupted after " << results.size()
               << " frames; no report written\n";

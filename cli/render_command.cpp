@@ -16,14 +16,14 @@
 #include "bake/chunk_record.h"
 #include "cli/commands.h"
 #include "cli/encode_options.h"
-#include "cli/frame_pipeline.h"
 #include "cli/interrupt.h"
-#include "cli/overlays.h"
-#include "cli/progress.h"
-#include "cli/render_plan.h"
-#include "cli/simulation_feed.h"
 #include "cli/validators.h"
 #include "media/image.h"
+#include "pipeline/frame_pipeline.h"
+#include "pipeline/overlays.h"
+#include "pipeline/progress.h"
+#include "pipeline/render_plan.h"
+#include "pipeline/simulation_feed.h"
 #include "render/context.h"
 #include "render/renderer.h"
 #include "render/text.h"
@@ -61,7 +61,8 @@ bool prepareFolder(const std::string& dir, std::string& error) {
 
 // Why the feed ended, said once, as an exit code (0 when it simply finished): a blow-up is the
 // scene's, named by its file; an interrupt is said only where no later line says it.
-int reportFeedEnd(const RenderOptions& o, const SimulationFeed& feed, bool sayInterrupted = true) {
+int reportFeedEnd(const pipeline::RenderOptions& o, const pipeline::SimulationFeed& feed,
+                  bool sayInterrupted = true) {
   const Status end = feed.end();
   if (end) return kOk;
   Error error = end.error();
@@ -73,10 +74,11 @@ int reportFeedEnd(const RenderOptions& o, const SimulationFeed& feed, bool sayIn
 // Simulates at dt (on the feed's thread, a frame ahead) and draws the last state at or before
 // each frame's time into the pipeline. Returns an exit code; on Ctrl-C it stops after the frame
 // being drawn (kInterruptedExit).
-int renderFrames(const RenderOptions& o, const render::View& view, SimulationFeed& feed,
-                 render::Renderer& renderer, FramePipeline& pipeline, Progress& progress,
-                 FrameOverlays* overlays) {
-  SimulationFeed::Frame frame;
+int renderFrames(const pipeline::RenderOptions& o, const render::View& view,
+                 pipeline::SimulationFeed& feed, render::Renderer& renderer,
+                 pipeline::FramePipeline& pipeline, pipeline::Progress& progress,
+                 pipeline::FrameOverlays* overlays) {
+  pipeline::SimulationFeed::Frame frame;
   while (feed.next(frame)) {
     if (interrupted()) return kInterruptedExit;
     media::Image* image = pipeline.acquire();
@@ -95,9 +97,10 @@ int renderFrames(const RenderOptions& o, const render::View& view, SimulationFee
 
 // The still: the feed's one frame drawn, with its overlays, and written as a PNG (to a temporary
 // name, renamed when complete).
-int renderStill(const RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
-                render::Renderer& renderer, FrameOverlays* overlays) {
-  SimulationFeed::Frame frame;
+int renderStill(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
+                pipeline::SimulationFeed& feed, render::Renderer& renderer,
+                pipeline::FrameOverlays* overlays) {
+  pipeline::SimulationFeed::Frame frame;
   if (!feed.next(frame)) {
     return reportFeedEnd(o, feed);
   }
@@ -127,15 +130,16 @@ void placeTile(const media::Image& tile, int c, int r, media::Image& sheet) {
 
 // The sheet: each chosen frame drawn at the tile's size with its overlays (or, without any, its
 // time), placed left to right, top to bottom; one PNG (a temporary name, renamed when complete).
-int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
-                render::Renderer& renderer, FrameOverlays* overlays, render::Font& font) {
+int renderSheet(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
+                pipeline::SimulationFeed& feed, render::Renderer& renderer,
+                pipeline::FrameOverlays* overlays, render::Font& font) {
   media::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
   render::Overlay label;
   label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
   label.size = 40;
   label.box = true;
   std::size_t next = 0;
-  SimulationFeed::Frame frame;
+  pipeline::SimulationFeed::Frame frame;
   while (next < p.sheetFrames.size() && feed.next(frame)) {
     if (frame.index == p.sheetFrames[next]) {
       renderer.render(*frame.list, p.view, frame.time, tile);
@@ -164,7 +168,8 @@ int renderSheet(const RenderOptions& o, const RenderPlan& p, SimulationFeed& fee
 // The GL context and the renderer, made before any output is opened: a machine without a
 // usable GL leaves nothing behind.
 Result<std::unique_ptr<render::Renderer>> createRenderer(
-    const RenderOptions& o, const RenderPlan& p, std::unique_ptr<render::GlContext>& context) {
+    const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
+    std::unique_ptr<render::GlContext>& context) {
   const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
                                   : o.gl == "egl"  ? render::Backend::Egl
                                                    : render::Backend::Auto;
@@ -175,27 +180,30 @@ Result<std::unique_ptr<render::Renderer>> createRenderer(
     return Error{ErrorKind::NoGl, "no GL context (--gl " + o.gl + "): " + made.error().message, {}};
   context = std::move(*made);
   auto created = render::Renderer::create(*context, p.view.width, p.view.height, p.view.msaa);
-  if (!created) return sizeError(created.error(), o, p.scene);
+  if (!created) return pipeline::sizeError(created.error(), o, p.scene);
   return std::move(*created);
 }
 
 // The PNG folder and the video's temporary for frames of width x height, opened last of all.
-Result<std::unique_ptr<media::VideoEncoder>> openOutputs(RenderOptions& o, const RenderPlan& p,
-                                                         int width, int height) {
+Result<std::unique_ptr<media::VideoEncoder>> openOutputs(pipeline::RenderOptions& o,
+                                                         const pipeline::RenderPlan& p, int width,
+                                                         int height) {
   std::string error;
   if (!o.frames.empty() && !prepareFolder(o.frames, error)) return badInput(error);
   if (o.video.output.empty()) return std::unique_ptr<media::VideoEncoder>();
-  auto video = openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
+  auto video = pipeline::openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
   if (!video) return badInput(error);
   return video;
 }
 
-void printSummary(const RenderOptions& o, const RenderPlan& p, const media::VideoEncoder* clip,
-                  const std::string& target, const render::GlContext& context, double wall) {
+void printSummary(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
+                  const media::VideoEncoder* clip, const std::string& target,
+                  const render::GlContext& context, double wall) {
   if (o.quiet) return;
   if (clip)
     std::fprintf(stderr, "flurry render: %s, in %.1f s (%.1f frames/s)\n",
-                 describeVideo(target, *clip).c_str(), wall, double(p.last - p.first) / wall);
+                 pipeline::describeVideo(target, *clip).c_str(), wall,
+                 double(p.last - p.first) / wall);
   if (!o.frames.empty())
     std::fprintf(stderr, "flurry render: %" PRId64 " frames %dx%d in %s (%s), in %.1f s\n",
                  p.last - p.first, p.view.width, p.view.height, o.frames.c_str(),
@@ -204,8 +212,8 @@ void printSummary(const RenderOptions& o, const RenderPlan& p, const media::Vide
 
 // One tile of a --compare clip: its simulation, overlays and the last frame it drew.
 struct CompareTile {
-  std::unique_ptr<SimulationFeed> feed;
-  std::unique_ptr<FrameOverlays> overlays;
+  std::unique_ptr<pipeline::SimulationFeed> feed;
+  std::unique_ptr<pipeline::FrameOverlays> overlays;
   media::Image last;
   bool ended = false;
   double blewUpAt = -1;  // s; < 0: did not blow up
@@ -213,14 +221,14 @@ struct CompareTile {
 
 // The tile's next frame into tile.last, labelled; once its run has blown up, its last good frame
 // stays, dimmed, with the time. False if the run ended otherwise (interrupted, out of memory).
-bool drawTile(CompareTile& tile, const std::string& label, const RenderPlan& p,
+bool drawTile(CompareTile& tile, const std::string& label, const pipeline::RenderPlan& p,
               render::Renderer& renderer, render::Font& font) {
   render::Overlay top;
   top.anchor = render::Overlay::Anchor::Top;
   top.size = 40;
   top.box = true;
   if (tile.ended) return tile.blewUpAt >= 0;
-  SimulationFeed::Frame frame;
+  pipeline::SimulationFeed::Frame frame;
   if (tile.feed->next(frame)) {
     renderer.render(*frame.list, p.view, frame.time, tile.last);
     if (tile.overlays)  // the scene's HUD says what it wants; a label would cover it
@@ -246,18 +254,19 @@ bool drawTile(CompareTile& tile, const std::string& label, const RenderPlan& p,
 }
 
 // Each tile's simulation feed and overlays (its model's own method and dt in the HUD).
-Result<std::vector<CompareTile>> makeTiles(const RenderOptions& o, const RenderPlan& p,
+Result<std::vector<CompareTile>> makeTiles(const pipeline::RenderOptions& o,
+                                           const pipeline::RenderPlan& p,
                                            const std::shared_ptr<render::Font>& font) {
   std::vector<CompareTile> tiles(p.compared.size());
   for (std::size_t k = 0; k < tiles.size(); ++k) {
-    auto overlays = FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
-                                          o.title, p.start, p.simFps,
-                                          render::clipFrameCount(p.duration, p.simFps), font);
+    auto overlays = pipeline::FrameOverlays::create(
+        p.view, p.compared[k], fs::path(o.scene).stem().string(), o.title, p.start, p.simFps,
+        render::clipFrameCount(p.duration, p.simFps), font);
     if (!overlays) return overlays.error();
     tiles[k].overlays = std::move(*overlays);
     const bool energies = tiles[k].overlays && tiles[k].overlays->needsEnergies();
-    tiles[k].feed = std::make_unique<SimulationFeed>(p.compared[k], nullptr, p.start, p.simFps,
-                                                     p.first, p.last, energies);
+    tiles[k].feed = std::make_unique<pipeline::SimulationFeed>(
+        p.compared[k], nullptr, p.start, p.simFps, p.first, p.last, energies, false, interrupted);
   }
   return tiles;
 }
@@ -265,9 +274,9 @@ Result<std::vector<CompareTile>> makeTiles(const RenderOptions& o, const RenderP
 // The frames of the clip, each the tiles' next frames side by side. An exit code: kBadInput if
 // a tile's run ended other than by blowing up (or the pipeline failed), kInterruptedExit on
 // Ctrl-C.
-int drawComparedFrames(const RenderPlan& p, std::vector<CompareTile>& tiles,
-                       render::Renderer& renderer, render::Font& font, FramePipeline& pipeline,
-                       Progress& progress) {
+int drawComparedFrames(const pipeline::RenderPlan& p, std::vector<CompareTile>& tiles,
+                       render::Renderer& renderer, render::Font& font,
+                       pipeline::FramePipeline& pipeline, pipeline::Progress& progress) {
   const int width = p.view.width * p.columns, height = p.view.height * p.rows;
   for (std::int64_t f = p.first; f < p.last; ++f) {
     media::Image* image = pipeline.acquire();
@@ -288,15 +297,15 @@ int drawComparedFrames(const RenderPlan& p, std::vector<CompareTile>& tiles,
 
 // --compare: each frame of the clip is the tiles' frames side by side, each tile the scene under
 // one choice; a tile whose run blows up holds its last good frame, dimmed, and the clip goes on.
-int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Progress& progress,
-               const std::shared_ptr<render::Font>& font) {
+int runCompare(pipeline::RenderOptions& o, pipeline::RenderPlan& p, render::Renderer& renderer,
+               pipeline::Progress& progress, const std::shared_ptr<render::Font>& font) {
   auto tiles = makeTiles(o, p, font);
   if (!tiles) return report(tiles.error(), "flurry render");
   auto video = openOutputs(o, p, p.view.width * p.columns, p.view.height * p.rows);
   if (!video) return report(video.error(), "flurry render");
   media::VideoEncoder* clip = video->get();
-  FramePipeline pipeline(std::move(*video), o.frames, p.view.width * p.columns,
-                         p.view.height * p.rows, 2, kEncoderNice);
+  pipeline::FramePipeline pipeline(std::move(*video), o.frames, p.view.width * p.columns,
+                                   p.view.height * p.rows, 2, kEncoderNice);
   const int code = drawComparedFrames(p, *tiles, renderer, *font, pipeline, progress);
   progress.end();
   if (code == kBadInput) {
@@ -317,24 +326,26 @@ int runCompare(RenderOptions& o, RenderPlan& p, render::Renderer& renderer, Prog
                    k + 1, p.comparedLabels[k].c_str(), (*tiles)[k].blewUpAt);
   if (clip)
     std::fprintf(stderr, "flurry render: %s, %zu tiles %dx%d\n",
-                 describeVideo(target, *clip).c_str(), tiles->size(), p.columns, p.rows);
+                 pipeline::describeVideo(target, *clip).c_str(), tiles->size(), p.columns, p.rows);
   return kOk;
 }
 
 // A --frame-range into --frames (a clip, not a sheet, still or --compare) leaves a chunk record.
-bool recordsChunk(const RenderOptions& o) {
+bool recordsChunk(const pipeline::RenderOptions& o) {
   return !o.frameRange.empty() && !o.frames.empty() && o.compare.empty() && o.sheet.empty() &&
-         !isStill(o);
+         !pipeline::isStill(o);
 }
 
 // The clip: frames into the pipeline (PNGs, the video, or both), then the summary.
-int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
-               render::Renderer& renderer, const render::GlContext& context,
-               FrameOverlays* overlays, Progress& progress) {
+int renderClip(pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
+               pipeline::SimulationFeed& feed, render::Renderer& renderer,
+               const render::GlContext& context, pipeline::FrameOverlays* overlays,
+               pipeline::Progress& progress) {
   auto video = openOutputs(o, p, p.view.width, p.view.height);
   if (!video) return report(video.error(), "flurry render");
   media::VideoEncoder* clip = video->get();
-  FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2, kEncoderNice);
+  pipeline::FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2,
+                                   kEncoderNice);
   const int code = renderFrames(o, p.view, feed, renderer, pipeline, progress, overlays);
   progress.end();
   if (code != kOk && code != kInterruptedExit) return code;
@@ -343,7 +354,9 @@ int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
                                   code == kInterruptedExit, target);
   if (finished != kOk) return finished;
   if (code == kOk && recordsChunk(o)) {
-    if (Status ok = bake::writeChunkRecord(chunkIdentity(o, p), o.frames, feed.stateHashes()); !ok)
+    if (Status ok =
+            bake::writeChunkRecord(pipeline::chunkIdentity(o, p), o.frames, feed.stateHashes());
+        !ok)
       return report(ok.error(), "flurry render");
   }
   printSummary(o, p, clip, target, context, progress.seconds());
@@ -351,7 +364,7 @@ int renderClip(RenderOptions& o, const RenderPlan& p, SimulationFeed& feed,
 }
 
 // The plan, with method = "auto" resolved (cached beside the output) and the camera framed.
-Status settlePlan(RenderOptions& o, RenderPlan& p) {
+Status settlePlan(pipeline::RenderOptions& o, pipeline::RenderPlan& p) {
   if (o.video.output.empty() && o.frames.empty())
     o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
@@ -359,16 +372,16 @@ Status settlePlan(RenderOptions& o, RenderPlan& p) {
   if (Status chosen = study::resolveAutoMethod(p.scene.model, p.scene.at("method"), cache, o.quiet);
       !chosen)
     return chosen;
-  frameTheClip(o, p);
+  pipeline::frameTheClip(o, p, interrupted);
   return {};
 }
 
 // A chunk (--frame-range with --frames, no video) whose record matches and whose frames all
 // hash as recorded is not rendered again; one that must be loses its old record first, so that
 // a record is only ever of a complete chunk.
-bool chunkIsRendered(const RenderOptions& o, const RenderPlan& p) {
+bool chunkIsRendered(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p) {
   if (!recordsChunk(o) || !o.video.output.empty()) return false;
-  const std::string why = bake::whyRenderAgain(chunkIdentity(o, p), o.frames);
+  const std::string why = bake::whyRenderAgain(pipeline::chunkIdentity(o, p), o.frames);
   if (why.empty()) {
     std::fprintf(stderr,
                  "flurry render: frames %" PRId64 "..%" PRId64
@@ -383,36 +396,37 @@ bool chunkIsRendered(const RenderOptions& o, const RenderPlan& p) {
   return false;
 }
 
-int runRender(RenderOptions o) {
+int runRender(pipeline::RenderOptions o) {
   // From the first moment: a Ctrl-C at any point ends cleanly, never with a temporary left.
   catchInterrupts();
-  Result<RenderPlan> planned = planRender(o);
+  Result<pipeline::RenderPlan> planned = pipeline::planRender(o);
   if (!planned) return report(planned.error(), "flurry render");
-  RenderPlan& p = *planned;
+  pipeline::RenderPlan& p = *planned;
   if (chunkIsRendered(o, p)) return kOk;
   if (Status ok = settlePlan(o, p); !ok) return report(ok.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");  // in the framing pass
-  auto font = fontForText(p.scene, p.view, !o.title.empty() || p.columns > 0);
+  auto font = pipeline::fontForText(p.scene, p.view, !o.title.empty() || p.columns > 0);
   if (!font) return report(font.error(), "flurry render");
-  Progress progress("flurry render", p.last - p.first, o.quiet);
+  pipeline::Progress progress("flurry render", p.last - p.first, o.quiet);
   std::unique_ptr<render::GlContext> context;
   if (!p.compared.empty()) {
     auto renderer = createRenderer(o, p, context);
     if (!renderer) return report(renderer.error(), "flurry render");
     return runCompare(o, p, **renderer, progress, *font);
   }
-  auto overlays =
-      FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title,
-                            p.start, p.simFps, render::clipFrameCount(p.duration, p.simFps), *font);
+  auto overlays = pipeline::FrameOverlays::create(
+      p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title, p.start, p.simFps,
+      render::clipFrameCount(p.duration, p.simFps), *font);
   if (!overlays) return report(overlays.error(), "flurry render");
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled; the wall time reported counts from here.
-  SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last,
-                      *overlays && (*overlays)->needsEnergies(), recordsChunk(o));
+  pipeline::SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first,
+                                p.last, *overlays && (*overlays)->needsEnergies(), recordsChunk(o),
+                                interrupted);
   auto renderer = createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
-  if (isStill(o)) return renderStill(o, p, feed, **renderer, overlays->get());
+  if (pipeline::isStill(o)) return renderStill(o, p, feed, **renderer, overlays->get());
   if (p.columns > 0) return renderSheet(o, p, feed, **renderer, overlays->get(), **font);
   return renderClip(o, p, feed, **renderer, *context, overlays->get(), progress);
 }
@@ -420,7 +434,7 @@ int runRender(RenderOptions o) {
 }  // namespace
 
 void addRenderCommand(CLI::App& app, int* exitCode) {
-  auto o = std::make_shared<RenderOptions>();
+  auto o = std::make_shared<pipeline::RenderOptions>();
   CLI::App* cmd =
       app.add_subcommand("render", "Simulate a scene and render it to a video (" +
                                        media::videoExtensions() + ") and/or PNG frames");

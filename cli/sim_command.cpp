@@ -11,9 +11,9 @@
 #include "bake/checkpoint_file.h"
 #include "cli/commands.h"
 #include "cli/interrupt.h"
-#include "cli/memory_limit.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
+#include "pipeline/memory_limit.h"
 #include "scene/model_overrides.h"
 #include "scene/scene_loader.h"
 #include "sim/memory.h"
@@ -81,8 +81,9 @@ int runSim(const SimOptions& o) {
   if (o.threads > 0) model.threads = o.threads;
   if (Status ok = checkRunLength(o, model); !ok) return report(ok.error(), "flurry sim");
   const sim::MemoryEstimate need = sim::estimateMemory(model, 0);
-  if (Status ok = checkMemory(kSimProcessBytes + need.total(),
-                              o.maxMemory.empty() ? 0 : parseByteSize(o.maxMemory), need.largest());
+  if (Status ok = pipeline::checkMemory(
+          pipeline::kSimProcessBytes + need.total(),
+          o.maxMemory.empty() ? 0 : pipeline::parseByteSize(o.maxMemory), need.largest());
       !ok)
     return report(badInput(o.scene + ": " + ok.error().message), "flurry sim");
   const auto start = std::chrono::steady_clock::now();

@@ -5,8 +5,8 @@
 #include <sstream>
 #include <string>
 
-#include "cli/memory_limit.h"
 #include "io/output_file.h"
+#include "pipeline/memory_limit.h"
 #include "render/view.h"
 #include "sim/simulation.h"
 
@@ -67,7 +67,7 @@ CLI::Validator numberIn(double lo, double hi) {
 const CLI::Validator& byteSize() {
   static const CLI::Validator v(
       [](std::string& text) -> std::string {
-        if (!std::isnan(parseByteSize(text))) return {};
+        if (!std::isnan(pipeline::parseByteSize(text))) return {};
         return "'" + text + "' is not a size; give bytes, or a number with K, M, G or T (1024s)";
       },
       "SIZE");

@@ -1,5 +1,5 @@
 // The overlays' placeholders carry the simulation's values for the frame drawn.
-#include "cli/overlays.h"
+#include "pipeline/overlays.h"
 
 #include <gtest/gtest.h>
 
@@ -32,17 +32,18 @@ TEST(Overlays, PlaceholdersAreTheFramesValues) {
       "{t:.2f}|{frame}|{method}|{dt}|{particles}|{energy:.9e}|{kinetic:.9e}|{potential:.9e}|"
       "{scene}|{title}";
   view.overlays = {o};
-  auto font = loadRenderFont(view);
+  auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays =
-      FrameOverlays::create(view, loaded->model, "pendulum_chain", "Chain", 0, 30, 150, *font);
+  auto overlays = pipeline::FrameOverlays::create(view, loaded->model, "pendulum_chain", "Chain", 0,
+                                                  30, 150, *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   EXPECT_TRUE((*overlays)->needsEnergies());
   auto sim = sim::Simulation::create(loaded->model);
   while (sim->stepCount() < sim::stepAtOrBefore(1.0, loaded->model.dt)) sim->step();
-  const SimulationFeed::Stats stats{sim->aliveCount(), sim->energy(), sim->kineticEnergy()};
-  const SimulationFeed::Frame frame{nullptr, 30, sim->time(), &stats};
+  const pipeline::SimulationFeed::Stats stats{sim->aliveCount(), sim->energy(),
+                                              sim->kineticEnergy()};
+  const pipeline::SimulationFeed::Frame frame{nullptr, 30, sim->time(), &stats};
   const std::string expected =
       "1.00|30|rk4|" + printed("%g", loaded->model.dt) + "|11|" + printed("%.9e", sim->energy()) +
       "|" + printed("%.9e", sim->kineticEnergy()) + "|" +
@@ -69,13 +70,13 @@ TEST(Overlays, EveryPlaceholderShowsAValueOfItsOwn) {
   }
   sim::Model model = loaded->model;
   model.dt = 0.0025;
-  auto font = loadRenderFont(view);
+  auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays = FrameOverlays::create(view, model, "chain", "Title", 0, 30, 10, *font);
+  auto overlays = pipeline::FrameOverlays::create(view, model, "chain", "Title", 0, 30, 10, *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
-  const SimulationFeed::Stats stats{11, 13.5, 4.25};  // potential: 9.25
-  const SimulationFeed::Frame frame{nullptr, 7, 1.75, &stats};
+  const pipeline::SimulationFeed::Stats stats{11, 13.5, 4.25};  // potential: 9.25
+  const pipeline::SimulationFeed::Frame frame{nullptr, 7, 1.75, &stats};
   std::set<std::string> shown;
   for (std::size_t k = 0; k < render::kOverlayPlaceholders.size(); ++k) {
     const std::string text = (*overlays)->text(k, frame);
@@ -116,9 +117,9 @@ TEST(Overlays, APlotsPolylineIsTheSimulationsSeries) {
   plot.series = "energy";
   view.plots = {plot};
   const double fps = 10;
-  auto font = loadRenderFont(view);
+  auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays = FrameOverlays::create(view, model, "orbit", "", 0, fps, 200, *font);
+  auto overlays = pipeline::FrameOverlays::create(view, model, "orbit", "", 0, fps, 200, *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   const render::PlotSeries& s = (*overlays)->series(0);
@@ -158,9 +159,9 @@ TEST(Overlays, ADistancePlotIsTheLargestDistanceFromTheReferenceRun) {
   itself.referenceDt = model.dt;
   view.plots = {against, itself};
   const double fps = 10;
-  auto font = loadRenderFont(view);
+  auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays = FrameOverlays::create(view, model, "orbit", "", 0, fps, 100, *font);
+  auto overlays = pipeline::FrameOverlays::create(view, model, "orbit", "", 0, fps, 100, *font);
   ASSERT_TRUE(overlays && *overlays);
   const render::PlotSeries& s = (*overlays)->series(0);
   ASSERT_EQ(s.y.size(), 100u);

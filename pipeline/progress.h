@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 class Progress {
  public:
@@ -32,4 +32,4 @@ class Progress {
 // "12.3 MB", "840 kB"
 std::string humanBytes(std::uintmax_t bytes);
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

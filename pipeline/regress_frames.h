@@ -15,7 +15,7 @@
 #include "regress/suite.h"
 #include "render/context.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 struct DrawnFrame {
   std::int64_t frame = 0;
@@ -54,4 +54,4 @@ Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::strin
 // Its frames drawn, each as `flurry render --at` draws it, on the one GL context.
 Result<GroupFrames> drawGroup(SimulatedGroup& group, render::GlContext& context);
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -1,4 +1,4 @@
-#include "cli/frame_pipeline.h"
+#include "pipeline/frame_pipeline.h"
 
 #include <cinttypes>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include "bake/chunk_record.h"
 #include "media/video.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 FramePipeline::FramePipeline(std::unique_ptr<media::VideoEncoder> video, std::string framesDir,
                              int width, int height, int depth, int writerNice)
@@ -101,4 +101,4 @@ bool FramePipeline::failed() const {
   return failed_;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

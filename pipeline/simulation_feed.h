@@ -17,12 +17,12 @@
 #include "sim/draw_list.h"
 #include "sim/simulation.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 // Steps `sim` to the last step at or before time t, as the feed does between frames, checking
-// for a blow-up after each step and for Ctrl-C before it: BlowUp (describeBlowUp's message) or
-// Interrupted. For the passes without a feed: a plot's series, `flurry regress`'s frames.
-Status stepTo(sim::Simulation& sim, double t);
+// for a blow-up after each step and for a stop request before it: BlowUp (describeBlowUp's message)
+// or Interrupted. For the passes without a feed: a plot's series, `flurry regress`'s frames.
+Status stepTo(sim::Simulation& sim, double t, const sim::StopToken& stop = {});
 
 class SimulationFeed {
  public:
@@ -48,9 +48,10 @@ class SimulationFeed {
   // `energies`: fill Stats' energies (a pass over the state and the springs a frame).
   // `hashes`: record each frame's sim::stateHash (a pass over the state a frame), for
   // stateHashes().
+  // `stop` is polled between steps (Interrupted).
   SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation, double start,
                  double fps, std::int64_t first, std::int64_t last, bool energies = false,
-                 bool hashes = false);
+                 bool hashes = false, sim::StopToken stop = {});
   ~SimulationFeed();  // stops the simulation thread
   SimulationFeed(const SimulationFeed&) = delete;
   SimulationFeed& operator=(const SimulationFeed&) = delete;
@@ -86,9 +87,10 @@ class SimulationFeed {
   std::string blowUp_;
   double blowUpTime_ = 0;
   std::atomic<bool> stop_{false};
+  sim::StopToken stopToken_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::thread thread_;
 };
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -1,4 +1,4 @@
-#include "cli/regress_frames.h"
+#include "pipeline/regress_frames.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,8 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "cli/overlays.h"
-#include "cli/validators.h"
+#include "pipeline/overlays.h"
 #include "render/renderer.h"
 #include "render/view.h"
 #include "scene/clip_checks.h"
@@ -18,7 +17,7 @@
 #include "sim/simulation.h"
 #include "study/auto_method.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -181,4 +180,4 @@ Result<GroupFrames> drawGroup(SimulatedGroup& g, render::GlContext& context) {
   return std::move(g.out);
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -1,4 +1,4 @@
-#include "cli/memory_limit.h"
+#include "pipeline/memory_limit.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 double parseByteSize(const std::string& text) {
   char* end = nullptr;
@@ -68,4 +68,4 @@ Status checkMemory(double bytes, double limit, const std::string& biggest) {
   return badInput(why.str());
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -1,4 +1,4 @@
-#include "cli/progress.h"
+#include "pipeline/progress.h"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 Progress::Progress(std::string label, std::int64_t total, bool quiet)
     : label_(std::move(label)),
@@ -72,4 +72,4 @@ std::string humanBytes(std::uintmax_t bytes) {
   return text;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -12,13 +12,13 @@
 #include "bake/chunk_record.h"
 #include "bake/manifest.h"
 #include "base/error.h"
-#include "cli/encode_options.h"
+#include "pipeline/encode_options.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
 #include "sim/model.h"
 #include "sim/simulation.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 // `flurry render`'s options as given (0 or empty: the scene's own).
 struct RenderOptions {
@@ -63,7 +63,7 @@ Result<RenderPlan> planRender(const RenderOptions& o);
 // has boxed the clip already: the camera is fitted to its box without simulating again. Frames
 // whose drawn box still leaves the view (a perspective fit seen at an angle) are warned of by
 // number.
-void frameTheClip(const RenderOptions& o, RenderPlan& p);
+void frameTheClip(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop);
 
 // What identifies the chunk's frames: the scene and seed, the range, the size and the clip (its
 // frame times and how it was simulated).
@@ -77,4 +77,4 @@ bool isStill(const RenderOptions& o);
 // option that replaced it.
 Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene);
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -1,10 +1,10 @@
-#include "cli/overlays.h"
+#include "pipeline/overlays.h"
 
 #include "render/overlay_placeholders.h"
 #include "sim/method.h"
 #include "sim/simulation.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 namespace {
 
 // --title: top centre, on a backing box.
@@ -140,4 +140,4 @@ void FrameOverlays::draw(media::Image& image, const SimulationFeed::Frame& frame
     render::drawText(image, *font_, text(k, frame), overlays_[k]);
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

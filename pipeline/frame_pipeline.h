@@ -15,7 +15,7 @@
 #include "media/image.h"
 #include "media/video.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 class FramePipeline {
  public:
@@ -57,4 +57,4 @@ class FramePipeline {
   std::thread writer_;
 };
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "base/error.h"
-#include "cli/simulation_feed.h"
 #include "media/image.h"
+#include "pipeline/simulation_feed.h"
 #include "render/plot.h"
 #include "render/text.h"
 #include "render/text_template.h"
@@ -17,7 +17,7 @@
 #include "scene/scene_loader.h"
 #include "sim/model.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 // The font a render's text is drawn in: the scene's [render] font, or DejaVu Sans checked
 // against its hash. Read once a render, before any output is opened (a font that cannot be read
@@ -59,4 +59,4 @@ class FrameOverlays {
   bool energies_ = false;
 };
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

@@ -1,4 +1,4 @@
-#include "cli/render_plan.h"
+#include "pipeline/render_plan.h"
 
 #include <cinttypes>
 #include <cmath>
@@ -7,9 +7,7 @@
 #include <sstream>
 
 #include "bake/checkpoint_file.h"
-#include "cli/interrupt.h"
-#include "cli/memory_limit.h"
-#include "cli/validators.h"
+#include "pipeline/memory_limit.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/view.h"
@@ -19,7 +17,7 @@
 #include "sim/memory.h"
 #include "sim/method.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -192,9 +190,9 @@ Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
   return {};
 }
 
-// The simulation with its 2 draw lists in flight (cli/simulation_feed.h; --compare: one a
+// The simulation with its 2 draw lists in flight (pipeline/simulation_feed.h; --compare: one a
 // tile), the renderer at the view's (a tile's) size, the pipeline's 4 images of the frame
-// (cli/frame_pipeline.h) and the encoder's frames (x264's lookahead and references:
+// (pipeline/frame_pipeline.h) and the encoder's frames (x264's lookahead and references:
 // kEncoderBytesPerPixel).
 Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
   sim::MemoryEstimate sim = sim::estimateMemory(p.scene.model, 2);
@@ -343,7 +341,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   return p;
 }
 
-void frameTheClip(const RenderOptions& o, RenderPlan& p) {
+void frameTheClip(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop) {
   if (p.bake) {  // the fit frameWholeClip makes, to the box the bake recorded
     if (p.bake->cameraFitted && !p.view.cameraGiven && !p.bake->bounds.empty())
       p.view.camera =
@@ -355,7 +353,7 @@ void frameTheClip(const RenderOptions& o, RenderPlan& p) {
   render::View sampled = p.view;  // framed at the frames' simulated times
   sampled.fps = p.simFps;
   const std::vector<sim::Box> boxes =
-      scene::frameWholeClip(p.scene.model, p.duration, sampled, interrupted);
+      scene::frameWholeClip(p.scene.model, p.duration, sampled, stop);
   p.view.camera = sampled.camera;
   if (boxes.empty()) return;
   const double start = p.scene.model.prewarm;
@@ -404,4 +402,4 @@ Error sizeError(Error error, const RenderOptions& o, const scene::Scene& scene) 
   return error;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

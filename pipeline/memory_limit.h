@@ -6,7 +6,7 @@
 
 #include "base/error.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
 // What a process holds before any scene (the libraries; for a render Mesa and LLVM too), from
 // peak RSS: `flurry sim` of one particle 91 MB, `flurry render` of one at 64x64 134 MB.
@@ -24,4 +24,4 @@ double machineMemoryBytes();
 // naming what takes the most when `biggest` says so. `limit` 0: the machine's memory.
 Status checkMemory(double bytes, double limit, const std::string& biggest);
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline

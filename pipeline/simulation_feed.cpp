@@ -1,15 +1,14 @@
-#include "cli/simulation_feed.h"
+#include "pipeline/simulation_feed.h"
 
 #include <new>
 
-#include "cli/interrupt.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
 
-namespace flurry::cli {
+namespace flurry::pipeline {
 
-Status stepTo(sim::Simulation& sim, double t) {
-  return sim.advanceTo(sim::stepAtOrBefore(t, sim.model().dt), interrupted);
+Status stepTo(sim::Simulation& sim, double t, const sim::StopToken& stop) {
+  return sim.advanceTo(sim::stepAtOrBefore(t, sim.model().dt), stop);
 }
 
 SimulationFeed::Stats SimulationFeed::statsOf(const sim::Simulation& sim, bool energies) {
@@ -24,13 +23,14 @@ SimulationFeed::Stats SimulationFeed::statsOf(const sim::Simulation& sim, bool e
 
 SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation,
                                double start, double fps, std::int64_t first, std::int64_t last,
-                               bool energies, bool hashes)
+                               bool energies, bool hashes, sim::StopToken stop)
     : simulation_(std::move(simulation)),
       lists_(2),
       stats_(2),
       energies_(energies),
       hashes_(hashes),
-      free_{0, 1} {
+      free_{0, 1},
+      stopToken_(std::move(stop)) {
   thread_ = std::thread([this, &model, start, fps, first, last] {
     try {
       run(model, start, fps, first, last);
@@ -67,7 +67,8 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
   for (std::int64_t frame = 0; frame < last; ++frame) {
     const double t = start + double(frame) / fps;
     const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
-    const Status reached = simulation->advanceTo(target, [this] { return stop_ || interrupted(); });
+    const Status reached =
+        simulation->advanceTo(target, [this] { return stop_ || (stopToken_ && stopToken_()); });
     if (!reached && reached.error().kind == ErrorKind::Interrupted) return finish(End::Interrupted);
     if (!reached) {
       {
@@ -146,4 +147,4 @@ std::vector<std::uint64_t> SimulationFeed::stateHashes() const {
   return stateHashes_;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::pipeline
