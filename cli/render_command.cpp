@@ -71,15 +71,25 @@ int reportFeedEnd(const pipeline::RenderOptions& o, const pipeline::SimulationFe
   return report(error, "flurry render");
 }
 
+// While the feed is still in the prewarm (before the clip's start): its simulated time.
+std::function<void()> prewarmShown(const pipeline::SimulationFeed& feed,
+                                   pipeline::Progress& progress, double start) {
+  return [&feed, &progress, start] {
+    if (start > 0 && feed.simulatedTime() < start)
+      progress.phase("prewarm", feed.simulatedTime(), start, "s");
+  };
+}
+
 // Simulates at dt (on the feed's thread, a frame ahead) and draws the last state at or before
 // each frame's time into the pipeline. Returns an exit code; on Ctrl-C it stops after the frame
 // being drawn (kInterruptedExit).
-int renderFrames(const pipeline::RenderOptions& o, const render::View& view,
+int renderFrames(const pipeline::RenderOptions& o, const render::View& view, double start,
                  pipeline::SimulationFeed& feed, render::Renderer& renderer,
                  pipeline::FramePipeline& pipeline, pipeline::Progress& progress,
                  pipeline::FrameOverlays* overlays) {
   pipeline::SimulationFeed::Frame frame;
-  while (feed.next(frame)) {
+  const auto waiting = prewarmShown(feed, progress, start);
+  while (feed.next(frame, waiting)) {
     if (interrupted()) return kInterruptedExit;
     media::Image* image = pipeline.acquire();
     if (!image) {  // the writer failed: say why, stop drawing
@@ -98,10 +108,11 @@ int renderFrames(const pipeline::RenderOptions& o, const render::View& view,
 // The still: the feed's one frame drawn, with its overlays, and written as a PNG (to a temporary
 // name, renamed when complete).
 int renderStill(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
-                pipeline::SimulationFeed& feed, render::Renderer& renderer,
-                pipeline::FrameOverlays* overlays) {
+                pipeline::Progress& progress, pipeline::SimulationFeed& feed,
+                render::Renderer& renderer, pipeline::FrameOverlays* overlays) {
   pipeline::SimulationFeed::Frame frame;
-  if (!feed.next(frame)) {
+  if (!feed.next(frame, prewarmShown(feed, progress, p.start))) {
+    progress.end();
     return reportFeedEnd(o, feed);
   }
   media::Image image;
@@ -259,9 +270,12 @@ Result<std::vector<CompareTile>> makeTiles(const pipeline::RenderOptions& o,
                                            const std::shared_ptr<render::Font>& font) {
   std::vector<CompareTile> tiles(p.compared.size());
   for (std::size_t k = 0; k < tiles.size(); ++k) {
-    auto overlays = pipeline::FrameOverlays::create(
-        p.view, p.compared[k], fs::path(o.scene).stem().string(), o.title, p.start, p.simFps,
-        render::clipFrameCount(p.duration, p.simFps), font);
+    auto series = pipeline::recordSeries(p.compared[k], p.view.plots, p.start, p.simFps,
+                                         render::clipFrameCount(p.duration, p.simFps), interrupted);
+    if (!series) return series.error();
+    auto overlays =
+        pipeline::FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
+                                        o.title, std::move(*series), font);
     if (!overlays) return overlays.error();
     tiles[k].overlays = std::move(*overlays);
     const bool energies = tiles[k].overlays && tiles[k].overlays->needsEnergies();
@@ -300,6 +314,8 @@ int drawComparedFrames(const pipeline::RenderPlan& p, std::vector<CompareTile>& 
 int runCompare(pipeline::RenderOptions& o, pipeline::RenderPlan& p, render::Renderer& renderer,
                pipeline::Progress& progress, const std::shared_ptr<render::Font>& font) {
   auto tiles = makeTiles(o, p, font);
+  if (!tiles && tiles.error().kind == ErrorKind::Interrupted)
+    return reportInterruptedBeforeFrames("flurry render");
   if (!tiles) return report(tiles.error(), "flurry render");
   auto video = openOutputs(o, p, p.view.width * p.columns, p.view.height * p.rows);
   if (!video) return report(video.error(), "flurry render");
@@ -346,7 +362,7 @@ int renderClip(pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
   media::VideoEncoder* clip = video->get();
   pipeline::FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2,
                                    kEncoderNice);
-  const int code = renderFrames(o, p.view, feed, renderer, pipeline, progress, overlays);
+  const int code = renderFrames(o, p.view, p.start, feed, renderer, pipeline, progress, overlays);
   progress.end();
   if (code != kOk && code != kInterruptedExit) return code;
   std::string target;
@@ -363,17 +379,23 @@ int renderClip(pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
   return kOk;
 }
 
-// The plan, with method = "auto" resolved (cached beside the output) and the camera framed.
-Status settlePlan(pipeline::RenderOptions& o, pipeline::RenderPlan& p) {
+// The plan, with method = "auto" resolved (cached beside the output) and the clip prepared
+// (pipeline::prepareRender: the camera framed, the plots' series, the frames kept), with its
+// progress shown.
+Status settlePlan(pipeline::RenderOptions& o, pipeline::RenderPlan& p,
+                  pipeline::Progress& progress) {
   if (o.video.output.empty() && o.frames.empty())
     o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
                                               : o.video.output + ".method.json";
-  if (Status chosen = study::resolveAutoMethod(p.scene.model, p.scene.at("method"), cache, o.quiet);
-      !chosen)
-    return chosen;
-  pipeline::frameTheClip(o, p, interrupted);
-  return {};
+  const double start = p.scene.model.prewarm;
+  return pipeline::settleRender(o, p, cache, interrupted,
+                                [&](std::int64_t k, std::int64_t n, double t) {
+                                  if (t >= 0 && start > 0)
+                                    progress.phase("preparing: prewarm", t, start, "s");
+                                  else if (t < 0)
+                                    progress.phase("preparing frame", double(k), double(n), "");
+                                });
 }
 
 // A chunk (--frame-range with --frames, no video) whose record matches and whose frames all
@@ -403,11 +425,15 @@ int runRender(pipeline::RenderOptions o) {
   if (!planned) return report(planned.error(), "flurry render");
   pipeline::RenderPlan& p = *planned;
   if (chunkIsRendered(o, p)) return kOk;
-  if (Status ok = settlePlan(o, p); !ok) return report(ok.error(), "flurry render");
-  if (interrupted()) return reportInterruptedBeforeFrames("flurry render");  // in the framing pass
+  pipeline::Progress progress("flurry render", p.last - p.first, o.quiet);
+  if (Status ok = settlePlan(o, p, progress); !ok) {
+    progress.end();
+    if (ok.error().kind == ErrorKind::Interrupted)
+      return reportInterruptedBeforeFrames("flurry render");  // in the preparation pass
+    return report(ok.error(), "flurry render");
+  }
   auto font = pipeline::fontForText(p.scene, p.view, !o.title.empty() || p.columns > 0);
   if (!font) return report(font.error(), "flurry render");
-  pipeline::Progress progress("flurry render", p.last - p.first, o.quiet);
   std::unique_ptr<render::GlContext> context;
   if (!p.compared.empty()) {
     auto renderer = createRenderer(o, p, context);
@@ -415,20 +441,22 @@ int runRender(pipeline::RenderOptions o) {
     return runCompare(o, p, **renderer, progress, *font);
   }
   auto overlays = pipeline::FrameOverlays::create(
-      p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title, p.start, p.simFps,
-      render::clipFrameCount(p.duration, p.simFps), *font);
+      p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title, p.series, *font);
   if (!overlays) return report(overlays.error(), "flurry render");
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
-  // created and the shaders compiled; the wall time reported counts from here.
-  pipeline::SimulationFeed feed(p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first,
-                                p.last, *overlays && (*overlays)->needsEnergies(), recordsChunk(o),
-                                interrupted);
+  // created and the shaders compiled (or replays the frames the preparation kept); the wall time
+  // reported counts from here.
+  std::unique_ptr<pipeline::SimulationFeed> feed =
+      p.prepared ? std::make_unique<pipeline::SimulationFeed>(p.prepared)
+                 : std::make_unique<pipeline::SimulationFeed>(
+                       p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last,
+                       *overlays && (*overlays)->needsEnergies(), recordsChunk(o), interrupted);
   auto renderer = createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
-  if (pipeline::isStill(o)) return renderStill(o, p, feed, **renderer, overlays->get());
-  if (p.columns > 0) return renderSheet(o, p, feed, **renderer, overlays->get(), **font);
-  return renderClip(o, p, feed, **renderer, *context, overlays->get(), progress);
+  if (pipeline::isStill(o)) return renderStill(o, p, progress, *feed, **renderer, overlays->get());
+  if (p.columns > 0) return renderSheet(o, p, *feed, **renderer, overlays->get(), **font);
+  return renderClip(o, p, *feed, **renderer, *context, overlays->get(), progress);
 }
 
 }  // namespace

@@ -17,48 +17,6 @@ render::Overlay titleOverlay() {
   return o;
 }
 
-// The reference run of a "distance" plot: the scene under the plot's method and step.
-std::unique_ptr<sim::Simulation> referenceRun(const sim::Model& model, const render::Plot& plot) {
-  if (plot.series != "distance") return nullptr;
-  sim::Model m = model;
-  m.method = *sim::parseMethod(plot.referenceMethod);
-  m.dt = plot.referenceDt > 0 ? plot.referenceDt : model.dt / 10;
-  return sim::Simulation::create(m);
-}
-
-double seriesValue(const std::string& series, const sim::Simulation& s,
-                   const sim::Simulation* reference) {
-  if (series == "energy") return s.energy();
-  if (series == "kinetic") return s.kineticEnergy();
-  if (series == "potential") return s.energy() - s.kineticEnergy();
-  if (series == "distance") return sim::maxDistance(s, *reference);
-  return sim::maxSpringStrain(s);
-}
-
-// The plots' series at the clip's frame times, from a run of its own (up to a blow-up of it or
-// of a reference run, or Ctrl-C).
-std::vector<render::PlotSeries> recordSeries(const sim::Model& model,
-                                             const std::vector<render::Plot>& plots, double start,
-                                             double fps, std::int64_t frames) {
-  std::vector<render::PlotSeries> out(plots.size());
-  if (plots.empty()) return out;
-  auto sim = sim::Simulation::create(model);
-  std::vector<std::unique_ptr<sim::Simulation>> references;
-  for (const render::Plot& p : plots) references.push_back(referenceRun(model, p));
-  for (std::int64_t f = 0; f < frames; ++f) {
-    const double t = start + double(f) / fps;
-    if (!stepTo(*sim, t)) break;
-    for (std::size_t k = 0; k < plots.size(); ++k) {
-      // At the run's own time (its last step at or before the frame's), not the frame's: the
-      // reference between two of the run's steps would add the run's motion over the gap.
-      if (references[k] && !stepTo(*references[k], sim->time())) continue;
-      out[k].t.push_back(t);
-      out[k].y.push_back(seriesValue(plots[k].series, *sim, references[k].get()));
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view) {
@@ -80,11 +38,23 @@ Result<std::shared_ptr<render::Font>> fontForText(const scene::Scene& scene,
   return font;
 }
 
+bool overlaysNeedEnergies(const render::View& view) {
+  for (const render::Overlay& o : view.overlays) {
+    std::string why;
+    std::size_t at = 0;
+    auto parsed = render::parseTextTemplate(o.text, render::kOverlayPlaceholderNames, why, at);
+    if (!parsed) continue;  // create() reports it
+    for (const render::TextSegment& s : *parsed)
+      if (!s.name.empty() && render::findOverlayPlaceholder(s.name)->needsEnergies) return true;
+  }
+  return false;
+}
+
 Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View& view,
                                                              const sim::Model& model,
                                                              const std::string& sceneName,
-                                                             const std::string& title, double start,
-                                                             double fps, std::int64_t frames,
+                                                             const std::string& title,
+                                                             std::vector<render::PlotSeries> series,
                                                              std::shared_ptr<render::Font> font) {
   std::vector<render::Overlay> overlays = view.overlays;
   if (!title.empty()) overlays.insert(overlays.begin(), titleOverlay());
@@ -107,7 +77,8 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
   out->font_ = std::move(font);
   out->overlays_ = std::move(overlays);
   out->plots_ = view.plots;
-  out->series_ = recordSeries(model, view.plots, start, fps, frames);
+  series.resize(view.plots.size());  // a plot without a series (a run that blew up) draws axes
+  out->series_ = std::move(series);
   out->method_ = std::string(sim::methodName(model.method));
   out->dt_ = model.dt;
   out->scene_ = sceneName;

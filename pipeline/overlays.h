@@ -30,15 +30,19 @@ Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view);
 Result<std::shared_ptr<render::Font>> fontForText(const scene::Scene& scene,
                                                   const render::View& view, bool otherText);
 
+// Whether an overlay of the view shows an energy (a pass over the state and the springs a frame):
+// a placeholder of the table that needsEnergies. Templates were checked when the scene loaded.
+bool overlaysNeedEnergies(const render::View& view);
+
 class FrameOverlays {
  public:
-  // Null when there is nothing to draw. The clip's frames are at start + k / fps, k < frames
-  // (the plots' time axis).
+  // Null when there is nothing to draw. `series`: the plots' (pipeline/clip_preparation.h), one
+  // for each of view.plots.
   static Result<std::unique_ptr<FrameOverlays>> create(const render::View& view,
                                                        const sim::Model& model,
                                                        const std::string& sceneName,
-                                                       const std::string& title, double start,
-                                                       double fps, std::int64_t frames,
+                                                       const std::string& title,
+                                                       std::vector<render::PlotSeries> series,
                                                        std::shared_ptr<render::Font> font);
   // Whether a placeholder asks for the energies (a pass over the state a frame).
   bool needsEnergies() const { return energies_; }

@@ -39,6 +39,20 @@ void Progress::update(std::int64_t done) {
   print(done, elapsed);
 }
 
+void Progress::phase(const std::string& what, double done, double total, const char* unit) {
+  if (quiet_) return;
+  const double elapsed = seconds();
+  const bool fresh = what != phase_;
+  if (!fresh && elapsed - lastPrint_ < (terminal_ ? 0.1 : 10)) return;
+  phase_ = what;
+  lastPrint_ = elapsed;
+  const bool seconds = unit[0] != 0;
+  std::fprintf(stderr, seconds ? "%s%s: %s %.1f/%.1f %s%s" : "%s%s: %s %.0f/%.0f%s%s",
+               terminal_ ? "\r\033[K" : "", label_.c_str(), what.c_str(), done, total, unit,
+               terminal_ ? "" : "\n");
+  std::fflush(stderr);
+}
+
 void Progress::print(std::int64_t done, double elapsed) {
   if (firstDone_ < 0) {
     firstDone_ = done;
@@ -60,7 +74,7 @@ void Progress::print(std::int64_t done, double elapsed) {
 }
 
 void Progress::end() {
-  if (!quiet_ && terminal_ && lastDone_ >= 0) std::fputs("\r\033[K", stderr);
+  if (!quiet_ && terminal_ && (lastDone_ >= 0 || !phase_.empty())) std::fputs("\r\033[K", stderr);
 }
 
 std::string humanBytes(std::uintmax_t bytes) {

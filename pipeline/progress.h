@@ -12,8 +12,12 @@ class Progress {
  public:
   Progress(std::string label, std::int64_t total, bool quiet);
   void update(std::int64_t done);  // call as often as you like; it prints at most 10 times a s
-  void end();                      // clears the terminal line
-  double seconds() const;          // since construction
+  // A phase before the first frame ("preparing frame", "prewarm"): `done` of `total` in `unit`
+  // ("" for a count, "s" for simulated seconds). On a terminal in place at most 10 times a s;
+  // in a log a line when the phase starts and every 10 s.
+  void phase(const std::string& what, double done, double total, const char* unit);
+  void end();              // clears the terminal line
+  double seconds() const;  // since construction
 
  private:
   void print(std::int64_t done, double elapsed);
@@ -23,6 +27,7 @@ class Progress {
   bool quiet_, terminal_;
   std::chrono::steady_clock::time_point start_;
   double lastPrint_ = -1;
+  std::string phase_;  // the phase last printed
   // The first frame carries the start-up (scene, GL context, prewarm): the rate and the ETA are
   // measured from it, not from construction, or the first ETA is several times too long.
   std::int64_t firstDone_ = -1;

@@ -7,15 +7,14 @@
 #include <set>
 #include <sstream>
 
+#include "pipeline/clip_preparation.h"
 #include "pipeline/overlays.h"
+#include "pipeline/render_plan.h"
 #include "render/renderer.h"
 #include "render/view.h"
 #include "scene/clip_checks.h"
-#include "scene/model_overrides.h"
 #include "scene/scene_loader.h"
-#include "sim/draw.h"
 #include "sim/simulation.h"
-#include "study/auto_method.h"
 
 namespace flurry::pipeline {
 namespace {
@@ -29,38 +28,25 @@ std::string groupKey(const regress::Case& c) {
   return key.str();
 }
 
-// The scene with the case's seed, method, dt and size applied, framed as `flurry render` frames
-// it: on the whole clip (scene::frameWholeClip).
-Result<scene::Scene> loadCase(const regress::Case& c, const std::string& cacheFolder) {
-  scene::LoadOptions options;
-  options.seed = c.seed;
-  scene::LoadResult loaded = scene::loadSceneFile(c.scene, options);
-  if (!loaded) return loaded.error();
-  sim::Model& m = loaded->model;
-  if (Status ok = scene::overrideMethod(c.method, m, "method"); !ok) return ok.error();
-  if (Status ok = scene::overrideDt(c.dt, m, "dt", "the case a method", c.where); !ok)
-    return badInput("case '" + c.name + "': " + ok.error().message, c.dtAt);
-  // The case's dt against the scene's clip, as `flurry render --dt` is checked (the scene's own
-  // dt was checked when it loaded).
-  if (c.dt > 0)
-    if (Status ok = scene::checkClipLength(m.duration, loaded->view.fps, m.prewarm, m.dt); !ok)
-      return badInput("case '" + c.name + "': 'dt' " + ok.error().message, c.dtAt);
-  const std::string cache =
-      (fs::path(cacheFolder) / (fs::path(c.scene).stem().string() + ".method.json")).string();
-  if (Status ok = study::resolveAutoMethod(m, loaded->at("method"), cache, true); !ok)
-    return ok.error();
-  if (c.width > 0) loaded->view.width = c.width;
-  if (c.height > 0) loaded->view.height = c.height;
-  scene::frameWholeClip(m, m.duration, loaded->view);
-  return loaded;
+// The plan of the case's frames: the scene with its seed, method, dt and size, through
+// planRender as `flurry render --seed --method --dt --width --height` plans it, with the case's
+// keys named in the messages.
+Result<RenderPlan> planCase(const regress::Case& c) {
+  RenderOptions o;
+  o.scene = c.scene;
+  if (c.seed) o.seed = std::int64_t(*c.seed);
+  o.method = c.method, o.dt = c.dt, o.width = c.width, o.height = c.height;
+  o.quiet = true;
+  o.source = {"method", "dt", "the case a method", "case '" + c.name + "': ", c.dtAt};
+  return planRender(o);
 }
 
 // The frame indices a case asks for: times become round(T * fps), as `--at` does (frameInClip,
 // in double first: 1e300 s is past the clip, not a wrapped index); each must be a frame of the
 // clip, or the error points at the value in the suite.
-Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const scene::Scene& s) {
-  const double fps = s.view.fps;
-  const std::int64_t count = render::clipFrameCount(s.model.duration, fps);
+Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const RenderPlan& p) {
+  const double fps = p.simFps;
+  const std::int64_t count = render::clipFrameCount(p.duration, fps);
   std::ostringstream last;
   last << "the clip's last frame, " << count - 1 << " (at " << double(count - 1) / fps << " s)";
   std::vector<std::int64_t> out;
@@ -83,39 +69,12 @@ Result<std::vector<std::int64_t>> frameIndices(const regress::Case& c, const sce
   return out;
 }
 
-// A requested frame's state, as the draw needs it.
-struct SimulatedFrame {
-  double t = 0;  // simulated seconds: prewarm + the frame's time
-  std::uint64_t stateHash = 0;
-  sim::DrawList list;
-  SimulationFeed::Stats stats;
-};
-
-// Simulates once through the sorted frames, keeping each one's draw list.
-Status simulateFrames(const scene::Scene& s, bool energies, GroupFrames& out,
-                      std::map<std::int64_t, SimulatedFrame>& frames) {
-  const sim::Model& m = s.model;
-  auto sim = sim::Simulation::create(m);
-  for (auto& [k, d] : out.frames) {
-    d.frame = k;
-    d.time = double(k) / s.view.fps;
-    SimulatedFrame& f = frames[k];
-    f.t = m.prewarm + d.time;
-    if (Status ok = stepTo(*sim, f.t); !ok) return ok;
-    sim::appendToDrawList(*sim, f.list);
-    f.stats = SimulationFeed::statsOf(*sim, energies);
-    d.stateHash = f.stateHash = sim->stateHash();
-  }
-  return {};
-}
-
-// The scene's overlays and plots (a plot's series recorded by a run of its own), null without.
-Result<std::unique_ptr<FrameOverlays>> groupOverlays(const scene::Scene& s) {
-  auto font = fontForText(s, s.view, false);
+// The scene's overlays and plots (the series the preparation recorded), null without.
+Result<std::unique_ptr<FrameOverlays>> groupOverlays(const RenderPlan& p) {
+  auto font = fontForText(p.scene, p.view, false);
   if (!font) return font.error();
-  return FrameOverlays::create(s.view, s.model, fs::path(s.file).stem().string(), "",
-                               s.model.prewarm, s.view.fps,
-                               render::clipFrameCount(s.model.duration, s.view.fps), *font);
+  return FrameOverlays::create(p.view, p.scene.model, fs::path(p.scene.file).stem().string(), "",
+                               p.series, *font);
 }
 
 }  // namespace
@@ -132,9 +91,8 @@ std::vector<CaseGroup> groupCases(const std::vector<const regress::Case*>& cases
 }
 
 struct SimulatedGroup {
-  scene::Scene scene;
+  RenderPlan plan;  // its `prepared` holds the cases' frames
   GroupFrames out;  // the cases' frame indices and failures; frames without images yet
-  std::map<std::int64_t, SimulatedFrame> frames;
   std::unique_ptr<FrameOverlays> overlays;
 };
 
@@ -144,11 +102,13 @@ void SimulatedGroupDeleter::operator()(SimulatedGroup* g) const {
 
 Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::string& cacheFolder) {
   const auto start = std::chrono::steady_clock::now();
-  Result<scene::Scene> loaded = loadCase(*group.cases.front(), cacheFolder);
-  if (!loaded) return loaded.error();
-  SimulatedGroupPtr g(new SimulatedGroup{std::move(*loaded), {}, {}, {}});
+  const regress::Case& first = *group.cases.front();
+  Result<RenderPlan> planned = planCase(first);
+  if (!planned) return planned.error();
+  SimulatedGroupPtr g(new SimulatedGroup{std::move(*planned), {}, {}});
+  RenderPlan& p = g->plan;
   for (const regress::Case* c : group.cases) {
-    auto indices = frameIndices(*c, g->scene);
+    auto indices = frameIndices(*c, p);
     if (!indices) {
       g->out.failed.emplace(c->name, indices.error());
       continue;
@@ -156,25 +116,39 @@ Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::strin
     g->out.wanted[c->name] = *indices;
     for (std::int64_t k : *indices) g->out.frames[k];
   }
-  auto overlays = groupOverlays(g->scene);
+  for (const auto& [k, d] : g->out.frames) p.keep.push_back(k);
+  if (p.keep.empty()) return g;  // no case of the group can run: each says why
+  const std::string cache =
+      (fs::path(cacheFolder) / (fs::path(first.scene).stem().string() + ".method.json")).string();
+  RenderOptions o;
+  o.quiet = true;
+  if (Status ok = settleRender(o, p, cache, {}); !ok) return ok.error();
+  if (!p.prepared->end) return p.prepared->end.error();
+  auto overlays = groupOverlays(p);
   if (!overlays) return overlays.error();
   g->overlays = std::move(*overlays);
-  const bool energies = g->overlays && g->overlays->needsEnergies();
-  if (Status ok = simulateFrames(g->scene, energies, g->out, g->frames); !ok) return ok.error();
+  for (const PreparedFrame& f : p.prepared->frames) {
+    DrawnFrame& d = g->out.frames.at(f.index);
+    d.frame = f.index;
+    d.time = double(f.index) / p.simFps;
+    d.stateHash = f.stateHash;
+  }
   g->out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return g;
 }
 
 Result<GroupFrames> drawGroup(SimulatedGroup& g, render::GlContext& context) {
   const auto start = std::chrono::steady_clock::now();
-  const scene::Scene& s = g.scene;
+  const RenderPlan& p = g.plan;
+  if (!p.prepared) return std::move(g.out);
   // A fresh renderer a group: its settled-layer cache belongs to one clip.
-  auto renderer = render::Renderer::create(context, s.view.width, s.view.height, s.view.msaa);
+  auto renderer = render::Renderer::create(context, p.view.width, p.view.height, p.view.msaa);
   if (!renderer) return renderer.error();
-  for (auto& [k, d] : g.out.frames) {
-    const SimulatedFrame& f = g.frames.at(k);
-    (*renderer)->render(f.list, s.view, f.t, d.image);
-    if (g.overlays) g.overlays->draw(d.image, SimulationFeed::Frame{&f.list, k, f.t, &f.stats});
+  for (const PreparedFrame& f : p.prepared->frames) {
+    DrawnFrame& d = g.out.frames.at(f.index);
+    (*renderer)->render(f.list, p.view, f.time, d.image);
+    if (g.overlays)
+      g.overlays->draw(d.image, SimulationFeed::Frame{&f.list, f.index, f.time, &f.stats});
   }
   g.out.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return std::move(g.out);

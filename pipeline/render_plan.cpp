@@ -8,6 +8,7 @@
 
 #include "bake/checkpoint_file.h"
 #include "pipeline/memory_limit.h"
+#include "pipeline/overlays.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/view.h"
@@ -16,6 +17,7 @@
 #include "sim/checkpoint.h"
 #include "sim/memory.h"
 #include "sim/method.h"
+#include "study/auto_method.h"
 
 namespace flurry::pipeline {
 namespace {
@@ -48,8 +50,11 @@ bool parseRange(const std::string& text, std::int64_t count, std::int64_t& first
 // the dt is the tool's choice: a --dt alone would be overridden by it, so it is refused.
 Status overrideIntegrator(const RenderOptions& o, RenderPlan& p) {
   sim::Model& m = p.scene.model;
-  if (Status ok = scene::overrideMethod(o.method, m); !ok) return ok;
-  return scene::overrideDt(o.dt, m, "--dt", "--method", p.scene.at("method"));
+  const RenderOptions::Source& src = o.source;
+  Status ok = scene::overrideMethod(o.method, m, src.method);
+  if (ok) ok = scene::overrideDt(o.dt, m, src.dt, src.dtRemedy, p.scene.at("method"));
+  if (ok || src.context.empty()) return ok;
+  return badInput(src.context + ok.error().message, src.dtAt);
 }
 
 void applyOverrides(const RenderOptions& o, RenderPlan& p) {
@@ -301,6 +306,37 @@ Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
   return {};
 }
 
+// The fit frameWholeClip makes, to the box the bake recorded.
+void fitToBake(RenderPlan& p) {
+  if (p.bake->cameraFitted && !p.view.cameraGiven && !p.bake->bounds.empty())
+    p.view.camera = scene::fitCamera(p.bake->bounds.lo, p.bake->bounds.hi, p.scene.model.dimension,
+                                     float(p.view.width) / float(p.view.height));
+}
+
+// The camera fitted to every frame's drawn box (scene::frameWholeClip's fit), and a warning of the
+// frames whose box still leaves the view. A pass stopped early leaves the loader's camera.
+void fitToClip(const RenderOptions& o, RenderPlan& p, const sim::ClipBounds& bounds) {
+  if (bounds.stopped || bounds.all.empty()) return;
+  p.view.camera = scene::fitCamera(bounds.all.lo, bounds.all.hi, p.scene.model.dimension,
+                                   float(p.view.width) / float(p.view.height));
+  const double start = p.scene.model.prewarm;
+  std::string out;
+  std::int64_t count = 0;
+  for (std::size_t f = 0; f < bounds.frame.size(); ++f) {
+    const sim::Box& box = bounds.frame[f];
+    const double t = start + double(f) / p.simFps;
+    if (box.empty() ||
+        render::boxInView(p.view.camera, p.view.width, p.view.height, t, box.lo, box.hi))
+      continue;
+    if (++count <= 10) out += (out.empty() ? "" : ", ") + std::to_string(f);
+  }
+  if (count > 0 && !o.quiet)
+    std::fprintf(stderr,
+                 "flurry render: warning: drawn points leave the fitted view in %" PRId64
+                 " frames (%s%s); give [render.camera] to frame them\n",
+                 count, out.c_str(), count > 10 ? ", ..." : "");
+}
+
 }  // namespace
 
 Result<RenderPlan> planRender(const RenderOptions& o) {
@@ -327,8 +363,11 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   // were checked when it loaded.
   if (Status ok =
           scene::checkClipLength(p.duration, p.simFps, p.scene.model.prewarm, p.scene.model.dt);
-      !ok)
+      !ok) {
+    if (o.dt > 0 && !o.source.context.empty())  // a case's dt: the suite's key is at fault
+      return badInput(o.source.context + "'dt' " + ok.error().message, o.source.dtAt);
     return ok.error();
+  }
   const std::int64_t frameCount = render::clipFrameCount(p.duration, p.simFps);
   if (!parseRange(o.frameRange, frameCount, p.first, p.last))
     return badInput("--frame-range '" + o.frameRange + "' must be A:B with 0 <= A < B <= " +
@@ -341,36 +380,50 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
   return p;
 }
 
-void frameTheClip(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop) {
-  if (p.bake) {  // the fit frameWholeClip makes, to the box the bake recorded
-    if (p.bake->cameraFitted && !p.view.cameraGiven && !p.bake->bounds.empty())
-      p.view.camera =
-          scene::fitCamera(p.bake->bounds.lo, p.bake->bounds.hi, p.scene.model.dimension,
-                           float(p.view.width) / float(p.view.height));
-    return;
+Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop,
+                     const PrepareProgress& progress) {
+  const sim::Model& m = p.scene.model;
+  const std::int64_t frames = render::clipFrameCount(p.duration, p.simFps);
+  if (p.bake) fitToBake(p);
+  const bool boxes = !p.bake && !p.view.cameraGiven;
+  const bool plots = !p.view.plots.empty() && p.compared.empty();  // a tile records its own
+  if (!boxes && !plots && p.keep.empty()) return {};
+  ClipRequest r;
+  r.start = boxes ? m.prewarm : p.start, r.fps = p.simFps, r.frames = frames, r.boxes = boxes;
+  // One pass serves both unless a checkpoint moved the clip's start off the prewarm.
+  const bool together = !boxes || !plots || r.start == p.start;
+  if (plots && together) r.plots = p.view.plots;
+  // Kept only for a clip simulated from t = 0 as the feed would (not a checkpoint's or a bake's).
+  if (together && !p.resumed && p.compared.empty()) {
+    r.keep = p.keep.empty() ? framesToKeep(m, p.first, p.last) : p.keep;
+    r.energies = overlaysNeedEnergies(p.view);
   }
-  // --duration's clip and the options' size and fps are framed, not the scene's.
-  render::View sampled = p.view;  // framed at the frames' simulated times
-  sampled.fps = p.simFps;
-  const std::vector<sim::Box> boxes =
-      scene::frameWholeClip(p.scene.model, p.duration, sampled, stop);
-  p.view.camera = sampled.camera;
-  if (boxes.empty()) return;
-  const double start = p.scene.model.prewarm;
-  std::string out;
-  std::int64_t count = 0;
-  for (std::size_t f = 0; f < boxes.size(); ++f) {
-    const double t = start + double(f) / p.simFps;
-    if (boxes[f].empty() ||
-        render::boxInView(p.view.camera, p.view.width, p.view.height, t, boxes[f].lo, boxes[f].hi))
-      continue;
-    if (++count <= 10) out += (out.empty() ? "" : ", ") + std::to_string(f);
+  const std::int64_t n = std::max(r.frames, r.keep.empty() ? 0 : r.keep.back() + 1);
+  auto tick = [&](std::int64_t k, double t) {
+    if (progress) progress(k, n, k == 0 ? t : -1);
+  };
+  auto clip = std::make_shared<PreparedClip>(prepareClip(m, r, stop, tick));
+  if (!clip->end && clip->end.error().kind == ErrorKind::Interrupted) return clip->end;
+  if (boxes) fitToClip(o, p, clip->bounds);
+  p.series = std::move(clip->series);
+  if (plots && !together) {
+    ClipRequest s;
+    s.start = p.start, s.fps = p.simFps, s.frames = frames, s.plots = p.view.plots;
+    PreparedClip series = prepareClip(m, s, stop, tick);
+    if (!series.end && series.end.error().kind == ErrorKind::Interrupted) return series.end;
+    p.series = std::move(series.series);
   }
-  if (count > 0 && !o.quiet)
-    std::fprintf(stderr,
-                 "flurry render: warning: drawn points leave the fitted view in %" PRId64
-                 " frames (%s%s); give [render.camera] to frame them\n",
-                 count, out.c_str(), count > 10 ? ", ..." : "");
+  if (!r.keep.empty()) p.prepared = std::move(clip);
+  return {};
+}
+
+Status settleRender(const RenderOptions& o, RenderPlan& p, const std::string& methodCache,
+                    const sim::StopToken& stop, const PrepareProgress& progress) {
+  if (Status chosen =
+          study::resolveAutoMethod(p.scene.model, p.scene.at("method"), methodCache, o.quiet);
+      !chosen)
+    return chosen;
+  return prepareRender(o, p, stop, progress);
 }
 
 bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {

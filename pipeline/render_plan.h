@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include "bake/chunk_record.h"
 #include "bake/manifest.h"
 #include "base/error.h"
+#include "pipeline/clip_preparation.h"
 #include "pipeline/encode_options.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
@@ -29,6 +31,13 @@ struct RenderOptions {
   double fps = 0, duration = 0, prewarm = -1, dt = 0, speed = 1, at = -1;
   std::int64_t seed = -1;
   bool noMsaa = false, quiet = false;
+  // How the plan's messages name the method and dt options: the command line's by default.
+  // `flurry regress` names a case's keys, with `context` ("case 'x': ") before a message about
+  // them and `dtAt` where its dt was given.
+  struct Source {
+    std::string method = "--method", dt = "--dt", dtRemedy = "--method", context;
+    SourceLocation dtAt;
+  } source;
 };
 
 // What a render will do, settled before any output is opened: the scene with the options
@@ -50,20 +59,35 @@ struct RenderPlan {
   // scene without a camera) and the checkpoint the clip resumes from.
   std::optional<bake::BakeManifest> bake;
   std::size_t bakedCheckpoint = 0;
+  // prepareRender's: the plots' series, and the frames [first, last) when they were kept.
+  std::vector<render::PlotSeries> series;
+  std::shared_ptr<const PreparedClip> prepared;
+  // Frames the preparation must keep whatever they take (`flurry regress`'s, ascending); empty:
+  // [first, last) when they fit.
+  std::vector<std::int64_t> keep;
 };
 
 // Loads the scene and settles the plan: BadInput, with the key's or the option's place, for
 // what the render would refuse later.
 Result<RenderPlan> planRender(const RenderOptions& o);
 
-// A scene without [render.camera] is framed on the whole clip's motion, found by simulating it
-// once first (sim/clip_bounds.h): the loader's fit to the starting positions lost a thrown
-// particle half a second in. The clip is prewarm to prewarm + duration (--duration's), so a
-// --frame-range or a checkpoint's clip draws with the camera of the whole. With --from the bake
-// has boxed the clip already: the camera is fitted to its box without simulating again. Frames
-// whose drawn box still leaves the view (a perspective fit seen at an angle) are warned of by
-// number.
-void frameTheClip(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop);
+// The clip-preparation step, before the first frame, in one pass over the clip
+// (pipeline/clip_preparation.h) and only when the render needs one: a scene without
+// [render.camera] is framed on the whole clip's motion (the clip is prewarm to prewarm +
+// duration, --duration's, so a --frame-range or a checkpoint's clip draws with the camera of the
+// whole; with --from the bake boxed the clip already), the plots' series are recorded, and the
+// frames to draw are kept when they fit, for the feed to replay (`prepared`). Frames whose drawn
+// box still leaves the view (a perspective fit seen at an angle) are warned of by number.
+// `progress(k, n, t)`: frame k of the n the pass goes through; before the first frame, t is the
+// simulated time the prewarm has reached (else -1). Interrupted when `stop` says so.
+using PrepareProgress = std::function<void(std::int64_t, std::int64_t, double)>;
+Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop,
+                     const PrepareProgress& progress = {});
+
+// method = "auto" resolved (its choice cached at `methodCache`, study::resolveAutoMethod), then
+// prepareRender: what every command that draws a scene's frames does before the first one.
+Status settleRender(const RenderOptions& o, RenderPlan& p, const std::string& methodCache,
+                    const sim::StopToken& stop, const PrepareProgress& progress = {});
 
 // What identifies the chunk's frames: the scene and seed, the range, the size and the clip (its
 // frame times and how it was simulated).

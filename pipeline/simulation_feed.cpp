@@ -1,7 +1,9 @@
 #include "pipeline/simulation_feed.h"
 
+#include <chrono>
 #include <new>
 
+#include "pipeline/clip_preparation.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
 
@@ -42,6 +44,26 @@ SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Sim
   });
 }
 
+SimulationFeed::SimulationFeed(std::shared_ptr<const PreparedClip> prepared)
+    : prepared_(std::move(prepared)) {
+  thread_ = std::thread([this] { replay(); });
+}
+
+void SimulationFeed::replay() {
+  {
+    std::lock_guard lock(mutex_);
+    for (const PreparedFrame& f : prepared_->frames) {
+      ready_.push_back({&f.list, f.index, f.time, &f.stats});
+      stateHashes_.push_back(f.stateHash);
+    }
+    blowUpTime_ = prepared_->blowUpTime;
+  }
+  const Status& end = prepared_->end;
+  if (end) return finish(End::Done);
+  if (end.error().kind == ErrorKind::Interrupted) return finish(End::Interrupted);
+  finish(End::BlowUp, end.error().message);
+}
+
 SimulationFeed::~SimulationFeed() {
   {
     std::lock_guard lock(mutex_);  // under the lock, or a waiting thread could miss it
@@ -67,8 +89,10 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
   for (std::int64_t frame = 0; frame < last; ++frame) {
     const double t = start + double(frame) / fps;
     const std::int64_t target = sim::stepAtOrBefore(t, model.dt);
-    const Status reached =
-        simulation->advanceTo(target, [this] { return stop_ || (stopToken_ && stopToken_()); });
+    const Status reached = simulation->advanceTo(target, [this, simulation] {
+      simulatedTime_.store(simulation->time(), std::memory_order_relaxed);
+      return stop_ || (stopToken_ && stopToken_());
+    });
     if (!reached && reached.error().kind == ErrorKind::Interrupted) return finish(End::Interrupted);
     if (!reached) {
       {
@@ -102,13 +126,19 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
   finish(End::Done);
 }
 
-bool SimulationFeed::next(Frame& frame) {
+bool SimulationFeed::next(Frame& frame, const std::function<void()>& waiting) {
   std::unique_lock lock(mutex_);
-  changed_.wait(lock, [&] { return !ready_.empty() || end_ != End::Running; });
+  const auto ready = [&] { return !ready_.empty() || end_ != End::Running; };
+  if (!waiting) changed_.wait(lock, ready);
+  while (!changed_.wait_for(lock, std::chrono::milliseconds(100), ready)) {
+    lock.unlock();
+    waiting();
+    lock.lock();
+  }
   if (ready_.empty()) return false;  // frames simulated before the end are drawn first
   frame = ready_.front();
   ready_.pop_front();
-  current_ = int(frame.list - lists_.data());
+  if (!prepared_) current_ = int(frame.list - lists_.data());
   return true;
 }
 

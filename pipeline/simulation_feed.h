@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -18,6 +19,8 @@
 #include "sim/simulation.h"
 
 namespace flurry::pipeline {
+
+struct PreparedClip;  // pipeline/clip_preparation.h
 
 // Steps `sim` to the last step at or before time t, as the feed does between frames, checking
 // for a blow-up after each step and for a stop request before it: BlowUp (describeBlowUp's message)
@@ -52,13 +55,21 @@ class SimulationFeed {
   SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Simulation> simulation, double start,
                  double fps, std::int64_t first, std::int64_t last, bool energies = false,
                  bool hashes = false, sim::StopToken stop = {});
+  // The frames [first, last) of `prepared` (pipeline/clip_preparation.h), which kept them all or
+  // up to the end it reports: handed out in order without simulating again, and ended as the
+  // pass ended (a blow-up at the same frame).
+  explicit SimulationFeed(std::shared_ptr<const PreparedClip> prepared);
   ~SimulationFeed();  // stops the simulation thread
   SimulationFeed(const SimulationFeed&) = delete;
   SimulationFeed& operator=(const SimulationFeed&) = delete;
 
   // The next frame, in order (blocks while it is simulated); its list stays valid until
   // release(). False when no frame is left: end() says why.
-  bool next(Frame& frame);
+  // `waiting`, when given, is called about every 0.1 s while the next frame is not ready (on the
+  // caller's thread: progress during the prewarm).
+  bool next(Frame& frame, const std::function<void()>& waiting = {});
+  // The simulated time the feed's run has reached (s; the prewarm's progress).
+  double simulatedTime() const { return simulatedTime_.load(std::memory_order_relaxed); }
   void release();  // the frame from next() is drawn: its list may be refilled
 
   // Why no frame is left: OK when the clip was simulated to its end (or is still running); an
@@ -72,10 +83,12 @@ class SimulationFeed {
  private:
   void run(const sim::Model& model, double start, double fps, std::int64_t first,
            std::int64_t last);
+  void replay();
   enum class End { Running, Done, Interrupted, BlowUp, OutOfMemory };
   void finish(End end, std::string message = {});
 
   std::unique_ptr<sim::Simulation> simulation_;
+  std::shared_ptr<const PreparedClip> prepared_;  // replaying: the lists are its
   std::vector<sim::DrawList> lists_;
   std::vector<Stats> stats_;  // one per list
   bool energies_ = false, hashes_ = false;
@@ -88,6 +101,7 @@ class SimulationFeed {
   double blowUpTime_ = 0;
   std::atomic<bool> stop_{false};
   sim::StopToken stopToken_;
+  std::atomic<double> simulatedTime_{0};
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::thread thread_;

@@ -99,6 +99,7 @@ target_include_directories(flurry_video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(flurry_video_tests PRIVATE flurry_media PkgConfig::FFMPEG GTest::gtest_main
                                                  flurry_warnings)
 target_compile_definitions(flurry_video_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      FLURRY_SANITIZED=$<BOOL:${FLURRY_SANITIZE}>
                                                       FLURRY_BINARY="$<TARGET_FILE:flurry>")
 add_dependencies(flurry_video_tests flurry)
 gtest_discover_tests(flurry_video_tests PROPERTIES LABELS video ENVIRONMENT "${test_environment}")

@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "pipeline/clip_preparation.h"
 #include "render/overlay_placeholders.h"
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
@@ -34,8 +35,9 @@ TEST(Overlays, PlaceholdersAreTheFramesValues) {
   view.overlays = {o};
   auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays = pipeline::FrameOverlays::create(view, loaded->model, "pendulum_chain", "Chain", 0,
-                                                  30, 150, *font);
+  auto overlays = pipeline::FrameOverlays::create(
+      view, loaded->model, "pendulum_chain", "Chain",
+      *pipeline::recordSeries(loaded->model, view.plots, 0, 30, 150), *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   EXPECT_TRUE((*overlays)->needsEnergies());
@@ -72,7 +74,8 @@ TEST(Overlays, EveryPlaceholderShowsAValueOfItsOwn) {
   model.dt = 0.0025;
   auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays = pipeline::FrameOverlays::create(view, model, "chain", "Title", 0, 30, 10, *font);
+  auto overlays = pipeline::FrameOverlays::create(
+      view, model, "chain", "Title", *pipeline::recordSeries(model, view.plots, 0, 30, 10), *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   const pipeline::SimulationFeed::Stats stats{11, 13.5, 4.25};  // potential: 9.25
@@ -119,7 +122,8 @@ TEST(Overlays, APlotsPolylineIsTheSimulationsSeries) {
   const double fps = 10;
   auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays = pipeline::FrameOverlays::create(view, model, "orbit", "", 0, fps, 200, *font);
+  auto overlays = pipeline::FrameOverlays::create(
+      view, model, "orbit", "", *pipeline::recordSeries(model, view.plots, 0, fps, 200), *font);
   ASSERT_TRUE(overlays) << overlays.error().message;
   ASSERT_TRUE(*overlays);
   const render::PlotSeries& s = (*overlays)->series(0);
@@ -161,7 +165,8 @@ TEST(Overlays, ADistancePlotIsTheLargestDistanceFromTheReferenceRun) {
   const double fps = 10;
   auto font = pipeline::loadRenderFont(view);
   ASSERT_TRUE(font) << font.error().message;
-  auto overlays = pipeline::FrameOverlays::create(view, model, "orbit", "", 0, fps, 100, *font);
+  auto overlays = pipeline::FrameOverlays::create(
+      view, model, "orbit", "", *pipeline::recordSeries(model, view.plots, 0, fps, 100), *font);
   ASSERT_TRUE(overlays && *overlays);
   const render::PlotSeries& s = (*overlays)->series(0);
   ASSERT_EQ(s.y.size(), 100u);

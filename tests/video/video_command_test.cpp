@@ -305,6 +305,48 @@ TEST_F(VideoCommand, CtrlCLeavesAPlayablePartialClip) {
   EXPECT_EQ(files(), (std::vector<std::string>{"clip.partial.mp4", "log.txt"}));
 }
 
+// Ctrl-C stops every phase of a render within 0.5 s (issue 28): the preparation pass of a scene
+// without a camera (snow, its camera taken out: a 30 s prewarm and the clip boxed before the
+// first frame), snow's prewarm on the feed's thread, and the frames. Each phase shows progress
+// first, which is how the test knows it is in it. The sanitizer lane steps several times slower
+// and may take 2 s.
+TEST_F(VideoCommand, CtrlCStopsEveryPhaseWithinHalfASecond) {
+  const double limit = FLURRY_SANITIZED ? 2.0 : 0.5;  // s from the signal to the exit
+  const std::string snow = std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml";
+  std::string text = read(snow);
+  const std::size_t camera = text.find("[render.camera]");
+  ASSERT_NE(camera, std::string::npos);
+  text.erase(camera, text.find("\n[", camera + 1) - camera);
+  const struct {
+    std::string scene, phase;
+  } runs[] = {{"cameraless.toml", "preparing frame"}, {snow, "prewarm"}, {kScene, "frame "}};
+  for (const auto& run : runs) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(path("cameraless.toml")) << text;
+    const std::string scene = run.scene == "cameraless.toml" ? path(run.scene) : run.scene;
+    const std::string log = path("log.txt");
+    const pid_t pid = spawnFlurry({"render", scene, "--width", "320", "--height", "180",
+                                   "--duration", "30", "-o", path("clip.mp4")},
+                                  log);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (read(log).find(run.phase) == std::string::npos &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_NE(read(log).find(run.phase), std::string::npos) << read(log);
+    const auto signalled = std::chrono::steady_clock::now();
+    kill(pid, SIGINT);
+    EXPECT_EQ(waitFor(pid), 130) << run.phase << ": " << read(log);
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+    EXPECT_LE(took, limit) << run.phase << ": " << read(log);
+    for (const std::string& f : files())  // a partial clip only once a frame was drawn
+      EXPECT_TRUE(f == "log.txt" || f == "cameraless.toml" ||
+                  (run.phase == "frame " && f == "clip.partial.mp4"))
+          << run.phase << ": " << f;
+  }
+}
+
 // GNU timeout (without --foreground) sends SIGTERM to its child and again to the child's group:
 // the same signal from the same process, moments apart, is one request to stop, which keeps the
 // frames so far. (Taken as "stop now", it died with 143 and left its temporary.)
