@@ -20,6 +20,7 @@
 #include "scene/scene_loader.h"
 #include "sim/simulation.h"
 #include "study/accuracy.h"
+#include "study/charts.h"
 #include "study/cloth_bench.h"
 
 namespace flurry::cli {
@@ -91,12 +92,8 @@ bool writeText(const std::string& dir, const std::string& name, const std::strin
 
 void plot(const BenchOptions& o, const char* kind) {
   if (o.noPlot) return;
-  // Debian's matplotlib lives with /usr/bin/python3; a python3 first in PATH may lack it.
-  const char* python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = std::string(python) + " '" + FLURRY_TOOLS_DIR + "/plot_bench.py' " +
-                              kind + " '" + o.out + "'";
-  if (std::system(command.c_str()) != 0)
-    std::cerr << "flurry bench: the charts were not drawn (" << command
+  if (const study::ChartRun chart = study::drawCharts(kind, o.out); !chart.drawn)
+    std::cerr << "flurry bench: the charts were not drawn (" << chart.command
               << " failed; is python3-matplotlib installed?); the CSV and JSON are complete\n";
 }
 

@@ -2,21 +2,31 @@
 //  [--every S] [--width W --height H --seed N --threads N] [--flurry PATH]`
 // `flurry farm slurm --sweep SWEEP.toml -o OUT [--throttle N] [--partition P] [--time T]`
 // `flurry farm status OUT`, `flurry farm gather OUT` (docs/farm.md)
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.h"
-#include "cli/farm_plan.h"
-#include "cli/farm_scripts.h"
-#include "cli/farm_status.h"
+#include "cli/exit_code.h"
 #include "cli/validators.h"
+#include "farm/plan.h"
+#include "farm/scripts.h"
+#include "farm/status.h"
 #include "io/output_file.h"
+#include "study/charts.h"
 
 namespace flurry::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using farm::farmFile;
+using farm::FarmOptions;
+using farm::FarmPlan;
+
+// `flurry farm status` and `gather` when a job is not done yet (docs/farm.md): not an error of
+// the input, which is 2 (BadInput), but work left for a resubmission.
+constexpr int kNotDone = 1;
 
 Status makeFolders(const FarmPlan& p) {
   std::error_code ec;
@@ -33,12 +43,12 @@ Status makeFolders(const FarmPlan& p) {
 // holds a complete plan.
 Status writePlan(const FarmPlan& p) {
   if (Status ok = makeFolders(p); !ok) return ok;
-  for (const FarmScript& s : farmScripts(p))
+  for (const farm::FarmScript& s : farm::farmScripts(p))
     if (Status ok = io::writeFileAtomically(
             farmFile(p, s.name), std::vector<unsigned char>(s.text.begin(), s.text.end()));
         !ok)
       return ok;
-  const std::string json = encodeFarmJson(p);
+  const std::string json = farm::encodeFarmJson(p);
   return io::writeFileAtomically(farmFile(p, "farm.json"),
                                  std::vector<unsigned char>(json.begin(), json.end()));
 }
@@ -51,7 +61,7 @@ int runSlurm(const FarmOptions& o) {
     return report(badInput("--sweep runs `flurry bench accuracy`: --chunks, --width, --height "
                            "and --seed are a clip's; give the seeds in the sweep file"),
                   "flurry farm slurm");
-  Result<FarmPlan> plan = o.sweep.empty() ? planClip(o) : planSweep(o);
+  Result<FarmPlan> plan = o.sweep.empty() ? farm::planClip(o) : farm::planSweep(o);
   if (!plan) return report(plan.error(), "flurry farm slurm");
   if (Status ok = writePlan(*plan); !ok) return report(ok.error(), "flurry farm slurm");
   const std::size_t tasks =
@@ -62,7 +72,7 @@ int runSlurm(const FarmOptions& o) {
                     ? " chunks of " + std::to_string(plan->frames) + " frames"
                     : std::string(" runs"))
             << "); submit the whole chain with:\n";
-  std::cout << submitCommand(*plan) << "\n";
+  std::cout << farm::submitCommand(*plan) << "\n";
   return kOk;
 }
 
@@ -103,6 +113,37 @@ void addSlurmCommand(CLI::App* farm, int* exitCode) {
   cmd->callback([o, exitCode] { *exitCode = runSlurm(*o); });
 }
 
+// The table, then the line that resubmits what is not done.
+int runStatus(const std::string& out) {
+  Result<farm::FarmStatus> status = farm::farmStatus(out);
+  if (!status) return report(status.error(), "flurry farm status");
+  for (const farm::TaskStatus& t : status->tasks)
+    std::printf("%-10s %-8s %s\n", t.name.c_str(), farm::stateName(t.state), t.detail.c_str());
+  if (status->resubmit.empty()) {
+    std::printf("all %d done\n", status->done);
+    return kOk;
+  }
+  std::printf("%d of %zu done; resubmit the rest with:\n%s\n", status->done, status->tasks.size(),
+              status->resubmit.c_str());
+  return kNotDone;
+}
+
+int runGather(const std::string& out) {
+  Result<farm::Gathered> g = farm::gatherSweep(out);
+  if (!g) return report(g.error(), "flurry farm gather");
+  if (!g->missing.empty()) {
+    std::cerr << "flurry farm gather: runs " << farm::arrayList(g->missing)
+              << " have no accuracy.csv (or one without results); run them again with:\n"
+              << farm::resubmitCommand(g->plan, g->missing) << "\n";
+    return kNotDone;
+  }
+  if (const study::ChartRun chart = study::drawCharts("sweep", g->plan.out); !chart.drawn)
+    std::cerr << "flurry farm gather: the chart was not drawn (" << chart.command
+              << " failed; is python3-matplotlib installed?); sweep.csv is complete\n";
+  std::cerr << "flurry farm gather: " << g->plan.tasks.size() << " runs into " << g->csv << "\n";
+  return kOk;
+}
+
 }  // namespace
 
 void addFarmCommand(CLI::App& app, int* exitCode) {
@@ -114,11 +155,11 @@ void addFarmCommand(CLI::App& app, int* exitCode) {
   CLI::App* status = farm->add_subcommand(
       "status", "Which chunks are done, missing or failed; the sbatch line that resubmits them");
   status->add_option("out", *out, "The folder `flurry farm slurm -o` wrote")->required();
-  status->callback([out, exitCode] { *exitCode = runFarmStatus(*out); });
+  status->callback([out, exitCode] { *exitCode = runStatus(*out); });
   CLI::App* gather = farm->add_subcommand(
       "gather", "A sweep's runs into OUT/sweep.csv and one chart (the gather job runs it)");
   gather->add_option("out", *out, "The folder `flurry farm slurm --sweep -o` wrote")->required();
-  gather->callback([out, exitCode] { *exitCode = runFarmGather(*out); });
+  gather->callback([out, exitCode] { *exitCode = runGather(*out); });
 }
 
 }  // namespace flurry::cli

@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "cli/farm_plan.h"
-#include "cli/farm_scripts.h"
+#include "farm/plan.h"
+#include "farm/scripts.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -54,7 +54,7 @@ void writeSweep(const fs::path& file, const std::string& rest,
 }
 
 TEST(FarmPlan, ChunksSplitTheFramesEvenlyAndCoverThemOnce) {
-  const auto chunks = flurry::cli::splitFrames(10, 3);
+  const auto chunks = flurry::farm::splitFrames(10, 3);
   ASSERT_EQ(chunks.size(), 3u);
   EXPECT_EQ(chunks[0].first, 0);
   for (std::size_t i = 1; i < chunks.size(); ++i) EXPECT_EQ(chunks[i].first, chunks[i - 1].last);
@@ -63,13 +63,13 @@ TEST(FarmPlan, ChunksSplitTheFramesEvenlyAndCoverThemOnce) {
 }
 
 TEST(FarmPlan, ArrayListsJoinRunsAsSbatchTakesThem) {
-  EXPECT_EQ(flurry::cli::arrayList({9, 1, 3, 2, 7, 10, 2}), "1-3,7,9-10");
-  EXPECT_EQ(flurry::cli::arrayList({4}), "4");
+  EXPECT_EQ(flurry::farm::arrayList({9, 1, 3, 2, 7, 10, 2}), "1-3,7,9-10");
+  EXPECT_EQ(flurry::farm::arrayList({4}), "4");
 }
 
 TEST(FarmPlan, ShellQuotingSurvivesQuotes) {
-  EXPECT_EQ(flurry::cli::shellQuote("it's"), "'it'\\''s'");
-  const auto r = flurry::test::runShell("printf %s " + flurry::cli::shellQuote("a 'b' $c"));
+  EXPECT_EQ(flurry::farm::shellQuote("it's"), "'it'\\''s'");
+  const auto r = flurry::test::runShell("printf %s " + flurry::farm::shellQuote("a 'b' $c"));
   EXPECT_EQ(r.output, "a 'b' $c");
 }
 
@@ -88,7 +88,7 @@ TEST_F(FarmCommand, WritesTheScriptsThePlanAndTheOneSubmitLine) {
   EXPECT_NE(render.find("3) range=36:48 ;;"), std::string::npos);  // 48 frames in 4 chunks
   EXPECT_NE(render.find("--width 160 --height 90"), std::string::npos);
   EXPECT_NE(readText(out / "bake.sbatch").find("--dependency=afterok:"), std::string::npos);
-  auto plan = flurry::cli::readFarmJson(out.string());
+  auto plan = flurry::farm::readFarmJson(out.string());
   ASSERT_TRUE(plan) << plan.error().text();
   EXPECT_EQ(plan->frames, 48);
   ASSERT_EQ(plan->chunks.size(), 4u);
@@ -188,7 +188,7 @@ TEST_F(FarmCommand, ASweepIsOneTaskAPointOfTheGrid) {
                      out.string() + " --throttle 3");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("--array=0-11%3"), std::string::npos) << r.output;
-  auto plan = flurry::cli::readFarmJson(out.string());
+  auto plan = flurry::farm::readFarmJson(out.string());
   ASSERT_TRUE(plan) << plan.error().text();
   ASSERT_EQ(plan->tasks.size(), 12u);  // 1 scene x 2 methods x 3 dts x 2 seeds
   EXPECT_EQ(plan->tasks[11].method, "euler");
@@ -318,7 +318,7 @@ TEST_F(FarmCommand, ASweepWithoutSeedsRunsEachScenesOwnSeed) {
   auto r =
       runFlurry("farm slurm --sweep " + (dir_ / "sweep.toml").string() + " -o " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
-  auto plan = flurry::cli::readFarmJson(out.string());
+  auto plan = flurry::farm::readFarmJson(out.string());
   ASSERT_TRUE(plan) << plan.error().text();
   ASSERT_EQ(plan->tasks.size(), 2u);
   for (const auto& t : plan->tasks) EXPECT_EQ(t.seed, 42);
@@ -354,7 +354,7 @@ TEST_F(FarmCommand, ASweepsStepCountsAndSeedsAreCheckedWithTheirFigures) {
        "sweep.toml:3:8: until / dt = 1e+300 s / 0.01 s = 1e+302 steps, more than one run takes"},
       {"dts = [0.01, 1000]\n",
        "sweep.toml:3:14: duration / dt = 100 s / 1000 s = 0.1 steps, "
-       "less than the one step a run takes; give a dt of at most 100 s"},
+       "less than one step; give a smaller dt or a longer duration"},
       {"dts = [0.01]\nseeds = [9007199254740993]\n",
        "sweep.toml:4:10: 'seeds' holds whole "
        "numbers from 0 to 2^53"},

@@ -11,7 +11,7 @@
 
 #include "base/error.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 
 // `flurry farm slurm`'s options as given (0 or empty: not given).
 struct FarmOptions {
@@ -95,4 +95,4 @@ Status checkRegularFile(const std::string& path, const std::string& what);
 // "0-3,7,9-10": the indices, ascending, with runs joined, as sbatch --array takes them.
 std::string arrayList(std::vector<int> indices);
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm

@@ -4,10 +4,10 @@
 
 #include "bake/chunk_record.h"
 #include "bake/manifest.h"
-#include "cli/farm_status.h"
+#include "farm/status.h"
 #include "pipeline/render_plan.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -83,4 +83,4 @@ std::vector<TaskStatus> clipStatus(const FarmPlan& plan) {
   return all;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm

@@ -1,4 +1,4 @@
-#include "cli/farm_plan.h"
+#include "farm/plan.h"
 
 #include <sys/stat.h>
 
@@ -12,7 +12,7 @@
 #include "json/json.h"
 #include "pipeline/render_plan.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -160,8 +160,10 @@ std::string arrayList(std::vector<int> indices) {
   for (std::size_t i = 0; i < indices.size();) {
     std::size_t j = i;
     while (j + 1 < indices.size() && indices[j + 1] == indices[j] + 1) ++j;
-    out += (out.empty() ? "" : ",") + std::to_string(indices[i]);
-    if (j > i) out += "-" + std::to_string(indices[j]);
+    // Appended, not "," + to_string(...): GCC 12 warns falsely (-Wrestrict) on the operator+.
+    if (!out.empty()) out += ',';
+    out += std::to_string(indices[i]);
+    if (j > i) out.append(1, '-').append(std::to_string(indices[j]));
     i = j + 1;
   }
   return out;
@@ -197,4 +199,4 @@ std::string encodeFarmJson(const FarmPlan& p) {
   return s;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm

@@ -3,16 +3,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
-#include "cli/farm_plan.h"
+#include "farm/plan.h"
 #include "io/output_file.h"
+#include "scene/clip_checks.h"
 #include "scene/scene_loader.h"
 #include "scene/toml_reader.h"  // the scene loader's checked table reader: the same errors
 #include "sim/method.h"
-#include "sim/simulation.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -84,7 +83,8 @@ std::vector<std::string> readMethods(TableReader& r) {
 
 // The time steps, each giving every scene a run of 1 to kMaxSteps steps over its span (until,
 // or the scene's duration): at dt = 1e-300 a run would never end, at a dt past the span it
-// would take no step.
+// would take no step. scene::checkStepSpan is the check `flurry bench accuracy` makes of each
+// run, so a sweep is refused at plan time exactly where its runs would fail.
 std::vector<double> readDts(TableReader& r, const std::vector<SweepScene>& scenes, double until) {
   std::vector<double> out;
   for (const toml::node& e : nonEmptyArray(r, "dts", "[0.01, 0.005]")) {
@@ -93,16 +93,8 @@ std::vector<double> readDts(TableReader& r, const std::vector<SweepScene>& scene
       fail(e, "'dts' holds time steps in s, each > 0");
     for (const SweepScene& s : scenes) {
       const double span = until > 0 ? until : s.duration;
-      const char* what = until > 0 ? "until" : "duration";
-      const std::string scene = " (scene " + s.path + ")";
-      if (Status ok = sim::checkStepCount(what, span, *v); !ok) fail(e, ok.error().message + scene);
-      if (span / *v < 1) {
-        std::ostringstream why;
-        why << what << " / dt = " << span << " s / " << *v << " s = " << span / *v
-            << " steps, less than the one step a run takes; give a dt of at most " << span << " s"
-            << scene;
-        fail(e, why.str());
-      }
+      if (Status ok = scene::checkStepSpan(until > 0 ? "until" : "duration", span, *v); !ok)
+        fail(e, ok.error().message + " (scene " + s.path + ")");
     }
     out.push_back(*v);
   }
@@ -167,4 +159,4 @@ Status readSweepFile(const std::string& path, FarmPlan& p) {
   return {};
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm

@@ -1,17 +1,13 @@
 // `flurry farm gather OUT`: the sweep's gather job. Each run's accuracy.csv (one method at one
 // dt, `flurry bench accuracy`) becomes rows of OUT/sweep.csv, with the scene and the seed in
-// front; then tools/plot_bench.py draws OUT/sweep.png from it.
-#include <cstdlib>
+// front; the command then has tools/plot_bench.py draw OUT/sweep.png from it.
 #include <filesystem>
-#include <iostream>
 #include <sstream>
 
-#include "cli/exit_code.h"
-#include "cli/farm_scripts.h"
-#include "cli/farm_status.h"
+#include "farm/status.h"
 #include "io/output_file.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -46,45 +42,26 @@ bool appendRun(const FarmPlan& plan, const SweepTask& t, std::string& header, st
   return true;
 }
 
-void plotSweep(const FarmPlan& plan) {
-  // Debian's matplotlib lives with /usr/bin/python3; a python3 first in PATH may lack it.
-  const char* python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = std::string(python) + " " +
-                              shellQuote(std::string(FLURRY_TOOLS_DIR) + "/plot_bench.py") +
-                              " sweep " + shellQuote(plan.out);
-  if (std::system(command.c_str()) != 0)
-    std::cerr << "flurry farm gather: the chart was not drawn (" << command
-              << " failed; is python3-matplotlib installed?); sweep.csv is complete\n";
-}
-
 }  // namespace
 
-int runFarmGather(const std::string& out) {
+Result<Gathered> gatherSweep(const std::string& out) {
   Result<FarmPlan> plan = readFarmJson(out);
-  if (!plan) return report(plan.error(), "flurry farm gather");
+  if (!plan) return plan.error();
   if (plan->kind != FarmPlan::Kind::Sweep)
-    return report(badInput(out + " holds a clip's plan; gather joins a sweep's runs (`flurry "
-                                 "farm slurm --sweep`), a clip's encode job makes its clip"),
-                  "flurry farm gather");
+    return badInput(out +
+                    " holds a clip's plan; gather joins a sweep's runs (`flurry farm slurm "
+                    "--sweep`), a clip's encode job makes its clip");
+  Gathered g{*plan, {}, farmFile(*plan, "sweep.csv")};
   std::string header, rows;
-  std::vector<int> missing;
   for (const SweepTask& t : plan->tasks)
-    if (!appendRun(*plan, t, header, rows)) missing.push_back(t.index);
-  if (!missing.empty()) {
-    std::cerr << "flurry farm gather: runs " << arrayList(missing)
-              << " have no accuracy.csv (or one without results); run them again with:\n"
-              << resubmitCommand(*plan, missing) << "\n";
-    return 1;
-  }
+    if (!appendRun(*plan, t, header, rows)) g.missing.push_back(t.index);
+  if (!g.missing.empty()) return g;
   const std::string csv = header + rows;
-  if (Status ok = io::writeFileAtomically(farmFile(*plan, "sweep.csv"),
-                                          std::vector<unsigned char>(csv.begin(), csv.end()));
+  if (Status ok =
+          io::writeFileAtomically(g.csv, std::vector<unsigned char>(csv.begin(), csv.end()));
       !ok)
-    return report(ok.error(), "flurry farm gather");
-  plotSweep(*plan);
-  std::cerr << "flurry farm gather: " << plan->tasks.size() << " runs into "
-            << farmFile(*plan, "sweep.csv") << "\n";
-  return kOk;
+    return ok.error();
+  return g;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm

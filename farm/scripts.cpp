@@ -1,10 +1,10 @@
-#include "cli/farm_scripts.h"
+#include "farm/scripts.h"
 
 #include <cstdio>
 
 #include "json/json.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 namespace {
 
 const char* arrayScript(const FarmPlan& p) {
@@ -175,4 +175,4 @@ std::string resubmitCommand(const FarmPlan& p, const std::vector<int>& tasks) {
          "sbatch --dependency=afterok:${jid%%;*} " + shellQuote(farmFile(p, finalScript(p)));
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm

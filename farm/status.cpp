@@ -1,30 +1,16 @@
-#include "cli/farm_status.h"
+#include "farm/status.h"
 
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 
-#include "cli/exit_code.h"
-#include "cli/farm_scripts.h"
+#include "farm/scripts.h"
 #include "io/output_file.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 namespace {
 
 namespace fs = std::filesystem;
 using State = TaskStatus::State;
-
-const char* stateName(State s) {
-  switch (s) {
-    case State::Done:
-      return "done";
-    case State::Missing:
-      return "missing";
-    case State::Failed:
-      return "failed";
-  }
-  return "?";  // not reached: every state is a case above
-}
 
 // The line that submits what is not done: the whole chain when its first job (the bake) is
 // not done, else the array tasks not done and the final job after them, else the final job.
@@ -85,23 +71,26 @@ std::vector<TaskStatus> sweepStatus(const FarmPlan& plan) {
   return all;
 }
 
-int runFarmStatus(const std::string& out) {
-  Result<FarmPlan> plan = readFarmJson(out);
-  if (!plan) return report(plan.error(), "flurry farm status");
-  const std::vector<TaskStatus> all =
-      plan->kind == FarmPlan::Kind::Clip ? clipStatus(*plan) : sweepStatus(*plan);
-  int done = 0;
-  for (const TaskStatus& t : all) {
-    std::printf("%-10s %-8s %s\n", t.name.c_str(), stateName(t.state), t.detail.c_str());
-    done += t.state == State::Done;
+const char* stateName(TaskStatus::State s) {
+  switch (s) {
+    case State::Done:
+      return "done";
+    case State::Missing:
+      return "missing";
+    case State::Failed:
+      return "failed";
   }
-  const std::string again = resubmission(*plan, all);
-  if (again.empty()) {
-    std::printf("all %d done\n", done);
-    return kOk;
-  }
-  std::printf("%d of %zu done; resubmit the rest with:\n%s\n", done, all.size(), again.c_str());
-  return 1;
+  return "?";  // not reached: every state is a case above
 }
 
-}  // namespace flurry::cli
+Result<FarmStatus> farmStatus(const std::string& out) {
+  Result<FarmPlan> plan = readFarmJson(out);
+  if (!plan) return plan.error();
+  FarmStatus status;
+  status.tasks = plan->kind == FarmPlan::Kind::Clip ? clipStatus(*plan) : sweepStatus(*plan);
+  for (const TaskStatus& t : status.tasks) status.done += t.state == State::Done;
+  status.resubmit = resubmission(*plan, status.tasks);
+  return status;
+}
+
+}  // namespace flurry::farm

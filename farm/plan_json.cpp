@@ -7,12 +7,12 @@
 #include <string>
 #include <utility>
 
-#include "cli/farm_plan.h"
+#include "farm/plan.h"
 #include "io/output_file.h"
 #include "json/json.h"
 #include "sim/method.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -224,4 +224,4 @@ Result<FarmPlan> readFarmJson(const std::string& out) {
   return p;
 }
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm

@@ -1,4 +1,4 @@
-// The batch scripts of a farm plan (cli/farm_plan.h) and the sbatch commands that submit them.
+// The batch scripts of a farm plan (farm/plan.h) and the sbatch commands that submit them.
 // A clip: bake.sbatch bakes the checkpoints and, when it starts, submits render.sbatch (an
 // array of one task a chunk, after the bake succeeded) and encode.sbatch (after every chunk
 // succeeded); so one `sbatch OUT/bake.sbatch` submits the chain. A sweep: sweep.sbatch (one
@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/farm_plan.h"
+#include "farm/plan.h"
 
-namespace flurry::cli {
+namespace flurry::farm {
 
 struct FarmScript {
   std::string name;  // beside farm.json: "render.sbatch"
@@ -28,4 +28,4 @@ std::string submitCommand(const FarmPlan& plan);
 // final job (encode or gather) after them; with no tasks, the final job alone.
 std::string resubmitCommand(const FarmPlan& plan, const std::vector<int>& tasks);
 
-}  // namespace flurry::cli
+}  // namespace flurry::farm
