@@ -14,7 +14,7 @@
 #include "farm/scripts.h"
 #include "farm/status.h"
 #include "io/output_file.h"
-#include "study/charts.h"
+#include "study/outputs.h"
 
 namespace flurry::cli {
 namespace {

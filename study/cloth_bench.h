@@ -3,9 +3,11 @@
 // solution at the same dt and from a small-dt reference.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "base/error.h"
 #include "sim/model.h"
 
 namespace flurry::study {
@@ -51,5 +53,54 @@ std::vector<sim::Vec3> positionsAfter(const sim::Model& model, double seconds,
 ClothRun runCloth(const sim::Model& model, const ClothSetting& setting, double seconds,
                   const std::vector<sim::Vec3>& converged, const std::vector<sim::Vec3>& smallDt,
                   double minSeconds);
+
+// The references of `flurry bench cloth`: the converged implicit Euler solution (Newton to a
+// step of 1e-11 m, checked against 1e-12 m) and a small-dt reference (velocity Verlet at
+// dt/256, checked against dt/512: the motion the implicit Euler step approximates).
+constexpr double kConvergedTolerance = 1e-11;  // m
+constexpr int kSmallDtDivisor = 256;
+
+struct ClothReferences {
+  std::vector<sim::Vec3> converged, smallDt;
+  double convergedCheck = 0, smallDtCheck = 0;  // m: against the tighter solve, the half dt
+  double convergedIterations = 0;               // a step
+};
+
+ClothReferences clothReferences(const sim::Model& model, double until);
+
+struct ClothCase {
+  std::string name;  // "64x64", or the scene file
+  sim::Model model;
+  ClothReferences refs;
+  std::vector<ClothRun> runs;
+};
+
+// A scene's case; BadInput at the scene for one with colliders: Newton, the converged
+// reference, takes contact as a projection after the step, while plain and Chebyshev
+// local/global hold it inside theirs, so their steps would not be the same step.
+Result<ClothCase> clothCase(const std::string& scene, const sim::Model& model);
+
+// Issue 19's goal: within 1 mm of the converged solution after the run.
+constexpr double kClothGoal = 1e-3;  // m
+
+// The setting with the fewest ms a step among those within `goal` of the converged solution
+// ("" if none): what a scene asking for that accuracy should use.
+std::string cheapestWithin(const ClothCase& c, double goal);
+
+// Told as the study goes: a case's references are computed, a setting's run is done.
+struct ClothProgress {
+  std::function<void(const ClothCase&)> referenced;
+  std::function<void(const ClothCase&, const ClothRun&)> ran;
+};
+
+// Each case's references, then every setting of clothSettings() run to `until`.
+void runClothBench(std::vector<ClothCase>& cases, double until, double minSeconds,
+                   const ClothProgress& progress);
+
+std::string clothCsv(const std::vector<ClothCase>& cases);
+std::string clothJson(const std::vector<ClothCase>& cases, double until, double minSeconds);
+// DIR/cloth.csv, then DIR/cloth.json.
+Status writeClothBench(const std::vector<ClothCase>& cases, double until, double minSeconds,
+                       const std::string& dir);
 
 }  // namespace flurry::study

@@ -1,7 +1,10 @@
-#include "study/charts.h"
+#include "study/outputs.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+
+#include "io/output_file.h"
 
 namespace flurry::study {
 namespace {
@@ -15,6 +18,12 @@ std::string shellWord(std::string_view text) {
 }
 
 }  // namespace
+
+Status writeStudyFile(const std::string& dir, const std::string& name, const std::string& text) {
+  io::OutputFile f((std::filesystem::path(dir) / name).string());
+  if (f.ok()) std::fputs(text.c_str(), f.file());
+  return f.commit();
+}
 
 ChartRun drawCharts(std::string_view kind, const std::string& folder) {
   // Debian's matplotlib lives with /usr/bin/python3; a python3 first in PATH may lack it.
