@@ -19,6 +19,7 @@
 #include "cli/interrupt.h"
 #include "cli/validators.h"
 #include "media/image.h"
+#include "pipeline/frame_loops.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/overlays.h"
 #include "pipeline/progress.h"
@@ -39,31 +40,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The encoder's threads and the frame writer run this much nicer than the drawing thread
-// (media::EncodeSettings::threadNice): with frames queued they can wait, while every
-// millisecond the drawing waits for a core is lost (snow, 2 cores: 13.2 s against 13.9 s).
-constexpr int kEncoderNice = 10;
-
-// The output folder exists (created if need be) and accepts a file.
-bool prepareFolder(const std::string& dir, std::string& error) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  const fs::path probe = fs::path(dir) / (".flurry-probe-" + std::to_string(::getpid()));
-  std::FILE* f = ec ? nullptr : std::fopen(probe.c_str(), "wb");
-  if (!f) {
-    error = dir + ": cannot write frames into this folder; choose a writable --frames DIR";
-    return false;
-  }
-  std::fclose(f);
-  fs::remove(probe, ec);
-  return true;
-}
-
-// Why the feed ended, said once, as an exit code (0 when it simply finished): a blow-up is the
-// scene's, named by its file; an interrupt is said only where no later line says it.
-int reportFeedEnd(const pipeline::RenderOptions& o, const pipeline::SimulationFeed& feed,
-                  bool sayInterrupted = true) {
-  const Status end = feed.end();
+// Why the loop ended, said once, as an exit code (0 when the clip simply finished): a blow-up is
+// the scene's, named by its file; an interrupt is said only where no later line says it.
+int reportEnd(const pipeline::RenderOptions& o, const Status& end, bool sayInterrupted = true) {
   if (end) return kOk;
   Error error = end.error();
   if (error.kind == ErrorKind::Interrupted && !sayInterrupted) return kInterruptedExit;
@@ -80,29 +59,13 @@ std::function<void()> prewarmShown(const pipeline::SimulationFeed& feed,
   };
 }
 
-// Simulates at dt (on the feed's thread, a frame ahead) and draws the last state at or before
-// each frame's time into the pipeline. Returns an exit code; on Ctrl-C it stops after the frame
-// being drawn (kInterruptedExit).
-int renderFrames(const pipeline::RenderOptions& o, const render::View& view, double start,
-                 pipeline::SimulationFeed& feed, render::Renderer& renderer,
-                 pipeline::FramePipeline& pipeline, pipeline::Progress& progress,
-                 pipeline::FrameOverlays* overlays) {
-  pipeline::SimulationFeed::Frame frame;
-  const auto waiting = prewarmShown(feed, progress, start);
-  while (feed.next(frame, waiting)) {
-    if (interrupted()) return kInterruptedExit;
-    media::Image* image = pipeline.acquire();
-    if (!image) {  // the writer failed: say why, stop drawing
-      const Status drained = pipeline.drain();
-      return drained ? kBadInput : report(drained.error(), "flurry render");
-    }
-    renderer.render(*frame.list, view, frame.time, *image);
-    if (overlays) overlays->draw(*image, frame);
-    feed.release();
-    pipeline.submit(image, frame.index);
-    progress.update(pipeline.written());
-  }
-  return reportFeedEnd(o, feed, /*sayInterrupted=*/false);  // the clip's end says it
+pipeline::LoopCallbacks callbacks(pipeline::SimulationFeed* feed, pipeline::Progress& progress,
+                                  double start) {
+  pipeline::LoopCallbacks c;
+  if (feed) c.waiting = prewarmShown(*feed, progress, start);
+  c.drawn = [&progress](std::int64_t written) { progress.update(written); };
+  c.stop = interrupted;
+  return c;
 }
 
 // The still: the feed's one frame drawn, with its overlays, and written as a PNG (to a temporary
@@ -110,101 +73,37 @@ int renderFrames(const pipeline::RenderOptions& o, const render::View& view, dou
 int renderStill(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
                 pipeline::Progress& progress, pipeline::SimulationFeed& feed,
                 render::Renderer& renderer, pipeline::FrameOverlays* overlays) {
-  pipeline::SimulationFeed::Frame frame;
-  if (!feed.next(frame, prewarmShown(feed, progress, p.start))) {
-    progress.end();
-    return reportFeedEnd(o, feed);
-  }
-  media::Image image;
-  renderer.render(*frame.list, p.view, frame.time, image);
-  if (overlays) overlays->draw(image, frame);
-  feed.release();
+  auto still =
+      pipeline::drawStill(p.view, feed, renderer, overlays, prewarmShown(feed, progress, p.start));
+  progress.end();
+  if (!still) return reportEnd(o, still.error());
   std::error_code ec;  // a folder that cannot be made shows as writePng's error
   if (const fs::path parent = fs::path(o.video.output).parent_path(); !parent.empty())
     fs::create_directories(parent, ec);
-  if (Status written = media::writePng(image, o.video.output); !written)
+  if (Status written = media::writePng(still->image, o.video.output); !written)
     return report(written.error(), "flurry render");
   if (!o.quiet)
     std::fprintf(stderr,
                  "flurry render: %s: frame %" PRId64 ", %.4g s into the clip (t = %.4g s), %dx%d\n",
-                 o.video.output.c_str(), frame.index, double(frame.index) / p.simFps, frame.time,
+                 o.video.output.c_str(), still->frame, double(still->frame) / p.simFps, still->time,
                  p.view.width, p.view.height);
   return kOk;
 }
 
-// Copies `tile` into the sheet at column c, row r.
-void placeTile(const media::Image& tile, int c, int r, media::Image& sheet) {
-  for (int y = 0; y < tile.height; ++y)
-    std::memcpy(sheet.pixel(c * tile.width, r * tile.height + y), tile.pixel(0, y),
-                std::size_t(tile.width) * 4);
-}
-
-// The sheet: each chosen frame drawn at the tile's size with its overlays (or, without any, its
-// time), placed left to right, top to bottom; one PNG (a temporary name, renamed when complete).
+// The sheet, one PNG (a temporary name, renamed when complete).
 int renderSheet(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
                 pipeline::SimulationFeed& feed, render::Renderer& renderer,
                 pipeline::FrameOverlays* overlays, render::Font& font) {
-  media::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
-  render::Overlay label;
-  label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
-  label.size = 40;
-  label.box = true;
-  std::size_t next = 0;
-  pipeline::SimulationFeed::Frame frame;
-  while (next < p.sheetFrames.size() && feed.next(frame)) {
-    if (frame.index == p.sheetFrames[next]) {
-      renderer.render(*frame.list, p.view, frame.time, tile);
-      if (overlays) overlays->draw(tile, frame);
-      char text[64];
-      std::snprintf(text, sizeof text, "t = %.2f s", frame.time);
-      if (!overlays) render::drawText(tile, font, text, label);  // a scene's HUD says it itself
-      placeTile(tile, int(next) % p.columns, int(next) / p.columns, sheet);
-      ++next;
-    }
-    feed.release();
-  }
-  if (next < p.sheetFrames.size()) {
-    return reportFeedEnd(o, feed);
-  }
-  if (Status written = media::writePng(sheet, o.video.output); !written)
+  auto sheet = pipeline::drawSheet(p, feed, renderer, overlays, font);
+  if (!sheet) return reportEnd(o, sheet.error());
+  if (Status written = media::writePng(*sheet, o.video.output); !written)
     return report(written.error(), "flurry render");
   if (!o.quiet)
     std::fprintf(stderr,
                  "flurry render: %s: %dx%d sheet of frames %" PRId64 "..%" PRId64 ", %dx%d\n",
                  o.video.output.c_str(), p.columns, p.rows, p.sheetFrames.front(),
-                 p.sheetFrames.back(), sheet.width, sheet.height);
+                 p.sheetFrames.back(), sheet->width, sheet->height);
   return kOk;
-}
-
-// The GL context and the renderer, made before any output is opened: a machine without a
-// usable GL leaves nothing behind.
-Result<std::unique_ptr<render::Renderer>> createRenderer(
-    const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
-    std::unique_ptr<render::GlContext>& context) {
-  const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
-                                  : o.gl == "egl"  ? render::Backend::Egl
-                                                   : render::Backend::Auto;
-  // Multisampled frames are fill-bound: llvmpipe's threads rasterise them faster. Without MSAA
-  // (many small sprites) the drawing thread does it for half the CPU (render/context.h).
-  render::ContextResult made = render::createContext(backend, render::rasterFor(p.view.msaa));
-  if (!made)
-    return Error{ErrorKind::NoGl, "no GL context (--gl " + o.gl + "): " + made.error().message, {}};
-  context = std::move(*made);
-  auto created = render::Renderer::create(*context, p.view.width, p.view.height, p.view.msaa);
-  if (!created) return pipeline::sizeError(created.error(), o, p.scene);
-  return std::move(*created);
-}
-
-// The PNG folder and the video's temporary for frames of width x height, opened last of all.
-Result<std::unique_ptr<media::VideoEncoder>> openOutputs(pipeline::RenderOptions& o,
-                                                         const pipeline::RenderPlan& p, int width,
-                                                         int height) {
-  std::string error;
-  if (!o.frames.empty() && !prepareFolder(o.frames, error)) return badInput(error);
-  if (o.video.output.empty()) return std::unique_ptr<media::VideoEncoder>();
-  auto video = pipeline::openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
-  if (!video) return badInput(error);
-  return video;
 }
 
 void printSummary(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
@@ -221,128 +120,37 @@ void printSummary(const pipeline::RenderOptions& o, const pipeline::RenderPlan& 
                  context.backendName().c_str(), wall);
 }
 
-// One tile of a --compare clip: its simulation, overlays and the last frame it drew.
-struct CompareTile {
-  std::unique_ptr<pipeline::SimulationFeed> feed;
-  std::unique_ptr<pipeline::FrameOverlays> overlays;
-  media::Image last;
-  bool ended = false;
-  double blewUpAt = -1;  // s; < 0: did not blow up
-};
-
-// The tile's next frame into tile.last, labelled; once its run has blown up, its last good frame
-// stays, dimmed, with the time. False if the run ended otherwise (interrupted, out of memory).
-bool drawTile(CompareTile& tile, const std::string& label, const pipeline::RenderPlan& p,
-              render::Renderer& renderer, render::Font& font) {
-  render::Overlay top;
-  top.anchor = render::Overlay::Anchor::Top;
-  top.size = 40;
-  top.box = true;
-  if (tile.ended) return tile.blewUpAt >= 0;
-  pipeline::SimulationFeed::Frame frame;
-  if (tile.feed->next(frame)) {
-    renderer.render(*frame.list, p.view, frame.time, tile.last);
-    if (tile.overlays)  // the scene's HUD says what it wants; a label would cover it
-      tile.overlays->draw(tile.last, frame);
-    else
-      render::drawText(tile.last, font, label, top);
-    tile.feed->release();
-    return true;
-  }
-  tile.ended = true;
-  if (const Status end = tile.feed->end(); end || end.error().kind != ErrorKind::BlowUp)
-    return false;
-  tile.blewUpAt = tile.feed->blowUpTime();
-  if (tile.last.width == 0) tile.last = media::Image(p.view.width, p.view.height);
-  for (std::size_t i = 0; i < tile.last.rgba.size(); ++i)
-    if (i % 4 != 3) tile.last.rgba[i] = std::uint8_t(tile.last.rgba[i] * 2 / 5);
-  render::Overlay middle = top;
-  middle.anchor = render::Overlay::Anchor::Center;
-  char text[96];
-  std::snprintf(text, sizeof text, "%s\nblew up at t = %.4g s", label.c_str(), tile.blewUpAt);
-  render::drawText(tile.last, font, text, middle);
-  return true;
-}
-
-// Each tile's simulation feed and overlays (its model's own method and dt in the HUD).
-Result<std::vector<CompareTile>> makeTiles(const pipeline::RenderOptions& o,
-                                           const pipeline::RenderPlan& p,
-                                           const std::shared_ptr<render::Font>& font) {
-  std::vector<CompareTile> tiles(p.compared.size());
-  for (std::size_t k = 0; k < tiles.size(); ++k) {
-    auto series = pipeline::recordSeries(p.compared[k], p.view.plots, p.start, p.simFps,
-                                         render::clipFrameCount(p.duration, p.simFps), interrupted);
-    if (!series) return series.error();
-    auto overlays =
-        pipeline::FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
-                                        o.title, std::move(*series), font);
-    if (!overlays) return overlays.error();
-    tiles[k].overlays = std::move(*overlays);
-    const bool energies = tiles[k].overlays && tiles[k].overlays->needsEnergies();
-    tiles[k].feed = std::make_unique<pipeline::SimulationFeed>(
-        p.compared[k], nullptr, p.start, p.simFps, p.first, p.last, energies, false, interrupted);
-  }
-  return tiles;
-}
-
-// The frames of the clip, each the tiles' next frames side by side. An exit code: kBadInput if
-// a tile's run ended other than by blowing up (or the pipeline failed), kInterruptedExit on
-// Ctrl-C.
-int drawComparedFrames(const pipeline::RenderPlan& p, std::vector<CompareTile>& tiles,
-                       render::Renderer& renderer, render::Font& font,
-                       pipeline::FramePipeline& pipeline, pipeline::Progress& progress) {
-  const int width = p.view.width * p.columns, height = p.view.height * p.rows;
-  for (std::int64_t f = p.first; f < p.last; ++f) {
-    media::Image* image = pipeline.acquire();
-    if (interrupted() || !image) return image ? kInterruptedExit : kBadInput;
-    if (image->width != width || image->height != height) *image = media::Image(width, height);
-    for (std::size_t k = 0; k < tiles.size(); ++k) {
-      if (!drawTile(tiles[k], p.comparedLabels[k], p, renderer, font)) {
-        const Status end = tiles[k].feed->end();
-        return !end && end.error().kind == ErrorKind::Interrupted ? kInterruptedExit : kBadInput;
-      }
-      placeTile(tiles[k].last, int(k) % p.columns, int(k) / p.columns, *image);
-    }
-    pipeline.submit(image, f);
-    progress.update(pipeline.written());
-  }
-  return kOk;
-}
-
-// --compare: each frame of the clip is the tiles' frames side by side, each tile the scene under
-// one choice; a tile whose run blows up holds its last good frame, dimmed, and the clip goes on.
+// --compare: each frame of the clip is the tiles' frames side by side (pipeline::CompareTiles).
 int runCompare(pipeline::RenderOptions& o, pipeline::RenderPlan& p, render::Renderer& renderer,
                pipeline::Progress& progress, const std::shared_ptr<render::Font>& font) {
-  auto tiles = makeTiles(o, p, font);
+  auto tiles = pipeline::CompareTiles::create(o, p, font, interrupted);
   if (!tiles && tiles.error().kind == ErrorKind::Interrupted)
     return reportInterruptedBeforeFrames("flurry render");
   if (!tiles) return report(tiles.error(), "flurry render");
-  auto video = openOutputs(o, p, p.view.width * p.columns, p.view.height * p.rows);
+  const int width = p.view.width * p.columns, height = p.view.height * p.rows;
+  auto video = pipeline::openOutputs(o, p, width, height);
   if (!video) return report(video.error(), "flurry render");
   media::VideoEncoder* clip = video->get();
-  pipeline::FramePipeline pipeline(std::move(*video), o.frames, p.view.width * p.columns,
-                                   p.view.height * p.rows, 2, kEncoderNice);
-  const int code = drawComparedFrames(p, *tiles, renderer, *font, pipeline, progress);
+  pipeline::FramePipeline pipeline(std::move(*video), o.frames, width, height, 2,
+                                   pipeline::kEncoderNice);
+  const Status drawn = (*tiles)->draw(p, renderer, pipeline, callbacks(nullptr, progress, 0));
   progress.end();
-  if (code == kBadInput) {
-    if (const Status drained = pipeline.drain(); !drained)
-      return report(drained.error(), "flurry render");
-    std::cerr << "flurry render: a tile's run failed\n";
-    return code;
-  }
+  const bool stopped = !drawn && drawn.error().kind == ErrorKind::Interrupted;
+  if (!drawn && !stopped) return report(drawn.error(), "flurry render");
   std::string target;
-  const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
-                                  code == kInterruptedExit, target);
+  const int finished =
+      finishClip(pipeline, "flurry render", clip ? o.video.output : "", stopped, target);
   if (finished != kOk || o.quiet) return finished;
-  for (std::size_t k = 0; k < tiles->size(); ++k)
-    if ((*tiles)[k].blewUpAt >= 0)
+  for (std::size_t k = 0; k < (*tiles)->size(); ++k)
+    if ((*tiles)->blewUpAt(k) >= 0)
       std::fprintf(stderr,
                    "flurry render: tile %zu (%s) blew up at t = %.4g s; its last good frame is "
                    "held, dimmed\n",
-                   k + 1, p.comparedLabels[k].c_str(), (*tiles)[k].blewUpAt);
+                   k + 1, p.comparedLabels[k].c_str(), (*tiles)->blewUpAt(k));
   if (clip)
     std::fprintf(stderr, "flurry render: %s, %zu tiles %dx%d\n",
-                 pipeline::describeVideo(target, *clip).c_str(), tiles->size(), p.columns, p.rows);
+                 pipeline::describeVideo(target, *clip).c_str(), (*tiles)->size(), p.columns,
+                 p.rows);
   return kOk;
 }
 
@@ -357,19 +165,21 @@ int renderClip(pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
                pipeline::SimulationFeed& feed, render::Renderer& renderer,
                const render::GlContext& context, pipeline::FrameOverlays* overlays,
                pipeline::Progress& progress) {
-  auto video = openOutputs(o, p, p.view.width, p.view.height);
+  auto video = pipeline::openOutputs(o, p, p.view.width, p.view.height);
   if (!video) return report(video.error(), "flurry render");
   media::VideoEncoder* clip = video->get();
   pipeline::FramePipeline pipeline(std::move(*video), o.frames, p.view.width, p.view.height, 2,
-                                   kEncoderNice);
-  const int code = renderFrames(o, p.view, p.start, feed, renderer, pipeline, progress, overlays);
+                                   pipeline::kEncoderNice);
+  const Status drawn = pipeline::drawClip(p.view, feed, renderer, pipeline, overlays,
+                                          callbacks(&feed, progress, p.start));
   progress.end();
-  if (code != kOk && code != kInterruptedExit) return code;
+  const bool stopped = !drawn && drawn.error().kind == ErrorKind::Interrupted;
+  if (!drawn && !stopped) return reportEnd(o, drawn);
   std::string target;
-  const int finished = finishClip(pipeline, "flurry render", clip ? o.video.output : "",
-                                  code == kInterruptedExit, target);
+  const int finished =
+      finishClip(pipeline, "flurry render", clip ? o.video.output : "", stopped, target);
   if (finished != kOk) return finished;
-  if (code == kOk && recordsChunk(o)) {
+  if (!stopped && recordsChunk(o)) {
     if (Status ok =
             bake::writeChunkRecord(pipeline::chunkIdentity(o, p), o.frames, feed.stateHashes());
         !ok)
@@ -436,7 +246,7 @@ int runRender(pipeline::RenderOptions o) {
   if (!font) return report(font.error(), "flurry render");
   std::unique_ptr<render::GlContext> context;
   if (!p.compared.empty()) {
-    auto renderer = createRenderer(o, p, context);
+    auto renderer = pipeline::createRenderer(o, p, context);
     if (!renderer) return report(renderer.error(), "flurry render");
     return runCompare(o, p, **renderer, progress, *font);
   }
@@ -451,7 +261,7 @@ int runRender(pipeline::RenderOptions o) {
                  : std::make_unique<pipeline::SimulationFeed>(
                        p.scene.model, std::move(p.resumed), p.start, p.simFps, p.first, p.last,
                        *overlays && (*overlays)->needsEnergies(), recordsChunk(o), interrupted);
-  auto renderer = createRenderer(o, p, context);
+  auto renderer = pipeline::createRenderer(o, p, context);
   if (!renderer) return report(renderer.error(), "flurry render");
   if (interrupted()) return reportInterruptedBeforeFrames("flurry render");
   if (pipeline::isStill(o)) return renderStill(o, p, progress, *feed, **renderer, overlays->get());

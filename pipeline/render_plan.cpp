@@ -174,7 +174,10 @@ Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
   const std::string path = (fs::path(o.from) / c.file).string();
   // Its header first, against every field of the manifest it vouches for (the method above
   // all: sim::loadCheckpoint takes the model's), then its state.
-  auto bytes = io::readFile(path);
+  // At most the size of a checkpoint of this scene (the model fixes its arrays' lengths): a
+  // large file that is no checkpoint of it is refused by its size, not read.
+  p.resumed = sim::Simulation::create(p.scene.model);
+  auto bytes = io::readFile(path, sim::checkpointSize(*p.resumed), "checkpoint");
   if (!bytes) return bytes.error();
   auto header = sim::readCheckpointInfo(*bytes);
   if (!header) return badInput(header.error().message, SourceLocation{path});
@@ -188,7 +191,6 @@ Status resumeFromBake(const RenderOptions& o, RenderPlan& p) {
                   c.step);
     return badInput(why, SourceLocation{path});
   }
-  p.resumed = sim::Simulation::create(p.scene.model);
   auto info = sim::loadCheckpoint(*bytes, *p.resumed);
   if (!info) return badInput(info.error().message, SourceLocation{path});
   p.bakedCheckpoint = k - 1;

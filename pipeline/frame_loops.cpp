@@ -1,0 +1,204 @@
+#include "pipeline/frame_loops.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include "io/output_file.h"
+#include "pipeline/clip_preparation.h"
+#include "pipeline/encode_options.h"
+
+namespace flurry::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Copies `tile` into the sheet at column c, row r.
+void placeTile(const media::Image& tile, int c, int r, media::Image& sheet) {
+  for (int y = 0; y < tile.height; ++y)
+    std::memcpy(sheet.pixel(c * tile.width, r * tile.height + y), tile.pixel(0, y),
+                std::size_t(tile.width) * 4);
+}
+
+// The writer failed (acquire() gave no image): its error.
+Status writerError(FramePipeline& out) {
+  if (Status drained = out.drain(); !drained) return drained;
+  return badInput("the frame writer stopped");  // not reached: a writer fails with its error
+}
+
+Status interruptedStatus() {
+  return Error{ErrorKind::Interrupted, "interrupted", {}};
+}
+
+}  // namespace
+
+Result<std::unique_ptr<render::Renderer>> createRenderer(
+    const RenderOptions& o, const RenderPlan& p, std::unique_ptr<render::GlContext>& context) {
+  const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
+                                  : o.gl == "egl"  ? render::Backend::Egl
+                                                   : render::Backend::Auto;
+  // Multisampled frames are fill-bound: llvmpipe's threads rasterise them faster. Without MSAA
+  // (many small sprites) the drawing thread does it for half the CPU (render/context.h).
+  render::ContextResult made = render::createContext(backend, render::rasterFor(p.view.msaa));
+  if (!made)
+    return Error{ErrorKind::NoGl, "no GL context (--gl " + o.gl + "): " + made.error().message, {}};
+  context = std::move(*made);
+  auto created = render::Renderer::create(*context, p.view.width, p.view.height, p.view.msaa);
+  if (!created) return sizeError(created.error(), o, p.scene);
+  return std::move(*created);
+}
+
+Result<std::unique_ptr<media::VideoEncoder>> openOutputs(const RenderOptions& o,
+                                                         const RenderPlan& p, int width,
+                                                         int height) {
+  if (!o.frames.empty() && !io::writableFolder(o.frames))
+    return badInput(o.frames +
+                    ": cannot write frames into this folder; choose a writable --frames DIR");
+  if (o.video.output.empty()) return std::unique_ptr<media::VideoEncoder>();
+  std::string error;
+  auto video = openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
+  if (!video) return badInput(error);
+  return video;
+}
+
+Status drawClip(const render::View& view, SimulationFeed& feed, render::Renderer& renderer,
+                FramePipeline& out, FrameOverlays* overlays, const LoopCallbacks& callbacks) {
+  SimulationFeed::Frame frame;
+  while (feed.next(frame, callbacks.waiting)) {
+    if (callbacks.stop && callbacks.stop()) return interruptedStatus();
+    media::Image* image = out.acquire();
+    if (!image) return writerError(out);
+    renderer.render(*frame.list, view, frame.time, *image);
+    if (overlays) overlays->draw(*image, frame);
+    feed.release();
+    out.submit(image, frame.index);
+    if (callbacks.drawn) callbacks.drawn(out.written());
+  }
+  return feed.end();
+}
+
+Result<Still> drawStill(const render::View& view, SimulationFeed& feed, render::Renderer& renderer,
+                        FrameOverlays* overlays, const std::function<void()>& waiting) {
+  SimulationFeed::Frame frame;
+  if (!feed.next(frame, waiting)) {
+    const Status end = feed.end();
+    return end ? Error{ErrorKind::BadInput, "the clip has no frame to draw", {}} : end.error();
+  }
+  Still still;
+  renderer.render(*frame.list, view, frame.time, still.image);
+  if (overlays) overlays->draw(still.image, frame);
+  still.frame = frame.index, still.time = frame.time;
+  feed.release();
+  return still;
+}
+
+Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
+                               render::Renderer& renderer, FrameOverlays* overlays,
+                               render::Font& font) {
+  media::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
+  render::Overlay label;
+  label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
+  label.size = 40;
+  label.box = true;
+  std::size_t next = 0;
+  SimulationFeed::Frame frame;
+  while (next < p.sheetFrames.size() && feed.next(frame)) {
+    if (frame.index == p.sheetFrames[next]) {
+      renderer.render(*frame.list, p.view, frame.time, tile);
+      if (overlays) overlays->draw(tile, frame);
+      char text[64];
+      std::snprintf(text, sizeof text, "t = %.2f s", frame.time);
+      if (!overlays) render::drawText(tile, font, text, label);  // a scene's HUD says it itself
+      placeTile(tile, int(next) % p.columns, int(next) / p.columns, sheet);
+      ++next;
+    }
+    feed.release();
+  }
+  if (next < p.sheetFrames.size()) {
+    const Status end = feed.end();
+    return end ? Error{ErrorKind::BadInput, "the clip ended before the sheet's frames", {}}
+               : end.error();
+  }
+  return sheet;
+}
+
+Result<std::unique_ptr<CompareTiles>> CompareTiles::create(const RenderOptions& o,
+                                                           const RenderPlan& p,
+                                                           std::shared_ptr<render::Font> font,
+                                                           const sim::StopToken& stop) {
+  std::unique_ptr<CompareTiles> out(new CompareTiles());
+  out->font_ = font;
+  out->tiles_.resize(p.compared.size());
+  for (std::size_t k = 0; k < out->tiles_.size(); ++k) {
+    Tile& tile = out->tiles_[k];
+    auto series = recordSeries(p.compared[k], p.view.plots, p.start, p.simFps,
+                               render::clipFrameCount(p.duration, p.simFps), stop);
+    if (!series) return series.error();
+    auto overlays = FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
+                                          o.title, std::move(*series), font);
+    if (!overlays) return overlays.error();
+    tile.overlays = std::move(*overlays);
+    const bool energies = tile.overlays && tile.overlays->needsEnergies();
+    tile.feed = std::make_unique<SimulationFeed>(p.compared[k], nullptr, p.start, p.simFps, p.first,
+                                                 p.last, energies, false, stop);
+  }
+  return out;
+}
+
+// The tile's next frame into tile.last, labelled; once its run has blown up, its last good frame
+// stays, dimmed, with the time. False if the run ended otherwise (interrupted, out of memory).
+bool CompareTiles::drawTile(Tile& tile, const std::string& label, const RenderPlan& p,
+                            render::Renderer& renderer) {
+  render::Overlay top;
+  top.anchor = render::Overlay::Anchor::Top;
+  top.size = 40;
+  top.box = true;
+  if (tile.ended) return tile.blewUpAt >= 0;
+  SimulationFeed::Frame frame;
+  if (tile.feed->next(frame)) {
+    renderer.render(*frame.list, p.view, frame.time, tile.last);
+    if (tile.overlays)  // the scene's HUD says what it wants; a label would cover it
+      tile.overlays->draw(tile.last, frame);
+    else
+      render::drawText(tile.last, *font_, label, top);
+    tile.feed->release();
+    return true;
+  }
+  tile.ended = true;
+  if (const Status end = tile.feed->end(); end || end.error().kind != ErrorKind::BlowUp)
+    return false;
+  tile.blewUpAt = tile.feed->blowUpTime();
+  if (tile.last.width == 0) tile.last = media::Image(p.view.width, p.view.height);
+  for (std::size_t i = 0; i < tile.last.rgba.size(); ++i)
+    if (i % 4 != 3) tile.last.rgba[i] = std::uint8_t(tile.last.rgba[i] * 2 / 5);
+  render::Overlay middle = top;
+  middle.anchor = render::Overlay::Anchor::Center;
+  char text[96];
+  std::snprintf(text, sizeof text, "%s\nblew up at t = %.4g s", label.c_str(), tile.blewUpAt);
+  render::drawText(tile.last, *font_, text, middle);
+  return true;
+}
+
+Status CompareTiles::draw(const RenderPlan& p, render::Renderer& renderer, FramePipeline& out,
+                          const LoopCallbacks& callbacks) {
+  const int width = p.view.width * p.columns, height = p.view.height * p.rows;
+  for (std::int64_t f = p.first; f < p.last; ++f) {
+    media::Image* image = out.acquire();
+    if (!image) return writerError(out);
+    if (callbacks.stop && callbacks.stop()) return interruptedStatus();
+    if (image->width != width || image->height != height) *image = media::Image(width, height);
+    for (std::size_t k = 0; k < tiles_.size(); ++k) {
+      if (!drawTile(tiles_[k], p.comparedLabels[k], p, renderer)) {
+        const Status end = tiles_[k].feed->end();
+        if (!end && end.error().kind == ErrorKind::Interrupted) return end;
+        return badInput("a tile's run failed");
+      }
+      placeTile(tiles_[k].last, int(k) % p.columns, int(k) / p.columns, *image);
+    }
+    out.submit(image, f);
+    if (callbacks.drawn) callbacks.drawn(out.written());
+  }
+  return {};
+}
+
+}  // namespace flurry::pipeline

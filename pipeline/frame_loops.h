@@ -1,0 +1,102 @@
+// The frame loops of a render, after the plan and the preparation (pipeline/render_plan.h): the
+// GL renderer and the outputs opened, then the feed's frames drawn with their overlays into a
+// clip, one still, a contact sheet, or --compare's tiles side by side. They return what happened
+// as a Status (the feed's end: a blow-up or an interrupt; the writer's error); the command prints
+// and maps it to an exit code.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "media/image.h"
+#include "media/video.h"
+#include "pipeline/frame_pipeline.h"
+#include "pipeline/overlays.h"
+#include "pipeline/render_plan.h"
+#include "pipeline/simulation_feed.h"
+#include "render/context.h"
+#include "render/renderer.h"
+#include "render/text.h"
+
+namespace flurry::pipeline {
+
+// The encoder's threads and the frame writer run this much nicer than the drawing thread
+// (media::EncodeSettings::threadNice): with frames queued they can wait, while every
+// millisecond the drawing waits for a core is lost (snow, 2 cores: 13.2 s against 13.9 s).
+inline constexpr int kEncoderNice = 10;
+
+// The GL context (--gl's backend) and the renderer at the view's size, made before any output is
+// opened: a machine without a usable GL leaves nothing behind. NoGl, or a size the GL cannot
+// draw (sizeError).
+Result<std::unique_ptr<render::Renderer>> createRenderer(
+    const RenderOptions& o, const RenderPlan& p, std::unique_ptr<render::GlContext>& context);
+
+// The PNG folder (--frames) and the video's temporary for frames of width x height, opened last
+// of all; null without -o.
+Result<std::unique_ptr<media::VideoEncoder>> openOutputs(const RenderOptions& o,
+                                                         const RenderPlan& p, int width,
+                                                         int height);
+
+// What the loops report as they go.
+struct LoopCallbacks {
+  std::function<void()> waiting;            // while the first frame is simulated (the prewarm)
+  std::function<void(std::int64_t)> drawn;  // frames written so far
+  sim::StopToken stop;                      // polled between frames: Interrupted
+};
+
+// The feed's frames drawn into `out` until the clip ends: OK, or the feed's end (BlowUp,
+// Interrupted, out of memory), Interrupted by `stop`, or the writer's error.
+Status drawClip(const render::View& view, SimulationFeed& feed, render::Renderer& renderer,
+                FramePipeline& out, FrameOverlays* overlays, const LoopCallbacks& callbacks);
+
+// The feed's one frame drawn with its overlays.
+struct Still {
+  media::Image image;
+  std::int64_t frame = 0;
+  double time = 0;  // simulated s
+};
+Result<Still> drawStill(const render::View& view, SimulationFeed& feed, render::Renderer& renderer,
+                        FrameOverlays* overlays, const std::function<void()>& waiting);
+
+// --sheet: each of p.sheetFrames drawn at the tile's size with its overlays (or, without any,
+// its time), placed left to right, top to bottom.
+Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
+                               render::Renderer& renderer, FrameOverlays* overlays,
+                               render::Font& font);
+
+// --compare: one tile per p.compared model, each its own feed and overlays (its model's method
+// and dt in the HUD); a tile whose run blows up holds its last good frame, dimmed, and the clip
+// goes on.
+class CompareTiles {
+ public:
+  // The tiles' series recorded (their plots), their feeds started. Interrupted by `stop`.
+  static Result<std::unique_ptr<CompareTiles>> create(const RenderOptions& o, const RenderPlan& p,
+                                                      std::shared_ptr<render::Font> font,
+                                                      const sim::StopToken& stop);
+  // The clip's frames, each the tiles' next frames side by side, into `out`. BadInput "a tile's
+  // run failed" if one ended other than by blowing up; Interrupted; the writer's error.
+  Status draw(const RenderPlan& p, render::Renderer& renderer, FramePipeline& out,
+              const LoopCallbacks& callbacks);
+  // The simulated time tile k blew up at; < 0 if it did not.
+  double blewUpAt(std::size_t k) const { return tiles_[k].blewUpAt; }
+  std::size_t size() const { return tiles_.size(); }
+
+ private:
+  struct Tile {
+    std::unique_ptr<SimulationFeed> feed;
+    std::unique_ptr<FrameOverlays> overlays;
+    media::Image last;
+    bool ended = false;
+    double blewUpAt = -1;
+  };
+  bool drawTile(Tile& tile, const std::string& label, const RenderPlan& p,
+                render::Renderer& renderer);
+  std::vector<Tile> tiles_;
+  std::shared_ptr<render::Font> font_;
+};
+
+}  // namespace flurry::pipeline
