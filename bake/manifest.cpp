@@ -372,11 +372,14 @@ Status checkBakedCheckpoint(const std::string& dir, const BakeManifest& m, const
       {info.dt == m.dt, "dt", jf::exact(m.dt), jf::exact(info.dt)},
   };
   for (const auto& f : fields)
-    if (!f.same)
-      return badInput("'" + std::string(f.field) + "' is " + f.says + ", where the header of " +
-                          c.file + " (the checkpoint it vouches for) says " + f.header +
-                          ": the manifest or the file is not the bake's; " + kRemedy,
-                      SourceLocation{manifestPath(dir)});
+    if (!f.same) {
+      // Appended, not "'" + string: GCC 12 warns falsely (-Wrestrict) on the inlined concatenation.
+      std::string why(1, '\'');
+      why.append(f.field).append("' is ").append(f.says).append(", where the header of ");
+      why.append(c.file).append(" (the checkpoint it vouches for) says ").append(f.header);
+      why.append(": the manifest or the file is not the bake's; ").append(kRemedy);
+      return badInput(why, SourceLocation{manifestPath(dir)});
+    }
   return {};
 }
 

@@ -19,7 +19,7 @@ flurry_fuzz_target(fuzz_checkpoint flurry_scene flurry_sim flurry_draw_list)
 # The scene its seeds were saved from (they hold its hash).
 target_compile_definitions(fuzz_checkpoint PRIVATE
                            FLURRY_FUZZ_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_scene.toml")
-flurry_fuzz_target(fuzz_manifest flurry_cli)
-flurry_fuzz_target(fuzz_chunk flurry_cli)
+flurry_fuzz_target(fuzz_manifest flurry_bake)
+flurry_fuzz_target(fuzz_chunk flurry_bake)
 flurry_fuzz_target(fuzz_suite flurry_regress)
 flurry_fuzz_target(fuzz_font flurry_render)

@@ -310,15 +310,23 @@ Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
 
 // The fit frameWholeClip makes, to the box the bake recorded.
 void fitToBake(RenderPlan& p) {
-  if (p.bake->cameraFitted && !p.view.cameraGiven && !p.bake->bounds.empty())
-    p.view.camera = scene::fitCamera(p.bake->bounds.lo, p.bake->bounds.hi, p.scene.model.dimension,
-                                     float(p.view.width) / float(p.view.height));
+  if (!p.bake->cameraFitted || p.view.cameraGiven) return;
+  const float aspect = float(p.view.width) / float(p.view.height);
+  p.view.camera =
+      p.bake->bounds.empty()
+          ? scene::startCamera(p.scene.model, aspect)  // the clip drew nothing
+          : scene::fitCamera(p.bake->bounds.lo, p.bake->bounds.hi, p.scene.model.dimension, aspect);
 }
 
 // The camera fitted to every frame's drawn box (scene::frameWholeClip's fit), and a warning of the
-// frames whose box still leaves the view. A pass stopped early leaves the loader's camera.
+// frames whose box still leaves the view.
 void fitToClip(const RenderOptions& o, RenderPlan& p, const sim::ClipBounds& bounds) {
-  if (bounds.stopped || bounds.all.empty()) return;
+  const float aspect = float(p.view.width) / float(p.view.height);
+  if (bounds.stopped) return;
+  if (bounds.all.empty()) {  // nothing drawn: the scenery as the start shows it
+    p.view.camera = scene::startCamera(p.scene.model, aspect);
+    return;
+  }
   p.view.camera = scene::fitCamera(bounds.all.lo, bounds.all.hi, p.scene.model.dimension,
                                    float(p.view.width) / float(p.view.height));
   const double start = p.scene.model.prewarm;

@@ -114,11 +114,13 @@ struct View {
   Blend blend = Blend::Alpha;
   float lineWidth = 1.5f;                                             // px
   Eigen::Vector3f backgroundTop{0, 0, 0}, backgroundBottom{0, 0, 0};  // equal: flat colour
+  // With [render.camera], the scene's; without, unset (a default Camera) until the render fits it
+  // to the whole clip (pipeline::prepareRender, scene::frameWholeClip).
   Camera camera;
   // > 0: settled particles that keep their look (or fade linearly) through an epoch of this many
   // seconds of simulated time are drawn once an epoch into a cached layer (render/settled_layer.h).
   double settledLayer = 0;
-  bool cameraGiven = false;  // false: fitted (the loader: initial particles; render: the clip)
+  bool cameraGiven = false;  // false: fitted to the clip by the render
   Scenery scenery;
   std::vector<Overlay> overlays;
   std::vector<Plot> plots;

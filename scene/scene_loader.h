@@ -45,10 +45,15 @@ LoadResult loadSceneFile(const std::string& path, const LoadOptions& options = {
 // stay in view: orthographic in 2D (a 20% margin each side), a perspective view from +z in 3D.
 render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension, float aspect);
 
+// The fit to the starting positions and the emitters' boxes: the defaults of a partial
+// [render.camera], and the camera of a clip that draws nothing.
+render::Camera startCamera(const sim::Model& model, float aspect);
+
 // For a view without [render.camera]: simulates the clip once (prewarm to prewarm + duration,
 // at the view's fps) and fits view.camera to every point drawn in it (sim/clip_bounds.h), for
 // the view's size. Returns the per-frame boxes (empty for a view with a camera), for a check
-// of the fit. `stop` (polled each frame) ends the pre-pass early: no fit, no boxes.
+// of the fit. `stop` (polled each frame) ends the pre-pass early: no fit, no boxes. (The render
+// itself frames the clip in its preparation pass, pipeline/clip_preparation.h.)
 std::vector<sim::Box> frameWholeClip(const sim::Model& model, double duration, render::View& view,
                                      const std::function<bool()>& stop = {});
 // `name` is used in messages in place of a file name.

@@ -29,8 +29,12 @@ void subTable(TableReader& parent, std::string_view name, F&& visit) {
   r.finish();
 }
 
-// Fits the initial particles and the emitters' boxes.
-render::Camera defaultCamera(const sim::Model& m, float aspect) {
+}  // namespace
+}  // namespace flurry::scene::detail
+
+namespace flurry::scene {
+
+render::Camera startCamera(const sim::Model& m, float aspect) {
   std::vector<Vec3> points = m.positions;
   for (const sim::Emitter& e : m.emitters) {
     points.push_back(e.boxMin);
@@ -43,6 +47,11 @@ render::Camera defaultCamera(const sim::Model& m, float aspect) {
   }
   return fitCamera(lo, hi, m.dimension, aspect);
 }
+
+}  // namespace flurry::scene
+
+namespace flurry::scene::detail {
+namespace {
 
 // The colliders as geometry to draw ([render.planes], [render.spheres]: shown by default).
 void readScenery(TableReader& r, const sim::Model& m, render::Scenery& out) {
@@ -196,8 +205,12 @@ std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, rende
   if (view.cameraGiven) return {};
   const std::int64_t frames = render::clipFrameCount(duration, view.fps);
   sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, view.fps, frames, stop);
-  if (bounds.stopped || bounds.all.empty()) return {};
   const float aspect = float(view.width) / float(view.height);
+  if (bounds.stopped) return {};
+  if (bounds.all.empty()) {  // nothing drawn: the scenery as the start shows it
+    view.camera = startCamera(m, aspect);
+    return {};
+  }
   view.camera = fitCamera(bounds.all.lo, bounds.all.hi, m.dimension, aspect);
   return std::move(bounds.frame);
 }
@@ -236,9 +249,12 @@ render::View readView(TableReader& top, sim::Model& m) {
   v.backgroundTop = rgb(color(r, "background_top", flat));
   v.backgroundBottom = rgb(color(r, "background_bottom", flat));
 
-  v.camera = defaultCamera(m, float(v.width) / float(v.height));
+  // Without [render.camera] the camera stays unset here: the render fits it to the whole clip
+  // (pipeline::prepareRender). A partial [render.camera] takes its defaults from the starting
+  // positions' fit.
   subTable(r, "camera", [&](TableReader& c) {
     v.cameraGiven = true;
+    v.camera = startCamera(m, float(v.width) / float(v.height));
     render::Camera& cam = v.camera;
     const std::string kind = c.choice("type", m.dimension == 2 ? "orthographic" : "perspective",
                                       {"perspective", "orthographic"});
