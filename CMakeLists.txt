@@ -51,7 +51,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Odeint for the accuracy reference
-# FFmpeg's libraries: video encoding in media/, decoding back in tests/video/.
+# FFmpeg's libraries: video encoding in media/, decoding back in tests/ (support/video_probe.h).
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavformat libavcodec libavfilter
                   libswscale libavutil)
 

@@ -1,3 +1,8 @@
+# The folders mirror the libraries: tests/scene/ tests scene/, tests/media/ tests media/, and
+# tests/cli/ the `flurry` command run end to end, so a library's tests are beside its name. The
+# executables and their labels (physics, cli, pixels, video, farm) group them by what they need,
+# for `ctest -L`: one executable may take sources from several folders. tests/support/ holds the
+# shared helpers; data stays where the tests name it (tests/render/golden/, scenes/, goldens.toml).
 include(GoogleTest)
 
 # Sanitizer builds: ignore the GL drivers' own process-lifetime allocations (tests/lsan.supp).
@@ -15,7 +20,7 @@ add_executable(flurry_physics_tests
   sim/stability_test.cpp
   sim/forces_test.cpp
   sim/determinism_test.cpp
-  sim/accuracy_test.cpp
+  study/accuracy_test.cpp
   sim/emitter_test.cpp
   sim/cloth_test.cpp
   sim/local_global_test.cpp
@@ -33,10 +38,10 @@ target_compile_definitions(flurry_physics_tests PRIVATE FLURRY_SOURCE_DIR="${PRO
 gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT "${test_environment}")
 
 # Scene files and the command line: bad input, exit codes, outputs never half-written.
-add_executable(flurry_cli_tests cli/scene_loader_test.cpp cli/sim_command_test.cpp
+add_executable(flurry_cli_tests scene/scene_loader_test.cpp cli/sim_command_test.cpp
                                 cli/bench_command_test.cpp cli/command_line_test.cpp
-                                cli/overlays_test.cpp cli/bake_command_test.cpp
-                                cli/output_file_test.cpp cli/architecture_doc_test.cpp)
+                                pipeline/overlays_test.cpp bake/bake_command_test.cpp
+                                io/output_file_test.cpp cli/architecture_doc_test.cpp)
 target_include_directories(flurry_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_cli_tests PRIVATE flurry_cli flurry_scene flurry_json GTest::gtest_main
                                                flurry_warnings)
@@ -49,8 +54,8 @@ gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_
 # Pixels: own executable and label, as Magnum's *GLTest. Needs a GL context (OSMesa or EGL);
 # without one every test fails and says why.
 add_executable(flurry_pixel_tests render/analytic_test.cpp render/golden_test.cpp
-                                  render/render_command_test.cpp render/compare_test.cpp
-                                  render/text_test.cpp render/bake_render_test.cpp)
+                                  cli/render_command_test.cpp media/compare_test.cpp
+                                  render/text_test.cpp bake/bake_render_test.cpp)
 target_include_directories(flurry_pixel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_pixel_tests PRIVATE flurry_render flurry_scene flurry_sim
                                                  GTest::gtest_main flurry_warnings)
@@ -68,7 +73,7 @@ target_include_directories(flurry_regress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(flurry_regress_tests PRIVATE flurry_regress GTest::gtest_main flurry_warnings)
 gtest_discover_tests(flurry_regress_tests PROPERTIES LABELS cli ENVIRONMENT "${test_environment}")
 
-add_executable(flurry_regress_command_tests regress/regress_command_test.cpp)
+add_executable(flurry_regress_command_tests cli/regress_command_test.cpp)
 target_include_directories(flurry_regress_command_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_regress_command_tests PRIVATE flurry_regress GTest::gtest_main
                                                            flurry_warnings)
@@ -85,16 +90,17 @@ set_tests_properties(Regress.ProjectGoldens PROPERTIES LABELS pixels
                                                        ENVIRONMENT "${test_environment}")
 
 # Camera maths, point ordering and the settled-layer policy, no GL: the CPU code of the pixel path
-# (flurry_camera), with the scene loader and the physics for the snow scene's draw lists.
+# (flurry_camera) and the whole-clip framing of scene/, with the scene loader and the physics for
+# the draw lists.
 add_executable(flurry_camera_tests render/camera_test.cpp render/settled_layer_test.cpp
-                                   render/framing_test.cpp)
+                                   scene/framing_test.cpp)
 target_link_libraries(flurry_camera_tests PRIVATE flurry_camera flurry_scene flurry_sim
                                                   GTest::gtest_main flurry_warnings)
 target_compile_definitions(flurry_camera_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(flurry_camera_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
 
-# Video: encode with render::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.
-add_executable(flurry_video_tests video/encoder_test.cpp video/video_command_test.cpp)
+# Video: encode with media::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.
+add_executable(flurry_video_tests media/encoder_test.cpp cli/video_command_test.cpp)
 target_include_directories(flurry_video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_video_tests PRIVATE flurry_media PkgConfig::FFMPEG GTest::gtest_main
                                                  flurry_warnings)
@@ -133,7 +139,7 @@ add_test(NAME Tools.PlotBenchDrawsEveryMethodItsFilesName
 set_tests_properties(Tools.PlotBenchDrawsEveryMethodItsFilesName PROPERTIES LABELS cli)
 
 # The farm's plans, scripts and errors, no cluster (label cli, with the other command tests).
-target_sources(flurry_cli_tests PRIVATE cli/farm_command_test.cpp)
+target_sources(flurry_cli_tests PRIVATE farm/farm_command_test.cpp)
 
 # The farm: `flurry farm` on a real single-node Slurm that each test starts from Debian's
 # packages (./flurry installs them) in a temporary folder, on free ports, and stops by the

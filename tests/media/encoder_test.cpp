@@ -12,7 +12,7 @@
 
 #include "media/video.h"
 #include "support/temp_dir.h"
-#include "video/video_probe.h"
+#include "support/video_probe.h"
 
 namespace flurry::media {
 namespace {

@@ -1,7 +1,7 @@
 // `flurry farm slurm` and `flurry farm status` without a cluster: the chunks split the clip,
 // the scripts and farm.json are written, bad input is refused with its place, and the status of
 // a folder no job has touched lists everything as missing with the line that submits it all.
-// The runs through a real Slurm are tests/farm/ (label farm).
+// The runs through a real Slurm are clip_test.py and sweep_test.py beside this file (label farm).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 

@@ -20,7 +20,7 @@
 #include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
-#include "video/video_probe.h"
+#include "support/video_probe.h"
 
 namespace flurry::media {
 namespace {
