@@ -20,7 +20,6 @@ struct CompareOptions {
 };
 
 constexpr int kSizesDiffer = 3;  // a verdict of compare's, not an error
-constexpr int kUnreadable = exitCode(ErrorKind::Unreadable);
 
 int runCompare(const CompareOptions& o) {
   Result<media::Image> readA = media::readImage(o.a);

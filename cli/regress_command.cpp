@@ -2,10 +2,6 @@
 //  [--filter GLOB] [--jobs N] [--gl B] [-q]`: every case's frames drawn and compared with their
 // goldens; report.html, results.json and junit.xml in the report folder. Exit codes as
 // `flurry compare`: 0 all pass, 1 warnings, 2 failures (or a bad suite), 4 a case could not run.
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -19,11 +15,10 @@
 #include "cli/interrupt.h"
 #include "cli/validators.h"
 #include "io/output_file.h"
-#include "media/compare.h"
 #include "pipeline/regress_frames.h"
 #include "regress/golden.h"
+#include "regress/judge.h"
 #include "regress/report.h"
-#include "regress/ssim.h"
 
 namespace flurry::cli {
 namespace {
@@ -38,118 +33,15 @@ struct RegressOptions {
   bool quiet = false;
 };
 
-// What every frame is judged with: this machine's GL and where things go.
+// What every frame is judged with, and the options.
 struct RunContext {
   const RegressOptions* o = nullptr;
-  std::string goldens, report, slug;
-  regress::RunInfo info;
+  regress::JudgeContext judge;
 };
 
 std::string glString(render::GlContext& context, GLenum name) {
   const GLubyte* s = context.gl().GetString(name);
   return s ? reinterpret_cast<const char*>(s) : "unknown";
-}
-
-// The report's copy of an image, written (atomically) beside report.html.
-std::string reportImage(const RunContext& run, const std::string& name, const media::Image& image,
-                        std::string& error) {
-  if (image.width == 0) return {};
-  if (Status written = media::writePng(image, (fs::path(run.report) / name).string()); !written) {
-    error = written.error().message;
-    return {};
-  }
-  return name;
-}
-
-regress::Sidecar sidecarFor(const RunContext& run, const regress::Case& c,
-                            const pipeline::DrawnFrame& d) {
-  regress::Sidecar s;
-  s.stateHash = d.stateHash;
-  s.flurryVersion = run.info.flurryVersion;
-  s.glRenderer = run.info.glRenderer;
-  s.glVersion = run.info.glVersion;
-  s.width = d.image.width, s.height = d.image.height;
-  s.frame = d.frame, s.time = d.time;
-  s.thresholds = c.thresholds;
-  return s;
-}
-
-// A golden that exists: compared, its hash checked (a corrupt one could not run).
-void compareWithGolden(const regress::GoldenPaths& paths, const pipeline::DrawnFrame& d,
-                       regress::FrameResult& r, media::Image& golden) {
-  Result<regress::Golden> read = regress::readGolden(paths);
-  if (!read) {
-    r.verdict = regress::Verdict::CouldNotRun;
-    r.why = read.error().message;
-    return;
-  }
-  golden = std::move(read->image);
-  r.goldenHash = read->sidecar.stateHash;
-  if (read->sidecar.frame != d.frame) {  // the golden of another frame: no verdict of this one
-    r.verdict = regress::Verdict::CouldNotRun;
-    r.why = paths.sidecar + ": the golden is of frame " + std::to_string(read->sidecar.frame) +
-            ", this case draws frame " + std::to_string(d.frame) +
-            " here: write it again with --update=all";
-    return;
-  }
-  if (golden.width != d.image.width || golden.height != d.image.height) {
-    r.verdict = r.goldenHash != d.stateHash ? regress::Verdict::PhysicsChanged
-                                            : regress::Verdict::DrawingChanged;
-    r.why = "the golden is " + std::to_string(golden.width) + "x" + std::to_string(golden.height) +
-            ", the new frame " + std::to_string(d.image.width) + "x" +
-            std::to_string(d.image.height);
-    return;
-  }
-  r.metrics = media::compareImages(d.image, golden, r.thresholds.compare);
-  r.ssim = regress::ssim(d.image, golden);
-  r.compared = true;
-  r.verdict = regress::judge(r.goldenHash, d.stateHash, r.metrics, r.ssim, r.thresholds, r.why);
-}
-
-// --update: writes the golden (and its sidecar) where it was found, or as name.png.
-void updateGolden(const RunContext& run, const regress::Case& c, const pipeline::DrawnFrame& d,
-                  const regress::GoldenPaths& paths, regress::FrameResult& r) {
-  if (Status ok = regress::writeGolden(d.image, sidecarFor(run, c, d), paths); !ok) {
-    r.verdict = regress::Verdict::CouldNotRun;
-    r.why = ok.error().message;
-    return;
-  }
-  r.verdict = regress::Verdict::Updated;
-  r.goldenHash = d.stateHash;
-  r.why = "wrote " + paths.png + " and its sidecar";
-}
-
-regress::FrameResult judgeFrame(const RunContext& run, const regress::Case& c,
-                                const pipeline::DrawnFrame& d, const std::string& name) {
-  regress::FrameResult r;
-  r.caseName = c.name, r.name = name, r.frame = d.frame, r.time = d.time;
-  r.stateHash = d.stateHash;
-  r.thresholds = c.thresholds;
-  const regress::GoldenPaths paths = regress::findGolden(run.goldens, name, run.slug);
-  const std::string& update = run.o->update;
-  media::Image golden;
-  if (update == "all" || (update == "missing" && !paths.exists)) {
-    updateGolden(run, c, d, paths, r);
-  } else if (!paths.exists) {
-    r.verdict = regress::Verdict::MissingGolden;
-    r.why = "no golden " + paths.png + " with its sidecar " +
-            fs::path(paths.sidecar).filename().string() + "; write them with --update=missing";
-  } else {
-    r.golden = paths.png;
-    compareWithGolden(paths, d, r, golden);
-  }
-  std::string error;
-  r.newImage = reportImage(run, name + ".new.png", d.image, error);
-  r.goldenImage = reportImage(run, name + ".golden.png", golden, error);
-  if (r.compared)
-    r.diff = reportImage(run, name + ".diff.png", media::errorHeatMap(d.image, golden), error);
-  if (!error.empty()) r.verdict = regress::Verdict::CouldNotRun, r.why = error;
-  return r;
-}
-
-// The golden's name of frame k of case c: the case's name, or name-fK for a case of several.
-std::string frameName(const regress::Case& c, std::size_t frames, std::int64_t k) {
-  return frames == 1 ? c.name : c.name + "-f" + std::to_string(k);
 }
 
 void printResult(const RegressOptions& o, const regress::FrameResult& r) {
@@ -160,11 +52,7 @@ void printResult(const RegressOptions& o, const regress::FrameResult& r) {
 
 // A case that could not run, named, with the reason.
 void caseFailed(const regress::Case& c, const Error& e, std::vector<regress::FrameResult>& out) {
-  regress::FrameResult r;
-  r.caseName = r.name = c.name;
-  r.verdict = regress::Verdict::CouldNotRun;
-  r.why = e.text();
-  r.thresholds = c.thresholds;
+  regress::FrameResult r = regress::caseCouldNotRun(c, e);
   if (e.kind != ErrorKind::Interrupted)  // the run's end says it once
     std::cerr << "flurry regress: case '" << c.name << "' could not run: " << e.text() << "\n";
   out.push_back(std::move(r));
@@ -180,8 +68,8 @@ void judgeGroup(const RunContext& run, const pipeline::CaseGroup& g,
     }
     const std::vector<std::int64_t>& wanted = drawn->wanted[c->name];
     for (std::int64_t k : wanted) {
-      regress::FrameResult r =
-          judgeFrame(run, *c, drawn->frames[k], frameName(*c, wanted.size(), k));
+      regress::FrameResult r = regress::judgeFrame(run.judge, *c, drawn->frames[k],
+                                                   regress::frameName(*c, wanted.size(), k));
       r.seconds = drawn->seconds / double(wanted.size() * g.cases.size());
       if (r.verdict == regress::Verdict::CouldNotRun)
         std::cerr << "flurry regress: case '" << c->name << "' could not run: " << r.why << "\n";
@@ -202,7 +90,8 @@ bool runGroups(const RunContext& run, const std::vector<pipeline::CaseGroup>& gr
   auto launch = [&] {
     for (; next < groups.size() && simulating.size() < std::size_t(run.o->jobs); ++next)
       simulating.push_back(std::async(std::launch::async, pipeline::simulateGroup,
-                                      std::cref(groups[next]), std::cref(run.report)));
+                                      std::cref(groups[next]), std::cref(run.judge.report),
+                                      sim::StopToken(interrupted)));
   };
   for (const pipeline::CaseGroup& g : groups) {
     launch();
@@ -228,77 +117,23 @@ Result<std::vector<const regress::Case*>> selectCases(const regress::Suite& suit
   return out;
 }
 
-// The report folder's lock: held by the run writing into it, from before its first image to
-// after its report, so that a report is one run's verdicts with that run's images. Two runs into
-// one folder would otherwise interleave their images and the last to finish would write its
-// verdicts over them. flock is released when the process ends, however it ends (SIGKILL too):
-// no stale lock. Refused, not waited for: a second run waiting for minutes on a long suite
-// looks hung; "give another --report" says what to do.
-constexpr const char* kReportLock = ".flurry-regress.lock";
-
-// The pid the holder wrote into the lock, for the message ("" if unreadable).
-std::string lockHolder(int fd) {
-  char text[32] = {};
-  const ssize_t n = ::pread(fd, text, sizeof text - 1, 0);
-  return n > 0 ? std::string(text, std::size_t(n)) : "";
-}
-
-// Takes the lock (its descriptor stays open until the process ends), then clears the old run's
-// report files: while this run writes its images, no report of another run shows them.
-Status lockReport(const std::string& folder) {
-  const std::string path = (fs::path(folder) / kReportLock).string();
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0)
-    return badInput(folder + ": cannot create the report's lock " + kReportLock +
-                    "; choose a writable --report DIR");
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    const std::string holder = lockHolder(fd);
-    ::close(fd);
-    return badInput(folder + ": another flurry regress" +
-                    (holder.empty() ? "" : " (pid " + holder + ")") +
-                    " is writing its report into this folder; wait for it to end, or give "
-                    "another --report DIR");
-  }
-  const std::string pid = std::to_string(::getpid());
-  // The pid is for another run's message only: a failed write just leaves it out.
-  const bool noted = ::ftruncate(fd, 0) == 0 && ::pwrite(fd, pid.data(), pid.size(), 0) > 0;
-  (void)noted;
-  std::error_code ec;
-  for (const char* name : {"report.html", "results.json", "junit.xml"})
-    fs::remove(fs::path(folder) / name, ec);
-  return {};
-}
-
-// The report folder exists, takes a file and is this run's (lockReport), found before anything
-// runs: an unwritable --report is bad input (2), as compare's unwritable --diff.
-Status prepareReport(const std::string& folder) {
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  io::OutputFile probe((fs::path(folder) / "report.html").string());  // removed, never committed
-  if (ec || !probe.ok())
-    return badInput(folder +
-                    ": cannot write the report into this folder; choose a writable "
-                    "--report DIR");
-  return lockReport(folder);
-}
-
 std::string defaultReport(const std::string& suite) {
   return (fs::path("out") / "regress" / fs::path(suite).stem()).string();
 }
 
 int finish(RunContext& run, std::vector<regress::FrameResult>& results,
            std::chrono::steady_clock::time_point start) {
-  run.info.exitCode = regress::suiteExitCode(results);
-  run.info.seconds =
+  run.judge.info.exitCode = regress::suiteExitCode(results);
+  run.judge.info.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (Status ok = regress::writeReports(run.report, run.info, results); !ok)
+  if (Status ok = regress::writeReports(run.judge.report, run.judge.info, results); !ok)
     return report(ok.error(), "flurry regress");
   int failed = 0;
   for (const auto& r : results) failed += regress::isFailure(r.verdict);
-  if (!run.o->quiet || run.info.exitCode != 0)
+  if (!run.o->quiet || run.judge.info.exitCode != 0)
     std::fprintf(stderr, "flurry regress: %zu frames, %d failed, exit %d; report %s/report.html\n",
-                 results.size(), failed, run.info.exitCode, run.report.c_str());
-  return run.info.exitCode;
+                 results.size(), failed, run.judge.info.exitCode, run.judge.report.c_str());
+  return run.judge.info.exitCode;
 }
 
 int runRegress(const RegressOptions& o) {
@@ -317,16 +152,16 @@ int runRegress(const RegressOptions& o) {
               << "): " << context.error().message << "\n";
     return kCouldNotRun;
   }
-  RunContext run{&o,
-                 o.goldens.empty() ? suite->goldens : o.goldens,
-                 o.report.empty() ? defaultReport(o.suite) : o.report,
-                 "",
-                 {}};
-  run.info = {
+  RunContext run{&o, {}};
+  run.judge.goldens = o.goldens.empty() ? suite->goldens : o.goldens;
+  run.judge.report = o.report.empty() ? defaultReport(o.suite) : o.report;
+  run.judge.update = o.update;
+  run.judge.info = {
       o.suite, FLURRY_VERSION, glString(**context, GL_RENDERER), glString(**context, GL_VERSION), 0,
       0};
-  run.slug = regress::rendererSlug(run.info.glRenderer);
-  if (Status ok = prepareReport(run.report); !ok) return report(ok.error(), "flurry regress");
+  run.judge.slug = regress::rendererSlug(run.judge.info.glRenderer);
+  if (Status ok = regress::prepareReport(run.judge.report); !ok)
+    return report(ok.error(), "flurry regress");
   std::vector<regress::FrameResult> results;
   if (!runGroups(run, pipeline::groupCases(*cases), **context, results)) {
     // Ctrl-C: the goldens written so far are whole pairs; no report of half a suite is written.

@@ -100,7 +100,8 @@ void SimulatedGroupDeleter::operator()(SimulatedGroup* g) const {
   delete g;
 }
 
-Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::string& cacheFolder) {
+Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::string& cacheFolder,
+                                        const sim::StopToken& stop) {
   const auto start = std::chrono::steady_clock::now();
   const regress::Case& first = *group.cases.front();
   Result<RenderPlan> planned = planCase(first);
@@ -122,7 +123,7 @@ Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::strin
       (fs::path(cacheFolder) / (fs::path(first.scene).stem().string() + ".method.json")).string();
   RenderOptions o;
   o.quiet = true;
-  if (Status ok = settleRender(o, p, cache, {}); !ok) return ok.error();
+  if (Status ok = settleRender(o, p, cache, stop); !ok) return ok.error();
   if (!p.prepared->end) return p.prepared->end.error();
   auto overlays = groupOverlays(p);
   if (!overlays) return overlays.error();

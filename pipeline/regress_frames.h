@@ -12,17 +12,14 @@
 
 #include "base/error.h"
 #include "media/image.h"
+#include "regress/judge.h"
 #include "regress/suite.h"
 #include "render/context.h"
+#include "sim/simulation.h"
 
 namespace flurry::pipeline {
 
-struct DrawnFrame {
-  std::int64_t frame = 0;
-  double time = 0;  // s into the clip
-  std::uint64_t stateHash = 0;
-  media::Image image;
-};
+using regress::DrawnFrame;  // regress/judge.h
 
 // Cases with the same scene, seed, method, dt and size: one simulation draws them all.
 struct CaseGroup {
@@ -48,8 +45,10 @@ using SimulatedGroupPtr = std::unique_ptr<SimulatedGroup, SimulatedGroupDeleter>
 
 // The group simulated; an Error (naming the scene) when none of its cases can run. A case whose
 // frames are past the clip is in `failed`, and the others still run. `cacheFolder` holds
-// method = "auto"'s choice, as `flurry render` keeps it beside its output.
-Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::string& cacheFolder);
+// method = "auto"'s choice, as `flurry render` keeps it beside its output. `stop` is polled
+// between steps (Interrupted).
+Result<SimulatedGroupPtr> simulateGroup(const CaseGroup& group, const std::string& cacheFolder,
+                                        const sim::StopToken& stop = {});
 
 // Its frames drawn, each as `flurry render --at` draws it, on the one GL context.
 Result<GroupFrames> drawGroup(SimulatedGroup& group, render::GlContext& context);
