@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "sim/checkpoint.h"
 #include "sim/draw.h"
 #include "sim/memory.h"
 #include "sim/method.h"
@@ -61,14 +62,15 @@ void gather(Pass& p, std::int64_t f, double t, const sim::StopToken& stop) {
     kept.stateHash = p.run->stateHash();
     ++p.nextKept;
   }
+  if (f == r.resumeAt) p.out.resume = sim::encodeCheckpoint(*p.run);
 }
 
 }  // namespace
 
 std::vector<std::int64_t> framesToKeep(const sim::Model& model, std::int64_t first,
-                                       std::int64_t last) {
+                                       std::int64_t last, double budget) {
   const double perFrame = sim::estimateMemory(model, 1).drawLists;
-  if (last <= first || perFrame * double(last - first) > kKeptFramesBytes) return {};
+  if (last <= first || perFrame * double(last - first) > budget) return {};
   std::vector<std::int64_t> keep;
   for (std::int64_t f = first; f < last; ++f) keep.push_back(f);
   return keep;
@@ -80,6 +82,7 @@ PreparedClip prepareClip(const sim::Model& model, const ClipRequest& r, const si
   p.out.series.resize(r.plots.size());
   for (const render::Plot& plot : r.plots) p.references.push_back(referenceRun(model, plot));
   std::int64_t end = r.keep.empty() ? 0 : r.keep.back() + 1;
+  end = std::max(end, r.resumeAt + 1);
   if (r.boxes || !r.plots.empty()) end = std::max(end, r.frames);
   const sim::Simulation& run = *p.run;
   const sim::StopToken prewarm = [&] {  // the steps to the first frame: progress in s

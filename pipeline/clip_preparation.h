@@ -31,6 +31,9 @@ struct ClipRequest {
   // Frames to keep (draw list, stats, state hash), ascending; the pass ends at the last needed.
   std::vector<std::int64_t> keep;
   bool energies = false;  // the kept frames' Stats with energies
+  // Without kept frames: the frame whose state is saved (a checkpoint in memory) for the feed to
+  // resume from, so that the drawing does not simulate the prewarm again; < 0: none.
+  std::int64_t resumeAt = -1;
 };
 
 struct PreparedFrame {
@@ -45,16 +48,17 @@ struct PreparedClip {
   sim::ClipBounds bounds;                  // with `boxes`: frame f's box, f < frames simulated
   std::vector<render::PlotSeries> series;  // one per plot
   std::vector<PreparedFrame> frames;       // the kept ones simulated, ascending
+  std::vector<unsigned char> resume;       // the checkpoint at frame resumeAt (sim/checkpoint.h)
   // OK, or why the pass ended early: BlowUp (the feed's message: the step, the particle and the
   // first frame not drawn) with its simulated time, or Interrupted.
   Status end;
   double blowUpTime = 0;
 };
 
-// The frames [first, last) to keep when their draw lists fit kKeptFramesBytes (estimated from
-// the model's particle and spring counts), else none.
+// The frames [first, last) to keep when their draw lists fit `budget` bytes (estimated from the
+// model's particle and spring counts), else none.
 std::vector<std::int64_t> framesToKeep(const sim::Model& model, std::int64_t first,
-                                       std::int64_t last);
+                                       std::int64_t last, double budget = kKeptFramesBytes);
 
 // One pass of `model` from t = 0 through the frames the request needs. `progress(k, t)`: k frames
 // done, the run at t simulated s (called after each frame, and after each step before the

@@ -405,8 +405,9 @@ Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken
   if (plots && together) r.plots = p.view.plots;
   // Kept only for a clip simulated from t = 0 as the feed would (not a checkpoint's or a bake's).
   if (together && !p.resumed && p.compared.empty()) {
-    r.keep = p.keep.empty() ? framesToKeep(m, p.first, p.last) : p.keep;
+    r.keep = p.keep.empty() ? framesToKeep(m, p.first, p.last, p.keptFramesBytes) : p.keep;
     r.energies = overlaysNeedEnergies(p.view);
+    if (r.keep.empty()) r.resumeAt = p.first;  // too many to keep: the feed starts there
   }
   const std::int64_t n = std::max(r.frames, r.keep.empty() ? 0 : r.keep.back() + 1);
   auto tick = [&](std::int64_t k, double t) {
@@ -422,6 +423,11 @@ Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken
     PreparedClip series = prepareClip(m, s, stop, tick);
     if (!series.end && series.end.error().kind == ErrorKind::Interrupted) return series.end;
     p.series = std::move(series.series);
+  }
+  if (!clip->resume.empty()) {  // the feed resumes from the pass's state at its first frame
+    p.resumed = sim::Simulation::create(m);
+    if (auto loaded = sim::loadCheckpoint(clip->resume, *p.resumed); !loaded)
+      return loaded.error();  // not reached: the pass's own checkpoint of this model
   }
   if (!r.keep.empty()) p.prepared = std::move(clip);
   return {};

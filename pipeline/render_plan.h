@@ -65,6 +65,7 @@ struct RenderPlan {
   // Frames the preparation must keep whatever they take (`flurry regress`'s, ascending); empty:
   // [first, last) when they fit.
   std::vector<std::int64_t> keep;
+  double keptFramesBytes = kKeptFramesBytes;  // the most the kept frames may take
 };
 
 // Loads the scene and settles the plan: BadInput, with the key's or the option's place, for

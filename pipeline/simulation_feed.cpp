@@ -33,6 +33,7 @@ SimulationFeed::SimulationFeed(const sim::Model& model, std::unique_ptr<sim::Sim
       hashes_(hashes),
       free_{0, 1},
       stopToken_(std::move(stop)) {
+  if (simulation_) simulatedTime_ = simulation_->time();  // a resumed run is past its prewarm
   thread_ = std::thread([this, &model, start, fps, first, last] {
     try {
       run(model, start, fps, first, last);
