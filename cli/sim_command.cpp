@@ -74,8 +74,9 @@ int runSim(const SimOptions& o) {
   // is refused, not run through the study and then silently replaced.
   if (Status ok = scene::overrideDt(o.dt, model, "--dt", "--method", loaded->at("method")); !ok)
     return report(ok.error(), "flurry sim");
-  if (Status chosen = study::resolveAutoMethod(
-          model, loaded->at("method"), o.dump.empty() ? "" : o.dump + ".method.json", o.quiet);
+  if (Status chosen = study::resolveAutoMethod(model, loaded->at("method"),
+                                               o.dump.empty() ? "" : o.dump + ".method.json",
+                                               o.quiet, interrupted);
       !chosen)
     return report(chosen.error(), "flurry sim");
   if (o.threads > 0) model.threads = o.threads;

@@ -436,7 +436,7 @@ Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken
 Status settleRender(const RenderOptions& o, RenderPlan& p, const std::string& methodCache,
                     const sim::StopToken& stop, const PrepareProgress& progress) {
   if (Status chosen =
-          study::resolveAutoMethod(p.scene.model, p.scene.at("method"), methodCache, o.quiet);
+          study::resolveAutoMethod(p.scene.model, p.scene.at("method"), methodCache, o.quiet, stop);
       !chosen)
     return chosen;
   return prepareRender(o, p, stop, progress);

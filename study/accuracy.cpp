@@ -290,7 +290,7 @@ double sceneSize(const sim::Model& model) {
 
 namespace flurry::study {
 
-Status chooseMethod(const sim::Model& model, Choice& out) {
+Status chooseMethod(const sim::Model& model, Choice& out, const sim::StopToken& stop) {
   const double pilot = std::min(model.duration, 2.0);
   const double scale = model.duration / pilot;
   std::vector<double> times;
@@ -310,6 +310,7 @@ Status chooseMethod(const sim::Model& model, Choice& out) {
     for (int j = 0; j <= 14; ++j) {
       const double dt = pilot / 4 / std::pow(2.0, j);
       if (limit && omega > 0 && omega * dt > 0.9 * *limit) continue;
+      if (stop && stop()) return Error{ErrorKind::Interrupted, "interrupted", {}};
       Run r = runAgainst(model, method, dt, reference);
       ++candidates;
       if (r.blewUp) continue;

@@ -11,6 +11,7 @@
 
 #include "base/error.h"
 #include "sim/model.h"
+#include "sim/simulation.h"
 
 namespace flurry::study {
 
@@ -119,6 +120,7 @@ struct Choice {
 // min(duration, 2 s) measures each candidate's error, extrapolated linearly to the duration
 // (global error of a stable method grows about linearly in time, as phase error does); a method
 // with a known stability limit must also keep w dt below 0.9 of it. Errors: scenes with colliders.
-Status chooseMethod(const sim::Model& model, Choice& out);
+// `stop` is asked before each candidate's run (Interrupted).
+Status chooseMethod(const sim::Model& model, Choice& out, const sim::StopToken& stop = {});
 
 }  // namespace flurry::study

@@ -49,7 +49,7 @@ bool readCache(const std::string& path, const std::string& key, sim::Method& met
 }  // namespace
 
 Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
-                         const std::string& cachePath, bool quiet) {
+                         const std::string& cachePath, bool quiet, const sim::StopToken& stop) {
   if (!model.autoMethod) return {};
   const std::string key = cacheKey(model);
   if (!cachePath.empty() && readCache(cachePath, key, model.method, model.dt)) {
@@ -59,8 +59,9 @@ Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
     return {};
   }
   study::Choice choice;
-  if (Status chosen = study::chooseMethod(model, choice); !chosen)
-    return badInput(chosen.error().message, method);
+  if (Status chosen = study::chooseMethod(model, choice, stop); !chosen)
+    return chosen.error().kind == ErrorKind::Interrupted ? chosen
+                                                         : badInput(chosen.error().message, method);
   model.method = choice.method;
   model.dt = choice.dt;
   if (!quiet) std::fprintf(stderr, "%s\n", choice.reason.c_str());

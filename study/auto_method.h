@@ -5,6 +5,7 @@
 
 #include "base/error.h"
 #include "sim/model.h"
+#include "sim/simulation.h"
 
 namespace flurry::study {
 
@@ -12,8 +13,8 @@ namespace flurry::study {
 // (JSON, beside the command's output; empty: no cache), keyed by the scene file's bytes, the
 // tolerance and the duration, so the next run with the same scene skips the pilot. Prints the
 // one-line reason to stderr unless quiet. When nothing fits: BadInput at `method`, the place of
-// the scene's method key.
+// the scene's method key. `stop` is asked between the pilot's runs (Interrupted).
 Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
-                         const std::string& cachePath, bool quiet);
+                         const std::string& cachePath, bool quiet, const sim::StopToken& stop = {});
 
 }  // namespace flurry::study
