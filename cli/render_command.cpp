@@ -127,7 +127,7 @@ int runCompare(pipeline::RenderOptions& o, pipeline::RenderPlan& p, render::Rend
   if (!tiles && tiles.error().kind == ErrorKind::Interrupted)
     return reportInterruptedBeforeFrames("flurry render");
   if (!tiles) return report(tiles.error(), "flurry render");
-  const int width = p.view.width * p.columns, height = p.view.height * p.rows;
+  const int width = p.layout.width, height = p.layout.height;
   auto video = pipeline::openOutputs(o, p, width, height);
   if (!video) return report(video.error(), "flurry render");
   media::VideoEncoder* clip = video->get();

@@ -1,5 +1,7 @@
 #include "pipeline/frame_loops.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -7,17 +9,46 @@
 #include "io/output_file.h"
 #include "pipeline/clip_preparation.h"
 #include "pipeline/encode_options.h"
+#include "render/camera.h"
 
 namespace flurry::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Copies `tile` into the sheet at column c, row r.
-void placeTile(const media::Image& tile, int c, int r, media::Image& sheet) {
+// Copies `tile` into the frame as tile k of the layout.
+void placeTile(const media::Image& tile, const TileLayout& layout, int k, media::Image& frame) {
   for (int y = 0; y < tile.height; ++y)
-    std::memcpy(sheet.pixel(c * tile.width, r * tile.height + y), tile.pixel(0, y),
+    std::memcpy(frame.pixel(layout.x(k), layout.y(k) + y), tile.pixel(0, y),
                 std::size_t(tile.width) * 4);
+}
+
+// The frame of a layout before its tiles: the gutters' colour, the title's band (rows above the
+// tiles) the background's.
+void fillTileFrame(const TileLayout& layout, const render::View& view, media::Image& frame) {
+  if (frame.width != layout.width || frame.height != layout.height)
+    frame = media::Image(layout.width, layout.height);
+  auto byte = [](float v) { return std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); };
+  const Eigen::Vector3f gutter = gutterColor(view);
+  for (int y = 0; y < layout.height; ++y) {
+    const Eigen::Vector3f c = y < layout.band ? view.backgroundTop : gutter;
+    const std::uint8_t rgba[4] = {byte(c.x()), byte(c.y()), byte(c.z()), 255};
+    for (int x = 0; x < layout.width; ++x) std::memcpy(frame.pixel(x, y), rgba, 4);
+  }
+}
+
+// A sheet's tile is drawn at its own size, with the lines thinned as the camera's scale shrinks
+// from the whole frame's to the tile's: points have a size in world units and lines one in px,
+// so drawn at the tile's size alone points shrank while lines kept their width. Drawing each
+// tile at the frame's size and scaling it down was the other way: it costs a whole frame's
+// pixels a tile (12 for a 4x3 sheet) and fades lines thinner than the factor, for the same look.
+render::View sheetTileView(const RenderPlan& p, double time) {
+  render::View v = p.view;
+  const float tile = render::cameraMatrices(v.camera, v.width, v.height, time).pixelsPerUnit;
+  const float frame =
+      render::cameraMatrices(v.camera, p.layout.width, p.layout.height, time).pixelsPerUnit;
+  if (frame > 0) v.lineWidth *= tile / frame;
+  return v;
 }
 
 // The writer failed (acquire() gave no image): its error.
@@ -95,7 +126,10 @@ Result<Still> drawStill(const render::View& view, SimulationFeed& feed, render::
 Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
                                render::Renderer& renderer, FrameOverlays* overlays,
                                render::Font& font) {
-  media::Image sheet(p.view.width * p.columns, p.view.height * p.rows), tile;
+  media::Image sheet, tile;
+  fillTileFrame(p.layout, p.view, sheet);
+  const render::TextScale scale = tileTextScale(p.layout);
+  if (overlays) overlays->setTextScale(scale);
   render::Overlay label;
   label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
   label.size = 40;
@@ -104,12 +138,12 @@ Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
   SimulationFeed::Frame frame;
   while (next < p.sheetFrames.size() && feed.next(frame)) {
     if (frame.index == p.sheetFrames[next]) {
-      renderer.render(*frame.list, p.view, frame.time, tile);
+      renderer.render(*frame.list, sheetTileView(p, frame.time), frame.time, tile);
       if (overlays) overlays->draw(tile, frame);
       char text[64];
       std::snprintf(text, sizeof text, "t = %.2f s", frame.time);
-      if (!overlays) render::drawText(tile, font, text, label);  // a scene's HUD says it itself
-      placeTile(tile, int(next) % p.columns, int(next) / p.columns, sheet);
+      if (!overlays) render::drawText(tile, font, text, label, scale);  // a HUD says it itself
+      placeTile(tile, p.layout, int(next), sheet);
       ++next;
     }
     feed.release();
@@ -128,6 +162,7 @@ Result<std::unique_ptr<CompareTiles>> CompareTiles::create(const RenderOptions& 
                                                            const sim::StopToken& stop) {
   std::unique_ptr<CompareTiles> out(new CompareTiles());
   out->font_ = font;
+  out->title_ = o.title;
   out->tiles_.resize(p.compared.size());
   for (std::size_t k = 0; k < out->tiles_.size(); ++k) {
     Tile& tile = out->tiles_[k];
@@ -135,9 +170,10 @@ Result<std::unique_ptr<CompareTiles>> CompareTiles::create(const RenderOptions& 
                                render::clipFrameCount(p.duration, p.simFps), stop);
     if (!series) return series.error();
     auto overlays = FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
-                                          o.title, std::move(*series), font);
+                                          o.title, std::move(*series), font, false);
     if (!overlays) return overlays.error();
     tile.overlays = std::move(*overlays);
+    if (tile.overlays) tile.overlays->setTextScale(tileTextScale(p.layout));
     const bool energies = tile.overlays && tile.overlays->needsEnergies();
     tile.feed = std::make_unique<SimulationFeed>(p.compared[k], nullptr, p.start, p.simFps, p.first,
                                                  p.last, energies, false, stop);
@@ -160,7 +196,7 @@ bool CompareTiles::drawTile(Tile& tile, const std::string& label, const RenderPl
     if (tile.overlays)  // the scene's HUD says what it wants; a label would cover it
       tile.overlays->draw(tile.last, frame);
     else
-      render::drawText(tile.last, *font_, label, top);
+      render::drawText(tile.last, *font_, label, top, tileTextScale(p.layout));
     tile.feed->release();
     return true;
   }
@@ -175,26 +211,27 @@ bool CompareTiles::drawTile(Tile& tile, const std::string& label, const RenderPl
   middle.anchor = render::Overlay::Anchor::Center;
   char text[96];
   std::snprintf(text, sizeof text, "%s\nblew up at t = %.4g s", label.c_str(), tile.blewUpAt);
-  render::drawText(tile.last, *font_, text, middle);
+  render::drawText(tile.last, *font_, text, middle, tileTextScale(p.layout));
   return true;
 }
 
 Status CompareTiles::draw(const RenderPlan& p, render::Renderer& renderer, FramePipeline& out,
                           const LoopCallbacks& callbacks) {
-  const int width = p.view.width * p.columns, height = p.view.height * p.rows;
   for (std::int64_t f = p.first; f < p.last; ++f) {
     media::Image* image = out.acquire();
     if (!image) return writerError(out);
     if (callbacks.stop && callbacks.stop()) return interruptedStatus();
-    if (image->width != width || image->height != height) *image = media::Image(width, height);
+    fillTileFrame(p.layout, p.view, *image);
     for (std::size_t k = 0; k < tiles_.size(); ++k) {
       if (!drawTile(tiles_[k], p.comparedLabels[k], p, renderer)) {
         const Status end = tiles_[k].feed->end();
         if (!end && end.error().kind == ErrorKind::Interrupted) return end;
         return badInput("a tile's run failed");
       }
-      placeTile(tiles_[k].last, int(k) % p.columns, int(k) / p.columns, *image);
+      placeTile(tiles_[k].last, p.layout, int(k), *image);
     }
+    // Once across the frame, in the band above the tiles, at the frame's scale.
+    if (!title_.empty()) render::drawText(*image, *font_, title_, titleOverlay());
     out.submit(image, f);
     if (callbacks.drawn) callbacks.drawn(out.written());
   }

@@ -63,14 +63,16 @@ Result<Still> drawStill(const render::View& view, SimulationFeed& feed, render::
                         FrameOverlays* overlays, const std::function<void()>& waiting);
 
 // --sheet: each of p.sheetFrames drawn at the tile's size with its overlays (or, without any,
-// its time), placed left to right, top to bottom.
+// its time) at the tile's text scale, placed left to right, top to bottom in p.layout, gutters
+// between them.
 Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
                                render::Renderer& renderer, FrameOverlays* overlays,
                                render::Font& font);
 
 // --compare: one tile per p.compared model, each its own feed and overlays (its model's method
-// and dt in the HUD); a tile whose run blows up holds its last good frame, dimmed, and the clip
-// goes on.
+// and dt in the HUD) at the tile's text scale, separators between them and --title once across
+// the frame, in a band above them (p.layout); a tile whose run blows up holds its last good frame,
+// dimmed, and the clip goes on.
 class CompareTiles {
  public:
   // The tiles' series recorded (their plots), their feeds started. Interrupted by `stop`.
@@ -97,6 +99,7 @@ class CompareTiles {
                 render::Renderer& renderer);
   std::vector<Tile> tiles_;
   std::shared_ptr<render::Font> font_;
+  std::string title_;  // drawn once a frame, across the tiles
 };
 
 }  // namespace flurry::pipeline

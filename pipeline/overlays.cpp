@@ -1,23 +1,20 @@
 #include "pipeline/overlays.h"
 
+#include "pipeline/tile_layout.h"
 #include "render/overlay_placeholders.h"
 #include "sim/method.h"
 #include "sim/simulation.h"
 
 namespace flurry::pipeline {
-namespace {
 
-// --title: top centre, on a backing box.
 render::Overlay titleOverlay() {
   render::Overlay o;
   o.text = "{title}";
   o.anchor = render::Overlay::Anchor::Top;
-  o.size = 30;
+  o.size = kTitleSizeAt720;
   o.box = true;
   return o;
 }
-
-}  // namespace
 
 Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view) {
   const bool own = !view.font.empty();
@@ -50,14 +47,12 @@ bool overlaysNeedEnergies(const render::View& view) {
   return false;
 }
 
-Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View& view,
-                                                             const sim::Model& model,
-                                                             const std::string& sceneName,
-                                                             const std::string& title,
-                                                             std::vector<render::PlotSeries> series,
-                                                             std::shared_ptr<render::Font> font) {
+Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(
+    const render::View& view, const sim::Model& model, const std::string& sceneName,
+    const std::string& title, std::vector<render::PlotSeries> series,
+    std::shared_ptr<render::Font> font, bool drawTitle) {
   std::vector<render::Overlay> overlays = view.overlays;
-  if (!title.empty()) overlays.insert(overlays.begin(), titleOverlay());
+  if (!title.empty() && drawTitle) overlays.insert(overlays.begin(), titleOverlay());
   if (overlays.empty() && view.plots.empty()) return std::unique_ptr<FrameOverlays>();
   // Here the frame is known (the scene's size, --width, --height, a sheet's or a tile's share).
   for (const render::Plot& plot : view.plots)
@@ -108,7 +103,17 @@ void FrameOverlays::draw(media::Image& image, const SimulationFeed::Frame& frame
   for (std::size_t k = 0; k < plots_.size(); ++k)
     render::drawPlot(image, *font_, series_[k], plots_[k], frame.time);
   for (std::size_t k = 0; k < overlays_.size(); ++k)
-    render::drawText(image, *font_, text(k, frame), overlays_[k]);
+    render::drawText(image, *font_, text(k, frame), overlays_[k],
+                     scale_ ? *scale_ : render::frameTextScale(image));
+}
+
+std::vector<render::TextBox> FrameOverlays::boxes(const media::Image& image,
+                                                  const SimulationFeed::Frame& frame) const {
+  std::vector<render::TextBox> out;
+  for (std::size_t k = 0; k < overlays_.size(); ++k)
+    out.push_back(render::measureText(image, *font_, text(k, frame), overlays_[k],
+                                      scale_ ? *scale_ : render::frameTextScale(image)));
+  return out;
 }
 
 }  // namespace flurry::pipeline

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,19 +35,27 @@ Result<std::shared_ptr<render::Font>> fontForText(const scene::Scene& scene,
 // a placeholder of the table that needsEnergies. Templates were checked when the scene loaded.
 bool overlaysNeedEnergies(const render::View& view);
 
+// --title: top centre, on a backing box, its {title} filled from the frame's values.
+render::Overlay titleOverlay();
+
 class FrameOverlays {
  public:
   // Null when there is nothing to draw. `series`: the plots' (pipeline/clip_preparation.h), one
-  // for each of view.plots.
-  static Result<std::unique_ptr<FrameOverlays>> create(const render::View& view,
-                                                       const sim::Model& model,
-                                                       const std::string& sceneName,
-                                                       const std::string& title,
-                                                       std::vector<render::PlotSeries> series,
-                                                       std::shared_ptr<render::Font> font);
+  // for each of view.plots. `drawTitle` false: {title} fills placeholders but is not drawn (a
+  // --compare tile's; the frame draws it once across the tiles).
+  static Result<std::unique_ptr<FrameOverlays>> create(
+      const render::View& view, const sim::Model& model, const std::string& sceneName,
+      const std::string& title, std::vector<render::PlotSeries> series,
+      std::shared_ptr<render::Font> font, bool drawTitle = true);
+  // The overlays' text in a tile is drawn at its scale (pipeline/tile_layout.h); a frame's is
+  // image.height / 720.
+  void setTextScale(const render::TextScale& scale) { scale_ = scale; }
   // Whether a placeholder asks for the energies (a pass over the state a frame).
   bool needsEnergies() const { return energies_; }
   void draw(media::Image& image, const SimulationFeed::Frame& frame);
+  // The box of each overlay's text of this frame in `image`, in draw()'s order.
+  std::vector<render::TextBox> boxes(const media::Image& image,
+                                     const SimulationFeed::Frame& frame) const;
   // The text of overlay k for this frame (what draw() draws).
   std::string text(std::size_t k, const SimulationFeed::Frame& frame) const;
   // The recorded series of plot k.
@@ -58,6 +67,7 @@ class FrameOverlays {
   std::vector<render::Plot> plots_;
   std::vector<render::PlotSeries> series_;
   std::shared_ptr<render::Font> font_;
+  std::optional<render::TextScale> scale_;
   std::string method_, scene_, title_;
   double dt_ = 0;
   bool energies_ = false;

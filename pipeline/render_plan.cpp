@@ -210,7 +210,8 @@ Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
     sim.drawLists += tile.drawLists;
   }
   const int tiles = std::max(1, p.columns) * std::max(1, p.rows);
-  const double pixels = double(p.view.width) * double(p.view.height) * tiles;
+  const double pixels = p.layout.columns > 0 ? double(p.layout.width) * double(p.layout.height)
+                                             : double(p.view.width) * double(p.view.height) * tiles;
   const double frames = render::estimateRendererBytes(p.view.width, p.view.height, p.view.msaa) +
                         pixels * (4 * 4 + kEncoderBytesPerPixel);
   const double limit = o.maxMemory.empty() ? 0 : parseByteSize(o.maxMemory);
@@ -221,8 +222,8 @@ Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
   return {};
 }
 
-// --sheet CxR: C x R tiles of the scene's size over C and R, frames evenly spaced from the
-// clip's first to its last.
+// --sheet CxR: C x R tiles with gutters that partition the scene's frame (pipeline/tile_layout.h),
+// frames evenly spaced from the clip's first to its last.
 Status chooseSheet(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
   if (o.sheet.empty()) return {};
   int c = 0, r = 0;
@@ -236,8 +237,11 @@ Status chooseSheet(const RenderOptions& o, std::int64_t frameCount, RenderPlan& 
         "--sheet writes one image: give -o FILE.png, without --frames, --frame-range "
         "or --at");
   p.columns = c, p.rows = r;
-  p.view.width = std::max(16, p.view.width / c);
-  p.view.height = std::max(16, p.view.height / r);
+  p.layout = layoutTiles(p.view.width, p.view.height, c, r, 0);
+  p.view.width = p.layout.tileWidth, p.view.height = p.layout.tileHeight;
+  if (p.view.width < 16 || p.view.height < 16)
+    return badInput("--sheet " + o.sheet + ": tiles of " + std::to_string(p.view.width) + "x" +
+                    std::to_string(p.view.height) + " px; give fewer tiles or a larger frame");
   const int n = c * r;
   for (int i = 0; i < n; ++i)
     p.sheetFrames.push_back(n == 1 ? 0
@@ -268,7 +272,8 @@ Status chooseStill(const RenderOptions& o, std::int64_t frameCount, RenderPlan& 
 }
 
 // --compare "euler,verlet,rk4" or "dt=0.01,0.04": the scene's model under each choice, 2 to 4,
-// tiled 2x1, 3x1 or 2x2 in the frame (each tile that fraction of the frame size).
+// tiled 2x1, 3x1 or 2x2 in the frame with separators, below a band for --title
+// (pipeline/tile_layout.h).
 Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
   if (o.compare.empty()) return {};
   if (!o.sheet.empty() || isStill(o) || !o.loadState.empty() || !o.method.empty() || o.dt > 0)
@@ -303,8 +308,12 @@ Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
     return badInput("--compare takes 2 to 4 choices, e.g. euler,rk4 or dt=0.01,0.04; got " +
                     std::to_string(n));
   p.columns = n == 4 ? 2 : n, p.rows = n == 4 ? 2 : 1;
-  p.view.width = std::max(16, p.view.width / p.columns);
-  p.view.height = std::max(16, p.view.height / p.rows);
+  const int band = o.title.empty() ? 0 : titleBand(p.view.height);
+  p.layout = layoutTiles(p.view.width, p.view.height, p.columns, p.rows, band);
+  p.view.width = p.layout.tileWidth, p.view.height = p.layout.tileHeight;
+  if (p.view.width < 16 || p.view.height < 16)
+    return badInput("--compare: tiles of " + std::to_string(p.view.width) + "x" +
+                    std::to_string(p.view.height) + " px; give a larger --width and --height");
   return {};
 }
 

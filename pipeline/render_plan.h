@@ -15,6 +15,7 @@
 #include "base/error.h"
 #include "pipeline/clip_preparation.h"
 #include "pipeline/encode_options.h"
+#include "pipeline/tile_layout.h"
 #include "render/view.h"
 #include "scene/scene_loader.h"
 #include "sim/model.h"
@@ -44,8 +45,9 @@ struct RenderOptions {
 // applied, the checkpoint it resumes from, and the frames [first, last) it writes.
 struct RenderPlan {
   scene::Scene scene;
-  render::View view;          // a sheet's tile, for --sheet
+  render::View view;          // a tile's size, for --sheet and --compare
   int columns = 0, rows = 0;  // --sheet and --compare; 0: none
+  TileLayout layout;          // --sheet and --compare: the whole frame and its tiles
   std::vector<std::int64_t> sheetFrames;
   std::vector<sim::Model> compared;  // --compare: the scene's model under each choice
   std::vector<std::string> comparedLabels;

@@ -184,46 +184,89 @@ std::u32string decodeUtf8(const std::string& text) {
   return out;
 }
 
+TextScale frameTextScale(const media::Image& image) {
+  const float s = float(image.height) / 720.0f;
+  return {s, {s, s}};
+}
+
 Eigen::Vector2f placeBlock(const media::Image& image, Overlay::Anchor anchor, bool atGiven,
                            const Eigen::Vector2f& at, float width, float height, float margin) {
-  const float scale = float(image.height) / 720.0f;
+  return placeBlock(image, frameTextScale(image), anchor, atGiven, at, width, height, margin);
+}
+
+Eigen::Vector2f placeBlock(const media::Image& image, const TextScale& scale,
+                           Overlay::Anchor anchor, bool atGiven, const Eigen::Vector2f& at,
+                           float width, float height, float margin) {
   const int column = int(anchor) % 3, row = int(anchor) / 3;  // Overlay::Anchor's order
   auto along = [&](int k, float extent) {
     return k == 0 ? margin : k == 1 ? 0.5f * extent : extent - margin;
   };
-  const float x = atGiven ? at.x() * scale : along(column, float(image.width));
-  const float y = atGiven ? at.y() * scale : along(row, float(image.height));
+  const float x = atGiven ? at.x() * scale.at.x() : along(column, float(image.width));
+  const float y = atGiven ? at.y() * scale.at.y() : along(row, float(image.height));
   return {x - 0.5f * float(column) * width, y - 0.5f * float(row) * height};
 }
 
-void drawText(media::Image& image, Font& font, const std::string& text, const Overlay& style) {
-  const float scale = float(image.height) / 720.0f;
-  const float size = std::max(1.0f, style.size * scale);
-  const std::vector<std::u32string> lines = splitLines(decodeUtf8(text));
+namespace {
+
+// Where drawText puts a text: its lines, their widths, the size and the block's top-left corner.
+struct TextLayout {
+  std::vector<std::u32string> lines;
   std::vector<float> widths;
-  float width = 0;
-  for (const auto& line : lines)
-    width = std::max(width, widths.emplace_back(lineWidth(font, line, size)));
-  const float height = font.lineHeight(size) * float(lines.size());
-  const Eigen::Vector2f corner =
-      placeBlock(image, style.anchor, style.atGiven, style.at, width, height, 0.6f * size);
-  const float left = corner.x(), top = corner.y();
+  float size = 0, width = 0, height = 0, left = 0, top = 0;
+};
+
+TextLayout layoutText(const media::Image& image, Font& font, const std::string& text,
+                      const Overlay& style, const TextScale& scale) {
+  TextLayout t;
+  t.size = std::max(1.0f, style.size * scale.size);
+  t.lines = splitLines(decodeUtf8(text));
+  for (const auto& line : t.lines)
+    t.width = std::max(t.width, t.widths.emplace_back(lineWidth(font, line, t.size)));
+  t.height = font.lineHeight(t.size) * float(t.lines.size());
+  const Eigen::Vector2f corner = placeBlock(image, scale, style.anchor, style.atGiven, style.at,
+                                            t.width, t.height, 0.6f * t.size);
+  t.left = corner.x(), t.top = corner.y();
+  return t;
+}
+
+// The backing box's pad around the text, px.
+float boxPad(float size) {
+  return 0.3f * size;
+}
+
+}  // namespace
+
+TextBox measureText(const media::Image& image, Font& font, const std::string& text,
+                    const Overlay& style, const TextScale& scale) {
+  const TextLayout t = layoutText(image, font, text, style, scale);
+  const float pad = style.box ? boxPad(t.size) : 0;
+  return {t.left - pad, t.top - pad, t.left + t.width + pad, t.top + t.height + pad};
+}
+
+void drawText(media::Image& image, Font& font, const std::string& text, const Overlay& style) {
+  drawText(image, font, text, style, frameTextScale(image));
+}
+
+void drawText(media::Image& image, Font& font, const std::string& text, const Overlay& style,
+              const TextScale& scale) {
+  const TextLayout t = layoutText(image, font, text, style, scale);
+  const float size = t.size, left = t.left, top = t.top, width = t.width, height = t.height;
   const int column = int(style.anchor) % 3;  // lines align left, centred or right
   if (style.box) {
-    const float pad = 0.3f * size;
+    const float pad = boxPad(size);
     fillBox(image, int(std::lround(left - pad)), int(std::lround(top - pad)),
             int(std::lround(left + width + pad)), int(std::lround(top + height + pad)),
             style.boxColor);
   }
-  for (std::size_t l = 0; l < lines.size(); ++l) {
-    float pen = left + 0.5f * float(column) * (width - widths[l]);
+  for (std::size_t l = 0; l < t.lines.size(); ++l) {
+    const std::u32string& line = t.lines[l];
+    float pen = left + 0.5f * float(column) * (width - t.widths[l]);
     const int baseline =
         int(std::lround(top + font.ascent(size) + float(l) * font.lineHeight(size)));
-    for (std::size_t i = 0; i < lines[l].size(); ++i) {
-      const Font::Glyph& g = font.glyph(lines[l][i], size);
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const Font::Glyph& g = font.glyph(line[i], size);
       blitGlyph(image, g, int(std::lround(pen)) + g.left, baseline + g.top, style.color);
-      pen += g.advance +
-             (i + 1 < lines[l].size() ? font.kerning(lines[l][i], lines[l][i + 1], size) : 0);
+      pen += g.advance + (i + 1 < line.size() ? font.kerning(line[i], line[i + 1], size) : 0);
     }
   }
 }

@@ -62,14 +62,38 @@ class Font {
 // UTF-8 to code points; a malformed byte becomes U+FFFD.
 std::u32string decodeUtf8(const std::string& text);
 
+// How an overlay's sizes and its `at` (px at 720 rows) map onto an image: `size` multiplies the
+// text's size and margins, `at` each axis of an `at` position. A frame's is image.height / 720
+// for all three; a tile's (--compare, --sheet: pipeline/tile_layout.h) is the whole frame's
+// shrunk by the tile's share, so text that fits the frame fits its tile.
+struct TextScale {
+  float size = 1;
+  Eigen::Vector2f at{1, 1};
+};
+TextScale frameTextScale(const media::Image& image);
+
+// A block's box in image pixels, [x0, x1) x [y0, y1).
+struct TextBox {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
 // The top-left corner, in image pixels, of a block of width x height px placed as an overlay or
 // a plot says: `at` (px at 720 rows) when given, else the anchor's corner or edge of the image,
 // `margin` px in; the anchor names the part of the block that sits on that point.
 Eigen::Vector2f placeBlock(const media::Image& image, Overlay::Anchor anchor, bool atGiven,
                            const Eigen::Vector2f& at, float width, float height, float margin);
+Eigen::Vector2f placeBlock(const media::Image& image, const TextScale& scale,
+                           Overlay::Anchor anchor, bool atGiven, const Eigen::Vector2f& at,
+                           float width, float height, float margin);
+
+// The box drawText covers with `text` in `image` (its backing box, with the pad, if it has one).
+TextBox measureText(const media::Image& image, Font& font, const std::string& text,
+                    const Overlay& style, const TextScale& scale);
 
 // Draws `text` (lines split at '\n') onto `image` as the overlay places and colours it, its size
-// and position scaled by image.height / 720.
+// and position scaled by `scale` (a frame's: image.height / 720).
 void drawText(media::Image& image, Font& font, const std::string& text, const Overlay& style);
+void drawText(media::Image& image, Font& font, const std::string& text, const Overlay& style,
+              const TextScale& scale);
 
 }  // namespace flurry::render

@@ -56,9 +56,10 @@ gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_
 # without one every test fails and says why.
 add_executable(flurry_pixel_tests render/analytic_test.cpp render/golden_test.cpp
                                   cli/render_command_test.cpp media/compare_test.cpp
-                                  render/text_test.cpp bake/bake_render_test.cpp)
+                                  render/text_test.cpp bake/bake_render_test.cpp
+                                  pipeline/tile_layout_test.cpp)
 target_include_directories(flurry_pixel_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flurry_pixel_tests PRIVATE flurry_render flurry_scene flurry_sim
+target_link_libraries(flurry_pixel_tests PRIVATE flurry_pipeline flurry_render flurry_scene flurry_sim
                                                  GTest::gtest_main flurry_warnings)
 target_compile_definitions(flurry_pixel_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       FLURRY_BINARY="$<TARGET_FILE:flurry>")

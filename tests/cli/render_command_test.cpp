@@ -501,9 +501,9 @@ TEST_F(RenderCommand, AStillIsTheFrameAtItsTime) {
   EXPECT_EQ(runFlurry("render " + scene + " --at 0.5 --frames " + (dir_ / "g").string()).status, 2);
 }
 
-// --sheet 2x2 of a 30-frame clip holds frames 0, 10, 19 and 29 at a quarter of the size each,
-// labelled with their times: a tile above its label is the still of that frame at the tile's
-// size.
+// --sheet 2x2 of a 30-frame clip holds frames 0, 10, 19 and 29 in tiles of (192 - 2) / 2 px
+// with a 2 px gutter, labelled with their times: a tile above its label is the still of that
+// frame at the tile's size, and the gutter is the gutter's grey.
 TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
   std::ofstream(dir_ / "s.toml") << "dimension = 2\nduration = 1\n[[particle]]\n"
                                     "position = [0, 0]\nvelocity = [1, 2]\n"
@@ -512,7 +512,7 @@ TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
   auto r = runFlurry("render " + scene + " --sheet 2x2 -o " + (dir_ / "sheet.png").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("2x2 sheet of frames 0..29, 192x192"), std::string::npos) << r.output;
-  ASSERT_EQ(runFlurry("render " + scene + " -q --width 96 --height 96 --at 0.3333 -o " +
+  ASSERT_EQ(runFlurry("render " + scene + " -q --width 95 --height 95 --at 0.3333 -o " +
                       (dir_ / "f10.png").string())
                 .status,
             0);
@@ -521,13 +521,20 @@ TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
   ASSERT_TRUE(flurry::test::readPng((dir_ / "sheet.png").string(), sheet, error)) << error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "f10.png").string(), still, error)) << error;
   ASSERT_EQ(sheet.width, 192);
-  int differing = 0, labelled = 0;
-  for (int y = 40; y < 96; ++y)  // the label sits in the tile's top right corner
-    for (int x = 0; x < 96; ++x)
-      differing += std::memcmp(sheet.pixel(96 + x, y), still.pixel(x, y), 4) != 0;
+  ASSERT_EQ(sheet.height, 192);
+  int differing = 0, labelled = 0, notGutter = 0;
+  for (int y = 40; y < 95; ++y)  // the label sits in the tile's top right corner
+    for (int x = 0; x < 95; ++x)
+      differing += std::memcmp(sheet.pixel(97 + x, y), still.pixel(x, y), 4) != 0;
   for (int y = 0; y < 16; ++y)
-    for (int x = 48; x < 96; ++x) labelled += sheet.pixel(96 + x, y)[0] != still.pixel(x, y)[0];
+    for (int x = 48; x < 95; ++x) labelled += sheet.pixel(97 + x, y)[0] != still.pixel(x, y)[0];
+  const std::uint8_t grey[4] = {153, 153, 153, 255};  // 0.6 on a dark background
+  for (int k = 0; k < 192; ++k)
+    for (int g = 95; g < 97; ++g)
+      notGutter += (std::memcmp(sheet.pixel(g, k), grey, 4) != 0) +
+                   (std::memcmp(sheet.pixel(k, g), grey, 4) != 0);
   EXPECT_EQ(differing, 0);
+  EXPECT_EQ(notGutter, 0);
   EXPECT_GT(labelled, 20);  // "t = 0.33 s"
   auto bad = runFlurry("render " + scene + " --sheet 2by2 -o " + (dir_ / "b.png").string());
   EXPECT_EQ(bad.status, 2);
@@ -556,7 +563,7 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   EXPECT_NE(r.output.find("tile 1 (euler) blew up at t = " + time + " s"), std::string::npos)
       << r.output << " / " << sim.output;
   ASSERT_EQ(runFlurry("render " + scene +
-                      " -q --method implicit_euler --width 64 --height 64 "
+                      " -q --method implicit_euler --width 63 --height 64 "
                       "--frames " +
                       (dir_ / "i").string())
                 .status,
@@ -568,17 +575,20 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   std::string error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "c/frame_00079.png").string(), tiled, error)) << error;
   ASSERT_TRUE(flurry::test::readPng((dir_ / "i/frame_00079.png").string(), alone, error)) << error;
-  ASSERT_EQ(tiled.width, 128);
-  int differing = 0;
+  ASSERT_EQ(tiled.width, 128);  // two tiles of 63 px and a 2 px separator
+  int differing = 0, separator = 0;
   for (int y = 24; y < 64; ++y)  // below the label
-    for (int x = 0; x < 64; ++x)
-      differing += std::memcmp(tiled.pixel(64 + x, y), alone.pixel(x, y), 4) != 0;
+    for (int x = 0; x < 63; ++x)
+      differing += std::memcmp(tiled.pixel(65 + x, y), alone.pixel(x, y), 4) != 0;
+  for (int y = 0; y < 64; ++y)
+    separator += tiled.pixel(63, y)[0] == 64 && tiled.pixel(64, y)[0] == 64;
   EXPECT_EQ(differing, 0);
+  EXPECT_EQ(separator, 64);  // 0.25 grey on the light blue background
   // The blown-up tile holds its last good frame at 2/5 of its brightness: the bottom rows (under
   // the centred message) of the last frame's left tile are some earlier frame's, dimmed.
   auto dimmedBottom = [&](const media::Image& held, const media::Image& good) {
     for (int y = 56; y < 64; ++y)
-      for (int x = 0; x < 64; ++x)
+      for (int x = 0; x < 63; ++x)
         for (int c = 0; c < 3; ++c)
           if (held.pixel(x, y)[c] != good.pixel(x, y)[c] * 2 / 5) return false;
     return true;
@@ -593,7 +603,7 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   }
   EXPECT_GE(heldFrom, 0) << "the held tile is no earlier frame's, dimmed";
   EXPECT_GT(tiled.pixel(0, 63)[2], 0);  // a background to dim: not black
-  EXPECT_LT(tiled.pixel(0, 63)[2], tiled.pixel(64, 63)[2]);
+  EXPECT_LT(tiled.pixel(0, 63)[2], tiled.pixel(65, 63)[2]);
   auto bad =
       runFlurry("render " + scene + " --compare euler,rk5 --frames " + (dir_ / "b").string());
   EXPECT_EQ(bad.status, 2);
