@@ -1,5 +1,7 @@
 #include "pipeline/overlays.h"
 
+#include <cstdio>
+
 #include "render/overlay_placeholders.h"
 #include "sim/method.h"
 #include "sim/simulation.h"
@@ -15,6 +17,23 @@ render::Overlay titleOverlay() {
   o.size = 30;
   o.box = true;
   return o;
+}
+
+// The view's plots stacked where they share an anchor, their inks legible on their panels over
+// the scene's background; a stack longer than the frame is named in a warning.
+std::vector<render::Plot> layOutPlots(const render::View& view) {
+  std::vector<std::size_t> overflow;
+  std::vector<render::Plot> plots =
+      render::stackPlots(view.plots, view.width, view.height, &overflow);
+  for (std::size_t k : overflow)
+    std::fprintf(stderr,
+                 "flurry: warning: [[plot]] %zu (series \"%s\") is stacked below the plots "
+                 "sharing its anchor and leaves the %dx%d frame; give it another anchor, 'at' "
+                 "or a smaller 'size'\n",
+                 k + 1, plots[k].series.c_str(), view.width, view.height);
+  for (render::Plot& p : plots)
+    p = render::withLegibleInk(p, view.backgroundTop, view.backgroundBottom);
+  return plots;
 }
 
 }  // namespace
@@ -76,7 +95,7 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(const render::View&
   }
   out->font_ = std::move(font);
   out->overlays_ = std::move(overlays);
-  out->plots_ = view.plots;
+  out->plots_ = layOutPlots(view);
   series.resize(view.plots.size());  // a plot without a series (a run that blew up) draws axes
   out->series_ = std::move(series);
   out->method_ = std::string(sim::methodName(model.method));

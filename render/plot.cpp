@@ -23,7 +23,7 @@ int ceilPixel(float v, int limit) {
 }
 
 // A tick loop ends after this many ticks even if its step no longer moves the value (a step
-// below the value's precision); tickStep gives 3 to 7.
+// below the value's precision); tickStep gives at most 7.
 constexpr int kMaxTicks = 16;
 
 void blendPixel(media::Image& image, int x, int y, const Eigen::Vector4f& c, float a) {
@@ -33,13 +33,29 @@ void blendPixel(media::Image& image, int x, int y, const Eigen::Vector4f& c, flo
     p[k] = std::uint8_t(std::lround(c[k] * 255.0f * a + float(p[k]) * (1.0f - a)));
 }
 
-// A tick step of 1, 2 or 5 times a power of ten giving 3 to 6 ticks over [lo, hi].
-double tickStep(double lo, double hi) {
+// A tick step of 1, 2 or 5 times a power of ten giving 2 to `most` ticks over [lo, hi] (`most`
+// from 2 to 6: as many as the axis has room for, its labels 1.2 lines apart).
+double tickStep(double lo, double hi, int most) {
   const double span = std::max(hi - lo, 1e-300);
   const double unit = std::pow(10.0, std::floor(std::log10(span / 5)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (span / (m * unit) <= 6) return m * unit;
-  return 10 * unit;
+  for (double m : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0})
+    if (span / (m * unit) <= most) return m * unit;
+  return 100 * unit;
+}
+
+// Margins of the box around its data area, px at 720 rows: the tick labels at the left (four
+// digits and a point) and below, the title above.
+constexpr float kMarginLeft = 3.6f * kPlotTickLabelSize, kMarginRight = 20;
+constexpr float kMarginTop = 1.3f * kPlotTitleSize + 6;
+constexpr float kMarginBottom = 1.25f * kPlotTickLabelSize + 12;
+
+// The box in image pixels.
+PlotBox boxInImage(const media::Image& image, const Plot& plot) {
+  const float scale = float(image.height) / 720.0f;
+  const float w = plot.size.x() * scale, h = plot.size.y() * scale, margin = 16 * scale;
+  const Eigen::Vector2f corner =
+      placeBlock(image, plot.anchor, plot.atGiven, plot.at, w, h, margin);
+  return {corner.x(), corner.y(), w, h};
 }
 
 }  // namespace
@@ -100,11 +116,10 @@ Status checkPlotFits(const Plot& plot, int width, int height) {
 
 PlotArea plotArea(const media::Image& image, const Plot& plot) {
   const float scale = float(image.height) / 720.0f;
-  const float w = plot.size.x() * scale, h = plot.size.y() * scale, margin = 16 * scale;
-  const Eigen::Vector2f corner =
-      placeBlock(image, plot.anchor, plot.atGiven, plot.at, w, h, margin);
-  const float x = corner.x(), y = corner.y();
-  return {x + 0.17f * w, y + 0.15f * h, 0.78f * w, 0.68f * h};
+  const PlotBox b = boxInImage(image, plot);
+  const float left = b.left + kMarginLeft * scale, top = b.top + kMarginTop * scale;
+  return {left, top, std::max(1.0f, b.width - (kMarginLeft + kMarginRight) * scale),
+          std::max(1.0f, b.height - (kMarginTop + kMarginBottom) * scale)};
 }
 
 std::pair<double, double> plotRange(const std::vector<double>& y) {
@@ -154,8 +169,8 @@ struct PlotSpans {
 
 // The backing box (with room left and below the area for the tick labels) and the two axes.
 void drawFrame(media::Image& image, const PlotArea& a, const Plot& plot, float line) {
-  const float bw = a.width / 0.78f, bh = a.height / 0.68f;
-  const float bx = a.left - 0.17f * bw, by = a.top - 0.15f * bh;
+  const PlotBox box = boxInImage(image, plot);
+  const float bx = box.left, by = box.top, bw = box.width, bh = box.height;
   // Clipped to the image before the loop: a box of 1e9 px spun for minutes (issue 29).
   const int x0 = std::max(0, clampedPixel(bx, image.width)),
             x1 = std::min(image.width, clampedPixel(bx + bw, image.width));
@@ -172,13 +187,15 @@ void drawFrame(media::Image& image, const PlotArea& a, const Plot& plot, float l
 void drawTicks(media::Image& image, Font& font, const PlotArea& a, const Plot& plot,
                const PlotSpans& r, float line) {
   const float scale = float(image.height) / 720.0f;
-  const double ty = tickStep(r.y0, r.y1), tt = tickStep(r.t0, r.t1);
+  const float labelPx = kPlotTickLabelSize * scale;
+  const double ty = tickStep(r.y0, r.y1, std::clamp(int(a.height / (1.2f * labelPx)), 2, 6));
+  const double tt = tickStep(r.t0, r.t1, std::clamp(int(a.width / (3 * labelPx)), 2, 6));
   int ticks = 0;
   for (double v = std::ceil(r.y0 / ty) * ty; v <= r.y1 && ticks < kMaxTicks; v += ty, ++ticks) {
     const float py = a.top + float((r.y1 - v) / (r.y1 - r.y0)) * a.height;
     drawLine(image, {a.left - 4 * scale, py}, {a.left, py}, plot.axisColor, line);
-    label(image, font, tickLabel(v, ty), a.left - 7 * scale, py, Overlay::Anchor::Right, 15,
-          plot.axisColor);
+    label(image, font, tickLabel(v, ty), a.left - 7 * scale, py, Overlay::Anchor::Right,
+          kPlotTickLabelSize, plot.axisColor);
   }
   ticks = 0;
   for (double v = std::ceil(r.t0 / tt) * tt; v <= r.t1 + 1e-9 && ticks < kMaxTicks;
@@ -186,8 +203,8 @@ void drawTicks(media::Image& image, Font& font, const PlotArea& a, const Plot& p
     const float px = a.left + float((v - r.t0) / (r.t1 - r.t0)) * a.width;
     drawLine(image, {px, a.top + a.height}, {px, a.top + a.height + 4 * scale}, plot.axisColor,
              line);
-    label(image, font, tickLabel(v, tt), px, a.top + a.height + 6 * scale, Overlay::Anchor::Top, 15,
-          plot.axisColor);
+    label(image, font, tickLabel(v, tt), px, a.top + a.height + 6 * scale, Overlay::Anchor::Top,
+          kPlotTickLabelSize, plot.axisColor);
   }
 }
 
@@ -202,15 +219,105 @@ void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& 
   const double t0 = s.t.empty() ? 0 : s.t.front(),
                t1 = s.t.empty() ? 1 : std::max(s.t.back(), t0 + 1e-9);
   drawTicks(image, font, a, plot, {y0, y1, t0, t1}, line);
-  label(image, font, plot.title.empty() ? seriesTitle(plot.series) : plot.title, a.left,
-        a.top - 6 * scale, Overlay::Anchor::BottomLeft, 17, plot.axisColor);
+  // The title from the box's left edge (not the area's): a long one has the box's whole width.
+  const float titleLeft = boxInImage(image, plot).left + 12 * scale;
+  label(image, font, plot.title.empty() ? seriesTitle(plot.series) : plot.title, titleLeft,
+        a.top - 6 * scale, Overlay::Anchor::BottomLeft, kPlotTitleSize, plot.axisColor);
   const std::vector<Eigen::Vector2f> points = plotPolyline(s, a);
+  // The curve a little wider than the axes, and at least 2 px: a 1 px line has few pixels of full
+  // ink, its contrast lost to the anti-aliasing at draft size.
+  const float curve = std::max(2.0f, 2.5f * scale);
   for (std::size_t i = 1; i < points.size(); ++i)
-    drawLine(image, points[i - 1], points[i], plot.color, line);
+    drawLine(image, points[i - 1], points[i], plot.color, curve);
   const float cx = a.left + float(std::clamp((now - t0) / (t1 - t0), 0.0, 1.0)) * a.width;
   Eigen::Vector4f cursor = plot.axisColor;
   cursor[3] *= 0.6f;
   drawLine(image, {cx, a.top}, {cx, a.top + a.height}, cursor, line);
+}
+
+PlotBox plotBox(const Plot& plot, float columns) {
+  media::Image frame;  // no pixels: placeBlock reads only the size, a frame 720 rows tall
+  frame.width = int(std::lround(columns));
+  frame.height = 720;
+  return boxInImage(frame, plot);
+}
+
+bool intersects(const PlotBox& a, const PlotBox& b) {
+  return a.left < b.left + b.width && b.left < a.left + a.width && a.top < b.top + b.height &&
+         b.top < a.top + a.height;
+}
+
+std::vector<Plot> stackPlots(std::vector<Plot> plots, int width, int height,
+                             std::vector<std::size_t>* overflow) {
+  constexpr float kGap = 16;  // px at 720 rows, the margin a plot keeps from the frame's edge
+  const float columns = 720.0f * float(width) / float(height);
+  std::vector<float> reach(9, -1);  // per anchor: how far from its edge the stack reaches
+  for (std::size_t k = 0; k < plots.size(); ++k) {
+    Plot& p = plots[k];
+    if (p.atGiven) continue;
+    PlotBox box = plotBox(p, columns);
+    const int anchor = int(p.anchor), row = anchor / 3;
+    if (reach[anchor] >= 0)  // the bottom row's stacks grow upward, the others downward
+      box.top = row == 2 ? 720 - reach[anchor] - kGap - box.height : reach[anchor] + kGap;
+    reach[anchor] = row == 2 ? 720 - box.top : box.top + box.height;
+    if (overflow && (box.top < 0 || box.top + box.height > 720)) overflow->push_back(k);
+    p.anchor = Overlay::Anchor::TopLeft;
+    p.atGiven = true;
+    p.at = {box.left, box.top};
+  }
+  return plots;
+}
+
+double relativeLuminance(const Eigen::Vector3f& srgb) {
+  double l = 0;
+  const double weight[3] = {0.2126, 0.7152, 0.0722};
+  for (int k = 0; k < 3; ++k) {
+    const double c = std::clamp(double(srgb[k]), 0.0, 1.0);
+    l += weight[k] * (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+  }
+  return l;
+}
+
+double contrastRatio(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const double la = relativeLuminance(a), lb = relativeLuminance(b);
+  return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
+Eigen::Vector3f panelOver(const Eigen::Vector4f& box, const Eigen::Vector3f& under) {
+  return box.head<3>() * box[3] + under * (1 - box[3]);
+}
+
+namespace {
+
+double leastContrast(const Eigen::Vector3f& ink, const std::vector<Eigen::Vector3f>& panels) {
+  double least = 21;
+  for (const Eigen::Vector3f& p : panels) least = std::min(least, contrastRatio(ink, p));
+  return least;
+}
+
+}  // namespace
+
+Eigen::Vector4f legibleInk(const Eigen::Vector4f& ink, const std::vector<Eigen::Vector3f>& panels) {
+  const Eigen::Vector3f colour = ink.head<3>();
+  const Eigen::Vector3f white = Eigen::Vector3f::Ones(), black = Eigen::Vector3f::Zero();
+  const Eigen::Vector3f toward =
+      leastContrast(white, panels) >= leastContrast(black, panels) ? white : black;
+  constexpr int kSteps = 64;  // the mix's resolution: a shift of at most 1/64 more than needed
+  for (int k = 0; k <= kSteps; ++k) {
+    const float t = float(k) / kSteps;
+    const Eigen::Vector3f mixed = (1 - t) * colour + t * toward;
+    if (leastContrast(mixed, panels) >= kMinInkContrast || k == kSteps)
+      return {mixed.x(), mixed.y(), mixed.z(), ink[3]};
+  }
+  return ink;  // not reached: k == kSteps returns
+}
+
+Plot withLegibleInk(Plot plot, const Eigen::Vector3f& top, const Eigen::Vector3f& bottom) {
+  const std::vector<Eigen::Vector3f> panels = {panelOver(plot.boxColor, top),
+                                               panelOver(plot.boxColor, bottom)};
+  plot.color = legibleInk(plot.color, panels);
+  plot.axisColor = legibleInk(plot.axisColor, panels);
+  return plot;
 }
 
 }  // namespace flurry::render

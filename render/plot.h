@@ -23,11 +23,49 @@ struct PlotSeries {
 // of them). BadInput at the plot's `size` or `at` key, with both figures.
 Status checkPlotFits(const Plot& plot, int width, int height);
 
+// Sizes of a chart's text, px at 720 rows like an overlay's: they scale with the frame, so that
+// a draft (640x360) chart is the final one at half size, its digits and capitals 10 px tall at half coverage
+// (at least 10 px, issue 30: at 15 and 17 px they were 6 px tall at draft and hard to read).
+inline constexpr float kPlotTickLabelSize = 32, kPlotTitleSize = 32;
+
 // The data area of a plot in image pixels (the box less its margins for the tick labels).
 struct PlotArea {
   float left = 0, top = 0, width = 0, height = 0;
 };
 PlotArea plotArea(const media::Image& image, const Plot& plot);
+
+// A plot's whole box, px at 720 rows, on a frame `columns` x 720 px at 720 rows.
+struct PlotBox {
+  float left = 0, top = 0, width = 0, height = 0;
+};
+PlotBox plotBox(const Plot& plot, float columns);
+bool intersects(const PlotBox& a, const PlotBox& b);
+
+// The plots laid out on a width x height frame: those sharing an anchor (and not placed by `at`)
+// are stacked away from the frame's edge, the first at the anchor, each next one beyond the
+// previous with a margin between, each then placed by its `at` (its top-left corner). Issue 30:
+// two top_right plots were drawn over each other, silently. A stack longer than the frame is
+// kept stacked, its last plots partly out of the frame, and named in `overflow`.
+std::vector<Plot> stackPlots(std::vector<Plot> plots, int width, int height,
+                             std::vector<std::size_t>* overflow = nullptr);
+
+// WCAG 2's contrast: relative luminance of an sRGB colour (each channel linearised), and the
+// ratio (L1 + 0.05) / (L2 + 0.05) of the lighter to the darker, 1 to 21.
+inline constexpr double kMinInkContrast = 4.5;  // WCAG's figure for normal text
+double relativeLuminance(const Eigen::Vector3f& srgb);
+double contrastRatio(const Eigen::Vector3f& a, const Eigen::Vector3f& b);
+
+// The panel's colour over `under`: the translucent box blended as the pixels are (in sRGB).
+Eigen::Vector3f panelOver(const Eigen::Vector4f& box, const Eigen::Vector3f& under);
+
+// `ink` mixed toward white or black (whichever contrasts more) by the least multiple of 1/64
+// that reaches kMinInkContrast against every one of `panels`: a chart's blue on a panel over a
+// light background was 1.1:1 (issue 30). An ink that already reaches it is returned as is.
+Eigen::Vector4f legibleInk(const Eigen::Vector4f& ink, const std::vector<Eigen::Vector3f>& panels);
+
+// The plot with its curve and axis inks legible on its panel over a background from `top` to
+// `bottom` (a gradient's ends; equal for a flat colour).
+Plot withLegibleInk(Plot plot, const Eigen::Vector3f& top, const Eigen::Vector3f& bottom);
 
 // The axis range of y: its extent padded by 5%, or +-1 around a constant series.
 std::pair<double, double> plotRange(const std::vector<double>& y);

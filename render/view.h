@@ -98,13 +98,15 @@ struct Plot {
   Overlay::Anchor anchor = Overlay::Anchor::TopRight;
   bool atGiven = false;
   Eigen::Vector2f at{0, 0};        // px from the top-left at 720 rows
-  Eigen::Vector2f size{400, 220};  // px at 720 rows, the whole box
+  Eigen::Vector2f size{480, 300};  // px at 720 rows, the whole box
   // Where the scene gave `size` and `at` (its [[plot]] table where it left them out): the frame
   // is known only when the plot is laid out (--width and --height come later), and checked then.
   SourceLocation sizeAt, atAt;
   Eigen::Vector4f color{1.0f, 0.75f, 0.25f, 1};
   Eigen::Vector4f axisColor{0.9f, 0.9f, 0.9f, 1};
-  Eigen::Vector4f boxColor{0, 0, 0, 0.55f};
+  // Nearly opaque: at 0.55 over a light background the panel was mid grey, and no ink but a
+  // near-white reached 4.5:1 on it (issue 30); at 0.85 it is at most 0.15 of the background.
+  Eigen::Vector4f boxColor{0, 0, 0, 0.85f};
 };
 
 struct View {

@@ -145,7 +145,7 @@ render::Plot readPlot(TableReader& r, const sim::Model& m) {
     fail(*r.node("at"), r.where("'at' must be [x, y] px from the frame's top-left corner, each "
                                 "from 0 to " +
                                 format(most)));
-  const Vec3 size = r.vector("size", Vec3(400, 220, 0), 2, "px");
+  const Vec3 size = r.vector("size", Vec3(p.size.x(), p.size.y(), 0), 2, "px");
   if (!(size.x() >= 40 && size.y() >= 40 && size.x() <= most && size.y() <= most))
     fail(*r.node("size"),
          r.where("'size' must be [width, height] of 40 to " + format(most) + " px each"));

@@ -159,11 +159,14 @@ flurry_farm_test(ClipThroughSlurmMatchesOneMachine clip_test.py)
 flurry_farm_test(SweepGathersEveryRun sweep_test.py)
 
 # Fonts and plots on the CPU, no GL: a bad [render] font is refused before stb_truetype reads it,
-# a plot is checked against its frame and drawn in bounded time.
-add_executable(flurry_text_tests render/font_test.cpp render/plot_test.cpp)
+# a plot is checked against its frame and drawn in bounded time, its ink, labels and stacking
+# legible (issue 30).
+add_executable(flurry_text_tests render/font_test.cpp render/plot_test.cpp
+                                 render/plot_legibility_test.cpp)
 target_include_directories(flurry_text_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_text_tests PRIVATE flurry_render flurry_scene GTest::gtest_main
                                                 flurry_warnings)
-target_compile_definitions(flurry_text_tests PRIVATE FLURRY_BINARY="$<TARGET_FILE:flurry>")
+target_compile_definitions(flurry_text_tests PRIVATE FLURRY_BINARY="$<TARGET_FILE:flurry>"
+                                                     FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(flurry_text_tests flurry)
 gtest_discover_tests(flurry_text_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
