@@ -190,3 +190,41 @@ TEST(Overlays, ADistancePlotIsTheLargestDistanceFromTheReferenceRun) {
 
 }  // namespace
 }  // namespace flurry::cli
+
+namespace flurry {
+namespace {
+
+// Plots that share an anchor are stacked; one the stack pushes off the frame is still drawn, and
+// the render says which (issue 30): three default-sized plots at top_right fill more than 720
+// rows, so the third is named, and two are not.
+TEST(Overlays, APlotStackedOffTheFrameIsNamedInAWarning) {
+  auto loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/course/orbit_charts.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  render::View view = loaded->view;
+  view.width = 1280, view.height = 720;
+  ASSERT_FALSE(view.plots.empty());
+  render::Plot plot = view.plots.front();
+  plot.anchor = render::Overlay::Anchor::TopRight;
+  plot.atGiven = false;
+  plot.size = render::Plot{}.size;  // the default box, 300 rows at 720
+  auto font = pipeline::loadRenderFont(view);
+  ASSERT_TRUE(font) << font.error().message;
+  for (std::size_t count : {2u, 3u}) {
+    view.plots.assign(count, plot);
+    testing::internal::CaptureStderr();
+    auto overlays = pipeline::FrameOverlays::create(view, loaded->model, "orbit", "", {}, *font);
+    const std::string said = testing::internal::GetCapturedStderr();
+    ASSERT_TRUE(overlays) << overlays.error().message;
+    if (count == 2) {
+      EXPECT_EQ(said.find("warning"), std::string::npos) << said;
+    } else {
+      EXPECT_NE(said.find("[[plot]] 3 (series \"" + plot.series + "\")"), std::string::npos)
+          << said;
+      EXPECT_NE(said.find("leaves the 1280x720 frame"), std::string::npos) << said;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace flurry
