@@ -94,10 +94,7 @@ PreparedClip prepareClip(const sim::Model& model, const ClipRequest& r, const si
     if (Status reached = stepTo(*p.run, t, f == 0 ? prewarm : stop); !reached) {
       p.out.blowUpTime = p.run->time();  // the step that blew up
       if (reached.error().kind == ErrorKind::BlowUp)
-        reached = Error{ErrorKind::BlowUp,
-                        reached.error().message + " (before frame " + std::to_string(f) +
-                            ", which is not written)",
-                        {}};
+        reached = blowUpBeforeFrame(reached.error(), f);
       p.out.end = reached;
       p.out.bounds.stopped = reached.error().kind == ErrorKind::Interrupted;
       break;

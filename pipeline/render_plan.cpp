@@ -320,24 +320,16 @@ Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
 // The fit frameWholeClip makes, to the box the bake recorded.
 void fitToBake(RenderPlan& p) {
   if (!p.bake->cameraFitted || p.view.cameraGiven) return;
-  const float aspect = float(p.view.width) / float(p.view.height);
   p.view.camera =
-      p.bake->bounds.empty()
-          ? scene::startCamera(p.scene.model, aspect)  // the clip drew nothing
-          : scene::fitCamera(p.bake->bounds.lo, p.bake->bounds.hi, p.scene.model.dimension, aspect);
+      scene::clipCamera(p.scene.model, p.bake->bounds, float(p.view.width) / float(p.view.height));
 }
 
 // The camera fitted to every frame's drawn box (scene::frameWholeClip's fit), and a warning of the
 // frames whose box still leaves the view.
 void fitToClip(const RenderOptions& o, RenderPlan& p, const sim::ClipBounds& bounds) {
-  const float aspect = float(p.view.width) / float(p.view.height);
   if (bounds.stopped) return;
-  if (bounds.all.empty()) {  // nothing drawn: the scenery as the start shows it
-    p.view.camera = scene::startCamera(p.scene.model, aspect);
-    return;
-  }
-  p.view.camera = scene::fitCamera(bounds.all.lo, bounds.all.hi, p.scene.model.dimension,
-                                   float(p.view.width) / float(p.view.height));
+  p.view.camera =
+      scene::clipCamera(p.scene.model, bounds.all, float(p.view.width) / float(p.view.height));
   const double start = p.scene.model.prewarm;
   std::string out;
   std::int64_t count = 0;
@@ -426,12 +418,10 @@ Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken
   if (!clip->end && clip->end.error().kind == ErrorKind::Interrupted) return clip->end;
   if (boxes) fitToClip(o, p, clip->bounds);
   p.series = std::move(clip->series);
-  if (plots && !together) {
-    ClipRequest s;
-    s.start = p.start, s.fps = p.simFps, s.frames = frames, s.plots = p.view.plots;
-    PreparedClip series = prepareClip(m, s, stop, tick);
-    if (!series.end && series.end.error().kind == ErrorKind::Interrupted) return series.end;
-    p.series = std::move(series.series);
+  if (plots && !together) {  // the series from the checkpoint's start, a pass of their own
+    auto series = recordSeries(m, p.view.plots, p.start, p.simFps, frames, stop);
+    if (!series) return series.error();
+    p.series = std::move(*series);
   }
   if (!clip->resume.empty()) {  // the feed resumes from the pass's state at its first frame
     p.resumed = sim::Simulation::create(m);

@@ -13,6 +13,13 @@ Status stepTo(sim::Simulation& sim, double t, const sim::StopToken& stop) {
   return sim.advanceTo(sim::stepAtOrBefore(t, sim.model().dt), stop);
 }
 
+Error blowUpBeforeFrame(const Error& blowUp, std::int64_t frame) {
+  return Error{
+      ErrorKind::BlowUp,
+      blowUp.message + " (before frame " + std::to_string(frame) + ", which is not written)",
+      {}};
+}
+
 SimulationFeed::Stats SimulationFeed::statsOf(const sim::Simulation& sim, bool energies) {
   Stats stats;
   stats.alive = sim.aliveCount();
@@ -100,8 +107,7 @@ void SimulationFeed::run(const sim::Model& model, double start, double fps, std:
         std::lock_guard lock(mutex_);
         blowUpTime_ = simulation->time();  // the step that blew up
       }
-      return finish(End::BlowUp, reached.error().message + " (before frame " +
-                                     std::to_string(frame) + ", which is not written)");
+      return finish(End::BlowUp, blowUpBeforeFrame(reached.error(), frame).message);
     }
     if (frame < first) continue;
     int slot = -1;

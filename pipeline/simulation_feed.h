@@ -27,6 +27,10 @@ struct PreparedClip;  // pipeline/clip_preparation.h
 // or Interrupted. For the passes without a feed: a plot's series, `flurry regress`'s frames.
 Status stepTo(sim::Simulation& sim, double t, const sim::StopToken& stop = {});
 
+// A blow-up met while stepping to frame `frame`: its message (the step, the particle, a hint) and
+// the first frame not drawn, as the feed and the preparation pass both report it.
+Error blowUpBeforeFrame(const Error& blowUp, std::int64_t frame);
+
 class SimulationFeed {
  public:
   // What overlays may show of the state drawn (render/text_template.h placeholders).

@@ -49,6 +49,10 @@ render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension
 // [render.camera], and the camera of a clip that draws nothing.
 render::Camera startCamera(const sim::Model& model, float aspect);
 
+// The camera of a clip whose drawn points all lie in `all` (fitCamera), or, when it drew nothing,
+// of its start (startCamera): the render's preparation pass, a bake's box and frameWholeClip.
+render::Camera clipCamera(const sim::Model& model, const sim::Box& all, float aspect);
+
 // For a view without [render.camera]: simulates the clip once (prewarm to prewarm + duration,
 // at the view's fps) and fits view.camera to every point drawn in it (sim/clip_bounds.h), for
 // the view's size. Returns the per-frame boxes (empty for a view with a camera), for a check

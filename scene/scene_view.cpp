@@ -179,6 +179,11 @@ render::Overlay readOverlay(TableReader& r) {
 
 namespace flurry::scene {
 
+render::Camera clipCamera(const sim::Model& model, const sim::Box& all, float aspect) {
+  if (all.empty()) return startCamera(model, aspect);  // nothing drawn: the scenery at the start
+  return fitCamera(all.lo, all.hi, model.dimension, aspect);
+}
+
 render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension, float aspect) {
   const sim::Vec3 centre = 0.5 * (lo + hi);
   const double extent = std::max(1.0, (hi - lo).maxCoeff());
@@ -207,11 +212,7 @@ std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, rende
   sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, view.fps, frames, stop);
   const float aspect = float(view.width) / float(view.height);
   if (bounds.stopped) return {};
-  if (bounds.all.empty()) {  // nothing drawn: the scenery as the start shows it
-    view.camera = startCamera(m, aspect);
-    return {};
-  }
-  view.camera = fitCamera(bounds.all.lo, bounds.all.hi, m.dimension, aspect);
+  view.camera = clipCamera(m, bounds.all, aspect);
   return std::move(bounds.frame);
 }
 
