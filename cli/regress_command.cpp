@@ -143,9 +143,7 @@ int runRegress(const RegressOptions& o) {
   if (!suite) return report(suite.error(), "flurry regress");
   auto cases = selectCases(*suite, o.filter);
   if (!cases) return report(cases.error(), "flurry regress");
-  const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
-                                  : o.gl == "egl"  ? render::Backend::Egl
-                                                   : render::Backend::Auto;
+  const render::Backend backend = render::backendNamed(o.gl);
   render::ContextResult context = render::createContext(backend, render::Raster::Threads);
   if (!context) {
     std::cerr << "flurry regress: no case could run: no GL context (--gl " << o.gl

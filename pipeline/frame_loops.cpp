@@ -65,9 +65,7 @@ Status interruptedStatus() {
 
 Result<std::unique_ptr<render::Renderer>> createRenderer(
     const RenderOptions& o, const RenderPlan& p, std::unique_ptr<render::GlContext>& context) {
-  const render::Backend backend = o.gl == "osmesa" ? render::Backend::OSMesa
-                                  : o.gl == "egl"  ? render::Backend::Egl
-                                                   : render::Backend::Auto;
+  const render::Backend backend = render::backendNamed(o.gl);
   // Multisampled frames are fill-bound: llvmpipe's threads rasterise them faster. Without MSAA
   // (many small sprites) the drawing thread does it for half the CPU (render/context.h).
   render::ContextResult made = render::createContext(backend, render::rasterFor(p.view.msaa));

@@ -18,6 +18,11 @@ namespace flurry::render {
 
 enum class Backend { Auto, OSMesa, Egl };
 
+// --gl's value as a Backend: "osmesa", "egl", and "auto" (the only other value the options allow).
+inline Backend backendNamed(const std::string& gl) {
+  return gl == "osmesa" ? Backend::OSMesa : gl == "egl" ? Backend::Egl : Backend::Auto;
+}
+
 class GlContext {
  public:
   explicit GlContext(std::unique_ptr<NativeContext> native) : native_(std::move(native)) {}
