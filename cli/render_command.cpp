@@ -94,7 +94,7 @@ int renderStill(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
 int renderSheet(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
                 pipeline::SimulationFeed& feed, render::Renderer& renderer,
                 pipeline::FrameOverlays* overlays, render::Font& font) {
-  auto sheet = pipeline::drawSheet(p, feed, renderer, overlays, font);
+  auto sheet = pipeline::drawSheet(p, feed, renderer, overlays, font, o.title);
   if (!sheet) return reportEnd(o, sheet.error());
   if (Status written = media::writePng(*sheet, o.video.output); !written)
     return report(written.error(), "flurry render");
@@ -120,6 +120,33 @@ void printSummary(const pipeline::RenderOptions& o, const pipeline::RenderPlan& 
                  context.backendName().c_str(), wall);
 }
 
+// --compare's still or sheet, one PNG (a temporary name, renamed when complete).
+int writeCompareImage(const pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
+                      render::Renderer& renderer, pipeline::CompareTiles& tiles) {
+  const bool sheet = !p.sheetFrames.empty();
+  auto image = sheet ? tiles.sheet(p, renderer, interrupted) : tiles.still(p, renderer);
+  if (!image && image.error().kind == ErrorKind::Interrupted)
+    return reportInterruptedBeforeFrames("flurry render");
+  if (!image) return report(image.error(), "flurry render");
+  if (Status written = media::writePng(*image, o.video.output); !written)
+    return report(written.error(), "flurry render");
+  if (o.quiet) return kOk;
+  for (std::size_t k = 0; k < tiles.size(); ++k)
+    if (tiles.blewUpAt(k) >= 0)
+      std::fprintf(stderr, "flurry render: tile %zu (%s) blew up at t = %.4g s\n", k + 1,
+                   p.comparedLabels[k].c_str(), tiles.blewUpAt(k));
+  if (sheet)
+    std::fprintf(stderr, "flurry render: %s: sheet of %zu runs x %zu frames, %dx%d\n",
+                 o.video.output.c_str(), tiles.size(), p.sheetFrames.size(), image->width,
+                 image->height);
+  else
+    std::fprintf(stderr,
+                 "flurry render: %s: %zu tiles of frame %" PRId64 ", %.4g s into the clip, %dx%d\n",
+                 o.video.output.c_str(), tiles.size(), p.first, double(p.first) / p.simFps,
+                 image->width, image->height);
+  return kOk;
+}
+
 // --compare: each frame of the clip is the tiles' frames side by side (pipeline::CompareTiles).
 int runCompare(pipeline::RenderOptions& o, pipeline::RenderPlan& p, render::Renderer& renderer,
                pipeline::Progress& progress, const std::shared_ptr<render::Font>& font) {
@@ -127,6 +154,8 @@ int runCompare(pipeline::RenderOptions& o, pipeline::RenderPlan& p, render::Rend
   if (!tiles && tiles.error().kind == ErrorKind::Interrupted)
     return reportInterruptedBeforeFrames("flurry render");
   if (!tiles) return report(tiles.error(), "flurry render");
+  if (pipeline::isStill(o) || !p.sheetFrames.empty())
+    return writeCompareImage(o, p, renderer, **tiles);
   const int width = p.layout.width, height = p.layout.height;
   auto video = pipeline::openOutputs(o, p, width, height);
   if (!video) return report(video.error(), "flurry render");
@@ -250,8 +279,9 @@ int runRender(pipeline::RenderOptions o) {
     if (!renderer) return report(renderer.error(), "flurry render");
     return runCompare(o, p, **renderer, progress, *font);
   }
-  auto overlays = pipeline::FrameOverlays::create(
-      p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title, p.series, *font);
+  auto overlays =
+      pipeline::FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(),
+                                      o.title, p.series, *font, p.columns == 0);
   if (!overlays) return report(overlays.error(), "flurry render");
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled (or replays the frames the preparation kept); the wall time
@@ -310,8 +340,9 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
       ->check(positiveNumber())
       ->default_str("the scene's");
   cmd->add_option("--compare", o->compare,
-                  "One clip of tiles, the scene under each choice: methods (euler,verlet,rk4) or "
-                  "steps (dt=0.01,0.04), 2 to 4")
+                  "Tiles of the scene under each choice, methods (euler,verlet,rk4) or steps "
+                  "(dt=0.01,0.04), 2 to 4: a clip, a still with -o FILE.png, or a sheet with "
+                  "--sheet CxN (a row for each choice)")
       ->default_str("none");
   cmd->add_option("--sheet", o->sheet,
                   "With -o FILE.png: a contact sheet of CxR frames evenly spaced over the clip, "

@@ -4,7 +4,7 @@
 # lines, and a regression case's frames. Stop requests come in as a sim::StopToken: the signal
 # handling itself is the command's (cli/interrupt.h).
 add_library(flurry_pipeline STATIC render_plan.cpp clip_preparation.cpp simulation_feed.cpp overlays.cpp
-                                   frame_loops.cpp tile_layout.cpp
+                                   frame_loops.cpp tile_layout.cpp framing.cpp
                                    frame_pipeline.cpp encode_options.cpp progress.cpp
                                    memory_limit.cpp regress_frames.cpp)
 flurry_include_root(flurry_pipeline pipeline)

@@ -51,6 +51,13 @@ render::View sheetTileView(const RenderPlan& p, double time) {
   return v;
 }
 
+// A sheet tile's time, where the scene's HUD is: top right (scenes put their HUDs on the left).
+render::Overlay sheetLabelOverlay() {
+  render::Overlay label = tileLabelOverlay();
+  label.anchor = render::Overlay::Anchor::TopRight;
+  return label;
+}
+
 // The writer failed (acquire() gave no image): its error.
 Status writerError(FramePipeline& out) {
   if (Status drained = out.drain(); !drained) return drained;
@@ -123,15 +130,12 @@ Result<Still> drawStill(const render::View& view, SimulationFeed& feed, render::
 
 Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
                                render::Renderer& renderer, FrameOverlays* overlays,
-                               render::Font& font) {
+                               render::Font& font, const std::string& title) {
   media::Image sheet, tile;
   fillTileFrame(p.layout, p.view, sheet);
   const render::TextScale scale = tileTextScale(p.layout);
   if (overlays) overlays->setTextScale(scale);
-  render::Overlay label;
-  label.anchor = render::Overlay::Anchor::TopRight;  // scenes put their HUDs on the left
-  label.size = 40;
-  label.box = true;
+  const render::Overlay label = sheetLabelOverlay();
   std::size_t next = 0;
   SimulationFeed::Frame frame;
   while (next < p.sheetFrames.size() && feed.next(frame)) {
@@ -146,6 +150,7 @@ Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
     }
     feed.release();
   }
+  if (!title.empty()) render::drawText(sheet, font, title, titleOverlay());  // once, in its band
   if (next < p.sheetFrames.size()) {
     const Status end = feed.end();
     return end ? Error{ErrorKind::BadInput, "the clip ended before the sheet's frames", {}}
@@ -164,37 +169,43 @@ Result<std::unique_ptr<CompareTiles>> CompareTiles::create(const RenderOptions& 
   out->tiles_.resize(p.compared.size());
   for (std::size_t k = 0; k < out->tiles_.size(); ++k) {
     Tile& tile = out->tiles_[k];
-    auto series = recordSeries(p.compared[k], p.view.plots, p.start, p.simFps,
-                               render::clipFrameCount(p.duration, p.simFps), stop);
-    if (!series) return series.error();
+    std::vector<render::PlotSeries> series;
+    if (k < p.tileSeries.size()) series = p.tileSeries[k];
     auto overlays = FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
-                                          o.title, std::move(*series), font, false);
+                                          o.title, std::move(series), font, false);
     if (!overlays) return overlays.error();
     tile.overlays = std::move(*overlays);
     if (tile.overlays) tile.overlays->setTextScale(tileTextScale(p.layout));
     const bool energies = tile.overlays && tile.overlays->needsEnergies();
-    tile.feed = std::make_unique<SimulationFeed>(p.compared[k], nullptr, p.start, p.simFps, p.first,
-                                                 p.last, energies, false, stop);
+    if (k < p.tilePrepared.size() && p.tilePrepared[k])  // the preparation kept its frames
+      tile.feed = std::make_unique<SimulationFeed>(p.tilePrepared[k]);
+    else
+      tile.feed = std::make_unique<SimulationFeed>(p.compared[k], nullptr, p.start, p.simFps,
+                                                   p.first, p.last, energies, false, stop);
   }
   return out;
 }
 
-// The tile's next frame into tile.last, labelled; once its run has blown up, its last good frame
-// stays, dimmed, with the time. False if the run ended otherwise (interrupted, out of memory).
+// The tile's next frame into tile.last (when `draw`; a sheet skips the frames between its
+// columns), labelled; once its run has blown up, its last frame drawn stays, dimmed, with the
+// time. False if the run ended otherwise (interrupted, out of memory).
 bool CompareTiles::drawTile(Tile& tile, const std::string& label, const RenderPlan& p,
-                            render::Renderer& renderer) {
-  render::Overlay top;
-  top.anchor = render::Overlay::Anchor::Top;
-  top.size = 40;
-  top.box = true;
+                            render::Renderer& renderer, bool draw) {
+  const render::TextScale scale = tileTextScale(p.layout);
   if (tile.ended) return tile.blewUpAt >= 0;
   SimulationFeed::Frame frame;
   if (tile.feed->next(frame)) {
-    renderer.render(*frame.list, p.view, frame.time, tile.last);
-    if (tile.overlays)  // the scene's HUD says what it wants; a label would cover it
-      tile.overlays->draw(tile.last, frame);
-    else
-      render::drawText(tile.last, *font_, label, top, tileTextScale(p.layout));
+    if (draw) {
+      const bool sheet = !p.sheetFrames.empty();
+      renderer.render(*frame.list, sheet ? sheetTileView(p, frame.time) : p.view, frame.time,
+                      tile.last);
+      char time[32];
+      std::snprintf(time, sizeof time, ", t = %.2f s", frame.time);
+      if (tile.overlays)  // the scene's HUD says what it wants; a label would cover it
+        tile.overlays->draw(tile.last, frame);
+      else
+        render::drawText(tile.last, *font_, label + (sheet ? time : ""), tileLabelOverlay(), scale);
+    }
     tile.feed->release();
     return true;
   }
@@ -205,12 +216,36 @@ bool CompareTiles::drawTile(Tile& tile, const std::string& label, const RenderPl
   if (tile.last.width == 0) tile.last = media::Image(p.view.width, p.view.height);
   for (std::size_t i = 0; i < tile.last.rgba.size(); ++i)
     if (i % 4 != 3) tile.last.rgba[i] = std::uint8_t(tile.last.rgba[i] * 2 / 5);
-  render::Overlay middle = top;
+  render::Overlay middle = tileLabelOverlay();
   middle.anchor = render::Overlay::Anchor::Center;
   char text[96];
   std::snprintf(text, sizeof text, "%s\nblew up at t = %.4g s", label.c_str(), tile.blewUpAt);
-  render::drawText(tile.last, *font_, text, middle, tileTextScale(p.layout));
+  render::drawText(tile.last, *font_, text, middle, scale);
   return true;
+}
+
+Status CompareTiles::drawFrame(const RenderPlan& p, render::Renderer& renderer,
+                               media::Image& image) {
+  fillTileFrame(p.layout, p.view, image);
+  for (std::size_t k = 0; k < tiles_.size(); ++k) {
+    if (Status ok = nextTile(k, p, renderer, true); !ok) return ok;
+    placeTile(tiles_[k].last, p.layout, int(k), image);
+  }
+  drawTitle(image);
+  return {};
+}
+
+Status CompareTiles::nextTile(std::size_t k, const RenderPlan& p, render::Renderer& renderer,
+                              bool draw) {
+  if (drawTile(tiles_[k], p.comparedLabels[k], p, renderer, draw)) return {};
+  const Status end = tiles_[k].feed->end();
+  if (!end && end.error().kind == ErrorKind::Interrupted) return end;
+  return badInput("a tile's run failed");
+}
+
+// Once across the frame, in the band above the tiles, at the frame's scale.
+void CompareTiles::drawTitle(media::Image& image) const {
+  if (!title_.empty()) render::drawText(image, *font_, title_, titleOverlay());
 }
 
 Status CompareTiles::draw(const RenderPlan& p, render::Renderer& renderer, FramePipeline& out,
@@ -219,21 +254,35 @@ Status CompareTiles::draw(const RenderPlan& p, render::Renderer& renderer, Frame
     media::Image* image = out.acquire();
     if (!image) return writerError(out);
     if (callbacks.stop && callbacks.stop()) return interruptedStatus();
-    fillTileFrame(p.layout, p.view, *image);
-    for (std::size_t k = 0; k < tiles_.size(); ++k) {
-      if (!drawTile(tiles_[k], p.comparedLabels[k], p, renderer)) {
-        const Status end = tiles_[k].feed->end();
-        if (!end && end.error().kind == ErrorKind::Interrupted) return end;
-        return badInput("a tile's run failed");
-      }
-      placeTile(tiles_[k].last, p.layout, int(k), *image);
-    }
-    // Once across the frame, in the band above the tiles, at the frame's scale.
-    if (!title_.empty()) render::drawText(*image, *font_, title_, titleOverlay());
+    if (Status ok = drawFrame(p, renderer, *image); !ok) return ok;
     out.submit(image, f);
     if (callbacks.drawn) callbacks.drawn(out.written());
   }
   return {};
+}
+
+Result<media::Image> CompareTiles::still(const RenderPlan& p, render::Renderer& renderer) {
+  media::Image image;
+  if (Status ok = drawFrame(p, renderer, image); !ok) return ok.error();
+  return image;
+}
+
+Result<media::Image> CompareTiles::sheet(const RenderPlan& p, render::Renderer& renderer,
+                                         const sim::StopToken& stop) {
+  media::Image image;
+  fillTileFrame(p.layout, p.view, image);
+  std::size_t column = 0;
+  for (std::int64_t f = p.first; f < p.last && column < p.sheetFrames.size(); ++f) {
+    if (stop && stop()) return interruptedStatus().error();
+    const bool drawn = f == p.sheetFrames[column];
+    for (std::size_t k = 0; k < tiles_.size(); ++k) {
+      if (Status ok = nextTile(k, p, renderer, drawn); !ok) return ok.error();
+      if (drawn) placeTile(tiles_[k].last, p.layout, int(k * p.sheetFrames.size() + column), image);
+    }
+    column += drawn;
+  }
+  drawTitle(image);
+  return image;
 }
 
 }  // namespace flurry::pipeline

@@ -64,18 +64,20 @@ Result<Still> drawStill(const render::View& view, SimulationFeed& feed, render::
 
 // --sheet: each of p.sheetFrames drawn at the tile's size with its overlays (or, without any,
 // its time) at the tile's text scale, placed left to right, top to bottom in p.layout, gutters
-// between them.
+// between them, and `title` (--title) once, in the band above them.
 Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
                                render::Renderer& renderer, FrameOverlays* overlays,
-                               render::Font& font);
+                               render::Font& font, const std::string& title);
 
 // --compare: one tile per p.compared model, each its own feed and overlays (its model's method
 // and dt in the HUD) at the tile's text scale, separators between them and --title once across
 // the frame, in a band above them (p.layout); a tile whose run blows up holds its last good frame,
-// dimmed, and the clip goes on.
+// dimmed, and the clip goes on. Its clip, its still (-o FILE.png) or its sheet (--sheet CxN: a
+// row for each choice).
 class CompareTiles {
  public:
-  // The tiles' series recorded (their plots), their feeds started. Interrupted by `stop`.
+  // The tiles' feeds started (replaying the frames the preparation kept, prepareRender's, or
+  // simulating them), their overlays with the series the preparation recorded.
   static Result<std::unique_ptr<CompareTiles>> create(const RenderOptions& o, const RenderPlan& p,
                                                       std::shared_ptr<render::Font> font,
                                                       const sim::StopToken& stop);
@@ -83,6 +85,11 @@ class CompareTiles {
   // run failed" if one ended other than by blowing up; Interrupted; the writer's error.
   Status draw(const RenderPlan& p, render::Renderer& renderer, FramePipeline& out,
               const LoopCallbacks& callbacks);
+  // The one frame of a still, the tiles side by side.
+  Result<media::Image> still(const RenderPlan& p, render::Renderer& renderer);
+  // A sheet: row k the p.sheetFrames of tile k's run.
+  Result<media::Image> sheet(const RenderPlan& p, render::Renderer& renderer,
+                             const sim::StopToken& stop);
   // The simulated time tile k blew up at; < 0 if it did not.
   double blewUpAt(std::size_t k) const { return tiles_[k].blewUpAt; }
   std::size_t size() const { return tiles_.size(); }
@@ -96,7 +103,10 @@ class CompareTiles {
     double blewUpAt = -1;
   };
   bool drawTile(Tile& tile, const std::string& label, const RenderPlan& p,
-                render::Renderer& renderer);
+                render::Renderer& renderer, bool draw);
+  Status nextTile(std::size_t k, const RenderPlan& p, render::Renderer& renderer, bool draw);
+  Status drawFrame(const RenderPlan& p, render::Renderer& renderer, media::Image& image);
+  void drawTitle(media::Image& image) const;
   std::vector<Tile> tiles_;
   std::shared_ptr<render::Font> font_;
   std::string title_;  // drawn once a frame, across the tiles

@@ -18,6 +18,14 @@ render::Overlay titleOverlay() {
   return o;
 }
 
+render::Overlay tileLabelOverlay() {
+  render::Overlay o;
+  o.anchor = render::Overlay::Anchor::Top;
+  o.size = 40;
+  o.box = true;
+  return o;
+}
+
 namespace {
 
 // The view's plots stacked where they share an anchor, their inks legible on their panels over

@@ -38,6 +38,10 @@ bool overlaysNeedEnergies(const render::View& view);
 // --title: top centre, on a backing box, its {title} filled from the frame's values.
 render::Overlay titleOverlay();
 
+// A --compare tile's label (its method or dt; and its time in a sheet) where the scene has no
+// overlay to say it: top centre, on a backing box, at the tile's text scale.
+render::Overlay tileLabelOverlay();
+
 class FrameOverlays {
  public:
   // Null when there is nothing to draw. `series`: the plots' (pipeline/clip_preparation.h), one

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bake/checkpoint_file.h"
+#include "pipeline/framing.h"
 #include "pipeline/memory_limit.h"
 #include "pipeline/overlays.h"
 #include "render/camera.h"
@@ -50,6 +51,7 @@ bool parseRange(const std::string& text, std::int64_t count, std::int64_t& first
 // the dt is the tool's choice: a --dt alone would be overridden by it, so it is refused.
 Status overrideIntegrator(const RenderOptions& o, RenderPlan& p) {
   sim::Model& m = p.scene.model;
+  if (!o.method.empty() || o.dt > 0) p.own = m;  // the run the scene's camera was made for
   const RenderOptions::Source& src = o.source;
   Status ok = scene::overrideMethod(o.method, m, src.method);
   if (ok) ok = scene::overrideDt(o.dt, m, src.dt, src.dtRemedy, p.scene.at("method"));
@@ -222,11 +224,8 @@ Status checkRenderMemory(const RenderOptions& o, const RenderPlan& p) {
   return {};
 }
 
-// --sheet CxR: C x R tiles with gutters that partition the scene's frame (pipeline/tile_layout.h),
-// frames evenly spaced from the clip's first to its last.
-Status chooseSheet(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
-  if (o.sheet.empty()) return {};
-  int c = 0, r = 0;
+// --sheet CxR's C and R, and what else a sheet allows.
+Status parseSheet(const RenderOptions& o, int& c, int& r) {
   char x = 0, rest = 0;
   if (std::sscanf(o.sheet.c_str(), "%d%c%d%c", &c, &x, &r, &rest) != 3 || x != 'x' || c < 1 ||
       r < 1 || c * r > 100)
@@ -236,18 +235,34 @@ Status chooseSheet(const RenderOptions& o, std::int64_t frameCount, RenderPlan& 
     return badInput(
         "--sheet writes one image: give -o FILE.png, without --frames, --frame-range "
         "or --at");
+  return {};
+}
+
+// The sheet's tiles (c x r, below `band` rows) and its c frames evenly spaced from the clip's
+// first to its last: a --compare sheet has a row of them for each choice.
+Status layOutSheet(const RenderOptions& o, std::int64_t frameCount, int c, int r, int band,
+                   RenderPlan& p) {
   p.columns = c, p.rows = r;
-  p.layout = layoutTiles(p.view.width, p.view.height, c, r, 0);
+  p.layout = layoutTiles(p.view.width, p.view.height, c, r, band);
   p.view.width = p.layout.tileWidth, p.view.height = p.layout.tileHeight;
   if (p.view.width < 16 || p.view.height < 16)
     return badInput("--sheet " + o.sheet + ": tiles of " + std::to_string(p.view.width) + "x" +
                     std::to_string(p.view.height) + " px; give fewer tiles or a larger frame");
-  const int n = c * r;
+  const int n = p.compared.empty() ? c * r : c;
   for (int i = 0; i < n; ++i)
     p.sheetFrames.push_back(n == 1 ? 0
                                    : std::llround(double(i) * double(frameCount - 1) / (n - 1)));
   p.first = 0, p.last = p.sheetFrames.back() + 1;
   return {};
+}
+
+// --sheet CxR: C x R tiles with gutters that partition the scene's frame (pipeline/tile_layout.h),
+// frames evenly spaced from the clip's first to its last (--compare's sheet: chooseCompare).
+Status chooseSheet(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
+  if (o.sheet.empty() || !o.compare.empty()) return {};
+  int c = 0, r = 0;
+  if (Status ok = parseSheet(o, c, r); !ok) return ok;
+  return layOutSheet(o, frameCount, c, r, o.title.empty() ? 0 : titleBand(p.view.height), p);
 }
 
 // -o FILE.png: one frame, the one at --at seconds into the clip (its last without --at).
@@ -273,12 +288,13 @@ Status chooseStill(const RenderOptions& o, std::int64_t frameCount, RenderPlan& 
 
 // --compare "euler,verlet,rk4" or "dt=0.01,0.04": the scene's model under each choice, 2 to 4,
 // tiled 2x1, 3x1 or 2x2 in the frame with separators, below a band for --title
-// (pipeline/tile_layout.h).
-Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
+// (pipeline/tile_layout.h); with --sheet CxN, a row of C frames for each of the N choices; with
+// -o FILE.png, the tiles of one frame.
+Status chooseCompare(const RenderOptions& o, std::int64_t frameCount, RenderPlan& p) {
   if (o.compare.empty()) return {};
-  if (!o.sheet.empty() || isStill(o) || !o.loadState.empty() || !o.method.empty() || o.dt > 0)
+  if (!o.loadState.empty() || !o.method.empty() || o.dt > 0)
     return badInput(
-        "--compare makes a clip of tiles: not with --sheet, a .png still, "
+        "--compare sets each tile's method or dt and runs it from the start: not with "
         "--load-state, --method or --dt");
   const bool dts = o.compare.rfind("dt=", 0) == 0;
   std::stringstream list(dts ? o.compare.substr(3) : o.compare);
@@ -307,8 +323,17 @@ Status chooseCompare(const RenderOptions& o, RenderPlan& p) {
   if (n < 2 || n > 4)
     return badInput("--compare takes 2 to 4 choices, e.g. euler,rk4 or dt=0.01,0.04; got " +
                     std::to_string(n));
-  p.columns = n == 4 ? 2 : n, p.rows = n == 4 ? 2 : 1;
   const int band = o.title.empty() ? 0 : titleBand(p.view.height);
+  if (!o.sheet.empty()) {  // a row of frames for each choice
+    int c = 0, r = 0;
+    if (Status ok = parseSheet(o, c, r); !ok) return ok;
+    if (r != n)
+      return badInput("--sheet " + o.sheet + " with --compare of " + std::to_string(n) +
+                      " choices: a sheet has a row for each; give --sheet " + std::to_string(c) +
+                      "x" + std::to_string(n));
+    return layOutSheet(o, frameCount, c, r, band, p);
+  }
+  p.columns = n == 4 ? 2 : n, p.rows = n == 4 ? 2 : 1;
   p.layout = layoutTiles(p.view.width, p.view.height, p.columns, p.rows, band);
   p.view.width = p.layout.tileWidth, p.view.height = p.layout.tileHeight;
   if (p.view.width < 16 || p.view.height < 16)
@@ -324,28 +349,143 @@ void fitToBake(RenderPlan& p) {
       scene::clipCamera(p.scene.model, p.bake->bounds, float(p.view.width) / float(p.view.height));
 }
 
-// The camera fitted to every frame's drawn box (scene::frameWholeClip's fit), and a warning of the
-// frames whose box still leaves the view.
-void fitToClip(const RenderOptions& o, RenderPlan& p, const sim::ClipBounds& bounds) {
-  if (bounds.stopped) return;
-  p.view.camera =
-      scene::clipCamera(p.scene.model, bounds.all, float(p.view.width) / float(p.view.height));
-  const double start = p.scene.model.prewarm;
+// The scene's own camera is kept unless the render draws other motion than the run it was made
+// for (--method, --dt, --compare) or puts a title over it.
+bool reframesOwnCamera(const RenderOptions& o, const RenderPlan& p) {
+  return p.view.cameraGiven && !p.bake && (p.own || !p.compared.empty() || !o.title.empty());
+}
+
+// The text at the top and bottom of what the motion is drawn in: a frame's overlays and title,
+// or a tile's overlays (a --compare tile's label where the scene has none; the title is in a band
+// above the tiles).
+std::vector<render::Overlay> edgeText(const RenderOptions& o, const RenderPlan& p) {
+  std::vector<render::Overlay> text = p.view.overlays;
+  if (p.layout.columns == 0 && !o.title.empty()) {  // tiles have it in a band above them
+    text.push_back(titleOverlay());
+    text.back().text = o.title;
+  }
+  if (!p.compared.empty() && text.empty()) text.push_back(tileLabelOverlay());
+  return text;
+}
+
+// The rows of the view (a tile's, with --compare) the motion keeps to, clear of that text.
+Result<render::RowSpan> motionRows(const RenderOptions& o, const RenderPlan& p) {
+  const int w = p.view.width, h = p.view.height;
+  const std::vector<render::Overlay> text = edgeText(o, p);
+  if (text.empty()) return render::RowSpan{0, float(h)};
+  auto font = fontForText(p.scene, p.view, true);
+  if (!font) return font.error();
+  const float s = float(h) / 720.0f;
+  const render::TextScale scale =
+      p.layout.columns == 0 ? render::TextScale{s, {s, s}} : tileTextScale(p.layout);
+  return freeRows(text, w, h, scale, **font);
+}
+
+// A scene without a camera: fitted to the box of every run drawn, then zoomed out as far as the
+// text at the edges needs; the frames whose box still leaves the view are warned of by number.
+void fitToRuns(const RenderOptions& o, RenderPlan& p, const std::vector<RunBoxes>& runs,
+               const sim::Box& all, const render::RowSpan& rows) {
+  const int w = p.view.width, h = p.view.height;
+  render::Camera c = scene::clipCamera(p.scene.model, all, float(w) / float(h));
+  if (const float f = zoomToHold(c, w, h, rows, runs); f > 1 && f < 16) c = render::zoomedOut(c, f);
+  p.view.camera = c;
   std::string out;
   std::int64_t count = 0;
-  for (std::size_t f = 0; f < bounds.frame.size(); ++f) {
-    const sim::Box& box = bounds.frame[f];
-    const double t = start + double(f) / p.simFps;
-    if (box.empty() ||
-        render::boxInView(p.view.camera, p.view.width, p.view.height, t, box.lo, box.hi))
-      continue;
-    if (++count <= 10) out += (out.empty() ? "" : ", ") + std::to_string(f);
-  }
+  for (const RunBoxes& run : runs)
+    for (std::size_t f = 0; f < run.frames->size(); ++f) {
+      const sim::Box& box = (*run.frames)[f];
+      const double t = run.start + double(f) / run.fps;
+      if (box.empty() || render::boxInView(c, w, h, t, box.lo, box.hi)) continue;
+      if (++count <= 10) out += (out.empty() ? "" : ", ") + std::to_string(f);
+    }
   if (count > 0 && !o.quiet)
     std::fprintf(stderr,
                  "flurry render: warning: drawn points leave the fitted view in %" PRId64
                  " frames (%s%s); give [render.camera] to frame them\n",
                  count, out.c_str(), count > 10 ? ", ..." : "");
+}
+
+// The scene's own camera, zoomed out by as much more than its own run needs as the rendered runs
+// need to stay in `rows`: a snowfall born above the picture needs as much under any method and
+// keeps its camera; explicit Euler's outward spiral gets room. At most kMostZoomOut.
+void widenOwnCamera(const RenderOptions& o, RenderPlan& p, const std::vector<RunBoxes>& runs,
+                    const std::vector<RunBoxes>& own, const render::RowSpan& rows) {
+  const int w = p.view.width, h = p.view.height;
+  const float needed = zoomToHold(p.view.camera, w, h, rows, runs);
+  const float ownNeed = zoomToHold(p.view.camera, w, h, render::RowSpan{0, float(h)}, own);
+  const float f = std::min(kMostZoomOut, needed / std::max(1.0f, ownNeed));
+  if (f <= 1.001f) return;
+  p.view.camera = render::zoomedOut(p.view.camera, f);
+  p.zoom = f;
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "flurry render: the scene's camera zoomed out %.2fx to hold the motion drawn "
+                 "clear of the text\n",
+                 f);
+}
+
+// --compare: each tile's pass, its plots' series, its boxes when the camera needs them, and its
+// frames when they fit its share of the budget.
+Status prepareTiles(const RenderPlan& p, bool boxes,
+                    std::vector<std::shared_ptr<PreparedClip>>& out, const sim::StopToken& stop) {
+  const std::size_t n = p.compared.size();
+  for (const sim::Model& m : p.compared) {
+    ClipRequest r;
+    r.start = p.start, r.fps = p.simFps, r.frames = render::clipFrameCount(p.duration, p.simFps);
+    r.boxes = boxes, r.plots = p.view.plots;
+    r.keep = framesToKeep(m, p.first, p.last, p.keptFramesBytes / double(n));
+    r.energies = overlaysNeedEnergies(p.view);
+    auto clip = std::make_shared<PreparedClip>(prepareClip(m, r, stop));
+    if (!clip->end && clip->end.error().kind == ErrorKind::Interrupted) return clip->end;
+    out.push_back(std::move(clip));
+  }
+  return {};
+}
+
+// The largest drawn point's radius (m): the look's sizes are diameters.
+double pointRadius(const RenderPlan& p) {
+  const sim::Look& look = p.scene.model.look;
+  return look.showParticles ? 0.5 * std::max(look.pointSize, look.pinnedSize) : 0;
+}
+
+// The runs' boxes (the prewarm to the clip's end) and the camera made from them.
+Status frameRuns(const RenderOptions& o, RenderPlan& p,
+                 const std::vector<const PreparedClip*>& runs, const sim::StopToken& stop) {
+  auto rows = motionRows(o, p);
+  if (!rows) return rows.error();
+  std::vector<RunBoxes> boxes;
+  sim::Box all;
+  for (const PreparedClip* run : runs) {
+    boxes.push_back({&run->bounds.frame, p.scene.model.prewarm, p.simFps, pointRadius(p)});
+    all.add(run->bounds.all);
+  }
+  if (!p.view.cameraGiven) return fitToRuns(o, p, boxes, all, *rows), Status{};
+  if (!p.own && p.compared.empty()) return widenOwnCamera(o, p, boxes, boxes, *rows), Status{};
+  ClipRequest r;  // the scene's own run, for its camera's room
+  r.start = p.scene.model.prewarm, r.fps = p.simFps, r.boxes = true;
+  r.frames = render::clipFrameCount(p.duration, p.simFps);
+  const PreparedClip own = prepareClip(p.own ? *p.own : p.scene.model, r, stop);
+  if (!own.end && own.end.error().kind == ErrorKind::Interrupted) return own.end;
+  widenOwnCamera(o, p, boxes, {{&own.bounds.frame, r.start, r.fps, pointRadius(p)}}, *rows);
+  return {};
+}
+
+// --compare's passes and camera.
+Status prepareCompare(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop) {
+  const bool boxes = !p.view.cameraGiven || reframesOwnCamera(o, p);
+  std::vector<std::shared_ptr<PreparedClip>> tiles;
+  if (Status ok = prepareTiles(p, boxes, tiles, stop); !ok) return ok;
+  if (boxes) {
+    std::vector<const PreparedClip*> runs;
+    for (const auto& t : tiles)  // a run that blows up is not framed: its last frames are far
+      if (t->end) runs.push_back(t.get());  // off any scale, and its tile holds a dimmed frame
+    if (Status ok = frameRuns(o, p, runs, stop); !ok) return ok;
+  }
+  for (auto& t : tiles) {
+    p.tileSeries.push_back(std::move(t->series));
+    p.tilePrepared.push_back(t->frames.empty() ? nullptr : std::move(t));
+  }
+  return {};
 }
 
 }  // namespace
@@ -385,7 +525,7 @@ Result<RenderPlan> planRender(const RenderOptions& o) {
                     std::to_string(frameCount) + " (the clip's frame count)");
   if (Status ok = chooseStill(o, frameCount, p); !ok) return ok.error();
   if (Status ok = chooseSheet(o, frameCount, p); !ok) return ok.error();
-  if (Status ok = chooseCompare(o, p); !ok) return ok.error();
+  if (Status ok = chooseCompare(o, frameCount, p); !ok) return ok.error();
   if (Status ok = resumeFromBake(o, p); !ok) return ok.error();
   if (Status ok = checkRenderMemory(o, p); !ok) return ok.error();
   return p;
@@ -396,8 +536,9 @@ Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken
   const sim::Model& m = p.scene.model;
   const std::int64_t frames = render::clipFrameCount(p.duration, p.simFps);
   if (p.bake) fitToBake(p);
-  const bool boxes = !p.bake && !p.view.cameraGiven;
-  const bool plots = !p.view.plots.empty() && p.compared.empty();  // a tile records its own
+  if (!p.compared.empty()) return prepareCompare(o, p, stop);
+  const bool boxes = (!p.bake && !p.view.cameraGiven) || reframesOwnCamera(o, p);
+  const bool plots = !p.view.plots.empty();
   if (!boxes && !plots && p.keep.empty()) return {};
   ClipRequest r;
   r.start = boxes ? m.prewarm : p.start, r.fps = p.simFps, r.frames = frames, r.boxes = boxes;
@@ -405,7 +546,7 @@ Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken
   const bool together = !boxes || !plots || r.start == p.start;
   if (plots && together) r.plots = p.view.plots;
   // Kept only for a clip simulated from t = 0 as the feed would (not a checkpoint's or a bake's).
-  if (together && !p.resumed && p.compared.empty()) {
+  if (together && !p.resumed) {
     r.keep = p.keep.empty() ? framesToKeep(m, p.first, p.last, p.keptFramesBytes) : p.keep;
     r.energies = overlaysNeedEnergies(p.view);
     if (r.keep.empty()) r.resumeAt = p.first;  // too many to keep: the feed starts there
@@ -416,7 +557,8 @@ Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken
   };
   auto clip = std::make_shared<PreparedClip>(prepareClip(m, r, stop, tick));
   if (!clip->end && clip->end.error().kind == ErrorKind::Interrupted) return clip->end;
-  if (boxes) fitToClip(o, p, clip->bounds);
+  if (boxes && !clip->bounds.stopped)
+    if (Status ok = frameRuns(o, p, {clip.get()}, stop); !ok) return ok;
   p.series = std::move(clip->series);
   if (plots && !together) {  // the series from the checkpoint's start, a pass of their own
     auto series = recordSeries(m, p.view.plots, p.start, p.simFps, frames, stop);

@@ -51,6 +51,13 @@ struct RenderPlan {
   std::vector<std::int64_t> sheetFrames;
   std::vector<sim::Model> compared;  // --compare: the scene's model under each choice
   std::vector<std::string> comparedLabels;
+  // --compare: each tile's plot series and, when they fit, its frames kept (prepareRender's).
+  std::vector<std::vector<render::PlotSeries>> tileSeries;
+  std::vector<std::shared_ptr<const PreparedClip>> tilePrepared;
+  // The scene's model as its file says, where --method or --dt changed scene.model: the run the
+  // scene's camera was made for (pipeline/framing.h).
+  std::optional<sim::Model> own;
+  float zoom = 1;  // the factor the scene's camera was zoomed out by to hold the rendered motion
   double duration = 0, start = 0;
   // Frames per second of simulated time: the clip's fps over --speed (0.25: 4 frames for each
   // 1/fps of simulated time, slow motion at the clip's fps).
@@ -75,14 +82,18 @@ struct RenderPlan {
 Result<RenderPlan> planRender(const RenderOptions& o);
 
 // The clip-preparation step, before the first frame, in one pass over the clip
-// (pipeline/clip_preparation.h) and only when the render needs one: a scene without
-// [render.camera] is framed on the whole clip's motion (the clip is prewarm to prewarm +
+// (pipeline/clip_preparation.h; --compare: one a tile) and only when the render needs one. The
+// camera is made for the motion rendered (pipeline/framing.h): a scene without [render.camera]
+// is framed on the whole clip's motion of every run drawn (the clip is prewarm to prewarm +
 // duration, --duration's, so a --frame-range or a checkpoint's clip draws with the camera of the
-// whole; with --from the bake boxed the clip already), the plots' series are recorded, and the
-// frames to draw are kept when they fit, for the feed to replay (`prepared`). Frames whose drawn
-// box still leaves the view (a perspective fit seen at an angle) are warned of by number.
-// `progress(k, n, t)`: frame k of the n the pass goes through; before the first frame, t is the
-// simulated time the prewarm has reached (else -1). Interrupted when `stop` says so.
+// whole; with --from the bake boxed the clip already), and the scene's own camera is zoomed out
+// when --method, --dt, --compare or --title leave the motion less room than the scene's own run
+// has. Both keep the motion clear of the text at the frame's top and bottom edges. The plots'
+// series are recorded, and the frames to draw are kept when they fit, for the feed to replay
+// (`prepared`, `tilePrepared`). Frames whose drawn box still leaves a fitted view are warned of
+// by number. `progress(k, n, t)`: frame k of the n the pass goes through; before the first
+// frame, t is the simulated time the prewarm has reached (else -1). Interrupted when `stop` says
+// so.
 using PrepareProgress = std::function<void(std::int64_t, std::int64_t, double)>;
 Status prepareRender(const RenderOptions& o, RenderPlan& p, const sim::StopToken& stop,
                      const PrepareProgress& progress = {});

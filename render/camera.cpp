@@ -69,15 +69,37 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height, doubl
 
 bool boxInView(const Camera& camera, int width, int height, double t, const Eigen::Vector3d& lo,
                const Eigen::Vector3d& hi) {
+  return boxInRows(camera, width, height, t, lo, hi, RowSpan{0, float(height)});
+}
+
+bool boxInRows(const Camera& camera, int width, int height, double t, const Eigen::Vector3d& lo,
+               const Eigen::Vector3d& hi, const RowSpan& rows) {
   const Eigen::Matrix4f vp = cameraMatrices(camera, width, height, t).viewProjection;
+  // Rows from the top map to NDC y = 1 - 2 row / height.
+  const float yTop = 1 - 2 * rows.top / float(height),
+              yBottom = 1 - 2 * rows.bottom / float(height);
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector4f p(float(corner & 1 ? hi.x() : lo.x()),
                             float(corner & 2 ? hi.y() : lo.y()),
                             float(corner & 4 ? hi.z() : lo.z()), 1);
     const Eigen::Vector4f c = vp * p;
-    if (c.w() <= 0 || std::abs(c.x()) > c.w() || std::abs(c.y()) > c.w()) return false;
+    if (c.w() <= 0 || std::abs(c.x()) > c.w() || c.y() > yTop * c.w() || c.y() < yBottom * c.w())
+      return false;
   }
   return true;
+}
+
+Camera zoomedOut(const Camera& camera, float factor) {
+  Camera c = camera;
+  if (c.kind == Camera::Kind::Orthographic) {
+    const float cx = 0.5f * (c.rect[0] + c.rect[1]), cy = 0.5f * (c.rect[2] + c.rect[3]);
+    c.rect = Eigen::Vector4f(cx + factor * (c.rect[0] - cx), cx + factor * (c.rect[1] - cx),
+                             cy + factor * (c.rect[2] - cy), cy + factor * (c.rect[3] - cy));
+  } else {
+    c.position = c.lookAt + factor * (c.position - c.lookAt);
+    c.farPlane *= std::max(1.0f, factor);
+  }
+  return c;
 }
 
 }  // namespace flurry::render

@@ -42,7 +42,7 @@ add_executable(flurry_cli_tests scene/scene_loader_test.cpp cli/sim_command_test
                                 cli/bench_command_test.cpp cli/command_line_test.cpp
                                 pipeline/overlays_test.cpp bake/bake_command_test.cpp
                                 io/output_file_test.cpp cli/architecture_doc_test.cpp
-                                pipeline/clip_preparation_test.cpp)
+                                pipeline/clip_preparation_test.cpp pipeline/framing_test.cpp)
 target_include_directories(flurry_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_cli_tests PRIVATE flurry_cli flurry_scene flurry_json GTest::gtest_main
                                                flurry_warnings)

@@ -368,7 +368,9 @@ TEST_F(RenderCommand, MethodAndDtOptionsRenderWhatTheSceneKeysWould) {
       "[[particle]]\nposition = [1, 0]\n[[particle]]\nposition = [0, 0]\n"
       "[[spring]]\na = 0\nb = 1\nstiffness = 40\nrest = 0\n"
       "[render]\nwidth = 64\nheight = 64\n[render.camera]\n"
-      "rect = [-1.5, 1.5, -1.5, 1.5]\n";
+      "rect = [-4, 4, -4, 4]\n";
+  // Euler's spiral reaches r = 2.6 m by t = 1 s: inside the camera, which therefore is not zoomed
+  // out for it (pipeline/framing.h; tests/pipeline/framing_test.cpp).
   const std::string top = "dimension = 2\nduration = 1\npinned = [1]\n";
   std::ofstream(dir_ / "scene.toml") << top << "method = \"symplectic_euler\"\ndt = 0.01\n" << base;
   std::ofstream(dir_ / "edited.toml") << top << "method = \"euler\"\ndt = 0.05\n" << base;
@@ -610,6 +612,60 @@ TEST_F(RenderCommand, CompareTilesTheMethodsAndHoldsABlownUpTile) {
   EXPECT_NE(bad.output.find("unknown --compare method 'rk5' (did you mean 'rk4'?)"),
             std::string::npos)
       << bad.output;
+}
+
+// --compare writes slides too: a still (-o FILE.png) is the clip's frame at --at, pixel for
+// pixel, and a sheet (--sheet CxN) has a row of C frames for each of the N choices: listing the
+// choices the other way round swaps its rows and changes nothing else.
+TEST_F(RenderCommand, CompareWritesTheClipsFrameAsAStillAndARowAChoiceAsASheet) {
+  std::ofstream(dir_ / "orbit.toml")
+      << "dimension = 2\nduration = 4\ndt = 0.1\npinned = [0]\n"
+         "[[particle]]\nposition = [0, 0]\n[[particle]]\nposition = [1, 0]\nvelocity = [0, 1]\n"
+         "[[spring]]\na = 0\nb = 1\nstiffness = 1\nrest = 0\n"
+         "[render]\nwidth = 128\nheight = 64\nfps = 2\n"
+         "[render.camera]\nrect = [-1.5, 1.5, -1.5, 1.5]\n";
+  const std::string scene = (dir_ / "orbit.toml").string();
+  ASSERT_EQ(
+      runFlurry("render -q " + scene + " --compare euler,rk4 --frames " + (dir_ / "c").string())
+          .status,
+      0);
+  auto still = runFlurry("render " + scene + " --compare euler,rk4 --at 2.5 -o " +
+                         (dir_ / "still.png").string());
+  ASSERT_EQ(still.status, 0) << still.output;
+  EXPECT_NE(still.output.find("2 tiles of frame 5"), std::string::npos) << still.output;
+  media::Image frame, image;
+  std::string error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "c/frame_00005.png").string(), frame, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "still.png").string(), image, error)) << error;
+  EXPECT_EQ(image.width, 128);
+  EXPECT_EQ(image.rgba, frame.rgba);
+
+  media::Image a, b;
+  for (const auto& [choices, name] : {std::pair{"euler,rk4", "a.png"}, {"rk4,euler", "b.png"}}) {
+    auto sheet = runFlurry("render -q " + scene + " --compare " + choices + " --sheet 3x2 -o " +
+                           (dir_ / name).string());
+    ASSERT_EQ(sheet.status, 0) << sheet.output;
+  }
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "a.png").string(), a, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "b.png").string(), b, error)) << error;
+  ASSERT_EQ(a.width, 128);
+  ASSERT_EQ(a.height, 64);
+  const int rowHeight = 31, gutter = 2;  // 64 = 31 + 2 + 31 (pipeline/tile_layout.h)
+  int swapped = 0;
+  for (int y = 0; y < rowHeight; ++y)
+    for (int x = 0; x < 128; ++x)
+      swapped += std::memcmp(a.pixel(x, y), b.pixel(x, y + rowHeight + gutter), 4) == 0 &&
+                 std::memcmp(b.pixel(x, y), a.pixel(x, y + rowHeight + gutter), 4) == 0;
+  EXPECT_EQ(swapped, rowHeight * 128);
+  EXPECT_NE(std::memcmp(a.pixel(0, 0), b.pixel(0, 0), std::size_t(128) * rowHeight * 4), 0)
+      << "the rows differ: euler spirals out, rk4 stays on its circle";
+
+  auto refused = runFlurry("render " + scene + " --compare euler,rk4 --sheet 3x3 -o " +
+                           (dir_ / "r.png").string());
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_NE(refused.output.find("a sheet has a row for each; give --sheet 3x2"), std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(fs::exists(dir_ / "r.png"));
 }
 
 }  // namespace
