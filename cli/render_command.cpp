@@ -279,9 +279,10 @@ int runRender(pipeline::RenderOptions o) {
     if (!renderer) return report(renderer.error(), "flurry render");
     return runCompare(o, p, **renderer, progress, *font);
   }
-  auto overlays =
-      pipeline::FrameOverlays::create(p.view, p.scene.model, fs::path(o.scene).stem().string(),
-                                      o.title, p.series, *font, p.columns == 0);
+  auto overlays = pipeline::FrameOverlays::create(
+      p.view, p.scene.model, fs::path(o.scene).stem().string(), o.title, p.series, *font,
+      p.columns == 0,
+      p.columns > 0 ? std::optional(pipeline::tileTextScale(p.layout)) : std::nullopt);
   if (!overlays) return report(overlays.error(), "flurry render");
   // The simulation (the prewarm first) starts now, on its own thread, while the GL context is
   // created and the shaders compiled (or replays the frames the preparation kept); the wall time

@@ -134,7 +134,6 @@ Result<media::Image> drawSheet(const RenderPlan& p, SimulationFeed& feed,
   media::Image sheet, tile;
   fillTileFrame(p.layout, p.view, sheet);
   const render::TextScale scale = tileTextScale(p.layout);
-  if (overlays) overlays->setTextScale(scale);
   const render::Overlay label = sheetLabelOverlay();
   std::size_t next = 0;
   SimulationFeed::Frame frame;
@@ -171,11 +170,11 @@ Result<std::unique_ptr<CompareTiles>> CompareTiles::create(const RenderOptions& 
     Tile& tile = out->tiles_[k];
     std::vector<render::PlotSeries> series;
     if (k < p.tileSeries.size()) series = p.tileSeries[k];
-    auto overlays = FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(),
-                                          o.title, std::move(series), font, false);
+    auto overlays =
+        FrameOverlays::create(p.view, p.compared[k], fs::path(o.scene).stem().string(), o.title,
+                              std::move(series), font, false, tileTextScale(p.layout));
     if (!overlays) return overlays.error();
     tile.overlays = std::move(*overlays);
-    if (tile.overlays) tile.overlays->setTextScale(tileTextScale(p.layout));
     const bool energies = tile.overlays && tile.overlays->needsEnergies();
     if (k < p.tilePrepared.size() && p.tilePrepared[k])  // the preparation kept its frames
       tile.feed = std::make_unique<SimulationFeed>(p.tilePrepared[k]);

@@ -28,18 +28,62 @@ render::Overlay tileLabelOverlay() {
 
 namespace {
 
-// The view's plots stacked where they share an anchor, their inks legible on their panels over
-// the scene's background; a stack longer than the frame is named in a warning.
-std::vector<render::Plot> layOutPlots(const render::View& view) {
-  std::vector<std::size_t> overflow;
+// The boxes of the text anchored at the frame's top edge (overlays not placed by `at`), measured
+// with their templates: a template's lines and about its width are its frames'.
+std::vector<render::TextBox> topTextBoxes(const render::View& view,
+                                          const std::vector<render::Overlay>& overlays,
+                                          render::Font& font, const render::TextScale& scale) {
+  using Anchor = render::Overlay::Anchor;
+  const media::Image frame(view.width, view.height);  // measureText reads its size
+  std::vector<render::TextBox> out;
+  for (const render::Overlay& o : overlays)
+    if (!o.atGiven &&
+        (o.anchor == Anchor::TopLeft || o.anchor == Anchor::Top || o.anchor == Anchor::TopRight))
+      out.push_back(render::measureText(frame, font, o.text, o, scale));
+  return out;
+}
+
+// The stacks of plots anchored at the top row moved down, each as one, below the top text they
+// would cover (the title, a HUD line): issue 30 found a top_right chart under the overlays.
+void clearTopText(const render::View& view, const std::vector<render::TextBox>& text, float s,
+                  std::vector<render::Plot>& plots) {
+  constexpr float kGap = 16;   // px at 720 rows, as between stacked plots
+  float shift[3] = {0, 0, 0};  // px at 720 rows, for each of the top row's anchors
+  auto topRow = [&](std::size_t k) {
+    return !view.plots[k].atGiven && int(view.plots[k].anchor) / 3 == 0;
+  };
+  for (std::size_t k = 0; k < plots.size(); ++k) {
+    if (!topRow(k)) continue;
+    const render::Plot& p = plots[k];  // placed by stackPlots: `at` is its top-left corner
+    const float x0 = p.at.x() * s, y0 = p.at.y() * s;
+    const float x1 = x0 + p.size.x() * s, y1 = y0 + p.size.y() * s;
+    for (const render::TextBox& t : text)
+      if (t.x0 < x1 && x0 < t.x1 && t.y0 < y1 && y0 < t.y1)
+        shift[int(view.plots[k].anchor)] =
+            std::max(shift[int(view.plots[k].anchor)], t.y1 / s + kGap - p.at.y());
+  }
+  for (std::size_t k = 0; k < plots.size(); ++k)
+    if (topRow(k)) plots[k].at.y() += shift[int(view.plots[k].anchor)];
+}
+
+// The view's plots stacked where they share an anchor and clear of the top text, their inks
+// legible on their panels over the scene's background; one that leaves the frame is named in a
+// warning.
+std::vector<render::Plot> layOutPlots(const render::View& view,
+                                      const std::vector<render::TextBox>& topText, float scale) {
   std::vector<render::Plot> plots =
-      render::stackPlots(view.plots, view.width, view.height, &overflow);
-  for (std::size_t k : overflow)
-    std::fprintf(stderr,
-                 "flurry: warning: [[plot]] %zu (series \"%s\") is stacked below the plots "
-                 "sharing its anchor and leaves the %dx%d frame; give it another anchor, 'at' "
-                 "or a smaller 'size'\n",
-                 k + 1, plots[k].series.c_str(), view.width, view.height);
+      render::stackPlots(view.plots, view.width, view.height, nullptr, scale);
+  const float s = scale > 0 ? scale : float(view.height) / 720.0f;
+  clearTopText(view, topText, s, plots);
+  for (std::size_t k = 0; k < plots.size(); ++k) {
+    const float top = plots[k].at.y() * s, bottom = top + plots[k].size.y() * s;
+    if (!view.plots[k].atGiven && (top < 0 || bottom > float(view.height)))
+      std::fprintf(stderr,
+                   "flurry: warning: [[plot]] %zu (series \"%s\") is stacked below the plots "
+                   "sharing its anchor or the text at the top and leaves the %dx%d frame; give "
+                   "it another anchor, 'at' or a smaller 'size'\n",
+                   k + 1, plots[k].series.c_str(), view.width, view.height);
+  }
   for (render::Plot& p : plots)
     p = render::withLegibleInk(p, view.backgroundTop, view.backgroundBottom);
   return plots;
@@ -81,13 +125,14 @@ bool overlaysNeedEnergies(const render::View& view) {
 Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(
     const render::View& view, const sim::Model& model, const std::string& sceneName,
     const std::string& title, std::vector<render::PlotSeries> series,
-    std::shared_ptr<render::Font> font, bool drawTitle) {
+    std::shared_ptr<render::Font> font, bool drawTitle, std::optional<render::TextScale> scale) {
   std::vector<render::Overlay> overlays = view.overlays;
   if (!title.empty() && drawTitle) overlays.insert(overlays.begin(), titleOverlay());
   if (overlays.empty() && view.plots.empty()) return std::unique_ptr<FrameOverlays>();
   // Here the frame is known (the scene's size, --width, --height, a sheet's or a tile's share).
+  const float plotScale = scale ? scale->size : 0;
   for (const render::Plot& plot : view.plots)
-    if (Status fits = render::checkPlotFits(plot, view.width, view.height); !fits)
+    if (Status fits = render::checkPlotFits(plot, view.width, view.height, plotScale); !fits)
       return fits.error();
   std::unique_ptr<FrameOverlays> out(new FrameOverlays());
   for (const render::Overlay& o : overlays) {
@@ -102,7 +147,16 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(
   }
   out->font_ = std::move(font);
   out->overlays_ = std::move(overlays);
-  out->plots_ = layOutPlots(view);
+  const render::TextScale textScale =
+      scale ? *scale : render::frameTextScale(media::Image(0, view.height));
+  std::vector<render::Overlay> topText = out->overlays_;  // "{title}" measured filled
+  for (std::size_t k = 0; k < topText.size(); ++k)
+    if (topText[k].text == "{title}") topText[k].text = title;
+  out->plots_ =
+      view.plots.empty()
+          ? std::vector<render::Plot>()
+          : layOutPlots(view, topTextBoxes(view, topText, *out->font_, textScale), plotScale);
+  out->scale_ = scale;
   series.resize(view.plots.size());  // a plot without a series (a run that blew up) draws axes
   out->series_ = std::move(series);
   out->method_ = std::string(sim::methodName(model.method));
@@ -132,7 +186,7 @@ std::string FrameOverlays::text(std::size_t k, const SimulationFeed::Frame& fram
 
 void FrameOverlays::draw(media::Image& image, const SimulationFeed::Frame& frame) {
   for (std::size_t k = 0; k < plots_.size(); ++k)
-    render::drawPlot(image, *font_, series_[k], plots_[k], frame.time);
+    render::drawPlot(image, *font_, series_[k], plots_[k], frame.time, scale_ ? scale_->size : 0);
   for (std::size_t k = 0; k < overlays_.size(); ++k)
     render::drawText(image, *font_, text(k, frame), overlays_[k],
                      scale_ ? *scale_ : render::frameTextScale(image));
@@ -144,6 +198,16 @@ std::vector<render::TextBox> FrameOverlays::boxes(const media::Image& image,
   for (std::size_t k = 0; k < overlays_.size(); ++k)
     out.push_back(render::measureText(image, *font_, text(k, frame), overlays_[k],
                                       scale_ ? *scale_ : render::frameTextScale(image)));
+  return out;
+}
+
+std::vector<render::TextBox> FrameOverlays::plotBoxes(const media::Image& image) const {
+  const float s = scale_ ? scale_->size : float(image.height) / 720.0f;
+  std::vector<render::TextBox> out;
+  for (const render::Plot& p : plots_) {
+    const render::PlotBox b = render::plotBox(p, float(image.width) / s, float(image.height) / s);
+    out.push_back({b.left * s, b.top * s, (b.left + b.width) * s, (b.top + b.height) * s});
+  }
   return out;
 }
 

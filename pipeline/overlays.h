@@ -47,19 +47,21 @@ class FrameOverlays {
   // Null when there is nothing to draw. `series`: the plots' (pipeline/clip_preparation.h), one
   // for each of view.plots. `drawTitle` false: {title} fills placeholders but is not drawn (a
   // --compare tile's; the frame draws it once across the tiles).
+  // `scale`: a tile's (pipeline/tile_layout.h), at which its text and plots are drawn and its
+  // plots laid out and checked against the tile; none: a frame's, image.height / 720.
   static Result<std::unique_ptr<FrameOverlays>> create(
       const render::View& view, const sim::Model& model, const std::string& sceneName,
       const std::string& title, std::vector<render::PlotSeries> series,
-      std::shared_ptr<render::Font> font, bool drawTitle = true);
-  // The overlays' text in a tile is drawn at its scale (pipeline/tile_layout.h); a frame's is
-  // image.height / 720.
-  void setTextScale(const render::TextScale& scale) { scale_ = scale; }
+      std::shared_ptr<render::Font> font, bool drawTitle = true,
+      std::optional<render::TextScale> scale = {});
   // Whether a placeholder asks for the energies (a pass over the state a frame).
   bool needsEnergies() const { return energies_; }
   void draw(media::Image& image, const SimulationFeed::Frame& frame);
   // The box of each overlay's text of this frame in `image`, in draw()'s order.
   std::vector<render::TextBox> boxes(const media::Image& image,
                                      const SimulationFeed::Frame& frame) const;
+  // The box of each plot in `image` (laid out, stacked and scaled as draw() draws them).
+  std::vector<render::TextBox> plotBoxes(const media::Image& image) const;
   // The text of overlay k for this frame (what draw() draws).
   std::string text(std::size_t k, const SimulationFeed::Frame& frame) const;
   // The recorded series of plot k.

@@ -49,12 +49,11 @@ constexpr float kMarginLeft = 3.6f * kPlotTickLabelSize, kMarginRight = 20;
 constexpr float kMarginTop = 1.3f * kPlotTitleSize + 6;
 constexpr float kMarginBottom = 1.25f * kPlotTickLabelSize + 12;
 
-// The box in image pixels.
-PlotBox boxInImage(const media::Image& image, const Plot& plot) {
-  const float scale = float(image.height) / 720.0f;
+// The box in image pixels, `scale` image px to a px at 720 rows.
+PlotBox boxInImage(const media::Image& image, const Plot& plot, float scale) {
   const float w = plot.size.x() * scale, h = plot.size.y() * scale, margin = 16 * scale;
-  const Eigen::Vector2f corner =
-      placeBlock(image, plot.anchor, plot.atGiven, plot.at, w, h, margin);
+  const Eigen::Vector2f corner = placeBlock(image, TextScale{scale, {scale, scale}}, plot.anchor,
+                                            plot.atGiven, plot.at, w, h, margin);
   return {corner.x(), corner.y(), w, h};
 }
 
@@ -72,15 +71,14 @@ namespace {
 
 // Text at a pixel point, the given part of it on the point (sizes at 720 rows, as overlays).
 void label(media::Image& image, Font& font, const std::string& text, float x, float y,
-           Overlay::Anchor anchor, float size, const Eigen::Vector4f& colour) {
-  const float scale = float(image.height) / 720.0f;
+           Overlay::Anchor anchor, float size, const Eigen::Vector4f& colour, float scale) {
   Overlay o;
   o.atGiven = true;
   o.at = Eigen::Vector2f(x / scale, y / scale);
   o.anchor = anchor;
   o.size = size;
   o.color = colour;
-  drawText(image, font, text, o);
+  drawText(image, font, text, o, TextScale{scale, {scale, scale}});
 }
 
 const char* seriesTitle(const std::string& series) {
@@ -93,30 +91,39 @@ const char* seriesTitle(const std::string& series) {
 
 }  // namespace
 
-Status checkPlotFits(const Plot& plot, int width, int height) {
-  const double rows = 720, columns = 720.0 * width / height;  // the frame in px at 720 rows
+namespace {
+float unitScale(int height, float scale) {
+  return scale > 0 ? scale : float(height) / 720.0f;
+}
+}  // namespace
+
+Status checkPlotFits(const Plot& plot, int width, int height, float scale) {
+  // The frame in px at 720 rows (720 x its aspect by 720 exactly for a frame's own scale).
+  const double rows = scale > 0 ? height / double(scale) : 720.0;
+  const double columns = scale > 0 ? width / double(scale) : 720.0 * width / height;
   std::ostringstream frame;
-  frame << "the " << width << "x" << height << " frame it is drawn on, " << columns
-        << " x 720 px at 720 rows";
+  frame << "the " << width << "x" << height << " frame it is drawn on, " << columns << " x " << rows
+        << " px at 720 rows";
   if (plot.size.x() > columns || plot.size.y() > rows) {
     std::ostringstream why;
     why << "'size' = [" << plot.size.x() << ", " << plot.size.y() << "] px is larger than "
-        << frame.str() << "; give a size of at most [" << std::floor(columns) << ", 720]";
+        << frame.str() << "; give a size of at most [" << std::floor(columns) << ", "
+        << std::floor(rows) << "]";
     return badInput(why.str(), plot.sizeAt);
   }
   if (plot.atGiven &&
       !(plot.at.x() >= 0 && plot.at.x() <= columns && plot.at.y() >= 0 && plot.at.y() <= rows)) {
     std::ostringstream why;
     why << "'at' = [" << plot.at.x() << ", " << plot.at.y() << "] px is outside " << frame.str()
-        << "; give a point in [0, " << std::floor(columns) << "] x [0, 720]";
+        << "; give a point in [0, " << std::floor(columns) << "] x [0, " << std::floor(rows) << "]";
     return badInput(why.str(), plot.atAt);
   }
   return {};
 }
 
-PlotArea plotArea(const media::Image& image, const Plot& plot) {
-  const float scale = float(image.height) / 720.0f;
-  const PlotBox b = boxInImage(image, plot);
+PlotArea plotArea(const media::Image& image, const Plot& plot, float scale) {
+  scale = unitScale(image.height, scale);
+  const PlotBox b = boxInImage(image, plot, scale);
   const float left = b.left + kMarginLeft * scale, top = b.top + kMarginTop * scale;
   return {left, top, std::max(1.0f, b.width - (kMarginLeft + kMarginRight) * scale),
           std::max(1.0f, b.height - (kMarginTop + kMarginBottom) * scale)};
@@ -168,8 +175,8 @@ struct PlotSpans {
 };
 
 // The backing box (with room left and below the area for the tick labels) and the two axes.
-void drawFrame(media::Image& image, const PlotArea& a, const Plot& plot, float line) {
-  const PlotBox box = boxInImage(image, plot);
+void drawFrame(media::Image& image, const PlotArea& a, const Plot& plot, float line, float scale) {
+  const PlotBox box = boxInImage(image, plot, scale);
   const float bx = box.left, by = box.top, bw = box.width, bh = box.height;
   // Clipped to the image before the loop: a box of 1e9 px spun for minutes (issue 29).
   const int x0 = std::max(0, clampedPixel(bx, image.width)),
@@ -185,8 +192,7 @@ void drawFrame(media::Image& image, const PlotArea& a, const Plot& plot, float l
 
 // Ticks at 1-2-5 steps on both axes, each with its number.
 void drawTicks(media::Image& image, Font& font, const PlotArea& a, const Plot& plot,
-               const PlotSpans& r, float line) {
-  const float scale = float(image.height) / 720.0f;
+               const PlotSpans& r, float line, float scale) {
   const float labelPx = kPlotTickLabelSize * scale;
   const double ty = tickStep(r.y0, r.y1, std::clamp(int(a.height / (1.2f * labelPx)), 2, 6));
   const double tt = tickStep(r.t0, r.t1, std::clamp(int(a.width / (3 * labelPx)), 2, 6));
@@ -195,7 +201,7 @@ void drawTicks(media::Image& image, Font& font, const PlotArea& a, const Plot& p
     const float py = a.top + float((r.y1 - v) / (r.y1 - r.y0)) * a.height;
     drawLine(image, {a.left - 4 * scale, py}, {a.left, py}, plot.axisColor, line);
     label(image, font, tickLabel(v, ty), a.left - 7 * scale, py, Overlay::Anchor::Right,
-          kPlotTickLabelSize, plot.axisColor);
+          kPlotTickLabelSize, plot.axisColor, scale);
   }
   ticks = 0;
   for (double v = std::ceil(r.t0 / tt) * tt; v <= r.t1 + 1e-9 && ticks < kMaxTicks;
@@ -204,25 +210,26 @@ void drawTicks(media::Image& image, Font& font, const PlotArea& a, const Plot& p
     drawLine(image, {px, a.top + a.height}, {px, a.top + a.height + 4 * scale}, plot.axisColor,
              line);
     label(image, font, tickLabel(v, tt), px, a.top + a.height + 6 * scale, Overlay::Anchor::Top,
-          kPlotTickLabelSize, plot.axisColor);
+          kPlotTickLabelSize, plot.axisColor, scale);
   }
 }
 
 }  // namespace
 
-void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now) {
-  const float scale = float(image.height) / 720.0f;
+void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now,
+              float scale) {
+  scale = unitScale(image.height, scale);
   const float line = std::max(1.0f, 1.5f * scale);
-  const PlotArea a = plotArea(image, plot);
-  drawFrame(image, a, plot, line);
+  const PlotArea a = plotArea(image, plot, scale);
+  drawFrame(image, a, plot, line, scale);
   const auto [y0, y1] = plotRange(s.y);
   const double t0 = s.t.empty() ? 0 : s.t.front(),
                t1 = s.t.empty() ? 1 : std::max(s.t.back(), t0 + 1e-9);
-  drawTicks(image, font, a, plot, {y0, y1, t0, t1}, line);
+  drawTicks(image, font, a, plot, {y0, y1, t0, t1}, line, scale);
   // The title from the box's left edge (not the area's): a long one has the box's whole width.
-  const float titleLeft = boxInImage(image, plot).left + 12 * scale;
+  const float titleLeft = boxInImage(image, plot, scale).left + 12 * scale;
   label(image, font, plot.title.empty() ? seriesTitle(plot.series) : plot.title, titleLeft,
-        a.top - 6 * scale, Overlay::Anchor::BottomLeft, kPlotTitleSize, plot.axisColor);
+        a.top - 6 * scale, Overlay::Anchor::BottomLeft, kPlotTitleSize, plot.axisColor, scale);
   const std::vector<Eigen::Vector2f> points = plotPolyline(s, a);
   // The curve a little wider than the axes, and at least 2 px: a 1 px line has few pixels of full
   // ink, its contrast lost to the anti-aliasing at draft size.
@@ -235,11 +242,11 @@ void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& 
   drawLine(image, {cx, a.top}, {cx, a.top + a.height}, cursor, line);
 }
 
-PlotBox plotBox(const Plot& plot, float columns) {
-  media::Image frame;  // no pixels: placeBlock reads only the size, a frame 720 rows tall
+PlotBox plotBox(const Plot& plot, float columns, float rows) {
+  media::Image frame;  // no pixels: placeBlock reads only the size, in px at 720 rows
   frame.width = int(std::lround(columns));
-  frame.height = 720;
-  return boxInImage(frame, plot);
+  frame.height = int(std::lround(rows));
+  return boxInImage(frame, plot, 1);
 }
 
 bool intersects(const PlotBox& a, const PlotBox& b) {
@@ -248,19 +255,20 @@ bool intersects(const PlotBox& a, const PlotBox& b) {
 }
 
 std::vector<Plot> stackPlots(std::vector<Plot> plots, int width, int height,
-                             std::vector<std::size_t>* overflow) {
+                             std::vector<std::size_t>* overflow, float scale) {
   constexpr float kGap = 16;  // px at 720 rows, the margin a plot keeps from the frame's edge
-  const float columns = 720.0f * float(width) / float(height);
+  scale = unitScale(height, scale);
+  const float columns = float(width) / scale, rows = float(height) / scale;
   std::vector<float> reach(9, -1);  // per anchor: how far from its edge the stack reaches
   for (std::size_t k = 0; k < plots.size(); ++k) {
     Plot& p = plots[k];
     if (p.atGiven) continue;
-    PlotBox box = plotBox(p, columns);
+    PlotBox box = plotBox(p, columns, rows);
     const int anchor = int(p.anchor), row = anchor / 3;
     if (reach[anchor] >= 0)  // the bottom row's stacks grow upward, the others downward
-      box.top = row == 2 ? 720 - reach[anchor] - kGap - box.height : reach[anchor] + kGap;
-    reach[anchor] = row == 2 ? 720 - box.top : box.top + box.height;
-    if (overflow && (box.top < 0 || box.top + box.height > 720)) overflow->push_back(k);
+      box.top = row == 2 ? rows - reach[anchor] - kGap - box.height : reach[anchor] + kGap;
+    reach[anchor] = row == 2 ? rows - box.top : box.top + box.height;
+    if (overflow && (box.top < 0 || box.top + box.height > rows)) overflow->push_back(k);
     p.anchor = Overlay::Anchor::TopLeft;
     p.atGiven = true;
     p.at = {box.left, box.top};

@@ -18,27 +18,32 @@ struct PlotSeries {
   std::vector<double> t, y;  // s, and the value at each time (ascending t)
 };
 
+// A plot's sizes and `at` are in px at 720 rows: `scale` image px each (a frame's height / 720,
+// taken for a scale of 0; a --compare or --sheet tile's is its text scale, pipeline/tile_layout.h,
+// so that a chart that fits the frame fits its tile).
+//
 // Whether the plot fits the frame it is drawn on, width x height px: its size no larger than the
-// frame and its `at` inside it, both in px at 720 rows (the frame is 720 x width / height by 720
-// of them). BadInput at the plot's `size` or `at` key, with both figures.
-Status checkPlotFits(const Plot& plot, int width, int height);
+// frame and its `at` inside it, both in px at 720 rows (the frame is width / scale by
+// height / scale of them). BadInput at the plot's `size` or `at` key, with both figures.
+Status checkPlotFits(const Plot& plot, int width, int height, float scale = 0);
 
 // Sizes of a chart's text, px at 720 rows like an overlay's: they scale with the frame, so that
-// a draft (640x360) chart is the final one at half size, its digits and capitals 10 px tall at half coverage
-// (at least 10 px, issue 30: at 15 and 17 px they were 6 px tall at draft and hard to read).
+// a draft (640x360) chart is the final one at half size, its digits and capitals 10 px tall at half
+// coverage (at least 10 px, issue 30: at 15 and 17 px they were 6 px tall at draft and hard to
+// read).
 inline constexpr float kPlotTickLabelSize = 32, kPlotTitleSize = 32;
 
 // The data area of a plot in image pixels (the box less its margins for the tick labels).
 struct PlotArea {
   float left = 0, top = 0, width = 0, height = 0;
 };
-PlotArea plotArea(const media::Image& image, const Plot& plot);
+PlotArea plotArea(const media::Image& image, const Plot& plot, float scale = 0);
 
-// A plot's whole box, px at 720 rows, on a frame `columns` x 720 px at 720 rows.
+// A plot's whole box, px at 720 rows, on a frame `columns` x `rows` px at 720 rows.
 struct PlotBox {
   float left = 0, top = 0, width = 0, height = 0;
 };
-PlotBox plotBox(const Plot& plot, float columns);
+PlotBox plotBox(const Plot& plot, float columns, float rows = 720);
 bool intersects(const PlotBox& a, const PlotBox& b);
 
 // The plots laid out on a width x height frame: those sharing an anchor (and not placed by `at`)
@@ -47,7 +52,7 @@ bool intersects(const PlotBox& a, const PlotBox& b);
 // two top_right plots were drawn over each other, silently. A stack longer than the frame is
 // kept stacked, its last plots partly out of the frame, and named in `overflow`.
 std::vector<Plot> stackPlots(std::vector<Plot> plots, int width, int height,
-                             std::vector<std::size_t>* overflow = nullptr);
+                             std::vector<std::size_t>* overflow = nullptr, float scale = 0);
 
 // WCAG 2's contrast: relative luminance of an sRGB colour (each channel linearised), and the
 // ratio (L1 + 0.05) / (L2 + 0.05) of the lighter to the darker, 1 to 21.
@@ -82,6 +87,7 @@ void drawLine(media::Image& image, Eigen::Vector2f a, Eigen::Vector2f b,
               const Eigen::Vector4f& colour, float width);
 
 // The whole plot: box, axes, ticks with labels, the polyline, and the cursor at time `now`.
-void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now);
+void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& plot, double now,
+              float scale = 0);
 
 }  // namespace flurry::render

@@ -34,9 +34,10 @@ Framing measure(const RenderPlan& p, const sim::Model& model,
   const render::View& v = p.view;
   auto font = loadRenderFont(v);
   EXPECT_TRUE(font) << font.error().text();
-  auto overlays = FrameOverlays::create(v, model, "scene", "", {}, *font, false);
+  auto overlays = FrameOverlays::create(
+      v, model, "scene", "", {}, *font, false,
+      p.layout.columns > 0 ? std::optional(tileTextScale(p.layout)) : std::nullopt);
   EXPECT_TRUE(overlays);
-  if (*overlays && p.layout.columns > 0) (*overlays)->setTextScale(tileTextScale(p.layout));
   const media::Image image(v.width, v.height);
   auto simulation = sim::Simulation::create(model);
   const std::int64_t frames = render::clipFrameCount(p.duration, p.simFps);

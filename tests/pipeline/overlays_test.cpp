@@ -226,5 +226,42 @@ TEST(Overlays, APlotStackedOffTheFrameIsNamedInAWarning) {
   }
 }
 
+// A chart anchored at the top is moved below the text it would cover there: --title and a
+// top_right HUD line over orbit_charts' top_right energy chart, at 1280x720 and at draft size.
+// Before, the chart was drawn over both.
+TEST(Overlays, APlotAtTheTopIsMovedBelowTheTitleAndTheTopText) {
+  auto loaded =
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/course/orbit_charts.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  auto font = pipeline::loadRenderFont(loaded->view);
+  ASSERT_TRUE(font) << font.error().message;
+  render::Overlay hud;
+  hud.text = "t = {t:.1f} s, E = {energy:.3f} J";
+  hud.anchor = render::Overlay::Anchor::TopRight;
+  hud.size = 40;
+  const std::string title = "Explicit Euler against the closed form, a lesson";
+  for (const int height : {720, 360}) {
+    render::View view = loaded->view;
+    view.width = height * 16 / 9, view.height = height;
+    view.overlays.push_back(hud);
+    auto overlays =
+        pipeline::FrameOverlays::create(view, loaded->model, "orbit_charts", title, {}, *font);
+    ASSERT_TRUE(overlays && *overlays);
+    const media::Image image(view.width, view.height);
+    const pipeline::SimulationFeed::Frame frame{.list = nullptr, .index = 0, .time = 0};
+    const std::vector<render::TextBox> text = (*overlays)->boxes(image, frame);
+    const std::vector<render::TextBox> plots = (*overlays)->plotBoxes(image);
+    ASSERT_EQ(text.size(), view.overlays.size() + 1);  // the title first
+    for (const render::TextBox& p : plots) {
+      EXPECT_LE(p.y1, float(height)) << "inside the frame";
+      for (const render::TextBox& t : text)
+        EXPECT_FALSE(t.x0 < p.x1 && p.x0 < t.x1 && t.y0 < p.y1 && p.y0 < t.y1)
+            << "plot [" << p.x0 << ", " << p.x1 << "] x [" << p.y0 << ", " << p.y1
+            << "] under text [" << t.x0 << ", " << t.x1 << "] x [" << t.y0 << ", " << t.y1
+            << "] at " << height << " rows";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flurry

@@ -47,47 +47,54 @@ TEST(TileLayout, TilesAndGuttersPartitionTheFrameExactly) {
   EXPECT_EQ(one.tileHeight, 720);
 }
 
-// The course lesson (docs/course.md): orbit.toml --compare with 2, 3 and 4 methods, its HUD with
-// the longest method name and a blown-up energy; every overlay's box inside its tile, and the
-// title's inside the band above the tiles.
-TEST(TileLayout, CompareOverlaysLieInsideTheirTiles) {
-  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/course/orbit.toml");
-  ASSERT_TRUE(loaded) << loaded.error().text();
-  auto font = loadRenderFont(loaded->view);
-  ASSERT_TRUE(font) << font.error().message;
-  sim::Model model = loaded->model;
-  model.method = sim::Method::SymplecticEuler;
-  const SimulationFeed::Stats stats{.alive = 2, .energy = 7244.123, .kinetic = 1};
-  const SimulationFeed::Frame frame{.list = nullptr, .index = 599, .time = 19.97, .stats = &stats};
-  for (const auto& size : kSizes)
-    for (int n = 2; n <= 4; ++n) {
-      SCOPED_TRACE(std::to_string(n) + " tiles at " + std::to_string(size[0]));
-      const int columns = n == 4 ? 2 : n, rows = n == 4 ? 2 : 1;
-      const TileLayout l = layoutTiles(size[0], size[1], columns, rows, titleBand(size[1]));
-      render::View view = loaded->view;
-      view.width = l.tileWidth, view.height = l.tileHeight;
-      auto overlays =
-          FrameOverlays::create(view, model, "orbit", "Three methods", {}, *font, false);
-      ASSERT_TRUE(overlays && *overlays);
-      (*overlays)->setTextScale(tileTextScale(l));
-      const media::Image tile(l.tileWidth, l.tileHeight);
-      const auto boxes = (*overlays)->boxes(tile, frame);
-      EXPECT_EQ(boxes.size(), loaded->view.overlays.size());  // no title in a tile
-      for (const render::TextBox& b : boxes) {
-        EXPECT_GE(b.x0, 0);
-        EXPECT_GE(b.y0, 0);
-        EXPECT_LE(b.x1, l.tileWidth);
-        EXPECT_LE(b.y1, l.tileHeight);
+// The course lessons (docs/course.md): orbit.toml and orbit_charts.toml --compare with 2, 3 and 4
+// methods, the HUD with the longest method name and a blown-up energy; every overlay's and
+// plot's box inside its tile, and the title's inside the band above the tiles. Before, the
+// charts' 480 x 300 px plots were refused in a 3x1 tile ("larger than the 424x720 frame").
+TEST(TileLayout, CompareOverlaysAndPlotsLieInsideTheirTiles) {
+  for (const char* scene : {"orbit.toml", "orbit_charts.toml"}) {
+    auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/course/" + scene);
+    ASSERT_TRUE(loaded) << loaded.error().text();
+    auto font = loadRenderFont(loaded->view);
+    ASSERT_TRUE(font) << font.error().message;
+    sim::Model model = loaded->model;
+    model.method = sim::Method::SymplecticEuler;
+    const SimulationFeed::Stats stats{.alive = 2, .energy = 7244.123, .kinetic = 1};
+    const SimulationFeed::Frame frame{
+        .list = nullptr, .index = 599, .time = 19.97, .stats = &stats};
+    for (const auto& size : kSizes)
+      for (int n = 2; n <= 4; ++n) {
+        SCOPED_TRACE(std::string(scene) + ", " + std::to_string(n) + " tiles at " +
+                     std::to_string(size[0]));
+        const int columns = n == 4 ? 2 : n, rows = n == 4 ? 2 : 1;
+        const TileLayout l = layoutTiles(size[0], size[1], columns, rows, titleBand(size[1]));
+        render::View view = loaded->view;
+        view.width = l.tileWidth, view.height = l.tileHeight;
+        auto overlays = FrameOverlays::create(view, model, "orbit", "Three methods", {}, *font,
+                                              false, tileTextScale(l));
+        ASSERT_TRUE(overlays && *overlays) << (overlays ? "" : overlays.error().text());
+        const media::Image tile(l.tileWidth, l.tileHeight);
+        auto boxes = (*overlays)->boxes(tile, frame);
+        EXPECT_EQ(boxes.size(), loaded->view.overlays.size());  // no title in a tile
+        const auto plots = (*overlays)->plotBoxes(tile);
+        EXPECT_EQ(plots.size(), loaded->view.plots.size());
+        boxes.insert(boxes.end(), plots.begin(), plots.end());
+        for (const render::TextBox& b : boxes) {
+          EXPECT_GE(b.x0, 0);
+          EXPECT_GE(b.y0, 0);
+          EXPECT_LE(b.x1, l.tileWidth);
+          EXPECT_LE(b.y1, l.tileHeight);
+        }
+        const media::Image whole(l.width, l.height);
+        const render::Overlay title = titleOverlay();
+        const render::TextBox t = render::measureText(whole, **font, "Three methods", title,
+                                                      render::frameTextScale(whole));
+        EXPECT_GE(t.y0, 0);
+        EXPECT_LE(t.y1, l.band);
+        EXPECT_GE(t.x0, 0);
+        EXPECT_LE(t.x1, l.width);
       }
-      const media::Image whole(l.width, l.height);
-      const render::Overlay title = titleOverlay();
-      const render::TextBox t =
-          render::measureText(whole, **font, "Three methods", title, render::frameTextScale(whole));
-      EXPECT_GE(t.y0, 0);
-      EXPECT_LE(t.y1, l.band);
-      EXPECT_GE(t.x0, 0);
-      EXPECT_LE(t.x1, l.width);
-    }
+  }
 }
 
 }  // namespace
