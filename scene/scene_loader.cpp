@@ -180,12 +180,15 @@ void addGridSprings(sim::Model& m, int first, const std::int64_t counts[3], cons
       }
 }
 
-// A sheet's triangles (a grid one particle thick, in 3D): two a cell, split along the diagonal
-// from (a, b) to (a + 1, b + 1).
+// A sheet's triangles (a grid one particle thick in 3D: upright, [nx, ny, 1], or lying flat,
+// [nx, 1, nz], as a sheet dropped onto something is): two a cell, split along the diagonal from
+// (a, b) to (a + 1, b + 1). Both lay a row of nx particles after the other, so one loop serves.
 void addGridFaces(sim::Model& m, int first, const std::int64_t counts[3]) {
-  if (m.dimension != 3 || counts[2] != 1) return;
-  const int nx = int(counts[0]);
-  for (int b = 0; b + 1 < int(counts[1]); ++b)
+  if (m.dimension != 3) return;
+  const bool upright = counts[2] == 1, flat = counts[1] == 1;
+  if (!upright && !flat) return;
+  const int nx = int(counts[0]), rows = int(upright ? counts[1] : counts[2]);
+  for (int b = 0; b + 1 < rows; ++b)
     for (int a = 0; a + 1 < nx; ++a) {
       const int i = first + b * nx + a;
       m.faces.push_back({i, i + 1, i + nx + 1});

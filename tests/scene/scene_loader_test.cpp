@@ -130,6 +130,28 @@ color = [0.1, 0.2, 0.3, 1]
   EXPECT_NE(flat.error().text().find("3D"), std::string::npos) << flat.error().text();
 }
 
+// A sheet lying flat ([nx, 1, nz], as scenes/cloth_drape.toml drops one) has faces as an upright
+// one does; a block has none.
+TEST(SceneLoader, FlatAndUprightSheetsHaveFacesBlocksNone) {
+  const auto facesOf = [](const char* counts) {
+    LoadResult r = loadSceneString(
+        std::string("dimension = 3\n[[grid]]\nspacing = [1, 1, 1]\ncounts = ") + counts + "\n",
+        "t.toml");
+    EXPECT_TRUE(r) << r.error().text();
+    return r ? r->model.faces.size() : std::size_t(0);
+  };
+  EXPECT_EQ(facesOf("[4, 1, 3]"), 2u * 3 * 2);  // two triangles a cell
+  EXPECT_EQ(facesOf("[4, 3, 1]"), 2u * 3 * 2);
+  EXPECT_EQ(facesOf("[4, 3, 2]"), 0u);
+  const LoadResult flat = loadSceneString(
+      "dimension = 3\n[[grid]]\nspacing = [1, 1, 1]\n"
+      "counts = [3, 1, 2]\n",
+      "t.toml");
+  ASSERT_TRUE(flat) << flat.error().text();
+  const sim::Face& f = flat->model.faces.at(0);  // the cell at the origin, its diagonal corner
+  EXPECT_EQ(flat->model.positions.at(std::size_t(f.c)), sim::Vec3(1, 0, 1));
+}
+
 TEST(SceneLoader, SpringsColourByStrainOrRejectTheValue) {
   LoadResult r = loadSceneString(
       std::string(kMinimal) + "[render.springs]\ncolor_by = \"strain\"\nstrain_scale = 0.1\n",
