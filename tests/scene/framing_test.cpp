@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "render/camera.h"
 #include "scene/scene_loader.h"
@@ -18,8 +19,9 @@ namespace {
 
 struct Framing {
   std::int64_t frames = 0, framesWithAllInside = 0;
-  std::string firstOut;         // "frame 15: point 0 at NDC (1.3, 0.2)"
-  double leastShareInside = 1;  // of the drawn points, over the frames
+  std::string firstOut;            // "frame 15: point 0 at NDC (1.3, 0.2)"
+  double leastShareInside = 1;     // of the drawn points, over the frames
+  std::vector<double> upperShare;  // per frame: the share of drawn points in the upper half
 };
 
 // Every frame of the clip: does each drawn point's centre, line end and triangle corner project
@@ -40,6 +42,7 @@ Framing measureFraming(const scene::Scene& s) {
     const auto cam = render::cameraMatrices(v.camera, v.width, v.height, t);
     bool inside = true;
     // Points, and the corners of lines and triangles (a sheet drawn as a surface has no points).
+    // Returns the clip-space position.
     const auto check = [&](const char* what, std::size_t i, float x, float y, float z) {
       const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(x, y, z, 1);
       inside = c.w() > 0 && std::abs(c.x()) <= c.w() && std::abs(c.y()) <= c.w();
@@ -47,12 +50,16 @@ Framing measureFraming(const scene::Scene& s) {
         out.firstOut = "frame " + std::to_string(f) + ": " + what + " " + std::to_string(i) +
                        " at NDC (" + std::to_string(c.x() / c.w()) + ", " +
                        std::to_string(c.y() / c.w()) + ")";
+      return c;
     };
-    std::size_t pointsInside = 0;
+    std::size_t pointsInside = 0, upper = 0;
     for (std::size_t i = 0; i < list.points.size(); ++i) {
-      check("point", i, list.points[i].x, list.points[i].y, list.points[i].z);
+      const Eigen::Vector4f c =
+          check("point", i, list.points[i].x, list.points[i].y, list.points[i].z);
       pointsInside += inside;
+      upper += c.w() > 0 && c.y() > 0;
     }
+    out.upperShare.push_back(list.points.empty() ? 0 : double(upper) / double(list.points.size()));
     if (!list.points.empty())
       out.leastShareInside =
           std::min(out.leastShareInside, double(pointsInside) / double(list.points.size()));
@@ -93,6 +100,24 @@ TEST(SnowFraming, MostFlakesAreInsideTheViewInEveryFrame) {
   EXPECT_GE(f.leastShareInside, kLeastShare);
   std::printf("snow: at least %.3f of the drawn flakes inside the view in every frame\n",
               f.leastShareInside);
+}
+
+// Issue 30: demo_burst lay flat on the floor from 2.4 s, the upper half of its frame empty: 5%
+// of its points above the image's middle row in 36 of 180 frames. Now the bounce reaches it: at
+// least 5% of the points (200 of 4,096, a visible cloud, not stray sparks) in the upper half in
+// 80% of the frames.
+TEST(DemoBurstFraming, ParticlesReachTheUpperHalfOfTheFrameInMostFrames) {
+  constexpr double kUpperShare = 0.05;  // of the drawn points
+  constexpr double kFramesShare = 0.8;  // of the frames
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/demo_burst.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  ASSERT_TRUE(loaded->view.cameraGiven);
+  const Framing f = measureFraming(*loaded);
+  const auto reached = std::count_if(f.upperShare.begin(), f.upperShare.end(),
+                                     [](double s) { return s >= kUpperShare; });
+  std::printf("demo_burst: %lld of %lld frames with %.0f%% of the points in the upper half\n",
+              (long long)reached, (long long)f.frames, 100 * kUpperShare);
+  EXPECT_GE(double(reached), kFramesShare * double(f.frames));
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, DemoFraming,

@@ -36,41 +36,127 @@ TEST(PendulumChain, EveryLinkStaysWithinTwoPercentOfItsRestLengthAtEveryStep) {
   EXPECT_GT(worst, 0.0);  // the links do carry the chain's weight
 }
 
-// Issue 15's bar for the drape's motion: the 10 s clip lay still after ~4 s. Now the sheet is in
-// motion through the clip: its mean particle speed above 1 cm/s (a pixel a frame or more at the
-// scene's framing) in 90% of the frames at least.
-constexpr double kMovingMeanSpeed = 0.01;  // m/s
-constexpr double kMovingShare = 0.9;
+// The threads of a sheet: its structural springs, the shortest (rest within 1% of the shortest
+// spring; shear and bend springs are longer). A sheet takes a ball's shape by shearing and
+// folding, so only its threads have to keep their length.
+constexpr double kStructuralRestShare = 1.01;
+// Issue 30's bar for every cloth: threads within 5% of their rest length, stretched or
+// compressed, at every step, an impact included (the old drape reached +24.9% at a step of its
+// impact, +21.6% in its frames).
+constexpr double kThreadStrain = 0.05;
 
-TEST(ClothDrape, TheSheetMovesThroughTheClip) {
-  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
-  ASSERT_TRUE(loaded) << loaded.error().text();
-  const sim::Model& m = loaded->model;
-  auto simulation = sim::Simulation::create(m);
-  const std::int64_t frames = std::int64_t(m.duration * loaded->view.fps + 0.5);
-  std::int64_t moving = 0;
-  for (std::int64_t f = 0; f < frames; ++f) {
-    const std::int64_t target = sim::stepAtOrBefore(double(f) / loaded->view.fps, m.dt);
-    while (simulation->stepCount() < target) simulation->step();
-    ASSERT_FALSE(simulation->findBlowUp()) << "frame " << f;
-    double sum = 0;
-    for (std::size_t i = 0; i < simulation->particleCount(); ++i)
-      sum += simulation->velocity(i).norm();
-    moving += sum / double(simulation->particleCount()) > kMovingMeanSpeed;
-  }
-  EXPECT_GE(double(moving), kMovingShare * double(frames)) << moving << " of " << frames;
+std::vector<sim::Spring> threadsOf(const sim::Model& m) {
+  double shortest = m.springs.front().rest;
+  for (const sim::Spring& s : m.springs) shortest = std::min(shortest, s.rest);
+  std::vector<sim::Spring> threads;
+  for (const sim::Spring& s : m.springs)
+    if (s.rest <= kStructuralRestShare * shortest) threads.push_back(s);
+  return threads;
 }
 
-// Issue 15's bar for the drape at rest, and issue 19's at the frame step: its threads (the
-// structural springs, the shortest) within 5% of their rest length, stretched or compressed, at
-// a step of one frame. Projected after the step, at 1/60 s they rested at +8.7% / -11.7%.
-// Shear and bend springs are left out: a sheet takes the ball's shape by shearing and folding.
-constexpr double kRestStrain = 0.05;
-constexpr double kRestTime = 10.0;             // s: twice the clip, the sheet lies still
-constexpr double kRestKineticEnergy = 1e-3;    // J: 2.3 kg at under 3 cm/s
-constexpr double kStructuralRestShare = 1.01;  // rest length within 1% of the shortest
+// The largest |(|x_a - x_b| - r) / r| over the threads, signed (negative: compressed).
+double worstThreadStrain(const sim::Simulation& s, const std::vector<sim::Spring>& threads) {
+  double worst = 0;
+  for (const sim::Spring& t : threads) {
+    const double e =
+        ((s.position(std::size_t(t.a)) - s.position(std::size_t(t.b))).norm() - t.rest) / t.rest;
+    if (std::abs(e) > std::abs(worst)) worst = e;
+  }
+  return worst;
+}
 
-TEST(ClothDrape, RestsOnTheBallWithinFivePercentStrain) {
+// A sheet's clip, step by step: its threads' worst strain, and frame by frame (30 fps) how fast
+// it moves and how low it reaches.
+struct SheetRun {
+  std::size_t threads = 0;
+  double worstStrain = 0;         // signed, over every step
+  double worstAt = 0;             // s
+  std::vector<double> fastSpeed;  // per frame: the 90th percentile particle speed, m/s
+  std::vector<double> lowest;     // per frame: the lowest particle's height, m
+  double fps = 30;
+};
+
+SheetRun runSheet(const std::string& scene) {
+  SheetRun run;
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + scene);
+  EXPECT_TRUE(loaded) << loaded.error().text();
+  if (!loaded) return run;
+  const sim::Model& m = loaded->model;
+  run.fps = loaded->view.fps;
+  const std::vector<sim::Spring> threads = threadsOf(m);
+  run.threads = threads.size();
+  auto s = sim::Simulation::create(m);
+  const std::int64_t frames = std::int64_t(m.duration * run.fps + 0.5);
+  std::vector<double> speeds(s->particleCount());
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const std::int64_t target = sim::stepAtOrBefore(double(f) / run.fps, m.dt);
+    while (s->stepCount() < target) {
+      s->step();
+      if (const double e = worstThreadStrain(*s, threads);
+          std::abs(e) > std::abs(run.worstStrain)) {
+        run.worstStrain = e;
+        run.worstAt = s->time();
+      }
+    }
+    EXPECT_FALSE(s->findBlowUp()) << "frame " << f;
+    double low = 1e300;
+    for (std::size_t i = 0; i < speeds.size(); ++i) {
+      speeds[i] = s->velocity(i).norm();
+      low = std::min(low, s->position(i).y());
+    }
+    const std::size_t p90 = speeds.size() * 9 / 10;
+    std::nth_element(speeds.begin(), speeds.begin() + std::ptrdiff_t(p90), speeds.end());
+    run.fastSpeed.push_back(speeds[p90]);
+    run.lowest.push_back(low);
+  }
+  return run;
+}
+
+// The drape's clip, simulated once for the tests that measure it (30 iterations a step).
+const SheetRun& drapeRun() {
+  static const SheetRun run = runSheet("cloth_drape.toml");
+  return run;
+}
+
+TEST(ClothDrape, ThreadsStayWithinFivePercentAtEveryStep) {
+  const SheetRun& run = drapeRun();
+  std::printf("[ cloth_drape: %zu threads, worst strain %+.2f%% at t = %.3f s ]\n", run.threads,
+              100 * run.worstStrain, run.worstAt);
+  EXPECT_EQ(run.threads, std::size_t(2 * 64 * 63));
+  EXPECT_LE(std::abs(run.worstStrain), kThreadStrain) << "at t = " << run.worstAt << " s";
+  EXPECT_NE(run.worstStrain, 0.0);  // the sheet does hang on its threads
+}
+
+// Issue 30's bars for the drape's motion: the old sheet never reached the floor (its lowest
+// particle stopped 0.21 m above it) and lay nearly still from 1.2 s (a tenth of it faster than
+// 0.1 m/s in 39 of 90 frames). Now its edges reach the floor, and a tenth of the sheet moves at
+// 0.1 m/s or more in 90% of the frames: 3.3 mm a frame, about 0.8 px a frame (23 px a second)
+// at 1280x720 from the scene's camera 3.7 m away with a 45 degree field of view.
+constexpr double kVisibleSpeed = 0.1;  // m/s, the 90th percentile particle speed
+constexpr double kMovingShare = 0.9;   // of the frames
+constexpr double kOnTheFloorBy = 1.5;  // s: half the clip
+constexpr double kOnTheFloor = 0.01;   // m: a particle this low lies on the floor
+
+TEST(ClothDrape, SettlesOntoTheFloorMovingThroughMostOfTheClip) {
+  const SheetRun& run = drapeRun();
+  ASSERT_FALSE(run.lowest.empty());
+  std::size_t moving = 0, floorFrame = run.lowest.size();
+  for (std::size_t f = 0; f < run.lowest.size(); ++f) {
+    moving += run.fastSpeed[f] >= kVisibleSpeed;
+    if (run.lowest[f] <= kOnTheFloor) floorFrame = std::min(floorFrame, f);
+  }
+  std::printf("[ cloth_drape: moving in %zu of %zu frames; on the floor from frame %zu ]\n", moving,
+              run.lowest.size(), floorFrame);
+  EXPECT_GE(double(moving), kMovingShare * double(run.lowest.size()));
+  EXPECT_LE(double(floorFrame) / run.fps, kOnTheFloorBy);
+}
+
+// Issue 15's bar for the drape at rest: long after the clip, the sheet lies still and its threads
+// still keep their length.
+constexpr double kRestTime = 6.0;            // s: two clips
+constexpr double kRestKineticEnergy = 1e-3;  // J: 4.1 kg at under 2.2 cm/s
+
+TEST(ClothDrape, RestsOnTheBallAndTheFloorWithinFivePercentStrain) {
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/cloth_drape.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
   const sim::Model& m = loaded->model;
@@ -78,23 +164,51 @@ TEST(ClothDrape, RestsOnTheBallWithinFivePercentStrain) {
   auto simulation = sim::Simulation::create(m);
   for (std::int64_t k = 0, n = sim::stepsToReach(kRestTime, m.dt); k < n; ++k) simulation->step();
   ASSERT_FALSE(simulation->findBlowUp());
+  const double strain = worstThreadStrain(*simulation, threadsOf(m));
+  std::printf("[ cloth_drape at %.0f s: KE %.2e J, worst thread strain %+.2f%% ]\n", kRestTime,
+              simulation->kineticEnergy(), 100 * strain);
   EXPECT_LT(simulation->kineticEnergy(), kRestKineticEnergy);
-  double shortest = m.springs.front().rest;
-  for (const sim::Spring& s : m.springs) shortest = std::min(shortest, s.rest);
-  double stretched = 0, compressed = 0;
-  std::size_t threads = 0;
-  for (const sim::Spring& s : m.springs) {
-    if (s.rest > kStructuralRestShare * shortest) continue;
-    const double e =
-        ((simulation->position(s.a) - simulation->position(s.b)).norm() - s.rest) / s.rest;
-    stretched = std::max(stretched, e);
-    compressed = std::min(compressed, e);
-    ++threads;
+  EXPECT_LE(std::abs(strain), kThreadStrain);
+}
+
+TEST(ClothSmall, ThreadsStayWithinFivePercentAtEveryStep) {
+  const SheetRun run = runSheet("cloth_small.toml");
+  std::printf("[ cloth_small: %zu threads, worst strain %+.2f%% at t = %.3f s ]\n", run.threads,
+              100 * run.worstStrain, run.worstAt);
+  EXPECT_EQ(run.threads, std::size_t(2 * 12 * 11));
+  EXPECT_LE(std::abs(run.worstStrain), kThreadStrain) << "at t = " << run.worstAt << " s";
+  EXPECT_NE(run.worstStrain, 0.0);
+}
+
+// Issue 30's bar for demo_burst: bouncing for most of its clip. The old block lay flat on the
+// floor from 2.4 s to the end (60% of the clip): no particle above 0.25 m after 1.8 s. A
+// particle is in the air when it is 0.25 m above the floor (five of its 0.05 m sizes, so a
+// bounce, not a roll); the bar is half the particles in the air in 80% of the frames.
+constexpr double kInTheAir = 0.25;      // m above the floor
+constexpr double kAirborneShare = 0.5;  // of the particles
+constexpr double kBouncingShare = 0.8;  // of the frames
+
+TEST(DemoBurst, HalfTheParticlesAreInTheAirInMostFrames) {
+  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/demo_burst.toml");
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const sim::Model& m = loaded->model;
+  auto s = sim::Simulation::create(m);
+  const std::int64_t frames = std::int64_t(m.duration * loaded->view.fps + 0.5);
+  std::int64_t bouncing = 0, lastBouncing = -1;
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const std::int64_t target = sim::stepAtOrBefore(double(f) / loaded->view.fps, m.dt);
+    while (s->stepCount() < target) s->step();
+    ASSERT_FALSE(s->findBlowUp()) << "frame " << f;
+    std::size_t up = 0;
+    for (std::size_t i = 0; i < s->particleCount(); ++i) up += s->position(i).y() > kInTheAir;
+    if (double(up) >= kAirborneShare * double(s->particleCount())) {
+      ++bouncing;
+      lastBouncing = f;
+    }
   }
-  EXPECT_EQ(threads, std::size_t(2 * 48 * 47));
-  EXPECT_LE(stretched, kRestStrain);
-  EXPECT_GE(compressed, -kRestStrain);
-  EXPECT_GT(stretched, 0.0);  // the sheet does hang on its threads
+  std::printf("[ demo_burst: half in the air in %lld of %lld frames, the last %lld ]\n",
+              (long long)bouncing, (long long)frames, (long long)lastBouncing);
+  EXPECT_GE(double(bouncing), kBouncingShare * double(frames));
 }
 
 // Issue 15's bars for fireworks, in clip time (the clip starts at the scene's prewarm).
