@@ -49,7 +49,7 @@ const std::vector<BenchCase> kCases = {
     {"scenes/cloth.toml", 1.0},
     {"scenes/pendulum_chain.toml", 1.0},
     {"scenes/snow.toml", 1.0},
-    {"scenes/cloth_drape.toml", 2.0},
+    {"scenes/cloth_drape.toml", 1.5},
     {"scenes/cloth_small.toml", 1.0},
     {"scenes/demo_burst.toml", 1.5},
     {"scenes/oscillator.toml", 3.0},

@@ -109,7 +109,7 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"cloth", "scenes/cloth.toml", 1.0},
                     GoldenCase{"pendulum_chain", "scenes/pendulum_chain.toml", 1.0},
                     GoldenCase{"snow", "scenes/snow.toml", 31.0},
-                    GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 2.0},
+                    GoldenCase{"cloth_drape", "scenes/cloth_drape.toml", 1.5},
                     GoldenCase{"cloth_small", "scenes/cloth_small.toml", 1.0},
                     GoldenCase{"demo_burst", "scenes/demo_burst.toml", 1.5},
                     GoldenCase{"oscillator", "scenes/oscillator.toml", 3.0},

@@ -129,31 +129,37 @@ TEST(ClothDrape, ThreadsStayWithinFivePercentAtEveryStep) {
 
 // Issue 30's bars for the drape's motion: the old sheet never reached the floor (its lowest
 // particle stopped 0.21 m above it) and lay nearly still from 1.2 s (a tenth of it faster than
-// 0.1 m/s in 39 of 90 frames). Now its edges reach the floor, and a tenth of the sheet moves at
-// 0.1 m/s or more in 90% of the frames: 3.3 mm a frame, about 0.8 px a frame (23 px a second)
-// at 1280x720 from the scene's camera 3.7 m away with a 45 degree field of view.
+// 0.1 m/s in 39 of 90 frames, 43%). Now its edges reach the floor by 1 s, and a tenth of the
+// sheet moves at 0.1 m/s or more in 90% of the frames: 3.3 mm a frame, about 0.8 px a frame
+// (23 px a second) at 1280x720 from the scene's camera 3.7 m away with a 45 degree field of
+// view. The clip is 2 s because the sheet is still from 2.2 s; on a floor of friction 0.6 it
+// kept sliding in under the ball to 3 s, its hem tucked under in sawtooth seams.
 constexpr double kVisibleSpeed = 0.1;  // m/s, the 90th percentile particle speed
 constexpr double kMovingShare = 0.9;   // of the frames
-constexpr double kOnTheFloorBy = 1.5;  // s: half the clip
+constexpr double kOnTheFloorBy = 1.0;  // s: half the clip
 constexpr double kOnTheFloor = 0.01;   // m: a particle this low lies on the floor
 
 TEST(ClothDrape, SettlesOntoTheFloorMovingThroughMostOfTheClip) {
   const SheetRun& run = drapeRun();
   ASSERT_FALSE(run.lowest.empty());
-  std::size_t moving = 0, floorFrame = run.lowest.size();
+  std::size_t moving = 0, lastMoving = 0, floorFrame = run.lowest.size();
   for (std::size_t f = 0; f < run.lowest.size(); ++f) {
-    moving += run.fastSpeed[f] >= kVisibleSpeed;
+    if (run.fastSpeed[f] >= kVisibleSpeed) {
+      ++moving;
+      lastMoving = f;
+    }
     if (run.lowest[f] <= kOnTheFloor) floorFrame = std::min(floorFrame, f);
   }
-  std::printf("[ cloth_drape: moving in %zu of %zu frames; on the floor from frame %zu ]\n", moving,
-              run.lowest.size(), floorFrame);
+  std::printf(
+      "[ cloth_drape: moving in %zu of %zu frames, the last %zu; on the floor from frame %zu ]\n",
+      moving, run.lowest.size(), lastMoving, floorFrame);
   EXPECT_GE(double(moving), kMovingShare * double(run.lowest.size()));
   EXPECT_LE(double(floorFrame) / run.fps, kOnTheFloorBy);
 }
 
 // Issue 15's bar for the drape at rest: long after the clip, the sheet lies still and its threads
 // still keep their length.
-constexpr double kRestTime = 6.0;            // s: two clips
+constexpr double kRestTime = 6.0;            // s: three clips
 constexpr double kRestKineticEnergy = 1e-3;  // J: 4.1 kg at under 2.2 cm/s
 
 TEST(ClothDrape, RestsOnTheBallAndTheFloorWithinFivePercentStrain) {
