@@ -1,5 +1,6 @@
-// H.264/MP4 and VP9/WebM: RGBA -> sws_scale (BT.709 matrix, limited range) -> yuv420p ->
-// avcodec_send_frame / avcodec_receive_packet -> muxer. GIF lives in video_gif.cpp.
+// H.264/MP4 and VP9/WebM: RGBA -> sws_scale (BT.709 matrix, limited range) -> yuv420p16 ->
+// dither -> yuv420p -> avcodec_send_frame / avcodec_receive_packet -> muxer. GIF lives in
+// video_gif.cpp.
 #include "media/video.h"
 
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "media/yuv_dither.h"
 #include "video_muxer.h"  // this library's own header
 
 extern "C" {
@@ -48,25 +50,28 @@ class YuvEncoder final : public VideoEncoder {
   ~YuvEncoder() override {
     sws_freeContext(sws_);
     av_frame_free(&yuv_);
+    av_frame_free(&wide_);
   }
 
   bool init(std::string& error) {
     const EncodeSettings& s = settings_;
-    yuv_ = av_frame_alloc();
-    if (!yuv_) return fail("out of memory", error);
-    yuv_->format = AV_PIX_FMT_YUV420P;
-    yuv_->width = s.width;
-    yuv_->height = s.height;
-    if (av_frame_get_buffer(yuv_, 0) < 0) return fail("out of memory", error);
+    yuv_ = allocFrame(AV_PIX_FMT_YUV420P, s);
+    wide_ = allocFrame(AV_PIX_FMT_YUV420P16, s);
+    if (!yuv_ || !wide_) return fail("out of memory", error);
     // Area averaging when draft halves the size; bilinear otherwise (only the chroma is
     // resampled then). The source is full-range RGB; the destination gets the BT.709 matrix in
-    // limited (MPEG) range, the tags written by the muxer.
+    // limited (MPEG) range, the tags written by the muxer. swscale writes 16 bits a sample so
+    // that the averaging and the matrix keep their fractions for the dither to round.
     const int flags = s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR;
     sws_ = sws_getContext(s.inputWidth, s.inputHeight, AV_PIX_FMT_RGBA, s.width, s.height,
-                          AV_PIX_FMT_YUV420P, flags, nullptr, nullptr, nullptr);
+                          AV_PIX_FMT_YUV420P16, flags, nullptr, nullptr, nullptr);
     if (!sws_) return fail("swscale cannot convert RGBA to yuv420p at this size", error);
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+    const double amplitude = yuvDitherAmplitude(s.quality);
+    for (int plane = 0; plane < 3; ++plane)
+      dither_.emplace_back(plane, plane ? s.width / 2 : s.width, plane ? s.height / 2 : s.height,
+                           amplitude);
     return true;
   }
 
@@ -74,7 +79,10 @@ class YuvEncoder final : public VideoEncoder {
     if (av_frame_make_writable(yuv_) < 0) return fail("out of memory", error);
     const std::uint8_t* src[1] = {frame.rgba.data()};
     const int srcStride[1] = {4 * frame.width};
-    sws_scale(sws_, src, srcStride, 0, frame.height, yuv_->data, yuv_->linesize);
+    sws_scale(sws_, src, srcStride, 0, frame.height, wide_->data, wide_->linesize);
+    for (int plane = 0; plane < 3; ++plane)
+      dither_[plane].apply(reinterpret_cast<const std::uint16_t*>(wide_->data[plane]),
+                           wide_->linesize[plane] / 2, yuv_->data[plane], yuv_->linesize[plane]);
     yuv_->pts = frames_;
     if (!muxer_->send(yuv_, error)) return false;
     ++frames_;
@@ -90,9 +98,20 @@ class YuvEncoder final : public VideoEncoder {
     error = message;
     return false;
   }
+  static AVFrame* allocFrame(AVPixelFormat format, const EncodeSettings& s) {
+    AVFrame* frame = av_frame_alloc();
+    if (!frame) return nullptr;
+    frame->format = format;
+    frame->width = s.width;
+    frame->height = s.height;
+    if (av_frame_get_buffer(frame, 0) < 0) av_frame_free(&frame);
+    return frame;
+  }
   std::unique_ptr<Muxer> muxer_;
   SwsContext* sws_ = nullptr;
   AVFrame* yuv_ = nullptr;
+  AVFrame* wide_ = nullptr;
+  std::vector<PlaneDither> dither_;
 };
 
 // Codec options by quality: x264 veryfast/CRF 23 (draft) and slow/CRF 19 tuned for SSIM
@@ -112,6 +131,9 @@ MuxerOptions codecOptions(const EncodeSettings& s) {
     o.codec["preset"] = s.preset.empty() ? std::string(draft ? "veryfast" : "slow") : s.preset;
     o.codec["crf"] = std::to_string(s.crf >= 0 ? s.crf : draft ? 23 : 19);
     if (!draft && s.codec == "libx264") o.codec["tune"] = "ssim";
+    // Draft: no dead zone, so that x264 keeps the small coefficients of faint flakes and of the
+    // dither instead of rounding them to zero (docs/performance.md, 2026-12-22).
+    if (draft && s.codec == "libx264") o.codec["x264-params"] = "deadzone-inter=0:deadzone-intra=0";
     return o;
   }
   // Constant quality: CRF with no bit-rate cap (b = 0).
@@ -160,6 +182,17 @@ std::string checkSettings(const std::string& path, const std::string& container,
 }
 
 }  // namespace
+
+// x264 flattens a dither of one step (the renderer's) into bands again: at CRF 19 a residual of
+// +-1 rounds to no coefficient at all. A stronger dither survives; 2 steps was the least that
+// did at final (the fireworks sky's longest flat run 160 -> 26 rows, 1.6x the bytes), draft's
+// CRF 23 at half size needed 4 (104 -> 30 rows). The alternatives measured: x264 aq-mode 3 and
+// tune grain (still 98 and 149 rows), and 10-bit H.264 (smooth in its own bits, but browsers
+// and QuickTime do not play High 10, and an 8-bit display bands it again unless the player
+// dithers).
+double yuvDitherAmplitude(Quality quality) {
+  return quality == Quality::Draft ? 4.0 : 2.0;
+}
 
 Status VideoEncoder::write(const Image& frame) {
   std::string error;

@@ -30,6 +30,11 @@ struct EncodeSettings {
   int threadNice = 0;
 };
 
+// The amplitude, in 8-bit steps, of the triangular dither that rounds the 16-bit YUV to the 8
+// bits H.264 and VP9 are given (media/yuv_dither.h): 2 at final, 4 at draft, the least that kept
+// a dark gradient free of bands after x264 (docs/performance.md, 2026-12-22).
+double yuvDitherAmplitude(Quality quality);
+
 // The containers a video may be written in: the one list that the extension check, the
 // encoder, the help texts and their messages read (docs/commands.md names each, tested).
 struct VideoContainer {

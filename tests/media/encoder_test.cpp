@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "media/video.h"
+#include "media/yuv_dither.h"
 #include "support/temp_dir.h"
 #include "support/video_probe.h"
 
@@ -120,7 +121,7 @@ std::string x264Options(const std::string& path) {
 
 // The final quality's x264 setting, chosen by SSIM against the frames (docs/performance.md,
 // 2026-12-16): slow, tune ssim (psy-rd off, auto-variance AQ), CRF 19; --crf replaces the CRF
-// and keeps the tune; draft keeps x264's psy-rd and variance AQ.
+// and keeps the tune; draft keeps x264's psy-rd and variance AQ and drops its dead zone.
 TEST_F(Encoder, FinalX264IsTunedForSsimAtCrf19AndCrfReplacesItsCrf) {
   const auto optionsFor = [&](Quality quality, int crf) {
     const std::string path = (dir_ / "bands.mp4").string();
@@ -143,6 +144,9 @@ TEST_F(Encoder, FinalX264IsTunedForSsimAtCrf19AndCrfReplacesItsCrf) {
   EXPECT_NE(draft.find(" psy=1 "), std::string::npos) << draft;
   EXPECT_NE(draft.find(" aq=1:1.00 "), std::string::npos) << draft;
   EXPECT_NE(draft.find(" crf=23.0 "), std::string::npos) << draft;
+  // No dead zone at draft, so that faint flakes keep their coefficients (issue 30).
+  EXPECT_NE(draft.find(" deadzone=0,0 "), std::string::npos) << draft;
+  EXPECT_EQ(chosen.find(" deadzone=0,0 "), std::string::npos) << chosen;
 }
 
 TEST_F(Encoder, WebmIsVp9) {
@@ -196,6 +200,102 @@ TEST_F(Encoder, DraftHalvesTheSizeAndOddSizesRoundToEven) {
   const auto info = probeVideo(path);
   EXPECT_EQ(info.width, 160);
   EXPECT_EQ(info.height, 120);
+}
+
+// scenes/fireworks.toml's sky, the darkest and shallowest gradient of the demo scenes, as the
+// renderer draws it (shaders/background.frag): top (0, 0, 0.02) to bottom (0.02, 0.02, 0.06),
+// plus triangular noise of one 8-bit step the same in R, G and B, fixed from frame to frame.
+// Sparks move through the left quarter so that the encoder has motion to code.
+constexpr double kSkyTop[3] = {0.0, 0.0, 0.02}, kSkyBottom[3] = {0.02, 0.02, 0.06};
+
+Image ditheredSky(int width, int height, int frame) {
+  Image image(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double up = 1.0 - double(y) / (height - 1), noise = triangularNoise(7, x, y);
+      std::uint8_t* p = image.pixel(x, y);
+      for (int c = 0; c < 3; ++c)
+        p[c] = std::uint8_t(std::clamp(
+            std::lround(255 * (kSkyBottom[c] + (kSkyTop[c] - kSkyBottom[c]) * up) + noise), 0L,
+            255L));
+      p[3] = 255;
+    }
+  for (int k = 0; k < 12; ++k) {
+    const int cx = (37 * k + 5 * frame) % (width / 4), cy = (53 * k + 11 * frame) % height;
+    for (int y = std::max(0, cy - 1); y <= std::min(height - 1, cy + 1); ++y)
+      for (int x = std::max(0, cx - 1); x <= cx + 1; ++x) std::fill_n(image.pixel(x, y), 3, 230);
+  }
+  return image;
+}
+
+// BT.709 luma in limited range, in 8-bit steps, of a colour in [0, 1].
+double lumaSteps(const double (&c)[3]) {
+  return 16 + 219 * (0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]);
+}
+
+// The longest run of equal luma down any column of the right three quarters, over all frames.
+int longestFlatRun(const std::string& path, int& height) {
+  int longest = 0;
+  probeVideo(path, {}, [&](const flurry::test::Plane& y) {
+    height = y.height;
+    for (int x = y.width / 4; x < y.width; x += y.width / 16) {
+      for (int row = 1, run = 1; row < y.height; ++row) {
+        run = y.at(x, row) == y.at(x, row - 1) ? run + 1 : 1;
+        longest = std::max(longest, run);
+      }
+    }
+  });
+  return longest;
+}
+
+// Gradients survive the encoder (issue 30). The sky's luma falls by dY = 4.7 steps from bottom
+// to top, so undithered, or with the dither flattened by the encoder, it decodes as bands of
+// H / dY rows: 153 at 720 rows, 77 at draft's 360 (measured before the YUV dither: runs of 160
+// and 104). Dithered, a run is a stretch where the noise happened to agree, much shorter than a
+// band (34 and 14 here; 26 and 30 on a 2 s fireworks clip). The bound, half a band, lies between the two:
+// a step half a band tall on a dark sky is a band the eye sees. (The PNG test's kind of bound,
+// from the noise's probabilities, does not carry over: what x264 leaves of the noise is not
+// independent from pixel to pixel.)
+TEST_F(Encoder, ADarkGradientDecodesWithoutBandsAtFinalAndDraft) {
+  const double dY = lumaSteps(kSkyBottom) - lumaSteps(kSkyTop);
+  for (Quality quality : {Quality::Final, Quality::Draft}) {
+    const bool draft = quality == Quality::Draft;
+    EncodeSettings s = settingsFor(1280, 720, 30);
+    s.quality = quality;
+    s.width = draft ? 640 : 0;  // as pipeline::openVideo halves a draft
+    s.height = draft ? 360 : 0;
+    const std::string path = (dir_ / "sky.mp4").string();
+    std::string error;
+    auto video = VideoEncoder::open(path, s, error);
+    ASSERT_TRUE(video) << error;
+    for (int k = 0; k < 30; ++k) ASSERT_TRUE(video->write(ditheredSky(1280, 720, k)));
+    ASSERT_TRUE(video->finish(path));
+    int height = 0;
+    const int longest = longestFlatRun(path, height);
+    ASSERT_EQ(height, draft ? 360 : 720);
+    EXPECT_LT(longest, height / dY / 2) << (draft ? "draft" : "final") << ": a band of "
+                                        << height / dY << " rows undithered";
+  }
+}
+
+// The dither rounds without bias: a plane at 20.25 steps comes out at 20.25 on average, within
+// 0.04, three standard errors of a mean of 64 x 64 samples that spread by 0.87 steps (the
+// noise's 2 / sqrt(6) and the rounding's 1 / sqrt(12)); over the levels its amplitude reaches
+// (18 to 22 for 2 steps); and with the same pattern every time.
+TEST(YuvDither, RoundsWithoutBiasOverTheLevelsItsAmplitudeReaches) {
+  const int n = 64;
+  const std::vector<std::uint16_t> plane(n * n, std::uint16_t(20 * 256 + 64));
+  std::vector<std::uint8_t> out(n * n), again(n * n);
+  PlaneDither(0, n, n, 2.0).apply(plane.data(), n, out.data(), n);
+  PlaneDither(0, n, n, 2.0).apply(plane.data(), n, again.data(), n);
+  EXPECT_EQ(out, again);
+  double sum = 0;
+  for (std::uint8_t v : out) {
+    sum += v;
+    EXPECT_GE(v, 18);
+    EXPECT_LE(v, 22);
+  }
+  EXPECT_NEAR(sum / (n * n), 20.25, 0.04);
 }
 
 // The messages and help texts read the container table; these are their words.

@@ -33,10 +33,18 @@ struct VideoInfo {
   AVColorRange range = AVCOL_RANGE_UNSPECIFIED;
 };
 
+// One decoded 8-bit plane: width x height samples, row-major (the luma of a yuv420p frame).
+struct Plane {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> samples;
+  int at(int x, int y) const { return samples[std::size_t(y) * width + x]; }
+};
+
 // onFrame, if given, receives each decoded frame converted to RGBA (BT.709 matrix, the range the
-// stream is tagged with).
+// stream is tagged with); onLuma its Y plane as decoded, before any conversion.
 inline VideoInfo probeVideo(const std::string& path,
-                            const std::function<void(const media::Image&)>& onFrame = {}) {
+                            const std::function<void(const media::Image&)>& onFrame = {},
+                            const std::function<void(const Plane&)>& onLuma = {}) {
   VideoInfo info;
   AVFormatContext* format = nullptr;
   if (avformat_open_input(&format, path.c_str(), nullptr, nullptr) < 0) {
@@ -79,6 +87,13 @@ inline VideoInfo probeVideo(const std::string& path,
   auto receive = [&] {
     while (avcodec_receive_frame(ctx, frame) >= 0) {
       ++info.frames;
+      if (onLuma) {
+        Plane y{frame->width, frame->height, {}};
+        for (int row = 0; row < y.height; ++row)
+          y.samples.insert(y.samples.end(), frame->data[0] + row * frame->linesize[0],
+                           frame->data[0] + row * frame->linesize[0] + y.width);
+        onLuma(y);
+      }
       if (onFrame) {
         sws = sws_getCachedContext(sws, frame->width, frame->height, AVPixelFormat(frame->format),
                                    rgba.width, rgba.height, AV_PIX_FMT_RGBA,
