@@ -85,7 +85,8 @@ Result<std::unique_ptr<media::VideoEncoder>> openOutputs(const RenderOptions& o,
                     ": cannot write frames into this folder; choose a writable --frames DIR");
   if (o.video.output.empty()) return std::unique_ptr<media::VideoEncoder>();
   std::string error;
-  auto video = openVideo(o.video, width, height, p.view.fps, false, error, kEncoderNice);
+  auto video =
+      openVideo(o.video, width, height, p.view.fps, encoderHalvesDraft(o), error, kEncoderNice);
   if (!video) return badInput(error);
   return video;
 }

@@ -61,7 +61,7 @@ void applyOverrides(const RenderOptions& o, RenderPlan& p) {
   p.view = p.scene.view;
   if (o.width > 0) p.view.width = o.width;
   if (o.height > 0) p.view.height = o.height;
-  if (o.video.draft()) {  // draft halves the resolution: drawn small, not scaled down
+  if (o.video.draft() && !encoderHalvesDraft(o)) {  // frames and stills: drawn small
     p.view.width = std::max(2, p.view.width / 2);
     p.view.height = std::max(2, p.view.height / 2);
   }
@@ -453,6 +453,11 @@ bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
   r.dt = m.autoMethod ? 0 : m.dt;  // the tool's choice comes later; the scene's bytes decide it
   r.fps = p.simFps, r.start = p.start, r.duration = p.duration;
   return r;
+}
+
+bool encoderHalvesDraft(const RenderOptions& o) {
+  return o.video.draft() && !o.video.output.empty() && o.frames.empty() &&
+         fs::path(o.video.output).extension() != ".png";
 }
 
 bool isStill(const RenderOptions& o) {

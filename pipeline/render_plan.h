@@ -97,6 +97,12 @@ Status settleRender(const RenderOptions& o, RenderPlan& p, const std::string& me
 // Shared with `flurry farm status`, which asks whether a chunk needs rendering as the render does.
 bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p);
 
+// A draft video with no --frames: drawn at the full size and halved by the encoder's area
+// average, which keeps 96% of snow's falling flakes where drawing at half the size kept 84%
+// before the encoder (sub-pixel flakes at 640x360 fall under a pixel's coverage), for ~7% more
+// CPU (docs/performance.md, 2026-12-22). Frames, stills and sheets are drawn at the draft size.
+bool encoderHalvesDraft(const RenderOptions& o);
+
 // -o FILE.png without --sheet: one frame.
 bool isStill(const RenderOptions& o);
 

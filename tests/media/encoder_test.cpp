@@ -252,9 +252,9 @@ int longestFlatRun(const std::string& path, int& height) {
 // to top, so undithered, or with the dither flattened by the encoder, it decodes as bands of
 // H / dY rows: 153 at 720 rows, 77 at draft's 360 (measured before the YUV dither: runs of 160
 // and 104). Dithered, a run is a stretch where the noise happened to agree, much shorter than a
-// band (34 and 14 here; 26 and 30 on a 2 s fireworks clip). The bound, half a band, lies between the two:
-// a step half a band tall on a dark sky is a band the eye sees. (The PNG test's kind of bound,
-// from the noise's probabilities, does not carry over: what x264 leaves of the noise is not
+// band (34 and 14 here; 26 and 30 on a 2 s fireworks clip). The bound, half a band, lies between
+// the two: a step half a band tall on a dark sky is a band the eye sees. (The PNG test's kind of
+// bound, from the noise's probabilities, does not carry over: what x264 leaves of the noise is not
 // independent from pixel to pixel.)
 TEST_F(Encoder, ADarkGradientDecodesWithoutBandsAtFinalAndDraft) {
   const double dY = lumaSteps(kSkyBottom) - lumaSteps(kSkyTop);
@@ -273,8 +273,8 @@ TEST_F(Encoder, ADarkGradientDecodesWithoutBandsAtFinalAndDraft) {
     int height = 0;
     const int longest = longestFlatRun(path, height);
     ASSERT_EQ(height, draft ? 360 : 720);
-    EXPECT_LT(longest, height / dY / 2) << (draft ? "draft" : "final") << ": a band of "
-                                        << height / dY << " rows undithered";
+    EXPECT_LT(longest, height / dY / 2)
+        << (draft ? "draft" : "final") << ": a band of " << height / dY << " rows undithered";
   }
 }
 
