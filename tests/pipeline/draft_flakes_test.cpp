@@ -1,9 +1,12 @@
-// Draft snow keeps the falling flakes of the final clip (issue 30): counted in the decoded MP4s,
-// not in the frames, as the encoder is where most of them were lost.
+// What the encoder makes of a rendered clip (issue 30): draft snow keeps the falling flakes of the
+// final clip, counted in the decoded MP4s, not in the frames, as the encoder is where most of
+// them were lost; and the YUV dither leaves the bytes independent of the thread count.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <vector>
 
 #include "support/run_flurry.h"
@@ -94,6 +97,26 @@ TEST_F(DraftFlakes, DraftSnowKeepsNineTenthsOfTheFinalClipsFlakes) {
   const long atFinal = flakesIn(finalClip, true), atDraft = flakesIn(draftClip, false);
   ASSERT_GT(atFinal, 30 * 1000);  // snow's sky holds thousands of flakes a frame
   EXPECT_GE(double(atDraft), 0.9 * double(atFinal)) << atDraft << " of " << atFinal;
+}
+
+// The dither's pattern is made once from (plane, x, y), never from the order the work is done
+// in: a clip's bytes are the same with one thread and with several, at both qualities.
+TEST_F(DraftFlakes, ClipBytesAreTheSameWithAnyThreadCount) {
+  const std::string scene = std::string(FLURRY_SOURCE_DIR) + "/scenes/demo_burst.toml";
+  for (const char* quality : {"final", "draft"}) {
+    std::string bytes[2];
+    for (int k = 0; k < 2; ++k) {
+      const std::string path = (dir_ / ("clip" + std::to_string(k) + ".mp4")).string();
+      const auto r = flurry::test::runFlurry(
+          "render " + scene + " -q --duration 0.5 --width 640 --height 360 --quality " + quality +
+          " --threads " + (k ? "3" : "1") + " -o " + path);
+      ASSERT_EQ(r.status, 0) << r.output;
+      std::ifstream in(path, std::ios::binary);
+      bytes[k].assign(std::istreambuf_iterator<char>(in), {});
+    }
+    EXPECT_FALSE(bytes[0].empty());
+    EXPECT_TRUE(bytes[0] == bytes[1]) << quality << ": --threads 3 changed the clip's bytes";
+  }
 }
 
 }  // namespace
