@@ -23,8 +23,8 @@ configure_file(${CMAKE_CURRENT_BINARY_DIR}/shaders.cpp.new ${CMAKE_CURRENT_BINAR
 
 # Camera maths, point ordering and the settled-layer policy: plain CPU code the renderer uses,
 # testable without GL.
-add_library(flurry_camera STATIC camera.cpp point_order.cpp settled_layer.cpp)
-flurry_include_root(flurry_camera render HEADERS camera.h point_order.h settled_layer.h)
+add_library(flurry_camera STATIC camera.cpp point_order.cpp settled_layer.cpp bloom.cpp)
+flurry_include_root(flurry_camera render HEADERS camera.h point_order.h settled_layer.h bloom.h)
 target_link_libraries(flurry_camera PUBLIC flurry_view flurry_draw_list Eigen3::Eigen
                       PRIVATE flurry_warnings)
 

@@ -443,6 +443,9 @@ void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, cons
   gl_.PixelStorei(GL_PACK_ALIGNMENT, 1);
   if (out.width != width_ || out.height != height_) out = media::Image(width_, height_);
   gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
+  // On the CPU, not as GL passes: llvmpipe took 44 ms a fireworks frame for a quarter-size
+  // blur in four full-screen passes (126% of the frame), this ~3.5 ms (render/bloom.cpp).
+  if (view.bloom.on()) applyBloom(view.bloom, out.rgba.data(), width_, height_, bloom_);
 }
 
 double estimateRendererBytes(int width, int height, bool msaa) {
@@ -450,7 +453,8 @@ double estimateRendererBytes(int width, int height, bool msaa) {
   const double target = 4 + (msaa ? 4 * 4 : 0);  // RGBA8, and its multisampled twin
   const double layers = 3 * 4 + 3 * 4;           // the layer textures and layerA_, layerB_, mixed_
   const double scenery = 4;                      // the colliders' cached pass (drawBackground)
-  return pixels * (target + layers + scenery + 4);  // + the read-back image
+  const double bloom = 2 * 12.0 / 16;            // two quarter-size float RGB images
+  return pixels * (target + layers + scenery + bloom + 4);  // + the read-back image
 }
 
 }  // namespace flurry::render

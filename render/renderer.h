@@ -8,6 +8,7 @@
 
 #include "base/error.h"
 #include "media/image.h"
+#include "render/bloom.h"
 #include "render/camera.h"
 #include "render/context.h"
 #include "render/gl_object.h"
@@ -25,7 +26,7 @@ struct Limits {
 
 // Bytes a Renderer of width x height holds, estimated before it is made: the framebuffer (and
 // its 4 samples a pixel with MSAA), the settled layer's targets and their CPU copies, the
-// read-back image.
+// bloom's images (made only when a frame blooms; counted always), the read-back image.
 double estimateRendererBytes(int width, int height, bool msaa);
 
 class Renderer {
@@ -73,6 +74,7 @@ class Renderer {
 
   const GlFunctions& gl_;
   Limits limits_;
+  BloomBuffers bloom_;  // applyBloom's images, kept between frames
   // Added to multisampled sprites' window positions, px (measureSpriteShift).
   Eigen::Vector2f spriteShift_{0, 0};
   int width_ = 0, height_ = 0;

@@ -109,6 +109,18 @@ struct Plot {
   Eigen::Vector4f boxColor{0, 0, 0, 0.85f};
 };
 
+// Glow on bright pixels (render/renderer_bloom.cpp): each channel's part above `threshold` is
+// box-averaged into a quarter-size image, blurred by a Gaussian of `radius`, and `strength` times
+// it is added to the frame. Every stage's weights sum to 1 (the box, the Gaussian, the bilinear
+// upsampling), so the light added is strength x the bright part, sum over pixels and channels
+// of max(c - threshold, 0), less what the blur carries off the frame's edge.
+struct Bloom {
+  float strength = 0;      // 0: off
+  float radius = 8;        // px at 720 rows (scaled with the height): the Gaussian's sigma
+  float threshold = 0.5f;  // of a channel's 0-1 range
+  bool on() const { return strength > 0; }
+};
+
 struct View {
   int width = 1280, height = 720;
   double fps = 30;
@@ -122,6 +134,7 @@ struct View {
   // > 0: settled particles that keep their look (or fade linearly) through an epoch of this many
   // seconds of simulated time are drawn once an epoch into a cached layer (render/settled_layer.h).
   double settledLayer = 0;
+  Bloom bloom;               // off by default
   bool cameraGiven = false;  // false: fitted to the clip by the render
   Scenery scenery;
   std::vector<Overlay> overlays;

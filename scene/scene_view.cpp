@@ -301,6 +301,13 @@ render::View readView(TableReader& top, sim::Model& m) {
     m.look.strainScale = s.number("strain_scale", m.look.strainScale, 0, kInf, true, "");
     v.lineWidth = float(s.number("width", v.lineWidth, 0, 64, true, "px"));
   });
+  subTable(r, "bloom", [&](TableReader& b) {
+    const bool show = b.boolean("show", true);
+    const double strength = b.number("strength", 1.0, 0, 16, false, "");
+    v.bloom.radius = float(b.number("radius", v.bloom.radius, 0, 64, true, "px"));
+    v.bloom.threshold = float(b.number("threshold", v.bloom.threshold, 0, 1, false, ""));
+    v.bloom.strength = show ? float(strength) : 0.0f;
+  });
   readSurface(r, m.look);
   readScenery(r, m, v.scenery);
   v.font = text(r, "font", "");

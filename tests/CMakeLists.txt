@@ -32,7 +32,7 @@ add_executable(flurry_physics_tests
   sim/trail_test.cpp
   sim/demo_scene_test.cpp
   sim/validate_test.cpp)
-target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene flurry_study GTest::gtest_main
+target_link_libraries(flurry_physics_tests PRIVATE flurry_sim flurry_scene flurry_camera flurry_study GTest::gtest_main
                                                    flurry_warnings)
 target_compile_definitions(flurry_physics_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT "${test_environment}")
@@ -54,7 +54,7 @@ gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_
 
 # Pixels: own executable and label, as Magnum's *GLTest. Needs a GL context (OSMesa or EGL);
 # without one every test fails and says why.
-add_executable(flurry_pixel_tests render/analytic_test.cpp render/golden_test.cpp
+add_executable(flurry_pixel_tests render/analytic_test.cpp render/golden_test.cpp render/bloom_test.cpp
                                   cli/render_command_test.cpp media/compare_test.cpp
                                   render/text_test.cpp bake/bake_render_test.cpp
                                   pipeline/tile_layout_test.cpp)
