@@ -237,10 +237,11 @@ void WritePng(benchmark::State& state) {
 
 // scenes/snow.toml's draw list `intoClip` seconds into the clip (after the prewarm). False,
 // with the benchmark skipped, if the scene does not load.
-bool snowList(benchmark::State& state, double intoClip, std::optional<scene::Scene>& out,
-              sim::DrawList& list, double& t) {
+// The draw list of a scene of scenes/ `intoClip` seconds into its clip, and the time.
+bool sceneList(benchmark::State& state, const char* name, double intoClip,
+               std::optional<scene::Scene>& out, sim::DrawList& list, double& t) {
   scene::LoadResult loaded =
-      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
+      scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/" + name);
   if (!loaded) {
     state.SkipWithError(loaded.error().text().c_str());
     return false;
@@ -252,6 +253,11 @@ bool snowList(benchmark::State& state, double intoClip, std::optional<scene::Sce
   while (sim->stepCount() < sim::stepAtOrBefore(t, model.dt)) sim->step();
   sim::appendToDrawList(*sim, list);
   return true;
+}
+
+bool snowList(benchmark::State& state, double intoClip, std::optional<scene::Scene>& out,
+              sim::DrawList& list, double& t) {
+  return sceneList(state, "snow.toml", intoClip, out, list, t);
 }
 
 // Draws `list` at 1280x720 once (its settled layer included) and then as each further frame of
@@ -324,6 +330,37 @@ void SnowFadingFrame(benchmark::State& state) {
     oneByOne.points[i].a = std::uint8_t(std::lround(p.a + layer.mix * float(end - p.a)));
   }
   timeSnowFrames(state, oneByOne, loaded->view, t, true, &kept);
+}
+
+// A frame of scenes/fireworks.toml 4.2 s into the clip (frame 126, the docs' still: five bursts
+// in the sky), at 1280x720 with its MSAA and additive blending: Arg 1 with the scene's bloom
+// ([render.bloom]), Arg 0 without, Arg 2 the bloom alone (render::applyBloom on the frame drawn
+// without it). main() prints the ratio of 1 to 0 (issue 30's bound: 1.15).
+void FireworksFrame(benchmark::State& state) {
+  std::optional<scene::Scene> loaded;
+  sim::DrawList list;
+  double t = 0;
+  if (!sceneList(state, "fireworks.toml", 4.2, loaded, list, t)) return;
+  render::View view = loaded->view;
+  if (!view.bloom.on()) return state.SkipWithError("scenes/fireworks.toml has no bloom");
+  const render::Bloom bloom = view.bloom;
+  if (state.range(0) != 1) view.bloom.strength = 0;
+  std::unique_ptr<render::Renderer> renderer = makeRenderer(context(), kWidth, kHeight, view.msaa);
+  media::Image image, plain;
+  renderer->render(list, view, t, plain);
+  render::BloomBuffers buffers;
+  const double cpu0 = cpuSeconds();
+  for (auto _ : state) {
+    if (state.range(0) == 2) {
+      image = plain;
+      render::applyBloom(bloom, image.rgba.data(), image.width, image.height, buffers);
+    } else {
+      renderer->render(list, view, t, image);
+    }
+    benchmark::DoNotOptimize(image.rgba.data());
+  }
+  state.counters["cpu_ms"] = 1e3 * (cpuSeconds() - cpu0) / double(state.iterations());
+  state.counters["points"] = double(list.points.size());
 }
 
 // What the frame under the particles costs, an empty draw list at 1280x720 with MSAA and
@@ -430,6 +467,7 @@ BENCHMARK(WritePng)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFadingFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(SnowFrameWithText)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
+BENCHMARK(FireworksFrame)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(Backdrop)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 BENCHMARK(ClothFrame)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinWarmUpTime(0.3);
 
@@ -447,6 +485,12 @@ int main(int argc, char** argv) {
       std::printf("  %-16s %8.2f ms vs %8.2f ms: %.2f\n", arg, ours->realTimeNs / 1e6,
                   base->realTimeNs / 1e6, ours->realTimeNs / base->realTimeNs);
   }
+  const auto* plain = reporter.find("FireworksFrame/0");
+  const auto* bloom = reporter.find("FireworksFrame/1");
+  if (plain && bloom)
+    std::printf("  fireworks frame, bloom on / off: %.2f ms / %.2f ms = %.3f (goal <= 1.15)\n",
+                bloom->realTimeNs / 1e6, plain->realTimeNs / 1e6,
+                bloom->realTimeNs / plain->realTimeNs);
   if (auto* png = reporter.find("WritePng"))
     std::printf("  PNG write (busy 1280x720 RGBA): %.1f ms\n", png->realTimeNs / 1e6);
   benchmark::Shutdown();

@@ -57,6 +57,17 @@ TEST_F(RenderCommand, LlvmpipeThreadCountDoesNotChangeABit) {
   }
 }
 
+// The same with the bloom ([render.bloom], render/bloom.h) of the fireworks, frames with bursts.
+TEST_F(RenderCommand, LlvmpipeThreadCountDoesNotChangeABitOfTheBloom) {
+  const std::string args = "render " + std::string(FLURRY_SOURCE_DIR) +
+                           "/scenes/fireworks.toml --width 320 --height 180 -q "
+                           "--frame-range 120:122 --frames ";
+  ASSERT_EQ(runFlurry(args + (dir_ / "b0").string(), "LP_NUM_THREADS=0").status, 0);
+  ASSERT_EQ(runFlurry(args + (dir_ / "b2").string(), "LP_NUM_THREADS=2").status, 0);
+  for (const char* name : {"frame_00120.png", "frame_00121.png"})
+    EXPECT_EQ(bytes(dir_ / "b0" / name), bytes(dir_ / "b2" / name)) << name;
+}
+
 // Snow's settled layer ([render] settled_layer): a --frame-range that starts mid-epoch draws the
 // frames the whole clip draws, byte for byte, and the layered frames stay within 1e-3 mean
 // error of drawing every flake in index order (only the blend order of settled flakes under

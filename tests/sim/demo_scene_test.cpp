@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "render/camera.h"
 #include "scene/scene_loader.h"
 #include "sim/draw.h"
 #include "sim/simulation.h"
@@ -105,17 +107,63 @@ constexpr int kMaxWhiteHotFrames = 3;  // a burst was a saturated white disc for
 // is h above 0.54 for the palette's most saturated colour (c = 0.2) and 0.35 for its palest.
 constexpr double kWhiteRatio = 0.7;
 
-// The fireworks clip, frame by frame: when and where each shell burst (its death), and how many
-// frames in a row each burst particle was drawn white-hot.
+// Issue 30's: a spark still reads as a spark, not an ember, while its light (brightest channel
+// times alpha) is at least half of full: the sparks' brightness starts at 0.7-1 and the fade
+// takes the last 0.8 s of their lives, so this is a spark's first ~half of its fade at most.
+constexpr double kSparkLight = 0.5;
+
+// The fireworks clip, frame by frame: when and where each shell burst (its death), how many
+// frames in a row each burst particle was drawn white-hot, and where the sparks are drawn in the
+// scene's own view (1280x720, its camera).
 struct FireworksRun {
   sim::Model model;
+  render::View view;
   double fps = 30;
-  std::vector<double> burstTimes;  // clip time of every shell's burst
-  std::size_t shells = 0;          // scheduled shells
-  int longestWhiteRun = 0;         // frames, over the particles of every pool
+  std::vector<double> burstTimes;         // clip time of every shell's burst
+  std::vector<Eigen::Vector2d> burstsPx;  // where each burst is seen, px from the top-left
+  std::size_t shells = 0;                 // scheduled shells
+  int longestWhiteRun = 0;                // frames, over the particles of every pool
   std::string longestWhiteAt;
   std::size_t aliveAtEnd = 0;
+  std::vector<int> sparksInFrame;      // sparks (kSparkLight) of any pool, frame by frame
+  std::vector<int> lowerThirdInFrame;  // those of them in the frame's lower third
+  double sparkLeftPx = 1e9, sparkRightPx = -1e9;  // their extent over the clip
+  // Each point drawn of the crackle pool and of the main sparks' pool: its disc's light, px^2.
+  std::vector<double> crackleLight, sparkLight;
 };
+
+// Where the view's camera shows a world point, px from the top-left.
+Eigen::Vector2d projectPx(const render::View& v, const Eigen::Vector3d& p, double t) {
+  const auto cam = render::cameraMatrices(v.camera, v.width, v.height, t);
+  const Eigen::Vector4f c =
+      cam.viewProjection * Eigen::Vector4f(float(p.x()), float(p.y()), float(p.z()), 1);
+  return {(c.x() / c.w() + 1) * 0.5 * v.width, (1 - c.y() / c.w()) * 0.5 * v.height};
+}
+
+// One frame's point of a pool into the run's spark measures. A point's light is what the
+// renderer gives its disc, 0.075 pi d^2 (d its diameter in px; render/shaders/points.vert),
+// times its brightest channel and its alpha: a white 0.6 px point is 0.08 px^2.
+void measureSpark(const sim::PointVertex& p, const std::string& pool, double t, FireworksRun& out) {
+  const render::View& view = out.view;
+  const double light = std::max({p.r, p.g, p.b}) / 255.0 * (p.a / 255.0);
+  const Eigen::Vector2d px = projectPx(view, Eigen::Vector3d(p.x, p.y, p.z), t);
+  const auto cam = render::cameraMatrices(view.camera, view.width, view.height, t);
+  const float w = (cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1)).w();
+  const double d = p.size * cam.pixelsPerUnit / w;
+  if (pool == "crackle") out.crackleLight.push_back(0.075 * std::numbers::pi * d * d * light);
+  if (pool == "sparks") out.sparkLight.push_back(0.075 * std::numbers::pi * d * d * light);
+  if (light < kSparkLight) return;
+  ++out.sparksInFrame.back();
+  out.sparkLeftPx = std::min(out.sparkLeftPx, px.x());
+  out.sparkRightPx = std::max(out.sparkRightPx, px.x());
+  if (px.y() > 2.0 / 3.0 * view.height) ++out.lowerThirdInFrame.back();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
 
 FireworksRun runFireworks() {
   FireworksRun run;
@@ -123,6 +171,7 @@ FireworksRun runFireworks() {
   EXPECT_TRUE(loaded) << loaded.error().text();
   if (!loaded) return run;
   run.model = loaded->model;
+  run.view = loaded->view;
   run.fps = loaded->view.fps;
   const sim::Model& m = run.model;
   // Slots: the emitters' rings in order (the scene has no initial particles).
@@ -134,6 +183,7 @@ FireworksRun runFireworks() {
   auto simulation = sim::Simulation::create(m);
   EXPECT_EQ(simulation->particleCount(), emitterOf.size());
   std::vector<char> wasAlive(emitterOf.size(), 0);
+  std::vector<sim::Vec3> lastAt(emitterOf.size());
   std::vector<int> whiteRun(emitterOf.size(), 0);
   const std::int64_t frames = std::int64_t(m.duration * run.fps + 0.5);
   const std::int64_t lastStep = sim::stepAtOrBefore(m.prewarm + m.duration, m.dt);
@@ -143,9 +193,12 @@ FireworksRun runFireworks() {
     const double t = simulation->time();
     for (std::size_t i = 0; i < emitterOf.size(); ++i) {
       const bool alive = simulation->isAlive(i);
-      if (wasAlive[i] && !alive && !m.emitters[std::size_t(emitterOf[i])].isPool())
+      if (wasAlive[i] && !alive && !m.emitters[std::size_t(emitterOf[i])].isPool()) {
         run.burstTimes.push_back(t - m.prewarm);
+        run.burstsPx.push_back(projectPx(run.view, lastAt[i], t));
+      }
       wasAlive[i] = alive;
+      if (alive) lastAt[i] = simulation->position(i);
     }
     if (nextFrame < frames &&
         simulation->stepCount() ==
@@ -153,12 +206,16 @@ FireworksRun runFireworks() {
       list.clear();
       sim::appendToDrawList(*simulation, list);
       std::size_t point = 0;
+      run.sparksInFrame.push_back(0);
+      run.lowerThirdInFrame.push_back(0);
       for (std::size_t i = 0; i < emitterOf.size(); ++i) {
         if (!simulation->isAlive(i)) {
           whiteRun[i] = 0;
           continue;
         }
         const sim::PointVertex& p = list.points[point++];
+        const sim::Emitter& em = m.emitters[std::size_t(emitterOf[i])];
+        if (em.isPool()) measureSpark(p, em.name, t, run);
         const int hi = std::max({p.r, p.g, p.b}), lo = std::min({p.r, p.g, p.b});
         const bool white = m.emitters[std::size_t(emitterOf[i])].isPool() && hi > 0 &&
                            double(lo) >= kWhiteRatio * double(hi);
@@ -180,13 +237,76 @@ FireworksRun runFireworks() {
   return run;
 }
 
-TEST(FireworksDemo, TheFirstShellBurstsWithinASecondAndEveryOneBurstsAndFadesBeforeTheEnd) {
+// Issue 15 also asked that every spark had faded by the clip's end; issue 30 found the last ~25
+// frames embers only, and asks for sparks until the last second (below): the show now ends
+// with the clip, as footage of one does, and only the shells must all have burst in it.
+TEST(FireworksDemo, TheFirstShellBurstsWithinASecondAndEveryOneBurstsInTheClip) {
   const FireworksRun run = runFireworks();
   ASSERT_EQ(run.burstTimes.size(), run.shells) << "a shell still flying at the clip's end";
   ASSERT_FALSE(run.burstTimes.empty());
   EXPECT_GE(run.burstTimes.front(), 0.0);
   EXPECT_LE(run.burstTimes.front(), kFirstBurstBy);
-  EXPECT_EQ(run.aliveAtEnd, 0u) << "sparks still alive at the clip's end";
+}
+
+// Issue 30's bars for the layout, in the scene's own view (1280x720). The bursts sat in the
+// middle 27% of the width (x 464-809 px) and the upper half (y 166-321 px), their sparks over
+// 71% of it. The bursts' centres cannot span 80% of the width: their sparks reach ~10 m (~250
+// px) from them, and DemoFraming keeps every spark inside the frame; 55% of the width for the
+// centres (measured 60%) with 85% for the sparks' light (measured 92%) is the show using the
+// frame edge to edge. A burst in the lower third (y > 480 px; measured 508, old 321), and sparks
+// there in half the frames at least (measured 0.72; the old clip's falling sparks made 0.66, so
+// this one is a floor, the lowest burst the change).
+constexpr double kBurstWidthShare = 0.55, kSparkWidthShare = 0.85, kLowerThirdFrames = 0.5;
+
+TEST(FireworksDemo, BurstsUseTheWidthAndHeightOfTheFrame) {
+  const FireworksRun run = runFireworks();
+  ASSERT_FALSE(run.burstsPx.empty());
+  double left = 1e9, right = -1e9, lowest = -1e9;
+  for (const Eigen::Vector2d& b : run.burstsPx)
+    left = std::min(left, b.x()), right = std::max(right, b.x()), lowest = std::max(lowest, b.y());
+  const double width = run.view.width, height = run.view.height;
+  EXPECT_GE(right - left, kBurstWidthShare * width) << "bursts from x " << left << " to " << right;
+  EXPECT_GE(run.sparkRightPx - run.sparkLeftPx, kSparkWidthShare * width)
+      << "sparks from x " << run.sparkLeftPx << " to " << run.sparkRightPx;
+  EXPECT_GT(lowest, 2.0 / 3.0 * height) << "the lowest burst at y " << lowest;
+  const auto lit = std::count_if(run.lowerThirdInFrame.begin(), run.lowerThirdInFrame.end(),
+                                 [](int n) { return n > 0; });
+  const double share = double(lit) / double(run.lowerThirdInFrame.size());
+  EXPECT_GE(share, kLowerThirdFrames);
+  std::printf(
+      "fireworks: bursts over x %.0f-%.0f px, sparks %.0f-%.0f px of %.0f, the lowest "
+      "burst at y %.0f px of %.0f, sparks in the lower third in %.2f of the frames\n",
+      left, right, run.sparkLeftPx, run.sparkRightPx, width, lowest, height, share);
+}
+
+// Issue 30's bar for the end: in every frame of the clip's last second at least 110 sparks (not
+// embers: kSparkLight), half of one low shell's burst of 220 (measured 745). The old clip had
+// none in some of them.
+constexpr int kLeastSparksAtTheEnd = 110;
+
+TEST(FireworksDemo, SparksLastUntilTheFinalSecond) {
+  const FireworksRun run = runFireworks();
+  const std::size_t frames = run.sparksInFrame.size(), lastSecond = std::size_t(run.fps);
+  ASSERT_GT(frames, lastSecond);
+  int least = 1 << 30;
+  for (std::size_t f = frames - lastSecond; f < frames; ++f)
+    least = std::min(least, run.sparksInFrame[f]);
+  EXPECT_GE(least, kLeastSparksAtTheEnd);
+  std::printf("fireworks: at least %d sparks in each frame of the last second\n", least);
+}
+
+// Issue 30's bar for the crackle: its flashes carry as much light each as half a main spark at
+// least (medians over every point drawn). They were 0.04 m, ~0.6 px at the camera's distance:
+// 0.054 px^2 of light against the sparks' 0.275, barely visible (now 0.524 against 0.217).
+constexpr double kCrackleShareOfSpark = 0.5;
+
+TEST(FireworksDemo, CrackleIsAsVisibleAsTheSparks) {
+  const FireworksRun run = runFireworks();
+  ASSERT_FALSE(run.crackleLight.empty());
+  const double crackle = median(run.crackleLight), spark = median(run.sparkLight);
+  EXPECT_GE(crackle, kCrackleShareOfSpark * spark);
+  std::printf("fireworks: crackle %.3f px^2 of light a point, sparks %.3f (medians)\n", crackle,
+              spark);
 }
 
 TEST(FireworksDemo, BurstParticlesAreWhiteHotForAtMostThreeFrames) {
