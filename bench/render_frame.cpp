@@ -487,10 +487,15 @@ int main(int argc, char** argv) {
   }
   const auto* plain = reporter.find("FireworksFrame/0");
   const auto* bloom = reporter.find("FireworksFrame/1");
+  // CPU too: on a loaded machine the wall time of a frame is mostly waiting, the same with and
+  // without the bloom, which is CPU work on the drawing thread.
   if (plain && bloom)
-    std::printf("  fireworks frame, bloom on / off: %.2f ms / %.2f ms = %.3f (goal <= 1.15)\n",
-                bloom->realTimeNs / 1e6, plain->realTimeNs / 1e6,
-                bloom->realTimeNs / plain->realTimeNs);
+    std::printf(
+        "  fireworks frame, bloom on / off: wall %.2f / %.2f ms = %.3f, CPU %.2f / %.2f "
+        "ms = %.3f (goal <= 1.15)\n",
+        bloom->realTimeNs / 1e6, plain->realTimeNs / 1e6, bloom->realTimeNs / plain->realTimeNs,
+        bloom->counters.at("cpu_ms"), plain->counters.at("cpu_ms"),
+        bloom->counters.at("cpu_ms") / plain->counters.at("cpu_ms"));
   if (auto* png = reporter.find("WritePng"))
     std::printf("  PNG write (busy 1280x720 RGBA): %.1f ms\n", png->realTimeNs / 1e6);
   benchmark::Shutdown();
