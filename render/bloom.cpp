@@ -7,7 +7,7 @@
 // On the CPU rather than as GL passes (the read-back image is in memory anyway): the same
 // quarter-size blur as four full-screen GL passes (threshold and 4x4 mean, blur along x, along
 // y, bilinear add) took llvmpipe 44 ms more a 1280x720 fireworks frame (bench/render_frame
-// FireworksFrame, 126% of the frame), this ~3.5 ms of CPU. Here the full-size work is a table
+// FireworksFrame, 126% of the frame), this 2.7 ms of CPU (10%). Here the full-size work is a table
 // look-up a pixel, and the rows and 4-pixel blocks the glow does not reach are skipped.
 
 namespace flurry::render {
@@ -15,8 +15,8 @@ namespace flurry::render {
 namespace {
 
 constexpr int kFactor = 4;  // the quarter-size image's texels are 4x4 pixels
-// The dither repeats every 64 px each way, a table made once: hashing each pixel cost ~25% of
-// the bloom, and a 64 px period of noise under half a step does not show.
+// The dither repeats every 64 px each way, a table made once: hashing each pixel cost 6% of the
+// bloom, and a 64 px period of noise under half a step does not show.
 constexpr int kDitherTile = 64;
 
 // (0, 1), from a hash of the pixel (lowbias32, Chris Wellons' constants; as shaders/

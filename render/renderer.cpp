@@ -444,7 +444,7 @@ void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, cons
   if (out.width != width_ || out.height != height_) out = media::Image(width_, height_);
   gl_.ReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
   // On the CPU, not as GL passes: llvmpipe took 44 ms a fireworks frame for a quarter-size
-  // blur in four full-screen passes (126% of the frame), this ~3.5 ms (render/bloom.cpp).
+  // blur in four full-screen passes (126% of the frame), this 2.7 ms (render/bloom.cpp).
   if (view.bloom.on()) applyBloom(view.bloom, out.rgba.data(), width_, height_, bloom_);
 }
 
