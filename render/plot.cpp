@@ -121,11 +121,12 @@ Status checkPlotFits(const Plot& plot, int width, int height, float scale) {
   return {};
 }
 
-PlotArea plotArea(const media::Image& image, const Plot& plot, float scale) {
+PlotArea plotArea(const media::Image& image, const Plot& plot, float scale, float marginLeft) {
   scale = unitScale(image.height, scale);
+  marginLeft = std::max(marginLeft, kMarginLeft);
   const PlotBox b = boxInImage(image, plot, scale);
-  const float left = b.left + kMarginLeft * scale, top = b.top + kMarginTop * scale;
-  return {left, top, std::max(1.0f, b.width - (kMarginLeft + kMarginRight) * scale),
+  const float left = b.left + marginLeft * scale, top = b.top + kMarginTop * scale;
+  return {left, top, std::max(1.0f, b.width - (marginLeft + kMarginRight) * scale),
           std::max(1.0f, b.height - (kMarginTop + kMarginBottom) * scale)};
 }
 
@@ -190,11 +191,34 @@ void drawFrame(media::Image& image, const PlotArea& a, const Plot& plot, float l
   drawLine(image, origin, Eigen::Vector2f(a.left, a.top), plot.axisColor, line);
 }
 
+// The y axis's tick step for a data area `height` px tall: as many ticks as labels fit, 2 to 6.
+double yTickStep(const PlotSpans& r, float height, float labelPx) {
+  return tickStep(r.y0, r.y1, std::clamp(int(height / (1.2f * labelPx)), 2, 6));
+}
+
+// The left margin (px at 720 rows) the widest y tick label needs: its width, the 7 px gap to
+// the axis and 4 px of the panel beyond it. A nearly constant energy's "0.999995" ran off the
+// panel's left edge at the default margin, light ink on the light scene.
+float labelMargin(const media::Image& image, Font& font, const PlotSpans& r, float height,
+                  float scale) {
+  const double ty = yTickStep(r, height, kPlotTickLabelSize * scale);
+  Overlay o;
+  o.size = kPlotTickLabelSize;
+  float widest = 0;
+  int ticks = 0;
+  for (double v = std::ceil(r.y0 / ty) * ty; v <= r.y1 && ticks < kMaxTicks; v += ty, ++ticks) {
+    const TextBox b =
+        measureText(image, font, tickLabel(v, ty), o, TextScale{scale, {scale, scale}});
+    widest = std::max(widest, b.x1 - b.x0);
+  }
+  return widest / scale + 7 + 4;
+}
+
 // Ticks at 1-2-5 steps on both axes, each with its number.
 void drawTicks(media::Image& image, Font& font, const PlotArea& a, const Plot& plot,
                const PlotSpans& r, float line, float scale) {
   const float labelPx = kPlotTickLabelSize * scale;
-  const double ty = tickStep(r.y0, r.y1, std::clamp(int(a.height / (1.2f * labelPx)), 2, 6));
+  const double ty = yTickStep(r, a.height, labelPx);
   const double tt = tickStep(r.t0, r.t1, std::clamp(int(a.width / (3 * labelPx)), 2, 6));
   int ticks = 0;
   for (double v = std::ceil(r.y0 / ty) * ty; v <= r.y1 && ticks < kMaxTicks; v += ty, ++ticks) {
@@ -220,12 +244,15 @@ void drawPlot(media::Image& image, Font& font, const PlotSeries& s, const Plot& 
               float scale) {
   scale = unitScale(image.height, scale);
   const float line = std::max(1.0f, 1.5f * scale);
-  const PlotArea a = plotArea(image, plot, scale);
-  drawFrame(image, a, plot, line, scale);
   const auto [y0, y1] = plotRange(s.y);
   const double t0 = s.t.empty() ? 0 : s.t.front(),
                t1 = s.t.empty() ? 1 : std::max(s.t.back(), t0 + 1e-9);
-  drawTicks(image, font, a, plot, {y0, y1, t0, t1}, line, scale);
+  const PlotSpans spans{y0, y1, t0, t1};
+  const PlotArea a =
+      plotArea(image, plot, scale,
+               labelMargin(image, font, spans, plotArea(image, plot, scale).height, scale));
+  drawFrame(image, a, plot, line, scale);
+  drawTicks(image, font, a, plot, spans, line, scale);
   // The title from the box's left edge (not the area's): a long one has the box's whole width.
   const float titleLeft = boxInImage(image, plot, scale).left + 12 * scale;
   label(image, font, plot.title.empty() ? seriesTitle(plot.series) : plot.title, titleLeft,

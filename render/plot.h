@@ -37,7 +37,10 @@ inline constexpr float kPlotTickLabelSize = 32, kPlotTitleSize = 32;
 struct PlotArea {
   float left = 0, top = 0, width = 0, height = 0;
 };
-PlotArea plotArea(const media::Image& image, const Plot& plot, float scale = 0);
+// `marginLeft`: px at 720 rows left of the area for the tick labels, at least the default's
+// (3.6 labels' heights); drawPlot widens it to its widest label.
+PlotArea plotArea(const media::Image& image, const Plot& plot, float scale = 0,
+                  float marginLeft = 0);
 
 // A plot's whole box, px at 720 rows, on a frame `columns` x `rows` px at 720 rows.
 struct PlotBox {

@@ -175,5 +175,42 @@ TEST(PlotStack, PlotsSharingAnAnchorDoNotIntersect) {
   EXPECT_EQ(overflow, std::vector<std::size_t>{2});
 }
 
+// Every tick label inside the plot's panel, for series whose ticks need many digits (an RK4
+// energy drifting by 1e-6, as orbit_charts' tile under --compare showed: "0.9999995" ran past
+// the panel's left edge at the fixed margin, light ink on the light scene) and for plain ones:
+// on a white frame, nothing is drawn outside the plot's box. 1280x720, 640x360 and a 3x1
+// --compare tile's scale.
+TEST(PlotLabels, TickLabelsLieInsideThePanel) {
+  auto font = Font::load(kDefaultFontPath, kDefaultFontHash);
+  ASSERT_TRUE(font) << font.error().message;
+  const std::vector<PlotSeries> series = {
+      {{0, 12}, {1, 0.9999985}}, {{0, 12}, {1, 3.3}}, {{0, 12}, {-12345.5, 98765.25}}};
+  struct Frame {
+    int width, height;
+    float scale;
+  };
+  for (const Frame f : {Frame{1280, 720, 0}, Frame{640, 360, 0}, Frame{424, 720, 1.0f / 3}})
+    for (const PlotSeries& s : series) {
+      media::Image image(f.width, f.height);
+      fill(image, {1, 1, 1});
+      Plot p;
+      p.anchor = Overlay::Anchor::TopRight;
+      const float scale = f.scale > 0 ? f.scale : float(f.height) / 720;
+      p = stackPlots({p}, f.width, f.height, nullptr, f.scale).front();
+      drawPlot(image, **font, s, p, 6, f.scale);
+      const PlotBox box = plotBox(p, float(f.width) / scale, float(f.height) / scale);
+      int outside = 0;
+      for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+          const bool in = x >= int(box.left * scale) &&
+                          x < int((box.left + box.width) * scale) + 1 &&
+                          y >= int(box.top * scale) && y < int((box.top + box.height) * scale) + 1;
+          const std::uint8_t* q = image.pixel(x, y);
+          outside += !in && (q[0] != 255 || q[1] != 255 || q[2] != 255);
+        }
+      EXPECT_EQ(outside, 0) << "series to " << s.y.back() << " at " << f.width << "x" << f.height;
+    }
+}
+
 }  // namespace
 }  // namespace flurry::render
