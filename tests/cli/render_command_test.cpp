@@ -554,6 +554,51 @@ TEST_F(RenderCommand, ASheetTilesEvenlySpacedFramesLabelledWithTheirTimes) {
   EXPECT_NE(bad.output.find("--sheet '2by2' must be CxR"), std::string::npos) << bad.output;
 }
 
+// A sheet's tile draws its points and lines at the same proportions as the whole frame: points
+// have a size in metres and shrink with the tile, lines a width in px that is thinned with it
+// (pipeline/frame_loops.cpp, sheetTileView). Measured as coverage (the channel's sum across the
+// shape, in px) down a column through a red point and through a blue spring, in a 256x256 still
+// and in a 2x2 sheet's 127x127 tile. Drawn at the tile's size alone, the ratio point / line was
+// 1.6 against the frame's 3.2.
+TEST_F(RenderCommand, ASheetTileKeepsTheFramesRatioOfPointSizeToLineWidth) {
+  std::ofstream(dir_ / "p.toml") << "dimension = 2\nduration = 1\npinned = [0, 1]\n"
+                                    "[[particle]]\nposition = [-1, 0]\n"
+                                    "[[particle]]\nposition = [1, 0]\n"
+                                    "[[spring]]\na = 0\nb = 1\nstiffness = 1\n"
+                                    "[render]\nwidth = 256\nheight = 256\nbackground = [0, 0, 0]\n"
+                                    "[render.camera]\nrect = [-2, 2, -2, 2]\n"
+                                    "[render.points]\npinned_size = 0.4\n"
+                                    "pinned_color = [1, 0, 0, 1]\n"
+                                    "[render.springs]\nwidth = 8.0\ncolor = [0, 0, 1, 1]\n";
+  const std::string scene = (dir_ / "p.toml").string();
+  ASSERT_EQ(runFlurry("render -q " + scene + " -o " + (dir_ / "still.png").string()).status, 0);
+  ASSERT_EQ(
+      runFlurry("render -q " + scene + " --sheet 2x2 -o " + (dir_ / "sheet.png").string()).status,
+      0);
+  media::Image still, sheet;
+  std::string error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "still.png").string(), still, error)) << error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "sheet.png").string(), sheet, error)) << error;
+  // Coverage of channel c down column x of the square [0, size) at the image's top left.
+  auto coverage = [](const media::Image& image, int x, int size, int c) {
+    double sum = 0;
+    for (int y = 0; y < size; ++y) sum += image.pixel(x, y)[c] / 255.0;
+    return sum;
+  };
+  // x = 1 m at 3/4 of the width; x = 0 (the spring's middle) at 1/2.
+  const double point = coverage(still, 192, 256, 0), line = coverage(still, 128, 256, 2);
+  const double tilePoint = coverage(sheet, 95, 127, 0), tileLine = coverage(sheet, 63, 127, 2);
+  std::printf("frame: point %.2f px, line %.2f px; tile: point %.2f px, line %.2f px\n", point,
+              line, tilePoint, tileLine);
+  // The sprite's rim is shaded and soft: its red sums to less than its 0.4 m x 64 px/m = 25.6 px
+  // (24.0 measured), the same share at any size.
+  EXPECT_NEAR(point, 0.4 * 64, 0.1 * 0.4 * 64);
+  EXPECT_NEAR(line, 8, 0.5);
+  // The ratios within 10%: the tile's shapes are 2x smaller, and a pixel's rounding is a larger
+  // share of a 4 px line.
+  EXPECT_NEAR(tilePoint / tileLine, point / line, 0.1 * point / line);
+}
+
 // --compare euler,implicit_euler on a stiff spring: each tile below its label is the render of
 // that method at the tile's size, byte for byte; euler's run blows up, its tile holds its last
 // good frame, dimmed, the clip goes on to the end (exit 0), and the time it names is the one
