@@ -38,3 +38,4 @@ function(flurry_binary_bench name)
 endfunction()
 flurry_binary_bench(pipeline)
 flurry_binary_bench(regress_suite)
+target_link_libraries(regress_suite PRIVATE flurry_pipeline)  # the render's plan and camera

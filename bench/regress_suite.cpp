@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/render_plan.h"
 #include "ratio_reporter.h"
 #include "render/context.h"
 #include "render/renderer.h"
@@ -98,10 +99,14 @@ void BM_FlurryRegress(benchmark::State& state) {
 
 // One scene's frames at the given times, simulated once, drawn on `gl`.
 void renderScene(render::GlContext& gl, const std::string& scene, std::vector<double> times) {
-  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/" + scene);
-  if (!loaded) std::exit(1);
-  loaded->view.width = kWidth, loaded->view.height = kHeight;
-  scene::frameWholeClip(loaded->model, loaded->model.duration, loaded->view);
+  // The scene and camera as `flurry render --width W --height H` has them.
+  pipeline::RenderOptions o;
+  o.scene = std::string(FLURRY_SOURCE_DIR) + "/" + scene;
+  o.width = kWidth, o.height = kHeight, o.quiet = true;
+  auto plan = pipeline::planRender(o);
+  if (!plan || !pipeline::prepareRender(o, *plan, {})) std::exit(1);
+  scene::Scene* loaded = &plan->scene;
+  loaded->view = plan->view;
   auto renderer = render::Renderer::create(gl, kWidth, kHeight, loaded->view.msaa);
   if (!renderer) std::exit(1);
   auto sim = sim::Simulation::create(loaded->model);

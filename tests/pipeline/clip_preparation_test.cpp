@@ -1,7 +1,7 @@
 // The clip-preparation pass (pipeline/clip_preparation.h) against the plain feed: the frames it
 // keeps and replays, and the state it saves for the feed to resume from when they do not fit,
 // are the frames a feed simulating from t = 0 hands out, bit for bit (draw lists and state
-// hashes); and the pass's boxes are the ones scene::frameWholeClip fits the camera to.
+// hashes); and the camera it fits holds every frame's drawn box.
 #include "pipeline/clip_preparation.h"
 
 #include <gtest/gtest.h>
@@ -14,7 +14,10 @@
 
 #include "pipeline/render_plan.h"
 #include "pipeline/simulation_feed.h"
+#include "render/camera.h"
 #include "scene/scene_loader.h"
+#include "sim/clip_bounds.h"
+#include "sim/simulation.h"
 #include "support/temp_dir.h"
 #include "support/tiny_scenes.h"
 
@@ -96,17 +99,22 @@ TEST_F(ClipPreparation, KeptResumedAndPlainFeedsHandOutTheSameFrames) {
   EXPECT_FALSE(c[0].bytes.empty());
 }
 
-// The camera fitted by the pass is frameWholeClip's (the loader leaves a camera-less scene's
-// camera unset; the pass's boxes are those of clipBounds at the same frame times).
-TEST_F(ClipPreparation, FitsTheCameraFrameWholeClipFits) {
+// The camera fitted by the pass holds every frame's drawn box: the boxes of a plain simulation
+// from t = 0 at the frame times (the loader leaves a camera-less scene's camera unset).
+TEST_F(ClipPreparation, FitsTheCameraToEveryFramesBox) {
   o_.frameRange.clear();
   RenderPlan p = plan(kKeptFramesBytes);
-  scene::LoadResult loaded = scene::loadSceneFile(o_.scene);
-  ASSERT_TRUE(loaded);
-  scene::frameWholeClip(loaded->model, loaded->model.duration, loaded->view);
-  EXPECT_EQ(p.view.camera.position, loaded->view.camera.position);
-  EXPECT_EQ(p.view.camera.lookAt, loaded->view.camera.lookAt);
-  EXPECT_EQ(p.view.camera.fovDegrees, loaded->view.camera.fovDegrees);
+  ASSERT_FALSE(p.view.cameraGiven);
+  auto simulation = sim::Simulation::create(p.scene.model);
+  sim::DrawList scratch;
+  const std::int64_t frames = render::clipFrameCount(p.duration, p.simFps);
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const double t = p.scene.model.prewarm + double(f) / p.simFps;
+    ASSERT_TRUE(simulation->advanceTo(sim::stepAtOrBefore(t, p.scene.model.dt), {}));
+    const sim::Box box = sim::drawnBox(*simulation, scratch);
+    EXPECT_TRUE(render::boxInView(p.view.camera, p.view.width, p.view.height, t, box.lo, box.hi))
+        << "frame " << f;
+  }
 }
 
 }  // namespace

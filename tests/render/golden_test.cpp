@@ -15,6 +15,7 @@
 #include "sim/draw.h"
 #include "sim/simulation.h"
 #include "support/read_png.h"
+#include "support/rendered_plan.h"
 
 namespace flurry::render {
 namespace {
@@ -42,13 +43,12 @@ void PrintTo(const GoldenCase& g, std::ostream* os) {
 
 // Renders the frame at `time` at 160 x 120 (the demo scenes' own size is 1280 x 720).
 media::Image renderScene(const GoldenCase& g) {
-  auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/" + g.scene);
-  EXPECT_TRUE(loaded) << loaded.error().text();
-  if (!loaded) return {};
-  loaded->view.width = 160;
-  loaded->view.height = 120;
-  // As `flurry render` frames a scene without a camera: on its whole clip.
-  scene::frameWholeClip(loaded->model, loaded->model.duration, loaded->view);
+  // As `flurry render --width 160 --height 120` frames it (a scene without a camera: on its
+  // whole clip).
+  pipeline::RenderPlan plan =
+      flurry::test::renderedPlan(std::string(FLURRY_SOURCE_DIR) + "/" + g.scene, 160, 120);
+  scene::Scene* loaded = &plan.scene;
+  loaded->view = plan.view;
   auto sim = sim::Simulation::create(loaded->model);
   while (sim->time() + 1e-9 < g.time) sim->step();
   sim::DrawList list;
