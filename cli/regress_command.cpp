@@ -1,9 +1,13 @@
 // `flurry regress SUITE.toml [--goldens DIR] [--report DIR] [--update[=missing|all]]
-//  [--filter GLOB] [--jobs N] [--gl B] [-q]`: every case's frames drawn and compared with their
-// goldens; report.html, results.json and junit.xml in the report folder. Exit codes as
-// `flurry compare`: 0 all pass, 1 warnings, 2 failures (or a bad suite), 4 a case could not run.
+//  [--filter GLOB] [--jobs N] [--gl B] [--strict] [-q]`: every case's frames drawn and compared
+// with their goldens; report.html, results.json and junit.xml in the report folder. Exit codes
+// (regress/verdict.h): 0 all pass (warnings too, unless --strict), 1 warnings with --strict,
+// 2 a bad suite or option, 4 a case could not run, 5 regressions.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <filesystem>
 #include <functional>
@@ -25,12 +29,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kCouldNotRun = exitCode(ErrorKind::Unreadable);  // 4, as compare's unreadable input
+constexpr int kCouldNotRun = regress::kSuiteCouldNotRun;  // 4, as compare's unreadable input
+static_assert(kCouldNotRun == exitCode(ErrorKind::Unreadable));
 
 struct RegressOptions {
   std::string suite, goldens, report, update = "none", filter, gl = "auto";
   int jobs = 1;
-  bool quiet = false;
+  bool quiet = false, strict = false;
 };
 
 // What every frame is judged with, and the options.
@@ -123,17 +128,33 @@ std::string defaultReport(const std::string& suite) {
 
 int finish(RunContext& run, std::vector<regress::FrameResult>& results,
            std::chrono::steady_clock::time_point start) {
-  run.judge.info.exitCode = regress::suiteExitCode(results);
+  run.judge.info.exitCode = regress::suiteExitCode(results, run.o->strict);
   run.judge.info.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (Status ok = regress::writeReports(run.judge.report, run.judge.info, results); !ok)
     return report(ok.error(), "flurry regress");
   int failed = 0;
-  for (const auto& r : results) failed += regress::isFailure(r.verdict);
+  for (const auto& r : results) failed += regress::failsSuite(r.verdict, run.o->strict);
   if (!run.o->quiet || run.judge.info.exitCode != 0)
     std::fprintf(stderr, "flurry regress: %zu frames, %d failed, exit %d; report %s/report.html\n",
                  results.size(), failed, run.judge.info.exitCode, run.judge.report.c_str());
   return run.judge.info.exitCode;
+}
+
+// What the reports say of the run besides its frames: the options the update commands repeat,
+// the report folder absolute (junit.xml's attachment lines), when and where it ran.
+void describeRun(const RegressOptions& o, const std::string& report, regress::RunInfo& info) {
+  info.goldens = o.goldens;
+  info.strict = o.strict;
+  std::error_code ec;
+  info.folder = fs::absolute(report, ec).lexically_normal().string();
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  char stamp[32] = "";
+  if (gmtime_r(&now, &utc)) std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%S", &utc);
+  info.timestamp = stamp;
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) == 0 && host[0]) info.hostname = host;
 }
 
 int runRegress(const RegressOptions& o) {
@@ -154,10 +175,12 @@ int runRegress(const RegressOptions& o) {
   run.judge.goldens = o.goldens.empty() ? suite->goldens : o.goldens;
   run.judge.report = o.report.empty() ? defaultReport(o.suite) : o.report;
   run.judge.update = o.update;
-  run.judge.info = {
-      o.suite, FLURRY_VERSION, glString(**context, GL_RENDERER), glString(**context, GL_VERSION), 0,
-      0};
+  run.judge.info.suite = o.suite;
+  run.judge.info.flurryVersion = FLURRY_VERSION;
+  run.judge.info.glRenderer = glString(**context, GL_RENDERER);
+  run.judge.info.glVersion = glString(**context, GL_VERSION);
   run.judge.slug = regress::rendererSlug(run.judge.info.glRenderer);
+  describeRun(o, run.judge.report, run.judge.info);
   if (Status ok = regress::prepareReport(run.judge.report); !ok)
     return report(ok.error(), "flurry regress");
   std::vector<regress::FrameResult> results;
@@ -176,8 +199,8 @@ void addRegressCommand(CLI::App& app, int* exitCode) {
   auto o = std::make_shared<RegressOptions>();
   CLI::App* cmd = app.add_subcommand(
       "regress",
-      "Run a regression suite against its goldens: exit 0 pass, 1 warning, 2 fail, 4 a case "
-      "could not run");
+      "Run a regression suite against its goldens: exit 0 pass (warnings too, unless --strict), "
+      "1 warnings with --strict, 2 a bad suite or option, 4 a case could not run, 5 regressions");
   cmd->add_option("suite", o->suite, "Suite file (.toml)")->required();
   cmd->add_option("--goldens", o->goldens, "Goldens folder")->default_str("the suite's goldens");
   cmd->add_option("--report", o->report, "Report folder")->default_str("out/regress/SUITE");
@@ -197,6 +220,8 @@ void addRegressCommand(CLI::App& app, int* exitCode) {
   cmd->add_option("--gl", o->gl, "GL backend")
       ->check(CLI::IsMember({"auto", "osmesa", "egl"}))
       ->capture_default_str();
+  cmd->add_flag("--strict", o->strict,
+                "Warnings fail: exit 1 when nothing worse, and failures in junit.xml");
   cmd->add_flag("--quiet,-q", o->quiet, "Print only the frames that did not pass");
   cmd->callback([o, exitCode] { *exitCode = runRegress(*o); });
 }

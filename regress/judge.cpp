@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "io/output_file.h"
+#include "json/json.h"
 #include "media/compare.h"
 #include "regress/golden.h"
 #include "regress/ssim.h"
@@ -50,6 +51,7 @@ void compareWithGolden(const GoldenPaths& paths, const DrawnFrame& d, FrameResul
   }
   golden = std::move(read->image);
   r.goldenHash = read->sidecar.stateHash;
+  const std::uint64_t goldenHash = read->sidecar.stateHash;
   if (read->sidecar.frame != d.frame) {  // the golden of another frame: no verdict of this one
     r.verdict = Verdict::CouldNotRun;
     r.why = paths.sidecar + ": the golden is of frame " + std::to_string(read->sidecar.frame) +
@@ -58,7 +60,7 @@ void compareWithGolden(const GoldenPaths& paths, const DrawnFrame& d, FrameResul
     return;
   }
   if (golden.width != d.image.width || golden.height != d.image.height) {
-    r.verdict = r.goldenHash != d.stateHash ? Verdict::PhysicsChanged : Verdict::DrawingChanged;
+    r.verdict = goldenHash != d.stateHash ? Verdict::PhysicsChanged : Verdict::DrawingChanged;
     r.why = "the golden is " + std::to_string(golden.width) + "x" + std::to_string(golden.height) +
             ", the new frame " + std::to_string(d.image.width) + "x" +
             std::to_string(d.image.height);
@@ -67,7 +69,7 @@ void compareWithGolden(const GoldenPaths& paths, const DrawnFrame& d, FrameResul
   r.metrics = media::compareImages(d.image, golden, r.thresholds.compare);
   r.ssim = ssim(d.image, golden);
   r.compared = true;
-  r.verdict = judge(r.goldenHash, d.stateHash, r.metrics, r.ssim, r.thresholds, r.why);
+  r.verdict = judge(goldenHash, d.stateHash, r.metrics, r.ssim, r.thresholds, r.why);
 }
 
 // --update: writes the golden (and its sidecar) where it was found, or as name.png.
@@ -83,12 +85,42 @@ void updateGolden(const JudgeContext& run, const Case& c, const DrawnFrame& d,
   r.why = "wrote " + paths.png + " and its sidecar";
 }
 
+// `word` as one shell word: as it is when it holds only safe characters, else in single quotes
+// (a ' inside as '\''), so that a pasted command reads the same path.
+std::string shellWord(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789_-./=:+,@%") == std::string::npos)
+    return word;
+  std::string out = "'";
+  for (const char ch : word) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
 }  // namespace
+
+std::string reproduceCommand(const Case& c, double time, const std::string& output) {
+  std::string out = "flurry render " + shellWord(c.scene) + " --at " + json::exact(time) + " -o " +
+                    shellWord(output);
+  if (c.width > 0) out += " --width " + std::to_string(c.width);
+  if (c.height > 0) out += " --height " + std::to_string(c.height);
+  if (c.seed) out += " --seed " + std::to_string(*c.seed);
+  if (!c.method.empty()) out += " --method " + shellWord(c.method);
+  if (c.dt > 0) out += " --dt " + json::exact(c.dt);
+  return out;
+}
+
+std::string updateCommand(const RunInfo& run, const std::string& caseName) {
+  return "flurry regress " + shellWord(run.suite) +
+         (run.goldens.empty() ? "" : " --goldens " + shellWord(run.goldens)) + " --filter " +
+         shellWord(caseName) + " --update=all";
+}
 
 FrameResult judgeFrame(const JudgeContext& run, const Case& c, const DrawnFrame& d,
                        const std::string& name) {
   FrameResult r;
   r.caseName = c.name, r.name = name, r.frame = d.frame, r.time = d.time;
+  r.scene = c.scene;
+  r.reproduce = reproduceCommand(c, d.time, name + ".png");
   r.stateHash = d.stateHash;
   r.thresholds = c.thresholds;
   const GoldenPaths paths = findGolden(run.goldens, name, run.slug);
@@ -121,6 +153,7 @@ std::string frameName(const Case& c, std::size_t frames, std::int64_t k) {
 FrameResult caseCouldNotRun(const Case& c, const Error& e) {
   FrameResult r;
   r.caseName = r.name = c.name;
+  r.scene = c.scene;
   r.verdict = Verdict::CouldNotRun;
   r.why = e.text();
   r.thresholds = c.thresholds;

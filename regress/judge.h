@@ -33,6 +33,13 @@ struct JudgeContext {
 // The golden's name of frame k of case c: the case's name, or name-fK for a case of several.
 std::string frameName(const Case& c, std::size_t frames, std::int64_t k);
 
+// The one `flurry render` command that draws case c's frame at `time` s into the clip as
+// `flurry regress` draws it (its scene, size and overrides), into `output`; pasteable in a shell.
+std::string reproduceCommand(const Case& c, double time, const std::string& output);
+
+// The one `flurry regress` command that rewrites the goldens of the case named `caseName`.
+std::string updateCommand(const RunInfo& run, const std::string& caseName);
+
 // Frame d of case c, named `name`, against its golden (or written as it, with --update); its
 // images copied into the report folder. A failure to read or write is the verdict CouldNotRun
 // with the reason.

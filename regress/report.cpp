@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "io/output_file.h"
 #include "json/json.h"
+#include "regress/judge.h"
 
 namespace flurry::regress {
 namespace {
@@ -31,25 +33,67 @@ std::string metricsJson(const FrameResult& r) {
          ", \"pixels\": " + std::to_string(m.pixels) + ", \"ssim\": " + json::number(r.ssim) + "}";
 }
 
-std::string frameJson(const FrameResult& r) {
-  const media::CompareThresholds& c = r.thresholds.compare;
-  return "    {\"name\": " + json::quote(r.name) + ", \"case\": " + json::quote(r.caseName) +
-         ", \"frame\": " + std::to_string(r.frame) + ", \"time\": " + json::number(r.time) +
-         ", \"verdict\": " + json::quote(verdictName(r.verdict)) +
-         ", \"why\": " + json::quote(r.why) + ",\n     \"state_hash\": \"" + hex(r.stateHash) +
-         "\", \"golden_hash\": \"" + hex(r.goldenHash) +
-         "\", \"golden\": " + json::quote(r.golden) + ", \"seconds\": " + json::number(r.seconds) +
-         ",\n     \"metrics\": " + metricsJson(r) +
-         ",\n     \"thresholds\": {\"warn\": " + json::number(c.warn) +
+// Appended, not "\"" + hex(v): GCC 12 takes that for an overlapping memcpy (-Wrestrict).
+std::string hexOrNull(const std::optional<std::uint64_t>& v) {
+  if (!v) return "null";
+  std::string out = "\"";
+  out += hex(*v);
+  return out += "\"";
+}
+std::string quoteOrNull(const std::string& text) {
+  return text.empty() ? "null" : json::quote(text);
+}
+
+std::string thresholdsJson(const Thresholds& t) {
+  const media::CompareThresholds& c = t.compare;
+  return "{\"warn\": " + json::number(c.warn) +
          ", \"warnpercent\": " + json::number(c.warnPercent) +
          ", \"fail\": " + json::number(c.fail) +
          ", \"failpercent\": " + json::number(c.failPercent) +
          ", \"hardfail\": " + json::number(c.hardFail) +
-         ", \"mean\": " + (r.thresholds.maxMean ? json::number(*r.thresholds.maxMean) : "null") +
-         ", \"ssim\": " + (r.thresholds.minSsim ? json::number(*r.thresholds.minSsim) : "null") +
-         ", \"reason\": " + json::quote(r.thresholds.reason) +
-         "},\n     \"images\": {\"golden\": " + json::quote(r.goldenImage) +
-         ", \"new\": " + json::quote(r.newImage) + ", \"diff\": " + json::quote(r.diff) + "}}";
+         ", \"mean\": " + (t.maxMean ? json::number(*t.maxMean) : "null") +
+         ", \"ssim\": " + (t.minSsim ? json::number(*t.minSsim) : "null") +
+         ", \"reason\": " + json::quote(t.reason) + "}";
+}
+
+std::string frameJson(const RunInfo& run, const FrameResult& r) {
+  return "    {\"name\": " + json::quote(r.name) + ", \"case\": " + json::quote(r.caseName) +
+         ", \"scene\": " + json::quote(r.scene) +
+         ", \"frame\": " + (r.frame ? std::to_string(*r.frame) : "null") +
+         ", \"time\": " + (r.time ? json::number(*r.time) : "null") +
+         ", \"verdict\": " + json::quote(verdictName(r.verdict)) +
+         ", \"why\": " + json::quote(r.why) + ",\n     \"state_hash\": " + hexOrNull(r.stateHash) +
+         ", \"golden_hash\": " + hexOrNull(r.goldenHash) +
+         ", \"golden\": " + quoteOrNull(r.golden) +
+         ",\n     \"reproduce\": " + quoteOrNull(r.reproduce) +
+         ",\n     \"update\": " + json::quote(updateCommand(run, r.caseName)) +
+         ",\n     \"metrics\": " + metricsJson(r) +
+         ",\n     \"thresholds\": " + thresholdsJson(r.thresholds) +
+         ",\n     \"images\": {\"golden\": " + quoteOrNull(r.goldenImage) +
+         ", \"new\": " + quoteOrNull(r.newImage) + ", \"diff\": " + quoteOrNull(r.diff) + "}}";
+}
+
+// The cases in the order of their first frame in `sorted`, each with its frames' share of the
+// time summed: the time is the case's, given once (a frame's own would count the case's
+// simulation once per frame). Null for a case none of whose frames was drawn.
+std::string casesJson(const RunInfo& run, const std::vector<FrameResult>& sorted) {
+  std::vector<std::string> names;
+  std::map<std::string, std::pair<double, bool>> time;  // seconds, any frame drawn
+  std::map<std::string, std::string> scene;
+  for (const FrameResult& r : sorted) {
+    if (!time.count(r.caseName)) names.push_back(r.caseName);
+    auto& [seconds, drawn] = time[r.caseName];
+    seconds += r.seconds;
+    drawn = drawn || r.frame.has_value();
+    scene[r.caseName] = r.scene;
+  }
+  std::string out;
+  for (const std::string& name : names)
+    out += std::string(out.empty() ? "" : ",\n") + "    {\"name\": " + json::quote(name) +
+           ", \"scene\": " + json::quote(scene[name]) +
+           ", \"seconds\": " + (time[name].second ? json::number(time[name].first) : "null") +
+           ", \"update\": " + json::quote(updateCommand(run, name)) + "}";
+  return out;
 }
 
 int count(const std::vector<FrameResult>& results, bool (*pick)(Verdict)) {
@@ -59,12 +103,56 @@ int count(const std::vector<FrameResult>& results, bool (*pick)(Verdict)) {
 bool couldNotRun(Verdict v) {
   return v == Verdict::CouldNotRun;
 }
+bool isWarning(Verdict v) {
+  return v == Verdict::Warning;
+}
+
+// Frames that fail the suite: failures, and warnings under --strict.
+int failures(const RunInfo& run, const std::vector<FrameResult>& results) {
+  return int(std::count_if(results.begin(), results.end(), [&](const FrameResult& r) {
+    return failsSuite(r.verdict, run.strict);
+  }));
+}
+
+// The length of the UTF-8 sequence at text[i] when it is well formed and a character XML 1.0
+// allows (no surrogate, no overlong form, at most U+10FFFF, not U+FFFE or U+FFFF), else 0.
+std::size_t xmlCharacterLength(const std::string& text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char lead = byte(i);
+  const std::size_t n = lead < 0xC2 ? 0 : lead < 0xE0 ? 2 : lead < 0xF0 ? 3 : lead < 0xF5 ? 4 : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  std::uint32_t code = lead & (0x7F >> n);
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+    code = code << 6 | (byte(i + k) & 0x3F);
+  }
+  const std::uint32_t least[] = {0, 0, 0x80, 0x800, 0x10000};
+  const bool allowed = code >= least[n] && code <= 0x10FFFF &&
+                       !(code >= 0xD800 && code <= 0xDFFF) && code != 0xFFFE && code != 0xFFFF;
+  return allowed ? n : 0;
+}
+
+// A byte XML cannot carry, visible: "\x1B" (U+FFFD would hide which byte a path held).
+std::string visibleByte(unsigned char byte) {
+  char buffer[8];
+  std::snprintf(buffer, sizeof buffer, "\\x%02X", byte);
+  return buffer;
+}
 
 }  // namespace
 
-std::string escapeMarkup(const std::string& text) {
+std::string escapeMarkup(const std::string& text, bool attribute) {
   std::string out;
-  for (const char c : text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x80) {  // a UTF-8 sequence, copied when well formed
+      const std::size_t n = xmlCharacterLength(text, i);
+      out += n ? text.substr(i, n) : visibleByte(byte);
+      i += n ? n : 1;
+      continue;
+    }
+    ++i;
     switch (c) {
       case '<':
         out += "&lt;";
@@ -81,16 +169,37 @@ std::string escapeMarkup(const std::string& text) {
       case '\'':
         out += "&#39;";
         break;
+      // An attribute's tab and line breaks become spaces when it is read (XML's attribute-value
+      // normalisation): as references they survive.
+      case '\t':
+        out += attribute ? "&#9;" : "\t";
+        break;
+      case '\n':
+        out += attribute ? "&#10;" : "\n";
+        break;
+      case '\r':
+        out += "&#13;";
+        break;  // a raw one would be read as a line break
       default:
-        // XML 1.0 allows no control character but tab, newline and carriage return, not even as
-        // a reference (&#1; is malformed): each other one becomes U+FFFD, the replacement mark.
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r')
-          out += "&#xFFFD;";
-        else
-          out += c;
+        // XML 1.0 allows no other control character, not even as a reference (&#1; is
+        // malformed): each is shown as \xNN.
+        out += byte < 0x20 ? visibleByte(byte) : std::string(1, c);
     }
   }
   return out;
+}
+
+std::string metricsText(const FrameResult& r) {
+  const media::CompareResult& m = r.metrics;
+  const Thresholds& t = r.thresholds;
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer,
+                "mean %.3g, max %.3g, PSNR %.1f dB, SSIM %.5f; %lld px above warn %.3g, %lld above "
+                "fail %.3g (of %lld)\nstate %s, golden %s",
+                m.meanError, m.maxError, m.psnr, r.ssim, m.warnPixels, t.compare.warn, m.failPixels,
+                t.compare.fail, m.pixels, r.stateHash ? hex(*r.stateHash).c_str() : "none",
+                r.goldenHash ? hex(*r.goldenHash).c_str() : "none");
+  return buffer + (t.reason.empty() ? std::string() : "\nthresholds: " + t.reason);
 }
 
 std::vector<FrameResult> failuresFirst(std::vector<FrameResult> results) {
@@ -107,35 +216,14 @@ std::string resultsJson(const RunInfo& run, const std::vector<FrameResult>& sort
                     ",\n  \"gl_version\": " + json::quote(run.glVersion) +
                     ",\n  \"seconds\": " + json::number(run.seconds) +
                     ",\n  \"exit_code\": " + std::to_string(run.exitCode) +
-                    ",\n  \"failures\": " + std::to_string(count(sorted, isFailure)) +
+                    ",\n  \"failures\": " + std::to_string(failures(run, sorted)) +
                     ",\n  \"errors\": " + std::to_string(count(sorted, couldNotRun)) +
-                    ",\n  \"frames\": [\n";
+                    ",\n  \"warnings\": " + std::to_string(count(sorted, isWarning)) +
+                    ",\n  \"strict\": " + (run.strict ? "true" : "false") + ",\n  \"cases\": [\n" +
+                    casesJson(run, sorted) + "\n  ],\n  \"frames\": [\n";
   for (std::size_t i = 0; i < sorted.size(); ++i)
-    out += frameJson(sorted[i]) + (i + 1 < sorted.size() ? ",\n" : "\n");
+    out += frameJson(run, sorted[i]) + (i + 1 < sorted.size() ? ",\n" : "\n");
   return out + "  ]\n}\n";
-}
-
-std::string junitXml(const RunInfo& run, const std::vector<FrameResult>& sorted) {
-  // "goldens.snow": the suite file's stem and the case, as CI systems group classes by dots.
-  const std::string suite = escapeMarkup(fs::path(run.suite).stem().string());
-  std::string out =
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" + suite +
-      "\" tests=\"" + std::to_string(sorted.size()) + "\" failures=\"" +
-      std::to_string(count(sorted, isFailure)) + "\" errors=\"" +
-      std::to_string(count(sorted, couldNotRun)) + "\" time=\"" + json::number(run.seconds) +
-      "\">\n";
-  for (const FrameResult& r : sorted) {
-    out += "    <testcase classname=\"" + suite + "." + escapeMarkup(r.caseName) + "\" name=\"" +
-           escapeMarkup(r.name) + "\" time=\"" + json::number(r.seconds) + "\"";
-    const std::string message = escapeMarkup(std::string(verdictName(r.verdict)) + ": " + r.why);
-    if (r.verdict == Verdict::CouldNotRun)
-      out += ">\n      <error message=\"" + message + "\"/>\n    </testcase>\n";
-    else if (isFailure(r.verdict))
-      out += ">\n      <failure message=\"" + message + "\"/>\n    </testcase>\n";
-    else
-      out += "/>\n";
-  }
-  return out + "  </testsuite>\n</testsuites>\n";
 }
 
 Status writeReports(const std::string& folder, const RunInfo& run,

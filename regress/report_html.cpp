@@ -50,32 +50,25 @@ std::string image(const std::string& src, const std::string& fresh) {
          "onmouseleave=\"show(this,this.dataset.pinned==='1')\" onclick=\"pin(this)\"></td>";
 }
 
+// The figures, or what is known of a frame that was not compared: its state, if it was drawn
+// (a case that could not run has none, and shows none rather than zeros).
 std::string metrics(const FrameResult& r) {
-  const media::CompareThresholds& c = r.thresholds.compare;
-  char buffer[512];
-  if (!r.compared) {
-    std::snprintf(buffer, sizeof buffer, "state %016" PRIx64, r.stateHash);
-    return buffer;
-  }
-  const media::CompareResult& m = r.metrics;
-  std::snprintf(buffer, sizeof buffer,
-                "mean %.3g  max %.3g  PSNR %.1f dB  SSIM %.5f\n%lld px > warn %.3g, %lld > fail "
-                "%.3g\nstate %016" PRIx64 "\ngolden %016" PRIx64,
-                m.meanError, m.maxError, m.psnr, r.ssim, m.warnPixels, c.warn, m.failPixels, c.fail,
-                r.stateHash, r.goldenHash);
-  std::string out = buffer;
-  if (!r.thresholds.reason.empty()) out += "\nthresholds: " + r.thresholds.reason;
-  return escapeMarkup(out);
+  if (r.compared) return escapeMarkup(metricsText(r));
+  if (!r.stateHash) return "";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "state %016" PRIx64, *r.stateHash);
+  return buffer;
 }
 
 std::string row(const FrameResult& r) {
-  char when[96];
-  std::snprintf(when, sizeof when, "frame %" PRId64 ", %.4g s", r.frame, r.time);
+  char when[96] = "";
+  if (r.frame && r.time)
+    std::snprintf(when, sizeof when, "<br>frame %" PRId64 ", %.4g s", *r.frame, *r.time);
   return "<tr class=\"" + rowClass(r.verdict) + "\" data-verdict=\"" + verdictName(r.verdict) +
-         "\"><td><b>" + escapeMarkup(r.name) + "</b><br>" + when +
-         "</td><td class=\"verdict\"><b>" + verdictName(r.verdict) + "</b><br>" +
-         escapeMarkup(r.why) + "</td>" + image(r.goldenImage, r.newImage) + image(r.newImage, "") +
-         image(r.diff, "") + "<td class=\"metrics\">" + metrics(r) + "</td></tr>\n";
+         "\"><td><b>" + escapeMarkup(r.name) + "</b>" + when + "</td><td class=\"verdict\"><b>" +
+         verdictName(r.verdict) + "</b><br>" + escapeMarkup(r.why) + "</td>" +
+         image(r.goldenImage, r.newImage) + image(r.newImage, "") + image(r.diff, "") +
+         "<td class=\"metrics\">" + metrics(r) + "</td></tr>\n";
 }
 
 }  // namespace

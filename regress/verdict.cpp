@@ -80,12 +80,16 @@ Verdict judge(std::uint64_t goldenHash, std::uint64_t newHash, const media::Comp
   return Verdict::Pass;
 }
 
-int suiteExitCode(const std::vector<FrameResult>& results) {
-  int code = 0;
+bool failsSuite(Verdict v, bool strict) {
+  return isFailure(v) || (strict && v == Verdict::Warning);
+}
+
+int suiteExitCode(const std::vector<FrameResult>& results, bool strict) {
+  int code = kSuitePassed;
   for (const FrameResult& r : results) {
-    if (r.verdict == Verdict::CouldNotRun) return 4;
-    if (isFailure(r.verdict)) code = 2;
-    if (r.verdict == Verdict::Warning && code == 0) code = 1;
+    if (r.verdict == Verdict::CouldNotRun) return kSuiteCouldNotRun;
+    if (isFailure(r.verdict)) code = kSuiteRegressed;
+    if (strict && r.verdict == Verdict::Warning && code == kSuitePassed) code = kSuiteWarnings;
   }
   return code;
 }

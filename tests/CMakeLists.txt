@@ -70,8 +70,9 @@ gtest_discover_tests(flurry_pixel_tests PROPERTIES LABELS pixels ENVIRONMENT "${
 # `flurry regress` end to end (its binary makes the GL context), and the project's own goldens
 # as a suite run by the command it ships (tests/render/goldens.toml).
 add_executable(flurry_regress_tests regress/suite_test.cpp regress/ssim_test.cpp
-                                    regress/verdict_test.cpp)
+                                    regress/verdict_test.cpp regress/report_test.cpp)
 target_include_directories(flurry_regress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(flurry_regress_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(flurry_regress_tests PRIVATE flurry_regress GTest::gtest_main flurry_warnings)
 gtest_discover_tests(flurry_regress_tests PROPERTIES LABELS cli ENVIRONMENT "${test_environment}")
 

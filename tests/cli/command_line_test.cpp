@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cli/exit_code.h"
+#include "regress/verdict.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
 
@@ -150,7 +151,8 @@ TEST_F(CommandLine, AFailedAllocationIsExitTwoWithAMessage) {
 #endif
 
 // docs/commands.md's one table of exit codes holds what cli/exit_code.h gives each kind of
-// error, and no code that none gives but compare's verdicts (1 warning, 2 failure, 3 sizes).
+// error, and no code that none gives but compare's verdicts (1 warning, 2 failure, 3 sizes) and
+// regress's (regress/verdict.h: 1 warnings with --strict, 4 could not run, 5 regressions).
 TEST(ExitCodes, TheTableHasARowForEveryErrorKind) {
   std::ifstream in(kScenes + "../docs/commands.md");
   std::string line;
@@ -164,6 +166,9 @@ TEST(ExitCodes, TheTableHasARowForEveryErrorKind) {
       documented.insert(std::stoi(first));
   }
   std::set<int> given{0, 1, 2, 3};  // done, and compare's verdicts
+  for (int code : {flurry::regress::kSuitePassed, flurry::regress::kSuiteWarnings,
+                   flurry::regress::kSuiteCouldNotRun, flurry::regress::kSuiteRegressed})
+    given.insert(code);
   for (flurry::ErrorKind kind : flurry::cli::kErrorKinds) given.insert(flurry::cli::exitCode(kind));
   EXPECT_EQ(documented, given);
 }

@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "json/json.h"
-#include "regress/golden.h"
 #include "media/image.h"
+#include "regress/golden.h"
 #include "support/read_png.h"
 #include "support/run_flurry.h"
 #include "support/temp_dir.h"
@@ -73,6 +73,9 @@ acceleration = [0, -5]
 size = 0.2
 color = COLOR
 )";
+
+// The suite's exit code for regressions (docs/commands.md): apart from a bad suite's 2.
+constexpr int kRegressed = 5;
 
 class RegressCommand : public test::TempDirTest {
  protected:
@@ -152,12 +155,12 @@ TEST_F(RegressCommand, ChangedDtOrSeedIsPhysicsChanged) {
   makeGoldens();
   writeSuite("dt = 0.005");
   const test::Result r = regress();
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.status, kRegressed) << r.output;
   EXPECT_EQ(verdict("cloud"), "physics changed");
   EXPECT_EQ(verdict("spring"), "pass");
   EXPECT_NE(r.output.find("physics changed"), std::string::npos) << r.output;
   writeSuite("seed = 4");
-  EXPECT_EQ(regress().status, 2);
+  EXPECT_EQ(regress().status, kRegressed);
   EXPECT_EQ(verdict("cloud"), "physics changed");
 }
 
@@ -165,18 +168,27 @@ TEST_F(RegressCommand, ChangedPointSizeOrColourIsDrawingChanged) {
   makeGoldens();
   writeScenes(0.3, "[0.1, 0.2, 0.8, 1]");
   const test::Result r = regress();
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.status, kRegressed) << r.output;
   EXPECT_EQ(verdict("cloud"), "drawing changed");
   EXPECT_EQ(verdict("throw-f5"), "drawing changed");
   EXPECT_EQ(verdict("spring"), "pass");
 }
 
-TEST_F(RegressCommand, SmallChangeUnderFailIsAWarningExit1) {
+// A warning passes the suite (it was exit 1, failing most CI jobs, while junit.xml showed a
+// pass); with --strict it fails it, with a code of its own.
+TEST_F(RegressCommand, SmallChangeUnderFailIsAWarningExit0Or1WithStrict) {
   makeGoldens();
   writeScenes(0.12, "[0.82, 0.2, 0.1, 1]");  // ~5 8-bit steps of red: over warn, under fail
   const test::Result r = regress();
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(verdict("throw-f5"), "warning");
+  const std::string xml = read(dir_ / "report" / "junit.xml");
+  EXPECT_NE(xml.find("<property name=\"warning throw-f5\" value=\""), std::string::npos) << xml;
+  const test::Result strict = regress("--strict");
+  EXPECT_EQ(strict.status, 1) << strict.output;
+  EXPECT_TRUE(results().find("strict")->boolean);
+  EXPECT_NE(read(dir_ / "report" / "junit.xml").find("<failure type=\"warning\""),
+            std::string::npos);
 }
 
 TEST_F(RegressCommand, UpdateMissingWritesOnlyTheMissing) {
@@ -186,7 +198,7 @@ TEST_F(RegressCommand, UpdateMissingWritesOnlyTheMissing) {
   fs::remove(golden("spring.png"));
   fs::remove(golden("spring.json"));
   const test::Result r = regress("--update=missing");
-  EXPECT_EQ(r.status, 2) << r.output;  // the cloud is still compared, and fails
+  EXPECT_EQ(r.status, kRegressed) << r.output;  // the cloud is still compared, and fails
   EXPECT_EQ(verdict("spring"), "updated");
   EXPECT_EQ(verdict("cloud"), "drawing changed");
   EXPECT_TRUE(read(golden("cloud.png")) == cloud);  // == : a failure must not print the PNGs
@@ -199,7 +211,7 @@ TEST_F(RegressCommand, UpdateMissingWritesOnlyTheMissing) {
 
 TEST_F(RegressCommand, MissingGoldenFailsAndSaysHowToWriteIt) {
   const test::Result r = regress();
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.status, kRegressed) << r.output;
   EXPECT_EQ(verdict("cloud"), "missing golden");
   EXPECT_NE(r.output.find("--update=missing"), std::string::npos) << r.output;
 }
@@ -316,7 +328,7 @@ TEST_F(RegressCommand, UnwritableReportIsExit2BeforeAnythingRuns) {
 TEST_F(RegressCommand, ReportsListFailuresFirstWithTheirImages) {
   makeGoldens();
   writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
-  EXPECT_EQ(regress().status, 2);
+  EXPECT_EQ(regress().status, kRegressed);
   const std::string page = read(dir_ / "report" / "report.html");
   const std::regex row("<tr class=\"[a-z]+\" data-verdict=\"([a-z ]+)\"><td><b>([a-z0-9-]+)<");
   std::vector<std::string> order;
@@ -328,7 +340,9 @@ TEST_F(RegressCommand, ReportsListFailuresFirstWithTheirImages) {
   for (const char* f : {"throw-f5.new.png", "throw-f5.golden.png", "throw-f5.diff.png"})
     EXPECT_TRUE(fs::exists(dir_ / "report" / f)) << f;
   const std::string xml = read(dir_ / "report" / "junit.xml");
-  EXPECT_NE(xml.find("tests=\"4\" failures=\"2\" errors=\"0\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<testsuite name=\"throw\" package=\"suite\" id=\"0\""), std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("tests=\"2\" failures=\"2\" errors=\"0\""), std::string::npos) << xml;
   EXPECT_EQ(temporaries(), std::vector<std::string>{});
 }
 
@@ -344,7 +358,7 @@ TEST_F(RegressCommand, JobsWriteTheSameGoldensAndVerdicts) {
   ASSERT_EQ(made.status, 0) << made.output;
   for (const auto& [name, bytes] : one) EXPECT_EQ(read(golden(name)), bytes) << name;
   writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
-  EXPECT_EQ(regress("--jobs 3").status, 2);
+  EXPECT_EQ(regress("--jobs 3").status, kRegressed);
   EXPECT_EQ(verdict("throw-f5"), "drawing changed");
   EXPECT_EQ(verdict("cloud"), "pass");
   EXPECT_EQ(verdict("spring"), "pass");
@@ -465,6 +479,74 @@ TEST_F(RegressCommand, TwoRunsIntoOneReportFolderAreOneRunsReport) {
   EXPECT_EQ(read(report / "x.new.png"), read(dir_ / ("golden-" + loser) / "x.png"));
 }
 
+// junit.xml of a run with every kind of frame (failures, a case that could not run, passes) is
+// valid against the JUnit schema, and its attachment lines name images that exist.
+TEST_F(RegressCommand, JunitOfARealRunIsValidJUnitWithItsImagesAttached) {
+  makeGoldens();
+  writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
+  std::ofstream(dir_ / "suite.toml", std::ios::app)
+      << "[[case]]\nname = \"late\"\nscene = \"cloud.toml\"\ntimes = [5]\n";
+  EXPECT_EQ(regress().status, 4);
+  const fs::path xml = dir_ / "report" / "junit.xml";
+  const std::string schema = std::string(FLURRY_SOURCE_DIR) + "/tests/regress/JUnit.xsd";
+  const test::Result lint =
+      test::runShell("xmllint --noout --schema '" + schema + "' '" + xml.string() + "' 2>&1");
+  EXPECT_EQ(lint.status, 0) << lint.output << read(xml);
+  const std::string text = read(xml);
+  const std::regex attachment("\\[\\[ATTACHMENT\\|([^\\]]+)\\]\\]\n");
+  std::set<std::string> attached;
+  for (std::sregex_iterator it(text.begin(), text.end(), attachment), end; it != end; ++it) {
+    attached.insert(fs::path((*it)[1].str()).filename());
+    EXPECT_TRUE(fs::exists((*it)[1].str())) << (*it)[1];
+  }
+  EXPECT_EQ(attached.count("throw-f5.diff.png"), 1u) << text;
+  EXPECT_EQ(attached.count("throw-f15.new.png"), 1u) << text;
+  EXPECT_EQ(attached.count("cloud.new.png"), 0u) << "a pass attaches nothing";
+}
+
+// Each frame's reproduce command (results.json), pasted into a shell, draws that frame's pixels
+// exactly: the same renderer, scene, size, overrides and time as the suite's run.
+TEST_F(RegressCommand, TheReproduceCommandDrawsTheFramesPixels) {
+  makeGoldens();
+  const json::Value doc = results();
+  const fs::path here = dir_ / "again";
+  fs::create_directories(here);
+  for (const json::Value& f : doc.find("frames")->array) {
+    const std::string name = f.find("name")->string, command = f.find("reproduce")->string;
+    ASSERT_EQ(command.rfind("flurry render ", 0), 0u) << command;
+    const test::Result r = test::runShell("cd '" + here.string() + "' && " FLURRY_BINARY " " +
+                                          command.substr(7) + " -q 2>&1");
+    ASSERT_EQ(r.status, 0) << command << "\n" << r.output;
+    media::Image again, drawn;
+    std::string error;
+    ASSERT_TRUE(flurry::test::readPng((here / (name + ".png")).string(), again, error)) << error;
+    ASSERT_TRUE(
+        flurry::test::readPng((dir_ / "report" / (name + ".new.png")).string(), drawn, error))
+        << error;
+    EXPECT_TRUE(again.rgba == drawn.rgba) << command;  // == : a failure must not print pixels
+  }
+}
+
+// A case's update command rewrites that case's goldens and no other's.
+TEST_F(RegressCommand, TheUpdateCommandRewritesItsCase) {
+  makeGoldens();
+  const std::string cloud = read(golden("cloud.png"));
+  writeScenes(0.3, "[0.1, 0.2, 0.8, 1]");  // the cloud's and the throw's drawing change
+  EXPECT_EQ(regress().status, kRegressed);
+  std::string update;
+  const json::Value doc = results();  // kept: a temporary would die before the loop body
+  for (const json::Value& c : doc.find("cases")->array)
+    if (c.find("name")->string == "throw") update = c.find("update")->string;
+  ASSERT_EQ(update.rfind("flurry regress ", 0), 0u) << update;
+  const test::Result r =
+      test::runFlurry(update.substr(7) + " --report " + (dir_ / "update-report").string());
+  EXPECT_EQ(r.status, 0) << update << "\n" << r.output;
+  EXPECT_TRUE(read(golden("cloud.png")) == cloud);
+  EXPECT_EQ(regress().status, kRegressed);
+  EXPECT_EQ(verdict("throw-f5"), "pass");
+  EXPECT_EQ(verdict("cloud"), "drawing changed");
+}
+
 // The report as its reader sees it: opened in headless Chromium (Debian's chromium, which the
 // wrapper installs), its screenshot is not blank, and the page's DOM, after its script has run,
 // lists one row per frame with the failures first.
@@ -480,7 +562,7 @@ std::string chromium(const fs::path& profile) {
 TEST_F(RegressCommand, TheReportRendersInHeadlessChromium) {
   makeGoldens();
   writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
-  EXPECT_EQ(regress().status, 2);
+  EXPECT_EQ(regress().status, kRegressed);
   const std::string page = "file://" + (dir_ / "report" / "report.html").string();
   const fs::path shot = dir_ / "shot.png";
   const std::string browser = chromium(dir_ / "chromium");

@@ -1,4 +1,4 @@
-// Verdicts, exit codes, goldens' sidecars and variants, and the reports read back.
+// Verdicts, goldens' sidecars and variants (the reports and exit codes: report_test.cpp).
 #include "regress/verdict.h"
 
 #include <gtest/gtest.h>
@@ -11,7 +11,6 @@
 
 #include "json/json.h"
 #include "regress/golden.h"
-#include "regress/report.h"
 #include "support/temp_dir.h"
 
 namespace flurry::regress {
@@ -20,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 media::CompareResult measured(double maxError, double mean, long long warnPixels,
-                               long long failPixels, media::Verdict v) {
+                              long long failPixels, media::Verdict v) {
   media::CompareResult r;
   r.maxError = maxError, r.meanError = mean, r.warnPixels = warnPixels;
   r.failPixels = failPixels, r.pixels = 100, r.verdict = v;
@@ -61,30 +60,6 @@ TEST(Judge, CompareWarningIsAWarningAndCleanIsAPass) {
   EXPECT_EQ(judge(7, 7, measured(0.02, 0, 3, 0, media::Verdict::Warning), 1, {}, why),
             Verdict::Warning);
   EXPECT_EQ(judge(7, 7, measured(0, 0, 0, 0, media::Verdict::Pass), 1, {}, why), Verdict::Pass);
-}
-
-std::vector<FrameResult> frames(std::initializer_list<Verdict> verdicts) {
-  std::vector<FrameResult> out;
-  int k = 0;
-  for (Verdict v : verdicts) {
-    FrameResult r;
-    // Appended, not "c" + to_string(k): GCC 12 takes that for an overlapping memcpy (-Wrestrict).
-    r.caseName = "c";
-    r.caseName += std::to_string(k++);
-    r.name = r.caseName;
-    r.verdict = v;
-    r.why = "because <" + std::to_string(k) + ">";
-    out.push_back(r);
-  }
-  return out;
-}
-
-TEST(SuiteExitCode, IsCompareConventions) {
-  EXPECT_EQ(suiteExitCode(frames({Verdict::Pass, Verdict::Updated})), 0);
-  EXPECT_EQ(suiteExitCode(frames({Verdict::Pass, Verdict::Warning})), 1);
-  EXPECT_EQ(suiteExitCode(frames({Verdict::Warning, Verdict::DrawingChanged})), 2);
-  EXPECT_EQ(suiteExitCode(frames({Verdict::MissingGolden})), 2);
-  EXPECT_EQ(suiteExitCode(frames({Verdict::PhysicsChanged, Verdict::CouldNotRun})), 4);
 }
 
 TEST(Golden, SidecarRoundTrips) {
@@ -202,58 +177,6 @@ TEST_F(GoldenFiles, CorruptGoldenIsUnreadableNamingIt) {
   ASSERT_FALSE(g);
   EXPECT_EQ(g.error().kind, ErrorKind::Unreadable);
   EXPECT_NE(g.error().message.find("a.png"), std::string::npos) << g.error().message;
-}
-
-TEST(Report, ResultsJsonParsesBackFailuresFirst) {
-  RunInfo run{"suite.toml", "0.1.0", "llvmpipe", "4.5", 1.5, 2};
-  auto sorted = failuresFirst(
-      frames({Verdict::Pass, Verdict::DrawingChanged, Verdict::Warning, Verdict::PhysicsChanged}));
-  auto doc = json::parse(resultsJson(run, sorted), "results.json");
-  ASSERT_TRUE(doc) << doc.error().text();
-  EXPECT_EQ(doc->find("exit_code")->number, 2);
-  EXPECT_EQ(doc->find("failures")->number, 2);
-  const auto& list = doc->find("frames")->array;
-  ASSERT_EQ(list.size(), 4u);
-  EXPECT_EQ(list[0].find("verdict")->string, "physics changed");
-  EXPECT_EQ(list[1].find("verdict")->string, "drawing changed");
-  EXPECT_EQ(list[2].find("verdict")->string, "warning");
-  EXPECT_EQ(list[3].find("verdict")->string, "pass");
-  EXPECT_EQ(list[0].find("why")->string, "because <4>");
-}
-
-TEST(Report, JunitHasOneTestcaseAFrameAndMarksFailuresAndErrors) {
-  RunInfo run{"suite.toml", "0.1.0", "llvmpipe", "4.5", 1.5, 4};
-  const std::string xml = junitXml(
-      run, failuresFirst(frames({Verdict::Pass, Verdict::DrawingChanged, Verdict::CouldNotRun})));
-  const std::regex testcase("<testcase classname=\"[^\"]*\" name=\"(c[0-9])\"");
-  std::vector<std::string> names;
-  for (std::sregex_iterator it(xml.begin(), xml.end(), testcase), end; it != end; ++it)
-    names.push_back((*it)[1]);
-  EXPECT_EQ(names, (std::vector<std::string>{"c2", "c1", "c0"}));
-  EXPECT_NE(xml.find("tests=\"3\" failures=\"1\" errors=\"1\""), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<failure message=\"drawing changed: because &lt;2&gt;\"/>"),
-            std::string::npos)
-      << xml;
-  EXPECT_NE(xml.find("<error message=\"could not run: because &lt;3&gt;\"/>"), std::string::npos);
-}
-
-TEST(Report, HtmlRowsComeFailuresFirst) {
-  RunInfo run{"suite.toml", "0.1.0", "llvmpipe", "4.5", 1.5, 2};
-  const std::string page =
-      reportHtml(run, failuresFirst(frames({Verdict::Pass, Verdict::MissingGolden})));
-  const auto missing = page.find("data-verdict=\"missing golden\"");
-  const auto pass = page.find("data-verdict=\"pass\"");
-  ASSERT_NE(missing, std::string::npos);
-  ASSERT_NE(pass, std::string::npos);
-  EXPECT_LT(missing, pass);
-  EXPECT_NE(page.find("because &lt;2&gt;"), std::string::npos);  // escaped
-}
-
-// Text in the JUnit XML and the HTML report: markup and quotes escaped, and control characters
-// (which XML 1.0 allows in no form but tab, newline and carriage return) replaced.
-TEST(Report, MarkupEscapesQuotesAndControlCharacters) {
-  EXPECT_EQ(escapeMarkup("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
-  EXPECT_EQ(escapeMarkup(std::string("x\x01y\x1b[0m\tz\n")), "x&#xFFFD;y&#xFFFD;[0m\tz\n");
 }
 
 }  // namespace
