@@ -136,6 +136,8 @@ FrameResult judgeFrame(const JudgeContext& run, const Case& c, const DrawnFrame&
     r.golden = paths.png;
     compareWithGolden(paths, d, r, golden);
   }
+  r.width = d.image.width, r.height = d.image.height;
+  r.goldenWidth = golden.width, r.goldenHeight = golden.height;
   std::string error;
   r.newImage = reportImage(run, name + ".new.png", d.image, error);
   r.goldenImage = reportImage(run, name + ".golden.png", golden, error);

@@ -45,7 +45,8 @@ struct FrameResult {
   Thresholds thresholds;
   std::string golden;                       // the golden's path (empty: none)
   std::string goldenImage, newImage, diff;  // in the report folder, relative to it
-  double seconds = 0;                       // simulating and drawing this frame's case share
+  int width = 0, height = 0, goldenWidth = 0, goldenHeight = 0;  // of the new frame, the golden
+  double seconds = 0;  // simulating and drawing this frame's case share
 };
 
 // The verdict and why for a frame compared with its golden (same size), given the hashes.

@@ -330,7 +330,7 @@ TEST_F(RegressCommand, ReportsListFailuresFirstWithTheirImages) {
   writeScenes(0.12, "[0.1, 0.2, 0.8, 1]");  // the throw's two frames fail
   EXPECT_EQ(regress().status, kRegressed);
   const std::string page = read(dir_ / "report" / "report.html");
-  const std::regex row("<tr class=\"[a-z]+\" data-verdict=\"([a-z ]+)\"><td><b>([a-z0-9-]+)<");
+  const std::regex row("<tr class=\"[a-z]+\" data-verdict=\"([a-z ]+)\"><td[^>]*><b>([a-z0-9-]+)<");
   std::vector<std::string> order;
   for (std::sregex_iterator it(page.begin(), page.end(), row), end; it != end; ++it)
     order.push_back((*it)[2].str() + ":" + (*it)[1].str());
@@ -587,7 +587,7 @@ TEST_F(RegressCommand, TheReportRendersInHeadlessChromium) {
   EXPECT_GT(int(colours.size()), kPageColours);
   const test::Result dom = test::runShell(browser + " --dump-dom " + page + " 2>/dev/null");
   ASSERT_EQ(dom.status, 0);
-  const std::regex row("<tr class=\"[a-z]+\" data-verdict=\"([a-z ]+)\"><td><b>([a-z0-9-]+)<");
+  const std::regex row("<tr class=\"[a-z]+\" data-verdict=\"([a-z ]+)\"><td[^>]*><b>([a-z0-9-]+)<");
   std::vector<std::string> order;
   for (std::sregex_iterator it(dom.output.begin(), dom.output.end(), row), end; it != end; ++it)
     order.push_back((*it)[2].str() + ":" + (*it)[1].str());
@@ -595,6 +595,60 @@ TEST_F(RegressCommand, TheReportRendersInHeadlessChromium) {
             (std::vector<std::string>{"throw-f5:drawing changed", "throw-f15:drawing changed",
                                       "cloud:pass", "spring:pass"}))
       << dom.output;
+}
+
+// A 4-pixel change is visible in the report at a 1200 px window, and the page fits that window
+// (its metrics ran off it beside the frames). The 2x2 block of the golden turned green is a
+// saturated, white, error in the heat map: the diff shows it at 3x (a 96 px frame), the zoom on
+// the largest error at 8x, so the screenshot has at least 4 * 8 * 8 white pixels (nothing else
+// on the page is pure white: its background is #fafafa). Old report: 4, the diff at its own size.
+constexpr int kFourPixelsZoomed = 4 * 8 * 8;
+constexpr int kWindow = 1200;  // px: a laptop's browser window
+
+TEST_F(RegressCommand, TheReportShowsAFourPixelChangeAndFitsA1200PxWindow) {
+  writeSuite("", "[case.thresholds]\nreason = \"" + std::string(30, 'x') +
+                     std::string(" a long reason for these thresholds, written on one line") +
+                     std::string(120, 'y') + "\"\n");
+  makeGoldens();
+  media::Image golden5;
+  std::string error;
+  ASSERT_TRUE(flurry::test::readPng(golden("throw-f5.png").string(), golden5, error)) << error;
+  for (int y = 31; y < 33; ++y)  // the middle of the 96x64 frame
+    for (int x = 47; x < 49; ++x) {
+      std::uint8_t* p = golden5.pixel(x, y);
+      p[0] = 0, p[1] = 255, p[2] = 0, p[3] = 255;
+    }
+  ASSERT_TRUE(media::writePng(golden5, golden("throw-f5.png").string()));
+  EXPECT_EQ(regress("--filter throw").status, kRegressed);
+  EXPECT_EQ(verdict("throw-f5"), "drawing changed");
+  const fs::path folder = dir_ / "report", shot = dir_ / "shot.png";
+  const std::string browser = chromium(dir_ / "chromium"),
+                    size = " --window-size=" + std::to_string(kWindow) + ",900 ";
+  ASSERT_EQ(std::system((browser + size + "--screenshot=" + shot.string() + " file://" +
+                         (folder / "report.html").string() + " >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  media::Image image;
+  ASSERT_TRUE(flurry::test::readPng(shot.string(), image, error)) << error;
+  int white = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* c = image.pixel(x, y);
+      white += c[0] == 255 && c[1] == 255 && c[2] == 255;
+    }
+  EXPECT_GE(white, kFourPixelsZoomed);
+  // The page's own width, measured by the browser: a copy of it that writes it into the DOM.
+  std::string page = read(folder / "report.html");
+  page.insert(page.rfind("</body>"),
+              "<script>document.body.dataset.scrollWidth="
+              "document.documentElement.scrollWidth;</script>");
+  std::ofstream(folder / "measured.html") << page;
+  const test::Result dom = test::runShell(browser + size + "--dump-dom file://" +
+                                          (folder / "measured.html").string() + " 2>/dev/null");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom.output, m, std::regex("data-scroll-width=\"([0-9]+)\"")))
+      << dom.output;
+  EXPECT_LE(std::stoi(m[1]), kWindow);
 }
 
 }  // namespace

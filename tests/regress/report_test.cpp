@@ -246,6 +246,32 @@ TEST(Report, HtmlRowOfACaseThatCouldNotRunShowsNoZeros) {
   EXPECT_FALSE(has(page, "0000000000000000")) << page;
 }
 
+// A frame narrower than 320 px is shown at a whole multiple of its size, nearest neighbour: a
+// 160 px golden at 320, a 96 px one at 288 (3x); a wide one at its own size (the cell shrinks it).
+TEST(Report, HtmlScalesSmallFramesUpByAWholeFactor) {
+  std::vector<FrameResult> results = frames({Verdict::Pass, Verdict::Pass, Verdict::Pass});
+  const int widths[] = {160, 96, 1920};
+  for (int k = 0; k < 3; ++k) {
+    results[k].width = results[k].goldenWidth = widths[k];
+    results[k].height = results[k].goldenHeight = 120;
+  }
+  const std::string page = reportHtml(runInfo(0), results);
+  EXPECT_TRUE(has(page, "img{image-rendering:pixelated;")) << page;
+  EXPECT_TRUE(has(page, "<img src=\"c0.new.png\" width=\"320\">")) << page;
+  EXPECT_TRUE(has(page, "<img src=\"c1.new.png\" width=\"288\">")) << page;
+  EXPECT_TRUE(has(page, "<img src=\"c2.new.png\" width=\"1920\">")) << page;
+}
+
+// Each frame's row says how to draw it again and how to update its golden.
+TEST(Report, HtmlRowsGiveTheReproduceAndUpdateCommands) {
+  const std::string page = reportHtml(runInfo(5), frames({Verdict::DrawingChanged}));
+  EXPECT_TRUE(has(page, "reproduce: <code>flurry render scenes/c0.toml --at 0</code>")) << page;
+  EXPECT_TRUE(has(page,
+                  "update the golden: <code>flurry regress suite.toml --filter c0 "
+                  "--update=all</code>"))
+      << page;
+}
+
 // Text in the JUnit XML and the HTML report: markup and quotes escaped; control characters and
 // bytes that are no UTF-8 (which XML 1.0 allows in no form) shown as \xNN; well-formed UTF-8
 // kept; in an attribute, tab and line breaks as references.
