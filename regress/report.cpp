@@ -139,52 +139,46 @@ std::string visibleByte(unsigned char byte) {
   return buffer;
 }
 
+// The ASCII character c as markup: an entity for markup and quotes; in an attribute, tab and
+// line breaks as references (XML's attribute-value normalisation would read them as spaces);
+// a carriage return always (a raw one is read as a line break); any other control character,
+// which XML 1.0 allows in no form (&#1; is malformed), as \xNN.
+std::string asciiMarkup(char c, bool attribute) {
+  switch (c) {
+    case '<':
+      return "&lt;";
+    case '>':
+      return "&gt;";
+    case '&':
+      return "&amp;";
+    case '"':
+      return "&quot;";
+    case '\'':
+      return "&#39;";
+    case '\t':
+      return attribute ? "&#9;" : "\t";
+    case '\n':
+      return attribute ? "&#10;" : "\n";
+    case '\r':
+      return "&#13;";
+    default:
+      return static_cast<unsigned char>(c) < 0x20 ? visibleByte(c) : std::string(1, c);
+  }
+}
+
 }  // namespace
 
 std::string escapeMarkup(const std::string& text, bool attribute) {
   std::string out;
   for (std::size_t i = 0; i < text.size();) {
-    const char c = text[i];
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte >= 0x80) {  // a UTF-8 sequence, copied when well formed
-      const std::size_t n = xmlCharacterLength(text, i);
-      out += n ? text.substr(i, n) : visibleByte(byte);
-      i += n ? n : 1;
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte < 0x80) {
+      out += asciiMarkup(text[i++], attribute);
       continue;
     }
-    ++i;
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      // An attribute's tab and line breaks become spaces when it is read (XML's attribute-value
-      // normalisation): as references they survive.
-      case '\t':
-        out += attribute ? "&#9;" : "\t";
-        break;
-      case '\n':
-        out += attribute ? "&#10;" : "\n";
-        break;
-      case '\r':
-        out += "&#13;";
-        break;  // a raw one would be read as a line break
-      default:
-        // XML 1.0 allows no other control character, not even as a reference (&#1; is
-        // malformed): each is shown as \xNN.
-        out += byte < 0x20 ? visibleByte(byte) : std::string(1, c);
-    }
+    const std::size_t n = xmlCharacterLength(text, i);  // a UTF-8 sequence, kept if well formed
+    out += n ? text.substr(i, n) : visibleByte(byte);
+    i += n ? n : 1;
   }
   return out;
 }

@@ -605,6 +605,36 @@ TEST_F(RegressCommand, TheReportRendersInHeadlessChromium) {
 constexpr int kFourPixelsZoomed = 4 * 8 * 8;
 constexpr int kWindow = 1200;  // px: a laptop's browser window
 
+// Pixels of the screenshot `shot` that are pure white.
+int whitePixels(const fs::path& shot) {
+  media::Image image;
+  std::string error;
+  EXPECT_TRUE(flurry::test::readPng(shot.string(), image, error)) << error;
+  int white = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* c = image.pixel(x, y);
+      white += c[0] == 255 && c[1] == 255 && c[2] == 255;
+    }
+  return white;
+}
+
+// The page's own width as `browser` lays it out, measured by the browser: a copy of the page
+// beside it that writes its scroll width into the DOM (-1: not read).
+int pageWidth(const std::string& browser, const fs::path& html) {
+  std::string page = read(html);
+  page.insert(page.rfind("</body>"),
+              "<script>document.body.dataset.scrollWidth="
+              "document.documentElement.scrollWidth;</script>");
+  const fs::path measured = fs::path(html).replace_filename("measured.html");
+  std::ofstream(measured) << page;
+  const test::Result dom =
+      test::runShell(browser + "--dump-dom file://" + measured.string() + " 2>/dev/null");
+  std::smatch m;
+  if (!std::regex_search(dom.output, m, std::regex("data-scroll-width=\"([0-9]+)\""))) return -1;
+  return std::stoi(m[1]);
+}
+
 TEST_F(RegressCommand, TheReportShowsAFourPixelChangeAndFitsA1200PxWindow) {
   writeSuite("", "[case.thresholds]\nreason = \"" + std::string(30, 'x') +
                      std::string(" a long reason for these thresholds, written on one line") +
@@ -628,27 +658,10 @@ TEST_F(RegressCommand, TheReportShowsAFourPixelChangeAndFitsA1200PxWindow) {
                          (folder / "report.html").string() + " >/dev/null 2>&1")
                             .c_str()),
             0);
-  media::Image image;
-  ASSERT_TRUE(flurry::test::readPng(shot.string(), image, error)) << error;
-  int white = 0;
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const std::uint8_t* c = image.pixel(x, y);
-      white += c[0] == 255 && c[1] == 255 && c[2] == 255;
-    }
-  EXPECT_GE(white, kFourPixelsZoomed);
-  // The page's own width, measured by the browser: a copy of it that writes it into the DOM.
-  std::string page = read(folder / "report.html");
-  page.insert(page.rfind("</body>"),
-              "<script>document.body.dataset.scrollWidth="
-              "document.documentElement.scrollWidth;</script>");
-  std::ofstream(folder / "measured.html") << page;
-  const test::Result dom = test::runShell(browser + size + "--dump-dom file://" +
-                                          (folder / "measured.html").string() + " 2>/dev/null");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom.output, m, std::regex("data-scroll-width=\"([0-9]+)\"")))
-      << dom.output;
-  EXPECT_LE(std::stoi(m[1]), kWindow);
+  EXPECT_GE(whitePixels(shot), kFourPixelsZoomed);
+  const int width = pageWidth(browser + size, folder / "report.html");
+  EXPECT_GT(width, 0) << "the browser did not measure the page";
+  EXPECT_LE(width, kWindow);
 }
 
 }  // namespace
