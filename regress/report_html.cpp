@@ -79,10 +79,11 @@ std::string image(const std::string& src, int width, int scale, const std::strin
          "</td>";
 }
 
-// The diff, and under it kZoomSpan pixels about the largest error at kZoom times: the diff as
-// the background of a box, shifted so that pixel (maxX, maxY) is the box's middle.
+// The diff, and under it (if any pixel differs) kZoomSpan pixels about the largest error at
+// kZoom times: the diff as the background of a box, shifted so that pixel (maxX, maxY) is the
+// box's middle.
 std::string diffCell(const FrameResult& r, int scale) {
-  if (r.diff.empty()) return image(r.diff, r.width, scale);
+  if (r.diff.empty() || r.metrics.maxError == 0) return image(r.diff, r.width, scale);  // no zoom
   const int box = kZoom * kZoomSpan;
   const int left = box / 2 - kZoom * r.metrics.maxX - kZoom / 2;
   const int top = box / 2 - kZoom * r.metrics.maxY - kZoom / 2;
@@ -111,8 +112,9 @@ std::string metrics(const FrameResult& r) {
 
 // The reason, the figures and the commands that redraw the frame and update its golden.
 std::string details(const RunInfo& run, const FrameResult& r) {
-  std::string out = "<tr class=\"details\"><td class=\"details\" colspan=\"4\">" +
-                    escapeMarkup(r.why) + "\n" + metrics(r);
+  std::string out =
+      "<tr class=\"details\"><td class=\"details\" colspan=\"4\">" + escapeMarkup(r.why);
+  if (const std::string figures = metrics(r); !figures.empty()) out += "\n" + figures;
   if (!r.reproduce.empty()) out += "\nreproduce: <code>" + escapeMarkup(r.reproduce) + "</code>";
   return out + "\nupdate the golden: <code>" + escapeMarkup(updateCommand(run, r.caseName)) +
          "</code></td></tr>\n";

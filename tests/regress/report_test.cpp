@@ -244,6 +244,7 @@ TEST(Report, HtmlRowOfACaseThatCouldNotRunShowsNoZeros) {
   const std::string page = reportHtml(runInfo(4), frames({Verdict::CouldNotRun}));
   EXPECT_FALSE(has(page, "frame 0")) << page;
   EXPECT_FALSE(has(page, "0000000000000000")) << page;
+  EXPECT_TRUE(has(page, "because &lt;1&gt;\nupdate the golden:")) << page;  // no empty line
 }
 
 // A frame narrower than 320 px is shown at a whole multiple of its size, nearest neighbour: a
@@ -260,6 +261,7 @@ TEST(Report, HtmlScalesSmallFramesUpByAWholeFactor) {
   EXPECT_TRUE(has(page, "<img src=\"c0.new.png\" width=\"320\">")) << page;
   EXPECT_TRUE(has(page, "<img src=\"c1.new.png\" width=\"288\">")) << page;
   EXPECT_TRUE(has(page, "<img src=\"c2.new.png\" width=\"1920\">")) << page;
+  EXPECT_FALSE(has(page, "class=\"zoom\"")) << "identical frames have no largest error to show";
 }
 
 // Each frame's row says how to draw it again and how to update its golden.
