@@ -2,12 +2,17 @@
 //  [--no-plot]`
 // `flurry bench stability SCENE [--methods LIST] [-o DIR] [--no-plot]`
 // `flurry bench cloth [SCENE] [--sizes LIST] [--until T] [--min-time S] [-o DIR] [--no-plot]`
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include "base/plural.h"
 #include "cli/commands.h"
 #include "cli/validators.h"
 #include "json/json.h"
@@ -108,8 +113,8 @@ void printOrders(const study::AccuracyBench& bench) {
   for (const auto& [method, fit] : study::fittedOrders(bench)) {
     const std::string name(sim::methodName(method));
     if (fit)
-      std::fprintf(stderr, "  %-17s fitted order %.3f over dt = %.4g..%.4g s (%d runs)\n",
-                   name.c_str(), fit->order, fit->dtMin, fit->dtMax, fit->points);
+      std::fprintf(stderr, "  %-17s fitted order %.3f over dt = %.4g..%.4g s (%s)\n", name.c_str(),
+                   fit->order, fit->dtMin, fit->dtMax, counted(fit->points, "run").c_str());
     else
       std::fprintf(stderr, "  %-17s fitted order n/a\n", name.c_str());
   }
@@ -130,8 +135,8 @@ int runAccuracy(const BenchOptions& o) {
       study::runAccuracyBench(model, o.scene, methods, dts, *reference, o.minTime);
   printOrders(bench);
   if (!writeAndPlot(o, "accuracy", study::writeAccuracyBench(bench, o.out))) return kBadInput;
-  std::fprintf(stderr, "flurry bench accuracy: %zu runs; wrote %s/accuracy.csv, accuracy.json\n",
-               methods.size() * dts.size(), o.out.c_str());
+  std::fprintf(stderr, "flurry bench accuracy: %s; wrote %s/accuracy.csv, accuracy.json\n",
+               counted(std::int64_t(methods.size() * dts.size()), "run").c_str(), o.out.c_str());
   return kOk;
 }
 
@@ -226,7 +231,7 @@ void addClothCommand(CLI::App* bench, const std::shared_ptr<BenchOptions>& o, in
   cloth->add_option("--min-time", o->minTime, "Repeat each run to S seconds; report the median")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cloth->add_option("-o,--out", o->out, "Output folder")->default_str("out/bench");
+  cloth->add_option("-o,--output,--out", o->out, "Output folder")->default_str("out/bench");
   cloth->add_flag("--no-plot", o->noPlot, "Write CSV and JSON only, no chart");
   cloth->callback([o, exitCode] { *exitCode = runClothBench(*o); });
 }
@@ -241,7 +246,7 @@ void addBenchCommand(CLI::App& app, int* exitCode) {
     cmd->add_option("scene", o->scene, "Scene file (.toml); must have no colliders")->required();
     cmd->add_option("--methods", o->methods, "Comma-separated methods: " + sim::methodList())
         ->default_str("all");
-    cmd->add_option("-o,--out", o->out, "Output folder")->capture_default_str();
+    cmd->add_option("-o,--output,--out", o->out, "Output folder")->capture_default_str();
     cmd->add_flag("--no-plot", o->noPlot, "Write CSV and JSON only, no charts");
   };
   CLI::App* accuracy = bench->add_subcommand(
@@ -264,7 +269,8 @@ void addBenchCommand(CLI::App& app, int* exitCode) {
       ->capture_default_str();
   accuracy->callback([o, exitCode] { *exitCode = runAccuracy(*o); });
   CLI::App* stability = bench->add_subcommand(
-      "stability", "Largest stable dt of each method (bisection to 1%) and energy over time");
+      "stability", "Largest stable dt of each method (bisection to " +
+                       json::number(study::kStabilityBisection * 100) + "%) and energy over time");
   common(stability);
   stability->add_option("--until", o->until, "Duration in s (at least 1000 steps are taken)")
       ->check(positiveNumber())

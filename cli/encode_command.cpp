@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 
+#include "base/plural.h"
 #include "cli/commands.h"
 #include "cli/encode_options.h"
 #include "cli/interrupt.h"
@@ -71,9 +72,9 @@ std::vector<std::string> findSequence(const std::string& pattern, std::string& e
   for (std::int64_t k = *numbers.begin(); k <= *numbers.rbegin(); ++k) {
     const std::string path = (dir / frameName(m, k)).string();
     if (!numbers.count(k)) {
-      error = path + ": missing, a gap in the sequence of " + std::to_string(numbers.size()) +
-              " frames numbered " + std::to_string(*numbers.begin()) + ".." +
-              std::to_string(*numbers.rbegin()) +
+      error = path + ": missing, a gap in the sequence of " +
+              counted(std::int64_t(numbers.size()), "frame") + " numbered " +
+              std::to_string(*numbers.begin()) + ".." + std::to_string(*numbers.rbegin()) +
               "; every frame between the first and the last must be there";
       return {};
     }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "base/plural.h"
 #include "cli/commands.h"
 #include "cli/interrupt.h"
 #include "cli/validators.h"
@@ -44,7 +45,8 @@ int finishClip(pipeline::FramePipeline& pipeline, const char* command, const std
     return reportInterruptedBeforeFrames(command);
   if (Status finished = pipeline.finish(path); !finished) return report(finished.error(), command);
   if (!interrupted) return kOk;
-  std::fprintf(stderr, "%s: interrupted after %" PRId64 " frames", command, pipeline.written());
+  std::fprintf(stderr, "%s: interrupted after %s", command,
+               counted(pipeline.written(), "frame").c_str());
   if (!output.empty())
     std::fprintf(stderr, "; they are in %s (playable), the full clip was not written",
                  path.c_str());

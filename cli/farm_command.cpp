@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "base/plural.h"
 #include "cli/commands.h"
 #include "cli/exit_code.h"
 #include "cli/validators.h"
@@ -68,9 +69,8 @@ int runSlurm(const FarmOptions& o) {
       plan->kind == FarmPlan::Kind::Clip ? plan->chunks.size() : plan->tasks.size();
   std::cerr << "flurry farm slurm: wrote " << farmFile(*plan, "farm.json") << " and its scripts ("
             << tasks
-            << (plan->kind == FarmPlan::Kind::Clip
-                    ? " chunks of " + std::to_string(plan->frames) + " frames"
-                    : std::string(" runs"))
+            << (plan->kind == FarmPlan::Kind::Clip ? " chunks of " + counted(plan->frames, "frame")
+                                                   : std::string(" runs"))
             << "); submit the whole chain with:\n";
   std::cout << farm::submitCommand(*plan) << "\n";
   return kOk;
@@ -82,7 +82,7 @@ void addSlurmCommand(CLI::App* farm, int* exitCode) {
       "slurm", "Write Slurm batch scripts: bake, render chunks as an array, encode (or a sweep)");
   cmd->add_option("scene", o->scene, "Scene file (.toml)");
   cmd->add_option("--sweep", o->sweep, "A sweep file (.toml): scenes, methods, dts, seeds");
-  cmd->add_option("-o,--out", o->out, "Folder for the scripts, farm.json and every output")
+  cmd->add_option("-o,--output,--out", o->out, "Folder for the scripts, farm.json and every output")
       ->required();
   cmd->add_option("--chunks", o->chunks, "Render tasks, each an even share of the frames")
       ->check(CLI::Range(1, 1000));

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "bake/chunk_record.h"
+#include "base/plural.h"
 #include "cli/commands.h"
 #include "cli/encode_options.h"
 #include "cli/interrupt.h"
@@ -115,9 +116,9 @@ void printSummary(const pipeline::RenderOptions& o, const pipeline::RenderPlan& 
                  pipeline::describeVideo(target, *clip).c_str(), wall,
                  double(p.last - p.first) / wall);
   if (!o.frames.empty())
-    std::fprintf(stderr, "flurry render: %" PRId64 " frames %dx%d in %s (%s), in %.1f s\n",
-                 p.last - p.first, p.view.width, p.view.height, o.frames.c_str(),
-                 context.backendName().c_str(), wall);
+    std::fprintf(stderr, "flurry render: %s %dx%d in %s (%s), in %.1f s\n",
+                 counted(p.last - p.first, "frame").c_str(), p.view.width, p.view.height,
+                 o.frames.c_str(), context.backendName().c_str(), wall);
 }
 
 // --compare's still or sheet, one PNG (a temporary name, renamed when complete).
@@ -136,8 +137,9 @@ int writeCompareImage(const pipeline::RenderOptions& o, const pipeline::RenderPl
       std::fprintf(stderr, "flurry render: tile %zu (%s) blew up at t = %.4g s\n", k + 1,
                    p.comparedLabels[k].c_str(), tiles.blewUpAt(k));
   if (sheet)
-    std::fprintf(stderr, "flurry render: %s: sheet of %zu runs x %zu frames, %dx%d\n",
-                 o.video.output.c_str(), tiles.size(), p.sheetFrames.size(), image->width,
+    std::fprintf(stderr, "flurry render: %s: sheet of %zu runs x %s, %dx%d\n",
+                 o.video.output.c_str(), tiles.size(),
+                 counted(std::int64_t(p.sheetFrames.size()), "frame").c_str(), image->width,
                  image->height);
   else
     std::fprintf(stderr,
@@ -313,6 +315,7 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
       "Video file: " + media::videoExtensionList(" or ") + "; or one still, .png (--at)");
   cmd->get_option("--output")->default_str("out/SCENE.mp4 unless --frames is given");
   cmd->add_option("--frames", o->frames, "Folder for frame_00000.png ... (with -o: both)")
+      ->check(framesFolder())
       ->default_str("none");
   cmd->add_option("--width", o->width, "Image width in px")
       ->check(numberIn(1, 16384))

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bake/checkpoint_file.h"
+#include "base/plural.h"
 #include "cli/commands.h"
 #include "cli/interrupt.h"
 #include "cli/validators.h"
@@ -151,11 +152,11 @@ int runSim(const SimOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!o.quiet) {
     std::fprintf(stderr,
-                 "flurry sim: %" PRId64
-                 " steps of %s at dt = %g s to t = %g s, %zu particles, "
+                 "flurry sim: %s of %s at dt = %g s to t = %g s, %s, "
                  "%.3f s wall%s; state hash %016" PRIx64 "%s%s%s%s\n",
-                 steps, std::string(sim::methodName(model.method)).c_str(), model.dt,
-                 simulation->time(), simulation->particleCount(), wall,
+                 counted(steps, "step").c_str(), std::string(sim::methodName(model.method)).c_str(),
+                 model.dt, simulation->time(),
+                 counted(std::int64_t(simulation->particleCount()), "particle").c_str(), wall,
                  cgText(*simulation, steps).c_str(), simulation->stateHash(),
                  dump ? "; wrote " : "", dump ? o.dump.c_str() : "",
                  o.saveState.empty() ? "" : "; saved the state to ", o.saveState.c_str());

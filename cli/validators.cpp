@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
 #include "io/output_file.h"
+#include "media/video.h"
 #include "pipeline/memory_limit.h"
 #include "render/view.h"
 #include "sim/simulation.h"
@@ -90,6 +92,20 @@ const CLI::Validator& replaceableOutput() {
         return ok ? std::string() : ok.error().message;
       },
       "");  // no word in the help: the option's own text says what it writes
+  return v;
+}
+
+const CLI::Validator& framesFolder() {
+  static const CLI::Validator v(
+      [](std::string& path) -> std::string {
+        const std::string container = media::containerFor(path);
+        const bool png = std::filesystem::path(path).extension() == ".png";
+        if (container.empty() && !png) return {};
+        return path + " names a " + (png ? std::string("PNG") : "." + container) +
+               " file, but --frames writes a folder of PNGs; give -o " + path + " for " +
+               (png ? "one still" : "a video") + ", or a folder name for --frames";
+      },
+      "DIR");
   return v;
 }
 

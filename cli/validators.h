@@ -26,4 +26,8 @@ CLI::Validator fileNameEnding(std::string extension, std::string format);
 // device, FIFO, folder or symbolic link there is refused before any work is done.
 const CLI::Validator& replaceableOutput();
 
+// --frames DIR: a folder, refused when it names a video or PNG file (out/fw.mp4 made a folder
+// named fw.mp4 and no video), with the -o that was meant.
+const CLI::Validator& framesFolder();
+
 }  // namespace flurry::cli

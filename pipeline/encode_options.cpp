@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "base/plural.h"
 #include "pipeline/progress.h"
 
 namespace flurry::pipeline {
@@ -47,9 +48,9 @@ std::string describeVideo(const std::string& path, const media::VideoEncoder& vi
   std::error_code ec;
   const std::uintmax_t bytes = fs::file_size(path, ec);
   char text[512];
-  std::snprintf(text, sizeof text, "%s: %" PRId64 " frames (%.2f s at %g fps), %dx%d %s, %s",
-                path.c_str(), video.frames(), double(video.frames()) / s.fps, s.fps, s.width,
-                s.height, s.codec.c_str(), ec ? "?" : humanBytes(bytes).c_str());
+  std::snprintf(text, sizeof text, "%s: %s (%.2f s at %g fps), %dx%d %s, %s", path.c_str(),
+                counted(video.frames(), "frame").c_str(), double(video.frames()) / s.fps, s.fps,
+                s.width, s.height, s.codec.c_str(), ec ? "?" : humanBytes(bytes).c_str());
   return text;
 }
 

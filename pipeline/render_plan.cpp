@@ -63,7 +63,7 @@ void applyOverrides(const RenderOptions& o, RenderPlan& p) {
   p.view = p.scene.view;
   if (o.width > 0) p.view.width = o.width;
   if (o.height > 0) p.view.height = o.height;
-  if (o.video.draft() && !encoderHalvesDraft(o)) {  // frames and stills: drawn small
+  if (draftHalves(o) && !encoderHalvesDraft(o)) {  // frames and stills: drawn small
     p.view.width = std::max(2, p.view.width / 2);
     p.view.height = std::max(2, p.view.height / 2);
   }
@@ -597,8 +597,12 @@ bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
   return r;
 }
 
+bool draftHalves(const RenderOptions& o) {
+  return o.video.draft() && o.width <= 0 && o.height <= 0;
+}
+
 bool encoderHalvesDraft(const RenderOptions& o) {
-  return o.video.draft() && !o.video.output.empty() && o.frames.empty() &&
+  return draftHalves(o) && !o.video.output.empty() && o.frames.empty() &&
          fs::path(o.video.output).extension() != ".png";
 }
 

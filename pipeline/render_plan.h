@@ -108,6 +108,10 @@ Status settleRender(const RenderOptions& o, RenderPlan& p, const std::string& me
 // Shared with `flurry farm status`, which asks whether a chunk needs rendering as the render does.
 bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p);
 
+// --quality draft halves the scene's size, not one the user gave: with --width or --height the
+// size asked for is the size written (halving it too gave 160x90 for --width 320 --height 180).
+bool draftHalves(const RenderOptions& o);
+
 // A draft video with no --frames: drawn at the full size and halved by the encoder's area
 // average, which keeps 96% of snow's falling flakes where drawing at half the size kept 84%
 // before the encoder (sub-pixel flakes at 640x360 fall under a pixel's coverage), for ~7% more

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -454,6 +455,31 @@ void checkSolverFits(TableReader& top, const sim::Model& m) {
              "[[collider]] of restitution 0 use \"none\" or \"chebyshev\"");
 }
 
+// A top-level key that is one of a table's: `fps = 60` above every table was "unknown key
+// 'fps'" with the top's keys listed, none near it. The table is named, with the line to add.
+std::string tableOfKey(std::string_view key) {
+  static const struct {
+    const char* table;
+    std::vector<std::string_view> keys;
+  } tables[] = {
+      {"render",
+       {"width", "height", "fps", "msaa", "settled_layer", "blend", "background", "background_top",
+        "background_bottom"}},
+      {"render.camera", {"camera", "look_at", "fov", "near", "far", "up", "orbit", "rect"}},
+      {"render.points", {"points"}},
+      {"render.springs", {"springs"}},
+      {"render.bloom", {"bloom"}},
+      {"render.surface", {"surface"}},
+      {"render.planes", {"planes"}},
+      {"render.spheres", {"spheres"}},
+  };
+  for (const auto& t : tables)
+    if (std::find(t.keys.begin(), t.keys.end(), key) != t.keys.end())
+      return std::string(" at the top level; it belongs in the [") + t.table +
+             "] table: put it on a line under [" + t.table + "] (docs/scene-format.md)";
+  return {};
+}
+
 // One stage a table, in the order the keys are asked for: that order decides which error a
 // scene with several gets first, and the list of valid keys an unknown one is told.
 sim::Model readScene(const toml::table& root, const LoadOptions& options, render::View& view,
@@ -470,7 +496,7 @@ sim::Model readScene(const toml::table& root, const LoadOptions& options, render
   readTrails(top, m);
   checkSolverFits(top, m);
   view = readView(top, m);
-  top.finish();
+  top.finish(tableOfKey);
   return m;
 }
 
@@ -508,9 +534,29 @@ LoadResult parse(const std::string& text, const std::string& name, const LoadOpt
   }
 }
 
+// " in it: a.toml, b.toml" for the first few scenes in a folder; nothing when it holds none.
+std::string scenesIn(const std::string& folder) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec))
+    if (e.path().extension() == ".toml") names.push_back(e.path().string());
+  if (names.empty()) return {};
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (std::size_t k = 0; k < std::min<std::size_t>(names.size(), 3); ++k)
+    list += (k ? ", " : "") + names[k];
+  return " from it (" + list + (names.size() > 3 ? ", ..." : "") + ")";
+}
+
 }  // namespace
 
 LoadResult loadSceneFile(const std::string& path, const LoadOptions& options) {
+  // A folder: the scenes in it are the likely meaning (io::readTextFile would say "give the
+  // path of a regular file" and this function "give the path of a .toml scene", both).
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    return badInput(path + ": is a folder, not a scene file; give a .toml scene" + scenesIn(path) +
+                    ", e.g. scenes/seed_projectile.toml");
   Result<std::string> text = io::readTextFile(path, kMaxSceneBytes, "scene file");
   if (!text)
     return badInput(text.error().message +

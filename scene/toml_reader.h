@@ -145,15 +145,19 @@ class TableReader {
     return out;
   }
 
-  // Rejects every key that was never asked for: a typo is never silently ignored.
-  void finish() const {
+  // Rejects every key that was never asked for: a typo is never silently ignored. `hint`, when
+  // given, says where a key of another table belongs ("; it belongs in [render] ..."); a key it
+  // says nothing of gets the nearest valid name.
+  void finish(std::string (*hint)(std::string_view key) = nullptr) const {
     const std::vector<std::string> valid = validKeys();
     for (auto&& [key, value] : t_) {
       if (std::find(valid.begin(), valid.end(), key.str()) != valid.end()) continue;
       std::string list;
       for (const auto& a : valid) list += (list.empty() ? "" : ", ") + a;
-      fail(key.source(), where("unknown key '" + std::string(key.str()) + "'" +
-                               didYouMean(key.str(), valid) + "; valid keys: " + list));
+      std::string elsewhere = hint ? hint(key.str()) : std::string();
+      if (elsewhere.empty()) elsewhere = didYouMean(key.str(), valid);
+      fail(key.source(), where("unknown key '" + std::string(key.str()) + "'" + elsewhere +
+                               "; valid keys: " + list));
     }
   }
 

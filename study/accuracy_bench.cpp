@@ -123,7 +123,8 @@ StabilityBench runStabilityBench(const sim::Model& model, const std::vector<sim:
   const double start = b.omega > 0 ? 0.5 / b.omega : model.dt;
   const double ceiling = b.omega > 0 ? 1e4 / b.omega : model.dt * 1e6;
   for (sim::Method method : methods)
-    b.rows.push_back({method, maxStableDt(model, method, start, ceiling, 0.001, 1000)});
+    b.rows.push_back(
+        {method, maxStableDt(model, method, start, ceiling, kStabilityBisection, 1000)});
   // Energy over time for every method at one common dt: wh = 0.3 where w is known.
   const double common = energyDt > 0 ? energyDt : b.omega > 0 ? 0.3 / b.omega : model.dt;
   b.energyCsv = "method,dt,time,energy\n";

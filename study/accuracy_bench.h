@@ -49,7 +49,11 @@ std::string accuracyJson(const AccuracyBench& bench);
 // DIR/accuracy.csv, then DIR/accuracy.json.
 Status writeAccuracyBench(const AccuracyBench& bench, const std::string& dir);
 
-// One method's largest stable dt (bisected to 1%), nullopt when unbounded.
+// How finely `bench stability` bisects each largest stable dt: to 0.1% of it (the help says so
+// from this constant; it said 1% while the code did 0.1%).
+inline constexpr double kStabilityBisection = 0.001;
+
+// One method's largest stable dt (bisected to kStabilityBisection), nullopt when unbounded.
 struct StabilityRow {
   sim::Method method;
   std::optional<double> maxStableDt;

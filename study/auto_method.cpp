@@ -58,6 +58,16 @@ Status resolveAutoMethod(sim::Model& model, const SourceLocation& method,
                    std::string(sim::methodName(model.method)).c_str(), model.dt, cachePath.c_str());
     return {};
   }
+  // Said before the study, for what the user runs (a render, a sim), not for an accuracy study:
+  // the study's own message said to remove the tables.
+  if (!model.colliders.empty() || !model.emitters.empty())
+    return badInput(std::string("method = \"auto\" chooses by an accuracy study, which cannot "
+                                "follow ") +
+                        (model.colliders.empty() ? "particles an [[emitter]] adds"
+                                                 : "contact with a [[collider]]") +
+                        ": give the method and dt, e.g. method = \"symplectic_euler\" and "
+                        "dt = 0.001 (docs/methods.md)",
+                    method);
   study::Choice choice;
   if (Status chosen = study::chooseMethod(model, choice, stop); !chosen)
     return chosen.error().kind == ErrorKind::Interrupted ? chosen

@@ -40,6 +40,7 @@ gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT 
 # Scene files and the command line: bad input, exit codes, outputs never half-written.
 add_executable(flurry_cli_tests scene/scene_loader_test.cpp cli/sim_command_test.cpp
                                 cli/bench_command_test.cpp cli/command_line_test.cpp
+                                cli/help_test.cpp
                                 pipeline/overlays_test.cpp bake/bake_command_test.cpp
                                 io/output_file_test.cpp cli/architecture_doc_test.cpp
                                 pipeline/clip_preparation_test.cpp pipeline/framing_test.cpp)

@@ -149,6 +149,90 @@ TEST_F(CommandLine, AFailedAllocationIsExitTwoWithAMessage) {
 }
 #endif
 
+// --frames with a video's name made a folder called fw.mp4 and no video, without a word.
+TEST_F(CommandLine, FramesNamingAVideoIsRefusedWithTheOptionMeant) {
+  const fs::path video = dir_ / "fw.mp4";
+  auto r = runFlurry("render " + kScenes + "seed_projectile.toml --frames " + video.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(
+      has(r.output, "flurry render: --frames: " + video.string() +
+                        " names a .mp4 file, but --frames writes a folder of PNGs; give -o " +
+                        video.string() + " for a video"))
+      << r.output;
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+// A folder given as the scene: said to be a folder (io::readTextFile's check), with one remedy
+// and the scenes in it, where it gave two remedies ("give the path of a regular file; give the
+// path of a .toml scene") and none of the files that were there.
+TEST_F(CommandLine, AFolderGivenAsTheSceneIsCalledAFolderWithItsScenes) {
+  std::ofstream(dir_ / "a.toml") << "";
+  auto r = runFlurry("render " + dir_.string() + " -o " + (dir_ / "x.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "flurry render: " + dir_.string() +
+                                ": is a folder, not a scene file; give a .toml scene from it (" +
+                                (dir_ / "a.toml").string() + ")"))
+      << r.output;
+  EXPECT_FALSE(has(r.output, "no particles")) << r.output;
+}
+
+// `fps = 60` above every table was "unknown key 'fps'" and the top's keys; it is [render]'s.
+TEST_F(CommandLine, ATopLevelKeyOfATableNamesTheTable) {
+  const fs::path scene = dir_ / "fps.toml";
+  std::ofstream(scene) << "dimension = 2\nfps = 60\n[[particle]]\nposition = [0, 0]\n";
+  auto r = runFlurry("sim " + scene.string() + " -q");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, scene.string() +
+                                ":2:1: unknown key 'fps' at the top level; it belongs in the "
+                                "[render] table: put it on a line under [render]"))
+      << r.output;
+}
+
+// method = "auto" with a collider said "remove the [[collider]] tables for an accuracy study"
+// to someone rendering, who wants the method to give instead.
+TEST_F(CommandLine, AutoMethodWithAColliderSaysToGiveAMethod) {
+  const fs::path scene = dir_ / "auto.toml";
+  std::ofstream(scene)
+      << "dimension = 2\nmethod = \"auto\"\ntolerance = 1e-3\n[[particle]]\nposition = [0, 1]\n"
+         "[[collider]]\ntype = \"plane\"\npoint = [0, 0]\nnormal = [0, 1]\n";
+  auto r = runFlurry("render " + scene.string() + " -q -o " + (dir_ / "x.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(has(r.output, scene.string() +
+                                ":2:10: method = \"auto\" chooses by an accuracy study, which "
+                                "cannot follow contact with a [[collider]]: give the method and "
+                                "dt, e.g. method = \"symplectic_euler\""))
+      << r.output;
+  EXPECT_FALSE(has(r.output, "remove the")) << r.output;
+}
+
+// CLI11's own errors were "scene is required" then "Run with --help for more information.";
+// now "flurry CMD: what; see `flurry CMD --help`", as the commands' own errors start.
+TEST_F(CommandLine, ParseErrorsNameTheCommandAndWhereHelpIs) {
+  auto r = runFlurry("render");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.output, "flurry render: scene is required; see `flurry render --help`\n");
+  r = runFlurry("bench");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.output,
+            "flurry bench: a subcommand is required: accuracy, stability, cloth; see `flurry "
+            "bench --help`\n");
+  r = runFlurry("render --qualty draft " + kScenes + "snow.toml");
+  EXPECT_EQ(r.output,
+            "flurry render: unknown option '--qualty' (did you mean '--quality'?); see `flurry "
+            "render --help`\n");
+  r = runFlurry("render " + kScenes + "snow.toml --fps 0");
+  EXPECT_TRUE(has(r.output, "flurry render: --fps: 0 is not a positive number")) << r.output;
+  EXPECT_FALSE(has(r.output, "Run with --help")) << r.output;
+}
+
+// "1 steps of euler ..., 1 particles": the counts take the singular at 1.
+TEST_F(CommandLine, OneParticleAndOneStepAreSingular) {
+  auto r = runFlurry("sim " + kScenes + "seed_projectile.toml --steps 1");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "flurry sim: 1 step of euler at dt = 0.5 s to t = 0.5 s, 1 particle, "))
+      << r.output;
+}
+
 // docs/commands.md's one table of exit codes holds what cli/exit_code.h gives each kind of
 // error, and no code that none gives but compare's verdicts (1 warning, 2 failure, 3 sizes).
 TEST(ExitCodes, TheTableHasARowForEveryErrorKind) {

@@ -47,6 +47,40 @@ TEST_F(RenderCommand, WritesNumberedFramesForTheRange) {
   EXPECT_EQ(img.height, 120);
 }
 
+// --quality draft halves the scene's size, never one given: --width 320 --height 180 wrote
+// 160x90 for a still, frames and a video alike. The scene's own size is still halved.
+TEST_F(RenderCommand, AnExplicitSizeWinsOverTheDraftQuality) {
+  const std::string size = " --quality draft --width 320 --height 180 --fps 10 --duration 0.2 -q";
+  auto r = runFlurry("render " + kScene + size + " --at 0.1 -o " + (dir_ / "s.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = runFlurry("render " + kScene + size + " --frames " + (dir_ / "f").string() + " -o " +
+                (dir_ / "v.mp4").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* png : {"s.png", "f/frame_00000.png"}) {
+    media::Image img;
+    std::string error;
+    ASSERT_TRUE(flurry::test::readPng((dir_ / png).string(), img, error)) << error;
+    EXPECT_EQ(img.width, 320) << png;
+    EXPECT_EQ(img.height, 180) << png;
+  }
+  // A draft video alone is halved by the encoder; with the size given it is not.
+  r = runFlurry("render " + kScene + size + " -o " + (dir_ / "alone.mp4").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* video : {"v.mp4", "alone.mp4"}) {
+    auto probe = flurry::test::runShell(
+        "ffprobe -v error -select_streams v:0 -show_entries stream=width,height -of csv=p=0 " +
+        (dir_ / video).string());
+    EXPECT_EQ(probe.output, "320,180\n") << video;
+  }
+  r = runFlurry("render " + kScene + " --quality draft --at 0 -q -o " + (dir_ / "h.png").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  media::Image img;
+  std::string error;
+  ASSERT_TRUE(flurry::test::readPng((dir_ / "h.png").string(), img, error)) << error;
+  EXPECT_EQ(img.width, 80);  // the scene's 160x120, halved
+  EXPECT_EQ(img.height, 60);
+}
+
 TEST_F(RenderCommand, LlvmpipeThreadCountDoesNotChangeABit) {
   const std::string args = "render " + kScene + " --fps 10 --duration 0.5 -q --frames ";
   ASSERT_EQ(runFlurry(args + (dir_ / "t0").string(), "LP_NUM_THREADS=0").status, 0);

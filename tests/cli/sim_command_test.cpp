@@ -233,7 +233,9 @@ normal = [0, 1]
 )");
   Result r = flurry("sim " + scene.string());
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find(scene.string() + ":4:10: the reference solver cannot follow contact"),
+  EXPECT_NE(r.output.find(scene.string() +
+                          ":4:10: method = \"auto\" chooses by an accuracy study, which "
+                          "cannot follow contact with a [[collider]]: give the method and dt"),
             std::string::npos)
       << r.output;
 }
