@@ -29,6 +29,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr std::array kQuickClothSizes{16, 32};
+constexpr std::array kThoroughClothSizes{64, 128};
+
 struct BenchOptions {
   std::string scene, out = "out/bench", methods;
   std::vector<double> dts;
@@ -36,7 +39,10 @@ struct BenchOptions {
   double minTime = 0.2;    // s: each point's runs repeated to this, their median wall time kept
   std::int64_t seed = -1;  // replaces the scene's (a sweep's seeds, docs/farm.md); -1: the scene's
   bool noPlot = false;
-  std::vector<int> sizes{64, 128};  // bench cloth: the sheets, n x n
+  // bench cloth: the sheets, n x n. 64 and 128 with their Newton references took more than 30
+  // minutes, which a first try takes for a hang; --thorough asks for them.
+  std::vector<int> sizes{kQuickClothSizes.begin(), kQuickClothSizes.end()};
+  bool thorough = false;
 };
 
 bool parseMethods(const std::string& text, std::vector<sim::Method>& out) {
@@ -181,23 +187,77 @@ bool clothCases(const BenchOptions& o, std::vector<study::ClothCase>& cases) {
   return true;
 }
 
-// What each case's references and runs say, as the study goes.
-study::ClothProgress clothProgress() {
+// "1:05" for 65 s.
+std::string minutes(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char text[32];
+  std::snprintf(text, sizeof text, "%ld:%02ld", s / 60, s % 60);
+  return text;
+}
+
+// How far the study is: runs done of all, and an ETA. The case under way is projected from its
+// references' time and its runs' mean so far; each later case from that projection scaled by
+// its particles (a step costs about that). "Time so far / runs done", spreading the references'
+// time over the runs, said 2:08 after 32x32's references where 0:14 was left; this says 0:06
+// (the runs are repeated to --min-time, so a small case's runs all take about as long, and the
+// last ones, Newton's, longer); scaling the first case's time for each setting said the same.
+struct ClothClock {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point start = Clock::now(), caseStart = start, referencedAt = start;
+  std::vector<double> particles;  // of each case, in order
+  std::size_t current = 0, settings = 0;
+  int doneRuns = 0, inCase = 0;
+
+  static double seconds(Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double>(to - from).count();
+  }
+  void starting(std::size_t index) {
+    current = index, inCase = 0;
+    caseStart = Clock::now();
+  }
+  void referenced() { referencedAt = Clock::now(); }
+  std::string after() {
+    ++doneRuns, ++inCase;
+    const Clock::time_point now = Clock::now();
+    const double perRun = seconds(referencedAt, now) / inCase;
+    const double caseTotal = seconds(caseStart, referencedAt) + perRun * double(settings);
+    double left = perRun * double(int(settings) - inCase);
+    for (std::size_t k = current + 1; k < particles.size(); ++k)
+      left += caseTotal * particles[k] / particles[current];
+    return "[" + std::to_string(doneRuns) + "/" + std::to_string(particles.size() * settings) +
+           ", " + minutes(seconds(start, now)) + " so far, ETA " + minutes(left) + "]";
+  }
+};  // What each case's references and runs say, as the study goes.
+study::ClothProgress clothProgress(const std::vector<study::ClothCase>& cases) {
   study::ClothProgress p;
-  p.referenced = [](const study::ClothCase& c) {
+  const std::size_t settings = study::clothSettings().size();
+  auto clock = std::make_shared<ClothClock>();
+  for (const study::ClothCase& c : cases)
+    clock->particles.push_back(double(c.model.positions.size()));
+  clock->settings = settings;
+  // study::runClothBench calls back with the cases of this vector, in order.
+  p.starting = [clock, &cases](const study::ClothCase& c) {
+    clock->starting(std::size_t(&c - cases.data()));
+    std::fprintf(stderr,
+                 "%s: %zu particles; the references first (Newton to %.0e m, Verlet at "
+                 "dt/%d)\n",
+                 c.name.c_str(), c.model.positions.size(), study::kConvergedTolerance,
+                 study::kSmallDtDivisor);
+  };
+  p.referenced = [clock](const study::ClothCase& c) {
+    clock->referenced();
     std::fprintf(stderr,
                  "%s: converged solve %.0f iterations a step, changes %.3g m at 1/10 the "
                  "tolerance; small-dt reference changes %.3g m at half its dt\n",
                  c.name.c_str(), c.refs.convergedIterations, c.refs.convergedCheck,
                  c.refs.smallDtCheck);
   };
-  const std::size_t settings = study::clothSettings().size();
-  p.ran = [settings](const study::ClothCase& c, const study::ClothRun& r) {
+  p.ran = [settings, clock](const study::ClothCase& c, const study::ClothRun& r) {
     std::fprintf(stderr,
                  "  %-22s %9.3f ms/step %7.1f it/step  %.3g m from converged, %.3g m "
-                 "from small dt\n",
+                 "from small dt  %s\n",
                  r.setting.c_str(), r.msPerStep, r.iterationsPerStep, r.errorConverged,
-                 r.errorSmallDt);
+                 r.errorSmallDt, clock->after().c_str());
     if (c.runs.size() < settings) return;  // the case is done after its last setting
     const std::string cheapest = study::cheapestWithin(c, study::kClothGoal);
     std::fprintf(stderr, "%s: cheapest within 1 mm of converged: %s\n", c.name.c_str(),
@@ -207,12 +267,13 @@ study::ClothProgress clothProgress() {
 }
 
 int runClothBench(BenchOptions o) {
+  if (o.thorough) o.sizes.assign(kThoroughClothSizes.begin(), kThoroughClothSizes.end());
   std::vector<study::ClothCase> cases;
   if (!clothCases(o, cases)) return kBadInput;
   if (o.until <= 0) o.until = 1.0;
   std::error_code ec;
   fs::create_directories(o.out, ec);
-  study::runClothBench(cases, o.until, o.minTime, clothProgress());
+  study::runClothBench(cases, o.until, o.minTime, clothProgress(cases));
   if (!writeAndPlot(o, "cloth", study::writeClothBench(cases, o.until, o.minTime, o.out)))
     return kBadInput;
   std::fprintf(stderr, "flurry bench cloth: wrote %s/cloth.csv, cloth.json\n", o.out.c_str());
@@ -223,10 +284,15 @@ void addClothCommand(CLI::App* bench, const std::shared_ptr<BenchOptions>& o, in
   CLI::App* cloth = bench->add_subcommand(
       "cloth", "Cloth solvers: ms a step against the error from the converged implicit Euler");
   cloth->add_option("scene", o->scene, "Scene file (.toml)")->default_str("the bench sheet");
-  cloth->add_option("--sizes", o->sizes, "Sheets n x n without a scene")
-      ->delimiter(',')
-      ->check(CLI::Range(4, 1024))
-      ->default_str("64,128");
+  CLI::Option* sizes = cloth->add_option("--sizes", o->sizes, "Sheets n x n without a scene")
+                           ->delimiter(',')
+                           ->check(CLI::Range(4, 1024))
+                           ->default_str("16,32: about a minute");
+  cloth
+      ->add_flag("--thorough", o->thorough,
+                 "The sheets 64 and 128 (--sizes 64,128): past 30 minutes, the study's table in "
+                 "docs/accuracy.md")
+      ->excludes(sizes);
   cloth->add_option("--until", o->until, "Span in s")->check(positiveNumber())->default_str("1");
   cloth->add_option("--min-time", o->minTime, "Repeat each run to S seconds; report the median")
       ->check(CLI::NonNegativeNumber)

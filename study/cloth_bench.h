@@ -89,6 +89,7 @@ std::string cheapestWithin(const ClothCase& c, double goal);
 
 // Told as the study goes: a case's references are computed, a setting's run is done.
 struct ClothProgress {
+  std::function<void(const ClothCase&)> starting;  // before its references
   std::function<void(const ClothCase&)> referenced;
   std::function<void(const ClothCase&, const ClothRun&)> ran;
 };

@@ -44,6 +44,7 @@ std::string cheapestWithin(const ClothCase& c, double goal) {
 void runClothBench(std::vector<ClothCase>& cases, double until, double minSeconds,
                    const ClothProgress& progress) {
   for (ClothCase& c : cases) {
+    if (progress.starting) progress.starting(c);
     c.refs = clothReferences(c.model, until);
     if (progress.referenced) progress.referenced(c);
     for (const auto& setting : clothSettings()) {

@@ -39,6 +39,26 @@ std::pair<int, int> pngSize(const fs::path& p) {
 
 class BenchCommand : public flurry::test::TempDirTest {};
 
+// The defaults were the sheets 64 and 128, more than 30 minutes without a word of how long;
+// now 16 and 32 (64 s on the 2-core machine, 2026-12-22), the old ones behind --thorough, and
+// every run's line says how far the study is and its ETA.
+TEST_F(BenchCommand, ClothDefaultsAreSmallAndEveryRunSaysHowFarAndTheEta) {
+  auto help = runFlurry("bench cloth --help");
+  EXPECT_NE(help.output.find("--sizes INT:INT in [4 - 1024]=16,32"), std::string::npos)
+      << help.output;
+  EXPECT_NE(help.output.find("--thorough"), std::string::npos) << help.output;
+  auto both = runFlurry("bench cloth --thorough --sizes 8 -o " + dir_.string());
+  EXPECT_EQ(both.status, 2) << both.output;
+  auto r = runFlurry("bench cloth --sizes 6 --until 0.05 --min-time 0 --no-plot -o " +
+                     dir_.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("6x6: 36 particles; the references first"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("from small dt  [1/28, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("from small dt  [28/28, "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" so far, ETA 0:00]"), std::string::npos) << r.output;
+}
+
 // Two small sheets for a tenth of a second: a row for each of the 28 settings of each, every
 // error finite, and the chart at its stated size.
 TEST_F(BenchCommand, ClothWritesARowForEverySettingAndSizeAndTheChart) {
