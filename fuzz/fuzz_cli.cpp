@@ -68,6 +68,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ParseOnlyApp app{"flurry"};
   int exitCode = 0;
   flurry::cli::addCommands(app, &exitCode);
+  // --version's text makes a GL context and encodes an x264 frame, for every input that has it:
+  // not what this target checks, and Mesa's allocations would read as leaks.
+  app.set_version_flag("--version", std::string("flurry (fuzz)"));
   try {
     flurry::cli::parseAndRun(app, int(argv.size()), argv.data(), &exitCode);
   } catch (const Parsed&) {
