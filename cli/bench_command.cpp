@@ -70,7 +70,7 @@ bool loadForBench(const BenchOptions& o, sim::Model& model, std::vector<sim::Met
   if (o.seed >= 0) options.seed = std::uint64_t(o.seed);
   auto loaded = scene::loadSceneFile(o.scene, options);
   if (!loaded) {
-    std::cerr << loaded.error().text() << "\n";
+    report(loaded.error(), "flurry bench");  // prefixed unless it names its file:line:col
     return false;
   }
   model = loaded->model;
@@ -175,7 +175,7 @@ bool clothCases(const BenchOptions& o, std::vector<study::ClothCase>& cases) {
   }
   auto loaded = scene::loadSceneFile(o.scene);
   if (!loaded) {
-    std::cerr << loaded.error().text() << "\n";
+    report(loaded.error(), "flurry bench");  // prefixed unless it names its file:line:col
     return false;
   }
   Result<study::ClothCase> c = study::clothCase(o.scene, loaded->model);

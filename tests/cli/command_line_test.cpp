@@ -225,6 +225,20 @@ TEST_F(CommandLine, ParseErrorsNameTheCommandAndWhereHelpIs) {
   EXPECT_FALSE(has(r.output, "Run with --help")) << r.output;
 }
 
+// A scene that cannot be read is told with the command's name by every command: bench's
+// three printed the message alone.
+TEST_F(CommandLine, AMissingSceneIsToldWithTheCommandByEveryCommand) {
+  const std::string missing = (dir_ / "nope.toml").string();
+  for (const std::string command :
+       {"sim", "render", "bench accuracy", "bench stability", "bench cloth"}) {
+    auto r = runFlurry(command + " " + missing);
+    EXPECT_EQ(r.status, 2) << command << ": " << r.output;
+    const std::string prefix = command.starts_with("bench") ? "bench" : command;
+    EXPECT_EQ(r.output.rfind("flurry " + prefix + ": " + missing + ": cannot read", 0), 0u)
+        << command << ": " << r.output;
+  }
+}
+
 // "1 steps of euler ..., 1 particles": the counts take the singular at 1.
 TEST_F(CommandLine, OneParticleAndOneStepAreSingular) {
   auto r = runFlurry("sim " + kScenes + "seed_projectile.toml --steps 1");
