@@ -558,9 +558,14 @@ LoadResult loadSceneFile(const std::string& path, const LoadOptions& options) {
     return badInput(path + ": is a folder, not a scene file; give a .toml scene" + scenesIn(path) +
                     ", e.g. scenes/seed_projectile.toml");
   Result<std::string> text = io::readTextFile(path, kMaxSceneBytes, "scene file");
-  if (!text)
-    return badInput(text.error().message +
-                    "; give the path of a .toml scene, e.g. scenes/seed_projectile.toml");
+  if (!text) {  // one remedy, the scene's, in place of the reader's general one
+    std::string why = text.error().message;
+    const std::string general = "; give the path of a regular file";
+    if (why.size() >= general.size() &&
+        why.compare(why.size() - general.size(), general.size(), general) == 0)
+      why.resize(why.size() - general.size());
+    return badInput(why + "; give the path of a .toml scene, e.g. scenes/seed_projectile.toml");
+  }
   return parse(*text, path, options);
 }
 

@@ -139,12 +139,14 @@ TEST_F(CommandLine, AScenePastTheMemoryLimitIsRefusedWithTheFigure) {
 #if !FLURRY_SANITIZED
 // A failed allocation the estimate did not foresee (here: address space capped by ulimit -v,
 // the estimate skipped by a huge --max-memory) is exit 2 with a message, never an abort (134).
+// The cap is 1 GB: the command's libraries (llvmpipe, FFmpeg's codecs) map over 400 MB before
+// main() runs; the grid's 8e6 particles and 2.4e7 springs need several GB.
 // Not in sanitizer builds: ASan reserves terabytes of address space at start.
 TEST_F(CommandLine, AFailedAllocationIsExitTwoWithAMessage) {
   std::ofstream(dir_ / "grid.toml") << "dimension = 3\n[[grid]]\ncounts = [200, 200, 200]\n"
                                        "spacing = [0.1, 0.1, 0.1]\nstructural = 1\n";
   auto r = runFlurry("sim " + (dir_ / "grid.toml").string() + " -q --max-memory 1T",
-                     "ulimit -v 400000 &&");
+                     "ulimit -v 1000000 &&");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_TRUE(has(r.output, "out of memory")) << r.output;
 }
@@ -175,6 +177,12 @@ TEST_F(CommandLine, AFolderGivenAsTheSceneIsCalledAFolderWithItsScenes) {
                                 (dir_ / "a.toml").string() + ")"))
       << r.output;
   EXPECT_FALSE(has(r.output, "no particles")) << r.output;
+  // Not a regular file either (a device): one remedy, the scene's.
+  auto device = runFlurry("sim /dev/null -q");
+  EXPECT_EQ(device.status, 2) << device.output;
+  EXPECT_TRUE(has(device.output, "/dev/null: is a character device, not a scene file; give the "
+                                 "path of a .toml scene, e.g. scenes/seed_projectile.toml\n"))
+      << device.output;
 }
 
 // `fps = 60` above every table was "unknown key 'fps'" and the top's keys; it is [render]'s.
