@@ -223,8 +223,10 @@ int renderClip(pipeline::RenderOptions& o, const pipeline::RenderPlan& p,
 // progress shown.
 Status settlePlan(pipeline::RenderOptions& o, pipeline::RenderPlan& p,
                   pipeline::Progress& progress) {
-  if (o.video.output.empty() && o.frames.empty())
-    o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() + ".mp4")).string();
+  if (o.video.output.empty() && o.frames.empty())  // .mp4 has no alpha: .webm for --transparent
+    o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() +
+                                         (o.video.transparent ? ".webm" : ".mp4")))
+                         .string();
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
                                               : o.video.output + ".method.json";
   const double start = p.scene.model.prewarm;
@@ -374,6 +376,9 @@ void addRenderCommand(CLI::App& app, int* exitCode) {
                   "Refuse a render estimated to need more memory than this (512M, 4G)")
       ->check(byteSize())
       ->default_str("the machine's memory");
+  cmd->add_flag("--transparent", o->video.transparent,
+                "No backdrop: RGBA frames with alpha 0 where no particle is, kept in " +
+                    media::alphaOutputList());
   cmd->add_flag("--no-msaa", o->noMsaa, "Turn off 4x multisample anti-aliasing");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress or summary lines");
   cmd->callback([o, exitCode] { *exitCode = runRender(*o); });

@@ -1,6 +1,7 @@
-// H.264/MP4 and VP9/WebM: RGBA -> sws_scale (BT.709 matrix, limited range) -> yuv420p16 ->
-// dither -> yuv420p -> avcodec_send_frame / avcodec_receive_packet -> muxer. GIF lives in
-// video_gif.cpp.
+// H.264 and VP9 (in MP4, WebM, Matroska): RGBA -> sws_scale (BT.709 matrix, limited range) ->
+// yuv420p16 (yuva420p16 with alpha) -> dither -> yuv420p (yuva420p) -> avcodec_send_frame /
+// avcodec_receive_packet -> muxer. ProRes (MOV): RGBA -> sws_scale -> yuv444p10le (yuva444p10le).
+// GIF lives in video_gif.cpp.
 #include "media/video.h"
 
 #include <unistd.h>
@@ -31,6 +32,20 @@ bool isVpx(const std::string& codec) {
   return codec.rfind("libvpx", 0) == 0;
 }
 
+bool keepsAlpha(const std::string& codec) {
+  return std::find(kAlphaCodecs.begin(), kAlphaCodecs.end(), codec) != kAlphaCodecs.end();
+}
+
+// The container's first codec; with alpha its first that keeps alpha (.mkv: libvpx-vp9), or
+// the first if none does (checkSettings then says so).
+std::string defaultCodec(const std::string& container, bool alpha) {
+  const std::vector<std::string> codecs = codecsFor(container);
+  if (alpha)
+    for (const std::string& c : codecs)
+      if (keepsAlpha(c)) return c;
+  return codecs.front();
+}
+
 template <std::size_t N>
 std::string join(const char* const (&names)[N]) {
   std::string out;
@@ -55,8 +70,8 @@ class YuvEncoder final : public VideoEncoder {
 
   bool init(std::string& error) {
     const EncodeSettings& s = settings_;
-    yuv_ = allocFrame(AV_PIX_FMT_YUV420P, s);
-    wide_ = allocFrame(AV_PIX_FMT_YUV420P16, s);
+    yuv_ = allocFrame(s.alpha ? AV_PIX_FMT_YUVA420P : AV_PIX_FMT_YUV420P, s);
+    wide_ = allocFrame(s.alpha ? AV_PIX_FMT_YUVA420P16 : AV_PIX_FMT_YUV420P16, s);
     if (!yuv_ || !wide_) return fail("out of memory", error);
     // Area averaging when draft halves the size; bilinear otherwise (only the chroma is
     // resampled then). The source is full-range RGB; the destination gets the BT.709 matrix in
@@ -64,7 +79,7 @@ class YuvEncoder final : public VideoEncoder {
     // that the averaging and the matrix keep their fractions for the dither to round.
     const int flags = s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR;
     sws_ = sws_getContext(s.inputWidth, s.inputHeight, AV_PIX_FMT_RGBA, s.width, s.height,
-                          AV_PIX_FMT_YUV420P16, flags, nullptr, nullptr, nullptr);
+                          AVPixelFormat(wide_->format), flags, nullptr, nullptr, nullptr);
     if (!sws_) return fail("swscale cannot convert RGBA to yuv420p at this size", error);
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
@@ -83,6 +98,7 @@ class YuvEncoder final : public VideoEncoder {
     for (int plane = 0; plane < 3; ++plane)
       dither_[plane].apply(reinterpret_cast<const std::uint16_t*>(wide_->data[plane]),
                            wide_->linesize[plane] / 2, yuv_->data[plane], yuv_->linesize[plane]);
+    if (settings_.alpha) roundAlpha();
     yuv_->pts = frames_;
     if (!muxer_->send(yuv_, error)) return false;
     ++frames_;
@@ -97,6 +113,17 @@ class YuvEncoder final : public VideoEncoder {
   static bool fail(const std::string& message, std::string& error) {
     error = message;
     return false;
+  }
+  // The alpha plane is rounded, not dithered: a transparent background must stay exactly 0 (and
+  // an opaque particle 255), which noise of +-2 steps would not leave it.
+  void roundAlpha() {
+    for (int y = 0; y < settings_.height; ++y) {
+      const auto* src = reinterpret_cast<const std::uint16_t*>(
+          wide_->data[3] + std::ptrdiff_t(y) * wide_->linesize[3]);
+      std::uint8_t* dst = yuv_->data[3] + std::ptrdiff_t(y) * yuv_->linesize[3];
+      for (int x = 0; x < settings_.width; ++x)
+        dst[x] = std::uint8_t((src[x] * 255u + 32767u) / 65535u);
+    }
   }
   static AVFrame* allocFrame(AVPixelFormat format, const EncodeSettings& s) {
     AVFrame* frame = av_frame_alloc();
@@ -114,6 +141,66 @@ class YuvEncoder final : public VideoEncoder {
   std::vector<PlaneDither> dither_;
 };
 
+// ProRes 4444: 10 bits a sample, 4:4:4, so swscale converts straight into the encoder's format;
+// a dither (the 8-bit codecs' answer to banding) would add nothing at 10 bits.
+class ProResEncoder final : public VideoEncoder {
+ public:
+  ProResEncoder(const EncodeSettings& settings, std::unique_ptr<Muxer> muxer)
+      : VideoEncoder(settings), muxer_(std::move(muxer)) {}
+  ~ProResEncoder() override {
+    sws_freeContext(sws_);
+    av_frame_free(&frame_);
+  }
+
+  bool init(std::string& error) {
+    const EncodeSettings& s = settings_;
+    frame_ = av_frame_alloc();
+    if (!frame_) return fail(error);
+    frame_->format = proResFormat(s);
+    frame_->width = s.width;
+    frame_->height = s.height;
+    if (av_frame_get_buffer(frame_, 0) < 0) return fail(error);
+    const int flags = s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR;
+    sws_ = sws_getContext(s.inputWidth, s.inputHeight, AV_PIX_FMT_RGBA, s.width, s.height,
+                          AVPixelFormat(frame_->format), flags, nullptr, nullptr, nullptr);
+    if (!sws_) {
+      error = "swscale cannot convert RGBA to ProRes' format at this size";
+      return false;
+    }
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+    return true;
+  }
+
+  static AVPixelFormat proResFormat(const EncodeSettings& s) {
+    return s.alpha ? AV_PIX_FMT_YUVA444P10LE : AV_PIX_FMT_YUV444P10LE;
+  }
+
+  bool encodeFrame(const Image& frame, std::string& error) override {
+    if (av_frame_make_writable(frame_) < 0) return fail(error);
+    const std::uint8_t* src[1] = {frame.rgba.data()};
+    const int srcStride[1] = {4 * frame.width};
+    sws_scale(sws_, src, srcStride, 0, frame.height, frame_->data, frame_->linesize);
+    frame_->pts = frames_;
+    if (!muxer_->send(frame_, error)) return false;
+    ++frames_;
+    return true;
+  }
+
+  bool close(const std::string& path, std::string& error) override {
+    return muxer_->finish(path, error);
+  }
+
+ private:
+  static bool fail(std::string& error) {
+    error = "out of memory";
+    return false;
+  }
+  std::unique_ptr<Muxer> muxer_;
+  SwsContext* sws_ = nullptr;
+  AVFrame* frame_ = nullptr;
+};
+
 // Codec options by quality: x264 veryfast/CRF 23 (draft) and slow/CRF 19 tuned for SSIM
 // (final); VP9 realtime/CRF 36 and good/CRF 30 in constant-quality mode. The final x264 setting
 // is the lowest bit rate measured that keeps SSIM >= 0.98 against the frames for snow (11.6
@@ -126,6 +213,9 @@ class YuvEncoder final : public VideoEncoder {
 // keep the tune.
 MuxerOptions codecOptions(const EncodeSettings& s) {
   const bool draft = s.quality == Quality::Draft;
+  // ProRes 4444 (with or without alpha) at the encoder's own quantiser; "apl0" is the vendor
+  // tag QuickTime and Final Cut expect of a ProRes file.
+  if (s.codec == "prores_ks") return {{{"profile", "4444"}, {"vendor", "apl0"}}, {}};
   if (!isVpx(s.codec)) {
     MuxerOptions o;
     o.codec["preset"] = s.preset.empty() ? std::string(draft ? "veryfast" : "slow") : s.preset;
@@ -161,6 +251,10 @@ std::string checkSettings(const std::string& path, const std::string& container,
   }
   if (!avcodec_find_encoder_by_name(s.codec.c_str()))
     return "--codec '" + s.codec + "': this FFmpeg has no such encoder";
+  if (s.alpha)
+    if (std::string problem = alphaProblem(path, s.codec); !problem.empty()) return problem;
+  if (s.codec == "prores_ks" && (s.crf >= 0 || !s.preset.empty()))
+    return "--crf and --preset do not apply to ProRes (.mov): profile 4444 at its own quantiser";
   if (container == "gif") {
     if (s.crf >= 0 || !s.preset.empty())
       return "--crf and --preset do not apply to .gif (a palette of 256 colours, lossless)";
@@ -236,6 +330,7 @@ std::string joinContainers(std::string_view last, Item item) {
 }  // namespace
 
 std::string containerFor(const std::string& path) {
+  if (path == kStdoutPath) return "mkv";
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
@@ -265,6 +360,20 @@ std::string videoCodecList() {
   });
 }
 
+std::string alphaOutputList() {
+  return ".webm (VP9), .mov (ProRes 4444), .mkv or -o - with --codec libvpx-vp9, or PNG (a still, "
+         "--frames)";
+}
+
+std::string alphaProblem(const std::string& path, const std::string& codec) {
+  const std::string container = containerFor(path);
+  if (container.empty()) return "";
+  const std::string chosen = codec.empty() ? defaultCodec(container, true) : codec;
+  if (keepsAlpha(chosen)) return "";
+  return (path == kStdoutPath ? std::string("-o - (Matroska)") : path) + ": " + chosen +
+         " has no alpha; --transparent needs " + alphaOutputList();
+}
+
 std::vector<std::string> codecsFor(const std::string& container) {
   std::vector<std::string> out;
   for (const VideoContainer& c : kVideoContainers)
@@ -280,7 +389,7 @@ std::unique_ptr<VideoEncoder> VideoEncoder::open(const std::string& path,
   av_log_set_level(AV_LOG_ERROR);  // x264's statistics and the muxer's notes are not for users
   EncodeSettings s = requested;
   const std::string container = containerFor(path);
-  if (s.codec.empty() && !container.empty()) s.codec = codecsFor(container).front();
+  if (s.codec.empty() && !container.empty()) s.codec = defaultCodec(container, s.alpha);
   error = checkSettings(path, container, s);
   if (!error.empty()) return nullptr;
   if (s.width <= 0) s.width = s.inputWidth;
@@ -293,8 +402,17 @@ std::unique_ptr<VideoEncoder> VideoEncoder::open(const std::string& path,
   MuxerOptions options = codecOptions(s);
   options.threadNice = s.threadNice;
   if (container == "mp4") options.format["movflags"] = "+faststart";  // index first: streams
-  auto muxer = Muxer::open(path, container, s.codec, s.width, s.height, AV_PIX_FMT_YUV420P, s.fps,
-                           options, error);
+  if (s.codec == "prores_ks") {
+    auto muxer = Muxer::open(path, container, s.codec, s.width, s.height,
+                             ProResEncoder::proResFormat(s), s.fps, options, error);
+    if (!muxer) return nullptr;
+    auto encoder = std::make_unique<ProResEncoder>(s, std::move(muxer));
+    if (!encoder->init(error)) return nullptr;
+    return encoder;
+  }
+  auto muxer =
+      Muxer::open(path, container, s.codec, s.width, s.height,
+                  s.alpha ? AV_PIX_FMT_YUVA420P : AV_PIX_FMT_YUV420P, s.fps, options, error);
   if (!muxer) return nullptr;
   auto encoder = std::make_unique<YuvEncoder>(s, std::move(muxer));
   if (!encoder->init(error)) return nullptr;

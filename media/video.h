@@ -1,5 +1,7 @@
 // Video files from RGBA frames, encoded in-process with FFmpeg's libraries: H.264 in MP4, VP9 in
-// WebM, and GIF with one palette built from the whole clip. Frames go in one at a time and the
+// WebM, ProRes 4444 in MOV, any of the first two in Matroska (also to stdout, "-"), and GIF with
+// one palette built from the whole clip. With EncodeSettings::alpha the frames' alpha goes into
+// the video (VP9's yuva420p, ProRes' yuva444p10le). Frames go in one at a time and the
 // clip is never held in memory (the GIF's second pass reads a spool file beside the output).
 #pragma once
 
@@ -28,7 +30,22 @@ struct EncodeSettings {
   // than the thread that opens it (0: as nice). `flurry render` draws on its calling thread,
   // the pipeline's critical path, while the encoder has frames queued and can wait.
   int threadNice = 0;
+  // Keep the frames' alpha (straight, not premultiplied: `flurry render --transparent`). Only
+  // the codecs of kAlphaCodecs carry it; open refuses the others with the list.
+  bool alpha = false;
 };
+
+// The encoders that keep alpha, each with its pixel format: libvpx-vp9 (yuva420p, in .webm and
+// .mkv) and prores_ks (ProRes 4444, yuva444p10le, in .mov).
+inline constexpr std::array<std::string_view, 2> kAlphaCodecs = {"libvpx-vp9", "prores_ks"};
+// "-": the video goes to stdout, as Matroska, for a pipe (`flurry render -o - | ffplay -`).
+inline constexpr std::string_view kStdoutPath = "-";
+// What carries alpha, for messages and the help: ".webm (VP9), .mov (ProRes 4444), .mkv or
+// -o - with --codec libvpx-vp9, or PNG (a still, --frames)".
+std::string alphaOutputList();
+// Why `path` (with `codec`, empty: the container's default) cannot keep alpha; empty if it can,
+// or if the path is no video at all (checked when it is opened).
+std::string alphaProblem(const std::string& path, const std::string& codec);
 
 // The amplitude, in 8-bit steps, of the triangular dither that rounds the 16-bit YUV to the 8
 // bits H.264 and VP9 are given (media/yuv_dither.h): 2 at final, 4 at draft, the least that kept
@@ -38,20 +55,26 @@ double yuvDitherAmplitude(Quality quality);
 // The containers a video may be written in: the one list that the extension check, the
 // encoder, the help texts and their messages read (docs/commands.md names each, tested).
 struct VideoContainer {
-  std::string_view name;    // the extension without its dot, and FFmpeg's muxer
+  std::string_view name;    // the extension without its dot
+  std::string_view muxer;   // FFmpeg's muxer
   std::string_view stream;  // what the help says it holds ("H.264"); empty: nothing to say
   // The encoders it takes, its default first; an empty entry is none.
-  std::array<std::string_view, 2> codecs;
+  std::array<std::string_view, 4> codecs;
 };
 
+// Matroska takes what MP4 and WebM take, H.264 first as in .mp4 (with alpha: VP9, the first of
+// its codecs that keeps it).
 inline constexpr std::array kVideoContainers = {
-    VideoContainer{"mp4", "H.264", {"libx264", "libx265"}},
-    VideoContainer{"webm", "VP9", {"libvpx-vp9", "libvpx"}},
-    VideoContainer{"gif", "", {"gif", ""}},
+    VideoContainer{"mp4", "mp4", "H.264", {"libx264", "libx265", "", ""}},
+    VideoContainer{"webm", "webm", "VP9", {"libvpx-vp9", "libvpx", "", ""}},
+    VideoContainer{"mov", "mov", "ProRes 4444", {"prores_ks", "", "", ""}},
+    VideoContainer{
+        "mkv", "matroska", "H.264 or VP9", {"libx264", "libx265", "libvpx-vp9", "libvpx"}},
+    VideoContainer{"gif", "gif", "", {"gif", "", "", ""}},
 };
 
-// The container a path's extension names (in any case): "mp4", "webm", "gif", or empty if none
-// of kVideoContainers.
+// The container a path's extension names (in any case): "mp4", "webm", "mov", "mkv", "gif"
+// ("mkv" for "-", stdout), or empty if none of kVideoContainers.
 std::string containerFor(const std::string& path);
 // What a user may ask for, for messages and --help, `last` before the last item:
 // ".mp4 (H.264), .webm (VP9), .gif" ...
@@ -68,9 +91,9 @@ void makeThreadNicer(int more);
 
 class VideoEncoder {
  public:
-  // Checks the settings and opens "<path>.tmp-<pid>.<host>" (in path's folder) for writing. Null
-  // with a message that lists the valid choices on a bad extension, codec or preset, or if the
-  // folder cannot be written.
+  // Checks the settings and opens "<path>.tmp-<pid>.<host>" (in path's folder) for writing, or
+  // stdout for "-". Null with a message that lists the valid choices on a bad extension, codec
+  // or preset, alpha asked of a codec without it, or if the folder cannot be written.
   static std::unique_ptr<VideoEncoder> open(const std::string& path, const EncodeSettings& settings,
                                             std::string& error);
   virtual ~VideoEncoder() = default;  // an unfinished encoder removes its temporary file

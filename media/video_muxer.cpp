@@ -11,6 +11,7 @@
 
 extern "C" {
 #include <libavutil/opt.h>
+#include <libavutil/pixdesc.h>
 }
 
 namespace flurry::media {
@@ -22,6 +23,19 @@ void makeThreadNicer(int more) {
   errno = 0;
   const int now = getpriority(PRIO_PROCESS, self);
   if (errno == 0) setpriority(PRIO_PROCESS, self, std::min(19, now + more));
+}
+
+// The muxer of a kVideoContainers name ("mkv" -> "matroska").
+std::string muxerName(const std::string& container) {
+  for (const VideoContainer& c : kVideoContainers)
+    if (c.name == container) return std::string(c.muxer);
+  return container;
+}
+
+// YUV, not RGB nor a palette (GIF's): tagged BT.709 limited range, as swscale converted it.
+bool isYuv(AVPixelFormat format) {
+  const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(format);
+  return d && !(d->flags & (AV_PIX_FMT_FLAG_RGB | AV_PIX_FMT_FLAG_PAL)) && d->nb_components >= 3;
 }
 
 std::string avErrorText(int code) {
@@ -36,10 +50,14 @@ std::unique_ptr<Muxer> Muxer::open(const std::string& path, const std::string& c
                                    const MuxerOptions& options, std::string& error) {
   std::unique_ptr<Muxer> m(new Muxer());
   m->target_ = path;
-  m->temp_ = std::make_unique<io::TempPath>(path);
+  // stdout is written as it comes, with no temporary to rename: a reader of the pipe sees the
+  // frames at once, and Matroska (unlike MP4's index at the end) needs no seek back.
+  const bool toStdout = path == kStdoutPath;
+  if (!toStdout) m->temp_ = std::make_unique<io::TempPath>(path);
   // The temporary name is the muxer's URL: MP4's faststart reopens it to move the index.
-  int rc = avformat_alloc_output_context2(&m->format_, nullptr, container.c_str(),
-                                          m->temp_->path().c_str());
+  const std::string url = toStdout ? std::string("pipe:1") : m->temp_->path();
+  int rc = avformat_alloc_output_context2(&m->format_, nullptr, muxerName(container).c_str(),
+                                          url.c_str());
   if (rc < 0) {
     m->failed("no muxer for ." + container, rc, error);
     return nullptr;
@@ -60,7 +78,7 @@ std::unique_ptr<Muxer> Muxer::open(const std::string& path, const std::string& c
   e->framerate = rate;
   e->time_base = av_inv_q(rate);  // pts counts frames
   e->sample_aspect_ratio = AVRational{1, 1};
-  if (pixelFormat == AV_PIX_FMT_YUV420P) {
+  if (isYuv(pixelFormat)) {
     e->color_primaries = AVCOL_PRI_BT709;
     e->color_trc = AVCOL_TRC_BT709;
     e->colorspace = AVCOL_SPC_BT709;
@@ -91,11 +109,15 @@ std::unique_ptr<Muxer> Muxer::open(const std::string& path, const std::string& c
     m->failed("codec parameters", rc, error);
     return nullptr;
   }
+  // VP9 carries alpha beside the colour (Matroska's BlockAdditional); the track's AlphaMode says
+  // a decoder should look for it (libavformat writes it from this tag).
+  if (av_pix_fmt_desc_get(pixelFormat)->flags & AV_PIX_FMT_FLAG_ALPHA)
+    av_dict_set(&m->stream_->metadata, "alpha_mode", "1", 0);
   m->stream_->time_base = e->time_base;
   m->stream_->avg_frame_rate = rate;
   m->stream_->r_frame_rate = rate;
 
-  rc = avio_open(&m->format_->pb, m->temp_->path().c_str(), AVIO_FLAG_WRITE);
+  rc = avio_open(&m->format_->pb, url.c_str(), AVIO_FLAG_WRITE);
   if (rc < 0) {
     error = path + ": cannot write (" + avErrorText(rc) + "); choose a writable folder";
     return nullptr;
@@ -158,6 +180,10 @@ bool Muxer::finish(const std::string& path, std::string& error) {
   if (rc < 0) return failed("writing the trailer", rc, error);
   rc = avio_closep(&format_->pb);
   if (rc < 0) return failed("closing", rc, error);
+  if (!temp_) {  // stdout: written as it went
+    finished_ = true;
+    return true;
+  }
   if (Status renamed = temp_->commitAs(path); !renamed) {
     error = renamed.error().message;
     return false;

@@ -1,5 +1,6 @@
-// Internal to render/: one encoder feeding one muxer, writing a temporary file that is renamed
-// into place when complete. Shared by the YUV (MP4, WebM) and GIF encoders.
+// Internal to media/: one encoder feeding one muxer, writing a temporary file that is renamed
+// into place when complete (or stdout, as it comes). Shared by the YUV (MP4, WebM) and GIF
+// encoders.
 #pragma once
 
 #include <map>
@@ -26,9 +27,10 @@ std::string avErrorText(int code);
 
 class Muxer {
  public:
-  // Opens "<path>.tmp-<pid>.<host>" with the container's muxer and `codec` at width x height in
-  // pixel format `format`, frame rate fps, tagged BT.709 (primaries, transfer, matrix) in
-  // limited range for YUV. Null with a message on failure.
+  // Opens "<path>.tmp-<pid>.<host>" (stdout for "-") with the container's muxer and `codec` at
+  // width x height in pixel format `format`, frame rate fps, tagged BT.709 (primaries, transfer,
+  // matrix) in limited range for YUV; a format with alpha marks the track's alpha_mode. Null with a
+  // message on failure.
   static std::unique_ptr<Muxer> open(const std::string& path, const std::string& container,
                                      const std::string& codec, int width, int height,
                                      AVPixelFormat format, double fps, const MuxerOptions& options,
@@ -48,7 +50,7 @@ class Muxer {
   bool failed(const std::string& what, int code, std::string& error);
 
   std::string target_;
-  std::unique_ptr<io::TempPath> temp_;  // where FFmpeg writes until finish()
+  std::unique_ptr<io::TempPath> temp_;  // where FFmpeg writes until finish(); null: stdout
   AVFormatContext* format_ = nullptr;
   AVCodecContext* encoder_ = nullptr;
   AVStream* stream_ = nullptr;

@@ -27,6 +27,7 @@ std::unique_ptr<media::VideoEncoder> openVideo(const EncodeOptions& o, int width
   s.preset = o.preset;
   s.crf = o.crf;
   s.threadNice = threadNice;
+  s.alpha = o.transparent;
   const fs::path parent = fs::path(o.output).parent_path();
   std::error_code ec;
   if (!parent.empty() && !fs::is_directory(parent) && !fs::create_directories(parent, ec)) {
@@ -38,6 +39,7 @@ std::unique_ptr<media::VideoEncoder> openVideo(const EncodeOptions& o, int width
 }
 
 std::string partialPath(const std::string& target) {
+  if (target == media::kStdoutPath) return target;  // a pipe has no name to change
   fs::path p(target);
   return (p.parent_path() / (p.stem().string() + ".partial" + p.extension().string())).string();
 }
@@ -45,11 +47,13 @@ std::string partialPath(const std::string& target) {
 std::string describeVideo(const std::string& path, const media::VideoEncoder& video) {
   const media::EncodeSettings& s = video.settings();
   std::error_code ec;
-  const std::uintmax_t bytes = fs::file_size(path, ec);
+  const bool piped = path == media::kStdoutPath;
+  const std::uintmax_t bytes = piped ? 0 : fs::file_size(path, ec);
   char text[512];
   std::snprintf(text, sizeof text, "%s: %" PRId64 " frames (%.2f s at %g fps), %dx%d %s, %s",
-                path.c_str(), video.frames(), double(video.frames()) / s.fps, s.fps, s.width,
-                s.height, s.codec.c_str(), ec ? "?" : humanBytes(bytes).c_str());
+                piped ? "stdout (Matroska)" : path.c_str(), video.frames(),
+                double(video.frames()) / s.fps, s.fps, s.width, s.height, s.codec.c_str(),
+                piped || ec ? "?" : humanBytes(bytes).c_str());
   return text;
 }
 

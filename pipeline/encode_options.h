@@ -11,6 +11,9 @@ namespace flurry::pipeline {
 struct EncodeOptions {
   std::string output, quality = "final", codec, preset;
   int crf = -1;
+  // --transparent: frames without a backdrop, their alpha kept in the video (media::
+  // EncodeSettings::alpha) and the PNGs.
+  bool transparent = false;
   bool draft() const { return quality == "draft"; }
 };
 

@@ -70,6 +70,7 @@ void applyOverrides(const RenderOptions& o, RenderPlan& p) {
   if (o.fps > 0) p.view.fps = o.fps;
   p.simFps = p.view.fps / o.speed;
   if (o.noMsaa) p.view.msaa = false;
+  p.view.transparent = o.video.transparent;
   p.duration = o.duration > 0 ? o.duration : p.scene.model.duration;
   if (o.prewarm >= 0) p.scene.model.prewarm = o.prewarm;
   if (o.threads > 0) p.scene.model.threads = o.threads;
@@ -488,10 +489,22 @@ Status prepareCompare(const RenderOptions& o, RenderPlan& p, const sim::StopToke
   return {};
 }
 
+// --transparent is refused before anything is simulated where its alpha would be lost: a video
+// whose codec has none, or a sheet or --compare (tiles on an opaque frame with gutters).
+Status checkTransparent(const RenderOptions& o) {
+  if (!o.video.transparent) return {};
+  if (!o.sheet.empty() || !o.compare.empty())
+    return badInput("--transparent is for a clip, a still or --frames, not --sheet or --compare");
+  if (isStill(o)) return {};
+  const std::string problem = media::alphaProblem(o.video.output, o.video.codec);
+  return problem.empty() ? Status{} : badInput(problem);
+}
+
 }  // namespace
 
 Result<RenderPlan> planRender(const RenderOptions& o) {
   if (Status ok = checkFromOptions(o); !ok) return ok.error();
+  if (Status ok = checkTransparent(o); !ok) return ok.error();
   scene::LoadOptions loadOptions;
   if (o.seed >= 0) loadOptions.seed = std::uint64_t(o.seed);
   std::optional<bake::BakeManifest> bake;

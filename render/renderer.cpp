@@ -217,7 +217,10 @@ Eigen::Vector2f Renderer::measureSpriteShift() {
 void Renderer::drawBackground(const View& view, const CameraMatrices& cam) {
   // A flat clear, or a vertical gradient drawn as one screen-covering triangle.
   gl_.Disable(GL_BLEND);
-  if (!view.scenery.empty()) {
+  if (view.transparent) {
+    gl_.ClearColor(0, 0, 0, 0);
+    gl_.Clear(GL_COLOR_BUFFER_BIT);
+  } else if (!view.scenery.empty()) {
     GLint target = 0;
     gl_.GetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &target);
     const bool valid = sceneryTexture_ && sceneryDrawn_ == view.scenery &&
@@ -294,12 +297,38 @@ void Renderer::drawScenery(const View& view, const CameraMatrices& cam) {
 
 void Renderer::setBlend(const View& view) {
   // Alpha: c = a src + (1 - a) dst. Additive (sparks): c = a src + dst. Alpha stays opaque.
+  // Transparent: the same colour equations from a target cleared to (0, 0, 0, 0) leave the
+  // colour premultiplied (c = sum of a src over the layers, exactly what the frame over black
+  // is), and the alpha accumulates as coverage, A = a + (1 - a) A_dst, in both modes.
+  // (Straight-alpha blending in GL would need the destination's alpha in the colour factor,
+  // which no blend function gives.)
   gl_.Enable(GL_BLEND);
+  const GLenum srcA = view.transparent ? GL_ONE : GL_ZERO;
+  const GLenum dstA = view.transparent ? GL_ONE_MINUS_SRC_ALPHA : GL_ONE;
   if (view.blend == Blend::Additive)
-    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, GL_ZERO, GL_ONE);
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE, srcA, dstA);
   else
-    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, srcA, dstA);
 }
+
+namespace {
+
+// Premultiplied to straight alpha, as PNG and the video encoders take it. Where additive light
+// or bloom put more colour than coverage (c > A, not a premultiplied colour), the alpha is
+// raised to the brightest channel: the light is emissive, and the straight pixel shown over
+// black gives back the premultiplied one, so the frame over black is the opaque render over a
+// black background (within the rounding of the division).
+void unpremultiply(media::Image& image) {
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4) {
+    std::uint8_t* p = &image.rgba[i];
+    const int a = std::max({int(p[3]), int(p[0]), int(p[1]), int(p[2])});
+    p[3] = std::uint8_t(a);
+    if (a == 0 || a == 255) continue;
+    for (int c = 0; c < 3; ++c) p[c] = std::uint8_t((p[c] * 255 + a / 2) / a);
+  }
+}
+
+}  // namespace
 
 // GL_POINT_SPRITE: a compatibility context's switch (glext.h), absent from glcorearb.h.
 constexpr GLenum kPointSprite = 0x8861;
@@ -405,7 +434,7 @@ void Renderer::drawLines(const std::vector<sim::LineVertex>& lines, const View& 
 }
 
 void Renderer::render(const sim::DrawList& list, const View& view, double time, media::Image& out) {
-  if (view.settledLayer > 0)
+  if (view.settledLayer > 0 && !view.transparent)  // the layer's copy is opaque (layer.frag)
     splitSettled(list, view.settledLayer, layer_);
   else
     layer_.clear();
@@ -446,6 +475,7 @@ void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, cons
   // On the CPU, not as GL passes: llvmpipe took 44 ms a fireworks frame for a quarter-size
   // blur in four full-screen passes (126% of the frame), this 2.7 ms (render/bloom.cpp).
   if (view.bloom.on()) applyBloom(view.bloom, out.rgba.data(), width_, height_, bloom_);
+  if (view.transparent) unpremultiply(out);
 }
 
 double estimateRendererBytes(int width, int height, bool msaa) {

@@ -128,6 +128,9 @@ struct View {
   Blend blend = Blend::Alpha;
   float lineWidth = 1.5f;                                             // px
   Eigen::Vector3f backgroundTop{0, 0, 0}, backgroundBottom{0, 0, 0};  // equal: flat colour
+  // No backdrop (`flurry render --transparent`): cleared to alpha 0, no gradient, no scenery, no
+  // settled layer; frames come back with straight alpha (Renderer::render).
+  bool transparent = false;
   // With [render.camera], the scene's; without, unset (a default Camera) until the render fits it
   // to the whole clip (pipeline::prepareRender, scene::frameWholeClip).
   Camera camera;

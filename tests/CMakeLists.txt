@@ -102,8 +102,8 @@ target_compile_definitions(flurry_camera_tests PRIVATE FLURRY_SOURCE_DIR="${PROJ
 gtest_discover_tests(flurry_camera_tests PROPERTIES LABELS pixels ENVIRONMENT "${test_environment}")
 
 # Video: encode with media::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.
-add_executable(flurry_video_tests media/encoder_test.cpp cli/video_command_test.cpp
-                                  pipeline/draft_flakes_test.cpp)
+add_executable(flurry_video_tests media/encoder_test.cpp media/transparent_video_test.cpp
+                                  cli/video_command_test.cpp pipeline/draft_flakes_test.cpp)
 target_include_directories(flurry_video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_video_tests PRIVATE flurry_media PkgConfig::FFMPEG GTest::gtest_main
                                                  flurry_warnings)

@@ -122,26 +122,32 @@ TEST_F(VideoCommand, RenderHelpListsEveryOptionWithItsDefault) {
         "--preset TEXT=by --quality", "--codec TEXT=by extension", "--frames TEXT=none",
         "--width INT", "--height INT", "--fps FLOAT", "--duration FLOAT", "--prewarm FLOAT",
         "--frame-range TEXT=all", "--seed INT", "--gl TEXT:{auto,osmesa,egl}=auto", "--threads INT",
-        "--no-msaa", "-q,--quiet"})
+        "--no-msaa", "--transparent", "-q,--quiet"})
     EXPECT_NE(r.output.find(option), std::string::npos) << option << "\n" << r.output;
 }
 
 // The help texts name every container of the table (media/video.h).
 TEST_F(VideoCommand, HelpTextsNameEveryVideoContainer) {
   const std::pair<const char*, const char*> helps[] = {
-      {"render --help", "Video file: .mp4 (H.264), .webm (VP9) or .gif; or one still, .png (--at)"},
-      {"encode --help", "Video file: .mp4 (H.264), .webm (VP9) or .gif (required)"}};
+      {"render --help",
+       "Video file: .mp4 (H.264), .webm (VP9), .mov (ProRes 4444), .mkv (H.264 or VP9) or .gif; "
+       "or one still, .png (--at)"},
+      {"encode --help",
+       "Video file: .mp4 (H.264), .webm (VP9), .mov (ProRes 4444), .mkv (H.264 or VP9) or .gif "
+       "(required)"}};
   for (auto [command, output] : helps) {
     auto r = runFlurry(command);
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find(output), std::string::npos) << command << "\n" << r.output;
     EXPECT_NE(r.output.find("Encoder: libx264 or libx265 (.mp4), libvpx-vp9 or libvpx (.webm), "
+                            "prores_ks (.mov), libx264 or libx265 or libvpx-vp9 or libvpx (.mkv), "
                             "gif (.gif)"),
               std::string::npos)
         << command << "\n"
         << r.output;
   }
-  EXPECT_NE(runFlurry("--help").output.find("render it to a video (.mp4, .webm, .gif) and/or"),
+  EXPECT_NE(runFlurry("--help").output.find(
+                "render it to a video (.mp4, .webm, .mov, .mkv, .gif) and/or"),
             std::string::npos);
 }
 
@@ -233,7 +239,8 @@ TEST_F(VideoCommand, EncodeOfAFolderThatIsNotThereSaysSo) {
 TEST_F(VideoCommand, BadOutputsAreClearErrors) {
   auto r = runFlurry("render " + kScene + kSmall + "-q -o " + path("clip.avi"));
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("unknown video extension; use one of .mp4 (H.264), .webm (VP9), .gif"),
+  EXPECT_NE(r.output.find("unknown video extension; use one of .mp4 (H.264), .webm (VP9), .mov "
+                          "(ProRes 4444), .mkv (H.264 or VP9), .gif"),
             std::string::npos)
       << r.output;
   r = runFlurry("render " + kScene + kSmall + "-q -o " + path("clip.mp4") + " --codec libvpx-vp9");

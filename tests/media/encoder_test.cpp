@@ -300,11 +300,14 @@ TEST(YuvDither, RoundsWithoutBiasOverTheLevelsItsAmplitudeReaches) {
 
 // The messages and help texts read the container table; these are their words.
 TEST(VideoContainers, ListsAndTheExtensionCheckReadTheTable) {
-  EXPECT_EQ(videoExtensionList(), ".mp4 (H.264), .webm (VP9), .gif");
-  EXPECT_EQ(videoExtensionList(" or "), ".mp4 (H.264), .webm (VP9) or .gif");
-  EXPECT_EQ(videoExtensions(" or "), ".mp4, .webm or .gif");
+  EXPECT_EQ(videoExtensionList(),
+            ".mp4 (H.264), .webm (VP9), .mov (ProRes 4444), .mkv (H.264 or VP9), .gif");
+  EXPECT_EQ(videoExtensionList(" or "),
+            ".mp4 (H.264), .webm (VP9), .mov (ProRes 4444), .mkv (H.264 or VP9) or .gif");
+  EXPECT_EQ(videoExtensions(" or "), ".mp4, .webm, .mov, .mkv or .gif");
   EXPECT_EQ(videoCodecList(),
-            "libx264 or libx265 (.mp4), libvpx-vp9 or libvpx (.webm), gif (.gif)");
+            "libx264 or libx265 (.mp4), libvpx-vp9 or libvpx (.webm), prores_ks (.mov), libx264 "
+            "or libx265 or libvpx-vp9 or libvpx (.mkv), gif (.gif)");
   for (const VideoContainer& c : kVideoContainers) {
     const std::string name(c.name);
     EXPECT_EQ(containerFor("out/clip." + name), name);
@@ -314,6 +317,7 @@ TEST(VideoContainers, ListsAndTheExtensionCheckReadTheTable) {
     ASSERT_FALSE(codecsFor(name).empty()) << name;
     EXPECT_EQ(codecsFor(name).front(), c.codecs[0]) << name;  // the default
   }
+  EXPECT_EQ(containerFor("-"), "mkv");  // stdout
   EXPECT_EQ(containerFor("clip.avi"), "");
   EXPECT_EQ(containerFor("clip.png"), "");
   EXPECT_TRUE(codecsFor("avi").empty());
@@ -345,7 +349,9 @@ TEST(VideoContainers, DocsCommandsNamesEachContainerAndItsCodecs) {
 TEST_F(Encoder, BadExtensionCodecOrPresetListsTheValidOnes) {
   std::string error;
   EXPECT_FALSE(VideoEncoder::open((dir_ / "clip.avi").string(), settingsFor(64, 64, 30), error));
-  EXPECT_NE(error.find(".mp4 (H.264), .webm (VP9), .gif"), std::string::npos) << error;
+  EXPECT_NE(error.find(".mp4 (H.264), .webm (VP9), .mov (ProRes 4444), .mkv (H.264 or VP9), .gif"),
+            std::string::npos)
+      << error;
   EncodeSettings s = settingsFor(64, 64, 30);
   s.codec = "libx264";
   EXPECT_FALSE(VideoEncoder::open((dir_ / "clip.webm").string(), s, error));

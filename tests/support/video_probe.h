@@ -23,6 +23,9 @@ namespace flurry::test {
 struct VideoInfo {
   bool opened = false;
   std::string error, container, codec, pixelFormat;
+  // The first decoded frame's pixel format: for VP9 with alpha "yuva420p" where the stream's
+  // parameters say "yuv420p" (the alpha is not in the VP9 stream itself).
+  std::string decodedFormat;
   int width = 0, height = 0;
   std::int64_t frames = 0;     // decoded
   double streamDuration = 0;   // s, from the stream (or the container when the stream has none)
@@ -76,7 +79,13 @@ inline VideoInfo probeVideo(const std::string& path,
                             ? double(stream->duration) * av_q2d(stream->time_base)
                             : double(format->duration) / AV_TIME_BASE;
 
-  const AVCodec* decoder = avcodec_find_decoder(par->codec_id);
+  // VP9's alpha rides beside each frame (Matroska's BlockAdditional, the track's AlphaMode):
+  // FFmpeg's own vp9 decoder drops it, libvpx's decodes it (as `ffmpeg -c:v libvpx-vp9 -i`).
+  const AVDictionaryEntry* alphaMode = av_dict_get(stream->metadata, "alpha_mode", nullptr, 0);
+  const AVCodec* decoder = nullptr;
+  if (par->codec_id == AV_CODEC_ID_VP9 && alphaMode && std::string(alphaMode->value) == "1")
+    decoder = avcodec_find_decoder_by_name("libvpx-vp9");
+  if (!decoder) decoder = avcodec_find_decoder(par->codec_id);
   AVCodecContext* ctx = avcodec_alloc_context3(decoder);
   avcodec_parameters_to_context(ctx, par);
   avcodec_open2(ctx, decoder, nullptr);
@@ -86,7 +95,10 @@ inline VideoInfo probeVideo(const std::string& path,
   media::Image rgba(par->width, par->height);
   auto receive = [&] {
     while (avcodec_receive_frame(ctx, frame) >= 0) {
-      ++info.frames;
+      if (info.frames++ == 0) {
+        const char* decoded = av_get_pix_fmt_name(AVPixelFormat(frame->format));
+        info.decodedFormat = decoded ? decoded : "";
+      }
       if (onLuma) {
         Plane y{frame->width, frame->height, {}};
         for (int row = 0; row < y.height; ++row)
