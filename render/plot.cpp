@@ -31,6 +31,9 @@ void blendPixel(media::Image& image, int x, int y, const Eigen::Vector4f& c, flo
   std::uint8_t* p = image.pixel(x, y);
   for (int k = 0; k < 3; ++k)
     p[k] = std::uint8_t(std::lround(c[k] * 255.0f * a + float(p[k]) * (1.0f - a)));
+  // The coverage goes into the alpha as the text's does (render/text.cpp): on an opaque frame it
+  // stays 255, on a --transparent one the chart shows where the frame has no particle.
+  p[3] = std::uint8_t(std::lround(255.0f * a + float(p[3]) * (1.0f - a)));
 }
 
 // A tick step of 1, 2 or 5 times a power of ten giving 2 to `most` ticks over [lo, hi] (`most`

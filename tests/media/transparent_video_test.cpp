@@ -260,6 +260,21 @@ TEST_F(TransparentRender, StdoutGetsOnlyTheMatroskaStream) {
       << err;
 }
 
+// The overlays are drawn after the read-back, with their coverage in the alpha: a plot's box (85%
+// black) and a --title box show on a transparent frame. The plot golden's scene has two charts
+// in the right-hand corners; its pixel (300, 10) is inside the top one's box, (2, 90) is sky.
+TEST_F(TransparentRender, PlotsAndTitlesShowOnATransparentFrame) {
+  const std::string scene = std::string(FLURRY_SOURCE_DIR) + "/tests/render/scenes/plot.toml";
+  ASSERT_EQ(runFlurry("render " + scene + kSmall + "--at 2.5 -q --transparent --title T -o " +
+                      path("p.png"))
+                .status,
+            0);
+  const Image image = readPng(path("p.png"));
+  EXPECT_EQ(image.pixel(2, 90)[3], 0);
+  EXPECT_GE(image.pixel(300, 10)[3], 216);  // the box's 0.85 of 255, less a step of rounding
+  EXPECT_GE(image.pixel(160, 4)[3], 139);   // the title's box, 0.55 of 255, less a step
+}
+
 // --transparent where the alpha would be lost is refused before anything is simulated, saying
 // which outputs carry alpha; with no -o the default output is .webm, which does.
 TEST_F(TransparentRender, OutputsWithoutAlphaAreRefused) {
