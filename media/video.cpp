@@ -1,6 +1,7 @@
 // H.264 and VP9 (in MP4, WebM, Matroska): RGBA -> sws_scale (BT.709 matrix, limited range) ->
 // yuv420p16 (yuva420p16 with alpha) -> dither -> yuv420p (yuva420p) -> avcodec_send_frame /
-// avcodec_receive_packet -> muxer. ProRes (MOV): RGBA -> sws_scale -> yuv444p10le (yuva444p10le).
+// avcodec_receive_packet -> muxer. ProRes (MOV): RGBA -> sws_scale -> yuv444p10le (yuva444p10le)
+// -> the same.
 // GIF lives in video_gif.cpp.
 #include "media/video.h"
 
@@ -68,23 +69,34 @@ class YuvEncoder final : public VideoEncoder {
     av_frame_free(&wide_);
   }
 
+  // What the encoder takes: yuv420p (yuva420p with alpha) for H.264 and VP9, yuv444p10le
+  // (yuva444p10le) for ProRes 4444.
+  static AVPixelFormat outputFormat(const EncodeSettings& s) {
+    if (s.codec == "prores_ks") return s.alpha ? AV_PIX_FMT_YUVA444P10LE : AV_PIX_FMT_YUV444P10LE;
+    return s.alpha ? AV_PIX_FMT_YUVA420P : AV_PIX_FMT_YUV420P;
+  }
+
   bool init(std::string& error) {
     const EncodeSettings& s = settings_;
-    yuv_ = allocFrame(s.alpha ? AV_PIX_FMT_YUVA420P : AV_PIX_FMT_YUV420P, s);
-    wide_ = allocFrame(s.alpha ? AV_PIX_FMT_YUVA420P16 : AV_PIX_FMT_YUV420P16, s);
-    if (!yuv_ || !wide_) return fail("out of memory", error);
+    yuv_ = allocFrame(outputFormat(s), s);
+    // The 8-bit formats go through 16 bits and the dither; ProRes' 10 bits take swscale's output
+    // as it is (a dither would add nothing at 10 bits).
+    const bool dithered = s.codec != "prores_ks";
+    if (dithered) wide_ = allocFrame(s.alpha ? AV_PIX_FMT_YUVA420P16 : AV_PIX_FMT_YUV420P16, s);
+    if (!yuv_ || (dithered && !wide_)) return fail("out of memory", error);
     // Area averaging when draft halves the size; bilinear otherwise (only the chroma is
     // resampled then). The source is full-range RGB; the destination gets the BT.709 matrix in
     // limited (MPEG) range, the tags written by the muxer. swscale writes 16 bits a sample so
     // that the averaging and the matrix keep their fractions for the dither to round.
     const int flags = s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR;
     sws_ = sws_getContext(s.inputWidth, s.inputHeight, AV_PIX_FMT_RGBA, s.width, s.height,
-                          AVPixelFormat(wide_->format), flags, nullptr, nullptr, nullptr);
-    if (!sws_) return fail("swscale cannot convert RGBA to yuv420p at this size", error);
+                          AVPixelFormat(scaled()->format), flags, nullptr, nullptr, nullptr);
+    if (!sws_)
+      return fail("swscale cannot convert RGBA to the encoder's format at this size", error);
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
     const double amplitude = yuvDitherAmplitude(s.quality);
-    for (int plane = 0; plane < 3; ++plane)
+    for (int plane = 0; dithered && plane < 3; ++plane)
       dither_.emplace_back(plane, plane ? s.width / 2 : s.width, plane ? s.height / 2 : s.height,
                            amplitude);
     return true;
@@ -94,11 +106,11 @@ class YuvEncoder final : public VideoEncoder {
     if (av_frame_make_writable(yuv_) < 0) return fail("out of memory", error);
     const std::uint8_t* src[1] = {frame.rgba.data()};
     const int srcStride[1] = {4 * frame.width};
-    sws_scale(sws_, src, srcStride, 0, frame.height, wide_->data, wide_->linesize);
-    for (int plane = 0; plane < 3; ++plane)
+    sws_scale(sws_, src, srcStride, 0, frame.height, scaled()->data, scaled()->linesize);
+    for (std::size_t plane = 0; plane < dither_.size(); ++plane)
       dither_[plane].apply(reinterpret_cast<const std::uint16_t*>(wide_->data[plane]),
                            wide_->linesize[plane] / 2, yuv_->data[plane], yuv_->linesize[plane]);
-    if (settings_.alpha) roundAlpha();
+    if (wide_ && settings_.alpha) roundAlpha();
     yuv_->pts = frames_;
     if (!muxer_->send(yuv_, error)) return false;
     ++frames_;
@@ -114,6 +126,7 @@ class YuvEncoder final : public VideoEncoder {
     error = message;
     return false;
   }
+  AVFrame* scaled() const { return wide_ ? wide_ : yuv_; }  // what swscale writes
   // The alpha plane is rounded, not dithered: a transparent background must stay exactly 0 (and
   // an opaque particle 255), which noise of +-2 steps would not leave it.
   void roundAlpha() {
@@ -137,68 +150,8 @@ class YuvEncoder final : public VideoEncoder {
   std::unique_ptr<Muxer> muxer_;
   SwsContext* sws_ = nullptr;
   AVFrame* yuv_ = nullptr;
-  AVFrame* wide_ = nullptr;
+  AVFrame* wide_ = nullptr;  // null: no dither (ProRes)
   std::vector<PlaneDither> dither_;
-};
-
-// ProRes 4444: 10 bits a sample, 4:4:4, so swscale converts straight into the encoder's format;
-// a dither (the 8-bit codecs' answer to banding) would add nothing at 10 bits.
-class ProResEncoder final : public VideoEncoder {
- public:
-  ProResEncoder(const EncodeSettings& settings, std::unique_ptr<Muxer> muxer)
-      : VideoEncoder(settings), muxer_(std::move(muxer)) {}
-  ~ProResEncoder() override {
-    sws_freeContext(sws_);
-    av_frame_free(&frame_);
-  }
-
-  bool init(std::string& error) {
-    const EncodeSettings& s = settings_;
-    frame_ = av_frame_alloc();
-    if (!frame_) return fail(error);
-    frame_->format = proResFormat(s);
-    frame_->width = s.width;
-    frame_->height = s.height;
-    if (av_frame_get_buffer(frame_, 0) < 0) return fail(error);
-    const int flags = s.width < s.inputWidth ? SWS_AREA : SWS_BILINEAR;
-    sws_ = sws_getContext(s.inputWidth, s.inputHeight, AV_PIX_FMT_RGBA, s.width, s.height,
-                          AVPixelFormat(frame_->format), flags, nullptr, nullptr, nullptr);
-    if (!sws_) {
-      error = "swscale cannot convert RGBA to ProRes' format at this size";
-      return false;
-    }
-    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    sws_setColorspaceDetails(sws_, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
-    return true;
-  }
-
-  static AVPixelFormat proResFormat(const EncodeSettings& s) {
-    return s.alpha ? AV_PIX_FMT_YUVA444P10LE : AV_PIX_FMT_YUV444P10LE;
-  }
-
-  bool encodeFrame(const Image& frame, std::string& error) override {
-    if (av_frame_make_writable(frame_) < 0) return fail(error);
-    const std::uint8_t* src[1] = {frame.rgba.data()};
-    const int srcStride[1] = {4 * frame.width};
-    sws_scale(sws_, src, srcStride, 0, frame.height, frame_->data, frame_->linesize);
-    frame_->pts = frames_;
-    if (!muxer_->send(frame_, error)) return false;
-    ++frames_;
-    return true;
-  }
-
-  bool close(const std::string& path, std::string& error) override {
-    return muxer_->finish(path, error);
-  }
-
- private:
-  static bool fail(std::string& error) {
-    error = "out of memory";
-    return false;
-  }
-  std::unique_ptr<Muxer> muxer_;
-  SwsContext* sws_ = nullptr;
-  AVFrame* frame_ = nullptr;
 };
 
 // Codec options by quality: x264 veryfast/CRF 23 (draft) and slow/CRF 19 tuned for SSIM
@@ -402,17 +355,8 @@ std::unique_ptr<VideoEncoder> VideoEncoder::open(const std::string& path,
   MuxerOptions options = codecOptions(s);
   options.threadNice = s.threadNice;
   if (container == "mp4") options.format["movflags"] = "+faststart";  // index first: streams
-  if (s.codec == "prores_ks") {
-    auto muxer = Muxer::open(path, container, s.codec, s.width, s.height,
-                             ProResEncoder::proResFormat(s), s.fps, options, error);
-    if (!muxer) return nullptr;
-    auto encoder = std::make_unique<ProResEncoder>(s, std::move(muxer));
-    if (!encoder->init(error)) return nullptr;
-    return encoder;
-  }
-  auto muxer =
-      Muxer::open(path, container, s.codec, s.width, s.height,
-                  s.alpha ? AV_PIX_FMT_YUVA420P : AV_PIX_FMT_YUV420P, s.fps, options, error);
+  auto muxer = Muxer::open(path, container, s.codec, s.width, s.height, YuvEncoder::outputFormat(s),
+                           s.fps, options, error);
   if (!muxer) return nullptr;
   auto encoder = std::make_unique<YuvEncoder>(s, std::move(muxer));
   if (!encoder->init(error)) return nullptr;

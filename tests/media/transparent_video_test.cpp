@@ -71,38 +71,32 @@ class AlphaVideo : public flurry::test::TempDirTest {
   }
 };
 
-// VP9 keeps alpha as a second stream beside each frame; decoded with libvpx it comes back as
-// yuva420p. Tolerances: the background and the opaque square are flat 0 and 255, which VP9 at CRF
-// 30 codes without error (0 and 255 exactly, measured); 4 steps for the half square allows the
-// quantiser's error on a flat 128 (measured: 0).
-TEST_F(AlphaVideo, WebmVp9KeepsTheFramesAlpha) {
-  ASSERT_EQ(encodeSquares(path("a.webm"), "", 12), "");
-  test::VideoInfo info;
-  const Alphas a = decodeAlphas(path("a.webm"), info);
-  ASSERT_TRUE(info.opened) << info.error;
-  EXPECT_EQ(info.codec, "vp9");
-  EXPECT_EQ(info.decodedFormat, "yuva420p");
-  EXPECT_EQ(info.frames, 12);
-  EXPECT_EQ(a.background, 0);
-  EXPECT_EQ(a.opaque, 255);
-  EXPECT_LE(a.halfError, 4);
-}
-
-// ProRes 4444 in MOV: prores_ks writes 10-bit yuva444p10le, FFmpeg's decoder gives it back at 12
-// bits (yuva444p12le). Its alpha is coded losslessly: 0 and 255 exact; 128 within 1 step, the
-// roundings 8 -> 10 bits (swscale), 12 -> 8 bits (the probe's conversion).
-TEST_F(AlphaVideo, MovProRes4444KeepsTheFramesAlpha) {
-  ASSERT_EQ(encodeSquares(path("a.mov"), "", 6), "");
-  test::VideoInfo info;
-  const Alphas a = decodeAlphas(path("a.mov"), info);
-  ASSERT_TRUE(info.opened) << info.error;
-  EXPECT_NE(info.container.find("mov"), std::string::npos) << info.container;
-  EXPECT_EQ(info.codec, "prores");
-  EXPECT_EQ(info.decodedFormat, "yuva444p12le");
-  EXPECT_EQ(info.frames, 6);
-  EXPECT_EQ(a.background, 0);
-  EXPECT_EQ(a.opaque, 255);
-  EXPECT_LE(a.halfError, 1);
+// Each encoder that keeps alpha, decoded: the background and the opaque square are flat 0 and
+// 255, coded exactly by both; the half square's 128 within a tolerance each.
+// - VP9 (.webm) keeps alpha as a second stream beside each frame; decoded with libvpx it comes
+//   back as yuva420p. 4 steps allow the quantiser's error at CRF 30 on a flat 128 (measured: 0).
+// - ProRes 4444 (.mov): prores_ks writes yuva444p10le, FFmpeg's decoder gives it back at 12
+//   bits. Its alpha is lossless; 1 step for the roundings 8 -> 10 bits (swscale) and 12 -> 8
+//   bits (the probe's conversion).
+TEST_F(AlphaVideo, WebmVp9AndMovProRes4444KeepTheFramesAlpha) {
+  const struct {
+    const char *file, *container, *codec, *decoded;
+    int halfTolerance;
+  } outputs[] = {{"a.webm", "matroska,webm", "vp9", "yuva420p", 4},
+                 {"a.mov", "mov,mp4,m4a,3gp,3g2,mj2", "prores", "yuva444p12le", 1}};
+  for (const auto& o : outputs) {
+    ASSERT_EQ(encodeSquares(path(o.file), "", 12), "") << o.file;
+    test::VideoInfo info;
+    const Alphas a = decodeAlphas(path(o.file), info);
+    ASSERT_TRUE(info.opened) << info.error;
+    EXPECT_EQ(info.container, o.container);
+    EXPECT_EQ(info.codec, o.codec);
+    EXPECT_EQ(info.decodedFormat, o.decoded);
+    EXPECT_EQ(info.frames, 12) << o.file;
+    EXPECT_EQ(a.background, 0) << o.file;
+    EXPECT_EQ(a.opaque, 255) << o.file;
+    EXPECT_LE(a.halfError, o.halfTolerance) << o.file;
+  }
 }
 
 // Without alpha, .mov is ProRes 4444 with no alpha plane.
