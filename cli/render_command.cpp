@@ -227,8 +227,11 @@ Status settlePlan(pipeline::RenderOptions& o, pipeline::RenderPlan& p,
     o.video.output = (fs::path("out") / (fs::path(o.scene).stem().string() +
                                          (o.video.transparent ? ".webm" : ".mp4")))
                          .string();
+  // A pipe (-o -) has no folder for the cache: method = "auto" is chosen again each time.
   const std::string cache = !o.frames.empty() ? (fs::path(o.frames) / "method.json").string()
-                                              : o.video.output + ".method.json";
+                            : o.video.output == media::kStdoutPath
+                                ? ""
+                                : o.video.output + ".method.json";
   const double start = p.scene.model.prewarm;
   return pipeline::settleRender(o, p, cache, interrupted,
                                 [&](std::int64_t k, std::int64_t n, double t) {

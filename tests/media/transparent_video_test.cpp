@@ -269,6 +269,23 @@ TEST_F(TransparentRender, PlotsAndTitlesShowOnATransparentFrame) {
   EXPECT_GE(image.pixel(160, 4)[3], 139);   // the title's box, 0.55 of 255, less a step
 }
 
+// method = "auto" through a pipe: the choice is made and not cached (there is no output file
+// to put "FILE.method.json" beside; it was "-.method.json" in the working folder).
+TEST_F(TransparentRender, AnAutoMethodThroughAPipeLeavesNoCacheFile) {
+  std::ofstream(path("s.toml")) << "dimension = 2\nduration = 1.0\ndt = 0.5\nmethod = \"auto\"\n"
+                                   "tolerance = 1e-3\n[[particle]]\nposition = [-2, 0]\n"
+                                   "velocity = [0, 3]\nmass = 1\n";
+  const auto r = runShell("cd " + dir_.string() + " && " + FLURRY_BINARY +
+                          " render s.toml --width 64 --height 64 --duration 0.2 -q -o - 2>err "
+                          "> o.mkv");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_EQ(probeVideo(path("o.mkv")).frames, 6);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir_)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"err", "o.mkv", "s.toml"}));
+}
+
 // --transparent where the alpha would be lost is refused before anything is simulated, saying
 // which outputs carry alpha; with no -o the default output is .webm, which does.
 TEST_F(TransparentRender, OutputsWithoutAlphaAreRefused) {
