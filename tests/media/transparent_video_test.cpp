@@ -149,8 +149,11 @@ const std::string kSmall = " --width 320 --height 180 ";
 class TransparentRender : public AlphaVideo {
  protected:
   // demo_burst with a black background and no collider (whose scenery would be drawn under the
-  // particles), in blend mode `blend`: its ordinary render is the transparent one over black.
-  std::string blackScene(const std::string& blend) const {
+  // particles), in blend mode `blend` ("bloom": additive with a strong bloom): its ordinary
+  // render is the transparent one over black.
+  std::string blackScene(const std::string& variant) const {
+    const bool bloom = variant == "bloom";
+    const std::string blend = bloom ? "additive" : variant;
     std::ifstream in(kScene);
     std::string text((std::istreambuf_iterator<char>(in)), {});
     text = std::regex_replace(text, std::regex(R"(\[\[collider\]\][^\[]*)"), "");
@@ -158,7 +161,8 @@ class TransparentRender : public AlphaVideo {
                               "background_$1 = [0, 0, 0]");
     text =
         std::regex_replace(text, std::regex(R"(blend = "additive")"), "blend = \"" + blend + "\"");
-    const std::string file = path("black_" + blend + ".toml");
+    if (bloom) text += "\n[render.bloom]\nstrength = 4.0\nthreshold = 0.2\n";
+    const std::string file = path("black_" + variant + ".toml");
     std::ofstream(file) << text;
     return file;
   }
@@ -174,10 +178,11 @@ class TransparentRender : public AlphaVideo {
 // background: the colour GL leaves is premultiplied, and the straight colour written is
 // round(c 255 / a), which gives c back to within 1 step (the division's rounding is at most half
 // a step of the straight value, a / 510 <= 0.5 of the premultiplied one, plus the final
-// rounding). Both blend modes; additive piles more light than coverage, where the alpha is the
-// brightest channel. The background is alpha 0, and there are particles.
+// rounding). Both blend modes, and bloom: additive light and glow pile more colour than
+// coverage, where the alpha is the brightest channel. The background is alpha 0, and there are
+// particles.
 TEST_F(TransparentRender, AStillOverBlackIsTheOpaqueRenderOnBlack) {
-  for (const std::string blend : {"additive", "alpha"}) {
+  for (const std::string blend : {"additive", "alpha", "bloom"}) {
     const std::string scene = blackScene(blend);
     const std::string args = "render " + scene + kSmall + "--at 1 -q -o ";
     ASSERT_EQ(runFlurry(args + path("t.png") + " --transparent").status, 0);
@@ -194,7 +199,7 @@ TEST_F(TransparentRender, AStillOverBlackIsTheOpaqueRenderOnBlack) {
     }
     EXPECT_LE(worst, 1) << blend;
     EXPECT_EQ(t.pixel(0, 0)[3], 0) << blend;
-    EXPECT_GT(transparent, int(t.rgba.size() / 8)) << blend;  // most of the frame is sky
+    EXPECT_GT(transparent, int(t.rgba.size() / 8)) << blend;  // half the frame, at least, is sky
     EXPECT_GT(covered, 500) << blend;                         // 4,096 particles
   }
 }
