@@ -611,7 +611,7 @@ bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p) {
 }
 
 bool encoderHalvesDraft(const RenderOptions& o) {
-  return o.video.draft() && !o.video.output.empty() && o.frames.empty() &&
+  return o.video.draft() && !o.video.output.empty() && o.frames.empty() && !o.video.transparent &&
          fs::path(o.video.output).extension() != ".png";
 }
 

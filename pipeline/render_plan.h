@@ -111,7 +111,9 @@ bake::ChunkRecord chunkIdentity(const RenderOptions& o, const RenderPlan& p);
 // A draft video with no --frames: drawn at the full size and halved by the encoder's area
 // average, which keeps 96% of snow's falling flakes where drawing at half the size kept 84%
 // before the encoder (sub-pixel flakes at 640x360 fall under a pixel's coverage), for ~7% more
-// CPU (docs/performance.md, 2026-12-22). Frames, stills and sheets are drawn at the draft size.
+// CPU (docs/performance.md, 2026-12-22). Frames, stills and sheets are drawn at the draft size,
+// and so is a --transparent video: swscale averages straight alpha's colours with the
+// transparent pixels' black, which would darken every edge and every sub-pixel flake.
 bool encoderHalvesDraft(const RenderOptions& o);
 
 // -o FILE.png without --sheet: one frame.

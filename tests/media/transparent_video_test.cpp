@@ -235,6 +235,27 @@ TEST_F(TransparentRender, WebmMovAndAPipeCarryTheAlpha) {
   }
 }
 
+// A draft --transparent video is drawn at the draft size, as its still is, not halved by the
+// encoder (whose averaging of straight colours with the transparent black would darken a
+// sub-pixel particle's colour as well as thin its alpha). The ProRes frame's alpha is the
+// still's to within 2 steps (10-bit coding and the roundings); drawn at full size and halved by
+// the encoder, a particle pixel's differed by 90 steps (measured).
+TEST_F(TransparentRender, ADraftVideosAlphaIsItsStills) {
+  const std::string base = "render " + kScene + kSmall + "--quality draft -q --transparent ";
+  ASSERT_EQ(runFlurry(base + "--duration 0.5 -o " + path("d.mov")).status, 0);
+  ASSERT_EQ(runFlurry(base + "--duration 0.5 --at 0.4667 -o " + path("d.png")).status, 0);
+  const Image still = readPng(path("d.png"));
+  int worst = 0, k = 0;
+  const auto info = probeVideo(path("d.mov"), [&](const Image& f) {
+    if (k++ != 14) return;
+    for (std::size_t i = 3; i < f.rgba.size(); i += 4)
+      worst = std::max(worst, std::abs(int(f.rgba[i]) - int(still.rgba[i])));
+  });
+  EXPECT_EQ(info.width, 160);
+  EXPECT_EQ(info.frames, 15);
+  EXPECT_LE(worst, 2);
+}
+
 // -o - writes Matroska to stdout and nothing else there: no file, no temporary; the summary
 // goes to stderr, naming stdout.
 TEST_F(TransparentRender, StdoutGetsOnlyTheMatroskaStream) {
