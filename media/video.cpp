@@ -314,7 +314,7 @@ std::string videoCodecList() {
 }
 
 std::string alphaOutputList() {
-  return ".webm (VP9), .mov (ProRes 4444), .mkv or -o - with --codec libvpx-vp9, or PNG (a still, "
+  return ".webm (VP9), .mov (ProRes 4444), .mkv or -o - (VP9), or PNG (a still, "
          "--frames)";
 }
 

@@ -41,7 +41,7 @@ inline constexpr std::array<std::string_view, 2> kAlphaCodecs = {"libvpx-vp9", "
 // "-": the video goes to stdout, as Matroska, for a pipe (`flurry render -o - | ffplay -`).
 inline constexpr std::string_view kStdoutPath = "-";
 // What carries alpha, for messages and the help: ".webm (VP9), .mov (ProRes 4444), .mkv or
-// -o - with --codec libvpx-vp9, or PNG (a still, --frames)".
+// -o - (VP9), or PNG (a still, --frames)".
 std::string alphaOutputList();
 // Why `path` (with `codec`, empty: the container's default) cannot keep alpha; empty if it can,
 // or if the path is no video at all (checked when it is opened).

@@ -99,12 +99,19 @@ TEST_F(AlphaVideo, WebmVp9AndMovProRes4444KeepTheFramesAlpha) {
   }
 }
 
-// Without alpha, .mov is ProRes 4444 with no alpha plane.
+// Without alpha, .mov is ProRes 4444 with no alpha plane; --crf is refused.
 TEST_F(AlphaVideo, MovWithoutAlphaIsYuv444) {
   ASSERT_EQ(encodeSquares(path("o.mov"), "", 3, false), "");
   const auto info = probeVideo(path("o.mov"));
   EXPECT_EQ(info.decodedFormat, "yuv444p12le");
   EXPECT_EQ(info.frames, 3);
+  EncodeSettings s;
+  s.inputWidth = 64, s.inputHeight = 64, s.crf = 20;  // x264's and VP9's options: not ProRes'
+  std::string error;
+  EXPECT_FALSE(VideoEncoder::open(path("c.mov"), s, error));
+  EXPECT_EQ(error,
+            "--crf and --preset do not apply to ProRes (.mov): profile 4444 at its own "
+            "quantiser");
 }
 
 // Matroska takes each codec of .mp4 and .webm; with alpha its default is VP9.
@@ -134,7 +141,7 @@ TEST_F(AlphaVideo, AlphaIntoAnOutputWithoutItIsRefusedWithTheList) {
        {std::pair{"a.mp4", ""}, {"a.gif", ""}, {"a.mkv", "libx264"}, {"a.webm", "libvpx"}}) {
     const std::string error = encodeSquares(path(file), codec, 1);
     EXPECT_NE(error.find("has no alpha; --transparent needs .webm (VP9), .mov (ProRes 4444), "
-                         ".mkv or -o - with --codec libvpx-vp9, or PNG"),
+                         ".mkv or -o - (VP9), or PNG"),
               std::string::npos)
         << file << ": " << error;
   }
@@ -319,7 +326,7 @@ TEST_F(TransparentRender, OutputsWithoutAlphaAreRefused) {
   auto r = runFlurry(base + "-o " + path("c.mp4"));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.output.find("c.mp4: libx264 has no alpha; --transparent needs .webm (VP9), .mov "
-                          "(ProRes 4444), .mkv or -o - with --codec libvpx-vp9, or PNG"),
+                          "(ProRes 4444), .mkv or -o - (VP9), or PNG"),
             std::string::npos)
       << r.output;
   r = runFlurry(base + "-o - --codec libx264");
