@@ -64,6 +64,7 @@ CameraMatrices cameraMatrices(const Camera& camera, int width, int height, doubl
     out.pixelsPerUnit = float(height) / (2 * hh);
   }
   out.viewProjection = projection * view;
+  out.eye = eye;
   return out;
 }
 

@@ -12,6 +12,7 @@ namespace flurry::render {
 struct CameraMatrices {
   Eigen::Matrix4f viewProjection;
   float pixelsPerUnit;
+  Eigen::Vector3f eye;  // the camera's position at t (its orbit applied)
 };
 CameraMatrices cameraMatrices(const Camera& camera, int width, int height, double t);
 

@@ -285,6 +285,7 @@ void Renderer::drawScenery(const View& view, const CameraMatrices& cam) {
   gl_.Uniform3f(at("uGridColor"), s.gridColor.x(), s.gridColor.y(), s.gridColor.z());
   gl_.Uniform1f(at("uGridSpacing"), s.gridSpacing);
   gl_.Uniform1f(at("uFade"), s.fade);
+  gl_.Uniform1f(at("uFog"), s.fog);
   gl_.Uniform3f(at("uBallColor"), s.ballColor.x(), s.ballColor.y(), s.ballColor.z());
   const Eigen::Vector3f light = sceneryLight(view.camera);
   gl_.Uniform3f(at("uLight"), light.x(), light.y(), light.z());
@@ -337,6 +338,12 @@ void Renderer::drawPoints(const std::vector<sim::PointVertex>& points, const Cam
     gl_.Uniform1f(gl_.GetUniformLocation(program, "uMaxPointSize"), limits_.maxPointSize);
     gl_.Uniform2f(gl_.GetUniformLocation(program, "uViewportSize"), float(width_), float(height_));
     gl_.Uniform1i(gl_.GetUniformLocation(program, "uKind"), kind);
+    gl_.Uniform3f(gl_.GetUniformLocation(program, "uEye"), cam.eye.x(), cam.eye.y(), cam.eye.z());
+    gl_.Uniform1f(gl_.GetUniformLocation(program, "uFog"), fog_);
+    gl_.Uniform1i(gl_.GetUniformLocation(program, "uFogPlaneCount"), GLint(fogPlanes_.size() / 4));
+    if (!fogPlanes_.empty())
+      gl_.Uniform4fv(gl_.GetUniformLocation(program, "uFogPlane"), GLsizei(fogPlanes_.size() / 4),
+                     fogPlanes_.data());
     gl_.Uniform2f(gl_.GetUniformLocation(program, "uSpriteShift"), spriteShift_.x(),
                   spriteShift_.y());
     // Batches with a flush after each: llvmpipe rasterises a batch while its binned primitives
@@ -415,6 +422,14 @@ void Renderer::render(const sim::DrawList& list, const View& view, double time, 
 void Renderer::render(const sim::DrawList& list, const SettledLayer& layer, const View& view,
                       double time, media::Image& out) {
   CameraMatrices cam = cameraMatrices(view.camera, width_, height_, time);
+  fog_ = view.scenery.fog;
+  fogPlanes_.clear();
+  for (std::size_t i = 0; fog_ > 0 && i < std::min(view.scenery.planes.size(), Scenery::kMaxPlanes);
+       ++i) {
+    const Scenery::Plane& plane = view.scenery.planes[i];
+    fogPlanes_.insert(fogPlanes_.end(), plane.normal.data(), plane.normal.data() + 3);
+    fogPlanes_.push_back(-plane.normal.dot(plane.point));
+  }
   // GL's framebuffer rows run bottom-up and images top-down: flipping clip-space y makes
   // glReadPixels deliver the image in its final order, with no copy to flip it afterwards.
   cam.viewProjection.row(1) *= -1;

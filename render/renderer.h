@@ -77,6 +77,9 @@ class Renderer {
   BloomBuffers bloom_;  // applyBloom's images, kept between frames
   // Added to multisampled sprites' window positions, px (measureSpriteShift).
   Eigen::Vector2f spriteShift_{0, 0};
+  // The frame's Scenery::fog and its planes (normal, offset), for drawPoints.
+  float fog_ = 0;
+  std::vector<float> fogPlanes_;
   int width_ = 0, height_ = 0;
   bool msaa_ = true;
   bool orderPoints_ = true;
@@ -123,6 +126,7 @@ class Renderer {
   GlFramebuffer mixFbo_;
   Eigen::Matrix4f cacheCamera_ = Eigen::Matrix4f::Zero();
   Eigen::Vector3f cacheTop_ = Eigen::Vector3f::Zero(), cacheBottom_ = Eigen::Vector3f::Zero();
+  Scenery cacheScenery_;  // under the layer, and its fog on the layer's points
 };
 
 // Vertex layout of the line program for the bound VAO and the bound buffer of sim::LineVertex

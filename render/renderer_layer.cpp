@@ -24,7 +24,8 @@ void Renderer::drawSettledLayer(const SettledLayer& layer, const View& view,
   const bool fades = !layer.endAlpha.empty();
   const bool valid = cacheDrawn_ && !cacheAtTime_ && samePoints &&
                      cacheEndAlpha_ == layer.endAlpha && cacheCamera_ == cam.viewProjection &&
-                     cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom;
+                     cacheTop_ == view.backgroundTop && cacheBottom_ == view.backgroundBottom &&
+                     cacheScenery_ == view.scenery;
   if (!valid) {
     gl_.BindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
     drawBackground(view, cam);
@@ -50,6 +51,7 @@ void Renderer::drawSettledLayer(const SettledLayer& layer, const View& view,
     cacheCamera_ = cam.viewProjection;
     cacheTop_ = view.backgroundTop;
     cacheBottom_ = view.backgroundBottom;
+    cacheScenery_ = view.scenery;
   }
   gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, cacheFbo_);
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, target);

@@ -52,6 +52,18 @@ struct Scenery {
   Eigen::Vector3f ballColor{0.55f, 0.52f, 0.48f};
   float gridSpacing = 1;  // m; 0: no grid
   float fade = 40;        // m from the camera: a plane has faded into the background by here
+  // > 0 (m): fog on the ground. It fades the planes (in place of `fade`) and the points lying
+  // on them (within 1 mm: settled) into the background with distance d from the camera, as
+  // 1 - (1 - d / fog)^2, gone at `fog`. Of the curves that reach the background at a finite
+  // distance with no kink, this one spreads a level ground's fade over the most rows: a row r
+  // below the horizon sees d = h f / r (eye height h, focal length f px), so the fade's step per
+  // row is s'(u) u^2 fog / (h f), u = d / fog, at most 8/27 fog / (h f) here and 0.63 fog / (h f)
+  // for `fade`'s smoothstep, whose fade is packed into the rows just under the horizon. (An
+  // exponential fog never reaches the background: a carpet of settled points ending at any
+  // distance would show its edge.) Points in the air keep their alpha: snow's distant falling
+  // flakes, fogged too, became a faint crowd at the encoder's threshold, and draft kept 81% of
+  // the final clip's visible flakes (tests/pipeline/draft_flakes_test.cpp asks 90%).
+  float fog = 0;
   bool empty() const { return planes.empty() && balls.empty(); }
   bool operator==(const Scenery&) const = default;
 };

@@ -62,6 +62,9 @@ void readScenery(TableReader& r, const sim::Model& m, render::Scenery& out) {
     out.gridColor = rgb(color(p, "grid_color", {0.42, 0.43, 0.47, 1}));
     out.gridSpacing = float(p.number("grid", out.gridSpacing, 0, kInf, false, "m"));
     out.fade = float(p.number("fade", out.fade, 0, kInf, true, "m"));
+    out.fog = float(p.number("fog", 0.0, 0, kInf, false, "m"));
+    if (out.fog > 0 && p.node("fade"))
+      fail(*p.node("fade"), p.where("'fade' and 'fog' both fade the planes: give one"));
   });
   subTable(r, "spheres", [&](TableReader& b) {
     balls = b.boolean("show", true);

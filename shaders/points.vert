@@ -6,7 +6,7 @@
 // from it, from the window-space centre passed here.
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in float aSize;
-layout(location = 2) in vec4 aColor;
+layout(location = 2) in vec4 aColorGiven;
 
 uniform mat4 uViewProjection;
 uniform float uPixelsPerUnit;  // pixels per world unit at clip w = 1
@@ -17,6 +17,10 @@ uniform vec2 uViewportSize;    // px
 // about the centre, and 3, a small point as a 2 px sprite of constant alpha.
 uniform int uKind;
 uniform vec2 uSpriteShift;  // px, added to a sprite's window position (Renderer::measureSpriteShift)
+uniform vec3 uEye;          // the camera's position
+uniform float uFog;         // m; > 0: points on a plane fade as it does (Scenery::fog)
+uniform int uFogPlaneCount;
+uniform vec4 uFogPlane[4];  // unit normal, offset: n.x + w = 0 on the plane
 
 flat out vec4 vColor;
 // Disc: centre in window coordinates (px; a sprite's x is its half side instead), rim start
@@ -24,6 +28,11 @@ flat out vec4 vColor;
 flat out vec4 vDisc;
 
 void main() {
+  bool onPlane = false;
+  for (int i = 0; i < uFogPlaneCount; ++i)
+    onPlane = onPlane || abs(dot(uFogPlane[i].xyz, aPosition) + uFogPlane[i].w) < 1e-3;
+  float u = onPlane ? min(distance(aPosition, uEye) / uFog, 1.0) : 0.0;
+  vec4 aColor = vec4(aColorGiven.rgb, aColorGiven.a * (1.0 - u) * (1.0 - u));
   vec4 clip = uViewProjection * vec4(aPosition, 1.0);
   gl_Position = clip;
   float w = max(clip.w, 1e-6);

@@ -20,6 +20,7 @@ uniform vec3 uPlaneColor;
 uniform vec3 uGridColor;
 uniform float uGridSpacing;  // m; 0: no grid
 uniform float uFade;         // m: a plane is the background colour from here on
+uniform float uFog;          // m; > 0: the fog's curve in place of uFade's (Scenery::fog)
 uniform vec3 uBallColor;
 uniform vec3 uLight;  // unit, towards the light
 in float vHeight;
@@ -96,8 +97,8 @@ void main() {
       ground = mix(ground, uGridColor, line);
     }
     ground *= shadow(x);
-    float f = clamp(tPlane / uFade, 0.0, 1.0);
-    c = mix(ground, sky, f * f * (3.0 - 2.0 * f));
+    float f = clamp(tPlane / (uFog > 0.0 ? uFog : uFade), 0.0, 1.0);
+    c = mix(ground, sky, uFog > 0.0 ? 1.0 - (1.0 - f) * (1.0 - f) : f * f * (3.0 - 2.0 * f));
   }
   for (int k = 0; k < uBallCount; ++k) {
     vec3 oc = o - uBall[k].xyz;

@@ -136,6 +136,29 @@ TEST(Pixels, HalfAlphaWhitePointOverBlackIsHalfGrey) {
   EXPECT_EQ(img.pixel(32, 24)[3], 255);  // frames stay opaque
 }
 
+// Ground fog (Scenery::fog): a point lying on a plane at distance d from the eye keeps
+// (1 - d / fog)^2 of its alpha, one in the air all of it. Orthographic, so the eye is the
+// camera's position, 5 m from the plane z = 0; plane (no grid) and background black, so the
+// plane adds nothing. A 16 px white disc's centre at (-1, 0, 0), 5.10 m from the eye: 255 (1 -
+// 5.10/8)^2 = 33.5 on the plane; 255 in the air at z = 1; 1.5 levels allow the scenery's dither
+// (+-1) and the 8-bit rounding.
+TEST(Pixels, GroundFogFadesPointsOnThePlaneOnly) {
+  FLURRY_REQUIRE_GL();
+  View v = smallView(Camera::Kind::Orthographic);
+  v.scenery.planes.push_back({Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0, 0, 1)});
+  v.scenery.planeColor = Eigen::Vector3f::Zero();
+  v.scenery.gridSpacing = 0;
+  v.scenery.fog = 8;
+  sim::DrawList list;
+  list.points.push_back(point(-1, 0, 0, 1.0f));  // on the plane
+  list.points.push_back(point(1, 0, 1, 1.0f));   // 1 m above it
+  media::Image img = renderList(list, v);
+  const Eigen::Vector2d on = project(v, {-1, 0, 0}), air = project(v, {1, 0, 1});
+  EXPECT_NEAR(img.pixel(int(on.x()), int(on.y()))[0], 255 * std::pow(1 - std::sqrt(26.0) / 8, 2),
+              1.5);
+  EXPECT_NEAR(img.pixel(int(air.x()), int(air.y()))[0], 255, 1.5);
+}
+
 TEST(Pixels, AdditiveSparksAdd) {
   FLURRY_REQUIRE_GL();
   View v = smallView(Camera::Kind::Orthographic);

@@ -543,6 +543,23 @@ TEST(SceneLoader, CollidersAreCopiedIntoTheSceneryUnlessTurnedOff) {
   EXPECT_NE(typo.error().text().find("grid"), std::string::npos) << typo.error().text();
 }
 
+// [render.planes] fog fades the planes and the points on them; it replaces the planes' fade, so
+// a scene giving both is refused at the fade, which would otherwise be silently ignored.
+TEST(SceneLoader, FogIsReadAndRefusedBesideThePlanesFade) {
+  const std::string base =
+      "dimension = 3\n[[particle]]\nposition = [0, 2, 0]\n[[collider]]\ntype = \"plane\"\n";
+  auto fog = scene::loadSceneString(base + "[render.planes]\nfog = 32\n", "a.toml");
+  ASSERT_TRUE(fog) << fog.error().text();
+  EXPECT_EQ(fog->view.scenery.fog, 32.0f);
+  auto none = scene::loadSceneString(base, "b.toml");
+  ASSERT_TRUE(none) << none.error().text();
+  EXPECT_EQ(none->view.scenery.fog, 0.0f);  // off by default: the planes' own fade
+  auto both = scene::loadSceneString(base + "[render.planes]\nfog = 32\nfade = 9\n", "c.toml");
+  ASSERT_FALSE(both);
+  EXPECT_NE(both.error().text().find("c.toml:8:"), std::string::npos) << both.error().text();
+  EXPECT_NE(both.error().text().find("give one"), std::string::npos) << both.error().text();
+}
+
 // [[plot]] reads a series against time; an unknown series is refused at its place.
 TEST(SceneLoader, PlotsNameTheirSeries) {
   const std::string base = "dimension = 2\n[[particle]]\nposition = [0, 0]\n";
