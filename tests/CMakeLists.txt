@@ -103,7 +103,7 @@ gtest_discover_tests(flurry_camera_tests PROPERTIES LABELS pixels ENVIRONMENT "$
 
 # Video: encode with media::VideoEncoder and `flurry render/encode`, decode back with FFmpeg.
 add_executable(flurry_video_tests media/encoder_test.cpp cli/video_command_test.cpp
-                                  pipeline/draft_flakes_test.cpp)
+                                  pipeline/draft_flakes_test.cpp render/snow_horizon_test.cpp)
 target_include_directories(flurry_video_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flurry_video_tests PRIVATE flurry_media PkgConfig::FFMPEG GTest::gtest_main
                                                  flurry_warnings)

@@ -3,9 +3,11 @@
 // Regenerate after an intended change with:
 //   FLURRY_UPDATE_GOLDENS=1 ./flurry test -L pixels
 // On failure the actual image and a heat map of the difference go to out/test-failures/.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include "gl_fixture.h"
 #include "media/compare.h"
@@ -148,51 +150,95 @@ TEST(SnowScene, AtLeast1e5FlakesOnScreen) {
   std::printf("snow: %zu of %zu flakes on screen\n", onScreen, drawn);
 }
 
-// The settled carpet thins out with distance and never ends in an edge inside the view. The
-// first frame's settled flakes are binned by view depth (4 m bands from 5 to 45 m) and by their
-// place across the image (8 columns); each cell holds them at least kMinRatio as densely per m²
-// of ground as the cell in front of it and the one nearer the image's centre. The scene's rings
-// step the density by half (0.5 where a cell straddles the step, flake noise ~3%); a field that
-// ends inside the view (the old 18 x 17 m one ended 21 m away) leaves empty cells beside full.
-TEST(SnowScene, TheSettledCarpetHasNoEdgeInTheView) {
-  constexpr int kBands = 10, kColumns = 8;
-  constexpr double kNear = 5, kBandDepth = 4, kMinRatio = 0.4;
-  sim::DrawList list;
-  scene::LoadResult loaded = snowFirstFrame(list);
-  ASSERT_TRUE(loaded) << loaded.error().text();
+// The first frame's settled flakes, counted by view depth (from `nearest` m in bands of `band`
+// m) and by their place across the image (`columns`), as flakes per m² of ground: a cell's
+// ground is its depths times the width its columns see there, which grows with depth.
+struct Carpet {
+  std::vector<std::vector<double>> density;  // [band][column]
+};
+Carpet settledCarpet(const scene::LoadResult& loaded, const sim::DrawList& list, double nearest,
+                     double band, int bands, int columns) {
   const View& view = loaded->view;
   const CameraMatrices cam =
       cameraMatrices(view.camera, view.width, view.height, loaded->model.prewarm);
-  double count[kBands][kColumns] = {};
+  Carpet carpet{std::vector<std::vector<double>>(std::size_t(bands),
+                                                 std::vector<double>(std::size_t(columns)))};
   for (const sim::SettledPoint& s : list.settled) {
     const sim::PointVertex& p = list.points[s.point];
     const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(p.x, p.y, p.z, 1);
     const double across = c.x() / c.w(), depth = c.w();  // w: the depth along the view
-    const int band = int(std::floor((depth - kNear) / kBandDepth));
-    if (p.a == 0 || depth <= 0 || std::abs(across) >= 1 || band < 0 || band >= kBands) continue;
-    count[band][int((across + 1) / 2 * kColumns)] += 1;
+    const int b = int(std::floor((depth - nearest) / band));
+    if (p.a == 0 || depth <= 0 || std::abs(across) >= 1 || b < 0 || b >= bands) continue;
+    carpet.density[std::size_t(b)][std::size_t((across + 1) / 2 * columns)] += 1;
   }
-  // A cell's ground: its depths times the width its columns see there, which grows with depth.
   const double halfWidth = std::tan(0.5 * view.camera.fovDegrees * M_PI / 180) * view.width /
                            view.height;  // per metre of depth
-  auto density = [&](int band, int col) {
-    const double d0 = kNear + band * kBandDepth, d1 = d0 + kBandDepth;
-    return count[band][col] / ((d1 * d1 - d0 * d0) / 2 * (2 * halfWidth / kColumns));
-  };
-  for (int band = 0; band < kBands; ++band)
-    for (int col = 0; col < kColumns; ++col) {
-      const double here = density(band, col);
-      if (band > 0) {
-        EXPECT_GE(here, kMinRatio * density(band - 1, col)) << band << ", " << col;
-      }
-      const int inner = col < kColumns / 2 ? col + 1 : col - 1;  // towards the centre
-      if (col != kColumns / 2 - 1 && col != kColumns / 2) {
-        EXPECT_GE(here, kMinRatio * density(band, inner)) << band << ", " << col;
-      }
-    }
-  EXPECT_GT(density(0, kColumns / 2), 100.0);  // flakes per m² in front of the camera
-  std::printf("snow carpet: %.0f flakes per m^2 at 5-9 m, %.0f at 41-45 m (centre)\n",
-              density(0, kColumns / 2), density(kBands - 1, kColumns / 2));
+  for (int b = 0; b < bands; ++b) {
+    const double d0 = nearest + b * band, d1 = d0 + band;
+    for (double& n : carpet.density[std::size_t(b)])
+      n /= (d1 * d1 - d0 * d0) / 2 * (2 * halfWidth / columns);
+  }
+  return carpet;
+}
+
+// The view depth of the ground that the image's bottom row sees (at its centre: for a camera
+// without roll the row sees a line across the view at one depth).
+double bottomRowDepth(const View& view) {
+  const Camera& c = view.camera;
+  const Eigen::Vector3f forward = (c.lookAt - c.position).normalized();
+  const Eigen::Vector3f up = (c.up - c.up.dot(forward) * forward).normalized();
+  const float halfFov = 0.5f * c.fovDegrees * float(M_PI) / 180;
+  const Eigen::Vector3f ray = forward - std::tan(halfFov) * up;  // forward component 1
+  return c.position.y() / -ray.y();                              // to the ground y = 0
+}
+
+// Issue 30: the field of the front emitter showed as a brighter trapezoid (8.8 flakes per m² and
+// s there, half and a quarter of that in the rings around it). Now the emitters lay one density
+// over the whole ground in view: the first frame's carpet, in 4 m bands from the bottom row's
+// ground to 31 m deep (the fog's 32 m hides the rest) by 8 columns, holds every cell within
+// kSpread of the mean density. A cell holds at least ~730 flakes, so its Poisson noise is under
+// 3.7%; 20% is 5.4 of those. Measured: 0.88 to 1.06 of the mean; the old layout's cells ranged
+// from 0.37 to 1.46.
+TEST(SnowScene, TheSettledCarpetIsEvenAcrossTheView) {
+  constexpr int kBands = 7, kColumns = 8;
+  constexpr double kBand = 4, kSpread = 0.20;
+  sim::DrawList list;
+  scene::LoadResult loaded = snowFirstFrame(list);
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const Carpet carpet =
+      settledCarpet(loaded, list, bottomRowDepth(loaded->view), kBand, kBands, kColumns);
+  double mean = 0, lo = 1e30, hi = 0;
+  for (const auto& band : carpet.density)
+    for (double d : band)
+      mean += d / (kBands * kColumns), lo = std::min(lo, d), hi = std::max(hi, d);
+  for (int b = 0; b < kBands; ++b)
+    for (int col = 0; col < kColumns; ++col)
+      EXPECT_NEAR(carpet.density[b][col], mean, kSpread * mean)
+          << "band " << b << ", column " << col;
+  EXPECT_GT(mean, 80.0);  // flakes per m²: a covered field
+  std::printf("snow carpet: %.0f flakes per m^2 on average, cells from %.3f to %.3f of it\n", mean,
+              lo / mean, hi / mean);
+}
+
+// Issue 30: the carpet stopped ~4 m before the camera, leaving the bottom rows bare. Now the
+// ground the last ~45 rows see (0.5 m of depth beyond the bottom row's, at 1280x720) is as densely
+// covered as the rest: in each quarter of the width at least kLeast of the carpet's mean (each
+// quarter holds ~120 flakes there, noise 9%, so 0.7 is 3.3 of those). Measured: 0.90 to 1.04;
+// the old carpet gave 0.21 to 0.43.
+TEST(SnowScene, TheCarpetReachesTheBottomOfTheFrame) {
+  constexpr double kLeast = 0.7;
+  sim::DrawList list;
+  scene::LoadResult loaded = snowFirstFrame(list);
+  ASSERT_TRUE(loaded) << loaded.error().text();
+  const double bottom = bottomRowDepth(loaded->view);
+  const Carpet strip = settledCarpet(loaded, list, bottom, 0.5, 1, 4);
+  const Carpet field = settledCarpet(loaded, list, bottom + 0.5, 28, 1, 1);
+  const double mean = field.density[0][0];
+  for (int col = 0; col < 4; ++col)
+    EXPECT_GE(strip.density[0][col], kLeast * mean) << "quarter " << col;
+  std::printf("snow carpet at the bottom rows (%.2f m deep): %.2f %.2f %.2f %.2f of the mean\n",
+              bottom, strip.density[0][0] / mean, strip.density[0][1] / mean,
+              strip.density[0][2] / mean, strip.density[0][3] / mean);
 }
 
 // The tile order of drawPoints (visibleInTileOrder) only changes which of two overlapping flakes

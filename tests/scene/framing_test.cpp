@@ -90,8 +90,10 @@ TEST_P(DemoFraming, EveryDrawnParticleIsInsideTheViewIn995PerMilleOfFrames) {
 // past its sides, so some flake is outside the view in every frame (0 of 300). Its camera is the
 // scene's own, and what it must hold is the snowfall: the share of flakes inside the view.
 TEST(SnowFraming, MostFlakesAreInsideTheViewInEveryFrame) {
-  constexpr double kLeastShare = 0.75;  // 0.795 at the least: the field reaches past the
-                                        // sides so that its carpet has no edge in the picture
+  // 0.708 at the least: the field's strips reach 2 m past the view's sides and each is as wide
+  // as the view at its far end, so that the carpet has no edge in the picture (0.795 with the
+  // rings before issue 30, which ended in one).
+  constexpr double kLeastShare = 0.68;
   auto loaded = scene::loadSceneFile(std::string(FLURRY_SOURCE_DIR) + "/scenes/snow.toml");
   ASSERT_TRUE(loaded) << loaded.error().text();
   ASSERT_TRUE(loaded->view.cameraGiven);
