@@ -119,7 +119,7 @@ TEST_F(VideoCommand, RenderHelpListsEveryOptionWithItsDefault) {
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* option :
        {"-o,--output TEXT=out/SCENE.mp4", "--quality TEXT:{draft,final}=final", "--crf INT",
-        "--preset TEXT=by --quality", "--codec TEXT=by extension", "--frames TEXT=none",
+        "--preset TEXT=by --quality", "--codec TEXT=by extension", "--frames TEXT:DIR=none",
         "--width INT", "--height INT", "--fps FLOAT", "--duration FLOAT", "--prewarm FLOAT",
         "--frame-range TEXT=all", "--seed INT", "--gl TEXT:{auto,osmesa,egl}=auto", "--threads INT",
         "--no-msaa", "--transparent", "-q,--quiet"})

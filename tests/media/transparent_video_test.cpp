@@ -248,7 +248,13 @@ TEST_F(TransparentRender, WebmMovAndAPipeCarryTheAlpha) {
 // still's to within 2 steps (10-bit coding and the roundings); drawn at full size and halved by
 // the encoder, a particle pixel's differed by 90 steps (measured).
 TEST_F(TransparentRender, ADraftVideosAlphaIsItsStills) {
-  const std::string base = "render " + kScene + kSmall + "--quality draft -q --transparent ";
+  // The scene's own size, 320x180, halved by draft (an explicit --width/--height is not).
+  std::ifstream in(kScene);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text = std::regex_replace(text, std::regex(R"(\[render\]\n)"),
+                            "[render]\nwidth = 320\nheight = 180\n");
+  std::ofstream(path("small.toml")) << text;
+  const std::string base = "render " + path("small.toml") + " --quality draft -q --transparent ";
   ASSERT_EQ(runFlurry(base + "--duration 0.5 -o " + path("d.mov")).status, 0);
   ASSERT_EQ(runFlurry(base + "--duration 0.5 --at 0.4667 -o " + path("d.png")).status, 0);
   const Image still = readPng(path("d.png"));
