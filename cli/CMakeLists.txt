@@ -38,3 +38,22 @@ set_source_files_properties(version.cpp PROPERTIES
 
 add_executable(flurry main.cpp)
 target_link_libraries(flurry PRIVATE flurry_cli flurry_warnings)
+
+# `cmake --install build --prefix P`: the command (its shaders are compiled in), its docs, a man
+# page made from its help at install time (cli/man_page.cmake) and bash completion.
+include(GNUInstallDirs)
+install(TARGETS flurry RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES flurry-completion.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME flurry)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(CODE "
+  execute_process(COMMAND \"${CMAKE_COMMAND}\" -DFLURRY=$<TARGET_FILE:flurry>
+                          \"-DOUT=\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_MANDIR}/man1/flurry.1\"
+                          -DVERSION=${PROJECT_VERSION} -P \"${CMAKE_CURRENT_SOURCE_DIR}/man_page.cmake\"
+                  RESULT_VARIABLE failed)
+  if(failed)
+    message(FATAL_ERROR \"flurry's man page could not be made\")
+  endif()
+  message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_MANDIR}/man1/flurry.1\")
+")

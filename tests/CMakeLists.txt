@@ -40,7 +40,7 @@ gtest_discover_tests(flurry_physics_tests PROPERTIES LABELS physics ENVIRONMENT 
 # Scene files and the command line: bad input, exit codes, outputs never half-written.
 add_executable(flurry_cli_tests scene/scene_loader_test.cpp cli/sim_command_test.cpp
                                 cli/bench_command_test.cpp cli/command_line_test.cpp
-                                cli/help_test.cpp
+                                cli/help_test.cpp cli/install_test.cpp
                                 pipeline/overlays_test.cpp bake/bake_command_test.cpp
                                 io/output_file_test.cpp cli/architecture_doc_test.cpp
                                 pipeline/clip_preparation_test.cpp pipeline/framing_test.cpp)
@@ -49,6 +49,7 @@ target_link_libraries(flurry_cli_tests PRIVATE flurry_cli flurry_scene flurry_js
                                                flurry_warnings)
 target_compile_definitions(flurry_cli_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                     FLURRY_BINARY="$<TARGET_FILE:flurry>"
+                                                    FLURRY_BUILD_DIR="${PROJECT_BINARY_DIR}"
                                                     FLURRY_SANITIZED=$<BOOL:${FLURRY_SANITIZE}>)
 add_dependencies(flurry_cli_tests flurry)
 gtest_discover_tests(flurry_cli_tests PROPERTIES LABELS cli ENVIRONMENT "${test_environment}")
