@@ -84,6 +84,21 @@ void judgeGroup(const RunContext& run, const pipeline::CaseGroup& g,
   }
 }
 
+// "scene 3/7, 0:12 so far, ETA 0:16": the groups (a scene's cases simulated together) done, and
+// the time left if the rest take as long on average.
+void printProgress(std::size_t done, std::size_t total,
+                   std::chrono::steady_clock::time_point start) {
+  const double so = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double left = so / double(done) * double(total - done);
+  auto minutes = [](double s) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%ld:%02ld", long(s) / 60, long(s) % 60);
+    return std::string(text);
+  };
+  std::fprintf(stderr, "flurry regress: scene %zu/%zu, %s so far, ETA %s\n", done, total,
+               minutes(so).c_str(), minutes(left).c_str());
+}
+
 // Up to --jobs groups simulated at once, each on a thread of its own (no GL there), while the
 // groups are drawn and judged in the suite's order on the GL context's thread: the results and
 // every golden byte are those of --jobs 1. False on Ctrl-C (the simulations stop at their next
@@ -98,14 +113,16 @@ bool runGroups(const RunContext& run, const std::vector<pipeline::CaseGroup>& gr
                                       std::cref(groups[next]), std::cref(run.judge.report),
                                       sim::StopToken(interrupted)));
   };
-  for (const pipeline::CaseGroup& g : groups) {
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < groups.size(); ++k) {
     launch();
     Result<pipeline::SimulatedGroupPtr> simulated = simulating.front().get();
     simulating.pop_front();
     launch();  // the next simulates while this one is drawn
     if (interrupted()) return false;
-    judgeGroup(run, g, simulated ? pipeline::drawGroup(**simulated, context) : simulated.error(),
-               out);
+    judgeGroup(run, groups[k],
+               simulated ? pipeline::drawGroup(**simulated, context) : simulated.error(), out);
+    if (!run.o->quiet) printProgress(k + 1, groups.size(), start);
   }
   return !interrupted();
 }

@@ -142,6 +142,11 @@ TEST_F(RegressCommand, PassesAgainstGoldensItJustMade) {
     EXPECT_EQ(f.find("verdict")->string, "pass") << f.find("name")->string;
     EXPECT_EQ(f.find("metrics")->find("ssim")->number, 1.0);
   }
+  // Progress as it goes: each scene's group done, with the time left (issue 31: a long suite
+  // said nothing until its end); -q keeps quiet.
+  EXPECT_NE(r.output.find("flurry regress: scene 1/"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" so far, ETA "), std::string::npos) << r.output;
+  EXPECT_EQ(regress("-q").output.find("ETA"), std::string::npos);
   auto sidecar = parseSidecar(read(golden("throw-f15.json")), "throw-f15.json");
   ASSERT_TRUE(sidecar) << sidecar.error().text();
   EXPECT_EQ(sidecar->frame, 15);
