@@ -60,8 +60,9 @@ Status checkpoint(const BakeOptions& o, const sim::Simulation& s, BakeManifest& 
 }
 
 // One pass from t = 0: a checkpoint at each chosen step and, for a scene without a camera, the
-// box of every frame's drawn points at the frame times that frameWholeClip boxes (the same
-// stepAtOrBefore(prewarm + f / fps)), so that the camera is the one a full render fits.
+// box of every frame's drawn points at the frame times the render's preparation pass boxes (the
+// same stepAtOrBefore(prewarm + f / fps)), so that the camera is the one a full render fits
+// (without the zoom for the text at the frame's edges, which needs each frame's box).
 Status simulateClip(const BakeOptions& o, const BakePlan& p, BakeManifest& manifest,
                     const std::function<void(std::int64_t)>& framesDone,
                     const sim::StopToken& stop) {

@@ -343,7 +343,7 @@ Status chooseCompare(const RenderOptions& o, std::int64_t frameCount, RenderPlan
   return {};
 }
 
-// The fit frameWholeClip makes, to the box the bake recorded.
+// The fit of a scene without a camera (scene::clipCamera), to the box the bake recorded.
 void fitToBake(RenderPlan& p) {
   if (!p.bake->cameraFitted || p.view.cameraGiven) return;
   p.view.camera =

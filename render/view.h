@@ -144,7 +144,7 @@ struct View {
   // settled layer; frames come back with straight alpha (Renderer::render).
   bool transparent = false;
   // With [render.camera], the scene's; without, unset (a default Camera) until the render fits it
-  // to the whole clip (pipeline::prepareRender, scene::frameWholeClip).
+  // to the whole clip (pipeline::prepareRender, pipeline/framing.h).
   Camera camera;
   // > 0: settled particles that keep their look (or fade linearly) through an epoch of this many
   // seconds of simulated time are drawn once an epoch into a cached layer (render/settled_layer.h).

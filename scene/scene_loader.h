@@ -50,16 +50,9 @@ render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension
 render::Camera startCamera(const sim::Model& model, float aspect);
 
 // The camera of a clip whose drawn points all lie in `all` (fitCamera), or, when it drew nothing,
-// of its start (startCamera): the render's preparation pass, a bake's box and frameWholeClip.
+// of its start (startCamera): the render's preparation pass (pipeline/framing.h) and a bake's box.
 render::Camera clipCamera(const sim::Model& model, const sim::Box& all, float aspect);
 
-// For a view without [render.camera]: simulates the clip once (prewarm to prewarm + duration,
-// at the view's fps) and fits view.camera to every point drawn in it (sim/clip_bounds.h), for
-// the view's size. Returns the per-frame boxes (empty for a view with a camera), for a check
-// of the fit. `stop` (polled each frame) ends the pre-pass early: no fit, no boxes. (The render
-// itself frames the clip in its preparation pass, pipeline/clip_preparation.h.)
-std::vector<sim::Box> frameWholeClip(const sim::Model& model, double duration, render::View& view,
-                                     const std::function<bool()>& stop = {});
 // `name` is used in messages in place of a file name.
 LoadResult loadSceneString(const std::string& text, const std::string& name,
                            const LoadOptions& options = {});

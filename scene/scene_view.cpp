@@ -208,17 +208,6 @@ render::Camera fitCamera(const sim::Vec3& lo, const sim::Vec3& hi, int dimension
   return c;
 }
 
-std::vector<sim::Box> frameWholeClip(const sim::Model& m, double duration, render::View& view,
-                                     const std::function<bool()>& stop) {
-  if (view.cameraGiven) return {};
-  const std::int64_t frames = render::clipFrameCount(duration, view.fps);
-  sim::ClipBounds bounds = sim::clipBounds(m, m.prewarm, view.fps, frames, stop);
-  const float aspect = float(view.width) / float(view.height);
-  if (bounds.stopped) return {};
-  view.camera = clipCamera(m, bounds.all, aspect);
-  return std::move(bounds.frame);
-}
-
 }  // namespace flurry::scene
 
 namespace flurry::scene::detail {

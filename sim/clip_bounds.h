@@ -33,13 +33,8 @@ struct ClipBounds {
 };
 
 // The box around the points and line vertices `simulation` draws now (`scratch` is reused for
-// its draw list). `flurry bake` boxes its frames with it as the pre-pass below does.
+// its draw list): the render's preparation pass (pipeline/clip_preparation.h) and `flurry bake`
+// box their frames with it.
 Box drawnBox(const Simulation& simulation, DrawList& scratch);
-
-// Simulates `model` from t = 0 and boxes the drawn points at the frame times start + k / fps,
-// k < frames. A blow-up ends the pre-pass there (the render reports it at that frame), and so
-// does `stop` returning true (asked before each frame: a Ctrl-C during a long pre-pass).
-ClipBounds clipBounds(const Model& model, double start, double fps, std::int64_t frames,
-                      const std::function<bool()>& stop = {});
 
 }  // namespace flurry::sim

@@ -95,10 +95,9 @@ set_tests_properties(Regress.ProjectGoldens PROPERTIES LABELS pixels
                                                        ENVIRONMENT "${test_environment}")
 
 # Camera maths, point ordering and the settled-layer policy, no GL: the CPU code of the pixel path
-# (flurry_camera) and the whole-clip framing of scene/, with the scene loader and the physics for
-# the draw lists.
-add_executable(flurry_camera_tests render/camera_test.cpp render/settled_layer_test.cpp
-                                   scene/framing_test.cpp)
+# (flurry_camera), with the scene loader and the physics for the draw lists. (The demo scenes'
+# framing is tests/pipeline/framing_test.cpp, through the render's own plan.)
+add_executable(flurry_camera_tests render/camera_test.cpp render/settled_layer_test.cpp)
 target_link_libraries(flurry_camera_tests PRIVATE flurry_camera flurry_scene flurry_sim
                                                   GTest::gtest_main flurry_warnings)
 target_compile_definitions(flurry_camera_tests PRIVATE FLURRY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,5 @@
-// The camera frames the motion that is rendered, after the options (pipeline/framing.h): under
+// Demo clips keep their subject in the picture, and the camera frames the motion that is
+// rendered, after the options (pipeline/framing.h): under
 // --method euler the orbit's outward spiral stays in the picture and off its HUD lines, every
 // --compare tile holds its own run, and --title leaves room above the motion. Measured from the
 // simulation's draw lists, the camera's projection and the overlays' text boxes: no pixels.
@@ -22,14 +23,20 @@ namespace flurry::pipeline {
 namespace {
 
 struct Framing {
-  std::int64_t frames = 0, bad = 0;
-  std::string first;  // "frame 512: point 1 at px (640.2, 731.0)"
+  std::int64_t frames = 0, bad = 0;  // frames with some point, line or triangle vertex out
+  std::string first;                 // "frame 512: point 1 at px (640.2, 731.0)"
+  double leastShareInside = 1;       // of the drawn points, over the frames
+  std::vector<double> upperShare;    // per frame: the share of drawn points in the upper half
 };
 
+// How a drawn point counts as inside: its centre, or its whole disc and clear of the text.
+enum class Held { Centre, DiscClearOfText };
+
 // Every frame of `model`'s clip as `p` renders it (its view, a tile's with --compare): each drawn
-// point's disc and each line vertex lies inside the image and outside the box of every overlay's
-// text of that frame (and of `extra`).
-Framing measure(const RenderPlan& p, const sim::Model& model,
+// point, line vertex and triangle corner inside the image; with DiscClearOfText each point's
+// whole disc, and all of them outside the box of every overlay's text of that frame (and of
+// `extra`).
+Framing measure(const RenderPlan& p, const sim::Model& model, Held held = Held::DiscClearOfText,
                 const std::vector<render::TextBox>& extra = {}) {
   const render::View& v = p.view;
   auto font = loadRenderFont(v);
@@ -41,6 +48,7 @@ Framing measure(const RenderPlan& p, const sim::Model& model,
   const media::Image image(v.width, v.height);
   auto simulation = sim::Simulation::create(model);
   const std::int64_t frames = render::clipFrameCount(p.duration, p.simFps);
+  const bool discs = held == Held::DiscClearOfText;
   Framing out;
   sim::DrawList list;
   for (std::int64_t f = 0; f < frames; ++f) {
@@ -49,19 +57,20 @@ Framing measure(const RenderPlan& p, const sim::Model& model,
     list.clear();
     sim::appendToDrawList(*simulation, list);
     std::vector<render::TextBox> boxes = extra;
-    if (*overlays) {
+    if (*overlays && discs) {
       SimulationFeed::Frame frame;
       frame.index = f, frame.time = t;
       for (const render::TextBox& b : (*overlays)->boxes(image, frame)) boxes.push_back(b);
     }
     const render::CameraMatrices cam = render::cameraMatrices(v.camera, v.width, v.height, t);
     bool good = true;
-    // A point's disc (`size` m across, pixelsPerUnit / w px a metre) or a line's vertex.
+    // A point's disc (`size` m across, pixelsPerUnit / w px a metre) or a vertex; whether it is
+    // held, and whether it lies in the image's upper half.
     auto check = [&](const char* what, std::size_t i, float x, float y, float z, float size) {
       const Eigen::Vector4f c = cam.viewProjection * Eigen::Vector4f(x, y, z, 1);
       const float px = (c.x() / c.w() + 1) * 0.5f * float(v.width);
       const float py = (1 - c.y() / c.w()) * 0.5f * float(v.height);
-      const float r = 0.5f * size * cam.pixelsPerUnit / c.w();
+      const float r = discs ? 0.5f * size * cam.pixelsPerUnit / c.w() : 0;
       bool ok =
           c.w() > 0 && px >= r && px <= float(v.width) - r && py >= r && py <= float(v.height) - r;
       for (const render::TextBox& b : boxes)
@@ -70,11 +79,23 @@ Framing measure(const RenderPlan& p, const sim::Model& model,
         out.first = "frame " + std::to_string(f) + ": " + what + " " + std::to_string(i) +
                     " at px (" + std::to_string(px) + ", " + std::to_string(py) + ")";
       good = good && ok;
+      return std::pair{ok, c.w() > 0 && py < 0.5f * float(v.height)};
     };
-    for (std::size_t i = 0; i < list.points.size(); ++i)
-      check("point", i, list.points[i].x, list.points[i].y, list.points[i].z, list.points[i].size);
+    std::size_t inside = 0, upper = 0;
+    for (std::size_t i = 0; i < list.points.size(); ++i) {
+      const auto [ok, high] = check("point", i, list.points[i].x, list.points[i].y,
+                                    list.points[i].z, list.points[i].size);
+      inside += ok, upper += high;
+    }
+    if (!list.points.empty()) {
+      const double n = double(list.points.size());
+      out.leastShareInside = std::min(out.leastShareInside, double(inside) / n);
+    }
+    out.upperShare.push_back(list.points.empty() ? 0 : double(upper) / double(list.points.size()));
     for (std::size_t i = 0; i < list.lines.size(); ++i)
       check("line vertex", i, list.lines[i].x, list.lines[i].y, list.lines[i].z, 0);
+    for (std::size_t i = 0; i < list.triangles.size(); ++i)  // a sheet drawn as a surface
+      check("triangle vertex", i, list.triangles[i].x, list.triangles[i].y, list.triangles[i].z, 0);
     ++out.frames;
     out.bad += !good;
   }
@@ -150,7 +171,7 @@ TEST(RenderFraming, ATitleLeavesRoomAboveTheMotion) {
       RenderOptions o = options(scene, s.width, s.height);
       o.title = title;
       const RenderPlan p = prepared(o);
-      const Framing f = measure(p, p.scene.model, {titleBox(p, title)});
+      const Framing f = measure(p, p.scene.model, Held::DiscClearOfText, {titleBox(p, title)});
       EXPECT_EQ(f.bad, 0) << scene << " at " << s.width << "x" << s.height << ": " << f.bad
                           << " of " << f.frames << " frames; first: " << f.first;
     }
@@ -183,6 +204,70 @@ TEST(RenderFraming, ZoomToHoldFindsTheLeastFactor) {
   const std::vector<sim::Box> high = {sim::Box{{0, 0, 0}, {0.1, 0.9, 0}}};
   // Below row 25 (NDC 0.5): 0.9 / 0.5 = 1.8x.
   EXPECT_NEAR(zoomToHold(c, 100, 100, render::RowSpan{25, 100}, {{&high, 0, 30}}), 1.8f, 3e-3f);
+}
+
+// Demo clips keep their subject in the picture, as `flurry render` frames them (a scene without
+// [render.camera] fitted to its whole clip): each drawn point's centre, line end and triangle
+// corner inside the image in 99.5% of the frames. The loader's old fit to the starting positions
+// lost the thrown particle of seed_projectile at frame 15 of 30 and the oscillator's mass in 928
+// of 3000 frames.
+class DemoFraming : public testing::TestWithParam<std::string> {};
+
+TEST_P(DemoFraming, EveryDrawnParticleIsInsideTheViewIn995PerMilleOfFrames) {
+  const RenderPlan p = prepared(options(GetParam(), 0, 0));
+  const Framing f = measure(p, p.scene.model, Held::Centre);
+  EXPECT_GT(f.frames, 0);
+  std::printf("%s: %lld of %lld frames all inside\n", GetParam().c_str(),
+              (long long)(f.frames - f.bad), (long long)f.frames);
+  EXPECT_GE(double(f.frames - f.bad), 0.995 * double(f.frames))
+      << f.frames - f.bad << " of " << f.frames << " frames; first out: " << f.first;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, DemoFraming,
+                         testing::Values("seed_projectile.toml", "seed_spring_pair.toml",
+                                         "oscillator.toml", "pendulum_chain.toml", "cloth.toml",
+                                         "cloth_small.toml", "cloth_drape.toml", "demo_burst.toml",
+                                         "fireworks.toml", "course/orbit.toml",
+                                         "course/orbit_charts.toml"),
+                         [](const auto& info) {
+                           std::string n = info.param.substr(0, info.param.find('.'));
+                           for (char& c : n)
+                             if (c == '_' || c == '/') c = 'X';
+                           return n;
+                         });
+
+// Snow is the one scene left out: a snowfall that fills the picture is born above it and settles
+// past its sides, so some flake is outside the view in every frame (0 of 300). Its camera is the
+// scene's own, and what it must hold is the snowfall: the share of flakes inside the view.
+TEST(SnowFraming, MostFlakesAreInsideTheViewInEveryFrame) {
+  // 0.708 at the least: the field's strips reach 2 m past the view's sides and each is as wide
+  // as the view at its far end, so that the carpet has no edge in the picture (0.795 with the
+  // rings before issue 30, which ended in one).
+  constexpr double kLeastShare = 0.68;
+  const RenderPlan p = prepared(options("snow.toml", 0, 0));
+  ASSERT_TRUE(p.view.cameraGiven);
+  const Framing f = measure(p, p.scene.model, Held::Centre);
+  EXPECT_EQ(f.frames, 300);
+  EXPECT_GE(f.leastShareInside, kLeastShare);
+  std::printf("snow: at least %.3f of the drawn flakes inside the view in every frame\n",
+              f.leastShareInside);
+}
+
+// Issue 30: demo_burst lay flat on the floor from 2.4 s, the upper half of its frame empty: 5%
+// of its points above the image's middle row in 36 of 180 frames. Now the bounce reaches it: at
+// least 5% of the points (200 of 4,096, a visible cloud, not stray sparks) in the upper half in
+// 80% of the frames.
+TEST(DemoBurstFraming, ParticlesReachTheUpperHalfOfTheFrameInMostFrames) {
+  constexpr double kUpperShare = 0.05;  // of the drawn points
+  constexpr double kFramesShare = 0.8;  // of the frames
+  const RenderPlan p = prepared(options("demo_burst.toml", 0, 0));
+  ASSERT_TRUE(p.view.cameraGiven);
+  const Framing f = measure(p, p.scene.model, Held::Centre);
+  const auto reached = std::count_if(f.upperShare.begin(), f.upperShare.end(),
+                                     [](double s) { return s >= kUpperShare; });
+  std::printf("demo_burst: %lld of %lld frames with %.0f%% of the points in the upper half\n",
+              (long long)reached, (long long)f.frames, 100 * kUpperShare);
+  EXPECT_GE(double(reached), kFramesShare * double(f.frames));
 }
 
 }  // namespace
