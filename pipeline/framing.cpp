@@ -3,26 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
-#include "media/image.h"
+#include "pipeline/overlays.h"
 
 namespace flurry::pipeline {
 
 render::RowSpan freeRows(const std::vector<render::Overlay>& overlays, int width, int height,
                          const render::TextScale& scale, render::Font& font) {
-  using Anchor = render::Overlay::Anchor;
+  const EdgeText text = edgeTextBoxes(overlays, width, height, scale, font);
   render::RowSpan rows{0, float(height)};
-  const media::Image frame(width, height);  // measureText reads its size
-  for (const render::Overlay& o : overlays) {
-    if (o.atGiven) continue;
-    const bool top =
-        o.anchor == Anchor::TopLeft || o.anchor == Anchor::Top || o.anchor == Anchor::TopRight;
-    const bool bottom = o.anchor == Anchor::BottomLeft || o.anchor == Anchor::Bottom ||
-                        o.anchor == Anchor::BottomRight;
-    if (!top && !bottom) continue;
-    const render::TextBox box = render::measureText(frame, font, o.text, o, scale);
-    if (top) rows.top = std::max(rows.top, box.y1);
-    if (bottom) rows.bottom = std::min(rows.bottom, box.y0);
-  }
+  for (const render::TextBox& box : text.top) rows.top = std::max(rows.top, box.y1);
+  for (const render::TextBox& box : text.bottom) rows.bottom = std::min(rows.bottom, box.y0);
   if (rows.bottom - rows.top < 0.25f * float(height))  // text everywhere: the whole image
     rows = {0, float(height)};
   return rows;

@@ -28,21 +28,6 @@ render::Overlay tileLabelOverlay() {
 
 namespace {
 
-// The boxes of the text anchored at the frame's top edge (overlays not placed by `at`), measured
-// with their templates: a template's lines and about its width are its frames'.
-std::vector<render::TextBox> topTextBoxes(const render::View& view,
-                                          const std::vector<render::Overlay>& overlays,
-                                          render::Font& font, const render::TextScale& scale) {
-  using Anchor = render::Overlay::Anchor;
-  const media::Image frame(view.width, view.height);  // measureText reads its size
-  std::vector<render::TextBox> out;
-  for (const render::Overlay& o : overlays)
-    if (!o.atGiven &&
-        (o.anchor == Anchor::TopLeft || o.anchor == Anchor::Top || o.anchor == Anchor::TopRight))
-      out.push_back(render::measureText(frame, font, o.text, o, scale));
-  return out;
-}
-
 // The stacks of plots anchored at the top row moved down, each as one, below the top text they
 // would cover (the title, a HUD line): issue 30 found a top_right chart under the overlays.
 void clearTopText(const render::View& view, const std::vector<render::TextBox>& text, float s,
@@ -110,6 +95,20 @@ Result<std::shared_ptr<render::Font>> fontForText(const scene::Scene& scene,
   return font;
 }
 
+EdgeText edgeTextBoxes(const std::vector<render::Overlay>& overlays, int width, int height,
+                       const render::TextScale& scale, render::Font& font) {
+  media::Image frame;  // no pixels: measureText reads only the size
+  frame.width = width, frame.height = height;
+  EdgeText out;
+  for (const render::Overlay& o : overlays) {
+    if (o.atGiven) continue;
+    const int row = int(o.anchor) / 3;  // Overlay::Anchor's order: top, middle, bottom rows
+    if (row == 0) out.top.push_back(render::measureText(frame, font, o.text, o, scale));
+    if (row == 2) out.bottom.push_back(render::measureText(frame, font, o.text, o, scale));
+  }
+  return out;
+}
+
 bool overlaysNeedEnergies(const render::View& view) {
   for (const render::Overlay& o : view.overlays) {
     std::string why;
@@ -155,7 +154,9 @@ Result<std::unique_ptr<FrameOverlays>> FrameOverlays::create(
   out->plots_ =
       view.plots.empty()
           ? std::vector<render::Plot>()
-          : layOutPlots(view, topTextBoxes(view, topText, *out->font_, textScale), plotScale);
+          : layOutPlots(view,
+                        edgeTextBoxes(topText, view.width, view.height, textScale, *out->font_).top,
+                        plotScale);
   out->scale_ = scale;
   series.resize(view.plots.size());  // a plot without a series (a run that blew up) draws axes
   out->series_ = std::move(series);

@@ -31,6 +31,16 @@ Result<std::shared_ptr<render::Font>> loadRenderFont(const render::View& view);
 Result<std::shared_ptr<render::Font>> fontForText(const scene::Scene& scene,
                                                   const render::View& view, bool otherText);
 
+// The boxes of the overlays anchored at the top edge of a width x height image and of those at
+// its bottom edge (one placed by `at` or at a side's middle is neither), measured at `scale`
+// with their templates' text: a template's lines, and about its width, are its frames'. The
+// plots keep clear of the top ones, the camera's framing of both (pipeline/framing.h).
+struct EdgeText {
+  std::vector<render::TextBox> top, bottom;
+};
+EdgeText edgeTextBoxes(const std::vector<render::Overlay>& overlays, int width, int height,
+                       const render::TextScale& scale, render::Font& font);
+
 // Whether an overlay of the view shows an energy (a pass over the state and the springs a frame):
 // a placeholder of the table that needsEnergies. Templates were checked when the scene loaded.
 bool overlaysNeedEnergies(const render::View& view);
